@@ -1,0 +1,84 @@
+"""Exceptions of cmsgen.
+
+Every exception raised on purpose by cmsgen derives from :class:`CmsgenError` and from the
+built-in exception that best describes it, so callers may catch either.
+
+``InputError`` carries the file and the key (or item) at fault; the command line prints
+``str(error)`` as its one-line message and exits with status 2.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = [
+    "CmsgenError",
+    "InputError",
+    "ModeSetError",
+    "ModelError",
+    "NumericalWarning",
+    "SolverError",
+]
+
+
+class CmsgenError(Exception):
+    """Base class of every cmsgen error."""
+
+
+class InputError(CmsgenError, ValueError):
+    """Invalid user input: a structure file, a matrix file or a command-line value.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, e.g. ``"must be positive, got -3.0"``.
+    file : str or Path, optional
+        The file at fault.
+    key : str, optional
+        The key or item at fault, as a dotted path (``"component.panel.modes.normal"``).
+
+    Examples
+    --------
+    >>> str(InputError("must be positive, got -3", file="a.toml", key="payload[0].mass"))
+    'a.toml: payload[0].mass: must be positive, got -3'
+    """
+
+    def __init__(self, message: str, *, file: str | Path | None = None, key: str | None = None):
+        self.message = message
+        self.file = str(file) if file is not None else None
+        self.key = key
+        super().__init__(str(self))
+
+    def __str__(self) -> str:
+        parts = [p for p in (self.file, self.key) if p]
+        return ": ".join([*parts, self.message])
+
+    def at(self, *, file: str | Path | None = None, key: str | None = None) -> InputError:
+        """Return a copy located at ``file``/``key`` where this error has none.
+
+        Examples
+        --------
+        >>> str(InputError("bad").at(file="s.toml", key="root"))
+        's.toml: root: bad'
+        """
+        return type(self)(
+            self.message,
+            file=self.file if self.file is not None else file,
+            key=self.key if self.key is not None else key,
+        )
+
+
+class ModelError(CmsgenError, ValueError):
+    """An inconsistent model: wrong shapes, incompatible matrices, an impossible request."""
+
+
+class ModeSetError(ModelError):
+    """A component mode set cannot be formed as asked (e.g. too many normal modes)."""
+
+
+class SolverError(CmsgenError, RuntimeError):
+    """A numerical procedure failed (no convergence, a singular factorisation)."""
+
+
+class NumericalWarning(UserWarning):
+    """A numerical condition worth knowing (rank-deficient basis removed, loose residual)."""

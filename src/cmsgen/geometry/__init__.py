@@ -1,0 +1,1 @@
+"""Rigid geometry: rotations and rigid-body transformations (numeric)."""
