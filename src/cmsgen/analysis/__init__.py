@@ -1,0 +1,1 @@
+"""Analyses: eigen-solutions with Sturm-sequence checks, frequency responses."""

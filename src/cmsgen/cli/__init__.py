@@ -1,0 +1,1 @@
+"""The ``cmsgen`` command line: a thin layer over :mod:`cmsgen.api`."""

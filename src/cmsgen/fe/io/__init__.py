@@ -1,0 +1,213 @@
+"""Imported finite-element components: the ``fe`` table naming matrix files.
+
+Three forms of the ``fe`` table of a component are read by :func:`load_imported`
+(paths are relative to the structure file):
+
+``{stiffness = "K.mtx", mass = "M.mtx", nodes = "nodes.csv"}``
+    Matrix Market K and M (6n, 6n) and a node CSV ``id,x,y,z`` of n rows (the contract form).
+``{format = "ansys", file = "model.full", nodes = "nodes.csv"}``
+    An ANSYS ``.full`` file. Instead of ``nodes`` the coordinates may come from the result
+    file of the same model, ``result = "model.rst"`` (``nodes`` wins if both are given).
+    Node k of the table owns rows 6k … 6k+5; DOFs the ``.full`` lacks (e.g. rotations of solid
+    elements) are marked absent. DOFs constrained in ANSYS are marked absent too (held at
+    zero: the component is then grounded there), or refused with ``constrained = "error"``.
+``{format = "op4", file = "model.op4", stiffness = "KAA", mass = "MAA", nodes = "nodes.csv"}``
+    Two matrices of a NASTRAN OUTPUT4 file (defaults ``KAA``, ``MAA``), already in the DOF order
+    of the node table (6 per node, ux … rz).
+
+Every matrix is checked: square, 6 × (node rows), finite, symmetric to a relative 1e-8 of its
+largest entry (a matrix stored as one triangle, as ANSYS writes it, is completed first). It is
+then symmetrised exactly, ``(A + Aᵀ)/2``. Every fault raises :class:`~cmsgen.errors.InputError`
+naming the file and the dotted key.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.errors import InputError
+from cmsgen.fe.io.matrix_market import read_matrix_market, write_matrix_market
+from cmsgen.fe.io.nodes import read_nodes, write_nodes
+from cmsgen.fe.model import DOF_NAMES, FEModel
+from cmsgen.spec import check_keys, get_str, join
+
+__all__ = [
+    "SYMMETRY_TOL",
+    "checked_matrix",
+    "load_imported",
+    "read_matrix_market",
+    "read_nodes",
+    "write_matrix_market",
+    "write_nodes",
+]
+
+#: Relative tolerance of the symmetry test, max |A − Aᵀ| ≤ tol · max |A|.
+SYMMETRY_TOL = 1e-8
+
+_FORMATS = ("mtx", "ansys", "op4")
+
+
+def _dof_name(i: int, node_ids: np.ndarray | None) -> str:
+    if node_ids is None or i // 6 >= node_ids.size:
+        return f"row {i}"
+    return f"row {i} = node {int(node_ids[i // 6])}:{DOF_NAMES[i % 6]}"
+
+
+def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, key: str,
+                   node_ids: np.ndarray | None = None) -> sp.csr_matrix:
+    """The symmetric CSR ``(A + Aᵀ)/2`` (n, n) of an imported matrix A after checking it.
+
+    A stored as one strict triangle (the other empty) is completed first,
+    ``A + triu(A, 1)ᵀ`` or ``A + tril(A, −1)ᵀ``.
+
+    Raises
+    ------
+    InputError
+        A not square, not (n, n), with NaN/inf, or ``max|A − Aᵀ| > SYMMETRY_TOL · max|A|``
+        (the message gives the worst entry).
+
+    Examples
+    --------
+    >>> a = sp.csr_matrix(np.array([[2.0, -1.0], [0.0, 2.0]]))   # upper triangle only
+    >>> checked_matrix(a, "K", 2, "K.mtx", "fe.stiffness").toarray().tolist()
+    [[2.0, -1.0], [-1.0, 2.0]]
+    >>> checked_matrix(sp.csr_matrix(np.ones((2, 3))), "K", None, "K.mtx", "fe.stiffness")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: K.mtx: fe.stiffness: K is not square: shape (2, 3)
+    """
+    a = sp.csr_matrix(a, dtype=float)
+    a.sum_duplicates()
+    if a.shape[0] != a.shape[1]:
+        raise InputError(f"{name} is not square: shape {a.shape}", file=file, key=key)
+    if n is not None and a.shape[0] != n:
+        raise InputError(f"{name} is {a.shape[0]} × {a.shape[1]} but the node table has "
+                         f"{n // 6} rows, so it must be {n} × {n} (6 DOFs per node)",
+                         file=file, key=key)
+    bad = ~np.isfinite(a.data)
+    if bad.any():
+        coo = a.tocoo()
+        k = int(np.flatnonzero(~np.isfinite(coo.data))[0])
+        raise InputError(f"{name} has {int(bad.sum())} non-finite entr(y/ies), first at "
+                         f"({coo.row[k]}, {coo.col[k]}) = {coo.data[k]}", file=file, key=key)
+    upper, lower = sp.triu(a, 1), sp.tril(a, -1)
+    if lower.nnz == 0 and upper.nnz:
+        a = (a + upper.T).tocsr()
+    elif upper.nnz == 0 and lower.nnz:
+        a = (a + lower.T).tocsr()
+    scale = float(np.abs(a.data).max(initial=0.0))
+    diff = (a - a.T).tocoo()
+    if diff.nnz:
+        k = int(np.argmax(np.abs(diff.data)))
+        worst = abs(float(diff.data[k]))
+        if worst > SYMMETRY_TOL * scale:
+            i, j = int(diff.row[k]), int(diff.col[k])
+            raise InputError(
+                f"{name} is not symmetric: worst |{name}[i,j] − {name}[j,i]| = {worst:.3g} "
+                f"({worst / scale:.2g} of max|{name}|, tolerance {SYMMETRY_TOL:g}) at "
+                f"i = {_dof_name(i, node_ids)}, j = {_dof_name(j, node_ids)}",
+                file=file, key=key)
+    return ((a + a.T) * 0.5).tocsr()
+
+
+def _path(spec: Mapping[str, Any], key: str, base_dir: Path, where: str) -> Path:
+    path = base_dir / get_str(spec, key, where)
+    if not path.is_file():
+        raise InputError("file not found", file=path, key=join(where, key))
+    return path
+
+
+def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
+    check_keys(spec, ("format", "stiffness", "mass", "nodes"), where,
+               required=("stiffness", "mass", "nodes"))
+    paths = {k: _path(spec, k, base_dir, where) for k in ("nodes", "stiffness", "mass")}
+    ids, xyz = read_nodes(paths["nodes"], join(where, "nodes"))
+    mats = {}
+    for k, name in (("stiffness", "K"), ("mass", "M")):
+        raw = read_matrix_market(paths[k], join(where, k))
+        mats[k] = checked_matrix(raw, name, 6 * ids.size, paths[k], join(where, k), ids)
+    return FEModel(mats["stiffness"], mats["mass"], ids, xyz, source=str(paths["stiffness"]))
+
+
+def _load_ansys(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
+    from cmsgen.fe.io.ansys import read_ansys_full, read_ansys_nodes, scatter_dofs
+
+    check_keys(spec, ("format", "file", "nodes", "result", "constrained"), where,
+               required=("file",))
+    full = _path(spec, "file", base_dir, where)
+    policy = get_str(spec, "constrained", where, "fix", choices=("fix", "error"))
+    if "nodes" in spec:
+        ids, xyz = read_nodes(_path(spec, "nodes", base_dir, where), join(where, "nodes"))
+    elif "result" in spec:
+        ids, xyz = read_ansys_nodes(_path(spec, "result", base_dir, where), join(where, "result"))
+    else:
+        raise InputError("give the node coordinates: 'nodes' (CSV id,x,y,z) or 'result' "
+                         "(the ANSYS .rst of the same model)", key=join(where, "nodes"))
+    data = read_ansys_full(full, join(where, "file"))
+    if policy == "error" and data.constrained.any():
+        c = int(np.flatnonzero(data.constrained)[0])
+        raise InputError(f"{int(data.constrained.sum())} DOF(s) are constrained in the .full "
+                         f"file (first: node {int(data.nodes[c])}:{DOF_NAMES[data.dofs[c]]}); "
+                         "export the free model or set constrained = \"fix\"",
+                         file=full, key=join(where, "constrained"))
+    k, m, absent = scatter_dofs(ids, data, full, join(where, "file"))
+    key = join(where, "file")
+    k = checked_matrix(k, "K", 6 * ids.size, full, key, ids)
+    m = checked_matrix(m, "M", 6 * ids.size, full, key, ids)
+    return FEModel(k, m, ids, xyz, source=str(full), absent=absent)
+
+
+def _load_op4(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
+    from cmsgen.fe.io.nastran import read_op4_matrices
+
+    check_keys(spec, ("format", "file", "stiffness", "mass", "nodes"), where,
+               required=("file", "nodes"))
+    op4 = _path(spec, "file", base_dir, where)
+    names = {k: get_str(spec, k, where, d) for k, d in (("stiffness", "KAA"), ("mass", "MAA"))}
+    ids, xyz = read_nodes(_path(spec, "nodes", base_dir, where), join(where, "nodes"))
+    raw = read_op4_matrices(op4, names, where)
+    k = checked_matrix(raw["stiffness"], "K", 6 * ids.size, op4, join(where, "stiffness"), ids)
+    m = checked_matrix(raw["mass"], "M", 6 * ids.size, op4, join(where, "mass"), ids)
+    return FEModel(k, m, ids, xyz, source=f"{op4}:{names['stiffness']}")
+
+
+def load_imported(spec: Mapping[str, Any], base_dir: str | Path, where: str) -> FEModel:
+    """The :class:`FEModel` (K, M (6n, 6n), n nodes) of an ``fe`` table naming files.
+
+    Parameters
+    ----------
+    spec : mapping
+        The ``fe`` table (see the module docstring for its three forms).
+    base_dir : str or Path
+        Directory of the structure file; relative paths are resolved against it.
+    where : str
+        Dotted key of the table, e.g. ``"component.platform.fe"``, for messages.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> d = pathlib.Path(tempfile.mkdtemp())
+    >>> write_nodes(d / "n.csv", np.array([5]), np.zeros((1, 3)))
+    >>> write_matrix_market(d / "K.mtx", sp.identity(6))
+    >>> write_matrix_market(d / "M.mtx", sp.identity(6))
+    >>> fe = load_imported({"stiffness": "K.mtx", "mass": "M.mtx", "nodes": "n.csv"}, d, "c.fe")
+    >>> fe.n_dof, fe.node_ids.tolist()
+    (6, [5])
+    >>> load_imported({"stiffness": "K.mtx", "mass": "X.mtx", "nodes": "n.csv"},
+    ...               d, "c.fe")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: ...X.mtx: c.fe.mass: file not found
+    """
+    base = Path(base_dir)
+    fmt = get_str(spec, "format", where, "mtx", choices=_FORMATS)
+    if fmt == "ansys":
+        return _load_ansys(spec, base, where)
+    if fmt == "op4":
+        return _load_op4(spec, base, where)
+    return _load_mtx(spec, base, where)

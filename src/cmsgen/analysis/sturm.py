@@ -1,0 +1,82 @@
+"""Sturm-sequence counts: how many eigenvalues lie below a shift.
+
+By Sylvester's law of inertia, the number of eigenvalues λ of ``K φ = λ M φ`` (M positive
+definite) below σ equals the number of negative pivots ``d_i`` of a symmetric factorisation
+
+    P (K − σ M) Pᵀ = L D Lᵀ.
+
+SciPy has no sparse LDLᵀ, so SuperLU is run in symmetric mode with a symmetric fill-reducing
+ordering and no numerical pivoting (``diag_pivot_thresh = 0``): then ``U = D Lᵀ`` and the signs of
+``diag(U)`` are the inertia. If SuperLU had to leave the diagonal (``perm_r ≠ perm_c``) the
+count would not be trustworthy; the shift is then nudged and the factorisation repeated.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from cmsgen.errors import SolverError
+
+__all__ = ["inertia", "sturm_count"]
+
+_DENSE_LIMIT = 600
+
+
+def inertia(a: sp.spmatrix | np.ndarray) -> tuple[int, int, int]:
+    """Inertia (n_negative, n_zero, n_positive) of a symmetric matrix ``a`` (n, n).
+
+    Sparse LDLᵀ by SuperLU without pivoting (symmetric mode); small or dense matrices use
+    the Bunch–Kaufman factorisation of :func:`scipy.linalg.ldl`.
+
+    Examples
+    --------
+    >>> inertia(sp.diags([-2.0, 1.0, 3.0]).tocsc())
+    (1, 0, 2)
+    """
+    n = a.shape[0]
+    if not sp.issparse(a) or n <= _DENSE_LIMIT:
+        dense = a.toarray() if sp.issparse(a) else np.asarray(a, dtype=float)
+        _, d, _ = sla.ldl(dense)
+        ev = np.linalg.eigvalsh(d)          # D is block diagonal with 1×1 and 2×2 blocks
+        tol = 1e-13 * max(1.0, float(np.abs(ev).max(initial=0.0)))
+        return (int(np.sum(ev < -tol)), int(np.sum(np.abs(ev) <= tol)), int(np.sum(ev > tol)))
+    lu = spla.splu(sp.csc_matrix(a), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                   options={"SymmetricMode": True})
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        raise SolverError("Sturm count: SuperLU pivoted off the diagonal; inertia not reliable")
+    d = lu.U.diagonal()
+    tol = 1e-13 * max(1.0, float(np.abs(d).max(initial=0.0)))
+    return (int(np.sum(d < -tol)), int(np.sum(np.abs(d) <= tol)), int(np.sum(d > tol)))
+
+
+def sturm_count(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
+                sigma: float) -> int:
+    """Number of eigenvalues λ of ``K φ = λ M φ`` strictly below ``sigma``.
+
+    ``K`` and ``M`` are (n, n), symmetric, ``M`` positive definite. If ``K − σM`` is singular or
+    SuperLU pivots, the shift is nudged by a relative 1e-9 and the count repeated (up to 5
+    times), which changes the count only for an eigenvalue within that distance of σ.
+
+    Examples
+    --------
+    >>> K = sp.diags([0.0, 1.0, 4.0, 9.0]).tocsc(); M = sp.identity(4, format="csc")
+    >>> sturm_count(K, M, 5.0)
+    3
+    """
+    a_k = sp.csc_matrix(stiffness, dtype=float) if sp.issparse(stiffness) else np.asarray(
+        stiffness, dtype=float)
+    a_m = sp.csc_matrix(mass, dtype=float) if sp.issparse(mass) else np.asarray(mass, float)
+    shift = float(sigma)
+    for _ in range(5):
+        try:
+            neg, zero, _ = inertia(a_k - shift * a_m)
+        except (SolverError, RuntimeError):
+            zero = 1
+        else:
+            if zero == 0:
+                return neg
+        shift += 1e-9 * max(abs(shift), 1e-6)
+    raise SolverError(f"Sturm count at sigma={sigma:g}: no reliable factorisation of K - sigma M")

@@ -1,0 +1,209 @@
+"""The global finite-element model of a whole structure, assembled as one sparse system.
+
+Every instance keeps its DOFs in its own frame. The independent global DOFs ``z`` (N,) are,
+instance by instance (root first): the free-axis rotations of its joint (relative angles, one
+per free axis), then every DOF it has except absent DOFs, clamped root DOFs and the DOFs of its
+interface node. The interface node of a child with orientation C follows the parent node
+(non-translating joint):
+
+    u_c = Cᵀ u_p,     θ_c = Cᵀ θ_p + Σ_{a free} e_a φ_a
+
+so the instance DOFs are ``u_i = L_i z`` with sparse ``L_i`` (6n_i, N), and
+
+    K = Σ_i L_iᵀ K_i L_i,   M = Σ_i L_iᵀ M_i L_i,
+    K_g = Σ_i g_i L_iᵀ K_i L_i  (structural damping, K (1 + i g) per component),
+    C = Σ_i L_iᵀ C_i L_i        (viscous dampers).
+
+Clamped root nodes are fixed in inertial space (all 6 DOFs). Driven axes are held at their
+current angle (locked) in this linear model.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.assembly.placement import Placement, place_instances
+from cmsgen.errors import InputError
+from cmsgen.fe.model import DOF_NAMES, FEModel
+from cmsgen.model.components import build_components, instance_fe
+from cmsgen.model.structure import AXES, DofAddress, Structure
+
+__all__ = ["GlobalFE", "assemble_global", "damper_matrix"]
+
+
+@dataclass(frozen=True, eq=False)
+class GlobalFE:
+    """The assembled global model.
+
+    Attributes
+    ----------
+    stiffness, mass, structural, viscous : csr (N, N)
+        K, M, the structural-damping matrix Σ g_i L_iᵀ K_i L_i and the viscous matrix C.
+    expansion : mapping instance → csr (6n_i, N)
+        ``L_i``: the instance's DOFs (own frame) from the global DOFs.
+    instance_models : mapping instance → FEModel (with payloads)
+    placements : mapping instance → Placement in the root frame
+    joint_dofs : mapping (instance, axis) → index in z of a free-axis relative rotation
+    """
+
+    structure: Structure
+    stiffness: sp.csr_matrix
+    mass: sp.csr_matrix
+    structural: sp.csr_matrix
+    viscous: sp.csr_matrix
+    expansion: Mapping[str, sp.csr_matrix]
+    instance_models: Mapping[str, FEModel]
+    placements: Mapping[str, Placement]
+    joint_dofs: Mapping[tuple[str, str], int]
+
+    @property
+    def n_dof(self) -> int:
+        """Number of independent global DOFs N."""
+        return int(self.stiffness.shape[0])
+
+    def selector(self, address: DofAddress, where: str = "") -> sp.csr_matrix:
+        """Row (1, N) giving the DOF ``INSTANCE:NODE:DOF`` from the global DOFs.
+
+        A force on that DOF enters the global equations as ``selector.T * f``.
+        """
+        try:
+            fe = self.instance_models[address.instance]
+        except KeyError:
+            raise InputError(f"unknown instance {address.instance!r}", key=where or None) from None
+        if not fe.has_node(address.node):
+            raise InputError(f"{address}: node {address.node} is not a node of "
+                             f"{address.instance!r}", key=where or None)
+        row = fe.dof_index(address.node, address.dof or "ux")
+        return self.expansion[address.instance][row]
+
+    def dof_count_by_instance(self) -> dict[str, int]:
+        """Physical DOFs (own frame, before constraints) of every instance."""
+        return {k: v.n_dof for k, v in self.instance_models.items()}
+
+
+def damper_matrix(fe: FEModel, dampers: tuple) -> sp.csr_matrix:
+    """Viscous matrix C_i (6n, 6n) of a component's dampers (IV-25 … IV-29).
+
+    A damper ``c`` between DOF d of nodes a and b adds ``c [[1, −1], [−1, 1]]``; to ground
+    (``node_b`` None) it adds ``c`` on the diagonal.
+    """
+    rows, cols, vals = [], [], []
+    for d in dampers:
+        ia = fe.dof_index(d.node_a, d.dof)
+        if d.node_b is None:
+            rows.append(ia)
+            cols.append(ia)
+            vals.append(d.c)
+            continue
+        ib = fe.dof_index(d.node_b, d.dof)
+        rows += [ia, ib, ia, ib]
+        cols += [ia, ib, ib, ia]
+        vals += [d.c, d.c, -d.c, -d.c]
+    return sp.csr_matrix((vals, (rows, cols)), shape=fe.mass.shape)
+
+
+def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = None
+                    ) -> GlobalFE:
+    """Assemble the global FE model of ``structure`` (see the module docstring).
+
+    Parameters
+    ----------
+    structure : Structure
+    fes : mapping component name → FEModel, optional
+        Built with :func:`cmsgen.model.components.build_components` when not given.
+
+    Returns
+    -------
+    GlobalFE
+    """
+    if fes is None:
+        fes = build_components(structure)
+    placements = place_instances(structure, fes)
+    models = {inst: instance_fe(structure, fes, inst) for inst in structure.instances}
+    triplets: dict[str, tuple[list, list, list]] = {}
+    joint_dofs: dict[tuple[str, str], int] = {}
+    n_z = 0
+
+    def own(inst: str, keep: np.ndarray) -> None:
+        nonlocal n_z
+        rows = np.flatnonzero(keep)
+        cols = n_z + np.arange(rows.size)
+        n_z += rows.size
+        r, c, v = triplets.setdefault(inst, ([], [], []))
+        r.append(rows)
+        c.append(cols)
+        v.append(np.ones(rows.size))
+
+    root_fe = models[structure.root]
+    keep = ~root_fe.absent.copy()
+    if structure.clamped:
+        keep[(6 * root_fe.node_indices(np.array(structure.clamped))[:, None]
+              + np.arange(6)).ravel()] = False
+    own(structure.root, keep)
+
+    def rows_of(inst: str, node: int) -> sp.csr_matrix:
+        r, c, v = triplets[inst]
+        li = sp.csr_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))),
+                           shape=(models[inst].n_dof, n_z))
+        return li[models[inst].node_dofs(node)]
+
+    for a in structure.attachments:
+        fe = models[a.name]
+        ct = a.orientation.matrix().T
+        t6 = sp.block_diag([ct, ct]).tocsr()
+        lp = (t6 @ rows_of(a.parent, a.parent_node)).tocoo()
+        iface = fe.node_dofs(a.node)
+        r, c, v = triplets.setdefault(a.name, ([], [], []))
+        r.append(iface[lp.row])
+        c.append(lp.col)
+        v.append(lp.data)
+        for axis in a.free_axes:
+            k = AXES.index(axis)
+            joint_dofs[(a.name, axis)] = n_z
+            r.append(np.array([iface[3 + k]]))
+            c.append(np.array([n_z]))
+            v.append(np.array([1.0]))
+            n_z += 1
+        keep = ~fe.absent.copy()
+        keep[iface] = False
+        own(a.name, keep)
+
+    expansion: dict[str, sp.csr_matrix] = {}
+    k_tot = sp.csr_matrix((n_z, n_z))
+    m_tot = sp.csr_matrix((n_z, n_z))
+    g_tot = sp.csr_matrix((n_z, n_z))
+    c_tot = sp.csr_matrix((n_z, n_z))
+    for inst in structure.instances:
+        r, c, v = triplets[inst]
+        li = sp.csr_matrix((np.concatenate(v), (np.concatenate(r), np.concatenate(c))),
+                           shape=(models[inst].n_dof, n_z))
+        expansion[inst] = li
+        fe = models[inst]
+        comp = structure.component_of(inst)
+        kl = (li.T @ fe.stiffness @ li).tocsr()
+        k_tot = k_tot + kl
+        m_tot = m_tot + (li.T @ fe.mass @ li).tocsr()
+        if comp.damping.structural:
+            g_tot = g_tot + comp.damping.structural * kl
+        if comp.damping.dampers:
+            c_tot = c_tot + (li.T @ damper_matrix(fe, comp.damping.dampers) @ li).tocsr()
+    sym = [(0.5 * (x + x.T)).tocsr() for x in (k_tot, m_tot, g_tot, c_tot)]
+    return GlobalFE(structure, *sym, expansion, models, placements, joint_dofs)
+
+
+def dof_label(fe_global: GlobalFE, index: int) -> str:
+    """Human-readable name of global DOF ``index`` (an own DOF or a joint rotation)."""
+    for (inst, axis), k in fe_global.joint_dofs.items():
+        if k == index:
+            return f"{inst}:joint:{axis}"
+    for inst, li in fe_global.expansion.items():
+        col = li[:, index]
+        if col.nnz == 1 and np.isclose(col.data[0], 1.0):
+            fe = fe_global.instance_models[inst]
+            row = int(col.indices[0])
+            return f"{inst}:{int(fe.node_ids[row // 6])}:{DOF_NAMES[row % 6]}"
+    return f"dof{index}"

@@ -1,0 +1,55 @@
+"""Placement of every instance in the structure (root) frame.
+
+The root frame is the root component's own frame. A child with nominal orientation C in its
+parent (``v_parent = C v_child``) has ``R_child = R_parent C``; it is placed so that its interface
+node ``n_c`` lands on the parent node ``n_p``:
+
+    p_child = p_parent + R_parent x_p(n_p) − R_child x_c(n_c)
+
+and a point ``x`` of the child sits at ``p_child + R_child x`` in the root frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from cmsgen.fe.model import FEModel
+from cmsgen.model.structure import Structure
+
+__all__ = ["Placement", "place_instances"]
+
+
+@dataclass(frozen=True)
+class Placement:
+    """Rotation ``rotation`` (3, 3) and origin ``origin`` (3,) of an instance frame in the root
+    frame."""
+
+    rotation: np.ndarray
+    origin: np.ndarray
+
+    def to_root(self, coords: np.ndarray) -> np.ndarray:
+        """Root-frame coordinates (n, 3) of points ``coords`` (n, 3) of the instance."""
+        return coords @ self.rotation.T + self.origin
+
+
+def place_instances(structure: Structure, fes: Mapping[str, FEModel]) -> dict[str, Placement]:
+    """Placement of every instance (root first), see the module docstring.
+
+    Parameters
+    ----------
+    structure : Structure
+    fes : mapping of component name to FEModel (e.g. from ``build_components``)
+    """
+    out = {structure.root: Placement(np.eye(3), np.zeros(3))}
+    for a in structure.attachments:
+        parent = out[a.parent]
+        fe_p = fes[structure.component_of(a.parent).name]
+        fe_c = fes[a.component]
+        rot = parent.rotation @ a.orientation.matrix()
+        xp = parent.to_root(fe_p.coords[fe_p.node_index(a.parent_node)][None, :])[0]
+        origin = xp - rot @ fe_c.coords[fe_c.node_index(a.node)]
+        out[a.name] = Placement(rot, origin)
+    return out

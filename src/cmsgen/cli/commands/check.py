@@ -1,0 +1,71 @@
+"""``cmsgen check FILE``: validate a structure file and every matrix; one-screen summary."""
+
+from __future__ import annotations
+
+import argparse
+
+from cmsgen import api
+from cmsgen.cli.output import emit_json
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``check`` sub-command."""
+    p = sub.add_parser("check", help="validate a structure file and its matrices")
+    p.add_argument("file", help="structure file (TOML)")
+    p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.set_defaults(run=run)
+
+
+def _summary(rep: api.CheckReport) -> dict:
+    s = rep.structure
+    comps = {}
+    for name, fe in rep.components.items():
+        chk = rep.checks[name]
+        comps[name] = {"source": fe.source, "nodes": fe.n_nodes, "dof": int(fe.active_dofs.size),
+                       "modes": {"set": s.components[name].modes.set,
+                                 "normal": s.components[name].modes.normal},
+                       "check": chk.to_json() if hasattr(chk, "to_json") else str(chk)}
+    insts = [{"name": s.root, "component": s.root, "parent": None}]
+    for a in s.attachments:
+        insts.append({"name": a.name, "component": a.component, "parent": a.parent,
+                      "parent_node": a.parent_node, "node": a.node,
+                      "free_axes": list(a.free_axes), "driven_axes": list(a.driven_axes)})
+    return {"name": s.name, "file": str(s.path), "free": s.free, "clamped": list(s.clamped),
+            "components": comps, "instances": insts,
+            "payloads": [{"instance": p.instance, "node": p.node, "mass": p.mass}
+                         for p in s.payloads],
+            "dof": {"fe": rep.global_fe.n_dof}, "ok": True, "timing_s": rep.timing_s}
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate ``args.file`` and print the summary."""
+    rep = api.check(args.file)
+    summary = _summary(rep)
+    if args.json:
+        emit_json(summary)
+        return 0
+    from cmsgen.fe.checks import format_check
+
+    s = rep.structure
+    print(f"{s.name}: {s.path}")
+    print(f"  {'clamped at root nodes ' + str(list(s.clamped)) if s.clamped else 'free in space'}"
+          f"; {len(s.instances)} instance(s), global FE {rep.global_fe.n_dof} DOFs")
+    for name, fe in rep.components.items():
+        m = s.components[name].modes
+        print(f"  component {name}: {fe.source}, {fe.n_nodes} nodes, {fe.active_dofs.size} DOFs,"
+              f" modes {m.set}/{'all' if m.normal is None else m.normal}")
+        for line in format_check(rep.checks[name]):
+            print(f"    {line}")
+    for item in summary["instances"]:
+        if item["parent"] is None:
+            print(f"  instance {item['name']} (root)")
+            continue
+        axes = ",".join(item["free_axes"]) or "none"
+        print(f"  instance {item['name']}: {item['component']} node {item['node']} on "
+              f"{item['parent']}:{item['parent_node']}, free axes {axes}")
+    for p in s.payloads:
+        print(f"  payload {p.name or '-'}: {p.mass:g} kg at {p.instance}:{p.node}")
+    print("  ok")
+    return 0

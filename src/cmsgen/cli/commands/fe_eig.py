@@ -1,0 +1,38 @@
+"""``cmsgen fe-eig FILE [--modes N] [--json]``: global FE eigen-analysis."""
+
+from __future__ import annotations
+
+import argparse
+
+from cmsgen import api
+from cmsgen.cli.output import emit_json
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``fe-eig`` sub-command."""
+    p = sub.add_parser("fe-eig", help="eigen-analysis of the global finite-element model")
+    p.add_argument("file", help="structure file (TOML)")
+    p.add_argument("--modes", type=int, default=20, help="number of modes (default 20)")
+    p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Solve and print the frequencies (or the contract's JSON)."""
+    rep = api.fe_eig(args.file, args.modes)
+    if args.json:
+        emit_json(rep.to_json())
+        return 0
+    res, s = rep.result, rep.result.sturm
+    print(f"{rep.structure.name}: global FE model, {rep.global_fe.n_dof} DOFs, "
+          f"{res.n_rigid()} rigid-body mode(s)")
+    print(f"{'mode':>5} {'frequency (Hz)':>16}")
+    for i, f in enumerate(res.frequencies_hz, 1):
+        print(f"{i:>5} {f:>16.6f}")
+    verdict = "no mode missed" if s.ok else "MODES MISSED"
+    print(f"Sturm check: {s.count} eigenvalue(s) below {s.sigma_hz:.6g} Hz, {s.expected} found: "
+          f"{verdict}")
+    print(f"time: {rep.timing_s['total']:.3f} s")
+    return 0 if s.ok else 1

@@ -1,0 +1,126 @@
+"""The node table of an imported component: a CSV file with header ``id,x,y,z``.
+
+Row ``k`` of the table (``k = 0, 1, …``, header excluded) is node ``k`` of the component:
+it owns matrix rows and columns ``6k … 6k+5`` (ux, uy, uz, rx, ry, rz). Blank lines and
+lines starting with ``#`` are ignored. Parsing is vectorised (:func:`numpy.loadtxt`).
+"""
+
+from __future__ import annotations
+
+import io
+import re
+from pathlib import Path
+
+import numpy as np
+
+from cmsgen.errors import InputError
+
+__all__ = ["NODE_HEADER", "read_nodes", "write_nodes"]
+
+#: The required header of a node CSV file.
+NODE_HEADER: tuple[str, ...] = ("id", "x", "y", "z")
+
+_ROW = re.compile(r"row (\d+)")
+
+
+def _data_lines(text: str) -> tuple[list[str], list[int]]:
+    """Non-blank, non-comment lines after the header and their 1-based file line numbers."""
+    lines = text.splitlines()
+    keep = [i for i, line in enumerate(lines) if line.strip() and not line.lstrip().startswith("#")]
+    return [lines[i] for i in keep], [i + 1 for i in keep]
+
+
+def _parse(rows: list[str], numbers: list[int], path: Path, key: str | None) -> np.ndarray:
+    """The (n, 4) float table of the data rows, errors naming the file line."""
+    try:
+        return np.loadtxt(io.StringIO("\n".join(rows)), delimiter=",", dtype=float, ndmin=2)
+    except ValueError as exc:
+        m = _ROW.search(str(exc))
+        where = f"line {numbers[int(m.group(1))]}: " if m and int(m.group(1)) < len(numbers) else ""
+        raise InputError(f"{where}bad number ({exc})", file=path, key=key) from None
+
+
+def read_nodes(path: str | Path, key: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Node ids (n,) int64 and coordinates (n, 3) from a CSV file with header ``id,x,y,z``.
+
+    Parameters
+    ----------
+    path : str or Path
+        The CSV file.
+    key : str, optional
+        Dotted key naming the file in the structure file, for error messages.
+
+    Raises
+    ------
+    InputError
+        Missing file, wrong header, a row without 4 values, a non-integer id, a non-finite
+        coordinate, duplicate ids or no node at all; the message names the line.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> d = tempfile.mkdtemp(); p = os.path.join(d, "n.csv")
+    >>> _ = open(p, "w").write("id,x,y,z\\n10,0,0,0\\n# a comment\\n20,1.5,0,0\\n")
+    >>> ids, xyz = read_nodes(p)
+    >>> ids.tolist(), xyz[1].tolist()
+    ([10, 20], [1.5, 0.0, 0.0])
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("node file not found", file=path, key=key)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read node file: {exc}", file=path, key=key) from None
+    rows, numbers = _data_lines(text)
+    if not rows:
+        raise InputError("empty node file (expected header id,x,y,z)", file=path, key=key)
+    header = tuple(h.strip().lower() for h in rows[0].split(","))
+    if header != NODE_HEADER:
+        raise InputError(f"line {numbers[0]}: header must be 'id,x,y,z', got {rows[0].strip()!r}",
+                         file=path, key=key)
+    rows, numbers = rows[1:], numbers[1:]
+    if not rows:
+        raise InputError("the node file lists no node", file=path, key=key)
+    width = np.array([r.count(",") for r in rows])
+    bad = np.flatnonzero(width != 3)
+    if bad.size:
+        raise InputError(f"line {numbers[bad[0]]}: expected 4 comma-separated values id,x,y,z, "
+                         f"got {width[bad[0]] + 1}", file=path, key=key)
+    table = _parse(rows, numbers, path, key)
+    ids_f, xyz = table[:, 0], table[:, 1:]
+    integral = np.isfinite(ids_f) & (ids_f == np.round(ids_f)) & (np.abs(ids_f) < 2.0**53)
+    if not integral.all():
+        k = int(np.flatnonzero(~integral)[0])
+        got = rows[k].split(",")[0].strip()
+        raise InputError(f"line {numbers[k]}: node id must be an integer, got {got!r}",
+                         file=path, key=key)
+    ids = ids_f.astype(np.int64)
+    finite = np.isfinite(xyz).all(axis=1)
+    if not finite.all():
+        k = int(np.flatnonzero(~finite)[0])
+        raise InputError(f"line {numbers[k]}: non-finite coordinate", file=path, key=key)
+    order = np.argsort(ids, kind="stable")
+    dup = np.flatnonzero(np.diff(ids[order]) == 0)
+    if dup.size:
+        first, second = sorted((int(order[dup[0]]), int(order[dup[0] + 1])))
+        raise InputError(f"duplicate node id {int(ids[first])} on lines {numbers[first]} and "
+                         f"{numbers[second]}", file=path, key=key)
+    return ids, xyz
+
+
+def write_nodes(path: str | Path, node_ids: np.ndarray, coords: np.ndarray) -> None:
+    """Write a node CSV file (header ``id,x,y,z``, coordinates to round-off, ``%.17g``).
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> p = os.path.join(tempfile.mkdtemp(), "n.csv")
+    >>> write_nodes(p, np.array([3, 4]), np.array([[0.1, 0, 0], [0, 0.2, 0]]))
+    >>> read_nodes(p)[1][0, 0]
+    0.1
+    """
+    ids = np.asarray(node_ids, dtype=np.int64).reshape(-1, 1)
+    table = np.hstack([ids.astype(object), np.asarray(coords, dtype=float).astype(object)])
+    np.savetxt(path, table, fmt=["%d", "%.17g", "%.17g", "%.17g"], delimiter=",",
+               header=",".join(NODE_HEADER), comments="")

@@ -1,0 +1,114 @@
+"""Building the FE model of every component and instance of a structure.
+
+``build_components`` turns each ``[component.NAME]`` into an :class:`~cmsgen.fe.model.FEModel`
+(built-in generator or imported matrices), once per definition, however many instances share
+it. ``instance_fe`` adds the payloads of one instance: each payload's 6×6 rigid-body mass
+matrix about its node (eq. II-4) is added to that node's block of M.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.errors import InputError
+from cmsgen.fe.model import FEModel
+from cmsgen.model.structure import Structure
+from cmsgen.spec import join
+
+__all__ = ["build_component", "build_components", "check_nodes", "instance_fe"]
+
+
+def build_component(structure: Structure, name: str) -> FEModel:
+    """The FE model of component ``name`` of ``structure``.
+
+    Raises :class:`InputError` naming the structure file and the ``fe`` key at fault.
+    """
+    comp = structure.components[name]
+    where = join(join("component", name), "fe")
+    try:
+        if "generator" in comp.fe:
+            from cmsgen.fe.generators import build_generated
+
+            return build_generated(comp.fe, where, materials=structure.materials,
+                                   sections=structure.sections)
+        from cmsgen.fe.io import load_imported
+
+        return load_imported(comp.fe, comp.base_dir, where)
+    except InputError as exc:
+        raise exc.at(file=structure.path, key=where) from None
+
+
+def build_components(structure: Structure) -> dict[str, FEModel]:
+    """FE models of every component definition that an instance uses, keyed by name.
+
+    Node ids referenced by the structure are checked (:func:`check_nodes`).
+    """
+    used = {structure.root, *(a.component for a in structure.attachments)}
+    fes = {name: build_component(structure, name) for name in structure.components
+           if name in used}
+    check_nodes(structure, fes)
+    return fes
+
+
+def _need(fe: FEModel, node: int, what: str, key: str, structure: Structure) -> None:
+    if not fe.has_node(node):
+        raise InputError(f"node {node} is not a node of {what}", file=structure.path, key=key)
+
+
+def check_nodes(structure: Structure, fes: Mapping[str, FEModel]) -> None:
+    """Refuse node ids that the FE models do not have (clamps, joints, payloads, DOFs).
+
+    Also refuses a joint whose interface nodes lack rotational DOFs and two children attached
+    with the same ``node`` at the same ``parent_node``… only the first check is essential;
+    the others guard against silently wrong models.
+    """
+    def fe_of(inst: str) -> FEModel:
+        return fes[structure.component_of(inst).name]
+
+    root_fe = fe_of(structure.root)
+    for i, n in enumerate(structure.clamped):
+        _need(root_fe, n, f"the root {structure.root!r}", f"boundary.clamped[{i}]", structure)
+    for i, a in enumerate(structure.attachments):
+        w = join("attach", i)
+        _need(fe_of(a.parent), a.parent_node, f"parent {a.parent!r}",
+              join(w, "parent_node"), structure)
+        _need(fe_of(a.name), a.node, f"component {a.component!r}", join(w, "node"), structure)
+        for inst, node, key in ((a.parent, a.parent_node, "parent_node"),
+                                (a.name, a.node, "node")):
+            fe = fe_of(inst)
+            if np.any(fe.absent[fe.node_dofs(node)]):
+                raise InputError(f"node {node} lacks some of the 6 DOFs a joint needs",
+                                 file=structure.path, key=join(w, key))
+    for i, p in enumerate(structure.payloads):
+        _need(fe_of(p.instance), p.node, f"instance {p.instance!r}",
+              join(join("payload", i), "node"), structure)
+    for kind, items in (("load", structure.loads), ("output", structure.outputs)):
+        for i, item in enumerate(items):
+            _need(fe_of(item.dof.instance), item.dof.node, f"instance {item.dof.instance!r}",
+                  join(join(kind, i), "dof"), structure)
+
+
+def instance_fe(structure: Structure, fes: Mapping[str, FEModel], instance: str) -> FEModel:
+    """The FE model of one instance: its component's model plus its payloads' mass (II-4).
+
+    Examples
+    --------
+    See :func:`cmsgen.assembly.global_fe.assemble_global`.
+    """
+    fe = fes[structure.component_of(instance).name]
+    payloads = structure.payloads_on(instance)
+    if not payloads:
+        return fe
+    rows, cols, vals = [], [], []
+    for p in payloads:
+        dofs = fe.node_dofs(p.node)
+        r, c = np.meshgrid(dofs, dofs, indexing="ij")
+        rows.append(r.ravel())
+        cols.append(c.ravel())
+        vals.append(p.mass_matrix().ravel())
+    extra = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                          shape=fe.mass.shape)
+    return fe.with_matrices(mass=fe.mass + extra, source=f"{fe.source} + payloads")

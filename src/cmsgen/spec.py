@@ -1,0 +1,199 @@
+"""Reading values out of parsed TOML tables with precise error messages.
+
+Every reader takes ``where``, the dotted key path of the table being read
+(``"component.panel.fe"``), and raises :class:`~cmsgen.errors.InputError` naming
+``where.key`` and what is wrong. The structure loader adds the file name.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+from cmsgen.errors import InputError
+
+__all__ = [
+    "check_keys",
+    "get_bool",
+    "get_float",
+    "get_int",
+    "get_str",
+    "get_table",
+    "get_vector",
+    "join",
+]
+
+
+def join(where: str, key: str | int) -> str:
+    """Dotted key path: ``join("a.b", "c") == "a.b.c"``, ``join("a", 2) == "a[2]"``.
+
+    Examples
+    --------
+    >>> join("attach", 1), join("component.p", "fe")
+    ('attach[1]', 'component.p.fe')
+    """
+    if isinstance(key, int):
+        return f"{where}[{key}]"
+    return f"{where}.{key}" if where else key
+
+
+def check_keys(table: Mapping[str, Any], allowed: Iterable[str], where: str,
+               required: Iterable[str] = ()) -> None:
+    """Refuse unknown keys (with a suggestion) and missing required keys.
+
+    Examples
+    --------
+    >>> check_keys({"lenght": 1}, ["length", "elements"], "component.b.fe")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: component.b.fe.lenght: unknown key (did you mean 'length'?)
+    """
+    if not isinstance(table, Mapping):
+        raise InputError(f"expected a table, got {type(table).__name__}", key=where or None)
+    allowed = list(allowed)
+    for key in table:
+        if key not in allowed:
+            close = difflib.get_close_matches(key, allowed, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else (
+                f" (allowed: {', '.join(sorted(allowed))})")
+            raise InputError("unknown key" + hint, key=join(where, key))
+    for key in required:
+        if key not in table:
+            raise InputError("required key is missing", key=join(where, key))
+
+
+def _get(table: Mapping[str, Any], key: str, where: str, default: Any) -> Any:
+    if key in table:
+        return table[key]
+    if default is _REQUIRED:
+        raise InputError("required key is missing", key=join(where, key))
+    return default
+
+
+_REQUIRED = object()
+
+
+def get_float(table: Mapping[str, Any], key: str, where: str, default: Any = _REQUIRED, *,
+              positive: bool = False, nonnegative: bool = False) -> float:
+    """A finite real number (``positive``: > 0, ``nonnegative``: ≥ 0).
+
+    Examples
+    --------
+    >>> get_float({"E": 7.2e10}, "E", "material", positive=True)
+    72000000000.0
+    >>> get_float({"E": -1}, "E", "material", positive=True)
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: material.E: must be positive, got -1
+    """
+    value = _get(table, key, where, default)
+    if value is default and default is not _REQUIRED:
+        return value
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise InputError(f"expected a number, got {value!r}", key=join(where, key))
+    if not math.isfinite(value):
+        raise InputError(f"must be finite, got {value!r}", key=join(where, key))
+    if positive and value <= 0:
+        raise InputError(f"must be positive, got {value!r}", key=join(where, key))
+    if nonnegative and value < 0:
+        raise InputError(f"must not be negative, got {value!r}", key=join(where, key))
+    return float(value)
+
+
+def get_int(table: Mapping[str, Any], key: str, where: str, default: Any = _REQUIRED, *,
+            minimum: int | None = None) -> int:
+    """An integer (≥ ``minimum`` if given).
+
+    Examples
+    --------
+    >>> get_int({"elements": 0}, "elements", "fe", minimum=1)
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: fe.elements: must be at least 1, got 0
+    """
+    value = _get(table, key, where, default)
+    if value is default and default is not _REQUIRED:
+        return value
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InputError(f"expected an integer, got {value!r}", key=join(where, key))
+    if minimum is not None and value < minimum:
+        raise InputError(f"must be at least {minimum}, got {value}", key=join(where, key))
+    return int(value)
+
+
+def get_str(table: Mapping[str, Any], key: str, where: str, default: Any = _REQUIRED, *,
+            choices: Sequence[str] | None = None) -> str:
+    """A string (one of ``choices`` if given).
+
+    Examples
+    --------
+    >>> get_str({"set": "fixd"}, "set", "modes", choices=["fixed", "free"])
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: modes.set: 'fixd' is not one of fixed, free (did you mean 'fixed'?)
+    """
+    value = _get(table, key, where, default)
+    if value is default and default is not _REQUIRED:
+        return value
+    if not isinstance(value, str):
+        raise InputError(f"expected a string, got {value!r}", key=join(where, key))
+    if choices is not None and value not in choices:
+        close = difflib.get_close_matches(value, list(choices), n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise InputError(f"{value!r} is not one of {', '.join(choices)}{hint}",
+                         key=join(where, key))
+    return value
+
+
+def get_bool(table: Mapping[str, Any], key: str, where: str, default: Any = _REQUIRED) -> bool:
+    """A boolean.
+
+    Examples
+    --------
+    >>> get_bool({"x": True}, "x", "t")
+    True
+    """
+    value = _get(table, key, where, default)
+    if not isinstance(value, bool):
+        raise InputError(f"expected true or false, got {value!r}", key=join(where, key))
+    return value
+
+
+def get_vector(table: Mapping[str, Any], key: str, where: str, default: Any = _REQUIRED,
+               length: int = 3) -> tuple[float, ...]:
+    """A list of ``length`` finite numbers.
+
+    Examples
+    --------
+    >>> get_vector({"offset": [0, 0, 1]}, "offset", "payload[0]")
+    (0.0, 0.0, 1.0)
+    """
+    value = _get(table, key, where, default)
+    if value is default and default is not _REQUIRED:
+        return value
+    ok = isinstance(value, list | tuple) and len(value) == length and all(
+        isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+        for v in value)
+    if not ok:
+        raise InputError(f"expected a list of {length} finite numbers, got {value!r}",
+                         key=join(where, key))
+    return tuple(float(v) for v in value)
+
+
+def get_table(table: Mapping[str, Any], key: str, where: str,
+              default: Any = _REQUIRED) -> Mapping[str, Any]:
+    """A sub-table (TOML inline or standard table).
+
+    Examples
+    --------
+    >>> get_table({"fe": {"generator": "beam"}}, "fe", "component.b")
+    {'generator': 'beam'}
+    """
+    value = _get(table, key, where, default)
+    if value is default and default is not _REQUIRED:
+        return value
+    if not isinstance(value, Mapping):
+        raise InputError(f"expected a table, got {value!r}", key=join(where, key))
+    return value

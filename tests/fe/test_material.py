@@ -1,0 +1,71 @@
+"""Tests of cmsgen.fe.material."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from cmsgen.errors import InputError, ModelError
+from cmsgen.fe.material import Material, material_from_spec
+
+NAMED = {"al": {"E": 7.0e10, "rho": 2700.0, "nu": 0.33}, "bad": {"E": 7.0e10}}
+
+
+@pytest.mark.parametrize(("material", "G"), [
+    (Material(E=2.6e9, rho=1.0), 1.0e9),
+    (Material(E=3.0e9, rho=1.0, nu=0.5 - 1e-12 + 1e-12 - 0.25), 1.2e9),
+    (Material(E=1.0, rho=1.0, nu=0.0), 0.5),
+    (Material(E=7e10, rho=1.0, G=2.0e10), 2.0e10),
+], ids=["default-nu", "nu-0.25", "nu-0", "explicit-G"])
+def test_shear_modulus(material: Material, G: float) -> None:
+    assert material.shear_modulus == pytest.approx(G, rel=1e-14)
+
+
+@given(E=st.floats(1e3, 1e12), nu=st.floats(-0.99, 0.499))
+def test_shear_modulus_inverts_to_E(E: float, nu: float) -> None:
+    assert 2.0 * Material(E=E, rho=1.0, nu=nu).shear_modulus * (1 + nu) == pytest.approx(E)
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"E": 0.0, "rho": 1.0}, {"E": 1.0, "rho": -1.0}, {"E": 1.0, "rho": 1.0, "nu": 0.5},
+    {"E": 1.0, "rho": 1.0, "nu": -1.0}, {"E": 1.0, "rho": 1.0, "G": 0.0},
+    {"E": float("inf"), "rho": 1.0},
+], ids=["E0", "rho-neg", "nu-half", "nu-minus-one", "G0", "E-inf"])
+def test_material_rejects_invalid(kwargs: dict) -> None:
+    with pytest.raises(ModelError):
+        Material(**kwargs)
+
+
+@pytest.mark.parametrize(("value", "expected"), [
+    ({"E": 7e10, "rho": 2700}, Material(E=7e10, rho=2700.0)),
+    ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 3e10}, Material(7e10, 2700.0, 0.25, 3e10)),
+    ("al", Material(E=7.0e10, rho=2700.0, nu=0.33)),
+], ids=["inline", "inline-all-keys", "named"])
+def test_material_from_spec(value: object, expected: Material) -> None:
+    assert material_from_spec(value, "fe.material", NAMED) == expected
+
+
+@pytest.mark.parametrize(("value", "key"), [
+    ("steel", "fe.material"),
+    ({"E": 7e10, "rho": 2700, "Ee": 1}, "fe.material.Ee"),
+    ({"E": -7e10, "rho": 2700}, "fe.material.E"),
+    ({"E": 7e10, "rho": 0}, "fe.material.rho"),
+    ({"E": 7e10}, "fe.material.rho"),
+    ({"E": 7e10, "rho": 2700, "nu": 0.5}, "fe.material.nu"),
+    ({"E": 7e10, "rho": 2700, "nu": -1.0}, "fe.material.nu"),
+    ({"E": 7e10, "rho": 2700, "G": -1.0}, "fe.material.G"),
+    ({"E": "big", "rho": 2700}, "fe.material.E"),
+    (3.0, "fe.material"),
+    ("bad", "material.bad.rho"),
+], ids=["unknown-name", "unknown-key", "E-neg", "rho-zero", "rho-missing", "nu-half",
+        "nu-minus-one", "G-neg", "E-string", "not-a-table", "named-table-fault"])
+def test_material_from_spec_errors(value: object, key: str) -> None:
+    with pytest.raises(InputError) as info:
+        material_from_spec(value, "fe.material", NAMED)
+    assert info.value.key == key
+
+
+def test_unknown_name_lists_known_materials() -> None:
+    with pytest.raises(InputError, match="al, bad"):
+        material_from_spec("steel", "fe.material", NAMED)
