@@ -14,7 +14,7 @@ NAMED = {"al": {"E": 7.0e10, "rho": 2700.0, "nu": 0.33}, "bad": {"E": 7.0e10}}
 
 @pytest.mark.parametrize(("material", "G"), [
     (Material(E=2.6e9, rho=1.0), 1.0e9),
-    (Material(E=3.0e9, rho=1.0, nu=0.5 - 1e-12 + 1e-12 - 0.25), 1.2e9),
+    (Material(E=3.0e9, rho=1.0, nu=0.25), 1.2e9),
     (Material(E=1.0, rho=1.0, nu=0.0), 0.5),
     (Material(E=7e10, rho=1.0, G=2.0e10), 2.0e10),
 ], ids=["default-nu", "nu-0.25", "nu-0", "explicit-G"])

@@ -105,12 +105,12 @@ def assemble_frame(coords: np.ndarray, node_ids: np.ndarray, elements: np.ndarra
         T[:, 3 * b:3 * b + 3, 3 * b:3 * b + 3] = R
     Tt = T.transpose(0, 2, 1)
     k_glb, m_glb = Tt @ k_loc @ T, Tt @ m_loc @ T
-    k_glb = 0.5 * (k_glb + k_glb.transpose(0, 2, 1))
-    m_glb = 0.5 * (m_glb + m_glb.transpose(0, 2, 1))
     dofs = element_dofs(elem)
     rows = np.broadcast_to(dofs[:, :, None], (ne, 12, 12)).ravel()
     cols = np.broadcast_to(dofs[:, None, :], (ne, 12, 12)).ravel()
     shape = (6 * n, 6 * n)
     K = sp.coo_matrix((k_glb.ravel(), (rows, cols)), shape=shape).tocsr()
     M = sp.coo_matrix((m_glb.ravel(), (rows, cols)), shape=shape).tocsr()
+    # duplicates are summed in no fixed order: restore exact symmetry
+    K, M = ((X + X.T.tocsr()) * 0.5 for X in (K, M))
     return FEModel(K, M, np.asarray(node_ids), xyz, source)

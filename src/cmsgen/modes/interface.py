@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from cmsgen.errors import ModelError
-from cmsgen.geometry.rotations import is_rotation
 from cmsgen.validation import check_finite, check_shape
 
 __all__ = ["JOINT_CONSTRAINTS", "Interface"]
@@ -65,7 +64,7 @@ class Interface:
         frame = np.array(self.frame, dtype=float)
         check_shape("Interface.frame", frame, (3, 3))
         check_finite("Interface.frame", frame)
-        if not is_rotation(frame) and not np.allclose(frame.T @ frame, np.eye(3), atol=1e-9):
+        if not np.allclose(frame.T @ frame, np.eye(3), atol=1e-9):
             raise ModelError(f"Interface at node {self.node}: frame is not orthonormal")
         frame.setflags(write=False)
         object.__setattr__(self, "frame", frame)

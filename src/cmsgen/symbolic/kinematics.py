@@ -18,7 +18,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import casadi as ca
-import numpy as np
 
 from cmsgen.symbolic.bodies import BodyData, check_tree
 from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix
@@ -63,7 +62,7 @@ def make_layout(bodies: list[BodyData]) -> Layout:
 
     Examples
     --------
-    >>> import scipy.sparse as sp
+    >>> import numpy as np, scipy.sparse as sp
     >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
     ...              sp.identity(6, format="csr"), sp.csr_matrix((6, 6)),
     ...              np.zeros((1, 3)), np.zeros((6, 0)))
@@ -145,7 +144,7 @@ def body_motions(bodies: list[BodyData], layout: Layout, q: ca.SX, qd: ca.SX,
 
     Examples
     --------
-    >>> import scipy.sparse as sp
+    >>> import numpy as np, scipy.sparse as sp
     >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
     ...              sp.identity(6, format="csr"), sp.csr_matrix((6, 6)),
     ...              np.zeros((1, 3)), np.zeros((6, 0)))

@@ -19,7 +19,7 @@ the proper Euler sequences, whose first and third axes coincide).
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -79,7 +79,7 @@ def _unit(axis: str) -> sympy.Matrix:
 _ANGLES = sympy.symbols("theta1:4", real=True)
 
 
-@lru_cache(maxsize=None)
+@cache
 def sympy_dcm(sequence: str, body: bool = True) -> sympy.Matrix:
     """Direction-cosine matrix C(θ1, θ2, θ3) (3, 3) in sympy, eq. B-4.
 
@@ -97,7 +97,7 @@ def sympy_dcm(sequence: str, body: bool = True) -> sympy.Matrix:
     return sympy.ImmutableMatrix(mats[0] * mats[1] * mats[2])
 
 
-@lru_cache(maxsize=None)
+@cache
 def sympy_rate_matrix(sequence: str, body: bool = True, frame: str = "child") -> sympy.Matrix:
     """Angular-velocity matrix E(φ) (3, 3) in sympy: ω = E(φ) φ̇ (eqs. B-8, IV-3).
 
@@ -157,7 +157,7 @@ def casadi_rate_matrix(sequence: str, angles: ca.SX | ca.MX, body: bool = True,
     --------
     >>> phi = ca.SX.sym("phi", 3)
     >>> E = ca.Function("E", [phi], [casadi_rate_matrix("zyx", phi)])
-    >>> np.array(E([0, 0, 0])).tolist()
+    >>> (np.array(E([0, 0, 0])) + 0.0).tolist()
     [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]
     """
     return _to_casadi(sympy_rate_matrix(sequence, body, frame), angles)

@@ -1,0 +1,226 @@
+"""Consistency checks of a component's FE model, aimed at silent DOF-ordering mistakes.
+
+On the active DOFs (absent DOFs removed) of K, M (N, N):
+
+- symmetry: ``max|A − Aᵀ| / max|A|`` for A = K, M;
+- rigid-body residual: ``‖K φ_j‖₂ / (‖K‖₁ ‖φ_j‖₂)`` for the six rigid-body modes φ_j of the
+  node coordinates about their centroid (:func:`cmsgen.fe.rigid.rigid_body_modes`). A free
+  model with the right DOF order and coordinates gives round-off; node rows permuted or
+  rotations and translations swapped give O(1e-2 … 1) — while the spectrum, invariant under a
+  permutation, stays unchanged;
+- Sturm counts (:func:`cmsgen.analysis.sturm.sturm_count`) of the eigenvalues of (K, M) below
+  −δ (negative: K not positive semi-definite) and in [−δ, δ) (zero: rigid-body modes and
+  mechanisms), δ = ``zero_tol`` · max_i K_ii / M_ii (a lower bound of λ_max);
+- rigid-body mass ``M_rr = Φ_rᵀ M Φ_r`` (thesis eq. II-4) about the component origin: mass,
+  centre of mass, inertia about it, and the isotropy ``max|M_tt − m I| / m`` of its translation
+  block (≠ 0 when translations and rotations are mixed up); M positive definite (Sturm count
+  of the eigenvalues of M below 1e-13 · max M_ii).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.analysis.sturm import sturm_count
+from cmsgen.errors import SolverError
+from cmsgen.fe.model import FEModel
+from cmsgen.fe.rigid import mass_properties, rigid_body_mass, rigid_body_modes
+
+__all__ = ["FECheck", "check_fe", "format_check"]
+
+
+@dataclass(frozen=True, eq=False)
+class FECheck:
+    """Findings of :func:`check_fe` on one FE model (counts are −1 when not computable).
+
+    Attributes
+    ----------
+    source : str
+        The model's source (file name or generator).
+    n_dof, n_absent : int
+        Active and absent DOFs.
+    symmetry_residual_k, symmetry_residual_m : float
+        ``max|A − Aᵀ| / max|A|``.
+    rigid_residuals : ndarray, shape (6,)
+        ``‖K φ_j‖ / (‖K‖₁ ‖φ_j‖)`` for translations x, y, z and rotations x, y, z.
+    rigid_residual : float
+        Their maximum.
+    n_negative, n_zero : int
+        Eigenvalues of (K, M) below −δ and in [−δ, δ).
+    zero_threshold : float
+        δ (rad²/s²).
+    mass : float
+        Total mass m from M_rr.
+    centre_of_mass : ndarray, shape (3,)
+        In the component frame.
+    inertia : ndarray, shape (3, 3)
+        Inertia tensor about the centre of mass.
+    mass_isotropy_residual : float
+        ``max|M_rr[:3, :3] − m I| / m``.
+    mass_positive_definite : bool
+        M (active DOFs) positive definite.
+    warnings : tuple of str
+        Human-readable findings; empty if the model looks right.
+    """
+
+    source: str
+    n_dof: int
+    n_absent: int
+    symmetry_residual_k: float
+    symmetry_residual_m: float
+    rigid_residuals: np.ndarray
+    rigid_residual: float
+    n_negative: int
+    n_zero: int
+    zero_threshold: float
+    mass: float
+    centre_of_mass: np.ndarray
+    inertia: np.ndarray
+    mass_isotropy_residual: float
+    mass_positive_definite: bool
+    warnings: tuple[str, ...]
+
+    @property
+    def ok(self) -> bool:
+        """True if no warning was raised."""
+        return not self.warnings
+
+
+def _asymmetry(a: sp.csr_matrix) -> float:
+    scale = float(np.abs(a.data).max(initial=0.0))
+    diff = (a - a.T).tocsr()
+    return float(np.abs(diff.data).max(initial=0.0)) / scale if scale > 0 else 0.0
+
+
+def _rigid_residuals(k: sp.csr_matrix, phi: np.ndarray) -> np.ndarray:
+    knorm = float(np.asarray(abs(k).sum(axis=0)).max(initial=0.0))
+    pnorm = np.linalg.norm(phi, axis=0)
+    if knorm == 0.0:
+        return np.zeros(6)
+    res = np.linalg.norm(k @ phi, axis=0)
+    return np.where(pnorm > 0, res / (knorm * np.where(pnorm > 0, pnorm, 1.0)), 0.0)
+
+
+def _counts(k: sp.csc_matrix, m: sp.csc_matrix, zero_tol: float) -> tuple[int, int, float]:
+    kd, md = k.diagonal(), m.diagonal()
+    has_mass = md > 0
+    if not has_mass.any():
+        return -1, -1, 0.0
+    delta = zero_tol * float(np.max(np.abs(kd[has_mass]) / md[has_mass]))
+    if delta == 0.0:
+        delta = zero_tol
+    try:
+        below_neg = sturm_count(k, m, -delta)
+        below_pos = sturm_count(k, m, delta)
+    except SolverError:
+        return -1, -1, delta
+    return below_neg, below_pos - below_neg, delta
+
+
+def _mass_pd(m: sp.csc_matrix) -> bool:
+    scale = float(np.abs(m.diagonal()).max(initial=0.0))
+    if scale == 0.0:
+        return False
+    try:
+        return sturm_count(m, sp.identity(m.shape[0], format="csc"), 1e-13 * scale) == 0
+    except SolverError:
+        return False
+
+
+def check_fe(fe: FEModel, *, rigid_tol: float = 1e-6, zero_tol: float = 1e-10,
+             symmetry_tol: float = 1e-8) -> FECheck:
+    """Symmetry, rigid-body residual ``‖K Φ_r‖``, Sturm counts and M_rr (eq. II-4) of ``fe``.
+
+    Parameters
+    ----------
+    fe : FEModel
+        K, M (6n, 6n); absent DOFs are removed first.
+    rigid_tol : float
+        Rigid-body residual above which a free model is reported as wrongly ordered.
+    zero_tol : float
+        δ relative to max K_ii / M_ii for the zero-eigenvalue count.
+    symmetry_tol : float
+        Relative asymmetry above which K or M is reported.
+
+    Examples
+    --------
+    >>> from cmsgen.fe.frame import assemble_frame
+    >>> from cmsgen.fe.material import Material
+    >>> from cmsgen.fe.section import circular_tube
+    >>> xyz = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [1, 1, 1]])
+    >>> fe = assemble_frame(xyz, np.arange(1, 5), np.array([[0, 1], [1, 2], [2, 3]]),
+    ...                     Material(E=7e10, rho=2700.0), circular_tube(0.05, 0.002))
+    >>> c = check_fe(fe)
+    >>> c.n_zero, c.n_negative, c.rigid_residual < 1e-12, c.warnings
+    (6, 0, True, ())
+    """
+    act = fe.active_dofs
+    k = fe.stiffness[act][:, act].tocsr()
+    m = fe.mass[act][:, act].tocsr()
+    sk, sm = _asymmetry(k), _asymmetry(m)
+    origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
+    rig = _rigid_residuals(k, rigid_body_modes(fe.coords, origin)[act])
+    worst = float(rig.max(initial=0.0))
+    n_neg, n_zero, delta = _counts(k.tocsc(), m.tocsc(), zero_tol)
+    mass, centre, inertia = mass_properties(rigid_body_mass(fe.mass, fe.coords))
+    mrr_t = rigid_body_mass(fe.mass, fe.coords)[:3, :3]
+    iso = float(np.abs(mrr_t - mass * np.eye(3)).max() / mass) if mass > 0 else float("inf")
+    m_pd = _mass_pd(m.tocsc())
+
+    notes: list[str] = []
+    if sk > symmetry_tol or sm > symmetry_tol:
+        notes.append(f"K or M not symmetric (relative {max(sk, sm):.1e})")
+    if n_neg > 0:
+        notes.append(f"K not positive semi-definite: {n_neg} eigenvalue(s) of (K, M) below "
+                     f"-{delta:.2g}")
+    if n_neg < 0:
+        notes.append("eigenvalue counts not computed (no mass or no reliable factorisation)")
+    if worst > rigid_tol:
+        if n_zero == 0:
+            notes.append(f"no zero eigenvalue: the component is grounded (constrained DOFs) in "
+                         f"its own matrices, so the K Φ_r residual {worst:.1e} is no DOF-order "
+                         "test")
+        else:
+            notes.append(f"K Φ_r residual {worst:.1e}: DOF order or node coordinates probably "
+                         "wrong (rigid-body motions of the nodes strain the model)")
+    if n_zero > 6:
+        notes.append(f"{n_zero} zero eigenvalues (> 6 rigid-body modes): a mechanism, "
+                     "disconnected parts or unrestrained massless DOFs")
+    elif 0 < n_zero < 6:
+        notes.append(f"only {n_zero} zero eigenvalue(s): the model is partly constrained")
+    if not mass > 0:
+        notes.append(f"total mass {mass:.3g} is not positive")
+    elif iso > 1e-6:
+        notes.append(f"translational mass block is not m·I (relative {iso:.1e}): translations "
+                     "and rotations probably mixed up")
+    if not m_pd:
+        notes.append("M is not positive definite (massless DOFs or a wrong mass matrix)")
+    return FECheck(fe.source, int(act.size), int(fe.absent.sum()), sk, sm, rig, worst,
+                   n_neg, n_zero, delta, mass, centre, inertia, iso, m_pd, tuple(notes))
+
+
+def format_check(check: FECheck) -> list[str]:
+    """A few summary lines of ``check`` for ``cmsgen check`` (warnings last).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> fe = FEModel(sp.csr_matrix((6, 6)), sp.identity(6, format="csr"), np.array([1]),
+    ...              np.zeros((1, 3)), source="point")
+    >>> format_check(check_fe(fe))[2]
+    'eigenvalues of (K, M): 6 zero, 0 negative; rigid-body residual K Φ_r 0.0e+00'
+    """
+    c = check
+    principal = np.linalg.eigvalsh(c.inertia)
+    lines = [
+        f"{c.source}: {c.n_dof} DOFs ({c.n_absent} absent); asymmetry K {c.symmetry_residual_k:.1e}"
+        f", M {c.symmetry_residual_m:.1e}",
+        f"mass {c.mass:.6g} kg, centre ({', '.join(f'{x:.4g}' for x in c.centre_of_mass)}) m, "
+        f"principal inertias {', '.join(f'{x:.4g}' for x in principal)} kg m²",
+        f"eigenvalues of (K, M): {c.n_zero} zero, {c.n_negative} negative; rigid-body residual "
+        f"K Φ_r {c.rigid_residual:.1e}",
+    ]
+    return lines + [f"warning: {w}" for w in c.warnings]

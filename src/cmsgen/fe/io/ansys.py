@@ -1,0 +1,166 @@
+"""ANSYS ``.full`` stiffness/mass files and ``.rst`` node coordinates (ansys-mapdl-reader).
+
+A ``.full`` file holds K and M over its equations, equation e being DOF ``dofs[e]`` of node
+``nodes[e]``; ANSYS stores the upper triangle only and removes the rows and columns of
+constrained DOFs. :func:`scatter_dofs` maps the equations onto the 6-DOF-per-node layout of a
+node table: with ``p(e) = 6 k(nodes[e]) + dofs[e]`` (k the table row),
+
+    K6[p(e), p(f)] = K[e, f]        (6n, 6n)
+
+and every DOF that is not an unconstrained equation is marked absent (zero row and column).
+ANSYS DOF labels 1…6 (UX, UY, UZ, ROTX, ROTY, ROTZ) map to ux…rz; other labels (pressure,
+temperature, …) are refused. ansys-mapdl-reader is an optional dependency.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.errors import InputError
+
+__all__ = ["AnsysFull", "read_ansys_full", "read_ansys_nodes", "scatter_dofs"]
+
+_ANSYS_DOF_LABELS = {1: "UX", 2: "UY", 3: "UZ", 4: "ROTX", 5: "ROTY", 6: "ROTZ"}
+
+
+@dataclass(frozen=True, eq=False)
+class AnsysFull:
+    """K, M (neq, neq) of an ANSYS ``.full`` file over its equations.
+
+    Attributes
+    ----------
+    nodes : ndarray of int64, shape (neq,)
+        ANSYS node number of each equation.
+    dofs : ndarray of int64, shape (neq,)
+        cmsgen DOF index 0…5 (ux…rz) of each equation.
+    stiffness, mass : csr_matrix, shape (neq, neq)
+        As stored (upper triangle; constrained rows and columns zero).
+    constrained : ndarray of bool, shape (neq,)
+        Equations constrained in ANSYS.
+    """
+
+    nodes: np.ndarray
+    dofs: np.ndarray
+    stiffness: sp.csr_matrix
+    mass: sp.csr_matrix
+    constrained: np.ndarray
+
+
+def _reader(file: Path, key: str | None) -> Any:
+    try:
+        from ansys.mapdl.reader import read_binary
+    except ImportError:
+        raise InputError("reading ANSYS files needs the optional package ansys-mapdl-reader "
+                         "(pip install 'cmsgen[ansys]')", file=file, key=key) from None
+    try:
+        return read_binary(str(file))
+    except Exception as exc:  # the reader raises bare Exception / RuntimeError on bad files
+        raise InputError(f"not a readable ANSYS binary file ({exc})", file=file, key=key) from None
+
+
+def _dof_labels(obj: Any) -> np.ndarray:
+    """ANSYS DOF labels (numdof,) of a FullFile, e.g. [1, 2, 3] for UX, UY, UZ."""
+    try:
+        from ansys.mapdl.reader.common import read_table
+
+        with open(obj.filename, "rb") as fh:
+            read_table(fh, skip=True)           # standard header
+            read_table(fh, skip=True)           # full header
+            return np.asarray(read_table(fh), dtype=np.int64)[: obj._header["numdof"]]
+    except Exception:  # private layout changed: fall back on the usual structural sets
+        return np.arange(1, int(obj._header["numdof"]) + 1, dtype=np.int64)
+
+
+def read_ansys_full(path: str | Path, key: str | None = None) -> AnsysFull:
+    """K, M and the equation → (node, DOF) map of an ANSYS ``.full`` file.
+
+    Examples
+    --------
+    >>> from ansys.mapdl.reader import examples
+    >>> full = read_ansys_full(examples.fullfile)
+    >>> full.stiffness.shape, int(full.constrained.sum()), sorted(set(full.dofs.tolist()))
+    ((963, 963), 63, [0, 1, 2])
+    """
+    path = Path(path)
+    obj = _reader(path, key)
+    if not hasattr(obj, "load_km"):
+        raise InputError(f"not an ANSYS .full file (read as {type(obj).__name__})",
+                         file=path, key=key)
+    try:
+        dof_ref, k, m = obj.load_km(sort=True)
+        const = np.asarray(obj.const, dtype=np.int64).reshape(-1, 2)
+    except (Exception, NotImplementedError) as exc:
+        raise InputError(f"cannot read K and M from the .full file ({exc})",
+                         file=path, key=key) from None
+    dof_ref = np.asarray(dof_ref, dtype=np.int64)
+    labels = _dof_labels(obj)
+    ansys_dof = labels[dof_ref[:, 1]]
+    bad = ~np.isin(ansys_dof, list(_ANSYS_DOF_LABELS))
+    if bad.any():
+        raise InputError(f"DOF label {int(ansys_dof[bad][0])} of node {int(dof_ref[bad][0, 0])} "
+                         "is not a structural DOF (UX…ROTZ)", file=path, key=key)
+    code = dof_ref[:, 0] * 64 + dof_ref[:, 1]
+    constrained = np.isin(code, const[:, 0] * 64 + const[:, 1])
+    return AnsysFull(dof_ref[:, 0], ansys_dof - 1, sp.csr_matrix(k, dtype=float),
+                     sp.csr_matrix(m, dtype=float), constrained)
+
+
+def read_ansys_nodes(path: str | Path, key: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Node numbers (n,) and coordinates (n, 3), sorted by number, of an ANSYS ``.rst`` file.
+
+    Examples
+    --------
+    >>> from ansys.mapdl.reader import examples
+    >>> ids, xyz = read_ansys_nodes(examples.rstfile)
+    >>> ids.size, xyz[1].tolist()
+    (321, [1.0, 0.0, 0.0])
+    """
+    path = Path(path)
+    obj = _reader(path, key)
+    mesh = getattr(obj, "mesh", None)
+    if mesh is None or not hasattr(mesh, "nnum"):
+        raise InputError(f"no node table in this file (read as {type(obj).__name__})",
+                         file=path, key=key)
+    ids = np.asarray(mesh.nnum, dtype=np.int64)
+    xyz = np.asarray(mesh.nodes, dtype=float)[:, :3]
+    order = np.argsort(ids)
+    return ids[order], xyz[order]
+
+
+def scatter_dofs(node_ids: np.ndarray, full: AnsysFull, file: str | Path,
+                 key: str | None = None) -> tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray]:
+    """K6, M6 (6n, 6n) and the absent mask (6n,) of ``full`` on the node table ``node_ids``.
+
+    Constrained equations are absent (their rows and columns are zeroed).
+
+    Examples
+    --------
+    >>> full = AnsysFull(np.array([7, 7]), np.array([0, 2]), sp.csr_matrix(np.eye(2)),
+    ...                  sp.csr_matrix(np.eye(2)), np.array([False, False]))
+    >>> k6, m6, absent = scatter_dofs(np.array([3, 7]), full, "x.full")
+    >>> np.flatnonzero(~absent).tolist(), k6[8, 8]
+    ([6, 8], 1.0)
+    """
+    ids = np.asarray(node_ids, dtype=np.int64)
+    order = np.argsort(ids)
+    pos = np.clip(np.searchsorted(ids, full.nodes, sorter=order), 0, ids.size - 1)
+    row = order[pos]
+    missing = ids[row] != full.nodes
+    if missing.any():
+        raise InputError(f"node {int(full.nodes[missing][0])} of the .full file is not in the "
+                         f"node table ({int(np.unique(full.nodes[missing]).size)} node(s) "
+                         "missing)", file=file, key=key)
+    p = 6 * row + full.dofs
+    n6 = 6 * ids.size
+    keep = sp.diags((~full.constrained).astype(float))
+    scatter = sp.csr_matrix((np.ones(p.size), (p, np.arange(p.size))), shape=(n6, p.size))
+    k6 = (scatter @ (keep @ full.stiffness @ keep) @ scatter.T).tocsr()
+    m6 = (scatter @ (keep @ full.mass @ keep) @ scatter.T).tocsr()
+    absent = np.ones(n6, dtype=bool)
+    absent[p[~full.constrained]] = False
+    return k6, m6, absent
