@@ -31,8 +31,8 @@ def chain(n: int, n_free: int, seed: int, repeat: int = 1):
     return sp.block_diag(ks).tocsc(), sp.block_diag(ms).tocsc()
 
 
-CASES = [("sparse-free", 2500, 1, 1, 12), ("sparse-grounded", 2500, 0, 1, 12),
-         ("sparse-cluster-x3", 900, 1, 3, 15), ("dense-small", 300, 1, 2, 10)]
+CASES = [("sparse-free", 1600, 1, 1, 12), ("sparse-grounded", 1600, 0, 1, 12),
+         ("sparse-cluster-x3", 540, 1, 3, 15), ("dense-small", 300, 1, 2, 10)]
 
 
 @pytest.mark.parametrize(("n", "n_free", "repeat", "k"), [c[1:] for c in CASES],

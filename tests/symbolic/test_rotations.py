@@ -56,20 +56,21 @@ def test_rate_matrix_matches_finite_difference(seq: str, body: bool, phi: list[f
     np.testing.assert_allclose(w_parent, c @ w_child, atol=1e-12)
 
 
-@pytest.mark.parametrize(("seq", "body"), [("zyx", True), ("zxz", False), ("yxy", True),
-                                           ("xzy", False)], ids=["zyx-b", "zxz-s", "yxy-b",
-                                                                 "xzy-s"])
+@pytest.mark.parametrize(("seq", "body"), FORMS, ids=IDS)
 def test_sympy_rate_matrix_is_exact(seq: str, body: bool) -> None:
-    """Symbolic identity Cᵀ dC/dt = [(E φ̇)×] with φ = φ(t)."""
-    t = sympy.symbols("t")
+    """Symbolic identity Cᵀ Ċ = [(E φ̇)×]: the difference reduces to 0 with sin² = 1 − cos²."""
     th = sympy.symbols("theta1:4", real=True)
-    f = [sympy.Function(f"f{k}")(t) for k in range(3)]
-    c = sympy_dcm(seq, body).subs(dict(zip(th, f, strict=True)))
-    e = sympy_rate_matrix(seq, body).subs(dict(zip(th, f, strict=True)))
-    w = e * sympy.Matrix([fk.diff(t) for fk in f])
-    lhs = c.T * c.diff(t)
+    rd = sympy.symbols("r1:4", real=True)
+    c = sympy.Matrix(sympy_dcm(seq, body))
+    cdot = sum((c.diff(th[k]) * rd[k] for k in range(3)), sympy.zeros(3, 3))
+    w = sympy.Matrix(sympy_rate_matrix(seq, body)) * sympy.Matrix(rd)
     wx = sympy.Matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-    assert sympy.simplify(lhs - wx) == sympy.zeros(3, 3)
+    pyth = {sympy.sin(a) ** 2: 1 - sympy.cos(a) ** 2 for a in th}
+    diff = (c.T * cdot - wx).applyfunc(lambda x: sympy.expand(sympy.expand(x).subs(pyth)))
+    assert diff == sympy.zeros(3, 3)
+    wp = sympy.Matrix(sympy_rate_matrix(seq, body, "parent")) * sympy.Matrix(rd)
+    diff_p = (wp - c * w).applyfunc(lambda x: sympy.expand(sympy.expand(x).subs(pyth)))
+    assert diff_p == sympy.zeros(3, 1)
 
 
 @pytest.mark.parametrize(("seq", "body"), FORMS, ids=IDS)
@@ -85,7 +86,7 @@ def test_small_angle_limits(seq: str, body: bool) -> None:
         err = np.abs(c - np.eye(3) - skew(e0 @ (eps * phi))).max()
         assert err < 0.5 * (eps * np.abs(phi).sum()) ** 2
     tait_bryan = len(set(seq)) == 3
-    assert (abs(np.linalg.det(e0)) == 1.0) is tait_bryan
+    assert bool(abs(np.linalg.det(e0)) == 1.0) is tait_bryan
     if seq == "xyz":
         np.testing.assert_array_equal(e0, np.eye(3))
 

@@ -39,6 +39,7 @@ from cmsgen.spec import check_keys, get_str, join
 __all__ = [
     "SYMMETRY_TOL",
     "checked_matrix",
+    "complete_triangle",
     "load_imported",
     "read_matrix_market",
     "read_nodes",
@@ -56,6 +57,25 @@ def _dof_name(i: int, node_ids: np.ndarray | None) -> str:
     if node_ids is None or i // 6 >= node_ids.size:
         return f"row {i}"
     return f"row {i} = node {int(node_ids[i // 6])}:{DOF_NAMES[i % 6]}"
+
+
+def complete_triangle(a: sp.spmatrix) -> sp.csr_matrix:
+    """A (n, n) with an empty strict triangle mirrored: ``A + triu(A, 1)ᵀ`` or ``A + tril(A, −1)ᵀ``.
+
+    Any other A is returned unchanged (as CSR).
+
+    Examples
+    --------
+    >>> complete_triangle(sp.csr_matrix(np.array([[1.0, 2.0], [0.0, 3.0]]))).toarray().tolist()
+    [[1.0, 2.0], [2.0, 3.0]]
+    """
+    a = sp.csr_matrix(a)
+    upper, lower = sp.triu(a, 1), sp.tril(a, -1)
+    if lower.nnz == 0 and upper.nnz:
+        return (a + upper.T).tocsr()
+    if upper.nnz == 0 and lower.nnz:
+        return (a + lower.T).tocsr()
+    return a
 
 
 def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, key: str,
@@ -95,11 +115,7 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
         k = int(np.flatnonzero(~np.isfinite(coo.data))[0])
         raise InputError(f"{name} has {int(bad.sum())} non-finite entr(y/ies), first at "
                          f"({coo.row[k]}, {coo.col[k]}) = {coo.data[k]}", file=file, key=key)
-    upper, lower = sp.triu(a, 1), sp.tril(a, -1)
-    if lower.nnz == 0 and upper.nnz:
-        a = (a + upper.T).tocsr()
-    elif upper.nnz == 0 and lower.nnz:
-        a = (a + lower.T).tocsr()
+    a = complete_triangle(a)
     scale = float(np.abs(a.data).max(initial=0.0))
     diff = (a - a.T).tocoo()
     if diff.nnz:

@@ -22,6 +22,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import InputError
+from cmsgen.fe.io import complete_triangle
 
 __all__ = ["AnsysFull", "read_ansys_full", "read_ansys_nodes", "scatter_dofs"]
 
@@ -39,7 +40,7 @@ class AnsysFull:
     dofs : ndarray of int64, shape (neq,)
         cmsgen DOF index 0…5 (ux…rz) of each equation.
     stiffness, mass : csr_matrix, shape (neq, neq)
-        As stored (upper triangle; constrained rows and columns zero).
+        As stored (one triangle or both; constrained rows and columns zero).
     constrained : ndarray of bool, shape (neq,)
         Equations constrained in ANSYS.
     """
@@ -136,7 +137,8 @@ def scatter_dofs(node_ids: np.ndarray, full: AnsysFull, file: str | Path,
                  key: str | None = None) -> tuple[sp.csr_matrix, sp.csr_matrix, np.ndarray]:
     """K6, M6 (6n, 6n) and the absent mask (6n,) of ``full`` on the node table ``node_ids``.
 
-    Constrained equations are absent (their rows and columns are zeroed).
+    A matrix stored as one triangle is completed in equation order (before the scatter
+    mixes the triangles). Constrained equations are absent (their rows and columns zeroed).
 
     Examples
     --------
@@ -159,8 +161,8 @@ def scatter_dofs(node_ids: np.ndarray, full: AnsysFull, file: str | Path,
     n6 = 6 * ids.size
     keep = sp.diags((~full.constrained).astype(float))
     scatter = sp.csr_matrix((np.ones(p.size), (p, np.arange(p.size))), shape=(n6, p.size))
-    k6 = (scatter @ (keep @ full.stiffness @ keep) @ scatter.T).tocsr()
-    m6 = (scatter @ (keep @ full.mass @ keep) @ scatter.T).tocsr()
+    k6 = (scatter @ (keep @ complete_triangle(full.stiffness) @ keep) @ scatter.T).tocsr()
+    m6 = (scatter @ (keep @ complete_triangle(full.mass) @ keep) @ scatter.T).tocsr()
     absent = np.ones(n6, dtype=bool)
     absent[p[~full.constrained]] = False
     return k6, m6, absent

@@ -1,0 +1,189 @@
+"""Share mode sets between identical components, in memory and optionally on disk.
+
+A mode set is a function of its inputs only, so it is keyed by a content hash
+
+    key = SHA-256(K, M, node ids, coordinates, absent mask, interfaces, B, set, count, H)
+
+and computed once per distinct key. On disk each result is one ``<key>.npz`` written to a
+temporary file in the same folder and renamed into place (atomic, so runs sharing the
+folder never see a partial file); an unreadable or mismatching file is ignored and rebuilt.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+from collections.abc import Sequence
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.fe.model import FEModel
+from cmsgen.modes.characterisation import Characterisation
+from cmsgen.modes.dofsets import DofSets
+from cmsgen.modes.interface import Interface
+from cmsgen.modes.modeset import ModeSet, reduce_component
+
+__all__ = ["ModeSetCache", "mode_set_key"]
+
+_VERSION = "cmsgen-modes-1"
+_ARRAYS = ("boundary", "interface", "nonredundant", "redundant", "imaginary", "internal",
+           "inboard", "interface_owner")
+
+
+def _update_sparse(h: hashlib._Hash, a: sp.spmatrix) -> None:
+    m = sp.csr_matrix(a, dtype=float, copy=True)
+    m.sum_duplicates()
+    m.sort_indices()
+    for arr in (m.indptr.astype(np.int64), m.indices.astype(np.int64), m.data):
+        h.update(np.ascontiguousarray(arr).tobytes())
+
+
+def mode_set_key(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
+                 set: str, normal: int | None, imaginary: Sequence[int] | None) -> str:
+    """Hex SHA-256 of everything a mode set depends on (not the model's source name).
+
+    Examples
+    --------
+    >>> fe = FEModel(sp.identity(6, format="csr"), sp.identity(6, format="csr"),
+    ...              np.array([1]), np.zeros((1, 3)), source="a")
+    >>> fe2 = FEModel(fe.stiffness, fe.mass, fe.node_ids, fe.coords, source="b")
+    >>> mode_set_key(fe, [], [1], "fixed", 3, None) == mode_set_key(fe2, [], [1], "fixed", 3,
+    ...                                                             None)
+    True
+    """
+    h = hashlib.sha256(_VERSION.encode())
+    _update_sparse(h, fe.stiffness)
+    _update_sparse(h, fe.mass)
+    for arr in (fe.node_ids, fe.coords, fe.absent):
+        h.update(np.ascontiguousarray(arr).tobytes())
+    for j in interfaces:
+        h.update(json.dumps([j.node, list(j.locked), j.inboard]).encode())
+        h.update(np.ascontiguousarray(j.frame).tobytes())
+        if j.appended_mass is not None:
+            h.update(np.ascontiguousarray(j.appended_mass).tobytes())
+    extra = [sorted(int(b) for b in boundary), set, normal,
+             None if imaginary is None else [int(v) for v in imaginary]]
+    h.update(json.dumps(extra).encode())
+    return h.hexdigest()
+
+
+def _to_arrays(key: str, ms: ModeSet) -> dict[str, np.ndarray]:
+    d = ms.dof_sets
+    t = d.transform.tocsr()
+    meta = {"key": key, "set": ms.set, "n_rigid": ms.n_rigid, "n_removed": ms.n_removed,
+            "kinds": list(ms.kinds), "characterisation": asdict(ms.characterisation),
+            "imaginary_nodes": list(d.imaginary_nodes), "shape": list(t.shape)}
+    out = {"meta": np.array(json.dumps(meta)), "vectors": ms.vectors,
+           "frequencies_hz": ms.frequencies_hz, "t_data": t.data,
+           "t_indices": t.indices, "t_indptr": t.indptr}
+    out.update({f"dof_{name}": getattr(d, name) for name in _ARRAYS})
+    return out
+
+
+def _from_arrays(data: np.lib.npyio.NpzFile, key: str) -> ModeSet:
+    meta = json.loads(str(data["meta"]))
+    if meta["key"] != key:
+        raise ValueError("cache file holds another key")
+    t = sp.csr_matrix((data["t_data"], data["t_indices"], data["t_indptr"]),
+                      shape=tuple(meta["shape"]))
+    dof = DofSets(transform=t, imaginary_nodes=tuple(meta["imaginary_nodes"]),
+                  **{name: np.array(data[f"dof_{name}"]) for name in _ARRAYS})
+    vectors = np.array(data["vectors"])
+    if vectors.shape[1] != len(meta["kinds"]):
+        raise ValueError("cache file is inconsistent")
+    return ModeSet(vectors=vectors, kinds=tuple(meta["kinds"]),
+                   frequencies_hz=np.array(data["frequencies_hz"]), set=meta["set"],
+                   n_rigid=int(meta["n_rigid"]), dof_sets=dof,
+                   characterisation=Characterisation(**meta["characterisation"]),
+                   n_removed=int(meta["n_removed"]))
+
+
+class ModeSetCache:
+    """Mode sets by content hash: computed once, shared by every identical component.
+
+    Parameters
+    ----------
+    directory : str or Path, optional
+        Folder of an on-disk cache shared between runs (created if missing).
+
+    Attributes
+    ----------
+    reductions : int
+        Mode sets computed.
+    reused : int
+        Requests answered from memory or disk.
+    rebuilt : int
+        Unreadable cache files ignored (and rewritten).
+
+    Examples
+    --------
+    >>> cache = ModeSetCache()
+    >>> fe = FEModel(sp.identity(12, format="csr"), sp.identity(12, format="csr"),
+    ...              np.array([1, 2]), np.array([[0.0, 0, 0], [1, 0, 0]]))
+    >>> a = cache.get_or_compute(fe, [], [1, 2], "fixed", 0, None)
+    >>> b = cache.get_or_compute(fe, [], [1, 2], "fixed", 0, None)
+    >>> (a is b, cache.reductions, cache.reused)
+    (True, 1, 1)
+    """
+
+    def __init__(self, directory: str | Path | None = None) -> None:
+        self.directory = None if directory is None else Path(directory)
+        self._memory: dict[str, ModeSet] = {}
+        self.reductions = 0
+        self.reused = 0
+        self.rebuilt = 0
+
+    def summary(self) -> str:
+        """One line: reductions done and reused."""
+        return f"{self.reductions} reduction(s) done, {self.reused} reused"
+
+    def _load(self, key: str) -> ModeSet | None:
+        if self.directory is None:
+            return None
+        path = self.directory / f"{key}.npz"
+        if not path.exists():
+            return None
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                return _from_arrays(data, key)
+        except Exception:  # any unreadable or mismatching file is rebuilt
+            self.rebuilt += 1
+            return None
+
+    def _store(self, key: str, ms: ModeSet) -> None:
+        if self.directory is None:
+            return
+        self.directory.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=self.directory, prefix=f".{key[:16]}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "wb") as f:
+                np.savez(f, **_to_arrays(key, ms))
+                f.flush()
+                os.fsync(f.fileno())
+            os.replace(tmp, self.directory / f"{key}.npz")
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+
+    def get_or_compute(self, fe: FEModel, interfaces: Sequence[Interface],
+                       boundary: Sequence[int], set: str, normal: int | None,
+                       imaginary: Sequence[int] | None) -> ModeSet:
+        """The mode set for these inputs: from memory, from disk, or reduced now."""
+        key = mode_set_key(fe, interfaces, boundary, set, normal, imaginary)
+        if key in self._memory:
+            self.reused += 1
+            return self._memory[key]
+        ms = self._load(key)
+        if ms is not None:
+            self.reused += 1
+        else:
+            ms = reduce_component(fe, interfaces, boundary, set, normal, imaginary)
+            self.reductions += 1
+            self._store(key, ms)
+        self._memory[key] = ms
+        return ms

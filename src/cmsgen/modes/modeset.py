@@ -1,0 +1,250 @@
+"""Component mode sets of thesis Table II-3, with the correction terms of appendix A.
+
+    Φ = [Φ_r | Φ_N | Ψ]   (6n, n_rigid + n_N + n_s), component frame, u = T u_l
+
+Φ_r: rigid-body motions the synthesis carries as joint / floating-frame coordinates
+(6 − β for a root; rotations about the free joint axes for a component with an inboard
+joint); Φ_N: normal modes, M-orthonormal, of the free-interface (C free), loaded-interface
+(C free, appended rigid masses eq. II-4 at the interface nodes) or fixed-interface (C and B
+fixed) eigenproblem, zero-frequency modes removed (Table II-2); Ψ: redundant-constraint
+(II-7) or constraint modes (II-10, or II-12 with imaginary constraints H). Then every
+non-rigid column is corrected at the inboard joint (appendix A) and dependent columns are
+removed (rank test, warning).
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.errors import ModeSetError, NumericalWarning
+from cmsgen.fe.model import FEModel
+from cmsgen.fe.rigid import rigid_body_modes, skew
+from cmsgen.modes.characterisation import RANK_TOL, Characterisation
+from cmsgen.modes.correction import correct_inboard
+from cmsgen.modes.dofsets import DofSets, build_dof_sets
+from cmsgen.modes.factor import factorise
+from cmsgen.modes.imaginary import default_imaginary_nodes
+from cmsgen.modes.interface import Interface
+from cmsgen.modes.normal import default_shift, normal_modes
+from cmsgen.modes.rank import independent_columns
+from cmsgen.modes.static import static_modes
+
+if TYPE_CHECKING:
+    from cmsgen.modes.cache import ModeSetCache
+
+__all__ = ["MODE_SETS", "ModeSet", "compute_mode_set", "reduce_component"]
+
+#: The component mode sets of Table II-3.
+MODE_SETS: tuple[str, ...] = ("free", "fixed", "loaded", "redundant", "constraint")
+
+
+@dataclass(frozen=True, eq=False)
+class ModeSet:
+    """A component mode set (Table II-3), corrected at the inboard joint (appendix A).
+
+    Attributes
+    ----------
+    vectors : ndarray, shape (6n, m)
+        Modes in the component frame, full DOF layout (absent rows 0).
+    kinds : tuple of str
+        Per column: ``"rigid"``, ``"normal"``, ``"redundant"`` or ``"constraint"``.
+    frequencies_hz : ndarray
+        Frequencies of the ``"normal"`` columns in their component eigenproblem.
+    set : str
+        One of :data:`MODE_SETS`.
+    n_rigid : int
+        Number of leading ``"rigid"`` columns.
+    dof_sets : DofSets
+    characterisation : Characterisation
+    n_removed : int
+        Dependent columns removed by the rank test.
+    """
+
+    vectors: np.ndarray
+    kinds: tuple[str, ...]
+    frequencies_hz: np.ndarray
+    set: str
+    n_rigid: int
+    dof_sets: DofSets
+    characterisation: Characterisation
+    n_removed: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("vectors", "frequencies_hz"):
+            arr = np.array(getattr(self, name), dtype=float)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    @property
+    def n_modes(self) -> int:
+        """Number of columns m."""
+        return int(self.vectors.shape[1])
+
+
+def _null(rows: np.ndarray) -> np.ndarray:
+    """Basis (p, q) of the null space of ``rows`` (k, p)."""
+    if rows.shape[0] == 0:
+        return np.eye(rows.shape[1])
+    _, sv, vt = np.linalg.svd(rows)
+    rank = int(np.count_nonzero(sv > RANK_TOL * max(float(sv[0]), 1e-300)))
+    return vt[rank:].T
+
+
+def _rigid_columns(fe: FEModel, interfaces: Sequence[Interface], phi: np.ndarray,
+                   dof: DofSets) -> np.ndarray:
+    """Rigid motions carried by the synthesis coordinates (6n, n_rigid), local layout."""
+    inboard = [j for j in interfaces if j.inboard]
+    if inboard:
+        j = inboard[0]
+        free_axes = j.frame[:, ~np.asarray(j.locked)]
+        g = np.vstack([np.zeros((3, free_axes.shape[1])), free_axes])
+        base = phi @ _shift_origin(fe.coords[fe.node_index(j.node)]) @ g
+    else:
+        base = phi
+    return base @ _null(base[dof.boundary])
+
+
+def _shift_origin(p: np.ndarray) -> np.ndarray:
+    """A (6, 6) with Φ_r(p) = Φ_r(0) A (rigid coordinates about p)."""
+    a = np.eye(6)
+    a[0:3, 3:6] = skew(p)
+    return a
+
+
+def _loaded_mass(fe: FEModel, interfaces: Sequence[Interface]) -> sp.csr_matrix:
+    rows, cols, vals = [], [], []
+    for j in interfaces:
+        if j.appended_mass is not None and not j.inboard:
+            d = fe.node_dofs(j.node)
+            rows.append(np.repeat(d, 6))
+            cols.append(np.tile(d, 6))
+            vals.append(j.truncated_mass().reshape(-1))
+    if not rows:
+        return fe.mass
+    extra = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows),
+                                                  np.concatenate(cols))), shape=fe.mass.shape)
+    return fe.mass + extra
+
+
+def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
+                     set: str, normal: int | None,
+                     imaginary: Sequence[int] | None = None) -> ModeSet:
+    """Compute a mode set without any cache (see :func:`compute_mode_set`)."""
+    if set not in MODE_SETS:
+        raise ModeSetError(f"unknown mode set {set!r}; expected one of {', '.join(MODE_SETS)}")
+    if normal is not None and (int(normal) != normal or normal < 0):
+        raise ModeSetError(f"number of normal modes must be >= 0 or 'all', got {normal!r}")
+    h_nodes: tuple[int, ...] = ()
+    if set == "constraint":
+        if imaginary is not None:
+            h_nodes = tuple(int(v) for v in imaginary)
+        elif not boundary:
+            h_nodes = default_imaginary_nodes(fe, [*boundary, *(j.node for j in interfaces)])
+    dof, char = build_dof_sets(fe, interfaces, boundary, h_nodes)
+    if set == "redundant" and char.category != "indeterminate":
+        raise ModeSetError(f"{fe.source}: redundant-constraint modes are not defined for a "
+                           f"statically {char.category} component (s = {char.s}, "
+                           f"r = {char.r}, n_r = {char.n_r}); use the constraint set")
+    if set == "constraint" and not h_nodes and char.n_mechanism > 0:
+        raise ModeSetError(f"{fe.source}: constraint modes need K_ii regular, but the "
+                           f"component is statically underdeterminate (s = {char.s} < n_r = "
+                           f"{char.n_r}); use imaginary constraints")
+    t = dof.transform
+    k_l = (t.T @ fe.stiffness @ t).tocsr()
+    mass = _loaded_mass(fe, interfaces) if set == "loaded" else fe.mass
+    m_l = (t.T @ mass @ t).tocsr()
+    phi_r = t.T @ rigid_body_modes(fe.coords)
+    phi_r[fe.absent] = 0.0
+
+    c_free = set in ("free", "loaded")
+    eig = np.sort(np.concatenate([dof.internal, dof.imaginary,
+                                  dof.interface if c_free else dof.boundary[:0]]))
+    held = dof.boundary if c_free else np.concatenate([dof.boundary, dof.interface])
+    zero_modes = phi_r @ _null(phi_r[held])
+    n_zero = zero_modes.shape[1]
+    k_ee, m_ee = k_l[eig][:, eig], m_l[eig][:, eig]
+    statics = {"redundant": dof.redundant, "constraint": dof.interface}.get(set)
+    static_free = dof.internal
+    solve, shift = None, 0.0
+    if n_zero:
+        shift = default_shift(k_ee, m_ee)
+    elif statics is not None and static_free.size == eig.size:
+        solve = factorise(k_ee, "K_ii")       # one factorisation: static and eigen
+    lam, phi_n = normal_modes(k_ee, m_ee, normal, n_zero, solve=solve, shift=shift,
+                              deflate=zero_modes[eig])
+    blocks = [_rigid_columns(fe, interfaces, phi_r, dof)]
+    n_rigid = blocks[0].shape[1]
+    full_n = np.zeros((fe.n_dof, lam.size))
+    full_n[eig] = phi_n
+    blocks.append(full_n)
+    kinds = ["rigid"] * n_rigid + ["normal"] * lam.size
+    if statics is not None:
+        if solve is None:
+            solve = factorise(k_l[static_free][:, static_free], "K_ii")
+        blocks.append(static_modes(k_l, static_free, statics, solve))
+        kinds += [set] * statics.size
+    vectors = t @ np.hstack(blocks)
+    vectors[fe.absent] = 0.0
+    inboard = [j for j in interfaces if j.inboard]
+    if inboard and dof.inboard.size:
+        vectors[:, n_rigid:] = correct_inboard(fe, inboard[0], vectors[:, n_rigid:])
+    keep = independent_columns(vectors, n_rigid)
+    n_removed = int(np.count_nonzero(~keep))
+    if n_removed:
+        dropped = [k for k, kk in zip(kinds, keep, strict=True) if not kk]
+        detail = ", ".join(f"{dropped.count(k)} {k}" for k in dict.fromkeys(dropped))
+        warnings.warn(f"{fe.source}: {n_removed} mode(s) removed from the {set} set "
+                      f"({detail}): linearly dependent on the rigid-body modes or on the "
+                      "other modes (rank-deficient basis, e.g. a constraint mode that is a "
+                      "rigid-body motion, or every mode kept with the rigid-body modes)",
+                      NumericalWarning, stacklevel=3)
+    normal_keep = keep[n_rigid: n_rigid + lam.size]
+    freq = np.sqrt(np.clip(lam[normal_keep], 0.0, None)) / (2.0 * np.pi)
+    return ModeSet(vectors=vectors[:, keep], kinds=tuple(np.asarray(kinds)[keep].tolist()),
+                   frequencies_hz=freq, set=set, n_rigid=n_rigid, dof_sets=dof,
+                   characterisation=char, n_removed=n_removed)
+
+
+def compute_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
+                     set: str, normal: int | None, *,
+                     imaginary: Sequence[int] | None = None,
+                     cache: ModeSetCache | None = None) -> ModeSet:
+    """Component mode set of Table II-3 for one component (computed once per content).
+
+    Parameters
+    ----------
+    fe : FEModel
+        The component (absent DOFs removed from every analysis).
+    interfaces : sequence of Interface
+        Its joints (at most one inboard).
+    boundary : sequence of int
+        Node ids clamped to inertial space (all DOFs).
+    set : str
+        ``"free"``, ``"fixed"``, ``"loaded"``, ``"redundant"`` or ``"constraint"``.
+    normal : int or None
+        Normal modes kept (None: all).
+    imaginary : sequence of int, optional
+        Imaginary constraint nodes H for the constraint set; default: none for a clamped
+        component, else the node nearest the centre of mass; ``()`` forces plain II-10.
+    cache : ModeSetCache, optional
+        Shares results between identical components (and runs, if on disk).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> k = sp.csr_matrix(np.kron(np.array([[1.0, -1], [-1, 1]]), np.eye(6)))
+    >>> fe = FEModel(k, sp.identity(12, format="csr"), np.array([1, 2]),
+    ...              np.zeros((2, 3)))           # two coincident nodes, spring-coupled
+    >>> ms = compute_mode_set(fe, [], [1], "fixed", 2)
+    >>> ms.kinds, np.round(ms.frequencies_hz * 2 * np.pi, 12).tolist()
+    (('normal', 'normal'), [1.0, 1.0])
+    """
+    if cache is None:
+        return reduce_component(fe, interfaces, boundary, set, normal, imaginary)
+    return cache.get_or_compute(fe, interfaces, boundary, set, normal, imaginary)

@@ -1,0 +1,97 @@
+"""The command line: exit statuses, one-line messages, the contract's JSON."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from structures import two_beam_toml
+
+from cmsgen.cli.main import main
+
+
+def run(capsys, *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_fe_eig_json_follows_contract(capsys, write_toml):
+    path = write_toml(two_beam_toml())
+    code, out, err = run(capsys, "fe-eig", str(path), "--modes", "6", "--json")
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    assert out.count("\n") == 1
+    assert {"name", "fe_hz", "dof", "timing_s"} <= set(data)
+    assert data["name"] == "two_beams" and len(data["fe_hz"]) == 6
+    assert data["fe_hz"] == sorted(data["fe_hz"]) and data["dof"]["fe"] == 120
+    assert data["sturm"]["ok"] is True
+
+
+def test_fe_eig_free_structure_reports_rigid_modes(capsys, write_toml):
+    path = write_toml(two_beam_toml(clamped="", free_axes='["z"]'))
+    code, out, _ = run(capsys, "fe-eig", str(path), "--modes", "10", "--json")
+    hz = np.array(json.loads(out)["fe_hz"])
+    assert code == 0 and np.sum(hz < 1e-3) == 7 and hz[7] > 1.0
+
+
+def test_check_text_and_json(capsys, write_toml):
+    path = write_toml(two_beam_toml())
+    code, out, _ = run(capsys, "check", str(path))
+    assert code == 0 and "two_beams" in out and "ok" in out
+    code, out, _ = run(capsys, "check", str(path), "--json")
+    data = json.loads(out)
+    assert code == 0 and data["dof"]["fe"] == 120 and set(data["components"]) == {"a", "b"}
+
+
+BAD = [
+    ("missing-file", lambda p: [str(p.parent / "none.toml")], "none.toml: file not found"),
+    ("bad-key", None, "attach[0].parent_node: node 99 is not a node of parent 'a'"),
+    ("too-many-modes", lambda p: [str(p), "--modes", "500"], "--modes"),
+]
+
+
+COMBOS = [(c, *b[1:]) for b in BAD for c in ("fe-eig", "check") if c == "fe-eig" or
+          b[0] != "too-many-modes"]
+IDS = [f"{c}-{b[0]}" for b in BAD for c in ("fe-eig", "check") if c == "fe-eig" or
+       b[0] != "too-many-modes"]
+
+
+@pytest.mark.parametrize(("command", "argv", "fragment"), COMBOS, ids=IDS)
+def test_bad_input_exit_2_one_line(capsys, write_toml, command, argv, fragment):
+    text = two_beam_toml()
+    if argv is None:
+        text = text.replace("parent_node = 11", "parent_node = 99")
+    path = write_toml(text)
+    args = argv(path) if argv else [str(path)]
+    code, out, err = run(capsys, command, *args)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and fragment in err and "Traceback" not in err
+
+
+def test_internal_error_exit_1(capsys, write_toml, monkeypatch):
+    import cmsgen.api
+
+    def boom(*_a, **_k):
+        raise RuntimeError("kaput")
+
+    monkeypatch.setattr(cmsgen.api, "fe_eig", boom)
+    code, out, err = run(capsys, "fe-eig", str(write_toml(two_beam_toml())))
+    assert code == 1 and "internal error" in err and "Traceback" not in err
+
+
+def test_usage_error_exit_2(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["fe-eig"])
+    assert info.value.code == 2
+
+
+def test_console_script_runs(write_toml):
+    path = write_toml(two_beam_toml())
+    proc = subprocess.run([sys.executable, "-m", "cmsgen.cli.main", "fe-eig", str(path),
+                           "--modes", "3", "--json"], capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert len(json.loads(proc.stdout)["fe_hz"]) == 3
