@@ -179,18 +179,21 @@ def check_fe(fe: FEModel, *, rigid_tol: float = 1e-6, zero_tol: float = 1e-10,
     if n_neg < 0:
         notes.append("eigenvalue counts not computed (no mass or no reliable factorisation)")
     if worst > rigid_tol:
-        if n_zero == 0:
+        res = f"K Φ_r residual {worst:.1e}"
+        if n_neg > 0:
+            notes.append(f"{res}: rigid-body motions of the nodes strain the model")
+        elif n_zero == 0:
             notes.append(f"no zero eigenvalue: the component is grounded (constrained DOFs) in "
-                         f"its own matrices, so the K Φ_r residual {worst:.1e} is no DOF-order "
-                         "test")
+                         f"its own matrices, so the {res} is no DOF-order test")
+        elif n_zero < 6:
+            notes.append(f"only {n_zero} zero eigenvalue(s) and {res}: the model is partly "
+                         "constrained, or its DOF order or node coordinates are wrong")
         else:
-            notes.append(f"K Φ_r residual {worst:.1e}: DOF order or node coordinates probably "
-                         "wrong (rigid-body motions of the nodes strain the model)")
+            notes.append(f"{res}: DOF order or node coordinates probably wrong (rigid-body "
+                         "motions of the nodes strain the model)")
     if n_zero > 6:
         notes.append(f"{n_zero} zero eigenvalues (> 6 rigid-body modes): a mechanism, "
                      "disconnected parts or unrestrained massless DOFs")
-    elif 0 < n_zero < 6:
-        notes.append(f"only {n_zero} zero eigenvalue(s): the model is partly constrained")
     if not mass > 0:
         notes.append(f"total mass {mass:.3g} is not positive")
     elif iso > 1e-6:

@@ -114,19 +114,16 @@ def sympy_rate_matrix(sequence: str, body: bool = True, frame: str = "child") ->
         raise ValueError(f"frame must be 'child' or 'parent', got {frame!r}")
     r = [_elementary(a, t) for a, t in zip(sequence, _ANGLES, strict=True)]
     e = [_unit(a) for a in sequence]
-    if body:
-        # C = R1 R2 R3: ω_child = R3ᵀR2ᵀ e1 θ̇1 + R3ᵀ e2 θ̇2 + e3 θ̇3
+    if body and frame == "child":        # C = R1 R2 R3
         cols = [r[2].T * r[1].T * e[0], r[2].T * e[1], e[2]]
-    else:
-        # C = R3 R2 R1: ω_parent = R3 R2 e1 θ̇1 + R3 e2 θ̇2 + e3 θ̇3
+    elif body:
+        cols = [e[0], r[0] * e[1], r[0] * r[1] * e[2]]
+    elif frame == "parent":              # C = R3 R2 R1
         cols = [r[2] * r[1] * e[0], r[2] * e[1], e[2]]
+    else:
+        cols = [e[0], r[0].T * e[1], r[0].T * r[1].T * e[2]]
     em = sympy.Matrix.hstack(*cols)
-    c = sympy_dcm(sequence, body)
-    if body and frame == "parent":
-        em = c * em
-    elif not body and frame == "child":
-        em = c.T * em
-    return sympy.ImmutableMatrix(sympy.simplify(em))
+    return sympy.ImmutableMatrix(em.applyfunc(sympy.expand))
 
 
 def _to_casadi(mat: sympy.Matrix, angles: ca.SX | ca.MX) -> ca.SX | ca.MX:

@@ -1,0 +1,149 @@
+"""Derive the parameters of the bundled thesis models and print achieved vs target.
+
+Usage: ``python docs/scripts/fit_models.py [--fit]``. Without ``--fit`` it only evaluates the
+TOML files in ``models/``; with ``--fit`` it re-derives the parameters (about a minute):
+
+- timoshenko_beam: L = 30 m from the axial mode, f_a = √(E/ρ)/4L (43.036 Hz, Table VII-2);
+  A, I (= Iy = Iz), J by least squares on modes 1-10 of Table VII-2 plus mode 1 with a 16 kg
+  tip mass (0.77358 Hz, Table VII-3), shear-rigid (ky = kz = 1e6).
+- platform_with_panels: panel length from the single mode 11 of Table VII-20 read as the
+  first torsion, f_t = √(G/ρ)/4L with J = Ip; radius of gyration from mode 1 (1.6217 Hz);
+  panel area from modes 7-12 of Table VII-25.
+- spaceframe_cantilever: tube diameters and walls (D/t kept within 15-50) by Nelder-Mead on
+  the first bending (1.2465 Hz), torsion (10.237), axial (22.31) modes, the first local mode
+  (30.518) and a 222 kg mass (the 16 kg tip-mass shift of Table VII-4 implies ~222 kg).
+"""
+
+from __future__ import annotations
+
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import scipy.optimize as so
+
+from cmsgen.analysis.eigen import eigensolve
+from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.fe.rigid import rigid_body_mass
+from cmsgen.model.components import build_components
+from cmsgen.model.loader import parse_structure
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+E, RHO, NU = 7.2e10, 2700.0, 0.3
+VII_1 = [1.2465, 1.2497, 7.3501, 7.4500, 10.237, 17.244, 18.818, 19.266, 21.523, 22.31, 30.518]
+VII_2 = [1.2573, 1.2573, 7.861, 7.861, 21.928, 21.928, 26.256, 42.735, 42.735, 43.036]
+VII_20 = [1.6217, 1.6217, 10.161, 10.161, 28.445, 28.445, 55.727, 55.727, 92.1, 92.1, 131.33]
+VII_25 = [0.67496, 0.73492, 0.85123, 2.1811, 6.1226, 6.1970, 7.4797, 7.5527, 7.6312, 7.6815,
+          12.026, 12.766]
+
+
+def load(name: str) -> dict:
+    return tomllib.loads((MODELS / f"{name}.toml").read_text())
+
+
+def freqs(data: dict, n: int) -> np.ndarray:
+    g = assemble_global(parse_structure(data, MODELS))
+    return eigensolve(g.stiffness, g.mass, n).frequencies_hz
+
+
+def cantilever(data: dict, component: str, node: int, n: int) -> np.ndarray:
+    fe = build_components(parse_structure(data, MODELS))[component]
+    keep = np.setdiff1d(np.arange(fe.n_dof), fe.node_dofs(node))
+    return eigensolve(fe.stiffness[keep][:, keep], fe.mass[keep][:, keep], n).frequencies_hz
+
+
+def show(title: str, got: np.ndarray, target: list[float]) -> None:
+    print(f"\n{title}\n mode   target     model   diff %")
+    for i, (a, b) in enumerate(zip(target, got, strict=False)):
+        print(f" {i + 1:4d} {a:9.4f} {b:9.4f} {100 * (b - a) / a:8.2f}")
+
+
+def fit_beam(data: dict) -> None:
+    sec = data["section"]["equivalent"]
+
+    def err(x: np.ndarray) -> float:
+        A, I, J = np.exp(x)
+        sec.update(A=A, Iy=I, Iz=I, J=J)
+        tip = freqs({**data, "payload": [{"instance": "beam", "node": 41, "mass": 16.0}]}, 1)
+        return float(np.sum(np.log(freqs(data, 10) / VII_2) ** 2)
+                     + 3 * np.log(tip[0] / 0.77358) ** 2)
+
+    r = so.minimize(err, np.log([4.95e-4, 7.6e-5, 1.47e-4]), method="Nelder-Mead",
+                    options={"xatol": 1e-5, "fatol": 1e-12, "maxfev": 400})
+    print("beam section A, I, J =", np.exp(r.x))
+
+
+def fit_panel(data: dict) -> None:
+    length = np.sqrt(E / (2 * (1 + NU)) / RHO) / (4 * 131.33)
+    data["component"]["panel"]["fe"]["length"] = float(length)
+    sec = data["section"]["panel"]
+
+    def set_area(area: float, rg2: float) -> None:
+        sec.update(A=area, Iy=area * rg2, Iz=area * rg2, J=2 * area * rg2)
+
+    def rg2_for(area: float) -> float:
+        def f1(rg2: float) -> float:
+            set_area(area, rg2)
+            return cantilever(data, "panel", 1, 1)[0] - 1.6217
+        return so.brentq(f1, 1e-5, 1e-2, xtol=1e-14)
+
+    rg2 = rg2_for(1e-2)
+
+    def err(area: float) -> float:
+        set_area(area, rg2)
+        return float(np.sum(np.log(freqs(data, 12)[6:] / VII_25[:6]) ** 2))
+
+    r = so.minimize_scalar(err, bounds=(2e-3, 3e-2), method="bounded",
+                           options={"xatol": 1e-5})
+    print(f"panel length {length:.5f} m, r_g^2 {rg2:.6e} m^2, A {r.x:.5e} m^2, "
+          f"mass {RHO * r.x * length:.1f} kg")
+
+
+def fit_spaceframe(data: dict) -> None:
+    fam = ("longeron", "batten", "diagonal")
+    targets = np.array([1.2465, 10.237, 22.31, 30.518, 222.0])
+    weights = np.array([1.0, 1.0, 1.0, 0.3, 0.3])
+
+    def features(x: np.ndarray) -> np.ndarray:
+        for i, f in enumerate(fam):
+            data["section"][f].update(outer_diameter=float(np.exp(x[2 * i])),
+                                      thickness=float(np.exp(x[2 * i + 1])))
+        g = assemble_global(parse_structure(data, MODELS))
+        f = eigensolve(g.stiffness, g.mass, 12).frequencies_hz
+        fe = g.instance_models["platform"]
+        # modes of the fitted design, in order: b b b b T b b A local (see the test labels)
+        return np.array([f[0], f[4], f[7], f[8], rigid_body_mass(fe.mass, fe.coords)[0, 0]])
+
+    def err(x: np.ndarray) -> float:
+        ratio = np.exp(x[0::2] - x[1::2])
+        pen = 10 * np.sum(np.clip(np.log(ratio / 50), 0, None) ** 2
+                          + np.clip(np.log(15 / ratio), 0, None) ** 2)
+        return float(np.sum(weights * np.log(features(x) / targets) ** 2) + pen)
+
+    r = so.minimize(err, np.log([0.05, 0.0015, 0.04, 0.0015, 0.04, 0.0015]),
+                    method="Nelder-Mead", options={"maxfev": 250, "xatol": 1e-3})
+    print("spaceframe (D, t) longeron, batten, diagonal =", np.exp(r.x).reshape(3, 2))
+
+
+def main() -> None:
+    fitting = "--fit" in sys.argv
+    beam, panels, frame = (load(n) for n in
+                           ("timoshenko_beam", "platform_with_panels", "spaceframe_cantilever"))
+    if fitting:
+        fit_beam(beam)
+        fit_panel(panels)
+        fit_spaceframe(frame)
+        print("(the TOML files keep rounded values of these)")
+        beam, panels, frame = (load(n) for n in ("timoshenko_beam", "platform_with_panels",
+                                                 "spaceframe_cantilever"))
+    show("spaceframe_cantilever vs Table VII-1 (sorted)", freqs(frame, 11), VII_1)
+    show("timoshenko_beam vs Table VII-2", freqs(beam, 10), VII_2)
+    tip = {**beam, "payload": [{"instance": "beam", "node": 41, "mass": 16.0}]}
+    show("timoshenko_beam + 16 kg tip vs Table VII-3", freqs(tip, 3), [0.77358, 0.77358, 6.1327])
+    show("panel (cantilever) vs Table VII-20", cantilever(panels, "panel", 1, 11), VII_20)
+    show("platform_with_panels vs Table VII-25, modes 7-18", freqs(panels, 18)[6:], VII_25)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,233 @@
+"""FE model checks (cmsgen.fe.checks): correct models pass, scrambled DOF orders are flagged."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+import scipy.sparse as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from cmsgen.fe.checks import FECheck, check_fe, format_check
+from cmsgen.fe.frame import assemble_frame
+from cmsgen.fe.material import Material
+from cmsgen.fe.model import FEModel
+from cmsgen.fe.section import circular_tube
+from cmsgen.geometry.rotations import dcm
+
+RHO, SECTION = 2700.0, circular_tube(0.05, 0.002)
+
+
+def box(stations: int = 4, rotation: np.ndarray | None = None,
+        shift: np.ndarray | None = None, split: bool = False) -> tuple[FEModel, np.ndarray]:
+    """A square-section space frame (4 longerons, rings, diagonals) and its elements.
+
+    ``split`` halves every element (mid-nodes added): the same structure, another mesh.
+    """
+    corners = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    x = np.repeat(np.linspace(0.0, 3.0, stations), 4)
+    xyz = np.column_stack([x, np.tile(corners, (stations, 1))])
+    k = np.arange(4 * stations).reshape(stations, 4)
+    el = np.vstack([np.column_stack([k[:-1].ravel(), k[1:].ravel()]),
+                    np.column_stack([k.ravel(), np.roll(k, -1, axis=1).ravel()]),
+                    np.column_stack([k[:-1].ravel(), np.roll(k[1:], -1, axis=1).ravel()])])
+    if split:
+        mid = 0.5 * (xyz[el[:, 0]] + xyz[el[:, 1]])
+        m = xyz.shape[0] + np.arange(el.shape[0])
+        xyz = np.vstack([xyz, mid])
+        el = np.vstack([np.column_stack([el[:, 0], m]), np.column_stack([m, el[:, 1]])])
+    if rotation is not None:
+        xyz = xyz @ rotation.T
+    if shift is not None:
+        xyz = xyz + shift
+    fe = assemble_frame(xyz, 10 + np.arange(xyz.shape[0]), el, Material(E=7e10, rho=RHO),
+                        SECTION, source="box")
+    return fe, el
+
+
+@pytest.fixture(scope="module")
+def frame() -> FEModel:
+    return box()[0]
+
+
+def dense_counts(fe: FEModel, delta: float) -> tuple[int, int]:
+    """Negative and zero eigenvalue counts from a dense generalised eigensolver (oracle)."""
+    a = fe.active_dofs
+    lam = sla.eigh(fe.stiffness[a][:, a].toarray(), fe.mass[a][:, a].toarray(),
+                   eigvals_only=True)
+    return int(np.sum(lam < -delta)), int(np.sum(np.abs(lam) <= delta))
+
+
+def test_correct_frame_passes(frame: FEModel) -> None:
+    c = check_fe(frame)
+    assert c.ok and c.warnings == ()
+    assert (c.n_zero, c.n_negative) == (6, 0) == (dense_counts(frame, c.zero_threshold)[1], 0)
+    assert c.rigid_residual < 1e-13 and c.symmetry_residual_k == c.symmetry_residual_m == 0.0
+    assert c.mass_positive_definite and c.mass_isotropy_residual < 1e-13
+
+
+def test_mass_properties_closed_form_and_mesh_independent(frame: FEModel) -> None:
+    _, el = box()
+    xyz = frame.coords
+    length = np.linalg.norm(xyz[el[:, 1]] - xyz[el[:, 0]], axis=1)
+    seg = RHO * SECTION.A * length
+    centre = (seg[:, None] * 0.5 * (xyz[el[:, 0]] + xyz[el[:, 1]])).sum(axis=0) / seg.sum()
+    c, fine = check_fe(frame), check_fe(box(split=True)[0])
+    assert c.mass == pytest.approx(seg.sum(), rel=1e-13)
+    np.testing.assert_allclose(c.centre_of_mass, centre, rtol=0, atol=1e-13)
+    # the consistent mass is exact for rigid motions: a finer mesh gives the same inertia
+    np.testing.assert_allclose(c.inertia, fine.inertia, rtol=0, atol=1e-12 * c.inertia.max())
+    assert fine.ok
+
+
+def _perm_nodes(n: int) -> np.ndarray:
+    return (6 * np.random.default_rng(1).permutation(n)[:, None] + np.arange(6)).ravel()
+
+
+def _per_node(order: list[int]) -> Callable[[int], np.ndarray]:
+    return lambda n: (6 * np.arange(n)[:, None] + np.array(order)).ravel()
+
+
+SCRAMBLES: list[tuple[str, Callable[[int], np.ndarray] | None, Callable | None]] = [
+    ("nodes-permuted", _perm_nodes, None),
+    ("rotations-translations-swapped", _per_node([3, 4, 5, 0, 1, 2]), None),
+    ("ux-uy-swapped", _per_node([1, 0, 2, 4, 3, 5]), None),
+    ("rotations-reversed", _per_node([0, 1, 2, 5, 4, 3]), None),
+    ("coordinates-in-mm", None, lambda x: 1000.0 * x),
+    ("two-nodes-coordinates-swapped", None, lambda x: x[np.r_[1, 0, 2:x.shape[0]]]),
+    ("coordinates-y-z-swapped", None, lambda x: x[:, [0, 2, 1]]),
+]
+
+
+@pytest.mark.parametrize(("dofs", "coords"), [s[1:] for s in SCRAMBLES],
+                         ids=[s[0] for s in SCRAMBLES])
+def test_scrambled_dof_order_is_flagged(frame: FEModel, dofs, coords) -> None:
+    k, m, xyz = frame.stiffness, frame.mass, frame.coords
+    if dofs is not None:
+        p = dofs(frame.n_nodes)
+        k, m = k[p][:, p], m[p][:, p]
+    if coords is not None:
+        xyz = coords(xyz)
+    bad = FEModel(k, m, frame.node_ids, xyz, source="scrambled")
+    c = check_fe(bad)
+    assert c.n_zero == 6 and c.n_negative == 0          # a permutation keeps the spectrum
+    assert c.rigid_residual > 1e-4
+    assert any("DOF order or node coordinates probably wrong" in w for w in c.warnings)
+    assert not c.ok
+
+
+def test_rotation_translation_swap_also_breaks_translational_mass(frame: FEModel) -> None:
+    p = _per_node([3, 4, 5, 0, 1, 2])(frame.n_nodes)
+    c = check_fe(FEModel(frame.stiffness[p][:, p], frame.mass[p][:, p], frame.node_ids,
+                         frame.coords))
+    assert c.mass_isotropy_residual > 0.1
+    assert any("translations and rotations probably mixed up" in w for w in c.warnings)
+
+
+def test_grounded_model(frame: FEModel) -> None:
+    absent = np.zeros(frame.n_dof, bool)
+    absent[:6] = True                                   # node 10 clamped
+    mask = sp.diags((~absent).astype(float))
+    fe = FEModel(mask @ frame.stiffness @ mask, mask @ frame.mass @ mask, frame.node_ids,
+                 frame.coords, absent=absent)
+    c = check_fe(fe)
+    assert (c.n_zero, c.n_negative) == (0, 0) == dense_counts(fe, c.zero_threshold)[::-1]
+    assert c.n_dof == frame.n_dof - 6 and c.n_absent == 6
+    assert [w for w in c.warnings if "grounded" in w] and not [
+        w for w in c.warnings if "probably wrong" in w]
+
+
+def test_indefinite_stiffness_counted(frame: FEModel) -> None:
+    lam = sla.eigh(frame.stiffness.toarray(), frame.mass.toarray(), eigvals_only=True)
+    sigma = 0.5 * lam[6]                                # between rigid modes and first flexible
+    fe = frame.with_matrices(stiffness=frame.stiffness - sigma * frame.mass)
+    c = check_fe(fe)
+    assert (c.n_negative, c.n_zero) == (6, 0) == dense_counts(fe, c.zero_threshold)
+    assert any("not positive semi-definite: 6 eigenvalue(s)" in w for w in c.warnings)
+
+
+def test_disconnected_parts_show_twelve_zero_modes(frame: FEModel) -> None:
+    other = box(shift=np.array([0.0, 5.0, 0.0]))[0]
+    fe = FEModel(sp.block_diag([frame.stiffness, other.stiffness]),
+                 sp.block_diag([frame.mass, other.mass]),
+                 np.r_[frame.node_ids, other.node_ids + 1000], np.vstack([frame.coords,
+                                                                         other.coords]))
+    c = check_fe(fe)
+    assert c.n_zero == 12 == dense_counts(fe, c.zero_threshold)[1]
+    assert c.rigid_residual < 1e-13
+    assert any("12 zero eigenvalues" in w for w in c.warnings)
+
+
+def test_massless_rotations_make_m_singular(frame: FEModel) -> None:
+    trans = np.tile(np.r_[np.ones(3), np.zeros(3)], frame.n_nodes)
+    lumped = sp.diags(np.asarray(frame.mass.sum(axis=1)).ravel() * trans)
+    c = check_fe(frame.with_matrices(mass=lumped))
+    assert not c.mass_positive_definite
+    assert c.mass == pytest.approx(check_fe(frame).mass, rel=1e-13)
+    assert any("M is not positive definite" in w for w in c.warnings)
+
+
+def test_asymmetry_is_measured_exactly(frame: FEModel) -> None:
+    kmax = abs(frame.stiffness).max()
+    bump = sp.csr_matrix(([3e-6 * kmax], ([4], [40])), shape=frame.stiffness.shape)
+    c = check_fe(frame.with_matrices(stiffness=frame.stiffness + bump))
+    assert c.symmetry_residual_k == pytest.approx(3e-6 * kmax / abs(frame.stiffness + bump).max(),
+                                                  rel=1e-12)
+    assert any("not symmetric" in w for w in c.warnings)
+
+
+def tetra_truss(order: np.ndarray | None = None) -> FEModel:
+    """A free 4-node, 6-bar truss (translations only; rotations absent)."""
+    xyz = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    bars = np.array([[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]])
+    d = xyz[bars[:, 1]] - xyz[bars[:, 0]]
+    length = np.linalg.norm(d, axis=1)
+    e = d / length[:, None]
+    kb = (1e6 / length)[:, None, None] * np.einsum("ei,ej->eij", e, e)
+    blocks = np.concatenate([np.concatenate([kb, -kb], axis=2),
+                             np.concatenate([-kb, kb], axis=2)], axis=1)       # (6, 6, 6)
+    dofs = np.concatenate([6 * bars[:, :1] + np.arange(3), 6 * bars[:, 1:] + np.arange(3)], 1)
+    rows = np.broadcast_to(dofs[:, :, None], blocks.shape).ravel()
+    cols = np.broadcast_to(dofs[:, None, :], blocks.shape).ravel()
+    k = sp.csr_matrix((blocks.ravel(), (rows, cols)), shape=(24, 24))
+    trans = np.tile(np.r_[np.ones(3), np.zeros(3)], 4)
+    m = sp.diags(2.0 * trans).tocsr()
+    if order is not None:
+        p = (6 * order[:, None] + np.arange(6)).ravel()
+        k, m = k[p][:, p], m[p][:, p]
+    return FEModel(k, m, np.arange(1, 5), xyz, absent=trans == 0)
+
+
+@pytest.mark.parametrize(("order", "ok"), [(None, True), (np.array([1, 0, 2, 3]), False)],
+                         ids=["correct", "nodes-swapped"])
+def test_three_dof_model_with_absent_rotations(order: np.ndarray | None, ok: bool) -> None:
+    c = check_fe(tetra_truss(order))
+    assert c.n_dof == 12 and c.n_zero == 6 and c.mass == pytest.approx(8.0, rel=1e-14)
+    assert c.ok is ok and (c.rigid_residual < 1e-14) is ok
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.lists(st.floats(-180, 180), min_size=3, max_size=3),
+       st.lists(st.floats(-50, 50), min_size=3, max_size=3))
+def test_invariant_under_a_rigid_change_of_frame(angles: list[float], shift: list[float]) -> None:
+    r, t = dcm("zyx", angles), np.array(shift)
+    base, moved = check_fe(box()[0]), check_fe(box(rotation=r, shift=t)[0])
+    assert moved.ok and moved.n_zero == 6
+    assert moved.mass == pytest.approx(base.mass, rel=1e-13)
+    np.testing.assert_allclose(moved.centre_of_mass, r @ base.centre_of_mass + t, rtol=0,
+                               atol=1e-11 * (1 + np.abs(t).max()))
+    np.testing.assert_allclose(moved.inertia, r @ base.inertia @ r.T, rtol=0,
+                               atol=1e-9 * base.inertia.max())
+
+
+def test_format_check_lines(frame: FEModel) -> None:
+    good = format_check(check_fe(frame))
+    assert len(good) == 3 and good[0].startswith("box: 96 DOFs (0 absent)")
+    assert "6 zero, 0 negative" in good[2]
+    p = _perm_nodes(frame.n_nodes)
+    bad: FECheck = check_fe(frame.with_matrices(frame.stiffness[p][:, p], frame.mass[p][:, p]))
+    lines = format_check(bad)
+    assert len(lines) == 3 + len(bad.warnings) and lines[3].startswith("warning: K Φ_r residual")

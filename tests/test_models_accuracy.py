@@ -1,0 +1,120 @@
+"""The bundled thesis models (``models/*.toml``) against the thesis result tables.
+
+Oracles: Tables VII-1, VII-2, VII-3, VII-20 and VII-25 (``/work/shared/seed/tables`` as
+copied below), via the global FE model (loader → assemble_global → eigensolve).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cmsgen.analysis.eigen import eigensolve
+from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.fe.rigid import rigid_body_mass
+from cmsgen.model.components import build_components
+from cmsgen.model.loader import load_structure, parse_structure
+
+MODELS = Path(__file__).resolve().parents[1] / "models"
+
+#: Table VII-1 (cantilever space-frame): first bending pair, first torsion, first axial.
+VII_1 = {"bending": (1.2465, 1.2497), "torsion": 10.237, "axial": 22.31}
+#: Table VII-2 (equivalent cantilever beam), modes 1-10.
+VII_2 = [1.2573, 1.2573, 7.8610, 7.8610, 21.928, 21.928, 26.256, 42.735, 42.735, 43.036]
+#: Table VII-20 (cantilever beam appendage, E = 7.2e10, rho = 2700), modes 1-11.
+VII_20 = [1.6217, 1.6217, 10.161, 10.161, 28.445, 28.445, 55.727, 55.727, 92.100, 92.100,
+          131.33]
+#: Table VII-25 (case study III, direct FE), modes 7-12 (after 6 rigid-body modes).
+VII_25 = [0.67496, 0.73492, 0.85123, 2.1811, 6.1226, 6.1970]
+
+
+def solve(structure, n):
+    g = assemble_global(structure)
+    res = eigensolve(g.stiffness, g.mass, n)
+    assert res.sturm.ok
+    return g, res
+
+
+@pytest.fixture(scope="module")
+def spaceframe():
+    s = load_structure(MODELS / "spaceframe_cantilever.toml")
+    return s, *solve(s, 40)
+
+
+def test_spaceframe_mass_within_thesis_budget(spaceframe):
+    _, g, _ = spaceframe
+    fe = g.instance_models["platform"]
+    m = rigid_body_mass(fe.mass, fe.coords)[0, 0]
+    assert 150.0 < m <= 300.0
+
+
+def _kinds(g, res):
+    """Label each mode axial / torsion / bending from the tip-face corner motion (81-84)."""
+    fe = g.instance_models["platform"]
+    u = (g.expansion["platform"] @ res.vectors).reshape(fe.n_nodes, 6, -1)
+    tip = fe.node_indices(np.arange(81, 85))
+    ut, yz = u[tip, :3, :], fe.coords[tip, 1:]
+    axial = np.abs(ut[:, 0, :].mean(axis=0))
+    lateral = np.abs(ut[:, 1:, :].mean(axis=0)).max(axis=0)
+    tangential = np.abs((yz[:, 0, None] * ut[:, 2] - yz[:, 1, None] * ut[:, 1]).mean(axis=0)
+                        / np.linalg.norm(yz[0]))
+    table = np.stack([axial, lateral, tangential])
+    return np.array(["axial", "bending", "torsion"])[np.argmax(table, axis=0)], table.max(0)
+
+
+def test_spaceframe_global_modes_within_15pct_of_table_vii_1(spaceframe):
+    _, g, res = spaceframe
+    f = res.frequencies_hz
+    kinds, _ = _kinds(g, res)
+    assert kinds[0] == kinds[1] == "bending"
+    np.testing.assert_allclose(f[:2], VII_1["bending"], rtol=0.15)
+    first = {k: f[np.flatnonzero(kinds[:12] == k)[0]] for k in ("torsion", "axial")}
+    assert first["torsion"] == pytest.approx(VII_1["torsion"], rel=0.15)
+    assert first["axial"] == pytest.approx(VII_1["axial"], rel=0.15)
+
+
+def test_spaceframe_has_high_modal_density_from_30hz(spaceframe):
+    _, _, res = spaceframe
+    f = res.frequencies_hz
+    assert np.sum(f < 25.0) <= 10                 # only global modes below 25 Hz
+    assert np.sum((f > 28.0) & (f < 45.0)) >= 20  # Table VII-1: 15 modes in 30-45 Hz
+
+
+def beam_structure(payload_mass: float | None = None):
+    data = tomllib.loads((MODELS / "timoshenko_beam.toml").read_text())
+    if payload_mass is not None:
+        data["payload"] = [{"instance": "beam", "node": 41, "mass": payload_mass}]
+    return parse_structure(data, MODELS)
+
+
+def test_timoshenko_beam_first_10_modes_within_2pct_of_table_vii_2():
+    _, res = solve(beam_structure(), 10)
+    np.testing.assert_allclose(res.frequencies_hz, VII_2, rtol=0.02)
+
+
+def test_timoshenko_beam_with_16kg_tip_mass_matches_table_vii_3():
+    _, res = solve(beam_structure(16.0), 3)
+    np.testing.assert_allclose(res.frequencies_hz[:2], 0.77358, rtol=0.02)
+    assert res.frequencies_hz[2] == pytest.approx(6.1327, rel=0.02)
+
+
+@pytest.fixture(scope="module")
+def panels():
+    return load_structure(MODELS / "platform_with_panels.toml")
+
+
+def test_panel_cantilever_matches_table_vii_20(panels):
+    fe = build_components(panels)["panel"]
+    keep = np.setdiff1d(np.arange(fe.n_dof), fe.node_dofs(1))
+    res = eigensolve(fe.stiffness[keep][:, keep], fe.mass[keep][:, keep], 11)
+    np.testing.assert_allclose(res.frequencies_hz, VII_20, rtol=0.01)
+
+
+def test_platform_with_panels_against_table_vii_25(panels):
+    _, res = solve(panels, 12)
+    f = res.frequencies_hz
+    assert np.all(f[:6] < 1e-3) and f[6] > 0.3           # free in space: 6 rigid modes
+    np.testing.assert_allclose(f[6:12], VII_25, rtol=0.10)
