@@ -134,7 +134,8 @@ def main() -> None:
         fit_beam(beam)
         fit_panel(panels)
         fit_spaceframe(frame)
-        print("(the TOML files keep rounded values of these)")
+        print("(the TOML files keep rounded values; the spaceframe optimum is not unique: "
+              "the TOML holds an earlier run of this fit, D/t <= 50)")
         beam, panels, frame = (load(n) for n in ("timoshenko_beam", "platform_with_panels",
                                                  "spaceframe_cantilever"))
     show("spaceframe_cantilever vs Table VII-1 (sorted)", freqs(frame, 11), VII_1)

@@ -31,7 +31,7 @@ def ladder(n: int = 6, length: float = 2.0, width: float = 0.5) -> FEModel:
     """
     x = np.linspace(0.0, length, n)
     rail = np.c_[x, np.zeros(n), np.zeros(n)]
-    coords = np.vstack([rail, rail + [0.0, width, 0.0], [[0.0, 0.0, width]]])
+    coords = np.vstack([rail, rail + np.array([0.0, width, 0.0]), [[0.0, 0.0, width]]])
     el = ([[i, i + 1] for i in range(n - 1)] + [[n + i, n + i + 1] for i in range(n - 1)]
           + [[i, n + i] for i in range(n)] + [[0, 2 * n], [n, 2 * n]])
     return frame(coords, el, reference=np.array([0.3, 0.2, 1.0]))

@@ -96,8 +96,11 @@ def body(name, parent, K, M, coords, modes, *, joint=(0.0, 0.0, 0.0), parent_row
 
 
 def platform_and_panel(m_root=3, m_panel=2, panel_axes=("free", "locked", "locked"),
-                       orientation=None, root_axes=("free",) * 3, attach_node=4):
-    """Free-floating L-shaped beam platform with a cantilever panel at ``attach_node``."""
+                       orientation=None, root_axes=("free",) * 3, attach_node=4,
+                       soft=1.0):
+    """Free-floating L-shaped beam platform with a cantilever panel at ``attach_node``.
+
+    ``soft`` scales both stiffness matrices (frequencies by √soft)."""
     pc = np.array([[0, 0, 0], [0.5, 0, 0], [1.0, 0, 0], [1.0, 0.5, 0], [1.0, 1.0, 0.0],
                    [1.0, 1.0, 0.5]])
     pe = np.c_[np.arange(5), np.arange(1, 6)]
@@ -107,8 +110,8 @@ def platform_and_panel(m_root=3, m_panel=2, panel_axes=("free", "locked", "locke
     kc, mc, xc = frame(xc, ce)
     phic = clamped_modes(kc, mc, m_panel)
     rows = phip[6 * attach_node:6 * attach_node + 6]
-    root = body("platform", None, kp, mp, xp, phip, axes=root_axes)
-    panel = body("panel", 0, kc, mc, xc, phic, joint=xp[attach_node], parent_rows=rows,
+    root = body("platform", None, soft * kp, mp, xp, phip, axes=root_axes)
+    panel = body("panel", 0, soft * kc, mc, xc, phic, joint=xp[attach_node], parent_rows=rows,
                  orientation=orientation, axes=panel_axes)
     return [root, panel]
 

@@ -103,11 +103,15 @@ def _check_shift(lam: np.ndarray, n: int) -> tuple[float, int] | None:
 
 
 def _default_shift(k: sp.spmatrix, m: sp.spmatrix) -> float:
-    """σ < 0 well below the first eigenvalue: −1e-6 of the median diagonal ratio K_ii / M_ii."""
+    """σ < 0 just below the spectrum: −1e-9 of the median diagonal ratio K_ii / M_ii.
+
+    Close enough to 0 that the wanted eigenvalues stay well separated after the spectral
+    transformation 1/(λ − σ), far enough that K − σM is safely non-singular.
+    """
     dk, dm = np.abs(k.diagonal()), np.abs(m.diagonal())
     ok = (dm > 0) & (dk > 0)
     ratio = float(np.median(dk[ok] / dm[ok])) if np.any(ok) else 1.0
-    return -1e-6 * ratio
+    return -1e-9 * ratio
 
 
 def _dense(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:

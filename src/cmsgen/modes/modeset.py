@@ -144,7 +144,7 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
     if set == "constraint":
         if imaginary is not None:
             h_nodes = tuple(int(v) for v in imaginary)
-        elif not boundary:
+        elif len(boundary) == 0:
             h_nodes = default_imaginary_nodes(fe, [*boundary, *(j.node for j in interfaces)])
     dof, char = build_dof_sets(fe, interfaces, boundary, h_nodes)
     if set == "redundant" and char.category != "indeterminate":
@@ -192,9 +192,10 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
     vectors = t @ np.hstack(blocks)
     vectors[fe.absent] = 0.0
     inboard = [j for j in interfaces if j.inboard]
+    size = np.linalg.norm(vectors, axis=0)
     if inboard and dof.inboard.size:
         vectors[:, n_rigid:] = correct_inboard(fe, inboard[0], vectors[:, n_rigid:])
-    keep = independent_columns(vectors, n_rigid)
+    keep = independent_columns(vectors, n_rigid, scale=size)
     n_removed = int(np.count_nonzero(~keep))
     if n_removed:
         dropped = [k for k, kk in zip(kinds, keep, strict=True) if not kk]

@@ -47,8 +47,14 @@ def _m_normalise(phi: np.ndarray, mass: sp.spmatrix) -> np.ndarray:
 
 
 def _dense(k: sp.spmatrix, m: sp.spmatrix, shift: float) -> tuple[np.ndarray, np.ndarray]:
-    a = (k - shift * m).toarray()
-    mu, x = sla.eigh(m.toarray(), 0.5 * (a + a.T))
+    """All finite eigenpairs: eigh(K, M), or eigh(M, K − σM) when M is singular."""
+    kd, md = k.toarray(), m.toarray()
+    try:
+        return sla.eigh(0.5 * (kd + kd.T), 0.5 * (md + md.T))
+    except sla.LinAlgError:
+        pass
+    a = kd - shift * md
+    mu, x = sla.eigh(md, 0.5 * (a + a.T))
     mu, x = mu[::-1], x[:, ::-1]
     finite = mu > 1e-13 * max(float(mu[0]), 1e-300)
     mu, x = mu[finite], x[:, finite]

@@ -2,10 +2,11 @@
 
 Columns are taken in order; column j is kept when its part orthogonal to the kept ones,
 
-    ‖(I − Q Qᵀ) v_j‖ > tol ‖v_j‖       (Q: orthonormal basis of the kept columns),
+    ‖(I − Q Qᵀ) v_j‖ > tol s_j        (Q: orthonormal basis of the kept columns),
 
-is not negligible (modified Gram-Schmidt, twice). The first ``n_fixed`` columns (the
-rigid-body modes) are always kept and must be independent.
+is not negligible next to its reference size s_j (default ‖v_j‖; pass the norms before
+a correction that may have reduced a column to round-off); modified Gram-Schmidt, twice.
+The first ``n_fixed`` columns (the rigid-body modes) are always kept.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ DEPENDENCE_TOL = 1e-8
 
 
 def independent_columns(vectors: np.ndarray, n_fixed: int = 0,
-                        tol: float = DEPENDENCE_TOL) -> np.ndarray:
+                        tol: float = DEPENDENCE_TOL,
+                        scale: np.ndarray | None = None) -> np.ndarray:
     """Mask (m,) of the columns of ``vectors`` (N, m) to keep, earliest first.
 
     Examples
@@ -27,6 +29,8 @@ def independent_columns(vectors: np.ndarray, n_fixed: int = 0,
     >>> v = np.array([[1.0, 0.0, 1.0], [0.0, 1.0, 1.0], [0.0, 0.0, 0.0]])
     >>> independent_columns(v).tolist()
     [True, True, False]
+    >>> independent_columns(np.array([[1.0, 1e-15]]), scale=np.array([1.0, 1.0])).tolist()
+    [True, False]
     """
     n, m = vectors.shape
     keep = np.zeros(m, dtype=bool)
@@ -34,7 +38,7 @@ def independent_columns(vectors: np.ndarray, n_fixed: int = 0,
     rank = 0
     for j in range(m):
         v = vectors[:, j].astype(float)
-        norm = float(np.linalg.norm(v))
+        norm = float(np.linalg.norm(v)) if scale is None else float(scale[j])
         for _ in range(2):
             if rank:
                 q = basis[:, :rank]

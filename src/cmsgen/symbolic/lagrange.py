@@ -133,8 +133,8 @@ def build_model(bodies: list[BodyData], loads: list[NodeLoad] | tuple = (),
     for inv, mo in zip(invariants, motions, strict=True):
         vs, ws = ca.SX.sym("v", 3), ca.SX.sym("w", 3)
         ti = kinetic_energy(inv, vs, ws, mo.eta, mo.eta_dot, omega_cross)
-        pf = ca.Function("pb", [vs, ws], [ca.gradient(ti, vs), ca.gradient(ti, ws)])
-        pb, hb = pf(mo.v, mo.w)
+        pb, hb = ca.substitute([ca.gradient(ti, vs), ca.gradient(ti, ws)], [vs, ws],
+                               [mo.v, mo.w])
         lin += mo.R @ pb
         ang += mo.R @ hb + ca.cross(mo.r, mo.R @ pb)
     r_all = ca.vertcat(th, thd, thdd)

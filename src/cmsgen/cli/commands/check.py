@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 from cmsgen import api
 from cmsgen.cli.output import emit_json
@@ -15,6 +16,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("check", help="validate a structure file and its matrices")
     p.add_argument("file", help="structure file (TOML)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.add_argument("--strict", action="store_true",
+                   help="exit with status 2 when a matrix check gives a warning")
     p.set_defaults(run=run)
 
 
@@ -26,7 +29,8 @@ def _summary(rep: api.CheckReport) -> dict:
         comps[name] = {"source": fe.source, "nodes": fe.n_nodes, "dof": int(fe.active_dofs.size),
                        "modes": {"set": s.components[name].modes.set,
                                  "normal": s.components[name].modes.normal},
-                       "check": chk.to_json() if hasattr(chk, "to_json") else str(chk)}
+                       "check": {k: v for k, v in dataclasses.asdict(chk).items()},
+                       "ok": chk.ok}
     insts = [{"name": s.root, "component": s.root, "parent": None}]
     for a in s.attachments:
         insts.append({"name": a.name, "component": a.component, "parent": a.parent,
@@ -36,16 +40,18 @@ def _summary(rep: api.CheckReport) -> dict:
             "components": comps, "instances": insts,
             "payloads": [{"instance": p.instance, "node": p.node, "mass": p.mass}
                          for p in s.payloads],
-            "dof": {"fe": rep.global_fe.n_dof}, "ok": True, "timing_s": rep.timing_s}
+            "dof": {"fe": rep.global_fe.n_dof},
+            "ok": all(c.ok for c in rep.checks.values()), "timing_s": rep.timing_s}
 
 
 def run(args: argparse.Namespace) -> int:
     """Validate ``args.file`` and print the summary."""
     rep = api.check(args.file)
     summary = _summary(rep)
+    status = 2 if args.strict and not summary["ok"] else 0
     if args.json:
         emit_json(summary)
-        return 0
+        return status
     from cmsgen.fe.checks import format_check
 
     s = rep.structure
@@ -67,5 +73,6 @@ def run(args: argparse.Namespace) -> int:
               f"{item['parent']}:{item['parent_node']}, free axes {axes}")
     for p in s.payloads:
         print(f"  payload {p.name or '-'}: {p.mass:g} kg at {p.instance}:{p.node}")
-    print("  ok")
-    return 0
+    n_warn = sum(len(c.warnings) for c in rep.checks.values())
+    print("  ok" if n_warn == 0 else f"  {n_warn} warning(s): see above")
+    return status

@@ -14,6 +14,9 @@ Three forms of the ``fe`` table of a component are read by :func:`load_imported`
 ``{format = "op4", file = "model.op4", stiffness = "KAA", mass = "MAA", nodes = "nodes.csv"}``
     Two matrices of a NASTRAN OUTPUT4 file (defaults ``KAA``, ``MAA``), already in the DOF order
     of the node table (6 per node, ux … rz).
+``{format = "dmig", file = "model.bdf", stiffness = "KAAX", mass = "MAAX", nodes = "nodes.csv"}``
+    Two DMIG matrices of a NASTRAN bulk-data file (defaults ``KAAX``, ``MAAX``); their (grid,
+    component) labels place them, DOFs neither matrix names are absent.
 
 Every matrix is checked: square, 6 × (node rows), finite, symmetric to a relative 1e-8 of its
 largest entry (a matrix stored as one triangle, as ANSYS writes it, is completed first). It is
@@ -50,7 +53,7 @@ __all__ = [
 #: Relative tolerance of the symmetry test, max |A − Aᵀ| ≤ tol · max |A|.
 SYMMETRY_TOL = 1e-8
 
-_FORMATS = ("mtx", "ansys", "op4")
+_FORMATS = ("mtx", "ansys", "op4", "dmig")
 
 
 def _dof_name(i: int, node_ids: np.ndarray | None) -> str:
@@ -70,11 +73,13 @@ def complete_triangle(a: sp.spmatrix) -> sp.csr_matrix:
     [[1.0, 2.0], [2.0, 3.0]]
     """
     a = sp.csr_matrix(a)
-    upper, lower = sp.triu(a, 1), sp.tril(a, -1)
-    if lower.nnz == 0 and upper.nnz:
-        return (a + upper.T).tocsr()
-    if upper.nnz == 0 and lower.nnz:
-        return (a + lower.T).tocsr()
+    rows = np.repeat(np.arange(a.shape[0]), np.diff(a.indptr))
+    above, below = a.indices > rows, a.indices < rows
+    for strict, other in ((above, below), (below, above)):
+        if strict.any() and not other.any():
+            mirror = sp.csr_matrix((a.data[strict], (a.indices[strict], rows[strict])),
+                                   shape=a.shape)
+            return (a + mirror).tocsr()
     return a
 
 
@@ -192,6 +197,24 @@ def _load_op4(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
     return FEModel(k, m, ids, xyz, source=f"{op4}:{names['stiffness']}")
 
 
+def _load_dmig(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
+    from cmsgen.fe.io.nastran import dmig_to_six, read_dmig_matrices
+
+    check_keys(spec, ("format", "file", "stiffness", "mass", "nodes"), where,
+               required=("file", "nodes"))
+    bdf = _path(spec, "file", base_dir, where)
+    names = {k: get_str(spec, k, where, d) for k, d in (("stiffness", "KAAX"), ("mass", "MAAX"))}
+    ids, xyz = read_nodes(_path(spec, "nodes", base_dir, where), join(where, "nodes"))
+    raw = read_dmig_matrices(bdf, names, where)
+    mats, present = {}, np.zeros(6 * ids.size, dtype=bool)
+    for k, name in (("stiffness", "K"), ("mass", "M")):
+        a6, dofs = dmig_to_six(ids, *raw[k], bdf, join(where, k))
+        mats[k] = checked_matrix(a6, name, 6 * ids.size, bdf, join(where, k), ids)
+        present[dofs] = True
+    return FEModel(mats["stiffness"], mats["mass"], ids, xyz,
+                   source=f"{bdf}:{names['stiffness']}", absent=~present)
+
+
 def load_imported(spec: Mapping[str, Any], base_dir: str | Path, where: str) -> FEModel:
     """The :class:`FEModel` (K, M (6n, 6n), n nodes) of an ``fe`` table naming files.
 
@@ -226,4 +249,6 @@ def load_imported(spec: Mapping[str, Any], base_dir: str | Path, where: str) -> 
         return _load_ansys(spec, base, where)
     if fmt == "op4":
         return _load_op4(spec, base, where)
+    if fmt == "dmig":
+        return _load_dmig(spec, base, where)
     return _load_mtx(spec, base, where)

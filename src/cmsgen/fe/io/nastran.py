@@ -1,8 +1,15 @@
-"""NASTRAN OUTPUT4 (``.op4``) matrices, read and written with pyNastran (optional).
+"""NASTRAN matrices read with pyNastran (optional): OUTPUT4 files and DMIG bulk-data cards.
 
 An OP4 file holds named matrices (e.g. ``KAA``, ``MAA``); :func:`read_op4_matrices` returns the
-requested ones as real CSR matrices A (rows, cols), dense or sparse storage alike. The matrices
+requested ones as real CSR matrices A (rows, cols), dense or sparse storage alike. OP4 matrices
 must already be in the contract's DOF order (6 DOFs per node, ux … rz, node table order).
+
+DMIG cards (:func:`read_dmig_matrices`) label every row and column with (grid, component 1…6);
+:func:`dmig_to_six` places them on the 6-DOF layout of the node table,
+
+    A6[6 k(g_i) + c_i − 1, 6 k(g_j) + c_j − 1] = A[i, j]        (6n, 6n),
+
+so their order does not matter; DOFs no matrix mentions are absent.
 """
 
 from __future__ import annotations
@@ -19,7 +26,7 @@ import scipy.sparse as sp
 from cmsgen.errors import InputError
 from cmsgen.spec import join
 
-__all__ = ["read_op4_matrices", "write_op4_matrices"]
+__all__ = ["dmig_to_six", "read_dmig_matrices", "read_op4_matrices", "write_op4_matrices"]
 
 
 def _op4(file: Path, key: str | None) -> Any:
@@ -102,3 +109,81 @@ def write_op4_matrices(path: str | Path, matrices: Mapping[str, Any], *,
         table[name] = (6 if sym else 2, data)
     with contextlib.redirect_stdout(io.StringIO()):
         writer.write_op4(str(path), table, is_binary=binary)
+
+
+def read_dmig_matrices(path: str | Path, names: Mapping[str, str], where: str = ""
+                       ) -> dict[str, tuple[sp.csr_matrix, np.ndarray, np.ndarray]]:
+    """DMIG matrices ``names[k]`` of a bulk-data file: ``{k: (A, row_labels, col_labels)}``.
+
+    ``A`` is (nr, nc) CSR (symmetric forms completed), labels are (nr, 2) and (nc, 2) int64
+    (grid, component). A file without ``BEGIN BULK`` is read as bulk data only.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> p = os.path.join(tempfile.mkdtemp(), "k.bdf")
+    >>> _ = open(p, "w").write("DMIG,KAAX,0,6,1,1,0\\nDMIG,KAAX,7,3,,7,3,5.0\\n")
+    >>> a, rows, cols = read_dmig_matrices(p, {"stiffness": "KAAX"})["stiffness"]
+    >>> a.toarray().tolist(), rows.tolist()
+    ([[5.0]], [[7, 3]])
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise InputError("bulk-data file not found", file=path, key=join(where, "file"))
+    try:
+        from pyNastran.bdf.bdf import read_bdf
+    except ImportError:
+        raise InputError("reading DMIG cards needs the optional package pyNastran "
+                         "(pip install 'cmsgen[nastran]')", file=path,
+                         key=join(where, "file")) from None
+    punch = "begin bulk" not in path.read_text(errors="replace").lower()
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            model = read_bdf(str(path), punch=punch, xref=False, debug=None)
+    except Exception as exc:  # pyNastran raises many kinds on a malformed deck
+        raise InputError(f"not a readable bulk-data file ({type(exc).__name__}: {exc})",
+                         file=path, key=join(where, "file")) from None
+    out = {}
+    for spec_key, name in names.items():
+        if name not in model.dmig:
+            have = ", ".join(sorted(model.dmig)) or "none"
+            raise InputError(f"no DMIG matrix {name!r} in the file (it holds: {have})",
+                             file=path, key=join(where, spec_key))
+        a, rows, cols = model.dmig[name].get_matrix(is_sparse=True, apply_symmetry=True)
+        if np.iscomplexobj(a.data):
+            raise InputError(f"DMIG matrix {name!r} is complex; a real matrix is needed",
+                             file=path, key=join(where, spec_key))
+        labels = [np.array([lab[i] for i in range(len(lab))], dtype=np.int64).reshape(-1, 2)
+                  for lab in (rows, cols)]
+        out[spec_key] = (sp.csr_matrix(a, dtype=float), labels[0], labels[1])
+    return out
+
+
+def dmig_to_six(node_ids: np.ndarray, a: sp.spmatrix, rows: np.ndarray, cols: np.ndarray,
+                file: str | Path, key: str | None = None) -> tuple[sp.csr_matrix, np.ndarray]:
+    """A6 (6n, 6n) of a DMIG matrix A (nr, nc) with (grid, component) labels, and its DOFs.
+
+    Returns A6 and the sorted layout indices (m,) that label a row or a column of A.
+
+    Examples
+    --------
+    >>> a6, dofs = dmig_to_six(np.array([4, 7]), sp.csr_matrix([[5.0]]), np.array([[7, 3]]),
+    ...                        np.array([[7, 3]]), "k.bdf")
+    >>> a6.shape, a6[8, 8], dofs.tolist()
+    ((12, 12), 5.0, [8])
+    """
+    ids = np.asarray(node_ids, dtype=np.int64)
+    order = np.argsort(ids)
+    index = []
+    for lab in (rows, cols):
+        pos = order[np.clip(np.searchsorted(ids, lab[:, 0], sorter=order), 0, ids.size - 1)]
+        bad = (ids[pos] != lab[:, 0]) | (lab[:, 1] < 1) | (lab[:, 1] > 6)
+        if bad.any():
+            g, c = (int(v) for v in lab[bad][0])
+            raise InputError(f"DMIG row/column ({g}, {c}) is not a DOF of the node table "
+                             "(grid unknown or component not 1…6)", file=file, key=key)
+        index.append(6 * pos + lab[:, 1] - 1)
+    coo = sp.coo_matrix(a)
+    n6 = 6 * ids.size
+    a6 = sp.csr_matrix((coo.data, (index[0][coo.row], index[1][coo.col])), shape=(n6, n6))
+    return a6, np.union1d(index[0], index[1])

@@ -1,0 +1,85 @@
+"""Benchmark: symbolic build of a platform with 8 panels (≈ 140 generalised coordinates).
+
+Prints the build time of the equations (CasADi AD on the invariants), the time to compute
+the invariants, the evaluation times of M(q) and of the dynamics, and the same build with a
+10× finer FE mesh (the symbolic size must not change).  Baseline: the zeroth-order
+(``omega_cross=False``) build measured in the same run.
+
+    /work/venv/bin/python benchmarks/symbolic_build.py
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.geometry.rotations import dcm
+from cmsgen.symbolic import BodyData, build_model, compute_invariants
+
+
+def _fe(n_nodes: int, length: float, rng: np.random.Generator):
+    """Stand-in FE data: chain of nodes, SPD banded M and K, orthonormal random modes."""
+    coords = np.c_[np.linspace(0, length, n_nodes), 0.1 * rng.normal(size=(n_nodes, 2))]
+    n = 6 * n_nodes
+    main = 1.0 + rng.random(n)
+    off = 0.1 * rng.random(n - 6)
+    m = sp.diags([main, off, off], [0, 6, -6], format="csr")
+    k = sp.diags([1e3 * main, -0.4e3 * off, -0.4e3 * off], [0, 6, -6], format="csr")
+    return m, k, coords
+
+
+def _modes(n: int, m: int, rng: np.random.Generator) -> np.ndarray:
+    phi = np.linalg.qr(rng.normal(size=(n, m)))[0]
+    phi[:6] = 0.0
+    return phi
+
+
+def make_bodies(nodes_platform: int, nodes_panel: int, m_platform: int = 30,
+                m_panel: int = 12, n_panels: int = 8, seed: int = 0) -> list[BodyData]:
+    rng = np.random.default_rng(seed)
+    mp, kp, xp = _fe(nodes_platform, 3.0, rng)
+    phip = _modes(mp.shape[0], m_platform, rng)
+    bodies = [BodyData("platform", None, np.zeros(3), None, np.eye(3), ("free",) * 3, mp, kp,
+                       xp, phip)]
+    for j in range(n_panels):
+        node = 1 + (j * (nodes_platform - 2)) // n_panels
+        mc, kc, xc = _fe(nodes_panel, 2.0, rng)
+        bodies.append(BodyData(f"panel{j}", 0, xp[node], phip[6 * node:6 * node + 6],
+                               dcm("zyx", [45 * j, 10, 0]), ("free", "locked", "locked"),
+                               mc, kc, xc, _modes(mc.shape[0], m_panel, rng)))
+    return bodies
+
+
+def _time(f, repeat: int = 1) -> float:
+    t0 = time.perf_counter()
+    for _ in range(repeat):
+        out = f()
+    return (time.perf_counter() - t0) / repeat, out
+
+
+def main() -> None:
+    for nodes_platform, nodes_panel in ((100, 40), (1000, 400)):
+        bodies = make_bodies(nodes_platform, nodes_panel)
+        t_inv, invs = _time(lambda b=bodies: [compute_invariants(x.mass_matrix, x.stiffness,
+                                                                  x.coords, x.modes)
+                                               for x in b])
+        t_base, _ = _time(lambda b=bodies, i=invs: build_model(b, omega_cross=False,
+                                                               invariants=i))
+        t_full, model = _time(lambda b=bodies, i=invs: build_model(b, invariants=i))
+        q = np.zeros(model.n_q)
+        x = np.r_[q, 0.01 * np.ones(model.n_q)]
+        t_m, _ = _time(lambda: model.mass_matrix(q), 20)
+        t_d, _ = _time(lambda: model.dynamics(x, np.zeros(0)), 20)
+        print(f"mesh {nodes_platform}+8x{nodes_panel} nodes, n_q = {model.n_q}")
+        print(f"  invariants          {t_inv:8.3f} s")
+        print(f"  build zeroth-order  {t_base:8.3f} s   (baseline)")
+        print(f"  build full          {t_full:8.3f} s   ratio {t_full / t_base:.2f}")
+        print(f"  M(q) eval           {1e3 * t_m:8.3f} ms; dynamics eval {1e3 * t_d:8.3f} ms")
+        print(f"  SX ops: M {model.mass_matrix.n_instructions()}, "
+              f"h {model.bias.n_instructions()}")
+
+
+if __name__ == "__main__":
+    main()

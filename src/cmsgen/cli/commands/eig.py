@@ -1,0 +1,64 @@
+"""``cmsgen eig FILE [--modes N] [--method III|II|I] [--at NAME:AXIS=DEG …] [--compare-fe]
+[--json]``: eigen-analysis of the synthesised low-order model."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from cmsgen import api_cms
+from cmsgen.cli.output import emit_json
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``eig`` sub-command."""
+    p = sub.add_parser("eig", help="eigen-analysis of the synthesised low-order model")
+    p.add_argument("file", help="structure file (TOML)")
+    p.add_argument("--modes", type=int, default=20, help="number of modes (default 20)")
+    p.add_argument("--method", default="III", choices=("III", "II", "I"),
+                   help="synthesis method (default III)")
+    p.add_argument("--at", action="append", default=[], metavar="NAME:AXIS=DEG",
+                   help="linearise about a turned free axis (symbolic methods)")
+    p.add_argument("--compare-fe", action="store_true",
+                   help="also solve the global FE model and compare")
+    p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Synthesise, solve and print the frequencies (or the contract's JSON)."""
+    rep = api_cms.eig(args.file, args.modes, method=args.method, compare_fe=args.compare_fe,
+                      at=args.at)
+    if args.json:
+        emit_json(rep.to_json())
+        return 0
+    m = rep.model
+    print(f"{rep.structure.name}: synthesised model (method {rep.method}), {m.n_dof} "
+          f"generalised coordinates, {m.n_rigid} rigid-body")
+    if rep.fe_hz is None:
+        print(f"{'mode':>5} {'frequency (Hz)':>16}")
+        for i, f in enumerate(rep.cms_hz, 1):
+            print(f"{i:>5} {f:>16.6f}")
+    else:
+        print(f"global FE model: {rep.fe_dof} DOFs")
+        print(f"{'mode':>5} {'FE (Hz)':>12} {'CMS (Hz)':>12} {'diff (%)':>10}   "
+              f"{'MAC pair':>8} {'FE (Hz)':>12} {'diff (%)':>10} {'MAC':>6}")
+        flagged = 0
+        for i, (fe, cm, d) in enumerate(zip(rep.fe_hz, rep.cms_hz, rep.difference_pct,
+                                             strict=True)):
+            ds = "-" if np.isnan(d) else f"{d:.5f}"
+            j, v = int(rep.mac_pair[i]), float(rep.mac_value[i])
+            if j < 0:
+                print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}   {'-':>8}")
+                continue
+            dj = 100.0 * (cm - rep.fe_hz[j]) / rep.fe_hz[j]
+            flag = "  MAC < 0.9" if v < api_cms.MAC_FLAG else ""
+            flagged += bool(flag)
+            print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}   {j + 1:>8} "
+                  f"{rep.fe_hz[j]:>12.5f} {dj:>10.5f} {v:>6.3f}{flag}")
+        print(f"{flagged} pair(s) with MAC below {api_cms.MAC_FLAG}")
+    print("time: " + ", ".join(f"{k} {v:.3f} s" for k, v in rep.timing_s.items()))
+    return 0

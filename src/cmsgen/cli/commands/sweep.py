@@ -1,0 +1,39 @@
+"""``cmsgen sweep FILE --attach NAME --axis x|y|z --angles START:STOP:STEP [--modes N]
+[--json]``: reorientation study without recomputing any component mode set."""
+
+from __future__ import annotations
+
+import argparse
+
+from cmsgen import api_cms
+from cmsgen.cli.output import emit_json
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``sweep`` sub-command."""
+    p = sub.add_parser("sweep", help="turn one attachment and re-synthesise at each angle")
+    p.add_argument("file", help="structure file (TOML)")
+    p.add_argument("--attach", required=True, help="attachment (instance) name")
+    p.add_argument("--axis", required=True, choices=("x", "y", "z"), help="its own axis")
+    p.add_argument("--angles", required=True, metavar="START:STOP:STEP",
+                   help="angles in degrees, STOP included")
+    p.add_argument("--modes", type=int, default=20, help="number of modes (default 20)")
+    p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Sweep and print one row of frequencies per angle (or the contract's JSON)."""
+    angles = api_cms.parse_angles(args.angles)
+    rep = api_cms.sweep(args.file, args.attach, args.axis, angles, args.modes)
+    if args.json:
+        emit_json(rep.to_json())
+        return 0
+    print(f"sweep of {rep.attach} about its {rep.axis} axis: {rep.angles.size} angle(s), "
+          f"{rep.cms_hz.shape[1]} modes")
+    for a, row in zip(rep.angles, rep.cms_hz, strict=True):
+        print(f"{a:>9.3f} deg: " + " ".join(f"{f:.5f}" for f in row))
+    print("time: " + ", ".join(f"{k} {v:.3f} s" for k, v in rep.timing_s.items()))
+    return 0

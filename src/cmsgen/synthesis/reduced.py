@@ -1,0 +1,202 @@
+"""The low-order model D (method III, eqs. V-53 … V-67, V-73, V-74, V-83, V-84), any tree.
+
+Generalised coordinates ``q`` (n_q,) stack, instance by instance (root first), the modal
+coordinates η_j of each instance's mode set: for a free root its 6 rigid-body coordinates
+come first, for a child its free-axis joint rotations. The junction motion of a child j at
+its node J, from the motion of its parent p at ``parent_node`` P, is
+
+    a_j = P_j (Π_j η_p + Y_j a_p) = A_j q              A_j (6, n_q)
+    P_j = diag(C_jᵀ, C_jᵀ)           frame rotation (V-60), C_j the attachment orientation
+    Y_j = Φ_r^(p)(J_p)[P]            rigid transport of the parent's junction motion (V-61, V-62)
+    Π_j = Φ_p[P]                     the parent's corrected modes at P (V-64)
+
+(A_root = 0). Instance j's DOFs are ``u_j = Z_j E_j q`` with ``E_j = [S_j; A_j]``
+((m_j + 6), n_q), S_j selecting η_j, and the global matrices are sums of small blocks
+
+    M = Σ_j E_jᵀ M̄_j E_j,  K = Σ_j E_jᵀ K̄_j E_j,  D = Σ_j E_jᵀ D̄_j E_j,  C = Σ_j E_jᵀ C̄_j E_j
+
+with the per-instance invariants of :mod:`cmsgen.synthesis.blocks`: no transformation over
+the mesh is ever formed. A reorientation (section VI-2-5-4) only changes the A_j of the
+re-oriented attachment and its descendants (:func:`reorient`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+
+from cmsgen.assembly.placement import place_instances
+from cmsgen.errors import ModelError
+from cmsgen.fe.model import FEModel
+from cmsgen.model.components import build_components, instance_fe
+from cmsgen.model.structure import Attachment, Structure
+from cmsgen.modes import ModeSetCache
+from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
+from cmsgen.synthesis.modesets import instance_mode_sets
+
+__all__ = ["ReducedModel", "expansions", "reorient", "synthesise"]
+
+
+@dataclass(frozen=True, eq=False)
+class ReducedModel:
+    """The synthesised low-order model (module docstring).
+
+    Attributes
+    ----------
+    structure : Structure
+    blocks : mapping instance → InstanceBlocks
+    offsets : mapping instance → slice of q holding its η
+    expansion : mapping instance → ndarray ((m_j + 6), n_q), ``E_j``
+    mass, stiffness, structural, viscous : ndarray (n_q, n_q)
+        M, K, the structural damping D (V-83, V-84) and the viscous damping C.
+    labels : tuple of str
+        ``INSTANCE:KIND:k`` per generalised coordinate.
+    """
+
+    structure: Structure
+    blocks: Mapping[str, InstanceBlocks]
+    offsets: Mapping[str, slice]
+    expansion: Mapping[str, np.ndarray]
+    mass: np.ndarray
+    stiffness: np.ndarray
+    structural: np.ndarray
+    viscous: np.ndarray
+    labels: tuple[str, ...]
+
+    @property
+    def n_dof(self) -> int:
+        """Number of generalised coordinates n_q."""
+        return int(self.mass.shape[0])
+
+    @property
+    def n_rigid(self) -> int:
+        """Rigid-body coordinates: the free root's and the free joint axes'."""
+        return sum(b.mode_set.n_rigid for b in self.blocks.values())
+
+
+def _layout(structure: Structure, blocks: Mapping[str, InstanceBlocks]
+            ) -> tuple[dict[str, slice], tuple[str, ...]]:
+    offsets, labels, n = {}, [], 0
+    for inst in structure.instances:
+        ms = blocks[inst].mode_set
+        offsets[inst] = slice(n, n + ms.n_modes)
+        labels += [f"{inst}:{kind}:{k}" for k, kind in enumerate(ms.kinds)]
+        n += ms.n_modes
+    return offsets, tuple(labels)
+
+
+def expansions(structure: Structure, blocks: Mapping[str, InstanceBlocks],
+               offsets: Mapping[str, slice]) -> dict[str, np.ndarray]:
+    """``E_j = [S_j; A_j]`` ((m_j + 6), n_q) of every instance (module docstring).
+
+    Examples
+    --------
+    See :func:`synthesise`.
+    """
+    n_q = max(s.stop for s in offsets.values())
+    out: dict[str, np.ndarray] = {}
+    for inst in structure.instances:
+        b = blocks[inst]
+        e = np.zeros((b.n_modes + 6, n_q))
+        e[np.arange(b.n_modes), np.arange(offsets[inst].start, offsets[inst].stop)] = 1.0
+        if inst != structure.root:
+            a = structure.attachment(inst)
+            parent = blocks[a.parent]
+            rows = parent.fe.node_dofs(a.parent_node)
+            ct = a.orientation.matrix().T
+            e[b.n_modes:] = sla.block_diag(ct, ct) @ (parent.basis[rows] @ out[a.parent])
+        out[inst] = e
+    return out
+
+
+def _assemble(structure: Structure, blocks: Mapping[str, InstanceBlocks],
+              offsets: Mapping[str, slice], exp: Mapping[str, np.ndarray]) -> ReducedModel:
+    n_q = max(s.stop for s in offsets.values())
+    mats = {name: np.zeros((n_q, n_q)) for name in ("mass", "stiffness", "structural",
+                                                     "viscous")}
+    for inst in structure.instances:
+        b, e = blocks[inst], exp[inst]
+        for name, out in mats.items():
+            block = getattr(b, name)
+            if name in ("structural", "viscous") and not np.any(block):
+                continue
+            out += e.T @ block @ e
+    mats = {k: 0.5 * (v + v.T) for k, v in mats.items()}
+    labels = _layout(structure, blocks)[1]
+    return ReducedModel(structure, dict(blocks), dict(offsets), dict(exp), labels=labels,
+                        **mats)
+
+
+def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *,
+               cache: ModeSetCache | None = None) -> ReducedModel:
+    """Reduce every instance and synthesise the low-order model D (module docstring).
+
+    Parameters
+    ----------
+    structure : Structure
+    fes : mapping component → FEModel, optional
+        From :func:`~cmsgen.model.components.build_components` when not given.
+    cache : ModeSetCache, optional
+        Shares the reductions of identical instances (and runs, if on disk).
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> rm = synthesise(s)
+    >>> rm.n_dof, rm.n_rigid, rm.expansion["panel_left"].shape
+    (54, 6, (18, 54))
+    """
+    if fes is None:
+        fes = build_components(structure)
+    placements = place_instances(structure, fes)
+    models = {inst: instance_fe(structure, fes, inst) for inst in structure.instances}
+    sets = instance_mode_sets(structure, models, placements, cache)
+    blocks = {}
+    for inst in structure.instances:
+        node = None if inst == structure.root else structure.attachment(inst).node
+        blocks[inst] = instance_blocks(models[inst], sets[inst], node,
+                                       structure.component_of(inst).damping)
+    offsets, _ = _layout(structure, blocks)
+    return _assemble(structure, blocks, offsets, expansions(structure, blocks, offsets))
+
+
+def reorient(model: ReducedModel, *attachments: Attachment) -> ReducedModel:
+    """Re-synthesise with attachments re-oriented or moved, reusing every mode set.
+
+    Each new attachment replaces the one of the same name; it must keep its component,
+    parent and own ``node`` (its orientation, ``parent_node`` and free axes' angles may
+    change). Only the junction maps ``A_j`` are rebuilt (section VI-2-5-4): the component
+    mode sets and invariants of the nominal configuration are kept.
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> rm = synthesise(s)
+    >>> a = s.attachment("panel_left")
+    >>> turned = reorient(rm, dataclasses.replace(a, orientation=a.orientation.then("y", 30)))
+    >>> turned.blocks["platform"] is rm.blocks["platform"], turned.n_dof
+    (True, 54)
+    """
+    structure = model.structure
+    for att in attachments:
+        try:
+            old = structure.attachment(att.name)
+        except KeyError:
+            raise ModelError(f"no attachment named {att.name!r}") from None
+        if (att.component, att.parent, att.node) != (old.component, old.parent, old.node):
+            raise ModelError(f"{att.name}: a reorientation keeps the component, parent and "
+                             "node of the attachment (recompute the model otherwise)")
+        structure = structure.replace_attachment(att)
+    exp = expansions(structure, model.blocks, model.offsets)
+    return _assemble(structure, model.blocks, model.offsets, exp)
+
+
+_ = dataclasses  # used in the doctest namespace

@@ -1,0 +1,71 @@
+"""NASTRAN DMIG import (cmsgen.fe.io.nastran.read_dmig_matrices, dmig_to_six)."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from pathlib import Path
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from cmsgen.errors import InputError
+from cmsgen.fe.io import load_imported, write_nodes
+from cmsgen.fe.model import FEModel
+
+bdf_module = pytest.importorskip("pyNastran.bdf.bdf")
+WHERE = "component.bus.fe"
+
+
+def write_dmig(path: Path, matrices: dict[str, sp.spmatrix], ids: np.ndarray,
+               dofs: np.ndarray) -> None:
+    """Upper triangles (form 6) of layout matrices restricted to ``dofs``, columns shuffled."""
+    model = bdf_module.BDF(debug=None)
+    label = np.column_stack([ids[dofs // 6], dofs % 6 + 1])
+    for name, a in matrices.items():
+        up = sp.triu(a[dofs][:, dofs]).tocoo()
+        order = np.random.default_rng(5).permutation(up.nnz)
+        gcj = [tuple(map(int, label[j])) for j in up.col[order]]
+        gci = [tuple(map(int, label[i])) for i in up.row[order]]
+        model.add_dmig(name, 6, 2, 2, 0, None, gcj, gci, up.data[order].tolist())
+    with contextlib.redirect_stdout(io.StringIO()):
+        model.write_bdf(str(path), size=16, is_double=True, enddata=True)
+
+
+def eight_digits(a: sp.spmatrix) -> sp.csr_matrix:
+    """A with every entry rounded to 8 significant digits: exactly representable in the
+    10-digit large-field DMIG format, so the round trip can be tested for equality."""
+    a = sp.csr_matrix(a, copy=True)
+    a.data = np.array([float(f"{x:.8g}") for x in a.data])
+    return a
+
+
+def test_dmig_roundtrip_with_absent_dofs(tmp_path: Path, frame: FEModel) -> None:
+    keep = np.flatnonzero(np.arange(frame.n_dof) % 6 != 5)            # no rz anywhere
+    frame = frame.with_matrices(eight_digits(frame.stiffness), eight_digits(frame.mass))
+    write_dmig(tmp_path / "bus.bdf", {"KAAX": frame.stiffness, "MAAX": frame.mass},
+               frame.node_ids, keep)
+    write_nodes(tmp_path / "nodes.csv", frame.node_ids, frame.coords)
+    fe = load_imported({"format": "dmig", "file": "bus.bdf", "nodes": "nodes.csv"}, tmp_path,
+                       WHERE)
+    np.testing.assert_array_equal(np.flatnonzero(~fe.absent), keep)
+    for got, ref in ((fe.stiffness, frame.stiffness), (fe.mass, frame.mass)):
+        np.testing.assert_array_equal(got[keep][:, keep].toarray(), ref[keep][:, keep].toarray())
+        assert abs(got[fe.absent]).sum() == 0
+
+
+def test_unknown_dmig_name_and_grid(tmp_path: Path, frame: FEModel) -> None:
+    dofs = np.arange(frame.n_dof)
+    write_dmig(tmp_path / "bus.bdf", {"KAAX": frame.stiffness, "MAAX": frame.mass},
+               frame.node_ids, dofs)
+    write_nodes(tmp_path / "nodes.csv", frame.node_ids, frame.coords)
+    spec = {"format": "dmig", "file": "bus.bdf", "nodes": "nodes.csv", "mass": "MGG"}
+    with pytest.raises(InputError) as err:
+        load_imported(spec, tmp_path, WHERE)
+    assert "no DMIG matrix 'MGG' in the file (it holds: KAAX, MAAX)" in err.value.message
+    assert err.value.key == f"{WHERE}.mass"
+    write_nodes(tmp_path / "nodes.csv", frame.node_ids[1:], frame.coords[1:])
+    with pytest.raises(InputError, match=r"DMIG row/column \(100, 1\) is not a DOF"):
+        load_imported({"format": "dmig", "file": "bus.bdf", "nodes": "nodes.csv"}, tmp_path,
+                      WHERE)
