@@ -2,8 +2,9 @@
 
 Prints the build time of the equations (CasADi AD on the invariants), the time to compute
 the invariants, the evaluation times of M(q) and of the dynamics, and the same build with a
-10× finer FE mesh (the symbolic size must not change).  Baseline: the zeroth-order
-(``omega_cross=False``) build measured in the same run.
+10× finer FE mesh (the symbolic size must not change).  Baseline: the plain-AD build
+(``mass_from_hessian=True``, M = ∂²T/∂q̇²) measured in the same run; the zeroth-order
+(``omega_cross=False``) build is shown too.
 
     /work/venv/bin/python benchmarks/symbolic_build.py
 """
@@ -59,26 +60,33 @@ def _time(f, repeat: int = 1) -> float:
     return (time.perf_counter() - t0) / repeat, out
 
 
+def run_case(nodes_platform: int, nodes_panel: int) -> None:
+    bodies = make_bodies(nodes_platform, nodes_panel)
+    t_inv, invs = _time(lambda: [compute_invariants(b.mass_matrix, b.stiffness, b.coords,
+                                                    b.modes) for b in bodies])
+    t_base, _ = _time(lambda: build_model(bodies, omega_cross=False, invariants=invs))
+    t_full, model = _time(lambda: build_model(bodies, invariants=invs))
+    t_hess, ref = _time(lambda: build_model(bodies, invariants=invs, mass_from_hessian=True))
+    q = np.zeros(model.n_q)
+    x = np.r_[q, 0.01 * np.ones(model.n_q)]
+    t_m, _ = _time(lambda: model.mass_matrix(q), 20)
+    t_d, _ = _time(lambda: model.dynamics(x, np.zeros(0)), 20)
+    print(f"mesh {nodes_platform}+8x{nodes_panel} nodes, n_q = {model.n_q}")
+    print(f"  invariants          {t_inv:8.3f} s")
+    t_mh, _ = _time(lambda: ref.mass_matrix(q), 20)
+    print(f"  build plain AD      {t_hess:8.3f} s   (baseline)")
+    print(f"  build zeroth-order  {t_base:8.3f} s   ratio {t_base / t_hess:.3f}")
+    print(f"  build full          {t_full:8.3f} s   ratio {t_full / t_hess:.3f}")
+    print(f"  M(q) eval           {1e3 * t_m:8.3f} ms (plain AD {1e3 * t_mh:.3f} ms, "
+          f"ratio {t_m / t_mh:.3f}); dynamics eval {1e3 * t_d:8.3f} ms")
+    print(f"  SX instructions: M {model.mass_matrix.n_instructions()} "
+          f"(plain AD {ref.mass_matrix.n_instructions()}), "
+          f"h {model.bias.n_instructions()}")
+
+
 def main() -> None:
     for nodes_platform, nodes_panel in ((100, 40), (1000, 400)):
-        bodies = make_bodies(nodes_platform, nodes_panel)
-        t_inv, invs = _time(lambda b=bodies: [compute_invariants(x.mass_matrix, x.stiffness,
-                                                                  x.coords, x.modes)
-                                               for x in b])
-        t_base, _ = _time(lambda b=bodies, i=invs: build_model(b, omega_cross=False,
-                                                               invariants=i))
-        t_full, model = _time(lambda b=bodies, i=invs: build_model(b, invariants=i))
-        q = np.zeros(model.n_q)
-        x = np.r_[q, 0.01 * np.ones(model.n_q)]
-        t_m, _ = _time(lambda: model.mass_matrix(q), 20)
-        t_d, _ = _time(lambda: model.dynamics(x, np.zeros(0)), 20)
-        print(f"mesh {nodes_platform}+8x{nodes_panel} nodes, n_q = {model.n_q}")
-        print(f"  invariants          {t_inv:8.3f} s")
-        print(f"  build zeroth-order  {t_base:8.3f} s   (baseline)")
-        print(f"  build full          {t_full:8.3f} s   ratio {t_full / t_base:.2f}")
-        print(f"  M(q) eval           {1e3 * t_m:8.3f} ms; dynamics eval {1e3 * t_d:8.3f} ms")
-        print(f"  SX ops: M {model.mass_matrix.n_instructions()}, "
-              f"h {model.bias.n_instructions()}")
+        run_case(nodes_platform, nodes_panel)
 
 
 if __name__ == "__main__":

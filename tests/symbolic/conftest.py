@@ -13,6 +13,8 @@ import pytest
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from cmsgen.fe.rigid import rigid_body_modes
+from cmsgen.geometry.rotations import elementary
 from cmsgen.symbolic import BodyData
 
 
@@ -80,8 +82,10 @@ def line(length, n_el, direction=(1.0, 0.0, 0.0)):
 def clamped_modes(K, M, m, node=0):
     """First m fixed-interface normal modes (6n, m), clamped at ``node``, mass-normalised."""
     n = K.shape[0]
+    if m == 0:
+        return np.zeros((n, 0))
     keep = np.setdiff1d(np.arange(n), 6 * node + np.arange(6))
-    w2, v = sla.eigh(K[keep][:, keep].toarray(), M[keep][:, keep].toarray(),
+    _, v = sla.eigh(K[keep][:, keep].toarray(), M[keep][:, keep].toarray(),
                      subset_by_index=[0, m - 1])
     phi = np.zeros((n, m))
     phi[keep] = v
@@ -116,7 +120,36 @@ def platform_and_panel(m_root=3, m_panel=2, panel_axes=("free", "locked", "locke
     return [root, panel]
 
 
+def _blockdiag_rot(c: np.ndarray, n: int) -> sp.csr_matrix:
+    return sp.block_diag([c] * (2 * n), format="csr")
+
+
+def numpy_mass_matrix(bodies: list[BodyData], alpha: float) -> np.ndarray:
+    """Φ_totalᵀ M Φ_total of platform + panel at η = 0, root at rest pose, panel turned α.
+
+    Independent of the invariants and of CasADi: every column of Φ_total is the nodal
+    motion (body-frame components) produced by a unit rate of one coordinate.
+    """
+    root, panel = bodies
+    m0, m1 = root.n_modes, panel.n_modes
+    nq = 7 + m0 + m1
+    t0 = np.zeros((root.coords.shape[0] * 6, nq))
+    t0[:, 0:6] = rigid_body_modes(root.coords)
+    t0[:, 7:7 + m0] = root.modes
+    c = panel.orientation @ elementary("x", alpha)
+    cx = panel.coords @ c.T                                   # C x_k (parent frame)
+    t1 = np.zeros((panel.coords.shape[0] * 6, nq))
+    t1[:, 0:6] = rigid_body_modes(panel.joint_position + cx)
+    t1[:, 6] = rigid_body_modes(cx) @ np.r_[0.0, 0.0, 0.0, c[:, 0]]
+    t1[:, 7:7 + m0] = rigid_body_modes(cx) @ panel.parent_node_modes
+    n1 = panel.coords.shape[0]
+    t1[:, 7 + m0:] = _blockdiag_rot(c, n1) @ panel.modes
+    t1 = _blockdiag_rot(c.T, n1) @ t1                         # to panel-frame components
+    return t0.T @ (root.mass_matrix @ t0) + t1.T @ (panel.mass_matrix @ t1)
+
+
 @pytest.fixture(scope="session")
 def fe():
     return SimpleNamespace(frame=frame, line=line, clamped_modes=clamped_modes, body=body,
-                           platform_and_panel=platform_and_panel)
+                           platform_and_panel=platform_and_panel,
+                           numpy_mass_matrix=numpy_mass_matrix)

@@ -9,7 +9,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cmsgen.fe.rigid import rigid_body_mass, rigid_body_modes
-from cmsgen.symbolic.energy import kinetic_energy, node_velocity, potential_energy
+from cmsgen.symbolic.energy import (
+    body_mass_matrix,
+    kinetic_energy,
+    node_velocity,
+    potential_energy,
+)
 from cmsgen.symbolic.invariants import compute_invariants, omega_cross_modes
 
 
@@ -94,3 +99,19 @@ def test_node_velocity_and_potential(fe) -> None:
     vp = float(ca.evalf(potential_energy(inv, ca.DM(eta))))
     scale = 0.5 * np.abs(x_nodes) @ (abs(K) @ np.abs(x_nodes))      # round-off scale
     assert vp == pytest.approx(0.5 * x_nodes @ (K @ x_nodes), abs=1e-13 * scale)
+
+
+@pytest.mark.parametrize("omega_cross", [True, False], ids=["omega-x-u", "zeroth-order"])
+@settings(max_examples=20, deadline=None)
+@given(x=state)
+def test_body_mass_matrix_quadratic_form(fe, omega_cross: bool, x: list[float]) -> None:
+    """½ ξᵀ 𝕄(η) ξ equals the brute-force kinetic energy (ξ = [v; ω; η̇])."""
+    K, M, xyz, phi = _bent_beam(fe, 4)
+    inv = compute_invariants(M, K, xyz, phi)
+    x = np.array(x)
+    v, w, eta, eta_d = x[0:3], x[3:6], 50.0 * x[6:10], x[10:14]
+    mb = np.array(ca.evalf(body_mass_matrix(inv, ca.SX(ca.DM(eta)), omega_cross)))
+    xi = np.r_[v, w, eta_d]
+    np.testing.assert_allclose(mb, mb.T, atol=1e-12)
+    ref = _brute_force_t(M, xyz, phi, v, w, eta, eta_d, omega_cross)
+    assert 0.5 * xi @ mb @ xi == pytest.approx(ref, rel=1e-11, abs=1e-12)

@@ -8,37 +8,8 @@ import pytest
 import scipy.sparse as sp
 from scipy.integrate import solve_ivp
 
-from cmsgen.fe.rigid import rigid_body_modes
-from cmsgen.geometry.rotations import dcm, elementary
+from cmsgen.geometry.rotations import dcm
 from cmsgen.symbolic import BodyData, NodeLoad, build_model
-
-
-def _blockdiag_rot(c: np.ndarray, n: int) -> sp.csr_matrix:
-    return sp.block_diag([c] * (2 * n), format="csr")
-
-
-def numpy_mass_matrix(bodies: list[BodyData], alpha: float) -> np.ndarray:
-    """Φ_totalᵀ M Φ_total of platform + panel at η = 0, root at rest pose, panel turned α.
-
-    Independent of the invariants and of CasADi: every column of Φ_total is the nodal
-    motion (body-frame components) produced by a unit rate of one coordinate.
-    """
-    root, panel = bodies
-    m0, m1 = root.n_modes, panel.n_modes
-    nq = 7 + m0 + m1
-    t0 = np.zeros((root.coords.shape[0] * 6, nq))
-    t0[:, 0:6] = rigid_body_modes(root.coords)
-    t0[:, 7:7 + m0] = root.modes
-    c = panel.orientation @ elementary("x", alpha)
-    cx = panel.coords @ c.T                                   # C x_k (parent frame)
-    t1 = np.zeros((panel.coords.shape[0] * 6, nq))
-    t1[:, 0:6] = rigid_body_modes(panel.joint_position + cx)
-    t1[:, 6] = rigid_body_modes(cx) @ np.r_[0.0, 0.0, 0.0, c[:, 0]]
-    t1[:, 7:7 + m0] = rigid_body_modes(cx) @ panel.parent_node_modes
-    n1 = panel.coords.shape[0]
-    t1[:, 7 + m0:] = _blockdiag_rot(c, n1) @ panel.modes
-    t1 = _blockdiag_rot(c.T, n1) @ t1                         # to panel-frame components
-    return t0.T @ (root.mass_matrix @ t0) + t1.T @ (panel.mass_matrix @ t1)
 
 
 @pytest.mark.parametrize(("alpha", "omega_cross"), [(0.0, True), (0.0, False), (1.1, True)],
@@ -49,7 +20,7 @@ def test_mass_matrix_equals_numpy_assembly(fe, alpha: float, omega_cross: bool) 
     q = np.zeros(model.n_q)
     q[model.names.index("panel:rot_x")] = alpha
     got = np.array(model.mass_matrix(q))
-    ref = numpy_mass_matrix(bodies, alpha)
+    ref = fe.numpy_mass_matrix(bodies, alpha)
     assert np.abs(got - ref).max() <= 1e-10 * np.abs(ref).max()
 
 
@@ -193,3 +164,21 @@ def test_power_balance_with_loads_and_damping(fe) -> None:
     power = qd @ (np.array(model.input_matrix(x[:n])) @ u) - qd @ (model.damping @ qd)
     assert de == pytest.approx(power, rel=1e-7, abs=1e-9)
     assert abs(power) > 1e-3
+
+
+@pytest.mark.parametrize("omega_cross", [True, False], ids=["omega-x-u", "zeroth-order"])
+def test_block_mass_matrix_and_bias_equal_plain_ad(fe, omega_cross: bool) -> None:
+    """Σ J_iᵀ 𝕄_i J_i and its bias equal plain AD of T (∂²T/∂q̇²) at random deformed states."""
+    bodies = fe.platform_and_panel(orientation=dcm("zyx", [30, -20, 50]),
+                                   panel_axes=("free", "locked", "free"))
+    fast = build_model(bodies, omega_cross=omega_cross)
+    ref = build_model(bodies, omega_cross=omega_cross, mass_from_hessian=True)
+    rng = np.random.default_rng(11)
+    for _ in range(3):
+        q, qd = rng.normal(size=fast.n_q), rng.normal(size=fast.n_q)
+        m_ref = np.array(ref.mass_matrix(q))
+        np.testing.assert_allclose(np.array(fast.mass_matrix(q)), m_ref, rtol=0,
+                                   atol=1e-12 * np.abs(m_ref).max())
+        h_ref = np.array(ref.bias(q, qd))
+        np.testing.assert_allclose(np.array(fast.bias(q, qd)), h_ref, rtol=0,
+                                   atol=1e-12 * np.abs(h_ref).max())

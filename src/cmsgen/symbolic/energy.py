@@ -19,7 +19,13 @@ import numpy as np
 
 from cmsgen.symbolic.invariants import Invariants
 
-__all__ = ["dissipation", "kinetic_energy", "node_velocity", "potential_energy"]
+__all__ = [
+    "body_mass_matrix",
+    "dissipation",
+    "kinetic_energy",
+    "node_velocity",
+    "potential_energy",
+]
 
 
 def kinetic_energy(inv: Invariants, v: ca.SX, w: ca.SX, eta: ca.SX, eta_d: ca.SX,
@@ -53,6 +59,44 @@ def kinetic_energy(inv: Invariants, v: ca.SX, w: ca.SX, eta: ca.SX, eta_d: ca.SX
         t += ca.dot(ew, ca.DM(h_flat) @ eta_d)
         t += 0.5 * ca.dot(ew, ca.DM(inv.n2) @ ew)
     return t
+
+
+def body_mass_matrix(inv: Invariants, eta: ca.SX, omega_cross: bool = True) -> ca.SX:
+    """Body mass matrix 𝕄(η) (6+m, 6+m) with T = ½ ξᵀ 𝕄 ξ, ξ = [v; ω; η̇].
+
+    ``𝕄 = [[M_rr + E Sᵀ + S Eᵀ + E N Eᵀ, M_rf + E H], [·, M_ff]]``, ``E = [0; I₃]`` (6, 3).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> from cmsgen.symbolic.invariants import compute_invariants
+    >>> inv = compute_invariants(sp.identity(6, format="csr"), sp.csr_matrix((6, 6)),
+    ...                          np.zeros((1, 3)), np.zeros((6, 0)))
+    >>> ca.evalf(body_mass_matrix(inv, ca.SX.zeros(0))).shape
+    (6, 6)
+    """
+    m = inv.n_modes
+    mm = ca.SX(ca.DM(np.block([[inv.mass_rr, inv.coupling],
+                               [inv.coupling.T, inv.modal_mass]])))
+    if m == 0 or not omega_cross:
+        return mm
+    s_eta = ca.SX.zeros(6, 3)
+    h_eta = ca.SX.zeros(3, m)
+    for j in range(m):           # loop over modes (not nodes): m terms
+        s_eta += eta[j] * ca.DM(inv.s1[:, :, j])
+        h_eta += eta[j] * ca.DM(inv.h1[:, j, :])
+    n4 = inv.n2.reshape(m, 3, m, 3)
+    nq = ca.SX.zeros(3, 3)
+    for a in range(3):
+        for b in range(3):
+            nq[a, b] = ca.dot(eta, ca.DM(n4[:, a, :, b]) @ eta)
+    add = ca.SX.zeros(6 + m, 6 + m)
+    add[0:6, 3:6] = s_eta
+    add = add + add.T
+    add[3:6, 6:] += h_eta
+    add[6:, 3:6] += h_eta.T
+    add[3:6, 3:6] += 0.5 * (nq + nq.T)
+    return mm + add
 
 
 def potential_energy(inv: Invariants, eta: ca.SX) -> ca.SX:

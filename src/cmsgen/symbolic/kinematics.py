@@ -111,6 +111,11 @@ class BodyMotion:
     R: ca.SX            # (3, 3) v_inertial = R v_body
 
 
+def _segment(x: ca.SX, start: int, stop: int) -> ca.SX:
+    """Column x[start:stop]; empty (0, 1) when stop == start (CasADi slices 1×1 to (1, 0))."""
+    return x[start:stop] if stop > start else ca.SX(0, 1)
+
+
 def _joint_angles(row: tuple[tuple[str, int], ...], q: ca.SX, qd: ca.SX, th: ca.SX,
                   thd: ca.SX) -> tuple[ca.SX, ca.SX]:
     a, ad = [], []
@@ -156,7 +161,7 @@ def body_motions(bodies: list[BodyData], layout: Layout, q: ca.SX, qd: ca.SX,
     out: list[BodyMotion] = []
     for i, b in enumerate(bodies):
         s0, s1 = layout.modal[i]
-        eta, eta_d = q[s0:s1], qd[s0:s1]
+        eta, eta_d = _segment(q, s0, s1), _segment(qd, s0, s1)
         if b.parent is None:
             c_nom = ca.DM(b.orientation)
             if layout.root_rigid is None:

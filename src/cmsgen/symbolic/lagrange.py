@@ -4,7 +4,7 @@ With ``L = T(q, q̇, θ, θ̇) − V(q)``, the Rayleigh function D and nodal loa
 
     M(q) q̈ + h(q, q̇, θ, θ̇, θ̈) + B q̇ + K q = Q(q) u
 
-    M = ∂²T/∂q̇²,    h = (∂p/∂q) q̇ + (∂p/∂θ) θ̇ + (∂p/∂θ̇) θ̈ − ∂T/∂q,   p = ∂T/∂q̇,
+    M = ∂²T/∂q̇² = Σ J_iᵀ 𝕄_i J_i,    h = (∂p/∂q) q̇ + (∂p/∂θ) θ̇ + (∂p/∂θ̇) θ̈ − ∂T/∂q,   p = ∂T/∂q̇,
     K q = ∂V/∂q,    B q̇ = ∂D/∂q̇,    Q = (∂V_nodes/∂q̇)ᵀ.
 
 θ, θ̇, θ̈ are the driven joint angles, rates and accelerations (rheonomic inputs ``r``).
@@ -18,7 +18,7 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.symbolic.bodies import BodyData, NodeLoad
-from cmsgen.symbolic.energy import kinetic_energy, node_velocity, potential_energy
+from cmsgen.symbolic.energy import body_mass_matrix, kinetic_energy, node_velocity, potential_energy
 from cmsgen.symbolic.invariants import Invariants, compute_invariants
 from cmsgen.symbolic.kinematics import Layout, body_motions, make_layout
 
@@ -70,7 +70,8 @@ def _block_diag(n: int, layout: Layout, mats: list[np.ndarray]) -> np.ndarray:
 
 def build_model(bodies: list[BodyData], loads: list[NodeLoad] | tuple = (),
                 omega_cross: bool = True,
-                invariants: list[Invariants] | None = None) -> SymbolicModel:
+                invariants: list[Invariants] | None = None,
+                mass_from_hessian: bool = False) -> SymbolicModel:
     """Build the symbolic equations of motion of a tree of flexible bodies (module docstring).
 
     Parameters
@@ -83,6 +84,9 @@ def build_model(bodies: list[BodyData], loads: list[NodeLoad] | tuple = (),
         Keep the ``ω × u`` term (eq. III-6, default) or drop it (eq. III-11).
     invariants : list of Invariants, optional
         Precomputed invariants (default: computed from the bodies).
+    mass_from_hessian : bool
+        Form M and p by plain AD of T (``∂²T/∂q̇²``) instead of the per-body products
+        ``Σ J_iᵀ 𝕄_i J_i`` (same values, about 7× larger graphs; for checks and benchmarks).
 
     Examples
     --------
@@ -109,8 +113,18 @@ def build_model(bodies: list[BodyData], loads: list[NodeLoad] | tuple = (),
     v_expr = ca.SX(0)
     for inv, mo in zip(invariants, motions, strict=True):
         v_expr += potential_energy(inv, mo.eta)
-    p = ca.gradient(t, qd)
-    mass = ca.jacobian(p, qd)
+    # M = Σ J_iᵀ 𝕄_i(η_i) J_i and p = ∂T/∂q̇ = Σ J_iᵀ 𝕄_i ξ_i, ξ_i = [v_i; ω_i; η̇_i]
+    mass = ca.SX.zeros(n, n)
+    p = ca.SX.zeros(n)
+    for inv, mo in zip(invariants, motions, strict=True):
+        xi = ca.vertcat(mo.v, mo.w, mo.eta_dot)
+        jac = ca.jacobian(xi, qd)
+        mb = body_mass_matrix(inv, mo.eta, omega_cross)
+        mass += jac.T @ (mb @ jac)
+        p += jac.T @ (mb @ xi)
+    if mass_from_hessian:        # plain AD of T: the reference (larger expression graphs)
+        p = ca.gradient(t, qd)
+        mass = ca.jacobian(p, qd)
     h = ca.jtimes(p, q, qd) - ca.gradient(t, q)
     if nd:
         h += ca.jtimes(p, th, thd) + ca.jtimes(p, thd, thdd)

@@ -1,0 +1,52 @@
+"""Case study III analogue (Tables VII-26, VII-27, VII-29, VII-30) on the bundled
+platform_with_panels model: the pattern of the thesis, against the global FE model."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from cmsgen.analysis.eigen import eigensolve
+from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.model.loader import load_structure
+from cmsgen.model.structure import ModeSpec
+from cmsgen.synthesis import reduced_eigen, synthesise
+from structures import MODELS
+
+N_FLEX = 30
+
+
+@pytest.fixture(scope="module")
+def platform():
+    s = load_structure(MODELS / "platform_with_panels.toml")
+    g = assemble_global(s)
+    return s, eigensolve(g.stiffness, g.mass, 6 + N_FLEX).frequencies_hz[6:]
+
+
+def _errors(s, fe, set_, normal):
+    comps = dict(s.components)
+    comps["platform"] = dataclasses.replace(comps["platform"], modes=ModeSpec(set_, normal))
+    rm = synthesise(dataclasses.replace(s, components=comps))
+    f = reduced_eigen(rm).frequencies_hz
+    assert rm.n_rigid == 6 and np.all(f[:6] < 1e-3)
+    return 100.0 * (f[6:6 + N_FLEX] - fe) / fe
+
+
+@pytest.mark.parametrize(("set_", "normal"), [("constraint", 18), ("redundant", 24)],
+                         ids=["constraint-12+18", "redundant-6+24"])
+def test_static_mode_sets_are_accurate(platform, set_, normal):
+    s, fe = platform
+    err = _errors(s, fe, set_, normal)
+    assert np.all(err > -1e-6)                      # Rayleigh-Ritz: never below FE
+    assert np.abs(err[:18]).max() < 0.3             # modes up to 24 Hz (thesis: 30 modes)
+    assert np.abs(err).max() < 15.0                 # the 30-43 Hz cluster converges slowly
+
+
+@pytest.mark.parametrize("set_", ["free", "fixed"])
+def test_normal_mode_sets_miss_the_local_deformation(platform, set_):
+    s, fe = platform
+    err = _errors(s, fe, set_, 30)
+    assert err.max() > 50.0                         # tens of percent, Tables VII-26/27
+    assert np.count_nonzero(err > 10.0) >= 5
