@@ -6,9 +6,10 @@ import json
 
 import numpy as np
 import pytest
-from structures import MODELS
 
 from cmsgen.cli.main import main
+
+from structures import MODELS
 
 FILES = sorted(MODELS.rglob("*.toml"))
 

@@ -51,7 +51,7 @@ def main() -> None:
         columns.append((table, text, f, err))
         summary.append(f"| {table} | {text} | {rm.n_dof} | {np.nanmax(np.abs(err[6:24])):.3f} "
                        f"| {np.nanmax(np.abs(err[6:])):.3f} |")
-    lines += summary + [""]
+    lines += [*summary, ""]
     for table, text, f, err in columns:
         lines += [f"## Analogue of Table {table}: platform with {text}", "",
                   "| mode | FE (Hz) | CMS (Hz) | difference (%) |", "|---|---|---|---|"]

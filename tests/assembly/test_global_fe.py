@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 import scipy.sparse as sp
-from structures import two_beam_toml
 
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.fe.frame import assemble_frame
@@ -14,6 +13,8 @@ from cmsgen.fe.material import Material
 from cmsgen.fe.rigid import rigid_body_mass, skew
 from cmsgen.fe.section import circular_tube
 from cmsgen.model.loader import load_structure
+
+from structures import two_beam_toml
 
 AL = Material(7.2e10, 2700.0, 0.3)
 TUBE = circular_tube(0.1, 0.005)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from cmsgen.cli.main import main
+
 from structures import MODELS
 
 PLATFORM = str(MODELS / "platform_with_panels.toml")

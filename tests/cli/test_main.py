@@ -8,9 +8,10 @@ import sys
 
 import numpy as np
 import pytest
-from structures import two_beam_toml
 
 from cmsgen.cli.main import main
+
+from structures import two_beam_toml
 
 
 def run(capsys, *argv: str) -> tuple[int, str, str]:
@@ -79,7 +80,7 @@ def test_internal_error_exit_1(capsys, write_toml, monkeypatch):
         raise RuntimeError("kaput")
 
     monkeypatch.setattr(cmsgen.api, "fe_eig", boom)
-    code, out, err = run(capsys, "fe-eig", str(write_toml(two_beam_toml())))
+    code, _out, err = run(capsys, "fe-eig", str(write_toml(two_beam_toml())))
     assert code == 1 and "internal error" in err and "Traceback" not in err
 
 

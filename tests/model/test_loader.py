@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from structures import two_beam_toml
 
 from cmsgen.errors import InputError
 from cmsgen.model.components import build_components
 from cmsgen.model.loader import load_structure, parse_dof_address
 from cmsgen.model.structure import AxisKind
+
+from structures import two_beam_toml
 
 
 def test_valid_file_parses(write_toml):

@@ -12,8 +12,9 @@ from cmsgen.symbolic.latex import function_to_sympy, latex_equations
 
 
 def _hub_and_flexible_panel(fe):
+    # panel along z, first mode bending along x: free axis y couples with it
     bodies = fe.platform_and_panel(m_root=0, m_panel=1, root_axes=("locked",) * 3,
-                                   panel_axes=("free", "locked", "locked"))
+                                   panel_axes=("locked", "free", "locked"))
     panel = bodies[1]
     return [bodies[0], BodyData(panel.name, 0, panel.joint_position, None, panel.orientation,
                                 panel.axes, panel.mass_matrix, panel.stiffness, panel.coords,

@@ -13,6 +13,7 @@ from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import ModeSpec
 from cmsgen.synthesis import reduced_eigen, synthesise
+
 from structures import MODELS
 
 N_FLEX = 30

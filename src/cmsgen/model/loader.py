@@ -1,4 +1,4 @@
-"""Reading a structure file (TOML, see CONTRACT.md) into a :class:`~cmsgen.model.structure.Structure`.
+"""Reading a structure file (TOML, see CONTRACT.md) into a ``Structure``.
 
 Every fault raises :class:`~cmsgen.errors.InputError` naming the file, the key and what is
 wrong. Node ids are checked later, against the built FE models

@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import StrEnum
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -43,7 +43,7 @@ AXES: tuple[str, str, str] = ("x", "y", "z")
 MODE_SETS: tuple[str, ...] = ("free", "fixed", "loaded", "redundant", "constraint")
 
 
-class AxisKind(str, Enum):
+class AxisKind(StrEnum):
     """Kind of one joint rotation axis."""
 
     LOCKED = "locked"
