@@ -75,6 +75,10 @@ class BodyData:
         Modal viscous damping matrix Φᵀ B Φ (eq. IV-27); default none.
     euler_sequence : str
         Sequence of the root's Euler angles (free root only).
+    viscous : (6 + m, 6 + m) array, optional
+        Viscous damping of the body velocities ``ξ = [v; ω; η̇]``: Rayleigh function
+        ``½ ξᵀ C̄ ξ`` with ``C̄ = Z̄ᵀ C Z̄``, ``Z̄ = [Φ_r | Φ]`` (eqs. IV-26…IV-29; dampers of
+        the FE model, which also resist rigid motion); default none.
 
     Examples
     --------
@@ -97,6 +101,7 @@ class BodyData:
     modes: np.ndarray
     damping: np.ndarray | None = None
     euler_sequence: str = "xyz"
+    viscous: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         xyz = np.asarray(self.coords, dtype=float)
@@ -122,6 +127,10 @@ class BodyData:
             d = np.asarray(self.damping, dtype=float)
             check_shape(f"{self.name}.damping", d, (phi.shape[1], phi.shape[1]))
             object.__setattr__(self, "damping", d)
+        if self.viscous is not None:
+            c = np.asarray(self.viscous, dtype=float)
+            check_shape(f"{self.name}.viscous", c, (6 + phi.shape[1], 6 + phi.shape[1]))
+            object.__setattr__(self, "viscous", c)
 
     @property
     def n_modes(self) -> int:

@@ -8,6 +8,8 @@ With ``L = T(q, q̇, θ, θ̇) − V(q)``, the Rayleigh function D and nodal loa
     K q = ∂V/∂q,    B q̇ = ∂D/∂q̇,    Q = (∂V_nodes/∂q̇)ᵀ.
 
 θ, θ̇, θ̈ are the driven joint angles, rates and accelerations (rheonomic inputs ``r``).
+Bodies with viscous dampers (``BodyData.viscous`` C̄_i) add their Rayleigh forces to h:
+``h += Σ J_iᵀ C̄_i ξ_i`` with ``ξ_i = [v_i; ω_i; η̇_i]`` and ``J_i = ∂ξ_i/∂q̇`` (eq. IV-28).
 """
 
 from __future__ import annotations
@@ -32,8 +34,9 @@ class SymbolicModel:
     Functions: ``mass_matrix(q[, r]) -> M``, ``bias(q, qd[, r]) -> h``,
     ``input_matrix(q[, r]) -> Q``, ``dynamics(x, u[, r]) -> ẋ``, ``energy(x[, r]) -> [T, V]``,
     ``momentum(x[, r]) -> [p (3), L (3)]`` (inertial components, L about the inertial origin),
-    ``frames(q[, r]) -> [r_i (3, nb), R_i (3, 3 nb)]``.  ``stiffness`` K and ``damping`` B are
-    constant (n_q, n_q) arrays.
+    ``frames(q[, r]) -> [r_i (3, nb), R_i (3, 3 nb)]``, ``viscous(q[, r]) -> Σ J_iᵀ C̄_i J_i``
+    (the q̇-coefficient of the dampers' forces in h).  ``stiffness`` K and ``damping`` B
+    are constant (n_q, n_q) arrays.
     """
 
     layout: Layout
@@ -49,6 +52,7 @@ class SymbolicModel:
     stiffness: np.ndarray
     damping: np.ndarray
     input_names: tuple[str, ...]
+    viscous: ca.Function | None = None
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -116,18 +120,24 @@ def build_model(bodies: list[BodyData], loads: list[NodeLoad] | tuple = (),
     # M = Σ J_iᵀ 𝕄_i(η_i) J_i and p = ∂T/∂q̇ = Σ J_iᵀ 𝕄_i ξ_i, ξ_i = [v_i; ω_i; η̇_i]
     mass = ca.SX.zeros(n, n)
     p = ca.SX.zeros(n)
-    for inv, mo in zip(invariants, motions, strict=True):
+    f_visc = ca.SX.zeros(n)
+    b_visc = ca.SX.zeros(n, n)
+    for b, inv, mo in zip(bodies, invariants, motions, strict=True):
         xi = ca.vertcat(mo.v, mo.w, mo.eta_dot)
         jac = ca.jacobian(xi, qd)
         mb = body_mass_matrix(inv, mo.eta, omega_cross)
         mass += jac.T @ (mb @ jac)
         p += jac.T @ (mb @ xi)
+        if b.viscous is not None:
+            f_visc += jac.T @ (ca.DM(b.viscous) @ xi)
+            b_visc += jac.T @ (ca.DM(b.viscous) @ jac)
     if mass_from_hessian:        # plain AD of T: the reference (larger expression graphs)
         p = ca.gradient(t, qd)
         mass = ca.jacobian(p, qd)
     h = ca.jtimes(p, q, qd) - ca.gradient(t, q)
     if nd:
         h += ca.jtimes(p, th, thd) + ca.jtimes(p, thd, thdd)
+    h += f_visc
     # generalised forces of nodal loads (virtual power of body-frame loads)
     cols, in_names = [], []
     for ld in loads:
@@ -173,5 +183,7 @@ def build_model(bodies: list[BodyData], loads: list[NodeLoad] | tuple = (),
     acc = ca.solve(mass_f(qm, *rx), rhs, "qr")
     dyn_f = ca.Function("dynamics", [xm, um, *rx], [ca.vertcat(qdm, acc)],
                         ["x", "u", *(["r"] * bool(nd))], ["xdot"])
+    visc_f = ca.Function("viscous", [q, *extra], [b_visc])
     return SymbolicModel(layout, tuple(bodies), tuple(invariants), mass_f, bias_f, inp_f,
-                         dyn_f, energy_f, mom_f, frames_f, stiff, damp, tuple(in_names))
+                         dyn_f, energy_f, mom_f, frames_f, stiff, damp, tuple(in_names),
+                         visc_f)

@@ -6,8 +6,9 @@ About a state ``(q0, q̇0)`` with driven inputs ``r0`` and ``u = 0``, the equati
     M0 δq̈ + D0 δq̇ + K0 δq = Q0 δu,
     M0 = M(q0),   D0 = ∂h/∂q̇ + B,   K0 = ∂h/∂q + K,   Q0 = Q(q0)
 
-(when ``q̇0 = 0`` and no driven motion, ``h`` vanishes to second order, so ``D0 = B``,
-``K0 = K``: the consistent-mass model D of the synthesis).  ``configuration`` builds q0
+(when ``q̇0 = 0`` and the driven angles are at rest, ``h`` is quadratic in the rates
+apart from the dampers' forces ``B_v(q) q̇``, so ``D0 = B + B_v(q0)``, ``K0 = K``: the
+consistent-mass model D of the synthesis; this case skips the Jacobians of h).  ``configuration`` builds q0
 from joint angles such as ``--at NAME:AXIS=DEG``.
 """
 
@@ -85,13 +86,21 @@ def linearise(model: SymbolicModel, q0: np.ndarray | None = None,
     qd0 = np.zeros(n) if qd0 is None else np.asarray(qd0, float)
     nd = model.layout.n_driven
     extra = [] if nd == 0 else [np.zeros(3 * nd) if r0 is None else np.asarray(r0, float)]
+    m0 = np.array(model.mass_matrix(q0, *extra))
+    q_in = np.array(model.input_matrix(q0, *extra))
+    at_rest = not np.any(qd0) and (nd == 0 or not np.any(extra[0][nd:]))
+    if at_rest and model.viscous is not None:
+        return LinearModel(
+            mass=0.5 * (m0 + m0.T),
+            damping=np.array(model.viscous(q0, *extra)) + model.damping,
+            stiffness=np.array(model.stiffness, copy=True), input_matrix=q_in,
+            names=model.names)
     q, qd = ca.SX.sym("q", n), ca.SX.sym("qd", n)
     rs = [ca.SX.sym("r", 3 * nd)] if nd else []
     h = model.bias(q, qd, *rs)
     jac = ca.Function("jh", [q, qd, *rs], [ca.jacobian(h, q), ca.jacobian(h, qd)])
     kh, dh = (np.array(a) for a in jac(q0, qd0, *extra))
-    m0 = np.array(model.mass_matrix(q0, *extra))
     return LinearModel(
         mass=0.5 * (m0 + m0.T), damping=dh + model.damping, stiffness=kh + model.stiffness,
-        input_matrix=np.array(model.input_matrix(q0, *extra)), names=model.names,
+        input_matrix=q_in, names=model.names,
     )
