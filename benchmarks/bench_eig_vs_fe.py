@@ -1,11 +1,12 @@
 """Benchmark: one full `cmsgen eig` (all reductions + synthesis + solve) against one global
 `cmsgen fe-eig`, same structure, same number of modes, each in a fresh subprocess (own peak RSS).
 
-    python benchmarks/bench_eig_vs_fe.py [--bays 250] [--subdivisions 10] [--panels 8] [--modes 30]
+    python benchmarks/bench_eig_vs_fe.py [--bays 60] [--subdivisions 10] [--panels 8] [--modes 30]
 
 The structure (benchmarks/_structures.py): a free spaceframe platform with ``panels`` identical
-grid panels (≥ 200,000 DOFs with the defaults); platform constraint set (12 per interface +
-18 normal), panels 12 fixed-interface modes; identical panels are reduced once.
+grid panels (≥ 200,000 DOFs with the defaults: platform ≈ 20 %, each panel ≈ 10 % of the DOFs,
+the proportions of the thesis's case study VI-2-5-1); platform constraint set (6 per interface
++ 18 normal), panels 12 fixed-interface modes; identical panels are reduced once.
 """
 
 from __future__ import annotations
@@ -46,19 +47,23 @@ def _run(*args: str) -> dict:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--bays", type=int, default=250)
+    p.add_argument("--bays", type=int, default=60)
     p.add_argument("--subdivisions", type=int, default=10)
     p.add_argument("--panels", type=int, default=8)
     p.add_argument("--modes", type=int, default=30)
+    p.add_argument("--panel-nx", type=int, default=40)
+    p.add_argument("--panel-ny", type=int, default=8)
+    p.add_argument("--panel-sub", type=int, default=6)
     a = p.parse_args()
     sys.path.insert(0, str(HERE))
-    from _structures import platform_with_panels
-
     import numpy as np
+
+    from _structures import platform_with_panels
 
     with tempfile.TemporaryDirectory() as tmp:
         path = platform_with_panels(Path(tmp), bays=a.bays, subdivisions=a.subdivisions,
-                                    panels=a.panels)
+                                    panels=a.panels, panel_nx=a.panel_nx,
+                                    panel_ny=a.panel_ny, panel_sub=a.panel_sub)
         fe = _run("fe", str(path), str(a.modes))
         cms = _run("cms", str(path), str(a.modes))
     f_fe, f_cms = np.array(fe["hz"][6:]), np.array(cms["hz"][6:])

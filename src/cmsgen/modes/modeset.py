@@ -96,6 +96,21 @@ def _null(rows: np.ndarray) -> np.ndarray:
     return vt[rank:].T
 
 
+def _strain_free(k: sp.spmatrix, modes: np.ndarray) -> np.ndarray:
+    """Combinations (q, q') of rigid ``modes`` (n, q) that ``k`` (n, n) leaves strain-free.
+
+    A component grounded through DOFs it does not have (an imported model whose constrained
+    DOFs were removed) has fewer zero-frequency modes than the geometry suggests: keep only
+    the combinations c with ‖K Φ_r c‖ ≤ 1e-8 ‖K‖ ‖Φ_r c‖.
+    """
+    if modes.shape[1] == 0:
+        return np.eye(0)
+    scale = float(abs(k).sum(axis=1).max()) * max(float(np.linalg.norm(modes, 2)), 1e-300)
+    _, sv, vt = np.linalg.svd(k @ modes, full_matrices=True)
+    sv = np.r_[sv, np.zeros(modes.shape[1] - sv.size)]
+    return vt[sv <= 1e-8 * scale].T
+
+
 def _rigid_columns(fe: FEModel, interfaces: Sequence[Interface], phi: np.ndarray,
                    dof: DofSets) -> np.ndarray:
     """Rigid motions carried by the synthesis coordinates (6n, n_rigid), local layout."""
@@ -167,8 +182,9 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
                                   dof.interface if c_free else dof.boundary[:0]]))
     held = dof.boundary if c_free else np.concatenate([dof.boundary, dof.interface])
     zero_modes = phi_r @ _null(phi_r[held])
-    n_zero = zero_modes.shape[1]
     k_ee, m_ee = k_l[eig][:, eig], m_l[eig][:, eig]
+    zero_modes = zero_modes @ _strain_free(k_ee, zero_modes[eig])
+    n_zero = zero_modes.shape[1]
     statics = {"redundant": dof.redundant, "constraint": dof.interface}.get(set)
     static_free = dof.internal
     solve, shift = None, 0.0
