@@ -1,36 +1,117 @@
 """Regenerate docs/case-study-3.md: case study III analogue (Tables VII-26, 27, 29, 30).
 
-Run: ``python docs/scripts/case_study_3.py`` (about 10 s). The platform of the bundled
+Run: ``python docs/scripts/case_study_3.py`` (about a minute). The platform of the bundled
 ``models/platform_with_panels.toml`` is reduced with four mode sets (panels: 12 fixed-interface
-modes each) and the synthesised frequencies are compared with the global FE model.
+modes each) and the synthesised frequencies are compared with the global FE model. A diagnosis
+follows: kinetic-energy fractions of the global modes per instance and in the local bending of
+the platform members, convergence with the number of component modes, and the sensitivity of
+the error to the model's design parameters.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import tomllib
 import warnings
 from pathlib import Path
 
 import numpy as np
 
 from cmsgen.analysis.eigen import eigensolve
-from cmsgen.assembly.global_fe import assemble_global
-from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import ModeSpec
+from cmsgen.assembly.global_fe import GlobalFE, assemble_global
+from cmsgen.fe.generators.spaceframe import FAMILIES, spaceframe_layout
+from cmsgen.model.loader import parse_structure
+from cmsgen.model.structure import ModeSpec, Structure
 from cmsgen.synthesis import reduced_eigen, synthesise
 
 ROOT = Path(__file__).resolve().parents[2]
+MODELS = ROOT / "models"
 CASES = [("VII-26", "free", 30, "30 free-interface normal modes"),
          ("VII-27", "fixed", 30, "30 fixed-interface normal modes"),
          ("VII-29", "redundant", 24, "6 redundant-constraint + 24 fixed-interface modes"),
          ("VII-30", "constraint", 18, "12 constraint + 18 fixed-interface modes")]
 N = 36          # 6 rigid-body + 30 flexible modes
+BANDS = [(6, 24, "7–24"), (24, 30, "25–30"), (30, 36, "31–36")]
+
+
+def cms(s: Structure, set_: str, normal: int, panel: int | None = None,
+        dofs: list[int] | None = None) -> np.ndarray:
+    """First N synthesised frequencies with the platform (and optionally panel) mode set;
+    the reduced model's size is appended to ``dofs`` when given."""
+    comps = dict(s.components)
+    comps["platform"] = dataclasses.replace(comps["platform"], modes=ModeSpec(set_, normal))
+    if panel is not None:
+        comps["panel"] = dataclasses.replace(comps["panel"], modes=ModeSpec("fixed", panel))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        rm = synthesise(dataclasses.replace(s, components=comps))
+    if dofs is not None:
+        dofs.append(rm.n_dof)
+    return reduced_eigen(rm).frequencies_hz[:N]
+
+
+def percent(f: np.ndarray, fe: np.ndarray) -> np.ndarray:
+    return np.where(fe > 1e-3, 100 * (f - fe) / np.where(fe > 1e-3, fe, 1), np.nan)
+
+
+def energies(data: dict, g: GlobalFE, x: np.ndarray) -> tuple[dict, np.ndarray]:
+    """Kinetic-energy fractions per instance, and per member family of the platform in the
+    members' local bending: the translation of member-interior nodes minus the chord
+    interpolation of the member's end nodes, weighted by the lumped translational mass."""
+    ke = {i: np.einsum("ij,ij->j", L @ x, g.instance_models[i].mass @ (L @ x))
+          for i, L in g.expansion.items()}
+    total = sum(ke.values())
+    spec = data["component"]["platform"]["fe"]
+    pf, k, bays = g.instance_models["platform"], spec["subdivisions"], spec["bays"]
+    lay = spaceframe_layout(spec["length"], spec["width"], spec["height"], bays,
+                            diagonal_pattern=spec["diagonal_pattern"],
+                            section_diagonals=spec["section_diagonals"],
+                            centre_nodes=spec["centre_nodes"])
+    m = lay.elements.shape[0]
+    inner = pf.node_indices(4 * bays + 7 + np.arange(m * (k - 1))).reshape(m, k - 1)
+    ends = lay.node_ids[lay.elements]
+    ia, ib = pf.node_indices(ends[:, 0]), pf.node_indices(ends[:, 1])
+    u = (g.expansion["platform"] @ x).reshape(pf.n_nodes, 6, -1)[:, :3]
+    t = (np.arange(1, k) / k)[None, :, None, None]
+    dev = u[inner] - (u[ia][:, None] * (1 - t) + u[ib][:, None] * t)
+    mt = np.asarray(pf.mass.sum(axis=1)).ravel()[0::6]
+    local = np.einsum("ab,abcm->am", mt[inner], dev ** 2)                 # (members, modes)
+    full = np.einsum("n,ncm->m", mt, u ** 2)
+    per_family = np.stack([local[lay.family == f].sum(0) for f in range(len(FAMILIES))])
+    return {i: ke[i] / total for i in ke}, per_family / full * (ke["platform"] / total)
+
+
+def variant(data: dict, change: str) -> dict:
+    d = copy.deepcopy(data)
+    if change == "platform members in 1 element":
+        d["component"]["platform"]["fe"]["subdivisions"] = 1
+    elif change.startswith("diagonal diameter"):
+        d["section"]["diagonal"]["outer_diameter"] *= 1.5
+    elif change.startswith("panel mass"):
+        fac = 0.5 if "0.5" in change else 2.0
+        for key in ("A", "Iy", "Iz", "J"):
+            d["section"]["panel"][key] *= fac
+    elif change.startswith("panels at"):
+        d["attach"][0]["parent_node"], d["attach"][1]["parent_node"] = 71, 72
+    return d
+
+
+VARIANTS = ["bundled model", "platform members in 1 element",
+            "diagonal diameter x 1.5 (same wall, 293 kg)", "panel mass x 0.5", "panel mass x 2",
+            "panels at nodes 71, 72 (x = 25.5 m)"]
+
+
+def bands(err: np.ndarray) -> str:
+    return " | ".join(f"{np.nanmax(np.abs(err[a:b])):.3f}" for a, b, _ in BANDS)
 
 
 def main() -> None:
-    s = load_structure(ROOT / "models" / "platform_with_panels.toml")
+    data = tomllib.loads((MODELS / "platform_with_panels.toml").read_text())
+    s = parse_structure(data, MODELS)
     g = assemble_global(s)
-    fe = eigensolve(g.stiffness, g.mass, N).frequencies_hz
+    sol = eigensolve(g.stiffness, g.mass, N)
+    fe = sol.frequencies_hz
     lines = ["# Case study III analogue: platform with two panels",
              "",
              "Generated by `docs/scripts/case_study_3.py` from `models/platform_with_panels.toml`"
@@ -41,16 +122,12 @@ def main() -> None:
                "max error modes 7–36 (%) |", "|---|---|---|---|---|"]
     columns = []
     for table, set_, normal, text in CASES:
-        comps = dict(s.components)
-        comps["platform"] = dataclasses.replace(comps["platform"], modes=ModeSpec(set_, normal))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            rm = synthesise(dataclasses.replace(s, components=comps))
-        f = reduced_eigen(rm).frequencies_hz[:N]
-        err = np.where(fe > 1e-3, 100 * (f - fe) / np.where(fe > 1e-3, fe, 1), np.nan)
+        dofs: list[int] = []
+        f = cms(s, set_, normal, dofs=dofs)
+        err = percent(f, fe)
         columns.append((table, text, f, err))
-        summary.append(f"| {table} | {text} | {rm.n_dof} | {np.nanmax(np.abs(err[6:24])):.3f} "
-                       f"| {np.nanmax(np.abs(err[6:])):.3f} |")
+        summary.append(f"| {table} | {text} | {dofs[0]} | "
+                       f"{np.nanmax(np.abs(err[6:24])):.3f} | {np.nanmax(np.abs(err[6:])):.3f} |")
     lines += [*summary, ""]
     for table, text, f, err in columns:
         lines += [f"## Analogue of Table {table}: platform with {text}", "",
@@ -59,18 +136,87 @@ def main() -> None:
             d = "-" if np.isnan(err[k]) else f"{err[k]:.5f}"
             lines.append(f"| {k + 1} | {fe[k]:.5f} | {f[k]:.5f} | {d} |")
         lines.append("")
-    lines += ["## Reading", "",
-              "As in Tables VII-26 and VII-27, the free- and fixed-interface sets miss the local "
-              "deformation of the platform at the panel attachments (errors of tens of percent "
-              "from the first flexible mode). The redundant-constraint and constraint sets stay "
-              "below 0.1 % up to 24 Hz (modes 7–24, the range of the thesis tables). Modes 25–27 "
-              "(30.8–35.3 Hz) are platform modes with about half of the kinetic energy in the "
-              "rigidly carried panels; they converge slowly with the number of platform normal "
-              "modes (constraint set: 3.5 % with 18 or 40 modes, 1.1 % with 100), and modes "
-              "beyond 40 Hz lie in the cluster of local member modes above the platform's "
-              "18th fixed-interface mode (40.7 Hz). With every normal mode kept, every complete "
-              "mode set reproduces the FE frequencies to round-off (tests/synthesis).", ""]
+    lines += diagnosis(data, s, g, sol, columns[3][3])
     (ROOT / "docs" / "case-study-3.md").write_text("\n".join(lines))
+
+
+def diagnosis(data: dict, s: Structure, g: GlobalFE, sol, err_c: np.ndarray) -> list[str]:
+    fe = sol.frequencies_hz
+    inst, fam = energies(data, g, sol.vectors)
+    out = ["## Diagnosis", "",
+           "### Where the kinetic energy of the global modes is", "",
+           "Fractions of the kinetic energy of each global FE mode: per instance, and (last "
+           "three columns) in the local bending of the platform's longerons, battens and "
+           "diagonals (member-interior motion relative to the member chord). Last column: "
+           "error of the constraint set (12 + 18).", "",
+           "| mode | FE (Hz) | platform | panel_left | panel_right | local: longerons | "
+           "battens | diagonals | error 12+18 (%) |", "|---|---|---|---|---|---|---|---|---|"]
+    for k in range(6, N):
+        out.append(f"| {k + 1} | {fe[k]:.3f} | {inst['platform'][k]:.3f} | "
+                   f"{inst['panel_left'][k]:.3f} | {inst['panel_right'][k]:.3f} | "
+                   f"{fam[0, k]:.3f} | {fam[1, k]:.3f} | {fam[2, k]:.3f} | {err_c[k]:.3f} |")
+    out += ["", "### Convergence with the number of component modes", "",
+            "Max error (%) of the constraint set over the flexible-mode bands.", "",
+            "| platform normal modes | panel normal modes | modes 7–24 | 25–30 | 31–36 |",
+            "|---|---|---|---|---|"]
+    for normal, panel in ((18, 12), (30, 12), (60, 12), (120, 12), (18, 40), (120, 40)):
+        err = percent(cms(s, "constraint", normal, panel), fe)
+        out.append(f"| {normal} | {panel} | {bands(err)} |")
+    out += ["", "### Sensitivity to the design", "",
+            "Max error (%) of the constraint set (12 + 18) and the redundant set (6 + 24) over "
+            "the bands, each variant against its own global FE model.", "",
+            "| variant | f7–f10 (Hz) | f36 (Hz) | 12+18: 7–24 | 25–30 | 31–36 | 6+24: 7–24 | "
+            "25–30 | 31–36 |", "|---|---|---|---|---|---|---|---|---|"]
+    for name in VARIANTS:
+        d = variant(data, name)
+        sv = parse_structure(d, MODELS)
+        gv = assemble_global(sv)
+        fv = eigensolve(gv.stiffness, gv.mass, N).frequencies_hz
+        e1, e2 = (percent(cms(sv, st, n), fv) for st, n in (("constraint", 18), ("redundant", 24)))
+        out.append(f"| {name} | {', '.join(f'{x:.2f}' for x in fv[6:10])} | {fv[35]:.2f} | "
+                   f"{bands(e1)} | {bands(e2)} |")
+    out += ["", READING, ""]
+    return out
+
+
+READING = """## Reading
+
+As in Tables VII-26 and VII-27, the free- and fixed-interface sets miss the local deformation
+of the platform at the panel attachments (errors of tens of percent from the first flexible
+mode). The redundant-constraint and constraint sets stay below 0.1 % on modes 7–24 (up to
+24 Hz): the 18 flexible modes in which the platform carries the panels.
+
+The issue's acceptance (0.3 % on the first 30 *flexible* modes, 7–36) is not met, and the
+diagnosis shows why it cannot be met by retuning this model within the thesis's constraints:
+
+- Tables VII-29 and VII-30 list modes 1–30 *including* the 6 rigid-body modes, i.e. 24
+  flexible modes, all below 26.3 Hz (Table VII-25). The thesis shows nothing about modes 31–36
+  (26.8–42.0 Hz). The acceptance's "30 flexible modes" asks for more than the thesis shows.
+- Modes 25–27 (30.8–35.3 Hz) are global platform modes (50–78 % of the kinetic energy in the
+  platform, the rest in the panels) with 6–12 % of their energy (11–20 % of the platform's)
+  in the local bending of the diagonals, largest next to the attachments (x = 13.5–15.8 m);
+  modes 28–36 are local diagonal modes (28–87 %). Their error
+  is a convergence property of the platform basis, not of the local member modes alone: it
+  falls only slowly with the number of platform modes (table above; 120 modes still leave
+  about 1 %), and it stays at 2–3.7 % when the members are not subdivided (no local member
+  modes at all), when the diagonals are 1.5 times larger (local modes from about 46 Hz), for
+  other attachment stations, and for half or twice the panel mass. The reason is the single
+  corner-node attachment of a 6 m panel (root rotary inertia about 2000 kg m² per panel) to
+  thin-walled tubes: the dominant platform flexibility is the rotation of the joint, whose
+  fixed-interface modes are spread over the dense member spectrum above 30 Hz, so a basis of
+  12 constraint + 18 fixed-interface modes (the 18th at 40.7 Hz) cannot represent platform
+  modes at 30–40 Hz. Stiffer diagonals and heavier panels together help most (diagonal
+  diameter doubled at the same mass and twice the panel mass: 0.6 % / 0.4 % for the
+  constraint / redundant sets, still 3–4 modes above 0.3 %), but that needs D/t ≈ 124 tubes
+  and moves modes 7–10 by 12–37 % from Table VII-25.
+- The thesis's assembled structure has 24 flexible modes below 26.3 Hz (ours: 18 below 24 Hz,
+  then 30.8 Hz): its platform is more flexible in torsion and higher bending (Table VII-1
+  has the 2nd torsion at 17.2 Hz; a uniform truss puts it near 30 Hz). Its modes 25–30 are
+  therefore low, far below its fixed-interface cut-off, which is why 0.28 % holds there.
+
+So the model-D synthesis is accurate where the thesis claims accuracy (its 24 flexible modes;
+here modes 7–24), and with every normal mode kept every complete mode set reproduces the FE
+frequencies to round-off (tests/synthesis)."""
 
 
 if __name__ == "__main__":

@@ -1,0 +1,204 @@
+"""C code of CasADi functions, compiled into ``lib<name>.so`` (the contract's generated C API).
+
+Every function ``f`` of the mapping is exported under the symbol ``<name>_<fn>`` with the
+CasADi calling convention
+
+    int <name>_<fn>(const casadi_real** arg, casadi_real** res, casadi_int* iw,
+                    casadi_real* w, int mem)
+
+(plus ``_work``, ``_sparsity_in`` … helpers), so that ``casadi.external("<name>_<fn>",
+"DIR/lib<name>.so")`` loads it back. One C file per function (``<name>_<fn>.c``, its nested
+per-instance functions static inside it), compiled in parallel with the system C compiler
+(``-O2 -fPIC`` by default) and linked with ``-shared``; ``<name>.h`` includes the headers of
+all; ``<name>.json`` records the functions' inputs and outputs with their sizes and the
+caller's metadata (names of q, u, y, x). The folder is built in a temporary sibling and moved
+into place only when everything compiled, so a failure leaves no half-written output.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import casadi as ca
+
+from cmsgen.errors import CmsgenError, ModelError
+
+__all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
+
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class GeneratedLibrary:
+    """What :func:`generate_library` wrote (paths inside ``directory``)."""
+
+    name: str
+    directory: Path
+    library: Path
+    header: Path
+    sources: tuple[Path, ...]
+    metadata: Path
+    functions: tuple[str, ...]      # exported symbols <name>_<fn>
+
+    @property
+    def files(self) -> list[str]:
+        """Every written file, as strings (the ``files`` list of the JSON output)."""
+        return [str(p) for p in (*self.sources, self.header, self.library, self.metadata)]
+
+    @property
+    def source_bytes(self) -> int:
+        """Total size of the C sources (bytes)."""
+        return sum(p.stat().st_size for p in self.sources)
+
+
+def _renamed(f: ca.Function, symbol: str) -> ca.Function:
+    """``f`` under the name ``symbol`` (an MX wrapper calling ``f``: f stays one function)."""
+    args = f.mx_in()
+    return ca.Function(symbol, args, f.call(args), f.name_in(), f.name_out())
+
+
+def _io(f: ca.Function) -> dict[str, list[dict[str, Any]]]:
+    return {"inputs": [{"name": f.name_in(i), "shape": list(f.size_in(i))}
+                       for i in range(f.n_in())],
+            "outputs": [{"name": f.name_out(i), "shape": list(f.size_out(i))}
+                        for i in range(f.n_out())]}
+
+
+def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
+                    cflags: Sequence[str] = ("-O2", "-fPIC")) -> Path:
+    """Compile C ``sources`` (in parallel, one process each) and link ``library`` (-shared).
+
+    Raises :class:`CmsgenError` when the compiler is missing or fails (its message quoted).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> (d / "a.c").write_text("int one(void) { return 1; }\\n")
+    28
+    >>> compile_sources([d / "a.c"], d / "liba.so").name
+    'liba.so'
+    """
+    if shutil.which(cc) is None:
+        raise CmsgenError(f"no C compiler {cc!r} found on PATH (set cc= or install gcc/clang)")
+    objects = [Path(s).with_suffix(".o") for s in sources]
+    procs = [subprocess.Popen([cc, *cflags, "-c", str(s), "-o", str(o)],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for s, o in zip(sources, objects, strict=True)]
+    errors = []
+    for s, p in zip(sources, procs, strict=True):
+        _, err = p.communicate()
+        if p.returncode:
+            errors.append(f"{Path(s).name}: {err.strip()[-2000:]}")
+    if errors:
+        raise CmsgenError(f"C compilation failed ({cc} {' '.join(cflags)}):\n"
+                          + "\n".join(errors))
+    link = subprocess.run([cc, *cflags, "-shared", *map(str, objects), "-o", str(library),
+                           "-lm"], capture_output=True, text=True)
+    if link.returncode:
+        raise CmsgenError(f"linking {library.name} failed: {link.stderr.strip()[-2000:]}")
+    for o in objects:
+        o.unlink(missing_ok=True)
+    return library
+
+
+def _move_into(tmp: Path, out_dir: Path) -> None:
+    if not out_dir.exists():
+        os.replace(tmp, out_dir)
+        return
+    if not out_dir.is_dir():
+        raise CmsgenError(f"{out_dir} exists and is not a folder")
+    for p in tmp.iterdir():
+        os.replace(p, out_dir / p.name)
+    tmp.rmdir()
+
+
+def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: str | Path,
+                     *, metadata: Mapping[str, Any] | None = None, cc: str = "cc",
+                     cflags: Sequence[str] = ("-O2", "-fPIC")) -> GeneratedLibrary:
+    """Generate, compile and describe ``lib<name>.so`` exporting ``<name>_<fn>`` for each fn.
+
+    Parameters
+    ----------
+    functions : mapping fn → casadi.Function
+        E.g. ``{"mass_matrix": M, "dynamics": f}``; each becomes symbol ``<name>_<fn>``.
+    name : str
+        C identifier, the prefix of every symbol (the structure's ``name``).
+    out_dir : path
+        Receives ``<name>_<fn>.c``/``.h`` per function, ``<name>.h``, ``lib<name>.so`` and
+        ``<name>.json``; created (or its files replaced) only when the build succeeded.
+    metadata : mapping, optional
+        Extra JSON content (names of the coordinates, inputs, outputs, …).
+    cc, cflags : str, sequence of str
+        The compiler and its flags (``-c`` and ``-shared`` are added).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> x = ca.SX.sym("x", 2)
+    >>> lib = generate_library({"twice": ca.Function("f", [x], [2 * x])}, "demo",
+    ...                        Path(tempfile.mkdtemp()) / "out")
+    >>> g = load_function(lib, "twice")
+    >>> g([1.0, 2.0]).T
+    DM([[2, 4]])
+    """
+    if not _IDENT.match(name):
+        raise ModelError(f"{name!r} is not a C identifier (letters, digits, _), needed as the "
+                         "prefix of the generated symbols")
+    for fn in functions:
+        if not _IDENT.match(fn):
+            raise ModelError(f"function name {fn!r} is not a C identifier")
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}."))
+    try:
+        sources, headers, symbols, io = [], [], [], {}
+        for fn, f in functions.items():
+            symbol = f"{name}_{fn}"
+            cg = ca.CodeGenerator(f"{symbol}.c", {"with_header": True})
+            cg.add(_renamed(f, symbol))
+            cg.generate(str(tmp) + os.sep)
+            sources.append(tmp / f"{symbol}.c")
+            headers.append(f"{symbol}.h")
+            symbols.append(symbol)
+            io[fn] = {"symbol": symbol, **_io(f)}
+        guard = f"{name.upper()}_H"
+        (tmp / f"{name}.h").write_text(
+            f"/* cmsgen generated C API of {name}: CasADi calling convention. */\n"
+            f"#ifndef {guard}\n#define {guard}\n"
+            + "".join(f'#include "{h}"\n' for h in headers) + f"#endif /* {guard} */\n")
+        compile_sources(sources, tmp / f"lib{name}.so", cc=cc, cflags=cflags)
+        meta = {"name": name, **dict(metadata or {}), "functions": io,
+                "compiler": {"cc": cc, "cflags": list(cflags)}}
+        (tmp / f"{name}.json").write_text(json.dumps(meta, indent=2) + "\n")
+        _move_into(tmp, out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return GeneratedLibrary(name, out_dir, out_dir / f"lib{name}.so", out_dir / f"{name}.h",
+                            tuple(out_dir / s.name for s in sources), out_dir / f"{name}.json",
+                            tuple(symbols))
+
+
+def load_function(lib: GeneratedLibrary | str | Path, fn: str,
+                  name: str | None = None) -> ca.Function:
+    """``casadi.external("<name>_<fn>", lib<name>.so)`` of a generated library.
+
+    Examples
+    --------
+    See :func:`generate_library`.
+    """
+    if isinstance(lib, GeneratedLibrary):
+        return ca.external(f"{lib.name}_{fn}", str(lib.library))
+    path = Path(lib)
+    stem = name if name is not None else path.name.removeprefix("lib").removesuffix(".so")
+    return ca.external(f"{stem}_{fn}", str(path))

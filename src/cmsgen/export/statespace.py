@@ -1,0 +1,209 @@
+"""First-order state-space form of a damped second-order model, written to .npz / .mat.
+
+For ``M q̈ + C q̇ + K q = B u`` with x = [q; q̇] (2n,)
+
+    ẋ = A x + B_s u,    A = [[0, I], [−M⁻¹K, −M⁻¹C]],    B_s = [[0], [M⁻¹B]]      (2n, 2n), (2n, m)
+    y = [C_d q; C_v q̇; C_a q̈] = C x + D u,   C_a rows: C_a [−M⁻¹K, −M⁻¹C], D = C_a M⁻¹ B
+
+The damping C is the model's viscous damping plus, on the undamped modes φ_k (φ_kᵀ M φ_k = 1,
+frequency ω_k), modal viscous damping ζ_k and the structural damping turned into the
+equivalent viscous ratio of the time domain, ζ_k = g_k / 2 with the modal loss factor
+``g_k = φ_kᵀ D_s φ_k / ω_k²`` (``D_s = g K`` for a uniform factor g, thesis V-83/V-84):
+
+    C = C_v + M Φ diag(2 ζ_k ω_k + φ_kᵀ D_s φ_k / ω_k) Φᵀ M        (rigid modes, ω_k = 0: none)
+
+(exact at the resonances, a frequency-independent approximation of hysteretic damping
+elsewhere). Modal truncation to the K lowest modes projects q = Φ_K p (p mass-normalised).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import control
+import numpy as np
+import scipy.io
+import scipy.linalg as sla
+
+from cmsgen.errors import InputError, ModelError, SolverError
+from cmsgen.validation import check_finite, check_shape
+
+__all__ = ["read_ss", "second_order_to_ss", "write_ss"]
+
+_RIGID_REL = 1e-9      # ω_k² below this × max ω² counts as a rigid-body mode (no damping)
+
+
+def _rows(name: str, a: np.ndarray | None, n: int) -> np.ndarray:
+    if a is None:
+        return np.zeros((0, n))
+    arr = np.atleast_2d(np.asarray(a, dtype=float))
+    check_shape(name, arr, (None, n))
+    return arr
+
+
+def _modal_viscous(mass: np.ndarray, lam: np.ndarray, phi: np.ndarray, zeta, structural
+                   ) -> np.ndarray:
+    """Diagonal ``2 ζ_k ω_k + φ_kᵀ D_s φ_k / ω_k`` (rigid modes 0)."""
+    n = lam.size
+    flex = lam > _RIGID_REL * max(float(np.max(lam)), 1e-300)
+    omega = np.sqrt(np.where(flex, lam, 1.0))
+    z = np.broadcast_to(np.asarray(0.0 if zeta is None else zeta, dtype=float), (n,))
+    coeff = 2.0 * z * omega
+    if structural is not None:
+        ds = np.asarray(structural, dtype=float)
+        g_k = np.einsum("ik,ij,jk->k", phi, ds, phi) / omega ** 2
+        coeff = coeff + g_k * omega            # 2 (g_k / 2) ω_k
+    return np.where(flex, coeff, 0.0)
+
+
+def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np.ndarray, *,
+                       damping: np.ndarray | None = None,
+                       modal_damping: float | np.ndarray | None = None,
+                       structural: float | np.ndarray | None = None,
+                       displacement: np.ndarray | None = None,
+                       velocity: np.ndarray | None = None,
+                       acceleration: np.ndarray | None = None,
+                       truncate: int | None = None,
+                       coordinate_names: Sequence[str] | None = None,
+                       input_names: Sequence[str] | None = None,
+                       output_names: Sequence[str] | None = None) -> control.StateSpace:
+    """State-space model (module docstring) of ``M q̈ + C q̇ + K q = B u``.
+
+    Parameters
+    ----------
+    mass, stiffness : (n, n)
+        M (symmetric positive definite) and K (symmetric).
+    input_matrix : (n, m)
+        B, generalised forces per unit input.
+    damping : (n, n), optional
+        Viscous damping C_v.
+    modal_damping : float or (n,), optional
+        ζ_k of the undamped modes (ascending), added as viscous damping.
+    structural : float or (n, n), optional
+        Uniform structural damping factor g (D_s = g K) or the matrix D_s; ζ_k = g_k / 2.
+    displacement, velocity, acceleration : (p_i, n), optional
+        Output rows on q, q̇ and q̈ (outputs are stacked in this order).
+    truncate : int, optional
+        Keep only the ``truncate`` lowest modes (states ``mode{k}``, ``mode{k}_dot``).
+    coordinate_names, input_names, output_names : sequence of str, optional
+
+    Examples
+    --------
+    >>> sys = second_order_to_ss(np.eye(1), 4.0 * np.eye(1), np.eye(1),
+    ...                          displacement=np.eye(1), modal_damping=0.1)
+    >>> np.sort_complex(np.linalg.eigvals(sys.A)).round(6).tolist()      # −ζω ± jω√(1−ζ²)
+    [(-0.2-1.989975j), (-0.2+1.989975j)]
+    >>> sys.state_labels
+    ['q0', 'q0_dot']
+    """
+    m_ = np.asarray(mass, dtype=float)
+    n = m_.shape[0]
+    check_shape("mass", m_, (n, n))
+    k_ = np.asarray(stiffness, dtype=float)
+    check_shape("stiffness", k_, (n, n))
+    b_ = np.asarray(input_matrix, dtype=float).reshape(n, -1)
+    c_v = np.zeros((n, n)) if damping is None else np.asarray(damping, dtype=float)
+    check_shape("damping", c_v, (n, n))
+    for nm, a in (("mass", m_), ("stiffness", k_), ("input_matrix", b_), ("damping", c_v)):
+        check_finite(nm, a)
+    outs = [_rows(nm, a, n) for nm, a in (("displacement", displacement),
+                                          ("velocity", velocity),
+                                          ("acceleration", acceleration))]
+    try:
+        lam, phi = sla.eigh(k_, m_)
+    except np.linalg.LinAlgError as exc:
+        raise SolverError(f"mass matrix not positive definite: {exc}") from None
+    ds = None
+    if structural is not None:
+        ds = structural * k_ if np.ndim(structural) == 0 else np.asarray(structural, float)
+        check_shape("structural", ds, (n, n))
+    if modal_damping is not None and np.ndim(modal_damping) == 1:
+        check_shape("modal_damping", np.asarray(modal_damping), (n,))
+    coeff = _modal_viscous(m_, lam, phi, modal_damping, ds)
+    mp = m_ @ phi
+    c_tot = c_v + (mp * coeff) @ mp.T
+    names = list(coordinate_names) if coordinate_names is not None else [
+        f"q{i}" for i in range(n)]
+    if len(names) != n:
+        raise ModelError(f"{len(names)} coordinate names for {n} coordinates")
+    if truncate is not None:
+        if not 1 <= truncate <= n:
+            raise InputError(f"must be between 1 and {n} (the order of the model), got "
+                             f"{truncate}", key="truncate")
+        p = phi[:, :truncate]
+        m_, k_, c_tot = np.eye(truncate), np.diag(lam[:truncate]), p.T @ c_tot @ p
+        b_, outs = p.T @ b_, [o @ p for o in outs]
+        names, n = [f"mode{k + 1}" for k in range(truncate)], truncate
+    fac = sla.cho_factor(m_)
+    mk, mc, mb = (sla.cho_solve(fac, a) for a in (k_, c_tot, b_))
+    a_mat = np.block([[np.zeros((n, n)), np.eye(n)], [-mk, -mc]])
+    b_mat = np.vstack([np.zeros((n, b_.shape[1])), mb])
+    c_d, c_vel, c_a = outs
+    c_mat = np.vstack([np.hstack([c_d, np.zeros_like(c_d)]),
+                       np.hstack([np.zeros_like(c_vel), c_vel]),
+                       c_a @ a_mat[n:]])
+    d_mat = np.vstack([np.zeros((c_d.shape[0] + c_vel.shape[0], b_.shape[1])), c_a @ mb])
+    p_out = c_mat.shape[0]
+    return control.ss(a_mat, b_mat, c_mat, d_mat,
+                      states=names + [f"{s}_dot" for s in names],
+                      inputs=list(input_names) if input_names is not None else
+                      [f"u{i}" for i in range(b_mat.shape[1])],
+                      outputs=list(output_names) if output_names is not None else
+                      [f"y{i}" for i in range(p_out)])
+
+
+def write_ss(path: str | Path, sys: control.StateSpace) -> Path:
+    """Write A, B, C, D (and the state, input and output names) to ``.npz`` or ``.mat``.
+
+    The file is written atomically (temporary + rename). ``.mat`` is MATLAB 5 (scipy.io),
+    names as cell arrays of strings.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> sys = second_order_to_ss(np.eye(1), np.eye(1), np.eye(1), displacement=np.eye(1))
+    >>> p = write_ss(Path(tempfile.mkdtemp()) / "m.mat", sys)
+    >>> back = read_ss(p)
+    >>> bool((back.A == sys.A).all()), back.state_labels
+    (True, ['q0', 'q0_dot'])
+    """
+    from cmsgen.cli.output import atomic_write
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".npz", ".mat"):
+        raise InputError(f"{path}: the output file must end in .npz or .mat", key="-o")
+    arrays = {"A": sys.A, "B": sys.B, "C": sys.C, "D": sys.D}
+    names = {"state_names": sys.state_labels, "input_names": sys.input_labels,
+             "output_names": sys.output_labels}
+
+    def write(tmp: Path) -> None:
+        with tmp.open("wb") as f:
+            if suffix == ".npz":
+                np.savez(f, **arrays, **{k: np.array(v, dtype=str) for k, v in names.items()})
+            else:
+                scipy.io.savemat(f, {**arrays, **{k: np.array(v, dtype=object)
+                                                  for k, v in names.items()}})
+    return atomic_write(path, write)
+
+
+def read_ss(path: str | Path) -> control.StateSpace:
+    """Read a model written by :func:`write_ss` back as a named ``control.StateSpace``.
+
+    Examples
+    --------
+    See :func:`write_ss`.
+    """
+    path = Path(path)
+    if path.suffix.lower() == ".npz":
+        with np.load(path) as z:
+            data = {k: z[k] for k in z.files}
+        label = {k: [str(s) for s in data[k]] for k in ("state_names", "input_names",
+                                                        "output_names")}
+    else:
+        data = scipy.io.loadmat(path)
+        label = {k: [str(np.asarray(s).reshape(-1)[0]) for s in np.ravel(data[k])]
+                 for k in ("state_names", "input_names", "output_names")}
+    return control.ss(data["A"], data["B"], data["C"], data["D"], states=label["state_names"],
+                      inputs=label["input_names"], outputs=label["output_names"])

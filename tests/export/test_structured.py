@@ -1,0 +1,81 @@
+"""Compact model functions == the symbolic model's own (one expanded graph), and through C."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from cmsgen.export.codegen import generate_library, load_function
+from cmsgen.export.structured import structured_functions
+from cmsgen.geometry.rotations import dcm
+from cmsgen.symbolic import BodyData, NodeLoad, build_model
+
+
+def _body(name, parent, n_nodes, m, rng, joint=None, pmodes=None, axes=("free",) * 3,
+          orient=np.eye(3)):
+    coords = np.c_[np.linspace(0, 1.5, n_nodes), 0.1 * rng.normal(size=(n_nodes, 2))]
+    n = 6 * n_nodes
+    d = 1.0 + rng.random(n)
+    mass = sp.diags([d, 0.1 * d[6:], 0.1 * d[6:]], [0, 6, -6], format="csr")
+    stiff = sp.diags([1e3 * d, -300 * d[6:], -300 * d[6:]], [0, 6, -6], format="csr")
+    phi = np.linalg.qr(rng.normal(size=(n, m)))[0]
+    phi[:6] = 0.0
+    return BodyData(name, parent, np.zeros(3) if joint is None else joint, pmodes, orient,
+                    axes, mass, stiff, coords, phi)
+
+
+def _tree(root_axes):
+    rng = np.random.default_rng(4)
+    root = _body("hub", None, 6, 5, rng, axes=root_axes)
+    kids = [_body(f"arm{j}", 0, 4, 3, rng, joint=root.coords[2 + j],
+                  pmodes=root.modes[6 * (2 + j):6 * (3 + j)],
+                  axes=("free", "locked", "free") if j == 0 else ("locked",) * 3,
+                  orient=dcm("zyx", [60 * j, 20, -10])) for j in range(2)]
+    tip = _body("tip", 1, 3, 2, rng, joint=kids[0].coords[3], pmodes=kids[0].modes[18:24],
+                axes=("locked", "free", "locked"))
+    return build_model([root, *kids, tip], [NodeLoad(1, 2, (1, 5)), NodeLoad(0, 4, (2,))])
+
+
+CASES = {"free-root": ("free",) * 3, "clamped-root": ("locked",) * 3}
+
+
+@pytest.fixture(scope="module", params=sorted(CASES), ids=sorted(CASES))
+def models(request):
+    model = _tree(CASES[request.param])
+    return model, structured_functions(model)
+
+
+def _states(n, seed):
+    rng = np.random.default_rng(seed)
+    return np.r_[0.4 * rng.normal(size=n), rng.normal(size=n)], rng.normal(size=3)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2], ids=["s0", "s1", "s2"])
+def test_same_values_as_symbolic_model(models, seed):
+    model, f = models
+    x, u = _states(model.n_q, seed)
+    q = x[:model.n_q]
+    for got, ref in ((f["mass_matrix"](q), model.mass_matrix(q)),
+                     (f["dynamics"](x, u), model.dynamics(x, u)),
+                     (f["energy"](x), model.energy(x))):
+        got, ref = np.array(got), np.array(ref)
+        assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+def test_mass_pattern_keeps_siblings_apart(models):
+    model, f = models
+    pat = np.array(f["mass_matrix"].sparsity_out(0))       # dense 0/1 pattern
+    lay = model.layout
+    s1, s2 = lay.modal[2], lay.modal[3]                      # arm1 and tip: not related
+    assert not pat[s1[0]:s1[1], s2[0]:s2[1]].any()
+
+
+def test_compiled_equals_vm(models, tmp_path):
+    model, f = models
+    lib = generate_library(f, "tree", tmp_path / "o")
+    x, u = _states(model.n_q, 7)
+    for fn, args in (("mass_matrix", [x[:model.n_q]]), ("dynamics", [x, u]),
+                     ("energy", [x])):
+        got, ref = np.array(load_function(lib, fn)(*args)), np.array(f[fn](*args))
+        assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()

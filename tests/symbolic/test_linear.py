@@ -1,0 +1,120 @@
+"""``--at`` parsing, ``eigen`` against model D, and ``cmsgen equations``."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from cmsgen.cli.main import main
+from cmsgen.errors import InputError
+from cmsgen.model.loader import load_structure
+from cmsgen.model.structure import AxisKind
+from cmsgen.modes import ModeSetCache
+from cmsgen.symbolic.linear import eigen, linear_model, parse_at
+from cmsgen.synthesis import reduced_eigen, synthesise
+from structures import BEAM_LIB, MODELS
+
+SMALL = f"""
+name = "small"
+root = "a"
+{BEAM_LIB}
+[component.a]
+fe = {{ generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "fixed", normal = 2 }}
+[component.b]
+fe = {{ generator = "beam", length = 1.0, elements = 3, material = "al", section = "tube" }}
+modes = {{ set = "fixed", normal = 1 }}
+[boundary]
+clamped = [1]
+[[attach]]
+name = "b1"
+component = "b"
+parent = "a"
+parent_node = 5
+node = 1
+orientation = {{ sequence = "zyx", angles = [90, 0, 0] }}
+free_axes = ["x"]
+driven_axes = ["z"]
+"""
+
+
+@pytest.fixture
+def small(write_toml):
+    return load_structure(write_toml(SMALL))
+
+
+@pytest.mark.parametrize(("items", "fragment"), [
+    (["b1=90"], "not of the form NAME:AXIS=DEG"),
+    (["b1:x"], "not of the form NAME:AXIS=DEG"),
+    (["b1:x=ninety"], "must be a number"),
+    (["b1:x=inf"], "must be finite"),
+    (["b1:w=10"], "AXIS must be one of x, y, z"),
+    (["b1:x=10", "b1:x=20"], "given twice"),
+    (["nope:x=10"], "no attachment named 'nope' (attachments: b1)"),
+    (["a:x=10"], "is the root"),
+    (["b1:y=10"], "axis y of 'b1' is locked, not free (free axes: x)"),
+    (["b1:z=10"], "axis z of 'b1' is driven, not free"),
+], ids=["no-colon", "no-angle", "nan-text", "infinite", "bad-axis", "twice", "unknown",
+        "root", "locked", "driven"])
+def test_bad_at_items_name_the_option(small, items, fragment) -> None:
+    with pytest.raises(InputError) as err:
+        parse_at(items, small)
+    assert err.value.key == "--at" and fragment in str(err.value)
+
+
+def test_eigen_at_rest_and_turned_equal_model_d() -> None:
+    s = load_structure(MODELS / "platform_with_panels.toml")
+    a = s.attachment("panel_left")
+    s = s.replace_attachment(dataclasses.replace(
+        a, axes=(AxisKind.LOCKED, AxisKind.LOCKED, AxisKind.FREE)))
+    cache = ModeSetCache()
+    ref = reduced_eigen(synthesise(s, cache=cache)).frequencies_hz
+    f = eigen(s, "III", None, 20, cache=cache)
+    assert f.shape == (20,) and np.all(np.diff(f) >= 0)
+    assert np.count_nonzero(f < 1e-3) == np.count_nonzero(ref < 1e-3) == 7
+    np.testing.assert_allclose(f[7:], ref[7:20], rtol=1e-9)
+    turned = s.replace_attachment(dataclasses.replace(
+        s.attachment("panel_left"), orientation=a.orientation.then("z", 60.0)))
+    ref_t = reduced_eigen(synthesise(turned, cache=cache)).frequencies_hz
+    f_t = eigen(s, "III", ["panel_left:z=60"], 20, cache=cache)
+    np.testing.assert_allclose(f_t[7:], ref_t[7:20], rtol=1e-8)
+    assert np.max(np.abs(f_t[7:] - f[7:]) / f[7:]) > 1e-3
+
+
+@pytest.mark.parametrize(("kw", "key"), [({"n_modes": 0}, "--modes"),
+                                         ({"n_modes": 999}, "--modes"),
+                                         ({"method": "IV"}, "--method")],
+                         ids=["zero-modes", "too-many-modes", "bad-method"])
+def test_eigen_refuses_bad_options(small, kw, key) -> None:
+    with pytest.raises(InputError) as err:
+        eigen(small, **kw)
+    assert err.value.key == key
+
+
+def test_driven_axis_is_an_input_not_a_coordinate(small) -> None:
+    lin = linear_model(small)
+    assert lin.names == ("b1:rot_x", "a:eta1", "a:eta2", "b1:eta1")
+
+
+def test_equations_latex_of_a_small_model(capsys, write_toml, tmp_path) -> None:
+    path = write_toml(SMALL.replace('driven_axes = ["z"]', ""))
+    out = tmp_path / "eq.tex"
+    assert main(["equations", str(path), "--latex", "-o", str(out)]) == 0
+    text = out.read_text()
+    eqs = [line for line in text.splitlines() if line.startswith("  & ")]
+    assert len(eqs) == 4 and all(r"\ddot{q}_{%d}" % (k + 1) in e for k, e in enumerate(eqs))
+    for name in (r"b1:rot\_x", r"a:eta1", r"a:eta2", r"b1:eta1"):
+        assert name in text
+    # the stiffness of q_3 (a:eta2) is its modal stiffness, as in model D
+    k = synthesise(load_structure(path)).stiffness
+    k33 = f"{k[1, 1]:.3e}".split("e")          # model D order: a:eta1, a:eta2, b1:…
+    assert f"{float(k33[0]):.4g} \\cdot 10^{{{int(k33[1])}}} q_{{3}} = 0" in text
+
+
+def test_equations_refuses_big_models(capsys) -> None:
+    path = str(MODELS / "imported_frame" / "imported_frame.toml")
+    assert main(["equations", path, "--latex"]) == 2
+    err = capsys.readouterr().err
+    assert "18 generalised coordinates, more than 8" in err and "--max-coordinates" in err

@@ -1,0 +1,111 @@
+"""Methods I and II (lumped nodal masses, discrete components) against independent oracles.
+
+Oracle for the mass: model D's junction maps E_j and bases Z_j (pure numpy, no CasADi)
+with the lumped mass in place of the consistent one, ``Σ E_jᵀ Z_jᵀ M_L,j Z_j E_j``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+from cmsgen.errors import InputError
+from cmsgen.fe.rigid import mass_properties, rigid_body_mass
+from cmsgen.model.loader import load_structure
+from cmsgen.model.structure import AxisKind, ModeSpec, Structure
+from cmsgen.modes import ModeSetCache
+from cmsgen.symbolic.linear import linear_model
+from cmsgen.symbolic.methods import lumped_linear_model, lumped_mass
+from cmsgen.symbolic.structure import structure_bodies
+from cmsgen.synthesis import synthesise
+from cmsgen.synthesis.reduced import expansions
+from structures import MODELS
+
+BUNDLED = ["platform_with_panels.toml", "spaceframe_cantilever.toml", "timoshenko_beam.toml",
+           "imported_frame/imported_frame.toml"]
+IDS = [p.split("/")[0].removesuffix(".toml") for p in BUNDLED]
+
+
+def _modest(s: Structure, normal: int = 8) -> Structure:
+    comps = {k: dataclasses.replace(c, modes=ModeSpec(c.modes.set, min(c.modes.normal or normal,
+                                                                    normal), c.modes.imaginary))
+             for k, c in s.components.items()}
+    return dataclasses.replace(s, components=comps)
+
+
+def _lumped_model_d_mass(structure: Structure, rm, exp) -> np.ndarray:
+    out = np.zeros((rm.n_dof, rm.n_dof))
+    for inst in structure.instances:
+        z = rm.blocks[inst].basis
+        ml = lumped_mass(rm.blocks[inst].fe.mass)
+        out += exp[inst].T @ (z.T @ (ml @ z)) @ exp[inst]
+    return out
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=IDS)
+def test_methods_i_and_ii_same_eigenvalues_and_method_i_mass_is_lumped_model_d(path) -> None:
+    s = _modest(load_structure(MODELS / path))
+    cache = ModeSetCache()
+    lin1 = lumped_linear_model(s, "I", {}, cache=cache)
+    lin2 = lumped_linear_model(s, "II", {}, cache=cache)
+    a = sla.eigh(lin1.stiffness, lin1.mass, eigvals_only=True)
+    b = sla.eigh(lin2.stiffness, lin2.mass, eigvals_only=True)
+    flex = a > 1e-9 * a.max()
+    np.testing.assert_allclose(b[flex], a[flex], rtol=1e-9)
+    assert np.all(np.abs(b[~flex]) < 1e-9 * a.max())
+    rm = synthesise(s, cache=cache)
+    o = structure_bodies(s, cache=cache).order
+    ref = _lumped_model_d_mass(s, rm, rm.expansion)
+    np.testing.assert_allclose(lin1.mass[np.ix_(o, o)], ref, rtol=0,
+                               atol=1e-12 * np.abs(ref).max())
+
+
+def test_method_ii_rigid_coordinates_are_mass_normalised_modes() -> None:
+    s = _modest(load_structure(MODELS / "imported_frame" / "imported_frame.toml"))
+    lin = lumped_linear_model(s, "II", {})
+    assert lin.names[:6] == tuple(f"frame:rigid{k}" for k in range(1, 7))
+    np.testing.assert_allclose(lin.mass[:6, :6], np.eye(6), atol=1e-12)
+
+
+def test_lumped_mass_keeps_the_rigid_body_mass_and_centre() -> None:
+    s = load_structure(MODELS / "imported_frame" / "imported_frame.toml")
+    fe = structure_bodies(_modest(s, 2)).models["frame"]
+    m_c, c_c, _ = mass_properties(rigid_body_mass(fe.mass, fe.coords, np.zeros(3)))
+    m_l, c_l, _ = mass_properties(rigid_body_mass(lumped_mass(fe.mass), fe.coords,
+                                                  np.zeros(3)))
+    assert m_l == pytest.approx(m_c, rel=1e-12)
+    np.testing.assert_allclose(c_l, c_c, atol=1e-9)
+
+
+@pytest.mark.parametrize("method", ["I", "II"])
+def test_turned_joint_equals_lumped_model_d_reoriented(method) -> None:
+    s = _modest(load_structure(MODELS / "platform_with_panels.toml"), 6)
+    a = s.attachment("panel_left")
+    s = s.replace_attachment(dataclasses.replace(
+        a, axes=(AxisKind.LOCKED, AxisKind.LOCKED, AxisKind.FREE)))
+    cache = ModeSetCache()
+    lin = linear_model(s, method=method, at=["panel_left:z=90"], cache=cache)
+    rm = synthesise(s, cache=cache)
+    turned = s.replace_attachment(dataclasses.replace(s.attachment("panel_left"),
+                                                      orientation=a.orientation.then("z", 90)))
+    m_ref = _lumped_model_d_mass(turned, rm, expansions(turned, rm.blocks, rm.offsets))
+    o = structure_bodies(s, cache=cache).order
+    k_ref = linear_model(s, method="III", cache=cache).stiffness[np.ix_(o, o)]
+    if method == "I":          # same coordinates as model D up to the order map
+        np.testing.assert_allclose(lin.mass[np.ix_(o, o)], m_ref, rtol=0,
+                                   atol=1e-12 * np.abs(m_ref).max())
+    a_eig = sla.eigh(lin.stiffness, lin.mass, eigvals_only=True)
+    b_eig = sla.eigh(k_ref, m_ref, eigvals_only=True)
+    flex = b_eig > 1e-9 * b_eig.max()
+    assert np.count_nonzero(flex) == a_eig.size - 7
+    np.testing.assert_allclose(a_eig[flex], b_eig[flex], rtol=1e-9)
+
+
+def test_lumped_models_refuse_method_iii_name() -> None:
+    s = _modest(load_structure(MODELS / "timoshenko_beam.toml"), 2)
+    with pytest.raises(InputError) as err:
+        lumped_linear_model(s, "III", {})
+    assert err.value.key == "--method"
