@@ -23,6 +23,7 @@ from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import InputError
 from cmsgen.model.loader import load_structure, parse_dof_address
 from cmsgen.model.structure import AXES, DofAddress, Load, Structure
+from cmsgen.modes import ModeSetCache
 from cmsgen.synthesis.criterion import LocalDeformation, local_deformation
 from cmsgen.synthesis.dofmap import dof_rows, force_matrix
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
@@ -64,6 +65,7 @@ class CmsEigReport:
     fe_dof: int | None = None
     mac_pair: np.ndarray | None = None      # FE mode paired with each CMS mode
     mac_value: np.ndarray | None = None
+    reductions: dict[str, int] | None = None  # component reductions done / reused
 
     @property
     def difference_pct(self) -> np.ndarray | None:
@@ -80,6 +82,8 @@ class CmsEigReport:
                      "cms_hz": [float(f) for f in self.cms_hz],
                      "dof": {"cms": self.model.n_dof}, "n_rigid": self.model.n_rigid,
                      "timing_s": self.timing_s}
+        if self.reductions is not None:
+            out["reductions"] = self.reductions
         if self.fe_hz is not None:
             out["fe_hz"] = [float(f) for f in self.fe_hz]
             out["difference_pct"] = [None if np.isnan(d) else float(d)
@@ -94,12 +98,14 @@ class CmsEigReport:
 
 
 def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
-        compare_fe: bool = False, at: Sequence[str] = ()) -> CmsEigReport:
+        compare_fe: bool = False, at: Sequence[str] = (),
+        cache_dir: str | Path | None = None) -> CmsEigReport:
     """Eigen-analysis of the synthesised low-order model (method III, model D).
 
     With ``compare_fe`` the global FE model is solved for the same number of modes and the
     modes are paired both by order and by the MAC of the physical mode shapes of all
-    instances (stacked, each in its own frame).
+    instances (stacked, each in its own frame). ``cache_dir`` keeps the component mode sets
+    on disk (content-hashed, atomic writes) so that a second run skips the reductions.
 
     Examples
     --------
@@ -115,16 +121,18 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
                          "generator, which this build does not provide yet", key="--at")
     t0 = time.perf_counter()
     structure = _structure(path)
-    model = synthesise(structure)
+    cache = ModeSetCache(cache_dir)
+    model = synthesise(structure, cache=cache)
     t1 = time.perf_counter()
     _check_modes(n_modes, model.n_dof)
     res = reduced_eigen(model)
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "solve": t2 - t1}
     cms = res.frequencies_hz[:n_modes]
+    reductions = {"done": cache.reductions, "reused": cache.reused}
     if not compare_fe:
         timing["total"] = t2 - t0
-        return CmsEigReport(structure, model, cms, _round(timing))
+        return CmsEigReport(structure, model, cms, _round(timing), reductions=reductions)
     gfe = assemble_global(structure)
     _check_modes(n_modes, gfe.n_dof - 1)
     fe = eigensolve(gfe.stiffness, gfe.mass, n_modes)
@@ -139,7 +147,7 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
         val[flex_c] = sub_v
     timing.update({"fe": t3 - t2, "total": t3 - t0})
     return CmsEigReport(structure, model, cms, _round(timing), fe_hz=fe.frequencies_hz,
-                        fe_dof=gfe.n_dof, mac_pair=idx, mac_value=val)
+                        fe_dof=gfe.n_dof, mac_pair=idx, mac_value=val, reductions=reductions)
 
 
 def parse_force(text: str, where: str = "--force") -> Load:

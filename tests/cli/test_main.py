@@ -96,3 +96,17 @@ def test_console_script_runs(write_toml):
                            "--modes", "3", "--json"], capture_output=True, text=True, check=False)
     assert proc.returncode == 0, proc.stderr
     assert len(json.loads(proc.stdout)["fe_hz"]) == 3
+
+
+def test_eig_cache_skips_reductions_on_second_run(capsys, tmp_path):
+    from structures import MODELS
+
+    path = MODELS / "platform_with_panels.toml"
+    runs = []
+    for _ in range(2):
+        assert main(["eig", str(path), "--modes", "8", "--cache", str(tmp_path / "c"),
+                     "--json"]) == 0
+        runs.append(json.loads(capsys.readouterr().out))
+    assert runs[0]["reductions"] == {"done": 2, "reused": 1}     # two panels share one set
+    assert runs[1]["reductions"] == {"done": 0, "reused": 3}
+    assert runs[0]["cms_hz"] == runs[1]["cms_hz"]

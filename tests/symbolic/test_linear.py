@@ -14,6 +14,7 @@ from cmsgen.model.structure import AxisKind
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.linear import eigen, linear_model, parse_at
 from cmsgen.synthesis import reduced_eigen, synthesise
+
 from structures import BEAM_LIB, MODELS
 
 SMALL = f"""
@@ -104,7 +105,7 @@ def test_equations_latex_of_a_small_model(capsys, write_toml, tmp_path) -> None:
     assert main(["equations", str(path), "--latex", "-o", str(out)]) == 0
     text = out.read_text()
     eqs = [line for line in text.splitlines() if line.startswith("  & ")]
-    assert len(eqs) == 4 and all(r"\ddot{q}_{%d}" % (k + 1) in e for k, e in enumerate(eqs))
+    assert len(eqs) == 4 and all(rf"\ddot{{q}}_{{{k + 1}}}" in e for k, e in enumerate(eqs))
     for name in (r"b1:rot\_x", r"a:eta1", r"a:eta2", r"b1:eta1"):
         assert name in text
     # the stiffness of q_3 (a:eta2) is its modal stiffness, as in model D

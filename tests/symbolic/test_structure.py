@@ -21,6 +21,7 @@ from cmsgen.symbolic.linear import linear_model
 from cmsgen.symbolic.linearise import configuration, linearise
 from cmsgen.symbolic.structure import structure_bodies
 from cmsgen.synthesis import reduced_eigen, reorient, synthesise
+
 from structures import BEAM_LIB, MODELS
 
 BUNDLED = ["platform_with_panels.toml", "spaceframe_cantilever.toml", "timoshenko_beam.toml",

@@ -24,6 +24,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="linearise about a turned free axis (symbolic methods)")
     p.add_argument("--compare-fe", action="store_true",
                    help="also solve the global FE model and compare")
+    p.add_argument("--cache", default=None, metavar="DIR",
+                   help="keep component mode sets in DIR so a second run skips the reductions")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     p.set_defaults(run=run)
 
@@ -31,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Synthesise, solve and print the frequencies (or the contract's JSON)."""
     rep = api_cms.eig(args.file, args.modes, method=args.method, compare_fe=args.compare_fe,
-                      at=args.at)
+                      at=args.at, cache_dir=args.cache)
     if args.json:
         emit_json(rep.to_json())
         return 0
@@ -60,5 +62,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}   {j + 1:>8} "
                   f"{rep.fe_hz[j]:>12.5f} {dj:>10.5f} {v:>6.3f}{flag}")
         print(f"{flagged} pair(s) with MAC below {api_cms.MAC_FLAG}")
+    if rep.reductions is not None:
+        print(f"component reductions: {rep.reductions['done']} done, "
+              f"{rep.reductions['reused']} reused")
     print("time: " + ", ".join(f"{k} {v:.3f} s" for k, v in rep.timing_s.items()))
     return 0

@@ -1,0 +1,160 @@
+"""The linear state-space model of a structure file (``cmsgen ss``), method III.
+
+The second-order model ``M q̈ + C q̇ + K q = G u`` in the coordinates of model D
+(:func:`cmsgen.synthesis.synthesise`, labels ``INSTANCE:KIND:k``) is put in first-order form
+by :func:`~cmsgen.export.statespace.second_order_to_ss`. At the nominal configuration M, K
+are model D's; with ``--at NAME:AXIS=DEG`` they are the nonlinear symbolic model linearised
+about the turned configuration (:func:`cmsgen.symbolic.linear.linear_model`, mapped onto the
+model-D coordinates) and the output rows and input columns are those of the re-oriented
+model D. Damping: the model's viscous damping, plus modal ζ (``modal_damping``), plus the
+structural damping g of every component as ζ_k = g_k / 2 per mode (time domain).
+
+Inputs (columns of G): ``INSTANCE:NODE:DOF`` a nodal force or torque (virtual work, V-73)
+and ``NAME:AXIS`` a torque on a free joint axis (the pair on child and parent: unit
+generalised force on the joint angle). Outputs (rows): ``INSTANCE:NODE:DOF[:QUANTITY]`` the
+nodal displacement, velocity or acceleration (own frame) and ``NAME:AXIS[:angle|rate]``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import control
+import numpy as np
+
+from cmsgen.analysis.frf import QUANTITIES
+from cmsgen.errors import InputError
+from cmsgen.model.loader import load_structure, parse_dof_address
+from cmsgen.model.structure import AXES, Structure
+from cmsgen.modes import ModeSetCache
+from cmsgen.synthesis.dofmap import dof_rows
+from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
+
+__all__ = ["SsReport", "joint_index", "signal_rows", "state_space"]
+
+
+@dataclass(frozen=True, eq=False)
+class SsReport:
+    """The exported model and what it was built from."""
+
+    system: control.StateSpace
+    model: ReducedModel
+    at: dict[str, float]
+
+    def to_json(self, files: Sequence[str] = ()) -> dict:
+        """The contract's JSON object."""
+        s = self.system
+        return {"states": s.nstates, "inputs": s.ninputs, "outputs": s.noutputs,
+                "files": list(files), "state_names": s.state_labels,
+                "input_names": s.input_labels, "output_names": s.output_labels}
+
+
+def joint_index(model: ReducedModel, name: str, axis: str, where: str) -> int:
+    """Coordinate of free joint axis ``axis`` of attachment ``name`` (its joint angle).
+
+    Examples
+    --------
+    See :func:`state_space`.
+    """
+    try:
+        att = model.structure.attachment(name)
+    except KeyError:
+        raise InputError(f"{name}:{axis}: no attachment named {name!r}", key=where) from None
+    if axis not in att.free_axes:
+        free = ", ".join(att.free_axes) or "none"
+        raise InputError(f"{name}:{axis}: not a free joint axis (free axes of {name!r}: "
+                         f"{free})", key=where)
+    return model.offsets[name].start + att.free_axes.index(axis)
+
+
+def signal_rows(model: ReducedModel, items: Sequence[str], where: str
+                ) -> tuple[np.ndarray, list[str], list[str]]:
+    """Rows (k, n_q) on q, quantities and names of ``--input``/``--output`` items.
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> rows, qty, names = signal_rows(synthesise(s), ["panel_left:25:uz:velocity"], "--output")
+    >>> rows.shape, qty, names
+    ((1, 54), ['velocity'], ['panel_left:25:uz:velocity'])
+    """
+    rows, qty, names = np.zeros((len(items), model.n_dof)), [], []
+    for i, text in enumerate(items):
+        parts = str(text).split(":")
+        if len(parts) in (2, 3) and parts[1] in AXES:          # NAME:AXIS[:angle|rate]
+            kind = parts[2] if len(parts) == 3 else "angle"
+            if kind not in ("angle", "rate") or (where == "--input" and len(parts) == 3):
+                raise InputError(f"{text!r}: a joint is NAME:AXIS" + (
+                    "" if where == "--input" else "[:angle|rate]"), key=where)
+            rows[i, joint_index(model, parts[0], parts[1], where)] = 1.0
+            qty.append("displacement" if kind == "angle" else "velocity")
+            names.append(f"{parts[0]}:{parts[1]}" + ("" if where == "--input" else f":{kind}"))
+            continue
+        kind = "displacement"
+        if len(parts) == 4:
+            kind = parts.pop()
+            if kind not in QUANTITIES or where == "--input":
+                raise InputError(f"{text!r}: the quantity must be one of "
+                                 f"{', '.join(QUANTITIES)} (outputs only)", key=where)
+        addr = parse_dof_address(":".join(parts), where)
+        rows[i] = dof_rows(model, [addr], where)[0]
+        qty.append(kind)
+        names.append(f"{addr}" + ("" if where == "--input" else f":{kind}"))
+    if len(set(names)) != len(names):
+        raise InputError(f"an item is given twice: {names}", key=where)
+    return rows, qty, names
+
+
+def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Sequence[str],
+                *, at: Sequence[str] = (), modal_damping: float | None = None,
+                structural: bool = True, truncate: int | None = None,
+                cache: ModeSetCache | None = None) -> SsReport:
+    """A, B, C, D of the linear model of a structure (module docstring) as a StateSpace.
+
+    Examples
+    --------
+    >>> rep = state_space(Path(__file__).parents[3] / "models" / "platform_with_panels.toml",
+    ...                   ["panel_left:25:uz"], ["panel_left:25:uz:acceleration"])
+    >>> rep.system.A.shape, rep.system.input_labels
+    ((108, 108), ['panel_left:25:uz'])
+    """
+    from cmsgen.export.statespace import second_order_to_ss
+    from cmsgen.symbolic.linear import linear_model, parse_at
+    from cmsgen.symbolic.structure import structure_bodies
+
+    if not inputs:
+        raise InputError("at least one input is needed", key="--input")
+    if not outputs:
+        raise InputError("at least one output is needed", key="--output")
+    structure = path if isinstance(path, Structure) else load_structure(path)
+    angles = parse_at(list(at), structure)
+    cache = ModeSetCache() if cache is None else cache
+    model = synthesise(structure, cache=cache)
+    mass, stiff, visc = model.mass, model.stiffness, model.viscous
+    if angles:
+        turned = {}
+        for key, deg in angles.items():
+            name, _, axis = key.rpartition(":")
+            att = turned.get(name, structure.attachment(name))
+            turned[name] = dataclasses.replace(att, orientation=att.orientation.then(axis, deg))
+        model = reorient(model, *turned.values())
+        lin = linear_model(structure, at=angles, cache=cache)
+        o = structure_bodies(structure, cache=cache).order
+        mass, stiff = lin.mass[np.ix_(o, o)], lin.stiffness[np.ix_(o, o)]
+        visc = lin.damping[np.ix_(o, o)]
+    g, _, in_names = signal_rows(model, inputs, "--input")
+    c, qty, out_names = signal_rows(model, outputs, "--output")
+    groups = {k: [i for i, qk in enumerate(qty) if qk == k] for k in QUANTITIES}
+    sys = second_order_to_ss(
+        mass, stiff, g.T, damping=visc, modal_damping=modal_damping,
+        structural=model.structural if structural and np.any(model.structural) else None,
+        truncate=truncate, coordinate_names=model.labels, input_names=in_names,
+        **{k: c[idx] for k, idx in groups.items() if idx})
+    perm = np.argsort(np.concatenate([groups[k] for k in QUANTITIES]))
+    sys = control.ss(sys.A, sys.B, sys.C[perm], sys.D[perm], states=sys.state_labels,
+                     inputs=in_names, outputs=out_names)
+    return SsReport(sys, model, angles)

@@ -1,0 +1,120 @@
+"""State-space export: eigenvalues, frequency response, outputs, truncation, files."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from export.standin import B, DAMP, K, mass_np
+
+from cmsgen.analysis.frf import frf_direct
+from cmsgen.errors import InputError
+from cmsgen.export.statespace import read_ss, second_order_to_ss, write_ss
+
+M0 = mass_np(np.array([0.0, 0.3, -0.2]))
+OUT = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, -1.0]])
+
+
+def _omega():
+    return np.sqrt(sla.eigh(K, M0, eigvals_only=True))
+
+
+def test_undamped_eigenvalues_are_pm_j_omega():
+    sys = second_order_to_ss(M0, K, B, displacement=OUT)
+    lam = np.linalg.eigvals(sys.A)
+    assert np.allclose(lam.real, 0.0, atol=1e-12 * _omega().max())
+    assert np.allclose(np.sort(np.abs(lam.imag)), np.repeat(_omega(), 2), rtol=1e-12)
+
+
+@pytest.mark.parametrize("zeta", [0.01, np.array([0.02, 0.05, 0.1])], ids=["uniform", "per-mode"])
+def test_modal_damping_closed_form(zeta):
+    sys = second_order_to_ss(M0, K, B, modal_damping=zeta, displacement=OUT)
+    w, z = _omega(), np.broadcast_to(zeta, (3,))
+    ref = np.r_[-z * w + 1j * w * np.sqrt(1 - z ** 2), -z * w - 1j * w * np.sqrt(1 - z ** 2)]
+    got = np.linalg.eigvals(sys.A)
+    assert np.allclose(np.sort_complex(got), np.sort_complex(ref), rtol=1e-10, atol=0)
+
+
+def test_structural_damping_is_zeta_g_over_two():
+    g = 0.04
+    sys = second_order_to_ss(M0, K, B, structural=g, displacement=OUT)
+    w = _omega()
+    ref = np.r_[-g / 2 * w + 1j * w * np.sqrt(1 - g ** 2 / 4),
+                -g / 2 * w - 1j * w * np.sqrt(1 - g ** 2 / 4)]
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(sys.A)), np.sort_complex(ref),
+                       rtol=1e-10, atol=0)
+    same = second_order_to_ss(M0, K, B, structural=g * K, displacement=OUT)
+    assert np.allclose(same.A, sys.A, rtol=0, atol=1e-12 * np.abs(sys.A).max())
+
+
+@pytest.mark.parametrize("quantity", ["displacement", "velocity", "acceleration"],
+                         ids=["disp", "vel", "acc"])
+def test_frequency_response_equals_direct_solve(quantity):
+    import control
+
+    sys = second_order_to_ss(M0, K, B, damping=DAMP, **{quantity: OUT})
+    freq = np.array([0.05, 0.4, 0.9, 1.7, 3.0])
+    resp = control.frequency_response(sys, 2 * np.pi * freq)
+    got = np.asarray(resp.complex).reshape(OUT.shape[0], B.shape[1], freq.size)
+    for j in range(B.shape[1]):
+        ref = frf_direct(K, M0, B[:, j], OUT, freq, viscous=DAMP, quantity=quantity)
+        assert np.abs(got[:, j] - ref).max() <= 1e-9 * np.abs(ref).max()
+
+
+def test_acceleration_feedthrough():
+    sys = second_order_to_ss(M0, K, B, acceleration=OUT)
+    assert np.allclose(sys.D, OUT @ np.linalg.solve(M0, B), rtol=1e-12)
+    assert not second_order_to_ss(M0, K, B, velocity=OUT).D.any()
+
+
+def test_truncation_keeps_lowest_modes():
+    full = second_order_to_ss(M0, K, B, modal_damping=0.02, displacement=OUT)
+    cut = second_order_to_ss(M0, K, B, modal_damping=0.02, displacement=OUT, truncate=2)
+    keep = np.sort_complex(np.linalg.eigvals(full.A))
+    keep = keep[np.argsort(np.abs(keep))][:4]
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(cut.A)), np.sort_complex(keep),
+                       rtol=1e-10)
+    assert cut.state_labels == ["mode1", "mode2", "mode1_dot", "mode2_dot"]
+    # static response of the truncated model: the two-mode modal sum
+    lam, phi = sla.eigh(K, M0)
+    ref = OUT @ phi[:, :2] @ np.diag(1 / lam[:2]) @ phi[:, :2].T @ B
+    assert np.allclose(cut.C @ np.linalg.solve(-cut.A, cut.B) + cut.D, ref, rtol=1e-10)
+    with pytest.raises(InputError, match="between 1 and 3"):
+        second_order_to_ss(M0, K, B, truncate=4)
+
+
+def test_names():
+    sys = second_order_to_ss(M0, K, B, displacement=OUT, coordinate_names=["x", "a", "b"],
+                             input_names=["F", "T"], output_names=["y1", "y2"])
+    assert sys.state_labels == ["x", "a", "b", "x_dot", "a_dot", "b_dot"]
+    assert (sys.input_labels, sys.output_labels) == (["F", "T"], ["y1", "y2"])
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".mat"], ids=["npz", "mat"])
+def test_file_round_trip(tmp_path, suffix):
+    sys = second_order_to_ss(M0, K, B, damping=DAMP, acceleration=OUT,
+                             coordinate_names=["x", "a", "b"], input_names=["F", "T"],
+                             output_names=["y1", "y2"])
+    path = write_ss(tmp_path / f"m{suffix}", sys)
+    back = read_ss(path)
+    for name in "ABCD":
+        assert np.array_equal(getattr(back, name), getattr(sys, name))
+    assert back.state_labels == sys.state_labels
+    assert (back.input_labels, back.output_labels) == (sys.input_labels, sys.output_labels)
+    assert [p.name for p in tmp_path.iterdir()] == [f"m{suffix}"]
+
+
+def test_mat_readable_arrays_named_abcd(tmp_path):
+    import scipy.io
+
+    sys = second_order_to_ss(M0, K, B, displacement=OUT)
+    data = scipy.io.loadmat(write_ss(tmp_path / "m.mat", sys))
+    assert {"A", "B", "C", "D"} <= set(data)
+    assert data["A"].shape == (6, 6)
+
+
+def test_bad_suffix_writes_nothing(tmp_path):
+    sys = second_order_to_ss(M0, K, B, displacement=OUT)
+    with pytest.raises(InputError, match=r"\.npz or \.mat"):
+        write_ss(tmp_path / "m.txt", sys)
+    assert list(tmp_path.iterdir()) == []
