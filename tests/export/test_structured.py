@@ -13,7 +13,7 @@ from cmsgen.symbolic import BodyData, NodeLoad, build_model
 
 
 def _body(name, parent, n_nodes, m, rng, joint=None, pmodes=None, axes=("free",) * 3,
-          orient=np.eye(3)):
+          orient=np.eye(3), viscous=False):
     coords = np.c_[np.linspace(0, 1.5, n_nodes), 0.1 * rng.normal(size=(n_nodes, 2))]
     n = 6 * n_nodes
     d = 1.0 + rng.random(n)
@@ -21,19 +21,21 @@ def _body(name, parent, n_nodes, m, rng, joint=None, pmodes=None, axes=("free",)
     stiff = sp.diags([1e3 * d, -300 * d[6:], -300 * d[6:]], [0, 6, -6], format="csr")
     phi = np.linalg.qr(rng.normal(size=(n, m)))[0]
     phi[:6] = 0.0
+    c = rng.normal(size=(6 + m, 6 + m)) if viscous else None
     return BodyData(name, parent, np.zeros(3) if joint is None else joint, pmodes, orient,
-                    axes, mass, stiff, coords, phi)
+                    axes, mass, stiff, coords, phi, damping=np.eye(m) * 0.3,
+                    viscous=None if c is None else c @ c.T)
 
 
 def _tree(root_axes):
     rng = np.random.default_rng(4)
-    root = _body("hub", None, 6, 5, rng, axes=root_axes)
+    root = _body("hub", None, 6, 5, rng, axes=root_axes, viscous=True)
     kids = [_body(f"arm{j}", 0, 4, 3, rng, joint=root.coords[2 + j],
                   pmodes=root.modes[6 * (2 + j):6 * (3 + j)],
                   axes=("free", "locked", "free") if j == 0 else ("locked",) * 3,
                   orient=dcm("zyx", [60 * j, 20, -10])) for j in range(2)]
     tip = _body("tip", 1, 3, 2, rng, joint=kids[0].coords[3], pmodes=kids[0].modes[18:24],
-                axes=("locked", "free", "locked"))
+                axes=("locked", "free", "locked"), viscous=True)
     return build_model([root, *kids, tip], [NodeLoad(1, 2, (1, 5)), NodeLoad(0, 4, (2,))])
 
 

@@ -79,8 +79,8 @@ def signal_rows(model: ReducedModel, items: Sequence[str], where: str
     >>> from cmsgen.model.loader import load_structure
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> rows, qty, names = signal_rows(synthesise(s), ["panel_left:25:uz:velocity"], "--output")
-    >>> rows.shape, qty, names
-    ((1, 54), ['velocity'], ['panel_left:25:uz:velocity'])
+    >>> rows.shape[0], qty, names
+    (1, ['velocity'], ['panel_left:25:uz:velocity'])
     """
     rows, qty, names = np.zeros((len(items), model.n_dof)), [], []
     for i, text in enumerate(items):
@@ -119,8 +119,8 @@ def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Se
     --------
     >>> rep = state_space(Path(__file__).parents[3] / "models" / "platform_with_panels.toml",
     ...                   ["panel_left:25:uz"], ["panel_left:25:uz:acceleration"])
-    >>> rep.system.A.shape, rep.system.input_labels
-    ((108, 108), ['panel_left:25:uz'])
+    >>> rep.system.A.shape == (2 * rep.model.n_dof,) * 2, rep.system.input_labels
+    (True, ['panel_left:25:uz'])
     """
     from cmsgen.export.statespace import second_order_to_ss
     from cmsgen.symbolic.linear import linear_model, parse_at

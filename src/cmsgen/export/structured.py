@@ -4,7 +4,7 @@ With ξ_i = [v_i; ω_i; η̇_i] = [J_i(q) q̇; S_i q̇] (S_i selects η_i) and t
 𝕄_i(η_i) = [[𝕄_rr(η_i), 𝕄_rf(η_i)], [·, M_ff]] of the invariants (eqs. IV-20 … IV-29)
 
     M(q) = M_c + Σ_i J_iᵀ 𝕄_rr J_i + J_iᵀ 𝕄_rf S_i + S_iᵀ 𝕄_rfᵀ J_i,   M_c = Σ_i S_iᵀ M_ff S_i
-    p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q,   q̈ = M⁻¹ (Q(q) u − h − B q̇ − K q)
+    p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q + Σ_i [J_i; S_i]ᵀ C̄_i ξ_i,   q̈ = M⁻¹ (Q u − h − B q̇ − K q)
 
 Sizes stay under control: each instance has a kinematics function ``kin_i(q) -> J_i``
 (6, n_q; SX, only its ancestors' columns) and a body-mass function ``mass_i(η_i) -> 𝕄_rr,
@@ -66,12 +66,13 @@ def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> 
     return ca.Function(f"mass_{name}", [eta], [mrr, mrf], ["eta"], ["Mrr", "Mrf"])
 
 
-def structured_functions(model: SymbolicModel, *, omega_cross: bool = True
-                         ) -> dict[str, ca.Function]:
+def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
+                         extra_inputs: np.ndarray | None = None) -> dict[str, ca.Function]:
     """``mass_matrix``, ``dynamics``, ``energy`` of ``model`` in the compact form above.
 
     Same values as the model's own functions (one expanded graph each) to round-off; the
-    model must have no driven axes.
+    model must have no driven axes. ``extra_inputs`` (n_q, k) are constant generalised-force
+    columns (e.g. joint torques) appended to the model's nodal inputs ``Q(q)``.
 
     Examples
     --------
@@ -90,22 +91,27 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True
     n = lay.n_q
     qs, qds = ca.SX.sym("q", n), ca.SX.sym("qd", n)
     motions = body_motions(list(model.bodies), lay, qs, qds, ca.SX(0, 1), ca.SX(0, 1))
-    q, qd, u = ca.MX.sym("q", n), ca.MX.sym("qd", n), ca.MX.sym("u", len(model.input_names))
+    extra = np.zeros((n, 0)) if extra_inputs is None else np.asarray(extra_inputs, float)
+    n_u = len(model.input_names)
+    q, qd, u = ca.MX.sym("q", n), ca.MX.sym("qd", n), ca.MX.sym("u", n_u + extra.shape[1])
     mass_c = np.zeros((n, n))
-    mass, p, t = ca.MX(n, n), ca.MX(n, 1), ca.MX(0)
+    mass, p, t, f_visc = ca.MX(n, n), ca.MX(n, 1), ca.MX(0), ca.MX(n, 1)
     for body, inv, mo, (s0, s1) in zip(model.bodies, model.invariants, motions, lay.modal,
                                        strict=True):
         m = s1 - s0
         mass_c[s0:s1, s0:s1] = inv.modal_mass
         eta, eta_d = q[s0:s1], qd[s0:s1]
         jac_sx = ca.jacobian(ca.vertcat(mo.v, mo.w), qds)
+        visc = getattr(body, "viscous", None)
+        sel = ca.DM(sp.csc_matrix((np.ones(m), (np.arange(m), np.arange(s0, s1))),
+                                  shape=(m, n)))
         if jac_sx.nnz() == 0:                       # body at rest: only the constant block
             t += 0.5 * ca.dot(eta_d, ca.mtimes(ca.DM(inv.modal_mass), eta_d)) if m else 0
+            if visc is not None and m:
+                f_visc += ca.mtimes(sel.T, ca.mtimes(_dm(visc[6:, 6:]), eta_d))
             continue
         jac = ca.Function(f"kin_{body.name}", [qs], [jac_sx], ["q"], ["J"])(q)
         mrr, mrf = body_mass_function(inv, body.name, omega_cross)(eta)
-        sel = ca.DM(sp.csc_matrix((np.ones(m), (np.arange(m), np.arange(s0, s1))),
-                                  shape=(m, n)))
         cross = ca.mtimes(ca.mtimes(jac.T, mrf), sel)
         mass += ca.mtimes(jac.T, ca.mtimes(mrr, jac)) + cross + cross.T
         vr = ca.mtimes(jac, qd)
@@ -114,21 +120,27 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True
         t += 0.5 * ca.dot(vr, ca.mtimes(mrr, vr)) + ca.dot(vr, ca.mtimes(mrf, eta_d))
         if m:
             t += 0.5 * ca.dot(eta_d, ca.mtimes(ca.DM(inv.modal_mass), eta_d))
+        if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
+            xi = ca.vertcat(vr, eta_d)
+            f_visc += ca.mtimes(jac.T, ca.mtimes(_dm(visc[:6]), xi))
+            if m:
+                f_visc += ca.mtimes(sel.T, ca.mtimes(_dm(visc[6:]), xi))
     mc = _dm(mass_c)
     mass = mass + mc
     p = p + ca.mtimes(mc, qd)
-    h = ca.jtimes(p, q, qd) - ca.gradient(t, q)
+    h = ca.jtimes(p, q, qd) - ca.gradient(t, q) + f_visc
     k_dm, b_dm = _dm(model.stiffness), _dm(model.damping)
     v = 0.5 * ca.dot(q, ca.mtimes(k_dm, q))
-    rhs = ca.mtimes(model.input_matrix(q), u) - h - ca.mtimes(b_dm, qd) - ca.mtimes(k_dm, q)
+    forces = ca.mtimes(model.input_matrix(q), u[:n_u]) if n_u else ca.MX(n, 1)
+    if extra.shape[1]:
+        forces = forces + ca.mtimes(_dm(extra), u[n_u:])
+    rhs = forces - h - ca.mtimes(b_dm, qd) - ca.mtimes(k_dm, q)
     acc = ca.solve(mass, rhs, "ldl")
-    x = ca.vertcat(q, qd)
     xs = ca.MX.sym("x", 2 * n)
     qx, qdx = xs[:n], xs[n:]
     mass_f = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
     dyn = ca.Function("dyn_q", [q, qd, u], [ca.vertcat(qd, acc)])
     eng = ca.Function("energy_q", [q, qd], [ca.vertcat(t, v)])
-    _ = x
     return {
         "mass_matrix": mass_f,
         "dynamics": ca.Function("dynamics", [xs, u], [dyn(qx, qdx, u)], ["x", "u"], ["xdot"]),
