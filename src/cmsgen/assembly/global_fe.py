@@ -28,7 +28,7 @@ import scipy.sparse as sp
 
 from cmsgen.assembly.placement import Placement, place_instances
 from cmsgen.errors import InputError
-from cmsgen.fe.model import DOF_NAMES, FEModel
+from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.structure import AXES, DofAddress, Structure
 
@@ -193,17 +193,3 @@ def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = No
             c_tot = c_tot + (li.T @ damper_matrix(fe, comp.damping.dampers) @ li).tocsr()
     sym = [(0.5 * (x + x.T)).tocsr() for x in (k_tot, m_tot, g_tot, c_tot)]
     return GlobalFE(structure, *sym, expansion, models, placements, joint_dofs)
-
-
-def dof_label(fe_global: GlobalFE, index: int) -> str:
-    """Human-readable name of global DOF ``index`` (an own DOF or a joint rotation)."""
-    for (inst, axis), k in fe_global.joint_dofs.items():
-        if k == index:
-            return f"{inst}:joint:{axis}"
-    for inst, li in fe_global.expansion.items():
-        col = li[:, index]
-        if col.nnz == 1 and np.isclose(col.data[0], 1.0):
-            fe = fe_global.instance_models[inst]
-            row = int(col.indices[0])
-            return f"{inst}:{int(fe.node_ids[row // 6])}:{DOF_NAMES[row % 6]}"
-    return f"dof{index}"
