@@ -57,10 +57,12 @@ class CmsEigReport:
     """Eigen-analysis of the synthesised model, optionally against the global FE model."""
 
     structure: Structure
-    model: ReducedModel
+    model: ReducedModel | None      # the model D (None for the symbolic methods I, II, --at)
     cms_hz: np.ndarray
     timing_s: dict[str, float]
     method: str = "III"
+    n_dof: int = 0                  # generalised coordinates of the low-order model
+    n_rigid: int = 0
     fe_hz: np.ndarray | None = None
     fe_dof: int | None = None
     mac_pair: np.ndarray | None = None      # FE mode paired with each CMS mode
@@ -80,7 +82,7 @@ class CmsEigReport:
         """The contract's JSON object (``difference_pct`` null for rigid-body modes)."""
         out: dict = {"name": self.structure.name, "method": self.method,
                      "cms_hz": [float(f) for f in self.cms_hz],
-                     "dof": {"cms": self.model.n_dof}, "n_rigid": self.model.n_rigid,
+                     "dof": {"cms": self.n_dof}, "n_rigid": self.n_rigid,
                      "timing_s": self.timing_s}
         if self.reductions is not None:
             out["reductions"] = self.reductions
@@ -88,7 +90,8 @@ class CmsEigReport:
             out["fe_hz"] = [float(f) for f in self.fe_hz]
             out["difference_pct"] = [None if np.isnan(d) else float(d)
                                      for d in self.difference_pct]
-            out["dof"] = {"fe": self.fe_dof, "cms": self.model.n_dof}
+            out["dof"] = {"fe": self.fe_dof, "cms": self.n_dof}
+        if self.mac_pair is not None:
             out["mac"] = {"fe_mode": [int(i) + 1 if i >= 0 else None for i in self.mac_pair],
                           "value": [None if i < 0 else float(v)
                                     for i, v in zip(self.mac_pair, self.mac_value,
@@ -113,12 +116,10 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     >>> len(rep.cms_hz), rep.model.n_rigid
     (8, 6)
     """
-    if method != "III":
-        raise InputError(f"method {method} needs the symbolic model generator, which this "
-                         "build does not provide yet; use --method III", key="--method")
-    if at:
-        raise InputError("linearisation about a turned configuration needs the symbolic model "
-                         "generator, which this build does not provide yet", key="--at")
+    if method not in ("I", "II", "III"):
+        raise InputError(f"unknown method {method!r}; use I, II or III", key="--method")
+    if method != "III" or at:
+        return _eig_symbolic(path, n_modes, method, compare_fe, at, cache_dir)
     t0 = time.perf_counter()
     structure = _structure(path)
     cache = ModeSetCache(cache_dir)
@@ -132,7 +133,8 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     reductions = {"done": cache.reductions, "reused": cache.reused}
     if not compare_fe:
         timing["total"] = t2 - t0
-        return CmsEigReport(structure, model, cms, _round(timing), reductions=reductions)
+        return CmsEigReport(structure, model, cms, _round(timing), n_dof=model.n_dof,
+                            n_rigid=model.n_rigid, reductions=reductions)
     gfe = assemble_global(structure)
     _check_modes(n_modes, gfe.n_dof - 1)
     fe = eigensolve(gfe.stiffness, gfe.mass, n_modes)
@@ -146,8 +148,56 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
         idx[flex_c] = np.where(sub_i >= 0, flex_f[sub_i], -1)
         val[flex_c] = sub_v
     timing.update({"fe": t3 - t2, "total": t3 - t0})
-    return CmsEigReport(structure, model, cms, _round(timing), fe_hz=fe.frequencies_hz,
-                        fe_dof=gfe.n_dof, mac_pair=idx, mac_value=val, reductions=reductions)
+    return CmsEigReport(structure, model, cms, _round(timing), n_dof=model.n_dof,
+                        n_rigid=model.n_rigid, fe_hz=fe.frequencies_hz, fe_dof=gfe.n_dof,
+                        mac_pair=idx, mac_value=val, reductions=reductions)
+
+
+def turned(structure: Structure, angles: dict[str, float]) -> Structure:
+    """``structure`` with free axis AXIS of attachment NAME turned by DEG (``{"NAME:AXIS":
+    DEG}``), i.e. nominal orientation C → C R_AXIS(DEG): the configuration ``--at`` names.
+
+    Examples
+    --------
+    >>> s = _structure(Path(__file__).parents[2] / "models" / "timoshenko_beam.toml")
+    >>> turned(s, {}) is s
+    True
+    """
+    for key, deg in angles.items():
+        name, axis = key.split(":")
+        att = structure.attachment(name)
+        structure = structure.replace_attachment(
+            dataclasses.replace(att, orientation=att.orientation.then(axis, deg)))
+    return structure
+
+
+def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compare_fe: bool,
+                  at: Sequence[str], cache_dir: str | Path | None) -> CmsEigReport:
+    """``eig`` through the symbolic model: methods I, II, or III linearised about ``--at``."""
+    from cmsgen.symbolic.linear import eigen, parse_at
+
+    t0 = time.perf_counter()
+    structure = _structure(path)
+    angles = parse_at(list(at), structure)
+    cache = ModeSetCache(cache_dir)
+    freq = eigen(structure, method, angles, None, cache=cache)
+    t1 = time.perf_counter()
+    _check_modes(n_modes, freq.size)
+    cms = freq[:n_modes]
+    timing = {"symbolic": t1 - t0}
+    reductions = {"done": cache.reductions, "reused": cache.reused}
+    common = {"method": method, "n_dof": int(freq.size),
+              "n_rigid": int(np.sum(freq < RIGID_HZ)), "reductions": reductions}
+    if not compare_fe:
+        timing["total"] = t1 - t0
+        return CmsEigReport(structure, None, cms, _round(timing), **common)
+    gfe = assemble_global(turned(structure, angles))
+    _check_modes(n_modes, gfe.n_dof - 1)
+    fe = eigensolve(gfe.stiffness, gfe.mass, n_modes)
+    t2 = time.perf_counter()
+    timing.update({"fe": t2 - t1, "total": t2 - t0})
+    return CmsEigReport(structure, None, cms, _round(timing), fe_hz=fe.frequencies_hz,
+                        fe_dof=gfe.n_dof, **common)
 
 
 def parse_force(text: str, where: str = "--force") -> Load:

@@ -110,3 +110,61 @@ def test_eig_cache_skips_reductions_on_second_run(capsys, tmp_path):
     assert runs[0]["reductions"] == {"done": 2, "reused": 1}     # two panels share one set
     assert runs[1]["reductions"] == {"done": 0, "reused": 3}
     assert runs[0]["cms_hz"] == runs[1]["cms_hz"]
+
+
+FREE_PANEL = """
+name = "freepanel"
+root = "platform"
+[material.al]
+E = 7.2e10
+rho = 2700.0
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.1
+thickness = 0.005
+[component.platform]
+fe = { generator = "beam", length = 4.0, elements = 8, material = "al", section = "tube" }
+modes = { set = "free", normal = 8 }
+[component.panel]
+fe = { generator = "beam", length = 2.0, elements = 8, material = "al", section = "tube" }
+modes = { set = "fixed", normal = 6 }
+[[attach]]
+name = "p1"
+component = "panel"
+parent = "platform"
+parent_node = 5
+node = 1
+orientation = { sequence = "zyx", angles = [90, 0, 0] }
+free_axes = ["y"]
+"""
+
+
+@pytest.mark.parametrize("method", ["I", "II", "III"])
+def test_eig_methods_run_with_rigid_count(capsys, write_toml, method):
+    path = write_toml(FREE_PANEL)
+    assert main(["eig", str(path), "--modes", "10", "--method", method, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["method"] == method and data["n_rigid"] == 7
+    hz = np.array(data["cms_hz"])
+    assert np.all(hz[:7] < 1e-3) and hz[7] > 1.0
+
+
+def test_eig_at_equals_model_d_of_the_turned_structure(capsys, write_toml):
+    """--at p1:y=90 (symbolic linearisation) = model D re-synthesised with the attachment's
+    nominal orientation turned by 90° about its own y."""
+    turned = FREE_PANEL.replace("angles = [90, 0, 0]", "angles = [90, 90, 0]")
+    assert main(["eig", str(write_toml(FREE_PANEL, "a.toml")), "--modes", "12",
+                 "--at", "p1:y=90", "--json"]) == 0
+    at = np.array(json.loads(capsys.readouterr().out)["cms_hz"])
+    assert main(["eig", str(write_toml(turned, "b.toml")), "--modes", "12", "--json"]) == 0
+    ref = np.array(json.loads(capsys.readouterr().out)["cms_hz"])
+    np.testing.assert_allclose(at[7:], ref[7:], rtol=1e-8)
+
+
+@pytest.mark.parametrize(("at", "fragment"), [("p1:x=90", "locked"), ("q:y=1", "no attachment named"),
+                                              ("p1:y", "NAME:AXIS=DEG")],
+                         ids=["locked-axis", "unknown-attachment", "malformed"])
+def test_eig_bad_at_exit_2(capsys, write_toml, at, fragment):
+    assert main(["eig", str(write_toml(FREE_PANEL)), "--at", at]) == 2
+    err = capsys.readouterr().err
+    assert "--at" in err and fragment in err and err.count("\n") == 1

@@ -67,7 +67,8 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
                        truncate: int | None = None,
                        coordinate_names: Sequence[str] | None = None,
                        input_names: Sequence[str] | None = None,
-                       output_names: Sequence[str] | None = None) -> control.StateSpace:
+                       output_names: Sequence[str] | None = None,
+                       as_system: bool = True) -> control.StateSpace | tuple:
     """State-space model (module docstring) of ``M q̈ + C q̇ + K q = B u``.
 
     Parameters
@@ -87,6 +88,9 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
     truncate : int, optional
         Keep only the ``truncate`` lowest modes (states ``mode{k}``, ``mode{k}_dot``).
     coordinate_names, input_names, output_names : sequence of str, optional
+    as_system : bool
+        False: return the arrays ``(A, B, C, D, state_names)`` instead (any number of inputs
+        and outputs, zero included, which ``control.StateSpace`` does not accept).
 
     Examples
     --------
@@ -102,7 +106,7 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
     check_shape("mass", m_, (n, n))
     k_ = np.asarray(stiffness, dtype=float)
     check_shape("stiffness", k_, (n, n))
-    b_ = np.asarray(input_matrix, dtype=float).reshape(n, -1)
+    b_ = np.asarray(input_matrix, dtype=float).reshape(n, np.size(input_matrix) // max(n, 1))
     c_v = np.zeros((n, n)) if damping is None else np.asarray(damping, dtype=float)
     check_shape("damping", c_v, (n, n))
     for nm, a in (("mass", m_), ("stiffness", k_), ("input_matrix", b_), ("damping", c_v)):
@@ -144,13 +148,16 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
                        np.hstack([np.zeros_like(c_vel), c_vel]),
                        c_a @ a_mat[n:]])
     d_mat = np.vstack([np.zeros((c_d.shape[0] + c_vel.shape[0], b_.shape[1])), c_a @ mb])
-    p_out = c_mat.shape[0]
-    return control.ss(a_mat, b_mat, c_mat, d_mat,
-                      states=names + [f"{s}_dot" for s in names],
+    states = names + [f"{s}_dot" for s in names]
+    if not as_system:
+        return a_mat, b_mat, c_mat, d_mat, states
+    if not (b_mat.shape[1] and c_mat.shape[0]):
+        raise InputError("a state-space model needs at least one input and one output")
+    return control.ss(a_mat, b_mat, c_mat, d_mat, states=states,
                       inputs=list(input_names) if input_names is not None else
                       [f"u{i}" for i in range(b_mat.shape[1])],
                       outputs=list(output_names) if output_names is not None else
-                      [f"y{i}" for i in range(p_out)])
+                      [f"y{i}" for i in range(c_mat.shape[0])])
 
 
 def write_ss(path: str | Path, sys: control.StateSpace) -> Path:

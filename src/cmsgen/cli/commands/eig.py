@@ -37,21 +37,24 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         emit_json(rep.to_json())
         return 0
-    m = rep.model
-    print(f"{rep.structure.name}: synthesised model (method {rep.method}), {m.n_dof} "
-          f"generalised coordinates, {m.n_rigid} rigid-body")
+    print(f"{rep.structure.name}: synthesised model (method {rep.method}), {rep.n_dof} "
+          f"generalised coordinates, {rep.n_rigid} rigid-body")
     if rep.fe_hz is None:
         print(f"{'mode':>5} {'frequency (Hz)':>16}")
         for i, f in enumerate(rep.cms_hz, 1):
             print(f"{i:>5} {f:>16.6f}")
     else:
         print(f"global FE model: {rep.fe_dof} DOFs")
-        print(f"{'mode':>5} {'FE (Hz)':>12} {'CMS (Hz)':>12} {'diff (%)':>10}   "
-              f"{'MAC pair':>8} {'FE (Hz)':>12} {'diff (%)':>10} {'MAC':>6}")
+        mac_head = (f"   {'MAC pair':>8} {'FE (Hz)':>12} {'diff (%)':>10} {'MAC':>6}"
+                    if rep.mac_pair is not None else "")
+        print(f"{'mode':>5} {'FE (Hz)':>12} {'CMS (Hz)':>12} {'diff (%)':>10}{mac_head}")
         flagged = 0
         for i, (fe, cm, d) in enumerate(zip(rep.fe_hz, rep.cms_hz, rep.difference_pct,
                                              strict=True)):
             ds = "-" if np.isnan(d) else f"{d:.5f}"
+            if rep.mac_pair is None:          # symbolic methods: no physical shapes here
+                print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}")
+                continue
             j, v = int(rep.mac_pair[i]), float(rep.mac_value[i])
             if j < 0:
                 print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}   {'-':>8}")
@@ -61,7 +64,8 @@ def run(args: argparse.Namespace) -> int:
             flagged += bool(flag)
             print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}   {j + 1:>8} "
                   f"{rep.fe_hz[j]:>12.5f} {dj:>10.5f} {v:>6.3f}{flag}")
-        print(f"{flagged} pair(s) with MAC below {api_cms.MAC_FLAG}")
+        if rep.mac_pair is not None:
+            print(f"{flagged} pair(s) with MAC below {api_cms.MAC_FLAG}")
     if rep.reductions is not None:
         print(f"component reductions: {rep.reductions['done']} done, "
               f"{rep.reductions['reused']} reused")

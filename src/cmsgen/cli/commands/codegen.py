@@ -1,0 +1,43 @@
+"""``cmsgen codegen FILE -o DIR [--input ITEM …] [--output ITEM …] [--cc CC] [--cflags F]
+[--json]``: emit and compile the C functions of the generated C API."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+
+from cmsgen.cli.output import emit_json
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``codegen`` sub-command."""
+    p = sub.add_parser("codegen", help="emit and compile the C functions of the model")
+    p.add_argument("file", help="structure file (TOML)")
+    p.add_argument("-o", "--out", required=True, metavar="DIR")
+    p.add_argument("--input", action="append", default=None, metavar="DOFADDR|NAME:AXIS",
+                   help="inputs u (default: the file's loads)")
+    p.add_argument("--output", action="append", default=None,
+                   metavar="DOFADDR[:QUANTITY]|NAME:AXIS[:angle|rate]",
+                   help="outputs y of <name>_output (default: the file's outputs)")
+    p.add_argument("--cc", default="cc", help="C compiler (default cc)")
+    p.add_argument("--cflags", default="-O2 -fPIC", help="compiler flags (default -O2 -fPIC)")
+    p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Generate, compile and report."""
+    from cmsgen.export.structure_codegen import codegen
+
+    rep = codegen(args.file, args.out, inputs=args.input, outputs=args.output, cc=args.cc,
+                  cflags=tuple(shlex.split(args.cflags)))
+    if args.json:
+        emit_json(rep.to_json())
+        return 0
+    print(f"{len(rep.coordinates)} generalised coordinates, {len(rep.inputs)} inputs, "
+          f"{len(rep.outputs)} outputs; wrote {rep.library.directory}:")
+    for f in rep.library.files:
+        print(f"  {f}")
+    return 0

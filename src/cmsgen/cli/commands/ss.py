@@ -1,0 +1,50 @@
+"""``cmsgen ss FILE -o OUT.npz|OUT.mat --input ITEM … --output ITEM … [--at NAME:AXIS=DEG …]
+[--modal-damping Z] [--no-structural] [--truncate K] [--json]``: linear state-space export."""
+
+from __future__ import annotations
+
+import argparse
+
+from cmsgen.cli.output import emit_json
+
+__all__ = ["register", "run"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``ss`` sub-command."""
+    p = sub.add_parser("ss", help="linear state-space export (A, B, C, D)")
+    p.add_argument("file", help="structure file (TOML)")
+    p.add_argument("-o", "--out", required=True, metavar="OUT.npz|OUT.mat")
+    p.add_argument("--input", action="append", required=True, metavar="DOFADDR|NAME:AXIS",
+                   help="nodal force/torque INSTANCE:NODE:DOF or joint torque NAME:AXIS")
+    p.add_argument("--output", action="append", required=True,
+                   metavar="DOFADDR[:QUANTITY]|NAME:AXIS[:angle|rate]",
+                   help="nodal displacement (default), velocity or acceleration; joint angle "
+                        "or rate")
+    p.add_argument("--at", action="append", default=[], metavar="NAME:AXIS=DEG",
+                   help="linearise about a turned free axis")
+    p.add_argument("--modal-damping", type=float, default=None, metavar="ZETA",
+                   help="modal viscous damping ratio added to every flexible mode")
+    p.add_argument("--no-structural", action="store_true",
+                   help="leave out the structural damping (otherwise zeta = g/2 per mode)")
+    p.add_argument("--truncate", type=int, default=None, metavar="K",
+                   help="keep the K lowest modes only")
+    p.add_argument("--json", action="store_true", help="one JSON object on standard output")
+    p.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Build the model, write A, B, C, D and report."""
+    from cmsgen.export.statespace import write_ss
+    from cmsgen.export.structure_ss import state_space
+
+    rep = state_space(args.file, args.input, args.output, at=args.at,
+                      modal_damping=args.modal_damping, structural=not args.no_structural,
+                      truncate=args.truncate)
+    path = write_ss(args.out, rep.system)
+    if args.json:
+        emit_json(rep.to_json([str(path)]))
+        return 0
+    s = rep.system
+    print(f"{s.nstates} states, {s.ninputs} inputs, {s.noutputs} outputs; wrote {path}")
+    return 0

@@ -1,0 +1,160 @@
+"""Generated C code of a structure file (``cmsgen codegen FILE -o DIR``), method III.
+
+The nonlinear symbolic model (:func:`cmsgen.symbolic.linear.symbolic_model`) in the compact
+form of :mod:`cmsgen.export.structured` gives ``<name>_mass_matrix`` q → M(q),
+``<name>_dynamics`` (x, u) → ẋ and ``<name>_energy`` x → [T, V]; further
+
+    <name>_output (x, u) → y = C_d q + C_v q̇ + C_a q̈(x, u)      (outputs of the file or command)
+    <name>_linear_ss () → A, B, C, D                              (nominal configuration)
+
+with the output rows of the nominal model D in the symbolic coordinates (nodal DOFs in the
+instance's own frame, joint angles and rates) and ``linear_ss`` the linearised model
+(:func:`cmsgen.symbolic.linearise.linearise`) through
+:func:`~cmsgen.export.statespace.second_order_to_ss` (structural damping as ζ = g/2).
+Inputs u: the nodal loads ``INSTANCE:NODE:DOF`` first, then the joint torques ``NAME:AXIS``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from cmsgen.errors import InputError
+from cmsgen.export.codegen import GeneratedLibrary, generate_library
+from cmsgen.export.statespace import second_order_to_ss
+from cmsgen.export.structure_ss import signal_rows
+from cmsgen.model.loader import load_structure, parse_dof_address
+from cmsgen.model.structure import AXES, Structure
+from cmsgen.modes import ModeSetCache
+
+__all__ = ["CodegenReport", "codegen", "model_functions"]
+
+
+@dataclass(frozen=True, eq=False)
+class CodegenReport:
+    """The generated library and the names of its coordinates, inputs and outputs."""
+
+    library: GeneratedLibrary
+    coordinates: tuple[str, ...]
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+
+    def to_json(self) -> dict:
+        """The contract's JSON object."""
+        return {"states": 2 * len(self.coordinates), "inputs": len(self.inputs),
+                "outputs": len(self.outputs), "files": self.library.files,
+                "name": self.library.name}
+
+
+def _is_joint(text: str) -> bool:
+    parts = text.split(":")
+    return len(parts) == 2 and parts[1] in AXES
+
+
+def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequence[str], *,
+                    cache: ModeSetCache | None = None
+                    ) -> tuple[dict[str, ca.Function], dict[str, list[str]]]:
+    """The five contract functions of ``structure`` and the names (module docstring).
+
+    Examples
+    --------
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "imported_frame"
+    ...                    / "imported_frame.toml")
+    >>> funcs, names = model_functions(s, [], [])
+    >>> sorted(funcs), len(names["coordinates"])
+    (['dynamics', 'energy', 'linear_ss', 'mass_matrix', 'output'], 18)
+    """
+    from cmsgen.export.structured import structured_functions
+    from cmsgen.symbolic.linear import symbolic_model
+    from cmsgen.symbolic.linearise import linearise
+    from cmsgen.symbolic.structure import structure_bodies
+    from cmsgen.synthesis.reduced import synthesise
+
+    cache = ModeSetCache() if cache is None else cache
+    nodal = [t for t in inputs if not _is_joint(t)]
+    joints = [t for t in inputs if _is_joint(t)]
+    model_d = synthesise(structure, cache=cache)
+    order = structure_bodies(structure, cache=cache).order
+    n = model_d.n_dof
+
+    def to_sym(rows: np.ndarray) -> np.ndarray:
+        out = np.zeros_like(rows)
+        out[:, order] = rows
+        return out
+
+    addrs = [parse_dof_address(t, "--input") for t in nodal]
+    signal_rows(model_d, nodal + joints, "--input")           # checks every item
+    model = symbolic_model(structure, cache=cache, inputs=addrs)
+    extra = to_sym(signal_rows(model_d, joints, "--input")[0]).T if joints else None
+    funcs = structured_functions(model, extra_inputs=extra)
+    c, qty, out_names = signal_rows(model_d, outputs, "--output")
+    c = to_sym(c)
+    pick = {k: np.array([qk == k for qk in qty], dtype=bool) for k in
+            ("displacement", "velocity", "acceleration")}
+    c_x = np.hstack([c * pick["displacement"][:, None], c * pick["velocity"][:, None]])
+    c_a = c * pick["acceleration"][:, None]
+    x = ca.MX.sym("x", 2 * n)
+    u = ca.MX.sym("u", len(inputs))
+    y = ca.mtimes(ca.DM(c_x), x)
+    if pick["acceleration"].any():
+        y = y + ca.mtimes(ca.DM(c_a), funcs["dynamics"](x, u)[n:])
+    funcs["output"] = ca.Function("output", [x, u], [y], ["x", "u"], ["y"])
+    lin = linearise(model)
+    g = np.array(model.input_matrix(np.zeros(n))).reshape(n, -1)
+    if extra is not None:
+        g = np.hstack([g, extra])
+    p = np.argsort(order)                                      # symbolic → model-D index
+    structural = model_d.structural[np.ix_(p, p)]
+    in_names = [str(parse_dof_address(t)) for t in nodal] + joints
+    sys = second_order_to_ss(
+        lin.mass, lin.stiffness, g, damping=lin.damping,
+        structural=structural if np.any(structural) else None,
+        displacement=c[pick["displacement"]], velocity=c[pick["velocity"]],
+        acceleration=c[pick["acceleration"]], coordinate_names=model.names, as_system=False)
+    a_m, b_m, c_m, d_m, states = sys
+    perm = np.argsort(np.concatenate([np.flatnonzero(pick[k]) for k in
+                                      ("displacement", "velocity", "acceleration")]))
+    funcs["linear_ss"] = ca.Function("linear_ss", [], [ca.DM(a_m), ca.DM(b_m),
+                                                       ca.DM(c_m[perm]), ca.DM(d_m[perm])],
+                                     [], ["A", "B", "C", "D"])
+    names = {"coordinates": list(model.names), "states": states,
+             "inputs": in_names, "outputs": out_names}
+    return funcs, names
+
+
+def codegen(path: str | Path | Structure, out_dir: str | Path, *,
+            inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None,
+            cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC"),
+            cache: ModeSetCache | None = None) -> CodegenReport:
+    """Generate and compile the C library of a structure into ``out_dir`` (module docstring).
+
+    ``inputs``/``outputs`` default to the file's loads and outputs.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> s = Path(__file__).parents[3] / "models" / "imported_frame" / "imported_frame.toml"
+    >>> rep = codegen(s, Path(tempfile.mkdtemp()) / "gen", outputs=["frame:101:ux"])
+    >>> rep.to_json()["states"], rep.outputs, rep.library.library.name
+    (36, ('frame:101:ux:displacement',), 'libimported_frame.so')
+    """
+    structure = path if isinstance(path, Structure) else load_structure(path)
+    if inputs is None:
+        inputs = [str(ld.dof) for ld in structure.loads]
+    if outputs is None:
+        outputs = [f"{o.dof}:{o.quantity}" for o in structure.outputs]
+    if len(set(inputs)) != len(inputs):
+        raise InputError(f"an input is given twice: {list(inputs)}", key="--input")
+    nodal = [t for t in inputs if not _is_joint(t)]
+    ordered = nodal + [t for t in inputs if _is_joint(t)]
+    funcs, names = model_functions(structure, ordered, list(outputs), cache=cache)
+    lib = generate_library(funcs, structure.name, out_dir, cc=cc, cflags=cflags,
+                           metadata={**names, "x": names["states"], "q": names["coordinates"],
+                                     "u": names["inputs"], "y": names["outputs"],
+                                     "model": "method III, nonlinear (symbolic)"})
+    return CodegenReport(lib, tuple(names["coordinates"]), tuple(names["inputs"]),
+                         tuple(names["outputs"]))

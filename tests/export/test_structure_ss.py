@@ -1,0 +1,131 @@
+"""``cmsgen ss`` on structure files against independent routes: eig, frf, sweep, model D."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from structures import MODELS, two_beam_toml
+
+from cmsgen import api_cms
+from cmsgen.cli.main import main
+from cmsgen.export.statespace import read_ss
+from cmsgen.export.structure_ss import state_space
+
+PANELS = MODELS / "platform_with_panels.toml"
+DAMPED = """
+[component.b.damping]
+dampers = [{ node_a = 11, dof = "uz", c = 40.0 }, { node_a = 6, dof = "uy", c = 15.0 }]
+"""
+
+
+@pytest.fixture(scope="module")
+def joint_file(tmp_path_factory):
+    p = tmp_path_factory.mktemp("ss") / "two_beams.toml"
+    p.write_text(two_beam_toml(free_axes='["x"]', extra=DAMPED))
+    return p
+
+
+def _flex_hz(a):
+    lam = np.linalg.eigvals(a)
+    hz = np.sort(np.abs(lam.imag[lam.imag > 0])) / (2 * np.pi)
+    return hz
+
+
+def test_undamped_eigenvalues_are_cmsgen_eig():
+    rep = state_space(PANELS, ["panel_left:25:uz"], ["panel_left:25:uz"], structural=False)
+    lam = np.linalg.eigvals(rep.system.A)
+    ref = api_cms.eig(PANELS, rep.model.n_dof).cms_hz
+    flex = ref[ref > 1e-3]
+    assert np.abs(lam.real).max() <= 1e-9 * np.abs(lam).max()
+    assert np.allclose(_flex_hz(rep.system.A)[-flex.size:], flex, rtol=1e-9)
+
+
+def test_structural_damping_is_g_over_two():
+    rep = state_space(PANELS, ["panel_left:25:uz"], ["panel_left:25:uz"])
+    lam = np.linalg.eigvals(rep.system.A)
+    osc = lam[lam.imag > 1e-3 * np.abs(lam).max()]
+    assert np.allclose(-osc.real / np.abs(osc), 0.01, rtol=1e-9)      # g = 0.02 everywhere
+
+
+@pytest.mark.parametrize("quantity", ["displacement", "velocity", "acceleration"],
+                         ids=["disp", "vel", "acc"])
+def test_frequency_response_equals_cmsgen_frf(joint_file, quantity):
+    import control
+
+    rep = state_space(joint_file, ["b1:11:uz"], [f"b1:6:uy:{quantity}", f"b1:11:uz:{quantity}"])
+    frf = api_cms.frf(joint_file, ["b1:11:uz"], ["b1:6:uy", "b1:11:uz"], 1.0, 60.0, 7,
+                      quantity=quantity)
+    got = control.frequency_response(rep.system, 2 * np.pi * frf.freq_hz).complex
+    got = np.asarray(got).reshape(2, frf.freq_hz.size)
+    assert np.abs(got - frf.values).max() <= 1e-6 * np.abs(frf.values).max()
+
+
+def test_at_equals_sweep_of_model_d(joint_file):
+    rep = state_space(joint_file, ["b1:x"], ["b1:x", "b1:x:rate"], at=["b1:x=35"],
+                      structural=False)
+    sw = api_cms.sweep(joint_file, "b1", "x", [35.0], rep.model.n_dof).cms_hz[0]
+    flex = sw[sw > 1e-3]
+    lam = np.linalg.eigvals(rep.system.A)
+    hz = np.sort(np.abs(lam.imag)) / (2 * np.pi)
+    assert np.allclose(hz[-2 * flex.size::2], flex, rtol=1e-8)
+    nominal = state_space(joint_file, ["b1:x"], ["b1:x"], structural=False)
+    assert not np.allclose(_flex_hz(nominal.system.A), _flex_hz(rep.system.A), rtol=1e-6)
+
+
+def test_joint_torque_and_angle(joint_file):
+    rep = state_space(joint_file, ["b1:x"], ["b1:x", "b1:x:rate"], structural=False)
+    m = rep.model
+    k = m.labels.index(next(lb for lb in m.labels if lb.startswith("b1:rigid")))
+    n = m.n_dof
+    e = np.eye(n)[:, k]
+    assert np.allclose(rep.system.B[n:, 0], np.linalg.solve(m.mass, e), rtol=1e-12)
+    assert np.array_equal(rep.system.C, np.vstack([np.r_[e, 0 * e], np.r_[0 * e, e]]))
+    assert rep.system.output_labels == ["b1:x:angle", "b1:x:rate"]
+
+
+def test_truncation(joint_file):
+    rep = state_space(joint_file, ["b1:11:uz"], ["b1:11:uz"], truncate=4)
+    assert rep.system.nstates == 8
+
+
+@pytest.mark.parametrize("inputs,outputs,message", [
+    (["b1:11:uz:velocity"], ["b1:11:uz"], "outputs only"),
+    (["b1:y"], ["b1:11:uz"], "not a free joint axis"),
+    (["zz:x"], ["b1:11:uz"], "no attachment"),
+    (["b1:11:uz"], ["b1:11:uz:jerk"], "quantity"),
+    (["b1:11:uz"], ["b1:x:speed"], "angle|rate"),
+    (["b1:11:uz", "b1:11:uz"], ["b1:11:uz"], "twice"),
+], ids=["input-qty", "locked-axis", "no-attach", "bad-qty", "bad-joint-qty", "twice"])
+def test_bad_items_exit_2_and_write_nothing(joint_file, tmp_path, capsys, inputs, outputs,
+                                            message):
+    argv = ["ss", str(joint_file), "-o", str(tmp_path / "m.npz")]
+    for i in inputs:
+        argv += ["--input", i]
+    for o in outputs:
+        argv += ["--output", o]
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("suffix", [".npz", ".mat"], ids=["npz", "mat"])
+def test_cli_writes_abcd(joint_file, tmp_path, capsys, suffix):
+    out = tmp_path / f"m{suffix}"
+    assert main(["ss", str(joint_file), "-o", str(out), "--input", "b1:11:uz", "--input",
+                 "b1:x", "--output", "b1:11:uz:acceleration", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    ref = state_space(joint_file, ["b1:11:uz", "b1:x"], ["b1:11:uz:acceleration"]).system
+    assert (rep["states"], rep["inputs"], rep["outputs"]) == (ref.nstates, 2, 1)
+    assert rep["files"] == [str(out)]
+    back = read_ss(out)
+    for name in "ABCD":
+        assert np.allclose(getattr(back, name), getattr(ref, name), rtol=1e-12, atol=0)
+    assert back.input_labels == ["b1:11:uz", "b1:x"]
+
+
+def test_cli_bad_suffix(joint_file, tmp_path, capsys):
+    assert main(["ss", str(joint_file), "-o", str(tmp_path / "m.csv"), "--input", "b1:11:uz",
+                 "--output", "b1:11:uz"]) == 2
+    assert ".npz or .mat" in capsys.readouterr().err
