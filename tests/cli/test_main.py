@@ -161,7 +161,8 @@ def test_eig_at_equals_model_d_of_the_turned_structure(capsys, write_toml):
     np.testing.assert_allclose(at[7:], ref[7:], rtol=1e-8)
 
 
-@pytest.mark.parametrize(("at", "fragment"), [("p1:x=90", "locked"), ("q:y=1", "no attachment named"),
+@pytest.mark.parametrize(("at", "fragment"), [("p1:x=90", "locked"),
+                                              ("q:y=1", "no attachment named"),
                                               ("p1:y", "NAME:AXIS=DEG")],
                          ids=["locked-axis", "unknown-attachment", "malformed"])
 def test_eig_bad_at_exit_2(capsys, write_toml, at, fragment):

@@ -27,6 +27,13 @@ def joint_file(tmp_path_factory):
     return p
 
 
+@pytest.fixture(scope="module")
+def undamped_joint_file(tmp_path_factory):
+    p = tmp_path_factory.mktemp("ss") / "two_beams.toml"
+    p.write_text(two_beam_toml(free_axes='["x"]'))
+    return p
+
+
 def _flex_hz(a):
     lam = np.linalg.eigvals(a)
     hz = np.sort(np.abs(lam.imag[lam.imag > 0])) / (2 * np.pi)
@@ -38,7 +45,9 @@ def test_undamped_eigenvalues_are_cmsgen_eig():
     lam = np.linalg.eigvals(rep.system.A)
     ref = api_cms.eig(PANELS, rep.model.n_dof).cms_hz
     flex = ref[ref > 1e-3]
-    assert np.abs(lam.real).max() <= 1e-9 * np.abs(lam).max()
+    osc = lam[np.abs(lam.imag) > 1e-3 * np.abs(lam).max()]    # rigid modes: Jordan blocks
+    assert osc.size == 2 * flex.size
+    assert np.abs(osc.real).max() <= 1e-9 * np.abs(lam).max()
     assert np.allclose(_flex_hz(rep.system.A)[-flex.size:], flex, rtol=1e-9)
 
 
@@ -62,7 +71,8 @@ def test_frequency_response_equals_cmsgen_frf(joint_file, quantity):
     assert np.abs(got - frf.values).max() <= 1e-6 * np.abs(frf.values).max()
 
 
-def test_at_equals_sweep_of_model_d(joint_file):
+def test_at_equals_sweep_of_model_d(undamped_joint_file):
+    joint_file = undamped_joint_file
     rep = state_space(joint_file, ["b1:x"], ["b1:x", "b1:x:rate"], at=["b1:x=35"],
                       structural=False)
     sw = api_cms.sweep(joint_file, "b1", "x", [35.0], rep.model.n_dof).cms_hz[0]
