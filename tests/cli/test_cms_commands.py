@@ -68,7 +68,7 @@ def test_criterion_json(capsys):
 
 
 BAD = [
-    (["eig", PLATFORM, "--method", "IV"], "--method"),
+    (["eig", PLATFORM, "--at", "platform:x=10"], "--at"),
     (["eig", PLATFORM, "--at", "panel_left:x=10"], "--at"),
     (["eig", PLATFORM, "--modes", "0"], "--modes"),
     (["frf", PLATFORM, "--force", "panel_left:99:uz", "--response", "panel_left:25:uz",

@@ -35,9 +35,10 @@ def undamped_joint_file(tmp_path_factory):
 
 
 def _flex_hz(a):
+    """Damped frequencies (Hz) of the oscillatory eigenvalues (rigid-body modes, whose
+    eigenvalues are defective zeros perturbed by ~√ε, left out)."""
     lam = np.linalg.eigvals(a)
-    hz = np.sort(np.abs(lam.imag[lam.imag > 0])) / (2 * np.pi)
-    return hz
+    return np.sort(lam.imag[lam.imag > 2 * np.pi * 1e-3]) / (2 * np.pi)
 
 
 def test_undamped_eigenvalues_are_cmsgen_eig():
@@ -45,10 +46,10 @@ def test_undamped_eigenvalues_are_cmsgen_eig():
     lam = np.linalg.eigvals(rep.system.A)
     ref = api_cms.eig(PANELS, rep.model.n_dof).cms_hz
     flex = ref[ref > 1e-3]
-    osc = lam[np.abs(lam.imag) > 1e-3 * np.abs(lam).max()]    # rigid modes: Jordan blocks
+    osc = lam[np.abs(lam.imag) > 2 * np.pi * 1e-3]             # rigid modes: Jordan blocks
     assert osc.size == 2 * flex.size
     assert np.abs(osc.real).max() <= 1e-9 * np.abs(lam).max()
-    assert np.allclose(_flex_hz(rep.system.A)[-flex.size:], flex, rtol=1e-9)
+    assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-9)
 
 
 def test_structural_damping_is_g_over_two():
@@ -77,9 +78,7 @@ def test_at_equals_sweep_of_model_d(undamped_joint_file):
                       structural=False)
     sw = api_cms.sweep(joint_file, "b1", "x", [35.0], rep.model.n_dof).cms_hz[0]
     flex = sw[sw > 1e-3]
-    lam = np.linalg.eigvals(rep.system.A)
-    hz = np.sort(np.abs(lam.imag)) / (2 * np.pi)
-    assert np.allclose(hz[-2 * flex.size::2], flex, rtol=1e-8)
+    assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-8)
     nominal = state_space(joint_file, ["b1:x"], ["b1:x"], structural=False)
     assert not np.allclose(_flex_hz(nominal.system.A), _flex_hz(rep.system.A), rtol=1e-6)
 
