@@ -55,7 +55,8 @@ def test_spaceframe_mass_within_thesis_budget(spaceframe):
 
 
 def _kinds(g, res):
-    """Label each mode axial / torsion / bending from the tip-face corner motion (81-84)."""
+    """Label each mode axial / torsion / bending / distortion from the tip-face corner
+    motion (81-84)."""
     fe = g.instance_models["platform"]
     u = (g.expansion["platform"] @ res.vectors).reshape(fe.n_nodes, 6, -1)
     tip = fe.node_indices(np.arange(81, 85))
@@ -65,7 +66,10 @@ def _kinds(g, res):
     tangential = np.abs((yz[:, 0, None] * ut[:, 2] - yz[:, 1, None] * ut[:, 1]).mean(axis=0)
                         / np.linalg.norm(yz[0]))
     table = np.stack([axial, lateral, tangential])
-    return np.array(["axial", "bending", "torsion"])[np.argmax(table, axis=0)], table.max(0)
+    kinds = np.array(["axial", "bending", "torsion"])[np.argmax(table, axis=0)]
+    # tip face still while the structure moves: cross-section distortion (racking)
+    still = table.max(0) < 1e-3 * np.abs(u[:, :3]).max(axis=(0, 1))
+    return np.where(still, "distortion", kinds), table.max(0)
 
 
 def test_spaceframe_global_modes_within_15pct_of_table_vii_1(spaceframe):
@@ -99,7 +103,8 @@ def test_spaceframe_spectrum_follows_table_vii_1(spaceframe):
     # Table VII-1 modes 6 and 9 ("2nd, 3rd torsional") are distortion modes: the stations
     # rack, the tip face (braced by the centre node's cross-members) stays still.
     assert np.all(amp[[5, 8]] < 1e-3 * amp[4])
-    assert kinds[4] == "torsion" and kinds[9] == "axial"
+    assert kinds[[4, 5, 8, 9]].tolist() == ["torsion", "distortion", "distortion", "axial"]
+    assert kinds[[0, 2, 6]].tolist() == ["bending"] * 3
 
 
 def beam_structure(payload_mass: float | None = None):

@@ -92,14 +92,16 @@ def variant(data: dict, change: str) -> dict:
         fac = 0.5 if "0.5" in change else 2.0
         for key in ("A", "Iy", "Iz", "J"):
             d["section"]["panel"][key] *= fac
+    elif change.startswith("with section diagonals"):
+        d["component"]["platform"]["fe"]["section_diagonals"] = True
     elif change.startswith("panels at"):
         d["attach"][0]["parent_node"], d["attach"][1]["parent_node"] = 71, 72
     return d
 
 
-VARIANTS = ["bundled model", "platform members in 1 element",
-            "diagonal diameter x 1.5 (same wall, 293 kg)", "panel mass x 0.5", "panel mass x 2",
-            "panels at nodes 71, 72 (x = 25.5 m)"]
+VARIANTS = ["bundled model", "with section diagonals (braced stations)",
+            "platform members in 1 element", "diagonal diameter x 1.5 (same wall)",
+            "panel mass x 0.5", "panel mass x 2", "panels at nodes 71, 72 (x = 25.5 m)"]
 
 
 def bands(err: np.ndarray) -> str:

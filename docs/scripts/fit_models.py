@@ -9,9 +9,12 @@ TOML files in ``models/``; with ``--fit`` it re-derives the parameters (about a 
 - platform_with_panels: panel length from the single mode 11 of Table VII-20 read as the
   first torsion, f_t = √(G/ρ)/4L with J = Ip; radius of gyration from mode 1 (1.6217 Hz);
   panel area from modes 7-12 of Table VII-25.
-- spaceframe_cantilever: tube diameters and walls (D/t kept within 15-50) by Nelder-Mead on
-  the first bending (1.2465 Hz), torsion (10.237), axial (22.31) modes, the first local mode
-  (30.518) and a 222 kg mass (the 16 kg tip-mass shift of Table VII-4 implies ~222 kg).
+- spaceframe_cantilever (no cross-section bracing, ``section_diagonals = false``): tube
+  diameters and walls (D/t kept within 15-50, mass <= 290 kg) by Nelder-Mead on Table VII-1:
+  1st and 2nd bending (1.2465, 7.3501 Hz), 1st torsion (10.237), the two cross-section
+  distortion (racking) modes the thesis labels 2nd and 3rd torsional (17.244, 21.523), 3rd
+  bending (18.818), 1st axial (22.31) and mode 11 (30.518). Weights 3 on bending 1, torsion
+  and axial (the issue-2 requirements), 1 on the others, 0.5 on mode 11.
 """
 
 from __future__ import annotations
@@ -100,29 +103,51 @@ def fit_panel(data: dict) -> None:
           f"mass {RHO * r.x * length:.1f} kg")
 
 
+def spaceframe_features(data: dict) -> tuple[np.ndarray | None, float]:
+    """Frequencies [B1, B2, T1, D1, B3, D2, A1, f11] of the cantilever and its mass; modes
+    classified by the tip-face corner motion (B: lateral, T: tangential, A: axial, D:
+    distortion, tip face still); None when a family is missing below mode 14."""
+    g = assemble_global(parse_structure(data, MODELS))
+    res = eigensolve(g.stiffness, g.mass, 14)
+    fe = g.instance_models["platform"]
+    bays = data["component"]["platform"]["fe"]["bays"]
+    u = (g.expansion["platform"] @ res.vectors).reshape(fe.n_nodes, 6, -1)
+    tip = fe.node_indices(4 * bays + np.arange(1, 5))
+    ut, yz = u[tip, :3], fe.coords[tip, 1:]
+    table = np.stack([np.abs(ut[:, 0].mean(0)), np.abs(ut[:, 1:].mean(0)).max(0),
+                      np.abs((yz[:, :1] * ut[:, 2] - yz[:, 1:] * ut[:, 1]).mean(0))
+                      / np.linalg.norm(yz[0])])
+    amp = table.max(0) / np.abs(u[:, :3]).max(axis=(0, 1))
+    kind, f = np.argmax(table, 0), res.frequencies_hz
+    mass = float(rigid_body_mass(fe.mass, fe.coords)[0, 0])
+    b, tor = f[(kind == 1) & (amp > 0.3)], f[(kind == 2) & (amp > 0.5)]
+    ax, dist = f[(kind == 0) & (amp > 0.3)], f[amp < 0.05]
+    if b.size < 5 or not (tor.size and ax.size) or dist.size < 2:
+        return None, mass
+    return np.array([b[0], b[2], tor[0], dist[0], b[4], dist[1], ax[0], f[10]]), mass
+
+
 def fit_spaceframe(data: dict) -> None:
     fam = ("longeron", "batten", "diagonal")
-    targets = np.array([1.2465, 10.237, 22.31, 30.518, 222.0])
-    weights = np.array([1.0, 1.0, 1.0, 0.3, 0.3])
+    targets = np.array([1.2465, 7.3501, 10.237, 17.244, 18.818, 21.523, 22.31, 30.518])
+    weights = np.array([3.0, 1.0, 3.0, 1.0, 1.0, 1.0, 3.0, 0.5])
+    data["component"]["platform"]["fe"]["section_diagonals"] = False
 
-    def features(x: np.ndarray) -> np.ndarray:
+    def err(x: np.ndarray) -> float:
         for i, f in enumerate(fam):
             data["section"][f].update(outer_diameter=float(np.exp(x[2 * i])),
                                       thickness=float(np.exp(x[2 * i + 1])))
-        g = assemble_global(parse_structure(data, MODELS))
-        f = eigensolve(g.stiffness, g.mass, 12).frequencies_hz
-        fe = g.instance_models["platform"]
-        # modes of the fitted design, in order: b b b b T b b A local (see the test labels)
-        return np.array([f[0], f[4], f[7], f[8], rigid_body_mass(fe.mass, fe.coords)[0, 0]])
-
-    def err(x: np.ndarray) -> float:
+        feats, mass = spaceframe_features(data)
         ratio = np.exp(x[0::2] - x[1::2])
         pen = 10 * np.sum(np.clip(np.log(ratio / 50), 0, None) ** 2
                           + np.clip(np.log(15 / ratio), 0, None) ** 2)
-        return float(np.sum(weights * np.log(features(x) / targets) ** 2) + pen)
+        pen += 10 * max(0.0, np.log(mass / 290.0)) ** 2
+        if feats is None:
+            return 10.0 + pen
+        return float(np.sum(weights * np.log(feats / targets) ** 2) + pen)
 
-    r = so.minimize(err, np.log([0.05, 0.0015, 0.04, 0.0015, 0.04, 0.0015]),
-                    method="Nelder-Mead", options={"maxfev": 250, "xatol": 1e-3})
+    r = so.minimize(err, np.log([0.057, 0.00115, 0.045, 0.001, 0.048, 0.00155]),
+                    method="Nelder-Mead", options={"maxfev": 220, "xatol": 1e-3})
     print("spaceframe (D, t) longeron, batten, diagonal =", np.exp(r.x).reshape(3, 2))
 
 
@@ -134,11 +159,12 @@ def main() -> None:
         fit_beam(beam)
         fit_panel(panels)
         fit_spaceframe(frame)
-        print("(the TOML files keep rounded values; the spaceframe optimum is not unique: "
-              "the TOML holds an earlier run of this fit, D/t <= 50)")
+        print("(the TOML files keep the values of this fit rounded to 4 digits; the panel "
+              "area was refitted with the bundled platform: 1.3061e-2 m^2, 215 kg)")
         beam, panels, frame = (load(n) for n in ("timoshenko_beam", "platform_with_panels",
                                                  "spaceframe_cantilever"))
-    show("spaceframe_cantilever vs Table VII-1 (sorted)", freqs(frame, 11), VII_1)
+    show("spaceframe_cantilever vs Table VII-1 (sorted; modes 6, 9 = distortion)",
+         freqs(frame, 11), VII_1)
     show("timoshenko_beam vs Table VII-2", freqs(beam, 10), VII_2)
     tip = {**beam, "payload": [{"instance": "beam", "node": 41, "mass": 16.0}]}
     show("timoshenko_beam + 16 kg tip vs Table VII-3", freqs(tip, 3), [0.77358, 0.77358, 6.1327])

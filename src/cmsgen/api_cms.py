@@ -118,10 +118,12 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     """
     if method not in ("I", "II", "III"):
         raise InputError(f"unknown method {method!r}; use I, II or III", key="--method")
-    if method != "III" or at:
-        return _eig_symbolic(path, n_modes, method, compare_fe, at, cache_dir)
-    t0 = time.perf_counter()
     structure = _structure(path)
+    if method == "III":
+        refuse_continuous(structure)
+    if method != "III" or at:
+        return _eig_symbolic(structure, n_modes, method, compare_fe, at, cache_dir)
+    t0 = time.perf_counter()
     cache = ModeSetCache(cache_dir)
     model = synthesise(structure, cache=cache)
     t1 = time.perf_counter()
@@ -151,6 +153,22 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     return CmsEigReport(structure, model, cms, _round(timing), n_dof=model.n_dof,
                         n_rigid=model.n_rigid, fe_hz=fe.frequencies_hz, fe_dof=gfe.n_dof,
                         mac_pair=idx, mac_value=val, reductions=reductions)
+
+
+def refuse_continuous(structure: Structure) -> None:
+    """Method III (model D) uses consistent FE matrices: refuse continuous components.
+
+    Examples
+    --------
+    >>> refuse_continuous(_structure(Path(__file__).parents[2] / "models" /
+    ...                              "timoshenko_beam.toml"))
+    """
+    used = {structure.component_of(i).name for i in structure.instances}
+    for name in sorted(used):
+        if structure.components[name].continuous is not None:
+            raise InputError(f"component {name!r} is continuous (closed-form admissible "
+                             "functions): method III needs its FE matrices; use --method I or "
+                             "II", key="--method")
 
 
 def turned(structure: Structure, angles: dict[str, float]) -> Structure:

@@ -30,7 +30,7 @@ def joint_file(tmp_path_factory):
 @pytest.fixture(scope="module")
 def undamped_joint_file(tmp_path_factory):
     p = tmp_path_factory.mktemp("ss") / "two_beams.toml"
-    p.write_text(two_beam_toml(free_axes='["x"]'))
+    p.write_text(two_beam_toml(free_axes='["z"]'))
     return p
 
 
@@ -49,7 +49,14 @@ def test_undamped_eigenvalues_are_cmsgen_eig():
     osc = lam[np.abs(lam.imag) > 2 * np.pi * 1e-3]             # rigid modes: Jordan blocks
     assert osc.size == 2 * flex.size
     assert np.abs(osc.real).max() <= 1e-9 * np.abs(lam).max()
-    assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-9)
+    # cond(M) ≈ 5e11 here: the non-symmetric eigenproblem of A (like that of M⁻¹K, checked
+    # below) resolves ω to ~1e-7, not to the round-off of the symmetric-definite eigh
+    assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-6)
+    m = rep.model
+    direct = np.sqrt(np.sort(np.linalg.eigvals(np.linalg.solve(m.mass, m.stiffness)).real)
+                     [-flex.size:]) / (2 * np.pi)
+    err_a, err_direct = (np.abs(x - flex) / flex for x in (_flex_hz(rep.system.A), direct))
+    assert err_a.max() <= 10 * err_direct.max() + 1e-12
 
 
 def test_structural_damping_is_g_over_two():
@@ -74,12 +81,12 @@ def test_frequency_response_equals_cmsgen_frf(joint_file, quantity):
 
 def test_at_equals_sweep_of_model_d(undamped_joint_file):
     joint_file = undamped_joint_file
-    rep = state_space(joint_file, ["b1:x"], ["b1:x", "b1:x:rate"], at=["b1:x=35"],
+    rep = state_space(joint_file, ["b1:z"], ["b1:z", "b1:z:rate"], at=["b1:z=35"],
                       structural=False)
-    sw = api_cms.sweep(joint_file, "b1", "x", [35.0], rep.model.n_dof).cms_hz[0]
+    sw = api_cms.sweep(joint_file, "b1", "z", [35.0], rep.model.n_dof).cms_hz[0]
     flex = sw[sw > 1e-3]
     assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-8)
-    nominal = state_space(joint_file, ["b1:x"], ["b1:x"], structural=False)
+    nominal = state_space(joint_file, ["b1:z"], ["b1:z"], structural=False)
     assert not np.allclose(_flex_hz(nominal.system.A), _flex_hz(rep.system.A), rtol=1e-6)
 
 
@@ -101,7 +108,7 @@ def test_truncation(joint_file):
 
 @pytest.mark.parametrize("inputs,outputs,message", [
     (["b1:11:uz:velocity"], ["b1:11:uz"], "outputs only"),
-    (["b1:y"], ["b1:11:uz"], "not a free joint axis"),
+    (["b1:z"], ["b1:11:uz"], "not a free joint axis"),
     (["zz:x"], ["b1:11:uz"], "no attachment"),
     (["b1:11:uz"], ["b1:11:uz:jerk"], "quantity"),
     (["b1:11:uz"], ["b1:x:speed"], "angle|rate"),

@@ -41,18 +41,21 @@ def test_static_mode_sets_are_accurate(platform, set_, normal):
     s, fe = platform
     err = _errors(s, fe, set_, normal)
     assert np.all(err > -1e-6)                      # Rayleigh-Ritz: never below FE
-    assert np.abs(err[:18]).max() < 0.1             # modes 7-24, up to 24 Hz (measured 0.077)
-    assert np.abs(err).max() < 15.0                 # the 30-43 Hz cluster converges slowly
+    # the 21 flexible modes below 27 Hz, modes 7-27, within 0.25 % (measured 0.196 % for
+    # 12 + 18, 0.168 % for 6 + 24; the previous model held 0.077 % on only 18 modes, 7-24)
+    assert np.abs(err[:21]).max() < 0.25
+    assert np.abs(err).max() < 6.0                  # modes 28-36 (31-47 Hz): measured 4.5 %
 
 
 def test_modes_25_to_30_converge_slowly_with_platform_modes(platform):
-    """docs/case-study-3.md: the 30-40 Hz platform modes need far more than 18 platform
-    modes (joint flexibility at the single-node attachments), and the Ritz bound holds."""
+    """docs/case-study-3.md: the platform modes from 31 Hz (modes 28-30) need far more than
+    18 platform modes (joint flexibility at the single-node attachments), and the Ritz
+    bound holds."""
     s, fe = platform
     e18, e120 = (_errors(s, fe, "constraint", n) for n in (18, 120))
     assert np.all(e120 > -1e-6) and np.all(e120 <= e18 + 1e-9)   # nested bases: monotone
-    assert np.abs(e18[18:24]).max() > 1.0
-    assert np.abs(e120[18:24]).max() < np.abs(e18[18:24]).max() / 2
+    assert np.abs(e18[21:24]).max() > 1.0                       # measured 4.0 %
+    assert np.abs(e120[21:24]).max() < np.abs(e18[21:24]).max() / 2
 
 
 @pytest.mark.parametrize("set_", ["free", "fixed"])

@@ -129,8 +129,16 @@ def _component(name: str, table: Mapping[str, Any], base_dir: Path) -> Component
     where = join("component", name)
     if not isinstance(table, Mapping):
         raise InputError("expected a table", key=where)
-    check_keys(table, ("fe", "modes", "damping", "description"), where, required=("fe",))
-    fe = get_table(table, "fe", where)
+    check_keys(table, ("fe", "continuous", "modes", "damping", "description"), where)
+    if ("fe" in table) == ("continuous" in table):
+        raise InputError("needs exactly one of fe = {...} (finite elements) or "
+                         "continuous = {...} (a continuous beam)", key=where)
+    continuous = None
+    if "continuous" in table:
+        continuous = get_table(table, "continuous", where)
+        fe = _continuous_fe(continuous, join(where, "continuous"))
+    else:
+        fe = get_table(table, "fe", where)
     if "generator" not in fe and "format" not in fe and "stiffness" not in fe:
         raise InputError("needs either generator = ... or stiffness/mass/nodes files",
                          key=join(where, "fe"))
@@ -154,7 +162,26 @@ def _component(name: str, table: Mapping[str, Any], base_dir: Path) -> Component
         imaginary = tuple(imaginary)
     return ComponentDef(name, fe, ModeSpec(mset, normal, imaginary),
                         _damping(get_table(table, "damping", where, default={}),
-                                 join(where, "damping")), base_dir)
+                                 join(where, "damping")), base_dir, continuous)
+
+
+#: Keys of a ``continuous`` component table (a uniform beam along its x axis, nodes 1 … n+1).
+CONTINUOUS_KEYS = ("type", "length", "material", "section", "theory", "functions", "points",
+                   "fe_elements")
+
+
+def _continuous_fe(table: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """The ``beam`` generator table equivalent to a continuous beam component."""
+    check_keys(table, CONTINUOUS_KEYS, where, required=("type", "length", "material",
+                                                         "section"))
+    get_str(table, "type", where, choices=("beam",))
+    get_str(table, "theory", where, default="euler-bernoulli",
+            choices=("euler-bernoulli", "timoshenko"))
+    get_int(table, "functions", where, default=6, minimum=1)
+    get_int(table, "points", where, default=20, minimum=1)
+    return {"generator": "beam", "length": get_float(table, "length", where, positive=True),
+            "elements": get_int(table, "fe_elements", where, default=40, minimum=1),
+            "material": table["material"], "section": table["section"]}
 
 
 def _damping(table: Mapping[str, Any], where: str) -> Damping:

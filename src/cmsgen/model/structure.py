@@ -121,7 +121,10 @@ class Damping:
 class ComponentDef:
     """A component definition ``[component.NAME]``: its FE source, mode set and damping.
 
-    ``fe`` is the (read-only) table of the file, resolved against ``base_dir``.
+    ``fe`` is the (read-only) table of the file, resolved against ``base_dir``. A continuous
+    component (``continuous = { type = "beam", … }``, for the symbolic methods I and II) keeps
+    its table in ``continuous``; its ``fe`` is then the equivalent ``beam`` generator table
+    (``fe_elements`` elements), which the global FE yardstick and method III use.
     """
 
     name: str
@@ -129,6 +132,7 @@ class ComponentDef:
     modes: ModeSpec
     damping: Damping
     base_dir: Path
+    continuous: Mapping[str, Any] | None = None
 
 
 @dataclass(frozen=True)
