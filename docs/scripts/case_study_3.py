@@ -32,7 +32,7 @@ CASES = [("VII-26", "free", 30, "30 free-interface normal modes"),
          ("VII-29", "redundant", 24, "6 redundant-constraint + 24 fixed-interface modes"),
          ("VII-30", "constraint", 18, "12 constraint + 18 fixed-interface modes")]
 N = 36          # 6 rigid-body + 30 flexible modes
-BANDS = [(6, 24, "7–24"), (24, 30, "25–30"), (30, 36, "31–36")]
+BANDS = [(6, 27, "7–27"), (27, 30, "28–30"), (30, 36, "31–36")]
 
 
 def cms(s: Structure, set_: str, normal: int, panel: int | None = None,
@@ -120,7 +120,7 @@ def main() -> None:
              f" (global FE model: {g.n_dof} DOFs). Platform mode sets as in the thesis tables "
              "named; panels: 12 fixed-interface normal modes each. Difference = 100 (CMS − FE) "
              "/ FE; `-` for rigid-body modes.", ""]
-    summary = ["| thesis table | platform mode set | CMS DOFs | max error modes 7–24 (%) | "
+    summary = ["| thesis table | platform mode set | CMS DOFs | max error modes 7–27 (%) | "
                "max error modes 7–36 (%) |", "|---|---|---|---|---|"]
     columns = []
     for table, set_, normal, text in CASES:
@@ -129,7 +129,7 @@ def main() -> None:
         err = percent(f, fe)
         columns.append((table, text, f, err))
         summary.append(f"| {table} | {text} | {dofs[0]} | "
-                       f"{np.nanmax(np.abs(err[6:24])):.3f} | {np.nanmax(np.abs(err[6:])):.3f} |")
+                       f"{np.nanmax(np.abs(err[6:27])):.3f} | {np.nanmax(np.abs(err[6:])):.3f} |")
     lines += [*summary, ""]
     for table, text, f, err in columns:
         lines += [f"## Analogue of Table {table}: platform with {text}", "",
@@ -159,7 +159,7 @@ def diagnosis(data: dict, s: Structure, g: GlobalFE, sol, err_c: np.ndarray) -> 
                    f"{fam[0, k]:.3f} | {fam[1, k]:.3f} | {fam[2, k]:.3f} | {err_c[k]:.3f} |")
     out += ["", "### Convergence with the number of component modes", "",
             "Max error (%) of the constraint set over the flexible-mode bands.", "",
-            "| platform normal modes | panel normal modes | modes 7–24 | 25–30 | 31–36 |",
+            "| platform normal modes | panel normal modes | modes 7–27 | 28–30 | 31–36 |",
             "|---|---|---|---|---|"]
     for normal, panel in ((18, 12), (30, 12), (60, 12), (120, 12), (18, 40), (120, 40)):
         err = percent(cms(s, "constraint", normal, panel), fe)
@@ -167,8 +167,8 @@ def diagnosis(data: dict, s: Structure, g: GlobalFE, sol, err_c: np.ndarray) -> 
     out += ["", "### Sensitivity to the design", "",
             "Max error (%) of the constraint set (12 + 18) and the redundant set (6 + 24) over "
             "the bands, each variant against its own global FE model.", "",
-            "| variant | f7–f10 (Hz) | f36 (Hz) | 12+18: 7–24 | 25–30 | 31–36 | 6+24: 7–24 | "
-            "25–30 | 31–36 |", "|---|---|---|---|---|---|---|---|---|"]
+            "| variant | f7–f10 (Hz) | f36 (Hz) | 12+18: 7–27 | 28–30 | 31–36 | 6+24: 7–27 | "
+            "28–30 | 31–36 |", "|---|---|---|---|---|---|---|---|---|"]
     for name in VARIANTS:
         d = variant(data, name)
         sv = parse_structure(d, MODELS)
@@ -185,40 +185,37 @@ READING = """## Reading
 
 As in Tables VII-26 and VII-27, the free- and fixed-interface sets miss the local deformation
 of the platform at the panel attachments (errors of tens of percent from the first flexible
-mode). The redundant-constraint and constraint sets stay below 0.1 % on modes 7–24 (up to
-24 Hz): the 18 flexible modes in which the platform carries the panels.
+mode). The redundant-constraint and constraint sets reproduce the 21 flexible modes below
+27 Hz (modes 7–27) within 0.17 % and 0.20 %: the modes in which the platform carries the
+panels, including the cross-section distortion (racking) modes of the unbraced platform
+(modes 17, 18 at 13.1 and 17.4 Hz; the thesis's Table VII-25 has a pair at 12.0/12.8 Hz).
 
-The issue's acceptance (0.3 % on the first 30 *flexible* modes, 7–36) is not met, and the
-diagnosis shows why it cannot be met by retuning this model within the thesis's constraints:
+The platform has no cross-section bracing (`section_diagonals = false`), so that its
+cantilever spectrum follows Table VII-1 (modes 1–14 within 2.2 %, its "2nd and 3rd
+torsional" modes being distortion modes). Against the earlier braced design (the "with
+section diagonals" row: 18 modes below 24 Hz, then 30.8 Hz) three more flexible modes lie
+below 27 Hz and all of them are reproduced within 0.3 %.
+
+The issue's acceptance (0.3 % on the first 30 flexible modes, 7–36) is still not met:
 
 - Tables VII-29 and VII-30 list modes 1–30 *including* the 6 rigid-body modes, i.e. 24
-  flexible modes, all below 26.3 Hz (Table VII-25). The thesis shows nothing about modes 31–36
-  (26.8–42.0 Hz). The acceptance's "30 flexible modes" asks for more than the thesis shows.
-- Modes 25–27 (30.8–35.3 Hz) are global platform modes (50–78 % of the kinetic energy in the
-  platform, the rest in the panels) with 6–12 % of their energy (11–20 % of the platform's)
-  in the local bending of the diagonals, largest next to the attachments (x = 13.5–15.8 m);
-  modes 28–36 are local diagonal modes (28–87 %). Their error
-  is a convergence property of the platform basis, not of the local member modes alone: it
-  falls only slowly with the number of platform modes (table above; 120 modes still leave
-  about 1 %), and it stays at 2–3.7 % when the members are not subdivided (no local member
-  modes at all), when the diagonals are 1.5 times larger (local modes from about 46 Hz), for
-  other attachment stations, and for half or twice the panel mass. The reason is the single
-  corner-node attachment of a 6 m panel (root rotary inertia about 2000 kg m² per panel) to
-  thin-walled tubes: the dominant platform flexibility is the rotation of the joint, whose
-  fixed-interface modes are spread over the dense member spectrum above 30 Hz, so a basis of
-  12 constraint + 18 fixed-interface modes (the 18th at 40.7 Hz) cannot represent platform
-  modes at 30–40 Hz. Stiffer diagonals and heavier panels together help most (diagonal
-  diameter doubled at the same mass and twice the panel mass: 0.6 % / 0.4 % for the
-  constraint / redundant sets, still 3–4 modes above 0.3 %), but that needs D/t ≈ 124 tubes
-  and moves modes 7–10 by 12–37 % from Table VII-25.
-- The thesis's assembled structure has 24 flexible modes below 26.3 Hz (ours: 18 below 24 Hz,
-  then 30.8 Hz): its platform is more flexible in torsion and higher bending (Table VII-1
-  has the 2nd torsion at 17.2 Hz; a uniform truss puts it near 30 Hz). Its modes 25–30 are
-  therefore low, far below its fixed-interface cut-off, which is why 0.28 % holds there.
+  flexible modes, all below 26.3 Hz (Table VII-25). Here the 22nd–24th flexible modes
+  (modes 28–30, 31.7–35.7 Hz) are global platform modes carrying the panels (70–84 % of the
+  kinetic energy in the platform, only 2–4 % in local member bending), off by 1.3–4.0 %
+  (12 + 18) and 1.0–1.2 % (6 + 24). Their error is a convergence property of the platform
+  basis at the single corner-node attachments of the heavy panels: it falls slowly with
+  the number of platform modes (120 modes: 0.53 %) and is not removed by unsubdivided
+  members, stiffer diagonals, other panel masses or stations (tables above).
+- The thesis's assembled structure has three more flexible modes below 26.3 Hz (24 against
+  21 here). No sizing tried (bays 16, 20, 24; subdivisions 2, 3; parallel diagonals; centre
+  nodes at both ends; panel mass x 1–1.5) moved the platform's 31–36 Hz group below 27 Hz
+  while keeping Table VII-1; the thesis's platform must be more flexible in its higher
+  free-free modes than any uniform 20-bay truss of this family.
 
-So the model-D synthesis is accurate where the thesis claims accuracy (its 24 flexible modes;
-here modes 7–24), and with every normal mode kept every complete mode set reproduces the FE
-frequencies to round-off (tests/synthesis)."""
+So the model-D synthesis is accurate where the thesis claims accuracy for all the flexible
+modes below 27 Hz (here modes 7–27), and with every normal mode kept every complete mode set
+reproduces the FE frequencies to round-off (tests/synthesis)."""
+
 
 
 if __name__ == "__main__":

@@ -28,9 +28,13 @@ def joint_file(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def undamped_joint_file(tmp_path_factory):
-    p = tmp_path_factory.mktemp("ss") / "two_beams.toml"
-    p.write_text(two_beam_toml(free_axes='["z"]'))
+def hinged_panels(tmp_path_factory):
+    """The platform with panels, panel_left on a free hinge about its own z axis."""
+    nominal = 'orientation = { sequence = "zyx", angles = [-90, 0, 0] }'
+    text = PANELS.read_text()
+    assert nominal in text
+    p = tmp_path_factory.mktemp("ss") / "hinged.toml"
+    p.write_text(text.replace(nominal, nominal + '\nfree_axes = ["z"]', 1))
     return p
 
 
@@ -79,15 +83,14 @@ def test_frequency_response_equals_cmsgen_frf(joint_file, quantity):
     assert np.abs(got - frf.values).max() <= 1e-6 * np.abs(frf.values).max()
 
 
-def test_at_equals_sweep_of_model_d(undamped_joint_file):
-    joint_file = undamped_joint_file
-    rep = state_space(joint_file, ["b1:z"], ["b1:z", "b1:z:rate"], at=["b1:z=35"],
+def test_at_equals_sweep_of_model_d(hinged_panels):
+    """--at (symbolic linearisation) against the re-oriented model D (cmsgen sweep)."""
+    rep = state_space(hinged_panels, ["panel_left:z"], ["panel_left:z"], at=["panel_left:z=35"],
                       structural=False)
-    sw = api_cms.sweep(joint_file, "b1", "z", [35.0], rep.model.n_dof).cms_hz[0]
-    flex = sw[sw > 1e-3]
-    assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-8)
-    nominal = state_space(joint_file, ["b1:z"], ["b1:z"], structural=False)
-    assert not np.allclose(_flex_hz(nominal.system.A), _flex_hz(rep.system.A), rtol=1e-6)
+    sw = api_cms.sweep(hinged_panels, "panel_left", "z", [0.0, 35.0], rep.model.n_dof).cms_hz
+    flex = sw[1][sw[1] > 1e-3]
+    assert not np.allclose(sw[0][sw[0] > 1e-3], flex, rtol=1e-3)     # the turn matters
+    assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-6)
 
 
 def test_joint_torque_and_angle(joint_file):

@@ -97,6 +97,16 @@ BAD = [
     ("bad-dof-address", lambda t: t + '[[load]]\ndof = "a:11:uw"\n', "load[0].dof",
      "unknown DOF 'uw'"),
     ("invalid-toml", lambda t: t + "\n[[attach]\n", None, "invalid TOML"),
+    ("fe-and-continuous", lambda t: t.replace("modes = { set", 'continuous = { type = "beam", '
+                                              'length = 1.0, material = "al", section = "tube" }'
+                                              "\nmodes = { set", 1),
+     "component.a", "exactly one of fe"),
+    ("continuous-type", lambda t: t.replace(
+        'fe = { generator = "beam", length = 2.0, elements = 10, material = "al", '
+        'section = "tube" }\nmodes = { set = "fixed", normal = 6 }',
+        'continuous = { type = "plate", length = 2.0, material = "al", section = "tube" }\n'
+        'modes = { set = "fixed", normal = 6 }', 1),
+     "component.a.continuous.type", "not one of beam"),
     ("negative-damping", lambda t: t.replace("modes = { set", "damping = { structural = -0.1 }"
                                              "\nmodes = { set", 1),
      "component.a.damping.structural", "must not be negative"),
@@ -157,3 +167,16 @@ def test_dof_address(text, ok):
     else:
         with pytest.raises(InputError):
             parse_dof_address(text)
+
+
+def test_continuous_component_gets_an_equivalent_fe_table(write_toml):
+    text = two_beam_toml().replace(
+        'fe = { generator = "beam", length = 2.0, elements = 10, material = "al", '
+        'section = "tube" }\n\n[boundary]',
+        'continuous = { type = "beam", length = 2.0, material = "al", section = "tube", '
+        'fe_elements = 10 }\n\n[boundary]')
+    s = load_structure(write_toml(text))
+    comp = s.components["b"]
+    assert comp.continuous is not None and comp.continuous["type"] == "beam"
+    assert dict(comp.fe) == {"generator": "beam", "length": 2.0, "elements": 10,
+                             "material": "al", "section": "tube"}
