@@ -192,9 +192,10 @@ panels, including the cross-section distortion (racking) modes of the unbraced p
 
 The platform has no cross-section bracing (`section_diagonals = false`), so that its
 cantilever spectrum follows Table VII-1 (modes 1–14 within 2.2 %, its "2nd and 3rd
-torsional" modes being distortion modes). Against the earlier braced design (the "with
-section diagonals" row: 18 modes below 24 Hz, then 30.8 Hz) three more flexible modes lie
-below 27 Hz and all of them are reproduced within 0.3 %.
+torsional" modes being distortion modes). Against the earlier braced design (18 flexible
+modes below 24 Hz within 0.08 %, then 1.3–3.6 % from 30.8 Hz) three more flexible modes lie
+below 27 Hz, all reproduced within 0.2 %. Bracing the present members ("with section
+diagonals" row) gives 2.3 % on modes 7–27.
 
 The issue's acceptance (0.3 % on the first 30 flexible modes, 7–36) is still not met:
 

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from export.standin import casadi_functions, dynamics_np, mass_np, random_state
 
 from cmsgen.export.codegen import generate_library, load_function
+from export.standin import casadi_functions, dynamics_np, mass_np, random_state
 
 DRIVER = Path(__file__).parents[2] / "codegen" / "driver.c"
 

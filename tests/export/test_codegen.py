@@ -6,10 +6,10 @@ import json
 
 import numpy as np
 import pytest
-from export.standin import casadi_functions, dynamics_np, energy_np, mass_np, random_state
 
 from cmsgen.errors import CmsgenError, ModelError
 from cmsgen.export.codegen import generate_library, load_function
+from export.standin import casadi_functions, dynamics_np, energy_np, mass_np, random_state
 
 
 @pytest.fixture(scope="module")

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg as sla
-from export.standin import B, DAMP, K, mass_np
 
 from cmsgen.analysis.frf import frf_direct
 from cmsgen.errors import InputError
 from cmsgen.export.statespace import read_ss, second_order_to_ss, write_ss
+from export.standin import DAMP, B, K, mass_np
 
 M0 = mass_np(np.array([0.0, 0.3, -0.2]))
 OUT = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, -1.0]])

@@ -6,12 +6,13 @@ import json
 
 import numpy as np
 import pytest
-from structures import MODELS, two_beam_toml
 
 from cmsgen import api_cms
 from cmsgen.cli.main import main
 from cmsgen.export.statespace import read_ss
 from cmsgen.export.structure_ss import state_space
+
+from structures import MODELS, two_beam_toml
 
 PANELS = MODELS / "platform_with_panels.toml"
 DAMPED = """

@@ -13,7 +13,7 @@ from cmsgen.symbolic import BodyData, NodeLoad, build_model
 
 
 def _body(name, parent, n_nodes, m, rng, joint=None, pmodes=None, axes=("free",) * 3,
-          orient=np.eye(3), viscous=False):
+          orient=None, viscous=False):
     coords = np.c_[np.linspace(0, 1.5, n_nodes), 0.1 * rng.normal(size=(n_nodes, 2))]
     n = 6 * n_nodes
     d = 1.0 + rng.random(n)
@@ -22,6 +22,7 @@ def _body(name, parent, n_nodes, m, rng, joint=None, pmodes=None, axes=("free",)
     phi = np.linalg.qr(rng.normal(size=(n, m)))[0]
     phi[:6] = 0.0
     c = rng.normal(size=(6 + m, 6 + m)) if viscous else None
+    orient = np.eye(3) if orient is None else orient
     return BodyData(name, parent, np.zeros(3) if joint is None else joint, pmodes, orient,
                     axes, mass, stiff, coords, phi, damping=np.eye(m) * 0.3,
                     viscous=None if c is None else c @ c.T)

@@ -66,6 +66,33 @@ def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> 
     return ca.Function(f"mass_{name}", [eta], [mrr, mrf], ["eta"], ["Mrr", "Mrf"])
 
 
+def _assemble(n: int, mass_c: np.ndarray, pieces: list[ca.MX], rows: list[np.ndarray],
+              cols: list[np.ndarray], slots: list[np.ndarray]) -> ca.MX:
+    """M = M_c + scatter-add of the dense blocks: one constant sparse map G onto the nonzeros
+    of M's pattern (the union of the blocks and of M_c), ``nz(M) = nz(M_c) + G vec(blocks)``."""
+    r_c, c_c = np.nonzero(mass_c)
+    r_all = np.concatenate([*rows, r_c]) if rows else r_c
+    c_all = np.concatenate([*cols, c_c]) if cols else c_c
+    pattern = sp.csc_matrix((np.ones(r_all.size), (r_all, c_all)), shape=(n, n))
+    pattern.sum_duplicates()
+    pattern.sort_indices()
+    pos = pattern.copy()
+    pos.data = np.arange(pattern.nnz, dtype=float)
+    def where(r, c):
+        return np.asarray(pos[r, c], dtype=np.int64).ravel()
+    const = np.zeros(pattern.nnz)
+    const[where(r_c, c_c)] = mass_c[r_c, c_c]
+    nz = ca.MX(ca.DM(const))
+    if pieces:
+        r_b, c_b, s_b = (np.concatenate(v) for v in (rows, cols, slots))
+        total = int(max(s.max() for s in slots)) + 1
+        g = sp.csc_matrix((np.ones(s_b.size), (where(r_b, c_b), s_b)),
+                          shape=(pattern.nnz, total))
+        nz = nz + ca.mtimes(ca.DM(g), ca.vertcat(*pieces))
+    spars = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
+    return ca.MX(spars, nz)
+
+
 def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
                          extra_inputs: np.ndarray | None = None) -> dict[str, ca.Function]:
     """``mass_matrix``, ``dynamics``, ``energy`` of ``model`` in the compact form above.
@@ -95,7 +122,20 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     n_u = len(model.input_names)
     q, qd, u = ca.MX.sym("q", n), ca.MX.sym("qd", n), ca.MX.sym("u", n_u + extra.shape[1])
     mass_c = np.zeros((n, n))
-    mass, p, t, f_visc = ca.MX(n, n), ca.MX(n, 1), ca.MX(0), ca.MX(n, 1)
+    p, t, f_visc = ca.MX(n, 1), ca.MX(0), ca.MX(n, 1)
+    pieces, rows, cols, slots = [], [], [], []      # dense blocks of M and where they go
+    offset = 0
+
+    def place(block: ca.MX, r: np.ndarray, c: np.ndarray, mirror: bool) -> None:
+        nonlocal offset
+        k = r.size * c.size
+        rr, cc, ix = np.tile(r, c.size), np.repeat(c, r.size), offset + np.arange(k)
+        pieces.append(ca.vec(block))
+        rows.extend([rr, cc] if mirror else [rr])
+        cols.extend([cc, rr] if mirror else [cc])
+        slots.extend([ix, ix] if mirror else [ix])
+        offset += k
+
     for body, inv, mo, (s0, s1) in zip(model.bodies, model.invariants, motions, lay.modal,
                                        strict=True):
         m = s1 - s0
@@ -110,23 +150,28 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
             if visc is not None and m:
                 f_visc += ca.mtimes(sel.T, ca.mtimes(_dm(visc[6:, 6:]), eta_d))
             continue
-        jac = ca.Function(f"kin_{body.name}", [qs], [jac_sx], ["q"], ["J"])(q)
+        idx = np.unique(np.asarray(jac_sx.sparsity().get_col(), dtype=np.int64))
+        k = idx.size                                # the ancestors' coordinates J_i acts on
+        sel_c = ca.DM(sp.csc_matrix((np.ones(k), (np.arange(k), idx)), shape=(k, n)))
+        jd = ca.Function(f"kin_{body.name}", [qs], [ca.densify(jac_sx[:, idx.tolist()])],
+                         ["q"], ["J"])(q)           # (6, k) dense
         mrr, mrf = body_mass_function(inv, body.name, omega_cross)(eta)
-        cross = ca.mtimes(ca.mtimes(jac.T, mrf), sel)
-        mass += ca.mtimes(jac.T, ca.mtimes(mrr, jac)) + cross + cross.T
-        vr = ca.mtimes(jac, qd)
+        place(ca.mtimes(jd.T, ca.mtimes(mrr, jd)), idx, idx, False)
+        if m:
+            place(ca.mtimes(jd.T, mrf), idx, np.arange(s0, s1), True)
+        vr = ca.mtimes(jd, ca.mtimes(sel_c, qd))
         a = ca.mtimes(mrr, vr) + ca.mtimes(mrf, eta_d)
-        p += ca.mtimes(jac.T, a) + ca.mtimes(sel.T, ca.mtimes(mrf.T, vr))
+        p += ca.mtimes(sel_c.T, ca.mtimes(jd.T, a)) + ca.mtimes(sel.T, ca.mtimes(mrf.T, vr))
         t += 0.5 * ca.dot(vr, ca.mtimes(mrr, vr)) + ca.dot(vr, ca.mtimes(mrf, eta_d))
         if m:
             t += 0.5 * ca.dot(eta_d, ca.mtimes(ca.DM(inv.modal_mass), eta_d))
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
             xi = ca.vertcat(vr, eta_d)
-            f_visc += ca.mtimes(jac.T, ca.mtimes(_dm(visc[:6]), xi))
+            f_visc += ca.mtimes(sel_c.T, ca.mtimes(jd.T, ca.mtimes(_dm(visc[:6]), xi)))
             if m:
                 f_visc += ca.mtimes(sel.T, ca.mtimes(_dm(visc[6:]), xi))
+    mass = _assemble(n, mass_c, pieces, rows, cols, slots)
     mc = _dm(mass_c)
-    mass = mass + mc
     p = p + ca.mtimes(mc, qd)
     h = ca.jtimes(p, q, qd) - ca.gradient(t, q) + f_visc
     k_dm, b_dm = _dm(model.stiffness), _dm(model.damping)

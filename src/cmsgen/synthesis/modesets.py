@@ -61,8 +61,9 @@ def appended_mass(structure: Structure, models: Mapping[str, FEModel],
     >>> fes = build_components(s)
     >>> models = {i: instance_fe(s, fes, i) for i in s.instances}
     >>> m = appended_mass(s, models, place_instances(s, fes), "platform", "panel_left")
-    >>> round(float(m[0, 0]), 1)
-    174.5
+    >>> panel = models["panel_left"]                 # translational block = panel mass
+    >>> bool(np.isclose(m[0, 0], rigid_body_mass(panel.mass, panel.coords)[0, 0]))
+    True
     """
     att = structure.attachment(child)
     pp = placements[parent]

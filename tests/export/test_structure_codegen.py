@@ -1,0 +1,128 @@
+"""``cmsgen codegen`` on a structure file: the compiled functions against the symbolic model's
+own functions, model D (numpy) and the ``cmsgen ss`` export."""
+
+from __future__ import annotations
+
+import json
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from cmsgen.cli.main import main
+from cmsgen.export.codegen import load_function
+from cmsgen.export.structure_ss import state_space
+from cmsgen.model.loader import load_structure, parse_dof_address
+from cmsgen.modes import ModeSetCache
+from cmsgen.symbolic.linear import symbolic_model
+from cmsgen.symbolic.structure import structure_bodies
+from cmsgen.synthesis.dofmap import dof_rows
+from cmsgen.synthesis.reduced import synthesise
+
+from structures import two_beam_toml
+
+INPUTS = ["b1:11:uz", "b1:z"]
+OUTPUTS = ["b1:11:uz:acceleration", "b1:z:rate", "a:6:uy"]
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("cg")
+    path = tmp / "two_beams.toml"
+    path.write_text(two_beam_toml(free_axes='["z"]', extra="""
+[component.b.damping]
+structural = 0.03
+"""))
+    argv = ["codegen", str(path), "-o", str(tmp / "gen"), "--json"]
+    for i in INPUTS:
+        argv += ["--input", i]
+    for o in OUTPUTS:
+        argv += ["--output", o]
+    assert main(argv) == 0
+    s = load_structure(path)
+    cache = ModeSetCache()
+    model_d = synthesise(s, cache=cache)
+    order = structure_bodies(s, cache=cache).order
+    sym = symbolic_model(s, cache=cache, inputs=[parse_dof_address(INPUTS[0])])
+    lib = tmp / "gen" / "libtwo_beams.so"
+    return path, lib, model_d, order, sym
+
+
+def _perm(order):
+    """P with x_sym = P x_D (model-D coordinate k is symbolic coordinate order[k])."""
+    p = np.zeros((order.size, order.size))
+    p[order, np.arange(order.size)] = 1.0
+    return p
+
+
+def test_json_and_files(generated, capsys):
+    _, lib, model_d, _, _ = generated
+    meta = json.loads((lib.parent / "two_beams.json").read_text())
+    n = model_d.n_dof
+    assert meta["u"] == INPUTS and len(meta["q"]) == n and len(meta["x"]) == 2 * n
+    assert meta["y"] == ["b1:11:uz:acceleration", "b1:z:rate", "a:6:uy:displacement"]
+    assert set(meta["functions"]) == {"mass_matrix", "dynamics", "energy", "output",
+                                      "linear_ss"}
+    for fn in meta["functions"]:
+        ca.external(f"two_beams_{fn}", str(lib))       # every contract symbol loads
+
+
+def test_mass_matrix_equals_model_d(generated):
+    _, lib, model_d, order, _ = generated
+    p = _perm(order)
+    m = np.array(load_function(lib, "mass_matrix")(np.zeros(model_d.n_dof)))
+    ref = p @ model_d.mass @ p.T
+    assert np.abs(m - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("seed", [0, 1], ids=["s0", "s1"])
+def test_dynamics_equals_symbolic_model(generated, seed):
+    _, lib, model_d, _, sym = generated
+    n = model_d.n_dof
+    rng = np.random.default_rng(seed)
+    x, f = np.r_[0.3 * rng.normal(size=n), rng.normal(size=n)], rng.normal()
+    dyn = load_function(lib, "dynamics")
+    got = np.array(dyn(x, [f, 0.0])).ravel()
+    ref = np.array(sym.dynamics(x, [f])).ravel()
+    assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+    m = np.array(sym.mass_matrix(np.zeros(n)))
+    k = sym.names.index("b1:rot_z")
+    torque = np.array(dyn(np.zeros(2 * n), [0.0, 1.0])).ravel()   # at rest: no cancellation
+    assert not torque[:n].any()                             # a unit joint torque: M q̈ = e_k
+    resid = m @ torque[n:] - np.eye(n)[k]
+    assert np.abs(resid).max() <= 1e-12 * np.abs(m).max() * np.abs(torque).max()
+    e = np.array(load_function(lib, "energy")(x)).ravel()
+    assert np.allclose(e, np.array(sym.energy(x)).ravel(), rtol=1e-12, atol=0)
+
+
+def test_linearised_dynamics_and_linear_ss_equal_cmsgen_ss(generated):
+    path, lib, model_d, order, _ = generated
+    n = model_d.n_dof
+    p2 = np.kron(np.eye(2), _perm(order))
+    ext = load_function(lib, "dynamics")
+    h = 1e-5                           # central differences of the C code: O(h²) ≈ 1e-10
+    cols = [np.array(ext(h * e, np.zeros(2)) - ext(-h * e, np.zeros(2))).ravel() / (2 * h)
+            for e in np.eye(2 * n)]
+    a_num = np.array(cols).T
+    ref0 = state_space(path, INPUTS, OUTPUTS, structural=False).system
+    assert np.abs(a_num - p2 @ ref0.A @ p2.T).max() <= 1e-8 * np.abs(ref0.A).max()
+    a, b, c, d = (np.array(v) for v in load_function(lib, "linear_ss").call([]))
+    ref = state_space(path, INPUTS, OUTPUTS).system
+    assert np.abs(a - p2 @ ref.A @ p2.T).max() <= 1e-8 * np.abs(ref.A).max()
+    assert np.abs(b - p2 @ ref.B).max() <= 1e-8 * np.abs(ref.B).max()
+    assert np.abs(c - ref.C @ p2.T).max() <= 1e-8 * np.abs(ref.C).max()
+    assert np.abs(d - ref.D).max() <= 1e-8 * np.abs(ref.D).max()
+
+
+def test_output_function(generated):
+    _, lib, model_d, order, _ = generated
+    n = model_d.n_dof
+    rng = np.random.default_rng(5)
+    x, u = 0.2 * rng.normal(size=2 * n), rng.normal(size=2)
+    c = np.array(load_function(lib, "linear_ss").call([])[2])
+    xdot = np.array(load_function(lib, "dynamics")(x, u)).ravel()
+    y = np.array(load_function(lib, "output")(x, u)).ravel()
+    row = np.zeros(n)
+    row[order] = dof_rows(model_d, [parse_dof_address("b1:11:uz")])[0]
+    assert y[0] == pytest.approx(row @ xdot[n:], rel=1e-12)   # acceleration: C_a q̈(x, u)
+    assert np.allclose(y[1:], (c @ x)[1:], rtol=1e-12, atol=0)   # rate, displacement
