@@ -169,3 +169,23 @@ def test_eig_bad_at_exit_2(capsys, write_toml, at, fragment):
     assert main(["eig", str(write_toml(FREE_PANEL)), "--at", at]) == 2
     err = capsys.readouterr().err
     assert "--at" in err and fragment in err and err.count("\n") == 1
+
+
+def test_atomic_write_failure_leaves_nothing_and_success_has_usual_mode(tmp_path):
+    import os
+
+    from cmsgen.cli.output import atomic_write
+
+    target = tmp_path / "out.csv"
+
+    def fail(p):
+        p.write_text("half")
+        raise RuntimeError("disk full")
+
+    with pytest.raises(RuntimeError):
+        atomic_write(target, fail)
+    assert not target.exists() and list(tmp_path.iterdir()) == []
+    atomic_write(target, lambda p: p.write_text("ok"))
+    mask = os.umask(0)
+    os.umask(mask)
+    assert target.read_text() == "ok" and (target.stat().st_mode & 0o777) == 0o666 & ~mask

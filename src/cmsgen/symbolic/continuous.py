@@ -179,21 +179,25 @@ def ritz_beam(beam: ContinuousBeam) -> RitzBeam:
     n, L, mat, sec = beam.functions, beam.length, beam.material, beam.section
     g, w = np.polynomial.legendre.leggauss(beam.points)
     x, w = 0.5 * L * (g + 1.0), 0.5 * L * w
+    P = x.size
     gam = (2.0 * np.arange(1, n + 1) - 1.0) * np.pi / (2.0 * L)
     s, ds = np.sin(np.outer(x, gam)), gam * np.cos(np.outer(x, gam))
     f, d1, d2 = cantilever_shapes(x, L, n)
-    beta = cantilever_roots(n) / L
-    nf = (6 if beam.timoshenko else 4) * n
-    P = x.size
+    if beam.timoshenko:                     # the shear deflection x/L, then φ_1 … φ_(N−1)
+        psi, dpsi = d1 / (cantilever_roots(n) / L), d2 / (cantilever_roots(n) / L)
+        f = np.hstack([x[:, None] / L, f[:, :-1]])
+        d1 = np.hstack([np.full((P, 1), 1.0 / L), d1[:, :-1]])
+    sizes = [n] * (6 if beam.timoshenko else 4)
+    start = np.concatenate([[0], np.cumsum(sizes)])
+    blk = [slice(int(start[k]), int(start[k + 1])) for k in range(len(sizes))]
+    nf = int(start[-1])
     shapes = np.zeros((6 * P, nf))
-    blk = [slice(k * n, (k + 1) * n) for k in range(6)]
     shapes[0::6, blk[0]], shapes[3::6, blk[1]] = s, s
     shapes[1::6, blk[2]], shapes[2::6, blk[3]] = f, f
     E, G, rho = mat.E, mat.shear_modulus, mat.rho
     # strain rows per point: u', θx', and per plane curvature (+ shear strain for Timoshenko)
     strains = [(ds, blk[0], E * sec.A), (ds, blk[1], G * sec.J)]
     if beam.timoshenko:
-        psi, dpsi = d1 / beta, d2 / beta
         shapes[5::6, blk[4]], shapes[4::6, blk[5]] = psi, -psi
         for defl, rot, EI, k in ((blk[2], blk[4], E * sec.Iz, sec.ky),
                                  (blk[3], blk[5], E * sec.Iy, sec.kz)):

@@ -18,6 +18,10 @@ rigid-body-mode amplitudes, ``q = T q_II``: for a free root X = G q_r with Φ_r 
 lumped-mass-normalised rigid-body modes about the centre of mass on principal axes, and
 for a joint angle α = q_r / √I_α (I_α the component's inertia about the joint axis), so
 ``M_II = Tᵀ M T``, ``K_II = Tᵀ K T``: the same eigenvalues.
+
+Continuous beam components (eq. IV-30) enter as their Gauss-point bodies
+(:func:`cmsgen.symbolic.structure.continuous_bodies`): the same sums over points, with the
+point masses of the integration rule in place of M_L and their Ritz modal stiffness.
 """
 
 from __future__ import annotations
@@ -35,7 +39,7 @@ from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.bodies import BodyData
 from cmsgen.symbolic.kinematics import body_motions, make_layout
 from cmsgen.symbolic.linearise import LinearModel
-from cmsgen.symbolic.structure import structure_bodies
+from cmsgen.symbolic.structure import check_continuous, continuous_bodies, structure_bodies
 
 __all__ = ["lumped_linear_model", "lumped_mass", "method_ii_transform"]
 
@@ -134,8 +138,9 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
     if method not in ("I", "II"):
         raise InputError(f"must be I or II for the lumped-mass models, got {method!r}",
                          key="--method")
+    check_continuous(structure)                     # refuse before any FE reduction
     sb = structure_bodies(structure, cache=cache)
-    bodies = list(sb.bodies)
+    bodies, modal_stiffness = continuous_bodies(structure, sb.bodies)
     layout = make_layout(bodies)
     q0 = np.zeros(layout.n_q)
     for key, deg in angles.items():
@@ -144,13 +149,15 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
     lumped = [lumped_mass(b.mass_matrix) for b in bodies]
     n = layout.n_q
     mass, damp, stiff = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
-    for b, ml, jac, (s0, s1) in zip(bodies, lumped, _jacobians(bodies, q0), layout.modal,
-                                    strict=True):
+    for i, (b, ml, jac, (s0, s1)) in enumerate(zip(bodies, lumped, _jacobians(bodies, q0),
+                                                   layout.modal, strict=True)):
         z = np.hstack([rigid_body_modes(b.coords), b.modes])
         mass += jac.T @ (z.T @ (ml @ z)) @ jac
         if b.viscous is not None:
             damp += jac.T @ b.viscous @ jac
-        kff = b.modes.T @ (b.stiffness @ b.modes)
+        kff = modal_stiffness.get(i)
+        if kff is None:
+            kff = b.modes.T @ (b.stiffness @ b.modes)
         stiff[s0:s1, s0:s1] = 0.5 * (kff + kff.T)
     names = layout.names
     if method == "II":

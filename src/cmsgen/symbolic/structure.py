@@ -16,11 +16,19 @@ with the child's frame ``C_j = C_def(θ_J) C_nom C_rot(α)`` (:mod:`cmsgen.symbo
 quantity left to the linear exports; viscous dampers enter the Rayleigh function of the
 body velocities, ``D_j = ½ ξ_jᵀ Z̄_jᵀ C_j Z̄_j ξ_j`` with ``ξ_j = [v_j; ω_j; η̇_j]`` and
 ``Z̄_j = [Φ_r(x − x_J) | Φ_j]`` (eqs. IV-26 … IV-29).
+
+For methods I and II, :func:`continuous_bodies` swaps the body of every continuous beam
+component (:mod:`cmsgen.symbolic.continuous`) for its Gauss-point body: coordinates the
+integration points, mass the point masses m_p, modes the clamped Ritz modes, modal
+stiffness ``diag(ω²)``. It must be a cantilevered leaf attached at its node 1, or the root
+of a structure clamped at node 1 only (anything else: :class:`InputError` naming the key).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import dataclasses
+import tomllib
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,16 +36,18 @@ import scipy.sparse as sp
 
 from cmsgen.assembly.global_fe import damper_matrix
 from cmsgen.assembly.placement import place_instances
-from cmsgen.errors import ModelError
+from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSet, ModeSetCache
+from cmsgen.spec import join
 from cmsgen.symbolic.bodies import BodyData
+from cmsgen.symbolic.continuous import beam_modes, continuous_beam, ritz_beam
 from cmsgen.synthesis.modesets import instance_mode_sets
 
-__all__ = ["StructureBodies", "structure_bodies"]
+__all__ = ["StructureBodies", "check_continuous", "continuous_bodies", "structure_bodies"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -161,3 +171,90 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
     pos = {name: k for k, name in enumerate(sym)}
     order = np.array([pos[name] for name in d_order], dtype=np.int64)
     return StructureBodies(structure, tuple(bodies), models, sets, tuple(sym), order)
+
+
+def _attach_key(structure: Structure, name: str, field: str) -> str:
+    """``attach[k].field`` with k the position of attachment ``name`` in the file."""
+    names = [a.name for a in structure.attachments]
+    try:
+        with open(structure.path, "rb") as fh:          # type: ignore[arg-type]
+            names = [str(t.get("name")) for t in tomllib.load(fh).get("attach", [])]
+    except (OSError, TypeError, tomllib.TOMLDecodeError, AttributeError):
+        pass
+    k = names.index(name) if name in names else 0
+    return join(join("attach", k), field)
+
+
+def check_continuous(structure: Structure) -> tuple[str, ...]:
+    """The instances of continuous components, refusing every use but a cantilevered one.
+
+    Raises :class:`InputError` naming the key: ``modes.set`` not ``"fixed"``, viscous
+    dampers, a root not clamped at node 1 only, an attachment at another node than 1,
+    children attached to it, payloads on it.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> check_continuous(load_structure(Path(__file__).parents[3] / "models" /
+    ...                                 "timoshenko_beam.toml"))
+    ()
+    """
+    out = tuple(i for i in structure.instances
+                if structure.component_of(i).continuous is not None)
+    for inst in out:
+        comp = structure.component_of(inst)
+        cw = join("component", comp.name)
+        what = f"{inst!r} is a continuous beam (clamped admissible functions at node 1)"
+        if comp.modes.set != "fixed":
+            raise InputError(f'{what}: only modes.set = "fixed" applies, got '
+                             f"{comp.modes.set!r}", key=join(join(cw, "modes"), "set"))
+        if comp.damping.dampers:
+            raise InputError(f"{what}: viscous dampers need FE nodes; not supported",
+                             key=join(join(cw, "damping"), "dampers"))
+        if inst == structure.root and structure.clamped != (1,):
+            raise InputError(f"{what}: as the root it must be clamped at node 1 only "
+                             f"(boundary.clamped = [1]), got {list(structure.clamped)}",
+                             key="boundary.clamped" if structure.clamped else "root")
+        if inst != structure.root and structure.attachment(inst).node != 1:
+            raise InputError(f"{what}: it must be attached by its node 1, got node "
+                             f"{structure.attachment(inst).node}",
+                             key=_attach_key(structure, inst, "node"))
+        for child in structure.children(inst):
+            raise InputError(f"{what}: nothing can be attached to it ({child.name!r})",
+                             key=_attach_key(structure, child.name, "parent"))
+        for k, p in enumerate(structure.payloads):
+            if p.instance == inst:
+                raise InputError(f"{what}: payloads on it are not supported",
+                                 key=join(join("payload", k), "instance"))
+    return out
+
+
+def continuous_bodies(structure: Structure, bodies: Sequence[BodyData]
+                      ) -> tuple[list[BodyData], dict[int, np.ndarray]]:
+    """``bodies`` with every continuous instance swapped for its Gauss-point body.
+
+    Returns the bodies and ``{body index: modal stiffness (m, m)}`` of the swapped ones
+    (module docstring); the joint data of the FE body are kept.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> continuous_bodies(s, structure_bodies(s).bodies)[1]
+    {}
+    """
+    out, stiff = list(bodies), {}
+    for inst in check_continuous(structure):
+        i = structure.instances.index(inst)
+        comp = structure.component_of(inst)
+        ritz = ritz_beam(continuous_beam(comp, structure))
+        phi, lam = beam_modes(ritz, comp.modes.normal)
+        coords = np.column_stack([ritz.x, np.zeros((ritz.x.size, 2))])
+        n6 = phi.shape[0]
+        out[i] = dataclasses.replace(out[i], mass_matrix=sp.diags(ritz.point_mass, format="csr"),
+                                     stiffness=sp.csr_matrix((n6, n6)), coords=coords,
+                                     modes=phi, damping=None, viscous=None)
+        stiff[i] = np.diag(lam)
+    return out, stiff

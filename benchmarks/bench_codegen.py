@@ -1,0 +1,111 @@
+"""Benchmark: generated C code of a platform with 8 panels (n_q = 150 generalised coordinates).
+
+Measures, for the compact functions of :mod:`cmsgen.export.structured`:
+
+* compile time (``-O2 -fPIC``; also ``-O3 -march=native``) and C source size, for 1, 2, 4
+  and 8 panels (growth with the number of instances);
+* time per call of ``mass_matrix`` and ``dynamics`` in the C driver (``codegen/driver.c``,
+  no Python in the loop), against the same CasADi functions in CasADi's virtual machine
+  (the baseline of the ratios), the symbolic model's own expanded functions in the virtual
+  machine, and numpy (model D: constant M, Cholesky factor reused, ẍ = M⁻¹(Bu − Cq̇ − Kq)).
+
+    /work/venv/bin/python benchmarks/bench_codegen.py [--quick]
+
+Generated files go to a temporary folder.
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg as sla
+
+sys.path.insert(0, str(Path(__file__).parent))
+from symbolic_build import make_bodies
+
+from cmsgen.export.codegen import generate_library
+from cmsgen.export.structured import structured_functions
+from cmsgen.symbolic import build_model
+
+DRIVER = Path(__file__).parents[1] / "codegen" / "driver.c"
+
+
+def _per_call(f, repeat: int) -> float:
+    f()
+    t0 = time.perf_counter()
+    for _ in range(repeat):
+        f()
+    return (time.perf_counter() - t0) / repeat
+
+
+def _driver(exe: Path, lib: Path, symbol: str, inputs: list[np.ndarray], repeat: int) -> float:
+    text = "\n".join(" ".join(repr(float(v)) for v in a) for a in inputs)
+    out = subprocess.run([str(exe), str(lib), symbol, str(repeat)], input=text,
+                         capture_output=True, text=True, check=True)
+    return float(re.search(r"([0-9.]+) us/call", out.stderr).group(1)) * 1e-6
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true", help="8 panels only, fewer repeats")
+    args = ap.parse_args()
+    tmp = Path(tempfile.mkdtemp(prefix="bench_codegen_"))
+    exe = tmp / "driver"
+    subprocess.run(["cc", "-O2", "-o", str(exe), str(DRIVER), "-ldl"], check=True)
+    print(f"{'panels':>6} {'n_q':>5} {'build s':>8} {'compile s':>10} {'source MB':>10}")
+    libs = {}
+    for n_panels in ((8,) if args.quick else (1, 2, 4, 8)):
+        bodies = make_bodies(100, 40, m_platform=40, n_panels=n_panels)
+        t0 = time.perf_counter()
+        model = build_model(bodies)
+        funcs = structured_functions(model)
+        t1 = time.perf_counter()
+        lib = generate_library(funcs, f"p{n_panels}", tmp / f"p{n_panels}")
+        t2 = time.perf_counter()
+        print(f"{n_panels:>6} {model.n_q:>5} {t1 - t0:>8.2f} {t2 - t1:>10.2f} "
+              f"{lib.source_bytes / 1e6:>10.2f}")
+        libs[n_panels] = (model, funcs, lib)
+    model, funcs, lib = libs[8]
+    t0 = time.perf_counter()
+    lib_o3 = generate_library(funcs, "p8", tmp / "p8_o3",
+                              cflags=("-O3", "-march=native", "-fPIC"))
+    print(f"8 panels at -O3 -march=native: compile {time.perf_counter() - t0:.2f} s")
+    n = model.n_q
+    rng = np.random.default_rng(0)
+    q, qd = 0.05 * rng.normal(size=n), 0.1 * rng.normal(size=n)
+    x, u = np.r_[q, qd], np.zeros(0)
+    rep_m, rep_d = (2000, 500) if args.quick else (20000, 5000)
+    vm_m = _per_call(lambda: funcs["mass_matrix"](q), 200)
+    vm_d = _per_call(lambda: funcs["dynamics"](x, u), 200)
+    ex_m = _per_call(lambda: model.mass_matrix(q), 50)
+    ex_d = _per_call(lambda: model.dynamics(x, u), 50)
+    c_m = _driver(exe, lib.library, "p8_mass_matrix", [q], rep_m)
+    c_d = _driver(exe, lib.library, "p8_dynamics", [x], rep_d)
+    c3_m = _driver(exe, lib_o3.library, "p8_mass_matrix", [q], rep_m)
+    c3_d = _driver(exe, lib_o3.library, "p8_dynamics", [x], rep_d)
+    m0 = np.array(model.mass_matrix(np.zeros(n)))
+    k, c = model.stiffness, model.damping
+    fac = sla.cho_factor(m0)
+    np_m = _per_call(lambda: m0.copy(), 2000)
+    np_d = _per_call(lambda: np.r_[qd, sla.cho_solve(fac, -(k @ q) - c @ qd)], 2000)
+    print(f"\ntime per call, n_q = {n} (ratio: against the compact functions in the CasADi VM)")
+    rows = [("C driver -O2", c_m, c_d), ("C driver -O3 -march=native", c3_m, c3_d),
+            ("CasADi VM, compact functions (baseline)", vm_m, vm_d),
+            ("CasADi VM, expanded symbolic model", ex_m, ex_d),
+            ("numpy model D (constant M, Cholesky reused)", np_m, np_d)]
+    print(f"{'':44} {'mass_matrix':>14} {'ratio':>7} {'dynamics':>14} {'ratio':>7}")
+    for name, tm, td in rows:
+        print(f"{name:44} {1e6 * tm:>11.1f} us {tm / vm_m:>7.3f} {1e6 * td:>11.1f} us "
+              f"{td / vm_d:>7.3f}")
+    print(f"\ngenerated files in {tmp}")
+
+
+if __name__ == "__main__":
+    main()
