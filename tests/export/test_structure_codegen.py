@@ -55,7 +55,7 @@ def _perm(order):
     return p
 
 
-def test_json_and_files(generated, capsys):
+def test_json_and_files(generated):
     _, lib, model_d, _, _ = generated
     meta = json.loads((lib.parent / "two_beams.json").read_text())
     n = model_d.n_dof
@@ -126,3 +126,24 @@ def test_output_function(generated):
     row[order] = dof_rows(model_d, [parse_dof_address("b1:11:uz")])[0]
     assert y[0] == pytest.approx(row @ xdot[n:], rel=1e-12)   # acceleration: C_a q̈(x, u)
     assert np.allclose(y[1:], (c @ x)[1:], rtol=1e-12, atol=0)   # rate, displacement
+
+
+@pytest.mark.parametrize("extra,message", [(["--input", "b1:y"], "not a free joint axis"),
+                                           (["--output", "b1:99:ux"], "not a node"),
+                                           (["--input", "b1:11:uz:velocity"], "outputs only")],
+                         ids=["locked-axis", "bad-node", "input-qty"])
+def test_cli_bad_items_exit_2_and_write_nothing(generated, tmp_path, capsys, extra, message):
+    path = generated[0]
+    assert main(["codegen", str(path), "-o", str(tmp_path / "gen"), *extra]) == 2
+    assert message in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_json(generated, tmp_path, capsys):
+    path = generated[0]
+    out = tmp_path / "gen"
+    assert main(["codegen", str(path), "-o", str(out), "--output", "b1:z", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    n = generated[2].n_dof
+    assert (rep["states"], rep["inputs"], rep["outputs"]) == (2 * n, 0, 1)
+    assert sorted(rep["files"]) == sorted(str(p) for p in out.iterdir())

@@ -52,7 +52,9 @@ class GeneratedLibrary:
     @property
     def files(self) -> list[str]:
         """Every written file, as strings (the ``files`` list of the JSON output)."""
-        return [str(p) for p in (*self.sources, self.header, self.library, self.metadata)]
+        own = [s.with_suffix(".h") for s in self.sources]
+        return [str(p) for p in (*self.sources, *own, self.header, self.library,
+                                 self.metadata)]
 
     @property
     def source_bytes(self) -> int:

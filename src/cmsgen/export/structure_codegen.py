@@ -86,8 +86,8 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
         out[:, order] = rows
         return out
 
-    addrs = [parse_dof_address(t, "--input") for t in nodal]
     signal_rows(model_d, nodal + joints, "--input")           # checks every item
+    addrs = [parse_dof_address(t, "--input") for t in nodal]
     model = symbolic_model(structure, cache=cache, inputs=addrs)
     extra = to_sym(signal_rows(model_d, joints, "--input")[0]).T if joints else None
     funcs = structured_functions(model, extra_inputs=extra)

@@ -48,8 +48,8 @@ class SsReport:
         """The contract's JSON object."""
         s = self.system
         return {"states": s.nstates, "inputs": s.ninputs, "outputs": s.noutputs,
-                "files": list(files), "state_names": s.state_labels,
-                "input_names": s.input_labels, "output_names": s.output_labels}
+                "files": list(files), "input_names": s.input_labels,
+                "output_names": s.output_labels}
 
 
 def joint_index(model: ReducedModel, name: str, axis: str, where: str) -> int:

@@ -26,6 +26,7 @@ point masses of the integration rule in place of M_L and their Ritz modal stiffn
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 
 import casadi as ca
@@ -139,7 +140,7 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
         raise InputError(f"must be I or II for the lumped-mass models, got {method!r}",
                          key="--method")
     check_continuous(structure)                     # refuse before any FE reduction
-    sb = structure_bodies(structure, cache=cache)
+    sb = structure_bodies(_without_fe_modes(structure), cache=cache)
     bodies, modal_stiffness = continuous_bodies(structure, sb.bodies)
     layout = make_layout(bodies)
     q0 = np.zeros(layout.n_q)
@@ -167,6 +168,13 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
     return LinearModel(mass=0.5 * (mass + mass.T), damping=0.5 * (damp + damp.T),
                        stiffness=0.5 * (stiff + stiff.T), input_matrix=np.zeros((n, 0)),
                        names=names)
+
+
+def _without_fe_modes(structure: Structure) -> Structure:
+    """Continuous components with no FE normal modes: their bodies are replaced anyway."""
+    comps = {k: dataclasses.replace(c, modes=dataclasses.replace(c.modes, normal=0))
+             if c.continuous is not None else c for k, c in structure.components.items()}
+    return dataclasses.replace(structure, components=comps)
 
 
 def _rigid_name(name: str) -> str:

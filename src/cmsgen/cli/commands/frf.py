@@ -69,8 +69,15 @@ def write_plot(rep: api_cms.FrfReport, path: str | Path) -> Path:
         if rep.fe_values is not None:
             ax_m.semilogy(rep.freq_hz, np.abs(rep.fe_values[k]), "--", label=f"FE {a}")
             ax_p.plot(rep.freq_hz, np.degrees(np.angle(rep.fe_values[k])), "--")
-    ax_m.set_ylabel(f"|{rep.quantity}|")
+    units = {"displacement": "m or rad", "velocity": "m/s or rad/s",
+             "acceleration": "m/s² or rad/s²"}[rep.quantity]
+    ax_m.set_ylabel(f"|{rep.quantity}| ({units})")
     ax_p.set_ylabel("phase (deg)")
+    kind = "direct" if rep.modal is None else f"modal, {rep.modal} modes"
+    ax_m.set_title(f"{rep.quantity} response to the harmonic forces ({kind}"
+                   f"{', FE overlaid' if rep.fe_values is not None else ''})", fontsize="medium")
+    ax_m.grid(True, which="both", alpha=0.3)
+    ax_p.grid(True, alpha=0.3)
     ax_p.set_xlabel("frequency (Hz)")
     ax_m.legend(fontsize="small")
     fmt = Path(path).suffix.lstrip(".") or "png"
