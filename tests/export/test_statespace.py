@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg as sla
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from cmsgen.analysis.frf import frf_direct
 from cmsgen.errors import InputError
@@ -118,3 +120,32 @@ def test_bad_suffix_writes_nothing(tmp_path):
     with pytest.raises(InputError, match=r"\.npz or \.mat"):
         write_ss(tmp_path / "m.txt", sys)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_all_modes_truncation_equals_full_model():
+    import control
+
+    full = second_order_to_ss(M0, K, B, damping=DAMP, velocity=OUT, acceleration=OUT)
+    modal = second_order_to_ss(M0, K, B, damping=DAMP, velocity=OUT, acceleration=OUT,
+                               truncate=3)
+    w = 2 * np.pi * np.array([0.1, 0.7, 1.3, 4.0])
+    a = np.asarray(control.frequency_response(full, w).complex)
+    b = np.asarray(control.frequency_response(modal, w).complex)
+    assert np.abs(a - b).max() <= 1e-10 * np.abs(a).max()
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(2, 6).flatmap(lambda n: st.tuples(
+    st.just(n), st.lists(st.floats(-1, 1), min_size=2 * n * n, max_size=2 * n * n))))
+def test_undamped_spectrum_property(data):
+    """For any SPD M, K: eig(A) = ±jω with ω² the eigenvalues of K x = ω² M x."""
+    n, vals = data
+    a = np.array(vals[:n * n]).reshape(n, n)
+    c = np.array(vals[n * n:]).reshape(n, n)
+    m = a @ a.T + n * np.eye(n)
+    k = c @ c.T + np.eye(n)
+    sys = second_order_to_ss(m, k, np.ones((n, 1)), displacement=np.ones((1, n)))
+    lam = np.linalg.eigvals(sys.A)
+    w = np.sqrt(sla.eigh(k, m, eigvals_only=True))
+    assert np.abs(lam.real).max() <= 1e-10 * w.max()
+    assert np.allclose(np.sort(np.abs(lam.imag)), np.repeat(w, 2), rtol=1e-9)

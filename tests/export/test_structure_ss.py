@@ -9,6 +9,7 @@ import pytest
 
 from cmsgen import api_cms
 from cmsgen.cli.main import main
+from cmsgen.errors import InputError
 from cmsgen.export.statespace import read_ss
 from cmsgen.export.structure_ss import state_space
 
@@ -149,3 +150,33 @@ def test_cli_bad_suffix(joint_file, tmp_path, capsys):
     assert main(["ss", str(joint_file), "-o", str(tmp_path / "m.csv"), "--input", "b1:11:uz",
                  "--output", "b1:11:uz"]) == 2
     assert ".npz or .mat" in capsys.readouterr().err
+
+
+def test_driven_axis_acceleration_input(tmp_path):
+    """−∂h/∂θ̈ (bias of the symbolic model) against −∂²T/∂q̇∂θ̇ (Hessian of its kinetic
+    energy), the inertia coupling of the prescribed angle with the coordinates."""
+    import casadi as ca
+
+    from cmsgen.symbolic.linear import symbolic_model
+    from cmsgen.symbolic.structure import structure_bodies
+
+    driven = tmp_path / "driven.toml"
+    driven.write_text(two_beam_toml(free_axes="[]").replace("free_axes = []",
+                                                           'driven_axes = ["z"]'))
+    rep = state_space(driven, ["b1:11:uz", "b1:z:acc"], ["b1:11:uz"], structural=False)
+    structure = rep.model.structure
+    sym = symbolic_model(structure)
+    n = sym.n_q
+    x, r = ca.SX.sym("x", 2 * n), ca.SX.sym("r", 3)
+    t = sym.energy(x, r)[0]
+    hess = ca.Function("h", [x, r], [ca.jacobian(ca.gradient(t, x[n:]), r[1])])
+    col_sym = -np.array(hess(np.zeros(2 * n), np.zeros(3))).ravel()
+    col = col_sym[structure_bodies(structure).order]            # model-D order
+    got = rep.model.mass @ rep.system.B[n:, 1]        # M q̈ = G u: the generalised force
+    assert np.abs(col).max() > 0
+    assert np.abs(got - col).max() <= 1e-9 * np.abs(col).max()
+    assert rep.system.input_labels == ["b1:11:uz", "b1:z:acceleration"]
+    free = tmp_path / "free.toml"
+    free.write_text(two_beam_toml(free_axes='["z"]'))
+    with pytest.raises(InputError, match="not driven"):
+        state_space(free, ["b1:z:acc"], ["b1:11:uz"])

@@ -13,6 +13,7 @@ Inputs (columns of G): ``INSTANCE:NODE:DOF`` a nodal force or torque (virtual wo
 and ``NAME:AXIS`` a torque on a free joint axis (the pair on child and parent: unit
 generalised force on the joint angle). Outputs (rows): ``INSTANCE:NODE:DOF[:QUANTITY]`` the
 nodal displacement, velocity or acceleration (own frame) and ``NAME:AXIS[:angle|rate]``.
+A driven axis (prescribed angle θ(t)) gives the input ``NAME:AXIS:acc``, its acceleration θ̈.
 """
 
 from __future__ import annotations
@@ -109,6 +110,60 @@ def signal_rows(model: ReducedModel, items: Sequence[str], where: str
     return rows, qty, names
 
 
+def _is_driven(text: str) -> bool:
+    parts = str(text).split(":")
+    return len(parts) == 3 and parts[1] in AXES and parts[2] in ("acc", "acceleration")
+
+
+def _driven_name(text: str) -> str:
+    name, axis, _ = str(text).split(":")
+    return f"{name}:{axis}:acceleration"
+
+
+def _plain(text: str) -> str:
+    parts = str(text).split(":")
+    return str(text) if len(parts) == 2 else str(parse_dof_address(str(text), "--input"))
+
+
+def driven_columns(structure: Structure, model: ReducedModel, items: Sequence[str],
+                   angles: dict[str, float], cache: ModeSetCache
+                   ) -> tuple[np.ndarray, list[str]]:
+    """Input rows (k, n_q) of driven-axis accelerations ``NAME:AXIS:acc``: ``−∂h/∂θ̈``.
+
+    The prescribed angle θ(t) enters the linearised equations through the inertia coupling
+    ``M_qθ θ̈`` (the bias h of :mod:`cmsgen.symbolic.lagrange`), so the generalised force per
+    unit driven acceleration is ``−∂h/∂θ̈`` at the configuration (rows on model-D order).
+
+    Examples
+    --------
+    See :func:`state_space`.
+    """
+    import casadi as ca
+
+    from cmsgen.symbolic.linear import symbolic_model
+    from cmsgen.symbolic.linearise import configuration
+    from cmsgen.symbolic.structure import structure_bodies
+
+    sym = symbolic_model(structure, cache=cache)
+    names = sym.layout.driven_names
+    for text in items:
+        name, axis, _ = str(text).split(":")
+        if f"{name}:rot_{axis}" not in names:
+            raise InputError(f"{text!r}: axis {axis} of {name!r} is not driven (driven axes: "
+                             f"{', '.join(names) or 'none'})", key="--input")
+    n, nd = sym.n_q, len(names)
+    q, qd, r = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("r", 3 * nd)
+    dh = ca.Function("dh", [q, qd, r], [ca.jacobian(sym.bias(q, qd, r), r[2 * nd:])])
+    cols = -np.array(dh(configuration(sym, angles), np.zeros(n), np.zeros(3 * nd)))
+    order = structure_bodies(structure, cache=cache).order
+    rows, out = np.zeros((len(items), model.n_dof)), []
+    for i, text in enumerate(items):
+        name, axis, _ = str(text).split(":")
+        rows[i] = cols[order, names.index(f"{name}:rot_{axis}")]
+        out.append(_driven_name(text))
+    return rows, out
+
+
 def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Sequence[str],
                 *, at: Sequence[str] = (), modal_damping: float | None = None,
                 structural: bool = True, truncate: int | None = None,
@@ -146,7 +201,14 @@ def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Se
         o = structure_bodies(structure, cache=cache).order
         mass, stiff = lin.mass[np.ix_(o, o)], lin.stiffness[np.ix_(o, o)]
         visc = lin.damping[np.ix_(o, o)]
-    g, _, in_names = signal_rows(model, inputs, "--input")
+    driven = [t for t in inputs if _is_driven(t)]
+    g, _, in_names = signal_rows(model, [t for t in inputs if not _is_driven(t)], "--input")
+    if driven:
+        g_d, d_names = driven_columns(structure, model, driven, angles, cache)
+        g, in_names = np.vstack([g, g_d]), in_names + d_names
+        order = [in_names.index(_driven_name(t) if _is_driven(t) else _plain(t))
+                 for t in inputs]
+        g, in_names = g[order], [in_names[i] for i in order]
     c, qty, out_names = signal_rows(model, outputs, "--output")
     groups = {k: [i for i, qk in enumerate(qty) if qk == k] for k in QUANTITIES}
     sys = second_order_to_ss(

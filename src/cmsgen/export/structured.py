@@ -79,6 +79,8 @@ def _assemble(n: int, mass_c: np.ndarray, pieces: list[ca.MX], rows: list[np.nda
     pos = pattern.copy()
     pos.data = np.arange(pattern.nnz, dtype=float)
     def where(r, c):
+        if r.size == 0:
+            return np.zeros(0, dtype=np.int64)
         return np.asarray(pos[r, c], dtype=np.int64).ravel()
     const = np.zeros(pattern.nnz)
     const[where(r_c, c_c)] = mass_c[r_c, c_c]

@@ -7,7 +7,8 @@ with N closed-form admissible functions per family (``functions``):
     axial u = Σ a_k s_k,  torsion θx = Σ b_k s_k,   s_k(x) = sin((2k − 1)πx / 2L)
     bending (x–y: v = uy, θ = rz; x–z: w = uz, θ = −ry)   v = Σ c_k φ_k(x),
     φ_k = cosh β_k x − cos β_k x − σ_k (sinh β_k x − sin β_k x),  1 + cos β_kL cosh β_kL = 0
-    Euler–Bernoulli: θ = v';   Timoshenko: θ = Σ d_k ψ_k independent, ψ_k = φ_k' / β_k
+    Euler–Bernoulli: θ = v';   Timoshenko: θ = Σ d_k ψ_k independent, ψ_k = φ_k' / β_k,
+    and the deflections x/L, φ_1 … φ_(N−1) (x/L: the shear deflection, v'(0) = γ(0) ≠ 0)
 
 (φ_k the clamped-free eigenfunctions, σ_k = (cosh β_kL + cos β_kL)/(sinh β_kL + sin β_kL)).
 Elastic energy (eq. IV-16), per bending plane ``EIz θ'² + ky G A (v' − θ)²`` (Timoshenko)
@@ -21,7 +22,10 @@ so that methods I and II take the body as ``P`` lumped points: ``T = ½ Σ_p m_p
 and ``K_ηη = Σ_p w_p Bᵀ D B``. The component modes are the ``modes.normal`` lowest
 clamped (fixed-interface) Ritz modes ``K x = λ M x`` of the functions, mass-normalised.
 Euler–Bernoulli converges to ``ω_k = (β_kL)² √(EI / ρAL⁴)``; Timoshenko carries the same
-shear and rotary inertia as the ``beam`` FE element (:mod:`cmsgen.fe.beam`).
+shear and rotary inertia as the ``beam`` FE element (:mod:`cmsgen.fe.beam`); without
+x/L every deflection function has φ_k'(0) = 0 and the shear strain at the clamp is forced
+to zero (convergence ∝ 1/N instead of ≈ N⁻³). P ≥ N is required (positive mass); P ≥ 2N
+avoids the spurious soft modes of an under-integrated stiffness (docs/convergence.md).
 """
 
 from __future__ import annotations

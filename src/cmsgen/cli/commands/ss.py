@@ -15,8 +15,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("ss", help="linear state-space export (A, B, C, D)")
     p.add_argument("file", help="structure file (TOML)")
     p.add_argument("-o", "--out", required=True, metavar="OUT.npz|OUT.mat")
-    p.add_argument("--input", action="append", required=True, metavar="DOFADDR|NAME:AXIS",
-                   help="nodal force/torque INSTANCE:NODE:DOF or joint torque NAME:AXIS")
+    p.add_argument("--input", action="append", required=True,
+                   metavar="DOFADDR|NAME:AXIS|NAME:AXIS:acc",
+                   help="nodal force/torque INSTANCE:NODE:DOF, torque NAME:AXIS on a free "
+                        "joint axis, or acceleration NAME:AXIS:acc of a driven axis")
     p.add_argument("--output", action="append", required=True,
                    metavar="DOFADDR[:QUANTITY]|NAME:AXIS[:angle|rate]",
                    help="nodal displacement (default), velocity or acceleration; joint angle "
