@@ -120,3 +120,18 @@ def test_lumped_models_refuse_method_iii_name() -> None:
     with pytest.raises(InputError) as err:
         lumped_linear_model(s, "III", {})
     assert err.value.key == "--method"
+
+
+def test_methods_i_and_ii_agree_on_the_platform_with_panels_low_spectrum() -> None:
+    """The model left out above: its lowest 24 flexible eigenvalues (up to ~40 Hz, the range
+    every use of the model needs) agree to 1e-9; only the top, ill-conditioned end of the
+    42-mode spectrum (cond(M) ≈ 3e10) differs by rounding."""
+    s = _modest(load_structure(MODELS / "platform_with_panels.toml"))
+    cache = ModeSetCache()
+    lin1 = lumped_linear_model(s, "I", {}, cache=cache)
+    lin2 = lumped_linear_model(s, "II", {}, cache=cache)
+    a = sla.eigh(lin1.stiffness, lin1.mass, eigvals_only=True)
+    b = sla.eigh(lin2.stiffness, lin2.mass, eigvals_only=True)
+    flex = np.flatnonzero(a > 1e-9 * a.max())
+    assert flex.size >= 30 and flex[0] == 6
+    np.testing.assert_allclose(b[flex[:24]], a[flex[:24]], rtol=1e-9)
