@@ -106,7 +106,8 @@ def _strain_free(k: sp.spmatrix, modes: np.ndarray) -> np.ndarray:
     if modes.shape[1] == 0:
         return np.eye(0)
     scale = float(abs(k).sum(axis=1).max()) * max(float(np.linalg.norm(modes, 2)), 1e-300)
-    _, sv, vt = np.linalg.svd(k @ modes, full_matrices=True)
+    r = k @ modes                                     # (n, q), q ≤ 6: a thin SVD
+    _, sv, vt = np.linalg.svd(r, full_matrices=r.shape[0] < r.shape[1])
     sv = np.r_[sv, np.zeros(modes.shape[1] - sv.size)]
     return vt[sv <= 1e-8 * scale].T
 
