@@ -24,14 +24,14 @@ HERE = Path(__file__).resolve().parent
 
 RUN = """
 import json, resource, sys, time
-from cmsgen import api, api_cms
+from cmsgen import api
 which, path, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
 t0 = time.perf_counter()
 if which == "fe":
     rep = api.fe_eig(path, n); hz = rep.result.frequencies_hz.tolist(); dof = rep.global_fe.n_dof
     extra = {"sturm_ok": rep.result.sturm.ok}
 else:
-    rep = api_cms.eig(path, n); js = rep.to_json(); hz = js["cms_hz"]; dof = js["dof"]["cms"]
+    rep = api.eig(path, n); js = rep.to_json(); hz = js["cms_hz"]; dof = js["dof"]["cms"]
     extra = {"timing": js.get("timing_s", {})}
 wall = time.perf_counter() - t0
 print(json.dumps({"wall": wall, "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss

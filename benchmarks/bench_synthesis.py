@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cmsgen import api, api_cms
+from cmsgen import api
 from cmsgen.analysis.eigen import eigensolve
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.model.loader import load_structure
@@ -56,7 +56,7 @@ def bench_sweep(args: argparse.Namespace, folder: Path) -> None:
     s = load_structure(path)
     angles = np.arange(0.0, 360.0, 10.0)
     t0 = time.perf_counter()
-    rep = api_cms.sweep(s, "panel_0", "y", angles, 20)
+    rep = api.sweep(s, "panel_0", "y", angles, 20)
     t_cms = time.perf_counter() - t0
     att = s.attachment("panel_0")
     t1 = time.perf_counter()
@@ -77,12 +77,12 @@ def bench_frf(args: argparse.Namespace, folder: Path) -> None:
     path = structure_file(args.bays, 2, folder)
     freq = (0.1, 30.0, 1000)
     t0 = time.perf_counter()
-    rep = api_cms.frf(path, ["panel_0:25:uz"], ["panel_0:25:uz", "platform:41:uy"], *freq,
+    rep = api.frf(path, ["panel_0:25:uz"], ["panel_0:25:uz", "platform:41:uy"], *freq,
                       modal=24)
     t_cms = time.perf_counter() - t0
     k = args.fe_points
     t1 = time.perf_counter()
-    fe = api_cms.frf(path, ["panel_0:25:uz"], ["panel_0:25:uz"], freq[0], freq[1], k,
+    fe = api.frf(path, ["panel_0:25:uz"], ["panel_0:25:uz"], freq[0], freq[1], k,
                      compare_fe=True)
     t_fe = fe.timing_s["fe"] * freq[2] / k
     print(f"frf: {fe.dof['fe']} FE DOFs, 1000 frequencies; CMS modal(24) {t_cms:.2f} s "
@@ -94,7 +94,7 @@ def bench_frf(args: argparse.Namespace, folder: Path) -> None:
 def bench_eig(args: argparse.Namespace, folder: Path) -> None:
     path = structure_file(args.bays, args.panels, folder)
     t0 = time.perf_counter()
-    rep = api_cms.eig(path, 30)
+    rep = api.eig(path, 30)
     t_cms = time.perf_counter() - t0
     t1 = time.perf_counter()
     fe = api.fe_eig(path, 30)

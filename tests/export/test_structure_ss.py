@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from cmsgen import api_cms
+from cmsgen import api
 from cmsgen.cli.main import main
 from cmsgen.errors import InputError
 from cmsgen.export.statespace import read_ss
@@ -50,7 +50,7 @@ def _flex_hz(a):
 def test_undamped_eigenvalues_are_cmsgen_eig():
     rep = state_space(PANELS, ["panel_left:25:uz"], ["panel_left:25:uz"], structural=False)
     lam = np.linalg.eigvals(rep.system.A)
-    ref = api_cms.eig(PANELS, rep.model.n_dof).cms_hz
+    ref = api.eig(PANELS, rep.model.n_dof).cms_hz
     flex = ref[ref > 1e-3]
     osc = lam[np.abs(lam.imag) > 2 * np.pi * 1e-3]             # rigid modes: Jordan blocks
     assert osc.size == 2 * flex.size
@@ -78,7 +78,7 @@ def test_frequency_response_equals_cmsgen_frf(joint_file, quantity):
     import control
 
     rep = state_space(joint_file, ["b1:11:uz"], [f"b1:6:uy:{quantity}", f"b1:11:uz:{quantity}"])
-    frf = api_cms.frf(joint_file, ["b1:11:uz"], ["b1:6:uy", "b1:11:uz"], 1.0, 60.0, 7,
+    frf = api.frf(joint_file, ["b1:11:uz"], ["b1:6:uy", "b1:11:uz"], 1.0, 60.0, 7,
                       quantity=quantity)
     got = control.frequency_response(rep.system, 2 * np.pi * frf.freq_hz).complex
     got = np.asarray(got).reshape(2, frf.freq_hz.size)
@@ -89,7 +89,7 @@ def test_at_equals_sweep_of_model_d(hinged_panels):
     """--at (symbolic linearisation) against the re-oriented model D (cmsgen sweep)."""
     rep = state_space(hinged_panels, ["panel_left:z"], ["panel_left:z"], at=["panel_left:z=35"],
                       structural=False)
-    sw = api_cms.sweep(hinged_panels, "panel_left", "z", [0.0, 35.0], rep.model.n_dof).cms_hz
+    sw = api.sweep(hinged_panels, "panel_left", "z", [0.0, 35.0], rep.model.n_dof).cms_hz
     flex = sw[1][sw[1] > 1e-3]
     assert not np.allclose(sw[0][sw[0] > 1e-3], flex, rtol=1e-3)     # the turn matters
     assert np.allclose(_flex_hz(rep.system.A), flex, rtol=1e-6)

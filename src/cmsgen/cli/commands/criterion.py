@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from cmsgen import api_cms
+from cmsgen import api
 from cmsgen.cli.output import emit_json
 
 __all__ = ["register", "run"]
@@ -21,7 +21,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate and print the criterion for every inboard component."""
-    out = api_cms.criterion(args.file)
+    out = api.criterion(args.file)
     if args.json:
         emit_json({"components": [c.to_json() for c in out]})
         return 0

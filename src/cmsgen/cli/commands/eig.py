@@ -7,7 +7,7 @@ import argparse
 
 import numpy as np
 
-from cmsgen import api_cms
+from cmsgen import api
 from cmsgen.cli.output import emit_json
 
 __all__ = ["register", "run"]
@@ -32,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Synthesise, solve and print the frequencies (or the contract's JSON)."""
-    rep = api_cms.eig(args.file, args.modes, method=args.method, compare_fe=args.compare_fe,
+    rep = api.eig(args.file, args.modes, method=args.method, compare_fe=args.compare_fe,
                       at=args.at, cache_dir=args.cache)
     if args.json:
         emit_json(rep.to_json())
@@ -60,12 +60,12 @@ def run(args: argparse.Namespace) -> int:
                 print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}   {'-':>8}")
                 continue
             dj = 100.0 * (cm - rep.fe_hz[j]) / rep.fe_hz[j]
-            flag = "  MAC < 0.9" if v < api_cms.MAC_FLAG else ""
+            flag = "  MAC < 0.9" if v < api.MAC_FLAG else ""
             flagged += bool(flag)
             print(f"{i + 1:>5} {fe:>12.5f} {cm:>12.5f} {ds:>10}   {j + 1:>8} "
                   f"{rep.fe_hz[j]:>12.5f} {dj:>10.5f} {v:>6.3f}{flag}")
         if rep.mac_pair is not None:
-            print(f"{flagged} pair(s) with MAC below {api_cms.MAC_FLAG}")
+            print(f"{flagged} pair(s) with MAC below {api.MAC_FLAG}")
     if rep.reductions is not None:
         print(f"component reductions: {rep.reductions['done']} done, "
               f"{rep.reductions['reused']} reused")

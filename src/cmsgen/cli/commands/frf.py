@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cmsgen import api_cms
+from cmsgen import api
 from cmsgen.analysis.frf import QUANTITIES
 from cmsgen.cli.output import atomic_write, emit_json
 
@@ -36,7 +36,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
-def write_csv(rep: api_cms.FrfReport, path: str | Path) -> Path:
+def write_csv(rep: api.FrfReport, path: str | Path) -> Path:
     """One row per frequency: ``freq_hz`` then real/imag (and FE real/imag) per response."""
     head = ["freq_hz"]
     cols = [rep.freq_hz]
@@ -56,7 +56,7 @@ def write_csv(rep: api_cms.FrfReport, path: str | Path) -> Path:
     return atomic_write(path, write)
 
 
-def write_plot(rep: api_cms.FrfReport, path: str | Path) -> Path:
+def write_plot(rep: api.FrfReport, path: str | Path) -> Path:
     """Magnitude (log scale) and phase against frequency, FE and CMS overlaid (Fig. VII-4)."""
     import matplotlib
     matplotlib.use("Agg")
@@ -89,7 +89,7 @@ def write_plot(rep: api_cms.FrfReport, path: str | Path) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print (or write) the responses."""
-    rep = api_cms.frf(args.file, args.force, args.response, args.fmin, args.fmax, args.points,
+    rep = api.frf(args.file, args.force, args.response, args.fmin, args.fmax, args.points,
                       modal=args.modal, quantity=args.quantity, compare_fe=args.compare_fe)
     if args.csv:
         write_csv(rep, args.csv)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 
-from cmsgen import api_cms
+from cmsgen import api
 from cmsgen.cli.output import emit_json
 
 __all__ = ["register", "run"]
@@ -26,8 +26,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Sweep and print one row of frequencies per angle (or the contract's JSON)."""
-    angles = api_cms.parse_angles(args.angles)
-    rep = api_cms.sweep(args.file, args.attach, args.axis, angles, args.modes)
+    angles = api.parse_angles(args.angles)
+    rep = api.sweep(args.file, args.attach, args.axis, angles, args.modes)
     if args.json:
         emit_json(rep.to_json())
         return 0

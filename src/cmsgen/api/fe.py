@@ -1,7 +1,4 @@
-"""The Python API behind the command line: one function per ``cmsgen`` command.
-
-Each returns a plain result object; :mod:`cmsgen.cli` only parses arguments and prints.
-"""
+"""Validation and global FE eigen-analysis: ``cmsgen check``, ``cmsgen fe-eig``."""
 
 from __future__ import annotations
 
@@ -69,7 +66,7 @@ def check(path: str | Path) -> CheckReport:
     Examples
     --------
     >>> from pathlib import Path
-    >>> rep = check(Path(__file__).parents[2] / "models" / "timoshenko_beam.toml")
+    >>> rep = check(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
     >>> rep.global_fe.n_dof > 0
     True
     """
@@ -100,7 +97,7 @@ def fe_eig(path: str | Path | Structure, n_modes: int = 20) -> FEEigReport:
     Examples
     --------
     >>> from pathlib import Path
-    >>> rep = fe_eig(Path(__file__).parents[2] / "models" / "timoshenko_beam.toml", 4)
+    >>> rep = fe_eig(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml", 4)
     >>> rep.result.sturm.ok
     True
     """

@@ -1,0 +1,20 @@
+"""The Python API behind the command line: one function per ``cmsgen`` command.
+
+Each takes a structure file (or a loaded :class:`~cmsgen.model.structure.Structure`) and
+returns a plain report whose ``to_json()`` is the contract's JSON object; :mod:`cmsgen.cli`
+only parses arguments and prints.
+
+>>> from cmsgen import api
+>>> sorted(n for n in api.__all__ if not n[0].isupper())[:4]
+['check', 'criterion', 'eig', 'fe_eig']
+"""
+
+from cmsgen.api.common import MAC_FLAG, RIGID_HZ
+from cmsgen.api.eig import CmsEigReport, eig, refuse_continuous, turned
+from cmsgen.api.fe import CheckReport, FEEigReport, check, fe_eig
+from cmsgen.api.frf import FrfReport, frf, parse_force
+from cmsgen.api.sweep import SweepReport, criterion, parse_angles, sweep
+
+__all__ = ["MAC_FLAG", "RIGID_HZ", "CheckReport", "CmsEigReport", "FEEigReport", "FrfReport",
+           "SweepReport", "check", "criterion", "eig", "fe_eig", "frf", "parse_angles",
+           "parse_force", "refuse_continuous", "sweep", "turned"]

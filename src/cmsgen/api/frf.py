@@ -1,0 +1,135 @@
+"""Frequency response: ``cmsgen frf`` (direct or modal, CMS and global FE)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
+from cmsgen.api.common import _check_modes, _round, _structure
+from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.errors import InputError
+from cmsgen.model.loader import parse_dof_address
+from cmsgen.model.structure import DofAddress, Load, Structure
+from cmsgen.synthesis.dofmap import dof_rows, force_matrix
+from cmsgen.synthesis.reduced import synthesise
+
+__all__ = ['FrfReport', 'frf', 'parse_force']
+
+
+def parse_force(text: str, where: str = "--force") -> Load:
+    """``INSTANCE:NODE:DOF[:AMP[:PHASE]]`` (phase in degrees) as a :class:`Load`.
+
+    Examples
+    --------
+    >>> parse_force("panel_left:25:uz:2:90")
+    Load(dof=DofAddress(instance='panel_left', node=25, dof='uz'), amplitude=2.0, phase_deg=90.0)
+    """
+    parts = text.split(":")
+    if not 3 <= len(parts) <= 5:
+        raise InputError(f"{text!r} is not of the form INSTANCE:NODE:DOF[:AMP[:PHASE]]",
+                         key=where)
+    address = parse_dof_address(":".join(parts[:3]), where)
+    try:
+        nums = [float(v) for v in parts[3:]]
+    except ValueError:
+        raise InputError(f"{text!r}: amplitude and phase must be numbers", key=where) from None
+    if not np.all(np.isfinite(nums)):
+        raise InputError(f"{text!r}: amplitude and phase must be finite", key=where)
+    return Load(address, *nums)
+
+
+@dataclass(frozen=True)
+class FrfReport:
+    """Frequency response at the requested DOFs (complex, one row per response)."""
+
+    freq_hz: np.ndarray
+    responses: tuple[DofAddress, ...]
+    values: np.ndarray
+    quantity: str
+    timing_s: dict[str, float]
+    fe_values: np.ndarray | None = None
+    modal: int | None = None
+    dof: dict[str, int] = field(default_factory=dict)
+
+    def to_json(self) -> dict:
+        """The contract's JSON object."""
+        resp = []
+        for k, a in enumerate(self.responses):
+            r = {"dof": str(a), "real": self.values[k].real.tolist(),
+                 "imag": self.values[k].imag.tolist()}
+            if self.fe_values is not None:
+                r["fe_real"] = self.fe_values[k].real.tolist()
+                r["fe_imag"] = self.fe_values[k].imag.tolist()
+            resp.append(r)
+        return {"freq_hz": self.freq_hz.tolist(), "quantity": self.quantity,
+                "method": "direct" if self.modal is None else f"modal:{self.modal}",
+                "responses": resp, "dof": self.dof, "timing_s": self.timing_s}
+
+
+def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
+    if not (np.isfinite(fmin) and fmin >= 0):
+        raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="--fmin")
+    if not (np.isfinite(fmax) and fmax > fmin):
+        raise InputError(f"must be a finite frequency above --fmin ({fmin}), got {fmax}",
+                         key="--fmax")
+    if points < 1:
+        raise InputError(f"must be at least 1, got {points}", key="--points")
+    return np.linspace(fmin, fmax, points)
+
+
+def frf(path: str | Path | Structure, forces: Sequence[str | Load],
+        responses: Sequence[str | DofAddress], fmin: float, fmax: float, points: int, *,
+        modal: int | None = None, quantity: str = "displacement",
+        compare_fe: bool = False) -> FrfReport:
+    """Frequency response of the synthesised model, direct (V-82) or modal (V-87).
+
+    Examples
+    --------
+    >>> rep = frf(Path(__file__).parents[3] / "models" / "platform_with_panels.toml",
+    ...           ["panel_left:25:uz"], ["panel_left:25:uz"], 0.1, 1.0, 3)
+    >>> rep.values.shape
+    (1, 3)
+    """
+    if quantity not in QUANTITIES:
+        raise InputError(f"must be one of {', '.join(QUANTITIES)}, got {quantity!r}",
+                         key="--quantity")
+    if not forces:
+        raise InputError("at least one force is needed", key="--force")
+    if not responses:
+        raise InputError("at least one response DOF is needed", key="--response")
+    freq = _frequencies(fmin, fmax, points)
+    loads = [f if isinstance(f, Load) else parse_force(f) for f in forces]
+    outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "--response")
+                 for r in responses)
+    t0 = time.perf_counter()
+    structure = _structure(path)
+    model = synthesise(structure)
+    if modal is not None:
+        _check_modes(modal, model.n_dof, "--modal")
+    q = force_matrix(model, loads, "--force")
+    c = dof_rows(model, outs, "--response")
+    t1 = time.perf_counter()
+    kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity}
+    values = (frf_direct(model.stiffness, model.mass, q, c, freq, **kw) if modal is None
+              else frf_modal(model.stiffness, model.mass, q, c, freq, modal, **kw))
+    t2 = time.perf_counter()
+    timing = {"synthesis": t1 - t0, "response": t2 - t1}
+    fe_values, dof = None, {"cms": model.n_dof}
+    if compare_fe:
+        gfe = assemble_global(structure)
+        sel_f = sp.vstack([gfe.selector(ld.dof, "--force") for ld in loads]).T.tocsr()
+        amp = np.array([ld.amplitude * np.exp(1j * np.deg2rad(ld.phase_deg)) for ld in loads])
+        sel_o = sp.vstack([gfe.selector(a, "--response") for a in outs]).tocsr()
+        fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
+                               structural=gfe.structural, viscous=gfe.viscous,
+                               quantity=quantity)
+        timing["fe"] = time.perf_counter() - t2
+        dof["fe"] = gfe.n_dof
+    timing["total"] = time.perf_counter() - t0
+    return FrfReport(freq, outs, values, quantity, _round(timing), fe_values, modal, dof)

@@ -1,0 +1,106 @@
+"""Reorientation sweeps and the local-deformation criterion (``sweep``, ``criterion``)."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cmsgen.api.common import _check_modes, _round, _structure
+from cmsgen.errors import InputError
+from cmsgen.model.structure import AXES, Structure
+from cmsgen.synthesis.criterion import LocalDeformation, local_deformation
+from cmsgen.synthesis.reduced import reorient, synthesise
+from cmsgen.synthesis.solve import reduced_eigen
+
+__all__ = ['SweepReport', 'criterion', 'parse_angles', 'sweep']
+
+
+def parse_angles(text: str, where: str = "--angles") -> np.ndarray:
+    """``START:STOP:STEP`` in degrees, STOP included (``0:350:10`` → 36 angles).
+
+    Examples
+    --------
+    >>> parse_angles("0:350:10").size, parse_angles("0:90:45").tolist()
+    (36, [0.0, 45.0, 90.0])
+    """
+    try:
+        start, stop, step = (float(v) for v in text.split(":"))
+    except ValueError:
+        raise InputError(f"{text!r} is not of the form START:STOP:STEP", key=where) from None
+    if not np.all(np.isfinite([start, stop, step])) or step == 0 or (stop - start) * step < 0:
+        raise InputError(f"{text!r}: STEP must be non-zero and lead from START to STOP",
+                         key=where)
+    n = int(np.floor((stop - start) / step + 1e-9)) + 1
+    if n > 100000:
+        raise InputError(f"{text!r}: too many angles ({n})", key=where)
+    return start + step * np.arange(n)
+
+
+@dataclass(frozen=True)
+class SweepReport:
+    """Frequencies of the synthesised model at every angle of a reorientation sweep."""
+
+    attach: str
+    axis: str
+    angles: np.ndarray
+    cms_hz: np.ndarray          # (n_angles, n_modes)
+    timing_s: dict[str, float]
+
+    def to_json(self) -> dict:
+        """The contract's JSON object."""
+        return {"attach": self.attach, "axis": self.axis, "angles": self.angles.tolist(),
+                "cms_hz": self.cms_hz.tolist(), "timing_s": self.timing_s}
+
+
+def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence[float] | str,
+          n_modes: int = 20) -> SweepReport:
+    """Turn attachment ``attach`` about its own ``axis`` by each angle (degrees, from its
+    nominal orientation) and re-synthesise without recomputing any mode set (VI-2-5-4).
+
+    Examples
+    --------
+    >>> rep = sweep(Path(__file__).parents[3] / "models" / "platform_with_panels.toml",
+    ...             "panel_left", "x", "0:90:90", 8)
+    >>> rep.cms_hz.shape
+    (2, 8)
+    """
+    ang = parse_angles(angles) if isinstance(angles, str) else np.asarray(angles, float)
+    if axis not in AXES:
+        raise InputError(f"must be one of x, y, z, got {axis!r}", key="--axis")
+    t0 = time.perf_counter()
+    structure = _structure(path)
+    try:
+        att = structure.attachment(attach)
+    except KeyError:
+        names = ", ".join(a.name for a in structure.attachments) or "none"
+        raise InputError(f"no attachment named {attach!r} (attachments: {names})",
+                         key="--attach") from None
+    model = synthesise(structure)
+    _check_modes(n_modes, model.n_dof)
+    t1 = time.perf_counter()
+    rows = []
+    for a in ang:
+        turned = dataclasses.replace(att, orientation=att.orientation.then(axis, float(a)))
+        rows.append(reduced_eigen(reorient(model, turned)).frequencies_hz[:n_modes])
+    t2 = time.perf_counter()
+    timing = {"reduction": t1 - t0, "sweep": t2 - t1, "per_angle": (t2 - t1) / max(ang.size, 1),
+              "total": t2 - t0}
+    return SweepReport(attach, axis, ang, np.array(rows).reshape(ang.size, n_modes),
+                       _round(timing))
+
+
+def criterion(path: str | Path | Structure) -> list[LocalDeformation]:
+    """Local-deformation criterion (section VII-3-4) for every inboard component.
+
+    Examples
+    --------
+    >>> out = criterion(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> [(c.instance, c.level) for c in out]
+    [('platform', 'high')]
+    """
+    return local_deformation(_structure(path))
