@@ -197,3 +197,30 @@ def get_table(table: Mapping[str, Any], key: str, where: str,
     if not isinstance(value, Mapping):
         raise InputError(f"expected a table, got {value!r}", key=join(where, key))
     return value
+
+
+def named_table(value: Any, where: str, library: Mapping[str, Mapping[str, Any]] | None,
+                kind: str) -> tuple[Mapping[str, Any], str]:
+    """Resolve an inline table or the name of a top-level ``[kind.NAME]`` table.
+
+    Returns the table and the key path its own keys are reported under (``where`` for an
+    inline table, ``kind.NAME`` for a named one).
+
+    Examples
+    --------
+    >>> named_table("al", "fe.material", {"al": {"E": 1.0}}, "material")
+    ({'E': 1.0}, 'material.al')
+    >>> named_table("steel", "fe.material", {}, "material")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: fe.material: unknown material 'steel' (materials: none defined)
+    """
+    if isinstance(value, str):
+        known = {} if library is None else library
+        if value not in known:
+            names = ", ".join(sorted(known)) or "none defined"
+            raise InputError(f"unknown {kind} {value!r} ({kind}s: {names})", key=where)
+        return known[value], join(kind, value)
+    if isinstance(value, Mapping):
+        return value, where
+    raise InputError(f"expected a {kind} name or table, got {value!r}", key=where)

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from cmsgen.errors import InputError, ModelError
-from cmsgen.spec import check_keys, get_float, join
+from cmsgen.spec import check_keys, get_float, join, named_table
 
 __all__ = ["MATERIAL_KEYS", "Material", "material_from_spec"]
 
@@ -107,16 +107,7 @@ def material_from_spec(value: str | Mapping[str, Any], where: str,
     ...
     cmsgen.errors.InputError: fe.material.nu: must lie in (-1, 0.5), got 0.6
     """
-    if isinstance(value, str):
-        known = {} if materials is None else materials
-        if value not in known:
-            names = ", ".join(sorted(known)) or "none defined"
-            raise InputError(f"unknown material {value!r} (materials: {names})", key=where)
-        table, at = known[value], join("material", value)
-    elif isinstance(value, Mapping):
-        table, at = value, where
-    else:
-        raise InputError(f"expected a material name or table, got {value!r}", key=where)
+    table, at = named_table(value, where, materials, "material")
     check_keys(table, MATERIAL_KEYS, at, required=("E", "rho"))
     E = get_float(table, "E", at, positive=True)
     rho = get_float(table, "rho", at, positive=True)

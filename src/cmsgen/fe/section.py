@@ -34,7 +34,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from cmsgen.errors import InputError, ModelError
-from cmsgen.spec import check_keys, get_float, get_str, join
+from cmsgen.spec import check_keys, get_float, get_str, join, named_table
 
 __all__ = ["SECTION_TYPES", "Section", "circular_tube", "rectangular_tube", "section_from_spec"]
 
@@ -162,16 +162,7 @@ def section_from_spec(value: str | Mapping[str, Any], where: str,
     ...
     cmsgen.errors.InputError: fe.section.thickness: must not exceed the outer radius 0.05
     """
-    if isinstance(value, str):
-        known = {} if sections is None else sections
-        if value not in known:
-            names = ", ".join(sorted(known)) or "none defined"
-            raise InputError(f"unknown section {value!r} (sections: {names})", key=where)
-        table, at = known[value], join("section", value)
-    elif isinstance(value, Mapping):
-        table, at = value, where
-    else:
-        raise InputError(f"expected a section name or table, got {value!r}", key=where)
+    table, at = named_table(value, where, sections, "section")
     kind = get_str(table, "type", at, choices=list(SECTION_TYPES))
     allowed, required = SECTION_TYPES[kind]
     check_keys(table, {"type", *allowed}, at, required=required)
