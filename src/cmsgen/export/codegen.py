@@ -162,6 +162,9 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}."))
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(tmp, 0o777 & ~mask)            # mkdtemp makes 0700; DIR gets the usual mode
     try:
         sources, headers, symbols, io = [], [], [], {}
         for fn, f in functions.items():
