@@ -74,12 +74,7 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
         raise InputError(f"must be one of x, y, z, got {axis!r}", key="--axis")
     t0 = time.perf_counter()
     structure = _structure(path)
-    try:
-        att = structure.attachment(attach)
-    except KeyError:
-        names = ", ".join(a.name for a in structure.attachments) or "none"
-        raise InputError(f"no attachment named {attach!r} (attachments: {names})",
-                         key="--attach") from None
+    att = structure.attachment_for_option(attach, "--attach")
     model = synthesise(structure)
     _check_modes(n_modes, model.n_dof)
     t1 = time.perf_counter()

@@ -280,6 +280,25 @@ class Structure:
                 return a
         raise KeyError(instance)
 
+    def attachment_for_option(self, name: str, key: str, prefix: str = "") -> Attachment:
+        """The attachment ``name``, or an ``InputError`` on ``key`` listing the attachments.
+
+        Examples
+        --------
+        >>> Structure("s", "r", {}, ()).attachment_for_option("p", "--attach")
+        Traceback (most recent call last):
+        ...
+        cmsgen.errors.InputError: --attach: no attachment named 'p' (attachments: none)
+        """
+        try:
+            return self.attachment(name)
+        except KeyError:
+            from cmsgen.errors import InputError
+
+            names = ", ".join(a.name for a in self.attachments) or "none"
+            raise InputError(f"{prefix}no attachment named {name!r} (attachments: {names})",
+                             key=key) from None
+
     def children(self, instance: str) -> tuple[Attachment, ...]:
         """Attachments whose parent is ``instance``."""
         return tuple(a for a in self.attachments if a.parent == instance)

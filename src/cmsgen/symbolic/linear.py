@@ -97,12 +97,7 @@ def parse_at(items: Sequence[str] | Mapping[str, float] | None,
 def _check_free(structure: Structure, name: str, axis: str, text: str) -> None:
     if name == structure.root:
         raise InputError(f"{text!r}: {name!r} is the root, which has no joint", key="--at")
-    try:
-        att = structure.attachment(name)
-    except KeyError:
-        names = ", ".join(a.name for a in structure.attachments) or "none"
-        raise InputError(f"{text!r}: no attachment named {name!r} (attachments: {names})",
-                         key="--at") from None
+    att = structure.attachment_for_option(name, "--at", prefix=f"{text!r}: ")
     kind = att.axes[AXES.index(axis)]
     if kind is not AxisKind.FREE:
         free = ", ".join(att.free_axes) or "none"
