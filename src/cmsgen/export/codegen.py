@@ -30,7 +30,7 @@ from typing import Any
 
 import casadi as ca
 
-from cmsgen.errors import CmsgenError, ModelError
+from cmsgen.errors import CmsgenError, InputError, ModelError
 
 __all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
 
@@ -91,7 +91,8 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
     'liba.so'
     """
     if shutil.which(cc) is None:
-        raise CmsgenError(f"no C compiler {cc!r} found on PATH (set cc= or install gcc/clang)")
+        raise InputError(f"no C compiler {cc!r} found on PATH (install gcc or clang, or name "
+                         "one)", key="--cc")
     objects = [Path(s).with_suffix(".o") for s in sources]
     procs = [subprocess.Popen([cc, *cflags, "-c", str(s), "-o", str(o)],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
