@@ -5,7 +5,8 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
 * compile time (``-O2 -fPIC``; also ``-O3 -march=native``) and C source size, for 1, 2, 4
   and 8 panels (growth with the number of instances);
 * time per call of ``mass_matrix`` and ``dynamics`` in the C driver (``codegen/driver.c``,
-  no Python in the loop), against the same CasADi functions in CasADi's virtual machine
+  no Python in the loop; with the tuned kernels of :mod:`cmsgen.export.ckernels` and with
+  CasADi's own), against the same CasADi functions in CasADi's virtual machine
   (the baseline of the ratios), the symbolic model's own expanded functions in the virtual
   machine, and numpy (model D: constant M, Cholesky factor reused, ẍ = M⁻¹(Bu − Cq̇ − Kq)).
 
@@ -77,6 +78,7 @@ def main() -> None:
     lib_o3 = generate_library(funcs, "p8", tmp / "p8_o3",
                               cflags=("-O3", "-march=native", "-fPIC"))
     print(f"8 panels at -O3 -march=native: compile {time.perf_counter() - t0:.2f} s")
+    lib_raw = generate_library(funcs, "p8", tmp / "p8_raw", tune_kernels=False)
     n = model.n_q
     rng = np.random.default_rng(0)
     q, qd = 0.05 * rng.normal(size=n), 0.1 * rng.normal(size=n)
@@ -88,6 +90,8 @@ def main() -> None:
     ex_d = _per_call(lambda: model.dynamics(x, u), 50)
     c_m = _driver(exe, lib.library, "p8_mass_matrix", [q], rep_m)
     c_d = _driver(exe, lib.library, "p8_dynamics", [x], rep_d)
+    raw_m = _driver(exe, lib_raw.library, "p8_mass_matrix", [q], rep_m)
+    raw_d = _driver(exe, lib_raw.library, "p8_dynamics", [x], rep_d)
     c3_m = _driver(exe, lib_o3.library, "p8_mass_matrix", [q], rep_m)
     c3_d = _driver(exe, lib_o3.library, "p8_dynamics", [x], rep_d)
     m0 = np.array(model.mass_matrix(np.zeros(n)))
@@ -96,7 +100,8 @@ def main() -> None:
     np_m = _per_call(lambda: m0.copy(), 2000)
     np_d = _per_call(lambda: np.r_[qd, sla.cho_solve(fac, -(k @ q) - c @ qd)], 2000)
     print(f"\ntime per call, n_q = {n} (ratio: against the compact functions in the CasADi VM)")
-    rows = [("C driver -O2", c_m, c_d), ("C driver -O3 -march=native", c3_m, c3_d),
+    rows = [("C driver -O2", c_m, c_d), ("C driver -O2, CasADi's own kernels", raw_m, raw_d),
+            ("C driver -O3 -march=native", c3_m, c3_d),
             ("CasADi VM, compact functions (baseline)", vm_m, vm_d),
             ("CasADi VM, expanded symbolic model", ex_m, ex_d),
             ("numpy model D (constant M, Cholesky reused)", np_m, np_d)]

@@ -11,8 +11,10 @@ CasADi calling convention
 per-instance functions static inside it), compiled in parallel with the system C compiler
 (``-O2 -fPIC`` by default) and linked with ``-shared``; ``<name>.h`` includes the headers of
 all; ``<name>.json`` records the functions' inputs and outputs with their sizes and the
-caller's metadata (names of q, u, y, x). The folder is built in a temporary sibling and moved
-into place only when everything compiled, so a failure leaves no half-written output.
+caller's metadata (names of q, u, y, x). CasADi's dense product kernels are swapped for
+bit-identical faster ones (:mod:`cmsgen.export.ckernels`). The folder is built in a
+temporary sibling and moved into place only when everything compiled, so a failure leaves no
+half-written output.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from typing import Any
 import casadi as ca
 
 from cmsgen.errors import CmsgenError, InputError, ModelError
+from cmsgen.export.ckernels import tune_source
 
 __all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
 
@@ -127,7 +130,8 @@ def _move_into(tmp: Path, out_dir: Path) -> None:
 
 def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: str | Path,
                      *, metadata: Mapping[str, Any] | None = None, cc: str = "cc",
-                     cflags: Sequence[str] = ("-O2", "-fPIC")) -> GeneratedLibrary:
+                     cflags: Sequence[str] = ("-O2", "-fPIC"),
+                     tune_kernels: bool = True) -> GeneratedLibrary:
     """Generate, compile and describe ``lib<name>.so`` exporting ``<name>_<fn>`` for each fn.
 
     Parameters
@@ -143,6 +147,9 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
         Extra JSON content (names of the coordinates, inputs, outputs, …).
     cc, cflags : str, sequence of str
         The compiler and its flags (``-c`` and ``-shared`` are added).
+    tune_kernels : bool
+        Swap in the bit-identical faster dense kernels of :mod:`cmsgen.export.ckernels`
+        (default); ``False`` keeps CasADi's own (benchmark baseline).
 
     Examples
     --------
@@ -173,7 +180,10 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
             cg = ca.CodeGenerator(f"{symbol}.c", {"with_header": True})
             cg.add(_renamed(f, symbol))
             cg.generate(str(tmp) + os.sep)
-            sources.append(tmp / f"{symbol}.c")
+            src = tmp / f"{symbol}.c"
+            if tune_kernels:
+                src.write_text(tune_source(src.read_text()))
+            sources.append(src)
             headers.append(f"{symbol}.h")
             symbols.append(symbol)
             io[fn] = {"symbol": symbol, **_io(f)}

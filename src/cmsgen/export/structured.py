@@ -68,8 +68,10 @@ def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> 
 
 def _assemble(n: int, mass_c: np.ndarray, pieces: list[ca.MX], rows: list[np.ndarray],
               cols: list[np.ndarray], slots: list[np.ndarray]) -> ca.MX:
-    """M = M_c + scatter-add of the dense blocks: one constant sparse map G onto the nonzeros
-    of M's pattern (the union of the blocks and of M_c), ``nz(M) = nz(M_c) + G vec(blocks)``."""
+    """M = M_c + scatter-add of the dense blocks onto the nonzeros of M's pattern (the union
+    of the blocks and of M_c): ``nz(M) = nz(M_c) + v[g₁] + [Σ_ℓ v[g_ℓ]; 0][h]`` with v the
+    stacked block entries plus one zero slot, g₁ the first contribution of every nonzero and
+    g_ℓ (ℓ ≥ 2) the further ones on the overlap set only (index gathers, no sparse product)."""
     r_c, c_c = np.nonzero(mass_c)
     r_all = np.concatenate([*rows, r_c]) if rows else r_c
     c_all = np.concatenate([*cols, c_c]) if cols else c_c
@@ -87,10 +89,25 @@ def _assemble(n: int, mass_c: np.ndarray, pieces: list[ca.MX], rows: list[np.nda
     nz = ca.MX(ca.DM(const))
     if pieces:
         r_b, c_b, s_b = (np.concatenate(v) for v in (rows, cols, slots))
-        total = int(max(s.max() for s in slots)) + 1
-        g = sp.csc_matrix((np.ones(s_b.size), (where(r_b, c_b), s_b)),
-                          shape=(pattern.nnz, total))
-        nz = nz + ca.mtimes(ca.DM(g), ca.vertcat(*pieces))
+        zero = int(max(s.max() for s in slots)) + 1          # index of the zero slot
+        v = ca.vertcat(*pieces, ca.MX(ca.DM.zeros(1, 1)))
+        p_b = where(r_b, c_b)
+        order = np.argsort(p_b, kind="stable")
+        p_s, s_s = p_b[order], s_b[order]
+        count = np.bincount(p_s, minlength=pattern.nnz)
+        first = np.cumsum(count) - count                    # start of each position's run
+        rank = np.arange(p_s.size) - first[p_s]
+        table = np.full((pattern.nnz, int(count.max())), zero, dtype=np.int64)
+        table[p_s, rank] = s_s
+        nz = nz + v[table[:, 0].tolist()]
+        over = np.flatnonzero(count > 1)
+        if over.size:
+            extra = v[table[over, 1].tolist()]
+            for layer in range(2, table.shape[1]):
+                extra = extra + v[table[over, layer].tolist()]
+            h = np.full(pattern.nnz, over.size, dtype=np.int64)
+            h[over] = np.arange(over.size)
+            nz = nz + ca.vertcat(extra, ca.MX(ca.DM.zeros(1, 1)))[h.tolist()]
     spars = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
     return ca.MX(spars, nz)
 

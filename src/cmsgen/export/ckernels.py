@@ -1,0 +1,120 @@
+"""Faster drop-in bodies for CasADi's dense product kernel in generated C sources.
+
+CasADi's ``casadi_mtimes_dense(x, nrow_x, ncol_x, y, ncol_y, z, tr)`` accumulates
+
+    z (nrow_x, ncol_y) += x (nrow_x, ncol_x) · y (ncol_x, ncol_y)      (tr = 0)
+    z (ncol_x, ncol_y) += xᵀ · y,  x (nrow_x, ncol_x), y (nrow_x, ncol_y)   (tr = 1)
+
+(column-major) with the reduction index k innermost, so for ``tr = 0`` the inner loop strides
+through x by ``nrow_x`` and stores z on every step. The body written here is the same
+arithmetic in the same order for every entry of z (``z_ji += x_jk y_ki`` for k = 0, 1, …),
+hence bit-identical results, with the loops interchanged for ``tr = 0`` (an axpy on
+contiguous columns, two lanes at a time with GCC/Clang vector types, plain C otherwise) and a
+register accumulator for ``tr = 1``. The axpy loop of ``casadi_mtimes_dense_sparse``
+(``z (nrow_x, ncol_y) += x · y``, y sparse) gets the same vector axpy. :func:`tune_source`
+swaps them into a generated file; a source in which CasADi's kernel is not found verbatim is
+returned unchanged.
+"""
+
+from __future__ import annotations
+
+__all__ = ["MTIMES_DENSE", "tune_source"]
+
+_HEAD = ("void casadi_mtimes_dense(const casadi_real* x, casadi_int nrow_x, casadi_int ncol_x,\n"
+         "    const casadi_real* y, casadi_int ncol_y, casadi_real* z, casadi_int tr) {\n")
+
+_CASADI_BODY = """  casadi_int i, j, k;
+  if (tr) {
+    for (i=0; i<ncol_y; ++i) {
+      for (j=0; j<ncol_x; ++j) {
+        for (k=0; k<nrow_x; ++k) {
+          z[j + i*ncol_x] += x[k + j*nrow_x] * y[k + i*nrow_x];
+        }
+      }
+    }
+  } else {
+    for (i=0; i<ncol_y; ++i) {
+      for (j=0; j<nrow_x; ++j) {
+        for (k=0; k<ncol_x; ++k) {
+          z[j + i*nrow_x] += x[j + k*nrow_x] * y[k + i*ncol_x];
+        }
+      }
+    }
+  }
+}
+"""
+
+_AXPY = """#ifndef CMSGEN_AXPY
+#define CMSGEN_AXPY cmsgen_axpy
+#if defined(__GNUC__)
+typedef double cmsgen_v2 __attribute__((vector_size(16)));
+#endif
+/* z[j] += x[j]*t, j < n (two lanes at a time where the compiler has vector types) */
+static inline void cmsgen_axpy(casadi_int n, casadi_real t, const casadi_real* x,
+                               casadi_real* z) {
+  casadi_int j = 0;
+#if defined(__GNUC__)
+  cmsgen_v2 tv = {t, t}, a, b, c, d;
+  for (; j+4<=n; j+=4) {
+    __builtin_memcpy(&a, x+j, 16); __builtin_memcpy(&b, x+j+2, 16);
+    __builtin_memcpy(&c, z+j, 16); __builtin_memcpy(&d, z+j+2, 16);
+    c += a*tv; d += b*tv;
+    __builtin_memcpy(z+j, &c, 16); __builtin_memcpy(z+j+2, &d, 16);
+  }
+#endif
+  for (; j<n; ++j) z[j] += x[j]*t;
+}
+#endif
+"""
+
+_DS_HEAD = ("void casadi_mtimes_dense_sparse(const casadi_real* x, casadi_int nrow_x,\n"
+            "    const casadi_real* y, const casadi_int* sp_y, casadi_real* z) {\n")
+_DS_LOOP = "      for (i = 0; i < nrow_x; ++i) zj[i] += x_col[i] * yk;\n"
+_DS_NEW = "      CMSGEN_AXPY(nrow_x, yk, x_col, zj); (void)i;\n"
+
+MTIMES_DENSE = """  /* cmsgen: CasADi order of the sums per entry; loops swapped for tr = 0 */
+  casadi_int i, j, k;
+  if (tr) {
+    for (i=0; i<ncol_y; ++i) {
+      const casadi_real* yi = y + i*nrow_x;
+      for (j=0; j<ncol_x; ++j) {
+        const casadi_real* xj = x + j*nrow_x;
+        casadi_real s = z[j + i*ncol_x];
+        for (k=0; k<nrow_x; ++k) s += xj[k] * yi[k];
+        z[j + i*ncol_x] = s;
+      }
+    }
+  } else {
+    for (i=0; i<ncol_y; ++i) {
+      casadi_real* zi = z + i*nrow_x;
+      for (k=0; k<ncol_x; ++k) {
+        CMSGEN_AXPY(nrow_x, y[k + i*ncol_x], x + k*nrow_x, zi);
+      }
+    }
+  }
+}
+"""
+
+
+def tune_source(text: str) -> str:
+    """``text`` with CasADi's ``casadi_mtimes_dense`` body replaced by :data:`MTIMES_DENSE`.
+
+    Same floating-point operations in the same order for every output entry (see the module
+    docstring), so the compiled function returns bit-identical values.
+
+    Examples
+    --------
+    >>> src = "/* x */\\n" + _HEAD + _CASADI_BODY
+    >>> "swapped" in tune_source(src), tune_source("int f;") == "int f;"
+    (True, True)
+    """
+    if _HEAD + _CASADI_BODY not in text:
+        return text
+    text = text.replace(_HEAD + _CASADI_BODY, _AXPY + _HEAD + MTIMES_DENSE, 1)
+    at = text.find(_DS_HEAD)
+    if at >= 0:
+        end = text.find("\n}\n", at)
+        body = text[at:end]
+        if _DS_LOOP in body:
+            text = text[:at] + body.replace(_DS_LOOP, _DS_NEW) + text[end:]
+    return text
