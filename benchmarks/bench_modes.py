@@ -46,7 +46,7 @@ def space_frame(bays: int, side: int = 8, bay: float = 0.25):
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--bays", type=int, default=259)
+    ap.add_argument("--bays", type=int, default=261)
     args = ap.parse_args()
     t0 = time.perf_counter()
     fe, clamped, (a, b) = space_frame(args.bays)
