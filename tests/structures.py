@@ -45,3 +45,50 @@ orientation = {{ sequence = "zyx", angles = {angles} }}
 free_axes = {free_axes}
 {extra}
 """
+
+
+def beam_tree_toml(root_set: str = "constraint", child_set: str = "free",
+                   free_axes: str = "[]", clamped: bool = False, normal: str = '"all"',
+                   dampers: str = "", *, child_normal: str | None = None,
+                   root_damping: float = 0.01, payload: bool = False) -> str:
+    """Beam ``a`` (7 nodes) carrying ``b1`` at node 4, which carries ``b2`` at its tip.
+
+    ``normal`` (and ``child_normal``, default the same) are the ``modes.normal`` values as TOML
+    text; ``payload`` adds a 3 kg offset payload at the tip of ``b2``.
+    """
+    boundary = "[boundary]\nclamped = [1]\n" if clamped else ""
+    child_normal = normal if child_normal is None else child_normal
+    extra = ('\n[[payload]]\ninstance = "b2"\nnode = 6\nmass = 3.0\n'
+             'offset = [0.1, 0.0, 0.05]\n') if payload else ""
+    return f"""
+name = "tree"
+root = "a"
+{BEAM_LIB}
+[component.a]
+fe = {{ generator = "beam", length = 2.0, elements = 6, material = "al", section = "tube" }}
+modes = {{ set = "{root_set}", normal = {normal} }}
+damping = {{ structural = {root_damping} }}
+
+[component.b]
+fe = {{ generator = "beam", length = 1.5, elements = 5, material = "al", section = "tube" }}
+modes = {{ set = "{child_set}", normal = {child_normal} }}
+damping = {{ structural = 0.03 {dampers} }}
+
+{boundary}
+[[attach]]
+name = "b1"
+component = "b"
+parent = "a"
+parent_node = 4
+node = 1
+orientation = {{ sequence = "zyx", angles = [90, 20, 0] }}
+free_axes = {free_axes}
+
+[[attach]]
+name = "b2"
+component = "b"
+parent = "b1"
+parent_node = 6
+node = 1
+orientation = {{ sequence = "zyx", angles = [0, 0, 45] }}
+{extra}"""

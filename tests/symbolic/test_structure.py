@@ -22,7 +22,7 @@ from cmsgen.symbolic.linearise import configuration, linearise
 from cmsgen.symbolic.structure import structure_bodies
 from cmsgen.synthesis import reduced_eigen, reorient, synthesise
 
-from structures import BEAM_LIB, MODELS
+from structures import MODELS, beam_tree_toml
 
 BUNDLED = ["platform_with_panels.toml", "spaceframe_cantilever.toml", "timoshenko_beam.toml",
            "imported_frame/imported_frame.toml"]
@@ -84,43 +84,8 @@ def _assert_same_eigenvalues(k1, m1, k2, m2, rtol: float) -> None:
 def tree_toml(free_axes: str = '["x"]', clamped: bool = False, dampers: str = "") -> str:
     """Free beam ``a`` carrying ``b1`` (free axes) at node 4, which carries ``b2`` at its tip,
     with a payload and optional dampers on b."""
-    boundary = "[boundary]\nclamped = [1]\n" if clamped else ""
-    return f"""
-name = "tree"
-root = "a"
-{BEAM_LIB}
-[component.a]
-fe = {{ generator = "beam", length = 2.0, elements = 6, material = "al", section = "tube" }}
-modes = {{ set = "constraint", normal = 5 }}
-
-[component.b]
-fe = {{ generator = "beam", length = 1.5, elements = 5, material = "al", section = "tube" }}
-modes = {{ set = "fixed", normal = 4 }}
-damping = {{ structural = 0.03 {dampers} }}
-{boundary}
-[[attach]]
-name = "b1"
-component = "b"
-parent = "a"
-parent_node = 4
-node = 1
-orientation = {{ sequence = "zyx", angles = [90, 20, 0] }}
-free_axes = {free_axes}
-
-[[attach]]
-name = "b2"
-component = "b"
-parent = "b1"
-parent_node = 6
-node = 1
-orientation = {{ sequence = "zyx", angles = [0, 0, 45] }}
-
-[[payload]]
-instance = "b2"
-node = 6
-mass = 3.0
-offset = [0.1, 0.0, 0.05]
-"""
+    return beam_tree_toml("constraint", "fixed", free_axes, clamped, "5", dampers,
+                          child_normal="4", root_damping=0.0, payload=True)
 
 
 DAMPER = (', dampers = [{ node_a = 3, node_b = 6, dof = "uy", c = 40.0 }, '
