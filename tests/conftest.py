@@ -5,6 +5,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# Tests never time anything: no hypothesis deadlines, on any machine.
+settings.register_profile("cmsgen", deadline=None)
+settings.load_profile("cmsgen")
 
 
 @pytest.fixture
