@@ -6,7 +6,9 @@ only parses arguments and prints.
 
 >>> from cmsgen import api
 >>> sorted(n for n in api.__all__ if not n[0].isupper())[:4]
-['check', 'criterion', 'eig', 'fe_eig']
+['check', 'codegen', 'criterion', 'eig']
+>>> callable(api.state_space)
+True
 """
 
 from cmsgen.api.common import MAC_FLAG, RIGID_HZ
@@ -16,5 +18,17 @@ from cmsgen.api.frf import FrfReport, frf, parse_force
 from cmsgen.api.sweep import SweepReport, criterion, parse_angles, sweep
 
 __all__ = ["MAC_FLAG", "RIGID_HZ", "CheckReport", "CmsEigReport", "FEEigReport", "FrfReport",
-           "SweepReport", "check", "criterion", "eig", "fe_eig", "frf", "parse_angles",
-           "parse_force", "refuse_continuous", "sweep", "turned"]
+           "SweepReport", "check", "codegen", "criterion", "eig", "fe_eig", "frf",
+           "parse_angles", "parse_force", "refuse_continuous", "state_space", "sweep", "turned"]
+
+# ``cmsgen ss`` and ``cmsgen codegen`` live in cmsgen.export; imported on first use so that the
+# other commands start without loading CasADi's code generator.
+_LAZY = {"state_space": "cmsgen.export.structure_ss", "codegen": "cmsgen.export.structure_codegen"}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'cmsgen.api' has no attribute {name!r}")
