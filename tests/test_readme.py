@@ -6,9 +6,10 @@ import json
 import re
 
 import numpy as np
-from structures import ROOT
 
 from cmsgen.cli.main import main
+
+from structures import ROOT
 
 
 def test_readme_toml_example_runs(tmp_path, capsys):
