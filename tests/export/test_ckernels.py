@@ -1,7 +1,14 @@
-"""Tuned dense kernels: bit-identical to CasADi's own generated C, and equal to numpy."""
+"""Tuned dense kernels: equal to CasADi's own generated C and to numpy.
+
+The portable kernel (``-DCMSGEN_PORTABLE``) is bit-identical to CasADi's; the AVX2/FMA one
+(default where the processor has it) sums in four lanes with fused multiply-adds, so it
+agrees to round-off. Its three paths (product, transposed product, Gram product) are also
+called directly through ctypes.
+"""
 
 from __future__ import annotations
 
+import ctypes
 import os
 
 import casadi as ca
@@ -9,7 +16,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from cmsgen.export.ckernels import tune_source
+from cmsgen.export.ckernels import _CASADI_BODY, _HEAD, tune_source
 from cmsgen.export.codegen import compile_sources, generate_library, load_function
 
 SHAPES = [(2, 1, 3), (3, 2, 5), (4, 4, 4), (6, 6, 47), (47, 6, 47), (7, 13, 3), (9, 5, 1)]
@@ -33,23 +40,84 @@ def _untuned(f: ca.Function, folder) -> ca.Function:
     return ca.external("raw_f", str(lib))
 
 
+FLAGS = {"simd": ("-O2", "-fPIC"), "portable": ("-O2", "-fPIC", "-DCMSGEN_PORTABLE")}
+
+
+@pytest.mark.parametrize("flags", sorted(FLAGS), ids=sorted(FLAGS))
 @pytest.mark.parametrize("shape", SHAPES, ids=[f"{a}x{b}x{c}" for a, b, c in SHAPES])
-def test_bit_identical_to_casadi_and_equal_to_numpy(shape, tmp_path):
+def test_same_as_casadi_and_numpy(shape, flags, tmp_path):
     n, k, m = shape
     f = _function(n, k, m)
-    tuned = load_function(generate_library({"f": f}, "t", tmp_path / "t"), "f")
+    tuned = load_function(generate_library({"f": f}, "t", tmp_path / "t",
+                                           cflags=FLAGS[flags]), "f")
     raw = _untuned(f, tmp_path)
     text = (tmp_path / "t" / "t_f.c").read_text()
-    assert "loops swapped" in text                      # the tuned kernel is in the source
+    assert "loops swapped" in text and "cmsgen_gemm" in text   # the tuned kernels are in
     rng = np.random.default_rng(sum(shape))
     args = [rng.normal(size=s) for s in ((n, k), (k, m), (n, m), (n, m))]
     got, ref = tuned(*args), raw(*args)
     for g, r in zip(got, ref, strict=True):
-        assert np.array_equal(np.array(g), np.array(r))  # same sums in the same order
+        g, r = np.array(g), np.array(r)
+        if flags == "portable":
+            assert np.array_equal(g, r)                     # same sums in the same order
+        else:
+            assert np.allclose(g, r, rtol=1e-14, atol=1e-14 * np.abs(r).max())
     x, y, z, w = args
     c = np.array(f(*args)[2])                           # the VM's x c
     for g, oracle in zip(got, (z + x @ y, x.T @ w, c), strict=True):
         assert np.allclose(np.array(g), oracle, rtol=1e-13, atol=1e-13)
+
+
+_CALLER = """
+int call(const double* x, long nrow_x, long ncol_x, const double* y, long ncol_y,
+         double* z, long tr) {
+  casadi_mtimes_dense(x, nrow_x, ncol_x, y, ncol_y, z, tr);
+  return 0;
+}
+"""
+
+
+@pytest.fixture(scope="module")
+def kernel(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("kernel")
+    src = folder / "k.c"
+    src.write_text(tune_source("#include <math.h>\ntypedef double casadi_real;\n"
+                               "typedef long casadi_int;\n" + _HEAD + _CASADI_BODY)
+                   + _CALLER)
+    lib = ctypes.CDLL(str(compile_sources([src], folder / "libk.so")))
+    lib.call.argtypes = [ctypes.c_void_p, ctypes.c_long, ctypes.c_long, ctypes.c_void_p,
+                         ctypes.c_long, ctypes.c_void_p, ctypes.c_long]
+    return lib
+
+
+def _call(lib, x, y, z, tr):
+    x, y, z = (np.asfortranarray(a, dtype=float) for a in (x, y, z))
+    nrow, ncol = x.shape
+    lib.call(x.ctypes.data, nrow, ncol, y.ctypes.data, y.shape[1], z.ctypes.data, tr)
+    return z
+
+
+KERNEL_CASES = [(8, 48, 8), (46, 48, 46), (13, 7, 5), (3, 9, 11), (10, 46, 3), (5, 13, 2),
+                (17, 6, 17), (1, 1, 64)]
+
+
+@pytest.mark.parametrize("shape", KERNEL_CASES, ids=[f"{a}x{b}x{c}" for a, b, c in KERNEL_CASES])
+def test_kernel_paths_against_numpy(kernel, shape):
+    n, k, m = shape
+    rng = np.random.default_rng(n + 7 * k + 31 * m)
+    x, y, z = rng.normal(size=(n, k)), rng.normal(size=(k, m)), rng.normal(size=(n, m))
+    assert np.allclose(_call(kernel, x, y, z.copy(), 0), z + x @ y, rtol=1e-13, atol=1e-13)
+    w = rng.normal(size=(n, m))                          # tr = 1: z (k, m) += xᵀ w
+    z1 = rng.normal(size=(k, m))
+    assert np.allclose(_call(kernel, x, w, z1.copy(), 1), z1 + x.T @ w, rtol=1e-13,
+                       atol=1e-13)
+    zg = rng.normal(size=(k, k))                         # Gram: z (k, k) += yᵀ y, y (n, k)
+    got = _call(kernel, x.T, x, zg.copy(), 0)
+    assert np.allclose(got, zg + x.T @ x, rtol=1e-13, atol=1e-13)
+    near = x.T.copy()
+    near[0, -1] += 1.0                                  # not a Gram product any more
+    assert np.allclose(_call(kernel, near, x, zg.copy(), 0), zg + near @ x, rtol=1e-13,
+                       atol=1e-13)
 
 
 def test_dense_sparse_kernel_is_tuned(tmp_path):

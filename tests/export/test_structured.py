@@ -82,3 +82,21 @@ def test_compiled_equals_vm(models, tmp_path):
                      ("energy", [x])):
         got, ref = np.array(load_function(lib, fn)(*args)), np.array(f[fn](*args))
         assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+def test_body_without_rotary_inertia_takes_the_unfactored_path():
+    """A point-mass child has a singular 𝕄_rr (no Cholesky factor): J_gᵀ[𝕄 J]_g instead."""
+    rng = np.random.default_rng(11)
+    hub = _body("hub", None, 5, 4, rng)
+    point = BodyData("point", 0, hub.coords[3], hub.modes[18:24], np.eye(3),
+                     ("locked",) * 3, sp.diags([2.0] * 3 + [0.0] * 3,
+                                                            format="csr"),
+                     sp.csr_matrix((6, 6)), np.zeros((1, 3)), np.zeros((6, 0)))
+    model = build_model([hub, point])
+    f = structured_functions(model)
+    x, u = _states(model.n_q, 3)
+    q = x[:model.n_q]
+    for got, ref in ((f["mass_matrix"](q), model.mass_matrix(q)),
+                     (f["dynamics"](x, np.zeros(0)), model.dynamics(x, np.zeros(0)))):
+        got, ref = np.array(got), np.array(ref)
+        assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()

@@ -18,6 +18,8 @@ returned unchanged.
 
 from __future__ import annotations
 
+from cmsgen.export.csimd import SIMD_DISPATCH, SIMD_KERNELS
+
 __all__ = ["MTIMES_DENSE", "tune_source"]
 
 _HEAD = ("void casadi_mtimes_dense(const casadi_real* x, casadi_int nrow_x, casadi_int ncol_x,\n"
@@ -74,7 +76,7 @@ _DS_NEW = "      CMSGEN_AXPY(nrow_x, yk, x_col, zj); (void)i;\n"
 
 MTIMES_DENSE = """  /* cmsgen: CasADi order of the sums per entry; loops swapped for tr = 0 */
   casadi_int i, j, k;
-  if (tr) {
+""" + SIMD_DISPATCH + """  if (tr) {
     for (i=0; i<ncol_y; ++i) {
       const casadi_real* yi = y + i*nrow_x;
       for (j=0; j<ncol_x; ++j) {
@@ -110,7 +112,7 @@ def tune_source(text: str) -> str:
     """
     if _HEAD + _CASADI_BODY not in text:
         return text
-    text = text.replace(_HEAD + _CASADI_BODY, _AXPY + _HEAD + MTIMES_DENSE, 1)
+    text = text.replace(_HEAD + _CASADI_BODY, _AXPY + SIMD_KERNELS + _HEAD + MTIMES_DENSE, 1)
     at = text.find(_DS_HEAD)
     if at >= 0:
         end = text.find("\n}\n", at)

@@ -1,115 +1,173 @@
 """Compact CasADi functions of a symbolic model for code generation (method III, ch. IV).
 
-With ξ_i = [v_i; ω_i; η̇_i] = [J_i(q) q̇; S_i q̇] (S_i selects η_i) and the body mass matrix
-𝕄_i(η_i) = [[𝕄_rr(η_i), 𝕄_rf(η_i)], [·, M_ff]] of the invariants (eqs. IV-20 … IV-29)
+With the blocks of :mod:`cmsgen.export.bodyterms` (ξ_i = J_i q̇, 𝕄_i, C_i, own coordinates
+o_i) and R_i the Cholesky factor of 𝕄_rr,i (𝕄_rr = R_iᵀ R_i):
 
-    M(q) = M_c + Σ_i J_iᵀ 𝕄_rr J_i + J_iᵀ 𝕄_rf S_i + S_iᵀ 𝕄_rfᵀ J_i,   M_c = Σ_i S_iᵀ M_ff S_i
+    M(q) = M_c + Σ_groups W_gᵀ W_g + Σ_i [J_i^Pᵀ C_i (and mirror), J_i^Eᵀ C_i]
+    W_g = [R_i J_i^P]_{i ∈ g}  (6|g|, p): bodies with the same parent chain P in one product
     p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q + Σ_i [J_i; S_i]ᵀ C̄_i ξ_i,   q̈ = M⁻¹ (Q u − h − B q̇ − K q)
 
-Sizes stay under control: each instance has a kinematics function ``kin_i(q) -> J_i``
-(6, n_q; SX, only its ancestors' columns) and a body-mass function ``mass_i(η_i) -> 𝕄_rr,
-𝕄_rf`` (MX whose invariants are constant arrays, not unrolled scalars), called from the top
-level MX functions; the constant block M_c is kept apart; the sparse pattern of M (an arrow:
-sibling instances do not couple) is exploited by a sparse LDLᵀ solve for q̈. Nothing is
-expanded into one scalar graph, so the C source grows linearly with the number of instances.
+M_c = Σ_i S_iᵀ M_ff S_i is the constant block. The Gram products W_gᵀ W_g are symmetric
+(the kernels of :mod:`cmsgen.export.csimd` form half of them). The solve for q̈ eliminates
+every leaf body's own coordinates first (block elimination, an articulated inertia):
+
+    D_i = M[o_i, o_i],   𝕄ᴬ_i = 𝕄_rr,i − C_i D_i⁻¹ C_iᵀ,   S = M_core + Σ_leaves J_i^Pᵀ 𝕄ᴬ_i J_i^P
+    q̈_core = S⁻¹ (r_core − Σ_i J_i^Pᵀ C_i D_i⁻¹ r_i),   q̈_i = D_i⁻¹ (r_i − C_iᵀ J_i^P q̈_P)
+
+so only the core (the non-leaf bodies' coordinates) is factorised. Nothing is expanded into
+one scalar graph: per-body kinematics ``kin_i`` (SX) and body masses ``mass_i`` (MX over
+constant arrays) are nested functions, and the C source grows linearly with the bodies.
 """
 
 from __future__ import annotations
+
+from collections import defaultdict
 
 import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import ModelError
-from cmsgen.symbolic.invariants import Invariants
+from cmsgen.export.bodyterms import BodyTerms, body_mass_function, body_terms, scatter
 from cmsgen.symbolic.kinematics import body_motions
 from cmsgen.symbolic.lagrange import SymbolicModel
 
 __all__ = ["body_mass_function", "structured_functions"]
 
+_CHOL = None
+
+
+def _chol6() -> ca.Function:
+    """R (6, 6) upper triangular with A = RᵀR (SX, inlined into the generated code)."""
+    global _CHOL
+    if _CHOL is None:
+        a = ca.SX.sym("a", 6, 6)
+        _CHOL = ca.Function("chol6", [a], [ca.densify(ca.chol(a))])
+    return _CHOL
+
 
 def _dm(a: np.ndarray) -> ca.DM:
-    """Sparse DM of a numpy array (structural zeros dropped)."""
     return ca.DM(sp.csc_matrix(np.asarray(a, dtype=float)))
 
 
-def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> ca.Function:
-    """``mass_i(η) -> (𝕄_rr (6, 6), 𝕄_rf (6, m))`` of one body (MX, constant arrays).
-
-    ``𝕄_rr = M_rr + E Sᵀ + S Eᵀ + E N Eᵀ``, ``𝕄_rf = M_rf + E H`` with ``E = [0; I₃]``,
-    ``S = Σ_j η_j S_j`` (6, 3), ``H = Σ_j η_j H_j`` (3, m), ``N = Wᵀ N₂ W``, ``W = η ⊗ I₃``.
-
-    Examples
-    --------
-    >>> from cmsgen.symbolic.invariants import compute_invariants
-    >>> inv = compute_invariants(sp.identity(12, format="csr"), sp.csr_matrix((12, 12)),
-    ...                          np.array([[0.0, 0, 0], [1.0, 0, 0]]), np.eye(12)[:, [1]])
-    >>> mrr, mrf = body_mass_function(inv, "b")([0.0])
-    >>> float(mrr[5, 5]), mrf.shape            # Σ m r² about z; one mode
-    (3.0, (6, 1))
-    """
-    m = inv.n_modes
-    eta = ca.MX.sym("eta", m)
-    mrr = ca.MX(ca.DM(inv.mass_rr))
-    mrf = ca.MX(ca.DM(inv.coupling))
-    if m and omega_cross:
-        s_r = inv.s1.transpose(1, 0, 2).reshape(18, m)          # row 6a + i
-        s_eta = ca.reshape(ca.mtimes(_dm(s_r), eta), 6, 3)
-        h_r = inv.h1.transpose(2, 0, 1).reshape(3 * m, m)        # row 3l + a
-        h_eta = ca.reshape(ca.mtimes(_dm(h_r), eta), 3, m)
-        w = ca.kron(eta, ca.MX(ca.DM.eye(3)))
-        nq = ca.mtimes(w.T, ca.mtimes(_dm(inv.n2), w))
-        e = ca.DM(np.vstack([np.zeros((3, 3)), np.eye(3)]))
-        se = ca.mtimes(s_eta, e.T)
-        mrr = mrr + se + se.T + ca.mtimes(e, ca.mtimes(0.5 * (nq + nq.T), e.T))
-        mrf = mrf + ca.mtimes(e, h_eta)
-    return ca.Function(f"mass_{name}", [eta], [mrr, mrf], ["eta"], ["Mrr", "Mrf"])
+Piece = tuple[ca.MX, np.ndarray, np.ndarray, bool]     # dense block, rows, cols, mirror
 
 
-def _assemble(n: int, mass_c: np.ndarray, pieces: list[ca.MX], rows: list[np.ndarray],
-              cols: list[np.ndarray], slots: list[np.ndarray]) -> ca.MX:
-    """M = M_c + scatter-add of the dense blocks onto the nonzeros of M's pattern (the union
-    of the blocks and of M_c): ``nz(M) = nz(M_c) + v[g₁] + [Σ_ℓ v[g_ℓ]; 0][h]`` with v the
-    stacked block entries plus one zero slot, g₁ the first contribution of every nonzero and
-    g_ℓ (ℓ ≥ 2) the further ones on the overlap set only (index gathers, no sparse product)."""
-    r_c, c_c = np.nonzero(mass_c)
-    r_all = np.concatenate([*rows, r_c]) if rows else r_c
-    c_all = np.concatenate([*cols, c_c]) if cols else c_c
-    pattern = sp.csc_matrix((np.ones(r_all.size), (r_all, c_all)), shape=(n, n))
+def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None) -> list[Piece]:
+    """Σ_i J_i^Pᵀ X_i J_i^P per parent chain: Gram W_gᵀ W_g (X = 𝕄_rr, all factorable) or
+    J_gᵀ [X_i J_i^P]_g (``weights`` X_i given)."""
+    groups: dict[tuple, list[int]] = defaultdict(list)
+    for k, t in enumerate(terms):
+        if t.parent.size:
+            groups[tuple(t.parent.tolist())].append(k)
+    out = []
+    for key, ks in groups.items():
+        rows = np.array(key, dtype=np.int64)
+        if weights is None and all(terms[k].pd for k in ks):
+            w = ca.vertcat(*[ca.mtimes(_chol6()(terms[k].mrr), terms[k].jp) for k in ks])
+            out.append((ca.mtimes(w.T, w), rows, rows, False))
+        else:
+            xs = [terms[k].mrr if weights is None else weights[k] for k in ks]
+            jg = ca.vertcat(*[terms[k].jp for k in ks])
+            ug = ca.vertcat(*[ca.mtimes(x, terms[k].jp) for k, x in zip(ks, xs, strict=True)])
+            out.append((ca.mtimes(jg.T, ug), rows, rows, False))
+    return out
+
+
+def _own_pieces(t: BodyTerms, with_parent: bool) -> list[Piece]:
+    """J^Pᵀ C (mirrored), J^Eᵀ 𝕄_rr J^E and J^Eᵀ 𝕄_rf (mirrored) of one body."""
+    out: list[Piece] = []
+    if with_parent and t.parent.size and t.own.size:
+        out.append((ca.mtimes(t.jp.T, t.c), t.parent, t.own, True))
+    if t.joint.size:
+        out.append((ca.mtimes(t.je.T, t.c[:, :t.joint.size]), t.joint, t.joint, False))
+        if t.modal.size:
+            out.append((ca.mtimes(t.je.T, t.mrf), t.joint, t.modal, True))
+    return out
+
+
+def _assemble(n: int, const: np.ndarray, pieces: list[Piece]) -> ca.MX:
+    """M (n, n) sparse = const + scatter-add of the dense pieces (and their mirrors) onto the
+    union pattern: ``nz(M) = v[g₁]``, then ``nz[o_ℓ] += v[g_ℓ]`` on the entries o_ℓ with an
+    ℓ-th contribution; v stacks the piece entries and the nonzeros of const, g_ℓ index it
+    (index gathers only, no sparse product)."""
+    rows, cols, slots, vals, off = [], [], [], [], 0
+    for block, r, c, mirror in pieces:
+        rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
+        ix = off + np.arange(rr.size)
+        rows += [rr, cc] if mirror else [rr]
+        cols += [cc, rr] if mirror else [cc]
+        slots += [ix, ix] if mirror else [ix]
+        vals.append(ca.vec(block))
+        off += rr.size
+    r_c, c_c = np.nonzero(const)
+    rows.append(r_c)
+    cols.append(c_c)
+    slots.append(off + np.arange(r_c.size))             # the constant entries, as a piece
+    vals.append(ca.MX(ca.DM(const[r_c, c_c])))
+    off += r_c.size
+    r_b, c_b, s_b = (np.concatenate(v) for v in (rows, cols, slots))
+    pattern = sp.csc_matrix((np.ones(r_b.size), (r_b, c_b)), shape=(n, n))
     pattern.sum_duplicates()
     pattern.sort_indices()
-    pos = pattern.copy()
-    pos.data = np.arange(pattern.nnz, dtype=float)
-    def where(r, c):
-        if r.size == 0:
-            return np.zeros(0, dtype=np.int64)
-        return np.asarray(pos[r, c], dtype=np.int64).ravel()
-    const = np.zeros(pattern.nnz)
-    const[where(r_c, c_c)] = mass_c[r_c, c_c]
-    nz = ca.MX(ca.DM(const))
-    if pieces:
-        r_b, c_b, s_b = (np.concatenate(v) for v in (rows, cols, slots))
-        zero = int(max(s.max() for s in slots)) + 1          # index of the zero slot
-        v = ca.vertcat(*pieces, ca.MX(ca.DM.zeros(1, 1)))
-        p_b = where(r_b, c_b)
-        order = np.argsort(p_b, kind="stable")
-        p_s, s_s = p_b[order], s_b[order]
-        count = np.bincount(p_s, minlength=pattern.nnz)
-        first = np.cumsum(count) - count                    # start of each position's run
-        rank = np.arange(p_s.size) - first[p_s]
-        table = np.full((pattern.nnz, int(count.max())), zero, dtype=np.int64)
-        table[p_s, rank] = s_s
-        nz = nz + v[table[:, 0].tolist()]
-        over = np.flatnonzero(count > 1)
-        if over.size:
-            extra = v[table[over, 1].tolist()]
-            for layer in range(2, table.shape[1]):
-                extra = extra + v[table[over, layer].tolist()]
-            h = np.full(pattern.nnz, over.size, dtype=np.int64)
-            h[over] = np.arange(over.size)
-            nz = nz + ca.vertcat(extra, ca.MX(ca.DM.zeros(1, 1)))[h.tolist()]
+    pos = sp.csc_matrix((np.arange(pattern.nnz, dtype=float), pattern.indices,
+                         pattern.indptr), shape=(n, n))
+    p_b = np.asarray(pos[r_b, c_b], dtype=np.int64).ravel() if r_b.size else r_b
+    if pattern.nnz == 0:
+        return ca.MX(n, n)
+    v = ca.vertcat(*vals)
+    order = np.argsort(p_b, kind="stable")
+    p_s, s_s = p_b[order], s_b[order]
+    count = np.bincount(p_s, minlength=pattern.nnz)
+    first = np.cumsum(count) - count
+    nz = v[s_s[first].tolist()]                          # first contribution of every entry
+    for layer in range(1, int(count.max())):            # further ones, where entries overlap
+        at = np.flatnonzero(count > layer)
+        nz[at.tolist()] = nz[at.tolist()] + v[s_s[first[at] + layer].tolist()]
     spars = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
     return ca.MX(spars, nz)
+
+
+def _remap(pieces: list[Piece], where: np.ndarray) -> list[Piece]:
+    return [(b, where[r], where[c], m) for b, r, c, m in pieces]
+
+
+def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
+           rhs: ca.MX) -> ca.MX:
+    """q̈ = M⁻¹ rhs by elimination of the leaves' own coordinates (module docstring)."""
+    leaves = [t for t in moving if t.body in leaf and t.own.size]
+    owned = np.concatenate([t.own for t in leaves]) if leaves else np.zeros(0, np.int64)
+    core = np.setdiff1d(np.arange(n), owned)
+    where = np.full(n, -1, dtype=np.int64)
+    where[core] = np.arange(core.size)
+    inner = [t for t in moving if t.body not in leaf or not t.own.size]
+    pieces = _rank_updates(inner, None)
+    for t in moving:
+        pieces += _own_pieces(t, with_parent=t.body not in leaf or not t.own.size)
+    core_pieces = [p for p in pieces if (where[p[1]] >= 0).all() and (where[p[2]] >= 0).all()]
+    weights, parts, sols = [], [], []
+    for t in leaves:
+        own_local = [p for p in pieces if np.isin(p[1], t.own).all()
+                     and np.isin(p[2], t.own).all()]
+        d = _assemble(t.own.size, mass_c[np.ix_(t.own, t.own)],
+                      [(b, np.searchsorted(t.own, r), np.searchsorted(t.own, c), m)
+                       for b, r, c, m in own_local])
+        x = ca.solve(ca.densify(d), ca.horzcat(t.c.T, rhs[t.own.tolist()]), "ldl")
+        weights.append(t.mrr - ca.mtimes(t.c, x[:, :6]))
+        parts.append((t.parent, -ca.mtimes(t.jp.T, ca.mtimes(t.c, x[:, 6]))))
+        sols.append(x)
+    upd = _rank_updates(leaves, weights) if leaves else []
+    s = _assemble(core.size, mass_c[np.ix_(core, core)], _remap(core_pieces + upd, where))
+    r_core = rhs[core.tolist()] + (scatter(n, parts)[core.tolist()] if parts else 0)
+    acc_core = ca.solve(s, r_core, "ldl")
+    out = [acc_core]
+    for t, x in zip(leaves, sols, strict=True):
+        acc_p = acc_core[where[t.parent].tolist()]
+        out.append(x[:, 6] - ca.mtimes(x[:, :6], ca.mtimes(t.jp, acc_p)))
+    order = np.concatenate([core, owned])
+    inv = np.empty(n, dtype=np.int64)
+    inv[order] = np.arange(n)
+    return ca.vertcat(*out)[inv.tolist()]
 
 
 def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
@@ -127,7 +185,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     ...              sp.diags([2.0] * 3 + [1.0] * 3, format="csr"), sp.csr_matrix((6, 6)),
     ...              np.zeros((1, 3)), np.zeros((6, 0)))
     >>> f = structured_functions(build_model([b]))
-    >>> np.diag(np.array(f["mass_matrix"](np.zeros(6)))).tolist()
+    >>> np.diag(np.array(f["mass_matrix"](np.zeros(6)))).round(12).tolist()   # (√2)² ≈ 2
     [2.0, 2.0, 2.0, 1.0, 1.0, 1.0]
     """
     lay = model.layout
@@ -137,74 +195,56 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     n = lay.n_q
     qs, qds = ca.SX.sym("q", n), ca.SX.sym("qd", n)
     motions = body_motions(list(model.bodies), lay, qs, qds, ca.SX(0, 1), ca.SX(0, 1))
+    jacs = [ca.jacobian(ca.vertcat(mo.v, mo.w), qds) for mo in motions]
     extra = np.zeros((n, 0)) if extra_inputs is None else np.asarray(extra_inputs, float)
     n_u = len(model.input_names)
     q, qd, u = ca.MX.sym("q", n), ca.MX.sym("qd", n), ca.MX.sym("u", n_u + extra.shape[1])
     mass_c = np.zeros((n, n))
-    p, t, f_visc = ca.MX(n, 1), ca.MX(0), ca.MX(n, 1)
-    pieces, rows, cols, slots = [], [], [], []      # dense blocks of M and where they go
-    offset = 0
-
-    def place(block: ca.MX, r: np.ndarray, c: np.ndarray, mirror: bool) -> None:
-        nonlocal offset
-        k = r.size * c.size
-        rr, cc, ix = np.tile(r, c.size), np.repeat(c, r.size), offset + np.arange(k)
-        pieces.append(ca.vec(block))
-        rows.extend([rr, cc] if mirror else [rr])
-        cols.extend([cc, rr] if mirror else [cc])
-        slots.extend([ix, ix] if mirror else [ix])
-        offset += k
-
-    for body, inv, mo, (s0, s1) in zip(model.bodies, model.invariants, motions, lay.modal,
-                                       strict=True):
-        m = s1 - s0
+    for inv, (s0, s1) in zip(model.invariants, lay.modal, strict=True):
         mass_c[s0:s1, s0:s1] = inv.modal_mass
-        eta, eta_d = q[s0:s1], qd[s0:s1]
-        jac_sx = ca.jacobian(ca.vertcat(mo.v, mo.w), qds)
-        visc = getattr(body, "viscous", None)
-        sel = ca.DM(sp.csc_matrix((np.ones(m), (np.arange(m), np.arange(s0, s1))),
-                                  shape=(m, n)))
-        if jac_sx.nnz() == 0:                       # body at rest: only the constant block
-            t += 0.5 * ca.dot(eta_d, ca.mtimes(ca.DM(inv.modal_mass), eta_d)) if m else 0
-            if visc is not None and m:
-                f_visc += ca.mtimes(sel.T, ca.mtimes(_dm(visc[6:, 6:]), eta_d))
-            continue
-        idx = np.unique(np.asarray(jac_sx.sparsity().get_col(), dtype=np.int64))
-        k = idx.size                                # the ancestors' coordinates J_i acts on
-        sel_c = ca.DM(sp.csc_matrix((np.ones(k), (np.arange(k), idx)), shape=(k, n)))
-        jd = ca.Function(f"kin_{body.name}", [qs], [ca.densify(jac_sx[:, idx.tolist()])],
-                         ["q"], ["J"])(q)           # (6, k) dense
-        mrr, mrf = body_mass_function(inv, body.name, omega_cross)(eta)
-        place(ca.mtimes(jd.T, ca.mtimes(mrr, jd)), idx, idx, False)
-        if m:
-            place(ca.mtimes(jd.T, mrf), idx, np.arange(s0, s1), True)
-        vr = ca.mtimes(jd, ca.mtimes(sel_c, qd))
-        a = ca.mtimes(mrr, vr) + ca.mtimes(mrf, eta_d)
-        p += ca.mtimes(sel_c.T, ca.mtimes(jd.T, a)) + ca.mtimes(sel.T, ca.mtimes(mrf.T, vr))
-        t += 0.5 * ca.dot(vr, ca.mtimes(mrr, vr)) + ca.dot(vr, ca.mtimes(mrf, eta_d))
-        if m:
-            t += 0.5 * ca.dot(eta_d, ca.mtimes(ca.DM(inv.modal_mass), eta_d))
+    terms = body_terms(model, q, jacs, qs, omega_cross)
+    moving = [t for t in terms if t is not None]
+    pieces = _rank_updates(moving, None)
+    for t in moving:
+        pieces += _own_pieces(t, with_parent=True)
+    mass = _assemble(n, mass_c, pieces)
+
+    mc = _dm(mass_c)
+    t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))
+    p_parts, v_parts = [(np.arange(n), ca.mtimes(mc, qd))], []
+    for t in moving:
+        vr = ca.mtimes(t.jd, qd[t.idx.tolist()])
+        eta_d = qd[t.modal.tolist()] if t.modal.size else ca.MX(0, 1)
+        a = ca.mtimes(t.mrr, vr) + (ca.mtimes(t.mrf, eta_d) if t.modal.size else 0)
+        p_parts += [(t.idx, ca.mtimes(t.jd.T, a)), (t.modal, ca.mtimes(t.mrf.T, vr))]
+        t_kin += 0.5 * ca.dot(vr, ca.mtimes(t.mrr, vr))
+        if t.modal.size:
+            t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
+        visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
             xi = ca.vertcat(vr, eta_d)
-            f_visc += ca.mtimes(sel_c.T, ca.mtimes(jd.T, ca.mtimes(_dm(visc[:6]), xi)))
-            if m:
-                f_visc += ca.mtimes(sel.T, ca.mtimes(_dm(visc[6:]), xi))
-    mass = _assemble(n, mass_c, pieces, rows, cols, slots)
-    mc = _dm(mass_c)
-    p = p + ca.mtimes(mc, qd)
-    h = ca.jtimes(p, q, qd) - ca.gradient(t, q) + f_visc
+            v_parts += [(t.idx, ca.mtimes(t.jd.T, ca.mtimes(_dm(visc[:6]), xi))),
+                        (t.modal, ca.mtimes(_dm(visc[6:]), xi))]
+    for i, (body, (s0, s1)) in enumerate(zip(model.bodies, lay.modal, strict=True)):
+        visc = getattr(body, "viscous", None)
+        if terms[i] is None and visc is not None and s1 > s0:   # body at rest
+            v_parts.append((np.arange(s0, s1), ca.mtimes(_dm(visc[6:, 6:]), qd[s0:s1])))
+    p = scatter(n, p_parts)
+    h = ca.jtimes(p, q, qd) - ca.gradient(t_kin, q) + scatter(n, v_parts)
     k_dm, b_dm = _dm(model.stiffness), _dm(model.damping)
-    v = 0.5 * ca.dot(q, ca.mtimes(k_dm, q))
+    v_el = 0.5 * ca.dot(q, ca.mtimes(k_dm, q))
     forces = ca.mtimes(model.input_matrix(q), u[:n_u]) if n_u else ca.MX(n, 1)
     if extra.shape[1]:
         forces = forces + ca.mtimes(_dm(extra), u[n_u:])
     rhs = forces - h - ca.mtimes(b_dm, qd) - ca.mtimes(k_dm, q)
-    acc = ca.solve(mass, rhs, "ldl")
+    parents = {b.parent for b in model.bodies if b.parent is not None}
+    leaf = {t.body for t in moving if t.body != 0 and t.body not in parents}
+    acc = _solve(n, mass_c, moving, leaf, rhs)
     xs = ca.MX.sym("x", 2 * n)
     qx, qdx = xs[:n], xs[n:]
     mass_f = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
     dyn = ca.Function("dyn_q", [q, qd, u], [ca.vertcat(qd, acc)])
-    eng = ca.Function("energy_q", [q, qd], [ca.vertcat(t, v)])
+    eng = ca.Function("energy_q", [q, qd], [ca.vertcat(t_kin, v_el)])
     return {
         "mass_matrix": mass_f,
         "dynamics": ca.Function("dynamics", [xs, u], [dyn(qx, qdx, u)], ["x", "u"], ["xdot"]),

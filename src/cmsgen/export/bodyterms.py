@@ -1,0 +1,174 @@
+"""Per-body MX terms of a symbolic model for compact code generation (method III, ch. IV).
+
+Body i moves with ξ_i = [v_i; ω_i] = J_i(q) q̇ (6, k_i; J_i acts on the coordinates of its
+ancestors and of its own free joint axes, ``idx``) and carries the body mass matrix
+𝕄_i(η_i) = [[𝕄_rr, 𝕄_rf], [·, M_ff]] of its invariants (eqs. IV-20 … IV-29):
+
+    𝕄_rr = M_rr + E Sᵀ + S Eᵀ + E N Eᵀ,   𝕄_rf = M_rf + E H,   E = [0; I₃]
+    S = Σ_j η_j S_j (6, 3),   H = Σ_j η_j H_j (3, m),   N = Σ_{j≤l} η_j η_l (N_jl + N_lj)/(1+δ_jl)
+
+Splitting the columns of J_i into those of the parent chain, J_i^P (6, p), and of its own
+joint axes, J_i^E (6, a), its own coordinates o_i = (joint axes, η_i) couple to the parent
+chain only through C_i = [𝕄_rr J_i^E, 𝕄_rf] (6, a + m). This module builds these blocks;
+:mod:`cmsgen.export.structured` assembles M(q) and solves for q̈ from them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.symbolic.invariants import Invariants
+
+__all__ = ["BodyTerms", "body_mass_function", "body_terms", "scatter"]
+
+
+def _dm(a: np.ndarray) -> ca.DM:
+    """Sparse DM of a numpy array (structural zeros dropped)."""
+    return ca.DM(sp.csc_matrix(np.asarray(a, dtype=float)))
+
+
+def _pair_coefficients(n2: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(6, m(m+1)/2) coefficients of the symmetric N(η) on the products η_j η_l, j ≤ l, and
+    the triangular index pairs; rows are the entries (a, b), a ≤ b, of N."""
+    t = n2.reshape(m, 3, m, 3)                              # t[j, a, l, b]
+    t = 0.5 * (t + t.transpose(0, 3, 2, 1))                 # symmetric in (a, b)
+    f = t.transpose(1, 3, 0, 2)                             # f[a, b, j, l]
+    f = f + f.transpose(0, 1, 3, 2)
+    j, l = np.triu_indices(m)
+    coef = f[:, :, j, l] * np.where(j == l, 0.5, 1.0)
+    a, b = np.triu_indices(3)
+    return coef[a, b], j, l
+
+
+def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> ca.Function:
+    """``mass_i(η) -> (𝕄_rr (6, 6), 𝕄_rf (6, m))`` of one body (MX, constant arrays).
+
+    Formulas in the module docstring; N(η) costs m² + 6 m(m+1)/2 multiply-adds.
+
+    Examples
+    --------
+    >>> from cmsgen.symbolic.invariants import compute_invariants
+    >>> inv = compute_invariants(sp.identity(12, format="csr"), sp.csr_matrix((12, 12)),
+    ...                          np.array([[0.0, 0, 0], [1.0, 0, 0]]), np.eye(12)[:, [1]])
+    >>> mrr, mrf = body_mass_function(inv, "b")([0.0])
+    >>> float(mrr[5, 5]), mrf.shape            # Σ m r² about z; one mode
+    (3.0, (6, 1))
+    """
+    m = inv.n_modes
+    eta = ca.MX.sym("eta", m)
+    mrr = ca.MX(ca.DM(inv.mass_rr))
+    mrf = ca.MX(ca.DM(inv.coupling))
+    if m and omega_cross:
+        s_r = inv.s1.transpose(1, 0, 2).reshape(18, m)          # row 6a + i
+        s_eta = ca.reshape(ca.mtimes(_dm(s_r), eta), 6, 3)
+        h_r = inv.h1.transpose(2, 0, 1).reshape(3 * m, m)        # row 3l + a
+        h_eta = ca.reshape(ca.mtimes(_dm(h_r), eta), 3, m)
+        coef, j, l = _pair_coefficients(inv.n2, m)
+        pairs = ca.vec(ca.mtimes(eta, eta.T))[(j + l * m).tolist()]
+        n6 = ca.mtimes(ca.DM(coef), pairs)                      # N_aa, N_ab (a ≤ b)
+        nq = ca.reshape(n6[[0, 1, 2, 1, 3, 4, 2, 4, 5]], 3, 3)
+        e = ca.DM(np.vstack([np.zeros((3, 3)), np.eye(3)]))
+        se = ca.mtimes(s_eta, e.T)
+        mrr = mrr + se + se.T + ca.mtimes(e, ca.mtimes(nq, e.T))
+        mrf = mrf + ca.mtimes(e, h_eta)
+    return ca.Function(f"mass_{name}", [eta], [mrr, mrf], ["eta"], ["Mrr", "Mrf"])
+
+
+@dataclass(frozen=True, eq=False)
+class BodyTerms:
+    """MX blocks of one moving body (module docstring); index arrays are positions in q.
+
+    ``idx`` (k,) the coordinates J acts on, ``parent`` (p,) those of the parent chain,
+    ``joint`` (a,) its own free joint axes, ``modal`` (m,) its η; ``jp`` (6, p), ``je``
+    (6, a), ``mrr`` (6, 6), ``mrf`` (6, m), ``c`` (6, a + m); ``pd``: 𝕄_rr(0) is positive
+    definite (a Cholesky factor exists).
+    """
+
+    name: str
+    body: int
+    idx: np.ndarray
+    parent: np.ndarray
+    joint: np.ndarray
+    modal: np.ndarray
+    jd: ca.MX
+    jp: ca.MX
+    je: ca.MX
+    mrr: ca.MX
+    mrf: ca.MX
+    c: ca.MX
+    pd: bool
+
+    @property
+    def own(self) -> np.ndarray:
+        """Its own coordinates: joint axes, then modal (a + m,)."""
+        return np.concatenate([self.joint, self.modal])
+
+
+def body_terms(model, q: ca.MX, jacobians: list[ca.SX], qs: ca.SX,
+               omega_cross: bool = True) -> list[BodyTerms | None]:
+    """:class:`BodyTerms` of every body (None for a body at rest, J = 0).
+
+    ``jacobians[i]`` is ∂ξ_i/∂q̇ (SX, 6 × n_q) in the symbols ``qs``; its nonzero columns
+    become ``idx``; the kinematics are wrapped in one SX function per body, ``kin_<name>``.
+
+    Examples
+    --------
+    >>> from cmsgen.symbolic import BodyData, build_model
+    >>> from cmsgen.symbolic.kinematics import body_motions
+    >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
+    ...              sp.diags([2.0] * 3 + [1.0] * 3, format="csr"), sp.csr_matrix((6, 6)),
+    ...              np.zeros((1, 3)), np.zeros((6, 0)))
+    >>> model = build_model([b])
+    >>> qs, qds = ca.SX.sym("q", 6), ca.SX.sym("qd", 6)
+    >>> mo = body_motions([b], model.layout, qs, qds, ca.SX(0, 1), ca.SX(0, 1))[0]
+    >>> t = body_terms(model, ca.MX.sym("q", 6), [ca.jacobian(ca.vertcat(mo.v, mo.w), qds)],
+    ...                qs)[0]
+    >>> t.parent.tolist(), t.pd
+    ([0, 1, 2, 3, 4, 5], True)
+    """
+    lay = model.layout
+    out: list[BodyTerms | None] = []
+    for i, (body, inv, jac) in enumerate(zip(model.bodies, model.invariants, jacobians,
+                                             strict=True)):
+        s0, s1 = lay.modal[i]
+        if jac.nnz() == 0:
+            out.append(None)
+            continue
+        idx = np.unique(np.asarray(jac.sparsity().get_col(), dtype=np.int64))
+        joint = np.array([k for kind, k in lay.joint[i] if kind == "free"], dtype=np.int64)
+        is_p = ~np.isin(idx, joint)
+        jd = ca.Function(f"kin_{body.name}", [qs], [ca.densify(jac[:, idx.tolist()])],
+                         ["q"], ["J"])(q)
+        jp = jd[:, np.flatnonzero(is_p).tolist()]
+        je = jd[:, np.flatnonzero(~is_p).tolist()] if joint.size else ca.MX(6, 0)
+        mrr, mrf = body_mass_function(inv, body.name, omega_cross)(q[s0:s1] if s1 > s0
+                                                                   else ca.MX(0, 1))
+        c = ca.horzcat(ca.mtimes(mrr, je), mrf)
+        pd = bool(np.linalg.eigvalsh(inv.mass_rr).min()
+                  > 1e-12 * max(np.abs(inv.mass_rr).max(), 1e-300))
+        out.append(BodyTerms(body.name, i, idx, idx[is_p], joint, np.arange(s0, s1), jd, jp,
+                             je, mrr, mrf, c, pd))
+    return out
+
+
+def scatter(n: int, parts: list[tuple[np.ndarray, ca.MX]]) -> ca.MX:
+    """v (n,) = Σ_parts e[idx] · value: sums of vector pieces at index sets, by one sparse
+    0/1 product.
+
+    Examples
+    --------
+    >>> v = scatter(4, [(np.array([0, 2]), ca.MX(ca.DM([1.0, 2.0]))),
+    ...                 (np.array([2]), ca.MX(ca.DM([5.0])))])
+    >>> np.array(ca.evalf(v)).ravel().tolist()
+    [1.0, 0.0, 7.0, 0.0]
+    """
+    parts = [(np.asarray(i, dtype=np.int64), v) for i, v in parts if np.size(i)]
+    if not parts:
+        return ca.MX(n, 1)
+    rows = np.concatenate([i for i, _ in parts])
+    e = sp.csc_matrix((np.ones(rows.size), (rows, np.arange(rows.size))), shape=(n, rows.size))
+    return ca.mtimes(ca.DM(e), ca.vertcat(*[v for _, v in parts]))
