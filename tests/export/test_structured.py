@@ -94,7 +94,7 @@ def test_body_without_rotary_inertia_takes_the_unfactored_path():
                      sp.csr_matrix((6, 6)), np.zeros((1, 3)), np.zeros((6, 0)))
     model = build_model([hub, point])
     f = structured_functions(model)
-    x, u = _states(model.n_q, 3)
+    x = _states(model.n_q, 3)[0]
     q = x[:model.n_q]
     for got, ref in ((f["mass_matrix"](q), model.mass_matrix(q)),
                      (f["dynamics"](x, np.zeros(0)), model.dynamics(x, np.zeros(0)))):

@@ -90,6 +90,79 @@ CMSGEN_AVX static inline void cmsgen_put(double* z, casadi_int ldz, casadi_int r
   }
 }
 
+/* z (n,) += x (n, k) y (k,): one column, rows 8, 4, 2 and 1 at a time, the sum over l
+   split in two (even / odd l) to hide the latency of the fused multiply-adds */
+CMSGEN_AVX static void cmsgen_gemv(casadi_int n, casadi_int k, const double* x,
+    const double* y, double* z) {
+  typedef double cmsgen_v2 __attribute__((vector_size(16)));
+  casadi_int r = 0, l, k2 = k - k % 2;
+  for (; r + 8 <= n; r += 8) {
+    cmsgen_v4 s0 = {0}, s1 = {0}, t0 = {0}, t1 = {0};
+    for (l = 0; l < k2; l += 2) {
+      double a = y[l], b = y[l + 1];
+      s0 += cmsgen_ld4(x + r + l*n)*a; s1 += cmsgen_ld4(x + r + 4 + l*n)*a;
+      t0 += cmsgen_ld4(x + r + (l + 1)*n)*b; t1 += cmsgen_ld4(x + r + 4 + (l + 1)*n)*b;
+    }
+    if (l < k) { s0 += cmsgen_ld4(x + r + l*n)*y[l]; s1 += cmsgen_ld4(x + r + 4 + l*n)*y[l]; }
+    cmsgen_st4(z + r, cmsgen_ld4(z + r) + (s0 + t0));
+    cmsgen_st4(z + r + 4, cmsgen_ld4(z + r + 4) + (s1 + t1));
+  }
+  if (r + 4 <= n) {
+    cmsgen_v4 s0 = {0}, t0 = {0};
+    for (l = 0; l < k2; l += 2) {
+      s0 += cmsgen_ld4(x + r + l*n)*y[l]; t0 += cmsgen_ld4(x + r + (l + 1)*n)*y[l + 1];
+    }
+    if (l < k) s0 += cmsgen_ld4(x + r + l*n)*y[l];
+    cmsgen_st4(z + r, cmsgen_ld4(z + r) + (s0 + t0));
+    r += 4;
+  }
+  if (r + 2 <= n) {
+    cmsgen_v2 s0 = {0}, t0 = {0}, a, b;
+    for (l = 0; l < k2; l += 2) {
+      __builtin_memcpy(&a, x + r + l*n, 16); __builtin_memcpy(&b, x + r + (l + 1)*n, 16);
+      s0 += a*y[l]; t0 += b*y[l + 1];
+    }
+    if (l < k) { __builtin_memcpy(&a, x + r + l*n, 16); s0 += a*y[l]; }
+    __builtin_memcpy(&a, z + r, 16); a += s0 + t0; __builtin_memcpy(z + r, &a, 16);
+    r += 2;
+  }
+  if (r < n) {
+    double a = 0, b = 0;
+    for (l = 0; l < k2; l += 2) { a += x[r + l*n]*y[l]; b += x[r + (l + 1)*n]*y[l + 1]; }
+    if (l < k) a += x[r + l*n]*y[l];
+    z[r] += a + b;
+  }
+}
+
+/* z (1, m) += x (1, k) y (k, m): z_i += dot(x, y_i), columns of y contiguous */
+CMSGEN_AVX static void cmsgen_vecmat(casadi_int k, casadi_int m, const double* x,
+    const double* y, double* z) {
+  casadi_int i, l, k8 = k - k % 8;
+  for (i = 0; i < m; ++i) {
+    const double* yi = y + i*k;
+    cmsgen_v4 s = {0}, t = {0};
+    double a;
+    for (l = 0; l < k8; l += 8) {
+      s += cmsgen_ld4(x + l)*cmsgen_ld4(yi + l); t += cmsgen_ld4(x + l + 4)*cmsgen_ld4(yi + l + 4);
+    }
+    a = cmsgen_hsum(s + t);
+    for (; l < k; ++l) a += x[l]*yi[l];
+    z[i] += a;
+  }
+}
+
+/* z (n, m) += x (n,) y (1, m): outer product, a column at a time */
+CMSGEN_AVX static void cmsgen_outer(casadi_int n, casadi_int m, const double* x,
+    const double* y, double* z) {
+  casadi_int i, r;
+  for (i = 0; i < m; ++i) {
+    double t = y[i];
+    double* zc = z + i*n;
+    for (r = 0; r + 4 <= n; r += 4) cmsgen_st4(zc + r, cmsgen_ld4(zc + r) + cmsgen_ld4(x + r)*t);
+    for (; r < n; ++r) zc[r] += x[r]*t;
+  }
+}
+
 /* z (n, m) += x (n, k) y (k, m), column-major: blocks of 8 rows x 4 columns in registers;
    sym (x = yᵀ, n = m): the blocks on and below the diagonal only, mirrored */
 CMSGEN_AVX static void cmsgen_gemm(casadi_int n, casadi_int k, casadi_int m, const double* x,
@@ -99,6 +172,10 @@ CMSGEN_AVX static void cmsgen_gemm(casadi_int n, casadi_int k, casadi_int m, con
   for (i = 0; i < m; i += 4) {
     casadi_int w = (i + 4 <= m) ? 4 : m - i;
     const double* yc[4];
+    if (w < 4 && !sym) {                  /* the last columns, one at a time */
+      for (c = 0; c < w; ++c) cmsgen_gemv(n, k, x, y + (i + c)*k, z + (i + c)*n);
+      break;
+    }
     for (c = 0; c < 4; ++c) yc[c] = y + (i + (c < w ? c : 0))*k;
     r = sym ? i - i % 8 : 0;
     for (; r + 8 <= n; r += 8) {
@@ -190,7 +267,15 @@ SIMD_DISPATCH = r"""#ifdef CMSGEN_SIMD
       cmsgen_dots(nrow_x, x, nrow_x, ncol_x, y, nrow_x, ncol_y, z, ncol_x, 0);
     } else {
       int sym = nrow_x == ncol_y && nrow_x >= 8 && cmsgen_is_gram(nrow_x, ncol_x, x, y);
-      cmsgen_gemm(nrow_x, ncol_x, ncol_y, x, y, z, sym);
+      if (ncol_x == 1) {
+        cmsgen_outer(nrow_x, ncol_y, x, y, z);
+      } else if (nrow_x == 1) {
+        cmsgen_vecmat(ncol_x, ncol_y, x, y, z);
+      } else if (ncol_y == 1) {
+        cmsgen_gemv(nrow_x, ncol_x, x, y, z);
+      } else {
+        cmsgen_gemm(nrow_x, ncol_x, ncol_y, x, y, z, sym);
+      }
     }
     return;
   }

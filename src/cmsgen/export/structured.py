@@ -46,6 +46,35 @@ def _chol6() -> ca.Function:
     return _CHOL
 
 
+_SOLVERS: dict[tuple[int, int], ca.Function] = {}
+
+
+def _spd_solve(a: ca.MX, b: ca.MX) -> ca.MX:
+    """X = A⁻¹ B for symmetric positive definite A (n, n): a dense Cholesky A = RᵀR and two
+    triangular solves unrolled in SX (n ≤ 24; n³/6 + n² k multiply-adds), else CasADi's
+    sparse LDLᵀ (unrolled scalar code is slower than its loops for larger n)."""
+    n, k = a.size1(), b.size2()
+    if n > 24:
+        return ca.solve(a, b, "ldl")
+    if (n, k) not in _SOLVERS:
+        am, bm = ca.SX.sym("a", n, n), ca.SX.sym("b", n, k)
+        r = ca.chol(am)
+        y = []
+        for i in range(n):                          # Rᵀ Y = B
+            acc = bm[i, :]
+            if i:
+                acc = acc - ca.mtimes(r[:i, i].T, ca.vertcat(*y))
+            y.append(acc / r[i, i])
+        x = [None] * n
+        for i in reversed(range(n)):                # R X = Y
+            acc = y[i]
+            if i < n - 1:
+                acc = acc - ca.mtimes(r[i, i + 1:], ca.vertcat(*x[i + 1:]))
+            x[i] = acc / r[i, i]
+        _SOLVERS[n, k] = ca.Function(f"spd_solve_{n}_{k}", [am, bm], [ca.vertcat(*x)])
+    return _SOLVERS[n, k](ca.densify(a), ca.densify(b))
+
+
 def _dm(a: np.ndarray) -> ca.DM:
     return ca.DM(sp.csc_matrix(np.asarray(a, dtype=float)))
 
@@ -152,14 +181,14 @@ def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
         d = _assemble(t.own.size, mass_c[np.ix_(t.own, t.own)],
                       [(b, np.searchsorted(t.own, r), np.searchsorted(t.own, c), m)
                        for b, r, c, m in own_local])
-        x = ca.solve(ca.densify(d), ca.horzcat(t.c.T, rhs[t.own.tolist()]), "ldl")
+        x = _spd_solve(d, ca.horzcat(t.c.T, rhs[t.own.tolist()]))
         weights.append(t.mrr - ca.mtimes(t.c, x[:, :6]))
         parts.append((t.parent, -ca.mtimes(t.jp.T, ca.mtimes(t.c, x[:, 6]))))
         sols.append(x)
     upd = _rank_updates(leaves, weights) if leaves else []
     s = _assemble(core.size, mass_c[np.ix_(core, core)], _remap(core_pieces + upd, where))
     r_core = rhs[core.tolist()] + (scatter(n, parts)[core.tolist()] if parts else 0)
-    acc_core = ca.solve(s, r_core, "ldl")
+    acc_core = _spd_solve(s, r_core)
     out = [acc_core]
     for t, x in zip(leaves, sols, strict=True):
         acc_p = acc_core[where[t.parent].tolist()]
