@@ -129,3 +129,25 @@ def test_dense_sparse_kernel_is_tuned(tmp_path):
 @pytest.mark.parametrize("text", ["", "int f(void) { return 0; }\n"], ids=["empty", "plain"])
 def test_source_without_the_kernel_is_unchanged(text):
     assert tune_source(text) == text
+
+
+@pytest.mark.parametrize("flags", sorted(FLAGS), ids=sorted(FLAGS))
+@pytest.mark.parametrize("n", [5, 30], ids=["n5", "n30"])
+def test_ldl_solve_of_a_dense_matrix(n, flags, tmp_path):
+    """``casadi_ldl`` with the dense-column dot product: same as CasADi's and numpy's."""
+    a, b = ca.MX.sym("a", n, n), ca.MX.sym("b", n)
+    f = ca.Function("f", [a, b], [ca.solve(a, b, "ldl")])
+    tuned = load_function(generate_library({"f": f}, "l", tmp_path / "l",
+                                           cflags=FLAGS[flags]), "f")
+    text = (tmp_path / "l" / "l_f.c").read_text()
+    assert "cmsgen_subdot(r, lt + lt_colind[r], w, lt + k)" in text
+    raw = _untuned(f, tmp_path)
+    rng = np.random.default_rng(n)
+    g = rng.normal(size=(n, n))
+    mat, rhs = g @ g.T + n * np.eye(n), rng.normal(size=n)
+    got, ref = np.array(tuned(mat, rhs)).ravel(), np.array(raw(mat, rhs)).ravel()
+    if flags == "portable":
+        assert np.array_equal(got, ref)
+    else:
+        assert np.allclose(got, ref, rtol=1e-13, atol=1e-15)
+    assert np.allclose(got, np.linalg.solve(mat, rhs), rtol=1e-12, atol=1e-14)

@@ -108,25 +108,22 @@ class BodyTerms:
         return np.concatenate([self.joint, self.modal])
 
 
-def body_terms(model, q: ca.MX, jacobians: list[ca.SX], qs: ca.SX,
+def body_terms(model, q: ca.MX, jacobians: list[tuple[np.ndarray, ca.MX] | None],
                omega_cross: bool = True) -> list[BodyTerms | None]:
     """:class:`BodyTerms` of every body (None for a body at rest, J = 0).
 
-    ``jacobians[i]`` is ∂ξ_i/∂q̇ (SX, 6 × n_q) in the symbols ``qs``; its nonzero columns
-    become ``idx``; the kinematics are wrapped in one SX function per body, ``kin_<name>``.
+    ``jacobians[i]`` is ``(idx, J_i)`` from :func:`cmsgen.export.jacobians.body_jacobians`.
 
     Examples
     --------
     >>> from cmsgen.symbolic import BodyData, build_model
-    >>> from cmsgen.symbolic.kinematics import body_motions
+    >>> from cmsgen.export.jacobians import body_jacobians
     >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
     ...              sp.diags([2.0] * 3 + [1.0] * 3, format="csr"), sp.csr_matrix((6, 6)),
     ...              np.zeros((1, 3)), np.zeros((6, 0)))
     >>> model = build_model([b])
-    >>> qs, qds = ca.SX.sym("q", 6), ca.SX.sym("qd", 6)
-    >>> mo = body_motions([b], model.layout, qs, qds, ca.SX(0, 1), ca.SX(0, 1))[0]
-    >>> t = body_terms(model, ca.MX.sym("q", 6), [ca.jacobian(ca.vertcat(mo.v, mo.w), qds)],
-    ...                qs)[0]
+    >>> q = ca.MX.sym("q", 6)
+    >>> t = body_terms(model, q, body_jacobians(model, q))[0]
     >>> t.parent.tolist(), t.pd
     ([0, 1, 2, 3, 4, 5], True)
     """
@@ -135,14 +132,12 @@ def body_terms(model, q: ca.MX, jacobians: list[ca.SX], qs: ca.SX,
     for i, (body, inv, jac) in enumerate(zip(model.bodies, model.invariants, jacobians,
                                              strict=True)):
         s0, s1 = lay.modal[i]
-        if jac.nnz() == 0:
+        if jac is None:
             out.append(None)
             continue
-        idx = np.unique(np.asarray(jac.sparsity().get_col(), dtype=np.int64))
+        idx, jd = jac
         joint = np.array([k for kind, k in lay.joint[i] if kind == "free"], dtype=np.int64)
         is_p = ~np.isin(idx, joint)
-        jd = ca.Function(f"kin_{body.name}", [qs], [ca.densify(jac[:, idx.tolist()])],
-                         ["q"], ["J"])(q)
         jp = jd[:, np.flatnonzero(is_p).tolist()]
         je = jd[:, np.flatnonzero(~is_p).tolist()] if joint.size else ca.MX(6, 0)
         mrr, mrf = body_mass_function(inv, body.name, omega_cross)(q[s0:s1] if s1 > s0

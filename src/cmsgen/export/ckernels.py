@@ -18,7 +18,7 @@ returned unchanged.
 
 from __future__ import annotations
 
-from cmsgen.export.csimd import SIMD_DISPATCH, SIMD_KERNELS
+from cmsgen.export.csimd import SIMD_DISPATCH, SIMD_KERNELS, SUBDOT
 
 __all__ = ["MTIMES_DENSE", "tune_source"]
 
@@ -98,11 +98,24 @@ MTIMES_DENSE = """  /* cmsgen: CasADi order of the sums per entry; loops swapped
 """
 
 
-def tune_source(text: str) -> str:
-    """``text`` with CasADi's ``casadi_mtimes_dense`` body replaced by :data:`MTIMES_DENSE`.
+_LDL_HEAD = "void casadi_ldl(const casadi_int* sp_a, const casadi_real* a,\n"
+_LDL_LOOP = ("      for (k2=lt_colind[r]; k2<lt_colind[r+1]; ++k2) {\n"
+             "        lt[k] -= lt[k2] * w[lt_row[k2]];\n"
+             "      }\n")
+_LDL_NEW = ("      if (lt_colind[r+1] - lt_colind[r] == r) {   /* cmsgen: dense column */\n"
+            "        cmsgen_subdot(r, lt + lt_colind[r], w, lt + k);\n"
+            "      } else {\n" + _LDL_LOOP.replace("\n      ", "\n        ").replace(
+                "      for", "        for", 1) + "      }\n")
 
-    Same floating-point operations in the same order for every output entry (see the module
-    docstring), so the compiled function returns bit-identical values.
+
+def tune_source(text: str) -> str:
+    """``text`` with CasADi's dense product and LDLᵀ kernels replaced by faster ones.
+
+    ``casadi_mtimes_dense`` gets :data:`MTIMES_DENSE`; in ``casadi_ldl`` the update of an
+    entry of Lᵀ by a dense column (rows 0 … r−1, the dense blocks of a mass matrix) becomes
+    one dot product. With ``-DCMSGEN_PORTABLE`` both perform the same operations in the same
+    order as CasADi's (bit-identical results); otherwise the AVX2/FMA paths of
+    :mod:`cmsgen.export.csimd` agree with them to round-off.
 
     Examples
     --------
@@ -110,9 +123,19 @@ def tune_source(text: str) -> str:
     >>> "swapped" in tune_source(src), tune_source("int f;") == "int f;"
     (True, True)
     """
-    if _HEAD + _CASADI_BODY not in text:
+    has_mtimes = _HEAD + _CASADI_BODY in text
+    at_ldl = text.find(_LDL_HEAD)
+    has_ldl = at_ldl >= 0 and _LDL_LOOP in text[at_ldl:]
+    if not (has_mtimes or has_ldl):
         return text
-    text = text.replace(_HEAD + _CASADI_BODY, _AXPY + SIMD_KERNELS + _HEAD + MTIMES_DENSE, 1)
+    first = min(i for i in (text.find(_HEAD + _CASADI_BODY) if has_mtimes else -1,
+                            at_ldl if has_ldl else -1) if i >= 0)
+    text = text[:first] + _AXPY + SIMD_KERNELS + SUBDOT + text[first:]
+    if has_mtimes:
+        text = text.replace(_HEAD + _CASADI_BODY, _HEAD + MTIMES_DENSE, 1)
+    if has_ldl:
+        at = text.find(_LDL_HEAD)
+        text = text[:at] + text[at:].replace(_LDL_LOOP, _LDL_NEW, 1)
     at = text.find(_DS_HEAD)
     if at >= 0:
         end = text.find("\n}\n", at)

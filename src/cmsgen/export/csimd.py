@@ -17,7 +17,7 @@ not bit for bit; ``-DCMSGEN_PORTABLE`` in the compiler flags disables this path.
 
 from __future__ import annotations
 
-__all__ = ["SIMD_DISPATCH", "SIMD_KERNELS"]
+__all__ = ["SIMD_DISPATCH", "SIMD_KERNELS", "SUBDOT"]
 
 SIMD_KERNELS = r"""
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(CMSGEN_PORTABLE)
@@ -251,6 +251,19 @@ CMSGEN_AVX static void cmsgen_gemm(casadi_int n, casadi_int k, casadi_int m, con
   }
 }
 
+/* dot(a, b) over n entries, two 4-lane accumulators */
+CMSGEN_AVX static double cmsgen_dot_avx(casadi_int n, const double* a, const double* b) {
+  casadi_int l, n8 = n - n % 8;
+  cmsgen_v4 s = {0}, t = {0};
+  double r;
+  for (l = 0; l < n8; l += 8) {
+    s += cmsgen_ld4(a + l)*cmsgen_ld4(b + l); t += cmsgen_ld4(a + l + 4)*cmsgen_ld4(b + l + 4);
+  }
+  r = cmsgen_hsum(s + t);
+  for (; l < n; ++l) r += a[l]*b[l];
+  return r;
+}
+
 /* x (n, k) is the transpose of y (k, n), exactly */
 static int cmsgen_is_gram(casadi_int n, casadi_int k, const double* x, const double* y) {
   casadi_int i, l;
@@ -258,6 +271,18 @@ static int cmsgen_is_gram(casadi_int n, casadi_int k, const double* x, const dou
   return 1;
 }
 #endif
+"""
+
+#: ``*t -= Σ a_l b_l``: in place and in order (portable), or one 4-lane dot product.
+SUBDOT = r"""
+static void cmsgen_subdot(casadi_int n, const casadi_real* a, const casadi_real* b,
+                          casadi_real* t) {
+  casadi_int l;
+#ifdef CMSGEN_SIMD
+  if (n >= 8 && cmsgen_simd()) { *t -= cmsgen_dot_avx(n, a, b); return; }
+#endif
+  for (l = 0; l < n; ++l) *t -= a[l]*b[l];
+}
 """
 
 #: Inserted at the top of ``casadi_mtimes_dense``: the SIMD path when the processor has it.

@@ -29,7 +29,7 @@ import scipy.sparse as sp
 
 from cmsgen.errors import ModelError
 from cmsgen.export.bodyterms import BodyTerms, body_mass_function, body_terms, scatter
-from cmsgen.symbolic.kinematics import body_motions
+from cmsgen.export.jacobians import body_jacobians, body_velocities
 from cmsgen.symbolic.lagrange import SymbolicModel
 
 __all__ = ["body_mass_function", "structured_functions"]
@@ -59,18 +59,19 @@ def _spd_solve(a: ca.MX, b: ca.MX) -> ca.MX:
     if (n, k) not in _SOLVERS:
         am, bm = ca.SX.sym("a", n, n), ca.SX.sym("b", n, k)
         r = ca.chol(am)
+        inv = [1.0 / r[i, i] for i in range(n)]        # one division per row
         y = []
         for i in range(n):                          # Rᵀ Y = B
             acc = bm[i, :]
             if i:
                 acc = acc - ca.mtimes(r[:i, i].T, ca.vertcat(*y))
-            y.append(acc / r[i, i])
+            y.append(acc * inv[i])
         x = [None] * n
         for i in reversed(range(n)):                # R X = Y
             acc = y[i]
             if i < n - 1:
                 acc = acc - ca.mtimes(r[i, i + 1:], ca.vertcat(*x[i + 1:]))
-            x[i] = acc / r[i, i]
+            x[i] = acc * inv[i]
         _SOLVERS[n, k] = ca.Function(f"spd_solve_{n}_{k}", [am, bm], [ca.vertcat(*x)])
     return _SOLVERS[n, k](ca.densify(a), ca.densify(b))
 
@@ -222,16 +223,15 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
         raise ModelError("structured code generation needs a model without driven axes "
                          f"(driven: {', '.join(lay.driven_names)})")
     n = lay.n_q
-    qs, qds = ca.SX.sym("q", n), ca.SX.sym("qd", n)
-    motions = body_motions(list(model.bodies), lay, qs, qds, ca.SX(0, 1), ca.SX(0, 1))
-    jacs = [ca.jacobian(ca.vertcat(mo.v, mo.w), qds) for mo in motions]
     extra = np.zeros((n, 0)) if extra_inputs is None else np.asarray(extra_inputs, float)
     n_u = len(model.input_names)
     q, qd, u = ca.MX.sym("q", n), ca.MX.sym("qd", n), ca.MX.sym("u", n_u + extra.shape[1])
     mass_c = np.zeros((n, n))
     for inv, (s0, s1) in zip(model.invariants, lay.modal, strict=True):
         mass_c[s0:s1, s0:s1] = inv.modal_mass
-    terms = body_terms(model, q, jacs, qs, omega_cross)
+    maps: list = []
+    terms = body_terms(model, q, body_jacobians(model, q, maps), omega_cross)
+    xis = body_velocities(model, qd, maps)
     moving = [t for t in terms if t is not None]
     pieces = _rank_updates(moving, None)
     for t in moving:
@@ -242,7 +242,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))
     p_parts, v_parts = [(np.arange(n), ca.mtimes(mc, qd))], []
     for t in moving:
-        vr = ca.mtimes(t.jd, qd[t.idx.tolist()])
+        vr = xis[t.body]
         eta_d = qd[t.modal.tolist()] if t.modal.size else ca.MX(0, 1)
         a = ca.mtimes(t.mrr, vr) + (ca.mtimes(t.mrf, eta_d) if t.modal.size else 0)
         p_parts += [(t.idx, ca.mtimes(t.jd.T, a)), (t.modal, ca.mtimes(t.mrf.T, vr))]
