@@ -58,7 +58,7 @@ def test_jacobians_and_velocities_equal_the_sx_kinematics(root_axes):
             assert xi is None and np.abs(ref_j).max() == 0.0
             continue
         moving += 1
-        idx, jd = jac
+        idx, jd = np.concatenate([jac.parent, jac.joint]), jac.full()
         got_j = np.zeros((6, n))
         got_j[:, idx] = np.array(ca.Function("g", [q], [jd])(qv))
         np.testing.assert_allclose(got_j, ref_j, rtol=0, atol=1e-13 * np.abs(ref_j).max())

@@ -84,8 +84,8 @@ def test_compiled_equals_vm(models, tmp_path):
         assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
 
 
-def test_body_without_rotary_inertia_takes_the_unfactored_path():
-    """A point-mass child has a singular 𝕄_rr (no Cholesky factor): J_gᵀ[𝕄 J]_g instead."""
+def test_body_without_rotary_inertia():
+    """A point-mass child (singular 𝕄_rr, no own coordinates) is handled like any body."""
     rng = np.random.default_rng(11)
     hub = _body("hub", None, 5, 4, rng)
     point = BodyData("point", 0, hub.coords[3], hub.modes[18:24], np.eye(3),

@@ -82,25 +82,22 @@ def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> 
 class BodyTerms:
     """MX blocks of one moving body (module docstring); index arrays are positions in q.
 
-    ``idx`` (k,) the coordinates J acts on, ``parent`` (p,) those of the parent chain,
-    ``joint`` (a,) its own free joint axes, ``modal`` (m,) its η; ``jp`` (6, p), ``je``
-    (6, a), ``mrr`` (6, 6), ``mrf`` (6, m), ``c`` (6, a + m); ``pd``: 𝕄_rr(0) is positive
-    definite (a Cholesky factor exists).
+    ``parent`` (p,) the coordinates of the parent chain, ``joint`` (a,) its own free joint
+    axes, ``modal`` (m,) its η; ``jp`` (6, p) and its transpose ``jpt``, ``je`` (6, a),
+    ``mrr`` (6, 6), ``mrf`` (6, m), ``c`` (6, a + m).
     """
 
     name: str
     body: int
-    idx: np.ndarray
     parent: np.ndarray
     joint: np.ndarray
     modal: np.ndarray
-    jd: ca.MX
     jp: ca.MX
+    jpt: ca.MX
     je: ca.MX
     mrr: ca.MX
     mrf: ca.MX
     c: ca.MX
-    pd: bool
 
     @property
     def own(self) -> np.ndarray:
@@ -108,11 +105,11 @@ class BodyTerms:
         return np.concatenate([self.joint, self.modal])
 
 
-def body_terms(model, q: ca.MX, jacobians: list[tuple[np.ndarray, ca.MX] | None],
+def body_terms(model, q: ca.MX, jacobians: list,
                omega_cross: bool = True) -> list[BodyTerms | None]:
     """:class:`BodyTerms` of every body (None for a body at rest, J = 0).
 
-    ``jacobians[i]`` is ``(idx, J_i)`` from :func:`cmsgen.export.jacobians.body_jacobians`.
+    ``jacobians[i]`` is the :class:`~cmsgen.export.jacobians.BodyJacobian` of body i.
 
     Examples
     --------
@@ -124,8 +121,8 @@ def body_terms(model, q: ca.MX, jacobians: list[tuple[np.ndarray, ca.MX] | None]
     >>> model = build_model([b])
     >>> q = ca.MX.sym("q", 6)
     >>> t = body_terms(model, q, body_jacobians(model, q))[0]
-    >>> t.parent.tolist(), t.pd
-    ([0, 1, 2, 3, 4, 5], True)
+    >>> t.parent.tolist(), t.c.shape
+    ([0, 1, 2, 3, 4, 5], (6, 0))
     """
     lay = model.layout
     out: list[BodyTerms | None] = []
@@ -135,18 +132,12 @@ def body_terms(model, q: ca.MX, jacobians: list[tuple[np.ndarray, ca.MX] | None]
         if jac is None:
             out.append(None)
             continue
-        idx, jd = jac
-        joint = np.array([k for kind, k in lay.joint[i] if kind == "free"], dtype=np.int64)
-        is_p = ~np.isin(idx, joint)
-        jp = jd[:, np.flatnonzero(is_p).tolist()]
-        je = jd[:, np.flatnonzero(~is_p).tolist()] if joint.size else ca.MX(6, 0)
+        jp, je = jac.jp, jac.je
         mrr, mrf = body_mass_function(inv, body.name, omega_cross)(q[s0:s1] if s1 > s0
                                                                    else ca.MX(0, 1))
         c = ca.horzcat(ca.mtimes(mrr, je), mrf)
-        pd = bool(np.linalg.eigvalsh(inv.mass_rr).min()
-                  > 1e-12 * max(np.abs(inv.mass_rr).max(), 1e-300))
-        out.append(BodyTerms(body.name, i, idx, idx[is_p], joint, np.arange(s0, s1), jd, jp,
-                             je, mrr, mrf, c, pd))
+        out.append(BodyTerms(body.name, i, jac.parent, jac.joint, np.arange(s0, s1), jp, jp.T,
+                             je, mrr, mrf, c))
     return out
 
 

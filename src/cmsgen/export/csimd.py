@@ -5,14 +5,15 @@ these kernels are compiled for AVX2 + FMA through GCC/Clang ``target`` attribute
 only when the processor reports both (``__builtin_cpu_supports``), as optimised BLAS
 libraries do. They compute, column-major,
 
-    z (n, m) += x (n, k) · y (k, m)                       (tr = 0, register blocks 8 × 4)
+    z (n, m) += x (n, k) · y (k, m)     (tr = 0: register blocks of 8 × 4, 4 × 4, 2 × 4,
+                                          1 × 4; matrix-vector, vector-matrix and outer
+                                          products apart)
     z (k', m) += xᵀ y,  x (k, k'), y (k, m)               (tr = 1, blocks of dot products)
 
-and recognise the Gram product ``x = yᵀ`` (checked entry by entry, exactly), which is
-symmetric: ``z_ij += Σ_l y_li y_lj`` is formed for ``i ≥ j`` only and added to both
-triangles, half the multiply-adds. The sums run over four lanes and use fused
-multiply-adds, so results agree with the portable kernel to round-off (≈ 1e-16 relative),
-not bit for bit; ``-DCMSGEN_PORTABLE`` in the compiler flags disables this path.
+and a dot product for the dense columns of CasADi's LDLᵀ (:mod:`cmsgen.export.ckernels`).
+The sums run over four lanes and use fused multiply-adds, so results agree with the
+portable kernel to round-off (≈ 1e-16 relative), not bit for bit; ``-DCMSGEN_PORTABLE`` in
+the compiler flags disables this path.
 """
 
 from __future__ import annotations
@@ -77,59 +78,46 @@ CMSGEN_AVX static void cmsgen_dots(casadi_int kk, const double* a, casadi_int ld
   }
 }
 
-/* add the register block t (rows r.., columns i..) to z (ldz); sym: only entries on or
-   below the diagonal, each also added at its mirror */
-CMSGEN_AVX static inline void cmsgen_put(double* z, casadi_int ldz, casadi_int r,
-    casadi_int h, casadi_int i, casadi_int w, const double* t, int sym) {
-  casadi_int c, q;
-  for (c = 0; c < w; ++c) for (q = 0; q < h; ++q) {
-    casadi_int rr = r + q, cc = i + c;
-    if (sym && rr < cc) continue;
-    z[rr + cc*ldz] += t[q + 8*c];
-    if (sym && rr != cc) z[cc + rr*ldz] += t[q + 8*c];
-  }
-}
-
 /* z (n,) += x (n, k) y (k,): one column, rows 8, 4, 2 and 1 at a time, the sum over l
    split in two (even / odd l) to hide the latency of the fused multiply-adds */
 CMSGEN_AVX static void cmsgen_gemv(casadi_int n, casadi_int k, const double* x,
-    const double* y, double* z) {
+    casadi_int ldx, const double* y, double* z) {
   typedef double cmsgen_v2 __attribute__((vector_size(16)));
   casadi_int r = 0, l, k2 = k - k % 2;
   for (; r + 8 <= n; r += 8) {
     cmsgen_v4 s0 = {0}, s1 = {0}, t0 = {0}, t1 = {0};
     for (l = 0; l < k2; l += 2) {
       double a = y[l], b = y[l + 1];
-      s0 += cmsgen_ld4(x + r + l*n)*a; s1 += cmsgen_ld4(x + r + 4 + l*n)*a;
-      t0 += cmsgen_ld4(x + r + (l + 1)*n)*b; t1 += cmsgen_ld4(x + r + 4 + (l + 1)*n)*b;
+      s0 += cmsgen_ld4(x + r + l*ldx)*a; s1 += cmsgen_ld4(x + r + 4 + l*ldx)*a;
+      t0 += cmsgen_ld4(x + r + (l + 1)*ldx)*b; t1 += cmsgen_ld4(x + r + 4 + (l + 1)*ldx)*b;
     }
-    if (l < k) { s0 += cmsgen_ld4(x + r + l*n)*y[l]; s1 += cmsgen_ld4(x + r + 4 + l*n)*y[l]; }
+    if (l < k) { s0 += cmsgen_ld4(x + r + l*ldx)*y[l]; s1 += cmsgen_ld4(x + r + 4 + l*ldx)*y[l]; }
     cmsgen_st4(z + r, cmsgen_ld4(z + r) + (s0 + t0));
     cmsgen_st4(z + r + 4, cmsgen_ld4(z + r + 4) + (s1 + t1));
   }
   if (r + 4 <= n) {
     cmsgen_v4 s0 = {0}, t0 = {0};
     for (l = 0; l < k2; l += 2) {
-      s0 += cmsgen_ld4(x + r + l*n)*y[l]; t0 += cmsgen_ld4(x + r + (l + 1)*n)*y[l + 1];
+      s0 += cmsgen_ld4(x + r + l*ldx)*y[l]; t0 += cmsgen_ld4(x + r + (l + 1)*ldx)*y[l + 1];
     }
-    if (l < k) s0 += cmsgen_ld4(x + r + l*n)*y[l];
+    if (l < k) s0 += cmsgen_ld4(x + r + l*ldx)*y[l];
     cmsgen_st4(z + r, cmsgen_ld4(z + r) + (s0 + t0));
     r += 4;
   }
   if (r + 2 <= n) {
     cmsgen_v2 s0 = {0}, t0 = {0}, a, b;
     for (l = 0; l < k2; l += 2) {
-      __builtin_memcpy(&a, x + r + l*n, 16); __builtin_memcpy(&b, x + r + (l + 1)*n, 16);
+      __builtin_memcpy(&a, x + r + l*ldx, 16); __builtin_memcpy(&b, x + r + (l + 1)*ldx, 16);
       s0 += a*y[l]; t0 += b*y[l + 1];
     }
-    if (l < k) { __builtin_memcpy(&a, x + r + l*n, 16); s0 += a*y[l]; }
+    if (l < k) { __builtin_memcpy(&a, x + r + l*ldx, 16); s0 += a*y[l]; }
     __builtin_memcpy(&a, z + r, 16); a += s0 + t0; __builtin_memcpy(z + r, &a, 16);
     r += 2;
   }
   if (r < n) {
     double a = 0, b = 0;
-    for (l = 0; l < k2; l += 2) { a += x[r + l*n]*y[l]; b += x[r + (l + 1)*n]*y[l + 1]; }
-    if (l < k) a += x[r + l*n]*y[l];
+    for (l = 0; l < k2; l += 2) { a += x[r + l*ldx]*y[l]; b += x[r + (l + 1)*ldx]*y[l + 1]; }
+    if (l < k) a += x[r + l*ldx]*y[l];
     z[r] += a + b;
   }
 }
@@ -163,91 +151,80 @@ CMSGEN_AVX static void cmsgen_outer(casadi_int n, casadi_int m, const double* x,
   }
 }
 
-/* z (n, m) += x (n, k) y (k, m), column-major: blocks of 8 rows x 4 columns in registers;
-   sym (x = yᵀ, n = m): the blocks on and below the diagonal only, mirrored */
-CMSGEN_AVX static void cmsgen_gemm(casadi_int n, casadi_int k, casadi_int m, const double* x,
-    const double* y, double* z, int sym) {
-  casadi_int i, r, l, c;
+/* register blocks of z (ldz) += x (n, k) y: rows r.. (8, 4, 2 or 1), columns of y y0..y3 */
+CMSGEN_AVX static inline void cmsgen_b8(casadi_int n, casadi_int k, const double* x,
+    const double* y0, const double* y1, const double* y2, const double* y3, double* z,
+    casadi_int ldz) {
+  casadi_int l;
+  cmsgen_v4 a0 = {0}, a1 = {0}, b0 = {0}, b1 = {0}, c0 = {0}, c1 = {0}, d0 = {0}, d1 = {0};
+  for (l = 0; l < k; ++l) {
+    cmsgen_v4 v0 = cmsgen_ld4(x + l*n), v1 = cmsgen_ld4(x + 4 + l*n);
+    double s0 = y0[l], s1 = y1[l], s2 = y2[l], s3 = y3[l];
+    a0 += v0*s0; a1 += v1*s0; b0 += v0*s1; b1 += v1*s1;
+    c0 += v0*s2; c1 += v1*s2; d0 += v0*s3; d1 += v1*s3;
+  }
+  cmsgen_st4(z, cmsgen_ld4(z) + a0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + a1); z += ldz;
+  cmsgen_st4(z, cmsgen_ld4(z) + b0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + b1); z += ldz;
+  cmsgen_st4(z, cmsgen_ld4(z) + c0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + c1); z += ldz;
+  cmsgen_st4(z, cmsgen_ld4(z) + d0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + d1);
+}
+CMSGEN_AVX static inline void cmsgen_b4(casadi_int n, casadi_int k, const double* x,
+    const double* y0, const double* y1, const double* y2, const double* y3, double* z,
+    casadi_int ldz) {
+  casadi_int l;
+  cmsgen_v4 a0 = {0}, b0 = {0}, c0 = {0}, d0 = {0};
+  for (l = 0; l < k; ++l) {
+    cmsgen_v4 v0 = cmsgen_ld4(x + l*n);
+    a0 += v0*y0[l]; b0 += v0*y1[l]; c0 += v0*y2[l]; d0 += v0*y3[l];
+  }
+  cmsgen_st4(z, cmsgen_ld4(z) + a0); z += ldz;
+  cmsgen_st4(z, cmsgen_ld4(z) + b0); z += ldz;
+  cmsgen_st4(z, cmsgen_ld4(z) + c0); z += ldz;
+  cmsgen_st4(z, cmsgen_ld4(z) + d0);
+}
+CMSGEN_AVX static inline void cmsgen_b2(casadi_int n, casadi_int k, const double* x,
+    const double* y0, const double* y1, const double* y2, const double* y3, double* z,
+    casadi_int ldz) {
   typedef double cmsgen_v2 __attribute__((vector_size(16)));
-  for (i = 0; i < m; i += 4) {
-    casadi_int w = (i + 4 <= m) ? 4 : m - i;
-    const double* yc[4];
-    if (w < 4 && !sym) {                  /* the last columns, one at a time */
-      for (c = 0; c < w; ++c) cmsgen_gemv(n, k, x, y + (i + c)*k, z + (i + c)*n);
-      break;
-    }
-    for (c = 0; c < 4; ++c) yc[c] = y + (i + (c < w ? c : 0))*k;
-    r = sym ? i - i % 8 : 0;
-    for (; r + 8 <= n; r += 8) {
-      cmsgen_v4 s0[4] = {{0}}, s1[4] = {{0}};
-      for (l = 0; l < k; ++l) {
-        cmsgen_v4 v0 = cmsgen_ld4(x + r + l*n), v1 = cmsgen_ld4(x + r + 4 + l*n);
-#pragma GCC unroll 4
-        for (c = 0; c < 4; ++c) { double t = yc[c][l]; s0[c] += v0*t; s1[c] += v1*t; }
-      }
-      if (!sym || r >= i + 4) {
-        for (c = 0; c < w; ++c) {
-          double* zc = z + r + (i + c)*n;
-          cmsgen_st4(zc, cmsgen_ld4(zc) + s0[c]); cmsgen_st4(zc + 4, cmsgen_ld4(zc + 4) + s1[c]);
-        }
-        if (sym) {
-          double t[32];
-          for (c = 0; c < 4; ++c) { cmsgen_st4(t + 8*c, s0[c]); cmsgen_st4(t + 8*c + 4, s1[c]); }
-          for (c = 0; c < w; ++c) for (l = 0; l < 8; ++l) z[i + c + (r + l)*n] += t[l + 8*c];
-        }
-      } else {
-        double t[32];
-        for (c = 0; c < 4; ++c) { cmsgen_st4(t + 8*c, s0[c]); cmsgen_st4(t + 8*c + 4, s1[c]); }
-        cmsgen_put(z, n, r, 8, i, w, t, sym);
-      }
-    }
-    for (; r < n; ) {
-      casadi_int h = n - r >= 4 ? 4 : (n - r >= 2 ? 2 : 1);
-      int direct = !sym || r >= i + 4;
-      double t[32];
-      if (h == 4) {
-        cmsgen_v4 s0[4] = {{0}};
-        for (l = 0; l < k; ++l) {
-          cmsgen_v4 v0 = cmsgen_ld4(x + r + l*n);
-#pragma GCC unroll 4
-          for (c = 0; c < 4; ++c) s0[c] += v0*yc[c][l];
-        }
-        if (direct) {
-          for (c = 0; c < w; ++c) {
-            double* zc = z + r + (i + c)*n;
-            cmsgen_st4(zc, cmsgen_ld4(zc) + s0[c]);
-          }
-        }
-        if (!direct || sym) for (c = 0; c < 4; ++c) cmsgen_st4(t + 8*c, s0[c]);
-      } else if (h == 2) {
-        cmsgen_v2 s0[4] = {{0}};
-        for (l = 0; l < k; ++l) {
-          cmsgen_v2 v0; __builtin_memcpy(&v0, x + r + l*n, 16);
-#pragma GCC unroll 4
-          for (c = 0; c < 4; ++c) s0[c] += v0*yc[c][l];
-        }
-        if (direct) {
-          for (c = 0; c < w; ++c) {
-            double* zc = z + r + (i + c)*n;
-            cmsgen_v2 a; __builtin_memcpy(&a, zc, 16); a += s0[c]; __builtin_memcpy(zc, &a, 16);
-          }
-        }
-        if (!direct || sym) for (c = 0; c < 4; ++c) __builtin_memcpy(t + 8*c, &s0[c], 16);
-      } else {
-        for (c = 0; c < 4; ++c) {
-          double a = 0;
-          for (l = 0; l < k; ++l) a += x[r + l*n]*yc[c][l];
-          t[8*c] = a;
-        }
-        if (direct) for (c = 0; c < w; ++c) z[r + (i + c)*n] += t[8*c];
-      }
-      if (!direct) {
-        cmsgen_put(z, n, r, h, i, w, t, sym);
-      } else if (sym) {
-        for (c = 0; c < w; ++c) for (l = 0; l < h; ++l) z[i + c + (r + l)*n] += t[l + 8*c];
-      }
-      r += h;
-    }
+  casadi_int l, c;
+  cmsgen_v2 s[4] = {{0}}, v, t;
+  for (l = 0; l < k; ++l) {
+    __builtin_memcpy(&v, x + l*n, 16);
+    s[0] += v*y0[l]; s[1] += v*y1[l]; s[2] += v*y2[l]; s[3] += v*y3[l];
+  }
+  for (c = 0; c < 4; ++c) {
+    __builtin_memcpy(&t, z + c*ldz, 16); t += s[c]; __builtin_memcpy(z + c*ldz, &t, 16);
+  }
+}
+CMSGEN_AVX static inline void cmsgen_b1(casadi_int n, casadi_int k, const double* x,
+    const double* y0, const double* y1, const double* y2, const double* y3, double* z,
+    casadi_int ldz) {
+  casadi_int l;
+  double a = 0, b = 0, c = 0, d = 0;
+  for (l = 0; l < k; ++l) {
+    double v = x[l*n];
+    a += v*y0[l]; b += v*y1[l]; c += v*y2[l]; d += v*y3[l];
+  }
+  z[0] += a; z[ldz] += b; z[2*ldz] += c; z[3*ldz] += d;
+}
+
+/* z (ldz) += x (n, k) y (k, m) for rows r0 … n−1 of every block of 4 columns (rows from
+   the block's first column when tri: the lower triangle and the diagonal blocks); the
+   last m % 4 columns one at a time */
+CMSGEN_AVX static void cmsgen_gemm_rows(casadi_int n, casadi_int k, casadi_int m,
+    const double* x, const double* y, double* z, casadi_int ldz, int tri) {
+  casadi_int i, r, c;
+  for (i = 0; i + 4 <= m; i += 4) {
+    const double *y0 = y + i*k, *y1 = y0 + k, *y2 = y1 + k, *y3 = y2 + k;
+    r = tri ? i : 0;
+    for (; r + 8 <= n; r += 8) cmsgen_b8(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz);
+    if (r + 4 <= n) { cmsgen_b4(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz); r += 4; }
+    if (r + 2 <= n) { cmsgen_b2(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz); r += 2; }
+    if (r < n) cmsgen_b1(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz);
+  }
+  for (c = i; c < m; ++c) {
+    r = tri ? c : 0;
+    cmsgen_gemv(n - r, k, x + r, n, y + c*k, z + r + c*ldz);
   }
 }
 
@@ -264,12 +241,6 @@ CMSGEN_AVX static double cmsgen_dot_avx(casadi_int n, const double* a, const dou
   return r;
 }
 
-/* x (n, k) is the transpose of y (k, n), exactly */
-static int cmsgen_is_gram(casadi_int n, casadi_int k, const double* x, const double* y) {
-  casadi_int i, l;
-  for (l = 0; l < k; ++l) for (i = 0; i < n; ++i) if (x[i + l*n] != y[l + i*k]) return 0;
-  return 1;
-}
 #endif
 """
 
@@ -291,15 +262,14 @@ SIMD_DISPATCH = r"""#ifdef CMSGEN_SIMD
     if (tr) {
       cmsgen_dots(nrow_x, x, nrow_x, ncol_x, y, nrow_x, ncol_y, z, ncol_x, 0);
     } else {
-      int sym = nrow_x == ncol_y && nrow_x >= 8 && cmsgen_is_gram(nrow_x, ncol_x, x, y);
       if (ncol_x == 1) {
         cmsgen_outer(nrow_x, ncol_y, x, y, z);
       } else if (nrow_x == 1) {
         cmsgen_vecmat(ncol_x, ncol_y, x, y, z);
       } else if (ncol_y == 1) {
-        cmsgen_gemv(nrow_x, ncol_x, x, y, z);
+        cmsgen_gemv(nrow_x, ncol_x, x, nrow_x, y, z);
       } else {
-        cmsgen_gemm(nrow_x, ncol_x, ncol_y, x, y, z, sym);
+        cmsgen_gemm_rows(nrow_x, ncol_x, ncol_y, x, y, z, nrow_x, 0);
       }
     }
     return;

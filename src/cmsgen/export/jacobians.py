@@ -15,12 +15,28 @@ root has J_0 = blockdiag(R_0ᵀ, C_nomᵀ E(φ)) on its rigid coordinates (eq. I
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import casadi as ca
 import numpy as np
 
 from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix
 
-__all__ = ["body_jacobians", "body_velocities"]
+__all__ = ["BodyJacobian", "body_jacobians", "body_velocities"]
+
+
+class BodyJacobian(NamedTuple):
+    """J_i = [J^P, J^E] (6, p + a): columns ``parent`` (parent chain and parent's η) and
+    ``joint`` (own free joint axes)."""
+
+    parent: np.ndarray
+    jp: ca.MX
+    joint: np.ndarray
+    je: ca.MX
+
+    def full(self) -> ca.MX:
+        """J_i (6, p + a) on the coordinates ``[parent, joint]``."""
+        return ca.horzcat(self.jp, self.je) if self.joint.size else self.jp
 
 
 def _skew(r: ca.SX) -> ca.SX:
@@ -61,10 +77,8 @@ def _maps(model, i: int, qs: ca.SX) -> tuple[ca.SX, ca.SX | None, ca.SX, list[in
     return a, b, e, free
 
 
-def body_jacobians(model, q: ca.MX, maps: list | None = None
-                   ) -> list[tuple[np.ndarray, ca.MX] | None]:
-    """``(idx, J_i)`` of every body (None when J_i = 0): J_i (6, idx.size) dense MX acting on
-    the coordinates ``idx`` (parent's, parent's η, own joint axes, in that order).
+def body_jacobians(model, q: ca.MX, maps: list | None = None) -> list[BodyJacobian | None]:
+    """:class:`BodyJacobian` of every body (None when J_i = 0), dense MX blocks.
 
     ``maps``, if given, receives per body the MX values ``[J_0]`` (root) or ``[A_i, (B_i,)
     E_i]`` for :func:`body_velocities`.
@@ -76,14 +90,15 @@ def body_jacobians(model, q: ca.MX, maps: list | None = None
     >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
     ...              sp.identity(6, format="csr"), sp.csr_matrix((6, 6)),
     ...              np.zeros((1, 3)), np.zeros((6, 0)))
-    >>> idx, jac = body_jacobians(build_model([b]), ca.MX.sym("q", 6))[0]
-    >>> idx.tolist(), jac.shape
-    ([0, 1, 2, 3, 4, 5], (6, 6))
+    >>> jac = body_jacobians(build_model([b]), ca.MX.sym("q", 6))[0]
+    >>> jac.parent.tolist(), jac.jp.shape, jac.je.shape
+    ([0, 1, 2, 3, 4, 5], (6, 6), (6, 0))
     """
     lay = model.layout
     n = lay.n_q
     qs = ca.SX.sym("q", n)
-    out: list[tuple[np.ndarray, ca.MX] | None] = []
+    out: list[BodyJacobian | None] = []
+    none = np.zeros(0, dtype=np.int64)
     for i, body in enumerate(model.bodies):
         if body.parent is None:
             if lay.root_rigid is None:
@@ -97,7 +112,7 @@ def body_jacobians(model, q: ca.MX, maps: list | None = None
             w = c_nom.T @ casadi_rate_matrix(body.euler_sequence, phi)
             j0 = ca.diagcat(rot.T, w)
             jac = ca.Function(f"jmap_{body.name}", [qs], [ca.densify(j0)])(q)
-            out.append((np.arange(6, dtype=np.int64), jac))
+            out.append(BodyJacobian(np.arange(6, dtype=np.int64), jac, none, ca.MX(6, 0)))
             if maps is not None:
                 maps.append([jac])
             continue
@@ -109,19 +124,19 @@ def body_jacobians(model, q: ca.MX, maps: list | None = None
             maps.append(vals)
         blocks, idx = [], []
         if out[body.parent] is not None:
-            idx_p, jac_p = out[body.parent]
-            blocks.append(ca.mtimes(vals[0], jac_p))
-            idx.append(idx_p)
+            jac_p = out[body.parent]
+            blocks.append(ca.mtimes(vals[0], jac_p.full()))
+            idx.append(np.concatenate([jac_p.parent, jac_p.joint]))
         if b is not None:
             blocks.append(ca.mtimes(vals[1], ca.DM(body.parent_node_modes)))
             idx.append(np.arange(p0, p1, dtype=np.int64))
-        if free:
-            blocks.append(vals[-1])
-            idx.append(np.array(free, dtype=np.int64))
-        if not blocks:
+        if not blocks and not free:
             out.append(None)
             continue
-        out.append((np.concatenate(idx), ca.horzcat(*blocks)))
+        jp = ca.horzcat(*blocks) if blocks else ca.MX(6, 0)
+        par = np.concatenate(idx) if idx else none
+        joint = np.array(free, dtype=np.int64)
+        out.append(BodyJacobian(par, jp, joint, vals[-1] if free else ca.MX(6, 0)))
     return out
 
 

@@ -1,14 +1,14 @@
 """Compact CasADi functions of a symbolic model for code generation (method III, ch. IV).
 
 With the blocks of :mod:`cmsgen.export.bodyterms` (ξ_i = J_i q̇, 𝕄_i, C_i, own coordinates
-o_i) and R_i the Cholesky factor of 𝕄_rr,i (𝕄_rr = R_iᵀ R_i):
+o_i):
 
-    M(q) = M_c + Σ_groups W_gᵀ W_g + Σ_i [J_i^Pᵀ C_i (and mirror), J_i^Eᵀ C_i]
-    W_g = [R_i J_i^P]_{i ∈ g}  (6|g|, p): bodies with the same parent chain P in one product
+    M(q) = M_c + Σ_groups J_gᵀ U_g + Σ_i [J_i^Pᵀ C_i (and mirror), J_i^Eᵀ C_i]
+    J_g = [J_i^P]_{i ∈ g},  U_g = [𝕄_rr,i J_i^P]_{i ∈ g}  (6|g|, p): bodies with the same
+    parent chain P in one product
     p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q + Σ_i [J_i; S_i]ᵀ C̄_i ξ_i,   q̈ = M⁻¹ (Q u − h − B q̇ − K q)
 
-M_c = Σ_i S_iᵀ M_ff S_i is the constant block. The Gram products W_gᵀ W_g are symmetric
-(the kernels of :mod:`cmsgen.export.csimd` form half of them). The solve for q̈ eliminates
+M_c = Σ_i S_iᵀ M_ff S_i is the constant block. The solve for q̈ eliminates
 every leaf body's own coordinates first (block elimination, an articulated inertia):
 
     D_i = M[o_i, o_i],   𝕄ᴬ_i = 𝕄_rr,i − C_i D_i⁻¹ C_iᵀ,   S = M_core + Σ_leaves J_i^Pᵀ 𝕄ᴬ_i J_i^P
@@ -33,18 +33,6 @@ from cmsgen.export.jacobians import body_jacobians, body_velocities
 from cmsgen.symbolic.lagrange import SymbolicModel
 
 __all__ = ["body_mass_function", "structured_functions"]
-
-_CHOL = None
-
-
-def _chol6() -> ca.Function:
-    """R (6, 6) upper triangular with A = RᵀR (SX, inlined into the generated code)."""
-    global _CHOL
-    if _CHOL is None:
-        a = ca.SX.sym("a", 6, 6)
-        _CHOL = ca.Function("chol6", [a], [ca.densify(ca.chol(a))])
-    return _CHOL
-
 
 _SOLVERS: dict[tuple[int, int], ca.Function] = {}
 
@@ -84,8 +72,8 @@ Piece = tuple[ca.MX, np.ndarray, np.ndarray, bool]     # dense block, rows, cols
 
 
 def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None) -> list[Piece]:
-    """Σ_i J_i^Pᵀ X_i J_i^P per parent chain: Gram W_gᵀ W_g (X = 𝕄_rr, all factorable) or
-    J_gᵀ [X_i J_i^P]_g (``weights`` X_i given)."""
+    """Σ_i J_i^Pᵀ X_i J_i^P per parent chain, one product J_gᵀ [X_i J_i^P]_g per group of
+    bodies with the same parent chain (X_i = 𝕄_rr,i, or ``weights[i]``)."""
     groups: dict[tuple, list[int]] = defaultdict(list)
     for k, t in enumerate(terms):
         if t.parent.size:
@@ -93,14 +81,10 @@ def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None) -> list[P
     out = []
     for key, ks in groups.items():
         rows = np.array(key, dtype=np.int64)
-        if weights is None and all(terms[k].pd for k in ks):
-            w = ca.vertcat(*[ca.mtimes(_chol6()(terms[k].mrr), terms[k].jp) for k in ks])
-            out.append((ca.mtimes(w.T, w), rows, rows, False))
-        else:
-            xs = [terms[k].mrr if weights is None else weights[k] for k in ks]
-            jg = ca.vertcat(*[terms[k].jp for k in ks])
-            ug = ca.vertcat(*[ca.mtimes(x, terms[k].jp) for k, x in zip(ks, xs, strict=True)])
-            out.append((ca.mtimes(jg.T, ug), rows, rows, False))
+        xs = [terms[k].mrr if weights is None else weights[k] for k in ks]
+        jgt = ca.horzcat(*[terms[k].jpt for k in ks])
+        ug = ca.vertcat(*[ca.mtimes(x, terms[k].jp) for k, x in zip(ks, xs, strict=True)])
+        out.append((ca.mtimes(jgt, ug), rows, rows, False))
     return out
 
 
@@ -108,7 +92,7 @@ def _own_pieces(t: BodyTerms, with_parent: bool) -> list[Piece]:
     """J^Pᵀ C (mirrored), J^Eᵀ 𝕄_rr J^E and J^Eᵀ 𝕄_rf (mirrored) of one body."""
     out: list[Piece] = []
     if with_parent and t.parent.size and t.own.size:
-        out.append((ca.mtimes(t.jp.T, t.c), t.parent, t.own, True))
+        out.append((ca.mtimes(t.jpt, t.c), t.parent, t.own, True))
     if t.joint.size:
         out.append((ca.mtimes(t.je.T, t.c[:, :t.joint.size]), t.joint, t.joint, False))
         if t.modal.size:
@@ -184,7 +168,7 @@ def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
                        for b, r, c, m in own_local])
         x = _spd_solve(d, ca.horzcat(t.c.T, rhs[t.own.tolist()]))
         weights.append(t.mrr - ca.mtimes(t.c, x[:, :6]))
-        parts.append((t.parent, -ca.mtimes(t.jp.T, ca.mtimes(t.c, x[:, 6]))))
+        parts.append((t.parent, -ca.mtimes(t.jpt, ca.mtimes(t.c, x[:, 6]))))
         sols.append(x)
     upd = _rank_updates(leaves, weights) if leaves else []
     s = _assemble(core.size, mass_c[np.ix_(core, core)], _remap(core_pieces + upd, where))
@@ -215,7 +199,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     ...              sp.diags([2.0] * 3 + [1.0] * 3, format="csr"), sp.csr_matrix((6, 6)),
     ...              np.zeros((1, 3)), np.zeros((6, 0)))
     >>> f = structured_functions(build_model([b]))
-    >>> np.diag(np.array(f["mass_matrix"](np.zeros(6)))).round(12).tolist()   # (√2)² ≈ 2
+    >>> np.diag(np.array(f["mass_matrix"](np.zeros(6)))).tolist()
     [2.0, 2.0, 2.0, 1.0, 1.0, 1.0]
     """
     lay = model.layout
@@ -245,14 +229,16 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
         vr = xis[t.body]
         eta_d = qd[t.modal.tolist()] if t.modal.size else ca.MX(0, 1)
         a = ca.mtimes(t.mrr, vr) + (ca.mtimes(t.mrf, eta_d) if t.modal.size else 0)
-        p_parts += [(t.idx, ca.mtimes(t.jd.T, a)), (t.modal, ca.mtimes(t.mrf.T, vr))]
+        p_parts += [(t.parent, ca.mtimes(t.jpt, a)), (t.joint, ca.mtimes(t.je.T, a)),
+                    (t.modal, ca.mtimes(t.mrf.T, vr))]
         t_kin += 0.5 * ca.dot(vr, ca.mtimes(t.mrr, vr))
         if t.modal.size:
             t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
             xi = ca.vertcat(vr, eta_d)
-            v_parts += [(t.idx, ca.mtimes(t.jd.T, ca.mtimes(_dm(visc[:6]), xi))),
+            f6 = ca.mtimes(_dm(visc[:6]), xi)
+            v_parts += [(t.parent, ca.mtimes(t.jpt, f6)), (t.joint, ca.mtimes(t.je.T, f6)),
                         (t.modal, ca.mtimes(_dm(visc[6:]), xi))]
     for i, (body, (s0, s1)) in enumerate(zip(model.bodies, lay.modal, strict=True)):
         visc = getattr(body, "viscous", None)
