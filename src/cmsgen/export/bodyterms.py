@@ -27,8 +27,12 @@ __all__ = ["BodyTerms", "body_mass_function", "body_terms", "scatter"]
 
 
 def _dm(a: np.ndarray) -> ca.DM:
-    """Sparse DM of a numpy array (structural zeros dropped)."""
-    return ca.DM(sp.csc_matrix(np.asarray(a, dtype=float)))
+    """DM of a numpy array: dense when at least a third of it is nonzero (dense product
+    kernels), else sparse (structural zeros dropped)."""
+    a = np.asarray(a, dtype=float)
+    if a.size and np.count_nonzero(a) >= a.size / 3:
+        return ca.DM(a)
+    return ca.DM(sp.csc_matrix(a))
 
 
 def _pair_coefficients(n2: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -22,7 +22,7 @@ import numpy as np
 
 from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix
 
-__all__ = ["BodyJacobian", "body_jacobians", "body_velocities"]
+__all__ = ["BodyJacobian", "body_jacobians", "body_velocities", "project_wrenches"]
 
 
 class BodyJacobian(NamedTuple):
@@ -176,4 +176,46 @@ def body_velocities(model, qd: ca.MX, maps: list) -> list[ca.MX | None]:
         if free:
             terms.append(ca.mtimes(m[-1], qd[free]))
         out.append(sum(terms[1:], terms[0]) if terms else None)
+    return out
+
+
+def project_wrenches(model, maps: list, wrenches: list[ca.MX | None]
+                     ) -> list[tuple[np.ndarray, ca.MX]]:
+    """Σ_i J_iᵀ f_i by the backward recursion f̂_i = f_i + Σ_children A_cᵀ f̂_c, with the
+    pieces E_iᵀ f̂_i (own joint axes), Φ_Jᵀ B_iᵀ f̂_i (parent's η) and J_0ᵀ f̂_0 (free root):
+    ``(indices, values)`` to scatter-add (6-vector operations only).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> from cmsgen.symbolic import BodyData, build_model
+    >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
+    ...              sp.identity(6, format="csr"), sp.csr_matrix((6, 6)),
+    ...              np.zeros((1, 3)), np.zeros((6, 0)))
+    >>> model, maps = build_model([b]), []
+    >>> _ = body_jacobians(model, ca.DM.zeros(6), maps)
+    >>> (idx, v), = project_wrenches(model, maps, [ca.DM([1, 2, 3, 4, 5, 6])])
+    >>> idx.tolist(), np.array(ca.evalf(v)).ravel().tolist()
+    ([0, 1, 2, 3, 4, 5], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    """
+    lay = model.layout
+    acc: list[ca.MX | None] = list(wrenches)
+    out: list[tuple[np.ndarray, ca.MX]] = []
+    for i in reversed(range(len(model.bodies))):
+        body, f, m = model.bodies[i], acc[i], maps[i]
+        if f is None or m is None:
+            continue
+        if body.parent is None:
+            out.append((np.arange(6, dtype=np.int64), ca.mtimes(m[0].T, f)))
+            continue
+        p0, p1 = lay.modal[body.parent]
+        free = np.array([k for kind, k in lay.joint[i] if kind == "free"], dtype=np.int64)
+        if free.size:
+            out.append((free, ca.mtimes(m[-1].T, f)))
+        if body.parent_node_modes is not None and p1 > p0:
+            out.append((np.arange(p0, p1, dtype=np.int64),
+                        ca.mtimes(ca.DM(body.parent_node_modes).T, ca.mtimes(m[1].T, f))))
+        if maps[body.parent] is not None:
+            up = ca.mtimes(m[0].T, f)
+            acc[body.parent] = up if acc[body.parent] is None else acc[body.parent] + up
     return out

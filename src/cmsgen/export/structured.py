@@ -29,7 +29,7 @@ import scipy.sparse as sp
 
 from cmsgen.errors import ModelError
 from cmsgen.export.bodyterms import BodyTerms, body_mass_function, body_terms, scatter
-from cmsgen.export.jacobians import body_jacobians, body_velocities
+from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
 
 __all__ = ["body_mass_function", "structured_functions"]
@@ -225,26 +225,28 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     mc = _dm(mass_c)
     t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))
     p_parts, v_parts = [(np.arange(n), ca.mtimes(mc, qd))], []
+    moms: list[ca.MX | None] = [None] * len(terms)   # body momenta, to be projected by Jᵀ
+    visc_f: list[ca.MX | None] = [None] * len(terms)
     for t in moving:
         vr = xis[t.body]
         eta_d = qd[t.modal.tolist()] if t.modal.size else ca.MX(0, 1)
         a = ca.mtimes(t.mrr, vr) + (ca.mtimes(t.mrf, eta_d) if t.modal.size else 0)
-        p_parts += [(t.parent, ca.mtimes(t.jpt, a)), (t.joint, ca.mtimes(t.je.T, a)),
-                    (t.modal, ca.mtimes(t.mrf.T, vr))]
+        moms[t.body] = a
+        p_parts.append((t.modal, ca.mtimes(t.mrf.T, vr)))
         t_kin += 0.5 * ca.dot(vr, ca.mtimes(t.mrr, vr))
         if t.modal.size:
             t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
             xi = ca.vertcat(vr, eta_d)
-            f6 = ca.mtimes(_dm(visc[:6]), xi)
-            v_parts += [(t.parent, ca.mtimes(t.jpt, f6)), (t.joint, ca.mtimes(t.je.T, f6)),
-                        (t.modal, ca.mtimes(_dm(visc[6:]), xi))]
+            visc_f[t.body] = ca.mtimes(_dm(visc[:6]), xi)
+            v_parts.append((t.modal, ca.mtimes(_dm(visc[6:]), xi)))
     for i, (body, (s0, s1)) in enumerate(zip(model.bodies, lay.modal, strict=True)):
         visc = getattr(body, "viscous", None)
         if terms[i] is None and visc is not None and s1 > s0:   # body at rest
             v_parts.append((np.arange(s0, s1), ca.mtimes(_dm(visc[6:, 6:]), qd[s0:s1])))
-    p = scatter(n, p_parts)
+    p = scatter(n, p_parts + project_wrenches(model, maps, moms))
+    v_parts += project_wrenches(model, maps, visc_f)
     h = ca.jtimes(p, q, qd) - ca.gradient(t_kin, q) + scatter(n, v_parts)
     k_dm, b_dm = _dm(model.stiffness), _dm(model.damping)
     v_el = 0.5 * ca.dot(q, ca.mtimes(k_dm, q))
