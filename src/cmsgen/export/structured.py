@@ -146,6 +146,26 @@ def _remap(pieces: list[Piece], where: np.ndarray) -> list[Piece]:
     return [(b, where[r], where[c], m) for b, r, c, m in pieces]
 
 
+def _own_solve(t: BodyTerms, m_ff: np.ndarray, r: ca.MX) -> ca.MX:
+    """X = D⁻¹ R for the own block D = [[D_ee, D_em], [D_me, M_ff]] of a body (joint axes e,
+    modes m): M_ff is constant, so with K = M_ff⁻¹ (computed once) and the a × a Schur
+    complement Σ = D_ee − D_em K D_me,
+
+        X_e = Σ⁻¹ (R_e − D_em K R_m),   X_m = K (R_m − D_me X_e).
+    """
+    a, m = t.joint.size, t.modal.size
+    k = _dm(np.linalg.inv(m_ff)) if m else None
+    if not a:
+        return ca.mtimes(k, r)
+    d_ee = ca.mtimes(t.je.T, t.c[:, :a])
+    if not m:
+        return _spd_solve(d_ee, r)
+    d_em = ca.mtimes(t.je.T, t.mrf)
+    kd = ca.mtimes(k, d_em.T)                       # K D_me (m, a)
+    x_e = _spd_solve(d_ee - ca.mtimes(d_em, kd), r[:a, :] - ca.mtimes(kd.T, r[a:, :]))
+    return ca.vertcat(x_e, ca.mtimes(k, r[a:, :]) - ca.mtimes(kd, x_e))
+
+
 def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
            rhs: ca.MX) -> ca.MX:
     """q̈ = M⁻¹ rhs by elimination of the leaves' own coordinates (module docstring)."""
@@ -161,12 +181,8 @@ def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
     core_pieces = [p for p in pieces if (where[p[1]] >= 0).all() and (where[p[2]] >= 0).all()]
     weights, parts, sols = [], [], []
     for t in leaves:
-        own_local = [p for p in pieces if np.isin(p[1], t.own).all()
-                     and np.isin(p[2], t.own).all()]
-        d = _assemble(t.own.size, mass_c[np.ix_(t.own, t.own)],
-                      [(b, np.searchsorted(t.own, r), np.searchsorted(t.own, c), m)
-                       for b, r, c, m in own_local])
-        x = _spd_solve(d, ca.horzcat(t.c.T, rhs[t.own.tolist()]))
+        x = _own_solve(t, mass_c[np.ix_(t.modal, t.modal)],
+                       ca.horzcat(t.c.T, rhs[t.own.tolist()]))
         weights.append(t.mrr - ca.mtimes(t.c, x[:, :6]))
         parts.append((t.parent, -ca.mtimes(t.jpt, ca.mtimes(t.c, x[:, 6]))))
         sols.append(x)
