@@ -5,10 +5,12 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
 * compile time (``-O2 -fPIC``; also ``-O3 -march=native``) and C source size, for 1, 2, 4
   and 8 panels (growth with the number of instances);
 * time per call of ``mass_matrix`` and ``dynamics`` in the C driver (``codegen/driver.c``,
-  no Python in the loop; with the tuned kernels of :mod:`cmsgen.export.ckernels` and with
-  CasADi's own), against the same CasADi functions in CasADi's virtual machine
-  (the baseline of the ratios), the symbolic model's own expanded functions in the virtual
-  machine, and numpy (model D: constant M, Cholesky factor reused, ẍ = M⁻¹(Bu − Cq̇ − Kq)).
+  no Python in the loop, best of 5 runs; with the tuned kernels of
+  :mod:`cmsgen.export.ckernels` (AVX2/FMA where the processor has them), with the portable
+  ones (``-DCMSGEN_PORTABLE``) and with CasADi's own), against the same CasADi functions in
+  CasADi's virtual machine (the baseline of the ratios), the symbolic model's own expanded
+  functions in the virtual machine, and numpy (model D: constant M, Cholesky factor reused,
+  ẍ = M⁻¹(Bu − Cq̇ − Kq)).
 
     /work/venv/bin/python benchmarks/bench_codegen.py [--quick]
 
@@ -38,19 +40,28 @@ from cmsgen.symbolic import build_model
 DRIVER = Path(__file__).parents[1] / "codegen" / "driver.c"
 
 
-def _per_call(f, repeat: int) -> float:
+def _per_call(f, repeat: int, runs: int = 5) -> float:
+    """Time per call in Python: the best of ``runs`` runs of ``repeat`` calls each."""
     f()
-    t0 = time.perf_counter()
-    for _ in range(repeat):
-        f()
-    return (time.perf_counter() - t0) / repeat
+    best = np.inf
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        for _ in range(repeat):
+            f()
+        best = min(best, (time.perf_counter() - t0) / repeat)
+    return best
 
 
-def _driver(exe: Path, lib: Path, symbol: str, inputs: list[np.ndarray], repeat: int) -> float:
+def _driver(exe: Path, lib: Path, symbol: str, inputs: list[np.ndarray], repeat: int,
+            runs: int = 5) -> float:
+    """Time per call in the C driver: the best of ``runs`` runs of ``repeat`` calls each."""
     text = "\n".join(" ".join(repr(float(v)) for v in a) for a in inputs)
-    out = subprocess.run([str(exe), str(lib), symbol, str(repeat)], input=text,
-                         capture_output=True, text=True, check=True)
-    return float(re.search(r"([0-9.]+) us/call", out.stderr).group(1)) * 1e-6
+    best = np.inf
+    for _ in range(runs):
+        out = subprocess.run([str(exe), str(lib), symbol, str(repeat)], input=text,
+                             capture_output=True, text=True, check=True)
+        best = min(best, float(re.search(r"([0-9.]+) us/call", out.stderr).group(1)))
+    return best * 1e-6
 
 
 def main() -> None:
@@ -79,6 +90,8 @@ def main() -> None:
                               cflags=("-O3", "-march=native", "-fPIC"))
     print(f"8 panels at -O3 -march=native: compile {time.perf_counter() - t0:.2f} s")
     lib_raw = generate_library(funcs, "p8", tmp / "p8_raw", tune_kernels=False)
+    lib_port = generate_library(funcs, "p8", tmp / "p8_port",
+                                cflags=("-O2", "-fPIC", "-DCMSGEN_PORTABLE"))
     n = model.n_q
     rng = np.random.default_rng(0)
     q, qd = 0.05 * rng.normal(size=n), 0.1 * rng.normal(size=n)
@@ -90,6 +103,8 @@ def main() -> None:
     ex_d = _per_call(lambda: model.dynamics(x, u), 50)
     c_m = _driver(exe, lib.library, "p8_mass_matrix", [q], rep_m)
     c_d = _driver(exe, lib.library, "p8_dynamics", [x], rep_d)
+    port_m = _driver(exe, lib_port.library, "p8_mass_matrix", [q], rep_m)
+    port_d = _driver(exe, lib_port.library, "p8_dynamics", [x], rep_d)
     raw_m = _driver(exe, lib_raw.library, "p8_mass_matrix", [q], rep_m)
     raw_d = _driver(exe, lib_raw.library, "p8_dynamics", [x], rep_d)
     c3_m = _driver(exe, lib_o3.library, "p8_mass_matrix", [q], rep_m)
@@ -100,7 +115,8 @@ def main() -> None:
     np_m = _per_call(lambda: m0.copy(), 2000)
     np_d = _per_call(lambda: np.r_[qd, sla.cho_solve(fac, -(k @ q) - c @ qd)], 2000)
     print(f"\ntime per call, n_q = {n} (ratio: against the compact functions in the CasADi VM)")
-    rows = [("C driver -O2", c_m, c_d), ("C driver -O2, CasADi's own kernels", raw_m, raw_d),
+    rows = [("C driver -O2", c_m, c_d), ("C driver -O2, portable kernels", port_m, port_d),
+            ("C driver -O2, CasADi's own kernels", raw_m, raw_d),
             ("C driver -O3 -march=native", c3_m, c3_d),
             ("CasADi VM, compact functions (baseline)", vm_m, vm_d),
             ("CasADi VM, expanded symbolic model", ex_m, ex_d),

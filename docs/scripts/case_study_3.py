@@ -94,6 +94,14 @@ def variant(data: dict, change: str) -> dict:
             d["section"]["panel"][key] *= fac
     elif change.startswith("with section diagonals"):
         d["component"]["platform"]["fe"]["section_diagonals"] = True
+    elif change.startswith("members D x 1.5"):
+        for fam in ("longeron", "batten", "diagonal"):
+            sec = d["section"][fam]
+            dia, t = sec["outer_diameter"], sec["thickness"]
+            area = np.pi * t * (dia - t)                # thin-walled tube: keep A (mass, EA)
+            new = 1.5 * dia
+            sec["outer_diameter"] = new
+            sec["thickness"] = 0.5 * (new - np.sqrt(new ** 2 - 4.0 * area / np.pi))
     elif change.startswith("panels at"):
         d["attach"][0]["parent_node"], d["attach"][1]["parent_node"] = 71, 72
     return d
@@ -101,7 +109,8 @@ def variant(data: dict, change: str) -> dict:
 
 VARIANTS = ["bundled model", "with section diagonals (braced stations)",
             "platform members in 1 element", "diagonal diameter x 1.5 (same wall)",
-            "panel mass x 0.5", "panel mass x 2", "panels at nodes 71, 72 (x = 25.5 m)"]
+            "panel mass x 0.5", "panel mass x 2", "panels at nodes 71, 72 (x = 25.5 m)",
+            "members D x 1.5 at the same area (all families)"]
 
 
 def bands(err: np.ndarray) -> str:
@@ -161,7 +170,8 @@ def diagnosis(data: dict, s: Structure, g: GlobalFE, sol, err_c: np.ndarray) -> 
             "Max error (%) of the constraint set over the flexible-mode bands.", "",
             "| platform normal modes | panel normal modes | modes 7–27 | 28–30 | 31–36 |",
             "|---|---|---|---|---|"]
-    for normal, panel in ((18, 12), (30, 12), (60, 12), (120, 12), (18, 40), (120, 40)):
+    for normal, panel in ((18, 12), (30, 12), (60, 12), (120, 12), (200, 12), (18, 18),
+                          (200, 18), (18, 40), (120, 40)):
         err = percent(cms(s, "constraint", normal, panel), fe)
         out.append(f"| {normal} | {panel} | {bands(err)} |")
     out += ["", "### Sensitivity to the design", "",
@@ -212,6 +222,24 @@ The issue's acceptance (0.3 % on the first 30 flexible modes, 7–36) is still n
   nodes at both ends; panel mass x 1–1.5) moved the platform's 31–36 Hz group below 27 Hz
   while keeping Table VII-1; the thesis's platform must be more flexible in its higher
   free-free modes than any uniform 20-bay truss of this family.
+
+A design search (diameter scaling of the members at constant area, per-family area and
+inertia factors, panel mass; differential evolution and Nelder–Mead, each candidate against
+its own global FE model, modes 7–9 kept within 2.5 % and 10–12 within 14 % of Table VII-25)
+found no design within 0.3 %: the best reached 1.30 % (12 + 18) and 1.02 % (6 + 24) on
+modes 7–36. Two obstacles remain, whatever the platform:
+
+- A floor set by the panels' 12 modes. Mode 31 (38.7 Hz) is the two panels moving along
+  their axes, stretching batten 41–42; the panel's axial mode (211.8 Hz) is its 16th
+  fixed-interface mode. With 12 panel modes mode 31 stays off by about 1.2 % even with 200
+  platform modes; with 18 it converges (convergence table, rows 200 × 12 and 200 × 18).
+- A dense group of platform modes from about 45 Hz (with nodes 41 and 42 clamped, the
+  platform's 18th mode is at 45.8 Hz), frame racking and member bending through the joint
+  rotations, present even with one element per member: modes 28–36 converge slowly
+  with the number of platform modes.
+- Scaling all member diameters by 1.5 at the same area (row above) raises modes 7–9 by about
+  40 %: they are set by the rotation of the platform corner nodes carrying the panels, whose
+  stiffness grows with the members' bending inertia.
 
 So the model-D synthesis is accurate where the thesis claims accuracy for all the flexible
 modes below 27 Hz (here modes 7–27), and with every normal mode kept every complete mode set

@@ -1,4 +1,4 @@
-"""Faster drop-in bodies for CasADi's dense product kernel in generated C sources.
+"""Faster drop-in bodies for CasADi's dense product and LDLᵀ kernels in generated C sources.
 
 CasADi's ``casadi_mtimes_dense(x, nrow_x, ncol_x, y, ncol_y, z, tr)`` accumulates
 
@@ -11,9 +11,12 @@ arithmetic in the same order for every entry of z (``z_ji += x_jk y_ki`` for k =
 hence bit-identical results, with the loops interchanged for ``tr = 0`` (an axpy on
 contiguous columns, two lanes at a time with GCC/Clang vector types, plain C otherwise) and a
 register accumulator for ``tr = 1``. The axpy loop of ``casadi_mtimes_dense_sparse``
-(``z (nrow_x, ncol_y) += x · y``, y sparse) gets the same vector axpy. :func:`tune_source`
-swaps them into a generated file; a source in which CasADi's kernel is not found verbatim is
-returned unchanged.
+(``z (nrow_x, ncol_y) += x · y``, y sparse) gets the same vector axpy. This portable body
+is what ``-DCMSGEN_PORTABLE`` compiles; by default, on a processor with AVX2 and FMA, the
+products go to the register-blocked kernels of :mod:`cmsgen.export.csimd` (chosen at run
+time; equal to round-off), and so do the dense columns of ``casadi_ldl``. :func:`tune_source`
+swaps them into a generated file; a source in which CasADi's kernels are not found verbatim
+is returned unchanged.
 """
 
 from __future__ import annotations

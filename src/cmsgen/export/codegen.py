@@ -11,8 +11,9 @@ CasADi calling convention
 per-instance functions static inside it), compiled in parallel with the system C compiler
 (``-O2 -fPIC`` by default) and linked with ``-shared``; ``<name>.h`` includes the headers of
 all; ``<name>.json`` records the functions' inputs and outputs with their sizes and the
-caller's metadata (names of q, u, y, x). CasADi's dense product kernels are swapped for
-bit-identical faster ones (:mod:`cmsgen.export.ckernels`). The folder is built in a
+caller's metadata (names of q, u, y, x). CasADi's dense product and LDLᵀ kernels are swapped
+for faster ones (:mod:`cmsgen.export.ckernels`: AVX2/FMA chosen at run time, equal to
+round-off; bit-identical with ``-DCMSGEN_PORTABLE``). The folder is built in a
 temporary sibling and moved into place only when everything compiled, so a failure leaves no
 half-written output.
 """
@@ -148,7 +149,7 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
     cc, cflags : str, sequence of str
         The compiler and its flags (``-c`` and ``-shared`` are added).
     tune_kernels : bool
-        Swap in the bit-identical faster dense kernels of :mod:`cmsgen.export.ckernels`
+        Swap in the faster dense kernels of :mod:`cmsgen.export.ckernels`
         (default); ``False`` keeps CasADi's own (benchmark baseline).
 
     Examples
