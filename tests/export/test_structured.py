@@ -100,3 +100,20 @@ def test_body_without_rotary_inertia():
                      (f["dynamics"](x, np.zeros(0)), model.dynamics(x, np.zeros(0)))):
         got, ref = np.array(got), np.array(ref)
         assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+def test_leaf_with_a_free_axis_and_no_modes():
+    """A rigid leaf on a free axis: its own block is the a × a joint block only."""
+    rng = np.random.default_rng(12)
+    hub = _body("hub", None, 5, 4, rng)
+    stub = _body("stub", 0, 3, 1, rng, joint=hub.coords[3], pmodes=hub.modes[18:24],
+                 axes=("locked", "free", "free"))
+    stub = BodyData(stub.name, 0, stub.joint_position, stub.parent_node_modes, np.eye(3),
+                    stub.axes, stub.mass_matrix, stub.stiffness, stub.coords, stub.modes[:, :0])
+    model = build_model([hub, stub])
+    f = structured_functions(model)
+    x = _states(model.n_q, 5)[0]
+    for got, ref in ((f["mass_matrix"](x[:model.n_q]), model.mass_matrix(x[:model.n_q])),
+                     (f["dynamics"](x, np.zeros(0)), model.dynamics(x, np.zeros(0)))):
+        got, ref = np.array(got), np.array(ref)
+        assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
