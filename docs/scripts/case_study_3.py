@@ -227,11 +227,12 @@ A design search (diameter scaling of the members at constant area, per-family ar
 inertia factors, panel mass; differential evolution and Nelder–Mead, each candidate against
 its own global FE model, modes 7–9 kept within 2.5 % and 10–12 within 14 % of Table VII-25)
 found no design within 0.3 %: the best reached 1.30 % (12 + 18) and 1.02 % (6 + 24) on
-modes 7–36. Two obstacles remain, whatever the platform:
+modes 7–36. Two obstacles remain whatever the platform, and the obvious remedy fails:
 
 - A floor set by the panels' 12 modes. Mode 31 (38.7 Hz) is the two panels moving along
   their axes, stretching batten 41–42; the panel's axial mode (211.8 Hz) is its 16th
-  fixed-interface mode. With 12 panel modes mode 31 stays off by about 1.2 % even with 200
+  fixed-interface mode (Table VII-20 lists the thesis panel's first 15, up to 192 Hz, none
+  axial). With 12 panel modes mode 31 stays off by about 1.2 % even with 200
   platform modes; with 18 it converges (convergence table, rows 200 × 12 and 200 × 18).
 - A dense group of platform modes from about 45 Hz (with nodes 41 and 42 clamped, the
   platform's 18th mode is at 45.8 Hz), frame racking and member bending through the joint
