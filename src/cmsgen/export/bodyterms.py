@@ -23,12 +23,18 @@ import scipy.sparse as sp
 
 from cmsgen.symbolic.invariants import Invariants
 
-__all__ = ["BodyTerms", "body_mass_function", "body_terms", "scatter"]
+__all__ = ["BodyTerms", "body_mass_function", "body_terms", "constant", "scatter"]
 
 
-def _dm(a: np.ndarray) -> ca.DM:
+def constant(a: np.ndarray) -> ca.DM:
     """DM of a numpy array: dense when at least a third of it is nonzero (dense product
-    kernels), else sparse (structural zeros dropped)."""
+    kernels), else sparse (structural zeros dropped).
+
+    Examples
+    --------
+    >>> constant(np.eye(4)).is_dense(), constant(np.ones((2, 2))).is_dense()
+    (False, True)
+    """
     a = np.asarray(a, dtype=float)
     if a.size and np.count_nonzero(a) >= a.size / 3:
         return ca.DM(a)
@@ -68,9 +74,9 @@ def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> 
     mrf = ca.MX(ca.DM(inv.coupling))
     if m and omega_cross:
         s_r = inv.s1.transpose(1, 0, 2).reshape(18, m)          # row 6a + i
-        s_eta = ca.reshape(ca.mtimes(_dm(s_r), eta), 6, 3)
+        s_eta = ca.reshape(ca.mtimes(constant(s_r), eta), 6, 3)
         h_r = inv.h1.transpose(2, 0, 1).reshape(3 * m, m)        # row 3l + a
-        h_eta = ca.reshape(ca.mtimes(_dm(h_r), eta), 3, m)
+        h_eta = ca.reshape(ca.mtimes(constant(h_r), eta), 3, m)
         coef, j, l = _pair_coefficients(inv.n2, m)
         pairs = ca.vec(ca.mtimes(eta, eta.T))[(j + l * m).tolist()]
         n6 = ca.mtimes(ca.DM(coef), pairs)                      # N_aa, N_ab (a ≤ b)

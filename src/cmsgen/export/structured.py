@@ -28,7 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import ModelError
-from cmsgen.export.bodyterms import BodyTerms, body_mass_function, body_terms, scatter
+from cmsgen.export.bodyterms import BodyTerms, body_mass_function, body_terms, constant, scatter
 from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
 
@@ -62,10 +62,6 @@ def _spd_solve(a: ca.MX, b: ca.MX) -> ca.MX:
             x[i] = acc * inv[i]
         _SOLVERS[n, k] = ca.Function(f"spd_solve_{n}_{k}", [am, bm], [ca.vertcat(*x)])
     return _SOLVERS[n, k](ca.densify(a), ca.densify(b))
-
-
-def _dm(a: np.ndarray) -> ca.DM:
-    return ca.DM(sp.csc_matrix(np.asarray(a, dtype=float)))
 
 
 Piece = tuple[ca.MX, np.ndarray, np.ndarray, bool]     # dense block, rows, cols, mirror
@@ -154,7 +150,7 @@ def _own_solve(t: BodyTerms, m_ff: np.ndarray, r: ca.MX) -> ca.MX:
         X_e = Σ⁻¹ (R_e − D_em K R_m),   X_m = K (R_m − D_me X_e).
     """
     a, m = t.joint.size, t.modal.size
-    k = _dm(np.linalg.inv(m_ff)) if m else None
+    k = constant(np.linalg.inv(m_ff)) if m else None
     if not a:
         return ca.mtimes(k, r)
     d_ee = ca.mtimes(t.je.T, t.c[:, :a])
@@ -238,7 +234,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
         pieces += _own_pieces(t, with_parent=True)
     mass = _assemble(n, mass_c, pieces)
 
-    mc = _dm(mass_c)
+    mc = constant(mass_c)
     t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))
     p_parts, v_parts = [(np.arange(n), ca.mtimes(mc, qd))], []
     moms: list[ca.MX | None] = [None] * len(terms)   # body momenta, to be projected by Jᵀ
@@ -255,20 +251,20 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
             xi = ca.vertcat(vr, eta_d)
-            visc_f[t.body] = ca.mtimes(_dm(visc[:6]), xi)
-            v_parts.append((t.modal, ca.mtimes(_dm(visc[6:]), xi)))
+            visc_f[t.body] = ca.mtimes(constant(visc[:6]), xi)
+            v_parts.append((t.modal, ca.mtimes(constant(visc[6:]), xi)))
     for i, (body, (s0, s1)) in enumerate(zip(model.bodies, lay.modal, strict=True)):
         visc = getattr(body, "viscous", None)
         if terms[i] is None and visc is not None and s1 > s0:   # body at rest
-            v_parts.append((np.arange(s0, s1), ca.mtimes(_dm(visc[6:, 6:]), qd[s0:s1])))
+            v_parts.append((np.arange(s0, s1), ca.mtimes(constant(visc[6:, 6:]), qd[s0:s1])))
     p = scatter(n, p_parts + project_wrenches(model, maps, moms))
     v_parts += project_wrenches(model, maps, visc_f)
     h = ca.jtimes(p, q, qd) - ca.gradient(t_kin, q) + scatter(n, v_parts)
-    k_dm, b_dm = _dm(model.stiffness), _dm(model.damping)
+    k_dm, b_dm = constant(model.stiffness), constant(model.damping)
     v_el = 0.5 * ca.dot(q, ca.mtimes(k_dm, q))
     forces = ca.mtimes(model.input_matrix(q), u[:n_u]) if n_u else ca.MX(n, 1)
     if extra.shape[1]:
-        forces = forces + ca.mtimes(_dm(extra), u[n_u:])
+        forces = forces + ca.mtimes(constant(extra), u[n_u:])
     rhs = forces - h - ca.mtimes(b_dm, qd) - ca.mtimes(k_dm, q)
     parents = {b.parent for b in model.bodies if b.parent is not None}
     leaf = {t.body for t in moving if t.body != 0 and t.body not in parents}
