@@ -90,6 +90,19 @@ def damper_matrix(fe: FEModel, dampers: tuple) -> sp.csr_matrix:
 
     A damper ``c`` between DOF d of nodes a and b adds ``c [[1, −1], [−1, 1]]``; to ground
     (``node_b`` None) it adds ``c`` on the diagonal.
+
+    Examples
+    --------
+    >>> from cmsgen.fe.generators import build_generated
+    >>> from cmsgen.model.structure import Damper
+    >>> fe = build_generated({"generator": "beam", "length": 2.0, "elements": 2,
+    ...                       "material": {"E": 7e10, "rho": 1000.0},
+    ...                       "section": {"type": "general", "A": 1e-3, "Iy": 1e-8,
+    ...                                   "Iz": 1e-8, "J": 2e-8}}, "fe")
+    >>> c = damper_matrix(fe, (Damper(1, 3, "uz", 5.0), Damper(2, None, "ux", 2.0)))
+    >>> ij, k = [fe.dof_index(1, "uz"), fe.dof_index(3, "uz")], fe.dof_index(2, "ux")
+    >>> c.shape, c.nnz, c[ij][:, ij].toarray().tolist(), float(c[k, k])
+    ((18, 18), 5, [[5.0, -5.0], [-5.0, 5.0]], 2.0)
     """
     rows, cols, vals = [], [], []
     for d in dampers:
@@ -119,6 +132,29 @@ def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = No
     Returns
     -------
     GlobalFE
+
+    Examples
+    --------
+    A free beam ``hub`` (3 nodes) carrying a beam ``arm`` on a revolute joint about its z axis:
+    N = 18 (hub) + 1 (joint angle) + 12 (arm without its interface node), and K has
+    6 + 1 zero eigenvalues (rigid body and joint rotation).
+
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> s = parse_structure({"name": "demo", "root": "hub",
+    ...                      "component": {"hub": {"fe": beam}, "bar": {"fe": beam}},
+    ...                      "attach": [{"name": "arm", "component": "bar", "parent": "hub",
+    ...                                  "parent_node": 3, "node": 1, "free_axes": ["z"],
+    ...                                  "orientation": {"angles": [90, 0, 0]}}]}, Path("."))
+    >>> g = assemble_global(s)
+    >>> lam = np.linalg.eigvalsh(g.stiffness.toarray())
+    >>> g.n_dof, g.joint_dofs, int(np.sum(np.abs(lam) < 1e-9 * lam.max()))
+    (31, {('arm', 'z'): 18}, 7)
+    >>> g.expansion["arm"].shape, abs(g.mass - g.mass.T).max() == 0
+    ((18, 31), True)
     """
     if fes is None:
         fes = build_components(structure)

@@ -42,6 +42,27 @@ def place_instances(structure: Structure, fes: Mapping[str, FEModel]) -> dict[st
     ----------
     structure : Structure
     fes : mapping of component name to FEModel (e.g. from ``build_components``)
+
+    Examples
+    --------
+    A beam ``arm`` (nodes 1-3 along its own x) turned 90° about z and attached by node 1 to
+    node 3 (x = 2 m) of the root beam ``hub`` runs along the root y axis from there:
+
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> s = parse_structure({"name": "demo", "root": "hub",
+    ...                      "component": {"hub": {"fe": beam}, "bar": {"fe": beam}},
+    ...                      "attach": [{"name": "arm", "component": "bar", "parent": "hub",
+    ...                                  "parent_node": 3, "node": 1,
+    ...                                  "orientation": {"angles": [90, 0, 0]}}]}, Path("."))
+    >>> from cmsgen.model.components import build_components
+    >>> fes = build_components(s)
+    >>> pl = place_instances(s, fes)
+    >>> list(pl), (pl["arm"].to_root(fes["bar"].coords).round(9) + 0.0).tolist()
+    (['hub', 'arm'], [[2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [2.0, 2.0, 0.0]])
     """
     out = {structure.root: Placement(np.eye(3), np.zeros(3))}
     for a in structure.attachments:

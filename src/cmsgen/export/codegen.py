@@ -210,9 +210,28 @@ def load_function(lib: GeneratedLibrary | str | Path, fn: str,
                   name: str | None = None) -> ca.Function:
     """``casadi.external("<name>_<fn>", lib<name>.so)`` of a generated library.
 
+    ``lib`` is the :class:`GeneratedLibrary` or the path of ``lib<name>.so``; ``name``
+    overrides the symbol prefix read from the file name.
+
+    See Also
+    --------
+    generate_library
+
     Examples
     --------
-    See :func:`generate_library`.
+    >>> import tempfile
+    >>> x = ca.SX.sym("x", 2)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     lib = generate_library({"square": ca.Function("f", [x], [x * x])}, "demo",
+    ...                            Path(d) / "out")
+    ...     by_lib = load_function(lib, "square")
+    ...     by_path = load_function(str(lib.library), "square")
+    ...     renamed = Path(d) / "out" / "libother.so"
+    ...     _ = lib.library.rename(renamed)
+    ...     by_name = load_function(renamed, "square", name="demo")
+    ...     print(by_lib.name(), by_lib([3.0, 4.0]).T, by_path([1.0, 2.0]).T,
+    ...           by_name([0.5, -2.0]).T)
+    demo_square [[9, 16]] [[1, 4]] [[0.25, 4]]
     """
     if isinstance(lib, GeneratedLibrary):
         return ca.external(f"{lib.name}_{fn}", str(lib.library))

@@ -198,9 +198,23 @@ def write_ss(path: str | Path, sys: control.StateSpace) -> Path:
 def read_ss(path: str | Path) -> control.StateSpace:
     """Read a model written by :func:`write_ss` back as a named ``control.StateSpace``.
 
+    See Also
+    --------
+    write_ss
+
     Examples
     --------
-    See :func:`write_ss`.
+    >>> import tempfile
+    >>> sys = second_order_to_ss(np.eye(1), 4.0 * np.eye(1), np.eye(1), displacement=np.eye(1),
+    ...                          input_names=["f"], output_names=["x"])
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     back = [read_ss(write_ss(Path(d) / f"m{ext}", sys)) for ext in (".npz", ".mat")]
+    >>> [np.array_equal(b.A, sys.A) and np.array_equal(b.D, sys.D) for b in back]
+    [True, True]
+    >>> np.sort(np.linalg.eigvals(back[1].A).imag).round(6).tolist()      # ω = 2 rad/s
+    [-2.0, 2.0]
+    >>> back[1].state_labels, back[1].input_labels, back[0].output_labels
+    (['q0', 'q0_dot'], ['f'], ['x'])
     """
     path = Path(path)
     if path.suffix.lower() == ".npz":

@@ -56,9 +56,34 @@ class SsReport:
 def joint_index(model: ReducedModel, name: str, axis: str, where: str) -> int:
     """Coordinate of free joint axis ``axis`` of attachment ``name`` (its joint angle).
 
+    See Also
+    --------
+    state_space
+
     Examples
     --------
-    See :func:`state_space`.
+    The joint angle of ``arm`` follows the 10 coordinates of the free root ``hub``:
+
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> s = parse_structure({"name": "demo", "root": "hub",
+    ...                      "component": {"hub": {"fe": beam, "modes": {"set": "free",
+    ...                                                                  "normal": 4}},
+    ...                                    "bar": {"fe": beam, "modes": {"normal": 4}}},
+    ...                      "attach": [{"name": "arm", "component": "bar", "parent": "hub",
+    ...                                  "parent_node": 3, "node": 1, "free_axes": ["z"],
+    ...                                  "orientation": {"angles": [90, 0, 0]}}]}, Path("."))
+    >>> rm = synthesise(s)
+    >>> k = joint_index(rm, "arm", "z", "--input")
+    >>> k, rm.labels[k]
+    (10, 'arm:rigid:0')
+    >>> joint_index(rm, "arm", "x", "--input")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --input: arm:x: not a free joint axis (free axes of 'arm': z)
     """
     try:
         att = model.structure.attachment(name)

@@ -25,6 +25,28 @@ def build_component(structure: Structure, name: str) -> FEModel:
     """The FE model of component ``name`` of ``structure``.
 
     Raises :class:`InputError` naming the structure file and the ``fe`` key at fault.
+
+    Examples
+    --------
+    A 2 m beam of ρA = 1 kg/m: 3 nodes and a rigid-body mass (II-4) of 2 kg.
+
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> s = parse_structure({"name": "demo", "root": "hub", "component": {"hub": {"fe": beam}}},
+    ...                     Path("."))
+    >>> from cmsgen.fe.rigid import rigid_body_mass
+    >>> fe = build_component(s, "hub")
+    >>> fe.n_nodes, round(float(rigid_body_mass(fe.mass, fe.coords, np.zeros(3))[0, 0]), 9)
+    (3, 2.0)
+    >>> bad = parse_structure({"name": "demo", "root": "hub",
+    ...                        "component": {"hub": {"fe": {**beam, "elements": 0}}}}, Path("."))
+    >>> build_component(bad, "hub")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: component.hub.fe.elements: must be at least 1, got 0
     """
     comp = structure.components[name]
     where = join(join("component", name), "fe")
@@ -45,6 +67,25 @@ def build_components(structure: Structure) -> dict[str, FEModel]:
     """FE models of every component definition that an instance uses, keyed by name.
 
     Node ids referenced by the structure are checked (:func:`check_nodes`).
+
+    Examples
+    --------
+    Two instances of ``bar`` share one model; the unused ``spare`` is not built:
+
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> arm = {"component": "bar", "parent": "hub", "parent_node": 3, "node": 1}
+    >>> s = parse_structure({"name": "demo", "root": "hub",
+    ...                      "component": {"hub": {"fe": beam}, "bar": {"fe": beam},
+    ...                                    "spare": {"fe": beam}},
+    ...                      "attach": [{"name": "a1", **arm}, {"name": "a2", **arm}]},
+    ...                     Path("."))
+    >>> fes = build_components(s)
+    >>> s.instances, sorted(fes), fes["bar"].n_dof
+    (('hub', 'a1', 'a2'), ['bar', 'hub'], 18)
     """
     used = {structure.root, *(a.component for a in structure.attachments)}
     fes = {name: build_component(structure, name) for name in structure.components
@@ -64,6 +105,21 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel]) -> None:
     Also refuses a joint whose interface nodes lack rotational DOFs and two children attached
     with the same ``node`` at the same ``parent_node``… only the first check is essential;
     the others guard against silently wrong models.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> s = parse_structure({"name": "demo", "root": "hub", "component": {"hub": {"fe": beam}},
+    ...                      "boundary": {"clamped": [1, 9]}}, Path("."))
+    >>> fes = {"hub": build_component(s, "hub")}          # nodes 1, 2, 3
+    >>> check_nodes(s, fes)
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: boundary.clamped[1]: node 9 is not a node of the root 'hub'
     """
     def fe_of(inst: str) -> FEModel:
         return fes[structure.component_of(inst).name]
@@ -94,9 +150,31 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel]) -> None:
 def instance_fe(structure: Structure, fes: Mapping[str, FEModel], instance: str) -> FEModel:
     """The FE model of one instance: its component's model plus its payloads' mass (II-4).
 
+    See Also
+    --------
+    cmsgen.assembly.global_fe.assemble_global
+
     Examples
     --------
-    See :func:`cmsgen.assembly.global_fe.assemble_global`.
+    A 1 kg payload on the tip of a 2 kg beam: the instance's rigid-body mass (II-4) is 3 kg,
+    the shared component model keeps 2 kg.
+
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> s = parse_structure({"name": "demo", "root": "hub", "component": {"hub": {"fe": beam}},
+    ...                      "payload": [{"instance": "hub", "node": 3, "mass": 1.0}]},
+    ...                     Path("."))
+    >>> from cmsgen.fe.rigid import rigid_body_mass
+    >>> fes = build_components(s)
+    >>> fe = instance_fe(s, fes, "hub")
+    >>> [round(float(rigid_body_mass(f.mass, f.coords, np.zeros(3))[0, 0]), 9)
+    ...  for f in (fe, fes["hub"])]
+    [3.0, 2.0]
+    >>> fe.source.endswith("+ payloads"), abs(fe.mass - fe.mass.T).max() == 0
+    (True, True)
     """
     fe = fes[structure.component_of(instance).name]
     payloads = structure.payloads_on(instance)

@@ -83,7 +83,37 @@ def load_structure(path: str | Path) -> Structure:
 
 def parse_structure(data: Mapping[str, Any], base_dir: Path,
                     path: Path | None = None) -> Structure:
-    """Validate a parsed structure table (see :func:`load_structure`)."""
+    """Validate a parsed structure table (see :func:`load_structure`).
+
+    Examples
+    --------
+    >>> import tomllib
+    >>> s = parse_structure(tomllib.loads('''
+    ... name = "demo"
+    ... root = "hub"
+    ... [component.hub]
+    ... fe = { generator = "beam" }
+    ... [component.bar]
+    ... fe = { generator = "beam" }
+    ... modes = { set = "constraint", normal = "all" }
+    ... [boundary]
+    ... clamped = [1]
+    ... [[attach]]
+    ... name = "arm"
+    ... component = "bar"
+    ... parent = "hub"
+    ... parent_node = 3
+    ... node = 1
+    ... free_axes = ["z"]
+    ... '''), Path("."))
+    >>> s.instances, s.clamped, s.attachment("arm").free_axes, s.component_of("arm").modes
+    (('hub', 'arm'), (1,), ('z',), ModeSpec(set='constraint', normal=None, imaginary=None))
+    >>> parse_structure({"name": "my model", "root": "hub", "component": {}}, Path("."))
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: name: 'my model' is not a valid C identifier (it prefixes \
+generated symbols)
+    """
     check_keys(data, TOP_KEYS, "", required=("name", "root", "component"))
     name = get_str(data, "name", "")
     if not _IDENT.match(name):

@@ -151,7 +151,27 @@ def _loaded_mass(fe: FEModel, interfaces: Sequence[Interface]) -> sp.csr_matrix:
 def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
                      set: str, normal: int | None,
                      imaginary: Sequence[int] | None = None) -> ModeSet:
-    """Compute a mode set without any cache (see :func:`compute_mode_set`)."""
+    """Compute a mode set without any cache (see :func:`compute_mode_set`).
+
+    Examples
+    --------
+    A 2 m cantilever (4 elements, EI = 700 N·m², ρA = 1 kg/m) clamped at node 1: its two
+    lowest fixed-interface modes are the bending pair at the Euler-Bernoulli frequency
+    ``f_1 = (1.8751² / 2π) √(EI / ρA L⁴)``; free, it has 6 rigid-body columns first.
+
+    >>> from cmsgen.fe.generators import build_generated
+    >>> fe = build_generated({"generator": "beam", "length": 2.0, "elements": 4,
+    ...                       "material": {"E": 7e10, "rho": 1000.0},
+    ...                       "section": {"type": "general", "A": 1e-3, "Iy": 1e-8,
+    ...                                   "Iz": 1e-8, "J": 2e-8}}, "fe")
+    >>> ms = reduce_component(fe, [], [1], "fixed", 2)
+    >>> f1 = 1.875104 ** 2 / (2 * np.pi) * np.sqrt(700.0 / 2.0 ** 4)
+    >>> ms.kinds, ms.vectors.shape, (ms.frequencies_hz / f1).round(4).tolist()
+    (('normal', 'normal'), (30, 2), [1.0, 1.0])
+    >>> free = reduce_component(fe, [], [], "free", 2)
+    >>> free.n_rigid, free.kinds.count("normal")
+    (6, 2)
+    """
     if set not in MODE_SETS:
         raise ModeSetError(f"unknown mode set {set!r}; expected one of {', '.join(MODE_SETS)}")
     if normal is not None and (int(normal) != normal or normal < 0):

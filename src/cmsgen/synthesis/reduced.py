@@ -93,9 +93,33 @@ def expansions(structure: Structure, blocks: Mapping[str, InstanceBlocks],
                offsets: Mapping[str, slice]) -> dict[str, np.ndarray]:
     """``E_j = [S_j; A_j]`` ((m_j + 6), n_q) of every instance (module docstring).
 
+    See Also
+    --------
+    synthesise
+
     Examples
     --------
-    See :func:`synthesise`.
+    A free beam ``hub`` (6 rigid + 4 normal modes) carrying ``arm`` on a revolute joint
+    (1 joint angle + 4 normal modes): n_q = 15; the root has no junction (A_root = 0).
+
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import parse_structure
+    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
+    ...         "material": {"E": 7e10, "rho": 1000.0},
+    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    >>> s = parse_structure({"name": "demo", "root": "hub",
+    ...                      "component": {"hub": {"fe": beam, "modes": {"set": "free",
+    ...                                                                  "normal": 4}},
+    ...                                    "bar": {"fe": beam, "modes": {"normal": 4}}},
+    ...                      "attach": [{"name": "arm", "component": "bar", "parent": "hub",
+    ...                                  "parent_node": 3, "node": 1, "free_axes": ["z"],
+    ...                                  "orientation": {"angles": [90, 0, 0]}}]}, Path("."))
+    >>> rm = synthesise(s)
+    >>> e = expansions(s, rm.blocks, rm.offsets)
+    >>> {k: v.shape for k, v in e.items()}, bool(np.all(e["hub"][10:] == 0))
+    ({'hub': (16, 15), 'arm': (11, 15)}, True)
+    >>> all(np.array_equal(e[k], rm.expansion[k]) for k in e)
+    True
     """
     n_q = max(s.stop for s in offsets.values())
     out: dict[str, np.ndarray] = {}
