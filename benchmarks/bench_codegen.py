@@ -10,7 +10,10 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
   ones (``-DCMSGEN_PORTABLE``) and with CasADi's own), against the same CasADi functions in
   CasADi's virtual machine (the baseline of the ratios), the symbolic model's own expanded
   functions in the virtual machine, and numpy (model D: constant M, Cholesky factor reused,
-  ẍ = M⁻¹(Bu − Cq̇ − Kq)).
+  ẍ = M⁻¹(Bu − Cq̇ − Kq));
+* the output floor of ``mass_matrix``: a generated function with the same output pattern
+  that only writes q₀ times a constant into it (one pass over the nonzeros and CasADi's copy
+  of the result), the least any generated ``mass_matrix`` of this model can cost.
 
     /work/venv/bin/python benchmarks/bench_codegen.py [--quick]
 
@@ -27,6 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import scipy.linalg as sla
 
@@ -93,6 +97,11 @@ def main() -> None:
     lib_port = generate_library(funcs, "p8", tmp / "p8_port",
                                 cflags=("-O2", "-fPIC", "-DCMSGEN_PORTABLE"))
     n = model.n_q
+    sym = ca.MX.sym("q", n)
+    pattern = funcs["mass_matrix"].sparsity_out(0)
+    floor_f = ca.Function("mass_matrix", [sym], [ca.MX(pattern, sym[0] * ca.DM(
+        np.linspace(1.0, 2.0, pattern.nnz())))], ["q"], ["M"])
+    lib_floor = generate_library({"mass_matrix": floor_f}, "p8f", tmp / "p8f")
     rng = np.random.default_rng(0)
     q, qd = 0.05 * rng.normal(size=n), 0.1 * rng.normal(size=n)
     x, u = np.r_[q, qd], np.zeros(0)
@@ -109,6 +118,7 @@ def main() -> None:
     raw_d = _driver(exe, lib_raw.library, "p8_dynamics", [x], rep_d)
     c3_m = _driver(exe, lib_o3.library, "p8_mass_matrix", [q], rep_m)
     c3_d = _driver(exe, lib_o3.library, "p8_dynamics", [x], rep_d)
+    fl_m = _driver(exe, lib_floor.library, "p8f_mass_matrix", [q], rep_m)
     m0 = np.array(model.mass_matrix(np.zeros(n)))
     k, c = model.stiffness, model.damping
     fac = sla.cho_factor(m0)
@@ -125,6 +135,9 @@ def main() -> None:
     for name, tm, td in rows:
         print(f"{name:44} {1e6 * tm:>11.1f} us {tm / vm_m:>7.3f} {1e6 * td:>11.1f} us "
               f"{td / vm_d:>7.3f}")
+    print(f"{'C driver -O2, output floor of mass_matrix':44} {1e6 * fl_m:>11.1f} us "
+          f"{fl_m / vm_m:>7.3f}   ({pattern.nnz()} nonzeros; mass_matrix = "
+          f"{c_m / fl_m:.2f} x floor)")
     print(f"\ngenerated files in {tmp}")
 
 

@@ -23,7 +23,8 @@ import scipy.sparse as sp
 
 from cmsgen.symbolic.invariants import Invariants
 
-__all__ = ["BodyTerms", "body_mass_function", "body_terms", "constant", "scatter"]
+__all__ = ["BodyTerms", "body_mass_function", "body_mass_gradient", "body_terms", "constant",
+           "scatter"]
 
 
 def constant(a: np.ndarray) -> ca.DM:
@@ -88,6 +89,52 @@ def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> 
     return ca.Function(f"mass_{name}", [eta], [mrr, mrf], ["eta"], ["Mrr", "Mrf"])
 
 
+def body_mass_gradient(inv: Invariants, name: str) -> ca.Function:
+    """``mgrad_i(η, ξ, η̇) -> g (m,)``: the explicit η-gradient of the body's kinetic energy
+    T_i = ½ ξᵀ 𝕄_rr(η) ξ + ξᵀ 𝕄_rf(η) η̇ at fixed ξ = [v; ω] (module docstring):
+
+        g_j = ξᵀ S_j ω + ωᵀ H_j η̇ + ½ ωᵀ (∂N/∂η_j) ω,   ½ ωᵀ N ω = ½ Σ_{j≤l} c_jl η_j η_l,
+        g = S̄ᵀ vec(ξ ωᵀ) + H̄ᵀ vec(ω η̇ᵀ) + ½ (C + Cᵀ) η
+
+    (S̄ (18, m), H̄ (3m, m) the stacked S_j, H_j; c = coefᵀ w(ω) (m(m+1)/2,)). The constant
+    arrays are stored in the orientation these products need: reverse-mode differentiation of
+    :func:`body_mass_function` would transpose them at run time.
+
+    Examples
+    --------
+    >>> from cmsgen.symbolic.invariants import compute_invariants
+    >>> inv = compute_invariants(sp.identity(12, format="csr"), sp.csr_matrix((12, 12)),
+    ...                          np.array([[0.0, 0, 0], [1.0, 0, 0]]), np.eye(12)[:, [7]])
+    >>> eta, xi, etad = ca.MX.sym("e", 1), ca.MX.sym("x", 6), ca.MX.sym("d", 1)
+    >>> mrr, mrf = body_mass_function(inv, "b")(eta)
+    >>> t = 0.5 * ca.dot(xi, ca.mtimes(mrr, xi)) + ca.dot(xi, ca.mtimes(mrf, etad))
+    >>> ad = ca.Function("ad", [eta, xi, etad], [ca.gradient(t, eta)])
+    >>> args = (0.3, np.arange(1.0, 7.0), 0.7)
+    >>> bool(np.isclose(float(body_mass_gradient(inv, "b")(*args)), float(ad(*args))))
+    True
+    """
+    m = inv.n_modes
+    eta, xi, eta_d = ca.MX.sym("eta", m), ca.MX.sym("xi", 6), ca.MX.sym("etad", m)
+    if not m:
+        return ca.Function(f"mgrad_{name}", [eta, xi, eta_d], [ca.MX(0, 1)])
+    om = xi[3:]
+    s_r = inv.s1.transpose(1, 0, 2).reshape(18, m)              # row 6a + i
+    h_r = inv.h1.transpose(2, 0, 1).reshape(3 * m, m)            # row 3l + a
+    lin = ca.vertcat(ca.vec(ca.mtimes(xi, om.T)), ca.vec(ca.mtimes(om, eta_d.T)))
+    g = ca.mtimes(constant(np.ascontiguousarray(np.vstack([s_r, h_r]).T)), lin)
+    coef, j, l = _pair_coefficients(inv.n2, m)
+    w = ca.vertcat(om[0] ** 2, 2 * om[0] * om[1], 2 * om[0] * om[2], om[1] ** 2,
+                   2 * om[1] * om[2], om[2] ** 2)                # ωᵀ N ω = wᵀ n6
+    c = ca.mtimes(constant(np.ascontiguousarray(coef.T)), w)      # (m(m+1)/2,)
+    k = np.empty((m, m), dtype=np.int64)
+    k[j, l] = np.arange(j.size)
+    k[l, j] = np.arange(j.size)
+    half = np.where(np.eye(m, dtype=bool), 1.0, 0.5)
+    csym = ca.reshape(c[k.ravel(order="F").tolist()], m, m) * ca.DM(half)
+    return ca.Function(f"mgrad_{name}", [eta, xi, eta_d], [g + ca.mtimes(csym, eta)],
+                       ["eta", "xi", "etad"], ["g"])
+
+
 @dataclass(frozen=True, eq=False)
 class BodyTerms:
     """MX blocks of one moving body (module docstring); index arrays are positions in q.
@@ -115,11 +162,13 @@ class BodyTerms:
         return np.concatenate([self.joint, self.modal])
 
 
-def body_terms(model, q: ca.MX, jacobians: list,
-               omega_cross: bool = True) -> list[BodyTerms | None]:
+def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
+               q_mass: ca.MX | None = None) -> list[BodyTerms | None]:
     """:class:`BodyTerms` of every body (None for a body at rest, J = 0).
 
-    ``jacobians[i]`` is the :class:`~cmsgen.export.jacobians.BodyJacobian` of body i.
+    ``jacobians[i]`` is the :class:`~cmsgen.export.jacobians.BodyJacobian` of body i. The
+    body masses 𝕄_i(η_i) take their η from ``q_mass`` (default ``q``): a second symbol
+    there keeps them out of reverse-mode gradients in q (:func:`body_mass_gradient`).
 
     Examples
     --------
@@ -143,7 +192,8 @@ def body_terms(model, q: ca.MX, jacobians: list,
             out.append(None)
             continue
         jp, je = jac.jp, jac.je
-        mrr, mrf = body_mass_function(inv, body.name, omega_cross)(q[s0:s1] if s1 > s0
+        qm = q if q_mass is None else q_mass
+        mrr, mrf = body_mass_function(inv, body.name, omega_cross)(qm[s0:s1] if s1 > s0
                                                                    else ca.MX(0, 1))
         c = ca.horzcat(ca.mtimes(mrr, je), mrf)
         out.append(BodyTerms(body.name, i, jac.parent, jac.joint, np.arange(s0, s1), jp, jp.T,

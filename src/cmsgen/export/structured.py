@@ -8,7 +8,10 @@ o_i):
     parent chain P in one product
     p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q + Σ_i [J_i; S_i]ᵀ C̄_i ξ_i,   q̈ = M⁻¹ (Q u − h − B q̇ − K q)
 
-M_c = Σ_i S_iᵀ M_ff S_i is the constant block. The solve for q̈ eliminates
+M_c = Σ_i S_iᵀ M_ff S_i is the constant block. In h, ∂T/∂q is reverse-mode AD through
+the kinematics with the body masses held at a copy qm of q, plus each body's explicit
+η-gradient (:func:`~cmsgen.export.bodyterms.body_mass_gradient`); AD through the masses
+would transpose their constant arrays on every call. The solve for q̈ eliminates
 every leaf body's own coordinates first (block elimination, an articulated inertia):
 
     D_i = M[o_i, o_i],   𝕄ᴬ_i = 𝕄_rr,i − C_i D_i⁻¹ C_iᵀ,   S = M_core + Σ_leaves J_i^Pᵀ 𝕄ᴬ_i J_i^P
@@ -28,7 +31,14 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import ModelError
-from cmsgen.export.bodyterms import BodyTerms, body_mass_function, body_terms, constant, scatter
+from cmsgen.export.bodyterms import (
+    BodyTerms,
+    body_mass_function,
+    body_mass_gradient,
+    body_terms,
+    constant,
+    scatter,
+)
 from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
 
@@ -222,11 +232,12 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     extra = np.zeros((n, 0)) if extra_inputs is None else np.asarray(extra_inputs, float)
     n_u = len(model.input_names)
     q, qd, u = ca.MX.sym("q", n), ca.MX.sym("qd", n), ca.MX.sym("u", n_u + extra.shape[1])
+    qm = ca.MX.sym("qm", n)             # q as the argument of the body masses (qm = q)
     mass_c = np.zeros((n, n))
     for inv, (s0, s1) in zip(model.invariants, lay.modal, strict=True):
         mass_c[s0:s1, s0:s1] = inv.modal_mass
     maps: list = []
-    terms = body_terms(model, q, body_jacobians(model, q, maps), omega_cross)
+    terms = body_terms(model, q, body_jacobians(model, q, maps), omega_cross, q_mass=qm)
     xis = body_velocities(model, qd, maps)
     moving = [t for t in terms if t is not None]
     pieces = _rank_updates(moving, None)
@@ -236,7 +247,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
 
     mc = constant(mass_c)
     t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))
-    p_parts, v_parts = [(np.arange(n), ca.mtimes(mc, qd))], []
+    p_parts, v_parts, g_parts = [(np.arange(n), ca.mtimes(mc, qd))], [], []
     moms: list[ca.MX | None] = [None] * len(terms)   # body momenta, to be projected by Jᵀ
     visc_f: list[ca.MX | None] = [None] * len(terms)
     for t in moving:
@@ -248,6 +259,9 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
         t_kin += 0.5 * ca.dot(vr, ca.mtimes(t.mrr, vr))
         if t.modal.size:
             t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
+            if omega_cross:
+                grad = body_mass_gradient(model.invariants[t.body], model.bodies[t.body].name)
+                g_parts.append((t.modal, grad(qm[t.modal.tolist()], vr, eta_d)))
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
             xi = ca.vertcat(vr, eta_d)
@@ -259,7 +273,9 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
             v_parts.append((np.arange(s0, s1), ca.mtimes(constant(visc[6:, 6:]), qd[s0:s1])))
     p = scatter(n, p_parts + project_wrenches(model, maps, moms))
     v_parts += project_wrenches(model, maps, visc_f)
-    h = ca.jtimes(p, q, qd) - ca.gradient(t_kin, q) + scatter(n, v_parts)
+    # ∂T/∂q = ∂T/∂q|_{qm} + Σ_i ∂T_i/∂η_i|_ξ (explicit gradients, no run-time transposes)
+    h = (ca.jtimes(p, ca.vertcat(q, qm), ca.vertcat(qd, qd)) - ca.gradient(t_kin, q)
+         - scatter(n, g_parts) + scatter(n, v_parts))
     k_dm, b_dm = constant(model.stiffness), constant(model.damping)
     v_el = 0.5 * ca.dot(q, ca.mtimes(k_dm, q))
     forces = ca.mtimes(model.input_matrix(q), u[:n_u]) if n_u else ca.MX(n, 1)
@@ -271,11 +287,12 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     acc = _solve(n, mass_c, moving, leaf, rhs)
     xs = ca.MX.sym("x", 2 * n)
     qx, qdx = xs[:n], xs[n:]
-    mass_f = ca.Function("mass_matrix", [q], [mass], ["q"], ["M"])
-    dyn = ca.Function("dyn_q", [q, qd, u], [ca.vertcat(qd, acc)])
-    eng = ca.Function("energy_q", [q, qd], [ca.vertcat(t_kin, v_el)])
+    dyn = ca.Function("dyn_q", [q, qm, qd, u], [ca.vertcat(qd, acc)])
+    eng = ca.Function("energy_q", [q, qm, qd], [ca.vertcat(t_kin, v_el)])
     return {
-        "mass_matrix": mass_f,
-        "dynamics": ca.Function("dynamics", [xs, u], [dyn(qx, qdx, u)], ["x", "u"], ["xdot"]),
-        "energy": ca.Function("energy", [xs], [eng(qx, qdx)], ["x"], ["TV"]),
+        "mass_matrix": ca.Function("mass_matrix", [q], [ca.substitute(mass, qm, q)], ["q"],
+                                   ["M"]),
+        "dynamics": ca.Function("dynamics", [xs, u], [dyn(qx, qx, qdx, u)], ["x", "u"],
+                                ["xdot"]),
+        "energy": ca.Function("energy", [xs], [eng(qx, qx, qdx)], ["x"], ["TV"]),
     }
