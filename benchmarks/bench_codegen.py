@@ -5,7 +5,7 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
 * compile time (``-O2 -fPIC``; also ``-O3 -march=native``) and C source size, for 1, 2, 4
   and 8 panels (growth with the number of instances);
 * time per call of ``mass_matrix`` and ``dynamics`` in the C driver (``codegen/driver.c``,
-  no Python in the loop, best of 5 runs; with the tuned kernels of
+  no Python in the loop, best of 15 runs; with the tuned kernels of
   :mod:`cmsgen.export.ckernels` (AVX2/FMA where the processor has them), with the portable
   ones (``-DCMSGEN_PORTABLE``) and with CasADi's own), against the same CasADi functions in
   CasADi's virtual machine (the baseline of the ratios), the symbolic model's own expanded
@@ -57,7 +57,7 @@ def _per_call(f, repeat: int, runs: int = 5) -> float:
 
 
 def _driver(exe: Path, lib: Path, symbol: str, inputs: list[np.ndarray], repeat: int,
-            runs: int = 5) -> float:
+            runs: int = 15) -> float:
     """Time per call in the C driver: the best of ``runs`` runs of ``repeat`` calls each."""
     text = "\n".join(" ".join(repr(float(v)) for v in a) for a in inputs)
     best = np.inf
@@ -105,7 +105,7 @@ def main() -> None:
     rng = np.random.default_rng(0)
     q, qd = 0.05 * rng.normal(size=n), 0.1 * rng.normal(size=n)
     x, u = np.r_[q, qd], np.zeros(0)
-    rep_m, rep_d = (2000, 500) if args.quick else (20000, 5000)
+    rep_m, rep_d = (2000, 500) if args.quick else (5000, 1000)
     vm_m = _per_call(lambda: funcs["mass_matrix"](q), 200)
     vm_d = _per_call(lambda: funcs["dynamics"](x, u), 200)
     ex_m = _per_call(lambda: model.mass_matrix(q), 50)
