@@ -11,6 +11,7 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
   CasADi's virtual machine (the baseline of the ratios), the symbolic model's own expanded
   functions in the virtual machine, and numpy (model D: constant M, Cholesky factor reused,
   ẍ = M⁻¹(Bu − Cq̇ − Kq));
+* 8 identical panels (instances of one component, sharing their body-mass functions);
 * the output floor of ``mass_matrix``: a generated function with the same output pattern
   that only writes q₀ times a constant into it (one pass over the nonzeros and CasADi's copy
   of the result), the least any generated ``mass_matrix`` of this model can cost.
@@ -135,6 +136,16 @@ def main() -> None:
     for name, tm, td in rows:
         print(f"{name:44} {1e6 * tm:>11.1f} us {tm / vm_m:>7.3f} {1e6 * td:>11.1f} us "
               f"{td / vm_d:>7.3f}")
+    same = build_model(make_bodies(100, 40, m_platform=40, n_panels=8, identical=True))
+    t0 = time.perf_counter()
+    lib_same = generate_library(structured_functions(same), "p8s", tmp / "p8s")
+    t_same = time.perf_counter() - t0
+    q_s = 0.05 * rng.normal(size=n)
+    s_m = _driver(exe, lib_same.library, "p8s_mass_matrix", [q_s], rep_m)
+    s_d = _driver(exe, lib_same.library, "p8s_dynamics", [np.r_[q_s, qd]], rep_d)
+    print(f"{'C driver -O2, 8 identical panels':44} {1e6 * s_m:>11.1f} us {s_m / vm_m:>7.3f} "
+          f"{1e6 * s_d:>11.1f} us {s_d / vm_d:>7.3f}   (build + compile {t_same:.2f} s, "
+          f"source {lib_same.source_bytes / 1e6:.2f} MB)")
     print(f"{'C driver -O2, output floor of mass_matrix':44} {1e6 * fl_m:>11.1f} us "
           f"{fl_m / vm_m:>7.3f}   ({pattern.nnz()} nonzeros; mass_matrix = "
           f"{c_m / fl_m:.2f} x floor)")

@@ -48,18 +48,24 @@ def _modes(n: int, m: int, rng: np.random.Generator) -> np.ndarray:
 
 
 def make_bodies(nodes_platform: int, nodes_panel: int, m_platform: int = 30,
-                m_panel: int = 12, n_panels: int = 8, seed: int = 0) -> list[BodyData]:
+                m_panel: int = 12, n_panels: int = 8, seed: int = 0,
+                identical: bool = False) -> list[BodyData]:
+    """A platform and ``n_panels`` panels on a free joint axis each; ``identical``: every
+    panel the same FE model and modes (instances of one component), else each its own."""
     rng = np.random.default_rng(seed)
     mp, kp, xp = _fe(nodes_platform, 3.0, rng)
     phip = _modes(mp.shape[0], m_platform, rng)
     bodies = [BodyData("platform", None, np.zeros(3), None, np.eye(3), ("free",) * 3, mp, kp,
                        xp, phip)]
+    panel = None
     for j in range(n_panels):
         node = 1 + (j * (nodes_platform - 2)) // n_panels
-        mc, kc, xc = _fe(nodes_panel, 2.0, rng)
+        if panel is None or not identical:
+            mc, kc, xc = _fe(nodes_panel, 2.0, rng)
+            panel = (mc, kc, xc, _modes(mc.shape[0], m_panel, rng))
         bodies.append(BodyData(f"panel{j}", 0, xp[node], phip[6 * node:6 * node + 6],
                                dcm("zyx", [45 * j, 10, 0]), ("free", "locked", "locked"),
-                               mc, kc, xc, _modes(mc.shape[0], m_panel, rng)))
+                               *panel))
     return bodies
 
 

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+
+import casadi as ca
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -117,3 +120,27 @@ def test_leaf_with_a_free_axis_and_no_modes():
                      (f["dynamics"](x, np.zeros(0)), model.dynamics(x, np.zeros(0)))):
         got, ref = np.array(got), np.array(ref)
         assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+def test_instances_of_one_component_share_their_mass_functions():
+    """Two identical arms at different joints: one mass_/mgrad_ function each in the C, and
+    the values of the symbolic model (oracle) with their different joint kinematics."""
+    rng = np.random.default_rng(13)
+    hub = _body("hub", None, 6, 5, rng)
+    arms = []
+    for j, node in enumerate((2, 4)):
+        arm = _body(f"arm{j}", 0, 4, 3, np.random.default_rng(99), joint=hub.coords[node],
+                    pmodes=hub.modes[6 * node:6 * node + 6], axes=("free", "locked", "locked"),
+                    orient=dcm("zyx", [90 * j, 0, 0]))
+        arms.append(arm)
+    model = build_model([hub, *arms])
+    f = structured_functions(model)
+    x = _states(model.n_q, 8)[0]
+    for got, ref in ((f["mass_matrix"](x[:model.n_q]), model.mass_matrix(x[:model.n_q])),
+                     (f["dynamics"](x, np.zeros(0)), model.dynamics(x, np.zeros(0)))):
+        got, ref = np.array(got), np.array(ref)
+        assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+    gen = ca.CodeGenerator("dyn.c")
+    gen.add(f["dynamics"])
+    names = set(re.findall(r"/\* ((?:mass|mgrad)_arm\d+):", gen.dump()))
+    assert names == {"mass_arm0", "mgrad_arm0"}

@@ -15,6 +15,8 @@ chain only through C_i = [𝕄_rr J_i^E, 𝕄_rf] (6, a + m). This module builds
 
 from __future__ import annotations
 
+import hashlib
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import casadi as ca
@@ -24,7 +26,7 @@ import scipy.sparse as sp
 from cmsgen.symbolic.invariants import Invariants
 
 __all__ = ["BodyTerms", "body_mass_function", "body_mass_gradient", "body_terms", "constant",
-           "scatter"]
+           "scatter", "shared_body_function"]
 
 
 def constant(a: np.ndarray) -> ca.DM:
@@ -135,6 +137,36 @@ def body_mass_gradient(inv: Invariants, name: str) -> ca.Function:
                        ["eta", "xi", "etad"], ["g"])
 
 
+def shared_body_function(cache: dict | None, kind: str, inv: Invariants, name: str,
+                         build: Callable[[Invariants, str], ca.Function]) -> ca.Function:
+    """``build(inv, name)``, once per distinct set of invariants: instances of one component
+    (same mass, coupling and inertia invariants) share one function, named after the first
+    of them, so the generated C holds its constant arrays once. ``cache`` (a dict owned by
+    the caller, or None for no sharing) maps (kind, content digest) to the function.
+
+    Examples
+    --------
+    >>> from cmsgen.symbolic.invariants import compute_invariants
+    >>> inv = compute_invariants(sp.identity(12, format="csr"), sp.csr_matrix((12, 12)),
+    ...                          np.array([[0.0, 0, 0], [1.0, 0, 0]]), np.eye(12)[:, [7]])
+    >>> cache = {}
+    >>> f = shared_body_function(cache, "mass", inv, "a", body_mass_function)
+    >>> g = shared_body_function(cache, "mass", inv, "b", body_mass_function)
+    >>> f is g, f.name()
+    (True, 'mass_a')
+    """
+    if cache is None:
+        return build(inv, name)
+    h = hashlib.sha1(kind.encode())
+    for a in (inv.mass_rr, inv.coupling, inv.s1, inv.h1, inv.n2):
+        h.update(repr(a.shape).encode())
+        h.update(np.ascontiguousarray(a, dtype=float).tobytes())
+    key = (kind, h.hexdigest())
+    if key not in cache:
+        cache[key] = build(inv, name)
+    return cache[key]
+
+
 @dataclass(frozen=True, eq=False)
 class BodyTerms:
     """MX blocks of one moving body (module docstring); index arrays are positions in q.
@@ -163,12 +195,15 @@ class BodyTerms:
 
 
 def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
-               q_mass: ca.MX | None = None) -> list[BodyTerms | None]:
+               q_mass: ca.MX | None = None,
+               functions: dict | None = None) -> list[BodyTerms | None]:
     """:class:`BodyTerms` of every body (None for a body at rest, J = 0).
 
     ``jacobians[i]`` is the :class:`~cmsgen.export.jacobians.BodyJacobian` of body i. The
     body masses 𝕄_i(η_i) take their η from ``q_mass`` (default ``q``): a second symbol
     there keeps them out of reverse-mode gradients in q (:func:`body_mass_gradient`).
+    Instances with the same invariants share one mass function when ``functions`` is a dict
+    (:func:`shared_body_function`).
 
     Examples
     --------
@@ -193,8 +228,9 @@ def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
             continue
         jp, je = jac.jp, jac.je
         qm = q if q_mass is None else q_mass
-        mrr, mrf = body_mass_function(inv, body.name, omega_cross)(qm[s0:s1] if s1 > s0
-                                                                   else ca.MX(0, 1))
+        mass = shared_body_function(functions, f"mass{int(omega_cross)}", inv, body.name,
+                                    lambda v, nm: body_mass_function(v, nm, omega_cross))
+        mrr, mrf = mass(qm[s0:s1] if s1 > s0 else ca.MX(0, 1))
         c = ca.horzcat(ca.mtimes(mrr, je), mrf)
         out.append(BodyTerms(body.name, i, jac.parent, jac.joint, np.arange(s0, s1), jp, jp.T,
                              je, mrr, mrf, c))

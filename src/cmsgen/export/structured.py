@@ -38,6 +38,7 @@ from cmsgen.export.bodyterms import (
     body_terms,
     constant,
     scatter,
+    shared_body_function,
 )
 from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
@@ -237,7 +238,9 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     for inv, (s0, s1) in zip(model.invariants, lay.modal, strict=True):
         mass_c[s0:s1, s0:s1] = inv.modal_mass
     maps: list = []
-    terms = body_terms(model, q, body_jacobians(model, q, maps), omega_cross, q_mass=qm)
+    shared: dict = {}                   # per-component functions, shared by its instances
+    terms = body_terms(model, q, body_jacobians(model, q, maps), omega_cross, q_mass=qm,
+                       functions=shared)
     xis = body_velocities(model, qd, maps)
     moving = [t for t in terms if t is not None]
     pieces = _rank_updates(moving, None)
@@ -260,7 +263,8 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
         if t.modal.size:
             t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
             if omega_cross:
-                grad = body_mass_gradient(model.invariants[t.body], model.bodies[t.body].name)
+                grad = shared_body_function(shared, "mgrad", model.invariants[t.body],
+                                            model.bodies[t.body].name, body_mass_gradient)
                 g_parts.append((t.modal, grad(qm[t.modal.tolist()], vr, eta_d)))
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
