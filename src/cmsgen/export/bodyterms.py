@@ -44,6 +44,14 @@ def constant(a: np.ndarray) -> ca.DM:
     return ca.DM(sp.csc_matrix(a))
 
 
+def _stacked(inv: Invariants) -> tuple[np.ndarray, np.ndarray]:
+    """S̄ (18, m), row 6a + i = S_j[i, a] over j, and H̄ (3m, m), row 3l + a = H_j[a, l]:
+    S(η) = reshape(S̄ η, 6, 3), H(η) = reshape(H̄ η, 3, m)."""
+    m = inv.n_modes
+    return (inv.s1.transpose(1, 0, 2).reshape(18, m),
+            inv.h1.transpose(2, 0, 1).reshape(3 * m, m))
+
+
 def _pair_coefficients(n2: np.ndarray, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(6, m(m+1)/2) coefficients of the symmetric N(η) on the products η_j η_l, j ≤ l, and
     the triangular index pairs; rows are the entries (a, b), a ≤ b, of N."""
@@ -76,9 +84,8 @@ def body_mass_function(inv: Invariants, name: str, omega_cross: bool = True) -> 
     mrr = ca.MX(ca.DM(inv.mass_rr))
     mrf = ca.MX(ca.DM(inv.coupling))
     if m and omega_cross:
-        s_r = inv.s1.transpose(1, 0, 2).reshape(18, m)          # row 6a + i
+        s_r, h_r = _stacked(inv)
         s_eta = ca.reshape(ca.mtimes(constant(s_r), eta), 6, 3)
-        h_r = inv.h1.transpose(2, 0, 1).reshape(3 * m, m)        # row 3l + a
         h_eta = ca.reshape(ca.mtimes(constant(h_r), eta), 3, m)
         coef, j, l = _pair_coefficients(inv.n2, m)
         pairs = ca.vec(ca.mtimes(eta, eta.T))[(j + l * m).tolist()]
@@ -120,8 +127,7 @@ def body_mass_gradient(inv: Invariants, name: str) -> ca.Function:
     if not m:
         return ca.Function(f"mgrad_{name}", [eta, xi, eta_d], [ca.MX(0, 1)])
     om = xi[3:]
-    s_r = inv.s1.transpose(1, 0, 2).reshape(18, m)              # row 6a + i
-    h_r = inv.h1.transpose(2, 0, 1).reshape(3 * m, m)            # row 3l + a
+    s_r, h_r = _stacked(inv)
     lin = ca.vertcat(ca.vec(ca.mtimes(xi, om.T)), ca.vec(ca.mtimes(om, eta_d.T)))
     g = ca.mtimes(constant(np.ascontiguousarray(np.vstack([s_r, h_r]).T)), lin)
     coef, j, l = _pair_coefficients(inv.n2, m)
@@ -219,6 +225,7 @@ def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
     ([0, 1, 2, 3, 4, 5], (6, 0))
     """
     lay = model.layout
+    qm = q if q_mass is None else q_mass
     out: list[BodyTerms | None] = []
     for i, (body, inv, jac) in enumerate(zip(model.bodies, model.invariants, jacobians,
                                              strict=True)):
@@ -227,7 +234,6 @@ def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
             out.append(None)
             continue
         jp, je = jac.jp, jac.je
-        qm = q if q_mass is None else q_mass
         mass = shared_body_function(functions, f"mass{int(omega_cross)}", inv, body.name,
                                     lambda v, nm: body_mass_function(v, nm, omega_cross))
         mrr, mrf = mass(qm[s0:s1] if s1 > s0 else ca.MX(0, 1))
