@@ -5,23 +5,15 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 import pytest
-import scipy.sparse as sp
 
 from cmsgen.export.bodyterms import body_mass_function, body_mass_gradient
-from cmsgen.symbolic import BodyData, build_model
+from cmsgen.symbolic import build_model
+from export.bodies import random_body
 
 
 def _invariants(n_nodes: int, m: int, seed: int):
-    """Invariants of a free body with a consistent-like mass matrix and m random modes."""
-    rng = np.random.default_rng(seed)
-    coords = np.c_[np.linspace(0, 2.0, n_nodes), 0.2 * rng.normal(size=(n_nodes, 2))]
-    n = 6 * n_nodes
-    d = 1.0 + rng.random(n)
-    mass = sp.diags([d, 0.1 * d[6:], 0.1 * d[6:]], [0, 6, -6], format="csr")
-    stiff = sp.diags([1e3 * d, -300 * d[6:], -300 * d[6:]], [0, 6, -6], format="csr")
-    phi = np.linalg.qr(rng.normal(size=(n, m)))[0]
-    body = BodyData("b", None, np.zeros(3), None, np.eye(3), ("free",) * 3, mass, stiff,
-                    coords, phi)
+    """Invariants of a free random body with m modes."""
+    body = random_body("b", None, n_nodes, m, np.random.default_rng(seed))
     return build_model([body]).invariants[0]
 
 

@@ -13,32 +13,17 @@ from cmsgen.export.codegen import generate_library, load_function
 from cmsgen.export.structured import structured_functions
 from cmsgen.geometry.rotations import dcm
 from cmsgen.symbolic import BodyData, NodeLoad, build_model
-
-
-def _body(name, parent, n_nodes, m, rng, joint=None, pmodes=None, axes=("free",) * 3,
-          orient=None, viscous=False):
-    coords = np.c_[np.linspace(0, 1.5, n_nodes), 0.1 * rng.normal(size=(n_nodes, 2))]
-    n = 6 * n_nodes
-    d = 1.0 + rng.random(n)
-    mass = sp.diags([d, 0.1 * d[6:], 0.1 * d[6:]], [0, 6, -6], format="csr")
-    stiff = sp.diags([1e3 * d, -300 * d[6:], -300 * d[6:]], [0, 6, -6], format="csr")
-    phi = np.linalg.qr(rng.normal(size=(n, m)))[0]
-    phi[:6] = 0.0
-    c = rng.normal(size=(6 + m, 6 + m)) if viscous else None
-    orient = np.eye(3) if orient is None else orient
-    return BodyData(name, parent, np.zeros(3) if joint is None else joint, pmodes, orient,
-                    axes, mass, stiff, coords, phi, damping=np.eye(m) * 0.3,
-                    viscous=None if c is None else c @ c.T)
+from export.bodies import random_body
 
 
 def _tree(root_axes):
     rng = np.random.default_rng(4)
-    root = _body("hub", None, 6, 5, rng, axes=root_axes, viscous=True)
-    kids = [_body(f"arm{j}", 0, 4, 3, rng, joint=root.coords[2 + j],
+    root = random_body("hub", None, 6, 5, rng, axes=root_axes, viscous=True)
+    kids = [random_body(f"arm{j}", 0, 4, 3, rng, joint=root.coords[2 + j],
                   pmodes=root.modes[6 * (2 + j):6 * (3 + j)],
                   axes=("free", "locked", "free") if j == 0 else ("locked",) * 3,
                   orient=dcm("zyx", [60 * j, 20, -10])) for j in range(2)]
-    tip = _body("tip", 1, 3, 2, rng, joint=kids[0].coords[3], pmodes=kids[0].modes[18:24],
+    tip = random_body("tip", 1, 3, 2, rng, joint=kids[0].coords[3], pmodes=kids[0].modes[18:24],
                 axes=("locked", "free", "locked"), viscous=True)
     return build_model([root, *kids, tip], [NodeLoad(1, 2, (1, 5)), NodeLoad(0, 4, (2,))])
 
@@ -90,7 +75,7 @@ def test_compiled_equals_vm(models, tmp_path):
 def test_body_without_rotary_inertia():
     """A point-mass child (singular 𝕄_rr, no own coordinates) is handled like any body."""
     rng = np.random.default_rng(11)
-    hub = _body("hub", None, 5, 4, rng)
+    hub = random_body("hub", None, 5, 4, rng)
     point = BodyData("point", 0, hub.coords[3], hub.modes[18:24], np.eye(3),
                      ("locked",) * 3, sp.diags([2.0] * 3 + [0.0] * 3,
                                                             format="csr"),
@@ -108,8 +93,8 @@ def test_body_without_rotary_inertia():
 def test_leaf_with_a_free_axis_and_no_modes():
     """A rigid leaf on a free axis: its own block is the a × a joint block only."""
     rng = np.random.default_rng(12)
-    hub = _body("hub", None, 5, 4, rng)
-    stub = _body("stub", 0, 3, 1, rng, joint=hub.coords[3], pmodes=hub.modes[18:24],
+    hub = random_body("hub", None, 5, 4, rng)
+    stub = random_body("stub", 0, 3, 1, rng, joint=hub.coords[3], pmodes=hub.modes[18:24],
                  axes=("locked", "free", "free"))
     stub = BodyData(stub.name, 0, stub.joint_position, stub.parent_node_modes, np.eye(3),
                     stub.axes, stub.mass_matrix, stub.stiffness, stub.coords, stub.modes[:, :0])
@@ -126,10 +111,10 @@ def test_instances_of_one_component_share_their_mass_functions():
     """Two identical arms at different joints: one mass_/mgrad_ function each in the C, and
     the values of the symbolic model (oracle) with their different joint kinematics."""
     rng = np.random.default_rng(13)
-    hub = _body("hub", None, 6, 5, rng)
+    hub = random_body("hub", None, 6, 5, rng)
     arms = []
     for j, node in enumerate((2, 4)):
-        arm = _body(f"arm{j}", 0, 4, 3, np.random.default_rng(99), joint=hub.coords[node],
+        arm = random_body(f"arm{j}", 0, 4, 3, np.random.default_rng(99), joint=hub.coords[node],
                     pmodes=hub.modes[6 * node:6 * node + 6], axes=("free", "locked", "locked"),
                     orient=dcm("zyx", [90 * j, 0, 0]))
         arms.append(arm)
