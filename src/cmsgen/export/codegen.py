@@ -35,6 +35,7 @@ import casadi as ca
 
 from cmsgen.errors import CmsgenError, InputError, ModelError
 from cmsgen.export.ckernels import tune_source
+from cmsgen.export.cscatter import with_direct_scatter
 
 __all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
 
@@ -183,7 +184,8 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
             cg.generate(str(tmp) + os.sep)
             src = tmp / f"{symbol}.c"
             if tune_kernels:
-                src.write_text(tune_source(src.read_text()))
+                src.write_text(with_direct_scatter(tune_source(src.read_text()),
+                                                   f.find_functions()))
             sources.append(src)
             headers.append(f"{symbol}.h")
             symbols.append(symbol)

@@ -24,6 +24,7 @@ constant arrays) are nested functions, and the C source grows linearly with the 
 
 from __future__ import annotations
 
+import hashlib
 from collections import defaultdict
 
 import casadi as ca
@@ -40,6 +41,7 @@ from cmsgen.export.bodyterms import (
     scatter,
     shared_body_function,
 )
+from cmsgen.export.cscatter import SCATTER_PREFIX
 from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
 
@@ -136,17 +138,23 @@ def _assemble(n: int, const: np.ndarray, pieces: list[Piece]) -> ca.MX:
     p_b = np.asarray(pos[r_b, c_b], dtype=np.int64).ravel() if r_b.size else r_b
     if pattern.nnz == 0:
         return ca.MX(n, n)
-    v = ca.vertcat(*vals)
     order = np.argsort(p_b, kind="stable")
     p_s, s_s = p_b[order], s_b[order]
     count = np.bincount(p_s, minlength=pattern.nnz)
     first = np.cumsum(count) - count
+    args = [ca.densify(x) for x in vals[:-1]]
+    syms = [ca.MX.sym(f"p{k}", x.numel()) for k, x in enumerate(args)]
+    v = ca.vertcat(*syms, vals[-1])
     nz = v[s_s[first].tolist()]                          # first contribution of every entry
     for layer in range(1, int(count.max())):            # further ones, where entries overlap
         at = np.flatnonzero(count > layer)
         nz[at.tolist()] = nz[at.tolist()] + v[s_s[first[at] + layer].tolist()]
     spars = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
-    return ca.MX(spars, nz)
+    key = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes() for a in (
+        pattern.indptr, pattern.indices, s_s, count, const[r_c, c_c],
+        [x.numel() for x in args]))).hexdigest()[:16]
+    scatter = ca.Function(f"{SCATTER_PREFIX}{n}_{key}", syms, [ca.MX(spars, nz)])
+    return scatter(*args)                               # one nested call: direct C body
 
 
 def _remap(pieces: list[Piece], where: np.ndarray) -> list[Piece]:
