@@ -34,8 +34,9 @@ from typing import Any
 import casadi as ca
 
 from cmsgen.errors import CmsgenError, InputError, ModelError
+from cmsgen.export.cgram import GRAM_PREFIX, gram_body
 from cmsgen.export.ckernels import tune_source
-from cmsgen.export.cscatter import with_direct_scatter
+from cmsgen.export.cscatter import replace_bodies, with_direct_scatter
 
 __all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
 
@@ -119,6 +120,16 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
     return library
 
 
+def direct_bodies(text: str, f: ca.Function) -> str:
+    """``text`` (the tuned C of ``f``) with direct bodies for ``f``'s nested assembly
+    (:mod:`cmsgen.export.cscatter`) and Gram (:mod:`cmsgen.export.cgram`) functions; the
+    Gram bodies need the SIMD kernels of the file (else CasADi's bodies stay)."""
+    nested = f.find_functions()
+    if "cmsgen_gemm_rows(" in text:
+        text = replace_bodies(text, nested, GRAM_PREFIX, gram_body)[0]
+    return with_direct_scatter(text, nested)
+
+
 def _move_into(tmp: Path, out_dir: Path) -> None:
     if not out_dir.exists():
         os.replace(tmp, out_dir)
@@ -184,8 +195,7 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
             cg.generate(str(tmp) + os.sep)
             src = tmp / f"{symbol}.c"
             if tune_kernels:
-                src.write_text(with_direct_scatter(tune_source(src.read_text()),
-                                                   f.find_functions()))
+                src.write_text(direct_bodies(tune_source(src.read_text()), f))
             sources.append(src)
             headers.append(f"{symbol}.h")
             symbols.append(symbol)

@@ -18,15 +18,32 @@ itself (its Jacobian, all ones), so no side table is needed.
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["SCATTER_PREFIX", "scatter_body", "scatter_map", "with_direct_scatter"]
+__all__ = ["SCATTER_PREFIX", "replace_bodies", "scatter_body", "scatter_map",
+           "with_direct_scatter"]
 
 SCATTER_PREFIX = "scatter_"
+
+_HELPERS = """#include <string.h>
+/* cmsgen: d[i] += s[i], i < n (two lanes at a time where the compiler has vector types) */
+static inline void cmsgen_acc(casadi_real* d, const casadi_real* s, casadi_int n) {
+  casadi_int i = 0;
+#if defined(__GNUC__)
+  typedef double cmsgen_w2 __attribute__((vector_size(16)));
+  cmsgen_w2 a, b;
+  for (; i + 2 <= n; i += 2) {
+    memcpy(&a, s + i, 16); memcpy(&b, d + i, 16); b += a; memcpy(d + i, &b, 16);
+  }
+#endif
+  for (; i < n; ++i) d[i] += s[i];
+}
+
+"""
 
 
 
@@ -124,7 +141,13 @@ def _loop_code(loop: tuple[int, ...], add: bool) -> str:
     src = "c" if ll < 0 else f"a{ll}"
     op = "+=" if add else "="
     s_i = "s[i]" if st == 1 else f"s[i*{st}]"
-    inner = (f"d[0] {op} s[0];" if n == 1 else f"for (i = 0; i < {n}; ++i) d[i] {op} {s_i};")
+    if n == 1:
+        inner = f"d[0] {op} s[0];"
+    elif st == 1:                   # contiguous: a block copy, or two lanes at a time
+        inner = (f"cmsgen_acc(d, s, {n});" if add
+                 else f"memcpy(d, s, {n}*sizeof(casadi_real));")
+    else:
+        inner = f"for (i = 0; i < {n}; ++i) d[i] {op} {s_i};"
     if m == 1:
         return f"  d = r + {d0}; s = {src} + {o0}; {inner}\n"
     return (f"  for (j = 0; j < {m}; ++j) {{ d = r + {d0} + j*{dd}; s = {src} + {o0} + j*{do}; "
@@ -168,9 +191,48 @@ _DEF = re.compile(r"/\* (\w+):\([^\n]*\*/\n(static int casadi_f\d+\(const casadi
                   r"casadi_real\*\* res, casadi_int\* iw, casadi_real\* w, int mem\) \{)\n")
 
 
+def replace_bodies(text: str, functions: Sequence[ca.Function], prefix: str,
+                   emit: Callable[[ca.Function, str], str], helpers: str = ""
+                   ) -> tuple[str, set[str]]:
+    """``text`` with the body of every function of ``functions`` named ``prefix…`` replaced
+    by ``emit(function, header)`` (``helpers`` inserted once before the first), and the C
+    names (``casadi_f…``) of the replaced ones. An ``emit`` raising ``ValueError`` keeps
+    CasADi's body.
+
+    Examples
+    --------
+    >>> a = ca.MX.sym("a", 1)
+    >>> g = ca.Function("twice_t", [a], [2 * a])
+    >>> cg = ca.CodeGenerator("t.c")
+    >>> cg.add(ca.Function("f", [a], [g(3 * a)]))
+    >>> body = "\\n  res[0][0] = 2*arg[0][0]; return 0;\\n}\\n"
+    >>> text, ids = replace_bodies(cg.dump(), [g], "twice_", lambda g, h: h + body)
+    >>> "res[0][0] = 2*arg[0][0]" in text, len(ids)
+    (True, 1)
+    """
+    by_name = {g.name(): g for g in functions if g.name().startswith(prefix)}
+    out, pos, ids = [], 0, set()
+    for m in _DEF.finditer(text):
+        if m.group(1) not in by_name:
+            continue
+        try:
+            body = emit(by_name[m.group(1)], m.group(2))
+        except ValueError:
+            continue
+        end = text.index("\n}\n", m.end()) + 3
+        if not ids:
+            out.append(text[pos:m.start()] + helpers)
+            pos = m.start()
+        ids.add(re.search(r"casadi_f\d+", m.group(2)).group(0))
+        out.append(text[pos:m.start(2)] + body)
+        pos = end
+    return "".join(out) + text[pos:], ids
+
+
 def with_direct_scatter(text: str, functions: Sequence[ca.Function]) -> str:
     """``text`` (CasADi generated C) with the body of every assembly function of
-    ``functions`` (those named ``scatter_…``) replaced by :func:`scatter_body`.
+    ``functions`` (those named ``scatter_…``) replaced by :func:`scatter_body`, and a
+    caller whose output is the assembly's result handing its own output to it (no copy).
 
     Examples
     --------
@@ -181,20 +243,7 @@ def with_direct_scatter(text: str, functions: Sequence[ca.Function]) -> str:
     >>> "cmsgen: direct assembly" in with_direct_scatter(cg.dump(), [g])
     True
     """
-    by_name = {g.name(): g for g in functions if g.name().startswith(SCATTER_PREFIX)}
-    out, pos, ids = [], 0, set()
-    for m in _DEF.finditer(text):
-        if m.group(1) not in by_name:
-            continue
-        try:
-            body = scatter_body(by_name[m.group(1)], m.group(2))
-        except ValueError:                      # not a gather-and-add map: CasADi's body
-            continue
-        end = text.index("\n}\n", m.end()) + 3
-        ids.add(re.search(r"casadi_f\d+", m.group(2)).group(0))
-        out.append(text[pos:m.start(2)] + body)
-        pos = end
-    text = "".join(out) + text[pos:]
+    text, ids = replace_bodies(text, functions, SCATTER_PREFIX, scatter_body, _HELPERS)
 
     def direct(m: re.Match) -> str:            # the caller's output is the assembly's
         if m.group(3) not in ids:

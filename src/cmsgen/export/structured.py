@@ -5,7 +5,7 @@ o_i):
 
     M(q) = M_c + Σ_groups J_gᵀ U_g + Σ_i [J_i^Pᵀ C_i (and mirror), J_i^Eᵀ C_i]
     J_g = [J_i^P]_{i ∈ g},  U_g = [𝕄_rr,i J_i^P]_{i ∈ g}  (6|g|, p): bodies with the same
-    parent chain P in one product
+    parent chain P in one product (:mod:`cmsgen.export.cgram`)
     p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q + Σ_i [J_i; S_i]ᵀ C̄_i ξ_i,   q̈ = M⁻¹ (Q u − h − B q̇ − K q)
 
 M_c = Σ_i S_iᵀ M_ff S_i is the constant block. In h, ∂T/∂q is reverse-mode AD through
@@ -41,6 +41,7 @@ from cmsgen.export.bodyterms import (
     scatter,
     shared_body_function,
 )
+from cmsgen.export.cgram import gram_function
 from cmsgen.export.cscatter import SCATTER_PREFIX
 from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
@@ -91,9 +92,9 @@ def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None) -> list[P
     for key, ks in groups.items():
         rows = np.array(key, dtype=np.int64)
         xs = [terms[k].mrr if weights is None else weights[k] for k in ks]
-        jgt = ca.horzcat(*[terms[k].jpt for k in ks])
-        ug = ca.vertcat(*[ca.mtimes(x, terms[k].jp) for k, x in zip(ks, xs, strict=True)])
-        out.append((ca.mtimes(jgt, ug), rows, rows, False))
+        gram = gram_function(rows.size, len(ks))         # nested: a direct C body
+        out.append((gram(*[ca.densify(terms[k].jp) for k in ks], *map(ca.densify, xs)),
+                    rows, rows, False))
     return out
 
 
@@ -101,7 +102,7 @@ def _own_pieces(t: BodyTerms, with_parent: bool) -> list[Piece]:
     """J^Pᵀ C (mirrored), J^Eᵀ 𝕄_rr J^E and J^Eᵀ 𝕄_rf (mirrored) of one body."""
     out: list[Piece] = []
     if with_parent and t.parent.size and t.own.size:
-        out.append((ca.mtimes(t.jpt, t.c), t.parent, t.own, True))
+        out.append((ca.mtimes(t.c.T, t.jp), t.own, t.parent, True))
     if t.joint.size:
         out.append((ca.mtimes(t.je.T, t.c[:, :t.joint.size]), t.joint, t.joint, False))
         if t.modal.size:
