@@ -17,13 +17,14 @@ SIZES = [(1, 1), (3, 2), (7, 3), (46, 8)]
 
 
 def _outer(p: int, g: int) -> ca.Function:
-    """The Gram of products (so that its inputs lie in the work vector), next to a dense
-    product (so that the file has the tuned kernels)."""
+    """The Gram of products (so that its inputs lie in the work vector), body i coupled to
+    i own coordinates, next to a dense product (so that the file has the tuned kernels)."""
     js = [ca.MX.sym(f"j{i}", 6, p) for i in range(g)]
     ws = [ca.MX.sym(f"w{i}", 6, 6) for i in range(g)]
-    gram = gram_function(p, g)
-    out = gram(*[1.5 * j for j in js], *[ca.mtimes(w, w.T) for w in ws])
-    return ca.Function("outer", js + ws, [out, ca.mtimes(js[0].T, js[0])])
+    cs = [ca.MX.sym(f"c{i}", 6, i) for i in range(g)]
+    res = gram_function(p, tuple(range(g)))(*[1.5 * j for j in js],
+                                             *[ca.mtimes(w, w.T) for w in ws], *cs)
+    return ca.Function("outer", js + ws + cs, [*res, ca.mtimes(js[0].T, js[0])])
 
 
 @pytest.mark.parametrize("flags", sorted(FLAGS), ids=sorted(FLAGS))
@@ -34,15 +35,18 @@ def test_c_body_equals_casadi(tmp_path, p, g, flags):
     lib = generate_library({"outer": f}, "gram", out / "lib", cflags=FLAGS[flags])
     assert "cmsgen: Gram of" in lib.sources[0].read_text()
     rng = np.random.default_rng(p * 10 + g)
-    args = [rng.normal(size=(6, p)) for _ in range(g)] + [rng.normal(size=(6, 6))
-                                                          for _ in range(g)]
-    got = np.array(load_function(lib, "outer")(*args)[0])
-    ref = np.array(f(*args)[0])
-    js, ws = args[:g], args[g:]
-    direct = sum(2.25 * j.T @ (w @ w.T) @ j for j, w in zip(js, ws, strict=True))
-    assert np.abs(ref - direct).max() <= 1e-13 * np.abs(direct).max()   # VM == numpy
-    assert np.abs(got - ref).max() <= 1e-13 * np.abs(ref).max()         # C == VM
-    assert np.array_equal(got, got.T)                                     # mirrored
+    js = [rng.normal(size=(6, p)) for _ in range(g)]
+    ws = [rng.normal(size=(6, 6)) for _ in range(g)]
+    cs = [rng.normal(size=(6, i)) for i in range(g)]
+    got = [np.array(v) for v in load_function(lib, "outer")(*js, *ws, *cs)]
+    ref = [np.array(v) for v in f(*js, *ws, *cs)]
+    direct = [sum(2.25 * j.T @ (w @ w.T) @ j for j, w in zip(js, ws, strict=True))]
+    direct += [1.5 * j.T @ c for j, c in zip(js, cs, strict=True)]
+    for k, want in enumerate(direct):
+        scale = max(np.abs(want).max(initial=0.0), 1e-300)
+        assert np.abs(ref[k] - want).max(initial=0.0) <= 1e-13 * scale    # VM == numpy
+        assert np.abs(got[k] - ref[k]).max(initial=0.0) <= 1e-13 * scale  # C == VM
+    assert np.array_equal(got[0], got[0].T)                               # mirrored
 
 
 @pytest.mark.parametrize("name", ["gram_x", "gram_3", "scatter_3_2"], ids=str)

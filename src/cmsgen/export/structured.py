@@ -81,9 +81,11 @@ def _spd_solve(a: ca.MX, b: ca.MX) -> ca.MX:
 Piece = tuple[ca.MX, np.ndarray, np.ndarray, bool]     # dense block, rows, cols, mirror
 
 
-def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None) -> list[Piece]:
-    """Σ_i J_i^Pᵀ X_i J_i^P per parent chain, one product J_gᵀ [X_i J_i^P]_g per group of
-    bodies with the same parent chain (X_i = 𝕄_rr,i, or ``weights[i]``)."""
+def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None,
+                  couple: bool) -> list[Piece]:
+    """Σ_i J_i^Pᵀ X_i J_i^P per parent chain, one nested Gram function per group of bodies
+    with the same parent chain (X_i = 𝕄_rr,i, or ``weights[i]``), with the couplings
+    J_i^Pᵀ C_i (mirrored) when ``couple``."""
     groups: dict[tuple, list[int]] = defaultdict(list)
     for k, t in enumerate(terms):
         if t.parent.size:
@@ -92,17 +94,20 @@ def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None) -> list[P
     for key, ks in groups.items():
         rows = np.array(key, dtype=np.int64)
         xs = [terms[k].mrr if weights is None else weights[k] for k in ks]
-        gram = gram_function(rows.size, len(ks))         # nested: a direct C body
-        out.append((gram(*[ca.densify(terms[k].jp) for k in ks], *map(ca.densify, xs)),
-                    rows, rows, False))
+        cs = [terms[k].c if couple and terms[k].own.size else ca.MX(6, 0) for k in ks]
+        gram = gram_function(rows.size, tuple(c.size2() for c in cs))
+        res = gram(*[ca.densify(terms[k].jp) for k in ks], *map(ca.densify, xs),
+                   *map(ca.densify, cs))
+        out.append((res[0], rows, rows, False))
+        out += [(b, rows, terms[k].own, True) for k, b, c in zip(ks, res[1:], cs, strict=True)
+                if c.size2()]
     return out
 
 
-def _own_pieces(t: BodyTerms, with_parent: bool) -> list[Piece]:
-    """J^Pᵀ C (mirrored), J^Eᵀ 𝕄_rr J^E and J^Eᵀ 𝕄_rf (mirrored) of one body."""
+def _own_pieces(t: BodyTerms) -> list[Piece]:
+    """J^Eᵀ 𝕄_rr J^E and J^Eᵀ 𝕄_rf (mirrored) of one body (its coupling to the parent
+    chain comes with the rank updates)."""
     out: list[Piece] = []
-    if with_parent and t.parent.size and t.own.size:
-        out.append((ca.mtimes(t.c.T, t.jp), t.own, t.parent, True))
     if t.joint.size:
         out.append((ca.mtimes(t.je.T, t.c[:, :t.joint.size]), t.joint, t.joint, False))
         if t.modal.size:
@@ -191,9 +196,9 @@ def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
     where = np.full(n, -1, dtype=np.int64)
     where[core] = np.arange(core.size)
     inner = [t for t in moving if t.body not in leaf or not t.own.size]
-    pieces = _rank_updates(inner, None)
+    pieces = _rank_updates(inner, None, couple=True)
     for t in moving:
-        pieces += _own_pieces(t, with_parent=t.body not in leaf or not t.own.size)
+        pieces += _own_pieces(t)
     core_pieces = [p for p in pieces if (where[p[1]] >= 0).all() and (where[p[2]] >= 0).all()]
     weights, parts, sols = [], [], []
     for t in leaves:
@@ -202,7 +207,7 @@ def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
         weights.append(t.mrr - ca.mtimes(t.c, x[:, :6]))
         parts.append((t.parent, -ca.mtimes(t.jpt, ca.mtimes(t.c, x[:, 6]))))
         sols.append(x)
-    upd = _rank_updates(leaves, weights) if leaves else []
+    upd = _rank_updates(leaves, weights, couple=False) if leaves else []
     s = _assemble(core.size, mass_c[np.ix_(core, core)], _remap(core_pieces + upd, where))
     r_core = rhs[core.tolist()] + (scatter(n, parts)[core.tolist()] if parts else 0)
     acc_core = _spd_solve(s, r_core)
@@ -252,9 +257,9 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
                        functions=shared)
     xis = body_velocities(model, qd, maps)
     moving = [t for t in terms if t is not None]
-    pieces = _rank_updates(moving, None)
+    pieces = _rank_updates(moving, None, couple=True)
     for t in moving:
-        pieces += _own_pieces(t, with_parent=True)
+        pieces += _own_pieces(t)
     mass = _assemble(n, mass_c, pieces)
 
     mc = constant(mass_c)
