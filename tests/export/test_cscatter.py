@@ -73,18 +73,25 @@ def test_text_without_assembly_functions_is_unchanged():
     assert with_direct_scatter(text, []) == text
 
 
-def _c_equals_casadi(tmp_path, f: ca.Function, seed: int) -> str:
+FLAGS = {"simd": ("-O2", "-fPIC"), "portable": ("-O2", "-fPIC", "-DCMSGEN_PORTABLE")}
+
+
+def _c_equals_casadi(tmp_path, f: ca.Function, seed: int,
+                     cflags: tuple[str, ...] = FLAGS["simd"]) -> str:
     """Generate an outer function calling ``f`` on products (so that its pieces lie in the
     work vector), compare C and the VM bit for bit; return the C source."""
     xs = [ca.MX.sym(f"x{k}", f.nnz_in(k)) for k in range(f.n_in())]
-    outer = ca.Function("outer", xs, [f(*[1.5 * x for x in xs])])
+    y = ca.MX.sym("y", 3, 3)                        # a dense product: the SIMD kernels
+    outer = ca.Function("outer", [*xs, y], [ca.mtimes(y, y), f(*[1.5 * x for x in xs])])
     out = Path(tempfile.mkdtemp(dir=tmp_path))        # a new path: dlopen caches by path
-    lib = generate_library({"outer": outer}, "scat", out / "lib")
+    lib = generate_library({"outer": outer}, "scat", out / "lib", cflags=cflags)
     c_fn = load_function(lib, "outer")
     rng = np.random.default_rng(seed)
-    args = [rng.normal(size=f.nnz_in(k)) for k in range(f.n_in())]
-    assert np.array_equal(np.array(c_fn(*args)), np.array(outer(*args)))
-    return lib.sources[0].read_text()
+    args = [rng.normal(size=f.nnz_in(k)) for k in range(f.n_in())] + [np.eye(3)]
+    assert np.array_equal(np.array(c_fn(*args)[1]), np.array(outer(*args)[1]))
+    src = lib.sources[0].read_text()
+    assert "#define CMSGEN_SIMD" in src                # the tuned kernels are in the file
+    return src
 
 
 def test_generated_body_equals_casadi_and_writes_the_output_in_place(tmp_path):
@@ -92,7 +99,18 @@ def test_generated_body_equals_casadi_and_writes_the_output_in_place(tmp_path):
                                         for k in range(6)]
     src = _c_equals_casadi(tmp_path, _assembly(n_out, sizes, contrib, {5: 0.25}), 0)
     assert "cmsgen: direct assembly" in src
-    assert "res1[0]=res[0];" in src                 # no copy of the result
+    assert "res1[0]=res[1];" in src                 # no copy of the result
+
+
+@pytest.mark.parametrize("flags", sorted(FLAGS), ids=sorted(FLAGS))
+def test_transposed_blocks_by_tiles(tmp_path, flags):
+    """out[i + n j] = a0[j + m i] + a1[j + m i] (a mirrored block, assigned then added):
+    tiles of 4 × 4 and the edges of a 9 × 7 block."""
+    n, m = 9, 7
+    contrib = [[(0, j + m * i), (1, j + m * i)] for j in range(m) for i in range(n)]
+    f = _assembly(n * m, [n * m, n * m], contrib, {})
+    src = _c_equals_casadi(tmp_path, f, 3, FLAGS[flags])
+    assert src.count("cmsgen_tcopy(r + ") == 2
 
 
 @st.composite

@@ -43,6 +43,49 @@ static inline void cmsgen_acc(casadi_real* d, const casadi_real* s, casadi_int n
   for (; i < n; ++i) d[i] += s[i];
 }
 
+/* cmsgen: d[i + j*ld] (+)= s[j + i*ls], i < n, j < m: a transposed block, by 4 x 4 tiles
+   of AVX registers where the processor has them */
+#ifdef CMSGEN_SIMD
+#include <immintrin.h>
+CMSGEN_AVX static void cmsgen_tcopy_avx(casadi_real* d, casadi_int ld, const casadi_real* s,
+    casadi_int ls, casadi_int n, casadi_int m, int add) {
+  casadi_int i, j, a, b;
+  for (i = 0; i + 4 <= n; i += 4) {
+    for (j = 0; j + 4 <= m; j += 4) {
+      const casadi_real* q = s + j + i*ls;
+      __m256d v0 = _mm256_loadu_pd(q), v1 = _mm256_loadu_pd(q + ls);
+      __m256d v2 = _mm256_loadu_pd(q + 2*ls), v3 = _mm256_loadu_pd(q + 3*ls);
+      __m256d t0 = _mm256_unpacklo_pd(v0, v1), t1 = _mm256_unpackhi_pd(v0, v1);
+      __m256d t2 = _mm256_unpacklo_pd(v2, v3), t3 = _mm256_unpackhi_pd(v2, v3);
+      __m256d w[4];
+      casadi_real* o = d + i + j*ld;
+      w[0] = _mm256_permute2f128_pd(t0, t2, 0x20); w[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+      w[2] = _mm256_permute2f128_pd(t0, t2, 0x31); w[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+      for (b = 0; b < 4; ++b) {
+        if (add) w[b] = _mm256_add_pd(_mm256_loadu_pd(o + b*ld), w[b]);
+        _mm256_storeu_pd(o + b*ld, w[b]);
+      }
+    }
+    for (; j < m; ++j) for (a = i; a < i + 4; ++a) {
+      if (add) d[a + j*ld] += s[j + a*ls]; else d[a + j*ld] = s[j + a*ls];
+    }
+  }
+  for (; i < n; ++i) for (j = 0; j < m; ++j) {
+    if (add) d[i + j*ld] += s[j + i*ls]; else d[i + j*ld] = s[j + i*ls];
+  }
+}
+#endif
+static void cmsgen_tcopy(casadi_real* d, casadi_int ld, const casadi_real* s, casadi_int ls,
+                         casadi_int n, casadi_int m, int add) {
+  casadi_int i, j;
+#ifdef CMSGEN_SIMD
+  if (cmsgen_simd()) { cmsgen_tcopy_avx(d, ld, s, ls, n, m, add); return; }
+#endif
+  for (j = 0; j < m; ++j) for (i = 0; i < n; ++i) {
+    if (add) d[i + j*ld] += s[j + i*ls]; else d[i + j*ld] = s[j + i*ls];
+  }
+}
+
 """
 
 
@@ -148,6 +191,8 @@ def _loop_code(loop: tuple[int, ...], add: bool) -> str:
                  else f"memcpy(d, s, {n}*sizeof(casadi_real));")
     else:
         inner = f"for (i = 0; i < {n}; ++i) d[i] {op} {s_i};"
+    if n > 1 and m > 1 and st != 1 and do == 1:     # a transposed block: by tiles
+        return f"  cmsgen_tcopy(r + {d0}, {dd}, {src} + {o0}, {st}, {n}, {m}, {int(add)});\n"
     if m == 1:
         return f"  d = r + {d0}; s = {src} + {o0}; {inner}\n"
     return (f"  for (j = 0; j < {m}; ++j) {{ d = r + {d0} + j*{dd}; s = {src} + {o0} + j*{do}; "
@@ -248,11 +293,12 @@ def with_direct_scatter(text: str, functions: Sequence[ca.Function]) -> str:
     def direct(m: re.Match) -> str:            # the caller's output is the assembly's
         if m.group(3) not in ids:
             return m.group(0)
-        return f"  res1[0]=res[0];\n{m.group(2)}  return 0;\n}}\n"
+        return f"  res1[0]=res[{m.group(4)}];\n{m.group(2)}  return 0;\n}}\n"
     return _OUT.sub(direct, text)
 
 
 _OUT = re.compile(r"  res1\[0\]=(w\d+);\n"
                   r"(  if \((casadi_f\d+)\(arg1, res1, iw, w, 0\)\) return 1;\n)"
-                  r"  /\* #\d+: output\[0\]\[0\] = @\d+ \*/\n  casadi_copy\(\1, \d+, res\[0\]\);\n"
+                  r"  /\* #\d+: output\[(\d+)\]\[0\] = @\d+ \*/\n"
+                  r"  casadi_copy\(\1, \d+, res\[\4\]\);\n"
                   r"  return 0;\n\}\n")
