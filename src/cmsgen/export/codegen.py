@@ -36,6 +36,8 @@ import casadi as ca
 from cmsgen.errors import CmsgenError, InputError, ModelError
 from cmsgen.export.cgram import GRAM_PREFIX, gram_body
 from cmsgen.export.ckernels import tune_source
+from cmsgen.export.cquadratic import HELPERS as QUADRATIC_HELPERS
+from cmsgen.export.cquadratic import QUADRATIC_PREFIX, quadratic_body
 from cmsgen.export.cscatter import replace_bodies, with_direct_scatter
 
 __all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
@@ -122,12 +124,26 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
 
 def direct_bodies(text: str, f: ca.Function) -> str:
     """``text`` (the tuned C of ``f``) with direct bodies for ``f``'s nested assembly
-    (:mod:`cmsgen.export.cscatter`) and Gram (:mod:`cmsgen.export.cgram`) functions; the
-    Gram bodies need the SIMD kernels of the file (else CasADi's bodies stay)."""
+    (:mod:`cmsgen.export.cscatter`), Gram (:mod:`cmsgen.export.cgram`) and body mass
+    (:mod:`cmsgen.export.cquadratic`) functions; the last two need the tuned kernels of
+    the file (else CasADi's bodies stay)."""
     nested = f.find_functions()
     if "cmsgen_gemm_rows(" in text:
         text = replace_bodies(text, nested, GRAM_PREFIX, gram_body)[0]
-    return with_direct_scatter(text, nested)
+        text = replace_bodies(text, nested, QUADRATIC_PREFIX, quadratic_body,
+                              QUADRATIC_HELPERS)[0]
+    return _drop_unused_constants(with_direct_scatter(text, nested))
+
+
+_CONST = re.compile(r"static const casadi_real (casadi_c\d+)\[\d+\] = [^;]*;\n")
+
+
+def _drop_unused_constants(text: str) -> str:
+    """``text`` without the constant arrays no body uses any more (those of replaced
+    bodies)."""
+    rest = re.sub(r"#define casadi_c\d+ .*\n", "", _CONST.sub("", text))
+    used = set(re.findall(r"\bcasadi_c\d+\b", rest))
+    return _CONST.sub(lambda m: m.group(0) if m.group(1) in used else "", text)
 
 
 def _move_into(tmp: Path, out_dir: Path) -> None:
