@@ -92,7 +92,7 @@ def quadratic_body(f: ca.Function, header: str) -> str:
     m = f.size1_in(0)
     n_pairs = m * (m + 1) // 2
     j, l = np.triu_indices(m)
-    need = n_pairs + max([t[0].size for t in terms] + [0])
+    need = n_pairs + max([t[0].size for t in terms] + [0]) + 3      # + padding rows
     if f.sz_w() >= need:
         scratch = f"  casadi_real *p = w, *t = w + {n_pairs};\n"
     elif need <= 4096:                              # small: on the stack
@@ -110,10 +110,16 @@ def quadratic_body(f: ca.Function, header: str) -> str:
         for tag, rows, mat, vec, width in (("a", lin, a, "e", m), ("q", quad, q, "p", n_pairs)):
             if not rows.size:
                 continue
-            consts += [_array(f"{tag}{k}", mat[rows]), _index(f"r{tag}{k}", rows)]
-            code.append(f"    for (i = 0; i < {rows.size}; ++i) t[i] = 0;\n"
-                        f"    cmsgen_mv({rows.size}, {width}, {tag}{k}, {vec}, t);\n"
-                        f"    for (i = 0; i < {rows.size}; ++i) y[r{tag}{k}[i]] += t[i];\n")
+            # equal rows (the two triangles of 𝕄_rr) once; padded to 4 rows for the kernel
+            uniq, inv = np.unique(mat[rows], axis=0, return_inverse=True)
+            n_u = -(-uniq.shape[0] // 4) * 4
+            uniq = np.vstack([uniq, np.zeros((n_u - uniq.shape[0], width))])
+            consts += [_array(f"{tag}{k}", uniq), _index(f"r{tag}{k}", rows),
+                       _index(f"u{tag}{k}", inv.ravel())]
+            code.append(f"    for (i = 0; i < {n_u}; ++i) t[i] = 0;\n"
+                        f"    cmsgen_mv({n_u}, {width}, {tag}{k}, {vec}, t);\n"
+                        f"    for (i = 0; i < {rows.size}; ++i) "
+                        f"y[r{tag}{k}[i]] += t[u{tag}{k}[i]];\n")
         code.append("  }\n")
     pairs = (f"  for (i = 0; i < {n_pairs}; ++i) p[i] = e[pj[i]]*e[pl[i]];\n"
              if n_quad else "")

@@ -24,12 +24,14 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
+from cmsgen.export.csimd import TCOPY
+
 __all__ = ["SCATTER_PREFIX", "replace_bodies", "scatter_body", "scatter_map",
            "with_direct_scatter"]
 
 SCATTER_PREFIX = "scatter_"
 
-_HELPERS = """#include <string.h>
+_HELPERS = TCOPY + """#include <string.h>
 /* cmsgen: d[i] += s[i], i < n (two lanes at a time where the compiler has vector types) */
 static inline void cmsgen_acc(casadi_real* d, const casadi_real* s, casadi_int n) {
   casadi_int i = 0;
@@ -41,49 +43,6 @@ static inline void cmsgen_acc(casadi_real* d, const casadi_real* s, casadi_int n
   }
 #endif
   for (; i < n; ++i) d[i] += s[i];
-}
-
-/* cmsgen: d[i + j*ld] (+)= s[j + i*ls], i < n, j < m: a transposed block, by 4 x 4 tiles
-   of AVX registers where the processor has them */
-#ifdef CMSGEN_SIMD
-#include <immintrin.h>
-CMSGEN_AVX static void cmsgen_tcopy_avx(casadi_real* d, casadi_int ld, const casadi_real* s,
-    casadi_int ls, casadi_int n, casadi_int m, int add) {
-  casadi_int i, j, a, b;
-  for (i = 0; i + 4 <= n; i += 4) {
-    for (j = 0; j + 4 <= m; j += 4) {
-      const casadi_real* q = s + j + i*ls;
-      __m256d v0 = _mm256_loadu_pd(q), v1 = _mm256_loadu_pd(q + ls);
-      __m256d v2 = _mm256_loadu_pd(q + 2*ls), v3 = _mm256_loadu_pd(q + 3*ls);
-      __m256d t0 = _mm256_unpacklo_pd(v0, v1), t1 = _mm256_unpackhi_pd(v0, v1);
-      __m256d t2 = _mm256_unpacklo_pd(v2, v3), t3 = _mm256_unpackhi_pd(v2, v3);
-      __m256d w[4];
-      casadi_real* o = d + i + j*ld;
-      w[0] = _mm256_permute2f128_pd(t0, t2, 0x20); w[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-      w[2] = _mm256_permute2f128_pd(t0, t2, 0x31); w[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
-      for (b = 0; b < 4; ++b) {
-        if (add) w[b] = _mm256_add_pd(_mm256_loadu_pd(o + b*ld), w[b]);
-        _mm256_storeu_pd(o + b*ld, w[b]);
-      }
-    }
-    for (; j < m; ++j) for (a = i; a < i + 4; ++a) {
-      if (add) d[a + j*ld] += s[j + a*ls]; else d[a + j*ld] = s[j + a*ls];
-    }
-  }
-  for (; i < n; ++i) for (j = 0; j < m; ++j) {
-    if (add) d[i + j*ld] += s[j + i*ls]; else d[i + j*ld] = s[j + i*ls];
-  }
-}
-#endif
-static void cmsgen_tcopy(casadi_real* d, casadi_int ld, const casadi_real* s, casadi_int ls,
-                         casadi_int n, casadi_int m, int add) {
-  casadi_int i, j;
-#ifdef CMSGEN_SIMD
-  if (cmsgen_simd()) { cmsgen_tcopy_avx(d, ld, s, ls, n, m, add); return; }
-#endif
-  for (j = 0; j < m; ++j) for (i = 0; i < n; ++i) {
-    if (add) d[i + j*ld] += s[j + i*ls]; else d[i + j*ld] = s[j + i*ls];
-  }
 }
 
 """
@@ -216,7 +175,7 @@ def scatter_body(f: ca.Function, header: str) -> str:
         sel = layer == lay
         runs = _runs(p[sel], piece[sel], local[sel])
         n_runs += len(runs)
-        code += [_loop_code(lp, lay > 0) for lp in _loops(runs)]
+        code += [_loop_code(lp, lay > 0) for lp in sorted(_loops(runs), key=lambda v: v[3])]
     big = max([f.nnz_in(k) for k in range(f.n_in())] + [1])
     ptrs = "".join(f"  const casadi_real* a{k} = arg[{k}] ? arg[{k}] : z;\n"
                    for k in range(f.n_in()))
