@@ -83,12 +83,13 @@ def gram_body(f: ca.Function, header: str) -> str:
     couple = "".join(f"""  if (res[{1 + i}]) {{
     const casadi_real* C = arg[{2 * g + i}] ? arg[{2 * g + i}] : zero;
     casadi_real* B = res[{1 + i}];
-    for (c = 0; c < {p * o}; ++c) B[c] = 0;
 #ifdef CMSGEN_SIMD
-    if (cmsgen_simd()) cmsgen_gemm_rows({p}, 6, {o}, jt + {6 * i * p}, C, B, {p}, 0); else
+    if (cmsgen_simd()) cmsgen_gemm_rows({p}, 6, {o}, jt + {6 * i * p}, C, B, {p}, 0, 0); else
 #endif
-    for (c = 0; c < {o}; ++c) for (b = 0; b < 6; ++b) for (a = 0; a < {p}; ++a)
-      B[a + {p}*c] += jt[a + {p}*({6 * i} + b)]*C[b + 6*c];
+    for (c = 0; c < {o}; ++c) for (a = 0; a < {p}; ++a) {{
+      for (s = 0, b = 0; b < 6; ++b) s += jt[a + {p}*({6 * i} + b)]*C[b + 6*c];
+      B[a + {p}*c] = s;
+    }}
   }}
 """ for i, o in enumerate(own) if o)
     return f"""{header}
@@ -97,28 +98,30 @@ def gram_body(f: ca.Function, header: str) -> str:
   casadi_real *jt = w, *ug = w + {k * p}, *z = res[0], s;
   casadi_int i, c, a, b;
   (void)iw; (void)mem; (void)s;
-  for (i = 0; i < {k * p}; ++i) ug[i] = 0;
   for (i = 0; i < {g}; ++i) {{
     const casadi_real *J = arg[i], *W = arg[{g} + i] ? arg[{g} + i] : zero;
     if (!J) {{
-      for (a = 0; a < 6; ++a) for (c = 0; c < {p}; ++c) jt[c + {p}*(6*i + a)] = 0;
+      for (a = 0; a < 6; ++a) for (c = 0; c < {p}; ++c) {{
+        jt[c + {p}*(6*i + a)] = 0; ug[6*i + a + {k}*c] = 0;
+      }}
       continue;
     }}
     for (a = 0; a < 6; ++a) for (c = 0; c < {p}; ++c) jt[c + {p}*(6*i + a)] = J[a + 6*c];
 #ifdef CMSGEN_SIMD
     if (cmsgen_simd()) {{
-      cmsgen_gemm_rows(6, 6, {p}, W, J, ug + 6*i, {k}, 0);
+      cmsgen_gemm_rows(6, 6, {p}, W, J, ug + 6*i, {k}, 0, 0);
       continue;
     }}
 #endif
-    for (c = 0; c < {p}; ++c) for (b = 0; b < 6; ++b) for (a = 0; a < 6; ++a)
-      ug[6*i + a + {k}*c] += W[a + 6*b]*J[b + 6*c];
+    for (c = 0; c < {p}; ++c) for (a = 0; a < 6; ++a) {{
+      for (s = 0, b = 0; b < 6; ++b) s += W[a + 6*b]*J[b + 6*c];
+      ug[6*i + a + {k}*c] = s;
+    }}
   }}
 {couple}  if (!z) return 0;
-  for (i = 0; i < {p * p}; ++i) z[i] = 0;
 #ifdef CMSGEN_SIMD
   if (cmsgen_simd()) {{
-    cmsgen_gemm_rows({p}, {k}, {p}, jt, ug, z, {p}, 1);
+    cmsgen_gemm_rows({p}, {k}, {p}, jt, ug, z, {p}, 1, 0);
     for (c = 0; c < {p}; ++c) for (a = c + 1; a < {p}; ++a) z[c + {p}*a] = z[a + {p}*c];
     return 0;
   }}

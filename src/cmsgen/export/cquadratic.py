@@ -116,8 +116,7 @@ def quadratic_body(f: ca.Function, header: str) -> str:
             uniq = np.vstack([uniq, np.zeros((n_u - uniq.shape[0], width))])
             consts += [_array(f"{tag}{k}", uniq), _index(f"r{tag}{k}", rows),
                        _index(f"u{tag}{k}", inv.ravel())]
-            code.append(f"    for (i = 0; i < {n_u}; ++i) t[i] = 0;\n"
-                        f"    cmsgen_mv({n_u}, {width}, {tag}{k}, {vec}, t);\n"
+            code.append(f"    cmsgen_mv({n_u}, {width}, {tag}{k}, {vec}, t);\n"
                         f"    for (i = 0; i < {rows.size}; ++i) "
                         f"y[r{tag}{k}[i]] += t[u{tag}{k}[i]];\n")
         code.append("  }\n")
@@ -135,13 +134,14 @@ def quadratic_body(f: ca.Function, header: str) -> str:
 
 
 HELPERS = """
-/* cmsgen: t (n,) += a (n, k) x (k,), a column-major */
+/* cmsgen: t (n,) = a (n, k) x (k,), a column-major */
 static void cmsgen_mv(casadi_int n, casadi_int k, const casadi_real* a, const casadi_real* x,
                       casadi_real* t) {
   casadi_int i, c;
 #ifdef CMSGEN_SIMD
-  if (cmsgen_simd()) { cmsgen_gemv(n, k, a, n, x, t); return; }
+  if (cmsgen_simd()) { cmsgen_gemv(n, k, a, n, x, t, 0); return; }
 #endif
+  for (i = 0; i < n; ++i) t[i] = 0;
   for (c = 0; c < k; ++c) for (i = 0; i < n; ++i) t[i] += a[i + n*c]*x[c];
 }
 

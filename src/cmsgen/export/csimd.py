@@ -78,10 +78,11 @@ CMSGEN_AVX static void cmsgen_dots(casadi_int kk, const double* a, casadi_int ld
   }
 }
 
-/* z (n,) += x (n, k) y (k,): one column, rows 8, 4, 2 and 1 at a time, the sum over l
+/* z (n,) += x (n, k) y (k,) (= when !acc): one column, rows 8, 4, 2 and 1 at a time,
+   the sum over l
    split in two (even / odd l) to hide the latency of the fused multiply-adds */
 CMSGEN_AVX static void cmsgen_gemv(casadi_int n, casadi_int k, const double* x,
-    casadi_int ldx, const double* y, double* z) {
+    casadi_int ldx, const double* y, double* z, int acc) {
   typedef double cmsgen_v2 __attribute__((vector_size(16)));
   casadi_int r = 0, l, k2 = k - k % 2;
   for (; r + 8 <= n; r += 8) {
@@ -92,8 +93,8 @@ CMSGEN_AVX static void cmsgen_gemv(casadi_int n, casadi_int k, const double* x,
       t0 += cmsgen_ld4(x + r + (l + 1)*ldx)*b; t1 += cmsgen_ld4(x + r + 4 + (l + 1)*ldx)*b;
     }
     if (l < k) { s0 += cmsgen_ld4(x + r + l*ldx)*y[l]; s1 += cmsgen_ld4(x + r + 4 + l*ldx)*y[l]; }
-    cmsgen_st4(z + r, cmsgen_ld4(z + r) + (s0 + t0));
-    cmsgen_st4(z + r + 4, cmsgen_ld4(z + r + 4) + (s1 + t1));
+    cmsgen_st4(z + r, acc ? cmsgen_ld4(z + r) + (s0 + t0) : s0 + t0);
+    cmsgen_st4(z + r + 4, acc ? cmsgen_ld4(z + r + 4) + (s1 + t1) : s1 + t1);
   }
   if (r + 4 <= n) {
     cmsgen_v4 s0 = {0}, t0 = {0};
@@ -101,7 +102,7 @@ CMSGEN_AVX static void cmsgen_gemv(casadi_int n, casadi_int k, const double* x,
       s0 += cmsgen_ld4(x + r + l*ldx)*y[l]; t0 += cmsgen_ld4(x + r + (l + 1)*ldx)*y[l + 1];
     }
     if (l < k) s0 += cmsgen_ld4(x + r + l*ldx)*y[l];
-    cmsgen_st4(z + r, cmsgen_ld4(z + r) + (s0 + t0));
+    cmsgen_st4(z + r, acc ? cmsgen_ld4(z + r) + (s0 + t0) : s0 + t0);
     r += 4;
   }
   if (r + 2 <= n) {
@@ -111,14 +112,15 @@ CMSGEN_AVX static void cmsgen_gemv(casadi_int n, casadi_int k, const double* x,
       s0 += a*y[l]; t0 += b*y[l + 1];
     }
     if (l < k) { __builtin_memcpy(&a, x + r + l*ldx, 16); s0 += a*y[l]; }
-    __builtin_memcpy(&a, z + r, 16); a += s0 + t0; __builtin_memcpy(z + r, &a, 16);
+    if (acc) { __builtin_memcpy(&a, z + r, 16); a += s0 + t0; } else a = s0 + t0;
+    __builtin_memcpy(z + r, &a, 16);
     r += 2;
   }
   if (r < n) {
     double a = 0, b = 0;
     for (l = 0; l < k2; l += 2) { a += x[r + l*ldx]*y[l]; b += x[r + (l + 1)*ldx]*y[l + 1]; }
     if (l < k) a += x[r + l*ldx]*y[l];
-    z[r] += a + b;
+    if (acc) z[r] += a + b; else z[r] = a + b;
   }
 }
 
@@ -151,10 +153,11 @@ CMSGEN_AVX static void cmsgen_outer(casadi_int n, casadi_int m, const double* x,
   }
 }
 
-/* register blocks of z (ldz) += x (n, k) y: rows r.. (8, 4, 2 or 1), columns of y y0..y3 */
+/* register blocks of z (ldz) += x (n, k) y (= when !acc): rows r.. (8, 4, 2 or 1),
+   columns of y y0..y3 */
 CMSGEN_AVX static inline void cmsgen_b8(casadi_int n, casadi_int k, const double* x,
     const double* y0, const double* y1, const double* y2, const double* y3, double* z,
-    casadi_int ldz) {
+    casadi_int ldz, int acc) {
   casadi_int l;
   cmsgen_v4 a0 = {0}, a1 = {0}, b0 = {0}, b1 = {0}, c0 = {0}, c1 = {0}, d0 = {0}, d1 = {0};
   for (l = 0; l < k; ++l) {
@@ -163,28 +166,32 @@ CMSGEN_AVX static inline void cmsgen_b8(casadi_int n, casadi_int k, const double
     a0 += v0*s0; a1 += v1*s0; b0 += v0*s1; b1 += v1*s1;
     c0 += v0*s2; c1 += v1*s2; d0 += v0*s3; d1 += v1*s3;
   }
-  cmsgen_st4(z, cmsgen_ld4(z) + a0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + a1); z += ldz;
-  cmsgen_st4(z, cmsgen_ld4(z) + b0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + b1); z += ldz;
-  cmsgen_st4(z, cmsgen_ld4(z) + c0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + c1); z += ldz;
-  cmsgen_st4(z, cmsgen_ld4(z) + d0); cmsgen_st4(z + 4, cmsgen_ld4(z + 4) + d1);
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + a0 : a0);
+  cmsgen_st4(z + 4, acc ? cmsgen_ld4(z + 4) + a1 : a1); z += ldz;
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + b0 : b0);
+  cmsgen_st4(z + 4, acc ? cmsgen_ld4(z + 4) + b1 : b1); z += ldz;
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + c0 : c0);
+  cmsgen_st4(z + 4, acc ? cmsgen_ld4(z + 4) + c1 : c1); z += ldz;
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + d0 : d0);
+  cmsgen_st4(z + 4, acc ? cmsgen_ld4(z + 4) + d1 : d1);
 }
 CMSGEN_AVX static inline void cmsgen_b4(casadi_int n, casadi_int k, const double* x,
     const double* y0, const double* y1, const double* y2, const double* y3, double* z,
-    casadi_int ldz) {
+    casadi_int ldz, int acc) {
   casadi_int l;
   cmsgen_v4 a0 = {0}, b0 = {0}, c0 = {0}, d0 = {0};
   for (l = 0; l < k; ++l) {
     cmsgen_v4 v0 = cmsgen_ld4(x + l*n);
     a0 += v0*y0[l]; b0 += v0*y1[l]; c0 += v0*y2[l]; d0 += v0*y3[l];
   }
-  cmsgen_st4(z, cmsgen_ld4(z) + a0); z += ldz;
-  cmsgen_st4(z, cmsgen_ld4(z) + b0); z += ldz;
-  cmsgen_st4(z, cmsgen_ld4(z) + c0); z += ldz;
-  cmsgen_st4(z, cmsgen_ld4(z) + d0);
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + a0 : a0); z += ldz;
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + b0 : b0); z += ldz;
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + c0 : c0); z += ldz;
+  cmsgen_st4(z, acc ? cmsgen_ld4(z) + d0 : d0);
 }
 CMSGEN_AVX static inline void cmsgen_b2(casadi_int n, casadi_int k, const double* x,
     const double* y0, const double* y1, const double* y2, const double* y3, double* z,
-    casadi_int ldz) {
+    casadi_int ldz, int acc) {
   typedef double cmsgen_v2 __attribute__((vector_size(16)));
   casadi_int l, c;
   cmsgen_v2 s[4] = {{0}}, v, t;
@@ -193,38 +200,41 @@ CMSGEN_AVX static inline void cmsgen_b2(casadi_int n, casadi_int k, const double
     s[0] += v*y0[l]; s[1] += v*y1[l]; s[2] += v*y2[l]; s[3] += v*y3[l];
   }
   for (c = 0; c < 4; ++c) {
-    __builtin_memcpy(&t, z + c*ldz, 16); t += s[c]; __builtin_memcpy(z + c*ldz, &t, 16);
+    if (acc) { __builtin_memcpy(&t, z + c*ldz, 16); t += s[c]; } else t = s[c];
+    __builtin_memcpy(z + c*ldz, &t, 16);
   }
 }
 CMSGEN_AVX static inline void cmsgen_b1(casadi_int n, casadi_int k, const double* x,
     const double* y0, const double* y1, const double* y2, const double* y3, double* z,
-    casadi_int ldz) {
+    casadi_int ldz, int acc) {
   casadi_int l;
   double a = 0, b = 0, c = 0, d = 0;
   for (l = 0; l < k; ++l) {
     double v = x[l*n];
     a += v*y0[l]; b += v*y1[l]; c += v*y2[l]; d += v*y3[l];
   }
-  z[0] += a; z[ldz] += b; z[2*ldz] += c; z[3*ldz] += d;
+  if (acc) { z[0] += a; z[ldz] += b; z[2*ldz] += c; z[3*ldz] += d; }
+  else { z[0] = a; z[ldz] = b; z[2*ldz] = c; z[3*ldz] = d; }
 }
 
-/* z (ldz) += x (n, k) y (k, m) for rows r0 … n−1 of every block of 4 columns (rows from
+/* z (ldz) += x (n, k) y (k, m) (= when !acc) for rows r0 … n−1 of every block of 4
+   columns (rows from
    the block's first column when tri: the lower triangle and the diagonal blocks); the
    last m % 4 columns one at a time */
 CMSGEN_AVX static void cmsgen_gemm_rows(casadi_int n, casadi_int k, casadi_int m,
-    const double* x, const double* y, double* z, casadi_int ldz, int tri) {
+    const double* x, const double* y, double* z, casadi_int ldz, int tri, int acc) {
   casadi_int i, r, c;
   for (i = 0; i + 4 <= m; i += 4) {
     const double *y0 = y + i*k, *y1 = y0 + k, *y2 = y1 + k, *y3 = y2 + k;
     r = tri ? i : 0;
-    for (; r + 8 <= n; r += 8) cmsgen_b8(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz);
-    if (r + 4 <= n) { cmsgen_b4(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz); r += 4; }
-    if (r + 2 <= n) { cmsgen_b2(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz); r += 2; }
-    if (r < n) cmsgen_b1(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz);
+    for (; r + 8 <= n; r += 8) cmsgen_b8(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz, acc);
+    if (r + 4 <= n) { cmsgen_b4(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz, acc); r += 4; }
+    if (r + 2 <= n) { cmsgen_b2(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz, acc); r += 2; }
+    if (r < n) cmsgen_b1(n, k, x + r, y0, y1, y2, y3, z + r + i*ldz, ldz, acc);
   }
   for (c = i; c < m; ++c) {
     r = tri ? c : 0;
-    cmsgen_gemv(n - r, k, x + r, n, y + c*k, z + r + c*ldz);
+    cmsgen_gemv(n - r, k, x + r, n, y + c*k, z + r + c*ldz, acc);
   }
 }
 
@@ -267,9 +277,9 @@ SIMD_DISPATCH = r"""#ifdef CMSGEN_SIMD
       } else if (nrow_x == 1) {
         cmsgen_vecmat(ncol_x, ncol_y, x, y, z);
       } else if (ncol_y == 1) {
-        cmsgen_gemv(nrow_x, ncol_x, x, nrow_x, y, z);
+        cmsgen_gemv(nrow_x, ncol_x, x, nrow_x, y, z, 1);
       } else {
-        cmsgen_gemm_rows(nrow_x, ncol_x, ncol_y, x, y, z, nrow_x, 0);
+        cmsgen_gemm_rows(nrow_x, ncol_x, ncol_y, x, y, z, nrow_x, 0, 1);
       }
     }
     return;
