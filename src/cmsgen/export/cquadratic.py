@@ -91,7 +91,6 @@ def quadratic_body(f: ca.Function, header: str) -> str:
     terms = quadratic_terms(f)
     m = f.size1_in(0)
     n_pairs = m * (m + 1) // 2
-    j, l = np.triu_indices(m)
     need = n_pairs + max([t[0].size for t in terms] + [0]) + 3      # + padding rows
     if f.sz_w() >= need:
         scratch = f"  casadi_real *p = w, *t = w + {n_pairs};\n"
@@ -120,16 +119,17 @@ def quadratic_body(f: ca.Function, header: str) -> str:
                         f"    for (i = 0; i < {rows.size}; ++i) "
                         f"y[r{tag}{k}[i]] += t[u{tag}{k}[i]];\n")
         code.append("  }\n")
-    pairs = (f"  for (i = 0; i < {n_pairs}; ++i) p[i] = e[pj[i]]*e[pl[i]];\n"
-             if n_quad else "")
+    pairs = (f"  for (i = 0, j = 0; j < {m}; ++j) for (l = j; l < {m}; ++l) p[i++] = e[j]*e[l];\n"
+             if n_quad else "")                 # π in the order of np.triu_indices
     return (f"{header}\n"
             f"  /* cmsgen: quadratic in {m} inputs, {n_pairs} products; linear rows "
             f"{n_lin}, quadratic rows {n_quad} */\n"
-            + "".join(consts) + (_index("pj", j) + _index("pl", l) if n_quad else "")
+            + "".join(consts)
             + f"  static const casadi_real zero[{max(m, 1)}] = {{0}};\n"
             f"  const casadi_real* e = arg[0] ? arg[0] : zero;\n"
-            + scratch + "  casadi_int i;\n"
-            "  (void)iw; (void)w; (void)mem; (void)e; (void)p; (void)t; (void)zero;\n"
+            + scratch + "  casadi_int i, j, l;\n"
+            "  (void)iw; (void)w; (void)mem; (void)e; (void)p; (void)t; (void)zero; (void)j; "
+            "(void)l;\n"
             + pairs + "".join(code) + "  return 0;\n}\n")
 
 
