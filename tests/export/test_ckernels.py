@@ -23,13 +23,15 @@ SHAPES = [(2, 1, 3), (3, 2, 5), (4, 4, 4), (6, 6, 47), (47, 6, 47), (7, 13, 3), 
 
 
 def _function(n: int, k: int, m: int) -> ca.Function:
-    """z + x y, xᵀ w and x c (c a sparse constant) of dense symbolic x (n, k), y (k, m)."""
+    """z + x y, xᵀ w, x c (c a sparse constant) and x y (a product into a zeroed block:
+    the store mode) of dense symbolic x (n, k), y (k, m)."""
     x, y, z = ca.MX.sym("x", n, k), ca.MX.sym("y", k, m), ca.MX.sym("z", n, m)
     w = ca.MX.sym("w", n, m)
     rng = np.random.default_rng(n * 100 + k * 10 + m)
     c = sp.random(k, m, density=0.5, random_state=rng) + sp.eye(k, m)
     return ca.Function("f", [x, y, z, w], [z + ca.mtimes(x, y), ca.mtimes(x.T, w),
-                                           ca.mtimes(x, ca.DM(sp.csc_matrix(c)))])
+                                           ca.mtimes(x, ca.DM(sp.csc_matrix(c))),
+                                           ca.mtimes(x, y)])
 
 
 def _untuned(f: ca.Function, folder) -> ca.Function:
@@ -53,6 +55,7 @@ def test_same_as_casadi_and_numpy(shape, flags, tmp_path):
     raw = _untuned(f, tmp_path)
     text = (tmp_path / "t" / "t_f.c").read_text()
     assert "loops swapped" in text and "cmsgen_gemm" in text   # the tuned kernels are in
+    assert "cmsgen_mtimes_set(" in text                          # x y in store mode
     rng = np.random.default_rng(sum(shape))
     args = [rng.normal(size=s) for s in ((n, k), (k, m), (n, m), (n, m))]
     got, ref = tuned(*args), raw(*args)
@@ -64,7 +67,7 @@ def test_same_as_casadi_and_numpy(shape, flags, tmp_path):
             assert np.allclose(g, r, rtol=1e-14, atol=1e-14 * np.abs(r).max())
     x, y, z, w = args
     c = np.array(f(*args)[2])                           # the VM's x c
-    for g, oracle in zip(got, (z + x @ y, x.T @ w, c), strict=True):
+    for g, oracle in zip(got, (z + x @ y, x.T @ w, c, x @ y), strict=True):
         assert np.allclose(np.array(g), oracle, rtol=1e-13, atol=1e-13)
 
 

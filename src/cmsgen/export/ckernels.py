@@ -21,6 +21,8 @@ is returned unchanged.
 
 from __future__ import annotations
 
+import re
+
 from cmsgen.export.csimd import SIMD_DISPATCH, SIMD_KERNELS, SUBDOT
 
 __all__ = ["MTIMES_DENSE", "tune_source"]
@@ -145,4 +147,57 @@ def tune_source(text: str) -> str:
         body = text[at:end]
         if _DS_LOOP in body:
             text = text[:at] + body.replace(_DS_LOOP, _DS_NEW) + text[end:]
-    return text
+    return _set_products(text) if has_mtimes else text
+
+
+_SET = """
+/* cmsgen: z = x y (a product into a zeroed block: the store mode of the kernels, no
+   zeroing first; portable: CasADi's zeroing and product) */
+static void cmsgen_mtimes_set(const casadi_real* x, casadi_int nrow_x, casadi_int ncol_x,
+    const casadi_real* y, casadi_int ncol_y, casadi_real* z) {
+#ifdef CMSGEN_SIMD
+  if (cmsgen_simd() && nrow_x*ncol_x*ncol_y >= 64 && nrow_x > 1 && ncol_x > 1) {
+    if (ncol_y == 1) cmsgen_gemv(nrow_x, ncol_x, x, nrow_x, y, z, 0);
+    else cmsgen_gemm_rows(nrow_x, ncol_x, ncol_y, x, y, z, nrow_x, 0, 0);
+    return;
+  }
+#endif
+  casadi_clear(z, nrow_x*ncol_y);
+  casadi_mtimes_dense(x, nrow_x, ncol_x, y, ncol_y, z, 0);
+}
+
+"""
+_CLEAR = re.compile(r"  casadi_clear\((w\d+), (\d+)\);\n")
+_MAC = re.compile(r"  casadi_mtimes_dense\(([^,]+), (\d+), (\d+), ([^,]+), (\d+), (w\d+), 0\);\n")
+
+
+def _set_products(text: str) -> str:
+    """``casadi_clear(z, n)`` followed, at the next mention of z, by the product
+    ``casadi_mtimes_dense(x, r, c, y, m, z, 0)`` with r m = n becomes one
+    ``cmsgen_mtimes_set`` (store mode: z is written, not zeroed and accumulated)."""
+    out, pos, done = [], 0, False
+    for m in _CLEAR.finditer(text):
+        if m.start() < pos:
+            continue
+        z, n = m.group(1), int(m.group(2))
+        nxt = re.compile(rf"\b{z}\b").search(text, m.end())
+        if nxt is None:
+            continue
+        line0 = text.rfind("\n", 0, nxt.start()) + 1
+        mac = _MAC.match(text, line0)
+        if (mac is None or mac.group(6) != z or int(mac.group(2)) * int(mac.group(5)) != n
+                or "\n}\n" in text[m.end():line0]):          # the same function only
+            continue
+        out.append(text[pos:m.start()] + text[m.end():line0]
+                   + f"  cmsgen_mtimes_set({mac.group(1)}, {mac.group(2)}, {mac.group(3)}, "
+                   f"{mac.group(4)}, {mac.group(5)}, {z});\n")
+        pos, done = mac.end(), True
+    if not done:
+        return text
+    text = "".join(out) + text[pos:]
+    first = text.find("\nstatic int casadi_f")          # before it and its comment line
+    if first < 0:
+        return text
+    prev = text.rfind("\n", 0, first) + 1
+    at = prev if text.startswith("/*", prev) else first + 1
+    return text[:at] + _SET.lstrip("\n") + text[at:]
