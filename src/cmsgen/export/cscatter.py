@@ -24,14 +24,14 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
-from cmsgen.export.csimd import TCOPY
+from cmsgen.export.csimd import PUT, TCOPY
 
 __all__ = ["SCATTER_PREFIX", "replace_bodies", "scatter_body", "scatter_map",
            "with_direct_scatter"]
 
 SCATTER_PREFIX = "scatter_"
 
-_HELPERS = TCOPY + """#include <string.h>
+_HELPERS = TCOPY + PUT + """#include <string.h>
 /* cmsgen: d[i] += s[i], i < n (two lanes at a time where the compiler has vector types) */
 static inline void cmsgen_acc(casadi_real* d, const casadi_real* s, casadi_int n) {
   casadi_int i = 0;
@@ -147,7 +147,7 @@ def _loop_code(loop: tuple[int, ...], add: bool) -> str:
         inner = f"d[0] {op} s[0];"
     elif st == 1:                   # contiguous: a block copy, or two lanes at a time
         inner = (f"cmsgen_acc(d, s, {n});" if add
-                 else f"memcpy(d, s, {n}*sizeof(casadi_real));")
+                 else f"cmsgen_put(d, s, {n});")
     else:
         inner = f"for (i = 0; i < {n}; ++i) d[i] {op} {s_i};"
     if n > 1 and m > 1 and st != 1 and do == 1:     # a transposed block: by tiles

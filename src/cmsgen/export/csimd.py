@@ -18,7 +18,7 @@ the compiler flags disables this path.
 
 from __future__ import annotations
 
-__all__ = ["SIMD_DISPATCH", "SIMD_KERNELS", "SUBDOT", "TCOPY"]
+__all__ = ["PUT", "SIMD_DISPATCH", "SIMD_KERNELS", "SUBDOT", "TCOPY"]
 
 SIMD_KERNELS = r"""
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(CMSGEN_PORTABLE)
@@ -331,6 +331,28 @@ static void cmsgen_tcopy(casadi_real* d, casadi_int ld, const casadi_real* s, ca
   for (j = 0; j < m; ++j) for (i = 0; i < n; ++i) {
     if (add) d[i + j*ld] += s[j + i*ls]; else d[i + j*ld] = s[j + i*ls];
   }
+}
+#endif
+"""
+
+PUT = r"""
+#ifndef CMSGEN_PUT
+#define CMSGEN_PUT 1
+#include <string.h>
+/* cmsgen: d[i] = s[i], i < n: AVX moves where the processor has them (an inlined memcpy of
+   a few hundred bytes is a rep movs, slow to start) */
+#ifdef CMSGEN_SIMD
+CMSGEN_AVX static void cmsgen_put_avx(casadi_real* d, const casadi_real* s, casadi_int n) {
+  casadi_int i = 0;
+  for (; i + 4 <= n; i += 4) cmsgen_st4(d + i, cmsgen_ld4(s + i));
+  for (; i < n; ++i) d[i] = s[i];
+}
+#endif
+static void cmsgen_put(casadi_real* d, const casadi_real* s, casadi_int n) {
+#ifdef CMSGEN_SIMD
+  if (cmsgen_simd()) { cmsgen_put_avx(d, s, n); return; }
+#endif
+  memcpy(d, s, n*sizeof(casadi_real));
 }
 #endif
 """
