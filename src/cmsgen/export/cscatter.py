@@ -11,8 +11,11 @@ emitted here reads each piece where it lies and writes the output once, by *runs
 offset, piece, piece offset, length, stride), contiguous in the output and strided in the
 piece, first contributions assigned, further ones added layer by layer (the same sums in the
 same order as the assembly of :mod:`cmsgen.export.structured`, so bit-identical results;
-any other order of the sums agrees to round-off). The map S is read off the function
-itself (its Jacobian, all ones), so no side table is needed.
+any other order of the sums agrees to round-off). Runs of equal shape whose offsets progress
+arithmetically become loops; contiguous runs are AVX moves, transposed blocks (the mirrored
+halves of symmetric pieces) 4 × 4 AVX tiles, where the processor has them. A caller whose
+output is the assembly's result hands its output array to it (no copy). The map S is read
+off the function itself (its Jacobian, all ones), so no side table is needed.
 """
 
 from __future__ import annotations

@@ -119,7 +119,8 @@ def _assemble(n: int, const: np.ndarray, pieces: list[Piece]) -> ca.MX:
     """M (n, n) sparse = const + scatter-add of the dense pieces (and their mirrors) onto the
     union pattern: ``nz(M) = v[g₁]``, then ``nz[o_ℓ] += v[g_ℓ]`` on the entries o_ℓ with an
     ℓ-th contribution; v stacks the piece entries and the nonzeros of const, g_ℓ index it
-    (index gathers only, no sparse product)."""
+    (index gathers only, no sparse product). One nested ``scatter_…`` function of the
+    pieces, whose generated C writes the nonzeros directly (:mod:`cmsgen.export.cscatter`)."""
     rows, cols, slots, vals, off = [], [], [], [], 0
     for block, r, c, mirror in pieces:
         rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
