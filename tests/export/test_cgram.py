@@ -11,8 +11,8 @@ import pytest
 
 from cmsgen.export.cgram import gram_body, gram_function
 from cmsgen.export.codegen import generate_library, load_function
+from export.cflags import FLAGS
 
-FLAGS = {"simd": ("-O2", "-fPIC"), "portable": ("-O2", "-fPIC", "-DCMSGEN_PORTABLE")}
 SIZES = [(1, 1), (3, 2), (7, 3), (46, 8)]
 
 

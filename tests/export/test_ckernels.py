@@ -18,6 +18,7 @@ import scipy.sparse as sp
 
 from cmsgen.export.ckernels import _CASADI_BODY, _HEAD, tune_source
 from cmsgen.export.codegen import compile_sources, generate_library, load_function
+from export.cflags import FLAGS
 
 SHAPES = [(2, 1, 3), (3, 2, 5), (4, 4, 4), (6, 6, 47), (47, 6, 47), (7, 13, 3), (9, 5, 1)]
 
@@ -42,7 +43,6 @@ def _untuned(f: ca.Function, folder) -> ca.Function:
     return ca.external("raw_f", str(lib))
 
 
-FLAGS = {"simd": ("-O2", "-fPIC"), "portable": ("-O2", "-fPIC", "-DCMSGEN_PORTABLE")}
 
 
 @pytest.mark.parametrize("flags", sorted(FLAGS), ids=sorted(FLAGS))

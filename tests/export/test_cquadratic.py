@@ -15,8 +15,8 @@ from cmsgen.export.codegen import generate_library, load_function
 from cmsgen.export.cquadratic import quadratic_body, quadratic_terms
 from cmsgen.symbolic import build_model
 from export.bodies import random_body
+from export.cflags import FLAGS
 
-FLAGS = {"simd": ("-O2", "-fPIC"), "portable": ("-O2", "-fPIC", "-DCMSGEN_PORTABLE")}
 MODES = {"1 mode": (3, 1), "4 modes": (4, 4), "12 modes": (8, 12), "40 modes": (16, 40)}
 
 

@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 
 from cmsgen.export.codegen import generate_library, load_function
 from cmsgen.export.cscatter import SCATTER_PREFIX, scatter_map, with_direct_scatter
+from export.cflags import FLAGS
 
 
 def _assembly(n_out: int, sizes: list[int], contributions: list[list[tuple[int, int]]],
@@ -73,7 +74,6 @@ def test_text_without_assembly_functions_is_unchanged():
     assert with_direct_scatter(text, []) == text
 
 
-FLAGS = {"simd": ("-O2", "-fPIC"), "portable": ("-O2", "-fPIC", "-DCMSGEN_PORTABLE")}
 
 
 def _c_equals_casadi(tmp_path, f: ca.Function, seed: int,
