@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
-from cmsgen.export.csimd import PUT, TCOPY
+from cmsgen.export.cmoves import PUT, TCOPY
 
 __all__ = ["SCATTER_PREFIX", "replace_bodies", "scatter_body", "scatter_map",
            "with_direct_scatter"]
