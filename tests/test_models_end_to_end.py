@@ -31,3 +31,33 @@ def test_check_then_fe_eig(capsys, path):
     n_free_axes = sum(len(i.get("free_axes", [])) for i in summary["instances"])
     expected_rigid = (6 if free else 0) + n_free_axes
     assert int(np.sum(hz < 1e-3)) == expected_rigid
+
+
+@pytest.mark.parametrize("path", FILES, ids=[p.stem for p in FILES])
+def test_codegen_equals_casadi(capsys, tmp_path, path):
+    """``cmsgen codegen`` on every bundled model: the compiled mass matrix equals the same
+    CasADi function in its virtual machine (1e-12 relative); the accelerations of the
+    compiled dynamics solve the same equations: M (q̈_C − q̈_VM) is round-off of M q̈
+    (1e-12 ‖M‖ ‖q̈‖; the platform with panels has cond M ≈ 7e9, so the accelerations
+    themselves agree only to ≈ 1e-10)."""
+    from cmsgen.export.codegen import load_function
+    from cmsgen.export.structure_codegen import model_functions
+    from cmsgen.model.loader import load_structure
+
+    assert main(["codegen", str(path), "-o", str(tmp_path / "gen"), "--json"]) == 0
+    capsys.readouterr()
+    lib = next((tmp_path / "gen").glob("lib*.so"))
+    funcs, _ = model_functions(load_structure(path), [], [])
+    n = funcs["mass_matrix"].size1_in(0)
+    rng = np.random.default_rng(n)
+    x = np.r_[0.05 * rng.normal(size=n), 0.1 * rng.normal(size=n)]
+    u = np.zeros(funcs["dynamics"].size1_in(1))
+    m_c = np.array(load_function(lib, "mass_matrix")(x[:n]))
+    m_vm = np.array(funcs["mass_matrix"](x[:n]))
+    assert np.abs(m_c - m_vm).max() <= 1e-12 * np.abs(m_vm).max()
+    xd_c = np.array(load_function(lib, "dynamics")(x, u)).ravel()
+    xd_vm = np.array(funcs["dynamics"](x, u)).ravel()
+    assert np.array_equal(xd_c[:n], xd_vm[:n])                       # q̇
+    acc = xd_vm[n:]
+    residual = np.abs(m_vm @ (xd_c[n:] - acc)).max()
+    assert residual <= 1e-12 * np.abs(m_vm).sum(axis=1).max() * np.abs(acc).max()

@@ -161,7 +161,7 @@ def _assemble(n: int, const: np.ndarray, pieces: list[Piece]) -> ca.MX:
         pattern.indptr, pattern.indices, s_s, count, const[r_c, c_c],
         [x.numel() for x in args]))).hexdigest()[:16]
     scatter = ca.Function(f"{SCATTER_PREFIX}{n}_{key}", syms, [ca.MX(spars, nz)])
-    return scatter(*args)                               # one nested call: direct C body
+    return scatter.call(args)[0]                        # one nested call: direct C body
 
 
 def _remap(pieces: list[Piece], where: np.ndarray) -> list[Piece]:
