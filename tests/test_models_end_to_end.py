@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import subprocess
 
 import numpy as np
 import pytest
@@ -39,7 +40,8 @@ def test_codegen_equals_casadi(capsys, tmp_path, path):
     CasADi function in its virtual machine (1e-12 relative); the accelerations of the
     compiled dynamics solve the same equations: M (q̈_C − q̈_VM) is round-off of M q̈
     (1e-12 ‖M‖ ‖q̈‖; the platform with panels has cond M ≈ 7e9, so the accelerations
-    themselves agree only to ≈ 1e-10)."""
+    themselves agree only to ≈ 1e-10); the generated mass matrix compiles without a
+    warning."""
     from cmsgen.export.codegen import load_function
     from cmsgen.export.structure_codegen import model_functions
     from cmsgen.model.loader import load_structure
@@ -61,3 +63,7 @@ def test_codegen_equals_casadi(capsys, tmp_path, path):
     acc = xd_vm[n:]
     residual = np.abs(m_vm @ (xd_c[n:] - acc)).max()
     assert residual <= 1e-12 * np.abs(m_vm).sum(axis=1).max() * np.abs(acc).max()
+    src = next((tmp_path / "gen").glob("*_mass_matrix.c"))      # the default flags: no warning
+    run = subprocess.run(["cc", "-O2", "-fPIC", "-c", str(src), "-o", str(tmp_path / "m.o")],
+                         capture_output=True, text=True)
+    assert run.returncode == 0 and run.stderr == "", run.stderr[-2000:]

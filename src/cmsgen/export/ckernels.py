@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import re
 
+from cmsgen.export.coptimize import at_o3
 from cmsgen.export.csimd import SIMD_DISPATCH, SIMD_KERNELS, SUBDOT
 
 __all__ = ["MTIMES_DENSE", "tune_source"]
@@ -135,18 +136,18 @@ def tune_source(text: str) -> str:
         return text
     first = min(i for i in (text.find(_HEAD + _CASADI_BODY) if has_mtimes else -1,
                             at_ldl if has_ldl else -1) if i >= 0)
-    text = text[:first] + _AXPY + SIMD_KERNELS + SUBDOT + text[first:]
+    text = text[:first] + at_o3(_AXPY + SIMD_KERNELS + SUBDOT) + text[first:]
     if has_mtimes:
-        text = text.replace(_HEAD + _CASADI_BODY, _HEAD + MTIMES_DENSE, 1)
+        text = text.replace(_HEAD + _CASADI_BODY, at_o3(_HEAD + MTIMES_DENSE), 1)
     if has_ldl:
         at = text.find(_LDL_HEAD)
         text = text[:at] + text[at:].replace(_LDL_LOOP, _LDL_NEW, 1)
     at = text.find(_DS_HEAD)
     if at >= 0:
-        end = text.find("\n}\n", at)
+        end = text.find("\n}\n", at) + 3
         body = text[at:end]
-        if _DS_LOOP in body:
-            text = text[:at] + body.replace(_DS_LOOP, _DS_NEW) + text[end:]
+        if end > at and _DS_LOOP in body:
+            text = text[:at] + at_o3(body.replace(_DS_LOOP, _DS_NEW)) + text[end:]
     return _set_products(text) if has_mtimes else text
 
 
@@ -200,4 +201,4 @@ def _set_products(text: str) -> str:
         return text
     prev = text.rfind("\n", 0, first) + 1
     at = prev if text.startswith("/*", prev) else first + 1
-    return text[:at] + _SET.lstrip("\n") + text[at:]
+    return text[:at] + at_o3(_SET.lstrip("\n")) + text[at:]

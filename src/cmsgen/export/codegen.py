@@ -13,7 +13,8 @@ per-instance functions static inside it), compiled in parallel with the system C
 all; ``<name>.json`` records the functions' inputs and outputs with their sizes and the
 caller's metadata (names of q, u, y, x). CasADi's dense product and LDLᵀ kernels are swapped
 for faster ones (:mod:`cmsgen.export.ckernels`: AVX2/FMA chosen at run time, equal to
-round-off; bit-identical with ``-DCMSGEN_PORTABLE``). The folder is built in a
+round-off; bit-identical with ``-DCMSGEN_PORTABLE``); the C that cmsgen writes itself is
+compiled at ``-O3`` by GCC pragma (:mod:`cmsgen.export.coptimize`). The folder is built in a
 temporary sibling and moved into place only when everything compiled, so a failure leaves no
 half-written output.
 """

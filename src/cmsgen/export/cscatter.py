@@ -28,6 +28,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.export.cmoves import PUT, TCOPY
+from cmsgen.export.coptimize import at_o3
 
 __all__ = ["SCATTER_PREFIX", "replace_bodies", "scatter_body", "scatter_map",
            "with_direct_scatter"]
@@ -227,11 +228,9 @@ def replace_bodies(text: str, functions: Sequence[ca.Function], prefix: str,
         except ValueError:
             continue
         end = text.index("\n}\n", m.end()) + 3
-        if not ids:
-            out.append(text[pos:m.start()] + helpers)
-            pos = m.start()
+        out.append(text[pos:m.start()] + (at_o3(helpers) if not ids else "")
+                   + at_o3(text[m.start():m.start(2)] + body))
         ids.add(re.search(r"casadi_f\d+", m.group(2)).group(0))
-        out.append(text[pos:m.start(2)] + body)
         pos = end
     return "".join(out) + text[pos:], ids
 
