@@ -11,6 +11,10 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
   CasADi's virtual machine (the baseline of the ratios), the symbolic model's own expanded
   functions in the virtual machine, and numpy (model D: constant M, Cholesky factor reused,
   ẍ = M⁻¹(Bu − Cq̇ − Kq));
+* the panels' stand-in modes are mass-normalised (Φᵀ M Φ = I, as cmsgen's fixed-interface
+  normal modes: diagonal 12 × 12 blocks in M); for comparison, the same model with modes
+  only orthonormal (dense modal mass, 1,056 more nonzeros), and the default build with
+  ``-DCMSGEN_NO_O3`` (cmsgen's own C at the caller's -O2 too);
 * 8 identical panels (instances of one component, sharing their body-mass functions);
 * the output floor of ``mass_matrix``: a generated function with the same output pattern
   that only writes q₀ times a constant into it (one pass over the nonzeros and CasADi's copy
@@ -79,7 +83,7 @@ def main() -> None:
     print(f"{'panels':>6} {'n_q':>5} {'build s':>8} {'compile s':>10} {'source MB':>10}")
     libs = {}
     for n_panels in ((8,) if args.quick else (1, 2, 4, 8)):
-        bodies = make_bodies(100, 40, m_platform=40, n_panels=n_panels)
+        bodies = make_bodies(100, 40, m_platform=40, n_panels=n_panels, mass_normalised=True)
         t0 = time.perf_counter()
         model = build_model(bodies)
         funcs = structured_functions(model)
@@ -97,6 +101,10 @@ def main() -> None:
     lib_raw = generate_library(funcs, "p8", tmp / "p8_raw", tune_kernels=False)
     lib_port = generate_library(funcs, "p8", tmp / "p8_port",
                                 cflags=("-O2", "-fPIC", "-DCMSGEN_PORTABLE"))
+    lib_no3 = generate_library(funcs, "p8", tmp / "p8_no3",
+                               cflags=("-O2", "-fPIC", "-DCMSGEN_NO_O3"))
+    dense = structured_functions(build_model(make_bodies(100, 40, m_platform=40, n_panels=8)))
+    lib_dense = generate_library(dense, "p8d", tmp / "p8d")
     n = model.n_q
     sym = ca.MX.sym("q", n)
     pattern = funcs["mass_matrix"].sparsity_out(0)
@@ -117,6 +125,10 @@ def main() -> None:
     port_d = _driver(exe, lib_port.library, "p8_dynamics", [x], rep_d)
     raw_m = _driver(exe, lib_raw.library, "p8_mass_matrix", [q], rep_m)
     raw_d = _driver(exe, lib_raw.library, "p8_dynamics", [x], rep_d)
+    no3_m = _driver(exe, lib_no3.library, "p8_mass_matrix", [q], rep_m)
+    no3_d = _driver(exe, lib_no3.library, "p8_dynamics", [x], rep_d)
+    dn_m = _driver(exe, lib_dense.library, "p8d_mass_matrix", [q], rep_m)
+    dn_d = _driver(exe, lib_dense.library, "p8d_dynamics", [x], rep_d)
     c3_m = _driver(exe, lib_o3.library, "p8_mass_matrix", [q], rep_m)
     c3_d = _driver(exe, lib_o3.library, "p8_dynamics", [x], rep_d)
     fl_m = _driver(exe, lib_floor.library, "p8f_mass_matrix", [q], rep_m)
@@ -128,6 +140,9 @@ def main() -> None:
     print(f"\ntime per call, n_q = {n} (ratio: against the compact functions in the CasADi VM)")
     rows = [("C driver -O2", c_m, c_d), ("C driver -O2, portable kernels", port_m, port_d),
             ("C driver -O2, CasADi's own kernels", raw_m, raw_d),
+            ("C driver -O2, all at -O2 (-DCMSGEN_NO_O3)", no3_m, no3_d),
+            (f"C driver -O2, dense modal mass ({dense['mass_matrix'].sparsity_out(0).nnz()} nz)",
+             dn_m, dn_d),
             ("C driver -O3 -march=native", c3_m, c3_d),
             ("CasADi VM, compact functions (baseline)", vm_m, vm_d),
             ("CasADi VM, expanded symbolic model", ex_m, ex_d),
@@ -136,7 +151,8 @@ def main() -> None:
     for name, tm, td in rows:
         print(f"{name:44} {1e6 * tm:>11.1f} us {tm / vm_m:>7.3f} {1e6 * td:>11.1f} us "
               f"{td / vm_d:>7.3f}")
-    same = build_model(make_bodies(100, 40, m_platform=40, n_panels=8, identical=True))
+    same = build_model(make_bodies(100, 40, m_platform=40, n_panels=8, identical=True,
+                                   mass_normalised=True))
     t0 = time.perf_counter()
     lib_same = generate_library(structured_functions(same), "p8s", tmp / "p8s")
     t_same = time.perf_counter() - t0

@@ -41,17 +41,24 @@ def _fe(n_nodes: int, length: float, rng: np.random.Generator):
     return m, k, coords
 
 
-def _modes(n: int, m: int, rng: np.random.Generator) -> np.ndarray:
+def _modes(n: int, m: int, rng: np.random.Generator, mass=None) -> np.ndarray:
+    """Random modes, zero at the first node; orthonormal, or M-orthonormal (Φᵀ M Φ = I, as
+    cmsgen's normal modes) when the FE ``mass`` is given."""
     phi = np.linalg.qr(rng.normal(size=(n, m)))[0]
     phi[:6] = 0.0
+    if mass is not None:
+        chol = np.linalg.cholesky(phi.T @ (mass @ phi))
+        phi = np.linalg.solve(chol, phi.T).T                # Φ L⁻ᵀ
     return phi
 
 
 def make_bodies(nodes_platform: int, nodes_panel: int, m_platform: int = 30,
                 m_panel: int = 12, n_panels: int = 8, seed: int = 0,
-                identical: bool = False) -> list[BodyData]:
+                identical: bool = False, mass_normalised: bool = False) -> list[BodyData]:
     """A platform and ``n_panels`` panels on a free joint axis each; ``identical``: every
-    panel the same FE model and modes (instances of one component), else each its own."""
+    panel the same FE model and modes (instances of one component), else each its own;
+    ``mass_normalised``: the panels' modes M-orthonormal (diagonal modal mass, as the
+    fixed-interface normal modes of cmsgen), else only orthonormal (dense modal mass)."""
     rng = np.random.default_rng(seed)
     mp, kp, xp = _fe(nodes_platform, 3.0, rng)
     phip = _modes(mp.shape[0], m_platform, rng)
@@ -62,7 +69,8 @@ def make_bodies(nodes_platform: int, nodes_panel: int, m_platform: int = 30,
         node = 1 + (j * (nodes_platform - 2)) // n_panels
         if panel is None or not identical:
             mc, kc, xc = _fe(nodes_panel, 2.0, rng)
-            panel = (mc, kc, xc, _modes(mc.shape[0], m_panel, rng))
+            panel = (mc, kc, xc, _modes(mc.shape[0], m_panel, rng,
+                                        mc if mass_normalised else None))
         bodies.append(BodyData(f"panel{j}", 0, xp[node], phip[6 * node:6 * node + 6],
                                dcm("zyx", [45 * j, 10, 0]), ("free", "locked", "locked"),
                                *panel))

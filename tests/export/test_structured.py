@@ -129,3 +129,29 @@ def test_instances_of_one_component_share_their_mass_functions():
     gen.add(f["dynamics"])
     names = set(re.findall(r"/\* ((?:mass|mgrad)_arm\d+):", gen.dump()))
     assert names == {"mass_arm0", "mgrad_arm0"}
+
+
+@pytest.mark.parametrize("normalised", [True, False], ids=["mass-normalised", "orthonormal"])
+def test_modal_block_of_a_leaf_is_diagonal_for_mass_normalised_modes(normalised):
+    """A leaf's own modal block of M(q) is the constant Φᵀ M Φ: diagonal in the pattern
+    when the modes are M-orthonormal (the invariants' structural zeros), full otherwise;
+    the values are the symbolic model's either way."""
+    rng = np.random.default_rng(21)
+    hub = random_body("hub", None, 5, 4, rng)
+    arm = random_body("arm", 0, 4, 5, rng, joint=hub.coords[3], pmodes=hub.modes[18:24],
+                      axes=("free", "locked", "locked"))
+    phi = arm.modes
+    if normalised:
+        chol = np.linalg.cholesky(phi.T @ (arm.mass_matrix @ phi))
+        phi = np.linalg.solve(chol, phi.T).T
+    arm = BodyData(arm.name, 0, arm.joint_position, arm.parent_node_modes, np.eye(3),
+                   arm.axes, arm.mass_matrix, arm.stiffness, arm.coords, phi)
+    model = build_model([hub, arm])
+    f = structured_functions(model)
+    s0, s1 = model.layout.modal[1]
+    pat = np.array(f["mass_matrix"].sparsity_out(0))[s0:s1, s0:s1]
+    m = s1 - s0
+    assert int(pat.sum()) == (m if normalised else m * m)
+    q = _states(model.n_q, 2)[0][:model.n_q]
+    got, ref = np.array(f["mass_matrix"](q)), np.array(model.mass_matrix(q))
+    assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()

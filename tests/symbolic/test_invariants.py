@@ -15,7 +15,7 @@ from cmsgen.symbolic.energy import (
     node_velocity,
     potential_energy,
 )
-from cmsgen.symbolic.invariants import compute_invariants, omega_cross_modes
+from cmsgen.symbolic.invariants import compute_invariants, omega_cross_modes, structural_zeros
 
 
 def _bent_beam(fe, m):
@@ -115,3 +115,29 @@ def test_body_mass_matrix_quadratic_form(fe, omega_cross: bool, x: list[float]) 
     np.testing.assert_allclose(mb, mb.T, atol=1e-12)
     ref = _brute_force_t(M, xyz, phi, v, w, eta, eta_d, omega_cross)
     assert 0.5 * xi @ mb @ xi == pytest.approx(ref, rel=1e-11, abs=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 8), st.integers(0, 2**31 - 1))
+def test_structural_zeros_only_drop_roundoff(m: int, seed: int) -> None:
+    """Round-off of an orthogonal basis becomes exact zeros; real couplings stay, the
+    diagonal stays, the result is symmetric."""
+    rng = np.random.default_rng(seed)
+    d = rng.uniform(0.5, 4.0, m)
+    noise = 1e-17 * rng.normal(size=(m, m))
+    a = np.diag(d) + noise + noise.T
+    assert np.array_equal(structural_zeros(a), np.diag(np.diag(a)))
+    b = rng.normal(size=(m, m))
+    b = b @ b.T + m * np.eye(m)                          # coupled: nothing is round-off
+    assert np.array_equal(structural_zeros(b), b)
+
+
+def test_normal_modes_give_identity_modal_mass(fe) -> None:
+    """Mass-normalised normal modes: Φᵀ M Φ = I with exact zeros off the diagonal (the
+    generated code keeps such blocks diagonal)."""
+    K, M, xyz, phi = _bent_beam(fe, 5)
+    inv = compute_invariants(M, K, xyz, phi)
+    assert np.count_nonzero(inv.modal_mass - np.diag(np.diag(inv.modal_mass))) == 0
+    raw = phi.T @ (M @ phi)
+    assert np.count_nonzero(raw - np.diag(np.diag(raw))) > 0        # round-off was there
+    np.testing.assert_allclose(np.diag(inv.modal_mass), 1.0, rtol=1e-12)

@@ -32,7 +32,7 @@ import scipy.sparse as sp
 from cmsgen.fe.rigid import rigid_body_modes, skew
 from cmsgen.validation import check_shape
 
-__all__ = ["Invariants", "compute_invariants", "omega_cross_modes"]
+__all__ = ["Invariants", "compute_invariants", "omega_cross_modes", "structural_zeros"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,6 +87,32 @@ def omega_cross_modes(coords: np.ndarray, modes: np.ndarray) -> np.ndarray:
     return g.reshape(6 * n, 3 * m)
 
 
+def structural_zeros(a: np.ndarray, tol: float = 1e-12) -> np.ndarray:
+    """``a`` (m, m), symmetric, with the off-diagonal round-off of an orthogonal basis made
+    exact zeros: a_ij = 0 where |a_ij| ≤ tol √|a_ii a_jj| (i ≠ j).
+
+    Mass-normalised normal modes give Φᵀ M Φ = I up to round-off (≈ 1e-16); with exact
+    zeros the generated code keeps such blocks diagonal (fewer nonzeros in M(q)). (Φᵀ K Φ is
+    left alone: its round-off, ≈ ε ‖K‖, is far above ε of its small diagonal entries.)
+    The change is below ``tol`` of the energy of the two coordinates
+    (|a_ij x_i x_j| ≤ tol (a_ii x_i² + a_jj x_j²) / 2), and coupled bases (constraint
+    modes) keep their entries.
+
+    Examples
+    --------
+    >>> structural_zeros(np.array([[1.0, 3e-17], [3e-17, 4.0]])).tolist()
+    [[1.0, 0.0], [0.0, 4.0]]
+    >>> structural_zeros(np.array([[1.0, 0.2], [0.2, 4.0]])).tolist()
+    [[1.0, 0.2], [0.2, 4.0]]
+    """
+    a = np.array(a, dtype=float)
+    d = np.sqrt(np.abs(np.diag(a)))
+    small = np.abs(a) <= tol * np.outer(d, d)
+    np.fill_diagonal(small, False)
+    a[small] = 0.0
+    return a
+
+
 def compute_invariants(mass_matrix: sp.spmatrix, stiffness: sp.spmatrix, coords: np.ndarray,
                        modes: np.ndarray) -> Invariants:
     """Invariants (M_rr, M_rf, M_ff, K_ff, S, H, N) of a body, frame origin at coords = 0.
@@ -124,7 +150,7 @@ def compute_invariants(mass_matrix: sp.spmatrix, stiffness: sp.spmatrix, coords:
     s1 = mb[r, w].reshape(6, m, 3).transpose(0, 2, 1)    # [:, a, j] = (Φ_rᵀ M A_j)[:, a]
     h1 = mb[w, f].reshape(m, 3, m).transpose(1, 0, 2)    # [a, j, l] = (A_jᵀ M Φ)[a, l]
     return Invariants(
-        mass_rr=mb[r, r], coupling=mb[r, f], modal_mass=mb[f, f],
+        mass_rr=mb[r, r], coupling=mb[r, f], modal_mass=structural_zeros(mb[f, f]),
         modal_stiffness=0.5 * (kff + kff.T), s1=np.ascontiguousarray(s1),
         h1=np.ascontiguousarray(h1), n2=mb[w, w],
     )
