@@ -5,7 +5,7 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
 * compile time (``-O2 -fPIC``; also ``-O3 -march=native``) and C source size, for 1, 2, 4
   and 8 panels (growth with the number of instances);
 * time per call of ``mass_matrix`` and ``dynamics`` in the C driver (``codegen/driver.c``,
-  no Python in the loop, best of 15 runs; with the tuned kernels of
+  no Python in the loop, best of 25 rounds that run every variant in turn; with the tuned kernels of
   :mod:`cmsgen.export.ckernels` (AVX2/FMA where the processor has them), with the portable
   ones (``-DCMSGEN_PORTABLE``) and with CasADi's own), against the same CasADi functions in
   CasADi's virtual machine (the baseline of the ratios), the symbolic model's own expanded
@@ -61,16 +61,25 @@ def _per_call(f, repeat: int, runs: int = 5) -> float:
     return best
 
 
-def _driver(exe: Path, lib: Path, symbol: str, inputs: list[np.ndarray], repeat: int,
-            runs: int = 15) -> float:
-    """Time per call in the C driver: the best of ``runs`` runs of ``repeat`` calls each."""
-    text = "\n".join(" ".join(repr(float(v)) for v in a) for a in inputs)
-    best = np.inf
-    for _ in range(runs):
-        out = subprocess.run([str(exe), str(lib), symbol, str(repeat)], input=text,
-                             capture_output=True, text=True, check=True)
-        best = min(best, float(re.search(r"([0-9.]+) us/call", out.stderr).group(1)))
-    return best * 1e-6
+def _driver(exe: Path, jobs: dict[str, tuple[Path, str, list[np.ndarray], int]],
+            rounds: int = 25) -> dict[str, float]:
+    """Time per call in the C driver of every job (library, symbol, inputs, calls per run):
+    ``rounds`` rounds, each running every job once in turn (the order rotated by one from
+    round to round), the best run of each job kept. Interleaving puts every variant under
+    the same conditions of this shared machine (a busy spell slows all of them, not the one
+    measured then)."""
+    texts = {k: "\n".join(" ".join(repr(float(v)) for v in a) for a in inputs)
+             for k, (_, _, inputs, _) in jobs.items()}
+    best = dict.fromkeys(jobs, np.inf)
+    keys = list(jobs)
+    for r in range(rounds):
+        for k in keys[r % len(keys):] + keys[:r % len(keys)]:
+            lib, symbol, _, repeat = jobs[k]
+            out = subprocess.run([str(exe), str(lib), symbol, str(repeat)], input=texts[k],
+                                 capture_output=True, text=True, check=True)
+            t = float(re.search(r"([0-9.]+) us/call", out.stderr).group(1))
+            best[k] = min(best[k], t * 1e-6)
+    return best
 
 
 def main() -> None:
@@ -119,19 +128,25 @@ def main() -> None:
     vm_d = _per_call(lambda: funcs["dynamics"](x, u), 200)
     ex_m = _per_call(lambda: model.mass_matrix(q), 50)
     ex_d = _per_call(lambda: model.dynamics(x, u), 50)
-    c_m = _driver(exe, lib.library, "p8_mass_matrix", [q], rep_m)
-    c_d = _driver(exe, lib.library, "p8_dynamics", [x], rep_d)
-    port_m = _driver(exe, lib_port.library, "p8_mass_matrix", [q], rep_m)
-    port_d = _driver(exe, lib_port.library, "p8_dynamics", [x], rep_d)
-    raw_m = _driver(exe, lib_raw.library, "p8_mass_matrix", [q], rep_m)
-    raw_d = _driver(exe, lib_raw.library, "p8_dynamics", [x], rep_d)
-    no3_m = _driver(exe, lib_no3.library, "p8_mass_matrix", [q], rep_m)
-    no3_d = _driver(exe, lib_no3.library, "p8_dynamics", [x], rep_d)
-    dn_m = _driver(exe, lib_dense.library, "p8d_mass_matrix", [q], rep_m)
-    dn_d = _driver(exe, lib_dense.library, "p8d_dynamics", [x], rep_d)
-    c3_m = _driver(exe, lib_o3.library, "p8_mass_matrix", [q], rep_m)
-    c3_d = _driver(exe, lib_o3.library, "p8_dynamics", [x], rep_d)
-    fl_m = _driver(exe, lib_floor.library, "p8f_mass_matrix", [q], rep_m)
+    same = build_model(make_bodies(100, 40, m_platform=40, n_panels=8, identical=True,
+                                   mass_normalised=True))
+    t0 = time.perf_counter()
+    lib_same = generate_library(structured_functions(same), "p8s", tmp / "p8s")
+    t_same = time.perf_counter() - t0
+    q_s = 0.05 * rng.normal(size=n)
+    jobs = {}
+    for key, lb, sym_, inp in (("c", lib, "p8", (q, x)), ("port", lib_port, "p8", (q, x)),
+                               ("raw", lib_raw, "p8", (q, x)), ("no3", lib_no3, "p8", (q, x)),
+                               ("dn", lib_dense, "p8d", (q, x)), ("c3", lib_o3, "p8", (q, x)),
+                               ("s", lib_same, "p8s", (q_s, np.r_[q_s, qd]))):
+        jobs[key + "_m"] = (lb.library, f"{sym_}_mass_matrix", [inp[0]], rep_m)
+        jobs[key + "_d"] = (lb.library, f"{sym_}_dynamics", [inp[1]], rep_d)
+    jobs["fl_m"] = (lib_floor.library, "p8f_mass_matrix", [q], rep_m)
+    t = _driver(exe, jobs)
+    c_m, c_d, port_m, port_d = t["c_m"], t["c_d"], t["port_m"], t["port_d"]
+    raw_m, raw_d, no3_m, no3_d = t["raw_m"], t["raw_d"], t["no3_m"], t["no3_d"]
+    dn_m, dn_d, c3_m, c3_d = t["dn_m"], t["dn_d"], t["c3_m"], t["c3_d"]
+    s_m, s_d, fl_m = t["s_m"], t["s_d"], t["fl_m"]
     m0 = np.array(model.mass_matrix(np.zeros(n)))
     k, c = model.stiffness, model.damping
     fac = sla.cho_factor(m0)
@@ -151,14 +166,6 @@ def main() -> None:
     for name, tm, td in rows:
         print(f"{name:44} {1e6 * tm:>11.1f} us {tm / vm_m:>7.3f} {1e6 * td:>11.1f} us "
               f"{td / vm_d:>7.3f}")
-    same = build_model(make_bodies(100, 40, m_platform=40, n_panels=8, identical=True,
-                                   mass_normalised=True))
-    t0 = time.perf_counter()
-    lib_same = generate_library(structured_functions(same), "p8s", tmp / "p8s")
-    t_same = time.perf_counter() - t0
-    q_s = 0.05 * rng.normal(size=n)
-    s_m = _driver(exe, lib_same.library, "p8s_mass_matrix", [q_s], rep_m)
-    s_d = _driver(exe, lib_same.library, "p8s_dynamics", [np.r_[q_s, qd]], rep_d)
     print(f"{'C driver -O2, 8 identical panels':44} {1e6 * s_m:>11.1f} us {s_m / vm_m:>7.3f} "
           f"{1e6 * s_d:>11.1f} us {s_d / vm_d:>7.3f}   (build + compile {t_same:.2f} s, "
           f"source {lib_same.source_bytes / 1e6:.2f} MB)")
