@@ -144,9 +144,9 @@ def tune_source(text: str) -> str:
         text = text[:at] + text[at:].replace(_LDL_LOOP, _LDL_NEW, 1)
     at = text.find(_DS_HEAD)
     if at >= 0:
-        end = text.find("\n}\n", at) + 3
-        body = text[at:end]
-        if end > at and _DS_LOOP in body:
+        end = text.find("\n}\n", at)
+        end, body = end + 3, text[at:end + 3] if end >= 0 else ""
+        if _DS_LOOP in body:
             text = text[:at] + at_o3(body.replace(_DS_LOOP, _DS_NEW)) + text[end:]
     return _set_products(text) if has_mtimes else text
 
