@@ -147,3 +147,75 @@ def test_cli_json(generated, tmp_path, capsys):
     n = generated[2].n_dof
     assert (rep["states"], rep["inputs"], rep["outputs"]) == (2 * n, 0, 1)
     assert sorted(rep["files"]) == sorted(str(p) for p in out.iterdir())
+
+
+@pytest.fixture(scope="module")
+def driven(tmp_path_factory):
+    """Beam b1 on a free axis x and a driven axis z (prescribed θ(t))."""
+    tmp = tmp_path_factory.mktemp("cgd")
+    path = tmp / "driven.toml"
+    path.write_text(two_beam_toml(free_axes='["x"]').replace(
+        'free_axes = ["x"]', 'free_axes = ["x"]\ndriven_axes = ["z"]'))
+    argv = ["codegen", str(path), "-o", str(tmp / "gen"), "--input", "b1:11:uz",
+            "--input", "b1:x", "--output", "b1:11:uz:acceleration"]
+    assert main(argv) == 0
+    sym = symbolic_model(load_structure(path), inputs=[parse_dof_address("b1:11:uz")])
+    return path, tmp / "gen" / "libtwo_beams.so", sym
+
+
+def test_driven_axis_names_and_inputs(driven):
+    _, lib, sym = driven
+    meta = json.loads((lib.parent / "two_beams.json").read_text())
+    assert meta["r"] == ["b1:rot_z", "b1:rot_z:rate", "b1:rot_z:acc"]
+    assert meta["u"] == ["b1:11:uz", "b1:x"] and len(meta["q"]) == sym.n_q
+    for fn, names in (("mass_matrix", ["q", "r"]), ("dynamics", ["x", "u", "r"]),
+                      ("energy", ["x", "r"]), ("output", ["x", "u", "r"])):
+        assert [i["name"] for i in meta["functions"][fn]["inputs"]] == names
+
+
+@pytest.mark.parametrize("seed", [0, 1], ids=["s0", "s1"])
+def test_driven_axis_functions_equal_symbolic_model(driven, seed):
+    """C (x, u, r) against the symbolic model's own functions; the prescribed angle changes
+    M; a unit joint torque on the free axis gives M q̈ = e_k at rest."""
+    _, lib, sym = driven
+    n = sym.n_q
+    rng = np.random.default_rng(seed)
+    x, r, f = np.r_[0.3 * rng.normal(size=n), rng.normal(size=n)], rng.normal(size=3), \
+        rng.normal()
+    q = x[:n]
+    m_c = np.array(load_function(lib, "mass_matrix")(q, r))
+    m_s = np.array(sym.mass_matrix(q, r))
+    assert np.abs(m_c - m_s).max() <= 1e-12 * np.abs(m_s).max()
+    m_0 = np.array(sym.mass_matrix(q, np.zeros(3)))
+    assert np.abs(m_s - m_0).max() > 1e-6 * np.abs(m_s).max()          # θ matters
+    got = np.array(load_function(lib, "dynamics")(x, [f, 0.0], r)).ravel()
+    ref = np.array(sym.dynamics(x, [f], r)).ravel()
+    assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+    torque = np.array(load_function(lib, "dynamics")(np.zeros(2 * n), [0.0, 1.0],
+                                                      np.zeros(3))).ravel()
+    k = sym.names.index("b1:rot_x")
+    m = np.array(sym.mass_matrix(np.zeros(n), np.zeros(3)))
+    assert np.abs(m @ torque[n:] - np.eye(n)[k]).max() <= 1e-12 * np.abs(m).max() * \
+        np.abs(torque).max()
+    e = np.array(load_function(lib, "energy")(x, r)).ravel()
+    assert np.allclose(e, np.array(sym.energy(x, r)).ravel(), rtol=1e-12, atol=0)
+    y = np.array(load_function(lib, "output")(x, [f, 0.0], r)).ravel()
+    s = load_structure(driven[0])
+    row = np.zeros(n)
+    row[structure_bodies(s).order] = dof_rows(synthesise(s), [parse_dof_address("b1:11:uz")])[0]
+    assert y.shape == (1,) and y[0] == pytest.approx(row @ got[n:], rel=1e-12)
+
+
+def test_driven_axis_linear_ss_equals_cmsgen_ss(driven):
+    """linear_ss at θ = 0, at rest, against ``cmsgen ss`` (same inputs and outputs)."""
+    path, lib, sym = driven
+    n = sym.n_q
+    a, b, c, d = (np.array(v) for v in load_function(lib, "linear_ss").call([]))
+    ref = state_space(path, ["b1:11:uz", "b1:x"], ["b1:11:uz:acceleration"]).system
+    order = structure_bodies(load_structure(path)).order
+    p2 = np.kron(np.eye(2), _perm(order))
+    assert np.abs(a - p2 @ ref.A @ p2.T).max() <= 1e-8 * np.abs(ref.A).max()
+    assert np.abs(b - p2 @ ref.B).max() <= 1e-8 * np.abs(ref.B).max()
+    assert np.abs(c - ref.C @ p2.T).max() <= 1e-8 * np.abs(ref.C).max()
+    assert np.abs(d - ref.D).max() <= 1e-8 * np.abs(ref.D).max()
+    assert a.shape == (2 * n, 2 * n)

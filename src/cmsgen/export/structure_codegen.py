@@ -12,6 +12,11 @@ instance's own frame, joint angles and rates) and ``linear_ss`` the linearised m
 (:func:`cmsgen.symbolic.linearise.linearise`) through
 :func:`~cmsgen.export.statespace.second_order_to_ss` (structural damping as ζ = g/2).
 Inputs u: the nodal loads ``INSTANCE:NODE:DOF`` first, then the joint torques ``NAME:AXIS``.
+A structure with driven axes gets one more input r = [θ; θ̇; θ̈] (the prescribed angles, rates
+and accelerations, named in ``<name>.json`` under ``r``) in ``mass_matrix`` (q, r),
+``dynamics`` (x, u, r), ``energy`` (x, r) and ``output`` (x, u, r); these are then the
+symbolic model's own functions (not the compact form), and ``linear_ss`` is taken at θ = 0
+at rest (``cmsgen ss`` gives θ̈ as an input of a linear model).
 """
 
 from __future__ import annotations
@@ -90,7 +95,10 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     addrs = [parse_dof_address(t, "--input") for t in nodal]
     model = symbolic_model(structure, cache=cache, inputs=addrs)
     extra = to_sym(signal_rows(model_d, joints, "--input")[0]).T if joints else None
-    funcs = structured_functions(model, extra_inputs=extra)
+    nd = model.layout.n_driven
+    funcs = (structured_functions(model, extra_inputs=extra) if not nd
+             else _rheonomic_functions(model, extra))
+    rx = [ca.MX.sym("r", 3 * nd)] if nd else []
     c, qty, out_names = signal_rows(model_d, outputs, "--output")
     c = to_sym(c)
     pick = {k: np.array([qk == k for qk in qty], dtype=bool) for k in
@@ -101,10 +109,11 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     u = ca.MX.sym("u", len(inputs))
     y = ca.mtimes(ca.DM(c_x), x)
     if pick["acceleration"].any():
-        y = y + ca.mtimes(ca.DM(c_a), funcs["dynamics"](x, u)[n:])
-    funcs["output"] = ca.Function("output", [x, u], [y], ["x", "u"], ["y"])
+        y = y + ca.mtimes(ca.DM(c_a), funcs["dynamics"](x, u, *rx)[n:])
+    funcs["output"] = ca.Function("output", [x, u, *rx], [y], ["x", "u", *(["r"] * bool(nd))],
+                                  ["y"])
     lin = linearise(model)
-    g = np.array(model.input_matrix(np.zeros(n))).reshape(n, -1)
+    g = np.array(model.input_matrix(np.zeros(n), *[np.zeros(3 * nd)] * bool(nd))).reshape(n, -1)
     if extra is not None:
         g = np.hstack([g, extra])
     p = np.argsort(order)                                      # symbolic → model-D index
@@ -123,7 +132,38 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
                                      [], ["A", "B", "C", "D"])
     names = {"coordinates": list(model.names), "states": states,
              "inputs": in_names, "outputs": out_names}
+    if nd:
+        d = model.layout.driven_names
+        names["rheonomic"] = [*d, *(f"{a}:rate" for a in d), *(f"{a}:acc" for a in d)]
     return funcs, names
+
+
+def _rheonomic_functions(model, extra: np.ndarray | None) -> dict[str, ca.Function]:
+    """``mass_matrix`` (q, r), ``dynamics`` (x, u, r) and ``energy`` (x, r) of a model with
+    driven axes, r = [θ; θ̇; θ̈] (n_d each): the symbolic model's own functions, with the
+    joint torques ``extra`` (n_q, k) added to its generalised forces,
+
+        q̈ = M(q, r)⁻¹ (Q(q, r) u_n + E u_j − h(q, q̇, r) − B q̇ − K q).
+    """
+    n, nd = model.n_q, model.layout.n_driven
+    k = 0 if extra is None else extra.shape[1]
+    x, u, r = ca.MX.sym("x", 2 * n), ca.MX.sym("u", len(model.input_names) + k), \
+        ca.MX.sym("r", 3 * nd)
+    q, qd = x[:n], x[n:]
+    u_n = u[:len(model.input_names)]
+    rhs = (ca.mtimes(model.input_matrix(q, r), u_n) - model.bias(q, qd, r)
+           - ca.mtimes(ca.DM(model.damping), qd) - ca.mtimes(ca.DM(model.stiffness), q))
+    if k:
+        rhs = rhs + ca.mtimes(ca.DM(extra), u[len(model.input_names):])
+    acc = ca.solve(model.mass_matrix(q, r), rhs, "qr")
+    qs, xs, rs = ca.MX.sym("q", n), ca.MX.sym("x", 2 * n), ca.MX.sym("r", 3 * nd)
+    return {
+        "mass_matrix": ca.Function("mass_matrix", [qs, rs], [model.mass_matrix(qs, rs)],
+                                   ["q", "r"], ["M"]),
+        "dynamics": ca.Function("dynamics", [x, u, r], [ca.vertcat(qd, acc)],
+                                ["x", "u", "r"], ["xdot"]),
+        "energy": ca.Function("energy", [xs, rs], [model.energy(xs, rs)], ["x", "r"], ["TV"]),
+    }
 
 
 def codegen(path: str | Path | Structure, out_dir: str | Path, *,
@@ -155,6 +195,8 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
     lib = generate_library(funcs, structure.name, out_dir, cc=cc, cflags=cflags,
                            metadata={**names, "x": names["states"], "q": names["coordinates"],
                                      "u": names["inputs"], "y": names["outputs"],
+                                     **({"r": names["rheonomic"]} if "rheonomic" in names
+                                        else {}),
                                      "model": "method III, nonlinear (symbolic)"})
     return CodegenReport(lib, tuple(names["coordinates"]), tuple(names["inputs"]),
                          tuple(names["outputs"]))
