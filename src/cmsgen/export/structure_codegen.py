@@ -113,7 +113,7 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     funcs["output"] = ca.Function("output", [x, u, *rx], [y], ["x", "u", *(["r"] * bool(nd))],
                                   ["y"])
     lin = linearise(model)
-    g = np.array(model.input_matrix(np.zeros(n), *[np.zeros(3 * nd)] * bool(nd))).reshape(n, -1)
+    g = np.asarray(lin.input_matrix).reshape(n, -1)          # Q at q = 0 (and r = 0)
     if extra is not None:
         g = np.hstack([g, extra])
     p = np.argsort(order)                                      # symbolic → model-D index
