@@ -96,21 +96,47 @@ def variant(data: dict, change: str) -> dict:
         d["component"]["platform"]["fe"]["section_diagonals"] = True
     elif change.startswith("members D x 1.5"):
         for fam in ("longeron", "batten", "diagonal"):
-            sec = d["section"][fam]
-            dia, t = sec["outer_diameter"], sec["thickness"]
-            area = np.pi * t * (dia - t)                # thin-walled tube: keep A (mass, EA)
-            new = 1.5 * dia
-            sec["outer_diameter"] = new
-            sec["thickness"] = 0.5 * (new - np.sqrt(new ** 2 - 4.0 * area / np.pi))
+            same_area(d["section"][fam], 1.5)
     elif change.startswith("panels at"):
         d["attach"][0]["parent_node"], d["attach"][1]["parent_node"] = 71, 72
+    elif change.startswith("braced, members D x 2"):
+        d["component"]["platform"]["fe"]["section_diagonals"] = True
+        for fam in ("longeron", "batten", "diagonal"):
+            same_area(d["section"][fam], 2.0)
+    elif change.startswith("searched design"):
+        d = searched_design(d)
+    return d
+
+
+def same_area(sec: dict, factor: float) -> None:
+    """Scale a thin-walled tube's diameter by ``factor`` at the same area (mass, EA)."""
+    dia, t = sec["outer_diameter"], sec["thickness"]
+    area = np.pi * t * (dia - t)
+    new = factor * dia
+    sec["outer_diameter"] = new
+    sec["thickness"] = 0.5 * (new - np.sqrt(new ** 2 - 4.0 * area / np.pi))
+
+
+def searched_design(data: dict) -> dict:
+    """The best design of ``design_search.py`` (rounded to 4 significant figures): braced
+    stations, thin-walled members of large diameter, panels 3.561 m long of 508 kg each
+    (same Table VII-20 spectrum: bending radius of gyration and torsion constant rescaled)."""
+    d = copy.deepcopy(data)
+    d["component"]["platform"]["fe"]["section_diagonals"] = True
+    d["section"]["longeron"].update(outer_diameter=0.1022, thickness=0.00062)
+    d["section"]["batten"].update(outer_diameter=0.0676, thickness=0.000334)
+    d["section"]["diagonal"].update(outer_diameter=0.1517, thickness=0.000339)
+    d["section"]["panel"].update(A=5.284e-2, Iy=2.676e-6, Iz=2.676e-6, J=1.826e-6)
+    d["component"]["panel"]["fe"]["length"] = 3.561
     return d
 
 
 VARIANTS = ["bundled model", "with section diagonals (braced stations)",
             "platform members in 1 element", "diagonal diameter x 1.5 (same wall)",
             "panel mass x 0.5", "panel mass x 2", "panels at nodes 71, 72 (x = 25.5 m)",
-            "members D x 1.5 at the same area (all families)"]
+            "members D x 1.5 at the same area (all families)",
+            "braced, members D x 2 at the same area (all families)",
+            "searched design (braced, thin-walled members, 3.561 m panels of 508 kg)"]
 
 
 def bands(err: np.ndarray) -> str:
@@ -223,24 +249,46 @@ The issue's acceptance (0.3 % on the first 30 flexible modes, 7–36) is still n
   while keeping Table VII-1; the thesis's platform must be more flexible in its higher
   free-free modes than any uniform 20-bay truss of this family.
 
-A design search (diameter scaling of the members at constant area, per-family area and
-inertia factors, panel mass; differential evolution and Nelder–Mead, each candidate against
-its own global FE model, modes 7–9 kept within 2.5 % and 10–12 within 14 % of Table VII-25)
-found no design within 0.3 %: the best reached 1.30 % (12 + 18) and 1.02 % (6 + 24) on
-modes 7–36. Two obstacles remain whatever the platform, and the obvious remedy fails:
+A first design search (diameter scaling of the members at constant area, per-family area and
+inertia factors, panel mass; unbraced stations; modes 7–9 kept within 2.5 % and 10–12 within
+14 % of Table VII-25) found no design within 0.3 %: the best reached 1.30 % (12 + 18) and
+1.02 % (6 + 24) on modes 7–36. Two obstacles explain it:
 
 - A floor set by the panels' 12 modes. Mode 31 (38.7 Hz) is the two panels moving along
   their axes, stretching batten 41–42; the panel's axial mode (211.8 Hz) is its 16th
   fixed-interface mode (Table VII-20 lists the thesis panel's first 15, up to 192 Hz, none
   axial). With 12 panel modes mode 31 stays off by about 1.2 % even with 200
   platform modes; with 18 it converges (convergence table, rows 200 × 12 and 200 × 18).
+  Any global mode at f with a kinetic-energy fraction a in the panels' axial motion is off
+  by roughly (a / 2)(f / 211.8 Hz)².
 - A dense group of platform modes from about 45 Hz (with nodes 41 and 42 clamped, the
-  platform's 18th mode is at 45.8 Hz), frame racking and member bending through the joint
-  rotations, present even with one element per member: modes 28–36 converge slowly
-  with the number of platform modes.
+  platform's 18th mode is at 45.8 Hz, the 19th to 25th lie within 46.4–49.0 Hz), in which
+  the diagonals bend locally (up to 21 % of the kinetic energy of modes 32–36, table
+  above): the 18 fixed-interface modes of the 12 + 18 set end inside the band of modes
+  28–36.
 - Scaling all member diameters by 1.5 at the same area (row above) raises modes 7–9 by about
   40 %: they are set by the rotation of the platform corner nodes carrying the panels, whose
   stiffness grows with the members' bending inertia.
+
+A second search (`docs/scripts/design_search.py`, differential evolution over up to eight
+parameters, about 2,200 candidates in five runs, each against its own global FE model,
+Table VII-25 no longer imposed) attacked both obstacles: braced stations and thin-walled
+members of larger diameter lift the diagonals' local bending (clamped at nodes 41 and 42,
+the platform's 19th mode moves from 46.4 to 77.8 Hz), and shorter, heavier panels with the
+same Table VII-20 spectrum raise the axial mode (3.56 m: 363 Hz). Its best design reaches
+0.272 % (12 + 18) and 0.167 % (6 + 24) on modes 7–36, with the free- and fixed-interface
+sets off by 53 % and 55 %, but it is not a usable analogue:
+
+- it sits on a sharp minimum: rounded to 4 significant figures ("searched design" row) it
+  gives 0.318 %, and six random perturbations of its parameters by 0.5 % gave 0.285–0.344 %
+  (mode 27, 35.5 Hz, 44 % of its kinetic energy in the platform: the 18 platform
+  modes);
+- it is far from the thesis's structure: 508 kg panels 3.56 m long, tube walls of 0.3–0.6 mm
+  on diameters of 68–152 mm (D/t up to 450), modes 7–9 at 1.34–1.75 Hz against
+  0.67–0.85 Hz in Table VII-25.
+
+The bundled model therefore stays the thesis's platform (Table VII-1) and panels
+(Table VII-20, VII-25 modes 7–9 within 2.4 %).
 
 So the model-D synthesis is accurate where the thesis claims accuracy for all the flexible
 modes below 27 Hz (here modes 7–27), and with every normal mode kept every complete mode set
