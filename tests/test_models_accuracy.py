@@ -127,7 +127,7 @@ def test_timoshenko_beam_with_16kg_tip_mass_matches_table_vii_3():
 
 @pytest.fixture(scope="module")
 def panels():
-    return load_structure(MODELS / "platform_with_panels.toml")
+    return load_structure(MODELS / "platform_two_panels.toml")
 
 
 def test_panel_cantilever_matches_table_vii_20(panels):

@@ -2,7 +2,8 @@
 
 Run: ``python docs/scripts/design_search.py [LOG.jsonl]`` (differential evolution, about an
 hour on 2 cores; every candidate is appended to the log as one JSON line). Each candidate is
-the bundled ``models/platform_with_panels.toml`` with braced stations and eight changes:
+the thesis's two-panel ``models/platform_two_panels.toml`` with braced stations and
+eight changes:
 
 - per family (longerons, battens, diagonals): the tube diameter scaled at the same area, then
   the wall thickness scaled (area, mass and EA with it);
@@ -71,7 +72,7 @@ def score(base: dict, x: np.ndarray, log) -> float:
 
 
 def main() -> None:
-    base = tomllib.loads((MODELS / "platform_with_panels.toml").read_text())
+    base = tomllib.loads((MODELS / "platform_two_panels.toml").read_text())
     path = Path(sys.argv[1] if len(sys.argv) > 1 else "design_search.jsonl")
     with path.open("a") as log:
         res = differential_evolution(lambda x: score(base, x, log), BOUNDS, seed=2,

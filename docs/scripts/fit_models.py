@@ -6,9 +6,9 @@ TOML files in ``models/``; with ``--fit`` it re-derives the parameters (about a 
 - timoshenko_beam: L = 30 m from the axial mode, f_a = √(E/ρ)/4L (43.036 Hz, Table VII-2);
   A, I (= Iy = Iz), J by least squares on modes 1-10 of Table VII-2 plus mode 1 with a 16 kg
   tip mass (0.77358 Hz, Table VII-3), shear-rigid (ky = kz = 1e6).
-- platform_with_panels: panel length from the single mode 11 of Table VII-20 read as the
-  first torsion, f_t = √(G/ρ)/4L with J = Ip; radius of gyration from mode 1 (1.6217 Hz);
-  panel area from modes 7-12 of Table VII-25.
+- platform_two_panels (its panel is also the four of platform_with_panels): panel length from
+  the single mode 11 of Table VII-20 read as the first torsion, f_t = √(G/ρ)/4L with J = Ip;
+  radius of gyration from mode 1 (1.6217 Hz); panel area from modes 7-12 of Table VII-25.
 - spaceframe_cantilever (no cross-section bracing, ``section_diagonals = false``): tube
   diameters and walls (D/t kept within 15-50, mass <= 290 kg) by Nelder-Mead on Table VII-1:
   1st and 2nd bending (1.2465, 7.3501 Hz), 1st torsion (10.237), the two cross-section
@@ -154,14 +154,14 @@ def fit_spaceframe(data: dict) -> None:
 def main() -> None:
     fitting = "--fit" in sys.argv
     beam, panels, frame = (load(n) for n in
-                           ("timoshenko_beam", "platform_with_panels", "spaceframe_cantilever"))
+                           ("timoshenko_beam", "platform_two_panels", "spaceframe_cantilever"))
     if fitting:
         fit_beam(beam)
         fit_panel(panels)
         fit_spaceframe(frame)
         print("(the TOML files keep the values of this fit rounded to 4 digits; the panel "
               "area was refitted with the bundled platform: 1.3061e-2 m^2, 215 kg)")
-        beam, panels, frame = (load(n) for n in ("timoshenko_beam", "platform_with_panels",
+        beam, panels, frame = (load(n) for n in ("timoshenko_beam", "platform_two_panels",
                                                  "spaceframe_cantilever"))
     show("spaceframe_cantilever vs Table VII-1 (sorted; modes 6, 9 = distortion)",
          freqs(frame, 11), VII_1)
@@ -169,7 +169,7 @@ def main() -> None:
     tip = {**beam, "payload": [{"instance": "beam", "node": 41, "mass": 16.0}]}
     show("timoshenko_beam + 16 kg tip vs Table VII-3", freqs(tip, 3), [0.77358, 0.77358, 6.1327])
     show("panel (cantilever) vs Table VII-20", cantilever(panels, "panel", 1, 11), VII_20)
-    show("platform_with_panels vs Table VII-25, modes 7-18", freqs(panels, 18)[6:], VII_25)
+    show("platform_two_panels vs Table VII-25, modes 7-18", freqs(panels, 18)[6:], VII_25)
 
 
 if __name__ == "__main__":

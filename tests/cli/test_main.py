@@ -107,8 +107,8 @@ def test_eig_cache_skips_reductions_on_second_run(capsys, tmp_path):
         assert main(["eig", str(path), "--modes", "8", "--cache", str(tmp_path / "c"),
                      "--json"]) == 0
         runs.append(json.loads(capsys.readouterr().out))
-    assert runs[0]["reductions"] == {"done": 2, "reused": 1}     # two panels share one set
-    assert runs[1]["reductions"] == {"done": 0, "reused": 3}
+    assert runs[0]["reductions"] == {"done": 2, "reused": 3}     # four panels share one set
+    assert runs[1]["reductions"] == {"done": 0, "reused": 5}
     assert runs[0]["cms_hz"] == runs[1]["cms_hz"]
 
 

@@ -1,5 +1,6 @@
 """Case study III analogue (Tables VII-26, VII-27, VII-29, VII-30) on the bundled
-platform_with_panels model: the pattern of the thesis, against the global FE model."""
+platform_with_panels model (four panels on two joints), and the thesis's two-panel structure
+platform_two_panels: the pattern of the thesis, against the global FE model."""
 
 from __future__ import annotations
 
@@ -19,11 +20,20 @@ from structures import MODELS
 N_FLEX = 30
 
 
-@pytest.fixture(scope="module")
-def platform():
-    s = load_structure(MODELS / "platform_with_panels.toml")
+def _load(name: str):
+    s = load_structure(MODELS / name)
     g = assemble_global(s)
     return s, eigensolve(g.stiffness, g.mass, 6 + N_FLEX).frequencies_hz[6:]
+
+
+@pytest.fixture(scope="module")
+def platform():
+    return _load("platform_with_panels.toml")
+
+
+@pytest.fixture(scope="module")
+def two_panels():
+    return _load("platform_two_panels.toml")
 
 
 def _errors(s, fe, set_, normal):
@@ -32,30 +42,20 @@ def _errors(s, fe, set_, normal):
     rm = synthesise(dataclasses.replace(s, components=comps))
     f = reduced_eigen(rm).frequencies_hz
     assert rm.n_rigid == 6 and np.all(f[:6] < 1e-3)
+    ms = rm.blocks["platform"].mode_set
+    assert ms.n_modes == 6 + 30                     # 30 component modes + the rigid-body ones
     return 100.0 * (f[6:6 + N_FLEX] - fe) / fe
 
 
 @pytest.mark.parametrize(("set_", "normal"), [("constraint", 18), ("redundant", 24)],
                          ids=["constraint-12+18", "redundant-6+24"])
-def test_static_mode_sets_are_accurate(platform, set_, normal):
+def test_static_mode_sets_are_accurate_on_the_first_30_flexible_modes(platform, set_, normal):
     s, fe = platform
     err = _errors(s, fe, set_, normal)
     assert np.all(err > -1e-6)                      # Rayleigh-Ritz: never below FE
-    # the 21 flexible modes below 27 Hz, modes 7-27, within 0.25 % (measured 0.196 % for
-    # 12 + 18, 0.168 % for 6 + 24; the previous model held 0.077 % on only 18 modes, 7-24)
-    assert np.abs(err[:21]).max() < 0.25
-    assert np.abs(err).max() < 6.0                  # modes 28-36 (31-47 Hz): measured 4.5 %
-
-
-def test_modes_25_to_30_converge_slowly_with_platform_modes(platform):
-    """docs/case-study-3.md: the platform modes from 31 Hz (modes 28-30) need far more than
-    18 platform modes (joint flexibility at the single-node attachments), and the Ritz
-    bound holds."""
-    s, fe = platform
-    e18, e120 = (_errors(s, fe, "constraint", n) for n in (18, 120))
-    assert np.all(e120 > -1e-6) and np.all(e120 <= e18 + 1e-9)   # nested bases: monotone
-    assert np.abs(e18[21:24]).max() > 1.0                       # measured 4.0 %
-    assert np.abs(e120[21:24]).max() < np.abs(e18[21:24]).max() / 2
+    # the issue's acceptance: at most 0.3 % on modes 7-36 (0.38-24.1 Hz); measured 0.112 %
+    # for 12 + 18 and 0.087 % for 6 + 24
+    assert np.abs(err).max() <= 0.3
 
 
 @pytest.mark.parametrize("set_", ["free", "fixed"])
@@ -64,3 +64,31 @@ def test_normal_mode_sets_miss_the_local_deformation(platform, set_):
     err = _errors(s, fe, set_, 30)
     assert err.max() > 50.0                         # tens of percent, Tables VII-26/27
     assert np.count_nonzero(err > 10.0) >= 5
+
+
+@pytest.mark.parametrize(("set_", "normal"), [("constraint", 18), ("redundant", 24)],
+                         ids=["constraint-12+18", "redundant-6+24"])
+def test_two_panels_accurate_below_27_hz(two_panels, set_, normal):
+    """The thesis's structure: its 21 flexible modes below 27 Hz (modes 7-27) within 0.25 %
+    (measured 0.196 % for 12 + 18, 0.168 % for 6 + 24)."""
+    s, fe = two_panels
+    err = _errors(s, fe, set_, normal)
+    assert np.all(err > -1e-6)
+    assert np.abs(err[:21]).max() < 0.25
+    assert np.abs(err).max() < 6.0                  # modes 28-36 (31-47 Hz): measured 4.5 %
+
+
+def test_two_panels_modes_28_to_30_converge_slowly_with_platform_modes(two_panels):
+    """docs/case-study-3.md: with two panels, the platform modes from 31 Hz (modes 28-30)
+    need far more than 18 platform modes, and the Ritz bound holds."""
+    s, fe = two_panels
+    comps = dict(s.components)
+    e18, e120 = [], []
+    for n, out in ((18, e18), (120, e120)):
+        comps["platform"] = dataclasses.replace(comps["platform"], modes=ModeSpec("constraint", n))
+        f = reduced_eigen(synthesise(dataclasses.replace(s, components=comps))).frequencies_hz
+        out.extend(100.0 * (f[6:6 + N_FLEX] - fe) / fe)
+    e18, e120 = np.array(e18), np.array(e120)
+    assert np.all(e120 > -1e-6) and np.all(e120 <= e18 + 1e-9)   # nested bases: monotone
+    assert np.abs(e18[21:24]).max() > 1.0                       # measured 4.0 %
+    assert np.abs(e120[21:24]).max() < np.abs(e18[21:24]).max() / 2

@@ -126,7 +126,7 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
     >>> [(b.name, b.parent, b.axes[0], b.n_modes) for b in sb.bodies][:2]
     [('platform', None, 'free', 30), ('panel_left', 0, 'locked', 12)]
     >>> len(sb.names), sb.order[:7].tolist()
-    (60, [0, 1, 2, 3, 4, 5, 6])
+    (84, [0, 1, 2, 3, 4, 5, 6])
     """
     if fes is None:
         fes = build_components(structure)

@@ -47,7 +47,7 @@ def dof_rows(model: ReducedModel, addresses: Sequence[DofAddress], where: str = 
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> rm = synthesise(s)
     >>> dof_rows(rm, [parse_dof_address("panel_left:25:uz")]).shape
-    (1, 60)
+    (1, 84)
     """
     rows = np.zeros((len(addresses), model.n_dof))
     for i, a in enumerate(addresses):

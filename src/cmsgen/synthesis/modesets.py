@@ -37,7 +37,7 @@ def subtree(structure: Structure, instance: str) -> tuple[str, ...]:
     >>> from pathlib import Path
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> subtree(s, "platform")
-    ('platform', 'panel_left', 'panel_right')
+    ('platform', 'panel_left', 'panel_right', 'panel_left_down', 'panel_right_down')
     """
     out = [instance]
     for a in structure.attachments:            # parents come before children
@@ -94,8 +94,8 @@ def instance_interfaces(structure: Structure, models: Mapping[str, FEModel],
     >>> fes = build_components(s)
     >>> models = {i: instance_fe(s, fes, i) for i in s.instances}
     >>> js, b = instance_interfaces(s, models, place_instances(s, fes), "platform")
-    >>> [(j.node, j.inboard, j.joint_type) for j in js], b
-    ([(41, False, 'clamped'), (42, False, 'clamped')], [])
+    >>> [(j.node, j.inboard, j.joint_type) for j in js][:2], len(js), b
+    ([(41, False, 'clamped'), (42, False, 'clamped')], 4, [])
     """
     joints: list[Interface] = []
     if instance != structure.root:

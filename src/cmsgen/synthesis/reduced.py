@@ -174,7 +174,7 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> rm = synthesise(s)
     >>> rm.n_dof, rm.n_rigid, rm.expansion["panel_left"].shape
-    (60, 6, (18, 60))
+    (84, 6, (18, 84))
     """
     if fes is None:
         fes = build_components(structure)
@@ -207,7 +207,7 @@ def reorient(model: ReducedModel, *attachments: Attachment) -> ReducedModel:
     >>> a = s.attachment("panel_left")
     >>> turned = reorient(rm, dataclasses.replace(a, orientation=a.orientation.then("y", 30)))
     >>> turned.blocks["platform"] is rm.blocks["platform"], turned.n_dof
-    (True, 60)
+    (True, 84)
     """
     structure = model.structure
     for att in attachments:

@@ -62,7 +62,7 @@ def reduced_eigen(model: ReducedModel) -> ReducedEigen:
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> e = reduced_eigen(synthesise(s))
     >>> int(np.sum(e.frequencies_hz < 1e-3)), e.vectors.shape
-    (6, (60, 60))
+    (6, (84, 84))
     """
     try:
         lam, vec = sla.eigh(model.stiffness, model.mass)
