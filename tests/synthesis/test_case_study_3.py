@@ -36,14 +36,14 @@ def two_panels():
     return _load("platform_two_panels.toml")
 
 
-def _errors(s, fe, set_, normal):
+def _errors(s, fe, set_, normal, component_modes=30):
     comps = dict(s.components)
     comps["platform"] = dataclasses.replace(comps["platform"], modes=ModeSpec(set_, normal))
     rm = synthesise(dataclasses.replace(s, components=comps))
     f = reduced_eigen(rm).frequencies_hz
     assert rm.n_rigid == 6 and np.all(f[:6] < 1e-3)
-    ms = rm.blocks["platform"].mode_set
-    assert ms.n_modes == 6 + 30                     # 30 component modes + the rigid-body ones
+    # the platform's component modes (30 in the thesis's sets) plus its rigid-body ones
+    assert rm.blocks["platform"].mode_set.n_modes == 6 + component_modes
     return 100.0 * (f[6:6 + N_FLEX] - fe) / fe
 
 
@@ -82,13 +82,7 @@ def test_two_panels_modes_28_to_30_converge_slowly_with_platform_modes(two_panel
     """docs/case-study-3.md: with two panels, the platform modes from 31 Hz (modes 28-30)
     need far more than 18 platform modes, and the Ritz bound holds."""
     s, fe = two_panels
-    comps = dict(s.components)
-    e18, e120 = [], []
-    for n, out in ((18, e18), (120, e120)):
-        comps["platform"] = dataclasses.replace(comps["platform"], modes=ModeSpec("constraint", n))
-        f = reduced_eigen(synthesise(dataclasses.replace(s, components=comps))).frequencies_hz
-        out.extend(100.0 * (f[6:6 + N_FLEX] - fe) / fe)
-    e18, e120 = np.array(e18), np.array(e120)
+    e18, e120 = (_errors(s, fe, "constraint", n, component_modes=12 + n) for n in (18, 120))
     assert np.all(e120 > -1e-6) and np.all(e120 <= e18 + 1e-9)   # nested bases: monotone
     assert np.abs(e18[21:24]).max() > 1.0                       # measured 4.0 %
     assert np.abs(e120[21:24]).max() < np.abs(e18[21:24]).max() / 2
