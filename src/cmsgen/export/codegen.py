@@ -147,10 +147,17 @@ def check_compiler(cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC")) -> 
 
 @stage("C compilation")
 def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
-                    cflags: Sequence[str] = ("-O2", "-fPIC")) -> Path:
-    """Compile C ``sources`` (in parallel, one process each) and link ``library`` (-shared).
+                    cflags: Sequence[str] = ("-O2", "-fPIC"),
+                    link: Sequence[str] = ("-shared",)) -> Path:
+    """Compile C ``sources`` (in parallel, one process each) and link them into ``library``.
 
-    Raises :class:`CmsgenError` when the compiler is missing or fails (its message quoted).
+    ``cc cflags -c`` compiles each source; ``cc cflags link OBJECTS -o library -lm`` links:
+    a shared library by default, a (static) executable with ``link=("-static",)`` — e.g.
+    a cross compiler's build of the library's sources with a driver's ``main``.
+
+    Raises :class:`InputError` (key ``cc``) when there is no such compiler, and
+    :class:`CmsgenError` when it fails (its message quoted; :class:`InputError` keyed
+    ``cflags`` when the flags are not the default ones).
 
     Examples
     --------
@@ -160,31 +167,37 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
     28
     >>> compile_sources([d / "a.c"], d / "liba.so").name
     'liba.so'
+    >>> (d / "main.c").write_text("int one(void);\\nint main(void) { return one() - 1; }\\n")
+    52
+    >>> exe = compile_sources([d / "a.c", d / "main.c"], d / "one", link=())
+    >>> subprocess.run([str(exe)]).returncode
+    0
     """
     if shutil.which(cc) is None:
         raise InputError(f"no C compiler {cc!r} found on PATH (install gcc or clang, or name "
                          "one)", key="cc")
-    objects = [Path(s).with_suffix(".o") for s in sources]
-    procs = [subprocess.Popen([cc, *cflags, "-c", str(s), "-o", str(o)],
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-             for s, o in zip(sources, objects, strict=True)]
-    errors = []
-    for s, p in zip(sources, procs, strict=True):
-        _, err = p.communicate()
-        if p.returncode:
-            errors.append(f"{Path(s).name}: {err.strip()[-2000:]}")
-    if errors:
-        if tuple(cflags) != ("-O2", "-fPIC"):     # the user's flags: their input at fault
-            raise InputError(f"C compilation failed with {' '.join([cc, *cflags])!r}: "
-                             f"{_first_error(chr(10).join(errors))}", key="cflags")
-        raise CmsgenError(f"C compilation failed ({cc} {' '.join(cflags)}):\n"
-                          + "\n".join(errors))
-    link = subprocess.run([cc, *cflags, "-shared", *map(str, objects), "-o", str(library),
-                           "-lm"], capture_output=True, text=True)
-    if link.returncode:
-        raise CmsgenError(f"linking {library.name} failed: {link.stderr.strip()[-2000:]}")
-    for o in objects:
-        o.unlink(missing_ok=True)
+    library = Path(library)
+    with tempfile.TemporaryDirectory(dir=library.parent, prefix=".objects.") as tmp:
+        # objects beside the output, not the sources (whose folders may not be ours)
+        objects = [Path(tmp) / f"{k}_{Path(s).stem}.o" for k, s in enumerate(sources)]
+        procs = [subprocess.Popen([cc, *cflags, "-c", str(s), "-o", str(o)],
+                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 for s, o in zip(sources, objects, strict=True)]
+        errors = []
+        for s, p in zip(sources, procs, strict=True):
+            _, err = p.communicate()
+            if p.returncode:
+                errors.append(f"{Path(s).name}: {err.strip()[-2000:]}")
+        if errors:
+            if tuple(cflags) != ("-O2", "-fPIC"):     # the user's flags: their input at fault
+                raise InputError(f"C compilation failed with {' '.join([cc, *cflags])!r}: "
+                                 f"{_first_error(chr(10).join(errors))}", key="cflags")
+            raise CmsgenError(f"C compilation failed ({cc} {' '.join(cflags)}):\n"
+                              + "\n".join(errors))
+        linked = subprocess.run([cc, *cflags, *link, *map(str, objects), "-o", str(library),
+                                 "-lm"], capture_output=True, text=True)
+    if linked.returncode:
+        raise CmsgenError(f"linking {library.name} failed: {linked.stderr.strip()[-2000:]}")
     return library
 
 
