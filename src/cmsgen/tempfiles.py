@@ -14,9 +14,10 @@ import os
 import re
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
-__all__ = ["STALE_AFTER_S", "make_temp", "remove_stale"]
+__all__ = ["STALE_AFTER_S", "atomic_write", "make_temp", "remove_stale"]
 
 #: Age (s) after which any cmsgen temporary counts as stale, whatever its process.
 STALE_AFTER_S = 24 * 3600.0
@@ -83,3 +84,38 @@ def make_temp(folder: str | Path, name: str, suffix: str = "") -> Path:
                                suffix=suffix)
     os.close(fd)
     return Path(tmp)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
+    """Write a file through a temporary in the same folder, renamed into place on success.
+
+    ``write(tmp_path)`` produces the content; on any exception the temporary is removed and
+    ``path`` is untouched, so a failed command never leaves a half-written output file. The
+    temporary is named after this process (:func:`make_temp`), and the
+    temporaries of killed runs in the same folder are removed.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "x.txt"
+    >>> _ = atomic_write(p, lambda t: t.write_text("hi"))
+    >>> p.read_text()
+    'hi'
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp_path = make_temp(path.parent, path.name, path.suffix)
+    try:
+        write(tmp_path)
+        os.chmod(tmp_path, 0o666 & ~_umask())     # mkstemp makes 0600; give the usual mode
+        os.replace(tmp_path, path)
+    except BaseException:
+        tmp_path.unlink(missing_ok=True)
+        raise
+    return path

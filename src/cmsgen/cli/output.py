@@ -1,17 +1,15 @@
-"""Output helpers of the command line: JSON on standard output, atomic file writes."""
+"""Output helpers of the command line: JSON on standard output, atomic file writes
+(:func:`cmsgen.tempfiles.atomic_write`, re-exported here)."""
 
 from __future__ import annotations
 
 import json
-import os
 import sys
-from collections.abc import Callable
-from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
-from cmsgen.tempfiles import make_temp
+from cmsgen.tempfiles import atomic_write
 
 __all__ = ["atomic_write", "emit_json", "to_jsonable"]
 
@@ -42,38 +40,3 @@ def emit_json(obj: Any, stream: IO[str] | None = None) -> None:
     out = sys.stdout if stream is None else stream
     out.write(json.dumps(to_jsonable(obj)) + "\n")
     out.flush()
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
-    """Write a file through a temporary in the same folder, renamed into place on success.
-
-    ``write(tmp_path)`` produces the content; on any exception the temporary is removed and
-    ``path`` is untouched, so a failed command never leaves a half-written output file. The
-    temporary is named after this process (:func:`cmsgen.tempfiles.make_temp`), and the
-    temporaries of killed runs in the same folder are removed.
-
-    Examples
-    --------
-    >>> import tempfile, pathlib
-    >>> p = pathlib.Path(tempfile.mkdtemp()) / "x.txt"
-    >>> _ = atomic_write(p, lambda t: t.write_text("hi"))
-    >>> p.read_text()
-    'hi'
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp_path = make_temp(path.parent, path.name, path.suffix)
-    try:
-        write(tmp_path)
-        os.chmod(tmp_path, 0o666 & ~_umask())     # mkstemp makes 0600; give the usual mode
-        os.replace(tmp_path, path)
-    except BaseException:
-        tmp_path.unlink(missing_ok=True)
-        raise
-    return path

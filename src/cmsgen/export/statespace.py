@@ -175,7 +175,7 @@ def write_ss(path: str | Path, sys: control.StateSpace) -> Path:
     >>> bool((back.A == sys.A).all()), back.state_labels
     (True, ['q0', 'q0_dot'])
     """
-    from cmsgen.cli.output import atomic_write
+    from cmsgen.tempfiles import atomic_write
 
     path = Path(path)
     suffix = path.suffix.lower()
