@@ -44,8 +44,8 @@ def test_with_mode_sets(platform, overrides, component, spec):
     ({"panel": "fixed:1.5"}, r"got '1.5'"),
     ({"panel": "fixed:"}, r"got ''"),
 ], ids=["unknown-component", "instance-name", "unknown-set", "negative", "float", "empty"])
-def test_bad_overrides_name_the_option(platform, overrides, message):
-    with pytest.raises(InputError, match=r"^--set: .*" + message):
+def test_bad_overrides_name_the_parameter(platform, overrides, message):
+    with pytest.raises(InputError, match=r"^mode_sets: .*" + message):
         with_mode_sets(platform, overrides)
 
 

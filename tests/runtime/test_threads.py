@@ -90,10 +90,10 @@ def test_resolve(option, env, expected):
 
 
 @pytest.mark.parametrize("option, env, where", [
-    ("0", {}, "--threads"), ("-2", {}, "--threads"), ("two", {}, "--threads"),
-    ("1.5", {}, "--threads"), (None, {"CMSGEN_THREADS": "0"}, "CMSGEN_THREADS"),
+    ("0", {}, "threads"), ("-2", {}, "threads"), ("two", {}, "threads"),
+    ("1.5", {}, "threads"), (None, {"CMSGEN_THREADS": "0"}, "CMSGEN_THREADS"),
     (None, {"CMSGEN_THREADS": "many"}, "CMSGEN_THREADS"),
-    ("x", {"CMSGEN_THREADS": "2"}, "--threads"),
+    ("x", {"CMSGEN_THREADS": "2"}, "threads"),
 ], ids=["zero", "negative", "word", "fraction", "env-zero", "env-word", "bad-option-good-env"])
 def test_invalid_counts_name_their_source(option, env, where):
     with pytest.raises(InputError, match=f"^{where}: must be an integer >= 1"):

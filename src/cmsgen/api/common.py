@@ -28,7 +28,7 @@ def _round(t: dict[str, float]) -> dict[str, float]:
     return {k: float(np.round(v, 6)) for k, v in t.items()}
 
 
-def _check_modes(n_modes: int, available: int, key: str = "--modes") -> None:
+def _check_modes(n_modes: int, available: int, key: str = "n_modes") -> None:
     if not 1 <= n_modes <= available:
         raise InputError(f"must be between 1 and {available} (the order of the model), got "
                          f"{n_modes}", key=key)
@@ -36,7 +36,7 @@ def _check_modes(n_modes: int, available: int, key: str = "--modes") -> None:
 
 def _check_cutoff(rigid_hz: float) -> float:
     if not (np.isfinite(rigid_hz) and rigid_hz > 0):
-        raise InputError(f"must be a frequency > 0 Hz, got {rigid_hz}", key="--rigid-cutoff")
+        raise InputError(f"must be a frequency > 0 Hz, got {rigid_hz}", key="rigid_hz")
     return float(rigid_hz)
 
 

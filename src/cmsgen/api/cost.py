@@ -73,14 +73,14 @@ def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = Fal
 
     structure = _structure(path)
     if n_modes < 1:
-        raise InputError(f"must be at least 1, got {n_modes}", key="--modes")
+        raise InputError(f"must be at least 1, got {n_modes}", key="n_modes")
     if columns not in COLUMNS:
         raise InputError(f"must be one of {', '.join(COLUMNS)}, got {columns!r}",
-                         key="--columns")
+                         key="columns")
     model = cost_model(structure, n_modes, columns)
     if n_modes > min(model.n_reduced, model.n_fe - 1):
         raise InputError(f"must be at most {min(model.n_reduced, model.n_fe - 1)} (the order "
-                         f"of the synthesised model), got {n_modes}", key="--modes")
+                         f"of the synthesised model), got {n_modes}", key="n_modes")
     if not measure:
         return CostReport(structure, model)
     t0, c0 = time.perf_counter(), time.process_time()

@@ -112,7 +112,7 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     'free'
     """
     if method not in ("I", "II", "III"):
-        raise InputError(f"unknown method {method!r}; use I, II or III", key="--method")
+        raise InputError(f"unknown method {method!r}; use I, II or III", key="method")
     rigid_hz = _check_cutoff(rigid_hz)
     structure = with_mode_sets(_structure(path), mode_sets or {})
     if method == "III":
@@ -170,8 +170,8 @@ def refuse_continuous(structure: Structure) -> None:
     for name in sorted(used):
         if structure.components[name].continuous is not None:
             raise InputError(f"component {name!r} is continuous (closed-form admissible "
-                             "functions): method III needs its FE matrices; use --method I or "
-                             "II", key="--method")
+                             "functions): method III needs its FE matrices; use method I or II",
+                             key="method")
 
 
 def turned(structure: Structure, angles: dict[str, float]) -> Structure:

@@ -63,19 +63,19 @@ def reduced_component(structure: Structure, component: str
     """
     if component not in structure.components:
         raise InputError(f"no component {component!r} (have: "
-                         f"{', '.join(sorted(structure.components))})", key="--component")
+                         f"{', '.join(sorted(structure.components))})", key="component")
     atts = [a for a in structure.attachments if a.component == component]
     if not atts:
         raise InputError(f"component {component!r} is not attached to a parent: its joint node "
-                         "is the boundary of the exported form", key="--component")
+                         "is the boundary of the exported form", key="component")
     att = atts[0]
     if structure.children(att.name):
         raise InputError(f"instance {att.name!r} of {component!r} carries children: their "
                          "joint nodes would be boundary nodes too (only one is supported)",
-                         key="--component")
+                         key="component")
     if att.free_axes or att.driven_axes:
         raise InputError(f"instance {att.name!r} has free or driven joint axes: its rigid "
-                         "joint rotations are not boundary DOFs", key="--component")
+                         "joint rotations are not boundary DOFs", key="component")
     fes = build_components(structure)
     models = {i: instance_fe(structure, fes, i) for i in structure.instances}
     sets = instance_mode_sets(structure, models, place_instances(structure, fes))
@@ -121,7 +121,7 @@ def _write_op4(out: Path, name: str, node: int, x: np.ndarray, k: np.ndarray, m:
             out.unlink()
             raise InputError("pyNastran's binary OP4 writer produced a file that does not read "
                              "back (its reader refuses it or gets other values); write ASCII "
-                             "OP4 (without --binary)", key="--binary")
+                             "OP4 instead", key="binary")
     model = BDF(debug=None)
     cd = 0
     if cd_frame is not None:
@@ -165,7 +165,7 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     else:
         if cd_frame is not None:
             raise InputError("a CD frame is an OP4/BDF notion; Matrix Market rows are in the "
-                             "component frame", key="-o")
+                             "component frame", key="out")
         folder = out.with_suffix("") if out.suffix.lower() == ".mtx" else out
         folder.mkdir(parents=True, exist_ok=True)
         files = [folder / f"{component}_{s}" for s in ("K.mtx", "M.mtx", "nodes.csv")]

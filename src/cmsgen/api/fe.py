@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -120,7 +121,8 @@ def _global_check(gfe: GlobalFE, delta: float) -> GlobalCheck:
 
 
 def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool = False,
-          allow_indefinite: bool = False) -> CheckReport:
+          allow_indefinite: bool = False,
+          switch_names: Mapping[str, str] | None = None) -> CheckReport:
     """Validate a structure file and every referenced matrix.
 
     Every component is checked (symmetry, rigid-body null space, Sturm counts at the
@@ -138,6 +140,10 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
         unless ``allow_mechanism``.
     ModelError
         Total mass ≤ 0 or a negative mass diagonal entry (no switch accepts these).
+
+    The message of the first two says which switch accepts the fault: the keyword
+    (``allow_mechanism=True``), or its name in ``switch_names`` (keyed ``allow_mechanism``,
+    ``allow_indefinite``: how the caller spells them, e.g. a command-line option).
 
     Examples
     --------
@@ -178,8 +184,10 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
     fatal = sorted([(k, msg) for k, msg in faults if not allow[k]],
                    key=lambda f: f[0] != "mass")        # a wrong mass first: it voids the rest
     if fatal:
-        switch = {"mechanism": " (--allow-mechanism accepts it)",
-                  "indefinite": " (--allow-indefinite accepts it)", "mass": ""}
+        names = {k: f"{k}=True" for k in ("allow_mechanism", "allow_indefinite")}
+        names.update(switch_names or {})
+        switch = {"mechanism": f" ({names['allow_mechanism']} accepts it)",
+                  "indefinite": f" ({names['allow_indefinite']} accepts it)", "mass": ""}
         raise _ERRORS[fatal[0][0]](f"{structure.path}: " + "; ".join(
             msg + switch[k] for k, msg in fatal))
     return CheckReport(structure, fes, checks, gfe,
@@ -215,7 +223,7 @@ def fe_eig(path: str | Path | Structure, n_modes: int = 20, *,
     gfe = assemble_global(structure)
     t1 = time.perf_counter()
     if not 1 <= n_modes < gfe.n_dof:
-        raise InputError(f"must be between 1 and {gfe.n_dof - 1}, got {n_modes}", key="--modes")
+        raise InputError(f"must be between 1 and {gfe.n_dof - 1}, got {n_modes}", key="n_modes")
     result = solve_global(gfe, n_modes, rigid_hz)
     t2 = time.perf_counter()
     timing = {"assemble": t1 - t0, **result.timing_s, "total": t2 - t0}

@@ -25,7 +25,7 @@ from cmsgen.synthesis.reduced import synthesise
 __all__ = ['FrfReport', 'frf', 'parse_force']
 
 
-def parse_force(text: str, where: str = "--force") -> Load:
+def parse_force(text: str, where: str = "forces") -> Load:
     """``INSTANCE:NODE:DOF[:AMP[:PHASE]]`` (phase in degrees) as a :class:`Load`.
 
     Examples
@@ -77,14 +77,14 @@ class FrfReport:
 
 def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
     if not (np.isfinite(fmin) and fmin >= 0):
-        raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="--fmin")
+        raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="fmin")
     if not (np.isfinite(fmax) and fmax > fmin):
-        raise InputError(f"must be a finite frequency above --fmin ({fmin}), got {fmax}",
-                         key="--fmax")
+        raise InputError(f"must be a finite frequency above the lowest one ({fmin}), got "
+                         f"{fmax}", key="fmax")
     if points < 1:
-        raise InputError(f"must be at least 1, got {points}", key="--points")
+        raise InputError(f"must be at least 1, got {points}", key="points")
     # the grid, and per response a complex value and its FE twin at every frequency
-    check_memory(points * 8 * 16, f"{points} frequencies", key="--points")
+    check_memory(points * 8 * 16, f"{points} frequencies", key="points")
     return np.linspace(fmin, fmax, points)
 
 
@@ -106,23 +106,23 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     """
     if quantity not in QUANTITIES:
         raise InputError(f"must be one of {', '.join(QUANTITIES)}, got {quantity!r}",
-                         key="--quantity")
+                         key="quantity")
     if not forces:
-        raise InputError("at least one force is needed", key="--force")
+        raise InputError("at least one force is needed", key="forces")
     if not responses:
-        raise InputError("at least one response DOF is needed", key="--response")
+        raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
     loads = [f if isinstance(f, Load) else parse_force(f) for f in forces]
-    outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "--response")
+    outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)
     t0 = time.perf_counter()
     structure = _structure(path)
     with stage("component reductions and synthesis"):
         model = synthesise(structure)
     if modal is not None:
-        _check_modes(modal, model.n_dof, "--modal")
-    q = force_matrix(model, loads, "--force")
-    c = dof_rows(model, outs, "--response")
+        _check_modes(modal, model.n_dof, "modal")
+    q = force_matrix(model, loads, "forces")
+    c = dof_rows(model, outs, "responses")
     t1 = time.perf_counter()
     kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity}
     values = (frf_direct(model.stiffness, model.mass, q, c, freq, **kw) if modal is None
@@ -133,9 +133,9 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     if compare_fe:
         with stage("global FE assembly"):
             gfe = assemble_global(structure)
-        sel_f = sp.vstack([gfe.selector(ld.dof, "--force") for ld in loads]).T.tocsr()
+        sel_f = sp.vstack([gfe.selector(ld.dof, "forces") for ld in loads]).T.tocsr()
         amp = np.array([ld.amplitude * np.exp(1j * np.deg2rad(ld.phase_deg)) for ld in loads])
-        sel_o = sp.vstack([gfe.selector(a, "--response") for a in outs]).tocsr()
+        sel_o = sp.vstack([gfe.selector(a, "responses") for a in outs]).tocsr()
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
                                quantity=quantity, workers=threads.count())

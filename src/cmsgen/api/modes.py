@@ -55,7 +55,7 @@ class ComponentModesReport:
                 "dof": self.n_dof}
 
 
-def component_instance(structure: Structure, component: str, key: str = "--component") -> str:
+def component_instance(structure: Structure, component: str, key: str = "component") -> str:
     """The first instance (parents first) of ``component``; an :class:`InputError` on
     ``key`` if there is no such component or no instance of it.
 
@@ -67,7 +67,7 @@ def component_instance(structure: Structure, component: str, key: str = "--compo
     >>> component_instance(s, "boom")
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: --component: no component named 'boom' (components: panel, platform)
+    cmsgen.errors.InputError: component: no component named 'boom' (components: panel, platform)
     """
     if component not in structure.components:
         raise InputError(f"no component named {component!r} (components: "
@@ -98,14 +98,14 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
     inst = component_instance(structure, component)
     if mode_set is not None and mode_set not in SPECTRUM_SETS:
         raise InputError(f"unknown set {mode_set!r}; sets: {', '.join(SPECTRUM_SETS)}",
-                         key="--set")
+                         key="mode_set")
     spec = structure.components[component].modes
     n = spec.normal if n_modes is None else n_modes
     fes = build_components(structure)
     models = {i: instance_fe(structure, fes, i) for i in structure.instances}
     if n is not None and not 1 <= n <= models[inst].n_dof:
         raise InputError(f"must be between 1 and {models[inst].n_dof} (the DOFs of "
-                         f"{component!r}), got {n}", key="--modes")
+                         f"{component!r}), got {n}", key="n_modes")
     joints, boundary = instance_interfaces(structure, models, place_instances(structure, fes),
                                            inst)
     sets = {}

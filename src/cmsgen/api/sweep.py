@@ -22,7 +22,7 @@ from cmsgen.synthesis.solve import reduced_eigen
 __all__ = ['SweepReport', 'criterion', 'parse_angles', 'sweep']
 
 
-def parse_angles(text: str, where: str = "--angles") -> np.ndarray:
+def parse_angles(text: str, where: str = "angles") -> np.ndarray:
     """``START:STOP:STEP`` in degrees, STOP included (``0:350:10`` → 36 angles).
 
     Examples
@@ -73,10 +73,10 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
     """
     ang = parse_angles(angles) if isinstance(angles, str) else np.asarray(angles, float)
     if axis not in AXES:
-        raise InputError(f"must be one of x, y, z, got {axis!r}", key="--axis")
+        raise InputError(f"must be one of x, y, z, got {axis!r}", key="axis")
     t0 = time.perf_counter()
     structure = _structure(path)
-    att = structure.attachment_for_option(attach, "--attach")
+    att = structure.attachment_for_option(attach, "attach")
     with stage("component reductions and synthesis"):
         model = synthesise(structure)
     _check_modes(n_modes, model.n_dof)
@@ -105,5 +105,5 @@ def criterion(path: str | Path | Structure, n_modes: int = 12) -> list[LocalDefo
     [('platform', 'high', 4)]
     """
     if n_modes < 1:
-        raise InputError(f"must be at least 1, got {n_modes}", key="--modes")
+        raise InputError(f"must be at least 1, got {n_modes}", key="n_modes")
     return local_deformation(_structure(path), n_modes=n_modes)

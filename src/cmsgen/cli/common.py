@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 
+from cmsgen.cli.flags import flag_keys
 from cmsgen.runtime import progress, threads
 
 __all__ = ["add_runtime_options", "apply_runtime_options"]
@@ -42,5 +43,6 @@ def apply_runtime_options(args: argparse.Namespace) -> None:
     1
     >>> _ = threads.configure(None)
     """
-    threads.configure(getattr(args, "threads", None))
+    with flag_keys({"threads": "--threads"}):
+        threads.configure(getattr(args, "threads", None))
     progress.enable(not getattr(args, "quiet", False))

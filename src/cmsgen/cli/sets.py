@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import argparse
 
+from cmsgen.cli.flags import flag_keys
 from cmsgen.model.loader import load_structure
 from cmsgen.model.overrides import parse_set_options, with_mode_sets
 from cmsgen.model.structure import Structure
 
-__all__ = ["add_set_option", "mode_sets", "structure_with_sets"]
+__all__ = ["FLAGS", "add_set_option", "mode_sets", "structure_with_sets"]
+
+#: The flag of the overrides' key (:mod:`cmsgen.model.overrides`).
+FLAGS = {"mode_sets": "--set"}
 
 
 def add_set_option(p: argparse.ArgumentParser) -> None:
@@ -34,7 +38,8 @@ def mode_sets(args: argparse.Namespace) -> dict[str, str]:
     >>> mode_sets(argparse.Namespace(set=["platform=constraint:18"]))
     {'platform': 'constraint:18'}
     """
-    return parse_set_options(getattr(args, "set", None) or [])
+    with flag_keys(FLAGS):
+        return parse_set_options(getattr(args, "set", None) or [])
 
 
 def structure_with_sets(args: argparse.Namespace) -> Structure:
@@ -48,4 +53,6 @@ def structure_with_sets(args: argparse.Namespace) -> Structure:
     >>> s.components["panel"].modes.set
     'loaded'
     """
-    return with_mode_sets(load_structure(args.file), mode_sets(args))
+    structure = load_structure(args.file)
+    with flag_keys(FLAGS):
+        return with_mode_sets(structure, mode_sets(args))

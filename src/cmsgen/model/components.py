@@ -223,10 +223,10 @@ def check_dof(fe: FEModel, address, where: str = "") -> int:
     >>> fe = solid_block((1.0, 1, 1), (1, 1, 1), 1e6, 0.3, 1.0)
     >>> check_dof(fe, DofAddress("block", 2, "uy"))
     7
-    >>> check_dof(fe, DofAddress("block", 2, "rx"), "--output")
+    >>> check_dof(fe, DofAddress("block", 2, "rx"), "outputs")
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: --output: block:2:rx: node 2 of 'block' carries ux uy uz only \
+    cmsgen.errors.InputError: outputs: block:2:rx: node 2 of 'block' carries ux uy uz only \
 (a solid's node has no rotations); address one of those
     """
     row = fe.dof_index(address.node, address.dof or "ux")

@@ -18,8 +18,9 @@ from cmsgen.model.structure import MODE_SETS, ModeSpec, Structure
 
 __all__ = ["OPTION", "parse_set_options", "with_mode_sets"]
 
-#: The command-line option the messages name.
-OPTION = "--set"
+#: The key of the messages (the parameter ``mode_sets`` of the API; ``--set`` on the
+#: command line).
+OPTION = "mode_sets"
 _KEEP = object()
 
 
@@ -41,7 +42,8 @@ def _parse_value(component: str, value: str) -> tuple[str, object]:
 def parse_set_options(values: Iterable[str]) -> dict[str, str]:
     """``["COMPONENT=SET[:NORMAL]", …]`` → ``{COMPONENT: "SET[:NORMAL]"}``.
 
-    A component named twice, or a value without ``=``, is an :class:`InputError` on ``--set``.
+    A component named twice, or a value without ``=``, is an :class:`InputError` keyed
+    ``mode_sets``.
 
     Examples
     --------
@@ -50,7 +52,7 @@ def parse_set_options(values: Iterable[str]) -> dict[str, str]:
     >>> parse_set_options(["platform"])
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: --set: 'platform' is not of the form COMPONENT=SET[:NORMAL]
+    cmsgen.errors.InputError: mode_sets: 'platform' is not of the form COMPONENT=SET[:NORMAL]
     """
     out: dict[str, str] = {}
     for text in values:
@@ -69,7 +71,8 @@ def with_mode_sets(structure: Structure, overrides: Mapping[str, str]) -> Struct
     ``overrides`` maps a component name (the root instance's name is its component's) to
     ``"SET"`` or ``"SET:NORMAL"``. Unknown components (an attachment's instance name is
     refused with the component it is made of), unknown sets and bad counts are
-    :class:`InputError` on ``--set``. No override: ``structure`` itself.
+    :class:`InputError` keyed ``mode_sets`` (``--set`` on the command line). No override:
+    ``structure`` itself.
 
     Examples
     --------
@@ -84,7 +87,7 @@ def with_mode_sets(structure: Structure, overrides: Mapping[str, str]) -> Struct
     >>> with_mode_sets(s, {"panel_left": "free"})
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: --set: 'panel_left' is an instance of component 'panel'; ...
+    cmsgen.errors.InputError: mode_sets: 'panel_left' is an instance of component 'panel'; ...
     """
     if not overrides:
         return structure
@@ -94,8 +97,8 @@ def with_mode_sets(structure: Structure, overrides: Mapping[str, str]) -> Struct
             names = ", ".join(sorted(components))
             if name in structure.instances:
                 raise InputError(f"{name!r} is an instance of component "
-                                 f"{structure.component_of(name).name!r}; --set names "
-                                 f"components (components: {names})", key=OPTION)
+                                 f"{structure.component_of(name).name!r}; mode-set overrides "
+                                 f"name components (components: {names})", key=OPTION)
             raise InputError(f"no component named {name!r} (components: {names})",
                              key=OPTION)
         mset, normal = _parse_value(name, value)

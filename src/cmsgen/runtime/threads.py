@@ -39,7 +39,7 @@ def parse_threads(text: str | int, where: str) -> int:
 
     Examples
     --------
-    >>> parse_threads("4", "--threads")
+    >>> parse_threads("4", "threads")
     4
     >>> parse_threads("0", "CMSGEN_THREADS")
     Traceback (most recent call last):
@@ -82,7 +82,7 @@ def resolve(option: str | int | None, environ: Mapping[str, str] | None = None) 
     """
     env = os.environ if environ is None else environ
     if option is not None:
-        return parse_threads(option, "--threads")
+        return parse_threads(option, "threads")
     if env.get(ENV, "").strip():
         return parse_threads(env[ENV], ENV)
     return cores()

@@ -16,12 +16,18 @@ import numpy as np
 
 from cmsgen import api
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.fe.condense import component_massless, describe_massless, massless_dofs
 from cmsgen.model.spiders import dofs_per_node, spider_summary
 from cmsgen.modes.given import ReducedFE
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.check` (keys of its input errors).
+FLAGS = {"rigid_hz": "--rigid-cutoff"}
+#: How the API's messages name the switches that accept a fault.
+SWITCHES = {"allow_mechanism": "--allow-mechanism", "allow_indefinite": "--allow-indefinite"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -81,8 +87,10 @@ def _summary(rep: api.CheckReport) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Validate ``args.file`` and print the summary."""
-    rep = api.check(args.file, rigid_hz=args.rigid_cutoff, allow_mechanism=args.allow_mechanism,
-                    allow_indefinite=args.allow_indefinite)
+    with flag_keys(FLAGS):
+        rep = api.check(args.file, rigid_hz=args.rigid_cutoff,
+                        allow_mechanism=args.allow_mechanism,
+                        allow_indefinite=args.allow_indefinite, switch_names=SWITCHES)
     summary = _summary(rep)
     status = 2 if args.strict and not summary["ok"] else 0
     if args.json:

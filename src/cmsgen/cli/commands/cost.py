@@ -8,9 +8,13 @@ import argparse
 
 from cmsgen import api
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.cost` (keys of its input errors).
+FLAGS = {"n_modes": "--modes", "columns": "--columns"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,7 +35,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Predict (and measure) and print the two sides of eq. VI-21."""
-    rep = api.cost(args.file, n_modes=args.modes, measure=args.measure, columns=args.columns)
+    with flag_keys(FLAGS):
+        rep = api.cost(args.file, n_modes=args.modes, measure=args.measure,
+                       columns=args.columns)
     if args.json:
         emit_json(rep.to_json())
         return 0

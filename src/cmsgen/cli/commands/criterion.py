@@ -9,10 +9,14 @@ import argparse
 
 from cmsgen import api
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.synthesis.criterion import deformation_class
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.criterion` (keys of its input errors).
+FLAGS = {"n_modes": "--modes"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -28,7 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate and print the criterion for every inboard component."""
-    out = api.criterion(args.file, args.modes)
+    with flag_keys(FLAGS):
+        out = api.criterion(args.file, args.modes)
     if args.json:
         emit_json({"components": [c.to_json() for c in out]})
         return 0

@@ -17,7 +17,8 @@ from cmsgen.cli.sets import add_set_option, mode_sets
 __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.eig` (keys of its input errors).
-FLAGS = {"n_modes": "--modes", "method": "--method", "at": "--at"}
+FLAGS = {"n_modes": "--modes", "method": "--method", "at": "--at", "rigid_hz": "--rigid-cutoff",
+         "mode_sets": "--set"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -6,8 +6,13 @@ import argparse
 
 from cmsgen.api.export_component import export_component
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.export_component.export_component` (keys
+#: of its input errors).
+FLAGS = {"component": "--component", "binary": "--binary", "out": "-o"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -25,7 +30,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Export and list the files written."""
-    rep = export_component(args.file, args.component, args.output, binary=args.binary)
+    with flag_keys(FLAGS):
+        rep = export_component(args.file, args.component, args.output,
+                               binary=args.binary)
     print(f"{rep.component} (instance {rep.instance}): boundary node {rep.boundary_node} "
           f"(6 DOFs) + {rep.n_modal} modal coordinates")
     for f in rep.files:

@@ -6,9 +6,13 @@ import argparse
 
 from cmsgen import api
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.fe_eig` (keys of its input errors).
+FLAGS = {"n_modes": "--modes", "rigid_hz": "--rigid-cutoff"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,7 +31,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Solve and print the frequencies (or the contract's JSON)."""
-    rep = api.fe_eig(args.file, args.modes, rigid_hz=args.rigid_cutoff)
+    with flag_keys(FLAGS):
+        rep = api.fe_eig(args.file, args.modes, rigid_hz=args.rigid_cutoff)
     if args.json:
         emit_json(rep.to_json())
         return 0

@@ -10,10 +10,15 @@ import tempfile
 from pathlib import Path
 
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
 from cmsgen.errors import InputError
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.fmu.fmu` (keys of its input errors).
+FLAGS = {"inputs": "--input", "outputs": "--output", "start": "--start", "nominal": "--nominal",
+         "version": "--fmi", "cc": "--cc"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -63,13 +68,9 @@ def run(args: argparse.Namespace) -> int:
     nominal = _pairs(args.nominal, "--nominal")
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-") as tmp:
         built = Path(tmp) / Path(args.out).name       # built aside: a failure writes nothing
-        try:
+        with flag_keys(FLAGS):
             rep = fmu(args.file, built, inputs=args.input, outputs=args.output, start=start,
                       nominal=nominal, version=f"{args.fmi}.0", cc=args.cc)
-        except InputError as exc:
-            flag = {"start": "--start", "nominal": "--nominal"}.get(exc.key or "")
-            raise (exc if flag is None else InputError(exc.message, file=exc.file,
-                                                       key=flag)) from None
         path = atomic_write(args.out, lambda t: shutil.copyfile(built, t))
     if args.json:
         emit_json({**rep.to_json(), "files": [str(path)]})

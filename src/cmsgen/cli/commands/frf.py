@@ -12,11 +12,16 @@ import numpy as np
 from cmsgen import api
 from cmsgen.analysis.frf import QUANTITIES
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
 from cmsgen.cli.paths import check_output_file, check_plot_format
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 
-__all__ = ["register", "run", "write_csv", "write_plot"]
+__all__ = ["FLAGS", "register", "run", "write_csv", "write_plot"]
+
+#: The flag of each parameter of :func:`cmsgen.api.frf` (keys of its input errors).
+FLAGS = {"forces": "--force", "responses": "--response", "fmin": "--fmin", "fmax": "--fmax",
+         "points": "--points", "modal": "--modal", "quantity": "--quantity"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -99,9 +104,10 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         check_output_file(args.plot, "--plot")
         check_plot_format(args.plot)
-    rep = api.frf(structure_with_sets(args), args.force, args.response, args.fmin, args.fmax,
-                  args.points, modal=args.modal, quantity=args.quantity,
-                  compare_fe=args.compare_fe)
+    with flag_keys(FLAGS):
+        rep = api.frf(structure_with_sets(args), args.force, args.response, args.fmin,
+                      args.fmax, args.points, modal=args.modal, quantity=args.quantity,
+                      compare_fe=args.compare_fe)
     if args.csv:
         write_csv(rep, args.csv)
     if args.plot:

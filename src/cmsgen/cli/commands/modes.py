@@ -8,9 +8,13 @@ import argparse
 from cmsgen import api
 from cmsgen.api.modes import SPECTRUM_SETS
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.component_modes` (keys of its input errors).
+FLAGS = {"component": "--component", "mode_set": "--set", "n_modes": "--modes"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -29,7 +33,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Solve the component eigenproblems and print one column per set."""
-    rep = api.component_modes(args.file, args.component, args.set, args.modes)
+    with flag_keys(FLAGS):
+        rep = api.component_modes(args.file, args.component, args.set, args.modes)
     if args.json:
         emit_json(rep.to_json())
         return 0

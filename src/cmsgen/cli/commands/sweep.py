@@ -7,10 +7,14 @@ import argparse
 
 from cmsgen import api
 from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 
-__all__ = ["register", "run"]
+__all__ = ["FLAGS", "register", "run"]
+
+#: The flag of each parameter of :func:`cmsgen.api.sweep` (keys of its input errors).
+FLAGS = {"angles": "--angles", "attach": "--attach", "axis": "--axis", "n_modes": "--modes"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,8 +34,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Sweep and print one row of frequencies per angle (or the contract's JSON)."""
-    angles = api.parse_angles(args.angles)
-    rep = api.sweep(structure_with_sets(args), args.attach, args.axis, angles, args.modes)
+    with flag_keys(FLAGS):
+        angles = api.parse_angles(args.angles)
+        rep = api.sweep(structure_with_sets(args), args.attach, args.axis, angles, args.modes)
     if args.json:
         emit_json(rep.to_json())
         return 0
