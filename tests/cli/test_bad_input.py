@@ -918,8 +918,8 @@ def test_modal_damping_at_least_one_is_allowed(tmp_path: Path, capsys, monkeypat
     _write(tmp_path, base())
     monkeypatch.chdir(tmp_path)
     code = _run(with_opt(SS, "--modal-damping", "1.5"))
-    capsys.readouterr()
-    assert code == 0
+    err = capsys.readouterr().err
+    assert code == 0, err
     a = np.load(tmp_path / "out.npz")["A"]
     # the free axis's rigid-body poles are 0 to round-off, eps·|A| times their condition
     # (a defective double pole: about sqrt(eps)·|A|); 1e-6·|A| bounds that with margin
