@@ -43,8 +43,8 @@ from cmsgen.export.bodyterms import (
 )
 from cmsgen.export.cgram import gram_function
 from cmsgen.export.cscatter import SCATTER_PREFIX
-from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
+from cmsgen.symbolic.recursion import body_jacobians, body_velocities, junctions, project_wrenches
 
 __all__ = ["body_mass_function", "structured_functions"]
 
@@ -252,11 +252,11 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     mass_c = np.zeros((n, n))
     for inv, (s0, s1) in zip(model.invariants, lay.modal, strict=True):
         mass_c[s0:s1, s0:s1] = inv.modal_mass
-    maps: list = []
     shared: dict = {}                   # per-component functions, shared by its instances
-    terms = body_terms(model, q, body_jacobians(model, q, maps), omega_cross, q_mass=qm,
-                       functions=shared)
-    xis = body_velocities(model, qd, maps)
+    maps = junctions(model.bodies, lay, q)
+    terms = body_terms(model, q, body_jacobians(model.bodies, lay, maps), omega_cross,
+                       q_mass=qm, functions=shared)
+    xis = body_velocities(model.bodies, lay, maps, qd)
     moving = [t for t in terms if t is not None]
     pieces = _rank_updates(moving, None, couple=True)
     for t in moving:
@@ -290,8 +290,8 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
         visc = getattr(body, "viscous", None)
         if terms[i] is None and visc is not None and s1 > s0:   # body at rest
             v_parts.append((np.arange(s0, s1), ca.mtimes(constant(visc[6:, 6:]), qd[s0:s1])))
-    p = scatter(n, p_parts + project_wrenches(model, maps, moms))
-    v_parts += project_wrenches(model, maps, visc_f)
+    p = scatter(n, p_parts + project_wrenches(model.bodies, lay, maps, moms))
+    v_parts += project_wrenches(model.bodies, lay, maps, visc_f)
     # ∂T/∂q = ∂T/∂q|_{qm} + Σ_i ∂T_i/∂η_i|_ξ (explicit gradients, no run-time transposes)
     h = (ca.jtimes(p, ca.vertcat(q, qm), ca.vertcat(qd, qd)) - ca.gradient(t_kin, q)
          - scatter(n, g_parts) + scatter(n, v_parts))

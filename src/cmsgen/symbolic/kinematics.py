@@ -18,9 +18,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
+import scipy.sparse as sp
 
 from cmsgen.symbolic.bodies import BodyData, check_tree
-from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix
+from cmsgen.symbolic.recursion import (
+    body_jacobians,
+    body_poses,
+    body_velocities,
+    dense_jacobian,
+    junctions,
+)
 
 __all__ = ["BodyMotion", "Layout", "body_motions", "make_layout"]
 
@@ -101,7 +109,8 @@ def make_layout(bodies: list[BodyData]) -> Layout:
 
 @dataclass(frozen=True)
 class BodyMotion:
-    """Symbolic state of one body frame: velocities in body components, pose in inertial."""
+    """Symbolic state of one body frame: velocities in body components, pose in inertial,
+    and ``jacobian`` ∂[v; ω; η̇]/∂q̇ (6 + m, n_q)."""
 
     v: ca.SX            # (3,) origin velocity, body components
     w: ca.SX            # (3,) angular velocity, body components
@@ -109,6 +118,7 @@ class BodyMotion:
     eta_dot: ca.SX      # (m,)
     r: ca.SX            # (3,) origin position, inertial
     R: ca.SX            # (3, 3) v_inertial = R v_body
+    jacobian: ca.SX     # (6 + m, n_q)
 
 
 def _segment(x: ca.SX, start: int, stop: int) -> ca.SX:
@@ -116,25 +126,10 @@ def _segment(x: ca.SX, start: int, stop: int) -> ca.SX:
     return x[start:stop] if stop > start else ca.SX(0, 1)
 
 
-def _joint_angles(row: tuple[tuple[str, int], ...], q: ca.SX, qd: ca.SX, th: ca.SX,
-                  thd: ca.SX) -> tuple[ca.SX, ca.SX]:
-    a, ad = [], []
-    for kind, k in row:
-        if kind == "free":
-            a.append(q[k])
-            ad.append(qd[k])
-        elif kind == "driven":
-            a.append(th[k])
-            ad.append(thd[k])
-        else:
-            a.append(ca.SX(0))
-            ad.append(ca.SX(0))
-    return ca.vertcat(*a), ca.vertcat(*ad)
-
-
 def body_motions(bodies: list[BodyData], layout: Layout, q: ca.SX, qd: ca.SX,
                  th: ca.SX, thd: ca.SX) -> list[BodyMotion]:
-    """Recursive velocities and poses of every body frame (module docstring equations).
+    """Velocities, poses and Jacobians of every body frame: the recursion of
+    :mod:`cmsgen.symbolic.recursion` in SX (module docstring equations).
 
     Parameters
     ----------
@@ -158,45 +153,18 @@ def body_motions(bodies: list[BodyData], layout: Layout, q: ca.SX, qd: ca.SX,
     >>> ca.Function("w", [q, qd], [mo[0].w])(np.zeros(6), [0, 0, 0, 1, 2, 3]).T
     DM([[1, 2, 3]])
     """
+    n = layout.n_q
+    maps = junctions(bodies, layout, q, th)
+    jacs = body_jacobians(bodies, layout, maps)
+    xis = body_velocities(bodies, layout, maps, qd, thd)
+    poses = body_poses(bodies, maps, q)
     out: list[BodyMotion] = []
-    for i, b in enumerate(bodies):
+    for i, (jac, xi, (r, rot)) in enumerate(zip(jacs, xis, poses, strict=True)):
         s0, s1 = layout.modal[i]
-        eta, eta_d = _segment(q, s0, s1), _segment(qd, s0, s1)
-        if b.parent is None:
-            c_nom = ca.DM(b.orientation)
-            if layout.root_rigid is None:
-                zero = ca.SX.zeros(3)
-                out.append(BodyMotion(zero, zero, eta, eta_d, zero, ca.SX(c_nom)))
-                continue
-            phi, phid = q[3:6], qd[3:6]
-            rot = casadi_dcm(b.euler_sequence, phi) @ c_nom
-            w = c_nom.T @ (casadi_rate_matrix(b.euler_sequence, phi) @ phid)
-            v = rot.T @ qd[0:3]
-            out.append(BodyMotion(v, w, eta, eta_d, q[0:3], rot))
-            continue
-        par = out[b.parent]
-        s = ca.DM(b.joint_position)
-        c_nom = ca.DM(b.orientation)
-        alpha, alpha_d = _joint_angles(layout.joint[i], q, qd, th, thd)
-        c_rot = casadi_dcm("xyz", alpha)
-        w_rot = casadi_rate_matrix("xyz", alpha) @ alpha_d
-        arm = s
-        w_in = par.w
-        v_joint = par.v + ca.cross(par.w, s)
-        c_def = ca.SX.eye(3)
-        if b.parent_node_modes is not None and par.eta.numel() > 0:
-            u_j = ca.DM(b.parent_node_modes[:3]) @ par.eta
-            ud_j = ca.DM(b.parent_node_modes[:3]) @ par.eta_dot
-            th_j = ca.DM(b.parent_node_modes[3:]) @ par.eta
-            thd_j = ca.DM(b.parent_node_modes[3:]) @ par.eta_dot
-            arm = s + u_j
-            v_joint = par.v + ca.cross(par.w, arm) + ud_j
-            c_def = casadi_dcm("xyz", th_j)
-            w_in = c_def.T @ par.w + casadi_rate_matrix("xyz", th_j) @ thd_j
-        c_nr = c_nom @ c_rot
-        c_i = c_def @ c_nr
-        v = c_i.T @ v_joint
-        w = c_nr.T @ w_in + w_rot
-        r = par.r + par.R @ arm
-        out.append(BodyMotion(v, w, eta, eta_d, r, par.R @ c_i))
+        xi = ca.SX.zeros(6) if xi is None else xi
+        sel = np.zeros((s1 - s0, n))
+        sel[np.arange(s1 - s0), np.arange(s0, s1)] = 1.0
+        j_full = ca.vertcat(dense_jacobian(jac, n, like=q), ca.SX(ca.DM(sp.csr_matrix(sel))))
+        out.append(BodyMotion(xi[:3], xi[3:], _segment(q, s0, s1), _segment(qd, s0, s1),
+                              r, ca.SX(rot), j_full))
     return out

@@ -70,7 +70,7 @@ def _jacobians(bodies: list[BodyData], q0: np.ndarray) -> list[np.ndarray]:
     q, qd = ca.SX.sym("q", layout.n_q), ca.SX.sym("qd", layout.n_q)
     th = ca.SX.zeros(layout.n_driven)
     motions = body_motions(bodies, layout, q, qd, th, th)
-    jacs = [ca.jacobian(ca.vertcat(m.v, m.w, m.eta_dot), qd) for m in motions]
+    jacs = [m.jacobian for m in motions]
     f = ca.Function("J", [q, qd], jacs)
     return [np.array(a) for a in f.call([q0, np.zeros(layout.n_q)])]
 

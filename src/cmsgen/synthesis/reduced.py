@@ -27,7 +27,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 
 from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import ModelError
@@ -35,10 +34,12 @@ from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.symbolic.kinematics import Layout
+from cmsgen.symbolic.recursion import Link, body_jacobians, dense_jacobian, junctions
 from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
 from cmsgen.synthesis.modesets import instance_mode_sets
 
-__all__ = ["ReducedModel", "expansions", "reorient", "synthesise"]
+__all__ = ["ReducedModel", "expansions", "junction_tree", "reorient", "synthesise"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -122,19 +123,57 @@ def expansions(structure: Structure, blocks: Mapping[str, InstanceBlocks],
     True
     """
     n_q = max(s.stop for s in offsets.values())
+    links, layout = junction_tree(structure, blocks, offsets)
+    jacs = body_jacobians(links, layout, junctions(links, layout, np.zeros(n_q)))
     out: dict[str, np.ndarray] = {}
-    for inst in structure.instances:
+    for inst, jac in zip(structure.instances, jacs, strict=True):
         b = blocks[inst]
         e = np.zeros((b.n_modes + 6, n_q))
         e[np.arange(b.n_modes), np.arange(offsets[inst].start, offsets[inst].stop)] = 1.0
-        if inst != structure.root:
-            a = structure.attachment(inst)
-            parent = blocks[a.parent]
-            rows = parent.fe.node_dofs(a.parent_node)
-            ct = a.orientation.matrix().T
-            e[b.n_modes:] = sla.block_diag(ct, ct) @ (parent.basis[rows] @ out[a.parent])
+        e[b.n_modes:] = dense_jacobian(jac, n_q, like=e)
         out[inst] = e
     return out
+
+
+def junction_tree(structure: Structure, blocks: Mapping[str, InstanceBlocks],
+                  offsets: Mapping[str, slice]) -> tuple[list[Link], Layout]:
+    """Model D as a tree of :class:`~cmsgen.symbolic.recursion.Link`: the junction motion
+    a_j is the velocity of a body whose joints are all locked and whose parent's modal rows
+    at P are the full Π_j = Φ_p[P] (rigid columns included: they carry the parent's own
+    joint rotation), with joint point s = x_P − x_Jp, so at rest the recursion's maps are
+    A_j = P_j Y_j and B_j = P_j (module docstring).
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> rm = synthesise(s)
+    >>> links, layout = junction_tree(s, rm.blocks, rm.offsets)
+    >>> links[1].parent, links[1].parent_node_modes.shape, layout.root_rigid
+    (0, (6, 36), None)
+    """
+    index = {inst: k for k, inst in enumerate(structure.instances)}
+    links: list[Link] = []
+    origins: dict[str, np.ndarray] = {}
+    for inst in structure.instances:
+        fe = blocks[inst].fe
+        if inst == structure.root:
+            origins[inst] = np.zeros(3)
+            links.append(Link(inst, None, np.zeros(3), None, np.eye(3)))
+            continue
+        a = structure.attachment(inst)
+        origins[inst] = fe.coords[fe.node_index(a.node)]
+        parent = blocks[a.parent]
+        pnode = parent.fe.node_index(a.parent_node)
+        links.append(Link(inst, index[a.parent], parent.fe.coords[pnode] - origins[a.parent],
+                          parent.basis[parent.fe.node_dofs(a.parent_node), :parent.n_modes],
+                          a.orientation.matrix()))
+    locked = (("locked", -1),) * 3
+    labels = _layout(structure, blocks)[1]
+    layout = Layout(labels, (), None, (locked,) * len(links),
+                    tuple((offsets[i].start, offsets[i].stop) for i in structure.instances))
+    return links, layout
 
 
 def _assemble(structure: Structure, blocks: Mapping[str, InstanceBlocks],

@@ -1,0 +1,422 @@
+"""One recursive kinematics of a tree of flexible bodies for numpy, CasADi SX and CasADi MX.
+
+For a child i of parent p with joint point s (parent frame), parent modal rows
+Φ_J = [U_J; Θ_J] (6, m_p) there and joint angles α (free coordinates, driven inputs θ or
+zero), all vectors in body components (eqs. III-15/16, A-24/25):
+
+    ξ_i = A_i ξ_p + B_i Φ_J η̇_p + E_i α̇                          (forward pass)
+    A_i = [[C_iᵀ, −C_iᵀ [r×]], [0, C_nrᵀ C_defᵀ]],   B_i = [[C_iᵀ, 0], [0, C_nrᵀ E_xyz(θ_J)]]
+    E_i = [0; E_xyz(α)],   r = s + U_J η_p,   C_nr = C_nom C_rot(α),   C_i = C_def(θ_J) C_nr
+
+so J_i = ∂ξ_i/∂q̇ = [A_i J_p, B_i Φ_J, E_i] on the columns (parent's, parent's η, own free
+axes). A free root has ξ_0 = J_0 q̇[0:6], J_0 = blockdiag(R_0ᵀ, C_nomᵀ E(φ)),
+R_0 = C(φ) C_nom (eq. IV-3); a locked root is at rest. Poses: r_i = r_p + R_p r,
+R_i = R_p C_i. Generalised forces of body wrenches f_i come from the backward pass
+
+    Σ_i J_iᵀ f_i:   f̂_i = f_i + Σ_children A_cᵀ f̂_c,   pieces E_iᵀ f̂_i, Φ_Jᵀ B_iᵀ f̂_i, J_0ᵀ f̂_0.
+
+The algorithm is written once; the scalar type of ``q`` picks the backend: numpy float
+arrays (model D and the linear models: :mod:`cmsgen.synthesis.reduced`), CasADi SX (the
+symbolic model: :mod:`cmsgen.symbolic.kinematics`) or CasADi MX (generated code:
+:mod:`cmsgen.export.structured`; there the maps of each body are one nested SX function
+``jmap_<body>`` and only dense products with J_p and Φ_J are MX). The numpy path loops over
+bodies only, never over FE nodes or DOFs.
+
+Coordinates: every model of the package uses one order, instance by instance, root first
+(:func:`cmsgen.symbolic.kinematics.make_layout`): the root's rigid coordinates (a free
+root: X, φ), its η, then for each child its free joint axes followed by its η. Where a
+body's coordinates sit is the ``layout`` (``root_rigid``, ``joint``, ``modal``); the
+recursion itself never assumes an order.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from typing import Any, NamedTuple
+
+import casadi as ca
+import numpy as np
+import sympy
+
+from cmsgen.errors import ModelError
+from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix, sympy_dcm, sympy_rate_matrix
+
+__all__ = ["BodyJacobian", "Junction", "Link", "backend", "body_jacobians", "body_poses",
+           "body_velocities", "dense_jacobian", "junctions", "project_wrenches"]
+
+
+@dataclass(frozen=True, eq=False)
+class Link:
+    """The kinematic data of one body (the fields of :class:`~cmsgen.symbolic.BodyData` the
+    recursion reads): ``parent_node_modes`` (6, m_p) or None, ``orientation`` C_nom.
+
+    Examples
+    --------
+    >>> Link("arm", 0, np.zeros(3), None, np.eye(3)).euler_sequence
+    'xyz'
+    """
+
+    name: str
+    parent: int | None
+    joint_position: np.ndarray
+    parent_node_modes: np.ndarray | None
+    orientation: np.ndarray
+    euler_sequence: str = "xyz"
+
+
+@cache
+def _numpy_rotation(kind: str, sequence: str):
+    mat = sympy_dcm(sequence) if kind == "dcm" else sympy_rate_matrix(sequence)
+    return sympy.lambdify(sympy.symbols("theta1:4", real=True), mat, modules="numpy")
+
+
+class _Numpy:
+    """numpy float arrays: vectors (k,), matrices (r, c)."""
+
+    zeros = staticmethod(lambda r, c: np.zeros((r, c)))
+    vzeros = staticmethod(lambda n: np.zeros(n))
+    const = staticmethod(lambda a: np.asarray(a, dtype=float))
+    vcat = staticmethod(lambda xs: np.concatenate([np.asarray(x, float) for x in xs]))
+    hcat = staticmethod(lambda xs: np.hstack(xs))
+    block = staticmethod(lambda rows: np.block(rows))
+    mm = staticmethod(lambda a, b: a @ b)
+    take = staticmethod(lambda x, idx: x[np.asarray(idx, dtype=np.int64)])
+    dense = staticmethod(lambda a: a)
+
+    @staticmethod
+    def dcm(sequence: str, a) -> np.ndarray:
+        return np.array(_numpy_rotation("dcm", sequence)(*a), dtype=float)
+
+    @staticmethod
+    def rate(sequence: str, a) -> np.ndarray:
+        return np.array(_numpy_rotation("rate", sequence)(*a), dtype=float)
+
+
+class _CasADi:
+    """CasADi SX or MX (column vectors)."""
+
+    def __init__(self, kind: type) -> None:
+        self.kind = kind
+
+    def zeros(self, r: int, c: int):
+        return self.kind.zeros(r, c) if r * c else self.kind(r, c)
+
+    def vzeros(self, n: int):
+        return self.zeros(n, 1)
+
+    const = staticmethod(ca.DM)
+    vcat = staticmethod(lambda xs: ca.vertcat(*xs))
+    hcat = staticmethod(lambda xs: ca.horzcat(*xs))
+    block = staticmethod(lambda rows: ca.vertcat(*[ca.horzcat(*r) for r in rows]))
+    mm = staticmethod(ca.mtimes)
+    take = staticmethod(lambda x, idx: x[[int(k) for k in idx]])
+    dense = staticmethod(ca.densify)
+    dcm = staticmethod(casadi_dcm)
+    rate = staticmethod(casadi_rate_matrix)
+
+
+_BACKENDS = {np.ndarray: _Numpy(), ca.SX: _CasADi(ca.SX), ca.MX: _CasADi(ca.MX)}
+
+
+def backend(x: Any) -> _Numpy | _CasADi:
+    """The array operations for the scalar type of ``x`` (numpy array, SX or MX; DM and
+    Python sequences count as numpy).
+
+    Examples
+    --------
+    >>> backend(np.zeros(3)).zeros(2, 1).shape, backend(ca.SX.sym("q", 2)).zeros(2, 1).shape
+    ((2, 1), (2, 1))
+    """
+    for kind, ops in _BACKENDS.items():
+        if isinstance(x, kind):
+            return ops
+    return _BACKENDS[np.ndarray]
+
+
+def _skew(ops, r):
+    """[r×] (3, 3): [r×] w = r × w."""
+    return ops.block([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
+
+
+class Junction(NamedTuple):
+    """The forward-pass maps of one moving body (module docstring).
+
+    ``a`` A_i (None for the root), ``b`` B_i (None where the parent is rigid at the joint),
+    ``e`` (6, k) on its free coordinates ``free`` (q indices; the root: J_0 on its rigid
+    coordinates), ``ed`` (6, d) on its driven axes ``driven`` (θ indices), ``rotation`` C_i
+    (root: R_0) and ``arm`` r (root: X); the last two are None in the MX form.
+    """
+
+    a: Any
+    b: Any
+    e: Any
+    free: np.ndarray
+    ed: Any
+    driven: np.ndarray
+    rotation: Any
+    arm: Any
+
+
+def _angles(ops, row, q, th):
+    out = []
+    for kind, k in row:
+        out.append(q[k] if kind == "free" else th[k] if kind == "driven" else 0.0)
+    return ops.vcat(out) if ops is not _BACKENDS[np.ndarray] else np.array(out, dtype=float)
+
+
+def _child(ops, layout, body, i: int, q, th) -> Junction:
+    p0, p1 = layout.modal[body.parent]
+    row = layout.joint[i]
+    alpha = _angles(ops, row, q, th)
+    c_nr = ops.mm(ops.const(body.orientation), ops.dcm("xyz", alpha))
+    arm = ops.const(body.joint_position)
+    c_def = rate_j = None
+    if body.parent_node_modes is not None and p1 > p0:
+        eta_p = q[p0:p1]
+        arm = arm + ops.mm(ops.const(body.parent_node_modes[:3]), eta_p)
+        th_j = ops.mm(ops.const(body.parent_node_modes[3:]), eta_p)
+        c_def = ops.dcm("xyz", th_j)
+        rate_j = ops.rate("xyz", th_j)
+    c_i = c_nr if c_def is None else ops.mm(c_def, c_nr)
+    w_p = c_nr.T if c_def is None else ops.mm(c_nr.T, c_def.T)
+    z3 = ops.zeros(3, 3)
+    a = ops.block([[c_i.T, -ops.mm(c_i.T, _skew(ops, arm))], [z3, w_p]])
+    b = None if rate_j is None else ops.block([[c_i.T, z3], [z3, ops.mm(c_nr.T, rate_j)]])
+    rate = ops.rate("xyz", alpha)
+    cols = {kind: [j for j, (kd, _) in enumerate(row) if kd == kind] for kind in
+            ("free", "driven")}
+    e = {kind: ops.block([[ops.zeros(3, len(c))], [rate[:, c]]]) if c else ops.zeros(6, 0)
+         for kind, c in cols.items()}
+    idx = {kind: np.array([row[j][1] for j in c], dtype=np.int64) for kind, c in cols.items()}
+    return Junction(a, b, e["free"], idx["free"], e["driven"], idx["driven"], c_i, arm)
+
+
+def _root(ops, layout, body, q) -> Junction | None:
+    if layout.root_rigid is None:
+        return None
+    c_nom = ops.const(body.orientation)
+    phi = q[3:6]
+    rot = ops.mm(ops.dcm(body.euler_sequence, phi), c_nom)
+    w = ops.mm(c_nom.T, ops.rate(body.euler_sequence, phi))
+    z3 = ops.zeros(3, 3)
+    j0 = ops.block([[rot.T, z3], [z3, w]])
+    return Junction(None, None, j0, np.arange(6, dtype=np.int64), ops.zeros(6, 0),
+                    np.zeros(0, dtype=np.int64), rot, q[0:3])
+
+
+def junctions(bodies, layout, q, th=None) -> list[Junction | None]:
+    """Forward pass: the :class:`Junction` of every body (None for a locked root), in the
+    scalar type of ``q`` (module docstring). ``th`` are the driven angles (not for MX).
+
+    Examples
+    --------
+    >>> links = [Link("hub", None, np.zeros(3), None, np.eye(3)),
+    ...          Link("arm", 0, np.array([1.0, 0, 0]), None, np.eye(3))]
+    >>> from cmsgen.symbolic.kinematics import Layout
+    >>> lay = Layout(("hub:rot_z",), (), None, ((("locked", -1),) * 3,
+    ...              (("locked", -1), ("locked", -1), ("free", 0))), ((1, 1), (1, 1)))
+    >>> jn = junctions(links, lay, np.zeros(1))
+    >>> jn[0] is None, jn[1].a[1, 5], jn[1].e[:, 0].tolist()   # v_y = −(r × ω)_y = ω_z
+    (True, 1.0, [0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+    """
+    if isinstance(q, ca.MX):
+        return _mx_junctions(bodies, layout, q)
+    ops = backend(q)
+    if ops is _BACKENDS[np.ndarray]:
+        q = np.asarray(q, dtype=float)
+    out: list[Junction | None] = []
+    for i, body in enumerate(bodies):
+        out.append(_root(ops, layout, body, q) if body.parent is None
+                   else _child(ops, layout, body, i, q, th))
+    return out
+
+
+def _mx_junctions(bodies, layout, q: ca.MX) -> list[Junction | None]:
+    """The SX maps of every body as one nested function ``jmap_<body>`` of q, called on q."""
+    if layout.n_driven:
+        raise ModelError("the MX kinematics takes no driven axes (driven: "
+                         f"{', '.join(layout.driven_names)})")
+    qs = ca.SX.sym("q", layout.n_q)
+    out: list[Junction | None] = []
+    for jn, body in zip(junctions(bodies, layout, qs, ca.SX(0, 1)), bodies, strict=True):
+        if jn is None:
+            out.append(None)
+            continue
+        mats = [m for m in (jn.a, jn.b, jn.e) if m is not None]
+        vals = ca.Function(f"jmap_{body.name}", [qs], [ca.densify(m) for m in mats]).call([q])
+        a, b = (vals[0], vals[1] if jn.b is not None else None) if jn.a is not None else (
+            None, None)
+        out.append(Junction(a, b, vals[-1], jn.free, ca.MX(6, 0), jn.driven, None, None))
+    return out
+
+
+class BodyJacobian(NamedTuple):
+    """J_i = [J^P, J^E] (6, p + a): columns ``parent`` (parent chain and parent's η, q
+    indices) and ``joint`` (own free joint axes); a free root's J_0 is its ``jp``."""
+
+    parent: np.ndarray
+    jp: Any
+    joint: np.ndarray
+    je: Any
+
+    def full(self) -> Any:
+        """J_i (6, p + a) on the coordinates ``[parent, joint]``."""
+        return backend(self.jp).hcat([self.jp, self.je]) if self.joint.size else self.jp
+
+
+def body_jacobians(bodies, layout, maps: list[Junction | None]) -> list[BodyJacobian | None]:
+    """:class:`BodyJacobian` of every body (None when J_i = 0) from the forward pass ``maps``
+    of :func:`junctions`, in their scalar type (dense blocks).
+
+    Examples
+    --------
+    >>> links = [Link("hub", None, np.zeros(3), None, np.eye(3))]
+    >>> from cmsgen.symbolic.kinematics import Layout
+    >>> lay = Layout(tuple("abcdef"), (), (0, 6), ((("locked", -1),) * 3,), ((6, 6),))
+    >>> jac, = body_jacobians(links, lay, junctions(links, lay, ca.MX.sym("q", 6)))
+    >>> jac.parent.tolist(), jac.jp.shape, jac.je.shape
+    ([0, 1, 2, 3, 4, 5], (6, 6), (6, 0))
+    """
+    out: list[BodyJacobian | None] = []
+    none = np.zeros(0, dtype=np.int64)
+    for body, m in zip(bodies, maps, strict=True):
+        if m is None:
+            out.append(None)
+            continue
+        ops = backend(m.e)
+        if body.parent is None:
+            out.append(BodyJacobian(m.free, m.e, none, ops.zeros(6, 0)))
+            continue
+        blocks, idx = [], []
+        jac_p = out[body.parent]
+        if jac_p is not None:
+            blocks.append(ops.mm(m.a, jac_p.full()))
+            idx.append(np.concatenate([jac_p.parent, jac_p.joint]))
+        if m.b is not None:
+            p0, p1 = layout.modal[body.parent]
+            blocks.append(ops.mm(m.b, ops.const(body.parent_node_modes)))
+            idx.append(np.arange(p0, p1, dtype=np.int64))
+        if not blocks and not m.free.size:
+            out.append(None)
+            continue
+        jp = ops.hcat(blocks) if blocks else ops.zeros(6, 0)
+        out.append(BodyJacobian(np.concatenate(idx) if idx else none, jp, m.free,
+                                m.e if m.free.size else ops.zeros(6, 0)))
+    return out
+
+
+def dense_jacobian(jac: BodyJacobian | None, n: int, like: Any = None) -> Any:
+    """J_i (6, n) on all n coordinates (zeros where J_i is None; ``like`` then gives the
+    scalar type). numpy or SX.
+
+    Examples
+    --------
+    >>> j = BodyJacobian(np.array([2]), np.ones((6, 1)), np.zeros(0, int), np.zeros((6, 0)))
+    >>> dense_jacobian(j, 3)[0].tolist()
+    [0.0, 0.0, 1.0]
+    """
+    ops = backend(like if jac is None else jac.jp)
+    out = ops.zeros(6, n)
+    if jac is not None:
+        idx = np.concatenate([jac.parent, jac.joint])
+        if idx.size:
+            out[:, [int(k) for k in idx]] = jac.full()
+    return out
+
+
+def body_velocities(bodies, layout, maps: list[Junction | None], qd, thd=None) -> list:
+    """ξ_i = A_i ξ_p + B_i (Φ_J η̇_p) + E_i α̇ (6,) of every body (module docstring), in the
+    scalar type of ``maps``; None for a body at rest. ``thd`` the driven rates.
+
+    Examples
+    --------
+    >>> links = [Link("hub", None, np.zeros(3), None, np.eye(3))]
+    >>> from cmsgen.symbolic.kinematics import Layout
+    >>> lay = Layout(tuple("abcdef"), (), (0, 6), ((("locked", -1),) * 3,), ((6, 6),))
+    >>> qd = np.arange(1.0, 7.0)
+    >>> body_velocities(links, lay, junctions(links, lay, np.zeros(6)), qd)[0].tolist()
+    [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+    """
+    out: list = []
+    for body, m in zip(bodies, maps, strict=True):
+        if m is None:
+            out.append(None)
+            continue
+        ops = backend(m.e)
+        terms = []
+        if body.parent is not None and out[body.parent] is not None:
+            terms.append(ops.mm(m.a, out[body.parent]))
+        if body.parent is not None and m.b is not None:
+            p0, p1 = layout.modal[body.parent]
+            terms.append(ops.mm(m.b, ops.mm(ops.const(body.parent_node_modes), qd[p0:p1])))
+        if m.free.size:
+            terms.append(ops.mm(m.e, ops.take(qd, m.free)))
+        if m.driven.size:
+            terms.append(ops.mm(m.ed, ops.take(thd, m.driven)))
+        out.append(sum(terms[1:], terms[0]) if terms else None)
+    return out
+
+
+def body_poses(bodies, maps: list[Junction | None], q) -> list[tuple[Any, Any]]:
+    """(r_i (3,), R_i (3, 3)) of every body frame, inertial (module docstring), in the
+    scalar type of ``q`` (numpy or SX). A locked root sits at the origin, R_0 = C_nom.
+
+    Examples
+    --------
+    >>> links = [Link("hub", None, np.zeros(3), None, np.eye(3)),
+    ...          Link("arm", 0, np.array([1.0, 0, 0]), None, np.eye(3))]
+    >>> from cmsgen.symbolic.kinematics import Layout
+    >>> lay = Layout((), (), None, ((("locked", -1),) * 3,) * 2, ((0, 0), (0, 0)))
+    >>> q = np.zeros(0)
+    >>> body_poses(links, junctions(links, lay, q), q)[1][0].tolist()
+    [1.0, 0.0, 0.0]
+    """
+    ops = backend(q)
+    out: list[tuple[Any, Any]] = []
+    for body, m in zip(bodies, maps, strict=True):
+        if body.parent is None:
+            out.append((ops.vzeros(3), ops.const(body.orientation)) if m is None
+                       else (m.arm, m.rotation))
+            continue
+        r_p, rot_p = out[body.parent]
+        out.append((r_p + ops.mm(rot_p, m.arm), ops.mm(rot_p, m.rotation)))
+    return out
+
+
+def project_wrenches(bodies, layout, maps: list[Junction | None], wrenches: list
+                     ) -> list[tuple[np.ndarray, Any]]:
+    """Σ_i J_iᵀ f_i by the backward pass f̂_i = f_i + Σ_children A_cᵀ f̂_c, with the pieces
+    E_iᵀ f̂_i (own joint axes), Φ_Jᵀ B_iᵀ f̂_i (parent's η) and J_0ᵀ f̂_0 (free root):
+    ``(indices, values)`` to scatter-add (6-vector operations only).
+
+    Examples
+    --------
+    >>> links = [Link("hub", None, np.zeros(3), None, np.eye(3))]
+    >>> from cmsgen.symbolic.kinematics import Layout
+    >>> lay = Layout(tuple("abcdef"), (), (0, 6), ((("locked", -1),) * 3,), ((6, 6),))
+    >>> (idx, v), = project_wrenches(links, lay, junctions(links, lay, np.zeros(6)),
+    ...                              [np.arange(1.0, 7.0)])
+    >>> idx.tolist(), v.tolist()
+    ([0, 1, 2, 3, 4, 5], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0])
+    """
+    acc: list = list(wrenches)
+    out: list[tuple[np.ndarray, Any]] = []
+    for i in reversed(range(len(bodies))):
+        body, f, m = bodies[i], acc[i], maps[i]
+        if f is None or m is None:
+            continue
+        ops = backend(m.e)
+        if body.parent is None:
+            out.append((m.free, ops.mm(m.e.T, f)))
+            continue
+        if m.free.size:
+            out.append((m.free, ops.mm(m.e.T, f)))
+        if m.b is not None:
+            p0, p1 = layout.modal[body.parent]
+            out.append((np.arange(p0, p1, dtype=np.int64),
+                        ops.mm(ops.const(body.parent_node_modes).T, ops.mm(m.b.T, f))))
+        if maps[body.parent] is not None:
+            up = ops.mm(m.a.T, f)
+            acc[body.parent] = up if acc[body.parent] is None else acc[body.parent] + up
+    return out
