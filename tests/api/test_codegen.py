@@ -17,7 +17,6 @@ from cmsgen.export.structure_codegen import model_functions
 from cmsgen.model.loader import load_structure, parse_dof_address
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.linear import symbolic_model
-from cmsgen.symbolic.structure import structure_bodies
 from cmsgen.synthesis.dofmap import dof_rows
 from cmsgen.synthesis.reduced import synthesise
 
@@ -44,21 +43,13 @@ structural = 0.03
     s = load_structure(path)
     cache = ModeSetCache()
     model_d = synthesise(s, cache=cache)
-    order = structure_bodies(s, cache=cache).order
     sym = symbolic_model(s, cache=cache, inputs=[parse_dof_address(INPUTS[0])])
     lib = tmp / "gen" / "libtwo_beams.so"
-    return path, lib, model_d, order, sym
-
-
-def _perm(order):
-    """P with x_sym = P x_D (model-D coordinate k is symbolic coordinate order[k])."""
-    p = np.zeros((order.size, order.size))
-    p[order, np.arange(order.size)] = 1.0
-    return p
+    return path, lib, model_d, sym          # one coordinate order: model D's is the C's
 
 
 def test_json_and_files(generated):
-    _, lib, model_d, _, _ = generated
+    _, lib, model_d, _ = generated
     meta = json.loads((lib.parent / "two_beams.json").read_text())
     n = model_d.n_dof
     assert meta["u"] == INPUTS and len(meta["q"]) == n and len(meta["x"]) == 2 * n
@@ -70,16 +61,15 @@ def test_json_and_files(generated):
 
 
 def test_mass_matrix_equals_model_d(generated):
-    _, lib, model_d, order, _ = generated
-    p = _perm(order)
+    _, lib, model_d, _ = generated
     m = np.array(load_function(lib, "mass_matrix")(np.zeros(model_d.n_dof)))
-    ref = p @ model_d.mass @ p.T
+    ref = model_d.mass
     assert np.abs(m - ref).max() <= 1e-12 * np.abs(ref).max()
 
 
 @pytest.mark.parametrize("seed", [0, 1], ids=["s0", "s1"])
 def test_dynamics_equals_symbolic_model(generated, seed):
-    _, lib, model_d, _, sym = generated
+    _, lib, model_d, sym = generated
     n = model_d.n_dof
     rng = np.random.default_rng(seed)
     x, f = np.r_[0.3 * rng.normal(size=n), rng.normal(size=n)], rng.normal()
@@ -98,21 +88,20 @@ def test_dynamics_equals_symbolic_model(generated, seed):
 
 
 def test_linearised_dynamics_and_linear_ss_equal_cmsgen_ss(generated):
-    path, lib, model_d, order, _ = generated
+    path, lib, model_d, _ = generated
     n = model_d.n_dof
-    p2 = np.kron(np.eye(2), _perm(order))
     ext = load_function(lib, "dynamics")
     h = 1e-5                           # central differences of the C code: O(h²) ≈ 1e-10
     cols = [np.array(ext(h * e, np.zeros(2)) - ext(-h * e, np.zeros(2))).ravel() / (2 * h)
             for e in np.eye(2 * n)]
     a_num = np.array(cols).T
     ref0 = state_space(path, INPUTS, OUTPUTS, structural=False).system
-    assert np.abs(a_num - p2 @ ref0.A @ p2.T).max() <= 1e-8 * np.abs(ref0.A).max()
+    assert np.abs(a_num - ref0.A).max() <= 1e-8 * np.abs(ref0.A).max()
     a, b, c, d = (np.array(v) for v in load_function(lib, "linear_ss").call([]))
     ref = state_space(path, INPUTS, OUTPUTS).system
-    assert np.abs(a - p2 @ ref.A @ p2.T).max() <= 1e-8 * np.abs(ref.A).max()
-    assert np.abs(b - p2 @ ref.B).max() <= 1e-8 * np.abs(ref.B).max()
-    assert np.abs(c - ref.C @ p2.T).max() <= 1e-8 * np.abs(ref.C).max()
+    assert np.abs(a - ref.A).max() <= 1e-8 * np.abs(ref.A).max()
+    assert np.abs(b - ref.B).max() <= 1e-8 * np.abs(ref.B).max()
+    assert np.abs(c - ref.C).max() <= 1e-8 * np.abs(ref.C).max()
     assert np.abs(d - ref.D).max() <= 1e-8 * np.abs(ref.D).max()
 
 
@@ -134,15 +123,14 @@ def test_linear_ss_is_data_equal_to_the_scalar_function(generated):
 
 
 def test_output_function(generated):
-    _, lib, model_d, order, _ = generated
+    _, lib, model_d, _ = generated
     n = model_d.n_dof
     rng = np.random.default_rng(5)
     x, u = 0.2 * rng.normal(size=2 * n), rng.normal(size=2)
     c = np.array(load_function(lib, "linear_ss").call([])[2])
     xdot = np.array(load_function(lib, "dynamics")(x, u)).ravel()
     y = np.array(load_function(lib, "output")(x, u)).ravel()
-    row = np.zeros(n)
-    row[order] = dof_rows(model_d, [parse_dof_address("b1:11:uz")])[0]
+    row = dof_rows(model_d, [parse_dof_address("b1:11:uz")])[0]
     assert y[0] == pytest.approx(row @ xdot[n:], rel=1e-12)   # acceleration: C_a q̈(x, u)
     assert np.allclose(y[1:], (c @ x)[1:], rtol=1e-12, atol=0)   # rate, displacement
 
@@ -235,8 +223,7 @@ def test_driven_axis_functions_equal_symbolic_model(driven, seed):
     assert np.allclose(e, np.array(sym.energy(x, r)).ravel(), rtol=1e-12, atol=0)
     y = np.array(load_function(lib, "output")(x, [f, 0.0], r)).ravel()
     s = load_structure(driven[0])
-    row = np.zeros(n)
-    row[structure_bodies(s).order] = dof_rows(synthesise(s), [parse_dof_address("b1:11:uz")])[0]
+    row = dof_rows(synthesise(s), [parse_dof_address("b1:11:uz")])[0]
     assert y.shape == (1,) and y[0] == pytest.approx(row @ got[n:], rel=1e-12)
 
 
@@ -246,10 +233,8 @@ def test_driven_axis_linear_ss_equals_cmsgen_ss(driven):
     n = sym.n_q
     a, b, c, d = (np.array(v) for v in load_function(lib, "linear_ss").call([]))
     ref = state_space(path, ["b1:11:uz", "b1:x"], ["b1:11:uz:acceleration"]).system
-    order = structure_bodies(load_structure(path)).order
-    p2 = np.kron(np.eye(2), _perm(order))
-    assert np.abs(a - p2 @ ref.A @ p2.T).max() <= 1e-8 * np.abs(ref.A).max()
-    assert np.abs(b - p2 @ ref.B).max() <= 1e-8 * np.abs(ref.B).max()
-    assert np.abs(c - ref.C @ p2.T).max() <= 1e-8 * np.abs(ref.C).max()
+    assert np.abs(a - ref.A).max() <= 1e-8 * np.abs(ref.A).max()
+    assert np.abs(b - ref.B).max() <= 1e-8 * np.abs(ref.B).max()
+    assert np.abs(c - ref.C).max() <= 1e-8 * np.abs(ref.C).max()
     assert np.abs(d - ref.D).max() <= 1e-8 * np.abs(ref.D).max()
     assert a.shape == (2 * n, 2 * n)

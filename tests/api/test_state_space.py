@@ -182,7 +182,6 @@ def test_driven_axis_acceleration_input(tmp_path):
     import casadi as ca
 
     from cmsgen.symbolic.linear import symbolic_model
-    from cmsgen.symbolic.structure import structure_bodies
 
     driven = tmp_path / "driven.toml"
     driven.write_text(two_beam_toml(free_axes="[]").replace("free_axes = []",
@@ -195,7 +194,7 @@ def test_driven_axis_acceleration_input(tmp_path):
     t = sym.energy(x, r)[0]
     hess = ca.Function("h", [x, r], [ca.jacobian(ca.gradient(t, x[n:]), r[1])])
     col_sym = -np.array(hess(np.zeros(2 * n), np.zeros(3))).ravel()
-    col = col_sym[structure_bodies(structure).order]            # model-D order
+    col = col_sym                     # the symbolic model's coordinates are model D's
     got = rep.model.mass @ rep.system.B[n:, 1]        # M q̈ = G u: the generalised force
     assert np.abs(col).max() > 0
     assert np.abs(got - col).max() <= 1e-9 * np.abs(col).max()

@@ -128,22 +128,24 @@ def numpy_mass_matrix(bodies: list[BodyData], alpha: float) -> np.ndarray:
     """Φ_totalᵀ M Φ_total of platform + panel at η = 0, root at rest pose, panel turned α.
 
     Independent of the invariants and of CasADi: every column of Φ_total is the nodal
-    motion (body-frame components) produced by a unit rate of one coordinate.
+    motion (body-frame components) produced by a unit rate of one coordinate, in the order
+    [root rigid (6), η_root (m0), panel's joint angle, η_panel (m1)].
     """
     root, panel = bodies
     m0, m1 = root.n_modes, panel.n_modes
     nq = 7 + m0 + m1
+    eta0, rot, eta1 = slice(6, 6 + m0), 6 + m0, slice(7 + m0, nq)
     t0 = np.zeros((root.coords.shape[0] * 6, nq))
     t0[:, 0:6] = rigid_body_modes(root.coords)
-    t0[:, 7:7 + m0] = root.modes
+    t0[:, eta0] = root.modes
     c = panel.orientation @ elementary("x", alpha)
     cx = panel.coords @ c.T                                   # C x_k (parent frame)
     t1 = np.zeros((panel.coords.shape[0] * 6, nq))
     t1[:, 0:6] = rigid_body_modes(panel.joint_position + cx)
-    t1[:, 6] = rigid_body_modes(cx) @ np.r_[0.0, 0.0, 0.0, c[:, 0]]
-    t1[:, 7:7 + m0] = rigid_body_modes(cx) @ panel.parent_node_modes
+    t1[:, rot] = rigid_body_modes(cx) @ np.r_[0.0, 0.0, 0.0, c[:, 0]]
+    t1[:, eta0] = rigid_body_modes(cx) @ panel.parent_node_modes
     n1 = panel.coords.shape[0]
-    t1[:, 7 + m0:] = _blockdiag_rot(c, n1) @ panel.modes
+    t1[:, eta1] = _blockdiag_rot(c, n1) @ panel.modes
     t1 = _blockdiag_rot(c.T, n1) @ t1                         # to panel-frame components
     return t0.T @ (root.mass_matrix @ t0) + t1.T @ (panel.mass_matrix @ t1)
 

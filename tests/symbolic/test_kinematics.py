@@ -53,7 +53,8 @@ def test_layout_names_and_order(fe) -> None:
     layout = make_layout(bodies)
     assert layout.names == ("platform:pos_x", "platform:pos_y", "platform:pos_z",
                             "platform:phi1", "platform:phi2", "platform:phi3",
-                            "panel:rot_y", "platform:eta1", "platform:eta2", "platform:eta3",
+                            "platform:eta1", "platform:eta2", "platform:eta3", "panel:rot_y",
                             "panel:eta1", "panel:eta2")
     assert layout.driven_names == ("panel:rot_x",)
-    assert layout.joint[1] == (("driven", 0), ("free", 6), ("locked", -1))
+    assert layout.joint[1] == (("driven", 0), ("free", 9), ("locked", -1))
+    assert layout.modal == ((6, 9), (10, 12))

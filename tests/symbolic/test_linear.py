@@ -13,7 +13,6 @@ from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import AxisKind
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.linear import eigen, linear_model, parse_at
-from cmsgen.symbolic.structure import structure_bodies
 from cmsgen.synthesis import reduced_eigen, synthesise
 from roundoff import assert_same_matrix, clean_rigid, eigenvalue_bounds, roundoff
 
@@ -75,11 +74,10 @@ def _frequency_bounds(s, rm, at, cache) -> np.ndarray:
     |Δf|/f = ½|Δλ|/λ with |Δλ| from the eigenvalue perturbation and Cholesky-solver bounds
     (cond(M) ≈ 8e11 here: ~2e-3 relative on the first flexible mode, ~6e-6 on the 20th)."""
     lin = linear_model(s, at=at, cache=cache)
-    o = structure_bodies(s, cache=cache).order
     k_d, dk = clean_rigid(rm)
     dm = roundoff(rm, "mass")
-    assert_same_matrix(lin.mass[np.ix_(o, o)], rm.mass, dm)
-    assert_same_matrix(lin.stiffness[np.ix_(o, o)], k_d, dk)
+    assert_same_matrix(lin.mass, rm.mass, dm)
+    assert_same_matrix(lin.stiffness, k_d, dk)
     lam, bound = eigenvalue_bounds(k_d, rm.mass, dk, dm)
     return 0.5 * bound[7:20] / np.sqrt(lam[7:20]) / (2 * np.pi)     # ½ (|Δλ|/λ) · √λ/2π
 
@@ -118,7 +116,7 @@ def test_eigen_refuses_bad_options(small, kw, key) -> None:
 
 def test_driven_axis_is_an_input_not_a_coordinate(small) -> None:
     lin = linear_model(small)
-    assert lin.names == ("b1:rot_x", "a:eta1", "a:eta2", "b1:eta1")
+    assert lin.names == ("a:eta1", "a:eta2", "b1:rot_x", "b1:eta1")
 
 
 def test_equations_latex_of_a_small_model(capsys, write_toml, tmp_path) -> None:
@@ -130,10 +128,10 @@ def test_equations_latex_of_a_small_model(capsys, write_toml, tmp_path) -> None:
     assert len(eqs) == 4 and all(rf"\ddot{{q}}_{{{k + 1}}}" in e for k, e in enumerate(eqs))
     for name in (r"b1:rot\_x", r"a:eta1", r"a:eta2", r"b1:eta1"):
         assert name in text
-    # the stiffness of q_3 (a:eta2) is its modal stiffness, as in model D
+    # the stiffness of q_2 (a:eta2) is its modal stiffness, as in model D (same order)
     k = synthesise(load_structure(path)).stiffness
-    k33 = f"{k[1, 1]:.3e}".split("e")          # model D order: a:eta1, a:eta2, b1:…
-    assert f"{float(k33[0]):.4g} \\cdot 10^{{{int(k33[1])}}} q_{{3}} = 0" in text
+    k22 = f"{k[1, 1]:.3e}".split("e")          # a:eta1, a:eta2, b1:rot_x, b1:eta1
+    assert f"{float(k22[0]):.4g} \\cdot 10^{{{int(k22[1])}}} q_{{2}} = 0" in text
 
 
 def test_equations_refuses_big_models(capsys) -> None:

@@ -52,9 +52,8 @@ def test_method_i_mass_is_lumped_model_d(path) -> None:
     cache = ModeSetCache()
     lin1 = lumped_linear_model(s, "I", {}, cache=cache)
     rm = synthesise(s, cache=cache)
-    o = structure_bodies(s, cache=cache).order
     ref = _lumped_model_d_mass(s, rm, rm.expansion)
-    np.testing.assert_allclose(lin1.mass[np.ix_(o, o)], ref, rtol=0,
+    np.testing.assert_allclose(lin1.mass, ref, rtol=0,
                                atol=1e-12 * np.abs(ref).max())
 
 
@@ -103,15 +102,15 @@ def test_turned_joint_equals_lumped_model_d_reoriented(method) -> None:
     turned = s.replace_attachment(dataclasses.replace(s.attachment("panel_left"),
                                                       orientation=a.orientation.then("z", 90)))
     m_ref = _lumped_model_d_mass(turned, rm, expansions(turned, rm.blocks, rm.offsets))
-    o = structure_bodies(s, cache=cache).order
     sb = structure_bodies(s, cache=cache)
-    t = np.eye(len(o))
+    t = np.eye(lin.mass.shape[0])
     if method == "II":         # q = T q_II
         t = method_ii_transform(list(sb.bodies), [lumped_mass(b.mass_matrix)
                                                   for b in sb.bodies])
-        assert lin.mass[6, 6] == pytest.approx(1.0, rel=1e-12)   # panel alone about z
+        k = lin.names.index("panel_left:rigid_z")
+        assert lin.mass[k, k] == pytest.approx(1.0, rel=1e-12)   # panel alone about z
     m_i = np.linalg.solve(t.T, np.linalg.solve(t.T, lin.mass.T).T)      # T⁻ᵀ M_II T⁻¹
-    np.testing.assert_allclose(m_i[np.ix_(o, o)], m_ref, rtol=0,
+    np.testing.assert_allclose(m_i, m_ref, rtol=0,
                                atol=1e-11 * np.abs(m_ref).max())
 
 

@@ -50,10 +50,11 @@ def _both(s: Structure):
 
 
 def _assert_names_match(sb, model, rm) -> None:
-    """Model-D label ``INST:KIND:k`` ↔ symbolic name ``INST:pos_/phi/rot_…`` or ``INST:eta…``."""
-    for label, k in zip(rm.labels, sb.order, strict=True):
+    """Model-D label ``INST:KIND:k`` ↔ symbolic name ``INST:pos_/phi/rot_…`` or ``INST:eta…``
+    at the same position: one coordinate order."""
+    assert sb.names == model.names
+    for label, name in zip(rm.labels, model.names, strict=True):
         inst, kind, _ = label.split(":")
-        name = model.names[k]
         assert name.startswith(inst + ":")
         tail = name[len(inst) + 1:]
         assert (kind == "rigid") == tail.startswith(("pos_", "phi", "rot_")), (label, name)
@@ -76,16 +77,15 @@ def test_method_iii_at_rest_equals_model_d(path: str) -> None:
     s = _modest(load_structure(MODELS / path))
     sb, model, rm = _both(s)
     lin = linearise(model)
-    o = sb.order
-    assert sorted(o.tolist()) == list(range(model.n_q)) and model.n_q == rm.n_dof
+    assert model.n_q == rm.n_dof
     _assert_names_match(sb, model, rm)
-    m_sym = lin.mass[np.ix_(o, o)]
-    k_sym = lin.stiffness[np.ix_(o, o)]
+    m_sym = lin.mass
+    k_sym = lin.stiffness
     dm = roundoff(rm, "mass")
     assert_same_matrix(m_sym, rm.mass, dm)
     k_d, dk = clean_rigid(rm)
     assert_same_matrix(k_sym, k_d, dk)
-    np.testing.assert_array_equal(lin.damping[np.ix_(o, o)], 0.0)   # no dampers here
+    np.testing.assert_array_equal(lin.damping, 0.0)   # no dampers here
     np.testing.assert_array_equal(rm.viscous, 0.0)
     assert_same_eigenvalues(k_sym, m_sym, k_d, rm.mass, dk, dm)
     with pytest.raises(AssertionError):          # the bound is tight enough to see 1e-6
@@ -100,12 +100,11 @@ def test_tree_with_joints_payload_and_dampers_equals_model_d(write_toml, free_ax
     s = load_structure(write_toml(tree_toml(free_axes, clamped, DAMPER)))
     sb, model, rm = _both(s)
     lin = linearise(model)
-    o = sb.order
     _assert_names_match(sb, model, rm)
-    assert_same_matrix(lin.mass[np.ix_(o, o)], rm.mass, roundoff(rm, "mass"))
-    assert_same_matrix(lin.stiffness[np.ix_(o, o)], *clean_rigid(rm))
+    assert_same_matrix(lin.mass, rm.mass, roundoff(rm, "mass"))
+    assert_same_matrix(lin.stiffness, *clean_rigid(rm))
     assert np.abs(rm.viscous).max() > 1.0          # the dampers do act
-    np.testing.assert_allclose(lin.damping[np.ix_(o, o)], rm.viscous, rtol=0,
+    np.testing.assert_allclose(lin.damping, rm.viscous, rtol=0,
                                atol=1e-12 * np.abs(rm.viscous).max())
 
 
@@ -120,15 +119,15 @@ def test_turned_free_joint_equals_reoriented_model_d(name: str, axis: str, deg: 
     s = _modest(load_structure(MODELS / "platform_two_panels.toml"), 8)
     s = _free(_free(s, "panel_left", "z"), "panel_right", "y", "z")
     sb, model, rm = _both(s)
+    _assert_names_match(sb, model, rm)
     lin = linearise(model, configuration(model, {f"{name}:{axis}": deg}))
     a = s.attachment(name)
     turned = reorient(rm, dataclasses.replace(a, orientation=a.orientation.then(axis, deg)))
-    o = sb.order
     dm = roundoff(turned, "mass")
     k_d, dk = clean_rigid(turned)
-    assert_same_matrix(lin.mass[np.ix_(o, o)], turned.mass, dm)
-    assert_same_matrix(lin.stiffness[np.ix_(o, o)], k_d, dk)
-    assert_same_eigenvalues(lin.stiffness[np.ix_(o, o)], lin.mass[np.ix_(o, o)],
+    assert_same_matrix(lin.mass, turned.mass, dm)
+    assert_same_matrix(lin.stiffness, k_d, dk)
+    assert_same_eigenvalues(lin.stiffness, lin.mass,
                              k_d, turned.mass, dk, dm)
     # the turn matters: the nominal model has other frequencies
     nominal = reduced_eigen(rm).eigenvalues

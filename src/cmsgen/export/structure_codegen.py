@@ -68,31 +68,22 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     from cmsgen.export.structured import structured_functions
     from cmsgen.symbolic.linear import symbolic_model
     from cmsgen.symbolic.linearise import linearise
-    from cmsgen.symbolic.structure import structure_bodies
     from cmsgen.synthesis.reduced import synthesise
 
     cache = ModeSetCache() if cache is None else cache
     nodal = [t for t in inputs if not is_joint(t)]
     joints = [t for t in inputs if is_joint(t)]
-    model_d = synthesise(structure, cache=cache)
-    order = structure_bodies(structure, cache=cache).order
+    model_d = synthesise(structure, cache=cache)         # its coordinates: the symbolic model's
     n = model_d.n_dof
-
-    def to_sym(rows: np.ndarray) -> np.ndarray:
-        out = np.zeros_like(rows)
-        out[:, order] = rows
-        return out
-
     signal_rows(model_d, nodal + joints, "inputs")           # checks every item
     addrs = [parse_dof_address(t, "inputs") for t in nodal]
     model = symbolic_model(structure, cache=cache, inputs=addrs)
-    extra = to_sym(signal_rows(model_d, joints, "inputs")[0]).T if joints else None
+    extra = signal_rows(model_d, joints, "inputs")[0].T if joints else None
     nd = model.layout.n_driven
     funcs = (structured_functions(model, extra_inputs=extra) if not nd
              else _rheonomic_functions(model, extra))
     rx = [ca.MX.sym("r", 3 * nd)] if nd else []
     c, qty, out_names = signal_rows(model_d, outputs, "outputs")
-    c = to_sym(c)
     pick = {k: np.array([qk == k for qk in qty], dtype=bool) for k in
             ("displacement", "velocity", "acceleration")}
     c_x = np.hstack([c * pick["displacement"][:, None], c * pick["velocity"][:, None]])
@@ -108,8 +99,7 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     g = np.asarray(lin.input_matrix).reshape(n, -1)          # Q at q = 0 (and r = 0)
     if extra is not None:
         g = np.hstack([g, extra])
-    p = np.argsort(order)                                      # symbolic → model-D index
-    structural = model_d.structural[np.ix_(p, p)]
+    structural = model_d.structural
     in_names = [str(parse_dof_address(t)) for t in nodal] + joints
     sys = second_order_to_ss(
         lin.mass, lin.stiffness, g, damping=lin.damping,

@@ -163,7 +163,6 @@ def driven_columns(structure: Structure, model: ReducedModel, items: Sequence[st
 
     from cmsgen.symbolic.linear import symbolic_model
     from cmsgen.symbolic.linearise import configuration
-    from cmsgen.symbolic.structure import structure_bodies
 
     sym = symbolic_model(structure, cache=cache)
     names = sym.layout.driven_names
@@ -176,11 +175,10 @@ def driven_columns(structure: Structure, model: ReducedModel, items: Sequence[st
     q, qd, r = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("r", 3 * nd)
     dh = ca.Function("dh", [q, qd, r], [ca.jacobian(sym.bias(q, qd, r), r[2 * nd:])])
     cols = -np.array(dh(configuration(sym, angles), np.zeros(n), np.zeros(3 * nd)))
-    order = structure_bodies(structure, cache=cache).order
     rows, out = np.zeros((len(items), model.n_dof)), []
     for i, text in enumerate(items):
         name, axis, _ = str(text).split(":")
-        rows[i] = cols[order, names.index(f"{name}:rot_{axis}")]
+        rows[i] = cols[:, names.index(f"{name}:rot_{axis}")]   # model D's coordinate order
         out.append(_driven_name(text))
     return rows, out
 
@@ -205,7 +203,6 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     """
     from cmsgen.export.statespace import second_order_to_ss
     from cmsgen.symbolic.linear import linear_model
-    from cmsgen.symbolic.structure import structure_bodies
 
     if form not in FORMS:
         raise InputError(f"{form!r}: the form must be one of {', '.join(FORMS)}", key="form")
@@ -227,10 +224,8 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
             att = turned.get(name, structure.attachment(name))
             turned[name] = dataclasses.replace(att, orientation=att.orientation.then(axis, deg))
         model = reorient(model, *turned.values())
-        lin = linear_model(structure, at=angles, cache=cache)
-        o = structure_bodies(structure, cache=cache).order
-        mass, stiff = lin.mass[np.ix_(o, o)], lin.stiffness[np.ix_(o, o)]
-        visc = lin.damping[np.ix_(o, o)]
+        lin = linear_model(structure, at=angles, cache=cache)     # model D's order
+        mass, stiff, visc = lin.mass, lin.stiffness, lin.damping
     driven = [t for t in inputs if _is_driven(t)]
     g, _, in_names = signal_rows(model, [t for t in inputs if not _is_driven(t)], "inputs")
     if driven:

@@ -1,16 +1,15 @@
-"""Recursive floating-frame kinematics of a tree of flexible bodies (eqs. III-13…III-16, A-24/25).
+"""Where the coordinates of a tree of flexible bodies sit, and its motion in SX.
 
-For a child ``i`` of parent ``p`` with joint point ``s`` (parent frame) and parent modal
-rows ``[U_J; Θ_J]`` there, all vectors in body-frame components:
+The layout (:func:`make_layout`) is the one coordinate order of the package, instance by
+instance, root first:
 
-    w   = v_p + ω_p × (s + U_J η_p) + U_J η̇_p                 (joint point, parent frame)
-    C_i = C_def(Θ_J η_p) C_nom C_rot(α)
-    v_i = C_iᵀ w                                               (eq. III-15)
-    ω_i = (C_nom C_rot)ᵀ (C_defᵀ ω_p + E_xyz(θ_J) θ̇_J) + E_xyz(α) α̇   (eq. III-16)
+    q = [X, φ (free root) | η_root | α_1 (free axes of child 1) | η_1 | α_2 | η_2 | …]
 
-with α the joint angles (coordinates, prescribed inputs or zero).  A free root has
-``v_0 = R_0ᵀ Ẋ``, ``ω_0 = C_nomᵀ E(φ) φ̇`` and ``R_0 = C(φ) C_nom`` (eq. IV-3); a locked
-root is at rest.  Positions: ``r_i = r_p + R_p (s + U_J η_p)``, ``R_i = R_p C_i``.
+the order of model D (:mod:`cmsgen.synthesis.reduced`), so the symbolic model, model D, the
+linear models and the generated code index q alike. :func:`body_motions` evaluates the
+recursive kinematics of :mod:`cmsgen.symbolic.recursion` (eqs. III-13…III-16, A-24/25) in
+SX: velocities v_i, ω_i in body components, poses r_i, R_i (inertial) and the Jacobians
+∂[v_i; ω_i; η̇_i]/∂q̇.
 """
 
 from __future__ import annotations
@@ -66,7 +65,9 @@ class Layout:
 
 
 def make_layout(bodies: list[BodyData]) -> Layout:
-    """Coordinate layout: root rigid (pos_x…phi3), then joint angles, then modal coordinates.
+    """Coordinate layout, the one order of every model (model D's too): instance by
+    instance, root first, each its frame coordinates (the root: pos_x…phi3 if free; a
+    child: its free joint axes, x before y before z) followed by its modal coordinates.
 
     Examples
     --------
@@ -86,21 +87,20 @@ def make_layout(bodies: list[BodyData]) -> Layout:
         names += [f"{root.name}:pos_{a}" for a in _AXES]
         names += [f"{root.name}:phi{k}" for k in (1, 2, 3)]
         root_rigid = (0, 6)
-    joint: list[tuple[tuple[str, int], ...]] = [(("locked", -1),) * 3]
-    for b in bodies[1:]:
+    joint: list[tuple[tuple[str, int], ...]] = []
+    modal = []
+    for i, b in enumerate(bodies):
         row = []
         for axis, kind in zip(_AXES, b.axes, strict=True):
-            if kind == "free":
+            if i and kind == "free":
                 row.append(("free", len(names)))
                 names.append(f"{b.name}:rot_{axis}")
-            elif kind == "driven":
+            elif i and kind == "driven":
                 row.append(("driven", len(driven)))
                 driven.append(f"{b.name}:rot_{axis}")
             else:
                 row.append(("locked", -1))
         joint.append(tuple(row))
-    modal = []
-    for b in bodies:
         start = len(names)
         names += [f"{b.name}:eta{j + 1}" for j in range(b.n_modes)]
         modal.append((start, len(names)))

@@ -7,9 +7,10 @@ rigid columns, which the frame coordinates replace (ch. IV, eq. IV-11):
 
     u_j = Φ_r(x − x_J) [v_j; ω_j] + Φ_j[:, n_rigid:] η_j          (6n_j,)
 
-    q = [X, φ (free root) | α (free joint axes) | η_root, η_1, …]   (n_q,)
+    q = [X, φ (free root) | η_root | α_1 (free joint axes), η_1 | …]   (n_q,)
 
-with the child's frame ``C_j = C_def(θ_J) C_nom C_rot(α)`` (:mod:`cmsgen.symbolic.kinematics`),
+the coordinates of model D in its order (:mod:`cmsgen.symbolic.kinematics`), with the
+child's frame ``C_j = C_def(θ_J) C_nom C_rot(α)`` (:mod:`cmsgen.symbolic.recursion`),
 ``joint_position = x_P − x_Jp`` (the parent node relative to the parent's frame origin) and
 ``parent_node_modes = Φ_p[P, n_rigid:]``. Payloads come in through
 :func:`~cmsgen.model.components.instance_fe`; structural damping g is a frequency-domain
@@ -52,18 +53,15 @@ __all__ = ["StructureBodies", "check_continuous", "continuous_bodies", "structur
 
 @dataclass(frozen=True, eq=False)
 class StructureBodies:
-    """The bodies of a structure with the FE models and mode sets they were built from.
-
-    ``order`` maps model-D coordinates onto the symbolic ones: coordinate ``k`` of the
-    synthesis (:func:`cmsgen.synthesis.synthesise`) is symbolic coordinate ``order[k]``.
-    """
+    """The bodies of a structure with the FE models and mode sets they were built from;
+    ``names`` of the coordinates, which are model D's (:func:`cmsgen.synthesis.synthesise`)
+    in the same order."""
 
     structure: Structure
     bodies: tuple[BodyData, ...]
     models: Mapping[str, FEModel]
     mode_sets: Mapping[str, ModeSet]
     names: tuple[str, ...]
-    order: np.ndarray
 
 
 def _masked(a: sp.spmatrix, absent: np.ndarray) -> sp.csr_matrix:
@@ -85,24 +83,17 @@ def _viscous(fe: FEModel, structure: Structure, inst: str, coords: np.ndarray,
     return 0.5 * (c + c.T)
 
 
-def _names(structure: Structure, sets: Mapping[str, ModeSet]) -> tuple[list[str], list[str]]:
-    """Symbolic coordinate names and the same names in model-D order."""
+def _names(structure: Structure, sets: Mapping[str, ModeSet]) -> list[str]:
+    """Coordinate names, instance by instance (model D's order)."""
     root = structure.root
     rigid = [f"{root}:pos_{a}" for a in AXES] + [f"{root}:phi{k}" for k in (1, 2, 3)]
-    sym = rigid[:sets[root].n_rigid]
-    d_order = list(sym)
-    joints = []
-    for a in structure.attachments:
-        joints += [f"{a.name}:rot_{ax}" for ax in a.free_axes]
-    sym += joints
+    names = rigid[:sets[root].n_rigid]
     for inst in structure.instances:
         ms = sets[inst]
-        modal = [f"{inst}:eta{j + 1}" for j in range(ms.n_modes - ms.n_rigid)]
-        sym += modal
         if inst != root:
-            d_order += [f"{inst}:rot_{ax}" for ax in structure.attachment(inst).free_axes]
-        d_order += modal
-    return sym, d_order
+            names += [f"{inst}:rot_{ax}" for ax in structure.attachment(inst).free_axes]
+        names += [f"{inst}:eta{j + 1}" for j in range(ms.n_modes - ms.n_rigid)]
+    return names
 
 
 def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
@@ -125,8 +116,8 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
     >>> sb = structure_bodies(s)
     >>> [(b.name, b.parent, b.axes[0], b.n_modes) for b in sb.bodies][:2]
     [('platform', None, 'free', 30), ('panel_left', 0, 'locked', 12)]
-    >>> len(sb.names), sb.order[:7].tolist()
-    (84, [0, 1, 2, 3, 4, 5, 6])
+    >>> len(sb.names), sb.names[6]
+    (84, 'platform:eta1')
     """
     if fes is None:
         fes = build_components(structure)
@@ -167,10 +158,8 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
                                a.orientation.matrix(), tuple(str(k) for k in a.axes), mass,
                                fe.stiffness, coords, phi,
                                viscous=_viscous(fe, structure, inst, coords, phi)))
-    sym, d_order = _names(structure, sets)
-    pos = {name: k for k, name in enumerate(sym)}
-    order = np.array([pos[name] for name in d_order], dtype=np.int64)
-    return StructureBodies(structure, tuple(bodies), models, sets, tuple(sym), order)
+    return StructureBodies(structure, tuple(bodies), models, sets,
+                           tuple(_names(structure, sets)))
 
 
 def _attach_key(structure: Structure, name: str, field: str) -> str:
