@@ -73,9 +73,11 @@ def _values(n, jacs, xis, parts, value=np.asarray):
 
 
 def _abs_bound(bodies, lay, qv):
-    """|J_i| computed with the absolute values of every map and modal row: the rounding of
-    each product of the recursion is at most γ_k times it (k ≤ 3 · 6 + m_p terms per entry
-    at depth ≤ 2, the maps themselves within a few ε of their absolute values)."""
+    """Per body, the largest entry of |J_i| computed with the absolute values of every map
+    and modal row, as a (6, n) array: the rounding of every entry of J_i is within γ_k of
+    it (k ≤ 3 · 6 + m_p terms per product at depth ≤ 2). The bound is normwise, not
+    entrywise: the maps are sums of products of sines, cosines and arms whose rounding is
+    relative to those products, and entries like (C_iᵀ [r×])_jk cancel to ~1e-3 of them."""
     maps = rec.junctions(bodies, lay, qv)
     absmaps = [None if m is None else m._replace(
         a=None if m.a is None else np.abs(m.a), b=None if m.b is None else np.abs(m.b),
@@ -84,10 +86,8 @@ def _abs_bound(bodies, lay, qv):
                      else np.abs(b.parent_node_modes), b.orientation) for b in bodies]
     out = []
     for jac in rec.body_jacobians(absb, lay, absmaps):
-        d = np.zeros((6, lay.n_q))
-        if jac is not None:
-            d[:, np.concatenate([jac.parent, jac.joint])] = jac.full()
-        out.append(d)
+        scale = 0.0 if jac is None else float(np.abs(jac.full()).max())
+        out.append(np.full((6, lay.n_q), scale))
     return out
 
 

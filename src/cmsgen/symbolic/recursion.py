@@ -15,7 +15,8 @@ R_i = R_p C_i. Generalised forces of body wrenches f_i come from the backward pa
 
     Σ_i J_iᵀ f_i:   f̂_i = f_i + Σ_children A_cᵀ f̂_c,   pieces E_iᵀ f̂_i, Φ_Jᵀ B_iᵀ f̂_i, J_0ᵀ f̂_0.
 
-The algorithm is written once; the scalar type of ``q`` picks the backend: numpy float
+The algorithm is written once over the operations of :mod:`cmsgen.symbolic.scalars`; the
+scalar type of ``q`` picks them: numpy float
 arrays (model D and the linear models: :mod:`cmsgen.synthesis.reduced`), CasADi SX (the
 symbolic model: :mod:`cmsgen.symbolic.kinematics`) or CasADi MX (generated code:
 :mod:`cmsgen.export.structured`; there the maps of each body are one nested SX function
@@ -32,17 +33,15 @@ recursion itself never assumes an order.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 from typing import Any, NamedTuple
 
 import casadi as ca
 import numpy as np
-import sympy
 
 from cmsgen.errors import ModelError
-from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix, sympy_dcm, sympy_rate_matrix
+from cmsgen.symbolic.scalars import backend, skew
 
-__all__ = ["BodyJacobian", "Junction", "Link", "backend", "body_jacobians", "body_poses",
+__all__ = ["BodyJacobian", "Junction", "Link", "body_jacobians", "body_poses",
            "body_velocities", "dense_jacobian", "junctions", "project_wrenches"]
 
 
@@ -65,80 +64,6 @@ class Link:
     euler_sequence: str = "xyz"
 
 
-@cache
-def _numpy_rotation(kind: str, sequence: str):
-    mat = sympy_dcm(sequence) if kind == "dcm" else sympy_rate_matrix(sequence)
-    return sympy.lambdify(sympy.symbols("theta1:4", real=True), mat, modules="numpy")
-
-
-class _Numpy:
-    """numpy float arrays: vectors (k,), matrices (r, c)."""
-
-    zeros = staticmethod(lambda r, c: np.zeros((r, c)))
-    vzeros = staticmethod(lambda n: np.zeros(n))
-    const = staticmethod(lambda a: np.asarray(a, dtype=float))
-    vcat = staticmethod(lambda xs: np.concatenate([np.asarray(x, float) for x in xs]))
-    hcat = staticmethod(lambda xs: np.hstack(xs))
-    block = staticmethod(lambda rows: np.block(rows))
-    mm = staticmethod(lambda a, b: a @ b)
-    take = staticmethod(lambda x, idx: x[np.asarray(idx, dtype=np.int64)])
-    dense = staticmethod(lambda a: a)
-
-    @staticmethod
-    def dcm(sequence: str, a) -> np.ndarray:
-        return np.array(_numpy_rotation("dcm", sequence)(*a), dtype=float)
-
-    @staticmethod
-    def rate(sequence: str, a) -> np.ndarray:
-        return np.array(_numpy_rotation("rate", sequence)(*a), dtype=float)
-
-
-class _CasADi:
-    """CasADi SX or MX (column vectors)."""
-
-    def __init__(self, kind: type) -> None:
-        self.kind = kind
-
-    def zeros(self, r: int, c: int):
-        return self.kind.zeros(r, c) if r * c else self.kind(r, c)
-
-    def vzeros(self, n: int):
-        return self.zeros(n, 1)
-
-    const = staticmethod(ca.DM)
-    vcat = staticmethod(lambda xs: ca.vertcat(*xs))
-    hcat = staticmethod(lambda xs: ca.horzcat(*xs))
-    block = staticmethod(lambda rows: ca.vertcat(*[ca.horzcat(*r) for r in rows]))
-    mm = staticmethod(ca.mtimes)
-    take = staticmethod(lambda x, idx: x[[int(k) for k in idx]])
-    dense = staticmethod(ca.densify)
-    dcm = staticmethod(casadi_dcm)
-    rate = staticmethod(casadi_rate_matrix)
-
-
-_BACKENDS = {np.ndarray: _Numpy(), ca.SX: _CasADi(ca.SX), ca.MX: _CasADi(ca.MX)}
-
-
-def backend(x: Any) -> _Numpy | _CasADi:
-    """The array operations for the scalar type of ``x`` (numpy array, SX or MX; DM and
-    Python sequences count as numpy).
-
-    Examples
-    --------
-    >>> backend(np.zeros(3)).zeros(2, 1).shape, backend(ca.SX.sym("q", 2)).zeros(2, 1).shape
-    ((2, 1), (2, 1))
-    """
-    for kind, ops in _BACKENDS.items():
-        if isinstance(x, kind):
-            return ops
-    return _BACKENDS[np.ndarray]
-
-
-def _skew(ops, r):
-    """[r×] (3, 3): [r×] w = r × w."""
-    return ops.block([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
-
-
 class Junction(NamedTuple):
     """The forward-pass maps of one moving body (module docstring).
 
@@ -159,13 +84,13 @@ class Junction(NamedTuple):
 
 
 def _angles(ops, row, q, th):
-    out = []
-    for kind, k in row:
-        out.append(q[k] if kind == "free" else th[k] if kind == "driven" else 0.0)
-    return ops.vcat(out) if ops is not _BACKENDS[np.ndarray] else np.array(out, dtype=float)
+    """α (3,): the joint angles of one body (free: q, driven: θ, locked: 0)."""
+    return ops.vector([q[k] if kind == "free" else th[k] if kind == "driven" else 0.0
+                       for kind, k in row])
 
 
 def _child(ops, layout, body, i: int, q, th) -> Junction:
+    """A_i, B_i, E_i, C_i and r of child i (module docstring)."""
     p0, p1 = layout.modal[body.parent]
     row = layout.joint[i]
     alpha = _angles(ops, row, q, th)
@@ -181,7 +106,7 @@ def _child(ops, layout, body, i: int, q, th) -> Junction:
     c_i = c_nr if c_def is None else ops.mm(c_def, c_nr)
     w_p = c_nr.T if c_def is None else ops.mm(c_nr.T, c_def.T)
     z3 = ops.zeros(3, 3)
-    a = ops.block([[c_i.T, -ops.mm(c_i.T, _skew(ops, arm))], [z3, w_p]])
+    a = ops.block([[c_i.T, ops.mm(-c_i.T, skew(ops, arm))], [z3, w_p]])
     b = None if rate_j is None else ops.block([[c_i.T, z3], [z3, ops.mm(c_nr.T, rate_j)]])
     rate = ops.rate("xyz", alpha)
     cols = {kind: [j for j, (kd, _) in enumerate(row) if kd == kind] for kind in
@@ -193,6 +118,7 @@ def _child(ops, layout, body, i: int, q, th) -> Junction:
 
 
 def _root(ops, layout, body, q) -> Junction | None:
+    """J_0 = blockdiag(R_0ᵀ, C_nomᵀ E(φ)) of a free root (None: locked)."""
     if layout.root_rigid is None:
         return None
     c_nom = ops.const(body.orientation)
@@ -223,7 +149,7 @@ def junctions(bodies, layout, q, th=None) -> list[Junction | None]:
     if isinstance(q, ca.MX):
         return _mx_junctions(bodies, layout, q)
     ops = backend(q)
-    if ops is _BACKENDS[np.ndarray]:
+    if not isinstance(q, ca.SX):
         q = np.asarray(q, dtype=float)
     out: list[Junction | None] = []
     for i, body in enumerate(bodies):
@@ -244,10 +170,10 @@ def _mx_junctions(bodies, layout, q: ca.MX) -> list[Junction | None]:
             out.append(None)
             continue
         mats = [m for m in (jn.a, jn.b, jn.e) if m is not None]
-        vals = ca.Function(f"jmap_{body.name}", [qs], [ca.densify(m) for m in mats]).call([q])
-        a, b = (vals[0], vals[1] if jn.b is not None else None) if jn.a is not None else (
-            None, None)
-        out.append(Junction(a, b, vals[-1], jn.free, ca.MX(6, 0), jn.driven, None, None))
+        f = ca.Function(f"jmap_{body.name}", [qs], [ca.densify(m) for m in mats])
+        vals = iter(f.call([q]))
+        a, b = (None if m is None else next(vals) for m in (jn.a, jn.b))
+        out.append(Junction(a, b, next(vals), jn.free, ca.MX(6, 0), jn.driven, None, None))
     return out
 
 

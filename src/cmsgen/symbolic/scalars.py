@@ -1,0 +1,95 @@
+"""The array operations of one scalar type: numpy floats, CasADi SX or CasADi MX.
+
+:mod:`cmsgen.symbolic.recursion` is written once against this small set (zeros, constants,
+concatenation, products, gathers, the direction-cosine and rate matrices of
+:mod:`cmsgen.symbolic.rotations`, [r×]); :func:`backend` picks the set from the type of an
+argument. numpy vectors are 1-D (k,), CasADi vectors columns (k, 1).
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from typing import Any
+
+import casadi as ca
+import numpy as np
+import sympy
+
+from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix, sympy_dcm, sympy_rate_matrix
+
+__all__ = ["Scalars", "backend", "skew"]
+
+
+@cache
+def _numpy_rotation(kind: str, sequence: str):
+    mat = sympy_dcm(sequence) if kind == "dcm" else sympy_rate_matrix(sequence)
+    return sympy.lambdify(sympy.symbols("theta1:4", real=True), mat, modules="numpy")
+
+
+class Scalars:
+    """numpy float arrays (the base class); :class:`_CasADi` overrides every operation."""
+
+    zeros = staticmethod(lambda r, c: np.zeros((r, c)))
+    vzeros = staticmethod(lambda n: np.zeros(n))
+    const = staticmethod(lambda a: np.asarray(a, dtype=float))
+    vector = staticmethod(lambda xs: np.array(xs, dtype=float))
+    hcat = staticmethod(lambda xs: np.hstack(xs))
+    block = staticmethod(lambda rows: np.block(rows))
+    mm = staticmethod(lambda a, b: a @ b)
+    take = staticmethod(lambda x, idx: x[np.asarray(idx, dtype=np.int64)])
+
+    @staticmethod
+    def dcm(sequence: str, a) -> np.ndarray:
+        return np.array(_numpy_rotation("dcm", sequence)(*a), dtype=float)
+
+    @staticmethod
+    def rate(sequence: str, a) -> np.ndarray:
+        return np.array(_numpy_rotation("rate", sequence)(*a), dtype=float)
+
+
+class _CasADi(Scalars):
+    """CasADi SX or MX (``kind``)."""
+
+    def __init__(self, kind: type) -> None:
+        self.kind = kind
+
+    def zeros(self, r: int, c: int):
+        return self.kind.zeros(r, c) if r * c else self.kind(r, c)
+
+    def vzeros(self, n: int):
+        return self.zeros(n, 1)
+
+    const = staticmethod(ca.DM)
+    vector = staticmethod(lambda xs: ca.vertcat(*xs))
+    hcat = staticmethod(lambda xs: ca.horzcat(*xs))
+    block = staticmethod(lambda rows: ca.vertcat(*[ca.horzcat(*r) for r in rows]))
+    mm = staticmethod(ca.mtimes)
+    take = staticmethod(lambda x, idx: x[[int(k) for k in idx]])
+    dcm = staticmethod(casadi_dcm)
+    rate = staticmethod(casadi_rate_matrix)
+
+
+_BACKENDS: dict[type, Scalars] = {ca.SX: _CasADi(ca.SX), ca.MX: _CasADi(ca.MX)}
+_NUMPY = Scalars()
+
+
+def backend(x: Any) -> Scalars:
+    """The operations for the scalar type of ``x``: SX, MX, else numpy (arrays, DM, lists).
+
+    Examples
+    --------
+    >>> backend(np.zeros(3)).zeros(2, 1).shape, backend(ca.SX.sym("q", 2)).zeros(2, 1).shape
+    ((2, 1), (2, 1))
+    """
+    return _BACKENDS.get(type(x), _NUMPY)
+
+
+def skew(ops: Scalars, r) -> Any:
+    """[r×] (3, 3) in the scalar type of ``ops``: [r×] w = r × w.
+
+    Examples
+    --------
+    >>> (skew(backend(None), np.array([1.0, 2.0, 3.0])) @ np.array([0.0, 0.0, 1.0])).tolist()
+    [2.0, -1.0, 0.0]
+    """
+    return ops.block([[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]])
