@@ -16,6 +16,7 @@ import cmsgen.synthesis.reduced as reduced
 from cmsgen.geometry.rotations import dcm
 from cmsgen.symbolic import BodyData
 from cmsgen.symbolic import recursion as rec
+from cmsgen.symbolic.bodies import Link
 from cmsgen.symbolic.kinematics import make_layout
 from profiles import examples
 from roundoff import EPS
@@ -82,8 +83,8 @@ def _abs_bound(bodies, lay, qv):
     absmaps = [None if m is None else m._replace(
         a=None if m.a is None else np.abs(m.a), b=None if m.b is None else np.abs(m.b),
         e=np.abs(m.e)) for m in maps]
-    absb = [rec.Link(b.name, b.parent, b.joint_position, None if b.parent_node_modes is None
-                     else np.abs(b.parent_node_modes), b.orientation) for b in bodies]
+    absb = [Link(b.name, b.parent, b.joint_position, None if b.parent_node_modes is None
+                 else np.abs(b.parent_node_modes), b.orientation) for b in bodies]
     out = []
     for jac in rec.body_jacobians(absb, lay, absmaps):
         scale = 0.0 if jac is None else float(np.abs(jac.full()).max())

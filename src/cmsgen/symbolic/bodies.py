@@ -24,7 +24,7 @@ import scipy.sparse as sp
 from cmsgen.errors import ModelError
 from cmsgen.validation import check_shape
 
-__all__ = ["AXIS_KINDS", "BodyData", "NodeLoad", "check_tree"]
+__all__ = ["AXIS_KINDS", "BodyData", "Link", "NodeLoad", "check_tree"]
 
 #: Allowed kinds of a joint axis.
 AXIS_KINDS: tuple[str, ...] = ("free", "locked", "driven")
@@ -45,6 +45,25 @@ class NodeLoad:
     body: int
     node: int
     dofs: tuple[int, ...] = (0, 1, 2, 3, 4, 5)
+
+
+@dataclass(frozen=True, eq=False)
+class Link:
+    """The kinematic part of a :class:`BodyData` (the fields :mod:`cmsgen.symbolic.recursion`
+    reads): ``parent_node_modes`` (6, m_p) or None, ``orientation`` C_nom.
+
+    Examples
+    --------
+    >>> Link("arm", 0, np.zeros(3), None, np.eye(3)).euler_sequence
+    'xyz'
+    """
+
+    name: str
+    parent: int | None
+    joint_position: np.ndarray
+    parent_node_modes: np.ndarray | None
+    orientation: np.ndarray
+    euler_sequence: str = "xyz"
 
 
 @dataclass(frozen=True, eq=False)

@@ -15,10 +15,11 @@ R_i = R_p C_i. Generalised forces of body wrenches f_i come from the backward pa
 
     Σ_i J_iᵀ f_i:   f̂_i = f_i + Σ_children A_cᵀ f̂_c,   pieces E_iᵀ f̂_i, Φ_Jᵀ B_iᵀ f̂_i, J_0ᵀ f̂_0.
 
-The algorithm is written once over the operations of :mod:`cmsgen.symbolic.scalars`; the
-scalar type of ``q`` picks them: numpy float
-arrays (model D and the linear models: :mod:`cmsgen.synthesis.reduced`), CasADi SX (the
-symbolic model: :mod:`cmsgen.symbolic.kinematics`) or CasADi MX (generated code:
+``bodies`` are :class:`~cmsgen.symbolic.BodyData` or their kinematic part,
+:class:`~cmsgen.symbolic.bodies.Link`. The algorithm is written once over the operations of
+:mod:`cmsgen.symbolic.scalars`; the scalar type of ``q`` picks them: numpy float arrays
+(model D and the linear models: :mod:`cmsgen.synthesis.reduced`), CasADi SX (the symbolic
+model: :mod:`cmsgen.symbolic.kinematics`) or CasADi MX (generated code:
 :mod:`cmsgen.export.structured`; there the maps of each body are one nested SX function
 ``jmap_<body>`` and only dense products with J_p and Φ_J are MX). The numpy path loops over
 bodies only, never over FE nodes or DOFs.
@@ -32,36 +33,20 @@ recursion itself never assumes an order.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import Any, NamedTuple
 
 import casadi as ca
 import numpy as np
 
 from cmsgen.errors import ModelError
+from cmsgen.symbolic.bodies import BodyData, Link
 from cmsgen.symbolic.scalars import backend, skew
 
-__all__ = ["BodyJacobian", "Junction", "Link", "body_jacobians", "body_poses",
+Tree = Sequence[Link] | Sequence[BodyData]
+
+__all__ = ["BodyJacobian", "Junction", "body_jacobians", "body_poses",
            "body_velocities", "dense_jacobian", "junctions", "project_wrenches"]
-
-
-@dataclass(frozen=True, eq=False)
-class Link:
-    """The kinematic data of one body (the fields of :class:`~cmsgen.symbolic.BodyData` the
-    recursion reads): ``parent_node_modes`` (6, m_p) or None, ``orientation`` C_nom.
-
-    Examples
-    --------
-    >>> Link("arm", 0, np.zeros(3), None, np.eye(3)).euler_sequence
-    'xyz'
-    """
-
-    name: str
-    parent: int | None
-    joint_position: np.ndarray
-    parent_node_modes: np.ndarray | None
-    orientation: np.ndarray
-    euler_sequence: str = "xyz"
 
 
 class Junction(NamedTuple):
@@ -131,7 +116,7 @@ def _root(ops, layout, body, q) -> Junction | None:
                     np.zeros(0, dtype=np.int64), rot, q[0:3])
 
 
-def junctions(bodies, layout, q, th=None) -> list[Junction | None]:
+def junctions(bodies: Tree, layout, q, th=None) -> list[Junction | None]:
     """Forward pass: the :class:`Junction` of every body (None for a locked root), in the
     scalar type of ``q`` (module docstring). ``th`` are the driven angles (not for MX).
 
@@ -158,7 +143,7 @@ def junctions(bodies, layout, q, th=None) -> list[Junction | None]:
     return out
 
 
-def _mx_junctions(bodies, layout, q: ca.MX) -> list[Junction | None]:
+def _mx_junctions(bodies: Tree, layout, q: ca.MX) -> list[Junction | None]:
     """The SX maps of every body as one nested function ``jmap_<body>`` of q, called on q."""
     if layout.n_driven:
         raise ModelError("the MX kinematics takes no driven axes (driven: "
@@ -191,7 +176,7 @@ class BodyJacobian(NamedTuple):
         return backend(self.jp).hcat([self.jp, self.je]) if self.joint.size else self.jp
 
 
-def body_jacobians(bodies, layout, maps: list[Junction | None]) -> list[BodyJacobian | None]:
+def body_jacobians(bodies: Tree, layout, maps: list[Junction | None]) -> list[BodyJacobian | None]:
     """:class:`BodyJacobian` of every body (None when J_i = 0) from the forward pass ``maps``
     of :func:`junctions`, in their scalar type (dense blocks).
 
@@ -251,7 +236,7 @@ def dense_jacobian(jac: BodyJacobian | None, n: int, like: Any = None) -> Any:
     return out
 
 
-def body_velocities(bodies, layout, maps: list[Junction | None], qd, thd=None) -> list:
+def body_velocities(bodies: Tree, layout, maps: list[Junction | None], qd, thd=None) -> list:
     """ξ_i = A_i ξ_p + B_i (Φ_J η̇_p) + E_i α̇ (6,) of every body (module docstring), in the
     scalar type of ``maps``; None for a body at rest. ``thd`` the driven rates.
 
@@ -284,7 +269,7 @@ def body_velocities(bodies, layout, maps: list[Junction | None], qd, thd=None) -
     return out
 
 
-def body_poses(bodies, maps: list[Junction | None], q) -> list[tuple[Any, Any]]:
+def body_poses(bodies: Tree, maps: list[Junction | None], q) -> list[tuple[Any, Any]]:
     """(r_i (3,), R_i (3, 3)) of every body frame, inertial (module docstring), in the
     scalar type of ``q`` (numpy or SX). A locked root sits at the origin, R_0 = C_nom.
 
@@ -310,7 +295,7 @@ def body_poses(bodies, maps: list[Junction | None], q) -> list[tuple[Any, Any]]:
     return out
 
 
-def project_wrenches(bodies, layout, maps: list[Junction | None], wrenches: list
+def project_wrenches(bodies: Tree, layout, maps: list[Junction | None], wrenches: list
                      ) -> list[tuple[np.ndarray, Any]]:
     """Σ_i J_iᵀ f_i by the backward pass f̂_i = f_i + Σ_children A_cᵀ f̂_c, with the pieces
     E_iᵀ f̂_i (own joint axes), Φ_Jᵀ B_iᵀ f̂_i (parent's η) and J_0ᵀ f̂_0 (free root):

@@ -34,8 +34,9 @@ from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.symbolic.bodies import Link
 from cmsgen.symbolic.kinematics import Layout
-from cmsgen.symbolic.recursion import Link, body_jacobians, dense_jacobian, junctions
+from cmsgen.symbolic.recursion import body_jacobians, dense_jacobian, junctions
 from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
 from cmsgen.synthesis.modesets import instance_mode_sets
 
@@ -137,7 +138,7 @@ def expansions(structure: Structure, blocks: Mapping[str, InstanceBlocks],
 
 def junction_tree(structure: Structure, blocks: Mapping[str, InstanceBlocks],
                   offsets: Mapping[str, slice]) -> tuple[list[Link], Layout]:
-    """Model D as a tree of :class:`~cmsgen.symbolic.recursion.Link`: the junction motion
+    """Model D as a tree of :class:`~cmsgen.symbolic.bodies.Link`: the junction motion
     a_j is the velocity of a body whose joints are all locked and whose parent's modal rows
     at P are the full Π_j = Φ_p[P] (rigid columns included: they carry the parent's own
     joint rotation), with joint point s = x_P − x_Jp, so at rest the recursion's maps are
