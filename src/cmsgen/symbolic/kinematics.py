@@ -1,16 +1,15 @@
-"""Recursive floating-frame kinematics of a tree of flexible bodies (eqs. III-13…III-16, A-24/25).
+"""Where the coordinates of a tree of flexible bodies sit, and its motion in SX.
 
-For a child ``i`` of parent ``p`` with joint point ``s`` (parent frame) and parent modal
-rows ``[U_J; Θ_J]`` there, all vectors in body-frame components:
+The layout (:func:`make_layout`) is the one coordinate order of the package, instance by
+instance, root first:
 
-    w   = v_p + ω_p × (s + U_J η_p) + U_J η̇_p                 (joint point, parent frame)
-    C_i = C_def(Θ_J η_p) C_nom C_rot(α)
-    v_i = C_iᵀ w                                               (eq. III-15)
-    ω_i = (C_nom C_rot)ᵀ (C_defᵀ ω_p + E_xyz(θ_J) θ̇_J) + E_xyz(α) α̇   (eq. III-16)
+    q = [X, φ (free root) | η_root | α_1 (free axes of child 1) | η_1 | α_2 | η_2 | …]
 
-with α the joint angles (coordinates, prescribed inputs or zero).  A free root has
-``v_0 = R_0ᵀ Ẋ``, ``ω_0 = C_nomᵀ E(φ) φ̇`` and ``R_0 = C(φ) C_nom`` (eq. IV-3); a locked
-root is at rest.  Positions: ``r_i = r_p + R_p (s + U_J η_p)``, ``R_i = R_p C_i``.
+the order of model D (:mod:`cmsgen.synthesis.reduced`), so the symbolic model, model D, the
+linear models and the generated code index q alike. :func:`body_motions` evaluates the
+recursive kinematics of :mod:`cmsgen.symbolic.recursion` (eqs. III-13…III-16, A-24/25) in
+SX: velocities v_i, ω_i in body components, poses r_i, R_i (inertial) and the Jacobians
+∂[v_i; ω_i; η̇_i]/∂q̇.
 """
 
 from __future__ import annotations
@@ -18,9 +17,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import casadi as ca
+import numpy as np
+import scipy.sparse as sp
 
 from cmsgen.symbolic.bodies import BodyData, check_tree
-from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix
+from cmsgen.symbolic.recursion import (
+    body_jacobians,
+    body_poses,
+    body_velocities,
+    dense_jacobian,
+    junctions,
+)
 
 __all__ = ["BodyMotion", "Layout", "body_motions", "make_layout"]
 
@@ -58,7 +65,9 @@ class Layout:
 
 
 def make_layout(bodies: list[BodyData]) -> Layout:
-    """Coordinate layout: root rigid (pos_x…phi3), then joint angles, then modal coordinates.
+    """Coordinate layout, the one order of every model (model D's too): instance by
+    instance, root first, each its frame coordinates (the root: pos_x…phi3 if free; a
+    child: its free joint axes, x before y before z) followed by its modal coordinates.
 
     Examples
     --------
@@ -78,21 +87,20 @@ def make_layout(bodies: list[BodyData]) -> Layout:
         names += [f"{root.name}:pos_{a}" for a in _AXES]
         names += [f"{root.name}:phi{k}" for k in (1, 2, 3)]
         root_rigid = (0, 6)
-    joint: list[tuple[tuple[str, int], ...]] = [(("locked", -1),) * 3]
-    for b in bodies[1:]:
+    joint: list[tuple[tuple[str, int], ...]] = []
+    modal = []
+    for i, b in enumerate(bodies):
         row = []
         for axis, kind in zip(_AXES, b.axes, strict=True):
-            if kind == "free":
+            if i and kind == "free":
                 row.append(("free", len(names)))
                 names.append(f"{b.name}:rot_{axis}")
-            elif kind == "driven":
+            elif i and kind == "driven":
                 row.append(("driven", len(driven)))
                 driven.append(f"{b.name}:rot_{axis}")
             else:
                 row.append(("locked", -1))
         joint.append(tuple(row))
-    modal = []
-    for b in bodies:
         start = len(names)
         names += [f"{b.name}:eta{j + 1}" for j in range(b.n_modes)]
         modal.append((start, len(names)))
@@ -101,7 +109,8 @@ def make_layout(bodies: list[BodyData]) -> Layout:
 
 @dataclass(frozen=True)
 class BodyMotion:
-    """Symbolic state of one body frame: velocities in body components, pose in inertial."""
+    """Symbolic state of one body frame: velocities in body components, pose in inertial,
+    and ``jacobian`` ∂[v; ω; η̇]/∂q̇ (6 + m, n_q)."""
 
     v: ca.SX            # (3,) origin velocity, body components
     w: ca.SX            # (3,) angular velocity, body components
@@ -109,6 +118,7 @@ class BodyMotion:
     eta_dot: ca.SX      # (m,)
     r: ca.SX            # (3,) origin position, inertial
     R: ca.SX            # (3, 3) v_inertial = R v_body
+    jacobian: ca.SX     # (6 + m, n_q)
 
 
 def _segment(x: ca.SX, start: int, stop: int) -> ca.SX:
@@ -116,25 +126,10 @@ def _segment(x: ca.SX, start: int, stop: int) -> ca.SX:
     return x[start:stop] if stop > start else ca.SX(0, 1)
 
 
-def _joint_angles(row: tuple[tuple[str, int], ...], q: ca.SX, qd: ca.SX, th: ca.SX,
-                  thd: ca.SX) -> tuple[ca.SX, ca.SX]:
-    a, ad = [], []
-    for kind, k in row:
-        if kind == "free":
-            a.append(q[k])
-            ad.append(qd[k])
-        elif kind == "driven":
-            a.append(th[k])
-            ad.append(thd[k])
-        else:
-            a.append(ca.SX(0))
-            ad.append(ca.SX(0))
-    return ca.vertcat(*a), ca.vertcat(*ad)
-
-
 def body_motions(bodies: list[BodyData], layout: Layout, q: ca.SX, qd: ca.SX,
                  th: ca.SX, thd: ca.SX) -> list[BodyMotion]:
-    """Recursive velocities and poses of every body frame (module docstring equations).
+    """Velocities, poses and Jacobians of every body frame: the recursion of
+    :mod:`cmsgen.symbolic.recursion` in SX (module docstring equations).
 
     Parameters
     ----------
@@ -158,45 +153,18 @@ def body_motions(bodies: list[BodyData], layout: Layout, q: ca.SX, qd: ca.SX,
     >>> ca.Function("w", [q, qd], [mo[0].w])(np.zeros(6), [0, 0, 0, 1, 2, 3]).T
     DM([[1, 2, 3]])
     """
+    n = layout.n_q
+    maps = junctions(bodies, layout, q, th)
+    jacs = body_jacobians(bodies, layout, maps)
+    xis = body_velocities(bodies, layout, maps, qd, thd)
+    poses = body_poses(bodies, maps, q)
     out: list[BodyMotion] = []
-    for i, b in enumerate(bodies):
+    for i, (jac, xi, (r, rot)) in enumerate(zip(jacs, xis, poses, strict=True)):
         s0, s1 = layout.modal[i]
-        eta, eta_d = _segment(q, s0, s1), _segment(qd, s0, s1)
-        if b.parent is None:
-            c_nom = ca.DM(b.orientation)
-            if layout.root_rigid is None:
-                zero = ca.SX.zeros(3)
-                out.append(BodyMotion(zero, zero, eta, eta_d, zero, ca.SX(c_nom)))
-                continue
-            phi, phid = q[3:6], qd[3:6]
-            rot = casadi_dcm(b.euler_sequence, phi) @ c_nom
-            w = c_nom.T @ (casadi_rate_matrix(b.euler_sequence, phi) @ phid)
-            v = rot.T @ qd[0:3]
-            out.append(BodyMotion(v, w, eta, eta_d, q[0:3], rot))
-            continue
-        par = out[b.parent]
-        s = ca.DM(b.joint_position)
-        c_nom = ca.DM(b.orientation)
-        alpha, alpha_d = _joint_angles(layout.joint[i], q, qd, th, thd)
-        c_rot = casadi_dcm("xyz", alpha)
-        w_rot = casadi_rate_matrix("xyz", alpha) @ alpha_d
-        arm = s
-        w_in = par.w
-        v_joint = par.v + ca.cross(par.w, s)
-        c_def = ca.SX.eye(3)
-        if b.parent_node_modes is not None and par.eta.numel() > 0:
-            u_j = ca.DM(b.parent_node_modes[:3]) @ par.eta
-            ud_j = ca.DM(b.parent_node_modes[:3]) @ par.eta_dot
-            th_j = ca.DM(b.parent_node_modes[3:]) @ par.eta
-            thd_j = ca.DM(b.parent_node_modes[3:]) @ par.eta_dot
-            arm = s + u_j
-            v_joint = par.v + ca.cross(par.w, arm) + ud_j
-            c_def = casadi_dcm("xyz", th_j)
-            w_in = c_def.T @ par.w + casadi_rate_matrix("xyz", th_j) @ thd_j
-        c_nr = c_nom @ c_rot
-        c_i = c_def @ c_nr
-        v = c_i.T @ v_joint
-        w = c_nr.T @ w_in + w_rot
-        r = par.r + par.R @ arm
-        out.append(BodyMotion(v, w, eta, eta_d, r, par.R @ c_i))
+        xi = ca.SX.zeros(6) if xi is None else xi
+        sel = np.zeros((s1 - s0, n))
+        sel[np.arange(s1 - s0), np.arange(s0, s1)] = 1.0
+        j_full = ca.vertcat(dense_jacobian(jac, n, like=q), ca.SX(ca.DM(sp.csr_matrix(sel))))
+        out.append(BodyMotion(xi[:3], xi[3:], _segment(q, s0, s1), _segment(qd, s0, s1),
+                              r, ca.SX(rot), j_full))
     return out
