@@ -101,3 +101,13 @@ exit $rc
 def compiler_log(tmp_path_factory) -> CompilerLog:
     """The session's logging C compiler (:class:`CompilerLog`)."""
     return CompilerLog(tmp_path_factory.mktemp("cc"))
+
+
+@pytest.fixture(scope="session")
+def two_workers():
+    """The session's 2-process local Dask cluster (:class:`cmsgen.runtime.cluster.Runner`,
+    started at its first task, closed at the end of the session): pass it as ``workers=``."""
+    from cmsgen.runtime.cluster import Runner
+
+    with Runner(workers=2) as run:
+        yield run

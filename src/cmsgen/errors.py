@@ -9,9 +9,11 @@ built-in exception that best describes it, so callers may catch either.
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 __all__ = [
+    "ClusterError",
     "CmsgenError",
     "IndefiniteError",
     "InputError",
@@ -50,6 +52,9 @@ class InputError(CmsgenError, ValueError):
         self.file = str(file) if file is not None else None
         self.key = key
         super().__init__(str(self))
+
+    def __reduce__(self):  # pickled whole (file, key): errors raised on a Dask worker
+        return functools.partial(type(self), file=self.file, key=self.key), (self.message,)
 
     def __str__(self) -> str:
         parts = [p for p in (self.file, self.key) if p]
@@ -97,6 +102,10 @@ class IndefiniteError(ModelError):
         self.vector = vector
         super().__init__(str(self))
 
+    def __reduce__(self):  # pickled whole (location, vector): errors raised on a Dask worker
+        return (functools.partial(type(self), location=self.location, vector=self.vector),
+                (self.message,))
+
     def __str__(self) -> str:
         where = f" (most negative strain energy at {self.location})" if self.location else ""
         return f"{self.message}{where}"
@@ -109,6 +118,11 @@ class MechanismError(ModelError):
 
 class SolverError(CmsgenError, RuntimeError):
     """A numerical procedure failed (no convergence, a singular factorisation)."""
+
+
+class ClusterError(CmsgenError, RuntimeError):
+    """The Dask cluster running cmsgen's tasks failed: a worker lost, a cluster not started
+    (:mod:`cmsgen.runtime.cluster`)."""
 
 
 class NumericalWarning(UserWarning):

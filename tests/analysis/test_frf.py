@@ -100,7 +100,7 @@ def test_sparse_fast_path_equals_plain_solves(write_toml, clamped):
             assert np.linalg.norm(fast[:, i] - ref) <= tol * np.linalg.norm(ref), (i, tol)
 
 
-def test_sparse_chunks_in_parallel_equal_serial(write_toml):
+def test_sparse_chunks_in_parallel_equal_serial(write_toml, two_workers):
     # Every frequency is solved by the same code whatever the split: bit for bit equal.
     k, m = _beam_pair(write_toml, "[1]")
     n = k.shape[0]
@@ -110,8 +110,9 @@ def test_sparse_chunks_in_parallel_equal_serial(write_toml):
     freq = np.linspace(0.5, 900.0, 23)
     kw = {"structural": 0.01 * k, "quantity": "velocity"}
     serial = frf_direct(k, m, f, outs, freq, **kw)
-    np.testing.assert_array_equal(frf_direct(k, m, f, outs, freq, workers=2, **kw), serial)
-    np.testing.assert_array_equal(frf_direct(k, m, f, outs, freq, workers=3, **kw), serial)
+    parallel = frf_direct(k, m, f, outs, freq, runner=two_workers, **kw)
+    assert two_workers.distributed                # the blocks ran on the 2 worker processes
+    np.testing.assert_array_equal(parallel, serial)
 
 
 @settings(max_examples=examples(20))

@@ -15,16 +15,13 @@ Sparse systems (global FE) are factorised once per frequency by SuperLU in symme
 (the matrix is complex symmetric): a minimum-degree ordering of the pattern of K + M + D + C,
 computed once, is applied to every frequency's matrix (about 6 × less fill than SuperLU's
 default column ordering, no reordering per frequency), with threshold pivoting (``PIVOT``)
-toward the diagonal; frequency chunks may run in parallel processes (``workers``).
+toward the diagonal; blocks of frequencies are tasks of a
+:class:`~cmsgen.runtime.cluster.Runner` (parallel processes or a Dask cluster).
 Dense (low-order) systems are solved with LAPACK on one thread (small dense work, see
 :mod:`cmsgen.runtime.threads`); the modal system is k × k.
 """
 
 from __future__ import annotations
-
-import itertools
-import multiprocessing
-from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import numpy as np
 import scipy.linalg as sla
@@ -34,12 +31,13 @@ import scipy.sparse.linalg as spla
 from cmsgen.errors import ModelError
 from cmsgen.fe.condense import condensed_eigensolve
 from cmsgen.runtime import threads
-from cmsgen.runtime.progress import progress
+from cmsgen.runtime.cluster import Runner
 
-__all__ = ["PIVOT", "QUANTITIES", "frf_direct", "frf_modal", "quantity_factor",
+__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "frf_direct", "frf_modal", "quantity_factor",
            "symmetric_ordering"]
 
 QUANTITIES: tuple[str, ...] = ("displacement", "velocity", "acceleration")
+FREQ_BLOCK = 8  # frequencies per task of a sparse system (one factorisation each)
 PIVOT = 0.01    # SuperLU threshold: the diagonal pivot is kept if ≥ PIVOT × the column's largest
 
 
@@ -101,7 +99,17 @@ def _sparse_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
     return out
 
 
-def _sparse_direct(k, m, d, c, force, outputs, omega, workers: int) -> np.ndarray:
+def _dense_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
+    """Outputs (p, len(omega)) of the dense system, LAPACK on one thread below LARGE_DENSE."""
+    out = np.zeros((outputs.shape[0], omega.size), dtype=complex)
+    with threads.for_size(base.shape[0]):
+        for i, w in enumerate(omega):
+            z = base + (1j * w) * viscous - (w * w) * mass
+            out[:, i] = outputs @ sla.solve(z, force, assume_a="sym")
+    return out
+
+
+def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None) -> np.ndarray:
     p = symmetric_ordering(k, m, d, c)
 
     def perm(a):
@@ -110,28 +118,16 @@ def _sparse_direct(k, m, d, c, force, outputs, omega, workers: int) -> np.ndarra
     base = (perm(k) + 1j * perm(d)).astype(complex)
     args = (base, perm(c).astype(complex), perm(m), force.astype(complex)[p],
             sp.csr_matrix(outputs)[:, p].tocsr())
-    n_f = omega.size
-    workers = max(1, min(workers, n_f // 2))
-    if workers == 1:
-        chunks = [slice(i, min(i + 8, n_f)) for i in range(0, n_f, 8)]
-        return np.hstack([_sparse_chunk(*args, omega[s])
-                          for s in progress(chunks, "FE frequencies (x8)", len(chunks))])
-    n_chunks = min(n_f, 4 * workers)      # a few chunks per worker: balance, and progress
-    bounds = np.linspace(0, n_f, n_chunks + 1).round().astype(int)
-    chunks = [slice(a, b) for a, b in itertools.pairwise(bounds) if b > a]
-    out = np.zeros((outputs.shape[0], n_f), dtype=complex)
-    methods = multiprocessing.get_all_start_methods()
-    ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-    with ProcessPoolExecutor(workers, mp_context=ctx) as pool:
-        jobs = {pool.submit(_sparse_chunk, *args, omega[s]): s for s in chunks}
-        for job in progress(as_completed(jobs), "FE frequency chunks", len(jobs)):
-            out[:, jobs[job]] = job.result()
-    return out
+    chunks = [omega[i:i + FREQ_BLOCK] for i in range(0, omega.size, FREQ_BLOCK)]
+    runner = Runner(workers=1) if runner is None else runner
+    done = runner.map(_sparse_chunk, chunks, shared=args, work=omega.size * k.shape[0],
+                      label=f"FE frequencies (x{FREQ_BLOCK})")
+    return np.hstack(done)
 
 
 def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray, *,
                structural=None, viscous=None, quantity: str = "displacement",
-               workers: int = 1) -> np.ndarray:
+               runner: Runner | None = None) -> np.ndarray:
     """Direct response (V-82): outputs (p, n_f) complex.
 
     Parameters
@@ -144,9 +140,10 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
         Output rows c.
     freq_hz : ndarray (n_f,)
     quantity : str
-    workers : int
-        Processes sharing the frequencies of a sparse system (contiguous chunks; each
-        frequency's solve is the same whatever the split). Dense systems ignore it.
+    runner : Runner, optional
+        Where the blocks of ``FREQ_BLOCK`` frequencies of a sparse system run
+        (:mod:`cmsgen.runtime.cluster`; default: here); each frequency's solve is the same
+        wherever it runs.
 
     Examples
     --------
@@ -158,20 +155,19 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     c = _zero_like(stiffness, viscous)
     omega = 2.0 * np.pi * np.asarray(freq_hz, dtype=float)
     if sp.issparse(stiffness):
-        out = _sparse_direct(stiffness, mass, d, c, force, outputs, omega, workers)
+        out = _sparse_direct(stiffness, mass, d, c, force, outputs, omega, runner)
         return out * quantity_factor(omega, quantity)
-    out = np.zeros((outputs.shape[0], omega.size), dtype=complex)
-    base = (stiffness + 1j * d).astype(complex)
-    with threads.for_size(stiffness.shape[0]):
-        for i, w in enumerate(omega):
-            z = base + (1j * w) * c - (w * w) * mass
-            out[:, i] = outputs @ sla.solve(z, force.astype(complex), assume_a="sym")
-    return out * quantity_factor(omega, quantity)
+    chunks = [omega[i:i + FREQ_BLOCK] for i in range(0, omega.size, FREQ_BLOCK)]
+    runner = Runner(workers=1) if runner is None else runner
+    args = ((stiffness + 1j * d).astype(complex), c, mass, force.astype(complex), outputs)
+    done = runner.map(_dense_chunk, chunks, shared=args, work=omega.size * stiffness.shape[0],
+                      label=f"frequencies (x{FREQ_BLOCK})")
+    return np.hstack(done) * quantity_factor(omega, quantity)
 
 
 def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
               n_modes: int, *, structural=None, viscous=None,
-              quantity: str = "displacement") -> np.ndarray:
+              quantity: str = "displacement", runner: Runner | None = None) -> np.ndarray:
     """Modal response (V-87) with the ``n_modes`` lowest modes: outputs (p, n_f) complex.
 
     The modes come from :func:`cmsgen.analysis.eigen.eigensolve` (Sturm-checked); the
@@ -197,4 +193,4 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     c = p.T @ (_zero_like(stiffness, viscous) @ p)
     y = np.asarray(outputs @ p)
     return frf_direct(np.diag(lam), np.eye(lam.size), p.T @ force, y, freq_hz,
-                      structural=d, viscous=c, quantity=quantity)
+                      structural=d, viscous=c, quantity=quantity, runner=runner)

@@ -19,6 +19,7 @@ from cmsgen.errors import IndefiniteError, InputError
 from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import reduced_eigen, scaled_eigh
 
@@ -88,7 +89,8 @@ class CmsEigReport:
 def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
         compare_fe: bool = False, at: Sequence[str] = (),
         cache_dir: str | Path | None = None, rigid_hz: float = RIGID_HZ,
-        mode_sets: Mapping[str, str] | None = None) -> CmsEigReport:
+        mode_sets: Mapping[str, str] | None = None, workers: int | Runner | None = None,
+        scheduler: str | None = None) -> CmsEigReport:
     """Eigen-analysis of the synthesised low-order model (method III, model D).
 
     ``mode_sets`` (``{COMPONENT: "SET[:NORMAL]"}``, ``--set``) overrides component mode sets
@@ -100,7 +102,9 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     (:func:`cmsgen.analysis.mac.pair_modes`). Modes below ``rigid_hz`` are rigid-body modes
     (0 Hz); an indefinite stiffness raises :class:`cmsgen.errors.IndefiniteError`.
     ``cache_dir`` keeps the component mode sets on disk (content-hashed, atomic writes) so
-    that a second run skips the reductions.
+    that a second run skips the reductions. The distinct component reductions run on
+    ``workers`` processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`; by
+    default in this process unless the reductions are large), with the same result.
 
     Examples
     --------
@@ -121,7 +125,8 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
         return _eig_symbolic(structure, n_modes, method, compare_fe, at, cache_dir, rigid_hz)
     t0 = time.perf_counter()
     cache = ModeSetCache(cache_dir)
-    model = synthesise(structure, cache=cache)
+    with open_runner(workers, scheduler) as run:
+        model = synthesise(structure, cache=cache, runner=run)
     t1 = time.perf_counter()
     _check_modes(n_modes, model.n_dof)
     try:

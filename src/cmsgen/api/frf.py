@@ -17,7 +17,7 @@ from cmsgen.errors import InputError
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
-from cmsgen.runtime import threads
+from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
 from cmsgen.synthesis.dofmap import dof_rows, force_matrix
 from cmsgen.synthesis.reduced import synthesise
@@ -91,11 +91,14 @@ def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
 def frf(path: str | Path | Structure, forces: Sequence[str | Load],
         responses: Sequence[str | DofAddress], fmin: float, fmax: float, points: int, *,
         modal: int | None = None, quantity: str = "displacement",
-        compare_fe: bool = False) -> FrfReport:
+        compare_fe: bool = False, workers: int | Runner | None = None,
+        scheduler: str | None = None) -> FrfReport:
     """Frequency response of the synthesised model, direct (V-82) or modal (V-87).
 
-    With ``compare_fe`` the global FE direct response runs its frequencies in up to
-    :func:`cmsgen.runtime.threads.count` processes (``--threads``).
+    The component reductions and the blocks of frequencies (of the low-order model, and with
+    ``compare_fe`` of the global FE model) are tasks of ``workers`` processes or the Dask
+    ``scheduler`` (:mod:`cmsgen.runtime.cluster`; by default in this process unless the work
+    is large).
 
     Examples
     --------
@@ -117,14 +120,22 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
                  for r in responses)
     t0 = time.perf_counter()
     structure = _structure(path)
+    with open_runner(workers, scheduler) as run:
+        return _frf(structure, loads, outs, freq, modal, quantity, compare_fe, run, t0)
+
+
+def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ...],
+         freq: np.ndarray, modal: int | None, quantity: str, compare_fe: bool, run: Runner,
+         t0: float) -> FrfReport:
     with stage("component reductions and synthesis"):
-        model = synthesise(structure)
+        model = synthesise(structure, runner=run)
     if modal is not None:
         _check_modes(modal, model.n_dof, "--modal")
     q = force_matrix(model, loads, "--force")
     c = dof_rows(model, outs, "--response")
     t1 = time.perf_counter()
-    kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity}
+    kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity,
+          "runner": run}
     values = (frf_direct(model.stiffness, model.mass, q, c, freq, **kw) if modal is None
               else frf_modal(model.stiffness, model.mass, q, c, freq, modal, **kw))
     t2 = time.perf_counter()
@@ -138,7 +149,7 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
         sel_o = sp.vstack([gfe.selector(a, "--response") for a in outs]).tocsr()
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
-                               quantity=quantity, workers=threads.count())
+                               quantity=quantity, runner=run)
         timing["fe"] = time.perf_counter() - t2
         dof["fe"] = gfe.n_dof
     timing["total"] = time.perf_counter() - t0

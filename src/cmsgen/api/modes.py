@@ -28,8 +28,9 @@ from cmsgen.errors import InputError
 from cmsgen.model.components import build_components, instance_fe, modes_fe
 from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import Structure
-from cmsgen.modes import compute_mode_set
+from cmsgen.runtime.cluster import REDUCTION_WORK, Runner, open_runner
 from cmsgen.synthesis.modesets import instance_interfaces
+from cmsgen.synthesis.reductions import ReductionSpec, reduce_on_worker
 
 __all__ = ["SPECTRUM_SETS", "ComponentModesReport", "component_instance", "component_modes"]
 
@@ -79,11 +80,13 @@ def component_instance(structure: Structure, component: str, key: str = "--compo
 
 
 def component_modes(path: str | Path | Structure, component: str, mode_set: str | None = None,
-                    n_modes: int | None = None) -> ComponentModesReport:
+                    n_modes: int | None = None, *, workers: int | Runner | None = None,
+                    scheduler: str | None = None) -> ComponentModesReport:
     """Normal-mode frequencies of one component in the free, fixed and loaded eigenproblems.
 
     ``mode_set`` limits it to one of :data:`SPECTRUM_SETS`; ``n_modes`` (default: the
-    component's ``modes.normal``, all when that is ``"all"``) modes per set.
+    component's ``modes.normal``, all when that is ``"all"``) modes per set. The sets are
+    tasks of ``workers`` processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`).
 
     Examples
     --------
@@ -108,9 +111,14 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
                          f"{component!r}), got {n}", key="--modes")
     joints, boundary = instance_interfaces(structure, models, place_instances(structure, fes),
                                            inst)
-    sets = {}
-    for name in (SPECTRUM_SETS if mode_set is None else (mode_set,)):
-        fe = modes_fe(with_mode_sets(structure, {component: name}), fes, inst)
-        ms = compute_mode_set(fe, joints, boundary, name, n)
-        sets[name] = np.asarray(ms.frequencies_hz)
+    names = SPECTRUM_SETS if mode_set is None else (mode_set,)
+    variants = {name: with_mode_sets(structure, {component: name}) for name in names}
+    eigen = {name: modes_fe(variants[name], fes, inst) for name in names}
+    specs = [ReductionSpec(variants[name], inst, tuple(joints), tuple(boundary), name, n, None,
+                           name, eigen[name].n_dof) for name in names]
+    with open_runner(workers, scheduler) as run:
+        done = run.map(reduce_on_worker, specs, label="component eigenproblems",
+                       work=REDUCTION_WORK * sum(s.n_dof for s in specs),
+                       local=lambda s: s.reduce(eigen[s.set]))
+    sets = {name: np.asarray(ms.frequencies_hz) for name, ms in zip(names, done, strict=True)}
     return ComponentModesReport(structure, component, inst, sets, models[inst].n_dof)

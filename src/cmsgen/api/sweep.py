@@ -12,14 +12,17 @@ import numpy as np
 
 from cmsgen.api.common import _check_modes, _round, _structure
 from cmsgen.errors import InputError
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.structure import AXES, Attachment, Structure
 from cmsgen.runtime import threads
-from cmsgen.runtime.progress import progress, stage
+from cmsgen.runtime.cluster import Runner, open_runner
+from cmsgen.runtime.progress import stage
 from cmsgen.synthesis.criterion import LocalDeformation, local_deformation
-from cmsgen.synthesis.reduced import reorient, synthesise
+from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
 from cmsgen.synthesis.solve import reduced_eigen
 
-__all__ = ['SweepReport', 'criterion', 'parse_angles', 'sweep']
+__all__ = ['ANGLE_BLOCK', 'SweepReport', 'criterion', 'parse_angles', 'sweep']
+
+ANGLE_BLOCK = 8     # angles per task: a re-synthesis takes milliseconds, a task's round trip more
 
 
 def parse_angles(text: str, where: str = "--angles") -> np.ndarray:
@@ -60,9 +63,13 @@ class SweepReport:
 
 
 def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence[float] | str,
-          n_modes: int = 20) -> SweepReport:
+          n_modes: int = 20, *, workers: int | Runner | None = None,
+          scheduler: str | None = None) -> SweepReport:
     """Turn attachment ``attach`` about its own ``axis`` by each angle (degrees, from its
     nominal orientation) and re-synthesise without recomputing any mode set (VI-2-5-4).
+
+    The reductions and the angles (in blocks of ``ANGLE_BLOCK``) are tasks of ``workers``
+    processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`).
 
     Examples
     --------
@@ -77,20 +84,31 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
     t0 = time.perf_counter()
     structure = _structure(path)
     att = structure.attachment_for_option(attach, "--attach")
-    with stage("component reductions and synthesis"):
-        model = synthesise(structure)
-    _check_modes(n_modes, model.n_dof)
-    t1 = time.perf_counter()
-    rows = []
-    with threads.small_dense():          # re-synthesis and eigh of the low-order model
-        for a in progress(ang, "sweep angles", ang.size):
-            turned = dataclasses.replace(att, orientation=att.orientation.then(axis, float(a)))
-            rows.append(reduced_eigen(reorient(model, turned)).frequencies_hz[:n_modes])
+    with open_runner(workers, scheduler) as run:
+        with stage("component reductions and synthesis"):
+            model = synthesise(structure, runner=run)
+        _check_modes(n_modes, model.n_dof)
+        t1 = time.perf_counter()
+        blocks = [ang[i:i + ANGLE_BLOCK] for i in range(0, ang.size, ANGLE_BLOCK)]
+        done = run.map(_angles, blocks, shared=(model, att, axis, n_modes),
+                       work=ang.size * model.n_dof, label=f"sweep angles (x{ANGLE_BLOCK})")
+    rows = [r for block in done for r in block]
     t2 = time.perf_counter()
     timing = {"reduction": t1 - t0, "sweep": t2 - t1, "per_angle": (t2 - t1) / max(ang.size, 1),
               "total": t2 - t0}
     return SweepReport(attach, axis, ang, np.array(rows).reshape(ang.size, n_modes),
                        _round(timing))
+
+
+def _angles(model: ReducedModel, att: Attachment, axis: str, n_modes: int,
+            angles: np.ndarray) -> list[np.ndarray]:
+    """The first ``n_modes`` frequencies of ``model`` with ``att`` turned by each angle."""
+    rows = []
+    with threads.small_dense():          # re-synthesis and eigh of the low-order model
+        for a in angles:
+            turned = dataclasses.replace(att, orientation=att.orientation.then(axis, float(a)))
+            rows.append(reduced_eigen(reorient(model, turned)).frequencies_hz[:n_modes])
+    return rows
 
 
 def criterion(path: str | Path | Structure, n_modes: int = 12) -> list[LocalDeformation]:

@@ -1,16 +1,23 @@
-"""Options every computing command shares: ``--threads N`` and ``--quiet``.
+"""Options every computing command shares: ``--threads N`` and ``--quiet``; and, where
+components are reduced, ``--workers N`` and ``--scheduler ADDRESS``.
 
-Each command's ``register()`` calls :func:`add_runtime_options`; :func:`cmsgen.cli.main.main`
-calls :func:`apply_runtime_options` once, before running the command.
+Each command's ``register()`` calls :func:`add_runtime_options` (and
+:func:`add_cluster_options`); :func:`cmsgen.cli.main.main` calls
+:func:`apply_runtime_options` once, before running the command; a command passes
+:func:`cluster_arguments` to the API inside ``flag_keys(CLUSTER_FLAGS)``.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from cmsgen.runtime import progress, threads
+from cmsgen.runtime import cluster, progress, threads
 
-__all__ = ["add_runtime_options", "apply_runtime_options"]
+__all__ = ["CLUSTER_FLAGS", "add_cluster_options", "add_runtime_options",
+           "apply_runtime_options", "cluster_arguments"]
+
+#: The flags of the API's ``workers`` and ``scheduler`` (keys of their input errors).
+CLUSTER_FLAGS = {"workers": "--workers", "scheduler": "--scheduler"}
 
 
 def add_runtime_options(parser: argparse.ArgumentParser) -> None:
@@ -44,3 +51,36 @@ def apply_runtime_options(args: argparse.Namespace) -> None:
     """
     threads.configure(getattr(args, "threads", None))
     progress.enable(not getattr(args, "quiet", False))
+
+
+def add_cluster_options(parser: argparse.ArgumentParser) -> None:
+    """Add ``--workers N`` and ``--scheduler ADDRESS`` to a sub-command's parser.
+
+    Examples
+    --------
+    >>> p = argparse.ArgumentParser()
+    >>> add_cluster_options(p)
+    >>> p.parse_args(["--workers", "2"])
+    Namespace(workers='2', scheduler=None)
+    """
+    parser.add_argument("--workers", default=None, metavar="N",
+                        help="processes for the component reductions, sweep angles and "
+                             "frequency blocks: 1 runs them in this process; default: in "
+                             "this process unless the work is large (about 100,000 FE DOFs "
+                             "of distinct components), then one per core")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help=f"run those tasks on this Dask scheduler (tcp://HOST:PORT; "
+                             f"environment {cluster.ENV})")
+
+
+def cluster_arguments(args: argparse.Namespace) -> dict:
+    """``workers`` and ``scheduler`` keywords of the API from ``--workers`` and
+    ``--scheduler`` (a bad count is an :class:`~cmsgen.errors.InputError` on ``--workers``).
+
+    Examples
+    --------
+    >>> cluster_arguments(argparse.Namespace(workers="2", scheduler=None))
+    {'workers': 2, 'scheduler': None}
+    """
+    return {"workers": cluster.parse_workers(args.workers, "--workers"),
+            "scheduler": args.scheduler}

@@ -201,20 +201,37 @@ class ModeSetCache:
                 tmp.unlink(missing_ok=True)
             raise
 
+    def lookup(self, key: str, n_dof: int | None = None) -> ModeSet | None:
+        """The mode set of ``key`` from memory or disk (counted as reused), else None.
+
+        Examples
+        --------
+        >>> ModeSetCache().lookup("0" * 64) is None
+        True
+        """
+        if key in self._memory:
+            self.reused += 1
+            return self._memory[key]
+        ms = self._load(key, n_dof)
+        if ms is not None:
+            self.reused += 1
+            self._memory[key] = ms
+        return ms
+
+    def add(self, key: str, ms: ModeSet) -> ModeSet:
+        """Keep ``ms``, reduced now, as the mode set of ``key`` (counted as a reduction)."""
+        self.reductions += 1
+        self._store(key, ms)
+        self._memory[key] = ms
+        return ms
+
     def get_or_compute(self, fe: FEModel, interfaces: Sequence[Interface],
                        boundary: Sequence[int], set: str, normal: int | None,
                        imaginary: Sequence[int] | None) -> ModeSet:
         """The mode set for these inputs: from memory, from disk, or reduced now."""
         key = mode_set_key(fe, interfaces, boundary, set, normal, imaginary)
-        if key in self._memory:
-            self.reused += 1
-            return self._memory[key]
-        ms = self._load(key, fe.n_dof)
-        if ms is not None:
-            self.reused += 1
-        else:
-            ms = reduce_component(fe, interfaces, boundary, set, normal, imaginary)
-            self.reductions += 1
-            self._store(key, ms)
-        self._memory[key] = ms
+        ms = self.lookup(key, fe.n_dof)
+        if ms is None:
+            ms = self.add(key, reduce_component(fe, interfaces, boundary, set, normal,
+                                                imaginary))
         return ms

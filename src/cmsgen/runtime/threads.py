@@ -25,13 +25,14 @@ from threadpoolctl import threadpool_limits
 
 from cmsgen.errors import InputError
 
-__all__ = ["ENV", "LARGE_DENSE", "configure", "count", "for_size", "limits", "parse_threads",
-           "resolve", "small_dense"]
+__all__ = ["ENV", "LARGE_DENSE", "configure", "count", "explicit", "for_size", "limits",
+           "parse_threads", "resolve", "small_dense"]
 
 ENV = "CMSGEN_THREADS"
 LARGE_DENSE = 2000          # dense order from which LAPACK's threads pay for themselves
 
 _configured: int | None = None
+_explicit: int | None = None        # the count when --threads or CMSGEN_THREADS gave it
 
 
 def parse_threads(text: str | int, where: str) -> int:
@@ -100,10 +101,24 @@ def configure(n: int | None) -> int:
     2
     >>> _ = configure(None)
     """
-    global _configured
+    global _configured, _explicit
     _configured = resolve(n)
+    _explicit = _configured if n is not None or os.environ.get(ENV, "").strip() else None
     threadpool_limits(limits=1)      # small dense work is the default; for_size lifts it
     return _configured
+
+
+def explicit() -> int | None:
+    """The thread count if ``--threads`` or ``CMSGEN_THREADS`` gave it (:func:`configure`),
+    else None (the cores: parallel workers then share them).
+
+    Examples
+    --------
+    >>> _ = configure(3); explicit()
+    3
+    >>> _ = configure(None)
+    """
+    return _explicit
 
 
 def count() -> int:

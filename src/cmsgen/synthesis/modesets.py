@@ -25,10 +25,11 @@ from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_mass
 from cmsgen.memory import check_memory, dense_bytes
 from cmsgen.model.structure import Structure
-from cmsgen.modes import Interface, ModeSet, ModeSetCache, compute_mode_set
+from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.modeset import GIVEN, normal_capacity
 from cmsgen.modes.normal import ALL_LIMIT, DENSE_LIMIT
-from cmsgen.runtime.progress import progress
+from cmsgen.runtime.cluster import Runner
+from cmsgen.synthesis.reductions import ReductionSpec, reduce_specs
 
 __all__ = ["appended_mass", "check_mode_counts", "instance_interfaces", "instance_mode_sets",
            "subtree"]
@@ -177,8 +178,8 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
 def instance_mode_sets(structure: Structure, models: Mapping[str, FEModel],
                        placements: Mapping[str, Placement],
                        cache: ModeSetCache | None = None, *,
-                       eigen_models: Mapping[str, FEModel] | None = None
-                       ) -> dict[str, ModeSet]:
+                       eigen_models: Mapping[str, FEModel] | None = None,
+                       runner: Runner | None = None) -> dict[str, ModeSet]:
     """The mode set of every instance, as its component's ``modes`` table asks.
 
     ``models`` (every payload folded in, :func:`~cmsgen.model.components.instance_fe`) give
@@ -187,7 +188,9 @@ def instance_mode_sets(structure: Structure, models: Mapping[str, FEModel],
     synthesis only are left out).
 
     Identical instances (same FE model, joints and request) share one reduction through
-    ``cache`` (a fresh in-memory :class:`~cmsgen.modes.ModeSetCache` if not given).
+    ``cache`` (a fresh in-memory :class:`~cmsgen.modes.ModeSetCache` if not given); the
+    distinct reductions are tasks of ``runner`` (:mod:`cmsgen.synthesis.reductions`; in this
+    process when None).
 
     Examples
     --------
@@ -204,11 +207,9 @@ def instance_mode_sets(structure: Structure, models: Mapping[str, FEModel],
     """
     check_mode_counts(structure, models, placements)
     cache = ModeSetCache() if cache is None else cache
-    out: dict[str, ModeSet] = {}
-    for inst in progress(structure.instances, "component reductions", len(structure.instances)):
-        spec = structure.component_of(inst).modes
+    eigen = models if eigen_models is None else eigen_models
+    specs = []
+    for inst in structure.instances:
         joints, boundary = instance_interfaces(structure, models, placements, inst)
-        fe = models[inst] if eigen_models is None else eigen_models[inst]
-        out[inst] = compute_mode_set(fe, joints, boundary, spec.set, spec.normal,
-                                     imaginary=spec.imaginary, cache=cache)
-    return out
+        specs.append(ReductionSpec.of(structure, inst, eigen[inst], joints, boundary))
+    return reduce_specs(specs, eigen, cache, runner)

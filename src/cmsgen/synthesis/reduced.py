@@ -35,6 +35,7 @@ from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
 from cmsgen.synthesis.modesets import instance_mode_sets
 
@@ -156,7 +157,8 @@ def _assemble(structure: Structure, blocks: Mapping[str, InstanceBlocks],
 
 
 def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *,
-               cache: ModeSetCache | None = None) -> ReducedModel:
+               cache: ModeSetCache | None = None, runner: Runner | None = None
+               ) -> ReducedModel:
     """Reduce every instance and synthesise the low-order model D (module docstring).
 
     Parameters
@@ -166,6 +168,8 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
         From :func:`~cmsgen.model.components.build_components` when not given.
     cache : ModeSetCache, optional
         Shares the reductions of identical instances (and runs, if on disk).
+    runner : Runner, optional
+        Where the distinct reductions run (:mod:`cmsgen.runtime.cluster`; default: here).
 
     Examples
     --------
@@ -180,7 +184,8 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
         fes = build_components(structure)
     placements = place_instances(structure, fes)
     models, eigen = instance_models(structure, fes)   # spiders applied once per instance
-    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen)
+    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen,
+                              runner=runner)
     blocks = {}
     for inst in structure.instances:
         node = None if inst == structure.root else structure.attachment(inst).node

@@ -8,7 +8,12 @@ import argparse
 import numpy as np
 
 from cmsgen import api
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.paths import check_output_dir
@@ -17,7 +22,7 @@ from cmsgen.cli.sets import add_set_option, mode_sets
 __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.eig` (keys of its input errors).
-FLAGS = {"n_modes": "--modes", "method": "--method", "at": "--at"}
+FLAGS = {"n_modes": "--modes", "method": "--method", "at": "--at", **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -39,6 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "eigenvalues below -(2π HZ)² are an error (default "
                         f"{api.RIGID_HZ:g} Hz)")
     add_runtime_options(p)
+    add_cluster_options(p)
     add_set_option(p)
     p.set_defaults(run=run)
 
@@ -50,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     with flag_keys(FLAGS):
         rep = api.eig(args.file, args.modes, method=args.method, compare_fe=args.compare_fe,
                       at=args.at, cache_dir=args.cache, rigid_hz=args.rigid_cutoff,
-                      mode_sets=mode_sets(args))
+                      mode_sets=mode_sets(args), **cluster_arguments(args))
     if args.json:
         emit_json(rep.to_json())
         return 0

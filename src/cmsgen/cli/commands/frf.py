@@ -11,7 +11,13 @@ import numpy as np
 
 from cmsgen import api
 from cmsgen.analysis.frf import QUANTITIES
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
 from cmsgen.cli.paths import check_output_file, check_plot_format
 from cmsgen.cli.sets import add_set_option, structure_with_sets
@@ -38,6 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--csv", default=None, metavar="F", help="write the responses as CSV")
     p.add_argument("--plot", default=None, metavar="F", help="write a magnitude/phase plot")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
@@ -99,9 +106,10 @@ def run(args: argparse.Namespace) -> int:
     if args.plot is not None:
         check_output_file(args.plot, "--plot")
         check_plot_format(args.plot)
-    rep = api.frf(structure_with_sets(args), args.force, args.response, args.fmin, args.fmax,
-                  args.points, modal=args.modal, quantity=args.quantity,
-                  compare_fe=args.compare_fe)
+    with flag_keys(CLUSTER_FLAGS):
+        rep = api.frf(structure_with_sets(args), args.force, args.response, args.fmin,
+                      args.fmax, args.points, modal=args.modal, quantity=args.quantity,
+                      compare_fe=args.compare_fe, **cluster_arguments(args))
     if args.csv:
         write_csv(rep, args.csv)
     if args.plot:

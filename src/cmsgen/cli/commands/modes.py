@@ -7,7 +7,13 @@ import argparse
 
 from cmsgen import api
 from cmsgen.api.modes import SPECTRUM_SETS
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 
 __all__ = ["register", "run"]
@@ -24,12 +30,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="normal modes per set (default: the component's modes.normal)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Solve the component eigenproblems and print one column per set."""
-    rep = api.component_modes(args.file, args.component, args.set, args.modes)
+    with flag_keys(CLUSTER_FLAGS):
+        rep = api.component_modes(args.file, args.component, args.set, args.modes,
+                                  **cluster_arguments(args))
     if args.json:
         emit_json(rep.to_json())
         return 0

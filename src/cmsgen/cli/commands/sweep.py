@@ -6,7 +6,13 @@ from __future__ import annotations
 import argparse
 
 from cmsgen import api
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 
@@ -24,6 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--modes", type=int, default=20, help="number of modes (default 20)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
+    add_cluster_options(p)
     add_set_option(p)
     p.set_defaults(run=run)
 
@@ -31,7 +38,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Sweep and print one row of frequencies per angle (or the contract's JSON)."""
     angles = api.parse_angles(args.angles)
-    rep = api.sweep(structure_with_sets(args), args.attach, args.axis, angles, args.modes)
+    with flag_keys(CLUSTER_FLAGS):
+        rep = api.sweep(structure_with_sets(args), args.attach, args.axis, angles, args.modes,
+                        **cluster_arguments(args))
     if args.json:
         emit_json(rep.to_json())
         return 0

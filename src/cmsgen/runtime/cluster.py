@@ -1,0 +1,268 @@
+"""Where cmsgen's independent tasks run: in this process, on a local cluster of processes, or
+on an existing Dask scheduler (``dask.distributed``).
+
+A :class:`Runner` maps one function over a list of tasks and returns the results in the
+order of the tasks, whichever worker ran which task and in whatever order they finished, so
+that a result never depends on the worker count. Where it runs:
+
+* ``scheduler`` (``CMSGEN_SCHEDULER`` when not given): a running Dask scheduler
+  (``tcp://HOST:PORT``); its workers must import the same cmsgen and read the same files;
+* ``workers = 1``: serially, in this process (no cluster, no extra process);
+* ``workers = N ≥ 2``: a ``LocalCluster`` of N processes, started at the first map and closed
+  with the runner;
+* ``workers`` not given (automatic): serially unless the tasks of one map factorise at least
+  ``AUTO_WORK`` DOFs in all (a component reduction of n DOFs counts ``REDUCTION_WORK · n``,
+  a sparse FRF frequency n) and there are at least two tasks and two cores; then a
+  ``LocalCluster`` of ``min(cores, tasks)`` processes. A cluster costs 1–3 s to start, which
+  small models do not repay.
+
+Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to the thread count given
+by ``threads`` (``--threads``), else to ``max(1, cores // workers)`` of its host, so that
+workers × threads ≤ cores. Dask's own logging and dashboard are off; a task's cmsgen error
+reaches the caller as raised, and a lost worker or unreachable scheduler as a
+:class:`~cmsgen.errors.ClusterError` (unreachable: :class:`~cmsgen.errors.InputError`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from typing import Any
+
+from cmsgen.errors import ClusterError, InputError
+from cmsgen.runtime import threads
+from cmsgen.runtime.progress import progress
+
+__all__ = ["AUTO_WORK", "ENV", "REDUCTION_WORK", "Runner", "open_runner", "parse_workers",
+           "resolve_scheduler"]
+
+ENV = "CMSGEN_SCHEDULER"
+AUTO_WORK = 1_000_000       # factorised DOFs from which a local cluster repays its start
+REDUCTION_WORK = 10         # a reduction: a factorisation and some 10 Lanczos solves of it
+_CONNECT_S = 10             # seconds to wait for a scheduler that does not answer
+
+
+def parse_workers(value: int | str | None, where: str = "workers") -> int | None:
+    """A worker count (an integer ≥ 1), or None (automatic) for None.
+
+    Examples
+    --------
+    >>> parse_workers("2"), parse_workers(None)
+    (2, None)
+    >>> parse_workers(0)
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: workers: must be an integer >= 1 (1: in this process), got '0'
+    """
+    if value is None:
+        return None
+    text = str(value).strip()
+    if not text.isdigit() or int(text) < 1:
+        raise InputError(f"must be an integer >= 1 (1: in this process), got {str(value)!r}",
+                         key=where)
+    return int(text)
+
+
+def resolve_scheduler(option: str | None, environ: Mapping[str, str] | None = None
+                      ) -> str | None:
+    """The scheduler address: ``option`` if given, else ``CMSGEN_SCHEDULER``, else None.
+
+    Examples
+    --------
+    >>> resolve_scheduler(None, {"CMSGEN_SCHEDULER": "tcp://10.0.0.2:8786"})
+    'tcp://10.0.0.2:8786'
+    >>> resolve_scheduler("", {}) is None
+    True
+    """
+    env = os.environ if environ is None else environ
+    text = option if option is not None else env.get(ENV, "")
+    return text.strip() or None
+
+
+def _quiet_dask() -> None:
+    """Dask's loggers to critical, here and (through the environment) in its processes."""
+    for key, val in (("DASK_LOGGING__DISTRIBUTED", "critical"),
+                     ("DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES", "0"),
+                     ("DASK_DISTRIBUTED__WORKER__DAEMON", "True")):
+        os.environ.setdefault(key, val)
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any) -> Any:
+    """Run ``fn(*args)`` on a worker with its BLAS threads limited (module docstring)."""
+    if not isinstance(n_threads, int):            # per host: look up this worker's host
+        from distributed import get_worker
+
+        host = get_worker().address.rsplit(":", 1)[0]
+        n_threads = n_threads.get(host, 1)
+    threads.configure(n_threads)
+    return fn(*args)
+
+
+def _lost_worker() -> tuple[type[BaseException], ...]:
+    """Exceptions that mean a worker or the scheduler went away (not a task's own error)."""
+    from concurrent.futures import CancelledError
+
+    from distributed.comm.core import CommClosedError
+    from distributed.scheduler import KilledWorker
+
+    return (KilledWorker, CommClosedError, CancelledError)
+
+
+class Runner:
+    """Maps tasks over this process or a Dask cluster (module docstring).
+
+    Parameters
+    ----------
+    workers : int, optional
+        1: in this process; N ≥ 2: a local cluster of N processes; None: automatic.
+    scheduler : str, optional
+        Address of a running Dask scheduler (beats ``workers``).
+
+    Examples
+    --------
+    >>> with Runner(workers=1) as run:
+    ...     run.map(pow, [2, 3], shared=(10,))      # pow(10, 2), pow(10, 3)
+    [100, 1000]
+    """
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None) -> None:
+        self.workers = parse_workers(workers)
+        self.scheduler = scheduler
+        self._cluster = None
+        self._client = None
+
+    @property
+    def distributed(self) -> bool:
+        """Whether a Dask client is open (tasks run in other processes)."""
+        return self._client is not None
+
+    def _wants_cluster(self, n_tasks: int, work: float) -> int:
+        """Processes this map wants (-1: the scheduler's; 0: none, run serially here)."""
+        if self.scheduler is not None:
+            return -1
+        if self.workers is not None:
+            return self.workers if self.workers >= 2 else 0
+        n = min(threads.cores(), n_tasks)
+        return n if n >= 2 and work >= AUTO_WORK else 0
+
+    def _open(self, n: int) -> None:
+        _quiet_dask()
+        from distributed import Client, LocalCluster
+
+        try:
+            if n < 0:
+                self._client = Client(self.scheduler, timeout=_CONNECT_S,
+                                      set_as_default=False)
+            else:
+                self._cluster = LocalCluster(n_workers=n, threads_per_worker=1,
+                                             processes=True, dashboard_address=None,
+                                             silence_logs=logging.CRITICAL, memory_limit=0)
+                self._client = Client(self._cluster, set_as_default=False)
+        except (OSError, TimeoutError) as exc:
+            self.close()
+            why = " ".join(str(exc).split()) or type(exc).__name__
+            if n < 0:
+                raise InputError(f"cannot reach the Dask scheduler {self.scheduler!r}: {why}",
+                                 key="scheduler") from None
+            raise ClusterError(f"cannot start a local Dask cluster of {n} processes: "
+                               f"{why}") from None
+
+    def _threads(self) -> int | dict[str, int]:
+        given = threads.explicit()
+        if given is not None:
+            return given
+        hosts: dict[str, int] = {}
+        for addr in self._client.scheduler_info(n_workers=-1)["workers"]:
+            host = addr.rsplit(":", 1)[0]
+            hosts[host] = hosts.get(host, 0) + 1
+        if self._cluster is not None:
+            return max(1, threads.cores() // max(1, sum(hosts.values())))
+        # a host's cores are known on the host only; the local machine's stand for them
+        return {h: max(1, threads.cores() // n) for h, n in hosts.items()}
+
+    def map(self, fn: Callable, tasks: Sequence[Any], *, shared: Sequence[Any] = (),
+            work: float = 0.0, label: str = "tasks", local: Callable | None = None) -> list:
+        """``[fn(*shared, t) for t in tasks]``, in the order of ``tasks``.
+
+        ``shared`` arguments are sent once to every worker; ``work`` (factorised DOFs of all
+        the tasks) decides the automatic mode; ``label`` names the progress display;
+        ``local(t)``, if given, replaces ``fn(*shared, t)`` when the tasks run in this process
+        (it may use what this process already holds, and must give the same result).
+        """
+        tasks = list(tasks)
+        n = self._wants_cluster(len(tasks), work) if tasks else 0
+        if n and self._client is None:
+            self._open(n)
+        if not n:
+            def here(t):
+                return fn(*shared, t) if local is None else local(t)
+
+            return [here(t) for t in progress(tasks, label, len(tasks))]
+        from distributed import as_completed
+
+        n_threads = self._threads()
+        try:
+            held = [self._client.scatter(a, broadcast=True, hash=False) for a in shared]
+            futures = [self._client.submit(_task, fn, n_threads, *held, t, pure=False)
+                       for t in tasks]
+            for _ in progress(as_completed(futures, loop=self._client.loop), label,
+                              len(futures)):
+                pass
+            return self._client.gather(futures)
+        except _lost_worker() as exc:
+            raise ClusterError(f"{label}: a Dask worker was lost: {type(exc).__name__}: "
+                               f"{' '.join(str(exc).split())}") from None
+
+    def close(self) -> None:
+        """Close the client and the local cluster (if any)."""
+        client, cluster = self._client, self._cluster
+        self._client = self._cluster = None
+        with contextlib.suppress(Exception):
+            if client is not None:
+                client.close(timeout=5)
+        with contextlib.suppress(Exception):
+            if cluster is not None:
+                cluster.close(timeout=5)
+
+    def __enter__(self) -> Runner:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+@contextlib.contextmanager
+def open_runner(workers: int | str | Runner | None = None, scheduler: str | None = None
+                ) -> Iterator[Runner]:
+    """A :class:`Runner` for ``workers`` and ``scheduler``, closed at the end of the block; a
+    given Runner is used as it is (and left open).
+
+    ``scheduler`` None means ``CMSGEN_SCHEDULER`` unless ``workers`` is given; giving both
+    is an :class:`~cmsgen.errors.InputError` (the scheduler's workers run the tasks).
+
+    Examples
+    --------
+    >>> with open_runner(1) as run:
+    ...     run.map(abs, [-1, 2]), run.distributed
+    ([1, 2], False)
+    >>> with open_runner(2, "tcp://127.0.0.1:8786"):
+    ...     pass
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: workers: give a worker count or a scheduler, not both
+    """
+    if isinstance(workers, Runner):
+        yield workers
+        return
+    n = parse_workers(workers)
+    if n is not None and scheduler is not None and scheduler.strip():
+        raise InputError("give a worker count or a scheduler, not both", key="workers")
+    run = Runner(n, resolve_scheduler(scheduler) if n is None else None)
+    try:
+        yield run
+    finally:
+        run.close()
