@@ -89,3 +89,18 @@ def test_cond_mass_of_the_symbolic_methods(capsys):
     assert main(["eig", str(path), "--method", "II", "--modes", "4", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["cond_mass"] >= out["cond_mass_scaled"] >= 1.0
+
+
+def test_eig_on_two_workers_equals_serial(two_workers):
+    # Two distinct components (platform, panel): two reduction tasks, on two processes. Same
+    # functions on the same numbers; only BLAS threads of dense work >= LARGE_DENSE may
+    # differ (a few ulps), hence 1e-12.
+    path = MODELS / "platform_with_panels.toml"
+    serial = api.eig(path, 20, workers=1)
+    para = api.eig(path, 20, workers=two_workers)
+    assert two_workers.distributed and para.reductions == serial.reductions == {
+        "done": 2, "reused": 3}
+    np.testing.assert_allclose(para.cms_hz, serial.cms_hz, rtol=1e-12, atol=0)
+    for name in ("mass", "stiffness"):
+        a, b = getattr(para.model, name), getattr(serial.model, name)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())

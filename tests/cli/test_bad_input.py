@@ -15,6 +15,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -808,6 +809,57 @@ def test_ctrl_c_exits_130_with_one_line(tmp_path: Path, delay: float):
     out, err = p.communicate(timeout=300)
     assert p.returncode == EXIT_INTERRUPTED
     assert err == "cmsgen: interrupted\n" and out == ""
+
+
+def _children(pid: int) -> list[int]:
+    """Process ids whose parent is ``pid`` (Linux /proc)."""
+    out = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(entry.name))
+    return out
+
+
+def _group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux /proc")
+def test_ctrl_c_with_two_workers_ends_every_process(tmp_path: Path):
+    # A terminal's Ctrl-C reaches the whole process group: cmsgen and its two Dask workers.
+    (tmp_path / S).write_text(SLOW)
+    p = subprocess.Popen([sys.executable, "-c", CHILD, "eig", S, "--modes", "5", "--workers",
+                          "2"], cwd=tmp_path, text=True, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, start_new_session=True)
+    try:
+        assert p.stdout.readline() == "go\n"
+        while len(_children(p.pid)) < 3:          # the resource tracker and two workers
+            assert p.poll() is None, p.stderr.read()
+            try:
+                p.wait(timeout=0.05)
+            except subprocess.TimeoutExpired:
+                pass
+        os.killpg(p.pid, signal.SIGINT)
+        out, err = p.communicate(timeout=120)
+        assert p.returncode == EXIT_INTERRUPTED
+        assert err == "cmsgen: interrupted\n" and out == ""
+        for _ in range(600):                      # the workers end with it (their nanny, 5 s)
+            if not _group_alive(p.pid):
+                break
+            time.sleep(0.05)
+        assert not _group_alive(p.pid)
+    finally:
+        if _group_alive(p.pid):
+            os.killpg(p.pid, signal.SIGKILL)
 
 
 def test_ctrl_c_during_compilation(tmp_path: Path):

@@ -28,6 +28,9 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+import socket
+import sys
+import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
 
@@ -84,22 +87,63 @@ def resolve_scheduler(option: str | None, environ: Mapping[str, str] | None = No
 def _quiet_dask() -> None:
     """Dask's loggers to critical, here and (through the environment) in its processes."""
     for key, val in (("DASK_LOGGING__DISTRIBUTED", "critical"),
-                     ("DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES", "0"),
                      ("DASK_DISTRIBUTED__WORKER__DAEMON", "True")):
         os.environ.setdefault(key, val)
+    import dask
+
+    dask.config.set({"distributed.scheduler.allowed-failures": 0})   # a lost worker: an error
     for name in ("distributed", "tornado", "asyncio"):
         logging.getLogger(name).setLevel(logging.CRITICAL)
 
 
-def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any) -> Any:
-    """Run ``fn(*args)`` on a worker with its BLAS threads limited (module docstring)."""
+@contextlib.contextmanager
+def _quiet_children() -> Iterator[None]:
+    """Standard error of the processes started inside the block is the null device.
+
+    A Ctrl-C at the terminal reaches every process of the group: the workers then stop with
+    nothing printed, and this process ends with its one line. What the workers have to say
+    comes back through Dask: results, errors, and warnings (re-issued here, :func:`_task`).
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(null, 2)
+        finally:
+            os.close(null)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any) -> tuple[Any, list]:
+    """Run ``fn(*args)`` on a worker with its BLAS threads limited (module docstring); return
+    its result and the warnings it issued (category, message), for the caller to re-issue."""
     if not isinstance(n_threads, int):            # per host: look up this worker's host
         from distributed import get_worker
 
         host = get_worker().address.rsplit(":", 1)[0]
         n_threads = n_threads.get(host, 1)
     threads.configure(n_threads)
-    return fn(*args)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        out = fn(*args)
+    return out, [(w.category, str(w.message)) for w in seen]
+
+
+def _reachable(address: str) -> None:
+    """Refuse at once a ``tcp://HOST:PORT`` where nothing listens (Dask would retry for
+    ``_CONNECT_S``); other protocols are left to Dask."""
+    if not address.startswith("tcp://"):
+        return
+    host, _, port = address[len("tcp://"):].rpartition(":")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=_CONNECT_S).close()
+    except ValueError:
+        raise InputError(f"{address!r} is not of the form tcp://HOST:PORT",
+                         key="scheduler") from None
 
 
 def _lost_worker() -> tuple[type[BaseException], ...]:
@@ -134,6 +178,7 @@ class Runner:
         self.scheduler = scheduler
         self._cluster = None
         self._client = None
+        self._started: set | None = None      # dask's clusters before this one started
 
     @property
     def distributed(self) -> bool:
@@ -152,16 +197,22 @@ class Runner:
     def _open(self, n: int) -> None:
         _quiet_dask()
         from distributed import Client, LocalCluster
+        from distributed.deploy.spec import SpecCluster
+
+        self._started = set(SpecCluster._instances)
 
         try:
             if n < 0:
+                _reachable(self.scheduler)
                 self._client = Client(self.scheduler, timeout=_CONNECT_S,
                                       set_as_default=False)
             else:
-                self._cluster = LocalCluster(n_workers=n, threads_per_worker=1,
-                                             processes=True, dashboard_address=None,
-                                             silence_logs=logging.CRITICAL, memory_limit=0)
-                self._client = Client(self._cluster, set_as_default=False)
+                with _quiet_children():
+                    self._cluster = LocalCluster(n_workers=n, threads_per_worker=1,
+                                                 processes=True, dashboard_address=None,
+                                                 silence_logs=logging.CRITICAL,
+                                                 memory_limit=0)
+                    self._client = Client(self._cluster, set_as_default=False)
         except (OSError, TimeoutError) as exc:
             self.close()
             why = " ".join(str(exc).split()) or type(exc).__name__
@@ -212,10 +263,14 @@ class Runner:
             for _ in progress(as_completed(futures, loop=self._client.loop), label,
                               len(futures)):
                 pass
-            return self._client.gather(futures)
+            done = self._client.gather(futures)
         except _lost_worker() as exc:
             raise ClusterError(f"{label}: a Dask worker was lost: {type(exc).__name__}: "
                                f"{' '.join(str(exc).split())}") from None
+        for _, seen in done:                          # in task order: deterministic
+            for category, message in seen:
+                warnings.warn(message, category, stacklevel=2)
+        return [out for out, _ in done]
 
     def close(self) -> None:
         """Close the client and the local cluster (if any)."""
@@ -224,9 +279,18 @@ class Runner:
         with contextlib.suppress(Exception):
             if client is not None:
                 client.close(timeout=5)
-        with contextlib.suppress(Exception):
-            if cluster is not None:
+        if cluster is not None:
+            with contextlib.suppress(Exception):
                 cluster.close(timeout=5)
+        if self._started is not None:    # also a cluster interrupted while it started
+            from distributed.deploy.spec import SpecCluster
+
+            for c in set(SpecCluster._instances) - self._started:
+                if c is not cluster:
+                    with contextlib.suppress(Exception):
+                        c.close(timeout=5)
+                SpecCluster._instances.discard(c)   # closed or not: no second try at exit
+            self._started = None
 
     def __enter__(self) -> Runner:
         return self
