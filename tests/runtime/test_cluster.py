@@ -87,6 +87,13 @@ def test_unreachable_scheduler_is_bad_input(tmp_path, capsys):
     assert err.count("\n") == 1
 
 
+def test_a_scheduler_from_the_environment_is_named_in_errors(monkeypatch):
+    monkeypatch.setenv(cluster.ENV, "tcp://nohost")
+    with pytest.raises(InputError, match=r"^CMSGEN_SCHEDULER: 'tcp://nohost' is not of"):
+        with open_runner() as run:
+            run.map(abs, [1])
+
+
 def test_tasks_run_in_order_on_two_processes(two_workers):
     pids = two_workers.map(operator.call, [os.getpid] * 8, work=0)
     assert two_workers.distributed and os.getpid() not in pids

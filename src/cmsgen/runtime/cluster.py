@@ -16,26 +16,23 @@ that a result never depends on the worker count. Where it runs:
   ``LocalCluster`` of ``min(cores, tasks)`` processes. A cluster costs 1–3 s to start, which
   small models do not repay.
 
-Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to the thread count given
-by ``threads`` (``--threads``), else to ``max(1, cores // workers)`` of its host, so that
-workers × threads ≤ cores. Dask's own logging and dashboard are off; a task's cmsgen error
-reaches the caller as raised, and a lost worker or unreachable scheduler as a
-:class:`~cmsgen.errors.ClusterError` (unreachable: :class:`~cmsgen.errors.InputError`).
+Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to ``--threads`` if given,
+else to ``max(1, cores // workers)`` of its host: workers × threads ≤ cores. Dask's logging
+and dashboard are off. A task's error reaches the caller as raised, its warnings are
+re-issued here in task order; a lost worker is a :class:`~cmsgen.errors.ClusterError`, an
+unreachable scheduler an :class:`~cmsgen.errors.InputError`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import logging
 import os
-import socket
-import sys
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
 
 from cmsgen.errors import ClusterError, InputError
-from cmsgen.runtime import threads
+from cmsgen.runtime import dask_client, threads
 from cmsgen.runtime.progress import progress
 
 __all__ = ["AUTO_WORK", "ENV", "REDUCTION_WORK", "Runner", "open_runner", "parse_workers",
@@ -44,7 +41,6 @@ __all__ = ["AUTO_WORK", "ENV", "REDUCTION_WORK", "Runner", "open_runner", "parse
 ENV = "CMSGEN_SCHEDULER"
 AUTO_WORK = 1_000_000       # factorised DOFs from which a local cluster repays its start
 REDUCTION_WORK = 10         # a reduction: a factorisation and some 10 Lanczos solves of it
-_CONNECT_S = 10             # seconds to wait for a scheduler that does not answer
 
 
 def parse_workers(value: int | str | None, where: str = "workers") -> int | None:
@@ -84,40 +80,6 @@ def resolve_scheduler(option: str | None, environ: Mapping[str, str] | None = No
     return text.strip() or None
 
 
-def _quiet_dask() -> None:
-    """Dask's loggers to critical, here and (through the environment) in its processes."""
-    for key, val in (("DASK_LOGGING__DISTRIBUTED", "critical"),
-                     ("DASK_DISTRIBUTED__WORKER__DAEMON", "True")):
-        os.environ.setdefault(key, val)
-    import dask
-
-    dask.config.set({"distributed.scheduler.allowed-failures": 0})   # a lost worker: an error
-    for name in ("distributed", "tornado", "asyncio"):
-        logging.getLogger(name).setLevel(logging.CRITICAL)
-
-
-@contextlib.contextmanager
-def _quiet_children() -> Iterator[None]:
-    """Standard error of the processes started inside the block is the null device.
-
-    A Ctrl-C at the terminal reaches every process of the group: the workers then stop with
-    nothing printed, and this process ends with its one line. What the workers have to say
-    comes back through Dask: results, errors, and warnings (re-issued here, :func:`_task`).
-    """
-    sys.stderr.flush()
-    saved = os.dup(2)
-    try:
-        null = os.open(os.devnull, os.O_WRONLY)
-        try:
-            os.dup2(null, 2)
-        finally:
-            os.close(null)
-        yield
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-
-
 def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any) -> tuple[Any, list]:
     """Run ``fn(*args)`` on a worker with its BLAS threads limited (module docstring); return
     its result and the warnings it issued (category, message), for the caller to re-issue."""
@@ -133,29 +95,6 @@ def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any) -> tuple
     return out, [(w.category, str(w.message)) for w in seen]
 
 
-def _reachable(address: str) -> None:
-    """Refuse at once a ``tcp://HOST:PORT`` where nothing listens (Dask would retry for
-    ``_CONNECT_S``); other protocols are left to Dask."""
-    if not address.startswith("tcp://"):
-        return
-    host, _, port = address[len("tcp://"):].rpartition(":")
-    try:
-        socket.create_connection((host.strip("[]"), int(port)), timeout=_CONNECT_S).close()
-    except ValueError:
-        raise InputError(f"{address!r} is not of the form tcp://HOST:PORT",
-                         key="scheduler") from None
-
-
-def _lost_worker() -> tuple[type[BaseException], ...]:
-    """Exceptions that mean a worker or the scheduler went away (not a task's own error)."""
-    from concurrent.futures import CancelledError
-
-    from distributed.comm.core import CommClosedError
-    from distributed.scheduler import KilledWorker
-
-    return (KilledWorker, CommClosedError, CancelledError)
-
-
 class Runner:
     """Maps tasks over this process or a Dask cluster (module docstring).
 
@@ -165,6 +104,8 @@ class Runner:
         1: in this process; N ≥ 2: a local cluster of N processes; None: automatic.
     scheduler : str, optional
         Address of a running Dask scheduler (beats ``workers``).
+    where : str
+        The key of input errors about the scheduler (the option or ``CMSGEN_SCHEDULER``).
 
     Examples
     --------
@@ -173,12 +114,13 @@ class Runner:
     [100, 1000]
     """
 
-    def __init__(self, workers: int | None = None, scheduler: str | None = None) -> None:
+    def __init__(self, workers: int | None = None, scheduler: str | None = None,
+                 where: str = "scheduler") -> None:
         self.workers = parse_workers(workers)
         self.scheduler = scheduler
+        self.where = where                    # the key of errors about the scheduler
         self._cluster = None
         self._client = None
-        self._started: set | None = None      # dask's clusters before this one started
 
     @property
     def distributed(self) -> bool:
@@ -195,32 +137,10 @@ class Runner:
         return n if n >= 2 and work >= AUTO_WORK else 0
 
     def _open(self, n: int) -> None:
-        _quiet_dask()
-        from distributed import Client, LocalCluster
-        from distributed.deploy.spec import SpecCluster
-
-        self._started = set(SpecCluster._instances)
-
-        try:
-            if n < 0:
-                _reachable(self.scheduler)
-                self._client = Client(self.scheduler, timeout=_CONNECT_S,
-                                      set_as_default=False)
-            else:
-                with _quiet_children():
-                    self._cluster = LocalCluster(n_workers=n, threads_per_worker=1,
-                                                 processes=True, dashboard_address=None,
-                                                 silence_logs=logging.CRITICAL,
-                                                 memory_limit=0)
-                    self._client = Client(self._cluster, set_as_default=False)
-        except (OSError, TimeoutError) as exc:
-            self.close()
-            why = " ".join(str(exc).split()) or type(exc).__name__
-            if n < 0:
-                raise InputError(f"cannot reach the Dask scheduler {self.scheduler!r}: {why}",
-                                 key="scheduler") from None
-            raise ClusterError(f"cannot start a local Dask cluster of {n} processes: "
-                               f"{why}") from None
+        if n < 0:
+            self._client = dask_client.connect(self.scheduler, self.where)
+        else:
+            self._cluster, self._client = dask_client.start_local(n)
 
     def _threads(self) -> int | dict[str, int]:
         given = threads.explicit()
@@ -264,7 +184,7 @@ class Runner:
                               len(futures)):
                 pass
             done = self._client.gather(futures)
-        except _lost_worker() as exc:
+        except dask_client.lost_worker() as exc:
             raise ClusterError(f"{label}: a Dask worker was lost: {type(exc).__name__}: "
                                f"{' '.join(str(exc).split())}") from None
         for _, seen in done:                          # in task order: deterministic
@@ -276,21 +196,7 @@ class Runner:
         """Close the client and the local cluster (if any)."""
         client, cluster = self._client, self._cluster
         self._client = self._cluster = None
-        with contextlib.suppress(Exception):
-            if client is not None:
-                client.close(timeout=5)
-        if cluster is not None:
-            with contextlib.suppress(Exception):
-                cluster.close(timeout=5)
-        if self._started is not None:    # also a cluster interrupted while it started
-            from distributed.deploy.spec import SpecCluster
-
-            for c in set(SpecCluster._instances) - self._started:
-                if c is not cluster:
-                    with contextlib.suppress(Exception):
-                        c.close(timeout=5)
-                SpecCluster._instances.discard(c)   # closed or not: no second try at exit
-            self._started = None
+        dask_client.close(client, cluster)
 
     def __enter__(self) -> Runner:
         return self
@@ -325,7 +231,9 @@ def open_runner(workers: int | str | Runner | None = None, scheduler: str | None
     n = parse_workers(workers)
     if n is not None and scheduler is not None and scheduler.strip():
         raise InputError("give a worker count or a scheduler, not both", key="workers")
-    run = Runner(n, resolve_scheduler(scheduler) if n is None else None)
+    given = scheduler is not None and bool(scheduler.strip())
+    run = Runner(n, resolve_scheduler(scheduler) if n is None else None,
+                 "scheduler" if given else ENV)
     try:
         yield run
     finally:

@@ -1,0 +1,140 @@
+"""A silent Dask client for :mod:`cmsgen.runtime.cluster`: connected to a running scheduler or
+to a local cluster of processes started for it, and closed without leftovers.
+
+Silent: Dask's loggers at critical (here, and through ``DASK_LOGGING__DISTRIBUTED`` in the
+processes it starts), no dashboard (the scheduler's status routes on a free port of
+127.0.0.1, where the local cluster also listens), and the standard error of the local workers the null
+device — a Ctrl-C at the terminal reaches every process of the group, and the workers then
+stop with nothing printed while cmsgen ends with its one line. What the workers have to say
+comes back through Dask (results, errors, warnings). A lost worker fails its task at once
+(``allowed-failures`` 0) rather than being retried on another.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import socket
+import sys
+from collections.abc import Iterator
+from typing import Any
+
+from cmsgen.errors import ClusterError, InputError
+
+__all__ = ["CONNECT_S", "close", "connect", "lost_worker", "start_local"]
+
+CONNECT_S = 10              # seconds to wait for a scheduler that does not answer
+
+
+def _quiet_dask() -> None:
+    os.environ.setdefault("DASK_LOGGING__DISTRIBUTED", "critical")
+    import dask
+
+    dask.config.set({"distributed.scheduler.allowed-failures": 0})
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+@contextlib.contextmanager
+def _quiet_children() -> Iterator[None]:
+    """Standard error of the processes started inside the block is the null device."""
+    sys.stderr.flush()
+    saved, null = os.dup(2), os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(null, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(null)
+
+
+def _why(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def connect(address: str, where: str = "scheduler") -> Any:
+    """A client of the Dask scheduler at ``address``; an :class:`InputError` on ``where``
+    when it is not of the form ``tcp://HOST:PORT`` or cannot be reached.
+
+    Examples
+    --------
+    >>> connect("tcp://nohost", "--scheduler")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --scheduler: 'tcp://nohost' is not of the form tcp://HOST:PORT
+    """
+    try:
+        if address.startswith("tcp://"):      # refused at once here; Dask would retry
+            host, _, port = address[len("tcp://"):].rpartition(":")
+            try:
+                number = int(port)
+            except ValueError:
+                raise InputError(f"{address!r} is not of the form tcp://HOST:PORT",
+                                 key=where) from None
+            socket.create_connection((host.strip("[]"), number), timeout=CONNECT_S).close()
+        _quiet_dask()
+        from distributed import Client
+
+        return Client(address, timeout=CONNECT_S, set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        raise InputError(f"cannot reach the Dask scheduler {address!r}: {_why(exc)}",
+                         key=where) from None
+
+
+def start_local(n: int) -> tuple[Any, Any]:
+    """A local cluster of ``n`` worker processes (one task at a time each, no memory limit)
+    and its client; a :class:`ClusterError` if it cannot start."""
+    _quiet_dask()
+    from distributed import Client, LocalCluster
+    from distributed.deploy.spec import SpecCluster
+
+    before = set(SpecCluster._instances)
+    cluster = None
+    try:
+        with _quiet_children():
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                   host="127.0.0.1", dashboard_address=None,
+                                   silence_logs=logging.CRITICAL, memory_limit=0,
+                                   # its status routes on a free local port, not 8787
+                                   scheduler_kwargs={"dashboard_address": "127.0.0.1:0"})
+            return cluster, Client(cluster, set_as_default=False)
+    except BaseException as exc:
+        # also Ctrl-C while it starts: close what was started, leave nothing for Dask's
+        # own clean-up at exit (which would print)
+        for c in set(SpecCluster._instances) - before:
+            close(None, c)
+        if isinstance(exc, OSError | TimeoutError):
+            raise ClusterError(f"cannot start a local Dask cluster of {n} processes: "
+                               f"{_why(exc)}") from None
+        raise
+
+
+def close(client: Any, cluster: Any) -> None:
+    """Close ``client`` and ``cluster`` (either may be None), whatever state they are in."""
+    with contextlib.suppress(Exception):
+        if client is not None:
+            client.close(timeout=5)
+    if cluster is not None:
+        from distributed.deploy.spec import SpecCluster
+
+        with contextlib.suppress(Exception):
+            cluster.close(timeout=5)
+        SpecCluster._instances.discard(cluster)       # closed or not: no second try at exit
+
+
+def lost_worker() -> tuple[type[BaseException], ...]:
+    """Exceptions that mean a worker or the scheduler went away (not a task's own error).
+
+    Examples
+    --------
+    >>> any(t.__name__ == "KilledWorker" for t in lost_worker())
+    True
+    """
+    from concurrent.futures import CancelledError
+
+    from distributed.comm.core import CommClosedError
+    from distributed.scheduler import KilledWorker
+
+    return (KilledWorker, CommClosedError, CancelledError)
