@@ -3,11 +3,11 @@ to a local cluster of processes started for it, and closed without leftovers.
 
 Silent: Dask's loggers at critical (here, and through ``DASK_LOGGING__DISTRIBUTED`` in the
 processes it starts), no dashboard (the scheduler's status routes on a free port of
-127.0.0.1, where the local cluster also listens), and the standard error of the local workers the null
-device — a Ctrl-C at the terminal reaches every process of the group, and the workers then
-stop with nothing printed while cmsgen ends with its one line. What the workers have to say
-comes back through Dask (results, errors, warnings). A lost worker fails its task at once
-(``allowed-failures`` 0) rather than being retried on another.
+127.0.0.1, where the local cluster also listens), and the standard error of the local
+workers the null device — a Ctrl-C at the terminal reaches every process of the group, and
+the workers then stop with nothing printed while cmsgen ends with its one line. What the
+workers have to say comes back through Dask (results, errors, warnings). A lost worker
+fails its task at once (``allowed-failures`` 0) rather than being retried on another.
 """
 
 from __future__ import annotations
