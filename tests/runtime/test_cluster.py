@@ -54,16 +54,23 @@ def test_resolve_scheduler(option, env, want):
     assert resolve_scheduler(option, env) == want
 
 
-@pytest.mark.parametrize(("workers", "tasks", "work", "want"), [
-    (1, 8, 1e12, 0), (2, 1, 0.0, 2), (None, 8, cluster.AUTO_WORK - 1, 0),
-    (None, 1, 1e12, 0)], ids=["one-is-here", "two-always", "auto-small", "auto-one-task"])
-def test_where_a_map_runs(workers, tasks, work, want):
-    assert Runner(workers)._wants_cluster(tasks, work) == want
+BIG = cluster.AUTO_WORK
+
+
+@pytest.mark.parametrize(("workers", "work", "want"), [
+    (1, [BIG] * 8, 0), (2, [0.0], 2), (None, [BIG - 1, BIG - 1], 0), (None, [1e12], 0),
+    (None, [1e12, BIG / 2, BIG / 2 - 1], 0)],
+    ids=["one-is-here", "two-always", "auto-small", "auto-one-task",
+         "auto-one-large-and-small-ones"])
+def test_where_a_map_runs(workers, work, want):
+    assert Runner(workers)._wants_cluster(work) == want
 
 
 def test_auto_large_work_uses_the_cores():
+    # all but the largest task reach AUTO_WORK: one process per core (at most one per task)
     want = threads.cores() if threads.cores() >= 2 else 0
-    assert Runner()._wants_cluster(threads.cores() + 5, cluster.AUTO_WORK) == want
+    assert Runner()._wants_cluster([BIG / 2] * (threads.cores() + 2)) == want
+    assert Runner()._wants_cluster([BIG, BIG]) == (2 if threads.cores() >= 2 else 0)
 
 
 def test_workers_and_scheduler_together_refused():

@@ -120,7 +120,8 @@ def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None) -> 
             sp.csr_matrix(outputs)[:, p].tocsr())
     chunks = [omega[i:i + FREQ_BLOCK] for i in range(0, omega.size, FREQ_BLOCK)]
     runner = Runner(workers=1) if runner is None else runner
-    done = runner.map(_sparse_chunk, chunks, shared=args, work=omega.size * k.shape[0],
+    done = runner.map(_sparse_chunk, chunks, shared=args, work=[c.size * k.shape[0]
+                                                                for c in chunks],
                       label=f"FE frequencies (x{FREQ_BLOCK})")
     return np.hstack(done)
 
@@ -160,7 +161,8 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     chunks = [omega[i:i + FREQ_BLOCK] for i in range(0, omega.size, FREQ_BLOCK)]
     runner = Runner(workers=1) if runner is None else runner
     args = ((stiffness + 1j * d).astype(complex), c, mass, force.astype(complex), outputs)
-    done = runner.map(_dense_chunk, chunks, shared=args, work=omega.size * stiffness.shape[0],
+    done = runner.map(_dense_chunk, chunks, shared=args, work=[c.size * stiffness.shape[0]
+                                                               for c in chunks],
                       label=f"frequencies (x{FREQ_BLOCK})")
     return np.hstack(done) * quantity_factor(omega, quantity)
 

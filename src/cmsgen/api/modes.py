@@ -118,7 +118,7 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
                            name, eigen[name].n_dof) for name in names]
     with open_runner(workers, scheduler) as run:
         done = run.map(reduce_on_worker, specs, label="component eigenproblems",
-                       work=REDUCTION_WORK * sum(s.n_dof for s in specs),
+                       work=[REDUCTION_WORK * s.n_dof for s in specs],
                        local=lambda s: s.reduce(eigen[s.set]))
     sets = {name: np.asarray(ms.frequencies_hz) for name, ms in zip(names, done, strict=True)}
     return ComponentModesReport(structure, component, inst, sets, models[inst].n_dof)

@@ -91,7 +91,8 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
         t1 = time.perf_counter()
         blocks = [ang[i:i + ANGLE_BLOCK] for i in range(0, ang.size, ANGLE_BLOCK)]
         done = run.map(_angles, blocks, shared=(model, att, axis, n_modes),
-                       work=ang.size * model.n_dof, label=f"sweep angles (x{ANGLE_BLOCK})")
+                       work=[b.size * model.n_dof for b in blocks],
+                       label=f"sweep angles (x{ANGLE_BLOCK})")
     rows = [r for block in done for r in block]
     t2 = time.perf_counter()
     timing = {"reduction": t1 - t0, "sweep": t2 - t1, "per_angle": (t2 - t1) / max(ang.size, 1),

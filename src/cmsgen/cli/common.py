@@ -66,8 +66,9 @@ def add_cluster_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", default=None, metavar="N",
                         help="processes for the component reductions, sweep angles and "
                              "frequency blocks: 1 runs them in this process; default: in "
-                             "this process unless the work is large (about 100,000 FE DOFs "
-                             "of distinct components), then one per core")
+                             "this process unless the work besides its largest task is large "
+                             "(about 200,000 FE DOFs of distinct components), then one per "
+                             "core")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help=f"run those tasks on this Dask scheduler (tcp://HOST:PORT; "
                              f"environment {cluster.ENV})")

@@ -10,11 +10,13 @@ that a result never depends on the worker count. Where it runs:
 * ``workers = 1``: serially, in this process (no cluster, no extra process);
 * ``workers = N ≥ 2``: a ``LocalCluster`` of N processes, started at the first map and closed
   with the runner;
-* ``workers`` not given (automatic): serially unless the tasks of one map factorise at least
-  ``AUTO_WORK`` DOFs in all (a component reduction of n DOFs counts ``REDUCTION_WORK · n``,
-  a sparse FRF frequency n) and there are at least two tasks and two cores; then a
-  ``LocalCluster`` of ``min(cores, tasks)`` processes. A cluster costs 1–3 s to start, which
-  small models do not repay.
+* ``workers`` not given (automatic): serially unless the tasks of one map, all but the
+  largest, factorise at least ``AUTO_WORK`` DOFs (the work that other processes can take
+  off the longest task; a component reduction of n DOFs counts ``REDUCTION_WORK · n``, a
+  sparse FRF frequency n) and there are two cores; then a ``LocalCluster`` of
+  ``min(cores, tasks)`` processes. A cluster costs 1–3 s to start and its workers build
+  their components again (docs/performance.md): small models, or one large component with
+  small ones, do not repay it.
 
 Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to ``--threads`` if given,
 else to ``max(1, cores // workers)`` of its host: workers × threads ≤ cores. Dask's logging
@@ -39,7 +41,7 @@ __all__ = ["AUTO_WORK", "ENV", "REDUCTION_WORK", "Runner", "open_runner", "parse
            "resolve_scheduler"]
 
 ENV = "CMSGEN_SCHEDULER"
-AUTO_WORK = 1_000_000       # factorised DOFs from which a local cluster repays its start
+AUTO_WORK = 2_000_000       # factorised DOFs off the longest task that repay a local cluster
 REDUCTION_WORK = 10         # a reduction: a factorisation and some 10 Lanczos solves of it
 
 
@@ -127,14 +129,15 @@ class Runner:
         """Whether a Dask client is open (tasks run in other processes)."""
         return self._client is not None
 
-    def _wants_cluster(self, n_tasks: int, work: float) -> int:
-        """Processes this map wants (-1: the scheduler's; 0: none, run serially here)."""
+    def _wants_cluster(self, work: Sequence[float]) -> int:
+        """Processes a map of tasks of ``work`` wants (-1: the scheduler's; 0: none, run
+        serially here)."""
         if self.scheduler is not None:
             return -1
         if self.workers is not None:
             return self.workers if self.workers >= 2 else 0
-        n = min(threads.cores(), n_tasks)
-        return n if n >= 2 and work >= AUTO_WORK else 0
+        n = min(threads.cores(), len(work))
+        return n if n >= 2 and sum(work) - max(work) >= AUTO_WORK else 0
 
     def _open(self, n: int) -> None:
         if n < 0:
@@ -156,16 +159,18 @@ class Runner:
         return {h: max(1, threads.cores() // n) for h, n in hosts.items()}
 
     def map(self, fn: Callable, tasks: Sequence[Any], *, shared: Sequence[Any] = (),
-            work: float = 0.0, label: str = "tasks", local: Callable | None = None) -> list:
+            work: Sequence[float] = (), label: str = "tasks", local: Callable | None = None
+            ) -> list:
         """``[fn(*shared, t) for t in tasks]``, in the order of ``tasks``.
 
-        ``shared`` arguments are sent once to every worker; ``work`` (factorised DOFs of all
-        the tasks) decides the automatic mode; ``label`` names the progress display;
+        ``shared`` arguments are sent once to every worker; ``work`` (factorised DOFs of each
+        task; none: 0) decides the automatic mode; ``label`` names the progress display;
         ``local(t)``, if given, replaces ``fn(*shared, t)`` when the tasks run in this process
         (it may use what this process already holds, and must give the same result).
         """
         tasks = list(tasks)
-        n = self._wants_cluster(len(tasks), work) if tasks else 0
+        work = list(work) if len(work) else [0.0] * len(tasks)
+        n = self._wants_cluster(work) if tasks else 0
         if n and self._client is None:
             self._open(n)
         if not n:

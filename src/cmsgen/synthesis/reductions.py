@@ -131,7 +131,7 @@ def reduce_specs(specs: Sequence[ReductionSpec], models: Mapping[str, FEModel],
     if todo:
         jobs = list(todo.values())
         runner = Runner(workers=1) if runner is None else runner
-        work = REDUCTION_WORK * sum(s.n_dof for s in jobs)
+        work = [REDUCTION_WORK * s.n_dof for s in jobs]
         results = runner.map(reduce_on_worker, jobs, work=work, label="component reductions",
                              local=lambda s: s.reduce(models[s.instance]))
         for spec, ms in zip(jobs, results, strict=True):
