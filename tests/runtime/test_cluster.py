@@ -102,7 +102,7 @@ def test_a_scheduler_from_the_environment_is_named_in_errors(monkeypatch):
 
 
 def test_tasks_run_in_order_on_two_processes(two_workers):
-    pids = two_workers.map(operator.call, [os.getpid] * 8, work=0)
+    pids = two_workers.map(operator.call, [os.getpid] * 8)
     assert two_workers.distributed and os.getpid() not in pids
     assert two_workers.map(pow, list(range(10)), shared=(3,)) == [3 ** k for k in range(10)]
 
