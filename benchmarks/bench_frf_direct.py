@@ -10,7 +10,7 @@ global FE part only (assembly + every frequency):
   partial pivoting), BLAS threads as OpenBLAS chooses — the code before issue 14 — and the
   same with ``OPENBLAS_NUM_THREADS=1`` (what the threads alone cost);
 * after: ``cmsgen frf … --compare-fe`` (its ``timing_s["fe"]``): symmetric mode on one
-  minimum-degree ordering, one BLAS thread, frequency chunks in ``--threads`` processes.
+  minimum-degree ordering, one BLAS thread, frequency blocks as tasks (``--workers``).
 
 Both responses are compared (largest difference relative to the peak). ``--busy K`` spins K
 processes meanwhile.

@@ -197,3 +197,12 @@ def test_cli_on_a_scheduler_and_two_worker_processes(tmp_path, capsys):
     finally:
         _stop(procs[1:])
         _stop(procs[:1])
+
+
+def test_state_space_on_two_workers_equals_serial(two_workers):
+    args = (PLATFORM, ["panel_left:25:uz"], ["panel_left:25:uz:velocity"])
+    serial = api.state_space(*args, workers=1).system
+    para = api.state_space(*args, workers=two_workers).system
+    for name in "ABCD":
+        a, b = np.asarray(getattr(para, name)), np.asarray(getattr(serial, name))
+        np.testing.assert_allclose(a, b, rtol=0, atol=RTOL * max(np.abs(b).max(), 1e-300))

@@ -33,6 +33,7 @@ from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
+from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
 
 __all__ = ["ExportReport", "export_component", "reduced_component"]
@@ -49,9 +50,10 @@ class ExportReport:
     files: tuple[Path, ...]
 
 
-def reduced_component(structure: Structure, component: str
+def reduced_component(structure: Structure, component: str, runner: Runner | None = None
                       ) -> tuple[str, int, np.ndarray, np.ndarray, np.ndarray]:
-    """(instance, J, K_r, M_r, position of J) of ``component`` (module docstring).
+    """(instance, J, K_r, M_r, position of J) of ``component`` (module docstring); the
+    reductions are tasks of ``runner`` (here when None).
 
     Examples
     --------
@@ -78,7 +80,8 @@ def reduced_component(structure: Structure, component: str
                          "joint rotations are not boundary DOFs", key="--component")
     fes = build_components(structure)
     models = {i: instance_fe(structure, fes, i) for i in structure.instances}
-    sets = instance_mode_sets(structure, models, place_instances(structure, fes))
+    sets = instance_mode_sets(structure, models, place_instances(structure, fes),
+                              runner=runner)
     fe, ms = models[att.name], sets[att.name]
     x_j = fe.coords[fe.node_index(att.node)]
     rigid = rigid_body_modes(fe.coords, x_j)
@@ -139,11 +142,15 @@ def _write_op4(out: Path, name: str, node: int, x: np.ndarray, k: np.ndarray, m:
 
 
 def export_component(path: str | Path | Structure, component: str, out: str | Path, *,
-                     cd_frame: np.ndarray | None = None, binary: bool = False) -> ExportReport:
+                     cd_frame: np.ndarray | None = None, binary: bool = False,
+                     workers: int | Runner | None = None, scheduler: str | None = None
+                     ) -> ExportReport:
     """Write ``component``'s reduced K and M (module docstring); ``OUT.op4`` or a folder.
 
     ``cd_frame`` (3, 3): axes (columns, component frame) of the CD frame the boundary grid's
-    DOFs are written in (OP4 only); ``binary``: pyNastran's binary OP4 writer.
+    DOFs are written in (OP4 only); ``binary``: pyNastran's binary OP4 writer. The
+    reductions run on ``workers`` processes or the Dask ``scheduler``
+    (:mod:`cmsgen.runtime.cluster`).
 
     Examples
     --------
@@ -155,7 +162,8 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     (1, 12, ['panel_K.mtx', 'panel_M.mtx'])
     """
     structure = path if isinstance(path, Structure) else load_structure(path)
-    inst, node, k, m, x = reduced_component(structure, component)
+    with open_runner(workers, scheduler) as run:
+        inst, node, k, m, x = reduced_component(structure, component, run)
     out = Path(out)
     if out.suffix.lower() == ".op4":
         out.parent.mkdir(parents=True, exist_ok=True)

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 from cmsgen.api.common import _structure
 from cmsgen.model.structure import Structure
+from cmsgen.runtime.cluster import Runner, open_runner
 
 if TYPE_CHECKING:                   # python-control is loaded on the first call only
     import control
@@ -51,12 +52,14 @@ class SsReport:
 def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Sequence[str],
                 *, at: Sequence[str] = (), modal_damping: float | None = None,
                 structural: bool = True, truncate: int | None = None,
-                form: str = "physical", cache: ModeSetCache | None = None) -> SsReport:
+                form: str = "physical", cache: ModeSetCache | None = None,
+                workers: int | Runner | None = None, scheduler: str | None = None) -> SsReport:
     """A, B, C, D of the linear model of a structure (module docstring) as a StateSpace.
 
     ``at`` holds ``"NAME:AXIS=DEG"`` items (:func:`cmsgen.symbolic.linear.parse_at`); an
     :class:`~cmsgen.errors.InputError` names the parameter at fault as its key
-    (``inputs``, ``outputs``, ``at``, ``form``).
+    (``inputs``, ``outputs``, ``at``, ``form``). The component reductions run on ``workers``
+    processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`).
 
     Examples
     --------
@@ -86,7 +89,8 @@ def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Se
 
     structure = _structure(path)
     angles = parse_at(list(at), structure)
-    sys, model, modal = linear_system(
-        structure, inputs, outputs, angles, modal_damping=modal_damping,
-        structural=structural, truncate=truncate, form=form, cache=cache)
+    with open_runner(workers, scheduler) as run:
+        sys, model, modal = linear_system(
+            structure, inputs, outputs, angles, modal_damping=modal_damping,
+            structural=structural, truncate=truncate, form=form, cache=cache, runner=run)
     return SsReport(sys, model, angles, form, modal)

@@ -38,6 +38,7 @@ from cmsgen.export.modal_ss import ModalSystem, modal_to_ss
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.dofmap import dof_rows
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
 
@@ -188,11 +189,13 @@ def driven_columns(structure: Structure, model: ReducedModel, items: Sequence[st
 def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence[str],
                   angles: dict[str, float], *, modal_damping: float | None = None,
                   structural: bool = True, truncate: int | None = None,
-                  form: str = "physical", cache: ModeSetCache | None = None
+                  form: str = "physical", cache: ModeSetCache | None = None,
+                  runner: Runner | None = None
                   ) -> tuple[control.StateSpace, ReducedModel, ModalSystem | None]:
     """A, B, C, D of the linear model of ``structure`` (module docstring): the system, the
     model D it is built on (re-oriented by ``angles``, as :func:`cmsgen.symbolic.linear.
-    parse_at` checks them) and, for ``form="modal"``, the modal system.
+    parse_at` checks them) and, for ``form="modal"``, the modal system. The reductions are
+    tasks of ``runner`` (here when None); the symbolic model of ``angles`` reuses them.
 
     Examples
     --------
@@ -218,7 +221,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         raise InputError(f"the modal damping ratio must be finite and >= 0 (zeta >= 1 is "
                          f"overdamped, allowed), got {modal_damping!r}", key="modal_damping")
     cache = ModeSetCache() if cache is None else cache
-    model = synthesise(structure, cache=cache)
+    model = synthesise(structure, cache=cache, runner=runner)
     mass, stiff, visc = model.mass, model.stiffness, model.viscous
     if angles:
         turned = {}

@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 
 from cmsgen.api.export_component import export_component
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
+from cmsgen.cli.flags import flag_keys
 
 __all__ = ["register", "run"]
 
@@ -20,12 +26,15 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="OUT.op4 (with OUT.bdf beside it) or a folder for Matrix Market")
     p.add_argument("--binary", action="store_true", help="binary OP4 (pyNastran's writer)")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Export and list the files written."""
-    rep = export_component(args.file, args.component, args.output, binary=args.binary)
+    with flag_keys(CLUSTER_FLAGS):
+        rep = export_component(args.file, args.component, args.output, binary=args.binary,
+                               **cluster_arguments(args))
     print(f"{rep.component} (instance {rep.instance}): boundary node {rep.boundary_node} "
           f"(6 DOFs) + {rep.n_modal} modal coordinates")
     for f in rep.files:

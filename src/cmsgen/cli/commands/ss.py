@@ -6,7 +6,12 @@ from __future__ import annotations
 
 import argparse
 
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.paths import check_output_file
@@ -17,7 +22,8 @@ __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.state_space` (keys of its input errors).
 FLAGS = {"inputs": "--input", "outputs": "--output", "at": "--at", "form": "--form",
-         "modal_damping": "--modal-damping", "truncate": "--truncate", "path": "-o"}
+         "modal_damping": "--modal-damping", "truncate": "--truncate", "path": "-o",
+         **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -48,6 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "integrators exactly at 0 and one (omega, zeta) block per flexible mode")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
+    add_cluster_options(p)
     add_set_option(p)
     p.set_defaults(run=run)
 
@@ -63,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     with flag_keys(FLAGS):
         rep = state_space(structure_with_sets(args), args.input, args.output, at=args.at,
                           modal_damping=args.modal_damping, structural=not args.no_structural,
-                          truncate=args.truncate, form=args.form)
+                          truncate=args.truncate, form=args.form, **cluster_arguments(args))
         path = write_ss(args.out, rep.system)
     if args.json:
         emit_json(rep.to_json([str(path)]))
