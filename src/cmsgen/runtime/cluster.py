@@ -18,8 +18,8 @@ that a result never depends on the worker count. Where it runs:
   their components again (docs/performance.md): small models, or one large component with
   small ones, do not repay it.
 
-Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to ``--threads`` if given,
-else to ``max(1, cores // workers)`` of its host: workers × threads ≤ cores. Dask's logging
+Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to the thread count the
+user gave, else to ``max(1, cores // workers)`` of its host: workers × threads ≤ cores. Dask's logging
 and dashboard are off. A task's error reaches the caller as raised, its warnings are
 re-issued here in task order; a lost worker is a :class:`~cmsgen.errors.ClusterError`, an
 unreachable scheduler an :class:`~cmsgen.errors.InputError`.

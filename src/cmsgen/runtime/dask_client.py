@@ -60,10 +60,10 @@ def connect(address: str, where: str = "scheduler") -> Any:
 
     Examples
     --------
-    >>> connect("tcp://nohost", "--scheduler")
+    >>> connect("tcp://nohost", "scheduler")
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: --scheduler: 'tcp://nohost' is not of the form tcp://HOST:PORT
+    cmsgen.errors.InputError: scheduler: 'tcp://nohost' is not of the form tcp://HOST:PORT
     """
     try:
         if address.startswith("tcp://"):      # refused at once here; Dask would retry

@@ -32,7 +32,7 @@ ENV = "CMSGEN_THREADS"
 LARGE_DENSE = 2000          # dense order from which LAPACK's threads pay for themselves
 
 _configured: int | None = None
-_explicit: int | None = None        # the count when --threads or CMSGEN_THREADS gave it
+_explicit: int | None = None        # the count when the option or CMSGEN_THREADS gave it
 
 
 def parse_threads(text: str | int, where: str) -> int:
@@ -109,7 +109,7 @@ def configure(n: int | None) -> int:
 
 
 def explicit() -> int | None:
-    """The thread count if ``--threads`` or ``CMSGEN_THREADS`` gave it (:func:`configure`),
+    """The thread count if the option or ``CMSGEN_THREADS`` gave it (:func:`configure`),
     else None (the cores: parallel workers then share them).
 
     Examples
