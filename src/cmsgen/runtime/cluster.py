@@ -19,8 +19,8 @@ that a result never depends on the worker count. Where it runs:
   small ones, do not repay it.
 
 Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to the thread count the
-user gave, else to ``max(1, cores // workers)`` of its host: workers × threads ≤ cores. Dask's logging
-and dashboard are off. A task's error reaches the caller as raised, its warnings are
+user gave, else to ``max(1, cores // workers)`` of its host: workers × threads ≤ cores.
+Dask's logging and dashboard are off. A task's error reaches the caller as raised, its warnings are
 re-issued here in task order; a lost worker is a :class:`~cmsgen.errors.ClusterError`, an
 unreachable scheduler an :class:`~cmsgen.errors.InputError`.
 """
