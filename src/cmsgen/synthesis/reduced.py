@@ -34,6 +34,7 @@ from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.bodies import Link
 from cmsgen.symbolic.kinematics import Layout
 from cmsgen.symbolic.recursion import body_jacobians, dense_jacobian, junctions
@@ -196,7 +197,8 @@ def _assemble(structure: Structure, blocks: Mapping[str, InstanceBlocks],
 
 
 def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *,
-               cache: ModeSetCache | None = None) -> ReducedModel:
+               cache: ModeSetCache | None = None, runner: Runner | None = None
+               ) -> ReducedModel:
     """Reduce every instance and synthesise the low-order model D (module docstring).
 
     Parameters
@@ -206,6 +208,8 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
         From :func:`~cmsgen.model.components.build_components` when not given.
     cache : ModeSetCache, optional
         Shares the reductions of identical instances (and runs, if on disk).
+    runner : Runner, optional
+        Where the distinct reductions run (:mod:`cmsgen.runtime.cluster`; default: here).
 
     Examples
     --------
@@ -220,7 +224,8 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
         fes = build_components(structure)
     placements = place_instances(structure, fes)
     models, eigen = instance_models(structure, fes)   # spiders applied once per instance
-    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen)
+    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen,
+                              runner=runner)
     blocks = {}
     for inst in structure.instances:
         node = None if inst == structure.root else structure.attachment(inst).node
