@@ -14,6 +14,8 @@ import numpy as np
 import pytest
 
 from cmsgen.api import check, component_modes, criterion, eig
+from cmsgen.api.fe import fe_eig
+from cmsgen.model.loader import load_structure
 from thesis_tables import load_table
 
 from structures import MODELS
@@ -102,3 +104,49 @@ def test_local_axial_mode_of_the_loaded_space_frame_table_vii_4():
     assert abs(fe[4] / t["fem_hz"][4] - 1) < 0.01
     big, theirs = np.abs(100 * (cms - fe) / fe).max(), np.nanmax(np.abs(t["difference_pct"]))
     assert theirs / 2 <= big <= 2 * theirs
+
+
+def _fe(path, n: int) -> np.ndarray:
+    """Global FE frequencies (Hz) of a structure file, rigid-body modes included."""
+    return fe_eig(path, n).result.frequencies_hz
+
+
+def test_the_panels_sit_on_node_71_the_thesis_interface_point():
+    """Figure VII-4's "point 71, at the interface of the main structure with the appendage":
+    with the generator's numbering (corner c of station s = node 4 s + c + 1) node 71 is
+    corner (+y, +z) of station 17; the other panel on its −y twin 72 (readings and their
+    errors: models/thesis/README.md, docs/scripts/readings.py)."""
+    s = load_structure(THESIS / "case_study_3.toml")
+    assert sorted(a.parent_node for a in s.attachments) == [71, 72]
+
+
+def test_loaded_platform_fundamentals_table_vii_24():
+    """The free platform loaded with the panels' rigid inertia (Table VII-24 = the FE column
+    of VII-36): modes 7–9, the platform flexing under the panels' inertia, within the 5 %
+    FE target of Table VII-25 (measured 2.2 %; the modes above are not: README)."""
+    ref = load_table("VII-24")["freq_hz"][6:9]
+    rep = component_modes(THESIS / "case_study_2_panel_rho2700.toml", "platform", "loaded", 3)
+    assert np.allclose(rep.sets["loaded"], ref, rtol=0.05)
+
+
+def test_two_panel_fundamentals_table_vii_25():
+    """The free two-panel structure (Table VII-25): flexible modes 7 and 9 within the 5 %
+    target (measured 1.3 % and 1.9 %; mode 8 is 5.05 %, modes 10–30 up to 40 %: README)."""
+    f = _fe(THESIS / "case_study_3.toml", 9)
+    ref = load_table("VII-25")["freq_hz"]
+    assert np.allclose(f[[6, 8]], ref[[6, 8]], rtol=0.05)
+
+
+@pytest.mark.xfail(strict=True, reason="not met by any reading of chapter VII tried "
+                   "(models/thesis/README.md, docs/scripts/readings.py): the platform's "
+                   "free-free spectrum; a pass means the README and this mark are stale")
+@pytest.mark.parametrize(("table", "path", "rows", "column", "target"), [
+    ("VII-1", MODELS / "spaceframe_cantilever.toml", slice(0, 30), "freq_hz", 2.0),
+    ("VII-25", THESIS / "case_study_3.toml", slice(6, 30), "freq_hz", 5.0),
+    ("VII-31", THESIS / "case_study_4.toml", slice(0, 30), "fem_hz", 5.0),
+], ids=["VII-1", "VII-25", "VII-31"])
+def test_fe_spectrum_targets_not_met(table, path, rows, column, target):
+    """Issue 15's FE-spectrum targets that stay open, kept as strict expected failures."""
+    f = _fe(path, 30)[rows]
+    ref = load_table(table)[column][rows]
+    assert np.abs(100 * (f - ref) / ref).max() <= target
