@@ -137,9 +137,9 @@ def test_two_panel_fundamentals_table_vii_25():
     assert np.allclose(f[[6, 8]], ref[[6, 8]], rtol=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="not met by any reading of chapter VII tried "
-                   "(models/thesis/README.md, docs/scripts/readings.py): the platform's "
-                   "free-free spectrum; a pass means the README and this mark are stale")
+@pytest.mark.xfail(strict=True, reason="open target: no reading of chapter VII tried meets "
+                   "it (best: VII-1 3.2 %, VII-25 24 %, VII-31 34 %; models/thesis/README.md, "
+                   "docs/scripts/readings.py); a pass means the README and this mark are stale")
 @pytest.mark.parametrize(("table", "path", "rows", "column", "target"), [
     ("VII-1", MODELS / "spaceframe_cantilever.toml", slice(0, 30), "freq_hz", 2.0),
     ("VII-25", THESIS / "case_study_3.toml", slice(6, 30), "freq_hz", 5.0),
