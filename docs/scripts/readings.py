@@ -62,6 +62,7 @@ PLATFORMS = {
     "15 bays of 2 m": {"bays": 15},
     "30 bays of 1 m": {"bays": 30},
     "1 kg of joint hardware on each of the 84 corners (300 kg with the tubes)": {"joint_mass": 1.0},
+    "0.5 kg of joint hardware on each corner": {"joint_mass": 0.5},
     "members in 1 element and 1 kg of joint hardware on each corner":
         {"subdivisions": 1, "joint_mass": 1.0},
 }
