@@ -18,6 +18,7 @@ __all__ = [
     "MechanismError",
     "ModeSetError",
     "ModelError",
+    "FastPathWarning",
     "NumericalWarning",
     "SolverError",
 ]
@@ -113,3 +114,8 @@ class SolverError(CmsgenError, RuntimeError):
 
 class NumericalWarning(UserWarning):
     """A numerical condition worth knowing (rank-deficient basis removed, loose residual)."""
+
+
+class FastPathWarning(UserWarning):
+    """Generated code that runs, right, but not on cmsgen's fast path (a C kernel that cannot
+    be used, an untested CasADi version); ``strict=True`` (``--strict``) makes it an error."""

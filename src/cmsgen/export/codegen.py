@@ -11,10 +11,11 @@ CasADi calling convention
 per-instance functions static inside it), compiled in parallel with the system C compiler
 (``-O2 -fPIC`` by default) and linked with ``-shared``; ``<name>.h`` includes the headers of
 all; ``<name>.json`` records the functions' inputs and outputs with their sizes and the
-caller's metadata (names of q, u, y, x). CasADi's dense product and LDLᵀ kernels are swapped
-for faster ones (:mod:`cmsgen.export.ckernels`: AVX2/FMA chosen at run time, equal to
-round-off; bit-identical with ``-DCMSGEN_PORTABLE``); the C that cmsgen writes itself is
-compiled at ``-O3`` by GCC pragma (:mod:`cmsgen.export.coptimize`). The folder is built in a
+caller's metadata (names of q, u, y, x). CasADi's generated text is compiled as it is
+written: where the functions call cmsgen's C kernels (external functions,
+:mod:`cmsgen.export.kernels`), the kernels' own files and ``<name>_kernels.c`` (their plans,
+as data) are copied beside them and compiled as their own translation units with their own
+flags (``-Wall -Wextra -Werror``), then linked into the library. The folder is built in a
 temporary sibling and moved into place only when everything compiled, so a failure leaves no
 half-written output.
 
@@ -40,11 +41,7 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import CmsgenError, InputError, ModelError
-from cmsgen.export.cgram import GRAM_PREFIX, gram_body
-from cmsgen.export.ckernels import tune_source
-from cmsgen.export.cquadratic import HELPERS as QUADRATIC_HELPERS
-from cmsgen.export.cquadratic import QUADRATIC_PREFIX, quadratic_body
-from cmsgen.export.cscatter import replace_bodies, with_direct_scatter
+from cmsgen.export.kernels import KERNEL_DIR, KERNEL_FILES, kernel_flags, plans_of
 from cmsgen.runtime.progress import stage
 
 __all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
@@ -64,13 +61,14 @@ class GeneratedLibrary:
     metadata: Path
     functions: tuple[str, ...]      # exported symbols <name>_<fn>
     data: tuple[Path, ...] = ()     # <name>_<fn>.npz: the values of the functions of no input
+    kernels: tuple[Path, ...] = ()  # cmsgen's C kernels (.c, .h) and <name>_kernels.c (plans)
 
     @property
     def files(self) -> list[str]:
         """Every written file, as strings (the ``files`` list of the JSON output)."""
         own = [s.with_suffix(".h") for s in self.sources]
-        return [str(p) for p in (*self.sources, *own, self.header, self.library,
-                                 self.metadata, *self.data)]
+        return [str(p) for p in (*self.sources, *own, self.header, *self.kernels,
+                                 self.library, self.metadata, *self.data)]
 
     @property
     def source_bytes(self) -> int:
@@ -147,8 +145,13 @@ def check_compiler(cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC")) -> 
 
 @stage("C compilation")
 def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
-                    cflags: Sequence[str] = ("-O2", "-fPIC")) -> Path:
+                    cflags: Sequence[str] = ("-O2", "-fPIC"),
+                    kernels: Sequence[Path] = ()) -> Path:
     """Compile C ``sources`` (in parallel, one process each) and link ``library`` (-shared).
+
+    ``kernels`` are cmsgen's own C files (:mod:`cmsgen.export.kernels`), each its own
+    translation unit compiled with :func:`~cmsgen.export.kernels.kernel_flags` of
+    ``cflags`` (warnings are errors) by the same ``cc``.
 
     Raises :class:`CmsgenError` when the compiler is missing or fails (its message quoted).
 
@@ -164,15 +167,21 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
     if shutil.which(cc) is None:
         raise InputError(f"no C compiler {cc!r} found on PATH (install gcc or clang, or name "
                          "one)", key="cc")
-    objects = [Path(s).with_suffix(".o") for s in sources]
-    procs = [subprocess.Popen([cc, *cflags, "-c", str(s), "-o", str(o)],
+    own = kernel_flags(cflags)
+    jobs = [(Path(s), list(cflags)) for s in sources] + [(Path(k), own) for k in kernels]
+    objects = [s.with_suffix(".o") for s, _ in jobs]
+    procs = [subprocess.Popen([cc, *flags, "-c", str(s), "-o", str(o)],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-             for s, o in zip(sources, objects, strict=True)]
-    errors = []
-    for s, p in zip(sources, procs, strict=True):
+             for (s, flags), o in zip(jobs, objects, strict=True)]
+    errors, kernel_errors = [], []
+    for (s, flags), p in zip(jobs, procs, strict=True):
         _, err = p.communicate()
         if p.returncode:
-            errors.append(f"{Path(s).name}: {err.strip()[-2000:]}")
+            (kernel_errors if flags is own else errors).append(
+                f"{s.name}: {err.strip()[-2000:]}")
+    if kernel_errors:
+        raise CmsgenError(f"cmsgen's C kernels failed to compile ({cc} {' '.join(own)}):\n"
+                          + "\n".join(kernel_errors))
     if errors:
         if tuple(cflags) != ("-O2", "-fPIC"):     # the user's flags: their input at fault
             raise InputError(f"C compilation failed with {' '.join([cc, *cflags])!r}: "
@@ -188,28 +197,18 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
     return library
 
 
-def direct_bodies(text: str, f: ca.Function) -> str:
-    """``text`` (the tuned C of ``f``) with direct bodies for ``f``'s nested assembly
-    (:mod:`cmsgen.export.cscatter`), Gram (:mod:`cmsgen.export.cgram`) and body mass
-    (:mod:`cmsgen.export.cquadratic`) functions; the last two need the tuned kernels of
-    the file (else CasADi's bodies stay)."""
-    nested = f.find_functions()
-    if "cmsgen_gemm_rows(" in text:
-        text = replace_bodies(text, nested, GRAM_PREFIX, gram_body)[0]
-        text = replace_bodies(text, nested, QUADRATIC_PREFIX, quadratic_body,
-                              QUADRATIC_HELPERS)[0]
-    return _drop_unused_constants(with_direct_scatter(text, nested))
-
-
-_CONST = re.compile(r"static const casadi_real (casadi_c\d+)\[\d+\] = [^;]*;\n")
-
-
-def _drop_unused_constants(text: str) -> str:
-    """``text`` without the constant arrays no body uses any more (those of replaced
-    bodies)."""
-    rest = re.sub(r"#define casadi_c\d+ .*\n", "", _CONST.sub("", text))
-    used = set(re.findall(r"\bcasadi_c\d+\b", rest))
-    return _CONST.sub(lambda m: m.group(0) if m.group(1) in used else "", text)
+def _write_kernels(folder: Path, name: str, functions) -> list[Path]:
+    """cmsgen's kernel files and ``<name>_kernels.c`` (the plans the functions call, as data)
+    in ``folder``; none when no function calls a kernel."""
+    plans = plans_of(functions)
+    if not plans:
+        return []
+    out = []
+    for f in KERNEL_FILES:
+        shutil.copyfile(KERNEL_DIR / f, folder / f)
+        out.append(folder / f)
+    (folder / f"{name}_kernels.c").write_text("".join(p.source() for p in plans))
+    return [*out, folder / f"{name}_kernels.c"]
 
 
 def _move_into(tmp: Path, out_dir: Path) -> None:
@@ -225,8 +224,7 @@ def _move_into(tmp: Path, out_dir: Path) -> None:
 
 def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: str | Path,
                      *, metadata: Mapping[str, Any] | None = None, cc: str = "cc",
-                     cflags: Sequence[str] = ("-O2", "-fPIC"),
-                     tune_kernels: bool = True) -> GeneratedLibrary:
+                     cflags: Sequence[str] = ("-O2", "-fPIC")) -> GeneratedLibrary:
     """Generate, compile and describe ``lib<name>.so`` exporting ``<name>_<fn>`` for each fn.
 
     Parameters
@@ -241,10 +239,9 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
     metadata : mapping, optional
         Extra JSON content (names of the coordinates, inputs, outputs, …).
     cc, cflags : str, sequence of str
-        The compiler and its flags (``-c`` and ``-shared`` are added).
-    tune_kernels : bool
-        Swap in the faster dense kernels of :mod:`cmsgen.export.ckernels`
-        (default); ``False`` keeps CasADi's own (benchmark baseline).
+        The compiler and its flags (``-c`` and ``-shared`` are added) of CasADi's files;
+        cmsgen's kernels, where the functions call them, are compiled by ``cc`` with their
+        own flags (:func:`~cmsgen.export.kernels.kernel_flags`).
 
     Examples
     --------
@@ -284,10 +281,7 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
             cg = ca.CodeGenerator(f"{symbol}.c", {"with_header": True})
             cg.add(_renamed(f, symbol))
             cg.generate(str(tmp) + os.sep)
-            src = tmp / f"{symbol}.c"
-            if tune_kernels:
-                src.write_text(direct_bodies(tune_source(src.read_text()), f))
-            sources.append(src)
+            sources.append(tmp / f"{symbol}.c")
             headers.append(f"{symbol}.h")
             symbols.append(symbol)
             io[fn] = {"symbol": symbol, **_io(f)}
@@ -301,7 +295,9 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
             f"/* cmsgen generated C API of {name}: CasADi calling convention. */\n"
             f"#ifndef {guard}\n#define {guard}\n"
             + "".join(f'#include "{h}"\n' for h in headers) + f"#endif /* {guard} */\n")
-        compile_sources(sources, tmp / f"lib{name}.so", cc=cc, cflags=cflags)
+        kernels = _write_kernels(tmp, name, functions.values())
+        compile_sources(sources, tmp / f"lib{name}.so", cc=cc, cflags=cflags,
+                        kernels=[k for k in kernels if k.suffix == ".c"])
         meta = {"name": name, **dict(metadata or {}), "functions": io,
                 "compiler": {"cc": cc, "cflags": list(cflags)}}
         (tmp / f"{name}.json").write_text(json.dumps(meta, indent=2) + "\n")
@@ -311,7 +307,8 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
         raise
     return GeneratedLibrary(name, out_dir, out_dir / f"lib{name}.so", out_dir / f"{name}.h",
                             tuple(out_dir / s.name for s in sources), out_dir / f"{name}.json",
-                            tuple(symbols), tuple(out_dir / p.name for p in data))
+                            tuple(symbols), tuple(out_dir / p.name for p in data),
+                            tuple(out_dir / p.name for p in kernels))
 
 
 def load_function(lib: GeneratedLibrary | str | Path, fn: str,

@@ -24,14 +24,13 @@ constant arrays) are nested functions, and the C source grows linearly with the 
 
 from __future__ import annotations
 
-import hashlib
-from collections import defaultdict
+import warnings
 
 import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
-from cmsgen.errors import ModelError
+from cmsgen.errors import FastPathWarning, ModelError
 from cmsgen.export.bodyterms import (
     BodyTerms,
     body_mass_function,
@@ -41,185 +40,33 @@ from cmsgen.export.bodyterms import (
     scatter,
     shared_body_function,
 )
-from cmsgen.export.cgram import gram_function
-from cmsgen.export.cscatter import SCATTER_PREFIX
+from cmsgen.export.kernel_plans import assembly_plan, block_solve_plan
+from cmsgen.export.kernels import external
 from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
 
 __all__ = ["body_mass_function", "structured_functions"]
 
-_SOLVERS: dict[tuple[int, int], ca.Function] = {}
+def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms]) -> ca.MX:
+    """M (n, n) by the assembly kernel (:func:`~cmsgen.export.kernel_plans.assembly_plan`:
+    the bodies' dense products and their scatter into M, in C)."""
+    plan = assembly_plan(n, mass_c, [(t.parent, t.joint, t.modal) for t in moving])
+    args = [ca.densify(x) for t in moving for x in (t.jp, t.je, t.mrr, t.mrf)]
+    return external(plan).call(args)[0]
 
 
-def _spd_solve(a: ca.MX, b: ca.MX) -> ca.MX:
-    """X = A⁻¹ B for symmetric positive definite A (n, n): a dense Cholesky A = RᵀR and two
-    triangular solves unrolled in SX (n ≤ 24; n³/6 + n² k multiply-adds), else CasADi's
-    sparse LDLᵀ (unrolled scalar code is slower than its loops for larger n)."""
-    n, k = a.size1(), b.size2()
-    if n > 24:
-        return ca.solve(a, b, "ldl")
-    if (n, k) not in _SOLVERS:
-        am, bm = ca.SX.sym("a", n, n), ca.SX.sym("b", n, k)
-        r = ca.chol(am)
-        inv = [1.0 / r[i, i] for i in range(n)]        # one division per row
-        y = []
-        for i in range(n):                          # Rᵀ Y = B
-            acc = bm[i, :]
-            if i:
-                acc = acc - ca.mtimes(r[:i, i].T, ca.vertcat(*y))
-            y.append(acc * inv[i])
-        x = [None] * n
-        for i in reversed(range(n)):                # R X = Y
-            acc = y[i]
-            if i < n - 1:
-                acc = acc - ca.mtimes(r[i, i + 1:], ca.vertcat(*x[i + 1:]))
-            x[i] = acc * inv[i]
-        _SOLVERS[n, k] = ca.Function(f"spd_solve_{n}_{k}", [am, bm], [ca.vertcat(*x)])
-    return _SOLVERS[n, k](ca.densify(a), ca.densify(b))
-
-
-Piece = tuple[ca.MX, np.ndarray, np.ndarray, bool]     # dense block, rows, cols, mirror
-
-
-def _rank_updates(terms: list[BodyTerms], weights: list[ca.MX] | None,
-                  couple: bool) -> list[Piece]:
-    """Σ_i J_i^Pᵀ X_i J_i^P per parent chain, one nested Gram function per group of bodies
-    with the same parent chain (X_i = 𝕄_rr,i, or ``weights[i]``), with the couplings
-    J_i^Pᵀ C_i (mirrored) when ``couple``."""
-    groups: dict[tuple, list[int]] = defaultdict(list)
-    for k, t in enumerate(terms):
-        if t.parent.size:
-            groups[tuple(t.parent.tolist())].append(k)
-    out = []
-    for key, ks in groups.items():
-        rows = np.array(key, dtype=np.int64)
-        xs = [terms[k].mrr if weights is None else weights[k] for k in ks]
-        cs = [terms[k].c if couple and terms[k].own.size else ca.MX(6, 0) for k in ks]
-        gram = gram_function(rows.size, tuple(c.size2() for c in cs))
-        res = gram(*[ca.densify(terms[k].jp) for k in ks], *map(ca.densify, xs),
-                   *map(ca.densify, cs))
-        out.append((res[0], rows, rows, False))
-        out += [(b, rows, terms[k].own, True) for k, b, c in zip(ks, res[1:], cs, strict=True)
-                if c.size2()]
-    return out
-
-
-def _own_pieces(t: BodyTerms) -> list[Piece]:
-    """J^Eᵀ 𝕄_rr J^E and J^Eᵀ 𝕄_rf (mirrored) of one body (its coupling to the parent
-    chain comes with the rank updates)."""
-    out: list[Piece] = []
-    if t.joint.size:
-        out.append((ca.mtimes(t.je.T, t.c[:, :t.joint.size]), t.joint, t.joint, False))
-        if t.modal.size:
-            out.append((ca.mtimes(t.je.T, t.mrf), t.joint, t.modal, True))
-    return out
-
-
-def _assemble(n: int, const: np.ndarray, pieces: list[Piece]) -> ca.MX:
-    """M (n, n) sparse = const + scatter-add of the dense pieces (and their mirrors) onto the
-    union pattern: ``nz(M) = v[g₁]``, then ``nz[o_ℓ] += v[g_ℓ]`` on the entries o_ℓ with an
-    ℓ-th contribution; v stacks the piece entries and the nonzeros of const, g_ℓ index it
-    (index gathers only, no sparse product). One nested ``scatter_…`` function of the
-    pieces, whose generated C writes the nonzeros directly (:mod:`cmsgen.export.cscatter`)."""
-    rows, cols, slots, vals, off = [], [], [], [], 0
-    for block, r, c, mirror in pieces:
-        rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
-        ix = off + np.arange(rr.size)
-        rows += [rr, cc] if mirror else [rr]
-        cols += [cc, rr] if mirror else [cc]
-        slots += [ix, ix] if mirror else [ix]
-        vals.append(ca.vec(block))
-        off += rr.size
-    r_c, c_c = np.nonzero(const)
-    rows.append(r_c)
-    cols.append(c_c)
-    slots.append(off + np.arange(r_c.size))             # the constant entries, as a piece
-    vals.append(ca.MX(ca.DM(const[r_c, c_c])))
-    off += r_c.size
-    r_b, c_b, s_b = (np.concatenate(v) for v in (rows, cols, slots))
-    pattern = sp.csc_matrix((np.ones(r_b.size), (r_b, c_b)), shape=(n, n))
-    pattern.sum_duplicates()
-    pattern.sort_indices()
-    pos = sp.csc_matrix((np.arange(pattern.nnz, dtype=float), pattern.indices,
-                         pattern.indptr), shape=(n, n))
-    p_b = np.asarray(pos[r_b, c_b], dtype=np.int64).ravel() if r_b.size else r_b
-    if pattern.nnz == 0:
-        return ca.MX(n, n)
-    order = np.argsort(p_b, kind="stable")
-    p_s, s_s = p_b[order], s_b[order]
-    count = np.bincount(p_s, minlength=pattern.nnz)
-    first = np.cumsum(count) - count
-    args = [ca.densify(x) for x in vals[:-1]]
-    syms = [ca.MX.sym(f"p{k}", x.numel()) for k, x in enumerate(args)]
-    v = ca.vertcat(*syms, vals[-1])
-    nz = v[s_s[first].tolist()]                          # first contribution of every entry
-    for layer in range(1, int(count.max())):            # further ones, where entries overlap
-        at = np.flatnonzero(count > layer)
-        nz[at.tolist()] = nz[at.tolist()] + v[s_s[first[at] + layer].tolist()]
-    spars = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
-    key = hashlib.sha1(b"".join(np.ascontiguousarray(a).tobytes() for a in (
-        pattern.indptr, pattern.indices, s_s, count, const[r_c, c_c],
-        [x.numel() for x in args]))).hexdigest()[:16]
-    scatter = ca.Function(f"{SCATTER_PREFIX}{n}_{key}", syms, [ca.MX(spars, nz)])
-    return scatter.call(args)[0]                        # one nested call: direct C body
-
-
-def _remap(pieces: list[Piece], where: np.ndarray) -> list[Piece]:
-    return [(b, where[r], where[c], m) for b, r, c, m in pieces]
-
-
-def _own_solve(t: BodyTerms, m_ff: np.ndarray, r: ca.MX) -> ca.MX:
-    """X = D⁻¹ R for the own block D = [[D_ee, D_em], [D_me, M_ff]] of a body (joint axes e,
-    modes m): M_ff is constant, so with K = M_ff⁻¹ (computed once) and the a × a Schur
-    complement Σ = D_ee − D_em K D_me,
-
-        X_e = Σ⁻¹ (R_e − D_em K R_m),   X_m = K (R_m − D_me X_e).
-    """
-    a, m = t.joint.size, t.modal.size
-    k = constant(np.linalg.inv(m_ff)) if m else None
-    if not a:
-        return ca.mtimes(k, r)
-    d_ee = ca.mtimes(t.je.T, t.c[:, :a])
-    if not m:
-        return _spd_solve(d_ee, r)
-    d_em = ca.mtimes(t.je.T, t.mrf)
-    kd = ca.mtimes(k, d_em.T)                       # K D_me (m, a)
-    x_e = _spd_solve(d_ee - ca.mtimes(d_em, kd), r[:a, :] - ca.mtimes(kd.T, r[a:, :]))
-    return ca.vertcat(x_e, ca.mtimes(k, r[a:, :]) - ca.mtimes(kd, x_e))
-
-
-def _solve(n: int, mass_c: np.ndarray, moving: list[BodyTerms], leaf: set[int],
-           rhs: ca.MX) -> ca.MX:
-    """q̈ = M⁻¹ rhs by elimination of the leaves' own coordinates (module docstring)."""
-    leaves = [t for t in moving if t.body in leaf and t.own.size]
-    owned = np.concatenate([t.own for t in leaves]) if leaves else np.zeros(0, np.int64)
-    core = np.setdiff1d(np.arange(n), owned)
-    where = np.full(n, -1, dtype=np.int64)
-    where[core] = np.arange(core.size)
-    inner = [t for t in moving if t.body not in leaf or not t.own.size]
-    pieces = _rank_updates(inner, None, couple=True)
-    for t in moving:
-        pieces += _own_pieces(t)
-    core_pieces = [p for p in pieces if (where[p[1]] >= 0).all() and (where[p[2]] >= 0).all()]
-    weights, parts, sols = [], [], []
-    for t in leaves:
-        x = _own_solve(t, mass_c[np.ix_(t.modal, t.modal)],
-                       ca.horzcat(t.c.T, rhs[t.own.tolist()]))
-        weights.append(t.mrr - ca.mtimes(t.c, x[:, :6]))
-        parts.append((t.parent, -ca.mtimes(t.jpt, ca.mtimes(t.c, x[:, 6]))))
-        sols.append(x)
-    upd = _rank_updates(leaves, weights, couple=False) if leaves else []
-    s = _assemble(core.size, mass_c[np.ix_(core, core)], _remap(core_pieces + upd, where))
-    r_core = rhs[core.tolist()] + (scatter(n, parts)[core.tolist()] if parts else 0)
-    acc_core = _spd_solve(s, r_core)
-    out = [acc_core]
-    for t, x in zip(leaves, sols, strict=True):
-        acc_p = acc_core[where[t.parent].tolist()]
-        out.append(x[:, 6] - ca.mtimes(x[:, :6], ca.mtimes(t.jp, acc_p)))
-    order = np.concatenate([core, owned])
-    inv = np.empty(n, dtype=np.int64)
-    inv[order] = np.arange(n)
-    return ca.vertcat(*out)[inv.tolist()]
+def _solve(mass: ca.MX, moving: list[BodyTerms], leaf: set[int], rhs: ca.MX) -> ca.MX:
+    """q̈ = M⁻¹ rhs by the block-solve kernel, the leaves' own coordinates eliminated first
+    (module docstring); CasADi's LDLᵀ, with a :class:`~cmsgen.errors.FastPathWarning`,
+    where the coupling does not allow it."""
+    leaves = [(t.own, t.parent) for t in moving if t.body in leaf and t.own.size]
+    plan = block_solve_plan(mass.sparsity(), leaves)
+    if plan is None:
+        warnings.warn("the mass matrix does not split into leaf blocks: q̈ solved by "
+                      "CasADi's LDLᵀ, not cmsgen's block-solve kernel", FastPathWarning,
+                      stacklevel=3)
+        return ca.solve(mass, rhs, "ldl")
+    return external(plan).call([mass, rhs])[0]
 
 
 def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
@@ -258,10 +105,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
                        functions=shared)
     xis = body_velocities(model, qd, maps)
     moving = [t for t in terms if t is not None]
-    pieces = _rank_updates(moving, None, couple=True)
-    for t in moving:
-        pieces += _own_pieces(t)
-    mass = _assemble(n, mass_c, pieces)
+    mass = _mass(n, mass_c, moving)
 
     mc = constant(mass_c)
     t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))
@@ -303,7 +147,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     rhs = forces - h - ca.mtimes(b_dm, qd) - ca.mtimes(k_dm, q)
     parents = {b.parent for b in model.bodies if b.parent is not None}
     leaf = {t.body for t in moving if t.body != 0 and t.body not in parents}
-    acc = _solve(n, mass_c, moving, leaf, rhs)
+    acc = _solve(mass, moving, leaf, rhs)
     xs = ca.MX.sym("x", 2 * n)
     qx, qdx = xs[:n], xs[n:]
     dyn = ca.Function("dyn_q", [q, qm, qd, u], [ca.vertcat(qd, acc)])

@@ -1,0 +1,54 @@
+/* cmsgen kernels: portable C, and the same C compiled for AVX2/FMA on x86-64, chosen at run
+ * time by the processor (see cmsgen_kernels.h). Compiled as its own translation unit, with
+ * cmsgen's flags (-Wall -Wextra -Werror), never pasted into CasADi's generated code. */
+#include <math.h>
+#include "cmsgen_kernels.h"
+
+#define CMSGEN_ISA(name) portable_##name
+#define CMSGEN_TARGET
+#include "cmsgen_kernels_impl.h"
+#undef CMSGEN_ISA
+#undef CMSGEN_TARGET
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define CMSGEN_HAVE_AVX2 1
+#define CMSGEN_ISA(name) avx2_##name
+#define CMSGEN_TARGET __attribute__((target("avx2,fma")))
+#include "cmsgen_kernels_impl.h"
+#undef CMSGEN_ISA
+#undef CMSGEN_TARGET
+#endif
+
+static int cmsgen_isa = -1;
+
+int cmsgen_kernels_select(int isa) {
+#ifdef CMSGEN_HAVE_AVX2
+  int have = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+  int have = 0;
+#endif
+  if (isa < 0 || isa > have) isa = have;
+  cmsgen_isa = isa;
+  return isa;
+}
+
+int cmsgen_kernel_eval(const cmsgen_int* plan, const double* data, const double** arg,
+                       double** res, double* w) {
+  const cmsgen_int* k = plan + plan[4];
+  if (cmsgen_isa < 0) cmsgen_kernels_select(-1);
+  switch (plan[0]) {
+    case CMSGEN_ASSEMBLE:
+      if (!res[0]) return 0;
+#ifdef CMSGEN_HAVE_AVX2
+      if (cmsgen_isa == 1) return avx2_assemble(k, data, arg, res[0], w);
+#endif
+      return portable_assemble(k, data, arg, res[0], w);
+    case CMSGEN_BLOCK_SOLVE:
+#ifdef CMSGEN_HAVE_AVX2
+      if (cmsgen_isa == 1) return avx2_block_solve(k, arg, res, w);
+#endif
+      return portable_block_solve(k, arg, res, w);
+    default:
+      return 1;
+  }
+}

@@ -1,0 +1,168 @@
+"""The plans of cmsgen's two C kernels for one model (:mod:`cmsgen.export.kernels`).
+
+**Assembly** of the mass matrix from the bodies' blocks (:mod:`cmsgen.export.bodyterms`):
+body i with parent-chain coordinates P_i (p), own joint axes E_i (a) and modes O_i (m),
+Jacobian blocks J^P (6, p), J^E (6, a) and body mass 𝕄_rr (6, 6), 𝕄_rf (6, m):
+
+    M = M_c + Σ_groups G_g + Σ_i (B_i at rows P_i ∪ E_i, columns E_i ∪ O_i, and mirror)
+    G_g = Σ_{i ∈ g} J^Pᵀ 𝕄_rr J^P    (bodies of one parent chain, lower triangle, mirrored)
+    B_i = [J^P J^E]ᵀ [𝕄_rr J^E, 𝕄_rf]
+
+**Block solve** x = M⁻¹ r, eliminating each leaf body's own coordinates o_i first (they
+couple only to themselves and to its parent chain P_i in the core):
+
+    D = M[o, o] = L Lᵀ,  Yᵀ = M[P, o] L⁻ᵀ,  y = L⁻¹ r_o
+    S = M[core, core] − Σ Yᵀ Y,   x_core = S⁻¹ (r_core − Σ Yᵀ y),   x_o = L⁻ᵀ (y − Y x_P)
+
+Each plan holds the destinations (positions among the nonzeros of M) of every computed
+entry, so the kernels write the caller's output directly.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Sequence
+
+import casadi as ca
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.export.kernels import Plan, make_plan
+
+__all__ = ["BodyBlocks", "assembly_plan", "block_solve_plan", "mass_pattern"]
+
+BodyBlocks = tuple[np.ndarray, np.ndarray, np.ndarray]     # parent P, joint E, modal O
+
+
+def _positions(pattern: sp.csc_matrix):
+    """(rows, cols) → positions among the nonzeros of ``pattern`` (column-major), −1 off it."""
+    pos = sp.csc_matrix((np.arange(1, pattern.nnz + 1, dtype=float), pattern.indices,
+                         pattern.indptr), shape=pattern.shape)
+
+    def at(r: np.ndarray, c: np.ndarray) -> np.ndarray:
+        if not np.size(r):
+            return np.zeros(0, dtype=np.int64)
+        return np.asarray(pos[r, c], dtype=np.int64).ravel() - 1
+    return at
+
+
+def _blocks(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]):
+    groups: dict[tuple, list[int]] = defaultdict(list)
+    for i, (par, _, _) in enumerate(bodies):
+        if par.size:
+            groups[tuple(int(v) for v in par)].append(i)
+    rows, cols = [np.nonzero(const)[0]], [np.nonzero(const)[1]]
+    for key in groups:
+        par = np.array(key, dtype=np.int64)
+        rows.append(np.tile(par, par.size))
+        cols.append(np.repeat(par, par.size))
+    for par, joint, modal in bodies:
+        r, c = np.concatenate([par, joint]), np.concatenate([joint, modal])
+        rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
+        rows += [rr, cc]
+        cols += [cc, rr]
+    r, c = np.concatenate(rows).astype(np.int64), np.concatenate(cols).astype(np.int64)
+    pattern = sp.csc_matrix((np.ones(r.size), (r, c)), shape=(n, n))
+    pattern.sum_duplicates()
+    pattern.sort_indices()
+    return groups, pattern
+
+
+def mass_pattern(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> ca.Sparsity:
+    """The sparsity of M (union of the constant part and of every body's blocks).
+
+    Examples
+    --------
+    >>> b = (np.array([0]), np.array([1]), np.array([2]))
+    >>> mass_pattern(4, np.diag([0, 0, 1.0, 1.0]), [b]).nnz()
+    10
+    """
+    pattern = _blocks(n, const, bodies)[1]
+    return ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
+
+
+def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Plan:
+    """The plan of the assembly kernel (module docstring): inputs J^P, J^E, 𝕄_rr, 𝕄_rf of
+    every body in turn (dense), output M (n, n) on :func:`mass_pattern`.
+
+    Examples
+    --------
+    >>> from cmsgen.export.kernels import external
+    >>> b = (np.array([0]), np.array([1]), np.array([2]))
+    >>> f = external(assembly_plan(3, np.diag([0, 0, 2.0]), [b]))
+    >>> j = np.ones((6, 1))
+    >>> np.array(f(j, j, np.eye(6), j)).tolist()
+    [[6.0, 6.0, 6.0], [6.0, 6.0, 6.0], [6.0, 6.0, 2.0]]
+    """
+    groups, pattern = _blocks(n, const, bodies)
+    at = _positions(pattern)
+    part, work = [pattern.nnz, len(groups), len(bodies), 0], 0
+    for key, ks in groups.items():
+        par = np.array(key, dtype=np.int64)
+        c, r = np.triu_indices(par.size)                   # column-major lower: c ≤ r
+        lo, up = at(par[r], par[c]), at(par[c], par[r])
+        up[r == c] = -1
+        part += [par.size, len(ks), *ks, *lo, *up]
+        work = max(work, par.size * par.size + 12 * par.size)
+    for par, joint, modal in bodies:
+        r, c = np.concatenate([par, joint]), np.concatenate([joint, modal])
+        rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
+        own_joint = np.tile(np.r_[np.zeros(par.size, bool), np.ones(joint.size, bool)],
+                            c.size) & np.repeat(np.r_[np.ones(joint.size, bool),
+                                                      np.zeros(modal.size, bool)], r.size)
+        dst, mir = at(rr, cc), at(cc, rr)
+        mir[own_joint] = -1                     # the E × E block is computed whole
+        part += [par.size, joint.size, modal.size, *dst, *mir]
+        work = max(work, 6 * (r.size + c.size) + r.size * c.size)
+    base = np.zeros(pattern.nnz)
+    rc, cc_ = np.nonzero(const)
+    base[at(rc, cc_)] = np.asarray(const, dtype=float)[rc, cc_]
+    dense = [ca.Sparsity.dense(6, k) for par, joint, modal in bodies
+             for k in (par.size, joint.size, 6, modal.size)]
+    out = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
+    return make_plan("assemble", dense, [out], work, part, base)
+
+
+def block_solve_plan(pattern: ca.Sparsity, leaves: Sequence[tuple[np.ndarray, np.ndarray]]
+                     ) -> Plan | None:
+    """The plan of the block solve (module docstring) for M of ``pattern`` and the leaves'
+    (own, parent) coordinates; inputs M and r (n,), output x (n,). None when a leaf's own
+    coordinates couple to others than its own and its parent chain, or its parent chain
+    holds another leaf's own coordinates (then the solve cannot be split so).
+
+    Examples
+    --------
+    >>> from cmsgen.export.kernels import external
+    >>> m = np.array([[4.0, 1, 0], [1, 3, 1], [0, 1, 2]])
+    >>> s = ca.DM(sp.csc_matrix(m)).sparsity()
+    >>> f = external(block_solve_plan(s, [(np.array([2]), np.array([1]))]))
+    >>> bool(np.allclose(np.array(f(ca.DM(sp.csc_matrix(m)), [1.0, 2, 3])).ravel(),
+    ...                  np.linalg.solve(m, [1.0, 2, 3])))
+    True
+    """
+    n = pattern.size1()
+    csc = sp.csc_matrix((np.ones(pattern.nnz()), pattern.row(), pattern.colind()),
+                        shape=(n, n))
+    at = _positions(csc)
+    owned = np.concatenate([o for o, _ in leaves]) if leaves else np.zeros(0, np.int64)
+    if np.unique(owned).size != owned.size:
+        return None
+    core = np.setdiff1d(np.arange(n), owned)
+    where = np.full(n, -1, dtype=np.int64)
+    where[core] = np.arange(core.size)
+    c, r = np.triu_indices(core.size)
+    part = [n, core.size, len(leaves), max((p.size for _, p in leaves), default=0),
+            *core, *at(core[r], core[c])]
+    work = core.size * core.size + core.size + part[3] ** 2
+    for own, par in leaves:
+        allowed = np.zeros(n, bool)
+        allowed[own] = allowed[par] = True
+        if (where[par] < 0).any() or not allowed[csc[:, own].nonzero()[0]].all():
+            return None
+        oc, orr = np.triu_indices(own.size)
+        pc = np.repeat(own, par.size)
+        part += [own.size, par.size, *own, *where[par], *at(own[orr], own[oc]),
+                 *at(np.tile(par, own.size), pc)]
+        work += own.size * own.size + par.size * own.size + own.size
+    return make_plan("block_solve", [pattern, ca.Sparsity.dense(n, 1)],
+                     [ca.Sparsity.dense(n, 1)], work, part, np.zeros(0))
