@@ -34,6 +34,10 @@ __all__ = ["BodyBlocks", "assembly_plan", "block_solve_plan", "mass_pattern"]
 BodyBlocks = tuple[np.ndarray, np.ndarray, np.ndarray]     # parent P, joint E, modal O
 
 
+def _up(n: int, m: int) -> int:
+    return -(-n // m) * m
+
+
 def _positions(pattern: sp.csc_matrix):
     """(rows, cols) → positions among the nonzeros of ``pattern`` (column-major), −1 off it."""
     pos = sp.csc_matrix((np.arange(1, pattern.nnz + 1, dtype=float), pattern.indices,
@@ -103,7 +107,8 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
         lo, up = at(par[r], par[c]), at(par[c], par[r])
         up[r == c] = -1
         part += [par.size, len(ks), *ks, *lo, *up]
-        work = max(work, par.size * par.size + 12 * par.size)
+        p8, p4 = _up(par.size, 8), _up(par.size, 4)
+        work = max(work, (p8 + p4) * 6 * len(ks) + p8 * p4)
     for par, joint, modal in bodies:
         r, c = np.concatenate([par, joint]), np.concatenate([joint, modal])
         rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
@@ -113,7 +118,8 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
         dst, mir = at(rr, cc), at(cc, rr)
         mir[own_joint] = -1                     # the E × E block is computed whole
         part += [par.size, joint.size, modal.size, *dst, *mir]
-        work = max(work, 6 * (r.size + c.size) + r.size * c.size)
+        r8, c4 = _up(r.size, 8), _up(c.size, 4)
+        work = max(work, 6 * (r8 + c4) + r8 * c4)
     base = np.zeros(pattern.nnz)
     rc, cc_ = np.nonzero(const)
     base[at(rc, cc_)] = np.asarray(const, dtype=float)[rc, cc_]
@@ -151,9 +157,9 @@ def block_solve_plan(pattern: ca.Sparsity, leaves: Sequence[tuple[np.ndarray, np
     where = np.full(n, -1, dtype=np.int64)
     where[core] = np.arange(core.size)
     c, r = np.triu_indices(core.size)
-    part = [n, core.size, len(leaves), max((p.size for _, p in leaves), default=0),
-            *core, *at(core[r], core[c])]
-    work = core.size * core.size + core.size + part[3] ** 2
+    part = [n, core.size, len(leaves), max((max(o.size, p.size) for o, p in leaves),
+                                           default=0), *core, *at(core[r], core[c])]
+    work = core.size * core.size + core.size + 3 * (part[3] + 8) ** 2
     for own, par in leaves:
         allowed = np.zeros(n, bool)
         allowed[own] = allowed[par] = True

@@ -2,6 +2,8 @@
  * time by the processor (see cmsgen_kernels.h). Compiled as its own translation unit, with
  * cmsgen's flags (-Wall -Wextra -Werror), never pasted into CasADi's generated code. */
 #include <math.h>
+#include <stdlib.h>
+#include <string.h>
 #include "cmsgen_kernels.h"
 
 #define CMSGEN_ISA(name) portable_##name
@@ -27,7 +29,11 @@ int cmsgen_kernels_select(int isa) {
 #else
   int have = 0;
 #endif
-  if (isa < 0 || isa > have) isa = have;
+  if (isa < 0) {
+    const char* env = getenv("CMSGEN_KERNELS");
+    isa = env && strcmp(env, "portable") == 0 ? 0 : have;
+  }
+  if (isa > have) isa = have;
   cmsgen_isa = isa;
   return isa;
 }

@@ -18,8 +18,9 @@ enum { CMSGEN_ASSEMBLE = 1, CMSGEN_BLOCK_SOLVE = 2 };
 enum { CMSGEN_HEADER = 5 };
 
 /* The instruction set the kernels run with: 0 portable C, 1 AVX2/FMA (x86-64 only).
- * cmsgen_kernels_select(-1) chooses by the processor (the default, at the first call);
- * it returns the instruction set in use. */
+ * cmsgen_kernels_select(-1) chooses by the processor (the default, at the first call), or
+ * portable C where the environment variable CMSGEN_KERNELS is "portable"; it returns the
+ * instruction set in use. */
 int cmsgen_kernels_select(int isa);
 
 /* Evaluate the kernel of a plan; returns 0, or 1 when a matrix is not positive definite or

@@ -3,61 +3,42 @@
  * run over contiguous columns (column-major storage) so that the compiler vectorises them
  * for the instruction set of the variant. No intrinsics: the same text is the portable C. */
 
-/* G[r, c] += sum_k A[r, k] B[k, c] for r >= c (lower triangle of a p x p product; A p x k,
- * B k x p, column-major with leading dimensions p, k). */
-CMSGEN_TARGET static void CMSGEN_ISA(syrk_lower)(cmsgen_int p, cmsgen_int k,
-                                                  const double* restrict a,
-                                                  const double* restrict b,
-                                                  double* restrict g) {
-  cmsgen_int c, j, r;
-  for (c = 0; c < p; ++c) {
-    double* restrict gc = g + p * c;
-    for (j = 0; j < k; ++j) {
-      const double v = b[j + k * c];
-      const double* restrict aj = a + p * j;
-      for (r = c; r < p; ++r) gc[r] += aj[r] * v;
+/* Z = A B on blocks of 8 rows x 4 columns held in registers over the whole inner dimension
+ * k: A (n x k, leading dimension lda), B (k x q, ldb), Z (n x q, ldz), n a multiple of 8 and
+ * q of 4 (callers pad with zeros); with lower, only the blocks that meet the lower triangle. */
+CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsgen_int k,
+                                                const double* restrict a, cmsgen_int lda,
+                                                const double* restrict b, cmsgen_int ldb,
+                                                double* restrict z, cmsgen_int ldz,
+                                                int lower) {
+  cmsgen_int r0, c0, j, i;
+  for (c0 = 0; c0 < q; c0 += 4) {
+    const double *b0 = b + ldb * c0, *b1 = b0 + ldb, *b2 = b1 + ldb, *b3 = b2 + ldb;
+    for (r0 = lower ? c0 - c0 % 8 : 0; r0 < n; r0 += 8) {
+      double z0[8] = {0}, z1[8] = {0}, z2[8] = {0}, z3[8] = {0};
+      double* zc = z + r0 + ldz * c0;
+      for (j = 0; j < k; ++j) {
+        const double* restrict aj = a + r0 + lda * j;
+        const double v0 = b0[j], v1 = b1[j], v2 = b2[j], v3 = b3[j];
+        for (i = 0; i < 8; ++i) {
+          z0[i] += aj[i] * v0;
+          z1[i] += aj[i] * v1;
+          z2[i] += aj[i] * v2;
+          z3[i] += aj[i] * v3;
+        }
+      }
+      for (i = 0; i < 8; ++i) {
+        zc[i] = z0[i];
+        zc[i + ldz] = z1[i];
+        zc[i + 2 * ldz] = z2[i];
+        zc[i + 3 * ldz] = z3[i];
+      }
     }
   }
 }
 
-/* G[r, c] += sum_j A[r, j] A[c, j] for r >= c (lower triangle of A A'; A p x k). */
-CMSGEN_TARGET static void CMSGEN_ISA(syrk_aat)(cmsgen_int p, cmsgen_int k,
-                                                const double* restrict a,
-                                                double* restrict g) {
-  cmsgen_int c, j, r;
-  for (c = 0; c < p; ++c) {
-    double* restrict gc = g + p * c;
-    for (j = 0; j < k; ++j) {
-      const double v = a[c + p * j];
-      const double* restrict aj = a + p * j;
-      for (r = c; r < p; ++r) gc[r] += aj[r] * v;
-    }
-  }
-}
-
-/* Z (n x q) = A (n x k) B (k x q), column-major. */
-CMSGEN_TARGET static void CMSGEN_ISA(gemm)(cmsgen_int n, cmsgen_int k, cmsgen_int q,
-                                            const double* restrict a,
-                                            const double* restrict b, double* restrict z) {
-  cmsgen_int c, j, r;
-  for (c = 0; c < q; ++c) {
-    double* restrict zc = z + n * c;
-    for (r = 0; r < n; ++r) zc[r] = 0;
-    for (j = 0; j < k; ++j) {
-      const double v = b[j + k * c];
-      const double* restrict aj = a + n * j;
-      for (r = 0; r < n; ++r) zc[r] += aj[r] * v;
-    }
-  }
-}
-
-/* At (cols x 6) = transpose of A (6 x cols), zeros for a missing A. */
-CMSGEN_TARGET static void CMSGEN_ISA(transpose6)(cmsgen_int cols, const double* a,
-                                                  double* restrict at, cmsgen_int ld) {
-  cmsgen_int c, k;
-  for (k = 0; k < 6; ++k)
-    for (c = 0; c < cols; ++c) at[c + ld * k] = a ? a[k + 6 * c] : 0.0;
-}
+/* n rounded up to a multiple of m. */
+static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1) / m * m; }
 
 /* Plan of CMSGEN_ASSEMBLE (kernel part K): K[0] nonzeros of M, K[1] groups, K[2] bodies,
  * K[3] offset of the constant nonzeros in data; per group: p, g, the g body numbers, then
@@ -69,51 +50,69 @@ CMSGEN_TARGET static void CMSGEN_ISA(transpose6)(cmsgen_int cols, const double* 
 CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double* data,
                                                const double** arg, double* restrict nz,
                                                double* restrict w) {
-  static const double zero36[36] = {0};
   const cmsgen_int n_nz = k[0], n_groups = k[1], n_bodies = k[2];
   const double* base = data + k[3];
   const cmsgen_int* at = k + 4;
-  cmsgen_int e, i, j, c;
+  cmsgen_int e, i, j, c, r, l;
   for (e = 0; e < n_nz; ++e) nz[e] = base[e];
   for (i = 0; i < n_groups; ++i) {
     const cmsgen_int p = at[0], g = at[1], t = p * (p + 1) / 2;
-    const cmsgen_int *bodies = at + 2, *lo = at + 2 + g, *up = lo + t;
-    double *gm = w, *jt = w + p * p, *u = jt + 6 * p;
-    for (e = 0; e < p * p; ++e) gm[e] = 0;
-    for (j = 0; j < g; ++j) {
+    const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4), kk = 6 * g;
+    const cmsgen_int *bodies = at + 2, *lo = at + 2 + g, *hi = lo + t;
+    double *jt = w, *u = jt + p8 * kk, *gm = u + kk * p4;
+    for (e = 0; e < p8 * kk + kk * p4; ++e) w[e] = 0;
+    for (j = 0; j < g; ++j) {                       /* J_g' (p x 6g), U_g = [Mrr_i J_i] */
       const double** ab = arg + 4 * bodies[j];
-      if (!ab[0]) continue;
-      CMSGEN_ISA(transpose6)(p, ab[0], jt, p);
-      CMSGEN_ISA(gemm)(6, 6, p, ab[2] ? ab[2] : zero36, ab[0], u);
-      CMSGEN_ISA(syrk_lower)(p, 6, jt, u, gm);
+      const double *jp = ab[0], *mrr = ab[2];
+      if (!jp || !mrr) continue;
+      for (r = 0; r < 6; ++r)
+        for (c = 0; c < p; ++c) jt[c + p8 * (6 * j + r)] = jp[r + 6 * c];
+      for (c = 0; c < p; ++c)
+        for (r = 0; r < 6; ++r) {
+          double acc = 0;
+          for (l = 0; l < 6; ++l) acc += mrr[r + 6 * l] * jp[l + 6 * c];
+          u[6 * j + r + kk * c] = acc;
+        }
     }
+    CMSGEN_ISA(gemm_8x4)(p8, p4, kk, jt, p8, u, kk, gm, p8, 1);
     for (c = 0, e = 0; c < p; ++c)
-      for (j = c; j < p; ++j, ++e) {
-        const double v = gm[j + p * c];
+      for (r = c; r < p; ++r, ++e) {
+        const double v = gm[r + p8 * c];
         nz[lo[e]] += v;
-        if (up[e] >= 0) nz[up[e]] += v;
+        if (hi[e] >= 0) nz[hi[e]] += v;
       }
-    at = up + t;
+    at = hi + t;
   }
   for (i = 0; i < n_bodies; ++i) {
-    const cmsgen_int p = at[0], a = at[1], m = at[2], t = (p + a) * (a + m);
+    const cmsgen_int p = at[0], a = at[1], m = at[2], nr = p + a, ncol = a + m,
+                     t = nr * ncol;
+    const cmsgen_int r8 = CMSGEN_ISA(up)(nr, 8), c4 = CMSGEN_ISA(up)(ncol, 4);
     const cmsgen_int *dst = at + 3, *mir = dst + t;
     const double** ab = arg + 4 * i;
-    double *kt = w, *cm = w + 6 * (p + a), *b = cm + 6 * (a + m);
+    const double *jp = ab[0], *je = ab[1], *mrr = ab[2], *mrf = ab[3];
+    double *kt = w, *cm = w + 6 * r8, *b = cm + 6 * c4;
     at = mir + t;
     if (!t) continue;
-    CMSGEN_ISA(transpose6)(p, ab[0], kt, p + a);
-    CMSGEN_ISA(transpose6)(a, ab[1], kt + p, p + a);
-    if (a) {
-      if (ab[1]) CMSGEN_ISA(gemm)(6, 6, a, ab[2] ? ab[2] : zero36, ab[1], cm);
-      else for (e = 0; e < 6 * a; ++e) cm[e] = 0;
+    for (e = 0; e < 6 * r8 + 6 * c4; ++e) w[e] = 0;
+    for (r = 0; r < 6; ++r) {                       /* [J^P J^E]' (p + a x 6) */
+      if (jp) for (c = 0; c < p; ++c) kt[c + r8 * r] = jp[r + 6 * c];
+      if (je) for (c = 0; c < a; ++c) kt[p + c + r8 * r] = je[r + 6 * c];
     }
-    for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = ab[3] ? ab[3][e] : 0.0;
-    CMSGEN_ISA(gemm)(p + a, 6, a + m, kt, cm, b);
-    for (e = 0; e < t; ++e) {
-      nz[dst[e]] += b[e];
-      if (mir[e] >= 0) nz[mir[e]] += b[e];
-    }
+    if (je && mrr)                                  /* C = [Mrr J^E, Mrf] (6 x a + m) */
+      for (c = 0; c < a; ++c)
+        for (r = 0; r < 6; ++r) {
+          double acc = 0;
+          for (l = 0; l < 6; ++l) acc += mrr[r + 6 * l] * je[l + 6 * c];
+          cm[r + 6 * c] = acc;
+        }
+    if (mrf) for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = mrf[e];
+    CMSGEN_ISA(gemm_8x4)(r8, c4, 6, kt, r8, cm, 6, b, r8, 0);
+    for (c = 0, e = 0; c < ncol; ++c)
+      for (r = 0; r < nr; ++r, ++e) {
+        const double v = b[r + r8 * c];
+        nz[dst[e]] += v;
+        if (mir[e] >= 0) nz[mir[e]] += v;
+      }
   }
   return 0;
 }
@@ -171,7 +170,8 @@ CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const doub
   const cmsgen_int *core = k + 4, *sg = core + nc, *at = sg + nc * (nc + 1) / 2;
   const double *mnz = arg[0], *rhs = arg[1];
   double* x = res[0];
-  double *s = w, *rc = s + nc * nc, *tt = rc + nc, *leaf = tt + pmax * pmax;
+  double *s = w, *rc = s + nc * nc, *tt = rc + nc;
+  double* leaf = tt + 3 * (pmax + 8) * (pmax + 8);
   cmsgen_int i, j, c, r, e;
   if (!x) return 0;
   for (c = 0, e = 0; c < nc; ++c) {
@@ -197,8 +197,18 @@ CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const doub
     }
     for (c = 0; c < o; ++c) y[c] = rhs ? rhs[own[c]] : 0.0;
     CMSGEN_ISA(chol_solve)(o, l, y, 0);
-    for (e = 0; e < p * p; ++e) tt[e] = 0;
-    CMSGEN_ISA(syrk_aat)(p, o, yt, tt);             /* T = Y'Y, lower triangle */
+    {                                               /* T = Y'Y, lower triangle */
+      const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4);
+      double *pa = tt + p8 * p4, *pb = pa + p8 * o;
+      for (j = 0; j < o; ++j)
+        for (r = 0; r < p8; ++r) {
+          pa[r + p8 * j] = r < p ? yt[r + p * j] : 0.0;
+          if (r < p4) pb[j + o * r] = r < p ? yt[r + p * j] : 0.0;
+        }
+      CMSGEN_ISA(gemm_8x4)(p8, p4, o, pa, p8, pb, o, tt, p8, 1);
+      for (c = 0; c < p; ++c)
+        for (r = c; r < p; ++r) tt[r + p * c] = tt[r + p8 * c];
+    }
     for (c = 0; c < p; ++c) {
       double acc = 0;
       for (j = 0; j < o; ++j) acc += yt[c + p * j] * y[j];
@@ -215,7 +225,7 @@ CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const doub
   CMSGEN_ISA(chol_solve)(nc, s, rc, 1);
   for (c = 0; c < nc; ++c) x[core[c]] = rc[c];
   at = sg + nc * (nc + 1) / 2;
-  leaf = tt + pmax * pmax;
+  leaf = tt + 3 * (pmax + 8) * (pmax + 8);
   for (i = 0; i < n_leaves; ++i) {
     const cmsgen_int o = at[0], p = at[1];
     const cmsgen_int *own = at + 2, *par = own + o, *cg = par + p + o * (o + 1) / 2;
