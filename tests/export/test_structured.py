@@ -109,8 +109,9 @@ def test_leaf_with_a_free_axis_and_no_modes():
 
 
 def test_instances_of_one_component_share_their_mass_functions():
-    """Two identical arms at different joints: one mass_/mgrad_ function each in the C, and
-    the values of the symbolic model (oracle) with their different joint kinematics."""
+    """Two identical arms at different joints: one mgrad_ function and one body-mass kernel
+    plan (cmsgen_quadratic_…) for both in the C (the hub has its own plan), and the values of
+    the symbolic model (oracle) with their different joint kinematics."""
     rng = np.random.default_rng(13)
     hub = random_body("hub", None, 6, 5, rng)
     arms = []
@@ -128,8 +129,9 @@ def test_instances_of_one_component_share_their_mass_functions():
         assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
     gen = ca.CodeGenerator("dyn.c")
     gen.add(f["dynamics"])
-    names = set(re.findall(r"/\* ((?:mass|mgrad)_arm\d+):", gen.dump()))
-    assert names == {"mass_arm0", "mgrad_arm0"}
+    text = gen.dump()
+    assert set(re.findall(r"/\* ((?:mass|mgrad)_arm\d+):", text)) == {"mgrad_arm0"}
+    assert len(set(re.findall(r"/\* (cmsgen_quadratic_[0-9a-f]+):", text))) == 2
 
 
 @pytest.mark.parametrize("normalised", [True, False], ids=["mass-normalised", "orthonormal"])

@@ -9,13 +9,14 @@ standard error when that is a terminal.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from cmsgen.api.common import _structure
-from cmsgen.errors import InputError
+from cmsgen.errors import FastPathWarning, InputError
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.progress import stage
 
@@ -45,12 +46,16 @@ class CodegenReport:
 def codegen(path: str | Path | Structure, out_dir: str | Path, *,
             inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None,
             cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC"),
-            cache: ModeSetCache | None = None) -> CodegenReport:
+            cache: ModeSetCache | None = None, strict: bool = False) -> CodegenReport:
     """Generate and compile the C library of a structure into ``out_dir`` (module docstring).
 
     ``inputs``/``outputs`` default to the file's loads and outputs; u holds the nodal loads
     first, then the joint torques. An :class:`~cmsgen.errors.InputError` names the
-    parameter at fault as its key (``inputs``, ``outputs``, ``cc``).
+    parameter at fault as its key (``inputs``, ``outputs``, ``cc``). Where generated code
+    cannot use cmsgen's fast path (a C kernel that does not apply, a structure with driven
+    axes, a CasADi version outside the tested range) a
+    :class:`~cmsgen.errors.FastPathWarning` says so; ``strict=True`` makes it an
+    :class:`~cmsgen.errors.InputError` keyed ``strict``.
 
     Examples
     --------
@@ -62,9 +67,21 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
     >>> [p.name for p in rep.library.data]
     ['imported_frame_linear_ss.npz']
     """
+    with warnings.catch_warnings():
+        if strict:
+            warnings.simplefilter("error", FastPathWarning)
+        try:
+            return _codegen(path, out_dir, inputs, outputs, cc, cflags, cache)
+        except FastPathWarning as w:
+            raise InputError(f"{w} (refused: strict)", key="strict") from None
+
+
+def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache) -> CodegenReport:
+    from cmsgen.export.casadi_version import check_casadi_version
     from cmsgen.export.codegen import check_compiler, generate_library
     from cmsgen.export.structure_codegen import model_functions
 
+    check_casadi_version()
     check_compiler(cc, cflags)            # bad flags: refused before the model is built
     structure = _structure(path)
     if inputs is None:

@@ -25,7 +25,8 @@ import scipy.sparse as sp
 
 from cmsgen.symbolic.invariants import Invariants
 
-__all__ = ["BodyTerms", "body_mass_function", "body_mass_gradient", "body_terms", "constant",
+__all__ = ["BodyTerms", "body_mass_function", "body_mass_gradient", "body_mass_kernel",
+           "body_terms", "constant",
            "scatter", "shared_body_function"]
 
 
@@ -143,6 +144,28 @@ def body_mass_gradient(inv: Invariants, name: str) -> ca.Function:
                        ["eta", "xi", "etad"], ["g"])
 
 
+def body_mass_kernel(inv: Invariants, name: str, omega_cross: bool = True) -> ca.Function:
+    """:func:`body_mass_function` as cmsgen's quadratic C kernel (an external function with
+    its forward and reverse derivatives, :func:`~cmsgen.export.kernel_plans.quadratic_plan`):
+    the products with the invariants' constant arrays in C, not as CasADi's dense products.
+    A body without modes keeps the MX function (constants only).
+
+    Examples
+    --------
+    >>> from cmsgen.symbolic.invariants import compute_invariants
+    >>> inv = compute_invariants(sp.identity(12, format="csr"), sp.csr_matrix((12, 12)),
+    ...                          np.array([[0.0, 0, 0], [1.0, 0, 0]]), np.eye(12)[:, [7]])
+    >>> k, f = body_mass_kernel(inv, "b"), body_mass_function(inv, "b")
+    >>> bool(np.allclose(np.array(k(0.3)[1]), np.array(f(0.3)[1]), rtol=1e-14, atol=0))
+    True
+    """
+    from cmsgen.export.kernel_plans import quadratic_plan
+    from cmsgen.export.kernels import external
+
+    f = body_mass_function(inv, name, omega_cross)
+    return external(quadratic_plan(f)) if inv.n_modes else f
+
+
 def shared_body_function(cache: dict | None, kind: str, inv: Invariants, name: str,
                          build: Callable[[Invariants, str], ca.Function]) -> ca.Function:
     """``build(inv, name)``, once per distinct set of invariants: instances of one component
@@ -235,7 +258,7 @@ def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
             continue
         jp, je = jac.jp, jac.je
         mass = shared_body_function(functions, f"mass{int(omega_cross)}", inv, body.name,
-                                    lambda v, nm: body_mass_function(v, nm, omega_cross))
+                                    lambda v, nm: body_mass_kernel(v, nm, omega_cross))
         mrr, mrf = mass(qm[s0:s1] if s1 > s0 else ca.MX(0, 1))
         c = ca.horzcat(ca.mtimes(mrr, je), mrf)
         out.append(BodyTerms(body.name, i, jac.parent, jac.joint, np.arange(s0, s1), jp, jp.T,

@@ -44,7 +44,8 @@ KERNEL_FILES = ("cmsgen_kernels.c", "cmsgen_kernels.h", "cmsgen_kernels_impl.h",
 #: The kernels' own flags: warnings are errors, -O3 for the vectoriser.
 KERNEL_CFLAGS = ("-O3", "-fPIC", "-std=c99", "-ffp-contract=fast", "-Wall", "-Wextra",
                  "-Werror")
-KINDS = {"assemble": 1, "block_solve": 2}
+KINDS = {"assemble": 1, "block_solve": 2, "quadratic": 3, "quadratic_fwd": 4,
+         "quadratic_adj": 5}
 _HEADER = 5
 
 _PLANS: dict[str, Plan] = {}
@@ -72,9 +73,14 @@ class Plan:
     symbol: str
     ints: np.ndarray
     data: np.ndarray
+    companions: tuple[Plan, ...] = ()   # derivatives (fwd1_…, adj1_…), in the same C file
 
     def source(self) -> str:
-        """The plan as a C file: two constant arrays and the entry points' macro."""
+        """The plan as a C file: two constant arrays and the entry points' macro (and those of
+        its companions)."""
+        return self._source() + "".join(c._source() for c in self.companions)
+
+    def _source(self) -> str:
         ints = ",".join(str(int(v)) for v in self.ints)
         vals = ",".join(repr(float(v)) for v in self.data) or "0"
         return (f"/* cmsgen kernel plan {self.symbol}: data only (cmsgen_external.h) */\n"
@@ -89,10 +95,13 @@ def _sparsity(s: ca.Sparsity) -> list[int]:
 
 
 def make_plan(kind: str, inputs: Sequence[ca.Sparsity], outputs: Sequence[ca.Sparsity],
-              work: int, part: Iterable[int], data: np.ndarray) -> Plan:
+              work: int, part: Iterable[int], data: np.ndarray, *,
+              companions: Sequence[tuple] = ()) -> Plan:
     """A :class:`Plan` of kernel ``kind`` with these input and output patterns, ``work``
     doubles of work vector and the kernel's own integers ``part`` (cmsgen_kernels_impl.h);
-    its symbol is named after its content, so equal plans are one symbol.
+    its symbol is named after its content, so equal plans are one symbol. ``companions``
+    are (prefix, kind, inputs, outputs, work) of its derivatives, exported as
+    ``<prefix><symbol>`` (``fwd1_``, ``adj1_``: CasADi's names) with the same part and data.
 
     Examples
     --------
@@ -106,12 +115,20 @@ def make_plan(kind: str, inputs: Sequence[ca.Sparsity], outputs: Sequence[ca.Spa
     for s in pats:
         offsets.append(at)
         at += len(s)
+    part = list(part)
     ints = np.array([KINDS[kind], len(inputs), len(outputs), int(work), at, *offsets,
                      *(v for s in pats for v in s), *part], dtype=np.int64)
     data = np.asarray(data, dtype=float).ravel()
     digest = hashlib.sha1(ints.tobytes() + data.tobytes()).hexdigest()[:16]
-    plan = Plan(f"cmsgen_{kind}_{digest}", ints, data)
-    return _PLANS.setdefault(plan.symbol, plan)
+    symbol = f"cmsgen_{kind}_{digest}"
+    if symbol in _PLANS:
+        return _PLANS[symbol]
+    comp = tuple(Plan(prefix + symbol, make_plan(k, i, o, w, part, np.zeros(0)).ints, data)
+                 for prefix, k, i, o, w in companions)
+    plan = Plan(symbol, ints, data, comp)
+    for p in (plan, *comp):
+        _PLANS[p.symbol] = plan
+    return plan
 
 
 _RUNTIME: dict[str, Path] = {}
@@ -182,5 +199,5 @@ def plans_of(functions: Iterable[ca.Function]) -> list[Plan]:
             if g.name() not in _PLANS:
                 raise ModelError(f"{g.name()} is an external function that is not a cmsgen "
                                  "kernel: its C cannot be linked into the library")
-            out[g.name()] = _PLANS[g.name()]
+            out[_PLANS[g.name()].symbol] = _PLANS[g.name()]
     return list(out.values())

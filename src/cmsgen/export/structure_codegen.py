@@ -24,11 +24,13 @@ model).
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import casadi as ca
 import numpy as np
 
+from cmsgen.errors import FastPathWarning
 from cmsgen.export.statespace import second_order_to_ss
 from cmsgen.export.structure_ss import signal_rows
 from cmsgen.model.loader import parse_dof_address
@@ -88,6 +90,10 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     model = symbolic_model(structure, cache=cache, inputs=addrs)
     extra = to_sym(signal_rows(model_d, joints, "inputs")[0]).T if joints else None
     nd = model.layout.n_driven
+    if nd:
+        warnings.warn(f"{structure.name} has driven axes: its mass matrix and dynamics are the "
+                      "symbolic model's own CasADi functions, without cmsgen's C kernels",
+                      FastPathWarning, stacklevel=2)
     funcs = (structured_functions(model, extra_inputs=extra) if not nd
              else _rheonomic_functions(model, extra))
     rx = [ca.MX.sym("r", 3 * nd)] if nd else []

@@ -1,5 +1,5 @@
 """``cmsgen codegen FILE -o DIR [--input ITEM …] [--output ITEM …] [--cc CC] [--cflags F]
-[--json]``: emit and compile the C functions of the generated C API."""
+[--strict] [--json]``: emit and compile the C functions of the generated C API."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ from cmsgen.cli.paths import check_output_dir
 __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.codegen` (keys of its input errors).
-FLAGS = {"inputs": "--input", "outputs": "--output", "cc": "--cc", "cflags": "--cflags"}
+FLAGS = {"inputs": "--input", "outputs": "--output", "cc": "--cc", "cflags": "--cflags",
+         "strict": "--strict"}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -29,6 +30,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="outputs y of <name>_output (default: the file's outputs)")
     p.add_argument("--cc", default="cc", help="C compiler (default cc)")
     p.add_argument("--cflags", default="-O2 -fPIC", help="compiler flags (default -O2 -fPIC)")
+    p.add_argument("--strict", action="store_true",
+                   help="refuse to build where the generated code cannot use cmsgen's fast "
+                        "path (C kernels, tested CasADi) instead of warning")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
     p.set_defaults(run=run)
@@ -41,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir(args.out, "-o")
     with flag_keys(FLAGS):
         rep = codegen(args.file, args.out, inputs=args.input, outputs=args.output, cc=args.cc,
-                      cflags=tuple(shlex.split(args.cflags)))
+                      cflags=tuple(shlex.split(args.cflags)), strict=args.strict)
     if args.json:
         emit_json(rep.to_json())
         return 0

@@ -54,6 +54,13 @@ int cmsgen_kernel_eval(const cmsgen_int* plan, const double* data, const double*
       if (cmsgen_isa == 1) return avx2_block_solve(k, arg, res, w);
 #endif
       return portable_block_solve(k, arg, res, w);
+    case CMSGEN_QUADRATIC:
+    case CMSGEN_QUADRATIC_FWD:
+    case CMSGEN_QUADRATIC_ADJ:
+#ifdef CMSGEN_HAVE_AVX2
+      if (cmsgen_isa == 1) return avx2_quadratic(plan[0], k, data, arg, res, w);
+#endif
+      return portable_quadratic(plan[0], k, data, arg, res, w);
     default:
       return 1;
   }

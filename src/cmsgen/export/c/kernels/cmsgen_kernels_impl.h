@@ -247,3 +247,69 @@ CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const doub
   (void)n;
   return 0;
 }
+
+/* Plan of CMSGEN_QUADRATIC and its derivatives (kernel part K): K[0] m, K[1] ny, K[2] the
+ * entries of the first output, K[3] nl, K[4] nq, K[5] P = m(m+1)/2, then the nl rows with a
+ * linear term, the nq rows with a quadratic one, and the pairs (j, l), j <= l (P each);
+ * data: c (ny), A (nl x m), Q (nq x P), column-major. With pi = [eta_j eta_l]:
+ *   y = c + A eta + Q pi                   (value: arg eta; res the two outputs)
+ *   dy = A d + Q dpi, dpi = eta_j d_l + d_j eta_l     (forward: arg eta, y1, y2, d)
+ *   eta_bar = A' ybar + sum_p (Q' ybar)_p (eta_l e_j + eta_j e_l)   (reverse) */
+CMSGEN_TARGET static int CMSGEN_ISA(quadratic)(cmsgen_int kind, const cmsgen_int* k,
+                                                const double* data, const double** arg,
+                                                double** res, double* restrict w) {
+  const cmsgen_int m = k[0], ny = k[1], n0 = k[2], nl = k[3], nq = k[4], np = k[5];
+  const cmsgen_int *rl = k + 6, *rq = rl + nl, *pj = rq + nq, *pl = pj + np;
+  const double *c = data, *a = c + ny, *q = a + nl * m, *eta = arg[0];
+  double *y = w, *pi = y + ny, *ys = pi + np, *zs = ys + (nl > nq ? nl : nq);
+  cmsgen_int i, r;
+  if (kind == CMSGEN_QUADRATIC_ADJ) {
+    const double *b0 = arg[3], *b1 = arg[4];
+    double* g = res[0];
+    if (!g) return 0;
+    for (i = 0; i < m; ++i) g[i] = 0;
+    for (r = 0; r < ny; ++r) y[r] = r < n0 ? (b0 ? b0[r] : 0.0) : (b1 ? b1[r - n0] : 0.0);
+    for (i = 0; i < m; ++i) {
+      double acc = 0;
+      for (r = 0; r < nl; ++r) acc += a[r + nl * i] * y[rl[r]];
+      g[i] = acc;
+    }
+    for (i = 0; i < np; ++i) {
+      double acc = 0;
+      const double* qi = q + nq * i;
+      for (r = 0; r < nq; ++r) acc += qi[r] * y[rq[r]];
+      if (eta) {
+        g[pj[i]] += acc * eta[pl[i]];
+        g[pl[i]] += acc * eta[pj[i]];
+      }
+    }
+    return 0;
+  }
+  {
+    const double* d = kind == CMSGEN_QUADRATIC ? eta : arg[3];
+    for (r = 0; r < ny; ++r) y[r] = kind == CMSGEN_QUADRATIC ? c[r] : 0.0;
+    for (i = 0; i < np; ++i) {
+      const double ej = eta ? eta[pj[i]] : 0.0, el = eta ? eta[pl[i]] : 0.0;
+      const double dj = d ? d[pj[i]] : 0.0, dl = d ? d[pl[i]] : 0.0;
+      pi[i] = kind == CMSGEN_QUADRATIC ? ej * el : ej * dl + dj * el;
+    }
+    for (r = 0; r < nl; ++r) ys[r] = 0;
+    if (d)
+      for (i = 0; i < m; ++i) {
+        const double v = d[i];
+        const double* ai = a + nl * i;
+        for (r = 0; r < nl; ++r) ys[r] += ai[r] * v;
+      }
+    for (r = 0; r < nq; ++r) zs[r] = 0;
+    for (i = 0; i < np; ++i) {
+      const double v = pi[i];
+      const double* qi = q + nq * i;
+      for (r = 0; r < nq; ++r) zs[r] += qi[r] * v;
+    }
+    for (r = 0; r < nl; ++r) y[rl[r]] += ys[r];
+    for (r = 0; r < nq; ++r) y[rq[r]] += zs[r];
+    if (res[0]) for (r = 0; r < n0; ++r) res[0][r] = y[r];
+    if (res[1]) for (r = n0; r < ny; ++r) res[1][r - n0] = y[r];
+  }
+  return 0;
+}
