@@ -253,3 +253,22 @@ def test_driven_axis_linear_ss_equals_cmsgen_ss(driven):
     assert np.abs(c - ref.C @ p2.T).max() <= 1e-8 * np.abs(ref.C).max()
     assert np.abs(d - ref.D).max() <= 1e-8 * np.abs(ref.D).max()
     assert a.shape == (2 * n, 2 * n)
+
+
+def test_driven_axes_warn_and_strict_refuses(driven, tmp_path, capsys):
+    """A structure with driven axes is built without cmsgen's C kernels: a FastPathWarning
+    by default; strict=True / --strict turn it into an error (exit 2, one line, nothing
+    written)."""
+    from cmsgen.errors import FastPathWarning
+
+    path = driven[0]
+    with pytest.raises(InputError) as err:
+        codegen(path, tmp_path / "api", inputs=["b1:11:uz"], strict=True)
+    assert err.value.key == "strict" and "driven axes" in str(err.value)
+    assert not (tmp_path / "api").exists()
+    assert main(["codegen", str(path), "-o", str(tmp_path / "cli"), "--strict"]) == 2
+    err_text = capsys.readouterr().err
+    assert err_text.startswith("cmsgen: error: --strict: ") and err_text.count("\n") == 1
+    assert not (tmp_path / "cli").exists()
+    with pytest.warns(FastPathWarning, match="driven axes"):
+        codegen(path, tmp_path / "warn", inputs=["b1:11:uz"])

@@ -6,6 +6,12 @@
 #include <string.h>
 #include "cmsgen_kernels.h"
 
+#if defined(__GNUC__) || defined(__clang__)
+#define CMSGEN_VECTORS 1
+/* four doubles, any alignment of a double, aliasing doubles */
+typedef double cmsgen_v4 __attribute__((vector_size(32), aligned(8), may_alias));
+#endif
+
 #define CMSGEN_ISA(name) portable_##name
 #define CMSGEN_TARGET
 #include "cmsgen_kernels_impl.h"

@@ -5,34 +5,45 @@
 
 /* Z = A B on blocks of 8 rows x 4 columns held in registers over the whole inner dimension
  * k: A (n x k, leading dimension lda), B (k x q, ldb), Z (n x q, ldz), n a multiple of 8 and
- * q of 4 (callers pad with zeros); with lower, only the blocks that meet the lower triangle. */
+ * q of 4 (callers pad with zeros); with lower, only the blocks that meet the lower triangle.
+ * The accumulators are GCC/Clang generic vectors (4 doubles: one AVX register, two SSE2 or
+ * NEON ones), plain arrays for other compilers. */
 CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsgen_int k,
                                                 const double* restrict a, cmsgen_int lda,
                                                 const double* restrict b, cmsgen_int ldb,
                                                 double* restrict z, cmsgen_int ldz,
                                                 int lower) {
-  cmsgen_int r0, c0, j, i;
+  cmsgen_int r0, c0, j;
   for (c0 = 0; c0 < q; c0 += 4) {
     const double *b0 = b + ldb * c0, *b1 = b0 + ldb, *b2 = b1 + ldb, *b3 = b2 + ldb;
     for (r0 = lower ? c0 - c0 % 8 : 0; r0 < n; r0 += 8) {
-      double z0[8] = {0}, z1[8] = {0}, z2[8] = {0}, z3[8] = {0};
       double* zc = z + r0 + ldz * c0;
+#ifdef CMSGEN_VECTORS
+      cmsgen_v4 z0l = {0, 0, 0, 0}, z0h = z0l, z1l = z0l, z1h = z0l, z2l = z0l, z2h = z0l,
+                z3l = z0l, z3h = z0l;
       for (j = 0; j < k; ++j) {
-        const double* restrict aj = a + r0 + lda * j;
+        const cmsgen_v4 al = *(const cmsgen_v4*)(a + r0 + lda * j);
+        const cmsgen_v4 ah = *(const cmsgen_v4*)(a + r0 + 4 + lda * j);
         const double v0 = b0[j], v1 = b1[j], v2 = b2[j], v3 = b3[j];
-        for (i = 0; i < 8; ++i) {
-          z0[i] += aj[i] * v0;
-          z1[i] += aj[i] * v1;
-          z2[i] += aj[i] * v2;
-          z3[i] += aj[i] * v3;
-        }
+        z0l += al * v0; z0h += ah * v0;
+        z1l += al * v1; z1h += ah * v1;
+        z2l += al * v2; z2h += ah * v2;
+        z3l += al * v3; z3h += ah * v3;
       }
-      for (i = 0; i < 8; ++i) {
-        zc[i] = z0[i];
-        zc[i + ldz] = z1[i];
-        zc[i + 2 * ldz] = z2[i];
-        zc[i + 3 * ldz] = z3[i];
+      *(cmsgen_v4*)zc = z0l; *(cmsgen_v4*)(zc + 4) = z0h;
+      *(cmsgen_v4*)(zc + ldz) = z1l; *(cmsgen_v4*)(zc + ldz + 4) = z1h;
+      *(cmsgen_v4*)(zc + 2 * ldz) = z2l; *(cmsgen_v4*)(zc + 2 * ldz + 4) = z2h;
+      *(cmsgen_v4*)(zc + 3 * ldz) = z3l; *(cmsgen_v4*)(zc + 3 * ldz + 4) = z3h;
+#else
+      cmsgen_int i;
+      double acc[4][8] = {{0}};
+      for (j = 0; j < k; ++j) {
+        const double* aj = a + r0 + lda * j;
+        const double v[4] = {b0[j], b1[j], b2[j], b3[j]};
+        for (i = 0; i < 32; ++i) acc[i / 8][i % 8] += aj[i % 8] * v[i / 8];
       }
+      for (i = 0; i < 32; ++i) zc[i % 8 + ldz * (i / 8)] = acc[i / 8][i % 8];
+#endif
     }
   }
 }
