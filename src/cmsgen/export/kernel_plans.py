@@ -101,26 +101,39 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
     """
     groups, pattern = _blocks(n, const, bodies)
     at = _positions(pattern)
-    part, work = [pattern.nnz, len(groups), len(bodies), 0], 0
+    head, pos, src, off, pack = [], [], [], 0, 0
     for key, ks in groups.items():
         par = np.array(key, dtype=np.int64)
-        c, r = np.triu_indices(par.size)                   # column-major lower: c ≤ r
-        lo, up = at(par[r], par[c]), at(par[c], par[r])
-        up[r == c] = -1
-        part += [par.size, len(ks), *ks, *lo, *up]
         p8, p4 = _up(par.size, 8), _up(par.size, 4)
-        work = max(work, (p8 + p4) * 6 * len(ks) + p8 * p4)
+        c, r = np.triu_indices(par.size)                   # lower triangle: r ≥ c
+        slot = off + r + p8 * c
+        pos += [at(par[r], par[c]), at(par[c], par[r])[r != c]]
+        src += [slot, slot[r != c]]
+        head += [par.size, len(ks), *ks, off]
+        off += p8 * p4
+        pack = max(pack, (p8 + p4) * 6 * len(ks))
     for par, joint, modal in bodies:
-        r, c = np.concatenate([par, joint]), np.concatenate([joint, modal])
-        rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
-        own_joint = np.tile(np.r_[np.zeros(par.size, bool), np.ones(joint.size, bool)],
-                            c.size) & np.repeat(np.r_[np.ones(joint.size, bool),
-                                                      np.zeros(modal.size, bool)], r.size)
-        dst, mir = at(rr, cc), at(cc, rr)
-        mir[own_joint] = -1                     # the E × E block is computed whole
-        part += [par.size, joint.size, modal.size, *dst, *mir]
-        r8, c4 = _up(r.size, 8), _up(c.size, 4)
-        work = max(work, 6 * (r8 + c4) + r8 * c4)
+        rows, cols = np.concatenate([par, joint]), np.concatenate([joint, modal])
+        r8, c4 = _up(rows.size, 8), _up(cols.size, 4)
+        r, c = np.tile(np.arange(rows.size), cols.size), np.repeat(np.arange(cols.size),
+                                                                   rows.size)
+        slot = off + r + r8 * c
+        mirror = ~((r >= par.size) & (c < joint.size))   # the E × E block is computed whole
+        pos += [at(rows[r], cols[c]), at(cols[c], rows[r])[mirror]]
+        src += [slot, slot[mirror]]
+        head += [par.size, joint.size, modal.size, off]
+        off += r8 * c4
+        pack = max(pack, 6 * (r8 + c4))
+    pos_a, src_a = np.concatenate(pos), np.concatenate(src)
+    order = np.argsort(pos_a, kind="stable")
+    pos_a, src_a = pos_a[order], src_a[order]
+    first = np.r_[True, pos_a[1:] != pos_a[:-1]] if pos_a.size else pos_a.astype(bool)
+    src1 = np.full(pattern.nnz, -1, dtype=np.int64)
+    src1[pos_a[first]] = src_a[first]
+    extra = np.column_stack([pos_a[~first], src_a[~first]]).ravel()
+    part = [pattern.nnz, len(groups), len(bodies), 0, off, *head, *src1, extra.size // 2,
+            *extra]
+    work = off + pack
     base = np.zeros(pattern.nnz)
     rc, cc_ = np.nonzero(const)
     base[at(rc, cc_)] = np.asarray(const, dtype=float)[rc, cc_]
@@ -238,7 +251,7 @@ def quadratic_plan(f: ca.Function) -> Plan:
     rq = np.flatnonzero(np.any(q != 0, axis=1))
     j, l = np.triu_indices(m)
     part = [m, ny, n0, rl.size, rq.size, j.size, *rl, *rq, *j, *l]
-    data = np.concatenate([c, a[rl].ravel(order="F"), q[rq].ravel(order="F")])
+    data = np.concatenate([c, a[rl].ravel(order="F"), q[rq].ravel(order="C")])
     work = 2 * ny + j.size + 2 * max(rl.size, rq.size)
     ins = [ca.Sparsity.dense(m, 1)]
     outs = [ca.Sparsity.dense(*f.size_out(0)), ca.Sparsity.dense(*f.size_out(1))]

@@ -52,26 +52,28 @@ CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsge
 static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1) / m * m; }
 
 /* Plan of CMSGEN_ASSEMBLE (kernel part K): K[0] nonzeros of M, K[1] groups, K[2] bodies,
- * K[3] offset of the constant nonzeros in data; per group: p, g, the g body numbers, then
- * p(p+1)/2 destinations of the lower triangle of G (column by column) and as many of its
- * mirror (-1: none); per body: p, a, m, then (p+a)(a+m) destinations of B and as many of
- * the mirror. Body b reads arg[4b..4b+3] = J^P (6 x p), J^E (6 x a), Mrr (6 x 6),
+ * K[3] offset of the constant nonzeros in data, K[4] size of the products' region of the
+ * work vector; per group: p, g, the g body numbers, the offset of its product; per body: p,
+ * a, m, the offset of its product; then for every nonzero of M the position of its value
+ * among the products (-1: the constant only), and the count and (nonzero, position) pairs of
+ * further contributions. Body b reads arg[4b..4b+3] = J^P (6 x p), J^E (6 x a), Mrr (6 x 6),
  * Mrf (6 x m):
- *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf]. */
+ *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf],
+ * products held in the work vector, then M gathered in the order of its nonzeros. */
 CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double* data,
                                                const double** arg, double* restrict nz,
                                                double* restrict w) {
   const cmsgen_int n_nz = k[0], n_groups = k[1], n_bodies = k[2];
   const double* base = data + k[3];
-  const cmsgen_int* at = k + 4;
+  const cmsgen_int* at = k + 5;
+  double *v = w, *pack = w + k[4];
   cmsgen_int e, i, j, c, r, l;
-  for (e = 0; e < n_nz; ++e) nz[e] = base[e];
   for (i = 0; i < n_groups; ++i) {
-    const cmsgen_int p = at[0], g = at[1], t = p * (p + 1) / 2;
+    const cmsgen_int p = at[0], g = at[1];
     const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4), kk = 6 * g;
-    const cmsgen_int *bodies = at + 2, *lo = at + 2 + g, *hi = lo + t;
-    double *jt = w, *u = jt + p8 * kk, *gm = u + kk * p4;
-    for (e = 0; e < p8 * kk + kk * p4; ++e) w[e] = 0;
+    const cmsgen_int* bodies = at + 2;
+    double *jt = pack, *u = jt + p8 * kk;
+    for (e = 0; e < p8 * kk + kk * p4; ++e) pack[e] = 0;
     for (j = 0; j < g; ++j) {                       /* J_g' (p x 6g), U_g = [Mrr_i J_i] */
       const double** ab = arg + 4 * bodies[j];
       const double *jp = ab[0], *mrr = ab[2];
@@ -85,26 +87,19 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
           u[6 * j + r + kk * c] = acc;
         }
     }
-    CMSGEN_ISA(gemm_8x4)(p8, p4, kk, jt, p8, u, kk, gm, p8, 1);
-    for (c = 0, e = 0; c < p; ++c)
-      for (r = c; r < p; ++r, ++e) {
-        const double v = gm[r + p8 * c];
-        nz[lo[e]] += v;
-        if (hi[e] >= 0) nz[hi[e]] += v;
-      }
-    at = hi + t;
+    CMSGEN_ISA(gemm_8x4)(p8, p4, kk, jt, p8, u, kk, v + at[2 + g], p8, 1);
+    at += 3 + g;
   }
   for (i = 0; i < n_bodies; ++i) {
-    const cmsgen_int p = at[0], a = at[1], m = at[2], nr = p + a, ncol = a + m,
-                     t = nr * ncol;
+    const cmsgen_int p = at[0], a = at[1], m = at[2], nr = p + a, ncol = a + m;
     const cmsgen_int r8 = CMSGEN_ISA(up)(nr, 8), c4 = CMSGEN_ISA(up)(ncol, 4);
-    const cmsgen_int *dst = at + 3, *mir = dst + t;
     const double** ab = arg + 4 * i;
     const double *jp = ab[0], *je = ab[1], *mrr = ab[2], *mrf = ab[3];
-    double *kt = w, *cm = w + 6 * r8, *b = cm + 6 * c4;
-    at = mir + t;
-    if (!t) continue;
-    for (e = 0; e < 6 * r8 + 6 * c4; ++e) w[e] = 0;
+    double *kt = pack, *cm = pack + 6 * r8;
+    double* out = v + at[3];
+    at += 4;
+    if (!nr || !ncol) continue;
+    for (e = 0; e < 6 * r8 + 6 * c4; ++e) pack[e] = 0;
     for (r = 0; r < 6; ++r) {                       /* [J^P J^E]' (p + a x 6) */
       if (jp) for (c = 0; c < p; ++c) kt[c + r8 * r] = jp[r + 6 * c];
       if (je) for (c = 0; c < a; ++c) kt[p + c + r8 * r] = je[r + 6 * c];
@@ -117,13 +112,14 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
           cm[r + 6 * c] = acc;
         }
     if (mrf) for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = mrf[e];
-    CMSGEN_ISA(gemm_8x4)(r8, c4, 6, kt, r8, cm, 6, b, r8, 0);
-    for (c = 0, e = 0; c < ncol; ++c)
-      for (r = 0; r < nr; ++r, ++e) {
-        const double v = b[r + r8 * c];
-        nz[dst[e]] += v;
-        if (mir[e] >= 0) nz[mir[e]] += v;
-      }
+    CMSGEN_ISA(gemm_8x4)(r8, c4, 6, kt, r8, cm, 6, out, r8, 0);
+  }
+  {
+    const cmsgen_int* src = at;
+    const cmsgen_int n_extra = src[n_nz];
+    const cmsgen_int* extra = src + n_nz + 1;
+    for (e = 0; e < n_nz; ++e) nz[e] = src[e] >= 0 ? base[e] + v[src[e]] : base[e];
+    for (e = 0; e < n_extra; ++e) nz[extra[2 * e]] += v[extra[2 * e + 1]];
   }
   return 0;
 }
@@ -259,10 +255,35 @@ CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const doub
   return 0;
 }
 
+/* sum_i a[i] b[i], in four (vector) partial sums. */
+CMSGEN_TARGET static double CMSGEN_ISA(dot)(cmsgen_int n, const double* restrict a,
+                                             const double* restrict b) {
+  cmsgen_int i = 0;
+  double s;
+#ifdef CMSGEN_VECTORS
+  cmsgen_v4 s0 = {0, 0, 0, 0}, s1 = s0;
+  for (; i + 8 <= n; i += 8) {
+    s0 += *(const cmsgen_v4*)(a + i) * *(const cmsgen_v4*)(b + i);
+    s1 += *(const cmsgen_v4*)(a + i + 4) * *(const cmsgen_v4*)(b + i + 4);
+  }
+  s0 += s1;
+  s = (s0[0] + s0[1]) + (s0[2] + s0[3]);
+#else
+  double t0 = 0, t1 = 0, t2 = 0, t3 = 0;
+  for (; i + 4 <= n; i += 4) {
+    t0 += a[i] * b[i]; t1 += a[i + 1] * b[i + 1];
+    t2 += a[i + 2] * b[i + 2]; t3 += a[i + 3] * b[i + 3];
+  }
+  s = (t0 + t1) + (t2 + t3);
+#endif
+  for (; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+
 /* Plan of CMSGEN_QUADRATIC and its derivatives (kernel part K): K[0] m, K[1] ny, K[2] the
  * entries of the first output, K[3] nl, K[4] nq, K[5] P = m(m+1)/2, then the nl rows with a
  * linear term, the nq rows with a quadratic one, and the pairs (j, l), j <= l (P each);
- * data: c (ny), A (nl x m), Q (nq x P), column-major. With pi = [eta_j eta_l]:
+ * data: c (ny), A (nl x m) column-major, Q (nq x P) row-major. With pi = [eta_j eta_l]:
  *   y = c + A eta + Q pi                   (value: arg eta; res the two outputs)
  *   dy = A d + Q dpi, dpi = eta_j d_l + d_j eta_l     (forward: arg eta, y1, y2, d)
  *   eta_bar = A' ybar + sum_p (Q' ybar)_p (eta_l e_j + eta_j e_l)   (reverse) */
@@ -280,19 +301,18 @@ CMSGEN_TARGET static int CMSGEN_ISA(quadratic)(cmsgen_int kind, const cmsgen_int
     if (!g) return 0;
     for (i = 0; i < m; ++i) g[i] = 0;
     for (r = 0; r < ny; ++r) y[r] = r < n0 ? (b0 ? b0[r] : 0.0) : (b1 ? b1[r - n0] : 0.0);
-    for (i = 0; i < m; ++i) {
-      double acc = 0;
-      for (r = 0; r < nl; ++r) acc += a[r + nl * i] * y[rl[r]];
-      g[i] = acc;
+    for (r = 0; r < nl; ++r) ys[r] = y[rl[r]];
+    for (i = 0; i < m; ++i) g[i] = CMSGEN_ISA(dot)(nl, a + nl * i, ys);
+    if (!eta) return 0;
+    for (i = 0; i < np; ++i) pi[i] = 0;
+    for (r = 0; r < nq; ++r) {                      /* Q' ybar, row by row of Q */
+      const double v = y[rq[r]];
+      const double* restrict qr = q + np * r;
+      for (i = 0; i < np; ++i) pi[i] += qr[i] * v;
     }
     for (i = 0; i < np; ++i) {
-      double acc = 0;
-      const double* qi = q + nq * i;
-      for (r = 0; r < nq; ++r) acc += qi[r] * y[rq[r]];
-      if (eta) {
-        g[pj[i]] += acc * eta[pl[i]];
-        g[pl[i]] += acc * eta[pj[i]];
-      }
+      g[pj[i]] += pi[i] * eta[pl[i]];
+      g[pl[i]] += pi[i] * eta[pj[i]];
     }
     return 0;
   }
@@ -311,12 +331,7 @@ CMSGEN_TARGET static int CMSGEN_ISA(quadratic)(cmsgen_int kind, const cmsgen_int
         const double* ai = a + nl * i;
         for (r = 0; r < nl; ++r) ys[r] += ai[r] * v;
       }
-    for (r = 0; r < nq; ++r) zs[r] = 0;
-    for (i = 0; i < np; ++i) {
-      const double v = pi[i];
-      const double* qi = q + nq * i;
-      for (r = 0; r < nq; ++r) zs[r] += qi[r] * v;
-    }
+    for (r = 0; r < nq; ++r) zs[r] = CMSGEN_ISA(dot)(np, q + np * r, pi);
     for (r = 0; r < nl; ++r) y[rl[r]] += ys[r];
     for (r = 0; r < nq; ++r) y[rq[r]] += zs[r];
     if (res[0]) for (r = 0; r < n0; ++r) res[0][r] = y[r];
