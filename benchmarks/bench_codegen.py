@@ -5,16 +5,16 @@ Measures, for the compact functions of :mod:`cmsgen.export.structured`:
 * compile time (``-O2 -fPIC``; also ``-O3 -march=native``) and C source size, for 1, 2, 4
   and 8 panels (growth with the number of instances);
 * time per call of ``mass_matrix`` and ``dynamics`` in the C driver (``codegen/driver.c``,
-  no Python in the loop, best of 25 rounds that run every variant in turn; with the tuned kernels of
-  :mod:`cmsgen.export.ckernels` (AVX2/FMA where the processor has them), with the portable
-  ones (``-DCMSGEN_PORTABLE``) and with CasADi's own), against the same CasADi functions in
-  CasADi's virtual machine (the baseline of the ratios), the symbolic model's own expanded
-  functions in the virtual machine, and numpy (model D: constant M, Cholesky factor reused,
-  ẍ = M⁻¹(Bu − Cq̇ − Kq));
+  no Python in the loop, best of 25 rounds that run every variant in turn), CasADi's
+  generated code as written calling cmsgen's C kernels (:mod:`cmsgen.export.kernels`) with
+  their AVX2/FMA build where the processor has it, and with their portable C
+  (``CMSGEN_KERNELS=portable`` in the environment), against the same CasADi functions in
+  CasADi's virtual machine (the baseline of the ratios; they call the same kernels), the
+  symbolic model's own expanded functions in the virtual machine, and numpy (model D:
+  constant M, Cholesky factor reused, ẍ = M⁻¹(Bu − Cq̇ − Kq));
 * the panels' stand-in modes are mass-normalised (Φᵀ M Φ = I, as cmsgen's fixed-interface
   normal modes: diagonal 12 × 12 blocks in M); for comparison, the same model with modes
-  only orthonormal (dense modal mass, 1,056 more nonzeros), and the default build with
-  ``-DCMSGEN_NO_O3`` (cmsgen's own C at the caller's -O2 too);
+  only orthonormal (dense modal mass, 1,056 more nonzeros);
 * 8 identical panels (instances of one component, sharing their body-mass functions);
 * the output floor of ``mass_matrix``: a generated function with the same output pattern
   that only writes q₀ times a constant into it (one pass over the nonzeros and CasADi's copy
@@ -28,6 +28,7 @@ Generated files go to a temporary folder.
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -61,22 +62,24 @@ def _per_call(f, repeat: int, runs: int = 5) -> float:
     return best
 
 
-def _driver(exe: Path, jobs: dict[str, tuple[Path, str, list[np.ndarray], int]],
+def _driver(exe: Path, jobs: dict[str, tuple[Path, str, list[np.ndarray], int, dict]],
             rounds: int = 25) -> dict[str, float]:
-    """Time per call in the C driver of every job (library, symbol, inputs, calls per run):
+    """Time per call in the C driver of every job (library, symbol, inputs, calls per run,
+    environment):
     ``rounds`` rounds, each running every job once in turn (the order rotated by one from
     round to round), the best run of each job kept. Interleaving puts every variant under
     the same conditions of this shared machine (a busy spell slows all of them, not the one
     measured then)."""
     texts = {k: "\n".join(" ".join(repr(float(v)) for v in a) for a in inputs)
-             for k, (_, _, inputs, _) in jobs.items()}
+             for k, (_, _, inputs, _, _) in jobs.items()}
     best = dict.fromkeys(jobs, np.inf)
     keys = list(jobs)
     for r in range(rounds):
         for k in keys[r % len(keys):] + keys[:r % len(keys)]:
-            lib, symbol, _, repeat = jobs[k]
+            lib, symbol, _, repeat, env = jobs[k]
             out = subprocess.run([str(exe), str(lib), symbol, str(repeat)], input=texts[k],
-                                 capture_output=True, text=True, check=True)
+                                 capture_output=True, text=True, check=True,
+                                 env={**os.environ, **env})
             t = float(re.search(r"([0-9.]+) us/call", out.stderr).group(1))
             best[k] = min(best[k], t * 1e-6)
     return best
@@ -107,11 +110,6 @@ def main() -> None:
     lib_o3 = generate_library(funcs, "p8", tmp / "p8_o3",
                               cflags=("-O3", "-march=native", "-fPIC"))
     print(f"8 panels at -O3 -march=native: compile {time.perf_counter() - t0:.2f} s")
-    lib_raw = generate_library(funcs, "p8", tmp / "p8_raw", tune_kernels=False)
-    lib_port = generate_library(funcs, "p8", tmp / "p8_port",
-                                cflags=("-O2", "-fPIC", "-DCMSGEN_PORTABLE"))
-    lib_no3 = generate_library(funcs, "p8", tmp / "p8_no3",
-                               cflags=("-O2", "-fPIC", "-DCMSGEN_NO_O3"))
     dense = structured_functions(build_model(make_bodies(100, 40, m_platform=40, n_panels=8)))
     lib_dense = generate_library(dense, "p8d", tmp / "p8d")
     n = model.n_q
@@ -135,16 +133,17 @@ def main() -> None:
     t_same = time.perf_counter() - t0
     q_s = 0.05 * rng.normal(size=n)
     jobs = {}
-    for key, lb, sym_, inp in (("c", lib, "p8", (q, x)), ("port", lib_port, "p8", (q, x)),
-                               ("raw", lib_raw, "p8", (q, x)), ("no3", lib_no3, "p8", (q, x)),
-                               ("dn", lib_dense, "p8d", (q, x)), ("c3", lib_o3, "p8", (q, x)),
-                               ("s", lib_same, "p8s", (q_s, np.r_[q_s, qd]))):
-        jobs[key + "_m"] = (lb.library, f"{sym_}_mass_matrix", [inp[0]], rep_m)
-        jobs[key + "_d"] = (lb.library, f"{sym_}_dynamics", [inp[1]], rep_d)
-    jobs["fl_m"] = (lib_floor.library, "p8f_mass_matrix", [q], rep_m)
+    portable = {"CMSGEN_KERNELS": "portable"}
+    for key, lb, sym_, inp, env in (("c", lib, "p8", (q, x), {}),
+                                    ("port", lib, "p8", (q, x), portable),
+                                    ("dn", lib_dense, "p8d", (q, x), {}),
+                                    ("c3", lib_o3, "p8", (q, x), {}),
+                                    ("s", lib_same, "p8s", (q_s, np.r_[q_s, qd]), {})):
+        jobs[key + "_m"] = (lb.library, f"{sym_}_mass_matrix", [inp[0]], rep_m, env)
+        jobs[key + "_d"] = (lb.library, f"{sym_}_dynamics", [inp[1]], rep_d, env)
+    jobs["fl_m"] = (lib_floor.library, "p8f_mass_matrix", [q], rep_m, {})
     t = _driver(exe, jobs)
     c_m, c_d, port_m, port_d = t["c_m"], t["c_d"], t["port_m"], t["port_d"]
-    raw_m, raw_d, no3_m, no3_d = t["raw_m"], t["raw_d"], t["no3_m"], t["no3_d"]
     dn_m, dn_d, c3_m, c3_d = t["dn_m"], t["dn_d"], t["c3_m"], t["c3_d"]
     s_m, s_d, fl_m = t["s_m"], t["s_d"], t["fl_m"]
     m0 = np.array(model.mass_matrix(np.zeros(n)))
@@ -154,8 +153,6 @@ def main() -> None:
     np_d = _per_call(lambda: np.r_[qd, sla.cho_solve(fac, -(k @ q) - c @ qd)], 2000)
     print(f"\ntime per call, n_q = {n} (ratio: against the compact functions in the CasADi VM)")
     rows = [("C driver -O2", c_m, c_d), ("C driver -O2, portable kernels", port_m, port_d),
-            ("C driver -O2, CasADi's own kernels", raw_m, raw_d),
-            ("C driver -O2, all at -O2 (-DCMSGEN_NO_O3)", no3_m, no3_d),
             (f"C driver -O2, dense modal mass ({dense['mass_matrix'].sparsity_out(0).nnz()} nz)",
              dn_m, dn_d),
             ("C driver -O3 -march=native", c3_m, c3_d),

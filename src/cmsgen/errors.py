@@ -13,12 +13,12 @@ from pathlib import Path
 
 __all__ = [
     "CmsgenError",
+    "FastPathWarning",
     "IndefiniteError",
     "InputError",
     "MechanismError",
     "ModeSetError",
     "ModelError",
-    "FastPathWarning",
     "NumericalWarning",
     "SolverError",
 ]

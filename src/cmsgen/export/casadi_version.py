@@ -15,7 +15,7 @@ import casadi as ca
 
 from cmsgen.errors import FastPathWarning
 
-__all__ = ["TESTED", "check_casadi_version", "casadi_version"]
+__all__ = ["TESTED", "casadi_version", "check_casadi_version"]
 
 #: Tested CasADi releases: lowest included, highest excluded (pyproject.toml agrees).
 TESTED = ((3, 8), (3, 9))

@@ -128,15 +128,15 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
     order = np.argsort(pos_a, kind="stable")
     pos_a, src_a = pos_a[order], src_a[order]
     first = np.r_[True, pos_a[1:] != pos_a[:-1]] if pos_a.size else pos_a.astype(bool)
-    src1 = np.full(pattern.nnz, -1, dtype=np.int64)
+    src1 = np.full(pattern.nnz, off, dtype=np.int64)     # v[off] = 0: no product
     src1[pos_a[first]] = src_a[first]
     extra = np.column_stack([pos_a[~first], src_a[~first]]).ravel()
-    part = [pattern.nnz, len(groups), len(bodies), 0, off, *head, *src1, extra.size // 2,
-            *extra]
-    work = off + pack
-    base = np.zeros(pattern.nnz)
     rc, cc_ = np.nonzero(const)
-    base[at(rc, cc_)] = np.asarray(const, dtype=float)[rc, cc_]
+    cix = at(rc, cc_)
+    part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *head, *src1,
+            extra.size // 2, *extra, *cix]
+    work = off + 1 + pack
+    base = np.asarray(const, dtype=float)[rc, cc_]
     dense = [ca.Sparsity.dense(6, k) for par, joint, modal in bodies
              for k in (par.size, joint.size, 6, modal.size)]
     out = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())

@@ -28,7 +28,6 @@ import warnings
 
 import casadi as ca
 import numpy as np
-import scipy.sparse as sp
 
 from cmsgen.errors import FastPathWarning, ModelError
 from cmsgen.export.bodyterms import (
@@ -40,9 +39,9 @@ from cmsgen.export.bodyterms import (
     scatter,
     shared_body_function,
 )
+from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.export.kernel_plans import assembly_plan, block_solve_plan
 from cmsgen.export.kernels import external
-from cmsgen.export.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
 
 __all__ = ["body_mass_function", "structured_functions"]
@@ -79,6 +78,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
 
     Examples
     --------
+    >>> import scipy.sparse as sp
     >>> from cmsgen.symbolic import BodyData, build_model
     >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
     ...              sp.diags([2.0] * 3 + [1.0] * 3, format="csr"), sp.csr_matrix((6, 6)),

@@ -52,19 +52,18 @@ CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsge
 static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1) / m * m; }
 
 /* Plan of CMSGEN_ASSEMBLE (kernel part K): K[0] nonzeros of M, K[1] groups, K[2] bodies,
- * K[3] offset of the constant nonzeros in data, K[4] size of the products' region of the
- * work vector; per group: p, g, the g body numbers, the offset of its product; per body: p,
+ * K[3] the count of constant nonzeros, K[4] size of the products' region of the work vector
+ * (its last entry a zero); per group: p, g, the g body numbers, the offset of its product; per body: p,
  * a, m, the offset of its product; then for every nonzero of M the position of its value
- * among the products (-1: the constant only), and the count and (nonzero, position) pairs of
- * further contributions. Body b reads arg[4b..4b+3] = J^P (6 x p), J^E (6 x a), Mrr (6 x 6),
+ * among the products, the count and (nonzero, position) pairs of further contributions, and
+ * the K[3] nonzeros with a constant part (their values in data). Body b reads arg[4b..4b+3] = J^P (6 x p), J^E (6 x a), Mrr (6 x 6),
  * Mrf (6 x m):
  *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf],
  * products held in the work vector, then M gathered in the order of its nonzeros. */
 CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double* data,
                                                const double** arg, double* restrict nz,
                                                double* restrict w) {
-  const cmsgen_int n_nz = k[0], n_groups = k[1], n_bodies = k[2];
-  const double* base = data + k[3];
+  const cmsgen_int n_nz = k[0], n_groups = k[1], n_bodies = k[2], n_const = k[3];
   const cmsgen_int* at = k + 5;
   double *v = w, *pack = w + k[4];
   cmsgen_int e, i, j, c, r, l;
@@ -117,9 +116,11 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
   {
     const cmsgen_int* src = at;
     const cmsgen_int n_extra = src[n_nz];
-    const cmsgen_int* extra = src + n_nz + 1;
-    for (e = 0; e < n_nz; ++e) nz[e] = src[e] >= 0 ? base[e] + v[src[e]] : base[e];
+    const cmsgen_int *extra = src + n_nz + 1, *cix = extra + 2 * n_extra;
+    v[k[4] - 1] = 0;
+    for (e = 0; e < n_nz; ++e) nz[e] = v[src[e]];
     for (e = 0; e < n_extra; ++e) nz[extra[2 * e]] += v[extra[2 * e + 1]];
+    for (e = 0; e < n_const; ++e) nz[cix[e]] += data[e];
   }
   return 0;
 }
