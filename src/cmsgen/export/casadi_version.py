@@ -45,7 +45,7 @@ def check_casadi_version(text: str | None = None) -> bool:
     >>> with warnings.catch_warnings(record=True) as w:
     ...     warnings.simplefilter("always")
     ...     check_casadi_version("3.9.0"), str(w[0].message)[:40]
-    (False, 'CasADi 3.9.0 is outside the tested rang')
+    (False, 'CasADi 3.9.0 is outside the tested range')
     """
     v = casadi_version(text)
     lo, hi = TESTED

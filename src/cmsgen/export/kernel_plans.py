@@ -124,7 +124,8 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
         head += [par.size, joint.size, modal.size, off]
         off += r8 * c4
         pack = max(pack, 6 * (r8 + c4))
-    pos_a, src_a = np.concatenate(pos), np.concatenate(src)
+    pos_a = np.concatenate(pos) if pos else np.zeros(0, np.int64)
+    src_a = np.concatenate(src) if src else np.zeros(0, np.int64)
     order = np.argsort(pos_a, kind="stable")
     pos_a, src_a = pos_a[order], src_a[order]
     first = np.r_[True, pos_a[1:] != pos_a[:-1]] if pos_a.size else pos_a.astype(bool)

@@ -49,6 +49,8 @@ __all__ = ["body_mass_function", "structured_functions"]
 def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms]) -> ca.MX:
     """M (n, n) by the assembly kernel (:func:`~cmsgen.export.kernel_plans.assembly_plan`:
     the bodies' dense products and their scatter into M, in C)."""
+    if not moving:                      # every body at rest: M is its constant part
+        return ca.MX(constant(mass_c))
     plan = assembly_plan(n, mass_c, [(t.parent, t.joint, t.modal) for t in moving])
     args = [ca.densify(x) for t in moving for x in (t.jp, t.je, t.mrr, t.mrf)]
     return external(plan).call(args)[0]
