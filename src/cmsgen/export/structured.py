@@ -18,8 +18,9 @@ every leaf body's own coordinates first (block elimination, an articulated inert
     q̈_core = S⁻¹ (r_core − Σ_i J_i^Pᵀ C_i D_i⁻¹ r_i),   q̈_i = D_i⁻¹ (r_i − C_iᵀ J_i^P q̈_P)
 
 so only the core (the non-leaf bodies' coordinates) is factorised. Nothing is expanded into
-one scalar graph: per-body kinematics ``kin_i`` (SX) and body masses ``mass_i`` (MX over
-constant arrays) are nested functions, and the C source grows linearly with the bodies.
+one scalar graph: per-body kinematics are nested functions; the body masses, the assembly
+of M and the solve for q̈ are cmsgen's C kernels, called as external functions
+(:mod:`cmsgen.export.kernel_plans`); the C source grows linearly with the bodies.
 """
 
 from __future__ import annotations
