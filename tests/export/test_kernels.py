@@ -226,3 +226,25 @@ def test_generated_library_runs_clean_under_sanitizers(tree_library, tree_functi
         # the same C at -O1 instead of -O2: equal to round-off (1e3 eps of the largest)
         assert got.shape == want.shape
         assert np.abs(got - want).max() <= 1e3 * EPS * np.abs(want).max()
+
+
+def test_generated_text_is_casadis_own(tree_library, tree_functions, tmp_path):
+    """No emitted text is edited: every ``<name>_<fn>.c`` of the library is byte for byte what
+    CasADi's code generator writes for the function, and the kernels' files are the
+    package's own."""
+    from cmsgen.export.codegen import _renamed
+    from cmsgen.export.kernels import KERNEL_FILES
+
+    lib = tree_library("free-root")
+    _, funcs = tree_functions("free-root")
+    for fn, f in funcs.items():
+        symbol = f"{lib.name}_{fn}"
+        cg = ca.CodeGenerator(f"{symbol}.c", {"with_header": True})
+        cg.add(_renamed(f, symbol))
+        cg.generate(str(tmp_path) + "/")
+        assert (lib.directory / f"{symbol}.c").read_text() == \
+            (tmp_path / f"{symbol}.c").read_text()
+    for name in KERNEL_FILES:
+        assert (lib.directory / name).read_bytes() == (KERNEL_DIR / name).read_bytes()
+    plans = (lib.directory / f"{lib.name}_kernels.c").read_text()
+    assert "CMSGEN_EXTERNAL(" in plans and "for (" not in plans       # data, no code
