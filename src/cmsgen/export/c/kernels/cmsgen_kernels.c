@@ -14,14 +14,21 @@ typedef double cmsgen_v4 __attribute__((vector_size(32), aligned(8), may_alias))
 
 #define CMSGEN_ISA(name) portable_##name
 #define CMSGEN_TARGET
+#if defined(__x86_64__) && !defined(__AVX__)
+#define CMSGEN_ROWS 4                 /* 16 SSE2 registers: 4 x 4 register blocks */
+#else
+#define CMSGEN_ROWS 8
+#endif
 #include "cmsgen_kernels_impl.h"
 #undef CMSGEN_ISA
 #undef CMSGEN_TARGET
+#undef CMSGEN_ROWS
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define CMSGEN_HAVE_AVX2 1
 #define CMSGEN_ISA(name) avx2_##name
 #define CMSGEN_TARGET __attribute__((target("avx2,fma")))
+#define CMSGEN_ROWS 8
 #include "cmsgen_kernels_impl.h"
 #undef CMSGEN_ISA
 #undef CMSGEN_TARGET

@@ -19,6 +19,18 @@ CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsge
     for (r0 = lower ? c0 - c0 % 8 : 0; r0 < n; r0 += 8) {
       double* zc = z + r0 + ldz * c0;
 #ifdef CMSGEN_VECTORS
+#if CMSGEN_ROWS == 4                                /* 4 x 4 blocks: 8 SSE2 accumulators */
+      cmsgen_int h;
+      for (h = 0; h < 8; h += 4) {
+        cmsgen_v4 z0 = {0, 0, 0, 0}, z1 = z0, z2 = z0, z3 = z0;
+        for (j = 0; j < k; ++j) {
+          const cmsgen_v4 al = *(const cmsgen_v4*)(a + r0 + h + lda * j);
+          z0 += al * b0[j]; z1 += al * b1[j]; z2 += al * b2[j]; z3 += al * b3[j];
+        }
+        *(cmsgen_v4*)(zc + h) = z0; *(cmsgen_v4*)(zc + h + ldz) = z1;
+        *(cmsgen_v4*)(zc + h + 2 * ldz) = z2; *(cmsgen_v4*)(zc + h + 3 * ldz) = z3;
+      }
+#else
       cmsgen_v4 z0l = {0, 0, 0, 0}, z0h = z0l, z1l = z0l, z1h = z0l, z2l = z0l, z2h = z0l,
                 z3l = z0l, z3h = z0l;
       for (j = 0; j < k; ++j) {
@@ -34,6 +46,7 @@ CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsge
       *(cmsgen_v4*)(zc + ldz) = z1l; *(cmsgen_v4*)(zc + ldz + 4) = z1h;
       *(cmsgen_v4*)(zc + 2 * ldz) = z2l; *(cmsgen_v4*)(zc + 2 * ldz + 4) = z2h;
       *(cmsgen_v4*)(zc + 3 * ldz) = z3l; *(cmsgen_v4*)(zc + 3 * ldz + 4) = z3h;
+#endif
 #else
       cmsgen_int i;
       double acc[4][8] = {{0}};
