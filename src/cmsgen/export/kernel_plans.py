@@ -117,13 +117,14 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
         r8, c4 = _up(rows.size, 8), _up(cols.size, 4)
         r, c = np.tile(np.arange(rows.size), cols.size), np.repeat(np.arange(cols.size),
                                                                    rows.size)
-        slot = off + r + r8 * c
+        c8, r4 = _up(cols.size, 8), _up(rows.size, 4)
+        slot, slot_t = off + r + r8 * c, off + r8 * c4 + c + c8 * r    # B and Bᵀ
         mirror = ~((r >= par.size) & (c < joint.size))   # the E × E block is computed whole
         pos += [at(rows[r], cols[c]), at(cols[c], rows[r])[mirror]]
-        src += [slot, slot[mirror]]
-        head += [par.size, joint.size, modal.size, off]
-        off += r8 * c4
-        pack = max(pack, 6 * (r8 + c4))
+        src += [slot, slot_t[mirror]]
+        head += [par.size, joint.size, modal.size, off, off + r8 * c4]
+        off += r8 * c4 + c8 * r4
+        pack = max(pack, 6 * (r8 + c4 + c8 + r4))
     pos_a = np.concatenate(pos) if pos else np.zeros(0, np.int64)
     src_a = np.concatenate(src) if src else np.zeros(0, np.int64)
     order = np.argsort(pos_a, kind="stable")
@@ -134,8 +135,12 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
     extra = np.column_stack([pos_a[~first], src_a[~first]]).ravel()
     rc, cc_ = np.nonzero(const)
     cix = at(rc, cc_)
-    part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *head, *src1,
-            extra.size // 2, *extra, *cix]
+    brk = np.flatnonzero((np.diff(src1) != 1) | (src1[1:] == off)) + 1 if src1.size else src1
+    starts = np.r_[0, brk] if src1.size else src1
+    lens = np.diff(np.r_[starts, src1.size])
+    runs = np.column_stack([starts, src1[starts], lens]).ravel()
+    part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *head,
+            runs.size // 3, *runs, extra.size // 2, *extra, *cix]
     work = off + 1 + pack
     base = np.asarray(const, dtype=float)[rc, cc_]
     dense = [ca.Sparsity.dense(6, k) for par, joint, modal in bodies

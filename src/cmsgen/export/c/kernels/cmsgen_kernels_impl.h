@@ -67,16 +67,17 @@ static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1
 /* Plan of CMSGEN_ASSEMBLE (kernel part K): K[0] nonzeros of M, K[1] groups, K[2] bodies,
  * K[3] the count of constant nonzeros, K[4] size of the products' region of the work vector
  * (its last entry a zero); per group: p, g, the g body numbers, the offset of its product; per body: p,
- * a, m, the offset of its product; then for every nonzero of M the position of its value
- * among the products, the count and (nonzero, position) pairs of further contributions, and
+ * a, m, the offsets of its product and of the product's transpose; then the count and
+ * (first nonzero, first position, length) runs that copy the products into the nonzeros of
+ * M in their order, the count and (nonzero, position) pairs of further contributions, and
  * the K[3] nonzeros with a constant part (their values in data). Body b reads arg[4b..4b+3] = J^P (6 x p), J^E (6 x a), Mrr (6 x 6),
  * Mrf (6 x m):
- *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf],
- * products held in the work vector, then M gathered in the order of its nonzeros. */
+ *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf]  (and B_b'),
+ * products held in the work vector, then M copied from them in runs of its nonzeros. */
 CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double* data,
                                                const double** arg, double* restrict nz,
                                                double* restrict w) {
-  const cmsgen_int n_nz = k[0], n_groups = k[1], n_bodies = k[2], n_const = k[3];
+  const cmsgen_int n_groups = k[1], n_bodies = k[2], n_const = k[3];
   const cmsgen_int* at = k + 5;
   double *v = w, *pack = w + k[4];
   cmsgen_int e, i, j, c, r, l;
@@ -105,16 +106,17 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
   for (i = 0; i < n_bodies; ++i) {
     const cmsgen_int p = at[0], a = at[1], m = at[2], nr = p + a, ncol = a + m;
     const cmsgen_int r8 = CMSGEN_ISA(up)(nr, 8), c4 = CMSGEN_ISA(up)(ncol, 4);
+    const cmsgen_int c8 = CMSGEN_ISA(up)(ncol, 8), r4 = CMSGEN_ISA(up)(nr, 4);
     const double** ab = arg + 4 * i;
     const double *jp = ab[0], *je = ab[1], *mrr = ab[2], *mrf = ab[3];
-    double *kt = pack, *cm = pack + 6 * r8;
-    double* out = v + at[3];
-    at += 4;
+    double *kt = pack, *cm = kt + 6 * r8, *ct = cm + 6 * c4, *kn = ct + 6 * c8;
+    double *out = v + at[3], *out_t = v + at[4];
+    at += 5;
     if (!nr || !ncol) continue;
-    for (e = 0; e < 6 * r8 + 6 * c4; ++e) pack[e] = 0;
-    for (r = 0; r < 6; ++r) {                       /* [J^P J^E]' (p + a x 6) */
-      if (jp) for (c = 0; c < p; ++c) kt[c + r8 * r] = jp[r + 6 * c];
-      if (je) for (c = 0; c < a; ++c) kt[p + c + r8 * r] = je[r + 6 * c];
+    for (e = 0; e < 6 * (r8 + c4 + c8 + r4); ++e) pack[e] = 0;
+    for (r = 0; r < 6; ++r) {                       /* K' = [J^P J^E]' (p + a x 6), and K */
+      if (jp) for (c = 0; c < p; ++c) kt[c + r8 * r] = kn[r + 6 * c] = jp[r + 6 * c];
+      if (je) for (c = 0; c < a; ++c) kt[p + c + r8 * r] = kn[r + 6 * (p + c)] = je[r + 6 * c];
     }
     if (je && mrr)                                  /* C = [Mrr J^E, Mrf] (6 x a + m) */
       for (c = 0; c < a; ++c)
@@ -124,14 +126,22 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
           cm[r + 6 * c] = acc;
         }
     if (mrf) for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = mrf[e];
+    for (c = 0; c < ncol; ++c)
+      for (r = 0; r < 6; ++r) ct[c + c8 * r] = cm[r + 6 * c];
     CMSGEN_ISA(gemm_8x4)(r8, c4, 6, kt, r8, cm, 6, out, r8, 0);
+    CMSGEN_ISA(gemm_8x4)(c8, r4, 6, ct, c8, kn, 6, out_t, c8, 0);
   }
   {
-    const cmsgen_int* src = at;
-    const cmsgen_int n_extra = src[n_nz];
-    const cmsgen_int *extra = src + n_nz + 1, *cix = extra + 2 * n_extra;
+    const cmsgen_int n_runs = at[0], *runs = at + 1;
+    const cmsgen_int n_extra = runs[3 * n_runs];
+    const cmsgen_int *extra = runs + 3 * n_runs + 1, *cix = extra + 2 * n_extra;
     v[k[4] - 1] = 0;
-    for (e = 0; e < n_nz; ++e) nz[e] = v[src[e]];
+    for (e = 0; e < n_runs; ++e) {
+      double* restrict d = nz + runs[3 * e];
+      const double* restrict sv = v + runs[3 * e + 1];
+      const cmsgen_int len = runs[3 * e + 2];
+      for (l = 0; l < len; ++l) d[l] = sv[l];
+    }
     for (e = 0; e < n_extra; ++e) nz[extra[2 * e]] += v[extra[2 * e + 1]];
     for (e = 0; e < n_const; ++e) nz[cix[e]] += data[e];
   }
