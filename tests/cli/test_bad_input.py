@@ -685,7 +685,9 @@ CASES = [
       {**base(), "ro": None}, root_skip=True),
     C("codegen-cflags-bad", (*CODEGEN, "--cflags=-fno-such-flag-x"),
       ("--cflags", "-fno-such-flag-x")),
-    C("codegen-cflags-werror", (*CODEGEN, "--cflags=-O2 -fPIC -Werror=all"),
+    # flags the probe accepts but the generated code does not build with (CasADi's generated
+    # code itself compiles cleanly with -Werror=all since no text is edited)
+    C("codegen-cflags-break-code", (*CODEGEN, "--cflags=-O2 -fPIC -Dcasadi_real=void"),
       ("--cflags", "error")),
     C("codegen-cflags-no-pic", (*CODEGEN, "--cflags=-O2 -fno-PIC -Wl,--no-such-linker-flag"),
       ("--cflags",)),
