@@ -24,8 +24,8 @@ def tree_functions(build_once):
 @pytest.fixture(scope="session")
 def tree_library(build_once, tree_functions, compiler_log):
     """``tree_library(case)``: the library ``tree`` of those functions at the default flags,
-    compiled once per session (test_structured and test_coptimize share it) by the logging
-    compiler, whose record of warnings test_coptimize reads."""
+    compiled once per session (test_structured and test_kernels share it) by the logging
+    compiler."""
     def get(case: str):
         return build_once(("tree-library", case),
                           lambda folder: generate_library(tree_functions(case)[1], "tree",

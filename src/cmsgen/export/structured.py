@@ -5,7 +5,7 @@ o_i):
 
     M(q) = M_c + Σ_groups J_gᵀ U_g + Σ_i [J_i^Pᵀ C_i (and mirror), J_i^Eᵀ C_i]
     J_g = [J_i^P]_{i ∈ g},  U_g = [𝕄_rr,i J_i^P]_{i ∈ g}  (6|g|, p): bodies with the same
-    parent chain P in one product (:mod:`cmsgen.export.cgram`)
+    parent chain P in one product (the assembly kernel, :mod:`cmsgen.export.kernel_plans`)
     p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q + Σ_i [J_i; S_i]ᵀ C̄_i ξ_i,   q̈ = M⁻¹ (Q u − h − B q̇ − K q)
 
 M_c = Σ_i S_iᵀ M_ff S_i is the constant block. In h, ∂T/∂q is reverse-mode AD through
