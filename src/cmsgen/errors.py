@@ -15,6 +15,7 @@ from pathlib import Path
 __all__ = [
     "ClusterError",
     "CmsgenError",
+    "FastPathWarning",
     "IndefiniteError",
     "InputError",
     "MechanismError",
@@ -127,3 +128,8 @@ class ClusterError(CmsgenError, RuntimeError):
 
 class NumericalWarning(UserWarning):
     """A numerical condition worth knowing (rank-deficient basis removed, loose residual)."""
+
+
+class FastPathWarning(UserWarning):
+    """Generated code that runs, right, but not on cmsgen's fast path (a C kernel that cannot
+    be used, an untested CasADi version); ``strict=True`` (``--strict``) makes it an error."""

@@ -1,0 +1,365 @@
+/* Bodies of the kernels, included by cmsgen_kernels.c once per instruction set with
+ * CMSGEN_ISA(name) naming the variant and CMSGEN_TARGET its function attribute. The loops
+ * run over contiguous columns (column-major storage) so that the compiler vectorises them
+ * for the instruction set of the variant. No intrinsics: the same text is the portable C. */
+
+/* Z = A B on blocks of 8 rows x 4 columns held in registers over the whole inner dimension
+ * k: A (n x k, leading dimension lda), B (k x q, ldb), Z (n x q, ldz), n a multiple of 8 and
+ * q of 4 (callers pad with zeros); with lower, only the blocks that meet the lower triangle.
+ * The accumulators are GCC/Clang generic vectors (4 doubles: one AVX register, two SSE2 or
+ * NEON ones), plain arrays for other compilers. */
+CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsgen_int k,
+                                                const double* restrict a, cmsgen_int lda,
+                                                const double* restrict b, cmsgen_int ldb,
+                                                double* restrict z, cmsgen_int ldz,
+                                                int lower) {
+  cmsgen_int r0, c0, j;
+  for (c0 = 0; c0 < q; c0 += 4) {
+    const double *b0 = b + ldb * c0, *b1 = b0 + ldb, *b2 = b1 + ldb, *b3 = b2 + ldb;
+    for (r0 = lower ? c0 - c0 % 8 : 0; r0 < n; r0 += 8) {
+      double* zc = z + r0 + ldz * c0;
+#ifdef CMSGEN_VECTORS
+#if CMSGEN_ROWS == 4                                /* 4 x 4 blocks: 8 SSE2 accumulators */
+      cmsgen_int h;
+      for (h = 0; h < 8; h += 4) {
+        cmsgen_v4 z0 = {0, 0, 0, 0}, z1 = z0, z2 = z0, z3 = z0;
+        for (j = 0; j < k; ++j) {
+          const cmsgen_v4 al = *(const cmsgen_v4*)(a + r0 + h + lda * j);
+          z0 += al * b0[j]; z1 += al * b1[j]; z2 += al * b2[j]; z3 += al * b3[j];
+        }
+        *(cmsgen_v4*)(zc + h) = z0; *(cmsgen_v4*)(zc + h + ldz) = z1;
+        *(cmsgen_v4*)(zc + h + 2 * ldz) = z2; *(cmsgen_v4*)(zc + h + 3 * ldz) = z3;
+      }
+#else
+      cmsgen_v4 z0l = {0, 0, 0, 0}, z0h = z0l, z1l = z0l, z1h = z0l, z2l = z0l, z2h = z0l,
+                z3l = z0l, z3h = z0l;
+      for (j = 0; j < k; ++j) {
+        const cmsgen_v4 al = *(const cmsgen_v4*)(a + r0 + lda * j);
+        const cmsgen_v4 ah = *(const cmsgen_v4*)(a + r0 + 4 + lda * j);
+        const double v0 = b0[j], v1 = b1[j], v2 = b2[j], v3 = b3[j];
+        z0l += al * v0; z0h += ah * v0;
+        z1l += al * v1; z1h += ah * v1;
+        z2l += al * v2; z2h += ah * v2;
+        z3l += al * v3; z3h += ah * v3;
+      }
+      *(cmsgen_v4*)zc = z0l; *(cmsgen_v4*)(zc + 4) = z0h;
+      *(cmsgen_v4*)(zc + ldz) = z1l; *(cmsgen_v4*)(zc + ldz + 4) = z1h;
+      *(cmsgen_v4*)(zc + 2 * ldz) = z2l; *(cmsgen_v4*)(zc + 2 * ldz + 4) = z2h;
+      *(cmsgen_v4*)(zc + 3 * ldz) = z3l; *(cmsgen_v4*)(zc + 3 * ldz + 4) = z3h;
+#endif
+#else
+      cmsgen_int i;
+      double acc[4][8] = {{0}};
+      for (j = 0; j < k; ++j) {
+        const double* aj = a + r0 + lda * j;
+        const double v[4] = {b0[j], b1[j], b2[j], b3[j]};
+        for (i = 0; i < 32; ++i) acc[i / 8][i % 8] += aj[i % 8] * v[i / 8];
+      }
+      for (i = 0; i < 32; ++i) zc[i % 8 + ldz * (i / 8)] = acc[i / 8][i % 8];
+#endif
+    }
+  }
+}
+
+/* n rounded up to a multiple of m. */
+static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1) / m * m; }
+
+/* Plan of CMSGEN_ASSEMBLE (kernel part K): K[0] nonzeros of M, K[1] groups, K[2] bodies,
+ * K[3] the count of constant nonzeros, K[4] size of the products' region of the work vector
+ * (its last entry a zero); per group: p, g, the g body numbers, the offset of its product; per body: p,
+ * a, m, the offsets of its product and of the product's transpose; then the count and
+ * (first nonzero, first position, length) runs that copy the products into the nonzeros of
+ * M in their order, the count and (nonzero, position) pairs of further contributions, and
+ * the K[3] nonzeros with a constant part (their values in data). Body b reads arg[4b..4b+3] = J^P (6 x p), J^E (6 x a), Mrr (6 x 6),
+ * Mrf (6 x m):
+ *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf]  (and B_b'),
+ * products held in the work vector, then M copied from them in runs of its nonzeros. */
+CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double* data,
+                                               const double** arg, double* restrict nz,
+                                               double* restrict w) {
+  const cmsgen_int n_groups = k[1], n_bodies = k[2], n_const = k[3];
+  const cmsgen_int* at = k + 5;
+  double *v = w, *pack = w + k[4];
+  cmsgen_int e, i, j, c, r, l;
+  for (i = 0; i < n_groups; ++i) {
+    const cmsgen_int p = at[0], g = at[1];
+    const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4), kk = 6 * g;
+    const cmsgen_int* bodies = at + 2;
+    double *jt = pack, *u = jt + p8 * kk;
+    for (e = 0; e < p8 * kk + kk * p4; ++e) pack[e] = 0;
+    for (j = 0; j < g; ++j) {                       /* J_g' (p x 6g), U_g = [Mrr_i J_i] */
+      const double** ab = arg + 4 * bodies[j];
+      const double *jp = ab[0], *mrr = ab[2];
+      if (!jp || !mrr) continue;
+      for (r = 0; r < 6; ++r)
+        for (c = 0; c < p; ++c) jt[c + p8 * (6 * j + r)] = jp[r + 6 * c];
+      for (c = 0; c < p; ++c)
+        for (r = 0; r < 6; ++r) {
+          double acc = 0;
+          for (l = 0; l < 6; ++l) acc += mrr[r + 6 * l] * jp[l + 6 * c];
+          u[6 * j + r + kk * c] = acc;
+        }
+    }
+    CMSGEN_ISA(gemm_8x4)(p8, p4, kk, jt, p8, u, kk, v + at[2 + g], p8, 1);
+    at += 3 + g;
+  }
+  for (i = 0; i < n_bodies; ++i) {
+    const cmsgen_int p = at[0], a = at[1], m = at[2], nr = p + a, ncol = a + m;
+    const cmsgen_int r8 = CMSGEN_ISA(up)(nr, 8), c4 = CMSGEN_ISA(up)(ncol, 4);
+    const cmsgen_int c8 = CMSGEN_ISA(up)(ncol, 8), r4 = CMSGEN_ISA(up)(nr, 4);
+    const double** ab = arg + 4 * i;
+    const double *jp = ab[0], *je = ab[1], *mrr = ab[2], *mrf = ab[3];
+    double *kt = pack, *cm = kt + 6 * r8, *ct = cm + 6 * c4, *kn = ct + 6 * c8;
+    double *out = v + at[3], *out_t = v + at[4];
+    at += 5;
+    if (!nr || !ncol) continue;
+    for (e = 0; e < 6 * (r8 + c4 + c8 + r4); ++e) pack[e] = 0;
+    for (r = 0; r < 6; ++r) {                       /* K' = [J^P J^E]' (p + a x 6), and K */
+      if (jp) for (c = 0; c < p; ++c) kt[c + r8 * r] = kn[r + 6 * c] = jp[r + 6 * c];
+      if (je) for (c = 0; c < a; ++c) kt[p + c + r8 * r] = kn[r + 6 * (p + c)] = je[r + 6 * c];
+    }
+    if (je && mrr)                                  /* C = [Mrr J^E, Mrf] (6 x a + m) */
+      for (c = 0; c < a; ++c)
+        for (r = 0; r < 6; ++r) {
+          double acc = 0;
+          for (l = 0; l < 6; ++l) acc += mrr[r + 6 * l] * je[l + 6 * c];
+          cm[r + 6 * c] = acc;
+        }
+    if (mrf) for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = mrf[e];
+    for (c = 0; c < ncol; ++c)
+      for (r = 0; r < 6; ++r) ct[c + c8 * r] = cm[r + 6 * c];
+    CMSGEN_ISA(gemm_8x4)(r8, c4, 6, kt, r8, cm, 6, out, r8, 0);
+    CMSGEN_ISA(gemm_8x4)(c8, r4, 6, ct, c8, kn, 6, out_t, c8, 0);
+  }
+  {
+    const cmsgen_int n_runs = at[0], *runs = at + 1;
+    const cmsgen_int n_extra = runs[3 * n_runs];
+    const cmsgen_int *extra = runs + 3 * n_runs + 1, *cix = extra + 2 * n_extra;
+    v[k[4] - 1] = 0;
+    for (e = 0; e < n_runs; ++e) {
+      double* restrict d = nz + runs[3 * e];
+      const double* restrict sv = v + runs[3 * e + 1];
+      const cmsgen_int len = runs[3 * e + 2];
+      for (l = 0; l < len; ++l) d[l] = sv[l];
+    }
+    for (e = 0; e < n_extra; ++e) nz[extra[2 * e]] += v[extra[2 * e + 1]];
+    for (e = 0; e < n_const; ++e) nz[cix[e]] += data[e];
+  }
+  return 0;
+}
+
+/* In-place Cholesky A = L L' of the lower triangle of A (n x n, column-major); 1 if A is not
+ * positive definite. */
+CMSGEN_TARGET static int CMSGEN_ISA(cholesky)(cmsgen_int n, double* restrict a) {
+  cmsgen_int j, r, c;
+  for (c = 0; c < n; ++c) {
+    double* restrict ac = a + n * c;
+    double d = ac[c];
+    if (!(d > 0)) return 1;
+    d = sqrt(d);
+    ac[c] = d;
+    for (r = c + 1; r < n; ++r) ac[r] /= d;
+    for (j = c + 1; j < n; ++j) {
+      const double l = ac[j];
+      double* restrict aj = a + n * j;
+      for (r = j; r < n; ++r) aj[r] -= ac[r] * l;
+    }
+  }
+  return 0;
+}
+
+/* y := L^-1 y, then (if back) y := L'^-1 y; L lower n x n from cmsgen_cholesky. */
+CMSGEN_TARGET static void CMSGEN_ISA(chol_solve)(cmsgen_int n, const double* restrict l,
+                                                  double* restrict y, int back) {
+  cmsgen_int c, r;
+  for (c = 0; c < n; ++c) {
+    const double* restrict lc = l + n * c;
+    const double v = y[c] / lc[c];
+    y[c] = v;
+    for (r = c + 1; r < n; ++r) y[r] -= lc[r] * v;
+  }
+  if (!back) return;
+  for (c = n - 1; c >= 0; --c) {
+    const double* restrict lc = l + n * c;
+    double s = y[c];
+    for (r = c + 1; r < n; ++r) s -= lc[r] * y[r];
+    y[c] = s / lc[c];
+  }
+}
+
+/* Plan of CMSGEN_BLOCK_SOLVE (kernel part K): K[0] n, K[1] nc (core), K[2] leaves, K[3] the
+ * largest parent chain, then the nc core coordinates, the nc(nc+1)/2 positions in the
+ * nonzeros of M of the core's lower triangle (-1: structural zero), and per leaf: o, p, its o
+ * own coordinates, the p positions of its parent chain in the core, the o(o+1)/2 positions
+ * of the lower triangle of D = M[own, own] and the p o positions of C = M[parent, own].
+ * arg[0] the nonzeros of M, arg[1] r (n); res[0] x = M^-1 r (n). With D = L L',
+ * Y' = C L'^-1 and y = L^-1 r_own:
+ *   S = M_core - sum Y'Y,   x_core = S^-1 (r_core - sum Y'y),   x_own = L'^-1 (y - Y x_P). */
+CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const double** arg,
+                                                  double** res, double* restrict w) {
+  const cmsgen_int n = k[0], nc = k[1], n_leaves = k[2], pmax = k[3];
+  const cmsgen_int *core = k + 4, *sg = core + nc, *at = sg + nc * (nc + 1) / 2;
+  const double *mnz = arg[0], *rhs = arg[1];
+  double* x = res[0];
+  double *s = w, *rc = s + nc * nc, *tt = rc + nc;
+  double* leaf = tt + 3 * (pmax + 8) * (pmax + 8);
+  cmsgen_int i, j, c, r, e;
+  if (!x) return 0;
+  for (c = 0, e = 0; c < nc; ++c) {
+    rc[c] = rhs ? rhs[core[c]] : 0.0;
+    for (r = c; r < nc; ++r, ++e) s[r + nc * c] = sg[e] >= 0 && mnz ? mnz[sg[e]] : 0.0;
+  }
+  for (i = 0; i < n_leaves; ++i) {
+    const cmsgen_int o = at[0], p = at[1];
+    const cmsgen_int *own = at + 2, *par = own + o, *dg = par + p, *cg = dg + o * (o + 1) / 2;
+    double *l = leaf, *yt = l + o * o, *y = yt + p * o;
+    for (c = 0, e = 0; c < o; ++c)
+      for (r = c; r < o; ++r, ++e) l[r + o * c] = dg[e] >= 0 && mnz ? mnz[dg[e]] : 0.0;
+    if (CMSGEN_ISA(cholesky)(o, l)) return 1;
+    for (e = 0; e < p * o; ++e) yt[e] = cg[e] >= 0 && mnz ? mnz[cg[e]] : 0.0;
+    for (c = 0; c < o; ++c) {                       /* Y' L' = C, column by column */
+      double* restrict yc = yt + p * c;
+      for (j = 0; j < c; ++j) {
+        const double v = l[c + o * j];
+        const double* restrict yj = yt + p * j;
+        for (r = 0; r < p; ++r) yc[r] -= yj[r] * v;
+      }
+      for (r = 0; r < p; ++r) yc[r] /= l[c + o * c];
+    }
+    for (c = 0; c < o; ++c) y[c] = rhs ? rhs[own[c]] : 0.0;
+    CMSGEN_ISA(chol_solve)(o, l, y, 0);
+    {                                               /* T = Y'Y, lower triangle */
+      const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4);
+      double *pa = tt + p8 * p4, *pb = pa + p8 * o;
+      for (j = 0; j < o; ++j)
+        for (r = 0; r < p8; ++r) {
+          pa[r + p8 * j] = r < p ? yt[r + p * j] : 0.0;
+          if (r < p4) pb[j + o * r] = r < p ? yt[r + p * j] : 0.0;
+        }
+      CMSGEN_ISA(gemm_8x4)(p8, p4, o, pa, p8, pb, o, tt, p8, 1);
+      for (c = 0; c < p; ++c)
+        for (r = c; r < p; ++r) tt[r + p * c] = tt[r + p8 * c];
+    }
+    for (c = 0; c < p; ++c) {
+      double acc = 0;
+      for (j = 0; j < o; ++j) acc += yt[c + p * j] * y[j];
+      rc[par[c]] -= acc;
+      for (r = c; r < p; ++r) {
+        const cmsgen_int a = par[r], b = par[c];
+        if (a >= b) s[a + nc * b] -= tt[r + p * c]; else s[b + nc * a] -= tt[r + p * c];
+      }
+    }
+    leaf = y + o;
+    at = cg + p * o;
+  }
+  if (CMSGEN_ISA(cholesky)(nc, s)) return 1;
+  CMSGEN_ISA(chol_solve)(nc, s, rc, 1);
+  for (c = 0; c < nc; ++c) x[core[c]] = rc[c];
+  at = sg + nc * (nc + 1) / 2;
+  leaf = tt + 3 * (pmax + 8) * (pmax + 8);
+  for (i = 0; i < n_leaves; ++i) {
+    const cmsgen_int o = at[0], p = at[1];
+    const cmsgen_int *own = at + 2, *par = own + o, *cg = par + p + o * (o + 1) / 2;
+    double *l = leaf, *yt = l + o * o, *y = yt + p * o;
+    for (j = 0; j < o; ++j) {
+      double acc = y[j];
+      for (r = 0; r < p; ++r) acc -= yt[r + p * j] * rc[par[r]];
+      y[j] = acc;
+    }
+    for (c = o - 1; c >= 0; --c) {                  /* L' x = y */
+      double acc = y[c];
+      for (r = c + 1; r < o; ++r) acc -= l[r + o * c] * y[r];
+      y[c] = acc / l[c + o * c];
+    }
+    for (c = 0; c < o; ++c) x[own[c]] = y[c];
+    leaf = y + o;
+    at = cg + p * o;
+  }
+  (void)n;
+  return 0;
+}
+
+/* sum_i a[i] b[i], in four (vector) partial sums. */
+CMSGEN_TARGET static double CMSGEN_ISA(dot)(cmsgen_int n, const double* restrict a,
+                                             const double* restrict b) {
+  cmsgen_int i = 0;
+  double s;
+#ifdef CMSGEN_VECTORS
+  cmsgen_v4 s0 = {0, 0, 0, 0}, s1 = s0;
+  for (; i + 8 <= n; i += 8) {
+    s0 += *(const cmsgen_v4*)(a + i) * *(const cmsgen_v4*)(b + i);
+    s1 += *(const cmsgen_v4*)(a + i + 4) * *(const cmsgen_v4*)(b + i + 4);
+  }
+  s0 += s1;
+  s = (s0[0] + s0[1]) + (s0[2] + s0[3]);
+#else
+  double t0 = 0, t1 = 0, t2 = 0, t3 = 0;
+  for (; i + 4 <= n; i += 4) {
+    t0 += a[i] * b[i]; t1 += a[i + 1] * b[i + 1];
+    t2 += a[i + 2] * b[i + 2]; t3 += a[i + 3] * b[i + 3];
+  }
+  s = (t0 + t1) + (t2 + t3);
+#endif
+  for (; i < n; ++i) s += a[i] * b[i];
+  return s;
+}
+
+/* Plan of CMSGEN_QUADRATIC and its derivatives (kernel part K): K[0] m, K[1] ny, K[2] the
+ * entries of the first output, K[3] nl, K[4] nq, K[5] P = m(m+1)/2, then the nl rows with a
+ * linear term, the nq rows with a quadratic one, and the pairs (j, l), j <= l (P each);
+ * data: c (ny), A (nl x m) column-major, Q (nq x P) row-major. With pi = [eta_j eta_l]:
+ *   y = c + A eta + Q pi                   (value: arg eta; res the two outputs)
+ *   dy = A d + Q dpi, dpi = eta_j d_l + d_j eta_l     (forward: arg eta, y1, y2, d)
+ *   eta_bar = A' ybar + sum_p (Q' ybar)_p (eta_l e_j + eta_j e_l)   (reverse) */
+CMSGEN_TARGET static int CMSGEN_ISA(quadratic)(cmsgen_int kind, const cmsgen_int* k,
+                                                const double* data, const double** arg,
+                                                double** res, double* restrict w) {
+  const cmsgen_int m = k[0], ny = k[1], n0 = k[2], nl = k[3], nq = k[4], np = k[5];
+  const cmsgen_int *rl = k + 6, *rq = rl + nl, *pj = rq + nq, *pl = pj + np;
+  const double *c = data, *a = c + ny, *q = a + nl * m, *eta = arg[0];
+  double *y = w, *pi = y + ny, *ys = pi + np, *zs = ys + (nl > nq ? nl : nq);
+  cmsgen_int i, r;
+  if (kind == CMSGEN_QUADRATIC_ADJ) {
+    const double *b0 = arg[3], *b1 = arg[4];
+    double* g = res[0];
+    if (!g) return 0;
+    for (i = 0; i < m; ++i) g[i] = 0;
+    for (r = 0; r < ny; ++r) y[r] = r < n0 ? (b0 ? b0[r] : 0.0) : (b1 ? b1[r - n0] : 0.0);
+    for (r = 0; r < nl; ++r) ys[r] = y[rl[r]];
+    for (i = 0; i < m; ++i) g[i] = CMSGEN_ISA(dot)(nl, a + nl * i, ys);
+    if (!eta) return 0;
+    for (i = 0; i < np; ++i) pi[i] = 0;
+    for (r = 0; r < nq; ++r) {                      /* Q' ybar, row by row of Q */
+      const double v = y[rq[r]];
+      const double* restrict qr = q + np * r;
+      for (i = 0; i < np; ++i) pi[i] += qr[i] * v;
+    }
+    for (i = 0; i < np; ++i) {
+      g[pj[i]] += pi[i] * eta[pl[i]];
+      g[pl[i]] += pi[i] * eta[pj[i]];
+    }
+    return 0;
+  }
+  {
+    const double* d = kind == CMSGEN_QUADRATIC ? eta : arg[3];
+    for (r = 0; r < ny; ++r) y[r] = kind == CMSGEN_QUADRATIC ? c[r] : 0.0;
+    for (i = 0; i < np; ++i) {
+      const double ej = eta ? eta[pj[i]] : 0.0, el = eta ? eta[pl[i]] : 0.0;
+      const double dj = d ? d[pj[i]] : 0.0, dl = d ? d[pl[i]] : 0.0;
+      pi[i] = kind == CMSGEN_QUADRATIC ? ej * el : ej * dl + dj * el;
+    }
+    for (r = 0; r < nl; ++r) ys[r] = 0;
+    if (d)
+      for (i = 0; i < m; ++i) {
+        const double v = d[i];
+        const double* ai = a + nl * i;
+        for (r = 0; r < nl; ++r) ys[r] += ai[r] * v;
+      }
+    for (r = 0; r < nq; ++r) zs[r] = CMSGEN_ISA(dot)(np, q + np * r, pi);
+    for (r = 0; r < nl; ++r) y[rl[r]] += ys[r];
+    for (r = 0; r < nq; ++r) y[rq[r]] += zs[r];
+    if (res[0]) for (r = 0; r < n0; ++r) res[0][r] = y[r];
+    if (res[1]) for (r = n0; r < ny; ++r) res[1][r - n0] = y[r];
+  }
+  return 0;
+}

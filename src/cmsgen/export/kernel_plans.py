@@ -1,0 +1,266 @@
+"""The plans of cmsgen's two C kernels for one model (:mod:`cmsgen.export.kernels`).
+
+**Assembly** of the mass matrix from the bodies' blocks (:mod:`cmsgen.export.bodyterms`):
+body i with parent-chain coordinates P_i (p), own joint axes E_i (a) and modes O_i (m),
+Jacobian blocks J^P (6, p), J^E (6, a) and body mass 𝕄_rr (6, 6), 𝕄_rf (6, m):
+
+    M = M_c + Σ_groups G_g + Σ_i (B_i at rows P_i ∪ E_i, columns E_i ∪ O_i, and mirror)
+    G_g = Σ_{i ∈ g} J^Pᵀ 𝕄_rr J^P    (bodies of one parent chain, lower triangle, mirrored)
+    B_i = [J^P J^E]ᵀ [𝕄_rr J^E, 𝕄_rf]
+
+**Block solve** x = M⁻¹ r, eliminating each leaf body's own coordinates o_i first (they
+couple only to themselves and to its parent chain P_i in the core):
+
+    D = M[o, o] = L Lᵀ,  Yᵀ = M[P, o] L⁻ᵀ,  y = L⁻¹ r_o
+    S = M[core, core] − Σ Yᵀ Y,   x_core = S⁻¹ (r_core − Σ Yᵀ y),   x_o = L⁻ᵀ (y − Y x_P)
+
+Each plan holds the destinations (positions among the nonzeros of M) of every computed
+entry, so the kernels write the caller's output directly.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Sequence
+
+import casadi as ca
+import numpy as np
+import scipy.sparse as sp
+
+from cmsgen.export.kernels import Plan, make_plan
+
+__all__ = ["BodyBlocks", "assembly_plan", "block_solve_plan", "mass_pattern", "quadratic_plan",
+           "quadratic_terms"]
+
+BodyBlocks = tuple[np.ndarray, np.ndarray, np.ndarray]     # parent P, joint E, modal O
+
+
+def _up(n: int, m: int) -> int:
+    return -(-n // m) * m
+
+
+def _positions(pattern: sp.csc_matrix):
+    """(rows, cols) → positions among the nonzeros of ``pattern`` (column-major), −1 off it."""
+    pos = sp.csc_matrix((np.arange(1, pattern.nnz + 1, dtype=float), pattern.indices,
+                         pattern.indptr), shape=pattern.shape)
+
+    def at(r: np.ndarray, c: np.ndarray) -> np.ndarray:
+        if not np.size(r):
+            return np.zeros(0, dtype=np.int64)
+        return np.asarray(pos[r, c], dtype=np.int64).ravel() - 1
+    return at
+
+
+def _blocks(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]):
+    groups: dict[tuple, list[int]] = defaultdict(list)
+    for i, (par, _, _) in enumerate(bodies):
+        if par.size:
+            groups[tuple(int(v) for v in par)].append(i)
+    rows, cols = [np.nonzero(const)[0]], [np.nonzero(const)[1]]
+    for key in groups:
+        par = np.array(key, dtype=np.int64)
+        rows.append(np.tile(par, par.size))
+        cols.append(np.repeat(par, par.size))
+    for par, joint, modal in bodies:
+        r, c = np.concatenate([par, joint]), np.concatenate([joint, modal])
+        rr, cc = np.tile(r, c.size), np.repeat(c, r.size)
+        rows += [rr, cc]
+        cols += [cc, rr]
+    r, c = np.concatenate(rows).astype(np.int64), np.concatenate(cols).astype(np.int64)
+    pattern = sp.csc_matrix((np.ones(r.size), (r, c)), shape=(n, n))
+    pattern.sum_duplicates()
+    pattern.sort_indices()
+    return groups, pattern
+
+
+def mass_pattern(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> ca.Sparsity:
+    """The sparsity of M (union of the constant part and of every body's blocks).
+
+    Examples
+    --------
+    >>> b = (np.array([0]), np.array([1]), np.array([2]))
+    >>> mass_pattern(4, np.diag([0, 0, 1.0, 1.0]), [b]).nnz()
+    10
+    """
+    pattern = _blocks(n, const, bodies)[1]
+    return ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
+
+
+def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Plan:
+    """The plan of the assembly kernel (module docstring): inputs J^P, J^E, 𝕄_rr, 𝕄_rf of
+    every body in turn (dense), output M (n, n) on :func:`mass_pattern`.
+
+    Examples
+    --------
+    >>> from cmsgen.export.kernels import external
+    >>> b = (np.array([0]), np.array([1]), np.array([2]))
+    >>> f = external(assembly_plan(3, np.diag([0, 0, 2.0]), [b]))
+    >>> j = np.ones((6, 1))
+    >>> np.array(f(j, j, np.eye(6), j)).tolist()
+    [[6.0, 6.0, 6.0], [6.0, 6.0, 6.0], [6.0, 6.0, 2.0]]
+    """
+    groups, pattern = _blocks(n, const, bodies)
+    at = _positions(pattern)
+    head, pos, src, off, pack = [], [], [], 0, 0
+    for key, ks in groups.items():
+        par = np.array(key, dtype=np.int64)
+        p8, p4 = _up(par.size, 8), _up(par.size, 4)
+        c, r = np.triu_indices(par.size)                   # lower triangle: r ≥ c
+        slot = off + r + p8 * c
+        pos += [at(par[r], par[c]), at(par[c], par[r])[r != c]]
+        src += [slot, slot[r != c]]
+        head += [par.size, len(ks), *ks, off]
+        off += p8 * p4
+        pack = max(pack, (p8 + p4) * 6 * len(ks))
+    for par, joint, modal in bodies:
+        rows, cols = np.concatenate([par, joint]), np.concatenate([joint, modal])
+        r8, c4 = _up(rows.size, 8), _up(cols.size, 4)
+        r, c = np.tile(np.arange(rows.size), cols.size), np.repeat(np.arange(cols.size),
+                                                                   rows.size)
+        c8, r4 = _up(cols.size, 8), _up(rows.size, 4)
+        slot, slot_t = off + r + r8 * c, off + r8 * c4 + c + c8 * r    # B and Bᵀ
+        mirror = ~((r >= par.size) & (c < joint.size))   # the E × E block is computed whole
+        pos += [at(rows[r], cols[c]), at(cols[c], rows[r])[mirror]]
+        src += [slot, slot_t[mirror]]
+        head += [par.size, joint.size, modal.size, off, off + r8 * c4]
+        off += r8 * c4 + c8 * r4
+        pack = max(pack, 6 * (r8 + c4 + c8 + r4))
+    pos_a = np.concatenate(pos) if pos else np.zeros(0, np.int64)
+    src_a = np.concatenate(src) if src else np.zeros(0, np.int64)
+    order = np.argsort(pos_a, kind="stable")
+    pos_a, src_a = pos_a[order], src_a[order]
+    first = np.r_[True, pos_a[1:] != pos_a[:-1]] if pos_a.size else pos_a.astype(bool)
+    src1 = np.full(pattern.nnz, off, dtype=np.int64)     # v[off] = 0: no product
+    src1[pos_a[first]] = src_a[first]
+    extra = np.column_stack([pos_a[~first], src_a[~first]]).ravel()
+    rc, cc_ = np.nonzero(const)
+    cix = at(rc, cc_)
+    brk = np.flatnonzero((np.diff(src1) != 1) | (src1[1:] == off)) + 1 if src1.size else src1
+    starts = np.r_[0, brk] if src1.size else src1
+    lens = np.diff(np.r_[starts, src1.size])
+    runs = np.column_stack([starts, src1[starts], lens]).ravel()
+    part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *head,
+            runs.size // 3, *runs, extra.size // 2, *extra, *cix]
+    work = off + 1 + pack
+    base = np.asarray(const, dtype=float)[rc, cc_]
+    dense = [ca.Sparsity.dense(6, k) for par, joint, modal in bodies
+             for k in (par.size, joint.size, 6, modal.size)]
+    out = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
+    return make_plan("assemble", dense, [out], work, part, base)
+
+
+def block_solve_plan(pattern: ca.Sparsity, leaves: Sequence[tuple[np.ndarray, np.ndarray]]
+                     ) -> Plan | None:
+    """The plan of the block solve (module docstring) for M of ``pattern`` and the leaves'
+    (own, parent) coordinates; inputs M and r (n,), output x (n,). None when a leaf's own
+    coordinates couple to others than its own and its parent chain, or its parent chain
+    holds another leaf's own coordinates (then the solve cannot be split so).
+
+    Examples
+    --------
+    >>> from cmsgen.export.kernels import external
+    >>> m = np.array([[4.0, 1, 0], [1, 3, 1], [0, 1, 2]])
+    >>> s = ca.DM(sp.csc_matrix(m)).sparsity()
+    >>> f = external(block_solve_plan(s, [(np.array([2]), np.array([1]))]))
+    >>> bool(np.allclose(np.array(f(ca.DM(sp.csc_matrix(m)), [1.0, 2, 3])).ravel(),
+    ...                  np.linalg.solve(m, [1.0, 2, 3])))
+    True
+    """
+    n = pattern.size1()
+    csc = sp.csc_matrix((np.ones(pattern.nnz()), pattern.row(), pattern.colind()),
+                        shape=(n, n))
+    at = _positions(csc)
+    owned = np.concatenate([o for o, _ in leaves]) if leaves else np.zeros(0, np.int64)
+    if np.unique(owned).size != owned.size:
+        return None
+    core = np.setdiff1d(np.arange(n), owned)
+    where = np.full(n, -1, dtype=np.int64)
+    where[core] = np.arange(core.size)
+    c, r = np.triu_indices(core.size)
+    part = [n, core.size, len(leaves), max((max(o.size, p.size) for o, p in leaves),
+                                           default=0), *core, *at(core[r], core[c])]
+    work = core.size * core.size + core.size + 3 * (part[3] + 8) ** 2
+    for own, par in leaves:
+        allowed = np.zeros(n, bool)
+        allowed[own] = allowed[par] = True
+        if (where[par] < 0).any() or not allowed[csc[:, own].nonzero()[0]].all():
+            return None
+        oc, orr = np.triu_indices(own.size)
+        pc = np.repeat(own, par.size)
+        part += [own.size, par.size, *own, *where[par], *at(own[orr], own[oc]),
+                 *at(np.tile(par, own.size), pc)]
+        work += own.size * own.size + par.size * own.size + own.size
+    return make_plan("block_solve", [pattern, ca.Sparsity.dense(n, 1)],
+                     [ca.Sparsity.dense(n, 1)], work, part, np.zeros(0))
+
+
+def quadratic_terms(f: ca.Function) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(c, A, Q) of a function of one vector η (m,) whose outputs, stacked column-major into
+    y (n_y,), are quadratic in it: y = c + A η + Q π(η), π = [η_j η_l]_{j ≤ l} (pairs in the
+    order of ``np.triu_indices(m)``), read off its value, Jacobian and Hessian at η = 0.
+
+    Raises :class:`~cmsgen.errors.ModelError` unless it reproduces the function at random
+    points to 1e-12 (relative to its magnitude).
+
+    Examples
+    --------
+    >>> e = ca.MX.sym("e", 2)
+    >>> c, a, q = quadratic_terms(ca.Function("t", [e], [ca.vertcat(1 + 2 * e[1], e[0] * e[1])]))
+    >>> c.tolist(), a.tolist(), q.tolist()
+    ([1.0, 0.0], [[0.0, 2.0], [0.0, 0.0]], [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    """
+    from cmsgen.errors import ModelError
+
+    m = f.size1_in(0)
+    x = ca.MX.sym("x", m)
+    y = ca.vertcat(*[ca.vec(ca.densify(v)) for v in f.call([x])])
+    jac = ca.jacobian(y, x)
+    ev = ca.Function("terms", [x], [y, jac, ca.jacobian(ca.vec(jac), x)])
+    c, a, h = (np.array(v, dtype=float) for v in ev(np.zeros(m)))
+    c = c.ravel()
+    j, l = np.triu_indices(m)
+    h = h.reshape(m, c.size, m).transpose(1, 0, 2)          # h[r, a, b] = ∂²y_r/∂η_a∂η_b
+    q = h[:, j, l] * np.where(j == l, 0.5, 1.0)
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        e = rng.normal(size=m)
+        got = np.array(ev(e)[0], dtype=float).ravel()
+        want = c + a @ e + q @ (e[j] * e[l])
+        if np.abs(got - want).max(initial=0.0) > 1e-12 * max(1.0, np.abs(want).max(initial=0)):
+            raise ModelError(f"{f.name()} is not quadratic in its input: no quadratic kernel")
+    return c, a, q
+
+
+def quadratic_plan(f: ca.Function) -> Plan:
+    """The plan of the quadratic kernel (and of its forward and reverse derivatives) for a
+    function of one dense vector η (m,) with two dense outputs, quadratic in η
+    (:func:`quadratic_terms`; the body masses 𝕄_rr (6, 6), 𝕄_rf (6, m)). Only the rows with
+    a linear (quadratic) term enter the products with A (Q).
+
+    Examples
+    --------
+    >>> from cmsgen.export.kernels import external
+    >>> e = ca.MX.sym("e", 2)
+    >>> f = ca.Function("t", [e], [1 + 2 * e[1], ca.vertcat(e[0] * e[1], 3.0)])
+    >>> g = external(quadratic_plan(f))
+    >>> [np.array(v).ravel().tolist() for v in g([0.5, 2.0])]
+    [[5.0], [1.0, 3.0]]
+    >>> x = ca.MX.sym("x", 2)
+    >>> float(ca.Function("d", [x], [ca.jtimes(g(x)[1][0], x, ca.DM([1.0, 0.0]))])([0.5, 2.0]))
+    2.0
+    >>> np.array(ca.Function("r", [x], [ca.gradient(g(x)[1][0], x)])([0.5, 2.0])).ravel().tolist()
+    [2.0, 0.5]
+    """
+    c, a, q = quadratic_terms(f)
+    m, ny, n0 = f.size1_in(0), c.size, f.numel_out(0)
+    rl = np.flatnonzero(np.any(a != 0, axis=1))
+    rq = np.flatnonzero(np.any(q != 0, axis=1))
+    j, l = np.triu_indices(m)
+    part = [m, ny, n0, rl.size, rq.size, j.size, *rl, *rq, *j, *l]
+    data = np.concatenate([c, a[rl].ravel(order="F"), q[rq].ravel(order="C")])
+    work = 2 * ny + j.size + 2 * max(rl.size, rq.size)
+    ins = [ca.Sparsity.dense(m, 1)]
+    outs = [ca.Sparsity.dense(*f.size_out(0)), ca.Sparsity.dense(*f.size_out(1))]
+    return make_plan("quadratic", ins, outs, work, part, data, companions=[
+        ("fwd1_", "quadratic_fwd", [*ins, *outs, *ins], outs, work),
+        ("adj1_", "quadratic_adj", [*ins, *outs, *outs], ins, work)])
