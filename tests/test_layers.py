@@ -81,10 +81,15 @@ def _name(path: Path) -> str:
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
+#: Options of the C compiler driver, not of cmsgen's command line: the C emitter passes these
+#: of the user's ``cflags`` on to the kernels' own translation unit (cmsgen.export.kernels).
+COMPILER_OPTIONS = {"--target", "--sysroot"}
+
+
 def test_no_flag_below_the_command_line():
     found = [f"{p.relative_to(PACKAGE.parent)}:{line}: {text!r}"
              for p in _modules() if "cli" not in p.relative_to(PACKAGE).parts[:1]
-             for line, text in flag_literals(p.read_text())]
+             for line, text in flag_literals(p.read_text()) if text not in COMPILER_OPTIONS]
     assert not found, "command-line flags below cmsgen.cli:\n" + "\n".join(found)
 
 

@@ -57,11 +57,13 @@ def cross(request, build_once, tree_functions, tree_library):
     lib = tree_library(case)
 
     def build(folder: Path) -> Path:
-        sources = sorted({*lib.sources, *lib.directory.glob("*.c")})
+        # cmsgen's kernels (their own translation unit and flags, as the host build does)
+        kernels = sorted(k for k in lib.kernels if k.suffix == ".c")
+        sources = sorted({*lib.sources, *lib.directory.glob("*.c")} - set(kernels))
         flags = ("-O2", "-Wall", f"-I{lib.directory}", f"-DCMSGEN_NAME={lib.name}",
                  f'-DCMSGEN_HEADER="{lib.name}.h"')
         return compile_sources([*sources, DRIVER], folder / "driver", cc=CROSS_CC,
-                               cflags=flags, link=("-static",))
+                               cflags=flags, link=("-static",), kernels=kernels)
     exe = build_once(("aarch64-driver", case), build)
     return tree_functions(case)[0], lib, exe, sysroot
 
