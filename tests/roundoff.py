@@ -139,3 +139,21 @@ def state_matrix_bounds(a: np.ndarray, m: np.ndarray, k: np.ndarray
     lam, s = lam[osc][order], s[osc][order]
     assert lam.size == formation.size, (lam.size, formation.size)
     return lam, formation + EPS * np.linalg.norm(ab, "fro") / (s * np.abs(lam))
+
+
+def shift_invert_bound(k, m, lam: np.ndarray, sigma: float, tol: float) -> np.ndarray:
+    """Bound (n,) on |λ − λ'| between two shift-invert Lanczos solves of (k, m) about σ whose
+    factorisations of K − σM differ (CHOLMOD's L Lᵀ against SuperLU's LU), each to ``tol``.
+
+    Two errors, counted for both solves:
+    - the factorisation: a backward-stable solve is exact for K − σM + ΔA with
+      ‖ΔA‖₂ ≲ c ε ‖K − σM‖₂ (c = 10 for the growth of the factors, as in
+      :func:`cmsgen.analysis.eigen.roundoff`), which moves λ by at most ‖ΔA‖₂ ‖M⁻¹‖₂;
+    - ARPACK stops when the residual of ν = 1/(λ − σ) is below ``tol`` |ν|, so
+      |Δλ| = |Δν| / ν² ≤ tol |λ − σ|.
+    """
+    kd = k.toarray() if hasattr(k, "toarray") else np.asarray(k)
+    md = m.toarray() if hasattr(m, "toarray") else np.asarray(m)
+    a_norm = np.linalg.norm(kd - sigma * md, 2)
+    m_inv = 1.0 / np.linalg.eigvalsh(md).min()
+    return 2.0 * (10.0 * EPS * a_norm * m_inv + tol * np.abs(np.asarray(lam) - sigma))

@@ -5,7 +5,8 @@ Solves ``K φ = λ M φ``, ``λ = ω² = (2π f)²``, for the ``n`` lowest eigen
 
 - shift-invert Lanczos (ARPACK through :func:`scipy.sparse.linalg.eigsh`) about a shift
   σ < 0, so that a singular ``K`` (free structure, free joint axes) is factorised safely;
-  ``(K − σM)`` is factorised once (SuperLU) and reused by every Lanczos step; the start vector
+  ``(K − σM)`` is factorised once (CHOLMOD or SuperLU: :mod:`cmsgen.fe.solvers`) and reused
+  by every Lanczos step; the start vector
   is a fixed pseudo-random vector, so the same input gives the same output;
 - a few more pairs than asked are computed so the check shift can sit in a gap of the spectrum,
   then a Sturm count (:func:`cmsgen.analysis.sturm.sturm_count`) at that shift proves that no
@@ -34,8 +35,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.analysis.sturm import sturm_count
+from cmsgen.analysis.sturm import sturm_count, sturm_method
 from cmsgen.errors import IndefiniteError, ModelError, SolverError
+from cmsgen.modes.factor import factorise
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
 
@@ -60,13 +62,15 @@ _V0_SEED = 20240611
 class SturmCheck:
     """Result of the completeness check: ``count`` eigenvalues below ``sigma``, ``expected``
     of them computed; ``ok`` when equal. ``negative`` eigenvalues lie below ``-zero_bound``
-    (always 0 in a returned result: :func:`eigensolve` raises on them)."""
+    (always 0 in a returned result: :func:`eigensolve` raises on them). ``method`` names the
+    factorisation that counted (:func:`cmsgen.analysis.sturm.sturm_method`)."""
 
     sigma: float
     count: int
     expected: int
     negative: int = 0
     zero_bound: float = 0.0
+    method: str = ""
 
     @property
     def ok(self) -> bool:
@@ -236,10 +240,10 @@ def _dense(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray
     return lam, vec
 
 
-def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float
-             ) -> tuple[np.ndarray, np.ndarray]:
-    lu = spla.splu((k - sigma * m).tocsc())
-    op = spla.LinearOperator(k.shape, matvec=lu.solve, dtype=float)
+def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,
+             solver: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+    solve = factorise(k - sigma * m, "K - sigma M", solver=solver, definite=False)
+    op = spla.LinearOperator(k.shape, matvec=solve, dtype=float)
     ncv = min(k.shape[0] - 1, max(2 * n + 1, n + 40))
     v0 = np.random.default_rng(_V0_SEED).uniform(0.5, 1.5, k.shape[0])   # deterministic start
     lam, vec = spla.eigsh(k, k=n, M=m, sigma=sigma, which="LM", OPinv=op, ncv=ncv, v0=v0,
@@ -248,7 +252,7 @@ def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float
     return lam[order], vec[:, order]
 
 
-def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float
+def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float, solver: str | None
                  ) -> tuple[float, np.ndarray | None]:
     """The lowest eigenpair when some eigenvalue lies below ``below`` < 0: a shift σ with no
     eigenvalue under it (Sturm counts, decades down), then the eigenvalue nearest σ."""
@@ -261,14 +265,15 @@ def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float
         return -np.inf, None
     if k.shape[0] <= 2:
         return -np.inf, None
-    lam, vec = _lanczos(k, m, 1, sigma)
+    lam, vec = _lanczos(k, m, 1, sigma, solver)
     return float(lam[0]), vec[:, 0]
 
 
 @stage("eigen-solve (shift-invert Lanczos, Sturm check)")
 def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
                n_modes: int, *, sigma: float | None = None, dense_limit: int = 1500,
-               extra: int = 6, rigid_hz: float = RIGID_HZ) -> EigenResult:
+               extra: int = 6, rigid_hz: float = RIGID_HZ, solver: str | None = None
+               ) -> EigenResult:
     """The ``n_modes`` lowest eigenpairs of ``K φ = λ M φ`` with a Sturm-sequence check.
 
     Parameters
@@ -285,6 +290,8 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         Pairs computed beyond ``n_modes`` so the check shift can be put in a spectral gap.
     rigid_hz : float
         Rigid-body cut-off f_c (Hz, module docstring).
+    solver : {"auto", "cholmod", "superlu"}, optional
+        Factorisation of K − σM (:mod:`cmsgen.fe.solvers`; default ``$CMSGEN_SOLVER`` or auto).
 
     Returns
     -------
@@ -321,7 +328,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         shift = _default_shift(k_s, m_s) if sigma is None else float(sigma)
         want = min(order - 2, n_modes + extra)
         for _attempt in range(4):
-            lam, vec = _lanczos(k_s, m_s, want, shift)
+            lam, vec = _lanczos(k_s, m_s, want, shift, solver)
             found = _check_shift(lam, n_modes) if want < order - 2 else None
             if found is None:
                 want = min(order - 2, want + max(extra, want // 2))
@@ -354,11 +361,11 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         if count == below and lam[0] < -delta_neg:  # complete below sig: lam[0] is the lowest
             low, low_vec = float(lam[0]), vec[:, 0]
         else:
-            low, low_vec = _lowest_pair(k_s, m_s, -delta_neg)
+            low, low_vec = _lowest_pair(k_s, m_s, -delta_neg, solver)
         err = _indefinite(negative, low, rigid_hz)
         err.vector = low_vec
         raise err
-    check = SturmCheck(sig, count, below, negative, delta)
+    check = SturmCheck(sig, count, below, negative, delta, sturm_method(k_s))
     timing["sturm"] = time.perf_counter() - t1
     lam, vec = lam[:n_modes], vec[:, :n_modes]
     return EigenResult(lam, vec, check, timing, rigid_hz, eta[:n_modes])

@@ -5,10 +5,16 @@ definite) below σ equals the number of negative pivots ``d_i`` of a symmetric f
 
     P (K − σ M) Pᵀ = L D Lᵀ.
 
-SciPy has no sparse LDLᵀ, so SuperLU is run in symmetric mode with a symmetric fill-reducing
-ordering and no numerical pivoting (``diag_pivot_thresh = 0``): then ``U = D Lᵀ`` and the signs of
-``diag(U)`` are the inertia. If SuperLU had to leave the diagonal (``perm_r ≠ perm_c``) the
-count would not be trustworthy; the shift is then nudged and the factorisation repeated.
+Sparse matrices are factorised by MUMPS (python-mumps): a symmetric indefinite LDLᵀ with
+threshold pivoting (1×1 and 2×2 pivots) that counts its negative and null pivots
+(:func:`cmsgen.fe.solvers.ldlt_inertia`), so the count holds whatever the shift. Without
+python-mumps (a warning says so, once) SuperLU is run in symmetric mode with a symmetric
+fill-reducing ordering and no numerical pivoting (``diag_pivot_thresh = 0``): then
+``U = D Lᵀ`` and the signs of ``diag(U)`` are the inertia as long as no pivot breaks down
+(nothing bounds their growth). If SuperLU had to leave the diagonal (``perm_r ≠ perm_c``)
+the count is not used; the shift is then nudged and the factorisation repeated. Small or
+dense matrices use the Bunch–Kaufman LDLᵀ of LAPACK. :func:`sturm_method` names the one a
+matrix gets.
 
 A pivot counts as zero when it is below the round-off of the cancellation that produced it,
 ``|d_i| ≤ 8 ε (|L| |D| |L|ᵀ)_ii`` (the magnitude of the terms of ``a_ii = Σ_k l_ik² d_k``), not
@@ -24,17 +30,40 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from cmsgen.errors import SolverError
+from cmsgen.fe import solvers
 
-__all__ = ["inertia", "sturm_count"]
+__all__ = ["METHODS", "inertia", "sturm_count", "sturm_method"]
 
 _DENSE_LIMIT = 600
+
+#: The names :func:`sturm_method` gives.
+METHODS = ("LAPACK Bunch-Kaufman LDLt", "MUMPS pivoted LDLt", "SuperLU LU without pivoting")
+
+
+def sturm_method(a: sp.spmatrix | np.ndarray) -> str:
+    """The factorisation :func:`inertia` uses for ``a`` (n, n): one of :data:`METHODS`.
+
+    Examples
+    --------
+    >>> sturm_method(np.eye(3))
+    'LAPACK Bunch-Kaufman LDLt'
+    """
+    if not sp.issparse(a) or a.shape[0] <= _DENSE_LIMIT:
+        return METHODS[0]
+    if solvers.available("mumps"):
+        return METHODS[1]
+    solvers.warn_once("mumps-missing", "python-mumps (MUMPS, Debian libmumps-seq-dev) is not "
+                      "installed: Sturm counts come from SuperLU without pivoting, whose "
+                      "inertia is not guaranteed")
+    return METHODS[2]
 
 
 def inertia(a: sp.spmatrix | np.ndarray) -> tuple[int, int, int]:
     """Inertia (n_negative, n_zero, n_positive) of a symmetric matrix ``a`` (n, n).
 
-    Sparse LDLᵀ by SuperLU without pivoting (symmetric mode); small or dense matrices use
-    the Bunch–Kaufman factorisation of :func:`scipy.linalg.ldl`.
+    The factorisation of :func:`sturm_method` (module docstring): MUMPS's pivoted LDLᵀ, or
+    SuperLU without pivoting; small or dense matrices use the Bunch–Kaufman factorisation of
+    :func:`scipy.linalg.ldl`.
 
     Examples
     --------
@@ -43,7 +72,10 @@ def inertia(a: sp.spmatrix | np.ndarray) -> tuple[int, int, int]:
     """
     n = a.shape[0]
     eps8 = 8.0 * np.finfo(float).eps
-    if not sp.issparse(a) or n <= _DENSE_LIMIT:
+    method = sturm_method(a)
+    if method == METHODS[1]:
+        return solvers.ldlt_inertia(a)
+    if method == METHODS[0]:
         dense = a.toarray() if sp.issparse(a) else np.asarray(a, dtype=float)
         low, d, perm = sla.ldl(dense)
         scale = np.einsum("ij,ij->i", np.abs(low), np.abs(low) @ np.abs(d))[perm]
@@ -72,6 +104,7 @@ def sturm_count(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndar
     ``K`` and ``M`` are (n, n), symmetric, ``M`` positive definite. If ``K − σM`` is singular or
     SuperLU pivots, the shift is nudged by a relative 1e-9 and the count repeated (up to 5
     times), which changes the count only for an eigenvalue within that distance of σ.
+    :func:`sturm_method` names the factorisation that counts.
 
     Examples
     --------

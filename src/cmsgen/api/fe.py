@@ -77,7 +77,7 @@ class FEEigReport:
             "n_rigid": self.result.n_rigid(),
             "rigid_cutoff_hz": self.result.rigid_hz,
             "sturm": {"sigma_hz": s.sigma_hz, "count": s.count, "expected": s.expected,
-                      "negative": s.negative, "ok": s.ok},
+                      "negative": s.negative, "ok": s.ok, "method": s.method},
             "timing_s": self.timing_s,
         }
 

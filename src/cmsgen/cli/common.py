@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 
+from cmsgen.fe import solvers
 from cmsgen.runtime import progress, threads
 
 __all__ = ["add_runtime_options", "apply_runtime_options"]
@@ -33,7 +34,8 @@ def add_runtime_options(parser: argparse.ArgumentParser) -> None:
 
 def apply_runtime_options(args: argparse.Namespace) -> None:
     """Configure the thread pools and the progress display from ``args`` (``--threads`` beats
-    ``CMSGEN_THREADS``; an invalid value is an :class:`~cmsgen.errors.InputError`).
+    ``CMSGEN_THREADS``; an invalid value is an :class:`~cmsgen.errors.InputError`), and check
+    the sparse solver ``CMSGEN_SOLVER`` asks for (:func:`cmsgen.fe.solvers.requested`).
 
     Examples
     --------
@@ -43,4 +45,5 @@ def apply_runtime_options(args: argparse.Namespace) -> None:
     >>> _ = threads.configure(None)
     """
     threads.configure(getattr(args, "threads", None))
+    solvers.requested()
     progress.enable(not getattr(args, "quiet", False))

@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     for i, f in enumerate(res.frequencies_hz, 1):
         print(f"{i:>5} {f:>16.6f}")
     verdict = "no mode missed" if s.ok else "MODES MISSED"
-    print(f"Sturm check: {s.count} eigenvalue(s) below {s.sigma_hz:.6g} Hz, {s.expected} found: "
-          f"{verdict}")
+    print(f"Sturm check ({s.method}): {s.count} eigenvalue(s) below {s.sigma_hz:.6g} Hz, "
+          f"{s.expected} found: {verdict}")
     print(f"time: {rep.timing_s['total']:.3f} s")
     return 0 if s.ok else 1
