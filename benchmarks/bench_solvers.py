@@ -1,15 +1,17 @@
 """Benchmark: the sparse solvers of :mod:`cmsgen.fe.solvers` on one free platform component.
 
-For each size (platform bays) and each solver, a fresh process builds the platform's FE model
-(untimed), then times the factorisation of K − σM (σ: the default shift of
-:func:`cmsgen.analysis.eigen.eigensolve`, below every eigenvalue, so K − σM is positive
-definite), the shift-invert Lanczos for ``--modes`` eigenpairs with that factorisation (ARPACK,
-as ``eigensolve`` calls it), and one Sturm count (the inertia of K − σ₁M at σ₁ between
-eigenvalues ``modes`` and ``modes + 1``: MUMPS's pivoted LDLᵀ against SuperLU without
-pivoting). Peak RSS is the process's, above its RSS after the build. Best of ``--repeat``
-runs (the machine is shared). Prints a markdown table; ratios are against SuperLU.
+For each size (platform bays) the platform's FE model is built once and its K and M saved;
+for each solver a fresh process loads them, then times the factorisation of K − σM (σ: the
+default shift of :func:`cmsgen.analysis.eigen.eigensolve`, below every eigenvalue, so K − σM
+is positive definite), the shift-invert Lanczos for ``--modes`` eigenpairs with that
+factorisation (ARPACK, as ``eigensolve`` calls it), and one Sturm count (the inertia of
+K − σ₁M at σ₁ between eigenvalues ``modes`` and ``modes + 1``: MUMPS's pivoted LDLᵀ against
+SuperLU without pivoting). Peak RSS is the process's, above its RSS once K and M are loaded.
+Best of ``--repeat`` runs (the machine is shared). Prints a markdown table; ratios are
+against SuperLU.
 
-Run: ``python benchmarks/bench_solvers.py [--bays 4 40 250] [--repeat 3]``
+Run: ``python benchmarks/bench_solvers.py [--bays 2 4 12 276] [--repeat 3]`` (276 bays:
+200,670 DOFs)
 """
 
 from __future__ import annotations
@@ -29,15 +31,12 @@ HERE = Path(__file__).resolve().parent
 RUN = r"""
 import json, resource, sys, time
 import numpy as np, scipy.sparse as sp, scipy.sparse.linalg as spla
-from cmsgen.model.loader import load_structure
-from cmsgen.model.components import build_components
-from cmsgen.analysis import eigen, sturm
+from cmsgen.analysis import eigen
 from cmsgen.fe import solvers
 from cmsgen.modes.factor import factorise
 
 path, solver, modes, what = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
-fe = build_components(load_structure(path))["platform"]
-k, m = sp.csc_matrix(fe.stiffness), sp.csc_matrix(fe.mass)
+k, m = sp.load_npz(path + ".k.npz").tocsc(), sp.load_npz(path + ".m.npz").tocsc()
 rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 out = {"n": k.shape[0]}
 if what == "shift-invert":
@@ -86,26 +85,36 @@ def _best(runs: list[dict]) -> dict:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__)
-    p.add_argument("--bays", type=int, nargs="+", default=[4, 12, 40, 250])
+    p.add_argument("--bays", type=int, nargs="+", default=[2, 4, 12, 276])
     p.add_argument("--subdivisions", type=int, default=10)
     p.add_argument("--modes", type=int, default=30)
     p.add_argument("--repeat", type=int, default=3)
     a = p.parse_args()
     sys.path.insert(0, str(HERE))
+    import scipy.sparse as sp
+
+    from cmsgen.model.components import build_components
+    from cmsgen.model.loader import load_structure
+
     from _structures import platform_with_panels
 
     print(f"## Sparse solvers ({time.strftime('%Y-%m-%d')}, {platform.node()}, "
           f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"best of {a.repeat}, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')})\n")
     print(f"| platform DOFs | solver | factorise K − σM (s) | eigsh, {a.modes} modes (s) | "
-          "peak RSS above build (MB) | factorise ratio | eigsh ratio | memory ratio |"
+          "peak RSS above K, M (MB) | factorise ratio | eigsh ratio | memory ratio |"
           )
     print("|---|---|---|---|---|---|---|---|")
     sturm_rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for bays in a.bays:
-            path = platform_with_panels(Path(tmp), bays=bays, subdivisions=a.subdivisions,
+            toml = platform_with_panels(Path(tmp), bays=bays, subdivisions=a.subdivisions,
                                         panels=1, name=f"b{bays}")
+            fe = build_components(load_structure(toml))["platform"]
+            path = str(toml.with_suffix(""))
+            sp.save_npz(path + ".k.npz", sp.csc_matrix(fe.stiffness))
+            sp.save_npz(path + ".m.npz", sp.csc_matrix(fe.mass))
+            del fe
             res = {s: _best([_run(path, s, a.modes, "shift-invert") for _ in range(a.repeat)])
                    for s in ("superlu", "cholmod")}
             base = res["superlu"]
@@ -116,7 +125,8 @@ def main() -> None:
                 print(f"| {r['n']:,} | {s} | {r['factor_s']:.3f} | {r['eigsh_s']:.3f} | "
                       f"{r['peak_mb']:.0f} | {r['factor_s'] / base['factor_s']:.2f} | "
                       f"{r['eigsh_s'] / base['eigsh_s']:.2f} | "
-                      f"{r['peak_mb'] / max(base['peak_mb'], 1.0):.2f} |")
+                      + (f"{r['peak_mb'] / base['peak_mb']:.2f} |"
+                         if base["peak_mb"] >= 1 else "— |"))
             lam = base["lam"]
             sigma = 0.5 * (lam[a.modes - 1] + lam[a.modes])
             st = {s: _best([_run(path, s, a.modes, "sturm", sigma) for _ in range(a.repeat)])
@@ -124,7 +134,7 @@ def main() -> None:
             sturm_rows.append((base["n"], st, diff))
     print(f"\nSturm count at σ between eigenvalues {a.modes} and {a.modes + 1} "
           "(negative pivots of K − σM):\n")
-    print("| platform DOFs | method | time (s) | peak RSS above build (MB) | count | "
+    print("| platform DOFs | method | time (s) | peak RSS above K, M (MB) | count | "
           "time ratio | max rel. diff. of flexible λ, CHOLMOD vs SuperLU |")
     print("|---|---|---|---|---|---|---|")
     for n, st, diff in sturm_rows:

@@ -146,9 +146,11 @@ def shift_invert_bound(k, m, lam: np.ndarray, sigma: float, tol: float) -> np.nd
     factorisations of K − σM differ (CHOLMOD's L Lᵀ against SuperLU's LU), each to ``tol``.
 
     Two errors, counted for both solves:
-    - the factorisation: a backward-stable solve is exact for K − σM + ΔA with
-      ‖ΔA‖₂ ≲ c ε ‖K − σM‖₂ (c = 10 for the growth of the factors, as in
-      :func:`cmsgen.analysis.eigen.roundoff`), which moves λ by at most ‖ΔA‖₂ ‖M⁻¹‖₂;
+    - the factorisation: each solve is exact for K − σM + ΔA with |ΔA| ≤ γ₃ₙ |L̂||Û|
+      (Higham, Accuracy and Stability, Thm 9.4; 10.4 for Cholesky), so ‖ΔA‖₂ ≲ 3n ε ‖K − σM‖₂
+      when the factors do not grow (Cholesky; LU of a definite matrix), which moves λ by
+      |x_iᵀ ΔA x_i| ≤ ‖ΔA‖₂ ‖M⁻¹‖₂ (x_i M-normalised). The worst case is needed: SuperLU's
+      row-pivoted LU was measured 28 × 10 ε ‖A‖‖M⁻¹‖ off on the bundled beam (246 DOFs);
     - ARPACK stops when the residual of ν = 1/(λ − σ) is below ``tol`` |ν|, so
       |Δλ| = |Δν| / ν² ≤ tol |λ − σ|.
     """
@@ -156,4 +158,5 @@ def shift_invert_bound(k, m, lam: np.ndarray, sigma: float, tol: float) -> np.nd
     md = m.toarray() if hasattr(m, "toarray") else np.asarray(m)
     a_norm = np.linalg.norm(kd - sigma * md, 2)
     m_inv = 1.0 / np.linalg.eigvalsh(md).min()
-    return 2.0 * (10.0 * EPS * a_norm * m_inv + tol * np.abs(np.asarray(lam) - sigma))
+    gamma = 3 * kd.shape[0] * EPS
+    return 2.0 * (gamma * a_norm * m_inv + tol * np.abs(np.asarray(lam) - sigma))

@@ -172,49 +172,62 @@ def test_mumps_inertia_of_indefinite_and_singular_matrices(a, expected):
     assert solvers.ldlt_inertia(sp.csc_matrix(a)) == expected
 
 
-@pytest.fixture(scope="module")
-def platform():
-    """The bundled platform component (3,486 DOFs): K, M and its 40 lowest eigenvalues by
-    LAPACK (the oracle)."""
-    fe = build_components(load_structure(MODELS / "platform_two_panels.toml"))["platform"]
+BUNDLED = [("timoshenko_beam.toml", "beam"), ("platform_two_panels.toml", "panel")]
+
+
+@pytest.fixture(scope="module", params=BUNDLED, ids=[c for _, c in BUNDLED])
+def bundled(request):
+    """A bundled free component: K, M and all its eigenvalues by LAPACK (the oracle)."""
+    path, name = request.param
+    fe = build_components(load_structure(MODELS / path))[name]
     k, m = sp.csc_matrix(fe.stiffness), sp.csc_matrix(fe.mass)
-    lam = sla.eigh(k.toarray(), m.toarray(), eigvals_only=True, subset_by_index=[0, 39])
-    return k, m, lam
+    return k, m, sla.eigh(k.toarray(), m.toarray(), eigvals_only=True)
 
 
-def test_sturm_count_on_a_bundled_model_between_its_closest_eigenvalues(platform):
+def test_mumps_inertia_on_a_bundled_model_between_its_closest_eigenvalues(bundled):
     need("mumps")
-    k, m, lam = platform
+    k, m, lam = bundled
     kd, md = k.toarray(), m.toarray()
     # the closest pair of flexible eigenvalues still farther apart than 1e3 × the
-    # factorisation's resolution ε ‖K‖ ‖M⁻¹‖ (‖K‖ from λ_max ≥ max K_ii/M_ii, ‖M⁻¹‖ by eigh)
+    # factorisation's resolution ε ‖K‖ ‖M⁻¹‖ (exact doubles of the symmetric sections are not)
     resolution = EPS * np.abs(sla.eigvalsh(kd)).max() / np.linalg.eigvalsh(md).min()
     flex = np.flatnonzero(lam > 1e-6 * lam.max())
     gaps = np.diff(lam[flex])
     ok = np.flatnonzero(gaps > 1e3 * resolution)
-    i = flex[ok[np.argmin(gaps[ok])]]                 # lam[i] < σ < lam[i + 1]
-    assert gaps[ok].min() < 1e-2 * lam[i]            # a close pair indeed
-    sigma = 0.5 * (lam[i] + lam[i + 1])
-    assert sturm.sturm_method(k) == "MUMPS pivoted LDLt"
-    assert sturm.sturm_count(k, m, sigma) == i + 1
-    assert solvers.ldlt_inertia(sp.csc_matrix(k - sigma * m))[0] == i + 1
-    assert eigensolve(k, m, 12, dense_limit=0).sturm.method == "MUMPS pivoted LDLt"
+    i = flex[ok[np.argmin(gaps[ok] / lam[flex][ok])]]   # lam[i] < σ < lam[i + 1]
+    assert lam[i + 1] - lam[i] < 1e-3 * lam[i]            # a close pair indeed
+    sigma = 0.5 * (lam[i] + lam[i + 1])                   # exactly between them
+    assert solvers.ldlt_inertia(sp.csc_matrix(k - sigma * m)) == (i + 1, 0, lam.size - i - 1)
 
 
-def test_cholmod_shift_invert_on_a_bundled_model(platform):
+def test_cholmod_and_superlu_shift_invert_on_a_bundled_model(bundled):
     need("cholmod")
-    k, m, lam = platform
+    k, m, lam = bundled
     res = {s: eigensolve(k, m, 20, dense_limit=0, solver=s) for s in ("cholmod", "superlu")}
     sigma = -1e-9 * float(np.median(k.diagonal() / m.diagonal()))
     bound = shift_invert_bound(k, m, lam[:20], sigma, 1e-13)
-    for r in res.values():
-        assert r.sturm.ok
+    assert all(r.sturm.ok for r in res.values())
     diff = np.abs(res["cholmod"].eigenvalues - res["superlu"].eigenvalues)
     assert np.all(diff <= bound), float(np.max(diff / bound))
 
 
-def test_sturm_without_mumps_says_so(monkeypatch, fresh_warnings, platform):
-    k, m, lam = platform
+@pytest.fixture(scope="module")
+def large():
+    """A sparse pencil above the dense limit of the Sturm count, and its eigenvalues."""
+    k, m = pencil(700, 11)
+    return k, m, sla.eigh(k.toarray(), m.toarray(), eigvals_only=True)
+
+
+def test_sturm_count_of_a_sparse_pencil_uses_mumps(large):
+    need("mumps")
+    k, m, lam = large
+    assert sturm.sturm_method(k) == "MUMPS pivoted LDLt"
+    assert sturm.sturm_count(k, m, 0.5 * (lam[40] + lam[41])) == 41
+    assert eigensolve(k, m, 12, dense_limit=0).sturm.method == "MUMPS pivoted LDLt"
+
+
+def test_sturm_without_mumps_says_so(monkeypatch, fresh_warnings, large):
+    k, m, lam = large
     monkeypatch.setattr(solvers, "available", lambda name: name == "superlu")
     with pytest.warns(NumericalWarning, match="python-mumps .* not installed"):
         method = sturm.sturm_method(k)
@@ -222,6 +235,7 @@ def test_sturm_without_mumps_says_so(monkeypatch, fresh_warnings, platform):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", NumericalWarning)
         assert sturm.sturm_count(k, m, 0.5 * (lam[20] + lam[21])) == 21
+        assert eigensolve(k, m, 12, dense_limit=0).sturm.method == method
 
 
 def test_indefinite_matrix_falls_back_to_superlu_loudly(monkeypatch, fresh_warnings):
