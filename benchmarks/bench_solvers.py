@@ -6,7 +6,8 @@ default shift of :func:`cmsgen.analysis.eigen.eigensolve`, below every eigenvalu
 is positive definite), the shift-invert Lanczos for ``--modes`` eigenpairs with that
 factorisation (ARPACK, as ``eigensolve`` calls it), and one Sturm count (the inertia of
 K − σ₁M at σ₁ between eigenvalues ``modes`` and ``modes + 1``: MUMPS's pivoted LDLᵀ against
-SuperLU without pivoting). Peak RSS is the process's, above its RSS once K and M are loaded.
+SuperLU without pivoting). Memory: the RSS the factorisation holds (RSS after it less RSS
+before), and the process's peak RSS.
 Best of ``--repeat`` runs (the machine is shared). Prints a markdown table; ratios are
 against SuperLU.
 
@@ -37,13 +38,17 @@ from cmsgen.modes.factor import factorise
 
 path, solver, modes, what = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
 k, m = sp.load_npz(path + ".k.npz").tocsc(), sp.load_npz(path + ".m.npz").tocsc()
-rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+def rss_mb():
+    with open("/proc/self/status") as f:
+        return next(int(x.split()[1]) for x in f if x.startswith("VmRSS")) / 1024
+rss0 = rss_mb()
 out = {"n": k.shape[0]}
 if what == "shift-invert":
     sigma = eigen._default_shift(k, m)
     t0 = time.perf_counter()
     solve = factorise(k - sigma * m, "K - sigma M", solver=solver, definite=False)
     out["factor_s"] = time.perf_counter() - t0
+    out["held_mb"] = rss_mb() - rss0
     op = spla.LinearOperator(k.shape, matvec=solve, dtype=float)
     v0 = np.random.default_rng(eigen._V0_SEED).uniform(0.5, 1.5, k.shape[0])
     t0 = time.perf_counter()
@@ -65,6 +70,7 @@ else:                       # Sturm count at sigma between eigenvalues `modes` a
     out["sturm_s"] = time.perf_counter() - t0
     out["negative"] = int(neg)
 out["peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024 - rss0
+out["rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 print(json.dumps(out))
 """
 
@@ -77,7 +83,7 @@ def _run(*args: str) -> dict:
 
 def _best(runs: list[dict]) -> dict:
     best = dict(runs[0])
-    for key in ("factor_s", "eigsh_s", "sturm_s", "peak_mb"):
+    for key in ("factor_s", "eigsh_s", "sturm_s", "peak_mb", "held_mb", "rss_mb"):
         if key in best:
             best[key] = min(r[key] for r in runs)
     return best
@@ -102,9 +108,10 @@ def main() -> None:
           f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"best of {a.repeat}, OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')})\n")
     print(f"| platform DOFs | solver | factorise K − σM (s) | eigsh, {a.modes} modes (s) | "
-          "peak RSS above K, M (MB) | factorise ratio | eigsh ratio | memory ratio |"
+          "factor RSS (MB) | process peak RSS (MB) | factorise ratio | eigsh ratio | "
+          "memory ratio (factor) |"
           )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     sturm_rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for bays in a.bays:
@@ -123,10 +130,11 @@ def main() -> None:
                        for x, y in zip(lam_c[6:], lam_s[6:], strict=True))
             for s, r in res.items():
                 print(f"| {r['n']:,} | {s} | {r['factor_s']:.3f} | {r['eigsh_s']:.3f} | "
-                      f"{r['peak_mb']:.0f} | {r['factor_s'] / base['factor_s']:.2f} | "
+                      f"{r['held_mb']:.0f} | {r['rss_mb']:.0f} | "
+                      f"{r['factor_s'] / base['factor_s']:.2f} | "
                       f"{r['eigsh_s'] / base['eigsh_s']:.2f} | "
-                      + (f"{r['peak_mb'] / base['peak_mb']:.2f} |"
-                         if base["peak_mb"] >= 1 else "— |"))
+                      + (f"{r['held_mb'] / base['held_mb']:.2f} |"
+                         if base["held_mb"] >= 1 else "— |"))
             lam = base["lam"]
             sigma = 0.5 * (lam[a.modes - 1] + lam[a.modes])
             st = {s: _best([_run(path, s, a.modes, "sturm", sigma) for _ in range(a.repeat)])
@@ -134,13 +142,13 @@ def main() -> None:
             sturm_rows.append((base["n"], st, diff))
     print(f"\nSturm count at σ between eigenvalues {a.modes} and {a.modes + 1} "
           "(negative pivots of K − σM):\n")
-    print("| platform DOFs | method | time (s) | peak RSS above K, M (MB) | count | "
+    print("| platform DOFs | method | time (s) | process peak RSS (MB) | count | "
           "time ratio | max rel. diff. of flexible λ, CHOLMOD vs SuperLU |")
     print("|---|---|---|---|---|---|---|")
     for n, st, diff in sturm_rows:
         for s, name in (("superlu", "SuperLU without pivoting"), ("mumps", "MUMPS LDLᵀ")):
             r = st[s]
-            print(f"| {n:,} | {name} | {r['sturm_s']:.3f} | {r['peak_mb']:.0f} | "
+            print(f"| {n:,} | {name} | {r['sturm_s']:.3f} | {r['rss_mb']:.0f} | "
                   f"{r['negative']} | {r['sturm_s'] / st['superlu']['sturm_s']:.2f} | "
                   f"{diff:.1e} |")
 
