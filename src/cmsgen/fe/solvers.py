@@ -53,10 +53,15 @@ ENV = "CMSGEN_SOLVER"
 SOLVERS = ("auto", "cholmod", "superlu")
 
 #: Orders from which ``"auto"`` picks CHOLMOD (docs/performance.md, "The sparse solver").
-CHOLMOD_MIN_DOF = 5000
+CHOLMOD_MIN_DOF = 2000
 
 _PACKAGES = {"cholmod": ("sksparse", "scikit-sparse (CHOLMOD, Debian libsuitesparse-dev)"),
              "mumps": ("mumps", "python-mumps (MUMPS, Debian libmumps-seq-dev)")}
+
+#: MUMPS's fill-reducing ordering: QAMD (approximate minimum degree, quasi-dense rows apart)
+#: factorised the 29,334-DOF platform 5 × faster than its "auto" choice, SCOTCH
+#: (docs/performance.md).
+_MUMPS_ORDERING = "qamd"
 
 _warned: set[str] = set()
 
@@ -168,7 +173,7 @@ def ldlt_inertia(a: sp.spmatrix) -> tuple[int, int, int]:
         inst = ctx.mumps_instance
         inst.icntl[24] = 1                      # detect null pivots
         try:
-            ctx.factor(ordering="auto")
+            ctx.factor(ordering=_MUMPS_ORDERING)
         except mumps.MUMPSError as exc:
             raise SolverError(f"MUMPS LDLᵀ of a {n}-DOF matrix failed: {exc}") from None
         neg, zero = int(inst.infog[12]), int(inst.infog[28])
