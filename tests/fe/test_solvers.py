@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 import scipy.sparse as sp
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from cmsgen.analysis import sturm
@@ -151,8 +151,7 @@ def test_mumps_inertia_is_the_count_of_eigenvalues_below_sigma(n, seed, data):
     hi = lam[j] if j < lam.size else lam[-1] + 1.0
     sigma = 0.5 * (lo + hi)
     resolution = 1e3 * EPS * np.abs(lam).max() / np.linalg.eigvalsh(m.toarray()).min()
-    if hi - lo <= 2 * resolution:
-        return                                      # a double eigenvalue: no gap to count at
+    assume(hi - lo > 2 * resolution)                # a double eigenvalue: no gap to count at
     neg, zero, pos = solvers.ldlt_inertia(sp.csc_matrix(k - sigma * m))
     assert (neg, zero, pos) == (j, 0, lam.size - j)
 
