@@ -6,8 +6,8 @@ Solves ``K φ = λ M φ``, ``λ = ω² = (2π f)²``, for the ``n`` lowest eigen
 - shift-invert Lanczos (ARPACK through :func:`scipy.sparse.linalg.eigsh`) about a shift
   σ < 0, so that a singular ``K`` (free structure, free joint axes) is factorised safely;
   ``(K − σM)`` is factorised once (CHOLMOD or SuperLU: :mod:`cmsgen.fe.solvers`) and reused
-  by every Lanczos step; the start vector
-  is a fixed pseudo-random vector, so the same input gives the same output;
+  by every Lanczos step; the start vector is a fixed pseudo-random vector, so the same input
+  gives the same output;
 - a few more pairs than asked are computed so the check shift can sit in a gap of the spectrum,
   then a Sturm count (:func:`cmsgen.analysis.sturm.sturm_count`) at that shift proves that no
   eigenvalue below it was missed; missed modes trigger a larger solve;
