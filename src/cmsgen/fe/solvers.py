@@ -53,7 +53,7 @@ ENV = "CMSGEN_SOLVER"
 SOLVERS = ("auto", "cholmod", "superlu")
 
 #: Orders from which ``"auto"`` picks CHOLMOD (docs/performance.md, "The sparse solver").
-CHOLMOD_MIN_DOF = 2000
+CHOLMOD_MIN_DOF = 5000
 
 _PACKAGES = {"cholmod": ("sksparse", "scikit-sparse (CHOLMOD, Debian libsuitesparse-dev)"),
              "mumps": ("mumps", "python-mumps (MUMPS, Debian libmumps-seq-dev)")}
