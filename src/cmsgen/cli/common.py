@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 
 from cmsgen.cli.flags import flag_keys
+from cmsgen.fe import solvers
 from cmsgen.runtime import cluster, progress, threads
 
 __all__ = ["CLUSTER_FLAGS", "add_cluster_options", "add_runtime_options",
@@ -41,7 +42,8 @@ def add_runtime_options(parser: argparse.ArgumentParser) -> None:
 
 def apply_runtime_options(args: argparse.Namespace) -> None:
     """Configure the thread pools and the progress display from ``args`` (``--threads`` beats
-    ``CMSGEN_THREADS``; an invalid value is an :class:`~cmsgen.errors.InputError`).
+    ``CMSGEN_THREADS``; an invalid value is an :class:`~cmsgen.errors.InputError`), and check
+    the sparse solver ``CMSGEN_SOLVER`` asks for (:func:`cmsgen.fe.solvers.requested`).
 
     Examples
     --------
@@ -52,6 +54,7 @@ def apply_runtime_options(args: argparse.Namespace) -> None:
     """
     with flag_keys({"threads": "--threads"}):
         threads.configure(getattr(args, "threads", None))
+    solvers.requested()
     progress.enable(not getattr(args, "quiet", False))
 
 
