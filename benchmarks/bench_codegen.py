@@ -1,12 +1,12 @@
 """Benchmark: generated C code of a platform with 8 panels (n_q = 150 generalised coordinates).
 
-Measures, for the compact functions of :mod:`cmsgen.export.structured`:
+Measures, for the compact functions of :mod:`cmsgen.export.dynamics.structured`:
 
 * compile time (``-O2 -fPIC``; also ``-O3 -march=native``) and C source size, for 1, 2, 4
   and 8 panels (growth with the number of instances);
 * time per call of ``mass_matrix`` and ``dynamics`` in the C driver (``codegen/driver.c``,
   no Python in the loop, best of 25 rounds that run every variant in turn), CasADi's
-  generated code as written calling cmsgen's C kernels (:mod:`cmsgen.export.kernels`) with
+  generated code as written calling cmsgen's C kernels (:mod:`cmsgen.export.emit.kernels`) with
   their AVX2/FMA build where the processor has it, and with their portable C
   (``CMSGEN_KERNELS=portable`` in the environment), against the same CasADi functions in
   CasADi's virtual machine (the baseline of the ratios; they call the same kernels), the
@@ -43,8 +43,8 @@ import scipy.linalg as sla
 sys.path.insert(0, str(Path(__file__).parent))
 from symbolic_build import make_bodies
 
-from cmsgen.export.codegen import generate_library
-from cmsgen.export.structured import structured_functions
+from cmsgen.export.dynamics.structured import structured_functions
+from cmsgen.export.emit.codegen import generate_library
 from cmsgen.symbolic import build_model
 
 DRIVER = Path(__file__).parents[1] / "codegen" / "driver.c"

@@ -45,9 +45,9 @@ def build_once(tmp_path_factory):
 @pytest.fixture(scope="session")
 def cart_library(build_once):
     """The stand-in cart-pendulum functions (tests/export/standin.py) and their generated
-    library ``cart`` (with coordinate metadata): tests/export/test_codegen.py and the C driver
+    library ``cart`` (with coordinate metadata): tests/export/emit/test_codegen.py and the C driver
     tests (tests/codegen) share this one build."""
-    from cmsgen.export.codegen import generate_library
+    from cmsgen.export.emit.codegen import generate_library
     from export.standin import casadi_functions
 
     def build(folder: Path):
@@ -60,7 +60,7 @@ def cart_library(build_once):
 class CompilerLog:
     """A C compiler wrapper that records every invocation's arguments and standard error.
 
-    Pass ``path`` as the ``cc`` of :func:`cmsgen.export.codegen.generate_library` (or
+    Pass ``path`` as the ``cc`` of :func:`cmsgen.export.emit.codegen.generate_library` (or
     ``--cc`` of ``cmsgen codegen``): a test can then check the warnings of the build it
     already made instead of compiling the same source a second time."""
 

@@ -58,7 +58,7 @@ def imported(source: str, module: str) -> Iterator[str]:
     Examples
     --------
     >>> src = "from ..cli import flags\\nimport cmsgen.api.eig\\ndef f():\\n    from . import x"
-    >>> list(imported(src, "cmsgen.export.codegen"))
+    >>> list(imported(src, "cmsgen.export.emit.codegen"))
     ['cmsgen.cli', 'cmsgen.api.eig', 'cmsgen.export']
     """
     package = module.rsplit(".", 1)[0]
@@ -82,7 +82,7 @@ def _name(path: Path) -> str:
 
 
 #: Options of the C compiler driver, not of cmsgen's command line: the C emitter passes these
-#: of the user's ``cflags`` on to the kernels' own translation unit (cmsgen.export.kernels).
+#: of the user's ``cflags`` on to the kernels' own translation unit (cmsgen.export.emit.kernels).
 COMPILER_OPTIONS = {"--target", "--sysroot"}
 
 
@@ -122,5 +122,5 @@ def test_flag_literals_finds_what_it_must(source, expected):
 ], ids=["top", "lazy", "relative", "import-module", "other"])
 def test_imported_finds_what_it_must(source, hit):
     """The import check can fail, on lazy and relative imports too."""
-    names = list(imported(source, "cmsgen.export.codegen"))
+    names = list(imported(source, "cmsgen.fe.model"))
     assert any(m == a or m.startswith(a + ".") for m in names for a in ABOVE) == hit

@@ -44,8 +44,8 @@ def test_codegen_equals_casadi(capsys, tmp_path, compiler_log, path):
     (1e-12 ‖M‖ ‖q̈‖; the platform with panels has cond M ≈ 7e9, so the accelerations
     themselves agree only to ≈ 1e-10); the generated mass matrix compiles without a
     warning (read off the build itself, by the logging compiler: no second compilation)."""
-    from cmsgen.export.codegen import load_function
-    from cmsgen.export.structure_codegen import model_functions
+    from cmsgen.export.dynamics.structure_codegen import model_functions
+    from cmsgen.export.emit.codegen import load_function
     from cmsgen.model.loader import load_structure
 
     assert main(["codegen", str(path), "-o", str(tmp_path / "gen"), "--json",
@@ -77,7 +77,7 @@ def _linear_ss_is_the_symbolic_models(path, lib, funcs, n):
     symbolic model, bit for bit (17 significant digits round-trip a double), and A is the
     first-order form of the symbolic model linearised at rest: [[0, I], [A21, A22]] with
     M A21 = −K to round-off of M A21 (a backward error, whatever cond M: 7e9 here)."""
-    from cmsgen.export.codegen import load_function
+    from cmsgen.export.emit.codegen import load_function
     from cmsgen.symbolic.linear import symbolic_model
     from cmsgen.symbolic.linearise import linearise
 

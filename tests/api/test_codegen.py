@@ -12,8 +12,8 @@ import pytest
 from cmsgen.api import codegen, state_space
 from cmsgen.cli.main import main
 from cmsgen.errors import InputError
-from cmsgen.export.codegen import load_function
-from cmsgen.export.structure_codegen import model_functions
+from cmsgen.export.dynamics.structure_codegen import model_functions
+from cmsgen.export.emit.codegen import load_function
 from cmsgen.model.loader import load_structure, parse_dof_address
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.linear import symbolic_model

@@ -12,8 +12,8 @@ from cmsgen import api
 from cmsgen.api import state_space
 from cmsgen.cli.main import main
 from cmsgen.errors import InputError
-from cmsgen.export.statespace import read_ss
-from cmsgen.export.structure_ss import signal_rows
+from cmsgen.export.statespace.first_order import read_ss
+from cmsgen.export.statespace.structure_ss import signal_rows
 from roundoff import eigenvalue_bounds, state_matrix_bounds
 
 from structures import MODELS, two_beam_toml
@@ -293,7 +293,7 @@ def test_joint_torque_drives_only_the_mechanism(hinged_panels):
 
 
 def test_forms_have_the_same_frequency_response():
-    from cmsgen.export.modal_basis import modal_basis
+    from cmsgen.export.statespace.modal_basis import modal_basis
 
     ins, outs = ["platform:1:rx", "panel_left:25:uz"], ["platform:1:rx", "panel_left:25:uz"]
     modal = state_space(PANELS, ins, outs, form="modal")

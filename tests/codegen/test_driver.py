@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cmsgen.export.codegen import load_function
+from cmsgen.export.emit.codegen import load_function
 from export.standin import dynamics_np, mass_np, random_state
 
 DRIVER = Path(__file__).parents[2] / "codegen" / "driver.c"

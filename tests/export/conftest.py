@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from cmsgen.export.codegen import generate_library
-from cmsgen.export.structured import structured_functions
-from export.test_structured import CASES, _tree
+from cmsgen.export.dynamics.structured import structured_functions
+from cmsgen.export.emit.codegen import generate_library
+from export.dynamics.test_structured import CASES, _tree
 
 
 @pytest.fixture(scope="session")
 def tree_functions(build_once):
-    """``tree_functions(case)``: the random tree of tests/export/test_structured.py for a case
+    """``tree_functions(case)``: the random tree of export/dynamics/test_structured.py for a case
     of its CASES and its structured functions, (model, functions), built once."""
     def get(case: str):
         def build(_folder):

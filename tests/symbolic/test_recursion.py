@@ -10,7 +10,7 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import cmsgen.export.structured as structured
+import cmsgen.export.dynamics.structured as structured
 import cmsgen.symbolic.kinematics as kinematics
 import cmsgen.synthesis.reduced as reduced
 from cmsgen.geometry.rotations import dcm

@@ -1,9 +1,9 @@
 """The generated C library of a structure file: ``cmsgen codegen`` (method III).
 
 ``<name>_mass_matrix``, ``_dynamics``, ``_energy``, ``_output`` and ``_linear_ss``
-(:func:`cmsgen.export.structure_codegen.model_functions`) compiled into ``lib<name>.so`` with
-``<name>.json`` naming the coordinates, inputs and outputs
-(:func:`cmsgen.export.codegen.generate_library`). While it works, one line per stage goes to
+(:func:`cmsgen.export.dynamics.structure_codegen.model_functions`) compiled into ``lib<name>.so``
+with ``<name>.json`` naming the coordinates, inputs and outputs
+(:func:`cmsgen.export.emit.codegen.generate_library`). While it works, one line per stage goes to
 standard error when that is a terminal.
 """
 
@@ -21,7 +21,7 @@ from cmsgen.model.structure import Structure
 from cmsgen.runtime.progress import stage
 
 if TYPE_CHECKING:                   # CasADi's code generator is loaded on the first call only
-    from cmsgen.export.codegen import GeneratedLibrary
+    from cmsgen.export.emit.codegen import GeneratedLibrary
     from cmsgen.modes import ModeSetCache
 
 __all__ = ["CodegenReport", "codegen"]
@@ -77,9 +77,9 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
 
 
 def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache) -> CodegenReport:
-    from cmsgen.export.casadi_version import check_casadi_version
-    from cmsgen.export.codegen import check_compiler, generate_library
-    from cmsgen.export.structure_codegen import model_functions
+    from cmsgen.export.dynamics.structure_codegen import model_functions
+    from cmsgen.export.emit.casadi_version import check_casadi_version
+    from cmsgen.export.emit.codegen import check_compiler, generate_library
 
     check_casadi_version()
     check_compiler(cc, cflags)            # bad flags: refused before the model is built

@@ -1,8 +1,8 @@
 """The linear state-space model of a structure file: ``cmsgen ss`` (method III).
 
 A structure file, its input and output items and the joint angles to linearise about give
-A, B, C, D (:func:`cmsgen.export.structure_ss.linear_system`: the model, its inputs, outputs,
-damping and the two forms are described there).
+A, B, C, D (:func:`cmsgen.export.statespace.structure_ss.linear_system`: the model, its inputs,
+outputs, damping and the two forms are described there).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from cmsgen.runtime.cluster import Runner, open_runner
 if TYPE_CHECKING:                   # python-control is loaded on the first call only
     import control
 
-    from cmsgen.export.modal_ss import ModalSystem
+    from cmsgen.export.statespace.modal_ss import ModalSystem
     from cmsgen.modes import ModeSetCache
     from cmsgen.synthesis.reduced import ReducedModel
 
@@ -84,7 +84,7 @@ def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Se
     ...
     cmsgen.errors.InputError: outputs: at least one output is needed
     """
-    from cmsgen.export.structure_ss import linear_system
+    from cmsgen.export.statespace.structure_ss import linear_system
     from cmsgen.symbolic.linear import parse_at
 
     structure = _structure(path)

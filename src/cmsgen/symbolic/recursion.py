@@ -20,7 +20,7 @@ R_i = R_p C_i. Generalised forces of body wrenches f_i come from the backward pa
 :mod:`cmsgen.symbolic.scalars`; the scalar type of ``q`` picks them: numpy float arrays
 (model D and the linear models: :mod:`cmsgen.synthesis.reduced`), CasADi SX (the symbolic
 model: :mod:`cmsgen.symbolic.kinematics`) or CasADi MX (generated code:
-:mod:`cmsgen.export.structured`; there the maps of each body are one nested SX function
+:mod:`cmsgen.export.dynamics.structured`; there the maps of each body are one nested SX function
 ``jmap_<body>`` and only dense products with J_p and Φ_J are MX). The numpy path loops over
 bodies only, never over FE nodes or DOFs.
 

@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"{args.out}: the output file must end in .npz or .mat", key="-o")
     check_output_file(args.out, "-o")
     from cmsgen.api import state_space
-    from cmsgen.export.statespace import write_ss
+    from cmsgen.export.statespace.first_order import write_ss
 
     with flag_keys(FLAGS):
         rep = state_space(structure_with_sets(args), args.input, args.output, at=args.at,

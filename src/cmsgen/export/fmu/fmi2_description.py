@@ -1,7 +1,7 @@
-"""``modelDescription.xml`` of the FMI 2.0 Model Exchange FMU of :mod:`cmsgen.export.fmu`.
+"""``modelDescription.xml`` of the FMI 2.0 Model Exchange FMU of :mod:`cmsgen.export.fmu.archive`.
 
 One ``ScalarVariable`` (Real) per value reference, in the order of
-:class:`~cmsgen.export.fmu.FmuVariables`: the states (local, continuous, ``initial="exact"``
+:class:`~cmsgen.export.fmu.archive.FmuVariables`: the states (local, continuous, ``initial="exact"``
 with their start values, the initial state), their derivatives ``der(NAME)`` (calculated,
 ``derivative`` = the state's 1-based index), the inputs u and r (input, with start values) and
 the outputs (calculated); ``ModelStructure`` lists the outputs, the derivatives and, as the
@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 from xml.etree import ElementTree as ET
 
 if TYPE_CHECKING:
-    from cmsgen.export.fmu import FmuVariables
+    from cmsgen.export.fmu.archive import FmuVariables
 
 __all__ = ["describe", "model_description"]
 
@@ -47,7 +47,7 @@ def model_description(name: str, guid: str, v: FmuVariables, start: Sequence[flo
 
     Examples
     --------
-    >>> from cmsgen.export.fmu import FmuVariables
+    >>> from cmsgen.export.fmu.archive import FmuVariables
     >>> v = FmuVariables(("th", "th_dot"), ("tau",), (), ("th_acc",))
     >>> xml = model_description("demo", "{0}", v, [0.0] * 6, ["demo.c"])
     >>> root = ET.fromstring(xml)

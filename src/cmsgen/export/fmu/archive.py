@@ -1,8 +1,8 @@
 """An FMI 2.0 (or 3.0) Model Exchange FMU of a generated library (``cmsgen fmu``).
 
 The FMU integrates the generated nonlinear dynamics ``<name>_dynamics`` (x, u[, r]) → ẋ with
-outputs ``<name>_output`` (x, u[, r]) → y (:mod:`cmsgen.export.structure_codegen`). Its real
-variables, in value-reference order, are
+outputs ``<name>_output`` (x, u[, r]) → y (:mod:`cmsgen.export.dynamics.structure_codegen`). Its
+real variables, in value-reference order, are
 
     x  (continuous states, local, start values x₀ = 0 unless given)     value refs 0 … n_x − 1
     ẋ  (their derivatives ``der(NAME)``, local, calculated)             n_x … 2 n_x − 1
@@ -20,7 +20,7 @@ file and header it was built from), ``resources/<name>.json`` (the library's des
 file's, built into the dynamics: it is not a parameter of the FMU. ``version="3.0"`` builds
 the FMI 3.0 FMU instead: ``c/fmi3_wrapper.c`` with the same header and the vendored FMI 3.0
 headers (``c/fmi3/``), the binary in ``binaries/x86_64-linux/``, the variable ``time`` added
-(:mod:`cmsgen.export.fmi3_description`).
+(:mod:`cmsgen.export.fmu.fmi3_description`).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from cmsgen.errors import InputError, ModelError
-from cmsgen.export.fmi2_description import model_description
+from cmsgen.export.fmu.fmi2_description import model_description
 
 __all__ = ["FmuVariables", "build_fmu", "config_header"]
 
@@ -182,7 +182,7 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
     Examples
     --------
     >>> import tempfile, casadi as ca
-    >>> from cmsgen.export.codegen import generate_library
+    >>> from cmsgen.export.emit.codegen import generate_library
     >>> x, u = ca.SX.sym("x", 2), ca.SX.sym("u", 1)
     >>> d = Path(tempfile.mkdtemp())
     >>> meta = {"x": ["th", "th_dot"], "u": ["tau"], "y": ["th_acc"]}
@@ -194,8 +194,8 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
     >>> sorted(zipfile.ZipFile(d / "demo.fmu").namelist())[:2]
     ['binaries/linux64/demo.so', 'modelDescription.xml']
     """
-    from cmsgen.export.codegen import compile_sources
-    from cmsgen.export.fmi3_description import model_description_fmi3
+    from cmsgen.export.emit.codegen import compile_sources
+    from cmsgen.export.fmu.fmi3_description import model_description_fmi3
 
     if version not in VERSIONS:
         raise InputError(f"FMI version {version!r} is not one of {', '.join(VERSIONS)}",

@@ -1,6 +1,6 @@
-"""The plans of cmsgen's two C kernels for one model (:mod:`cmsgen.export.kernels`).
+"""The plans of cmsgen's two C kernels for one model (:mod:`cmsgen.export.emit.kernels`).
 
-**Assembly** of the mass matrix from the bodies' blocks (:mod:`cmsgen.export.bodyterms`):
+**Assembly** of the mass matrix from the bodies' blocks (:mod:`cmsgen.export.dynamics.bodyterms`):
 body i with parent-chain coordinates P_i (p), own joint axes E_i (a) and modes O_i (m),
 Jacobian blocks J^P (6, p), J^E (6, a) and body mass 𝕄_rr (6, 6), 𝕄_rf (6, m):
 
@@ -27,7 +27,7 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
-from cmsgen.export.kernels import Plan, make_plan
+from cmsgen.export.emit.kernels import Plan, make_plan
 
 __all__ = ["BodyBlocks", "assembly_plan", "block_solve_plan", "mass_pattern", "quadratic_plan",
            "quadratic_terms"]
@@ -92,7 +92,7 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
 
     Examples
     --------
-    >>> from cmsgen.export.kernels import external
+    >>> from cmsgen.export.emit.kernels import external
     >>> b = (np.array([0]), np.array([1]), np.array([2]))
     >>> f = external(assembly_plan(3, np.diag([0, 0, 2.0]), [b]))
     >>> j = np.ones((6, 1))
@@ -158,7 +158,7 @@ def block_solve_plan(pattern: ca.Sparsity, leaves: Sequence[tuple[np.ndarray, np
 
     Examples
     --------
-    >>> from cmsgen.export.kernels import external
+    >>> from cmsgen.export.emit.kernels import external
     >>> m = np.array([[4.0, 1, 0], [1, 3, 1], [0, 1, 2]])
     >>> s = ca.DM(sp.csc_matrix(m)).sparsity()
     >>> f = external(block_solve_plan(s, [(np.array([2]), np.array([1]))]))
@@ -239,7 +239,7 @@ def quadratic_plan(f: ca.Function) -> Plan:
 
     Examples
     --------
-    >>> from cmsgen.export.kernels import external
+    >>> from cmsgen.export.emit.kernels import external
     >>> e = ca.MX.sym("e", 2)
     >>> f = ca.Function("t", [e], [1 + 2 * e[1], ca.vertcat(e[0] * e[1], 3.0)])
     >>> g = external(quadratic_plan(f))

@@ -1,16 +1,16 @@
 """Compact CasADi functions of a symbolic model for code generation (method III, ch. IV).
 
-With the blocks of :mod:`cmsgen.export.bodyterms` (ξ_i = J_i q̇, 𝕄_i, C_i, own coordinates
+With the blocks of :mod:`cmsgen.export.dynamics.bodyterms` (ξ_i = J_i q̇, 𝕄_i, C_i, own coordinates
 o_i):
 
     M(q) = M_c + Σ_groups J_gᵀ U_g + Σ_i [J_i^Pᵀ C_i (and mirror), J_i^Eᵀ C_i]
     J_g = [J_i^P]_{i ∈ g},  U_g = [𝕄_rr,i J_i^P]_{i ∈ g}  (6|g|, p): bodies with the same
-    parent chain P in one product (the assembly kernel, :mod:`cmsgen.export.kernel_plans`)
+    parent chain P in one product (the assembly kernel, :mod:`cmsgen.export.emit.kernel_plans`)
     p = M q̇,   h = (∂p/∂q) q̇ − ∂T/∂q + Σ_i [J_i; S_i]ᵀ C̄_i ξ_i,   q̈ = M⁻¹ (Q u − h − B q̇ − K q)
 
 M_c = Σ_i S_iᵀ M_ff S_i is the constant block. In h, ∂T/∂q is reverse-mode AD through
 the kinematics with the body masses held at a copy qm of q, plus each body's explicit
-η-gradient (:func:`~cmsgen.export.bodyterms.body_mass_gradient`); AD through the masses
+η-gradient (:func:`~cmsgen.export.dynamics.bodyterms.body_mass_gradient`); AD through the masses
 would transpose their constant arrays on every call. The solve for q̈ eliminates
 every leaf body's own coordinates first (block elimination, an articulated inertia):
 
@@ -20,7 +20,7 @@ every leaf body's own coordinates first (block elimination, an articulated inert
 so only the core (the non-leaf bodies' coordinates) is factorised. Nothing is expanded into
 one scalar graph: per-body kinematics are nested functions; the body masses, the assembly
 of M and the solve for q̈ are cmsgen's C kernels, called as external functions
-(:mod:`cmsgen.export.kernel_plans`); the C source grows linearly with the bodies.
+(:mod:`cmsgen.export.emit.kernel_plans`); the C source grows linearly with the bodies.
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import FastPathWarning, ModelError
-from cmsgen.export.bodyterms import (
+from cmsgen.export.dynamics.bodyterms import (
     BodyTerms,
     body_mass_function,
     body_mass_gradient,
@@ -40,15 +40,15 @@ from cmsgen.export.bodyterms import (
     scatter,
     shared_body_function,
 )
-from cmsgen.export.kernel_plans import assembly_plan, block_solve_plan
-from cmsgen.export.kernels import external
+from cmsgen.export.emit.kernel_plans import assembly_plan, block_solve_plan
+from cmsgen.export.emit.kernels import external
 from cmsgen.symbolic.lagrange import SymbolicModel
 from cmsgen.symbolic.recursion import body_jacobians, body_velocities, junctions, project_wrenches
 
 __all__ = ["body_mass_function", "structured_functions"]
 
 def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms]) -> ca.MX:
-    """M (n, n) by the assembly kernel (:func:`~cmsgen.export.kernel_plans.assembly_plan`:
+    """M (n, n) by the assembly kernel (:func:`~cmsgen.export.emit.kernel_plans.assembly_plan`:
     the bodies' dense products and their scatter into M, in C)."""
     if not moving:                      # every body at rest: M is its constant part
         return ca.MX(constant(mass_c))

@@ -19,7 +19,7 @@ from fmpy.validation import validate_fmu
 
 from cmsgen.cli.main import main
 
-_SCRIPT = Path(__file__).resolve().parents[2] / "docs" / "scripts" / "simulate.py"
+_SCRIPT = Path(__file__).resolve().parents[3] / "docs" / "scripts" / "simulate.py"
 _spec = importlib.util.spec_from_file_location("simulate_example", _SCRIPT)
 sim = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(sim)
@@ -245,7 +245,7 @@ def _driven_reference(lib: Path, values, inputs, times):
 def test_bad_start_or_nominal(tmp_path, kwargs, message):
     """Checked before anything is compiled (the library folder holds only its json)."""
     from cmsgen.errors import InputError
-    from cmsgen.export.fmu import build_fmu
+    from cmsgen.export.fmu.archive import build_fmu
 
     (tmp_path / "demo.json").write_text(json.dumps(
         {"x": ["th", "th_dot"], "u": ["tau"], "y": []}))
@@ -261,7 +261,7 @@ def test_bad_start_or_nominal(tmp_path, kwargs, message):
 ], ids=["state-twice", "input-is-state", "output-is-derivative"])
 def test_variable_names_unique(names):
     from cmsgen.errors import ModelError
-    from cmsgen.export.fmu import FmuVariables
+    from cmsgen.export.fmu.archive import FmuVariables
 
     with pytest.raises(ModelError, match="used twice"):
         FmuVariables(*names)

@@ -1,7 +1,7 @@
 """The functions of a structure's generated C library (:func:`model_functions`), method III.
 
 The nonlinear symbolic model (:func:`cmsgen.symbolic.linear.symbolic_model`) in the compact
-form of :mod:`cmsgen.export.structured` gives ``<name>_mass_matrix`` q → M(q),
+form of :mod:`cmsgen.export.dynamics.structured` gives ``<name>_mass_matrix`` q → M(q),
 ``<name>_dynamics`` (x, u) → ẋ and ``<name>_energy`` x → [T, V]; further
 
     <name>_output (x, u) → y = C_d q + C_v q̇ + C_a q̈(x, u)      (outputs of the file or command)
@@ -10,15 +10,15 @@ form of :mod:`cmsgen.export.structured` gives ``<name>_mass_matrix`` q → M(q),
 with the output rows of the nominal model D in the symbolic coordinates (nodal DOFs in the
 instance's own frame, joint angles and rates) and ``linear_ss`` the linearised model
 (:func:`cmsgen.symbolic.linearise.linearise`) through
-:func:`~cmsgen.export.statespace.second_order_to_ss` (structural damping as ζ = g/2).
+:func:`~cmsgen.export.statespace.first_order.second_order_to_ss` (structural damping as ζ = g/2).
 Inputs u: the nodal loads ``INSTANCE:NODE:DOF`` first, then the joint torques ``NAME:AXIS``
 (each group in the order given). ``linear_ss`` has no input: its outputs are constant data
-(:func:`cmsgen.export.codegen.generate_library` writes them as arrays).
+(:func:`cmsgen.export.emit.codegen.generate_library` writes them as arrays).
 A structure with driven axes gets one more input r = [θ; θ̇; θ̈] (the prescribed angles, rates
 and accelerations, named in ``<name>.json`` under ``r``) in ``mass_matrix`` (q, r),
 ``dynamics`` (x, u, r), ``energy`` (x, r) and ``output`` (x, u, r); these are then the
 symbolic model's own functions (not the compact form), and ``linear_ss`` is taken at θ = 0
-at rest (:func:`cmsgen.export.structure_ss.linear_system` gives θ̈ as an input of a linear
+at rest (:func:`cmsgen.export.statespace.structure_ss.linear_system` gives θ̈ as an input of a linear
 model).
 """
 
@@ -31,8 +31,8 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import FastPathWarning
-from cmsgen.export.statespace import second_order_to_ss
-from cmsgen.export.structure_ss import signal_rows
+from cmsgen.export.statespace.first_order import second_order_to_ss
+from cmsgen.export.statespace.structure_ss import signal_rows
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
@@ -61,13 +61,13 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     --------
     >>> from pathlib import Path
     >>> from cmsgen.model.loader import load_structure
-    >>> s = load_structure(Path(__file__).parents[3] / "models" / "imported_frame"
+    >>> s = load_structure(Path(__file__).parents[4] / "models" / "imported_frame"
     ...                    / "imported_frame.toml")
     >>> funcs, names = model_functions(s, [], [])
     >>> sorted(funcs), len(names["coordinates"])
     (['dynamics', 'energy', 'linear_ss', 'mass_matrix', 'output'], 18)
     """
-    from cmsgen.export.structured import structured_functions
+    from cmsgen.export.dynamics.structured import structured_functions
     from cmsgen.symbolic.linear import symbolic_model
     from cmsgen.symbolic.linearise import linearise
     from cmsgen.synthesis.reduced import synthesise

@@ -10,7 +10,7 @@ ancestors and of its own free joint axes, ``idx``) and carries the body mass mat
 Splitting the columns of J_i into those of the parent chain, J_i^P (6, p), and of its own
 joint axes, J_i^E (6, a), its own coordinates o_i = (joint axes, η_i) couple to the parent
 chain only through C_i = [𝕄_rr J_i^E, 𝕄_rf] (6, a + m). This module builds these blocks;
-:mod:`cmsgen.export.structured` assembles M(q) and solves for q̈ from them.
+:mod:`cmsgen.export.dynamics.structured` assembles M(q) and solves for q̈ from them.
 """
 
 from __future__ import annotations
@@ -146,7 +146,7 @@ def body_mass_gradient(inv: Invariants, name: str) -> ca.Function:
 
 def body_mass_kernel(inv: Invariants, name: str, omega_cross: bool = True) -> ca.Function:
     """:func:`body_mass_function` as cmsgen's quadratic C kernel (an external function with
-    its forward and reverse derivatives, :func:`~cmsgen.export.kernel_plans.quadratic_plan`):
+    its forward and reverse derivatives, :func:`~cmsgen.export.emit.kernel_plans.quadratic_plan`):
     the products with the invariants' constant arrays in C, not as CasADi's dense products.
     A body without modes keeps the MX function (constants only).
 
@@ -159,8 +159,8 @@ def body_mass_kernel(inv: Invariants, name: str, omega_cross: bool = True) -> ca
     >>> bool(np.allclose(np.array(k(0.3)[1]), np.array(f(0.3)[1]), rtol=1e-14, atol=0))
     True
     """
-    from cmsgen.export.kernel_plans import quadratic_plan
-    from cmsgen.export.kernels import external
+    from cmsgen.export.emit.kernel_plans import quadratic_plan
+    from cmsgen.export.emit.kernels import external
 
     f = body_mass_function(inv, name, omega_cross)
     return external(quadratic_plan(f)) if inv.n_modes else f

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from cmsgen.export.codegen import load_function
-from cmsgen.export.structured import structured_functions
+from cmsgen.export.dynamics.structured import structured_functions
+from cmsgen.export.emit.codegen import load_function
 from cmsgen.geometry.rotations import dcm
 from cmsgen.symbolic import BodyData, NodeLoad, build_model
 from export.bodies import random_body

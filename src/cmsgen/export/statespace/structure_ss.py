@@ -2,8 +2,8 @@
 
 The second-order model ``M q̈ + C q̇ + K q = G u`` in the coordinates of model D
 (:func:`cmsgen.synthesis.synthesise`, labels ``INSTANCE:KIND:k``) is put in first-order form
-by :func:`~cmsgen.export.statespace.second_order_to_ss`. At the nominal configuration M, K
-are model D's; with joint angles ``{"NAME:AXIS": DEG}`` (``angles``) they are the nonlinear
+by :func:`~cmsgen.export.statespace.first_order.second_order_to_ss`. At the nominal configuration M,
+K are model D's; with joint angles ``{"NAME:AXIS": DEG}`` (``angles``) they are the nonlinear
 symbolic model linearised about the turned configuration
 (:func:`cmsgen.symbolic.linear.linear_model`, mapped onto the model-D coordinates) and the
 output rows and input columns are those of the re-oriented model D. Damping: the model's
@@ -18,7 +18,7 @@ A driven axis (prescribed angle θ(t)) gives the input ``NAME:AXIS:acc``, its ac
 
 Two forms (``form``): ``physical`` (default), x = [q; q̇] (states ``LABEL``, ``LABEL_dot``);
 ``modal``, the same model on the modal basis with exact rigid-body motions
-(:mod:`cmsgen.export.modal_ss`): rigid double integrators with eigenvalues exactly 0, one
+(:mod:`cmsgen.export.statespace.modal_ss`): rigid double integrators with eigenvalues exactly 0, one
 2 × 2 block (ω_k, ζ_k) per flexible mode, states ``rigid:tx``, …, ``mode:7``, ….
 """
 
@@ -33,8 +33,8 @@ import numpy as np
 
 from cmsgen.analysis.frf import QUANTITIES
 from cmsgen.errors import InputError
-from cmsgen.export.modal_basis import modal_basis
-from cmsgen.export.modal_ss import ModalSystem, modal_to_ss
+from cmsgen.export.statespace.modal_basis import modal_basis
+from cmsgen.export.statespace.modal_ss import ModalSystem, modal_to_ss
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
@@ -100,7 +100,7 @@ def signal_rows(model: ReducedModel, items: Sequence[str], where: str
     --------
     >>> from pathlib import Path
     >>> from cmsgen.model.loader import load_structure
-    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> s = load_structure(Path(__file__).parents[4] / "models" / "platform_with_panels.toml")
     >>> rows, qty, names = signal_rows(synthesise(s), ["panel_left:25:uz:velocity"], "outputs")
     >>> rows.shape[0], qty, names
     (1, ['velocity'], ['panel_left:25:uz:velocity'])
@@ -199,12 +199,12 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     --------
     >>> from pathlib import Path
     >>> from cmsgen.model.loader import load_structure
-    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> s = load_structure(Path(__file__).parents[4] / "models" / "platform_with_panels.toml")
     >>> sys, model, _ = linear_system(s, ["panel_left:25:uz"], ["panel_left:25:uz"], {})
     >>> sys.nstates == 2 * model.n_dof, sys.output_labels
     (True, ['panel_left:25:uz:displacement'])
     """
-    from cmsgen.export.statespace import second_order_to_ss
+    from cmsgen.export.statespace.first_order import second_order_to_ss
     from cmsgen.symbolic.linear import linear_model
 
     if form not in FORMS:

@@ -13,7 +13,7 @@ per-instance functions static inside it), compiled in parallel with the system C
 all; ``<name>.json`` records the functions' inputs and outputs with their sizes and the
 caller's metadata (names of q, u, y, x). CasADi's generated text is compiled as it is
 written: where the functions call cmsgen's C kernels (external functions,
-:mod:`cmsgen.export.kernels`), the kernels' own files and ``<name>_kernels.c`` (their plans,
+:mod:`cmsgen.export.emit.kernels`), the kernels' own files and ``<name>_kernels.c`` (their plans,
 as data) are copied beside them and compiled as their own translation units with their own
 flags (``-Wall -Wextra -Werror``), then linked into the library. The folder is built in a
 temporary sibling and moved into place only when everything compiled, so a failure leaves no
@@ -41,7 +41,7 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import CmsgenError, InputError, ModelError
-from cmsgen.export.kernels import KERNEL_DIR, KERNEL_FILES, kernel_flags, plans_of
+from cmsgen.export.emit.kernels import KERNEL_DIR, KERNEL_FILES, kernel_flags, plans_of
 from cmsgen.runtime.progress import stage
 
 __all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
@@ -151,8 +151,8 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
     """Compile C ``sources`` (in parallel, one process each) and link them into ``library``.
 
     ``cc cflags -c`` compiles each source; ``kernels`` are cmsgen's own C files
-    (:mod:`cmsgen.export.kernels`), each its own translation unit compiled with
-    :func:`~cmsgen.export.kernels.kernel_flags` of ``cflags`` (warnings are errors) by the
+    (:mod:`cmsgen.export.emit.kernels`), each its own translation unit compiled with
+    :func:`~cmsgen.export.emit.kernels.kernel_flags` of ``cflags`` (warnings are errors) by the
     same ``cc``. ``cc cflags link OBJECTS -o library -lm`` links: a shared library by
     default, a (static) executable with ``link=("-static",)`` — e.g. a cross compiler's
     build of the library's sources with a driver's ``main``.
@@ -253,7 +253,7 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
     cc, cflags : str, sequence of str
         The compiler and its flags (``-c`` and ``-shared`` are added) of CasADi's files;
         cmsgen's kernels, where the functions call them, are compiled by ``cc`` with their
-        own flags (:func:`~cmsgen.export.kernels.kernel_flags`).
+        own flags (:func:`~cmsgen.export.emit.kernels.kernel_flags`).
 
     Examples
     --------

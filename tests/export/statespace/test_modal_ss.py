@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 from cmsgen.analysis.frf import frf_direct
 from cmsgen.errors import InputError
-from cmsgen.export.modal_basis import ModalBasis
-from cmsgen.export.modal_ss import modal_to_ss
-from cmsgen.export.statespace import second_order_to_ss
+from cmsgen.export.statespace.first_order import second_order_to_ss
+from cmsgen.export.statespace.modal_basis import ModalBasis
+from cmsgen.export.statespace.modal_ss import modal_to_ss
 from profiles import examples
 
 EPS = np.finfo(float).eps

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cmsgen.errors import CmsgenError, ModelError
-from cmsgen.export.codegen import generate_library, load_function
+from cmsgen.export.emit.codegen import generate_library, load_function
 from export.standin import casadi_functions, dynamics_np, energy_np, mass_np, random_state
 
 

@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from cmsgen.export.bodyterms import body_mass_function, body_mass_gradient
+from cmsgen.export.dynamics.bodyterms import body_mass_function, body_mass_gradient
 from cmsgen.symbolic import build_model
 from export.bodies import random_body
 

@@ -1,14 +1,14 @@
 """The modal state-space form: q = Φ η on the modal basis.
 
-(``form="modal"`` of :func:`cmsgen.export.structure_ss.linear_system`.)
+(``form="modal"`` of :func:`cmsgen.export.statespace.structure_ss.linear_system`.)
 
-With Φ = [R | Φ_f] (:mod:`cmsgen.export.modal_basis`) the model ``M q̈ + C q̇ + K q = G u``
+With Φ = [R | Φ_f] (:mod:`cmsgen.export.statespace.modal_basis`) the model ``M q̈ + C q̇ + K q = G u``
 becomes, in modal coordinates η (rigid first, then the flexible modes by frequency),
 
     M̃ η̈ + C̃ η̇ + K̃ η = Φᵀ G u,   M̃ = diag(M_r, I),   K̃ = diag(0, Ω²),
     C̃ = Φᵀ C_v Φ + diag(0, 2 ζ_k ω_k + g_k ω_k),   g_k = φ_kᵀ D_s φ_k / ω_k²
 
-(the damping of the physical form, :mod:`cmsgen.export.statespace`: viscous dampers C_v,
+(the damping of the physical form, :mod:`cmsgen.export.statespace.first_order`: viscous dampers C_v,
 modal ζ, structural g → ζ = g / 2). K R = 0 and Rᵀ M Φ_f = 0 hold to round-off and are
 taken as exact. The state is **interleaved**, one pair per mode,
 ``x = [η_1, η̇_1, η_2, η̇_2, …]``, named ``rigid:tx``, ``rigid:tx_dot``, …, ``mode:7``,
@@ -32,7 +32,7 @@ import control
 import numpy as np
 
 from cmsgen.errors import InputError
-from cmsgen.export.modal_basis import ModalBasis
+from cmsgen.export.statespace.modal_basis import ModalBasis
 from cmsgen.validation import check_shape
 
 __all__ = ["ModalSystem", "modal_to_ss"]

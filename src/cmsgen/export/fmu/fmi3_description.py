@@ -1,6 +1,6 @@
 """``modelDescription.xml`` of the FMI 3.0 Model Exchange FMU (``cmsgen fmu --fmi 3``).
 
-The variables of :mod:`cmsgen.export.fmi2_description` as ``Float64`` elements (the
+The variables of :mod:`cmsgen.export.fmu.fmi2_description` as ``Float64`` elements (the
 derivative's ``derivative`` attribute is the state's value reference), plus the independent
 variable ``time`` at value reference n (after the outputs); ``ModelStructure`` lists
 ``Output``, ``ContinuousStateDerivative`` and ``InitialUnknown`` (derivatives and outputs).
@@ -13,10 +13,10 @@ from datetime import UTC, datetime
 from typing import TYPE_CHECKING
 from xml.etree import ElementTree as ET
 
-from cmsgen.export.fmi2_description import describe
+from cmsgen.export.fmu.fmi2_description import describe
 
 if TYPE_CHECKING:
-    from cmsgen.export.fmu import FmuVariables
+    from cmsgen.export.fmu.archive import FmuVariables
 
 __all__ = ["model_description_fmi3"]
 
@@ -27,7 +27,7 @@ def model_description_fmi3(name: str, token: str, v: FmuVariables, start: Sequen
 
     Examples
     --------
-    >>> from cmsgen.export.fmu import FmuVariables
+    >>> from cmsgen.export.fmu.archive import FmuVariables
     >>> v = FmuVariables(("th", "th_dot"), ("tau",), (), ("th_acc",))
     >>> root = ET.fromstring(model_description_fmi3("demo", "{0}", v, [0.0] * 6))
     >>> [(e.get("name"), e.get("valueReference")) for e in root.find("ModelVariables")][:3]

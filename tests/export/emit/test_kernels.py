@@ -14,17 +14,17 @@ import pytest
 import scipy.sparse as sp
 
 from cmsgen.errors import ModelError
-from cmsgen.export.codegen import load_function
-from cmsgen.export.kernel_plans import (
+from cmsgen.export.emit.codegen import load_function
+from cmsgen.export.emit.kernel_plans import (
     assembly_plan,
     block_solve_plan,
     mass_pattern,
     quadratic_plan,
 )
-from cmsgen.export.kernels import KERNEL_CFLAGS, KERNEL_DIR, external, plans_of
+from cmsgen.export.emit.kernels import KERNEL_CFLAGS, KERNEL_DIR, external, plans_of
 
 EPS = np.finfo(float).eps
-DRIVER = Path(__file__).parents[2] / "codegen" / "driver.c"
+DRIVER = Path(__file__).parents[3] / "codegen" / "driver.c"
 
 # (n, const coordinates, bodies as (parent, joint, modal)): a root with modes, two leaves on
 # it (one with a joint axis), one grandchild; plus a root without parent chain.
@@ -232,8 +232,8 @@ def test_generated_text_is_casadis_own(tree_library, tree_functions, tmp_path):
     """No emitted text is edited: every ``<name>_<fn>.c`` of the library is byte for byte what
     CasADi's code generator writes for the function, and the kernels' files are the
     package's own."""
-    from cmsgen.export.codegen import _renamed
-    from cmsgen.export.kernels import KERNEL_FILES
+    from cmsgen.export.emit.codegen import _renamed
+    from cmsgen.export.emit.kernels import KERNEL_FILES
 
     lib = tree_library("free-root")
     _, funcs = tree_functions("free-root")

@@ -4,7 +4,7 @@
 Every C file of the session's tree library (tests/export/conftest.py: its
 ``GeneratedLibrary.sources`` and any other C file in its folder) and the driver
 tests/export/data/static_driver.c are compiled by the package's own
-:func:`~cmsgen.export.codegen.compile_sources` with the cross compiler into one static
+:func:`~cmsgen.export.emit.codegen.compile_sources` with the cross compiler into one static
 executable, run under ``qemu-aarch64 -L SYSROOT``. Without the cross tools the tests skip with
 the reason (``-ra`` prints it); with ``CI`` set they fail instead (.ci/run installs them).
 """
@@ -19,12 +19,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cmsgen.export.codegen import compile_sources, load_function
-from export.test_structured import CASES, _states
+from cmsgen.export.emit.codegen import compile_sources, load_function
+from export.dynamics.test_structured import CASES, _states
 
 CROSS_CC = "aarch64-linux-gnu-gcc"
 QEMU = "qemu-aarch64"
-DRIVER = Path(__file__).parent / "data" / "static_driver.c"
+DRIVER = Path(__file__).parents[1] / "data" / "static_driver.c"
 INSTALL = "apt-get install gcc-aarch64-linux-gnu qemu-user libc6-dev-arm64-cross"
 SEEDS = (0, 1, 2)
 EPS = np.finfo(float).eps

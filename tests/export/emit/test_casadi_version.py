@@ -11,9 +11,9 @@ import casadi as ca
 import pytest
 
 from cmsgen.errors import FastPathWarning
-from cmsgen.export.casadi_version import TESTED, casadi_version, check_casadi_version
+from cmsgen.export.emit.casadi_version import TESTED, casadi_version, check_casadi_version
 
-PYPROJECT = Path(__file__).parents[2] / "pyproject.toml"
+PYPROJECT = Path(__file__).parents[3] / "pyproject.toml"
 
 
 def test_installed_casadi_is_in_the_tested_range():

@@ -10,7 +10,7 @@ written as data into a C file of one line of code, ``CMSGEN_EXTERNAL(symbol, pla
     f = external(plan)          # casadi.external of the plan, compiled for this process
 
 is a CasADi function that the virtual machine evaluates by calling the C, and that CasADi's
-code generator emits as a call to ``symbol``: :func:`cmsgen.export.codegen.generate_library`
+code generator emits as a call to ``symbol``: :func:`cmsgen.export.emit.codegen.generate_library`
 links the kernels and the plans (:func:`plans_of`) into ``lib<name>.so``. CasADi's emitted
 text is never edited.
 
@@ -37,7 +37,7 @@ from cmsgen.errors import CmsgenError, ModelError
 __all__ = ["KERNEL_CFLAGS", "KERNEL_DIR", "KERNEL_FILES", "Plan", "external", "kernel_flags",
            "make_plan", "plans_of"]
 
-KERNEL_DIR = Path(__file__).parent / "c" / "kernels"
+KERNEL_DIR = Path(__file__).parent.parent / "c" / "kernels"
 #: The kernels' C files (compiled) and headers, copied into every generated library folder.
 KERNEL_FILES = ("cmsgen_kernels.c", "cmsgen_kernels.h", "cmsgen_kernels_impl.h",
                 "cmsgen_external.h")
@@ -184,7 +184,7 @@ def plans_of(functions: Iterable[ca.Function]) -> list[Plan]:
 
     Examples
     --------
-    >>> from cmsgen.export.kernel_plans import block_solve_plan
+    >>> from cmsgen.export.emit.kernel_plans import block_solve_plan
     >>> p = block_solve_plan(ca.Sparsity.diag(2), [])
     >>> m, r = ca.MX.sym("m", ca.Sparsity.diag(2)), ca.MX.sym("r", 2)
     >>> f = ca.Function("f", [m, r], [2 * external(p).call([m, r])[0]])

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from cmsgen.analysis.frf import frf_direct
 from cmsgen.errors import InputError
-from cmsgen.export.statespace import read_ss, second_order_to_ss, write_ss
+from cmsgen.export.statespace.first_order import read_ss, second_order_to_ss, write_ss
 from export.standin import DAMP, B, K, mass_np
 from profiles import examples
 

@@ -161,7 +161,7 @@ def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
     >>> from pathlib import Path
     >>> from cmsgen.model.loader import load_structure
     >>> from cmsgen.synthesis.reduced import synthesise
-    >>> rm = synthesise(load_structure(Path(__file__).parents[3] / "models"
+    >>> rm = synthesise(load_structure(Path(__file__).parents[4] / "models"
     ...                                / "platform_with_panels.toml"))
     >>> mb = modal_basis(rm)
     >>> mb.rigid_names

@@ -8,7 +8,7 @@ import scipy.linalg as sla
 
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import ModelError
-from cmsgen.export.modal_basis import STRAIN_FREE, modal_basis
+from cmsgen.export.statespace.modal_basis import STRAIN_FREE, modal_basis
 from cmsgen.fe.rigid import mass_properties, rigid_body_modes
 from cmsgen.model.loader import load_structure
 from cmsgen.synthesis.dofmap import physical_shapes

@@ -1,7 +1,7 @@
 """The CasADi versions cmsgen's generated code is tested with.
 
 The generated C is CasADi's code generator's output, compiled as written, calling cmsgen's
-kernels through external functions (:mod:`cmsgen.export.kernels`); the behaviour this
+kernels through external functions (:mod:`cmsgen.export.emit.kernels`); the behaviour this
 relies on (external functions in code generation, their ``_work`` and ``_sparsity_in``
 companions, the calling convention) is tested with the versions in :data:`TESTED` — the
 bounds of ``casadi`` in pyproject.toml.
