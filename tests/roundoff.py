@@ -29,11 +29,15 @@ def roundoff(rm, name: str) -> np.ndarray:
     of products u_iᵀ M_j u_k in other groupings, bounded by Cauchy–Schwarz in each PSD M_j by
     √(R_ii R_kk), which is added to R for M.
     """
+    from cmsgen.model.components import build_components, instance_models
+
+    # the synthesis keeps no FE matrix (cmsgen.synthesis.stream): rebuild them
+    models = instance_models(rm.structure, build_components(rm.structure))[0]
     out = np.zeros((rm.n_dof, rm.n_dof))
     n = rm.n_dof
     for inst, b in rm.blocks.items():
         z, e = np.abs(b.basis), np.abs(rm.expansion[inst])
-        out += e.T @ (z.T @ (abs(getattr(b.fe, name)) @ z)) @ e
+        out += e.T @ (z.T @ (abs(getattr(models[inst], name)) @ z)) @ e
         n = max(n, rm.n_dof + b.basis.shape[0])
     if name == "mass":
         d = np.sqrt(np.diag(out))

@@ -38,10 +38,13 @@ def _modest(s: Structure, normal: int = 8) -> Structure:
 
 
 def _lumped_model_d_mass(structure: Structure, rm, exp) -> np.ndarray:
+    from cmsgen.model.components import build_components, instance_models
+
+    models = instance_models(structure, build_components(structure))[0]   # not kept by rm
     out = np.zeros((rm.n_dof, rm.n_dof))
     for inst in structure.instances:
         z = rm.blocks[inst].basis
-        ml = lumped_mass(rm.blocks[inst].fe.mass)
+        ml = lumped_mass(models[inst].mass)
         out += exp[inst].T @ (z.T @ (ml @ z)) @ exp[inst]
     return out
 

@@ -13,6 +13,7 @@ import scipy.linalg as sla
 from cmsgen.analysis.frf import frf_direct
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import ModelError
+from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.loader import load_structure, parse_dof_address
 from cmsgen.model.structure import Load
 from cmsgen.synthesis import dof_rows, force_matrix, reduced_eigen, reorient, synthesise
@@ -120,8 +121,10 @@ def test_physical_mode_shapes_match_fe(tree):
         u_cms = e.shapes(inst, [k])[:, 0]
         np.testing.assert_allclose(abs(u_cms @ u_fe), np.linalg.norm(u_cms) *
                                    np.linalg.norm(u_fe), rtol=1e-8)
-    # mass-normalised in physical space too: Σ u_jᵀ M_j u_j = 1
-    total = sum(float(e.shapes(i, [k])[:, 0] @ (rm.blocks[i].fe.mass @ e.shapes(i, [k])[:, 0]))
+    # mass-normalised in physical space too: Σ u_jᵀ M_j u_j = 1 (M_j rebuilt: the synthesis
+    # releases the FE matrices)
+    models = instance_models(s, build_components(s))[0]
+    total = sum(float(e.shapes(i, [k])[:, 0] @ (models[i].mass @ e.shapes(i, [k])[:, 0]))
                 for i in s.instances)
     assert total == pytest.approx(1.0, rel=1e-10)
 

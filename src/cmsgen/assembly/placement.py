@@ -36,13 +36,18 @@ class Placement:
         return coords @ self.rotation.T + self.origin
 
 
-def place_instances(structure: Structure, fes: Mapping[str, FEModel]) -> dict[str, Placement]:
+def place_instances(structure: Structure, fes: Mapping[str, FEModel],
+                    top: str | None = None) -> dict[str, Placement]:
     """Placement of every instance (root first), see the module docstring.
 
     Parameters
     ----------
     structure : Structure
     fes : mapping of component name to FEModel (e.g. from ``build_components``)
+        (a :class:`~cmsgen.fe.nodes.NodeTable` will do: only node positions are read).
+    top : str, optional
+        Place only the subtree of this instance, in the frame of ``top`` (the placements
+        relative to each other are those of the whole structure; default the root).
 
     Examples
     --------
@@ -64,9 +69,13 @@ def place_instances(structure: Structure, fes: Mapping[str, FEModel]) -> dict[st
     >>> pl = place_instances(s, fes)
     >>> list(pl), (pl["arm"].to_root(fes["bar"].coords).round(9) + 0.0).tolist()
     (['hub', 'arm'], [[2.0, 0.0, 0.0], [2.0, 1.0, 0.0], [2.0, 2.0, 0.0]])
+    >>> list(place_instances(s, fes, top="arm"))
+    ['arm']
     """
-    out = {structure.root: Placement(np.eye(3), np.zeros(3))}
-    for a in structure.attachments:
+    out = {structure.root if top is None else top: Placement(np.eye(3), np.zeros(3))}
+    for a in structure.attachments:            # parents come before children
+        if a.parent not in out:
+            continue
         parent = out[a.parent]
         rot = parent.rotation @ a.orientation.matrix()
         xp = parent.to_root(node_position(structure, fes, a.parent, a.parent_node)[None, :])[0]

@@ -22,7 +22,7 @@ from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
 __all__ = ["build_component", "build_components", "check_dof", "check_nodes", "instance_fe",
-           "instance_models", "modes_fe", "present_dofs"]
+           "instance_model_pair", "instance_models", "modes_fe", "present_dofs"]
 
 
 def build_component(structure: Structure, name: str) -> FEModel:
@@ -116,12 +116,18 @@ def _need(fe: FEModel, node: int, what: str, key: str, structure: Structure) -> 
         raise InputError(f"node {node} is not a node of {what}", file=structure.path, key=key)
 
 
-def check_nodes(structure: Structure, fes: Mapping[str, FEModel]) -> None:
+def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
+                partial: bool = False) -> None:
     """Refuse node ids that the FE models do not have (clamps, joints, payloads, DOFs).
 
     Also refuses a joint whose interface nodes lack rotational DOFs and two children attached
     with the same ``node`` at the same ``parent_node``… only the first check is essential;
     the others guard against silently wrong models.
+
+    With ``partial`` only the components in ``fes`` are checked (the node references into
+    the others wait for their models, :func:`cmsgen.synthesis.stream.instance_reductions`);
+    otherwise every used component must be there. Node tables
+    (:class:`~cmsgen.fe.nodes.NodeTable`) will do.
 
     Examples
     --------
@@ -140,13 +146,14 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel]) -> None:
     """
     from cmsgen.model.spiders import spider_ids
 
-    def fe_of(inst: str) -> FEModel:
-        return fes[structure.component_of(inst).name]
+    def fe_of(inst: str) -> FEModel | None:
+        name = structure.component_of(inst).name
+        return fes.get(name) if partial else fes[name]
 
     centres = {inst: spider_ids(structure, inst) for inst in structure.instances}
     for inst in structure.instances:
         for c in sorted(centres[inst]):
-            if fe_of(inst).has_node(c):
+            if fe_of(inst) is not None and fe_of(inst).has_node(c):
                 a = next(x for x in structure.attachments
                          if (x.name == inst and x.node_spider and x.node_spider.id == c)
                          or (x.parent == inst and x.parent_spider and x.parent_spider.id == c))
@@ -157,7 +164,7 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel]) -> None:
                                  "new id", file=structure.path, key=join(key, "id"))
 
     def need(inst: str, node: int, what: str, key: str) -> None:
-        if node not in centres[inst]:
+        if node not in centres[inst] and fe_of(inst) is not None:
             _need(fe_of(inst), node, what, key, structure)
 
     for i, n in enumerate(structure.clamped):
@@ -168,23 +175,26 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel]) -> None:
         need(a.name, a.node, f"component {a.component!r}", join(w, "node"))
         for inst, node, key in ((a.parent, a.parent_node, "parent_node"),
                                 (a.name, a.node, "node")):
-            if node in centres[inst]:
-                continue
             fe = fe_of(inst)
+            if node in centres[inst] or fe is None:
+                continue
             if np.any(fe.absent[fe.node_dofs(node)]):
                 raise InputError(f"node {node} lacks some of the 6 DOFs a joint needs (its "
                                  f"DOFs: {' '.join(present_dofs(fe, node)) or 'none'}); join "
                                  "a solid with a spider: " + key + " = { spider = \"rbe2\", "
                                  "id = NEW_ID, centre = [x, y, z], nodes = [ids] }",
                                  file=structure.path, key=join(w, key))
-    for name in {structure.component_of(i).name for i in structure.instances}:
+    used = {structure.component_of(i).name for i in structure.instances}
+    if partial:
+        used &= set(fes)
+    for name in used:
         for k, d in enumerate(structure.components[name].damping.dampers):
             w = join(join(join("component", name), "damping"), join("dampers", k))
             fe = fes[name]
             for key, node in (("node_a", d.node_a), ("node_b", d.node_b)):
                 if node is not None:
                     _need(fe, node, f"component {name!r}", join(w, key), structure)
-    for name in {structure.component_of(i).name for i in structure.instances}:
+    for name in used:
         for k, node in enumerate(structure.components[name].modes.imaginary or ()):
             _need(fes[name], node, f"component {name!r}",
                   join(join(join("component", name), "modes"), join("imaginary", k)), structure)
@@ -326,13 +336,31 @@ def instance_models(structure: Structure, fes: Mapping[str, FEModel]
     """
     models, eigen = {}, {}
     for inst in structure.instances:
-        base = _spidered(structure, fes, inst)
-        every = structure.payloads_on(inst)
-        in_modes = _modes_payloads(structure, inst)
-        models[inst] = _with_payloads(base, every)
-        eigen[inst] = models[inst] if len(in_modes) == len(every) else _with_payloads(
-            base, in_modes)
+        models[inst], eigen[inst] = instance_model_pair(structure, fes, inst)
     return models, eigen
+
+
+def instance_model_pair(structure: Structure, fes: Mapping[str, FEModel], instance: str
+                        ) -> tuple[FEModel, FEModel]:
+    """:func:`instance_fe` and :func:`modes_fe` of one instance, its spiders applied once
+    (one object for both where every payload is in its modes). ``fes`` needs only the
+    instance's component.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> fe, eig = instance_model_pair(s, {"platform": build_component(s, "platform")},
+    ...                               "platform")
+    >>> fe is eig
+    True
+    """
+    base = _spidered(structure, fes, instance)
+    every = structure.payloads_on(instance)
+    in_modes = _modes_payloads(structure, instance)
+    model = _with_payloads(base, every)
+    return model, (model if len(in_modes) == len(every) else _with_payloads(base, in_modes))
 
 
 def _modes_payloads(structure: Structure, instance: str) -> tuple:

@@ -21,6 +21,7 @@ import numpy as np
 
 from cmsgen.assembly.global_fe import damper_matrix
 from cmsgen.fe.model import FEModel
+from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.structure import Damping
 from cmsgen.modes import ModeSet
@@ -34,8 +35,9 @@ class InstanceBlocks:
 
     Attributes
     ----------
-    fe : FEModel
-        The instance's FE model (payloads included).
+    fe : NodeTable
+        The node table of the instance's FE model (payloads included); its matrices are not
+        kept (:mod:`cmsgen.synthesis.stream`).
     mode_set : ModeSet
     basis : ndarray, shape (6n, m + 6)
         ``Z = [Φ | Φ_r(J)]``; absent DOF rows are zero.
@@ -43,7 +45,7 @@ class InstanceBlocks:
         ``Zᵀ M Z``, ``Zᵀ K Z``, ``g Zᵀ K Z`` and ``Zᵀ C Z``.
     """
 
-    fe: FEModel
+    fe: NodeTable
     mode_set: ModeSet
     basis: np.ndarray
     mass: np.ndarray
@@ -96,6 +98,6 @@ def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
     visc = (_project(damper_matrix(fe, damping.dampers), z) if damping.dampers
             else np.zeros_like(stiff))
     z.setflags(write=False)
-    return InstanceBlocks(fe=fe, mode_set=mode_set, basis=z, mass=_project(fe.mass, z),
+    return InstanceBlocks(fe=node_table(fe), mode_set=mode_set, basis=z, mass=_project(fe.mass, z),
                           stiffness=stiff, structural=damping.structural * stiff,
                           viscous=visc)

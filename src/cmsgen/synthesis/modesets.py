@@ -9,7 +9,11 @@ rigid-body mass of everything appended through it (eq. II-4) about that node in 
     M_app = Σ_{d ∈ subtree(c)} B(R_id) Φ_r^(d)(x)ᵀ M_d Φ_r^(d)(x) B(R_id)ᵀ,   B(R) = diag(R, R)
 
 with ``R_id = R_iᵀ R_d`` the rotation of instance d in the frame of i and ``x`` the node's
-position in the frame of d. The root carries the clamped nodes as its boundary B.
+position in the frame of d. Each term is formed from d's rigid-body mass about its own origin,
+``M_0 = Φ_r^(d)(0)ᵀ M_d Φ_r^(d)(0)``, moved to x by ``Φ_r(x) = Φ_r(0) T(x)``,
+``T(x) = [[I, [x×]], [0, I]]``: ``Φ_r(x)ᵀ M_d Φ_r(x) = T(x)ᵀ M_0 T(x)``, so an instance's
+mass matrix is not needed once its 6 × 6 ``M_0`` is known. The root carries the clamped
+nodes as its boundary B.
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ import scipy.linalg as sla
 from cmsgen.assembly.placement import Placement
 from cmsgen.errors import InputError, ModeSetError
 from cmsgen.fe.model import FEModel
-from cmsgen.fe.rigid import rigid_body_mass
+from cmsgen.fe.rigid import rigid_body_mass, skew
 from cmsgen.memory import check_memory, dense_bytes
 from cmsgen.model.structure import Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache, compute_mode_set
@@ -30,8 +34,8 @@ from cmsgen.modes.modeset import GIVEN, normal_capacity
 from cmsgen.modes.normal import ALL_LIMIT, DENSE_LIMIT
 from cmsgen.runtime.progress import progress
 
-__all__ = ["appended_mass", "check_mode_counts", "instance_interfaces", "instance_mode_sets",
-           "subtree"]
+__all__ = ["appended_mass", "check_mode_count", "check_mode_counts", "instance_interfaces",
+           "instance_mode_sets", "subtree"]
 
 
 def subtree(structure: Structure, instance: str) -> tuple[str, ...]:
@@ -53,9 +57,13 @@ def subtree(structure: Structure, instance: str) -> tuple[str, ...]:
 
 
 def appended_mass(structure: Structure, models: Mapping[str, FEModel],
-                  placements: Mapping[str, Placement], parent: str, child: str) -> np.ndarray:
+                  placements: Mapping[str, Placement], parent: str, child: str,
+                  rigid: Mapping[str, np.ndarray] | None = None) -> np.ndarray:
     """Rigid-body mass (6, 6) of the subtree of ``child`` about its parent node, in the frame
     of ``parent`` (module docstring; eq. II-4).
+
+    ``rigid`` (instance → its ``M_0``, the rigid-body mass about its own origin) replaces the
+    mass matrices of ``models``, which then only need their node tables.
 
     Examples
     --------
@@ -81,14 +89,21 @@ def appended_mass(structure: Structure, models: Mapping[str, FEModel],
         x = pd.rotation.T @ (node_root - pd.origin)
         rel = pp.rotation.T @ pd.rotation
         b = sla.block_diag(rel, rel)
-        total += b @ rigid_body_mass(models[d].mass, models[d].coords, x) @ b.T
+        m0 = (rigid_body_mass(models[d].mass, models[d].coords, np.zeros(3)) if rigid is None
+              else rigid[d])
+        t = np.eye(6)
+        t[0:3, 3:6] = skew(x)
+        total += b @ (t.T @ m0 @ t) @ b.T
     return 0.5 * (total + total.T)
 
 
 def instance_interfaces(structure: Structure, models: Mapping[str, FEModel],
-                        placements: Mapping[str, Placement], instance: str
+                        placements: Mapping[str, Placement], instance: str,
+                        rigid: Mapping[str, np.ndarray] | None = None
                         ) -> tuple[list[Interface], list[int]]:
     """Joints (inboard first) and boundary node ids of one instance (module docstring).
+
+    ``rigid``: the descendants' rigid-body masses about their origins (:func:`appended_mass`).
 
     Examples
     --------
@@ -110,7 +125,7 @@ def instance_interfaces(structure: Structure, models: Mapping[str, FEModel],
     for c in structure.children(instance):
         joints.append(Interface(c.parent_node, c.orientation.matrix(), c.locked, inboard=False,
                                 appended_mass=appended_mass(structure, models, placements,
-                                                            instance, c.name)))
+                                                            instance, c.name, rigid)))
     boundary = list(structure.clamped) if instance == structure.root else []
     return joints, boundary
 
@@ -145,33 +160,50 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
     cmsgen.errors.InputError: ...: component.beam.modes.normal: 1000000 normal modes asked, ...
     """
     for inst in structure.instances:
-        comp = structure.component_of(inst)
-        spec = comp.modes
-        where = f"component.{comp.name}.modes"
-        if spec.set == GIVEN:           # already reduced: its modal coordinates are kept
-            continue
+        if structure.component_of(inst).modes.set == GIVEN:
+            continue                    # already reduced: its modal coordinates are kept
         joints, boundary = instance_interfaces(structure, models, placements, inst)
-        try:
-            most = normal_capacity(models[inst], joints, boundary, spec.set, spec.imaginary)
-        except ModeSetError as exc:
-            raise InputError(f"the {spec.set} set of instance {inst!r} cannot be formed: "
-                             f"{exc}", file=structure.path, key=where) from None
-        if spec.normal is not None and spec.normal > most:
-            raise InputError(f"{spec.normal} normal modes asked, but the {spec.set}-interface "
-                             f"eigenproblem of instance {inst!r} has at most {most} (its DOFs "
-                             "minus its zero-frequency modes)", file=structure.path,
-                             key=f"{where}.normal")
-        n = models[inst].n_dof
-        if spec.normal is None and n > ALL_LIMIT:
-            raise InputError(f'"all" normal modes of instance {inst!r} need a dense solve of '
-                             f"its {n} DOFs (limit {ALL_LIMIT}): give a number of modes",
-                             file=structure.path, key=f"{where}.normal")
-        want = most if spec.normal is None else spec.normal
-        dense = n <= DENSE_LIMIT or spec.normal is None or 2 * want >= n
-        # dense: K, M and the eigenvectors (n, n); Lanczos: a basis of about 2·want vectors
-        check_memory(3 * dense_bytes(n, n) if dense else 3 * dense_bytes(n, 2 * want + 1),
-                     f"{want} normal modes of instance {inst!r} ({n} DOFs)",
-                     file=structure.path, key=f"{where}.normal")
+        check_mode_count(structure, inst, models[inst], joints, boundary)
+
+
+def check_mode_count(structure: Structure, inst: str, model: FEModel,
+                     joints: list[Interface], boundary: list[int]) -> None:
+    """:func:`check_mode_counts` for one instance, its FE model and interfaces given.
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from cmsgen.model.components import build_components, instance_fe
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> check_mode_count(s, s.root, instance_fe(s, build_components(s), s.root), [], [])
+    """
+    comp = structure.component_of(inst)
+    spec = comp.modes
+    where = f"component.{comp.name}.modes"
+    if spec.set == GIVEN:               # already reduced: its modal coordinates are kept
+        return
+    try:
+        most = normal_capacity(model, joints, boundary, spec.set, spec.imaginary)
+    except ModeSetError as exc:
+        raise InputError(f"the {spec.set} set of instance {inst!r} cannot be formed: "
+                         f"{exc}", file=structure.path, key=where) from None
+    if spec.normal is not None and spec.normal > most:
+        raise InputError(f"{spec.normal} normal modes asked, but the {spec.set}-interface "
+                         f"eigenproblem of instance {inst!r} has at most {most} (its DOFs "
+                         "minus its zero-frequency modes)", file=structure.path,
+                         key=f"{where}.normal")
+    n = model.n_dof
+    if spec.normal is None and n > ALL_LIMIT:
+        raise InputError(f'"all" normal modes of instance {inst!r} need a dense solve of '
+                         f"its {n} DOFs (limit {ALL_LIMIT}): give a number of modes",
+                         file=structure.path, key=f"{where}.normal")
+    want = most if spec.normal is None else spec.normal
+    dense = n <= DENSE_LIMIT or spec.normal is None or 2 * want >= n
+    # dense: K, M and the eigenvectors (n, n); Lanczos: a basis of about 2·want vectors
+    check_memory(3 * dense_bytes(n, n) if dense else 3 * dense_bytes(n, 2 * want + 1),
+                 f"{want} normal modes of instance {inst!r} ({n} DOFs)",
+                 file=structure.path, key=f"{where}.normal")
 
 
 def instance_mode_sets(structure: Structure, models: Mapping[str, FEModel],

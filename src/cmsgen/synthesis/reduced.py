@@ -29,14 +29,12 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import ModelError
 from cmsgen.fe.model import FEModel
-from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
-from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
-from cmsgen.synthesis.modesets import instance_mode_sets
+from cmsgen.synthesis.blocks import InstanceBlocks
+from cmsgen.synthesis.stream import instance_reductions
 
 __all__ = ["ReducedModel", "expansions", "reorient", "synthesise"]
 
@@ -163,7 +161,8 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     ----------
     structure : Structure
     fes : mapping component → FEModel, optional
-        From :func:`~cmsgen.model.components.build_components` when not given.
+        Built one component at a time when not given, each released once its instances are
+        reduced (:func:`~cmsgen.synthesis.stream.instance_reductions`).
     cache : ModeSetCache, optional
         Shares the reductions of identical instances (and runs, if on disk).
 
@@ -176,16 +175,7 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     >>> rm.n_dof, rm.n_rigid, rm.expansion["panel_left"].shape
     (84, 6, (18, 84))
     """
-    if fes is None:
-        fes = build_components(structure)
-    placements = place_instances(structure, fes)
-    models, eigen = instance_models(structure, fes)   # spiders applied once per instance
-    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen)
-    blocks = {}
-    for inst in structure.instances:
-        node = None if inst == structure.root else structure.attachment(inst).node
-        blocks[inst] = instance_blocks(models[inst], sets[inst], node,
-                                       structure.component_of(inst).damping)
+    blocks = instance_reductions(structure, fes, cache)   # FE matrices released as it goes
     offsets, _ = _layout(structure, blocks)
     return _assemble(structure, blocks, offsets, expansions(structure, blocks, offsets))
 
