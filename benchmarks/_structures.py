@@ -80,8 +80,10 @@ orientation = {{ sequence = "zyx", angles = [{yaw}, 0, 0] }}
 
 def platform_with_panels(folder: Path, *, bays: int, subdivisions: int, panels: int,
                          panel_nx: int = 12, panel_ny: int = 4, panel_sub: int = 4,
-                         name: str = "bench") -> Path:
-    """A free spaceframe platform with ``panels`` identical grid panels along its two sides."""
+                         name: str = "bench", distinct: bool = False) -> Path:
+    """A free spaceframe platform with ``panels`` identical grid panels along its two sides
+    (``distinct``: each panel its own component, 1 mm longer than the previous one, so that
+    every panel is generated and reduced)."""
     text = HEADER.format(name=name, bays=bays, subdivisions=subdivisions, panel_nx=panel_nx,
                          panel_ny=panel_ny, panel_sub=panel_sub)
     iface = panel_ny // 2 + 1
@@ -90,7 +92,14 @@ def platform_with_panels(folder: Path, *, bays: int, subdivisions: int, panels: 
         side = i % 2                     # 0: corner 0 (y = -w/2) / 1: corner 1 (y = +w/2)
         station = max(1, round((i // 2 + 1) * bays / (per_side + 1)))
         node = 4 * station + side + 1
-        text += ATTACH.format(i=i, node=node, iface=iface, yaw=-90 if side == 0 else 90)
+        att = ATTACH.format(i=i, node=node, iface=iface, yaw=-90 if side == 0 else 90)
+        if distinct:
+            comp = HEADER[HEADER.index("[component.panel]"):].format(
+                panel_nx=panel_nx, panel_ny=panel_ny, panel_sub=panel_sub)
+            text += comp.replace("component.panel", f"component.panel{i}").replace(
+                "length = 6.0", f"length = {6.0 + 0.001 * i}")
+            att = att.replace('component = "panel"', f'component = "panel{i}"')
+        text += att
     path = Path(folder) / f"{name}.toml"
     path.write_text(text)
     return path

@@ -1,14 +1,15 @@
 """Peer benchmark: Exudyn's Hurty–Craig–Bampton reduction against cmsgen's constraint mode set
 on the same solid component, same boundary nodes, same mode count, same process (issue 18).
 
-    python benchmarks/bench_exudyn.py [--elements 160 12 12] [--modes 20] [--repeat 2]
+    python benchmarks/bench_exudyn.py [--elements 130 11 11] [--modes 20] [--repeat 1]
+                                      [--also-default]
 
 Exudyn (https://github.com/jgerstmayr/EXUDYN) is **not** a cmsgen dependency: install it in
 the environment that runs this script (``pip install exudyn``); without it the script says so
 and stops.
 
 The component: a free steel block 2 m × 0.15 m × 0.15 m of trilinear hexahedra
-(:func:`cmsgen.fe.hexa.solid_block`, 3 DOFs per node; 160 × 12 × 12 elements = 81,627 DOFs
+(:func:`cmsgen.fe.hexa.solid_block`, 3 DOFs per node; 130 × 11 × 11 elements = 56,592 DOFs
 by default) with its two end faces as interfaces.
 
 - **Exudyn**: ``FEMinterface`` with the block's nodes (``'Position'``) and its 3-DOF ``K``,
@@ -59,9 +60,11 @@ def reduced_hz(basis: np.ndarray, k, m) -> np.ndarray:
 
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--elements", type=int, nargs=3, default=[160, 12, 12])
+    p.add_argument("--elements", type=int, nargs=3, default=[130, 11, 11])
     p.add_argument("--modes", type=int, default=20)
-    p.add_argument("--repeat", type=int, default=2)
+    p.add_argument("--repeat", type=int, default=1)
+    p.add_argument("--also-default", action="store_true",
+                   help="also time cmsgen's default constraint set (imaginary constraints)")
     a = p.parse_args()
     exudyn, FEMinterface, HCB = _exudyn()
 
@@ -107,8 +110,9 @@ def main() -> None:
 
     # plain II-10 (imaginary = ()): Craig–Bampton's basis; default: imaginary constraints at
     # the node nearest the centre of mass (II-12), what `cmsgen eig` uses for this component
-    variants = {"exudyn": run_exudyn, "cmsgen": lambda: run_cmsgen(()),
-                "cmsgen-H": lambda: run_cmsgen(None)}
+    variants = {"exudyn": run_exudyn, "cmsgen": lambda: run_cmsgen(())}
+    if a.also_default:
+        variants["cmsgen-H"] = lambda: run_cmsgen(None)
     times: dict[str, list[float]] = {k: [] for k in variants}
     out = {}
     for _ in range(a.repeat):                         # alternate, best of each
@@ -118,7 +122,7 @@ def main() -> None:
             times[name].append(time.perf_counter() - t0)
     psi = out["exudyn"]
     hz = {"exudyn": reduced_hz(psi, k3, m3)}
-    for name in ("cmsgen", "cmsgen-H"):
+    for name in variants.keys() - {"exudyn"}:
         sp_fe, z = out[name]
         hz[name] = reduced_hz(z, sp_fe.stiffness, sp_fe.mass)
     flex = slice(6, None)                            # 6 rigid-body modes of the free block
@@ -143,9 +147,10 @@ def main() -> None:
     print(f"| cmsgen RBE2 spiders + constraint set, plain II-10 (Craig–Bampton) | "
           f"{out['cmsgen'][1].shape[1]} | {best['cmsgen']:.2f} | "
           f"{best['cmsgen'] / best['exudyn']:.2f} | {diff('cmsgen'):.1e} |")
-    print(f"| cmsgen, default imaginary constraint at the centre of mass (II-12) | "
-          f"{out['cmsgen-H'][1].shape[1]} | {best['cmsgen-H']:.2f} | "
-          f"{best['cmsgen-H'] / best['exudyn']:.2f} | {diff('cmsgen-H'):.1e} |")
+    if "cmsgen-H" in variants:
+        print(f"| cmsgen, default imaginary constraint at the centre of mass (II-12; another "
+              f"basis) | {out['cmsgen-H'][1].shape[1]} | {best['cmsgen-H']:.2f} | "
+              f"{best['cmsgen-H'] / best['exudyn']:.2f} | {diff('cmsgen-H'):.1e} |")
     print(f"\nReduced models' {hz['exudyn'][flex].size} flexible frequencies: "
           f"{hz['exudyn'][6]:.3f} … {hz['exudyn'][-1]:.1f} Hz. cmsgen (plain II-10) takes "
           f"{best['cmsgen'] / best['exudyn']:.2f} of Exudyn's time (Exudyn "

@@ -17,6 +17,10 @@ Structures (benchmarks/_structures.py): a free spaceframe platform (30 m, constr
   beam subdivision of members that 10 cubic elements already resolve far above the 30th
   global mode, so the 30 lowest frequencies are mesh-converged (this script checks that on
   the ``0.2M`` layout: ``0.2M-fine`` is its 31/19 refinement, fe-eig on both).
+- ``1M-distinct``: the 1M case with every panel its own component (1 mm longer than the
+  previous), so 9 components are generated and reduced: the run's memory follows the
+  largest component (each FE model released once reduced, cmsgen.synthesis.stream), not
+  the sum of the distinct ones.
 - ``0.2M-90``, ``1M-90``: one component holding 90 % of the DOFs (a long platform of many
   bays, 8 small panels): the case where CMS has nothing to share.
 
@@ -52,10 +56,13 @@ CASES = {
     "1M": {"bays": 276, "subdivisions": 10, "panel_nx": 178, "panel_ny": 8, "panel_sub": 6},
     "3M": {"bays": 828, "subdivisions": 10, "panel_nx": 534, "panel_ny": 8, "panel_sub": 6},
     "10M": {"bays": 828, "subdivisions": 31, "panel_nx": 534, "panel_ny": 8, "panel_sub": 19},
+    "1M-distinct": {"bays": 276, "subdivisions": 10, "panel_nx": 178, "panel_ny": 8,
+                    "panel_sub": 6, "distinct": True},
     "0.2M-90": {"bays": 248, "subdivisions": 10, "panel_nx": 4, "panel_ny": 8, "panel_sub": 6},
     "1M-90": {"bays": 1239, "subdivisions": 10, "panel_nx": 22, "panel_ny": 8, "panel_sub": 6},
 }
-NO_FE = {"10M"}                                  # beyond what fe-eig can hold in 24 GB
+NO_FE = {"10M", "1M-distinct"}   # 10M: beyond what fe-eig can hold in 24 GB; 1M-distinct:
+#                                 a memory case (its fe-eig would repeat the 1M one's size)
 REFERENCE = {"10M": "3M", "0.2M-fine": "0.2M"}   # same structure, other subdivision
 FE_ONLY = {"0.2M-fine"}                          # only there for the convergence check
 TOLERANCE_PCT = 0.1
@@ -107,6 +114,7 @@ def _tree_rss(pid: int) -> int:
 def run(args: list[str], env: dict[str, str] | None = None) -> dict:
     """Run ``cmsgen ARGS --json --quiet``: its JSON, wall and CPU seconds, peak tree RSS."""
     cmd = [*_cmsgen(), *args, "--json", "--quiet"]
+    load = [round(v, 1) for v in os.getloadavg()]       # other jobs on the machine
     out = tempfile.TemporaryFile()
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.PIPE, env=env)
@@ -132,7 +140,7 @@ def run(args: list[str], env: dict[str, str] | None = None) -> dict:
     out.seek(0)
     js = json.loads(out.read().decode().strip().splitlines()[-1])
     single = usage.ru_maxrss * 1024
-    return {"cmd": cmd[len(_cmsgen()):], "wall_s": wall,
+    return {"cmd": cmd[len(_cmsgen()):], "wall_s": wall, "load_average": load,
             "cpu_s": usage.ru_utime + usage.ru_stime, "peak_tree_gb": max(peak[0], single) / 1e9,
             "peak_single_gb": single / 1e9, "samples": peak[1],
             "hz": js.get("cms_hz", js.get("fe_hz")), "dof": js["dof"],
@@ -160,7 +168,7 @@ def error_pct(hz: list[float], ref: list[float]) -> float:
     return round(max(100 * abs(f - r) / r for f, r in pairs), 12)
 
 
-def measure(case: str, modes: int, results: dict) -> None:
+def measure(case: str, modes: int, results: dict, skip: tuple[str, ...] = ()) -> None:
     params = CASES[case]
     eig_variants = [("eig", [])]
     if case not in FE_ONLY and has_workers():
@@ -176,16 +184,16 @@ def measure(case: str, modes: int, results: dict) -> None:
         entry.update({"params": params, "dofs": dofs(case),
                       "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
                       "machine": machine(), "load_average": os.getloadavg()})
-        if case not in NO_FE:
+        if case not in NO_FE and "fe-eig" not in skip:
             print(f"[{case}] fe-eig …", flush=True)
             entry["fe-eig"] = run(["fe-eig", path, "--modes", str(modes)])
-            _save(results)
-        if case in FE_ONLY:
+            _save(results, case)
+        if case in FE_ONLY or "eig" in skip:
             return
         for label, extra in eig_variants:
             print(f"[{case}] {label} …", flush=True)
             entry[label] = run(["eig", path, "--modes", str(modes), *extra])
-            _save(results)
+            _save(results, case)
 
 
 def machine() -> str:
@@ -196,17 +204,22 @@ def machine() -> str:
             f"{platform.python_version()}")
 
 
-def _save(results: dict) -> None:
+def _save(results: dict, case: str) -> None:
+    """Write ``results[case]`` into the results file (merged with what other runs of this
+    script wrote there since this one started)."""
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    tmp = RESULTS.with_suffix(".tmp")
-    tmp.write_text(json.dumps(results, indent=1))
+    on_disk = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
+    on_disk[case] = results[case]
+    tmp = RESULTS.with_suffix(f".{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(on_disk, indent=1))
     os.replace(tmp, RESULTS)
 
 
 def report(results: dict) -> None:
     print("| case | FE DOFs (platform + 8 × panel) | variant | wall (s) | CPU (s) | peak RSS, "
-          "tree (GB) | time ratio fe/eig | memory ratio eig/fe | max freq. diff. (%) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "tree (GB) | wall ratio fe/eig | CPU ratio fe/eig | memory ratio eig/fe | max freq. "
+          "diff. (%) | load avg. |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for case in CASES:
         if case not in results:
             continue
@@ -220,9 +233,10 @@ def report(results: dict) -> None:
             r = e.get(label)
             if r is None:
                 continue
-            t = m = ""
+            t = c = m = ""
             if fe is not None and label != "fe-eig":
                 t = f"{fe['wall_s'] / r['wall_s']:.2f}"
+                c = f"{fe['cpu_s'] / r['cpu_s']:.2f}"
                 m = f"{r['peak_tree_gb'] / fe['peak_tree_gb']:.2f}"
             if label == "fe-eig":
                 d = (f"{error_pct(r['hz'], ref['hz']):.4f} vs {ref_case} fe-eig"
@@ -233,8 +247,8 @@ def report(results: dict) -> None:
             else:
                 d = "no reference run"
             print(f"| {case} | {total:,} ({plat:,} + 8 × {panel:,}) | `{label}` | "
-                  f"{r['wall_s']:.1f} | {r['cpu_s']:.1f} | {r['peak_tree_gb']:.2f} | {t} | {m} "
-                  f"| {d} |")
+                  f"{r['wall_s']:.1f} | {r['cpu_s']:.1f} | {r['peak_tree_gb']:.2f} | {t} | {c} "
+                  f"| {m} | {d} | {r.get('load_average', ['?'])[0]} |")
     growth = [(sum_dofs(results[c]), results[c]["fe-eig"]["peak_tree_gb"])
               for c in ("0.2M", "1M", "3M") if "fe-eig" in results.get(c, {})]
     if len(growth) >= 2:
@@ -268,19 +282,30 @@ def sum_dofs(entry: dict) -> int:
 
 
 def main() -> None:
+    global RESULTS
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--cases", default="0.2M,0.2M-fine,1M,0.2M-90,1M-90",
                    help=f"comma-separated, of {', '.join(CASES)}")
     p.add_argument("--modes", type=int, default=30)
     p.add_argument("--report", action="store_true", help="only print the table")
+    p.add_argument("--skip", choices=("fe-eig", "eig"), action="append", default=[],
+                   help="do not run this command (repeatable)")
+    p.add_argument("--results", default=RESULTS.name,
+                   help=f"file in {RESULTS.parent.name}/ to write (the report reads every "
+                        "scale*.json there)")
     a = p.parse_args()
+    RESULTS = RESULTS.parent / a.results
     results = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
     if not a.report:
         for case in a.cases.split(","):
             if case not in CASES:
                 raise SystemExit(f"unknown case {case!r}; use {', '.join(CASES)}")
-            measure(case, a.modes, results)
-    report(results)
+            measure(case, a.modes, results, tuple(a.skip))
+    merged: dict = {}
+    for f in sorted(RESULTS.parent.glob("scale*.json")):
+        for case, entry in json.loads(f.read_text()).items():
+            merged.setdefault(case, {}).update(entry)
+    report(merged)
 
 
 if __name__ == "__main__":
