@@ -132,3 +132,26 @@ more than the 8 GiB available
     if avail is not None and n_bytes > avail:
         raise InputError(f"{what} would need about {format_bytes(n_bytes)} of memory, more "
                          f"than the {format_bytes(avail)} available", file=file, key=key)
+
+
+def release_freed() -> bool:
+    """Return the memory freed so far to the operating system (glibc ``malloc_trim``).
+
+    Large arrays freed after a component's reduction may stay in the C heap (glibc raises its
+    mmap threshold after each large free), so the next component's allocations would come on
+    top of them in the resident set. True if the C library did so (False where it has no
+    ``malloc_trim``: other libcs return large blocks themselves).
+
+    Examples
+    --------
+    >>> isinstance(release_freed(), bool)
+    True
+    """
+    import ctypes
+    import ctypes.util
+
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        return bool(libc.malloc_trim(0))
+    except (OSError, AttributeError):
+        return False

@@ -13,7 +13,8 @@ each one
 3. its joints are formed (the appended masses of its children from their ``M_0``, the
    placements relative to it from the node tables), its mode set computed (through the
    cache), and its invariants projected;
-4. the FE matrices are released: nothing of the run refers to them any more.
+4. the FE matrices are released: nothing of the run refers to them any more, and the
+   freed memory is handed back to the OS (:func:`cmsgen.memory.release_freed`).
 
 Peak memory is then that of the largest component's FE model and reduction (plus the
 components still awaiting another instance, and the mode sets of all, which are the
@@ -32,6 +33,7 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_mass
+from cmsgen.memory import release_freed
 from cmsgen.model.components import build_component, check_nodes, instance_model_pair
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache, compute_mode_set
@@ -98,4 +100,5 @@ def instance_reductions(structure: Structure, fes: Mapping[str, FEModel] | None 
         blocks[inst] = instance_blocks(model, mode_set, node,
                                        structure.component_of(inst).damping)
         del model, eigen                   # the instance's FE matrices end here
+        release_freed()                    # and leave the resident set
     return {inst: blocks[inst] for inst in structure.instances}
