@@ -114,12 +114,14 @@ def main() -> None:
     if a.also_default:
         variants["cmsgen-H"] = lambda: run_cmsgen(None)
     times: dict[str, list[float]] = {k: [] for k in variants}
+    cpu: dict[str, list[float]] = {k: [] for k in variants}    # robust to other jobs' load
     out = {}
     for _ in range(a.repeat):                         # alternate, best of each
         for name, fn in variants.items():
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             out[name] = fn()
             times[name].append(time.perf_counter() - t0)
+            cpu[name].append(time.process_time() - c0)
     psi = out["exudyn"]
     hz = {"exudyn": reduced_hz(psi, k3, m3)}
     for name in variants.keys() - {"exudyn"}:
@@ -155,7 +157,9 @@ def main() -> None:
           f"{hz['exudyn'][6]:.3f} … {hz['exudyn'][-1]:.1f} Hz. cmsgen (plain II-10) takes "
           f"{best['cmsgen'] / best['exudyn']:.2f} of Exudyn's time (Exudyn "
           f"{best['exudyn'] / best['cmsgen']:.2f}×). All times (s): "
-          + ", ".join(f"{k} {[round(t, 2) for t in v]}" for k, v in times.items()) + ".")
+          + ", ".join(f"{k} {[round(t, 2) for t in v]}" for k, v in times.items())
+          + "; CPU (s): " + ", ".join(f"{k} {[round(t, 2) for t in v]}" for k, v in cpu.items())
+          + ".")
     if diff("cmsgen") > 1e-6:
         raise SystemExit(f"the Craig–Bampton bases disagree: {diff('cmsgen'):.2e}")
 
