@@ -168,7 +168,8 @@ def error_pct(hz: list[float], ref: list[float]) -> float:
     return round(max(100 * abs(f - r) / r for f, r in pairs), 12)
 
 
-def measure(case: str, modes: int, results: dict, skip: tuple[str, ...] = ()) -> None:
+def measure(case: str, modes: int, results: dict, skip: tuple[str, ...] = (),
+            extra_args: tuple[str, ...] = ()) -> None:
     params = CASES[case]
     eig_variants = [("eig", [])]
     if case not in FE_ONLY and has_workers():
@@ -186,13 +187,13 @@ def measure(case: str, modes: int, results: dict, skip: tuple[str, ...] = ()) ->
                       "machine": machine(), "load_average": os.getloadavg()})
         if case not in NO_FE and "fe-eig" not in skip:
             print(f"[{case}] fe-eig …", flush=True)
-            entry["fe-eig"] = run(["fe-eig", path, "--modes", str(modes)])
+            entry["fe-eig"] = run(["fe-eig", path, "--modes", str(modes), *extra_args])
             _save(results, case)
         if case in FE_ONLY or "eig" in skip:
             return
         for label, extra in eig_variants:
             print(f"[{case}] {label} …", flush=True)
-            entry[label] = run(["eig", path, "--modes", str(modes), *extra])
+            entry[label] = run(["eig", path, "--modes", str(modes), *extra, *extra_args])
             _save(results, case)
 
 
@@ -290,6 +291,9 @@ def main() -> None:
     p.add_argument("--report", action="store_true", help="only print the table")
     p.add_argument("--skip", choices=("fe-eig", "eig"), action="append", default=[],
                    help="do not run this command (repeatable)")
+    p.add_argument("--rigid-cutoff", type=float, default=None, metavar="HZ",
+                   help="passed to both commands (10M: model D's rigid rows carry round-off "
+                        "∝ ‖K‖, beyond the default 0.001 Hz)")
     p.add_argument("--results", default=RESULTS.name,
                    help=f"file in {RESULTS.parent.name}/ to write (the report reads every "
                         "scale*.json there)")
@@ -300,7 +304,8 @@ def main() -> None:
         for case in a.cases.split(","):
             if case not in CASES:
                 raise SystemExit(f"unknown case {case!r}; use {', '.join(CASES)}")
-            measure(case, a.modes, results, tuple(a.skip))
+            extra = () if a.rigid_cutoff is None else ("--rigid-cutoff", str(a.rigid_cutoff))
+            measure(case, a.modes, results, tuple(a.skip), extra)
     merged: dict = {}
     for f in sorted(RESULTS.parent.glob("scale*.json")):
         for case, entry in json.loads(f.read_text()).items():
