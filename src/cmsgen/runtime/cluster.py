@@ -129,6 +129,13 @@ class Runner:
         """Whether a Dask client is open (tasks run in other processes)."""
         return self._client is not None
 
+    @property
+    def asks_for_processes(self) -> bool:
+        """Whether tasks are meant for other processes whatever their size: ``workers`` ≥ 2
+        or a scheduler was given (or a client is open already)."""
+        return (self.scheduler is not None or (self.workers or 0) >= 2
+                or self._client is not None)
+
     def _wants_cluster(self, work: Sequence[float]) -> int:
         """Processes a map of tasks of ``work`` wants (-1: the scheduler's; 0: none, run
         serially here)."""

@@ -40,6 +40,7 @@ from cmsgen.symbolic.kinematics import Layout
 from cmsgen.symbolic.recursion import body_jacobians, dense_jacobian, junctions
 from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
 from cmsgen.synthesis.modesets import instance_mode_sets
+from cmsgen.synthesis.stream import instance_reductions
 
 __all__ = ["ReducedModel", "expansions", "junction_tree", "reorient", "synthesise"]
 
@@ -205,11 +206,16 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     ----------
     structure : Structure
     fes : mapping component → FEModel, optional
-        From :func:`~cmsgen.model.components.build_components` when not given.
+        Built one component at a time when not given, each released once its instances are
+        reduced (:func:`~cmsgen.synthesis.stream.instance_reductions`).
     cache : ModeSetCache, optional
         Shares the reductions of identical instances (and runs, if on disk).
     runner : Runner, optional
-        Where the distinct reductions run (:mod:`cmsgen.runtime.cluster`; default: here).
+        Where the distinct reductions run (:mod:`cmsgen.runtime.cluster`). When it asks for
+        processes (``workers`` ≥ 2 or a scheduler) they are its tasks, and this process holds
+        every component's FE model meanwhile; otherwise (default, and ``workers`` None or 1)
+        they run here one component at a time, each component's FE model released after its
+        reduction, so that memory follows the largest component.
 
     Examples
     --------
@@ -220,17 +226,22 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     >>> rm.n_dof, rm.n_rigid, rm.expansion["panel_left"].shape
     (84, 6, (18, 84))
     """
-    if fes is None:
-        fes = build_components(structure)
-    placements = place_instances(structure, fes)
-    models, eigen = instance_models(structure, fes)   # spiders applied once per instance
-    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen,
-                              runner=runner)
-    blocks = {}
-    for inst in structure.instances:
-        node = None if inst == structure.root else structure.attachment(inst).node
-        blocks[inst] = instance_blocks(models[inst], sets[inst], node,
-                                       structure.component_of(inst).damping)
+    if runner is None or not runner.asks_for_processes:
+        blocks = instance_reductions(structure, fes, cache)   # FE matrices released as it goes
+    else:
+        # the distinct reductions are tasks on other processes (each builds its component
+        # there); this process holds every component's FE model meanwhile
+        if fes is None:
+            fes = build_components(structure)
+        placements = place_instances(structure, fes)
+        models, eigen = instance_models(structure, fes)   # spiders applied once per instance
+        sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen,
+                                  runner=runner)
+        blocks = {}
+        for inst in structure.instances:
+            node = None if inst == structure.root else structure.attachment(inst).node
+            blocks[inst] = instance_blocks(models[inst], sets[inst], node,
+                                           structure.component_of(inst).damping)
     offsets, _ = _layout(structure, blocks)
     return _assemble(structure, blocks, offsets, expansions(structure, blocks, offsets))
 
