@@ -15,11 +15,26 @@ columns (the rigid-body modes) are always kept.
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg as sla
 
 __all__ = ["DEPENDENCE_TOL", "independent_columns"]
 
 #: Relative residual below which a column is dependent on the earlier ones.
 DEPENDENCE_TOL = 1e-8
+
+
+def _diagonal_of_r(v: np.ndarray, cols: list[int]) -> np.ndarray:
+    """|r_jj| (k,) of the Householder QR of ``v[:, cols]`` (zero past the row count), from
+    LAPACK's ``dgeqrf`` in place on one column-major copy (the peak memory of the test)."""
+    a = np.asfortranarray(v[:, cols]) if len(cols) < v.shape[1] else np.array(v, order="F")
+    lwork = max(1, a.shape[1] * 64)            # the blocked code's workspace (block size ≤ 64)
+    qr, _, _, info = sla.lapack.dgeqrf(a, lwork=lwork, overwrite_a=True)
+    if info:                                   # pragma: no cover - LAPACK argument error
+        raise ValueError(f"dgeqrf failed (info {info})")
+    res = np.zeros(len(cols))
+    d = np.abs(np.diagonal(qr))
+    res[: d.size] = d
+    return res
 
 
 def independent_columns(vectors: np.ndarray, n_fixed: int = 0,
@@ -42,9 +57,7 @@ def independent_columns(vectors: np.ndarray, n_fixed: int = 0,
     cand = list(range(m))           # the columns still in the basis, in order
     start = 0                       # cand[:start] are decided (kept)
     while start < len(cand):
-        r = np.linalg.qr(v[:, cand], mode="r")            # (min(n, k), k)
-        res = np.zeros(len(cand))
-        res[: r.shape[0]] = np.abs(np.diagonal(r))
+        res = _diagonal_of_r(v, cand)
         drop = next((p for p in range(start, len(cand))
                      if not (cand[p] < n_fixed
                              or (size[cand[p]] > 0.0 and res[p] > tol * size[cand[p]]
