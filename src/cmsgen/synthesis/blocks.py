@@ -43,6 +43,9 @@ class InstanceBlocks:
         ``Z = [Φ | Φ_r(J)]``; absent DOF rows are zero.
     mass, stiffness, structural, viscous : ndarray, shape (m + 6, m + 6)
         ``Zᵀ M Z``, ``Zᵀ K Z``, ``g Zᵀ K Z`` and ``Zᵀ C Z``.
+    stiffness_abs : ndarray, shape (m + 6, m + 6), optional
+        ``|Z|ᵀ |K| |Z|``: what the round-off of the computed ``Zᵀ K Z`` is bounded by (a small
+        multiple of ε times it); large on the rigid columns, whose exact energy is zero.
     """
 
     fe: NodeTable
@@ -52,6 +55,7 @@ class InstanceBlocks:
     stiffness: np.ndarray
     structural: np.ndarray
     viscous: np.ndarray
+    stiffness_abs: np.ndarray | None = None
 
     @property
     def n_modes(self) -> int:
@@ -100,4 +104,4 @@ def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
     z.setflags(write=False)
     return InstanceBlocks(fe=node_table(fe), mode_set=mode_set, basis=z, mass=_project(fe.mass, z),
                           stiffness=stiff, structural=damping.structural * stiff,
-                          viscous=visc)
+                          viscous=visc, stiffness_abs=_project(abs(fe.stiffness), np.abs(z)))

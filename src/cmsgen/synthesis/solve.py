@@ -27,7 +27,7 @@ from cmsgen.runtime.threads import small_dense
 from cmsgen.synthesis.dofmap import physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel
 
-__all__ = ["ReducedEigen", "reduced_eigen", "scaled_eigh"]
+__all__ = ["ReducedEigen", "eigen_roundoff", "reduced_eigen", "scaled_eigh"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,7 +57,7 @@ class ReducedEigen:
     def frequencies_hz(self) -> np.ndarray:
         """Natural frequencies (Hz); rigid-body modes 0."""
         return frequencies_hz(self.eigenvalues, self.rigid_hz,
-                              roundoff(self.model.stiffness, self.vectors))
+                              eigen_roundoff(self.model, self.vectors))
 
     def shapes(self, instance: str, modes: slice | np.ndarray | None = None) -> np.ndarray:
         """Physical mode shapes (6n_j, k) of ``instance`` (own frame)."""
@@ -108,6 +108,35 @@ def _singular_mass(mass: np.ndarray) -> bool:
 
 
 @small_dense()
+def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
+    """η_k (k,): what the energy x_kᵀ K x_k of mass-normalised vectors (n_q, k) may be in
+    floating point — the larger of the round-off of the product with K as assembled
+    (:func:`~cmsgen.analysis.eigen.roundoff`) and that of forming K from the components,
+
+        η_k = 10 ε |x_k|ᵀ (Σ_j |E_j|ᵀ |Z_j|ᵀ |K_j| |Z_j| |E_j|) |x_k|,
+
+    which grows with ‖K_j‖ of the FE models: a stiff or fine component's rigid-body rows
+    carry round-off far above ε ‖K‖ of the low-order model.
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from cmsgen.synthesis.reduced import synthesise
+    >>> from pathlib import Path
+    >>> rm = synthesise(load_structure(Path(__file__).parents[3] / "models"
+    ...                                / "platform_with_panels.toml"))
+    >>> x = reduced_eigen(rm).vectors
+    >>> bool(np.all(eigen_roundoff(rm, x) >= roundoff(rm.stiffness, x)))
+    True
+    """
+    s = np.zeros_like(model.stiffness)
+    for inst, b in model.blocks.items():
+        if b.stiffness_abs is not None:
+            e = np.abs(model.expansion[inst])
+            s += e.T @ b.stiffness_abs @ e
+    return np.maximum(roundoff(model.stiffness, vectors), roundoff(s, vectors))
+
+
 def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEigen:
     """All eigenpairs of the low-order model (Jacobi-scaled LAPACK ``eigh``, module docstring).
 
@@ -135,7 +164,7 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
         lam, vec, cond, cond_s = scaled_eigh(model.stiffness, model.mass)
     lam, vec = resolve_zeros(lam, vec, model.stiffness, model.mass)   # zeros: Rayleigh
     try:
-        frequencies_hz(lam, rigid_hz, roundoff(model.stiffness, vec))
+        frequencies_hz(lam, rigid_hz, eigen_roundoff(model, vec))
     except IndefiniteError as exc:
         x = vec[:, 0]
         j = int(np.argmin(x * (model.stiffness @ x)))
