@@ -26,18 +26,20 @@ from cmsgen.export.kernels import KERNEL_CFLAGS, KERNEL_DIR, external, plans_of
 EPS = np.finfo(float).eps
 DRIVER = Path(__file__).parents[2] / "codegen" / "driver.c"
 
-# (n, const coordinates, bodies as (parent, joint, modal)): a root with modes, two leaves on
-# it (one with a joint axis), one grandchild; plus a root without parent chain.
+# (n, const coordinates, bodies as (parent, joint, modal), links as (parent body, columns of
+# Φ)): a root with modes, two leaves on it (one with joint axes and the parent's modal rows,
+# one with a joint axis only), one grandchild; plus a root without parent chain.
 LAYOUTS = {
     "tree": (14, [2, 3, 4, 7, 8, 9, 12, 13],
-             [([0, 1], [], [2, 3, 4]), ([0, 1, 2], [5, 6], [7, 8]), ([0, 1, 3], [], [9]),
-              ([0, 1, 2, 5], [10, 11], [12, 13])]),
-    "joint-only": (5, [3, 4], [([], [0, 1, 2], [3, 4])]),
+             [([0, 1], [], [2, 3, 4]), ([0, 1, 2], [5, 6], [7, 8]), ([0, 1], [9], []),
+              ([0, 1, 2, 5, 6, 7], [10, 11], [12, 13])],
+             [(-1, 0), (0, 1), (0, 0), (1, 1)]),
+    "joint-only": (5, [3, 4], [([], [0, 1, 2], [3, 4])], [(-1, 0)]),
 }
 
 
 def _blocks(layout):
-    n, const_ix, bodies = LAYOUTS[layout]
+    n, const_ix, bodies, _ = LAYOUTS[layout]
     bodies = [tuple(np.array(v, dtype=np.int64) for v in b) for b in bodies]
     const = np.zeros((n, n))
     const[const_ix, const_ix] = 1.0 + np.arange(len(const_ix))
@@ -46,28 +48,43 @@ def _blocks(layout):
 
 @pytest.mark.parametrize("layout", sorted(LAYOUTS), ids=sorted(LAYOUTS))
 def test_assembly_equals_dense_oracle(layout):
-    """M = M_c + Σ_i [J^P J^E 0]ᵀ𝕄_i[J^P J^E I] on the coordinates of body i (numpy, dense,
-    every product of the definition), to round-off of its largest entry."""
+    """M = M_c + Σ_i [J^P J^E 0]ᵀ𝕄_i[J^P J^E I] on the coordinates of body i, with
+    J_i = [A_i J_parent, B_i Φ_i, E_i] (numpy, dense, every product of the definition), to
+    round-off of its largest entry."""
     n, const, bodies = _blocks(layout)
     rng = np.random.default_rng(1)
-    args, want = [], const.copy()
-    for par, joint, modal in bodies:
-        jp, je = rng.normal(size=(6, par.size)), rng.normal(size=(6, joint.size))
+    args, want, jacs, links = [], const.copy(), [], []
+    for (par, joint, modal), (parent, mb) in zip(bodies, LAYOUTS[layout][3], strict=True):
+        a_m, b_m = rng.normal(size=(6, 6)), rng.normal(size=(6, 6))
+        phi = rng.normal(size=(6, mb))
+        parts = ([a_m @ jacs[parent]] if parent >= 0 else []) + ([b_m @ phi] if mb else [])
+        e = rng.normal(size=(6, par.size + joint.size - sum(x.shape[1] for x in parts)))
+        k = np.hstack([*parts, e])
+        jacs.append(k)
+        links.append((parent, phi if mb else None))
         a = rng.normal(size=(6, 6))
         mrr, mrf = a @ a.T, rng.normal(size=(6, modal.size))
-        args += [jp, je, mrr, mrf]
+        args += [a_m if parent >= 0 else [], b_m if mb else [], e, mrr, mrf]
         ix = np.concatenate([par, joint, modal])
-        k = np.hstack([jp, je])
         t = np.zeros((ix.size, ix.size))
         t[:k.shape[1], :k.shape[1]] = k.T @ mrr @ k
         t[:k.shape[1], k.shape[1]:] = k.T @ mrf
         t[k.shape[1]:, :k.shape[1]] = (k.T @ mrf).T
         want[np.ix_(ix, ix)] += t
-    f = external(assembly_plan(n, const, bodies))
+    f = external(assembly_plan(n, const, bodies, links))
     got = np.array(f(*args))
     assert f.sparsity_out(0) == mass_pattern(n, const, bodies)
-    # each entry: sums of ≤ 4 bodies' 6 x 6 products, 50 eps of the largest entry is generous
-    assert np.abs(got - want).max() <= 50 * EPS * np.abs(want).max()
+    # each entry: sums of ≤ 4 bodies' products of ≤ 3 levels of 6 x 6 maps, 200 eps of the
+    # largest entry is generous
+    assert np.abs(got - want).max() <= 200 * EPS * np.abs(want).max()
+
+
+def test_assembly_plan_refuses_a_link_that_does_not_fit():
+    """A parent's Jacobian with more columns than the body's parent chain: ModelError."""
+    bodies = [tuple(np.array(v, dtype=np.int64) for v in b)
+              for b in (([0, 1], [], []), ([0], [2], []))]
+    with pytest.raises(ModelError, match="link"):
+        assembly_plan(3, np.zeros((3, 3)), bodies, [(-1, None), (0, None)])
 
 
 def _spd(pattern: np.ndarray, rng) -> np.ndarray:

@@ -2,7 +2,11 @@
 
 **Assembly** of the mass matrix from the bodies' blocks (:mod:`cmsgen.export.bodyterms`):
 body i with parent-chain coordinates P_i (p), own joint axes E_i (a) and modes O_i (m),
-Jacobian blocks J^P (6, p), J^E (6, a) and body mass 𝕄_rr (6, 6), 𝕄_rf (6, m):
+Jacobian blocks J^P (6, p), J^E (6, a) and body mass 𝕄_rr (6, 6), 𝕄_rf (6, m); the
+Jacobians are built in the kernel from the junction maps (A_i, B_i, E_i of
+:mod:`cmsgen.symbolic.recursion`) and the parents' constant modal rows Φ_J:
+
+    [J^P J^E] = [A_i J_parent, B_i Φ_J, E_i]
 
     M = M_c + Σ_groups G_g + Σ_i (B_i at rows P_i ∪ E_i, columns E_i ∪ O_i, and mirror)
     G_g = Σ_{i ∈ g} J^Pᵀ 𝕄_rr J^P    (bodies of one parent chain, lower triangle, mirrored)
@@ -27,12 +31,14 @@ import casadi as ca
 import numpy as np
 import scipy.sparse as sp
 
+from cmsgen.errors import ModelError
 from cmsgen.export.kernels import Plan, make_plan
 
-__all__ = ["BodyBlocks", "assembly_plan", "block_solve_plan", "mass_pattern", "quadratic_plan",
-           "quadratic_terms"]
+__all__ = ["BodyBlocks", "JacobianLink", "assembly_plan", "block_solve_plan", "mass_pattern",
+           "quadratic_plan", "quadratic_terms"]
 
 BodyBlocks = tuple[np.ndarray, np.ndarray, np.ndarray]     # parent P, joint E, modal O
+JacobianLink = tuple[int, np.ndarray | None]                      # parent body, its modal rows Φ
 
 
 def _up(n: int, m: int) -> int:
@@ -86,9 +92,17 @@ def mass_pattern(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> ca.
     return ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
 
 
-def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Plan:
-    """The plan of the assembly kernel (module docstring): inputs J^P, J^E, 𝕄_rr, 𝕄_rf of
-    every body in turn (dense), output M (n, n) on :func:`mass_pattern`.
+def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
+                  links: Sequence[JacobianLink] | None = None) -> Plan:
+    """The plan of the assembly kernel (module docstring): inputs A, B, E, 𝕄_rr, 𝕄_rf of
+    every body in turn (dense), output M (n, n) on :func:`mass_pattern`. Each body's
+    Jacobian is built in the kernel, parents first, from its ``links`` entry (parent, Φ):
+
+        J = [J^P J^E] = [A J_parent, B Φ, E]
+
+    ``parent`` the position in ``bodies`` of the body whose J it extends (−1: none, A not
+    read, an empty input), Φ (6, m_b) constant (None: no B, an empty input); E (6, k) the
+    remaining columns. ``links`` None: no parent and no Φ for any body (E = J).
 
     Examples
     --------
@@ -96,9 +110,11 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
     >>> b = (np.array([0]), np.array([1]), np.array([2]))
     >>> f = external(assembly_plan(3, np.diag([0, 0, 2.0]), [b]))
     >>> j = np.ones((6, 1))
-    >>> np.array(f(j, j, np.eye(6), j)).tolist()
+    >>> np.array(f([], [], np.ones((6, 2)), np.eye(6), j)).tolist()
     [[6.0, 6.0, 6.0], [6.0, 6.0, 6.0], [6.0, 6.0, 2.0]]
     """
+    if links is None:
+        links = [(-1, None)] * len(bodies)
     groups, pattern = _blocks(n, const, bodies)
     at = _positions(pattern)
     head, pos, src, off, pack = [], [], [], 0, 0
@@ -139,14 +155,31 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> Pl
     starts = np.r_[0, brk] if src1.size else src1
     lens = np.diff(np.r_[starts, src1.size])
     runs = np.column_stack([starts, src1[starts], lens]).ravel()
-    part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *head,
+    jat = off + 1 + pack                                 # the Jacobians' region
+    joff = np.cumsum([0] + [6 * (par.size + joint.size) for par, joint, _ in bodies])
+    link_part, phis, ins = [], [], []
+    for i, ((par, joint, modal), (parent, phi)) in enumerate(zip(bodies, links, strict=True)):
+        cols = 0 if parent < 0 else bodies[parent][0].size + bodies[parent][1].size
+        mb = 0 if phi is None else np.shape(phi)[1]
+        ke = par.size + joint.size - cols - mb
+        if (cols + mb > par.size or (phi is not None and np.shape(phi)[0] != 6)
+                or not -1 <= parent < i):
+            raise ModelError(f"assembly plan: body {i}'s link does not fit its columns")
+        at_phi = rc.size + sum(p.size for p in phis)
+        link_part += [-1 if parent < 0 else jat + joff[parent], cols, mb, at_phi, ke,
+                      jat + joff[i]]
+        if phi is not None:
+            phis.append(np.asarray(phi, dtype=float).ravel(order="F"))
+        ins += [ca.Sparsity.dense(6, 6) if parent >= 0 else ca.Sparsity.dense(0, 0),
+                ca.Sparsity.dense(6, 6) if mb else ca.Sparsity.dense(0, 0),
+                ca.Sparsity.dense(6, ke), ca.Sparsity.dense(6, 6),
+                ca.Sparsity.dense(6, modal.size)]
+    part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *link_part, *head,
             runs.size // 3, *runs, extra.size // 2, *extra, *cix]
-    work = off + 1 + pack
-    base = np.asarray(const, dtype=float)[rc, cc_]
-    dense = [ca.Sparsity.dense(6, k) for par, joint, modal in bodies
-             for k in (par.size, joint.size, 6, modal.size)]
+    work = jat + int(joff[-1])
+    base = np.concatenate([np.asarray(const, dtype=float)[rc, cc_], *phis])
     out = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
-    return make_plan("assemble", dense, [out], work, part, base)
+    return make_plan("assemble", ins, [out], work, part, base)
 
 
 def block_solve_plan(pattern: ca.Sparsity, leaves: Sequence[tuple[np.ndarray, np.ndarray]]

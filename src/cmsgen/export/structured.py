@@ -47,13 +47,23 @@ from cmsgen.symbolic.recursion import body_jacobians, body_velocities, junctions
 
 __all__ = ["body_mass_function", "structured_functions"]
 
-def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms]) -> ca.MX:
+def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms], model: SymbolicModel,
+          maps: list) -> ca.MX:
     """M (n, n) by the assembly kernel (:func:`~cmsgen.export.kernel_plans.assembly_plan`:
-    the bodies' dense products and their scatter into M, in C)."""
+    the bodies' Jacobians J_i = [A_i J_p, B_i Φ_J, E_i] from their junction maps, the dense
+    products and their scatter into M, in C)."""
     if not moving:                      # every body at rest: M is its constant part
         return ca.MX(constant(mass_c))
-    plan = assembly_plan(n, mass_c, [(t.parent, t.joint, t.modal) for t in moving])
-    args = [ca.densify(x) for t in moving for x in (t.jp, t.je, t.mrr, t.mrf)]
+    where = {t.body: k for k, t in enumerate(moving)}
+    links, args = [], []
+    for t in moving:
+        body, jn = model.bodies[t.body], maps[t.body]
+        parent = -1 if body.parent is None else where.get(body.parent, -1)
+        phi = None if body.parent is None or jn.b is None else body.parent_node_modes
+        links.append((parent, phi))
+        args += [jn.a if parent >= 0 else ca.MX(0, 0), jn.b if phi is not None else ca.MX(0, 0),
+                 ca.densify(jn.e), ca.densify(t.mrr), ca.densify(t.mrf)]
+    plan = assembly_plan(n, mass_c, [(t.parent, t.joint, t.modal) for t in moving], links)
     return external(plan).call(args)[0]
 
 
@@ -108,7 +118,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
                        q_mass=qm, functions=shared)
     xis = body_velocities(model.bodies, lay, maps, qd)
     moving = [t for t in terms if t is not None]
-    mass = _mass(n, mass_c, moving)
+    mass = _mass(n, mass_c, moving, model, maps)
 
     mc = constant(mass_c)
     t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))

@@ -64,23 +64,53 @@ CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsge
 /* n rounded up to a multiple of m. */
 static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1) / m * m; }
 
+/* Z (6 x c) = X (6 x 6) Y (6 x c), column-major; X null: Z = 0. */
+CMSGEN_TARGET static void CMSGEN_ISA(mm6)(cmsgen_int c, const double* restrict x,
+                                           const double* restrict y, double* restrict z) {
+  cmsgen_int j, r, l;
+  for (j = 0; j < c; ++j) {
+    double acc[6] = {0, 0, 0, 0, 0, 0};
+    if (x)
+      for (l = 0; l < 6; ++l) {
+        const double t = y[l + 6 * j];
+        for (r = 0; r < 6; ++r) acc[r] += x[r + 6 * l] * t;
+      }
+    for (r = 0; r < 6; ++r) z[r + 6 * j] = acc[r];
+  }
+}
+
 /* Plan of CMSGEN_ASSEMBLE (kernel part K): K[0] nonzeros of M, K[1] groups, K[2] bodies,
  * K[3] the count of constant nonzeros, K[4] size of the products' region of the work vector
- * (its last entry a zero); per group: p, g, the g body numbers, the offset of its product; per body: p,
- * a, m, the offsets of its product and of the product's transpose; then the count and
- * (first nonzero, first position, length) runs that copy the products into the nonzeros of
- * M in their order, the count and (nonzero, position) pairs of further contributions, and
- * the K[3] nonzeros with a constant part (their values in data). Body b reads arg[4b..4b+3] = J^P (6 x p), J^E (6 x a), Mrr (6 x 6),
- * Mrf (6 x m):
+ * (its last entry a zero); per body the link of its Jacobian: the offset of the parent's J
+ * in the work vector (-1: none) and its columns np, the columns mb of the parent's modal
+ * rows Phi (6 x mb), their offset in data, the columns ke of E and the offset of the body's
+ * J; per group: p, g, the g body numbers, the offset of its product; per body: p, a, m, the
+ * offsets of its product and of the product's transpose; then the count and (first
+ * nonzero, first position, length) runs that copy the products into the nonzeros of M in
+ * their order, the count and (nonzero, position) pairs of further contributions, and the
+ * K[3] nonzeros with a constant part (their values first in data). Body b reads
+ * arg[5b..5b+4] = A (6 x 6), B (6 x 6), E (6 x ke), Mrr (6 x 6), Mrf (6 x m). In body order
+ * (parents first):
+ *   J_b = [A J_parent, B Phi, E] = [J^P J^E]   (6 x p + a, in the work vector),
  *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf]  (and B_b'),
  * products held in the work vector, then M copied from them in runs of its nonzeros. */
 CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double* data,
                                                const double** arg, double* restrict nz,
                                                double* restrict w) {
   const cmsgen_int n_groups = k[1], n_bodies = k[2], n_const = k[3];
-  const cmsgen_int* at = k + 5;
+  const cmsgen_int* links = k + 5;
+  const cmsgen_int* at = links + 6 * n_bodies;
   double *v = w, *pack = w + k[4];
   cmsgen_int e, i, j, c, r, l;
+  for (i = 0; i < n_bodies; ++i) {                 /* the Jacobians, parents first */
+    const cmsgen_int* lk = links + 6 * i;
+    const cmsgen_int np = lk[1], mb = lk[2], ke = lk[4];
+    const double* ee = arg[5 * i + 2];
+    double* ji = w + lk[5];
+    if (lk[0] >= 0) CMSGEN_ISA(mm6)(np, arg[5 * i], w + lk[0], ji);
+    if (mb) CMSGEN_ISA(mm6)(mb, arg[5 * i + 1], data + lk[3], ji + 6 * np);
+    for (e = 0; e < 6 * ke; ++e) ji[6 * (np + mb) + e] = ee ? ee[e] : 0.0;
+  }
   for (i = 0; i < n_groups; ++i) {
     const cmsgen_int p = at[0], g = at[1];
     const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4), kk = 6 * g;
@@ -88,9 +118,8 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
     double *jt = pack, *u = jt + p8 * kk;
     for (e = 0; e < p8 * kk + kk * p4; ++e) pack[e] = 0;
     for (j = 0; j < g; ++j) {                       /* J_g' (p x 6g), U_g = [Mrr_i J_i] */
-      const double** ab = arg + 4 * bodies[j];
-      const double *jp = ab[0], *mrr = ab[2];
-      if (!jp || !mrr) continue;
+      const double *jp = w + links[6 * bodies[j] + 5], *mrr = arg[5 * bodies[j] + 3];
+      if (!mrr) continue;
       for (r = 0; r < 6; ++r)
         for (c = 0; c < p; ++c) jt[c + p8 * (6 * j + r)] = jp[r + 6 * c];
       for (c = 0; c < p; ++c)
@@ -107,18 +136,18 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
     const cmsgen_int p = at[0], a = at[1], m = at[2], nr = p + a, ncol = a + m;
     const cmsgen_int r8 = CMSGEN_ISA(up)(nr, 8), c4 = CMSGEN_ISA(up)(ncol, 4);
     const cmsgen_int c8 = CMSGEN_ISA(up)(ncol, 8), r4 = CMSGEN_ISA(up)(nr, 4);
-    const double** ab = arg + 4 * i;
-    const double *jp = ab[0], *je = ab[1], *mrr = ab[2], *mrf = ab[3];
+    const double *jp = w + links[6 * i + 5], *je = jp + 6 * p;
+    const double *mrr = arg[5 * i + 3], *mrf = arg[5 * i + 4];
     double *kt = pack, *cm = kt + 6 * r8, *ct = cm + 6 * c4, *kn = ct + 6 * c8;
     double *out = v + at[3], *out_t = v + at[4];
     at += 5;
     if (!nr || !ncol) continue;
     for (e = 0; e < 6 * (r8 + c4 + c8 + r4); ++e) pack[e] = 0;
     for (r = 0; r < 6; ++r) {                       /* K' = [J^P J^E]' (p + a x 6), and K */
-      if (jp) for (c = 0; c < p; ++c) kt[c + r8 * r] = kn[r + 6 * c] = jp[r + 6 * c];
-      if (je) for (c = 0; c < a; ++c) kt[p + c + r8 * r] = kn[r + 6 * (p + c)] = je[r + 6 * c];
+      for (c = 0; c < p; ++c) kt[c + r8 * r] = kn[r + 6 * c] = jp[r + 6 * c];
+      for (c = 0; c < a; ++c) kt[p + c + r8 * r] = kn[r + 6 * (p + c)] = je[r + 6 * c];
     }
-    if (je && mrr)                                  /* C = [Mrr J^E, Mrf] (6 x a + m) */
+    if (mrr)                                        /* C = [Mrr J^E, Mrf] (6 x a + m) */
       for (c = 0; c < a; ++c)
         for (r = 0; r < 6; ++r) {
           double acc = 0;
