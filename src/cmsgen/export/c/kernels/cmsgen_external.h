@@ -19,11 +19,11 @@
   cmsgen_int sym##_n_out(void) { return plan[2]; }                                           \
   const cmsgen_int* sym##_sparsity_in(cmsgen_int i);                                         \
   const cmsgen_int* sym##_sparsity_in(cmsgen_int i) {                                        \
-    return i >= 0 && i < plan[1] ? plan + plan[CMSGEN_HEADER + i] : 0;                       \
+    return i >= 0 && i < plan[1] ? plan + plan[CMSGEN_PLAN_HEADER + i] : 0;                  \
   }                                                                                          \
   const cmsgen_int* sym##_sparsity_out(cmsgen_int i);                                        \
   const cmsgen_int* sym##_sparsity_out(cmsgen_int i) {                                       \
-    return i >= 0 && i < plan[2] ? plan + plan[CMSGEN_HEADER + plan[1] + i] : 0;             \
+    return i >= 0 && i < plan[2] ? plan + plan[CMSGEN_PLAN_HEADER + plan[1] + i] : 0;        \
   }                                                                                          \
   int sym##_work(cmsgen_int* sz_arg, cmsgen_int* sz_res, cmsgen_int* sz_iw,                  \
                  cmsgen_int* sz_w);                                                          \

@@ -17,7 +17,7 @@ typedef long long int cmsgen_int;
 
 enum { CMSGEN_ASSEMBLE = 1, CMSGEN_BLOCK_SOLVE = 2, CMSGEN_QUADRATIC = 3,
        CMSGEN_QUADRATIC_FWD = 4, CMSGEN_QUADRATIC_ADJ = 5 };
-enum { CMSGEN_HEADER = 5 };
+enum { CMSGEN_PLAN_HEADER = 5 };
 
 /* The instruction set the kernels run with: 0 portable C, 1 AVX2/FMA (x86-64 only).
  * cmsgen_kernels_select(-1) chooses by the processor (the default, at the first call), or
