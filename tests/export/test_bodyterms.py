@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from cmsgen.export.bodyterms import body_mass_function, body_mass_gradient
+from cmsgen.export.bodyterms import body_gradient_kernel, body_mass_function, body_mass_gradient
 from cmsgen.symbolic import build_model
 from export.bodies import random_body
 
@@ -36,6 +36,19 @@ def test_gradient_equals_reverse_mode(case, seed):
     got = np.array(body_mass_gradient(inv, "b")(*args)).ravel()
     assert np.abs(want).max() > 1e-3                  # the η-dependence is really there
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+
+
+@pytest.mark.parametrize("case", sorted(CASES), ids=sorted(CASES))
+def test_gradient_kernel_equals_gradient(case):
+    """The gradient C kernel equals the MX gradient (itself checked against AD above): the
+    same sums of ≤ 18 + 3m + m(m+1)/2 products in another order, 100 eps of the largest."""
+    inv = _invariants(*CASES[case], 3)
+    m = inv.n_modes
+    rng = np.random.default_rng(20)
+    args = (rng.normal(size=m), rng.normal(size=6), rng.normal(size=m))
+    want = np.array(body_mass_gradient(inv, "b")(*args)).ravel()
+    got = np.array(body_gradient_kernel(inv, "b")(*args)).ravel()
+    assert np.abs(got - want).max() <= 100 * np.finfo(float).eps * np.abs(want).max()
 
 
 def test_body_without_modes_has_empty_gradient():

@@ -109,9 +109,10 @@ def test_leaf_with_a_free_axis_and_no_modes():
 
 
 def test_instances_of_one_component_share_their_mass_functions():
-    """Two identical arms at different joints: one mgrad_ function and one body-mass kernel
-    plan (cmsgen_quadratic_…) for both in the C (the hub has its own plan), and the values of
-    the symbolic model (oracle) with their different joint kinematics."""
+    """Two identical arms at different joints: one body-mass kernel plan (cmsgen_quadratic_…)
+    and one gradient kernel plan (cmsgen_gradient_…) for both in the C (the hub has its own
+    plans), and the values of the symbolic model (oracle) with their different joint
+    kinematics."""
     rng = np.random.default_rng(13)
     hub = random_body("hub", None, 6, 5, rng)
     arms = []
@@ -130,8 +131,9 @@ def test_instances_of_one_component_share_their_mass_functions():
     gen = ca.CodeGenerator("dyn.c")
     gen.add(f["dynamics"])
     text = gen.dump()
-    assert set(re.findall(r"/\* ((?:mass|mgrad)_arm\d+):", text)) == {"mgrad_arm0"}
+    assert not re.findall(r"/\* ((?:mass|mgrad)_arm\d+):", text)   # no MX functions left
     assert len(set(re.findall(r"/\* (cmsgen_quadratic_[0-9a-f]+):", text))) == 2
+    assert len(set(re.findall(r"/\* (cmsgen_gradient_[0-9a-f]+):", text))) == 2
 
 
 @pytest.mark.parametrize("normalised", [True, False], ids=["mass-normalised", "orthonormal"])

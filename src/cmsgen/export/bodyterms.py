@@ -25,9 +25,8 @@ import scipy.sparse as sp
 
 from cmsgen.symbolic.invariants import Invariants
 
-__all__ = ["BodyTerms", "body_mass_function", "body_mass_gradient", "body_mass_kernel",
-           "body_terms", "constant",
-           "scatter", "shared_body_function"]
+__all__ = ["BodyTerms", "body_gradient_kernel", "body_mass_function", "body_mass_gradient",
+           "body_mass_kernel", "body_terms", "constant", "scatter", "shared_body_function"]
 
 
 def constant(a: np.ndarray) -> ca.DM:
@@ -142,6 +141,38 @@ def body_mass_gradient(inv: Invariants, name: str) -> ca.Function:
     csym = ca.reshape(c[k.ravel(order="F").tolist()], m, m) * ca.DM(half)
     return ca.Function(f"mgrad_{name}", [eta, xi, eta_d], [g + ca.mtimes(csym, eta)],
                        ["eta", "xi", "etad"], ["g"])
+
+
+def body_gradient_kernel(inv: Invariants, name: str) -> ca.Function:
+    """:func:`body_mass_gradient` as cmsgen's gradient C kernel (an external function,
+    ``CMSGEN_GRADIENT`` in ``c/kernels/cmsgen_kernels_impl.h``): the products with S̄ᵀ, H̄ᵀ and
+    the pair coefficients of N in C, not as CasADi's dense products. No derivatives (the
+    gradient enters h, which is not differentiated). A body without modes keeps the MX
+    function.
+
+    Examples
+    --------
+    >>> from cmsgen.symbolic.invariants import compute_invariants
+    >>> inv = compute_invariants(sp.identity(12, format="csr"), sp.csr_matrix((12, 12)),
+    ...                          np.array([[0.0, 0, 0], [1.0, 0, 0]]), np.eye(12)[:, [7]])
+    >>> args = (0.3, np.arange(1.0, 7.0), 0.7)
+    >>> k, f = body_gradient_kernel(inv, "b"), body_mass_gradient(inv, "b")
+    >>> bool(np.allclose(np.array(k(*args)), np.array(f(*args)), rtol=1e-14, atol=0))
+    True
+    """
+    from cmsgen.export.kernels import external, make_plan
+
+    m = inv.n_modes
+    if not m:
+        return body_mass_gradient(inv, name)
+    s_r, h_r = _stacked(inv)
+    g = np.ascontiguousarray(np.vstack([s_r, h_r]).T)          # (m, 18 + 3m)
+    coef, j, l = _pair_coefficients(inv.n2, m)                  # (6, m(m+1)/2)
+    vec = ca.Sparsity.dense
+    plan = make_plan("gradient", [vec(m, 1), vec(6, 1), vec(m, 1)], [vec(m, 1)],
+                     g.shape[1] + j.size, [m, j.size, g.shape[1], *j, *l],
+                     np.concatenate([g.ravel(), coef.ravel()]))
+    return external(plan)
 
 
 def body_mass_kernel(inv: Invariants, name: str, omega_cross: bool = True) -> ca.Function:

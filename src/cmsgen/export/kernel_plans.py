@@ -156,7 +156,7 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
     lens = np.diff(np.r_[starts, src1.size])
     runs = np.column_stack([starts, src1[starts], lens]).ravel()
     jat = off + 1 + pack                                 # the Jacobians' region
-    joff = np.cumsum([0] + [6 * (par.size + joint.size) for par, joint, _ in bodies])
+    joff = np.cumsum([0] + [6 * _up(par.size + joint.size, 4) for par, joint, _ in bodies])
     link_part, phis, ins = [], [], []
     for i, ((par, joint, modal), (parent, phi)) in enumerate(zip(bodies, links, strict=True)):
         cols = 0 if parent < 0 else bodies[parent][0].size + bodies[parent][1].size
@@ -176,7 +176,7 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
                 ca.Sparsity.dense(6, modal.size)]
     part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *link_part, *head,
             runs.size // 3, *runs, extra.size // 2, *extra, *cix]
-    work = jat + int(joff[-1])
+    work = jat + int(joff[-1]) + 8                       # slack of the runs' 4-double moves
     base = np.concatenate([np.asarray(const, dtype=float)[rc, cc_], *phis])
     out = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())
     return make_plan("assemble", ins, [out], work, part, base)

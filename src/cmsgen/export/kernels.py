@@ -45,7 +45,7 @@ KERNEL_FILES = ("cmsgen_kernels.c", "cmsgen_kernels.h", "cmsgen_kernels_impl.h",
 KERNEL_CFLAGS = ("-O3", "-fPIC", "-std=c99", "-ffp-contract=fast", "-Wall", "-Wextra",
                  "-Werror")
 KINDS = {"assemble": 1, "block_solve": 2, "quadratic": 3, "quadratic_fwd": 4,
-         "quadratic_adj": 5}
+         "quadratic_adj": 5, "gradient": 6}
 _HEADER = 5
 
 _PLANS: dict[str, Plan] = {}

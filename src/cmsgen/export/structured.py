@@ -10,7 +10,8 @@ o_i):
 
 M_c = Σ_i S_iᵀ M_ff S_i is the constant block. In h, ∂T/∂q is reverse-mode AD through
 the kinematics with the body masses held at a copy qm of q, plus each body's explicit
-η-gradient (:func:`~cmsgen.export.bodyterms.body_mass_gradient`); AD through the masses
+η-gradient (:func:`~cmsgen.export.bodyterms.body_mass_gradient`, in C:
+:func:`~cmsgen.export.bodyterms.body_gradient_kernel`); AD through the masses
 would transpose their constant arrays on every call. The solve for q̈ eliminates
 every leaf body's own coordinates first (block elimination, an articulated inertia):
 
@@ -18,9 +19,10 @@ every leaf body's own coordinates first (block elimination, an articulated inert
     q̈_core = S⁻¹ (r_core − Σ_i J_i^Pᵀ C_i D_i⁻¹ r_i),   q̈_i = D_i⁻¹ (r_i − C_iᵀ J_i^P q̈_P)
 
 so only the core (the non-leaf bodies' coordinates) is factorised. Nothing is expanded into
-one scalar graph: per-body kinematics are nested functions; the body masses, the assembly
-of M and the solve for q̈ are cmsgen's C kernels, called as external functions
-(:mod:`cmsgen.export.kernel_plans`); the C source grows linearly with the bodies.
+one scalar graph: per-body kinematics are nested functions; the body masses, their energy
+gradients, the assembly of M and the solve for q̈ are cmsgen's C kernels, called as
+external functions (:mod:`cmsgen.export.kernel_plans`); the C source grows linearly with the
+bodies.
 """
 
 from __future__ import annotations
@@ -33,8 +35,8 @@ import numpy as np
 from cmsgen.errors import FastPathWarning, ModelError
 from cmsgen.export.bodyterms import (
     BodyTerms,
+    body_gradient_kernel,
     body_mass_function,
-    body_mass_gradient,
     body_terms,
     constant,
     scatter,
@@ -136,7 +138,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
             t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
             if omega_cross:
                 grad = shared_body_function(shared, "mgrad", model.invariants[t.body],
-                                            model.bodies[t.body].name, body_mass_gradient)
+                                            model.bodies[t.body].name, body_gradient_kernel)
                 g_parts.append((t.modal, grad(qm[t.modal.tolist()], vr, eta_d)))
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)

@@ -74,6 +74,11 @@ int cmsgen_kernel_eval(const cmsgen_int* plan, const double* data, const double*
       if (cmsgen_isa == 1) return avx2_quadratic(plan[0], k, data, arg, res, w);
 #endif
       return portable_quadratic(plan[0], k, data, arg, res, w);
+    case CMSGEN_GRADIENT:
+#ifdef CMSGEN_HAVE_AVX2
+      if (cmsgen_isa == 1) return avx2_gradient(k, data, arg, res, w);
+#endif
+      return portable_gradient(k, data, arg, res, w);
     default:
       return 1;
   }

@@ -1,5 +1,5 @@
 /* cmsgen kernels: the hand-written C of the generated libraries (body masses and their
- * derivatives, assembly of M, block solve).
+ * derivatives, their energy's eta-gradient, assembly of M, block solve).
  *
  * Each kernel is driven by a plan: a constant integer array (sizes, index maps) and a constant
  * double array (values), written as data by cmsgen.export.kernels for one model. The plans
@@ -16,7 +16,8 @@
 typedef long long int cmsgen_int;
 
 enum { CMSGEN_ASSEMBLE = 1, CMSGEN_BLOCK_SOLVE = 2, CMSGEN_QUADRATIC = 3,
-       CMSGEN_QUADRATIC_FWD = 4, CMSGEN_QUADRATIC_ADJ = 5 };
+       CMSGEN_QUADRATIC_FWD = 4, CMSGEN_QUADRATIC_ADJ = 5,
+       CMSGEN_GRADIENT = 6 };
 enum { CMSGEN_PLAN_HEADER = 5 };
 
 /* The instruction set the kernels run with: 0 portable C, 1 AVX2/FMA (x86-64 only).

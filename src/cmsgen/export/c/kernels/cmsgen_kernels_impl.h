@@ -64,9 +64,10 @@ CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsge
 /* n rounded up to a multiple of m. */
 static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1) / m * m; }
 
-/* Z (6 x c) = X (6 x 6) Y (6 x c), column-major; X null: Z = 0. */
+/* Z (6 x c, leading dimension ldz) = X (6 x 6) Y (6 x c), column-major; X null: Z = 0. */
 CMSGEN_TARGET static void CMSGEN_ISA(mm6)(cmsgen_int c, const double* restrict x,
-                                           const double* restrict y, double* restrict z) {
+                                           const double* restrict y, double* restrict z,
+                                           cmsgen_int ldz) {
   cmsgen_int j, r, l;
   for (j = 0; j < c; ++j) {
     double acc[6] = {0, 0, 0, 0, 0, 0};
@@ -75,7 +76,7 @@ CMSGEN_TARGET static void CMSGEN_ISA(mm6)(cmsgen_int c, const double* restrict x
         const double t = y[l + 6 * j];
         for (r = 0; r < 6; ++r) acc[r] += x[r + 6 * l] * t;
       }
-    for (r = 0; r < 6; ++r) z[r + 6 * j] = acc[r];
+    for (r = 0; r < 6; ++r) z[r + ldz * j] = acc[r];
   }
 }
 
@@ -107,9 +108,11 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
     const cmsgen_int np = lk[1], mb = lk[2], ke = lk[4];
     const double* ee = arg[5 * i + 2];
     double* ji = w + lk[5];
-    if (lk[0] >= 0) CMSGEN_ISA(mm6)(np, arg[5 * i], w + lk[0], ji);
-    if (mb) CMSGEN_ISA(mm6)(mb, arg[5 * i + 1], data + lk[3], ji + 6 * np);
+    const cmsgen_int nj = np + mb + ke, n4 = CMSGEN_ISA(up)(nj, 4);
+    if (lk[0] >= 0) CMSGEN_ISA(mm6)(np, arg[5 * i], w + lk[0], ji, 6);
+    if (mb) CMSGEN_ISA(mm6)(mb, arg[5 * i + 1], data + lk[3], ji + 6 * np, 6);
     for (e = 0; e < 6 * ke; ++e) ji[6 * (np + mb) + e] = ee ? ee[e] : 0.0;
+    for (e = 6 * nj; e < 6 * n4; ++e) ji[e] = 0;   /* zero columns up to a multiple of 4 */
   }
   for (i = 0; i < n_groups; ++i) {
     const cmsgen_int p = at[0], g = at[1];
@@ -122,12 +125,7 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
       if (!mrr) continue;
       for (r = 0; r < 6; ++r)
         for (c = 0; c < p; ++c) jt[c + p8 * (6 * j + r)] = jp[r + 6 * c];
-      for (c = 0; c < p; ++c)
-        for (r = 0; r < 6; ++r) {
-          double acc = 0;
-          for (l = 0; l < 6; ++l) acc += mrr[r + 6 * l] * jp[l + 6 * c];
-          u[6 * j + r + kk * c] = acc;
-        }
+      CMSGEN_ISA(mm6)(p, mrr, jp, u + 6 * j, kk);
     }
     CMSGEN_ISA(gemm_8x4)(p8, p4, kk, jt, p8, u, kk, v + at[2 + g], p8, 1);
     at += 3 + g;
@@ -138,27 +136,25 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
     const cmsgen_int c8 = CMSGEN_ISA(up)(ncol, 8), r4 = CMSGEN_ISA(up)(nr, 4);
     const double *jp = w + links[6 * i + 5], *je = jp + 6 * p;
     const double *mrr = arg[5 * i + 3], *mrf = arg[5 * i + 4];
-    double *kt = pack, *cm = kt + 6 * r8, *ct = cm + 6 * c4, *kn = ct + 6 * c8;
+    double *kt = pack, *cm = kt + 6 * r8, *ct = cm + 6 * c4;
     double *out = v + at[3], *out_t = v + at[4];
     at += 5;
     if (!nr || !ncol) continue;
-    for (e = 0; e < 6 * (r8 + c4 + c8 + r4); ++e) pack[e] = 0;
-    for (r = 0; r < 6; ++r) {                       /* K' = [J^P J^E]' (p + a x 6), and K */
-      for (c = 0; c < p; ++c) kt[c + r8 * r] = kn[r + 6 * c] = jp[r + 6 * c];
-      for (c = 0; c < a; ++c) kt[p + c + r8 * r] = kn[r + 6 * (p + c)] = je[r + 6 * c];
+    for (r = 0; r < 6; ++r) {                       /* K' = [J^P J^E]' (p + a x 6) */
+      for (c = 0; c < nr; ++c) kt[c + r8 * r] = jp[r + 6 * c];
+      for (; c < r8; ++c) kt[c + r8 * r] = 0;
     }
-    if (mrr)                                        /* C = [Mrr J^E, Mrf] (6 x a + m) */
-      for (c = 0; c < a; ++c)
-        for (r = 0; r < 6; ++r) {
-          double acc = 0;
-          for (l = 0; l < 6; ++l) acc += mrr[r + 6 * l] * je[l + 6 * c];
-          cm[r + 6 * c] = acc;
-        }
-    if (mrf) for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = mrf[e];
-    for (c = 0; c < ncol; ++c)
-      for (r = 0; r < 6; ++r) ct[c + c8 * r] = cm[r + 6 * c];
+    if (mrr) CMSGEN_ISA(mm6)(a, mrr, je, cm, 6);    /* C = [Mrr J^E, Mrf] (6 x a + m) */
+    else for (e = 0; e < 6 * a; ++e) cm[e] = 0;
+    for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = mrf ? mrf[e] : 0.0;
+    for (e = 6 * ncol; e < 6 * c4; ++e) cm[e] = 0;
+    for (r = 0; r < 6; ++r) {
+      for (c = 0; c < ncol; ++c) ct[c + c8 * r] = cm[r + 6 * c];
+      for (; c < c8; ++c) ct[c + c8 * r] = 0;
+    }
     CMSGEN_ISA(gemm_8x4)(r8, c4, 6, kt, r8, cm, 6, out, r8, 0);
-    CMSGEN_ISA(gemm_8x4)(c8, r4, 6, ct, c8, kn, 6, out_t, c8, 0);
+    /* K = J (6 x p + a) itself: its columns are zero up to a multiple of 4 */
+    CMSGEN_ISA(gemm_8x4)(c8, r4, 6, ct, c8, jp, 6, out_t, c8, 0);
   }
   {
     const cmsgen_int n_runs = at[0], *runs = at + 1;
@@ -169,6 +165,16 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
       double* restrict d = nz + runs[3 * e];
       const double* restrict sv = v + runs[3 * e + 1];
       const cmsgen_int len = runs[3 * e + 2];
+#ifdef CMSGEN_VECTORS
+      /* a short run as one or two 4-double moves: the runs cover the nonzeros in order, so
+       * what it writes past its end the next runs overwrite (not beyond the last nonzero;
+       * the work vector has 8 doubles of slack for the reads) */
+      if (len <= 8 && runs[3 * e] + 8 <= k[0]) {
+        *(cmsgen_v4*)d = *(const cmsgen_v4*)sv;
+        if (len > 4) *(cmsgen_v4*)(d + 4) = *(const cmsgen_v4*)(sv + 4);
+        continue;
+      }
+#endif
       for (l = 0; l < len; ++l) d[l] = sv[l];
     }
     for (e = 0; e < n_extra; ++e) nz[extra[2 * e]] += v[extra[2 * e + 1]];
@@ -389,6 +395,49 @@ CMSGEN_TARGET static int CMSGEN_ISA(quadratic)(cmsgen_int kind, const cmsgen_int
     for (r = 0; r < nq; ++r) y[rq[r]] += zs[r];
     if (res[0]) for (r = 0; r < n0; ++r) res[0][r] = y[r];
     if (res[1]) for (r = n0; r < ny; ++r) res[1][r - n0] = y[r];
+  }
+  return 0;
+}
+
+/* Plan of CMSGEN_GRADIENT (kernel part K): K[0] m, K[1] P = m(m+1)/2, K[2] the columns
+ * nl = 18 + 3m of G, then the pairs (j, l), j <= l (P each); data: G (m x nl) row-major,
+ * coef (6 x P) row-major. arg eta (m), xi = [v; w] (6), etad (m); res g (m):
+ *   lin = [vec(xi w'), vec(w etad')],   c = coef' [w0^2, 2w0w1, 2w0w2, w1^2, 2w1w2, w2^2],
+ *   g = G lin + C_sym eta,   C_sym[j][l] = c_(j,l) (j = l), c_(j,l) / 2 (j != l). */
+CMSGEN_TARGET static int CMSGEN_ISA(gradient)(const cmsgen_int* k, const double* data,
+                                               const double** arg, double** res,
+                                               double* restrict w) {
+  const cmsgen_int m = k[0], np = k[1], nl = k[2];
+  const cmsgen_int *pj = k + 3, *pl = pj + np;
+  const double *gm = data, *coef = data + m * nl;
+  const double *eta = arg[0], *xi = arg[1], *etad = arg[2];
+  double *lin = w, *c = lin + nl, *g = res[0];
+  double om[3], ww[6];
+  cmsgen_int i, a;
+  if (!g) return 0;
+  for (a = 0; a < 3; ++a) om[a] = xi ? xi[3 + a] : 0.0;
+  for (a = 0; a < 3; ++a)
+    for (i = 0; i < 6; ++i) lin[i + 6 * a] = xi ? xi[i] * om[a] : 0.0;
+  for (i = 0; i < m; ++i)
+    for (a = 0; a < 3; ++a) lin[18 + a + 3 * i] = etad ? om[a] * etad[i] : 0.0;
+  for (i = 0; i < m; ++i) g[i] = CMSGEN_ISA(dot)(nl, gm + nl * i, lin);
+  if (!eta) return 0;
+  ww[0] = om[0] * om[0]; ww[1] = 2 * om[0] * om[1]; ww[2] = 2 * om[0] * om[2];
+  ww[3] = om[1] * om[1]; ww[4] = 2 * om[1] * om[2]; ww[5] = om[2] * om[2];
+  for (i = 0; i < np; ++i) c[i] = 0;
+  for (a = 0; a < 6; ++a) {
+    const double t = ww[a];
+    const double* restrict ca = coef + np * a;
+    for (i = 0; i < np; ++i) c[i] += ca[i] * t;
+  }
+  for (i = 0; i < np; ++i) {
+    const cmsgen_int j = pj[i], l = pl[i];
+    if (j == l) {
+      g[j] += c[i] * eta[j];
+    } else {
+      g[j] += 0.5 * c[i] * eta[l];
+      g[l] += 0.5 * c[i] * eta[j];
+    }
   }
   return 0;
 }
