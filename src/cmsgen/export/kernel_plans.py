@@ -210,9 +210,16 @@ def block_solve_plan(pattern: ca.Sparsity, leaves: Sequence[tuple[np.ndarray, np
     where = np.full(n, -1, dtype=np.int64)
     where[core] = np.arange(core.size)
     c, r = np.triu_indices(core.size)
-    part = [n, core.size, len(leaves), max((max(o.size, p.size) for o, p in leaves),
-                                           default=0), *core, *at(core[r], core[c])]
-    work = core.size * core.size + core.size + 3 * (part[3] + 8) ** 2
+    # leaves of one parent chain next to each other: their Schur updates are one product
+    leaves = sorted(leaves, key=lambda leaf: tuple(int(v) for v in leaf[1]))
+    groups: dict[tuple, int] = defaultdict(int)
+    for own, par in leaves:
+        groups[tuple(int(v) for v in par)] += own.size
+    tt = max((_up(len(g), 8) * _up(len(g), 4) + (_up(len(g), 8) + _up(len(g), 4)) * kg
+              for g, kg in groups.items()), default=0)
+    part = [n, core.size, len(leaves), tt, *core, *at(core[r], core[c])]
+    work = core.size * core.size + core.size + tt
+    kofs: dict[tuple, int] = defaultdict(int)
     for own, par in leaves:
         allowed = np.zeros(n, bool)
         allowed[own] = allowed[par] = True
@@ -220,8 +227,10 @@ def block_solve_plan(pattern: ca.Sparsity, leaves: Sequence[tuple[np.ndarray, np
             return None
         oc, orr = np.triu_indices(own.size)
         pc = np.repeat(own, par.size)
-        part += [own.size, par.size, *own, *where[par], *at(own[orr], own[oc]),
-                 *at(np.tile(par, own.size), pc)]
+        key = tuple(int(v) for v in par)
+        part += [own.size, par.size, kofs[key], groups[key], *own, *where[par],
+                 *at(own[orr], own[oc]), *at(np.tile(par, own.size), pc)]
+        kofs[key] += own.size
         work += own.size * own.size + par.size * own.size + own.size
     return make_plan("block_solve", [pattern, ca.Sparsity.dense(n, 1)],
                      [ca.Sparsity.dense(n, 1)], work, part, np.zeros(0))

@@ -193,7 +193,8 @@ CMSGEN_TARGET static int CMSGEN_ISA(cholesky)(cmsgen_int n, double* restrict a) 
     if (!(d > 0)) return 1;
     d = sqrt(d);
     ac[c] = d;
-    for (r = c + 1; r < n; ++r) ac[r] /= d;
+    d = 1.0 / d;
+    for (r = c + 1; r < n; ++r) ac[r] *= d;
     for (j = c + 1; j < n; ++j) {
       const double l = ac[j];
       double* restrict aj = a + n * j;
@@ -223,21 +224,23 @@ CMSGEN_TARGET static void CMSGEN_ISA(chol_solve)(cmsgen_int n, const double* res
 }
 
 /* Plan of CMSGEN_BLOCK_SOLVE (kernel part K): K[0] n, K[1] nc (core), K[2] leaves, K[3] the
- * largest parent chain, then the nc core coordinates, the nc(nc+1)/2 positions in the
- * nonzeros of M of the core's lower triangle (-1: structural zero), and per leaf: o, p, its o
- * own coordinates, the p positions of its parent chain in the core, the o(o+1)/2 positions
- * of the lower triangle of D = M[own, own] and the p o positions of C = M[parent, own].
- * arg[0] the nonzeros of M, arg[1] r (n); res[0] x = M^-1 r (n). With D = L L',
- * Y' = C L'^-1 and y = L^-1 r_own:
- *   S = M_core - sum Y'Y,   x_core = S^-1 (r_core - sum Y'y),   x_own = L'^-1 (y - Y x_P). */
+ * size of the Schur products' region, then the nc core coordinates, the nc(nc+1)/2 positions
+ * in the nonzeros of M of the core's lower triangle (-1: structural zero), and per leaf: o,
+ * p, its first column kofs among the leaves of its parent chain and their count of columns
+ * kg (the leaves of one chain follow each other), its o own coordinates, the p positions of
+ * its parent chain in the core, the o(o+1)/2 positions of the lower triangle of
+ * D = M[own, own] and the p o positions of C = M[parent, own]. arg[0] the nonzeros of M,
+ * arg[1] r (n); res[0] x = M^-1 r (n). With D = L L', Y' = C L'^-1 and y = L^-1 r_own:
+ *   S = M_core - sum Y'Y,   x_core = S^-1 (r_core - sum Y'y),   x_own = L'^-1 (y - Y x_P),
+ * sum Y'Y over the leaves of one chain as one product [Y'_1 Y'_2 ...] [Y_1; Y_2; ...]. */
 CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const double** arg,
                                                   double** res, double* restrict w) {
-  const cmsgen_int n = k[0], nc = k[1], n_leaves = k[2], pmax = k[3];
+  const cmsgen_int n = k[0], nc = k[1], n_leaves = k[2];
   const cmsgen_int *core = k + 4, *sg = core + nc, *at = sg + nc * (nc + 1) / 2;
   const double *mnz = arg[0], *rhs = arg[1];
   double* x = res[0];
   double *s = w, *rc = s + nc * nc, *tt = rc + nc;
-  double* leaf = tt + 3 * (pmax + 8) * (pmax + 8);
+  double* leaf = tt + k[3];
   cmsgen_int i, j, c, r, e;
   if (!x) return 0;
   for (c = 0, e = 0; c < nc; ++c) {
@@ -245,43 +248,49 @@ CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const doub
     for (r = c; r < nc; ++r, ++e) s[r + nc * c] = sg[e] >= 0 && mnz ? mnz[sg[e]] : 0.0;
   }
   for (i = 0; i < n_leaves; ++i) {
-    const cmsgen_int o = at[0], p = at[1];
-    const cmsgen_int *own = at + 2, *par = own + o, *dg = par + p, *cg = dg + o * (o + 1) / 2;
+    const cmsgen_int o = at[0], p = at[1], kofs = at[2], kg = at[3];
+    const cmsgen_int *own = at + 4, *par = own + o, *dg = par + p, *cg = dg + o * (o + 1) / 2;
+    const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4);
     double *l = leaf, *yt = l + o * o, *y = yt + p * o;
+    double *pa = tt + p8 * p4, *pb = pa + p8 * kg;
     for (c = 0, e = 0; c < o; ++c)
       for (r = c; r < o; ++r, ++e) l[r + o * c] = dg[e] >= 0 && mnz ? mnz[dg[e]] : 0.0;
     if (CMSGEN_ISA(cholesky)(o, l)) return 1;
     for (e = 0; e < p * o; ++e) yt[e] = cg[e] >= 0 && mnz ? mnz[cg[e]] : 0.0;
     for (c = 0; c < o; ++c) {                       /* Y' L' = C, column by column */
       double* restrict yc = yt + p * c;
+      const double inv = 1.0 / l[c + o * c];
       for (j = 0; j < c; ++j) {
         const double v = l[c + o * j];
         const double* restrict yj = yt + p * j;
         for (r = 0; r < p; ++r) yc[r] -= yj[r] * v;
       }
-      for (r = 0; r < p; ++r) yc[r] /= l[c + o * c];
+      for (r = 0; r < p; ++r) yc[r] *= inv;
     }
     for (c = 0; c < o; ++c) y[c] = rhs ? rhs[own[c]] : 0.0;
     CMSGEN_ISA(chol_solve)(o, l, y, 0);
-    {                                               /* T = Y'Y, lower triangle */
-      const cmsgen_int p8 = CMSGEN_ISA(up)(p, 8), p4 = CMSGEN_ISA(up)(p, 4);
-      double *pa = tt + p8 * p4, *pb = pa + p8 * o;
-      for (j = 0; j < o; ++j)
-        for (r = 0; r < p8; ++r) {
-          pa[r + p8 * j] = r < p ? yt[r + p * j] : 0.0;
-          if (r < p4) pb[j + o * r] = r < p ? yt[r + p * j] : 0.0;
-        }
-      CMSGEN_ISA(gemm_8x4)(p8, p4, o, pa, p8, pb, o, tt, p8, 1);
-      for (c = 0; c < p; ++c)
-        for (r = c; r < p; ++r) tt[r + p * c] = tt[r + p8 * c];
-    }
     for (c = 0; c < p; ++c) {
       double acc = 0;
       for (j = 0; j < o; ++j) acc += yt[c + p * j] * y[j];
       rc[par[c]] -= acc;
-      for (r = c; r < p; ++r) {
-        const cmsgen_int a = par[r], b = par[c];
-        if (a >= b) s[a + nc * b] -= tt[r + p * c]; else s[b + nc * a] -= tt[r + p * c];
+    }
+    for (j = 0; j < o; ++j) {                       /* Y' into the chain's products */
+      double* restrict pj = pa + p8 * (kofs + j);
+      for (r = 0; r < p; ++r) {
+        pj[r] = yt[r + p * j];
+        pb[kofs + j + kg * r] = yt[r + p * j];
+      }
+      for (; r < p8; ++r) pj[r] = 0;
+      for (r = p; r < p4; ++r) pb[kofs + j + kg * r] = 0;
+    }
+    if (kofs + o == kg) {                           /* T = sum Y'Y of the chain, lower */
+      CMSGEN_ISA(gemm_8x4)(p8, p4, kg, pa, p8, pb, kg, tt, p8, 1);
+      for (c = 0; c < p; ++c) {
+        const cmsgen_int b = par[c];
+        for (r = c; r < p; ++r) {
+          const cmsgen_int a = par[r];
+          if (a >= b) s[a + nc * b] -= tt[r + p8 * c]; else s[b + nc * a] -= tt[r + p8 * c];
+        }
       }
     }
     leaf = y + o;
@@ -291,10 +300,10 @@ CMSGEN_TARGET static int CMSGEN_ISA(block_solve)(const cmsgen_int* k, const doub
   CMSGEN_ISA(chol_solve)(nc, s, rc, 1);
   for (c = 0; c < nc; ++c) x[core[c]] = rc[c];
   at = sg + nc * (nc + 1) / 2;
-  leaf = tt + 3 * (pmax + 8) * (pmax + 8);
+  leaf = tt + k[3];
   for (i = 0; i < n_leaves; ++i) {
     const cmsgen_int o = at[0], p = at[1];
-    const cmsgen_int *own = at + 2, *par = own + o, *cg = par + p + o * (o + 1) / 2;
+    const cmsgen_int *own = at + 4, *par = own + o, *cg = par + p + o * (o + 1) / 2;
     double *l = leaf, *yt = l + o * o, *y = yt + p * o;
     for (j = 0; j < o; ++j) {
       double acc = y[j];
