@@ -10,6 +10,7 @@
 #define CMSGEN_VECTORS 1
 /* four doubles, any alignment of a double, aliasing doubles */
 typedef double cmsgen_v4 __attribute__((vector_size(32), aligned(8), may_alias));
+typedef double cmsgen_v2 __attribute__((vector_size(16), aligned(8), may_alias));
 #endif
 
 #define CMSGEN_ISA(name) portable_##name

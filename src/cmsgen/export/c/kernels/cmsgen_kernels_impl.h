@@ -64,18 +64,42 @@ CMSGEN_TARGET static void CMSGEN_ISA(gemm_8x4)(cmsgen_int n, cmsgen_int q, cmsge
 /* n rounded up to a multiple of m. */
 static cmsgen_int CMSGEN_ISA(up)(cmsgen_int n, cmsgen_int m) { return (n + m - 1) / m * m; }
 
-/* Z (6 x c, leading dimension ldz) = X (6 x 6) Y (6 x c), column-major; X null: Z = 0. */
+/* Z (6 x c, leading dimension ldz) = X (6 x 6) Y (6 x c), column-major; X null: Z = 0.
+ * Four columns at a time: eight independent vector sums (no chain of dependent
+ * multiply-adds). */
 CMSGEN_TARGET static void CMSGEN_ISA(mm6)(cmsgen_int c, const double* restrict x,
                                            const double* restrict y, double* restrict z,
                                            cmsgen_int ldz) {
-  cmsgen_int j, r, l;
-  for (j = 0; j < c; ++j) {
+  cmsgen_int j = 0, r, l;
+  if (!x) {
+    for (j = 0; j < c; ++j)
+      for (r = 0; r < 6; ++r) z[r + ldz * j] = 0;
+    return;
+  }
+#ifdef CMSGEN_VECTORS
+  for (; j + 4 <= c; j += 4) {
+    cmsgen_v4 h0 = {0, 0, 0, 0}, h1 = h0, h2 = h0, h3 = h0;
+    cmsgen_v2 t0 = {0, 0}, t1 = t0, t2 = t0, t3 = t0;
+    const double* yj = y + 6 * j;
+    for (l = 0; l < 6; ++l) {
+      const cmsgen_v4 xh = *(const cmsgen_v4*)(x + 6 * l);
+      const cmsgen_v2 xt = *(const cmsgen_v2*)(x + 6 * l + 4);
+      const double a0 = yj[l], a1 = yj[l + 6], a2 = yj[l + 12], a3 = yj[l + 18];
+      h0 += xh * a0; t0 += xt * a0; h1 += xh * a1; t1 += xt * a1;
+      h2 += xh * a2; t2 += xt * a2; h3 += xh * a3; t3 += xt * a3;
+    }
+    *(cmsgen_v4*)(z + ldz * j) = h0; *(cmsgen_v2*)(z + ldz * j + 4) = t0;
+    *(cmsgen_v4*)(z + ldz * (j + 1)) = h1; *(cmsgen_v2*)(z + ldz * (j + 1) + 4) = t1;
+    *(cmsgen_v4*)(z + ldz * (j + 2)) = h2; *(cmsgen_v2*)(z + ldz * (j + 2) + 4) = t2;
+    *(cmsgen_v4*)(z + ldz * (j + 3)) = h3; *(cmsgen_v2*)(z + ldz * (j + 3) + 4) = t3;
+  }
+#endif
+  for (; j < c; ++j) {
     double acc[6] = {0, 0, 0, 0, 0, 0};
-    if (x)
-      for (l = 0; l < 6; ++l) {
-        const double t = y[l + 6 * j];
-        for (r = 0; r < 6; ++r) acc[r] += x[r + 6 * l] * t;
-      }
+    for (l = 0; l < 6; ++l) {
+      const double t = y[l + 6 * j];
+      for (r = 0; r < 6; ++r) acc[r] += x[r + 6 * l] * t;
+    }
     for (r = 0; r < 6; ++r) z[r + ldz * j] = acc[r];
   }
 }
@@ -329,12 +353,17 @@ CMSGEN_TARGET static double CMSGEN_ISA(dot)(cmsgen_int n, const double* restrict
   cmsgen_int i = 0;
   double s;
 #ifdef CMSGEN_VECTORS
-  cmsgen_v4 s0 = {0, 0, 0, 0}, s1 = s0;
-  for (; i + 8 <= n; i += 8) {
+  cmsgen_v4 s0 = {0, 0, 0, 0}, s1 = s0, s2 = s0, s3 = s0;
+  for (; i + 16 <= n; i += 16) {
     s0 += *(const cmsgen_v4*)(a + i) * *(const cmsgen_v4*)(b + i);
     s1 += *(const cmsgen_v4*)(a + i + 4) * *(const cmsgen_v4*)(b + i + 4);
+    s2 += *(const cmsgen_v4*)(a + i + 8) * *(const cmsgen_v4*)(b + i + 8);
+    s3 += *(const cmsgen_v4*)(a + i + 12) * *(const cmsgen_v4*)(b + i + 12);
   }
+  for (; i + 4 <= n; i += 4) s0 += *(const cmsgen_v4*)(a + i) * *(const cmsgen_v4*)(b + i);
   s0 += s1;
+  s2 += s3;
+  s0 += s2;
   s = (s0[0] + s0[1]) + (s0[2] + s0[3]);
 #else
   double t0 = 0, t1 = 0, t2 = 0, t3 = 0;
@@ -346,6 +375,39 @@ CMSGEN_TARGET static double CMSGEN_ISA(dot)(cmsgen_int n, const double* restrict
 #endif
   for (; i < n; ++i) s += a[i] * b[i];
   return s;
+}
+
+/* y = A x, A (n x m) column-major: 16 rows at a time held in registers over all m columns
+ * (no store per multiply-add), then 4, the last rows one by one. */
+CMSGEN_TARGET static void CMSGEN_ISA(gemv)(cmsgen_int n, cmsgen_int m,
+                                            const double* restrict a,
+                                            const double* restrict x, double* restrict y) {
+  cmsgen_int r = 0, i;
+#ifdef CMSGEN_VECTORS
+  for (; r + 16 <= n; r += 16) {
+    cmsgen_v4 y0 = {0, 0, 0, 0}, y1 = y0, y2 = y0, y3 = y0;
+    for (i = 0; i < m; ++i) {
+      const double v = x[i];
+      const double* ai = a + r + n * i;
+      y0 += *(const cmsgen_v4*)ai * v;
+      y1 += *(const cmsgen_v4*)(ai + 4) * v;
+      y2 += *(const cmsgen_v4*)(ai + 8) * v;
+      y3 += *(const cmsgen_v4*)(ai + 12) * v;
+    }
+    *(cmsgen_v4*)(y + r) = y0; *(cmsgen_v4*)(y + r + 4) = y1;
+    *(cmsgen_v4*)(y + r + 8) = y2; *(cmsgen_v4*)(y + r + 12) = y3;
+  }
+  for (; r + 4 <= n; r += 4) {
+    cmsgen_v4 y0 = {0, 0, 0, 0};
+    for (i = 0; i < m; ++i) y0 += *(const cmsgen_v4*)(a + r + n * i) * x[i];
+    *(cmsgen_v4*)(y + r) = y0;
+  }
+#endif
+  for (; r < n; ++r) {
+    double acc = 0;
+    for (i = 0; i < m; ++i) acc += a[r + n * i] * x[i];
+    y[r] = acc;
+  }
 }
 
 /* Plan of CMSGEN_QUADRATIC and its derivatives (kernel part K): K[0] m, K[1] ny, K[2] the
@@ -392,13 +454,8 @@ CMSGEN_TARGET static int CMSGEN_ISA(quadratic)(cmsgen_int kind, const cmsgen_int
       const double dj = d ? d[pj[i]] : 0.0, dl = d ? d[pl[i]] : 0.0;
       pi[i] = kind == CMSGEN_QUADRATIC ? ej * el : ej * dl + dj * el;
     }
-    for (r = 0; r < nl; ++r) ys[r] = 0;
-    if (d)
-      for (i = 0; i < m; ++i) {
-        const double v = d[i];
-        const double* ai = a + nl * i;
-        for (r = 0; r < nl; ++r) ys[r] += ai[r] * v;
-      }
+    if (d) CMSGEN_ISA(gemv)(nl, m, a, d, ys);
+    else for (r = 0; r < nl; ++r) ys[r] = 0;
     for (r = 0; r < nq; ++r) zs[r] = CMSGEN_ISA(dot)(np, q + np * r, pi);
     for (r = 0; r < nl; ++r) y[rl[r]] += ys[r];
     for (r = 0; r < nq; ++r) y[rq[r]] += zs[r];
