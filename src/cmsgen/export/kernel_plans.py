@@ -79,6 +79,21 @@ def _blocks(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]):
     return groups, pattern
 
 
+def _runs(src: np.ndarray, zero: int) -> list[int]:
+    """(first nonzero, first position, length, step) of the runs in which the nonzeros of M
+    read the products at evenly spaced positions ``src`` (``zero``: no product, alone)."""
+    out, i, n = [], 0, src.size
+    while i < n:
+        j, step = i + 1, 1
+        if src[i] != zero and j < n and src[j] != zero and src[j] != src[i]:
+            step = int(src[j] - src[i])
+            while j < n and src[j] != zero and src[j] - src[j - 1] == step:
+                j += 1
+        out += [i, int(src[i]), j - i, step if j - i > 1 else 1]
+        i = j
+    return out
+
+
 def mass_pattern(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks]) -> ca.Sparsity:
     """The sparsity of M (union of the constant part and of every body's blocks).
 
@@ -133,14 +148,13 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
         r8, c4 = _up(rows.size, 8), _up(cols.size, 4)
         r, c = np.tile(np.arange(rows.size), cols.size), np.repeat(np.arange(cols.size),
                                                                    rows.size)
-        c8, r4 = _up(cols.size, 8), _up(rows.size, 4)
-        slot, slot_t = off + r + r8 * c, off + r8 * c4 + c + c8 * r    # B and Bᵀ
+        slot = off + r + r8 * c                  # B; Bᵀ read from it (strided runs)
         mirror = ~((r >= par.size) & (c < joint.size))   # the E × E block is computed whole
         pos += [at(rows[r], cols[c]), at(cols[c], rows[r])[mirror]]
-        src += [slot, slot_t[mirror]]
-        head += [par.size, joint.size, modal.size, off, off + r8 * c4]
-        off += r8 * c4 + c8 * r4
-        pack = max(pack, 6 * (r8 + c4 + c8 + r4))
+        src += [slot, slot[mirror]]
+        head += [par.size, joint.size, modal.size, off]
+        off += r8 * c4
+        pack = max(pack, 6 * (r8 + c4))
     pos_a = np.concatenate(pos) if pos else np.zeros(0, np.int64)
     src_a = np.concatenate(src) if src else np.zeros(0, np.int64)
     order = np.argsort(pos_a, kind="stable")
@@ -151,10 +165,7 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
     extra = np.column_stack([pos_a[~first], src_a[~first]]).ravel()
     rc, cc_ = np.nonzero(const)
     cix = at(rc, cc_)
-    brk = np.flatnonzero((np.diff(src1) != 1) | (src1[1:] == off)) + 1 if src1.size else src1
-    starts = np.r_[0, brk] if src1.size else src1
-    lens = np.diff(np.r_[starts, src1.size])
-    runs = np.column_stack([starts, src1[starts], lens]).ravel()
+    runs = _runs(src1, off)
     jat = off + 1 + pack                                 # the Jacobians' region
     joff = np.cumsum([0] + [6 * _up(par.size + joint.size, 4) for par, joint, _ in bodies])
     link_part, phis, ins = [], [], []
@@ -175,7 +186,7 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
                 ca.Sparsity.dense(6, ke), ca.Sparsity.dense(6, 6),
                 ca.Sparsity.dense(6, modal.size)]
     part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *link_part, *head,
-            runs.size // 3, *runs, extra.size // 2, *extra, *cix]
+            len(runs) // 4, *runs, extra.size // 2, *extra, *cix]
     work = jat + int(joff[-1]) + 8                       # slack of the runs' 4-double moves
     base = np.concatenate([np.asarray(const, dtype=float)[rc, cc_], *phis])
     out = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())

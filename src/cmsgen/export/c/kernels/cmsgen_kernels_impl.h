@@ -110,14 +110,14 @@ CMSGEN_TARGET static void CMSGEN_ISA(mm6)(cmsgen_int c, const double* restrict x
  * in the work vector (-1: none) and its columns np, the columns mb of the parent's modal
  * rows Phi (6 x mb), their offset in data, the columns ke of E and the offset of the body's
  * J; per group: p, g, the g body numbers, the offset of its product; per body: p, a, m, the
- * offsets of its product and of the product's transpose; then the count and (first
- * nonzero, first position, length) runs that copy the products into the nonzeros of M in
- * their order, the count and (nonzero, position) pairs of further contributions, and the
+ * offset of its product; then the count and (first nonzero, first position, length, step)
+ * runs that copy the products into the nonzeros of M in their order (a step other than 1:
+ * the mirror B_b' read from B_b), the count and (nonzero, position) pairs of further contributions, and the
  * K[3] nonzeros with a constant part (their values first in data). Body b reads
  * arg[5b..5b+4] = A (6 x 6), B (6 x 6), E (6 x ke), Mrr (6 x 6), Mrf (6 x m). In body order
  * (parents first):
  *   J_b = [A J_parent, B Phi, E] = [J^P J^E]   (6 x p + a, in the work vector),
- *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf]  (and B_b'),
+ *   G = sum_{i in group} J^P_i' Mrr_i J^P_i,   B_b = [J^P J^E]' [Mrr J^E, Mrf],
  * products held in the work vector, then M copied from them in runs of its nonzeros. */
 CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double* data,
                                                const double** arg, double* restrict nz,
@@ -157,12 +157,11 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
   for (i = 0; i < n_bodies; ++i) {
     const cmsgen_int p = at[0], a = at[1], m = at[2], nr = p + a, ncol = a + m;
     const cmsgen_int r8 = CMSGEN_ISA(up)(nr, 8), c4 = CMSGEN_ISA(up)(ncol, 4);
-    const cmsgen_int c8 = CMSGEN_ISA(up)(ncol, 8), r4 = CMSGEN_ISA(up)(nr, 4);
     const double *jp = w + links[6 * i + 5], *je = jp + 6 * p;
     const double *mrr = arg[5 * i + 3], *mrf = arg[5 * i + 4];
-    double *kt = pack, *cm = kt + 6 * r8, *ct = cm + 6 * c4;
-    double *out = v + at[3], *out_t = v + at[4];
-    at += 5;
+    double *kt = pack, *cm = kt + 6 * r8;
+    double* out = v + at[3];
+    at += 4;
     if (!nr || !ncol) continue;
     for (r = 0; r < 6; ++r) {                       /* K' = [J^P J^E]' (p + a x 6) */
       for (c = 0; c < nr; ++c) kt[c + r8 * r] = jp[r + 6 * c];
@@ -172,28 +171,26 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
     else for (e = 0; e < 6 * a; ++e) cm[e] = 0;
     for (e = 0; e < 6 * m; ++e) cm[6 * a + e] = mrf ? mrf[e] : 0.0;
     for (e = 6 * ncol; e < 6 * c4; ++e) cm[e] = 0;
-    for (r = 0; r < 6; ++r) {
-      for (c = 0; c < ncol; ++c) ct[c + c8 * r] = cm[r + 6 * c];
-      for (; c < c8; ++c) ct[c + c8 * r] = 0;
-    }
     CMSGEN_ISA(gemm_8x4)(r8, c4, 6, kt, r8, cm, 6, out, r8, 0);
-    /* K = J (6 x p + a) itself: its columns are zero up to a multiple of 4 */
-    CMSGEN_ISA(gemm_8x4)(c8, r4, 6, ct, c8, jp, 6, out_t, c8, 0);
   }
   {
     const cmsgen_int n_runs = at[0], *runs = at + 1;
-    const cmsgen_int n_extra = runs[3 * n_runs];
-    const cmsgen_int *extra = runs + 3 * n_runs + 1, *cix = extra + 2 * n_extra;
+    const cmsgen_int n_extra = runs[4 * n_runs];
+    const cmsgen_int *extra = runs + 4 * n_runs + 1, *cix = extra + 2 * n_extra;
     v[k[4] - 1] = 0;
     for (e = 0; e < n_runs; ++e) {
-      double* restrict d = nz + runs[3 * e];
-      const double* restrict sv = v + runs[3 * e + 1];
-      const cmsgen_int len = runs[3 * e + 2];
+      double* restrict d = nz + runs[4 * e];
+      const double* restrict sv = v + runs[4 * e + 1];
+      const cmsgen_int len = runs[4 * e + 2], step = runs[4 * e + 3];
+      if (step != 1) {                              /* a transposed block: strided */
+        for (l = 0; l < len; ++l) d[l] = sv[step * l];
+        continue;
+      }
 #ifdef CMSGEN_VECTORS
       /* a short run as one or two 4-double moves: the runs cover the nonzeros in order, so
        * what it writes past its end the next runs overwrite (not beyond the last nonzero;
        * the work vector has 8 doubles of slack for the reads) */
-      if (len <= 8 && runs[3 * e] + 8 <= k[0]) {
+      if (len <= 8 && runs[4 * e] + 8 <= k[0]) {
         *(cmsgen_v4*)d = *(const cmsgen_v4*)sv;
         if (len > 4) *(cmsgen_v4*)(d + 4) = *(const cmsgen_v4*)(sv + 4);
         continue;
