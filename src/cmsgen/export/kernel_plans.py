@@ -165,6 +165,10 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
     extra = np.column_stack([pos_a[~first], src_a[~first]]).ravel()
     rc, cc_ = np.nonzero(const)
     cix = at(rc, cc_)
+    corder = np.argsort(cix, kind="stable")                # constants in the order of M
+    cix, rc, cc_ = cix[corder], rc[corder], cc_[corder]
+    cstart = np.flatnonzero(np.r_[True, np.diff(cix) != 1]) if cix.size else cix
+    cruns = np.column_stack([cix[cstart], np.diff(np.r_[cstart, cix.size])]).ravel()
     runs = _runs(src1, off)
     jat = off + 1 + pack                                 # the Jacobians' region
     joff = np.cumsum([0] + [6 * _up(par.size + joint.size, 4) for par, joint, _ in bodies])
@@ -185,8 +189,8 @@ def assembly_plan(n: int, const: np.ndarray, bodies: Sequence[BodyBlocks],
                 ca.Sparsity.dense(6, 6) if mb else ca.Sparsity.dense(0, 0),
                 ca.Sparsity.dense(6, ke), ca.Sparsity.dense(6, 6),
                 ca.Sparsity.dense(6, modal.size)]
-    part = [pattern.nnz, len(groups), len(bodies), cix.size, off + 1, *link_part, *head,
-            len(runs) // 4, *runs, extra.size // 2, *extra, *cix]
+    part = [pattern.nnz, len(groups), len(bodies), cstart.size, off + 1, *link_part, *head,
+            len(runs) // 4, *runs, extra.size // 2, *extra, *cruns]
     work = jat + int(joff[-1]) + 8                       # slack of the runs' 4-double moves
     base = np.concatenate([np.asarray(const, dtype=float)[rc, cc_], *phis])
     out = ca.Sparsity(n, n, pattern.indptr.tolist(), pattern.indices.tolist())

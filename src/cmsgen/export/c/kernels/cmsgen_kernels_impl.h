@@ -105,15 +105,16 @@ CMSGEN_TARGET static void CMSGEN_ISA(mm6)(cmsgen_int c, const double* restrict x
 }
 
 /* Plan of CMSGEN_ASSEMBLE (kernel part K): K[0] nonzeros of M, K[1] groups, K[2] bodies,
- * K[3] the count of constant nonzeros, K[4] size of the products' region of the work vector
- * (its last entry a zero); per body the link of its Jacobian: the offset of the parent's J
- * in the work vector (-1: none) and its columns np, the columns mb of the parent's modal
- * rows Phi (6 x mb), their offset in data, the columns ke of E and the offset of the body's
- * J; per group: p, g, the g body numbers, the offset of its product; per body: p, a, m, the
- * offset of its product; then the count and (first nonzero, first position, length, step)
- * runs that copy the products into the nonzeros of M in their order (a step other than 1:
- * the mirror B_b' read from B_b), the count and (nonzero, position) pairs of further contributions, and the
- * K[3] nonzeros with a constant part (their values first in data). Body b reads
+ * K[3] the count of runs of constant nonzeros, K[4] size of the products' region of the
+ * work vector (its last entry a zero); per body the link of its Jacobian: the offset of the
+ * parent's J in the work vector (-1: none) and its columns np, the columns mb of the
+ * parent's modal rows Phi (6 x mb), their offset in data, the columns ke of E and the offset
+ * of the body's J; per group: p, g, the g body numbers, the offset of its product; per
+ * body: p, a, m, the offset of its product; then the count and (first nonzero, first
+ * position, length, step) runs that copy the products into the nonzeros of M in their order
+ * (a step other than 1: the mirror B_b' read from B_b), the count and (nonzero, position)
+ * pairs of further contributions, and the K[3] runs (first nonzero, length) of the nonzeros
+ * with a constant part (their values first in data). Body b reads
  * arg[5b..5b+4] = A (6 x 6), B (6 x 6), E (6 x ke), Mrr (6 x 6), Mrf (6 x m). In body order
  * (parents first):
  *   J_b = [A J_parent, B Phi, E] = [J^P J^E]   (6 x p + a, in the work vector),
@@ -199,7 +200,13 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
       for (l = 0; l < len; ++l) d[l] = sv[l];
     }
     for (e = 0; e < n_extra; ++e) nz[extra[2 * e]] += v[extra[2 * e + 1]];
-    for (e = 0; e < n_const; ++e) nz[cix[e]] += data[e];
+    for (e = 0, c = 0; e < n_const; ++e) {         /* constants, in runs of the nonzeros */
+      double* restrict d = nz + cix[2 * e];
+      const double* restrict cd = data + c;
+      const cmsgen_int len = cix[2 * e + 1];
+      for (l = 0; l < len; ++l) d[l] += cd[l];
+      c += len;
+    }
   }
   return 0;
 }
