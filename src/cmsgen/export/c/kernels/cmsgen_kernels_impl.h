@@ -184,7 +184,12 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
       const double* restrict sv = v + runs[4 * e + 1];
       const cmsgen_int len = runs[4 * e + 2], step = runs[4 * e + 3];
       if (step != 1) {                              /* a transposed block: strided */
-        for (l = 0; l < len; ++l) d[l] = sv[step * l];
+        const double* restrict t = sv;
+        for (l = 0; l + 4 <= len; l += 4, t += 4 * step) {
+          const double t0 = t[0], t1 = t[step], t2 = t[2 * step], t3 = t[3 * step];
+          d[l] = t0; d[l + 1] = t1; d[l + 2] = t2; d[l + 3] = t3;
+        }
+        for (; l < len; ++l, t += step) d[l] = *t;
         continue;
       }
 #ifdef CMSGEN_VECTORS
