@@ -21,7 +21,8 @@ R_i = R_p C_i. Generalised forces of body wrenches f_i come from the backward pa
 (model D and the linear models: :mod:`cmsgen.synthesis.reduced`), CasADi SX (the symbolic
 model: :mod:`cmsgen.symbolic.kinematics`) or CasADi MX (generated code:
 :mod:`cmsgen.export.structured`; there the maps of each body are one nested SX function
-``jmap_<body>`` and only dense products with J_p and Φ_J are MX). The numpy path loops over
+``jmap_<body>``, and the products J_i = [A_i J_p, B_i Φ_J, E_i] of M are formed in the
+assembly kernel of :mod:`cmsgen.export.kernel_plans`). The numpy path loops over
 bodies only, never over FE nodes or DOFs.
 
 Coordinates: every model of the package uses one order, instance by instance, root first
