@@ -105,7 +105,7 @@ def make_plan(kind: str, inputs: Sequence[ca.Sparsity], outputs: Sequence[ca.Spa
 
     Examples
     --------
-    >>> p = make_plan("assemble", [], [ca.Sparsity.dense(1, 1)], 1, [1, 0, 0, 1, 1, 0, 0, 0],
+    >>> p = make_plan("assemble", [], [ca.Sparsity.dense(1, 1)], 1, [1, 0, 0, 1, 1, 0, 0, 0, 1],
     ...               np.array([2.5]))
     >>> p.symbol.startswith("cmsgen_assemble_"), p.ints[:5].tolist()
     (True, [1, 0, 1, 1, 11])
@@ -161,7 +161,7 @@ def external(plan: Plan) -> ca.Function:
 
     Examples
     --------
-    >>> p = make_plan("assemble", [], [ca.Sparsity.dense(1, 1)], 1, [1, 0, 0, 1, 1, 0, 0, 0],
+    >>> p = make_plan("assemble", [], [ca.Sparsity.dense(1, 1)], 1, [1, 0, 0, 1, 1, 0, 0, 0, 1],
     ...               np.array([2.5]))
     >>> float(external(p)()["o0"])
     2.5
