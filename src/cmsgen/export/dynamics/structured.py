@@ -10,7 +10,8 @@ o_i):
 
 M_c = Σ_i S_iᵀ M_ff S_i is the constant block. In h, ∂T/∂q is reverse-mode AD through
 the kinematics with the body masses held at a copy qm of q, plus each body's explicit
-η-gradient (:func:`~cmsgen.export.dynamics.bodyterms.body_mass_gradient`); AD through the masses
+η-gradient (:func:`~cmsgen.export.bodyterms.body_mass_gradient`, in C:
+:func:`~cmsgen.export.bodyterms.body_gradient_kernel`); AD through the masses
 would transpose their constant arrays on every call. The solve for q̈ eliminates
 every leaf body's own coordinates first (block elimination, an articulated inertia):
 
@@ -18,9 +19,10 @@ every leaf body's own coordinates first (block elimination, an articulated inert
     q̈_core = S⁻¹ (r_core − Σ_i J_i^Pᵀ C_i D_i⁻¹ r_i),   q̈_i = D_i⁻¹ (r_i − C_iᵀ J_i^P q̈_P)
 
 so only the core (the non-leaf bodies' coordinates) is factorised. Nothing is expanded into
-one scalar graph: per-body kinematics are nested functions; the body masses, the assembly
-of M and the solve for q̈ are cmsgen's C kernels, called as external functions
-(:mod:`cmsgen.export.emit.kernel_plans`); the C source grows linearly with the bodies.
+one scalar graph: per-body kinematics are nested functions; the body masses, their energy
+gradients, the assembly of M and the solve for q̈ are cmsgen's C kernels, called as
+external functions (:mod:`cmsgen.export.emit.kernel_plans`); the C source grows linearly with the
+bodies.
 """
 
 from __future__ import annotations
@@ -33,8 +35,8 @@ import numpy as np
 from cmsgen.errors import FastPathWarning, ModelError
 from cmsgen.export.dynamics.bodyterms import (
     BodyTerms,
+    body_gradient_kernel,
     body_mass_function,
-    body_mass_gradient,
     body_terms,
     constant,
     scatter,
@@ -47,13 +49,23 @@ from cmsgen.symbolic.recursion import body_jacobians, body_velocities, junctions
 
 __all__ = ["body_mass_function", "structured_functions"]
 
-def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms]) -> ca.MX:
-    """M (n, n) by the assembly kernel (:func:`~cmsgen.export.emit.kernel_plans.assembly_plan`:
-    the bodies' dense products and their scatter into M, in C)."""
+def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms], model: SymbolicModel,
+          maps: list) -> ca.MX:
+    """M (n, n) by the assembly kernel (:func:`~cmsgen.export.kernel_plans.assembly_plan`:
+    the bodies' Jacobians J_i = [A_i J_p, B_i Φ_J, E_i] from their junction maps, the dense
+    products and their scatter into M, in C)."""
     if not moving:                      # every body at rest: M is its constant part
         return ca.MX(constant(mass_c))
-    plan = assembly_plan(n, mass_c, [(t.parent, t.joint, t.modal) for t in moving])
-    args = [ca.densify(x) for t in moving for x in (t.jp, t.je, t.mrr, t.mrf)]
+    where = {t.body: k for k, t in enumerate(moving)}
+    links, args = [], []
+    for t in moving:
+        body, jn = model.bodies[t.body], maps[t.body]
+        parent = -1 if body.parent is None else where.get(body.parent, -1)
+        phi = None if body.parent is None or jn.b is None else body.parent_node_modes
+        links.append((parent, phi))
+        args += [jn.a if parent >= 0 else ca.MX(0, 0), jn.b if phi is not None else ca.MX(0, 0),
+                 ca.densify(jn.e), ca.densify(t.mrr), ca.densify(t.mrf)]
+    plan = assembly_plan(n, mass_c, [(t.parent, t.joint, t.modal) for t in moving], links)
     return external(plan).call(args)[0]
 
 
@@ -108,7 +120,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
                        q_mass=qm, functions=shared)
     xis = body_velocities(model.bodies, lay, maps, qd)
     moving = [t for t in terms if t is not None]
-    mass = _mass(n, mass_c, moving)
+    mass = _mass(n, mass_c, moving, model, maps)
 
     mc = constant(mass_c)
     t_kin = 0.5 * ca.dot(qd, ca.mtimes(mc, qd))
@@ -126,7 +138,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
             t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
             if omega_cross:
                 grad = shared_body_function(shared, "mgrad", model.invariants[t.body],
-                                            model.bodies[t.body].name, body_mass_gradient)
+                                            model.bodies[t.body].name, body_gradient_kernel)
                 g_parts.append((t.modal, grad(qm[t.modal.tolist()], vr, eta_d)))
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)

@@ -10,6 +10,7 @@
 #define CMSGEN_VECTORS 1
 /* four doubles, any alignment of a double, aliasing doubles */
 typedef double cmsgen_v4 __attribute__((vector_size(32), aligned(8), may_alias));
+typedef double cmsgen_v2 __attribute__((vector_size(16), aligned(8), may_alias));
 #endif
 
 #define CMSGEN_ISA(name) portable_##name
@@ -74,6 +75,11 @@ int cmsgen_kernel_eval(const cmsgen_int* plan, const double* data, const double*
       if (cmsgen_isa == 1) return avx2_quadratic(plan[0], k, data, arg, res, w);
 #endif
       return portable_quadratic(plan[0], k, data, arg, res, w);
+    case CMSGEN_GRADIENT:
+#ifdef CMSGEN_HAVE_AVX2
+      if (cmsgen_isa == 1) return avx2_gradient(k, data, arg, res, w);
+#endif
+      return portable_gradient(k, data, arg, res, w);
     default:
       return 1;
   }
