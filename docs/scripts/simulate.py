@@ -21,7 +21,8 @@ while constant tip forces of 0.5 N (y) and 0.2 N (z) bend it.
 It prints, per state and output, the largest difference over the run relative to that
 signal's largest magnitude; they agree to 1e-8 (the test
 ``tests/export/fmu/test_archive.py`` asserts it). fmpy's fixed-step ``Euler`` solver could not
-get there (first order: 1e-8 would need ~1e8 steps), so CVode it is. The functions are reused by that test.
+get there (first order: 1e-8 would need ~1e8 steps), so CVode it is.
+The functions are reused by that test.
 """
 
 from __future__ import annotations
