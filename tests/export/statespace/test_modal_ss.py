@@ -6,7 +6,7 @@ import control
 import numpy as np
 import pytest
 import scipy.linalg as sla
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from cmsgen.analysis.frf import frf_direct
@@ -131,6 +131,7 @@ def test_structural_damping_is_g_over_two():
     st.lists(st.floats(0.2, 5.0), min_size=n, max_size=n),
     st.lists(st.floats(1.0, 500.0), min_size=n - 1, max_size=n - 1),
     st.floats(0.001, 0.2))))
+@example(([1.0, 1.125, 4.0, 2.0, 2.0], [56.0, 171.0, 224.0, 239.0], 0.0625))   # |ref| ≈ 2e-7
 def test_modal_and_physical_forms_agree(data):
     """Any chain: the two forms have the same transfer function and the modal form's rigid
     eigenvalues are exactly 0."""
@@ -146,6 +147,10 @@ def test_modal_and_physical_forms_agree(data):
     s = 1j * np.array([0.3 * w[0], 0.5 * (w[0] + w[-1]), 3.0 * w[-1]])
     got = np.array([ms.system(x) for x in s]).ravel()
     ref = np.array([phys(x) for x in s]).ravel()
-    # both evaluate (sI − A)⁻¹ B; κ(sI − A) ≲ (ω_max / ω_min)² / ζ here, bounded by 1e8
+    # both evaluate C (sI − A)⁻¹ B; κ(sI − A) ≲ (ω_max / ω_min)² / ζ here, bounded by 1e8. The
+    # solve's error is normwise, ε κ ‖x‖ for the state response x = (sI − A)⁻¹ B, so an output
+    # entry is bounded by ‖C‖ times that, not by its own size (small far above resonance)
     z_cond = (w[-1] / w[0]) ** 2 / zeta
-    assert np.all(np.abs(got - ref) <= 1e3 * EPS * z_cond * np.abs(ref))
+    size = [max(np.linalg.norm(np.linalg.solve(x * np.eye(sys.A.shape[0]) - sys.A, sys.B))
+                * np.linalg.norm(sys.C, 2) for sys in (ms.system, phys)) for x in s]
+    assert np.all(np.abs(got - ref) <= 1e3 * EPS * z_cond * np.array(size))
