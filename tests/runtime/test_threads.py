@@ -61,8 +61,10 @@ def test_reduced_eigen_runs_on_one_thread(monkeypatch):
 
     monkeypatch.setattr(solve.sla, "eigh", spy)
 
-    class Model:
+    class Model:                    # a low-order model of no component (no blocks)
         stiffness, mass = np.diag([1.0, 4.0]), np.eye(2)
+        blocks: dict = {}
+        expansion: dict = {}
 
     with threads.limits(2):
         lam = solve.reduced_eigen(Model()).eigenvalues
