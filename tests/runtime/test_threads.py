@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 import pytest
@@ -63,8 +64,7 @@ def test_reduced_eigen_runs_on_one_thread(monkeypatch):
 
     class Model:                    # a low-order model of no component (no blocks)
         stiffness, mass = np.diag([1.0, 4.0]), np.eye(2)
-        blocks: dict = {}
-        expansion: dict = {}
+        blocks = expansion = MappingProxyType({})
 
     with threads.limits(2):
         lam = solve.reduced_eigen(Model()).eigenvalues

@@ -107,7 +107,6 @@ def _singular_mass(mass: np.ndarray) -> bool:
     return bool(w[0] <= MASSLESS_TOL * w[-1])
 
 
-@small_dense()
 def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
     """η_k (k,): what the energy x_kᵀ K x_k of mass-normalised vectors (n_q, k) may be in
     floating point — the larger of the round-off of the product with K as assembled
@@ -137,6 +136,7 @@ def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
     return np.maximum(roundoff(model.stiffness, vectors), roundoff(s, vectors))
 
 
+@small_dense()
 def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEigen:
     """All eigenpairs of the low-order model (Jacobi-scaled LAPACK ``eigh``, module docstring).
 
