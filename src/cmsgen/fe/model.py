@@ -16,7 +16,7 @@ import scipy.sparse as sp
 from cmsgen.errors import ModelError
 from cmsgen.validation import check_shape, check_square
 
-__all__ = ["DOF_NAMES", "FEModel"]
+__all__ = ["DOF_NAMES", "FEModel", "NodeLookup"]
 
 #: Nodal DOF names in matrix order.
 DOF_NAMES: tuple[str, ...] = ("ux", "uy", "uz", "rx", "ry", "rz")
@@ -28,8 +28,66 @@ def _frozen(a: np.ndarray) -> np.ndarray:
     return a
 
 
+class NodeLookup:
+    """The node look-ups of a node table (``node_ids`` (n,), ``absent`` (6n,), ``source`` and
+    ``_index``, id → row, of the class that uses it): node ``k`` owns rows 6k … 6k+5.
+    Shared by :class:`FEModel` and :class:`cmsgen.fe.nodes.NodeTable`."""
+
+    node_ids: np.ndarray
+    absent: np.ndarray
+    source: str
+    _index: dict[int, int]
+
+    @property
+    def n_nodes(self) -> int:
+        """Number of nodes n."""
+        return int(self.node_ids.size)
+
+    @property
+    def n_dof(self) -> int:
+        """Number of DOFs, 6n."""
+        return 6 * self.n_nodes
+
+    @property
+    def active_dofs(self) -> np.ndarray:
+        """Indices of the DOFs the model has (all but :attr:`absent`)."""
+        return np.flatnonzero(~self.absent)
+
+    def has_node(self, node_id: int) -> bool:
+        """True if ``node_id`` is a node of this model."""
+        return int(node_id) in self._index
+
+    def node_index(self, node_id: int) -> int:
+        """Row ``k`` of the node table for a node id (raises ``KeyError`` if unknown)."""
+        try:
+            return self._index[int(node_id)]
+        except KeyError:
+            raise KeyError(f"node {node_id} is not in {self.source}") from None
+
+    def node_indices(self, node_ids: np.ndarray) -> np.ndarray:
+        """Vectorised :meth:`node_index` for an array of node ids."""
+        ids = np.asarray(node_ids, dtype=np.int64)
+        order = np.argsort(self.node_ids)
+        pos = np.searchsorted(self.node_ids, ids, sorter=order)
+        pos = np.clip(pos, 0, self.node_ids.size - 1)
+        k = order[pos]
+        bad = self.node_ids[k] != ids
+        if np.any(bad):
+            raise KeyError(f"node {int(ids[bad][0])} is not in {self.source}")
+        return k
+
+    def dof_index(self, node_id: int, dof: str | int) -> int:
+        """Matrix row of DOF ``dof`` (name or 0–5) of node ``node_id``."""
+        d = DOF_NAMES.index(dof) if isinstance(dof, str) else int(dof)
+        return 6 * self.node_index(node_id) + d
+
+    def node_dofs(self, node_id: int) -> np.ndarray:
+        """The six matrix rows of node ``node_id``."""
+        return 6 * self.node_index(node_id) + np.arange(6)
+
+
 @dataclass(frozen=True, eq=False)
-class FEModel:
+class FEModel(NodeLookup):
     """Consistent FE matrices and node table of one component (immutable).
 
     Parameters
@@ -82,53 +140,6 @@ class FEModel:
         check_shape("absent", mask, (n,))
         object.__setattr__(self, "absent", _frozen(mask))
         object.__setattr__(self, "_index", {int(i): k for k, i in enumerate(ids)})
-
-    @property
-    def n_nodes(self) -> int:
-        """Number of nodes n."""
-        return int(self.node_ids.size)
-
-    @property
-    def n_dof(self) -> int:
-        """Number of DOFs, 6n."""
-        return 6 * self.n_nodes
-
-    @property
-    def active_dofs(self) -> np.ndarray:
-        """Indices of the DOFs the model has (all but :attr:`absent`)."""
-        return np.flatnonzero(~self.absent)
-
-    def has_node(self, node_id: int) -> bool:
-        """True if ``node_id`` is a node of this model."""
-        return int(node_id) in self._index
-
-    def node_index(self, node_id: int) -> int:
-        """Row ``k`` of the node table for a node id (raises ``KeyError`` if unknown)."""
-        try:
-            return self._index[int(node_id)]
-        except KeyError:
-            raise KeyError(f"node {node_id} is not in {self.source}") from None
-
-    def node_indices(self, node_ids: np.ndarray) -> np.ndarray:
-        """Vectorised :meth:`node_index` for an array of node ids."""
-        ids = np.asarray(node_ids, dtype=np.int64)
-        order = np.argsort(self.node_ids)
-        pos = np.searchsorted(self.node_ids, ids, sorter=order)
-        pos = np.clip(pos, 0, self.node_ids.size - 1)
-        k = order[pos]
-        bad = self.node_ids[k] != ids
-        if np.any(bad):
-            raise KeyError(f"node {int(ids[bad][0])} is not in {self.source}")
-        return k
-
-    def dof_index(self, node_id: int, dof: str | int) -> int:
-        """Matrix row of DOF ``dof`` (name or 0–5) of node ``node_id``."""
-        d = DOF_NAMES.index(dof) if isinstance(dof, str) else int(dof)
-        return 6 * self.node_index(node_id) + d
-
-    def node_dofs(self, node_id: int) -> np.ndarray:
-        """The six matrix rows of node ``node_id``."""
-        return 6 * self.node_index(node_id) + np.arange(6)
 
     def with_matrices(self, stiffness: sp.spmatrix | None = None,
                       mass: sp.spmatrix | None = None, source: str | None = None) -> FEModel:

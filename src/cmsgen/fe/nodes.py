@@ -4,8 +4,9 @@ Once a component's mode set exists, the synthesis needs of its FE model only the
 (which rows a node owns, which DOFs are absent, where the nodes are): its ``K`` and ``M`` are
 released, so that the memory of a run is that of its largest component, not of the structure
 (:func:`cmsgen.synthesis.reduced.synthesise`). A :class:`NodeTable` has the node look-ups of
-:class:`~cmsgen.fe.model.FEModel` and no ``stiffness`` or ``mass``: code that would need the
-released matrices fails with an ``AttributeError`` instead of reading zeros.
+:class:`~cmsgen.fe.model.FEModel` (both are :class:`~cmsgen.fe.model.NodeLookup`) and no
+``stiffness`` or ``mass``: code that would need the released matrices fails with an
+``AttributeError`` instead of reading zeros.
 """
 
 from __future__ import annotations
@@ -14,13 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from cmsgen.fe.model import DOF_NAMES, FEModel
+from cmsgen.fe.model import FEModel, NodeLookup
 
 __all__ = ["NodeTable", "node_table"]
 
 
 @dataclass(frozen=True, eq=False)
-class NodeTable:
+class NodeTable(NodeLookup):
     """Node ids, coordinates and absent DOFs of an FE model (node ``k`` owns rows 6k … 6k+5).
 
     Attributes
@@ -40,36 +41,6 @@ class NodeTable:
     def __post_init__(self) -> None:
         object.__setattr__(self, "_index",
                            {int(i): k for k, i in enumerate(self.node_ids.tolist())})
-
-    @property
-    def n_nodes(self) -> int:
-        """Number of nodes n."""
-        return int(self.node_ids.size)
-
-    @property
-    def n_dof(self) -> int:
-        """Number of DOFs, 6n."""
-        return 6 * self.n_nodes
-
-    def has_node(self, node_id: int) -> bool:
-        """True if ``node_id`` is a node of the model."""
-        return int(node_id) in self._index
-
-    def node_index(self, node_id: int) -> int:
-        """Row ``k`` of the node table for a node id (raises ``KeyError`` if unknown)."""
-        try:
-            return self._index[int(node_id)]
-        except KeyError:
-            raise KeyError(f"node {node_id} is not in {self.source}") from None
-
-    def dof_index(self, node_id: int, dof: str | int) -> int:
-        """Matrix row of DOF ``dof`` (name or 0–5) of node ``node_id``."""
-        d = DOF_NAMES.index(dof) if isinstance(dof, str) else int(dof)
-        return 6 * self.node_index(node_id) + d
-
-    def node_dofs(self, node_id: int) -> np.ndarray:
-        """The six matrix rows of node ``node_id``."""
-        return 6 * self.node_index(node_id) + np.arange(6)
 
 
 def node_table(fe: FEModel | NodeTable) -> NodeTable:
