@@ -40,6 +40,9 @@ class ReducedEigen:
         λ = ω², ascending.
     vectors : ndarray (n_q, n_q)
         Modal eigenvectors, mass-normalised (Xᵀ M X = I).
+    roundoff : ndarray (n_q,)
+        What each eigenvalue may be in floating point (:func:`eigen_roundoff`): the rigid-body
+        modes are those within it (or the cut-off).
     cond_mass, cond_mass_scaled : float
         2-norm condition numbers of M as assembled and of D M D as the solver sees it.
     rigid_hz : float
@@ -49,6 +52,7 @@ class ReducedEigen:
     model: ReducedModel
     eigenvalues: np.ndarray
     vectors: np.ndarray
+    roundoff: np.ndarray
     cond_mass: float = float("nan")
     cond_mass_scaled: float = float("nan")
     rigid_hz: float = RIGID_HZ
@@ -56,8 +60,7 @@ class ReducedEigen:
     @property
     def frequencies_hz(self) -> np.ndarray:
         """Natural frequencies (Hz); rigid-body modes 0."""
-        return frequencies_hz(self.eigenvalues, self.rigid_hz,
-                              eigen_roundoff(self.model, self.vectors))
+        return frequencies_hz(self.eigenvalues, self.rigid_hz, self.roundoff)
 
     def shapes(self, instance: str, modes: slice | np.ndarray | None = None) -> np.ndarray:
         """Physical mode shapes (6n_j, k) of ``instance`` (own frame)."""
@@ -163,12 +166,13 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
     else:
         lam, vec, cond, cond_s = scaled_eigh(model.stiffness, model.mass)
     lam, vec = resolve_zeros(lam, vec, model.stiffness, model.mass)   # zeros: Rayleigh
+    bound = eigen_roundoff(model, vec)
     try:
-        frequencies_hz(lam, rigid_hz, eigen_roundoff(model, vec))
+        frequencies_hz(lam, rigid_hz, bound)
     except IndefiniteError as exc:
         x = vec[:, 0]
         j = int(np.argmin(x * (model.stiffness @ x)))
         raise IndefiniteError(f"low-order model: {exc.message}",
                               location=f"generalised coordinate {model.labels[j]}",
                               vector=x) from None
-    return ReducedEigen(model, lam, vec, cond, cond_s, rigid_hz)
+    return ReducedEigen(model, lam, vec, bound, cond, cond_s, rigid_hz)
