@@ -57,3 +57,22 @@ def test_equals_gram_schmidt_with_planted_dependencies(seed, n, m, n_fixed, n_de
 ], ids=["dependent-third", "fixed-kept-though-dependent", "zero-columns", "more-than-rank"])
 def test_cases(v, n_fixed, expected):
     assert independent_columns(v, n_fixed).tolist() == expected
+
+
+@pytest.mark.parametrize("block", [1, 5, 16], ids=["rows-1", "rows-5", "rows-16"])
+def test_row_blocks_give_the_whole_qr(monkeypatch, block):
+    """Formed a few rows at a time (tall-skinny QR), R's diagonal is that of one QR of the
+    whole basis, and the kept columns are the ones Gram-Schmidt keeps."""
+    import cmsgen.modes.rank as rank
+
+    rng = np.random.default_rng(7)
+    v = rng.standard_normal((53, 9)) * rng.uniform(0.1, 10.0, 9)
+    whole = np.abs(np.diagonal(np.linalg.qr(v, mode="r")))       # full rank: R is unique
+    monkeypatch.setattr(rank, "ROW_BLOCK", block)
+    got = rank._diagonal_of_r(v, list(range(9)))
+    assert np.allclose(got, whole, rtol=0, atol=64 * np.finfo(float).eps * np.abs(v).max() * 53)
+    v[:, 4] = v[:, :4] @ rng.standard_normal(4)
+    assert rank._diagonal_of_r(v, list(range(9)))[4] < 1e-12 * np.linalg.norm(v[:, 4])
+    scale = np.linalg.norm(v, axis=0)
+    assert (rank.independent_columns(v, scale=scale).tolist()
+            == mgs_keep(v, 0, DEPENDENCE_TOL, scale).tolist())

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import gc
 import weakref
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,43 +13,14 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.fe.nodes import NodeTable
 from cmsgen.fe.rigid import rigid_body_mass
 from cmsgen.model.components import build_components, instance_fe, instance_models
-from cmsgen.model.loader import parse_structure
 from cmsgen.synthesis import stream
 from cmsgen.synthesis.blocks import instance_blocks
 from cmsgen.synthesis.modesets import appended_mass, instance_mode_sets
 from cmsgen.synthesis.reduced import _assemble, _layout, expansions, synthesise
 from roundoff import EPS
 
-
-def _beam(length: float, elements: int) -> dict:
-    return {"generator": "beam", "length": length, "elements": elements,
-            "material": {"E": 7e10, "rho": 2700.0},
-            "section": {"type": "general", "A": 1e-3, "Iy": 2e-8, "Iz": 3e-8, "J": 4e-8}}
-
-
-def _tree(order: list[str]):
-    """Root ``hub`` with children of distinct components ``a`` (carrying ``c``), ``b``, and a
-    second ``b``; ``order`` lists the attachments as written (parents before children)."""
-    atts = {"a1": {"component": "a", "parent": "hub", "parent_node": 5, "node": 1,
-                   "orientation": {"angles": [90, 0, 0]}},
-            "b1": {"component": "b", "parent": "hub", "parent_node": 9, "node": 1,
-                   "orientation": {"angles": [0, 90, 0]}},
-            "c1": {"component": "c", "parent": "a1", "parent_node": 7, "node": 1,
-                   "orientation": {"angles": [0, 0, 90]}},
-            "b2": {"component": "b", "parent": "hub", "parent_node": 3, "node": 1,
-                   "orientation": {"angles": [-90, 0, 0]}}}
-    return parse_structure({
-        "name": "tree", "root": "hub",
-        "component": {"hub": {"fe": _beam(4.0, 12), "modes": {"set": "constraint",
-                                                             "normal": 6}},
-                      "a": {"fe": _beam(2.0, 8), "modes": {"set": "constraint", "normal": 4}},
-                      "b": {"fe": _beam(1.5, 6), "modes": {"set": "fixed", "normal": 3}},
-                      "c": {"fe": _beam(1.0, 5), "modes": {"set": "loaded", "normal": 3}}},
-        "payload": [{"instance": "c1", "node": 6, "mass": 0.7}],
-        "attach": [{"name": n, **atts[n]} for n in order]}, Path("."))
-
-
-ORDERS = {"written": ["a1", "b1", "c1", "b2"], "b-apart": ["b1", "a1", "c1", "b2"]}
+from structures import ORDERS
+from structures import tree as _tree
 
 
 @pytest.mark.parametrize("order", list(ORDERS.values()), ids=list(ORDERS))

@@ -21,7 +21,6 @@ bases): 1 when the smaller span lies in the larger, whatever basis either set ch
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from cmsgen.validation import check_shape
 
@@ -66,6 +65,8 @@ def pair_by_mac(matrix: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     >>> idx.tolist(), val.tolist()
     ([1, 0], [0.9, 0.8])
     """
+    from scipy.optimize import linear_sum_assignment  # scipy.optimize: 0.2 s to import
+
     rows, cols = linear_sum_assignment(-np.asarray(matrix))
     idx = np.full(matrix.shape[0], -1)
     val = np.zeros(matrix.shape[0])

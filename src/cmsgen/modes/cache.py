@@ -20,7 +20,7 @@ import json
 import os
 import shutil
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict
 from pathlib import Path
 
@@ -35,9 +35,9 @@ from cmsgen.modes.interface import Interface
 from cmsgen.modes.modeset import ModeSet, reduce_component
 from cmsgen.tempfiles import make_temp
 
-__all__ = ["ModeSetCache", "mode_set_key"]
+__all__ = ["ModeSetCache", "fe_digest", "mode_set_key"]
 
-_VERSION = "cmsgen-modes-1"
+_VERSION = "cmsgen-modes-2"
 _ARRAYS = ("boundary", "interface", "nonredundant", "redundant", "imaginary", "internal",
            "inboard", "interface_owner")
 
@@ -50,9 +50,29 @@ def _update_sparse(h: hashlib._Hash, a: sp.spmatrix) -> None:
         h.update(np.ascontiguousarray(arr).tobytes())
 
 
-def mode_set_key(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
+def fe_digest(fe: FEModel) -> str:
+    """Hex SHA-256 of a model's matrices, node ids, coordinates and absent DOFs (the part of
+    :func:`mode_set_key` that needs the model: a worker that holds it sends this back).
+
+    Examples
+    --------
+    >>> fe = FEModel(sp.identity(6, format="csr"), sp.identity(6, format="csr"),
+    ...              np.array([1]), np.zeros((1, 3)))
+    >>> len(fe_digest(fe))
+    64
+    """
+    h = hashlib.sha256(_VERSION.encode())
+    _update_sparse(h, fe.stiffness)
+    _update_sparse(h, fe.mass)
+    for arr in (fe.node_ids, fe.coords, fe.absent):
+        h.update(np.ascontiguousarray(arr).tobytes())
+    return h.hexdigest()
+
+
+def mode_set_key(fe: FEModel | str, interfaces: Sequence[Interface], boundary: Sequence[int],
                  set: str, normal: int | None, imaginary: Sequence[int] | None) -> str:
-    """Hex SHA-256 of everything a mode set depends on (not the model's source name).
+    """Hex SHA-256 of everything a mode set depends on (not the model's source name); ``fe``
+    is the model or its :func:`fe_digest`.
 
     Examples
     --------
@@ -62,12 +82,12 @@ def mode_set_key(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequenc
     >>> mode_set_key(fe, [], [1], "fixed", 3, None) == mode_set_key(fe2, [], [1], "fixed", 3,
     ...                                                             None)
     True
+    >>> mode_set_key(fe_digest(fe), [], [1], "fixed", 3, None) == mode_set_key(
+    ...     fe, [], [1], "fixed", 3, None)
+    True
     """
     h = hashlib.sha256(_VERSION.encode())
-    _update_sparse(h, fe.stiffness)
-    _update_sparse(h, fe.mass)
-    for arr in (fe.node_ids, fe.coords, fe.absent):
-        h.update(np.ascontiguousarray(arr).tobytes())
+    h.update((fe if isinstance(fe, str) else fe_digest(fe)).encode())
     for j in interfaces:
         h.update(json.dumps([j.node, list(j.locked), j.inboard]).encode())
         h.update(np.ascontiguousarray(j.frame).tobytes())
@@ -227,11 +247,15 @@ class ModeSetCache:
 
     def get_or_compute(self, fe: FEModel, interfaces: Sequence[Interface],
                        boundary: Sequence[int], set: str, normal: int | None,
-                       imaginary: Sequence[int] | None) -> ModeSet:
-        """The mode set for these inputs: from memory, from disk, or reduced now."""
+                       imaginary: Sequence[int] | None,
+                       before: Callable[[], None] | None = None) -> ModeSet:
+        """The mode set for these inputs: from memory, from disk, or reduced now (after
+        ``before()``, if given: checks that only a new reduction needs)."""
         key = mode_set_key(fe, interfaces, boundary, set, normal, imaginary)
         ms = self.lookup(key, fe.n_dof)
         if ms is None:
+            if before is not None:
+                before()
             ms = self.add(key, reduce_component(fe, interfaces, boundary, set, normal,
                                                 imaginary))
         return ms

@@ -15,7 +15,7 @@ removed (rank test, warning).
 from __future__ import annotations
 
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -82,14 +82,25 @@ class ModeSet:
 
     def __post_init__(self) -> None:
         for name in ("vectors", "frequencies_hz"):
-            arr = np.array(getattr(self, name), dtype=float)
-            arr.setflags(write=False)
+            arr = _frozen(getattr(self, name))
             object.__setattr__(self, name, arr)
 
     @property
     def n_modes(self) -> int:
         """Number of columns m."""
         return int(self.vectors.shape[1])
+
+
+def _frozen(value) -> np.ndarray:
+    """``value`` as a read-only float array: itself when it is one already and owns its data
+    (a mode set's vectors are the largest arrays of a reduction: never copied twice), else a
+    read-only copy, so that no other handle can change it."""
+    arr = np.asarray(value, dtype=float)
+    if arr is value and not arr.flags.writeable and arr.base is None:
+        return arr
+    arr = np.array(arr, dtype=float)
+    arr.setflags(write=False)
+    return arr
 
 
 def _null(rows: np.ndarray) -> np.ndarray:
@@ -355,7 +366,9 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
                       NumericalWarning, stacklevel=3)
     normal_keep = keep[n_rigid: n_rigid + lam.size]
     freq = np.sqrt(np.clip(lam[normal_keep], 0.0, None)) / (2.0 * np.pi)
-    return ModeSet(vectors=vectors[:, keep], kinds=tuple(np.asarray(kinds)[keep].tolist()),
+    vectors = vectors if keep.all() else vectors[:, keep]
+    vectors.setflags(write=False)                 # handed to ModeSet without a copy
+    return ModeSet(vectors=vectors, kinds=tuple(np.asarray(kinds)[keep].tolist()),
                    frequencies_hz=freq, set=set, n_rigid=n_rigid, dof_sets=dof,
                    characterisation=char, n_removed=n_removed)
 
@@ -363,7 +376,8 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
 def compute_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
                      set: str, normal: int | None, *,
                      imaginary: Sequence[int] | None = None,
-                     cache: ModeSetCache | None = None) -> ModeSet:
+                     cache: ModeSetCache | None = None,
+                     before: Callable[[], None] | None = None) -> ModeSet:
     """Component mode set of Table II-3 for one component (computed once per content).
 
     Parameters
@@ -383,6 +397,9 @@ def compute_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
         component, else the node nearest the centre of mass; ``()`` forces plain II-10.
     cache : ModeSetCache, optional
         Shares results between identical components (and runs, if on disk).
+    before : callable, optional
+        Called before the set is computed, not when it comes from ``cache`` (the checks of
+        the request, :func:`~cmsgen.synthesis.modesets.check_mode_count`).
 
     Examples
     --------
@@ -395,5 +412,7 @@ def compute_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
     (('normal', 'normal'), [1.0, 1.0])
     """
     if cache is None:
+        if before is not None:
+            before()
         return reduce_component(fe, interfaces, boundary, set, normal, imaginary)
-    return cache.get_or_compute(fe, interfaces, boundary, set, normal, imaginary)
+    return cache.get_or_compute(fe, interfaces, boundary, set, normal, imaginary, before)

@@ -6,9 +6,10 @@ Columns are taken in order; column j is kept when its part orthogonal to the kep
 
 is not negligible next to its reference size s_j (default ‖v_j‖; pass the norms before
 a correction that may have reduced a column to round-off). One Householder QR of the
-candidate columns (LAPACK, blocked; column-wise backward stable, so |r_jj| is accurate to
-ε‖v_j‖) gives every residual at once; a dependent column is dropped and the QR redone over
-the rest, so a residual is always against the kept columns only. The first ``n_fixed``
+candidate columns (LAPACK, formed one block of rows at a time; column-wise backward
+stable, so |r_jj| is accurate to ε‖v_j‖) gives every residual at once; a dependent column
+is dropped and the QR redone over the rest, so a residual is always against the kept
+columns only. The first ``n_fixed``
 columns (the rigid-body modes) are always kept.
 """
 
@@ -23,16 +24,25 @@ __all__ = ["DEPENDENCE_TOL", "independent_columns"]
 DEPENDENCE_TOL = 1e-8
 
 
+#: Rows of the basis taken into one QR step of :func:`_diagonal_of_r`.
+ROW_BLOCK = 16384
+
+
 def _diagonal_of_r(v: np.ndarray, cols: list[int]) -> np.ndarray:
-    """|r_jj| (k,) of the Householder QR of ``v[:, cols]`` (zero past the row count), from
-    LAPACK's ``dgeqrf`` in place on one column-major copy (the peak memory of the test)."""
-    a = np.asfortranarray(v[:, cols]) if len(cols) < v.shape[1] else np.array(v, order="F")
-    lwork = max(1, a.shape[1] * 64)            # the blocked code's workspace (block size ≤ 64)
-    qr, _, _, info = sla.lapack.dgeqrf(a, lwork=lwork, overwrite_a=True)
-    if info:                                   # pragma: no cover - LAPACK argument error
-        raise ValueError(f"dgeqrf failed (info {info})")
-    res = np.zeros(len(cols))
-    d = np.abs(np.diagonal(qr))
+    """|r_jj| (k,) of the Householder QR of ``v[:, cols]`` (zero past the row count).
+
+    Tall-skinny QR: R is updated block of rows by block of rows, ``R ← R([R; V_b])``, each
+    step a Householder QR (LAPACK ``dgeqrf``) of at most ``k + ROW_BLOCK`` rows. It is the R
+    of the whole (up to the signs of its rows) and as backward stable, and the test needs
+    no copy of the basis: a (ROW_BLOCK, k) block at a time.
+    """
+    k = len(cols)
+    r = np.zeros((0, k))
+    for lo in range(0, v.shape[0], ROW_BLOCK):
+        stacked = np.vstack([r, v[lo:lo + ROW_BLOCK][:, cols]])
+        r = sla.qr(stacked, mode="r", overwrite_a=True, check_finite=False)[0][:k]
+    res = np.zeros(k)
+    d = np.abs(np.diagonal(r))
     res[: d.size] = d
     return res
 

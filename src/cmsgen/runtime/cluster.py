@@ -34,11 +34,12 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
 
 from cmsgen.errors import ClusterError, InputError
+from cmsgen.memory import release_freed
 from cmsgen.runtime import dask_client, threads
 from cmsgen.runtime.progress import progress
 
-__all__ = ["AUTO_WORK", "ENV", "REDUCTION_WORK", "Runner", "open_runner", "parse_workers",
-           "resolve_scheduler"]
+__all__ = ["AUTO_WORK", "ENV", "REDUCTION_WORK", "Pending", "Runner", "open_runner",
+           "parse_workers", "resolve_scheduler"]
 
 ENV = "CMSGEN_SCHEDULER"
 AUTO_WORK = 2_000_000       # factorised DOFs off the longest task that repay a local cluster
@@ -82,19 +83,36 @@ def resolve_scheduler(option: str | None, environ: Mapping[str, str] | None = No
     return text.strip() or None
 
 
-def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any) -> tuple[Any, list]:
+def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any,
+          staged: tuple[int, ...] = ()) -> tuple[Any, list]:
     """Run ``fn(*args)`` on a worker with its BLAS threads limited (module docstring); return
-    its result and the warnings it issued (category, message), for the caller to re-issue."""
+    its result and the warnings it issued (category, message), for the caller to re-issue.
+    The arguments at positions ``staged`` are results of earlier tasks (their pairs): the
+    task gets their result."""
     if not isinstance(n_threads, int):            # per host: look up this worker's host
         from distributed import get_worker
 
         host = get_worker().address.rsplit(":", 1)[0]
         n_threads = n_threads.get(host, 1)
     threads.configure(n_threads)
+    args = tuple(a[0] if k in staged else a for k, a in enumerate(args))
     with warnings.catch_warnings(record=True) as seen:
         warnings.simplefilter("always")
         out = fn(*args)
+    release_freed()                               # the task's heap back to the OS
     return out, [(w.category, str(w.message)) for w in seen]
+
+
+class Pending:
+    """A task submitted to the cluster (:meth:`Runner.submit`): its result stays on the
+    worker that computed it until :meth:`Runner.gather` or another task takes it."""
+
+    def __init__(self, future: Any) -> None:
+        self.future = future
+
+    def release(self) -> None:
+        """Let the worker drop the result."""
+        self.future.release()
 
 
 class Runner:
@@ -123,6 +141,7 @@ class Runner:
         self.where = where                    # the key of errors about the scheduler
         self._cluster = None
         self._client = None
+        self._n_threads: int | dict[str, int] | None = None
 
     @property
     def distributed(self) -> bool:
@@ -185,13 +204,41 @@ class Runner:
                 return fn(*shared, t) if local is None else local(t)
 
             return [here(t) for t in progress(tasks, label, len(tasks))]
-        from distributed import as_completed
-
         n_threads = self._threads()
         try:
             held = [self._client.scatter(a, broadcast=True, hash=False) for a in shared]
-            futures = [self._client.submit(_task, fn, n_threads, *held, t, pure=False)
-                       for t in tasks]
+        except dask_client.lost_worker() as exc:
+            raise ClusterError(f"{label}: a Dask worker was lost: {type(exc).__name__}: "
+                               f"{' '.join(str(exc).split())}") from None
+        return self.gather([Pending(self._client.submit(_task, fn, n_threads, *held, t,
+                                                        pure=False)) for t in tasks], label)
+
+    def open(self, n: int | None = None) -> None:
+        """Open the cluster now (``n`` local processes; default: the worker count asked, or
+        the machine's cores), for :meth:`submit`."""
+        if self._client is None:
+            n = n or (-1 if self.scheduler is not None else self.workers or threads.cores())
+            self._open(n)
+
+    def submit(self, fn: Callable, *args: Any) -> Pending:
+        """``fn(*args)`` as a task of the open cluster (:meth:`open`); an argument that is a
+        :class:`Pending` is passed as its result, and the task runs where that result is
+        (Dask's data locality): a task on a component's FE model runs on the worker that
+        built it, and the model never travels."""
+        staged = tuple(k for k, a in enumerate(args) if isinstance(a, Pending))
+        plain = tuple(a.future if isinstance(a, Pending) else a for a in args)
+        if self._n_threads is None:
+            self._n_threads = self._threads()
+        return Pending(self._client.submit(_task, fn, self._n_threads, *plain, staged=staged,
+                                           pure=False))
+
+    def gather(self, pending: Sequence[Pending], label: str = "tasks") -> list:
+        """The results of ``pending`` tasks in their order, their warnings re-issued here
+        in that order; a lost worker is a :class:`~cmsgen.errors.ClusterError`."""
+        from distributed import as_completed
+
+        futures = [p.future for p in pending]
+        try:
             for _ in progress(as_completed(futures, loop=self._client.loop), label,
                               len(futures)):
                 pass
@@ -207,7 +254,7 @@ class Runner:
     def close(self) -> None:
         """Close the client and the local cluster (if any)."""
         client, cluster = self._client, self._cluster
-        self._client = self._cluster = None
+        self._client = self._cluster = self._n_threads = None
         dask_client.close(client, cluster)
 
     def __enter__(self) -> Runner:

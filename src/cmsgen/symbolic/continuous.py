@@ -34,7 +34,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.optimize import brentq
 
 from cmsgen.errors import InputError
 from cmsgen.fe.material import Material, material_from_spec
@@ -98,6 +97,8 @@ def cantilever_roots(n: int) -> np.ndarray:
     """
     def g(z: float) -> float:
         return float(np.cos(z) + 2.0 * np.exp(-z) / (1.0 + np.exp(-2.0 * z)))
+
+    from scipy.optimize import brentq  # on first use (scipy.optimize: 0.2 s to import)
 
     return np.array([brentq(g, (k - 1) * np.pi, k * np.pi, xtol=1e-15, rtol=1e-15)
                      for k in range(1, n + 1)])

@@ -13,15 +13,16 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-import sympy
-
-from cmsgen.symbolic.rotations import casadi_dcm, casadi_rate_matrix, sympy_dcm, sympy_rate_matrix
 
 __all__ = ["Scalars", "backend", "skew"]
 
 
 @cache
 def _numpy_rotation(kind: str, sequence: str):
+    import sympy  # on first use: the numeric synthesis never needs it (import time)
+
+    from cmsgen.symbolic.rotations import sympy_dcm, sympy_rate_matrix
+
     mat = sympy_dcm(sequence) if kind == "dcm" else sympy_rate_matrix(sequence)
     return sympy.lambdify(sympy.symbols("theta1:4", real=True), mat, modules="numpy")
 
@@ -65,8 +66,17 @@ class _CasADi(Scalars):
     block = staticmethod(lambda rows: ca.vertcat(*[ca.horzcat(*r) for r in rows]))
     mm = staticmethod(ca.mtimes)
     take = staticmethod(lambda x, idx: x[[int(k) for k in idx]])
-    dcm = staticmethod(casadi_dcm)
-    rate = staticmethod(casadi_rate_matrix)
+    @staticmethod
+    def dcm(sequence: str, a):
+        from cmsgen.symbolic.rotations import casadi_dcm
+
+        return casadi_dcm(sequence, a)
+
+    @staticmethod
+    def rate(sequence: str, a):
+        from cmsgen.symbolic.rotations import casadi_rate_matrix
+
+        return casadi_rate_matrix(sequence, a)
 
 
 _BACKENDS: dict[type, Scalars] = {ca.SX: _CasADi(ca.SX), ca.MX: _CasADi(ca.MX)}

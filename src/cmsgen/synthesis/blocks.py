@@ -29,9 +29,20 @@ from cmsgen.modes import ModeSet
 __all__ = ["InstanceBlocks", "instance_blocks"]
 
 
+#: Columns of Z projected at a time: the dense temporaries of a projection are (6n, CHUNK)
+#: instead of (6n, m + 6), so that forming the invariants needs no more than the mode set.
+CHUNK = 32
+#: Rows of |Φ| formed at a time for ``|Z|ᵀ |K| |Z|``.
+ROWS = 16384
+
+
 @dataclass(frozen=True, eq=False)
 class InstanceBlocks:
     """Basis and projected matrices of one instance (module docstring).
+
+    The basis ``Z = [Φ | Φ_r(J)]`` is not stored: Φ is the (shared) mode set, Φ_r(J) follows
+    from the node table, and the synthesis needs Z only at a few rows (:meth:`rows`), so
+    what an instance keeps after its reduction is its mode set and its small matrices.
 
     Attributes
     ----------
@@ -39,8 +50,8 @@ class InstanceBlocks:
         The node table of the instance's FE model (payloads included); its matrices are not
         kept (:mod:`cmsgen.synthesis.stream`).
     mode_set : ModeSet
-    basis : ndarray, shape (6n, m + 6)
-        ``Z = [Φ | Φ_r(J)]``; absent DOF rows are zero.
+    origin : ndarray, shape (3,), or None
+        The junction node J of Φ_r(J) (None: the origin, for the root).
     mass, stiffness, structural, viscous : ndarray, shape (m + 6, m + 6)
         ``Zᵀ M Z``, ``Zᵀ K Z``, ``g Zᵀ K Z`` and ``Zᵀ C Z``.
     stiffness_abs : ndarray, shape (m + 6, m + 6), optional
@@ -50,7 +61,7 @@ class InstanceBlocks:
 
     fe: NodeTable
     mode_set: ModeSet
-    basis: np.ndarray
+    origin: np.ndarray | None
     mass: np.ndarray
     stiffness: np.ndarray
     structural: np.ndarray
@@ -62,9 +73,60 @@ class InstanceBlocks:
         """Number m of modal coordinates of the instance."""
         return self.mode_set.n_modes
 
+    def rows(self, dofs: np.ndarray | slice) -> np.ndarray:
+        """Rows ``Z[dofs]`` (k, m + 6) of the basis: ``[Φ[dofs] | Φ_r(J)[dofs]]``.
 
-def _project(a, z: np.ndarray) -> np.ndarray:
-    p = z.T @ (a @ z)
+        Examples
+        --------
+        >>> import scipy.sparse as sp
+        >>> from cmsgen.modes import compute_mode_set
+        >>> k = sp.csr_matrix(np.kron(np.array([[1.0, -1], [-1, 1]]), np.eye(6)))
+        >>> fe = FEModel(k, sp.identity(12, format="csr"), np.array([1, 2]), np.zeros((2, 3)))
+        >>> b = instance_blocks(fe, compute_mode_set(fe, [], [1], "fixed", 2), 1, Damping())
+        >>> b.rows(np.array([6, 7])).shape, bool((b.rows(slice(None)) == b.basis).all())
+        ((2, 8), True)
+        """
+        idx = np.arange(self.fe.n_dof)[dofs]
+        nodes = np.unique(idx // 6)
+        local = np.searchsorted(nodes, idx // 6) * 6 + idx % 6
+        rigid = rigid_body_modes(self.fe.coords[nodes], self.origin)[local]
+        rigid[self.fe.absent[idx]] = 0.0
+        return np.hstack([np.asarray(self.mode_set.vectors[idx]), rigid])
+
+    @property
+    def basis(self) -> np.ndarray:
+        """The whole basis Z (6n, m + 6), formed on each call (absent DOF rows zero)."""
+        return self.rows(slice(None))
+
+
+def _columns(phi: np.ndarray, rigid: np.ndarray, lo: int, hi: int, absolute: bool
+             ) -> np.ndarray:
+    """Columns lo:hi of ``Z = [phi | rigid]`` (of |Z| if ``absolute``), contiguous."""
+    m1 = phi.shape[1]
+    parts = ([phi[:, lo:min(hi, m1)]] if lo < m1 else []) + (
+        [rigid[:, max(lo - m1, 0):hi - m1]] if hi > m1 else [])
+    c = parts[0] if len(parts) == 1 else np.hstack(parts)
+    return np.abs(c) if absolute else np.ascontiguousarray(c)
+
+
+def _project(a, phi: np.ndarray, rigid: np.ndarray, absolute: bool = False) -> np.ndarray:
+    """``Zᵀ A Z`` (symmetrised) for ``Z = [phi | rigid]``, or ``|Z|ᵀ |A| |Z|`` if
+    ``absolute``, formed CHUNK columns of Z at a time (and |phi| ROWS rows at a time): the
+    temporaries are (6n, CHUNK), never a copy of Z."""
+    n, m1 = phi.shape
+    m = m1 + rigid.shape[1]
+    a = abs(a) if absolute else a
+    rig = np.abs(rigid) if absolute else rigid
+    p = np.zeros((m, m))
+    for lo in range(0, m, CHUNK):
+        hi = min(lo + CHUNK, m)
+        az = a @ _columns(phi, rigid, lo, hi, absolute)       # (6n, ≤ CHUNK)
+        if absolute:
+            for r in range(0, n, ROWS):
+                p[:m1, lo:hi] += np.abs(phi[r:r + ROWS]).T @ az[r:r + ROWS]
+        else:
+            p[:m1, lo:hi] = phi.T @ az
+        p[m1:, lo:hi] = rig.T @ az
     return 0.5 * (p + p.T)
 
 
@@ -94,14 +156,14 @@ def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
     >>> b.basis.shape, np.round(np.diag(b.structural)[:2], 12).tolist()
     ((12, 8), [0.1, 0.1])
     """
-    origin = None if junction_node is None else fe.coords[fe.node_index(junction_node)]
+    origin = None if junction_node is None else fe.coords[fe.node_index(junction_node)].copy()
     rigid = rigid_body_modes(fe.coords, origin)
     rigid[fe.absent] = 0.0
-    z = np.hstack([np.asarray(mode_set.vectors), rigid])
-    stiff = _project(fe.stiffness, z)
-    visc = (_project(damper_matrix(fe, damping.dampers), z) if damping.dampers
+    phi = np.asarray(mode_set.vectors)
+    stiff = _project(fe.stiffness, phi, rigid)
+    visc = (_project(damper_matrix(fe, damping.dampers), phi, rigid) if damping.dampers
             else np.zeros_like(stiff))
-    z.setflags(write=False)
-    return InstanceBlocks(fe=node_table(fe), mode_set=mode_set, basis=z, mass=_project(fe.mass, z),
-                          stiffness=stiff, structural=damping.structural * stiff,
-                          viscous=visc, stiffness_abs=_project(abs(fe.stiffness), np.abs(z)))
+    return InstanceBlocks(fe=node_table(fe), mode_set=mode_set, origin=origin,
+                          mass=_project(fe.mass, phi, rigid), stiffness=stiff,
+                          structural=damping.structural * stiff, viscous=visc,
+                          stiffness_abs=_project(fe.stiffness, phi, rigid, absolute=True))

@@ -54,7 +54,7 @@ def dof_rows(model: ReducedModel, addresses: Sequence[DofAddress], where: str = 
     rows = np.zeros((len(addresses), model.n_dof))
     for i, a in enumerate(addresses):
         d = _row_index(model, a, where)
-        rows[i] = model.blocks[a.instance].basis[d] @ model.expansion[a.instance]
+        rows[i] = model.blocks[a.instance].rows(np.array([d]))[0] @ model.expansion[a.instance]
     return rows
 
 

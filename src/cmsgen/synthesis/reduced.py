@@ -28,18 +28,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import ModelError
 from cmsgen.fe.model import FEModel
-from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.bodies import Link
 from cmsgen.symbolic.kinematics import Layout
 from cmsgen.symbolic.recursion import body_jacobians, dense_jacobian, junctions
-from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
-from cmsgen.synthesis.modesets import instance_mode_sets
+from cmsgen.synthesis.blocks import InstanceBlocks
+from cmsgen.synthesis.distributed import distributed_reductions
 from cmsgen.synthesis.stream import instance_reductions
 
 __all__ = ["ReducedModel", "expansions", "junction_tree", "reorient", "synthesise"]
@@ -170,7 +168,7 @@ def junction_tree(structure: Structure, blocks: Mapping[str, InstanceBlocks],
         parent = blocks[a.parent]
         pnode = parent.fe.node_index(a.parent_node)
         links.append(Link(inst, index[a.parent], parent.fe.coords[pnode] - origins[a.parent],
-                          parent.basis[parent.fe.node_dofs(a.parent_node), :parent.n_modes],
+                          parent.rows(parent.fe.node_dofs(a.parent_node))[:, :parent.n_modes],
                           a.orientation.matrix()))
     locked = (("locked", -1),) * 3
     labels = _layout(structure, blocks)[1]
@@ -211,11 +209,13 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     cache : ModeSetCache, optional
         Shares the reductions of identical instances (and runs, if on disk).
     runner : Runner, optional
-        Where the distinct reductions run (:mod:`cmsgen.runtime.cluster`). When it asks for
-        processes (``workers`` ≥ 2 or a scheduler) they are its tasks, and this process holds
-        every component's FE model meanwhile; otherwise (default, and ``workers`` None or 1)
-        they run here one component at a time, each component's FE model released after its
-        reduction, so that memory follows the largest component.
+        Where the reductions run (:mod:`cmsgen.runtime.cluster`). When it asks for processes
+        (``workers`` ≥ 2 or a scheduler) each component is built, reduced and projected on a
+        worker and this process holds no FE model
+        (:func:`~cmsgen.synthesis.distributed.distributed_reductions`); otherwise (default,
+        and ``workers`` None or 1) they run here one component at a time, each component's
+        FE model released after its reduction. Either way memory follows the largest
+        component (one per worker).
 
     Examples
     --------
@@ -229,19 +229,7 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     if runner is None or not runner.asks_for_processes:
         blocks = instance_reductions(structure, fes, cache)   # FE matrices released as it goes
     else:
-        # the distinct reductions are tasks on other processes (each builds its component
-        # there); this process holds every component's FE model meanwhile
-        if fes is None:
-            fes = build_components(structure)
-        placements = place_instances(structure, fes)
-        models, eigen = instance_models(structure, fes)   # spiders applied once per instance
-        sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen,
-                                  runner=runner)
-        blocks = {}
-        for inst in structure.instances:
-            node = None if inst == structure.root else structure.attachment(inst).node
-            blocks[inst] = instance_blocks(models[inst], sets[inst], node,
-                                           structure.component_of(inst).damping)
+        blocks = distributed_reductions(structure, runner, fes, cache)   # FE on the workers
     offsets, _ = _layout(structure, blocks)
     return _assemble(structure, blocks, offsets, expansions(structure, blocks, offsets))
 

@@ -26,6 +26,7 @@ in a parent's node may come after its children's reductions.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import partial
 
 import numpy as np
 
@@ -78,6 +79,8 @@ def instance_reductions(structure: Structure, fes: Mapping[str, FEModel] | None 
     nodes: dict[str, NodeTable] = {}       # instance → node table of its instance model
     rigid: dict[str, np.ndarray] = {}      # instance → M_0 about its origin
     blocks: dict[str, InstanceBlocks] = {}
+    plain: dict[tuple[str, int | None], InstanceBlocks] = {}   # instances = their component
+    plain_m0: dict[str, np.ndarray] = {}
     for k, inst in enumerate(progress(order, "component reductions", len(order))):
         name = name_of[inst]
         if name not in live:
@@ -85,20 +88,34 @@ def instance_reductions(structure: Structure, fes: Mapping[str, FEModel] | None 
         if name not in tables:
             tables[name] = node_table(live[name])
             check_nodes(structure, tables, partial=True)
-        model, eigen = instance_model_pair(structure, {name: live[name]}, inst)
+        component = live[name]
+        model, eigen = instance_model_pair(structure, {name: component}, inst)
         if fes is None and last_use[name] == k:
             del live[name]                 # the component's last instance
-        nodes[inst] = node_table(model)
-        rigid[inst] = rigid_body_mass(model.mass, model.coords, np.zeros(3))
+        nodes[inst] = tables[name] if model is component else node_table(model)
+        if model is component and name in plain_m0:
+            rigid[inst] = plain_m0[name]
+        else:
+            rigid[inst] = rigid_body_mass(model.mass, model.coords, np.zeros(3))
+            if model is component:
+                plain_m0[name] = rigid[inst]
         placements = place_instances(structure, tables, top=inst)
         joints, boundary = instance_interfaces(structure, nodes, placements, inst, rigid)
-        check_mode_count(structure, inst, model, joints, boundary)
         spec = structure.component_of(inst).modes
-        mode_set = compute_mode_set(eigen, joints, boundary, spec.set, spec.normal,
-                                    imaginary=spec.imaginary, cache=cache)
+        mode_set = compute_mode_set(
+            eigen, joints, boundary, spec.set, spec.normal, imaginary=spec.imaginary,
+            cache=cache, before=partial(check_mode_count, structure, inst, model, joints,
+                                        boundary))
         node = None if inst == structure.root else structure.attachment(inst).node
-        blocks[inst] = instance_blocks(model, mode_set, node,
-                                       structure.component_of(inst).damping)
-        del model, eigen                   # the instance's FE matrices end here
+        same = plain.get((name, node)) if model is component else None
+        if same is not None and same.mode_set is mode_set:
+            blocks[inst] = same            # an identical instance: the same invariants
+        else:
+            blocks[inst] = instance_blocks(model, mode_set, node,
+                                           structure.component_of(inst).damping)
+            if model is component:
+                plain[(name, node)] = blocks[inst]
+        del model, eigen, component        # the instance's FE matrices end here
         release_freed()                    # and leave the resident set
     return {inst: blocks[inst] for inst in structure.instances}
+

@@ -11,14 +11,17 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from cmsgen.cli.common import add_runtime_options
 from cmsgen.cli.output import atomic_write
 from cmsgen.cli.paths import check_output_file
 from cmsgen.errors import InputError
 from cmsgen.model.loader import load_structure
-from cmsgen.symbolic.latex import LatexEquations, latex_equations
 from cmsgen.symbolic.linear import symbolic_model
+
+if TYPE_CHECKING:
+    from cmsgen.symbolic.latex import LatexEquations
 
 __all__ = ["DEFAULT_MAX_COORDINATES", "document", "register", "run"]
 
@@ -88,6 +91,8 @@ def run(args: argparse.Namespace) -> int:
     if model.layout.n_driven:
         raise InputError("LaTeX rendering of driven joint axes is not provided",
                          file=args.file, key="attach.driven_axes")
+    from cmsgen.symbolic.latex import latex_equations  # sympy: imported by this command only
+
     text = document(structure.name, latex_equations(model, digits=args.digits))
     if args.output:
         out = Path(args.output)
