@@ -206,3 +206,18 @@ def test_state_space_on_two_workers_equals_serial(two_workers):
     for name in "ABCD":
         a, b = np.asarray(getattr(para, name)), np.asarray(getattr(serial, name))
         np.testing.assert_allclose(a, b, rtol=0, atol=RTOL * max(np.abs(b).max(), 1e-300))
+
+
+def test_a_script_without_a_main_guard_is_told_why(tmp_path) -> None:
+    """Workers are started by multiprocessing's spawn, which re-runs an unguarded script: the
+    cluster cannot start, and the error says what to do (not Dask's bare RuntimeError)."""
+    script = tmp_path / "unguarded.py"
+    script.write_text("from cmsgen.runtime.cluster import Runner\n"
+                      "with Runner(workers=2) as run:\n"
+                      "    run.map(abs, [-1])\n")
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode != 0
+    last = out.stderr.strip().splitlines()[-1]
+    assert last.startswith("cmsgen.errors.ClusterError: cannot start a local Dask cluster")
+    assert 'if __name__ == "__main__":' in last

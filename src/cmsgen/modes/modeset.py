@@ -335,7 +335,7 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
     elif statics is not None and static_free.size == eig.size and cond.dropped.size == 0:
         solve = factorise(k_ee, "K_ii")       # one factorisation: static and eigen
     lam, phi_c = normal_modes(k_c, m_c, normal, n_zero_c, solve=solve, shift=shift,
-                              deflate=deflate)
+                              deflate=deflate, source=f"{fe.source}: {set} set")
     phi_n = cond.expand(phi_c)
     blocks = [_rigid_columns(fe, interfaces, phi_r, dof)]
     n_rigid = blocks[0].shape[1]

@@ -14,9 +14,13 @@ that a result never depends on the worker count. Where it runs:
   largest, factorise at least ``AUTO_WORK`` DOFs (the work that other processes can take
   off the longest task; a component reduction of n DOFs counts ``REDUCTION_WORK · n``, a
   sparse FRF frequency n) and there are two cores; then a ``LocalCluster`` of
-  ``min(cores, tasks)`` processes. A cluster costs 1–3 s to start and its workers build
-  their components again (docs/performance.md): small models, or one large component with
-  small ones, do not repay it.
+  ``min(cores, tasks)`` processes. A cluster costs 1–3 s to start (docs/performance.md):
+  small models, or one large component with small ones, do not repay it.
+
+Besides :meth:`Runner.map`, :meth:`Runner.submit` and :meth:`Runner.gather` run tasks that
+depend on earlier ones where those ones' results are (the synthesis on workers,
+:mod:`cmsgen.synthesis.distributed`: a component's FE model stays on the worker that built
+it).
 
 Each task limits its BLAS threads (:mod:`cmsgen.runtime.threads`) to the thread count the
 user gave, else to ``max(1, cores // workers)`` of its host: workers × threads ≤ cores.

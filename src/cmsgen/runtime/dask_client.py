@@ -108,6 +108,10 @@ def start_local(n: int) -> tuple[Any, Any]:
         if isinstance(exc, OSError | TimeoutError):
             raise ClusterError(f"cannot start a local Dask cluster of {n} processes: "
                                f"{_why(exc)}") from None
+        if isinstance(exc, RuntimeError):        # e.g. a worker that could not start
+            raise ClusterError(f"cannot start a local Dask cluster of {n} processes: "
+                               f"{_why(exc)} (a Python script that starts one must guard "
+                               'its work with `if __name__ == "__main__":`)') from None
         raise
 
 

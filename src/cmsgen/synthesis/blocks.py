@@ -25,6 +25,7 @@ from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.structure import Damping
 from cmsgen.modes import ModeSet
+from cmsgen.runtime.threads import small_dense
 
 __all__ = ["InstanceBlocks", "instance_blocks"]
 
@@ -130,9 +131,14 @@ def _project(a, phi: np.ndarray, rigid: np.ndarray, absolute: bool = False) -> n
     return 0.5 * (p + p.T)
 
 
+@small_dense()
 def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
                     damping: Damping) -> InstanceBlocks:
     """Invariants of one instance (module docstring).
+
+    The products run on one BLAS thread: their sums over the 6n rows are then split the
+    same way in every process, so the invariants are equal bit for bit wherever they are
+    formed (in this process or on a worker of another thread count).
 
     Parameters
     ----------
