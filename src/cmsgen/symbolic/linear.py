@@ -22,6 +22,7 @@ from cmsgen.errors import InputError, SolverError
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import AXES, AxisKind, DofAddress, Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.bodies import NodeLoad
 from cmsgen.symbolic.lagrange import SymbolicModel, build_model
 from cmsgen.symbolic.linearise import LinearModel, configuration, linearise
@@ -121,7 +122,8 @@ def _loads(sb: StructureBodies, inputs: Sequence[DofAddress]) -> list[NodeLoad]:
 
 def symbolic_model(structure: Structure | str | Path, *, method: str = "III",
                    omega_cross: bool = True, cache: ModeSetCache | None = None,
-                   inputs: Sequence[DofAddress] = ()) -> SymbolicModel:
+                   inputs: Sequence[DofAddress] = (), runner: Runner | None = None
+                   ) -> SymbolicModel:
     """The nonlinear equations of motion of a structure (method III; module docstring).
 
     Parameters
@@ -136,6 +138,9 @@ def symbolic_model(structure: Structure | str | Path, *, method: str = "III",
         Shared with the synthesis, the mode sets are computed once.
     inputs : sequence of DofAddress
         Nodal force/torque inputs u (body-frame components), in order.
+    runner : Runner, optional
+        Runs the distinct component reductions (:mod:`cmsgen.runtime.cluster`; in this
+        process when None).
 
     Examples
     --------
@@ -148,14 +153,15 @@ def symbolic_model(structure: Structure | str | Path, *, method: str = "III",
         raise InputError(f"method {method} is a linear (small-angle) model without nonlinear "
                          "equations of motion; use method III", key="method")
     s = _structure(structure)
-    sb = structure_bodies(s, cache=cache)
+    sb = structure_bodies(s, cache=cache, runner=runner)
     return build_model(list(sb.bodies), _loads(sb, inputs), omega_cross=omega_cross)
 
 
 def linear_model(structure: Structure | str | Path, *, method: str = "III",
                  at: Mapping[str, float] | Sequence[str] | None = None,
                  cache: ModeSetCache | None = None,
-                 inputs: Sequence[DofAddress] = ()) -> LinearModel:
+                 inputs: Sequence[DofAddress] = (), runner: Runner | None = None
+                 ) -> LinearModel:
     """Linearised M0, D0, K0, Q0 about the ``at`` configuration (module docstring).
 
     Parameters
@@ -168,6 +174,8 @@ def linear_model(structure: Structure | str | Path, *, method: str = "III",
     cache : ModeSetCache, optional
     inputs : sequence of DofAddress
         Nodal inputs (columns of Q0; method III only).
+    runner : Runner, optional
+        Runs the distinct component reductions (in this process when None).
 
     Examples
     --------
@@ -181,18 +189,19 @@ def linear_model(structure: Structure | str | Path, *, method: str = "III",
     if _method(method) != "III":
         from cmsgen.symbolic.methods import lumped_linear_model
 
-        return lumped_linear_model(s, method, angles, cache=cache)
-    model = symbolic_model(s, cache=cache, inputs=inputs)
+        return lumped_linear_model(s, method, angles, cache=cache, runner=runner)
+    model = symbolic_model(s, cache=cache, inputs=inputs, runner=runner)
     return linearise(model, configuration(model, angles))
 
 
 def eigen(structure: Structure | str | Path, method: str = "III",
           at: Mapping[str, float] | Sequence[str] | None = None, n_modes: int | None = None,
-          *, cache: ModeSetCache | None = None) -> np.ndarray:
+          *, cache: ModeSetCache | None = None, runner: Runner | None = None) -> np.ndarray:
     """Natural frequencies (Hz, ascending, rigid-body modes ≈ 0 included) of the linear model.
 
     ``K0 x = ω² M0 x`` of :func:`linear_model`; ``n_modes`` (default all) must lie in
-    1 … n_q (:class:`InputError`, key ``n_modes``).
+    1 … n_q (:class:`InputError`, key ``n_modes``); ``runner`` runs the distinct component
+    reductions (in this process when None).
 
     Examples
     --------
@@ -201,7 +210,7 @@ def eigen(structure: Structure | str | Path, method: str = "III",
     >>> f.shape, bool(abs(f[0] - f[1]) < 1e-9 * f[0])      # first bending pair
     ((3,), True)
     """
-    lin = linear_model(structure, method=method, at=at, cache=cache)
+    lin = linear_model(structure, method=method, at=at, cache=cache, runner=runner)
     n = lin.mass.shape[0]
     if n_modes is not None and not 1 <= n_modes <= n:
         raise InputError(f"must be between 1 and {n} (the order of the model), got {n_modes}",

@@ -37,6 +37,7 @@ from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.rigid import mass_properties, rigid_body_modes, skew
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.bodies import BodyData
 from cmsgen.symbolic.kinematics import body_motions, make_layout
 from cmsgen.symbolic.linearise import LinearModel
@@ -121,11 +122,14 @@ def method_ii_transform(bodies: list[BodyData], lumped: list[sp.csr_matrix]) -> 
 
 
 def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, float],
-                        *, cache: ModeSetCache | None = None) -> LinearModel:
+                        *, cache: ModeSetCache | None = None,
+                        runner: Runner | None = None) -> LinearModel:
     """Linear M, D, K of method I or II at the joint angles ``angles`` (module docstring).
 
     ``angles`` as checked by :func:`cmsgen.symbolic.linear.parse_at` (``{"NAME:AXIS": deg}``).
     Viscous dampers enter as in method III (``D = Σ J_iᵀ C̄_i J_i``); Q has no columns.
+    ``runner`` runs the distinct component reductions (:mod:`cmsgen.runtime.cluster`; in this
+    process when None).
 
     Examples
     --------
@@ -140,7 +144,7 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
         raise InputError(f"must be I or II for the lumped-mass models, got {method!r}",
                          key="method")
     check_continuous(structure)                     # refuse before any FE reduction
-    sb = structure_bodies(_without_fe_modes(structure), cache=cache)
+    sb = structure_bodies(_without_fe_modes(structure), cache=cache, runner=runner)
     bodies, modal_stiffness = continuous_bodies(structure, sb.bodies)
     layout = make_layout(bodies)
     q0 = np.zeros(layout.n_q)

@@ -43,6 +43,7 @@ from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSet, ModeSetCache
+from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import join
 from cmsgen.symbolic.bodies import BodyData
 from cmsgen.symbolic.continuous import beam_modes, continuous_beam, ritz_beam
@@ -97,7 +98,8 @@ def _names(structure: Structure, sets: Mapping[str, ModeSet]) -> list[str]:
 
 
 def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
-                     fes: Mapping[str, FEModel] | None = None) -> StructureBodies:
+                     fes: Mapping[str, FEModel] | None = None,
+                     runner: Runner | None = None) -> StructureBodies:
     """BodyData of every instance of ``structure``, root first (module docstring).
 
     Parameters
@@ -107,6 +109,9 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
         Shares reductions between identical instances (as the synthesis does).
     fes : mapping component → FEModel, optional
         From :func:`~cmsgen.model.components.build_components` when not given.
+    runner : Runner, optional
+        Runs the distinct component reductions (:mod:`cmsgen.runtime.cluster`; in this
+        process when None), with the same mode sets wherever they run.
 
     Examples
     --------
@@ -123,7 +128,8 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
         fes = build_components(structure)
     placements = place_instances(structure, fes)
     models, eigen = instance_models(structure, fes)   # spiders applied once per instance
-    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen)
+    sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen,
+                              runner=runner)
     index = {inst: k for k, inst in enumerate(structure.instances)}
     origins: dict[str, np.ndarray] = {}
     bodies: list[BodyData] = []

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -36,6 +37,9 @@ from cmsgen.export.statespace.structure_ss import signal_rows
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
+
+if TYPE_CHECKING:
+    from cmsgen.runtime.cluster import Runner
 
 __all__ = ["is_joint", "model_functions"]
 
@@ -53,9 +57,13 @@ def is_joint(text: str) -> bool:
 
 
 def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequence[str], *,
-                    cache: ModeSetCache | None = None
+                    cache: ModeSetCache | None = None, runner: Runner | None = None
                     ) -> tuple[dict[str, ca.Function], dict[str, list[str]]]:
     """The five contract functions of ``structure`` and the names (module docstring).
+
+    The distinct component reductions are tasks of ``runner``
+    (:mod:`cmsgen.runtime.cluster`; in this process when None); the symbolic model reuses
+    them through ``cache``.
 
     Examples
     --------
@@ -75,11 +83,12 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     cache = ModeSetCache() if cache is None else cache
     nodal = [t for t in inputs if not is_joint(t)]
     joints = [t for t in inputs if is_joint(t)]
-    model_d = synthesise(structure, cache=cache)         # its coordinates: the symbolic model's
+    # model D: its coordinates are the symbolic model's
+    model_d = synthesise(structure, cache=cache, runner=runner)
     n = model_d.n_dof
     signal_rows(model_d, nodal + joints, "inputs")           # checks every item
     addrs = [parse_dof_address(t, "inputs") for t in nodal]
-    model = symbolic_model(structure, cache=cache, inputs=addrs)
+    model = symbolic_model(structure, cache=cache, inputs=addrs, runner=runner)
     extra = signal_rows(model_d, joints, "inputs")[0].T if joints else None
     nd = model.layout.n_driven
     if nd:

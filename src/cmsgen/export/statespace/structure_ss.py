@@ -227,7 +227,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
             att = turned.get(name, structure.attachment(name))
             turned[name] = dataclasses.replace(att, orientation=att.orientation.then(axis, deg))
         model = reorient(model, *turned.values())
-        lin = linear_model(structure, at=angles, cache=cache)     # model D's order
+        lin = linear_model(structure, at=angles, cache=cache, runner=runner)  # model D's order
         mass, stiff, visc = lin.mass, lin.stiffness, lin.damping
     driven = [t for t in inputs if _is_driven(t)]
     g, _, in_names = signal_rows(model, [t for t in inputs if not _is_driven(t)], "inputs")
