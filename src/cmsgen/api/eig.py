@@ -104,7 +104,8 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     ``cache_dir`` keeps the component mode sets on disk (content-hashed, atomic writes) so
     that a second run skips the reductions. The distinct component reductions run on
     ``workers`` processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`; by
-    default in this process unless the reductions are large), with the same result.
+    default in this process unless the reductions are large), with the same result, for
+    every method and ``at``.
 
     Examples
     --------
@@ -122,7 +123,8 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     if method == "III":
         refuse_continuous(structure)
     if method != "III" or at:
-        return _eig_symbolic(structure, n_modes, method, compare_fe, at, cache_dir, rigid_hz)
+        return _eig_symbolic(structure, n_modes, method, compare_fe, at, cache_dir, rigid_hz,
+                             workers, scheduler)
     t0 = time.perf_counter()
     cache = ModeSetCache(cache_dir)
     with open_runner(workers, scheduler) as run:
@@ -199,11 +201,13 @@ def turned(structure: Structure, angles: dict[str, float]) -> Structure:
 
 def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compare_fe: bool,
                   at: Sequence[str], cache_dir: str | Path | None,
-                  rigid_hz: float = RIGID_HZ) -> CmsEigReport:
+                  rigid_hz: float = RIGID_HZ, workers: int | Runner | None = None,
+                  scheduler: str | None = None) -> CmsEigReport:
     """``eig`` through the symbolic model: methods I, II, or III linearised about ``--at``.
 
     The linearised ``K0 x = ω² M0 x`` is solved as the low-order model is
-    (:func:`cmsgen.synthesis.solve.scaled_eigh`), so ``cond_mass`` is that of M0.
+    (:func:`cmsgen.synthesis.solve.scaled_eigh`), so ``cond_mass`` is that of M0. The
+    distinct component reductions run as :func:`eig`'s (``workers``, ``scheduler``).
     """
     from cmsgen.symbolic.linear import linear_model, parse_at
 
@@ -211,7 +215,8 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compa
     structure = _structure(path)
     angles = parse_at(list(at), structure)
     cache = ModeSetCache(cache_dir)
-    lin = linear_model(structure, method=method, at=angles, cache=cache)
+    with open_runner(workers, scheduler) as run:
+        lin = linear_model(structure, method=method, at=angles, cache=cache, runner=run)
     lam, vec, cond, cond_s = scaled_eigh(lin.stiffness, lin.mass, "linearised")
     try:
         freq = frequencies_hz(lam, rigid_hz, roundoff(lin.stiffness, vec))
