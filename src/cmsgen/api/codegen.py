@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 from cmsgen.api.common import _structure
 from cmsgen.errors import FastPathWarning, InputError
 from cmsgen.model.structure import Structure
+from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
 
 if TYPE_CHECKING:                   # CasADi's code generator is loaded on the first call only
@@ -46,7 +47,9 @@ class CodegenReport:
 def codegen(path: str | Path | Structure, out_dir: str | Path, *,
             inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None,
             cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC"),
-            cache: ModeSetCache | None = None, strict: bool = False) -> CodegenReport:
+            cache: ModeSetCache | None = None, strict: bool = False,
+            workers: int | Runner | None = None, scheduler: str | None = None
+            ) -> CodegenReport:
     """Generate and compile the C library of a structure into ``out_dir`` (module docstring).
 
     ``inputs``/``outputs`` default to the file's loads and outputs; u holds the nodal loads
@@ -55,7 +58,9 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
     cannot use cmsgen's fast path (a C kernel that does not apply, a structure with driven
     axes, a CasADi version outside the tested range) a
     :class:`~cmsgen.errors.FastPathWarning` says so; ``strict=True`` makes it an
-    :class:`~cmsgen.errors.InputError` keyed ``strict``.
+    :class:`~cmsgen.errors.InputError` keyed ``strict``. The distinct component reductions
+    run on ``workers`` processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`;
+    by default in this process unless they are large), with the same library.
 
     Examples
     --------
@@ -71,12 +76,14 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
         if strict:
             warnings.simplefilter("error", FastPathWarning)
         try:
-            return _codegen(path, out_dir, inputs, outputs, cc, cflags, cache)
+            return _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
+                            scheduler)
         except FastPathWarning as w:
             raise InputError(f"{w} (refused: strict)", key="strict") from None
 
 
-def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache) -> CodegenReport:
+def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
+             scheduler) -> CodegenReport:
     from cmsgen.export.dynamics.structure_codegen import model_functions
     from cmsgen.export.emit.casadi_version import check_casadi_version
     from cmsgen.export.emit.codegen import check_compiler, generate_library
@@ -90,8 +97,10 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache) -> CodegenReport
         outputs = [f"{o.dof}:{o.quantity}" for o in structure.outputs]
     if len(set(inputs)) != len(inputs):
         raise InputError(f"an input is given twice: {list(inputs)}", key="inputs")
-    with stage("model functions (synthesis, symbolic model, linear state space)"):
-        funcs, names = model_functions(structure, list(inputs), list(outputs), cache=cache)
+    with (stage("model functions (synthesis, symbolic model, linear state space)"),
+          open_runner(workers, scheduler) as run):
+        funcs, names = model_functions(structure, list(inputs), list(outputs), cache=cache,
+                                       runner=run)
     meta = {**names, "x": names["states"], "q": names["coordinates"], "u": names["inputs"],
             "y": names["outputs"], **({"r": names["rheonomic"]} if "rheonomic" in names else {}),
             "model": "method III, nonlinear (symbolic)"}

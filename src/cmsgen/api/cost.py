@@ -14,6 +14,7 @@ from pathlib import Path
 from cmsgen.api.common import _structure
 from cmsgen.errors import InputError
 from cmsgen.model.structure import Structure
+from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.cost import CostModel
 from cmsgen.synthesis.cost_inputs import COLUMNS, cost_model
 
@@ -54,10 +55,16 @@ class CostReport:
 
 
 def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = False,
-         columns: str = "profile") -> CostReport:
+         columns: str = "profile", workers: int | Runner | None = None,
+         scheduler: str | None = None) -> CostReport:
     """Section VI-2's prediction for a structure, optionally with measured times; the active
     columns from the matrix profile (a banded solver, the thesis's) or from the sparse factor
     (``columns = "factor"``, one factorisation per matrix).
+
+    The prediction reduces no component. The measured ``eig`` runs its distinct component
+    reductions on ``workers`` processes or the Dask ``scheduler`` (as :func:`cmsgen.api.eig`:
+    a local cluster's start is then part of its wall-clock time, and the CPU times count
+    this process only); ``fe-eig`` runs here.
 
     Examples
     --------
@@ -81,12 +88,13 @@ def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = Fal
     if n_modes > min(model.n_reduced, model.n_fe - 1):
         raise InputError(f"must be at most {min(model.n_reduced, model.n_fe - 1)} (the order "
                          f"of the synthesised model), got {n_modes}", key="n_modes")
-    if not measure:
-        return CostReport(structure, model)
-    t0, c0 = time.perf_counter(), time.process_time()
-    fe_eig(structure, n_modes)
-    t1, c1 = time.perf_counter(), time.process_time()
-    eig(structure, n_modes)
-    t2, c2 = time.perf_counter(), time.process_time()
+    with open_runner(workers, scheduler) as run:     # a bad count: refused, even unmeasured
+        if not measure:
+            return CostReport(structure, model)
+        t0, c0 = time.perf_counter(), time.process_time()
+        fe_eig(structure, n_modes)
+        t1, c1 = time.perf_counter(), time.process_time()
+        eig(structure, n_modes, workers=run)
+        t2, c2 = time.perf_counter(), time.process_time()
     return CostReport(structure, model, {"fe": round(t1 - t0, 6), "cms": round(t2 - t1, 6)},
                       {"fe": round(c1 - c0, 6), "cms": round(c2 - c1, 6)})

@@ -18,6 +18,7 @@ from cmsgen.export.fmu.archive import VERSIONS, FmuVariables, build_fmu
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner
 
 __all__ = ["FmuReport", "check_fmu_path", "default_inputs", "fmu"]
 
@@ -88,14 +89,16 @@ def default_inputs(structure: Structure) -> list[str]:
 def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] | None = None,
         outputs: Sequence[str] | None = None, start: Mapping[str, float] | None = None,
         nominal: Mapping[str, float] | None = None, version: str = "2.0", cc: str = "cc",
-        cflags: Sequence[str] = ("-O2", "-fPIC"),
-        cache: ModeSetCache | None = None) -> FmuReport:
+        cflags: Sequence[str] = ("-O2", "-fPIC"), cache: ModeSetCache | None = None,
+        workers: int | Runner | None = None, scheduler: str | None = None) -> FmuReport:
     """Write the FMI 2.0 (or ``version="3.0"``) Model Exchange FMU of a structure to ``out``
     (``NAME.fmu``).
 
     ``inputs`` default to :func:`default_inputs`, ``outputs`` to the file's outputs (the
     forms of ``cmsgen codegen``); ``start`` and ``nominal`` set start values (x₀, inputs) and
-    state nominals by name (:func:`cmsgen.export.fmu.archive.build_fmu`).
+    state nominals by name (:func:`cmsgen.export.fmu.archive.build_fmu`). The distinct
+    component reductions run on ``workers`` processes or the Dask ``scheduler``
+    (:func:`cmsgen.api.codegen`, :mod:`cmsgen.runtime.cluster`), with the same FMU.
 
     Examples
     --------
@@ -135,7 +138,7 @@ def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] 
         inputs = default_inputs(structure)
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-gen-") as tmp:
         rep = codegen(structure, Path(tmp) / "gen", inputs=inputs, outputs=outputs, cc=cc,
-                      cflags=cflags, cache=cache)
+                      cflags=cflags, cache=cache, workers=workers, scheduler=scheduler)
         v = build_fmu(rep.library.directory, rep.library.name, out, start=start,
                       nominal=nominal, version=version, cc=cc)
     return FmuReport(out, rep.library.name, v, version)

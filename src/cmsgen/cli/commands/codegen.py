@@ -6,7 +6,12 @@ from __future__ import annotations
 import argparse
 import shlex
 
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.paths import check_output_dir
@@ -15,7 +20,7 @@ __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.codegen` (keys of its input errors).
 FLAGS = {"inputs": "--input", "outputs": "--output", "cc": "--cc", "cflags": "--cflags",
-         "strict": "--strict"}
+         "strict": "--strict", **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,6 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "path (C kernels, tested CasADi) instead of warning")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
@@ -45,7 +51,8 @@ def run(args: argparse.Namespace) -> int:
     check_output_dir(args.out, "-o")
     with flag_keys(FLAGS):
         rep = codegen(args.file, args.out, inputs=args.input, outputs=args.output, cc=args.cc,
-                      cflags=tuple(shlex.split(args.cflags)), strict=args.strict)
+                      cflags=tuple(shlex.split(args.cflags)), strict=args.strict,
+                      **cluster_arguments(args))
     if args.json:
         emit_json(rep.to_json())
         return 0

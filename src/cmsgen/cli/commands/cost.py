@@ -7,14 +7,19 @@ from __future__ import annotations
 import argparse
 
 from cmsgen import api
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 
 __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.cost` (keys of its input errors).
-FLAGS = {"n_modes": "--modes", "columns": "--columns"}
+FLAGS = {"n_modes": "--modes", "columns": "--columns", **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -30,6 +35,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="also run fe-eig and eig and time them")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
@@ -37,7 +43,7 @@ def run(args: argparse.Namespace) -> int:
     """Predict (and measure) and print the two sides of eq. VI-21."""
     with flag_keys(FLAGS):
         rep = api.cost(args.file, n_modes=args.modes, measure=args.measure,
-                       columns=args.columns)
+                       columns=args.columns, **cluster_arguments(args))
     if args.json:
         emit_json(rep.to_json())
         return 0

@@ -9,7 +9,12 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
 from cmsgen.errors import InputError
@@ -18,7 +23,7 @@ __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.fmu.fmu` (keys of its input errors).
 FLAGS = {"inputs": "--input", "outputs": "--output", "start": "--start", "nominal": "--nominal",
-         "version": "--fmi", "cc": "--cc"}
+         "version": "--fmi", "cc": "--cc", **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -40,6 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--cc", default="cc", help="C compiler (default cc)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
@@ -70,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
         built = Path(tmp) / Path(args.out).name       # built aside: a failure writes nothing
         with flag_keys(FLAGS):
             rep = fmu(args.file, built, inputs=args.input, outputs=args.output, start=start,
-                      nominal=nominal, version=f"{args.fmi}.0", cc=args.cc)
+                      nominal=nominal, version=f"{args.fmi}.0", cc=args.cc,
+                      **cluster_arguments(args))
         path = atomic_write(args.out, lambda t: shutil.copyfile(built, t))
     if args.json:
         emit_json({**rep.to_json(), "files": [str(path)]})
