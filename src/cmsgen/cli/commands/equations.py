@@ -13,11 +13,18 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
+from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write
 from cmsgen.cli.paths import check_output_file
 from cmsgen.errors import InputError
 from cmsgen.model.loader import load_structure
+from cmsgen.runtime.cluster import open_runner
 from cmsgen.symbolic.linear import symbolic_model
 
 if TYPE_CHECKING:
@@ -44,6 +51,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-omega-cross", action="store_true",
                    help="drop the ω × u terms (eq. III-11)")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
@@ -82,7 +90,8 @@ def run(args: argparse.Namespace) -> int:
     if args.output:
         check_output_file(args.output, "-o")
     structure = load_structure(args.file)
-    model = symbolic_model(structure, omega_cross=not args.no_omega_cross)
+    with flag_keys(CLUSTER_FLAGS), open_runner(**cluster_arguments(args)) as run:
+        model = symbolic_model(structure, omega_cross=not args.no_omega_cross, runner=run)
     if model.n_q > args.max_coordinates:
         raise InputError(f"the model has {model.n_q} generalised coordinates, more than "
                          f"{args.max_coordinates}: its equations are too big to print (use "
