@@ -8,6 +8,19 @@ import numpy as np
 import scipy.linalg as sla
 
 EPS = np.finfo(float).eps
+#: Results of the same functions on the same numbers wherever their tasks ran (this process,
+#: a local cluster, a scheduler): only the BLAS threads of large dense work may differ (their
+#: partitioning of a sum: a few ulps), so 1e-12 (as tests/runtime/test_cluster.py).
+WHEREVER_RTOL = 1e-12
+
+
+def assert_same_wherever(a, b) -> None:
+    """``a`` equals ``b`` to ``WHEREVER_RTOL`` of the largest magnitude of ``b`` (a few ulps
+    of each sum, which near-zero entries share with the largest ones)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    assert a.shape == b.shape
+    scale = max(float(np.abs(b).max(initial=0.0)), np.finfo(float).tiny)
+    np.testing.assert_allclose(a, b, rtol=0, atol=WHEREVER_RTOL * scale)
 
 
 def rigid_coordinates(rm) -> np.ndarray:

@@ -15,12 +15,15 @@ from cmsgen.errors import InputError
 from cmsgen.export.dynamics.structure_codegen import model_functions
 from cmsgen.export.emit.codegen import load_function
 from cmsgen.model.loader import load_structure, parse_dof_address
+from cmsgen.model.overrides import with_mode_sets
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.linear import symbolic_model
 from cmsgen.synthesis.dofmap import dof_rows
 from cmsgen.synthesis.reduced import synthesise
+from roundoff import assert_same_wherever
+from runners import Recording
 
-from structures import two_beam_toml
+from structures import MODELS, two_beam_toml
 
 INPUTS = ["b1:11:uz", "b1:z"]
 OUTPUTS = ["b1:11:uz:acceleration", "b1:z:rate", "a:6:uy"]
@@ -257,3 +260,25 @@ def test_driven_axes_warn_and_strict_refuses(driven, tmp_path, capsys):
     assert not (tmp_path / "cli").exists()
     with pytest.warns(FastPathWarning, match="driven axes"):
         codegen(path, tmp_path / "warn", inputs=["b1:11:uz"])
+
+
+#: 6 rigid + 2 platform + 4 × 1 panel coordinates: CasADi graphs built in a fraction of a
+#: second.
+MODEST = {"platform": "fixed:2", "panel": "fixed:1"}
+
+
+def test_codegen_on_two_workers_equals_serial(two_workers, library_functions, tmp_path):
+    """The component reductions as tasks of the session's 2-process cluster: the same mass
+    matrix M(q) as in this process (roundoff.WHEREVER_RTOL). No C is compiled."""
+    s = with_mode_sets(load_structure(MODELS / "platform_with_panels.toml"), MODEST)
+    run = Recording(two_workers)
+    for workers in (run, 1):
+        with pytest.raises(library_functions.stop):
+            codegen(s, tmp_path / "gen", inputs=["panel_left:25:uz"],
+                    outputs=["panel_left:25:uz:acceleration"], workers=workers)
+    assert "component reductions" in run.labels
+    para, serial = library_functions.functions
+    n = 12
+    for q in (np.zeros(n), np.random.default_rng(0).uniform(-0.3, 0.3, n)):
+        assert_same_wherever(np.array(para["mass_matrix"](q)),
+                             np.array(serial["mass_matrix"](q)))

@@ -15,12 +15,20 @@ import pytest
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import AxisKind, ModeSpec, Structure
 from cmsgen.modes import ModeSetCache
+from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.lagrange import build_model
 from cmsgen.symbolic.linear import linear_model
 from cmsgen.symbolic.linearise import configuration, linearise
 from cmsgen.symbolic.structure import structure_bodies
 from cmsgen.synthesis import reduced_eigen, reorient, synthesise
-from roundoff import assert_same_eigenvalues, assert_same_matrix, clean_rigid, roundoff
+from roundoff import (
+    assert_same_eigenvalues,
+    assert_same_matrix,
+    assert_same_wherever,
+    clean_rigid,
+    roundoff,
+)
+from runners import Recording
 
 from structures import MODELS, beam_tree_toml
 
@@ -143,3 +151,18 @@ def test_linear_model_accepts_cli_items_and_matches_mapping() -> None:
     c = linear_model(s, cache=cache)
     np.testing.assert_array_equal(a.mass, b.mass)
     assert np.abs(a.mass - c.mass).max() > 1e-3 * np.abs(c.mass).max()
+
+
+def test_bodies_on_two_workers_equal_serial(two_workers) -> None:
+    """The distinct reductions (platform, panel) as tasks of the session's 2-process cluster:
+    the same bodies as in this process (roundoff.WHEREVER_RTOL)."""
+    s = load_structure(MODELS / "platform_with_panels.toml")
+    run = Recording(two_workers)
+    para = structure_bodies(s, runner=run)
+    serial = structure_bodies(s, runner=Runner(workers=1))
+    assert run.labels == ["component reductions"] and para.names == serial.names
+    for a, b in zip(para.bodies, serial.bodies, strict=True):
+        assert (a.name, a.parent, a.axes) == (b.name, b.parent, b.axes)
+        assert_same_wherever(a.modes, b.modes)
+        if b.parent_node_modes is not None:
+            assert_same_wherever(a.parent_node_modes, b.parent_node_modes)
