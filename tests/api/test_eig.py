@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import operator
 
 import numpy as np
 import pytest
@@ -14,8 +16,12 @@ from cmsgen.api.fe import solve_global
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.cli.main import main
 from cmsgen.model.loader import load_structure
+from cmsgen.model.structure import AxisKind
+from cmsgen.runtime import threads
 from cmsgen.synthesis.reduced import synthesise
 from cmsgen.synthesis.solve import reduced_eigen
+from roundoff import WHEREVER_RTOL
+from runners import Recording
 
 from structures import MODELS
 
@@ -104,3 +110,43 @@ def test_eig_on_two_workers_equals_serial(two_workers):
     for name in ("mass", "stiffness"):
         a, b = getattr(para.model, name), getattr(serial.model, name)
         np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())
+
+
+
+
+def _panel_left_turns(s):
+    """``s`` with panel_left's joint free about x (``--at panel_left:x=DEG`` applies)."""
+    a = s.attachment("panel_left")
+    return s.replace_attachment(dataclasses.replace(
+        a, axes=(AxisKind.FREE, AxisKind.LOCKED, AxisKind.LOCKED)))
+
+
+def _workers_threads(cluster):
+    """This process's BLAS pools held at the workers' thread count. Dense work outside
+    threads.small_dense (in cmsgen.modes for a component with a free joint axis, and in the
+    symbolic path) depends on it: 2 threads against 1 move the frequencies below by ~1e-11.
+    That is not what the tests below compare (where the reductions run)."""
+    (n,) = set(cluster.map(operator.call, [threads.count] * 2))
+    return threads.limits(n)
+
+
+@pytest.mark.parametrize(("method", "at", "done"), [
+    ("II", (), 2), ("I", (), 2), ("III", ("panel_left:x=30",), 3)],
+    ids=["method-II", "method-I", "at"])
+def test_symbolic_eig_on_two_workers_equals_serial(two_workers, method, at, done):
+    """Methods I and II and ``--at`` (the symbolic model of method III linearised about a
+    turned joint): the distinct reductions (platform, panel; with ``--at`` panel_left, whose
+    joint is free, apart) as tasks of the session's 2-process cluster give the serial run's
+    frequencies (roundoff.WHEREVER_RTOL: same functions on the same numbers)."""
+    s = load_structure(MODELS / "platform_with_panels.toml")
+    if at:
+        s = _panel_left_turns(s)
+    run = Recording(two_workers)
+    with _workers_threads(two_workers):
+        para = api.eig(s, 16, method=method, at=at, workers=run)
+        serial = api.eig(s, 16, method=method, at=at, workers=1)
+    assert run.labels == ["component reductions"]
+    assert para.reductions == serial.reductions == {"done": done, "reused": 5 - done}
+    rigid = 6 + len(at)
+    assert para.n_rigid == serial.n_rigid == rigid and para.cms_hz[rigid] > 0.1
+    np.testing.assert_allclose(para.cms_hz, serial.cms_hz, rtol=WHEREVER_RTOL, atol=0)
