@@ -84,11 +84,11 @@ def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = Fal
     if columns not in COLUMNS:
         raise InputError(f"must be one of {', '.join(COLUMNS)}, got {columns!r}",
                          key="columns")
-    model = cost_model(structure, n_modes, columns)
-    if n_modes > min(model.n_reduced, model.n_fe - 1):
-        raise InputError(f"must be at most {min(model.n_reduced, model.n_fe - 1)} (the order "
-                         f"of the synthesised model), got {n_modes}", key="n_modes")
-    with open_runner(workers, scheduler) as run:     # a bad count: refused, even unmeasured
+    with open_runner(workers, scheduler) as run:     # a bad count: refused before any work
+        model = cost_model(structure, n_modes, columns)
+        if n_modes > min(model.n_reduced, model.n_fe - 1):
+            raise InputError(f"must be at most {min(model.n_reduced, model.n_fe - 1)} (the "
+                             f"order of the synthesised model), got {n_modes}", key="n_modes")
         if not measure:
             return CostReport(structure, model)
         t0, c0 = time.perf_counter(), time.process_time()
