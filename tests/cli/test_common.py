@@ -58,6 +58,7 @@ REDUCING = {
     "fmu": [PLATFORM, "-o", "platform.fmu"],
     "cost": [PLATFORM],
     "equations": [PLATFORM, "--latex"],
+    "criterion": [PLATFORM],
 }
 
 

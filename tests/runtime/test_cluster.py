@@ -112,6 +112,14 @@ def test_workers_share_the_cores(two_workers):
     assert counts == [max(1, threads.cores() // 2)] * 2
 
 
+def test_workers_start_with_glibc_default_malloc_and_their_blas_threads(two_workers):
+    """Dask's MALLOC_TRIM_THRESHOLD_ (which freezes glibc's mmap threshold: every large
+    array mapped and zeroed anew) is not in a local worker's environment; its BLAS pools
+    are sized to its share of the cores when the libraries load."""
+    env = two_workers.map(os.environ.get, ["MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS"])
+    assert env == [None, str(max(1, threads.cores() // 2))]
+
+
 def test_a_task_error_is_raised_as_it_was(two_workers):
     with pytest.raises(InputError) as err:
         two_workers.map(parse_workers, ["0"])
@@ -155,6 +163,20 @@ def test_component_modes_on_two_workers_equal_serial(two_workers):
         np.testing.assert_allclose(para.sets[name], serial.sets[name], rtol=RTOL, atol=0)
 
 
+def test_criterion_on_two_workers_equals_serial(two_workers):
+    """The criterion's component spectra as tasks (each worker builds the component it
+    solves): the same spectra, classes and ratios."""
+    serial = api.criterion(PLATFORM, 6, workers=1)
+    para = api.criterion(PLATFORM, 6, workers=two_workers)
+    assert [c.level for c in para] == [c.level for c in serial]
+    for a, b in zip(para, serial, strict=True):
+        np.testing.assert_allclose(a.loaded_spectrum_hz, b.loaded_spectrum_hz, rtol=RTOL)
+        for name in b.appendage_spectra_hz:
+            np.testing.assert_allclose(a.appendage_spectra_hz[name],
+                                       b.appendage_spectra_hz[name], rtol=RTOL)
+        assert a.ratio == pytest.approx(b.ratio, rel=RTOL)
+
+
 def _dask(*args: str) -> list[str]:
     exe = Path(sys.executable).with_name("dask")
     return [str(exe), *args] if exe.exists() else [sys.executable, "-m", "dask", *args]
@@ -189,7 +211,9 @@ def test_cli_on_a_scheduler_and_two_worker_processes(tmp_path, capsys):
         assert main(["eig", str(PLATFORM), "--modes", "12", "--json", "--scheduler",
                      address]) == 0
         out = capsys.readouterr()
-        assert out.err == ""
+        # nothing from Dask; cmsgen's own warnings only (the bundled panels' split root)
+        assert [ln for ln in out.err.splitlines()
+                if not ln.startswith("cmsgen: warning: ")] == []
         remote = json.loads(out.out)
         serial = api.eig(PLATFORM, 12, workers=1)
         np.testing.assert_allclose(remote["cms_hz"], serial.cms_hz, rtol=RTOL, atol=0)

@@ -49,6 +49,12 @@ def _run(args: list[str], tty: bool) -> tuple[int, str, str]:
     return proc.wait(), out, err.decode(errors="replace")
 
 
+def _besides_warnings(err: str) -> list[str]:
+    """Standard-error lines other than cmsgen's warnings (the bundled model's panels keep
+    12 normal modes, the thesis's count, which ends inside a repeated root: warned)."""
+    return [ln for ln in err.splitlines() if not ln.startswith("cmsgen: warning: ")]
+
+
 @pytest.mark.parametrize("args, shown", [
     (SWEEP, ("component reductions", "sweep angles")),
     (FRF, ("component reductions", "global FE assembly", "FE frequencies")),
@@ -58,10 +64,10 @@ def test_progress_on_a_terminal_only(args, shown):
     assert code == 0, err
     assert all(s in err for s in shown), err
     code, out_q, err_q = _run([*args, "--quiet"], tty=True)
-    assert code == 0 and err_q == ""
+    assert code == 0 and _besides_warnings(err_q) == []
     assert _results(out_q) == _results(out)      # the display does not change the results
     code, out_p, err_p = _run(args, tty=False)
-    assert code == 0 and err_p == "" and _results(out_p) == _results(out)
+    assert code == 0 and _besides_warnings(err_p) == [] and _results(out_p) == _results(out)
 
 
 def _results(stdout: str) -> dict:

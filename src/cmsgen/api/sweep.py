@@ -112,10 +112,14 @@ def _angles(model: ReducedModel, att: Attachment, axis: str, n_modes: int,
     return rows
 
 
-def criterion(path: str | Path | Structure, n_modes: int = 12) -> list[LocalDeformation]:
+def criterion(path: str | Path | Structure, n_modes: int = 12, *,
+              workers: int | Runner | None = None, scheduler: str | None = None
+              ) -> list[LocalDeformation]:
     """Local-deformation criterion (section VII-3-4) for every inboard component, with the
     first ``n_modes`` flexible frequencies of the loaded component and of its appendages
-    (fixed interface) compared mode by mode (Tables VII-19…24).
+    (fixed interface) compared mode by mode (Tables VII-19…24). The component eigenproblems
+    run on ``workers`` processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`),
+    with the same result.
 
     Examples
     --------
@@ -125,4 +129,5 @@ def criterion(path: str | Path | Structure, n_modes: int = 12) -> list[LocalDefo
     """
     if n_modes < 1:
         raise InputError(f"must be at least 1, got {n_modes}", key="n_modes")
-    return local_deformation(_structure(path), n_modes=n_modes)
+    with open_runner(workers, scheduler) as run:
+        return local_deformation(_structure(path), n_modes=n_modes, runner=run)

@@ -173,7 +173,9 @@ class Runner:
         if n < 0:
             self._client = dask_client.connect(self.scheduler, self.where)
         else:
-            self._cluster, self._client = dask_client.start_local(n)
+            given = threads.explicit()
+            self._cluster, self._client = dask_client.start_local(
+                n, given if given is not None else max(1, threads.cores() // n))
 
     def _threads(self) -> int | dict[str, int]:
         given = threads.explicit()

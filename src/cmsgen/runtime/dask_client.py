@@ -22,7 +22,7 @@ from typing import Any
 
 from cmsgen.errors import ClusterError, InputError
 
-__all__ = ["CONNECT_S", "close", "connect", "lost_worker", "start_local"]
+__all__ = ["CONNECT_S", "close", "connect", "lost_worker", "start_local", "worker_environ"]
 
 CONNECT_S = 10              # seconds to wait for a scheduler that does not answer
 
@@ -83,17 +83,45 @@ def connect(address: str, where: str = "scheduler") -> Any:
                          key=where) from None
 
 
-def start_local(n: int) -> tuple[Any, Any]:
-    """A local cluster of ``n`` worker processes (one task at a time each, no memory limit)
-    and its client; a :class:`ClusterError` if it cannot start."""
+def worker_environ(blas_threads: int) -> dict[str, str | None]:
+    """The environment a local worker process is started with: Dask's own
+    (``distributed.nanny.pre-spawn-environ``) with the BLAS/OpenMP pools at
+    ``blas_threads`` (they are sized when the libraries load, before any task runs) and
+    without ``MALLOC_TRIM_THRESHOLD_``: glibc then keeps its dynamic mmap threshold, as in
+    the cmsgen process, instead of mapping and zeroing every array of 128 KiB or more anew —
+    which made a component reduction 1.3 times slower on a worker (docs/performance.md).
+    The tasks return their freed heap to the OS themselves (:func:`cmsgen.memory.
+    release_freed`).
+
+    Examples
+    --------
+    >>> env = worker_environ(2)
+    >>> env["OPENBLAS_NUM_THREADS"], env["MALLOC_TRIM_THRESHOLD_"] is None
+    ('2', True)
+    """
+    import dask
+
+    env: dict[str, str | None] = dict(dask.config.get("distributed.nanny.pre-spawn-environ",
+                                                      {}))
+    env["MALLOC_TRIM_THRESHOLD_"] = None          # None: unset (Dask's convention)
+    for name in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        env[name] = str(blas_threads)
+    return env
+
+
+def start_local(n: int, blas_threads: int = 1) -> tuple[Any, Any]:
+    """A local cluster of ``n`` worker processes (one task at a time each, no memory limit,
+    :func:`worker_environ`) and its client; a :class:`ClusterError` if it cannot start."""
     _quiet_dask()
+    import dask
     from distributed import Client, LocalCluster
     from distributed.deploy.spec import SpecCluster
 
     before = set(SpecCluster._instances)
     cluster = None
+    environ = {"distributed.nanny.pre-spawn-environ": worker_environ(blas_threads)}
     try:
-        with _quiet_children():
+        with _quiet_children(), dask.config.set(environ):   # read as the nannies start
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                    host="127.0.0.1", dashboard_address=None,
                                    silence_logs=logging.CRITICAL, memory_limit=0,

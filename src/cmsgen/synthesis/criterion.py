@@ -33,10 +33,11 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.structure import Structure
+from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
 from cmsgen.synthesis.modesets import instance_interfaces
 
 __all__ = ["HIGH_BELOW", "LOW_FROM", "LocalDeformation", "deformation_class", "fundamental_hz",
-           "local_deformation", "spectrum_hz"]
+           "instance_spectrum", "local_deformation", "spectrum_hz"]
 
 #: ρ at or above which the local deformation is low (loaded fundamental eigenvalue twice the
 #: appendage's or more).
@@ -190,10 +191,38 @@ def _held(structure: Structure, fe: FEModel, inst: str) -> np.ndarray:
     return d[np.r_[True, True, True, a.locked]]
 
 
+def instance_spectrum(structure: Structure, inst: str, joints: tuple, n_modes: int
+                      ) -> np.ndarray:
+    """The criterion's spectrum of ``inst`` (loaded by its ``joints``' appended masses, held
+    as in the structure), its component built here: a task on a worker.
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> instance_spectrum(s, "panel_left", (), 2).shape
+    (2,)
+    """
+    from cmsgen.model.components import build_component
+
+    name = structure.component_of(inst).name
+    fe = instance_fe(structure, {name: build_component(structure, name)}, inst)
+    return spectrum_hz(fe, _loaded_extra(fe, joints), _held(structure, fe, inst), n_modes)
+
+
+def _spectrum_task(structure: Structure, n_modes: int, task: tuple) -> np.ndarray:
+    return instance_spectrum(structure, task[0], task[1], n_modes)
+
+
 def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = None,
-                      n_modes: int = 12) -> list[LocalDeformation]:
+                      n_modes: int = 12, runner: Runner | None = None
+                      ) -> list[LocalDeformation]:
     """The criterion for every instance that has appendages (module docstring), with the
     first ``n_modes`` flexible frequencies of every spectrum compared.
+
+    The spectra are tasks of ``runner`` (:mod:`cmsgen.runtime.cluster`; in this process when
+    None): on a worker, :func:`instance_spectrum` builds the instance's component there.
 
     Examples
     --------
@@ -209,24 +238,30 @@ def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = 
     fes = build_components(structure) if fes is None else fes
     placements = place_instances(structure, fes)
     models = {i: instance_fe(structure, fes, i) for i in structure.instances}
-    out = []
-    spectra: dict[str, np.ndarray] = {}
+    inboard = [i for i in structure.instances if structure.children(i)]
+    needed = list(dict.fromkeys(
+        [x for i in inboard for x in (i, *(c.name for c in structure.children(i)))]))
+    joints = {i: tuple(instance_interfaces(structure, models, placements, i)[0])
+              for i in needed}
 
-    def spectrum(inst: str) -> np.ndarray:
-        if inst not in spectra:
-            joints, _ = instance_interfaces(structure, models, placements, inst)
-            spectra[inst] = spectrum_hz(models[inst], _loaded_extra(models[inst], joints),
-                                        _held(structure, models[inst], inst), n_modes)
-        return spectra[inst]
+    def here(inst: str) -> np.ndarray:
+        return spectrum_hz(models[inst], _loaded_extra(models[inst], joints[inst]),
+                           _held(structure, models[inst], inst), n_modes)
+
+    runner = Runner(workers=1) if runner is None else runner
+    work = [REDUCTION_WORK * models[i].n_dof for i in needed]
+    found = runner.map(_spectrum_task, [(i, joints[i]) for i in needed],
+                       shared=(structure, n_modes), work=work, label="component spectra",
+                       local=lambda t: here(t[0]))
+    spectra = dict(zip(needed, found, strict=True))
 
     def loaded(inst: str) -> float:
-        f = spectrum(inst)
+        f = spectra[inst]
         return float(f[0]) if f.size else float("nan")
 
-    for inst in structure.instances:
+    out = []
+    for inst in inboard:
         children = structure.children(inst)
-        if not children:
-            continue
         f_in = loaded(inst)
         apps = {c.name: loaded(c.name) for c in children}
         f_app = min(apps.values())
@@ -237,6 +272,6 @@ def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = 
         rec_set = "fixed" if level == "low" else "constraint"
         out.append(LocalDeformation(
             inst, f_in, apps, ratio, level, rec_set, 2 * normal if level == "high" else normal,
-            _ADVICE[level], tuple(float(f) for f in spectrum(inst)),
-            {c.name: tuple(float(f) for f in spectrum(c.name)) for c in children}))
+            _ADVICE[level], tuple(float(f) for f in spectra[inst]),
+            {c.name: tuple(float(f) for f in spectra[c.name]) for c in children}))
     return out

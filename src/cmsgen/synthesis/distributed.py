@@ -125,9 +125,9 @@ def reduce_group(structure: Structure, fe: FEModel,
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> fe = build_component(s, "panel")
     >>> ms, blocks = reduce_group(s, fe, (("panel_left", (), ()), ("panel_right", (), ())),
-    ...                           None)
+    ...                           None)       # no joint given: free, 6 rigid + 12 normal
     >>> blocks["panel_left"] is blocks["panel_right"], ms.n_modes
-    (True, 12)
+    (True, 18)
     """
     name = structure.component_of(members[0][0]).name
     comp = structure.component_of(members[0][0])

@@ -1,14 +1,19 @@
-"""``cmsgen criterion FILE [--modes N] [--json]``: local-deformation prediction (section
-VII-3-4) with the mode-set recommendation of section VII-7, and the comparison of Tables
-VII-19…24 behind it: the loaded component's flexible frequencies against its critical
-appendage's fixed-interface ones, mode by mode."""
+"""``cmsgen criterion FILE [--modes N] [--json] [--workers N | --scheduler ADDRESS]``:
+local-deformation prediction (section VII-3-4) with the mode-set recommendation of section
+VII-7, and the comparison of Tables VII-19…24 behind it: the loaded component's flexible
+frequencies against its critical appendage's fixed-interface ones, mode by mode."""
 
 from __future__ import annotations
 
 import argparse
 
 from cmsgen import api
-from cmsgen.cli.common import add_runtime_options
+from cmsgen.cli.common import (
+    CLUSTER_FLAGS,
+    add_cluster_options,
+    add_runtime_options,
+    cluster_arguments,
+)
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.synthesis.criterion import deformation_class
@@ -16,7 +21,7 @@ from cmsgen.synthesis.criterion import deformation_class
 __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.criterion` (keys of its input errors).
-FLAGS = {"n_modes": "--modes"}
+FLAGS = {"n_modes": "--modes", **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,13 +32,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="flexible modes compared per spectrum (default 12)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
+    add_cluster_options(p)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate and print the criterion for every inboard component."""
     with flag_keys(FLAGS):
-        out = api.criterion(args.file, args.modes)
+        out = api.criterion(args.file, args.modes, **cluster_arguments(args))
     if args.json:
         emit_json({"components": [c.to_json() for c in out]})
         return 0
