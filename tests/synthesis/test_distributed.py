@@ -86,3 +86,33 @@ def test_a_bad_node_found_on_a_worker_names_the_file_and_key(two_workers) -> Non
         synthesise(s, runner=two_workers)
     assert str(there.value) == str(here.value)
     assert "attach[0].node" in str(there.value) and "node 9" in str(there.value)
+
+
+@pytest.mark.parametrize(("scale", "imported", "distributed_"), [
+    (1, False, False),            # bundled sizes: far below the automatic threshold
+    (10**4, False, True),         # the same components, counted 10,000 times larger
+    (10**4, True, False),         # one component's size unknown (read from files)
+], ids=["small", "large", "large-but-one-unknown"])
+def test_automatic_runner_distributes_large_reductions_only(monkeypatch, scale, imported,
+                                                            distributed_) -> None:
+    """Without a worker count, the synthesis goes to workers when the distinct components'
+    reductions, known before they are built (generator layouts), besides the largest
+    reach AUTO_WORK on two cores; otherwise, or when a size is unknown, it stays here."""
+    from cmsgen.runtime import threads
+    from cmsgen.runtime.cluster import Runner
+    from cmsgen.synthesis import reduced
+
+    s = load_structure(MODELS / "platform_with_panels.toml")
+    calls = []
+    real = reduced.estimated_dofs
+
+    def estimate(structure, name):
+        n = real(structure, name)
+        return None if imported and name == "panel" else n * scale
+
+    monkeypatch.setattr(reduced, "estimated_dofs", estimate)
+    monkeypatch.setattr(threads, "cores", lambda: 2)
+    monkeypatch.setattr(reduced, "distributed_reductions",
+                        lambda *a, **k: calls.append(a) or stream.instance_reductions(s))
+    synthesise(s, runner=Runner())
+    assert bool(calls) == distributed_

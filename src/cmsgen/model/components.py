@@ -21,8 +21,9 @@ from cmsgen.fe.model import FEModel
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
-__all__ = ["build_component", "build_components", "check_dof", "check_nodes", "instance_fe",
-           "instance_model_pair", "instance_models", "modes_fe", "present_dofs"]
+__all__ = ["build_component", "build_components", "check_dof", "check_nodes",
+           "estimated_dofs", "instance_fe", "instance_model_pair", "instance_models",
+           "modes_fe", "present_dofs"]
 
 
 def build_component(structure: Structure, name: str) -> FEModel:
@@ -78,6 +79,27 @@ def build_component(structure: Structure, name: str) -> FEModel:
                              "(overflow: a material or section value too large?)",
                              file=structure.path, key=where)
     return fe
+
+
+def estimated_dofs(structure: Structure, name: str) -> int | None:
+    """The DOFs component ``name``'s FE model will have, known before it is built: from the
+    generator's layout for a generated component, None for one read from files (their size
+    is known only once read).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> estimated_dofs(s, "panel") == build_component(s, "panel").n_dof
+    True
+    """
+    comp = structure.components[name]
+    if "generator" not in comp.fe:
+        return None
+    from cmsgen.fe.generators import count_generated_dofs
+
+    return count_generated_dofs(comp.fe, join(join("component", name), "fe"))
 
 
 def build_components(structure: Structure) -> dict[str, FEModel]:

@@ -159,6 +159,14 @@ class Runner:
         return (self.scheduler is not None or (self.workers or 0) >= 2
                 or self._client is not None)
 
+    def wants_processes(self, work: Sequence[float] | None) -> bool:
+        """Whether tasks of ``work`` (as for :meth:`map`; None: unknown) go to other
+        processes: asked for (:attr:`asks_for_processes`), or automatic and the work large
+        enough (module docstring); unknown work stays here."""
+        if self.asks_for_processes:
+            return True
+        return work is not None and len(work) > 0 and self._wants_cluster(work) != 0
+
     def _wants_cluster(self, work: Sequence[float]) -> int:
         """Processes a map of tasks of ``work`` wants (-1: the scheduler's; 0: none, run
         serially here)."""

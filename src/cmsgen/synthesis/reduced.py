@@ -30,9 +30,10 @@ import numpy as np
 
 from cmsgen.errors import ModelError
 from cmsgen.fe.model import FEModel
+from cmsgen.model.components import estimated_dofs
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
-from cmsgen.runtime.cluster import Runner
+from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
 from cmsgen.symbolic.bodies import Link
 from cmsgen.symbolic.kinematics import Layout
 from cmsgen.symbolic.recursion import body_jacobians, dense_jacobian, junctions
@@ -210,12 +211,13 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
         Shares the reductions of identical instances (and runs, if on disk).
     runner : Runner, optional
         Where the reductions run (:mod:`cmsgen.runtime.cluster`). When it asks for processes
-        (``workers`` ≥ 2 or a scheduler) each component is built, reduced and projected on a
-        worker and this process holds no FE model
-        (:func:`~cmsgen.synthesis.distributed.distributed_reductions`); otherwise (default,
-        and ``workers`` None or 1) they run here one component at a time, each component's
-        FE model released after its reduction. Either way memory follows the largest
-        component (one per worker).
+        (``workers`` ≥ 2 or a scheduler), or is automatic and the distinct components'
+        reductions are large enough (their DOFs known before they are built: from the
+        generators' layouts; a component read from files keeps them here), each component
+        is built, reduced and projected on a worker and this process holds no FE model
+        (:func:`~cmsgen.synthesis.distributed.distributed_reductions`); otherwise they run
+        here one component at a time, each component's FE model released after its
+        reduction. Either way memory follows the largest component (one per worker).
 
     Examples
     --------
@@ -226,12 +228,28 @@ def synthesise(structure: Structure, fes: Mapping[str, FEModel] | None = None, *
     >>> rm.n_dof, rm.n_rigid, rm.expansion["panel_left"].shape
     (84, 6, (18, 84))
     """
-    if runner is None or not runner.asks_for_processes:
+    if runner is None or not runner.wants_processes(_reduction_work(structure, fes)):
         blocks = instance_reductions(structure, fes, cache)   # FE matrices released as it goes
     else:
         blocks = distributed_reductions(structure, runner, fes, cache)   # FE on the workers
     offsets, _ = _layout(structure, blocks)
     return _assemble(structure, blocks, offsets, expansions(structure, blocks, offsets))
+
+
+def _reduction_work(structure: Structure, fes: Mapping[str, FEModel] | None
+                    ) -> list[float] | None:
+    """The work of each distinct component's reduction (``REDUCTION_WORK`` × its DOFs,
+    :mod:`cmsgen.runtime.cluster`), known before any is built; None if one is not (read
+    from files)."""
+    names = dict.fromkeys(structure.component_of(i).name for i in structure.instances)
+    work = []
+    for name in names:
+        n = fes[name].n_dof if fes is not None and name in fes else estimated_dofs(structure,
+                                                                                  name)
+        if n is None:
+            return None
+        work.append(float(REDUCTION_WORK * n))
+    return work
 
 
 def reorient(model: ReducedModel, *attachments: Attachment) -> ReducedModel:

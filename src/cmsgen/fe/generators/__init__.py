@@ -1,7 +1,8 @@
 """Built-in finite-element generators, selected by ``fe.generator`` in a structure file.
 
 Each generator module exposes ``KEYS: frozenset[str]`` (its allowed keys besides
-``generator``) and ``build(spec, where, *, materials=None, sections=None) -> FEModel``.
+``generator``), ``build(spec, where, *, materials=None, sections=None) -> FEModel`` and
+``count_nodes(spec, where) -> int`` (the nodes it would build, from its layout alone).
 Modules are imported lazily, on first use.
 """
 
@@ -15,7 +16,7 @@ from cmsgen.errors import InputError
 from cmsgen.fe.model import FEModel
 from cmsgen.spec import check_keys, get_str
 
-__all__ = ["GENERATORS", "build_generated"]
+__all__ = ["GENERATORS", "build_generated", "count_generated_dofs"]
 
 #: Generator name -> module implementing it.
 GENERATORS: dict[str, str] = {
@@ -65,3 +66,22 @@ spaceframe, panel, solid_block (did you mean 'beam'?)
     module = importlib.import_module(GENERATORS[name])
     check_keys(spec, module.KEYS | {"generator"}, where)
     return module.build(spec, where, materials=materials, sections=sections)
+
+
+def count_generated_dofs(spec: Mapping[str, Any], where: str) -> int | None:
+    """DOFs (6 per node) the ``fe = {generator = NAME, ...}`` table would build, from the
+    generator's layout without its matrices; None when the table is not valid (its build
+    says why).
+
+    Examples
+    --------
+    >>> count_generated_dofs({"generator": "beam", "elements": 4}, "component.boom.fe")
+    30
+    >>> count_generated_dofs({"generator": "bean"}, "component.boom.fe") is None
+    True
+    """
+    try:
+        name = get_str(spec, "generator", where, choices=tuple(GENERATORS))
+        return 6 * int(importlib.import_module(GENERATORS[name]).count_nodes(spec, where))
+    except InputError:
+        return None

@@ -85,3 +85,14 @@ def build(spec: Mapping[str, Any], where: str, *,
     elements = np.column_stack([np.arange(n), np.arange(1, n + 1)])
     return assemble_frame(coords, first + np.arange(n + 1), elements, material, section,
                           reference=reference, source=f"{where} (beam generator)")
+
+
+def count_nodes(spec: Mapping[str, Any], where: str) -> int:
+    """Nodes of the beam ``spec`` would build (``elements + 1``), without building it.
+
+    Examples
+    --------
+    >>> count_nodes({"elements": 12}, "component.mast.fe")
+    13
+    """
+    return get_int(spec, "elements", where, minimum=1) + 1

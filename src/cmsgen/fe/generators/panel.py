@@ -177,3 +177,21 @@ interface node), got 3
     # default element axes: local y in the panel plane, local z along the panel normal
     return assemble_frame(lay.coords, lay.node_ids, lay.elements, material,
                           secs[lay.family].tolist(), source=source)
+
+
+def count_nodes(spec: Mapping[str, Any], where: str) -> int:
+    """Nodes of the panel ``spec`` would build (its layout, no matrices).
+
+    Examples
+    --------
+    >>> count_nodes({"layout": "spine", "length": 6.0, "nx": 6}, "component.p.fe")
+    7
+    """
+    length = get_float(spec, "length", where, positive=True, maximum=MAX_LENGTH)
+    nx = get_int(spec, "nx", where, minimum=1)
+    if get_str(spec, "layout", where, "grid", choices=("grid", "spine")) == "spine":
+        return int(spine_layout(length, nx).node_ids.size)
+    width = get_float(spec, "width", where, positive=True, maximum=MAX_LENGTH)
+    ny = get_int(spec, "ny", where, minimum=2)
+    k = get_int(spec, "subdivisions", where, 1, minimum=1)
+    return int(grid_layout(length, width, nx, ny, k).node_ids.size)

@@ -19,6 +19,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+import numpy as np
+
 from cmsgen.errors import InputError
 from cmsgen.fe.hexa import solid_block
 from cmsgen.fe.material import material_from_spec
@@ -58,3 +60,19 @@ def build(spec: Mapping[str, Any], where: str, *,
     first = get_int(spec, "first_node", where, 1)
     return solid_block(tuple(size), tuple(raw), material.E, material.nu, material.rho,
                        tuple(origin), first, source=f"{where} (solid_block generator)")
+
+
+def count_nodes(spec: Mapping[str, Any], where: str) -> int:
+    """Nodes of the block ``spec`` would build, ``Π (n_i + 1)``, without building it.
+
+    Examples
+    --------
+    >>> count_nodes({"elements": [2, 1, 1]}, "component.block.fe")
+    12
+    """
+    raw = spec.get("elements")
+    if (not isinstance(raw, list) or len(raw) != 3
+            or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in raw)):
+        raise InputError(f"expected three integers ≥ 1 such as [10, 2, 2], got {raw!r}",
+                         key=join(where, "elements"))
+    return int(np.prod([v + 1 for v in raw]))

@@ -285,3 +285,25 @@ def build(spec: Mapping[str, Any], where: str, *,
     per_elem = np.array(secs, dtype=object)[lay.family]
     return assemble_frame(lay.coords, lay.node_ids, lay.elements, mats.tolist(),
                           per_elem.tolist(), source=f"{where} (spaceframe generator)")
+
+
+def count_nodes(spec: Mapping[str, Any], where: str) -> int:
+    """Nodes of the truss ``spec`` would build (its :func:`spaceframe_layout`, no matrices).
+
+    Examples
+    --------
+    >>> count_nodes({"length": 6.0, "width": 1.0, "height": 1.0, "bays": 4,
+    ...              "centre_nodes": "both"}, "component.truss.fe")
+    22
+    """
+    length, width, height = (get_float(spec, k, where, positive=True, maximum=MAX_LENGTH)
+                             for k in ("length", "width", "height"))
+    lay = spaceframe_layout(
+        length, width, height, get_int(spec, "bays", where, minimum=1),
+        subdivisions=get_int(spec, "subdivisions", where, 1, minimum=1),
+        diagonal_pattern=get_str(spec, "diagonal_pattern", where, "alternating",
+                                 choices=("alternating", "parallel")),
+        section_diagonals=get_bool(spec, "section_diagonals", where, False),
+        centre_nodes=get_str(spec, "centre_nodes", where, "none",
+                             choices=("none", "root", "tip", "both")))
+    return int(lay.node_ids.size)
