@@ -13,6 +13,7 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.fe.nodes import NodeTable
 from cmsgen.fe.rigid import rigid_body_mass
 from cmsgen.model.components import build_components, instance_fe, instance_models
+from cmsgen.synthesis import blocks as blocks_module
 from cmsgen.synthesis import stream
 from cmsgen.synthesis.blocks import instance_blocks
 from cmsgen.synthesis.modesets import appended_mass, instance_mode_sets
@@ -32,7 +33,7 @@ def test_fe_models_are_released_after_their_reductions(order, monkeypatch) -> No
     refs: dict[str, weakref.ref] = {}
     done: list[str] = []                        # instances reduced so far
     real_build, real_pair = stream.build_component, stream.instance_model_pair
-    real_blocks = stream.instance_blocks
+    real_blocks = blocks_module.instance_blocks
 
     def leaked() -> set[str]:
         """Models alive other than those of components with an instance still to reduce (an
@@ -61,7 +62,7 @@ def test_fe_models_are_released_after_their_reductions(order, monkeypatch) -> No
 
     monkeypatch.setattr(stream, "build_component", build)
     monkeypatch.setattr(stream, "instance_model_pair", pair)
-    monkeypatch.setattr(stream, "instance_blocks", blocks)
+    monkeypatch.setattr(blocks_module, "instance_blocks", blocks)
     rm = synthesise(s)
     assert sorted(k for k in refs if k.startswith("component")) == [
         "component a", "component b", "component c", "component hub"]   # each built once

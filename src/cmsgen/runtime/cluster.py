@@ -182,10 +182,14 @@ class Runner:
             self._client = dask_client.connect(self.scheduler, self.where)
         else:
             given = threads.explicit()
-            self._cluster, self._client = dask_client.start_local(
-                n, given if given is not None else max(1, threads.cores() // n))
+            self._n_threads = given if given is not None else max(1, threads.cores() // n)
+            self._cluster, self._client = dask_client.start_local(n, self._n_threads)
 
     def _threads(self) -> int | dict[str, int]:
+        """BLAS threads of each task: fixed when a local cluster opens; on a scheduler's
+        workers, per host, from the workers it has now."""
+        if self._cluster is not None:
+            return self._n_threads
         given = threads.explicit()
         if given is not None:
             return given
@@ -193,8 +197,6 @@ class Runner:
         for addr in self._client.scheduler_info(n_workers=-1)["workers"]:
             host = addr.rsplit(":", 1)[0]
             hosts[host] = hosts.get(host, 0) + 1
-        if self._cluster is not None:
-            return max(1, threads.cores() // max(1, sum(hosts.values())))
         # a host's cores are known on the host only; the local machine's stand for them
         return {h: max(1, threads.cores() // n) for h, n in hosts.items()}
 

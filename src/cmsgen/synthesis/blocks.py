@@ -23,11 +23,11 @@ from cmsgen.assembly.global_fe import damper_matrix
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_modes
-from cmsgen.model.structure import Damping
+from cmsgen.model.structure import Damping, Structure
 from cmsgen.modes import ModeSet
 from cmsgen.runtime.threads import small_dense
 
-__all__ = ["InstanceBlocks", "instance_blocks"]
+__all__ = ["InstanceBlocks", "instance_blocks", "shared_instance_blocks"]
 
 
 #: Columns of Z projected at a time: the dense temporaries of a projection are (6n, CHUNK)
@@ -173,3 +173,36 @@ def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
                           mass=_project(fe.mass, phi, rigid), stiffness=stiff,
                           structural=damping.structural * stiff, viscous=visc,
                           stiffness_abs=_project(fe.stiffness, phi, rigid, absolute=True))
+
+
+def shared_instance_blocks(structure: Structure, inst: str, model: FEModel,
+                           component: FEModel, mode_set: ModeSet,
+                           done: dict[tuple[str, int | None], InstanceBlocks]
+                           ) -> InstanceBlocks:
+    """:func:`instance_blocks` of ``inst``, or the very object of an earlier identical
+    instance: both models their component's own (``model is component``: no spider, no
+    payload), the same junction node and the same mode set. ``done`` keeps those, by
+    component and junction node.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> from cmsgen.model.components import build_component
+    >>> from cmsgen.modes import compute_mode_set
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> fe, done = build_component(s, "panel"), {}
+    >>> ms = compute_mode_set(fe, [], [1], "fixed", 2)
+    >>> a = shared_instance_blocks(s, "panel_left", fe, fe, ms, done)
+    >>> shared_instance_blocks(s, "panel_right", fe, fe, ms, done) is a
+    True
+    """
+    node = None if inst == structure.root else structure.attachment(inst).node
+    key = (structure.component_of(inst).name, node)
+    same = done.get(key) if model is component else None
+    if same is not None and same.mode_set is mode_set:
+        return same
+    out = instance_blocks(model, mode_set, node, structure.component_of(inst).damping)
+    if model is component:
+        done[key] = out
+    return out

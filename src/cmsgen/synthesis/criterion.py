@@ -208,6 +208,12 @@ def instance_spectrum(structure: Structure, inst: str, joints: tuple, n_modes: i
 
     name = structure.component_of(inst).name
     fe = instance_fe(structure, {name: build_component(structure, name)}, inst)
+    return _spectrum(structure, fe, inst, joints, n_modes)
+
+
+def _spectrum(structure: Structure, fe: FEModel, inst: str, joints: tuple, n_modes: int
+              ) -> np.ndarray:
+    """The criterion's spectrum of ``inst`` from its instance model ``fe``."""
     return spectrum_hz(fe, _loaded_extra(fe, joints), _held(structure, fe, inst), n_modes)
 
 
@@ -245,8 +251,7 @@ def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = 
               for i in needed}
 
     def here(inst: str) -> np.ndarray:
-        return spectrum_hz(models[inst], _loaded_extra(models[inst], joints[inst]),
-                           _held(structure, models[inst], inst), n_modes)
+        return _spectrum(structure, models[inst], inst, joints[inst], n_modes)
 
     runner = Runner(workers=1) if runner is None else runner
     work = [REDUCTION_WORK * models[i].n_dof for i in needed]

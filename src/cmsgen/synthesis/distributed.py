@@ -43,7 +43,7 @@ from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.cache import fe_digest, mode_set_key
 from cmsgen.modes.modeset import reduce_component
 from cmsgen.runtime.cluster import Runner
-from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
+from cmsgen.synthesis.blocks import InstanceBlocks, shared_instance_blocks
 from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
 
 __all__ = ["Survey", "distributed_reductions"]
@@ -99,15 +99,21 @@ def survey(structure: Structure, name: str, fe: FEModel) -> Survey:
     table = node_table(fe)
     check_nodes(structure, {name: table}, partial=True)
     nodes, rigid, digest, n_dof = {}, {}, {}, {}
+    own_m0 = own_digest = None                 # of the component's own model, once
     for inst in _instances_of(structure, name):
         model, eigen = instance_model_pair(structure, {name: fe}, inst)
-        if model is not fe:
+        if model is fe:
+            if own_m0 is None:
+                own_m0 = rigid_body_mass(fe.mass, fe.coords, np.zeros(3))
+            rigid[inst] = own_m0
+        else:
             nodes[inst] = node_table(model)
-        plain = next((o for o in rigid if o not in nodes), None) if model is fe else None
-        rigid[inst] = (rigid[plain] if plain is not None
-                       else rigid_body_mass(model.mass, model.coords, np.zeros(3)))
-        same = next((o for o in digest if o not in nodes), None) if eigen is fe else None
-        digest[inst] = digest[same] if same is not None else fe_digest(eigen)
+            rigid[inst] = rigid_body_mass(model.mass, model.coords, np.zeros(3))
+        if eigen is fe:
+            own_digest = own_digest or fe_digest(fe)
+            digest[inst] = own_digest
+        else:
+            digest[inst] = fe_digest(eigen)
         n_dof[inst] = eigen.n_dof
     return Survey(table, nodes, rigid, digest, n_dof)
 
@@ -130,23 +136,16 @@ def reduce_group(structure: Structure, fe: FEModel,
     (True, 18)
     """
     name = structure.component_of(members[0][0]).name
-    comp = structure.component_of(members[0][0])
-    spec = comp.modes
+    spec = structure.component_of(members[0][0]).modes
     out: dict[str, InstanceBlocks] = {}
-    plain: dict[int | None, InstanceBlocks] = {}          # instances whose model is fe
+    plain: dict[tuple[str, int | None], InstanceBlocks] = {}   # models that are fe
     for inst, joints, boundary in members:
         model, eigen = instance_model_pair(structure, {name: fe}, inst)
         if mode_set is None:
             check_mode_count(structure, inst, model, list(joints), list(boundary))
             mode_set = reduce_component(eigen, list(joints), list(boundary), spec.set,
                                         spec.normal, spec.imaginary)
-        node = None if inst == structure.root else structure.attachment(inst).node
-        if model is fe and node in plain:
-            out[inst] = plain[node]
-            continue
-        out[inst] = instance_blocks(model, mode_set, node, comp.damping)
-        if model is fe:
-            plain[node] = out[inst]
+        out[inst] = shared_instance_blocks(structure, inst, model, fe, mode_set, plain)
     return mode_set, out
 
 

@@ -39,7 +39,7 @@ from cmsgen.model.components import build_component, check_nodes, instance_model
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache, compute_mode_set
 from cmsgen.runtime.progress import progress
-from cmsgen.synthesis.blocks import InstanceBlocks, instance_blocks
+from cmsgen.synthesis.blocks import InstanceBlocks, shared_instance_blocks
 from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
 
 __all__ = ["instance_reductions"]
@@ -106,15 +106,8 @@ def instance_reductions(structure: Structure, fes: Mapping[str, FEModel] | None 
             eigen, joints, boundary, spec.set, spec.normal, imaginary=spec.imaginary,
             cache=cache, before=partial(check_mode_count, structure, inst, model, joints,
                                         boundary))
-        node = None if inst == structure.root else structure.attachment(inst).node
-        same = plain.get((name, node)) if model is component else None
-        if same is not None and same.mode_set is mode_set:
-            blocks[inst] = same            # an identical instance: the same invariants
-        else:
-            blocks[inst] = instance_blocks(model, mode_set, node,
-                                           structure.component_of(inst).damping)
-            if model is component:
-                plain[(name, node)] = blocks[inst]
+        blocks[inst] = shared_instance_blocks(structure, inst, model, component, mode_set,
+                                              plain)
         del model, eigen, component        # the instance's FE matrices end here
         release_freed()                    # and leave the resident set
     return {inst: blocks[inst] for inst in structure.instances}
