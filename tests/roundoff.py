@@ -29,33 +29,39 @@ def rigid_coordinates(rm) -> np.ndarray:
 
 
 def roundoff(rm, name: str) -> np.ndarray:
-    """Entrywise rounding bound (n_q, n_q) on model D's ``name`` matrix: on its difference
-    from the exact Σ_j E_jᵀ Z_jᵀ X_j Z_j E_j, and from the symbolic model's.
+    """Entrywise rounding bound (n_q, n_q) on model D's ``name`` matrix against the symbolic
+    model's: each may differ from the exact Σ_j E_jᵀ Z_jᵀ X_j Z_j E_j by γ_N R, so their
+    difference by 2 γ_N R (Higham's worst case, γ_N = Nε / (1 − Nε)).
 
-    Model D forms X = Σ_j E_jᵀ (Z_jᵀ X_j Z_j) E_j; each entry is a sum of N products (N: the
-    largest FE dimension plus n_q) whose rounding errors, ε times the size of each product,
-    add up like a random walk: |ΔX| ≲ √N ε R with R = Σ_j |E_j|ᵀ|Z_j|ᵀ|X_j||Z_j||E_j| (the
-    worst case γ_N = Nε is never approached: measured ≤ 0.15 εR for K). For K, R is ~1e7 ‖K‖:
-    a smooth mode's strain energy is a cancellation of FE entries ~EI/h³, and 30 m lever
-    arms; so K Φ_r = 0 exactly, yet model D's rigid rows are ~1e-11 ‖K‖. The symbolic model
-    forms the same products from the same invariants. Its mass entries are sums over bodies
-    of products u_iᵀ M_j u_k in other groupings, bounded by Cauchy–Schwarz in each PSD M_j by
-    √(R_ii R_kk), which is added to R for M.
+    R = Σ_j |E_j|ᵀ|Z_j|ᵀ|X_j||Z_j||E_j| is the sum of the magnitudes of the products, and N
+    the length of the longest chain of sums one entry goes through: 2 n_fe + m + 6 (X Z, Zᵀ
+    (X Z) and E: the rows and columns of the largest basis Z) plus n_q and the instances
+    (Σ_j). For K, R is ~1e7 ‖K‖: a smooth mode's strain energy is a cancellation of FE
+    entries ~EI/h³, and 30 m lever arms; so K Φ_r = 0 exactly, yet model D's rigid rows are
+    ~1e-11 ‖K‖. The symbolic model forms the same products from the same invariants; its
+    mass entries are sums over bodies of products u_iᵀ M_j u_k in other groupings, bounded
+    by Cauchy–Schwarz in each PSD M_j by √(R_ii R_kk), which is added to R for M.
+
+    An earlier bound, √N ε R (rounding errors adding up as a random walk), is not a bound:
+    the errors of these structured sums are correlated, and the tree models of
+    tests/symbolic/test_structure.py measured 24 εR on M with N = 61 (3.1 × √N ε R); K
+    stays at ≤ 0.13 εR. 2 γ_N R holds whatever the order of the sums (BLAS, threads).
     """
     from cmsgen.model.components import build_components, instance_models
 
     # the synthesis keeps no FE matrix (cmsgen.synthesis.stream): rebuild them
     models = instance_models(rm.structure, build_components(rm.structure))[0]
     out = np.zeros((rm.n_dof, rm.n_dof))
-    n = rm.n_dof
+    chain = 0
     for inst, b in rm.blocks.items():
         z, e = np.abs(b.basis), np.abs(rm.expansion[inst])
         out += e.T @ (z.T @ (abs(getattr(models[inst], name)) @ z)) @ e
-        n = max(n, rm.n_dof + b.basis.shape[0])
+        chain = max(chain, 2 * b.basis.shape[0] + b.basis.shape[1])
     if name == "mass":
         d = np.sqrt(np.diag(out))
         out += np.outer(d, d)
-    return np.sqrt(n) * EPS * out
+    n = chain + rm.n_dof + len(rm.blocks)
+    return 2.0 * n * EPS / (1.0 - n * EPS) * out
 
 
 def clean_rigid(rm) -> tuple[np.ndarray, np.ndarray]:

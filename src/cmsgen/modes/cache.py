@@ -37,7 +37,7 @@ from cmsgen.tempfiles import make_temp
 
 __all__ = ["ModeSetCache", "fe_digest", "mode_set_key"]
 
-_VERSION = "cmsgen-modes-2"
+_VERSION = "cmsgen-modes-3"
 _ARRAYS = ("boundary", "interface", "nonredundant", "redundant", "imaginary", "internal",
            "inboard", "interface_owner")
 

@@ -85,10 +85,35 @@ def joint_frames(interfaces: Sequence[Interface]) -> dict[int, tuple[np.ndarray,
         axes = np.hstack([j.locked_axes for j in joints])
         u, sv, _ = np.linalg.svd(axes) if axes.size else (np.eye(3), np.zeros(0), None)
         k = int(np.count_nonzero(sv > RANK_TOL * max(sv.max(initial=0.0), 1.0)))
-        if np.linalg.det(u) < 0:
-            u[:, -1] *= -1.0
-        out[node] = (u, np.arange(3) < k)
+        out[node] = (_canonical_frame(u, k), np.arange(3) < k)
     return out
+
+
+def _first_near(values: np.ndarray, target: float) -> int:
+    """The first index whose value is within 1e-9 of ``target`` (ties of round-off)."""
+    return int(np.flatnonzero(np.abs(values - target) <= 1e-9)[0])
+
+
+def _canonical_frame(u: np.ndarray, k: int) -> np.ndarray:
+    """A right-handed frame (3, 3) whose first k columns span the same axes as u[:, :k].
+
+    The SVD's basis of the locked span is round-off's (its signs, and any basis of a
+    repeated singular value), so the frame is rebuilt from the span alone: k = 0 or 3, the
+    component frame I; k = 1 or 2, the unit normal n of the one-dimensional part (the locked
+    axis, or the free one) with its largest component positive, then a = the component
+    axis least aligned with n, projected off n, and b = n × a.
+    """
+    if k in (0, 3):
+        return np.eye(3)
+    n = u[:, 0] if k == 1 else u[:, 2]
+    n = n / np.linalg.norm(n)
+    if n[_first_near(np.abs(n), np.abs(n).max())] < 0:
+        n = -n
+    e = np.eye(3)[_first_near(np.abs(n), np.abs(n).min())]
+    a = e - (e @ n) * n
+    a /= np.linalg.norm(a)
+    b = np.cross(n, a)
+    return np.column_stack([n, a, b] if k == 1 else [a, b, n])
 
 
 def _node_dofs(fe: FEModel, nodes: Sequence[int]) -> np.ndarray:

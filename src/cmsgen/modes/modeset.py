@@ -33,7 +33,7 @@ from cmsgen.modes.factor import factorise
 from cmsgen.modes.given import ReducedFE, given_mode_set
 from cmsgen.modes.imaginary import default_imaginary_nodes
 from cmsgen.modes.interface import Interface
-from cmsgen.modes.normal import default_shift, normal_modes
+from cmsgen.modes.normal import PROBE_SEED, Probe, default_shift, normal_modes
 from cmsgen.modes.rank import independent_columns
 from cmsgen.modes.static import static_modes
 
@@ -194,6 +194,16 @@ def _massive(modes: np.ndarray, mass: sp.csr_matrix) -> np.ndarray:
     return modes @ (vec[:, keep] / np.sqrt(lam[keep]))
 
 
+def _physical_probe(n_dof: int, t: sp.spmatrix, rows: np.ndarray) -> Probe:
+    """The probe G of :func:`~cmsgen.modes.normal.normal_modes` drawn on the component's
+    physical DOFs (n_dof, c) and written in the pencil's: (Tᵀ G)[rows], so that the sign
+    and basis of every mode follow from the structure, not from its joint frames (T)."""
+    def probe(c: int) -> np.ndarray:
+        g = np.random.default_rng(PROBE_SEED).standard_normal((n_dof, c))
+        return np.asarray(t.T @ g)[rows]
+    return probe
+
+
 def _condense(fe: FEModel, k_ee: sp.csr_matrix, m_ee: sp.csr_matrix) -> Condensation:
     try:
         return massless_condensation(k_ee, m_ee, name="K of the eigenproblem")
@@ -335,7 +345,8 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
     elif statics is not None and static_free.size == eig.size and cond.dropped.size == 0:
         solve = factorise(k_ee, "K_ii")       # one factorisation: static and eigen
     lam, phi_c = normal_modes(k_c, m_c, normal, n_zero_c, solve=solve, shift=shift,
-                              deflate=deflate, source=f"{fe.source}: {set} set")
+                              deflate=deflate, source=f"{fe.source}: {set} set",
+                              probe=_physical_probe(fe.n_dof, t, eig[cond.kept]))
     phi_n = cond.expand(phi_c)
     blocks = [_rigid_columns(fe, interfaces, phi_r, dof)]
     n_rigid = blocks[0].shape[1]

@@ -222,7 +222,10 @@ def test_driven_axis_inputs(driven):
     res = sim.fmu_trajectory(path, states, values, stop=1.0)
     x_ref = _driven_reference(sim.binary(path, d / "bin"), values, inputs, res["time"])
     x = np.column_stack([res[s] for s in states])
-    assert np.abs(x_ref).max(axis=0).min() > 1e-3
+    # every state moves: the 1e-8 relative comparison of a state needs it above 1e-6 (the
+    # reference's atol 1e-14 over 1e-8); 1e-4 leaves two decades (its sizes follow the
+    # modes' sign convention: the force and the drive's inertial load add or partly cancel)
+    assert np.abs(x_ref).max(axis=0).min() > 1e-4
     assert np.all(sim.relative_differences(x, x_ref) <= 1e-8)
 
 
