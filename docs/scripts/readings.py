@@ -1,9 +1,11 @@
 """Readings of chapter VII's platform and attachment tried against Tables VII-1, 24, 25, 31.
 
-Run: ``python docs/scripts/readings.py [--quick] [--platforms] [--maxfev N] [--skip K]``
-(about an hour on one busy core; ``--quick`` skips the member-size refits, a minute;
-``--platforms`` runs only them, ``--maxfev`` caps each refit (default 240 solutions),
-``--skip K`` skips the first K platform readings). Results: ``models/thesis/README.md``.
+Run: ``python docs/scripts/readings.py [--quick] [--platforms] [--maxfev N] [--skip K]
+[--only NAME]`` (about an hour on one busy core; ``--quick`` skips
+the member-size refits, a minute; ``--platforms`` runs only them, ``--maxfev`` caps each
+refit (default 240 solutions), ``--skip K`` skips the first K platform readings, ``--only``
+runs the one platform reading whose name starts with NAME). Results:
+``models/thesis/README.md``.
 
 Two families of readings, each one a change of ``models/thesis/case_study_3.toml``:
 
@@ -23,6 +25,8 @@ VII-1 (root clamped, no panels, modes 1–30), VII-24 (free platform loaded with
 rigid inertia, modes 7–30 but the blank 22: platform and attachment only), VII-25 (free,
 flexible panels, modes 7–30) and VII-31 (clamped at the tip face 81–84, modes 1–30).
 No number the thesis fixes is changed (E, rho, nu, 30 x 1.5 x 1.5 m, panels of Table VII-20).
+
+What no refit can reach: ``docs/scripts/platform_limits.py``.
 """
 
 from __future__ import annotations
@@ -53,6 +57,7 @@ T1 = load_table("VII-1")["freq_hz"][:30]
 T24 = load_table("VII-24")["freq_hz"][6:30]
 T25 = load_table("VII-25")["freq_hz"][6:30]
 T31 = load_table("VII-31")["fem_hz"][:30]
+ROOT_FACE = (1, 2, 3, 4)
 #: platform readings: name -> changes of ``component.platform.fe``
 PLATFORMS = {
     "20 bays, alternating diagonals, unbraced, 3 elements per member (bundled)": {},
@@ -69,17 +74,21 @@ PLATFORMS = {
 
 
 def with_platform(data: dict, change: dict) -> dict:
-    """``data`` with the platform reading ``change``: keys of ``component.platform.fe``, and
+    """``data`` with the platform reading ``change``: keys of ``component.platform.fe``,
     ``joint_mass`` (kg), a point mass on every corner node (the thesis's "control
-    hardware", within its 300 kg)."""
+    hardware", within its 300 kg), and ``root_mass`` (kg), one on each root-face corner."""
     d = copy.deepcopy(data)
     change = dict(change)
     joint = change.pop("joint_mass", 0.0)
+    root = change.pop("root_mass", 0.0)
     d["component"]["platform"]["fe"].update(change)
-    if joint:
-        b = d["component"]["platform"]["fe"]["bays"]
+    b = d["component"]["platform"]["fe"]["bays"]
+    masses = {n: joint for n in range(1, 4 * b + 5)} if joint else {}
+    for n in ROOT_FACE if root else ():
+        masses[n] = masses.get(n, 0.0) + root
+    if masses:
         d["payload"] = [{"name": f"joint_{n}", "instance": "platform", "node": n,
-                         "mass": joint} for n in range(1, 4 * b + 5)]
+                         "mass": m} for n, m in masses.items()]
     return d
 
 
@@ -206,7 +215,10 @@ def main() -> None:
     print("\nPlatform readings (each refitted to Table VII-1, panels on node 71's station):\n"
           + head + "\n|---|---|---|---|---|---|")
     skip = int(sys.argv[sys.argv.index("--skip") + 1]) if "--skip" in sys.argv else 0
+    only = sys.argv[sys.argv.index("--only") + 1] if "--only" in sys.argv else ""
     for name, change in list(PLATFORMS.items())[skip:]:
+        if not name.startswith(only):
+            continue
         d = refit(with_platform(base, change), maxfev)
         b = d["component"]["platform"]["fe"]["bays"]
         d = with_attach(d, attach_nodes(d, round(17 * b / 20)))
