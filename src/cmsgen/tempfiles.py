@@ -17,6 +17,8 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+from cmsgen import interrupt
+
 __all__ = ["STALE_AFTER_S", "atomic_write", "make_temp", "remove_stale"]
 
 #: Age (s) after which any cmsgen temporary counts as stale, whatever its process.
@@ -114,6 +116,7 @@ def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
     try:
         write(tmp_path)
         os.chmod(tmp_path, 0o666 & ~_umask())     # mkstemp makes 0600; give the usual mode
+        interrupt.check()                         # nothing renamed into place after Ctrl-C
         os.replace(tmp_path, path)
     except BaseException:
         tmp_path.unlink(missing_ok=True)

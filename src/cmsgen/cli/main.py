@@ -82,6 +82,12 @@ def _say(text: str) -> None:
 
 def _run(argv: Sequence[str] | None, state: dict) -> int:
     """Parse and run one command; ``state["debug"]`` tells :func:`main` about ``--debug``."""
+    from cmsgen import interrupt
+
+    with interrupt.deferred():  # an interrupt inside a C extension's import: an ImportError
+        import numpy  # noqa: F401
+        import scipy.linalg
+        import scipy.sparse.linalg  # noqa: F401
     from cmsgen.errors import CmsgenError, InputError, ModelError
 
     parser = build_parser()
@@ -114,24 +120,39 @@ def _run(argv: Sequence[str] | None, state: dict) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``cmsgen`` with ``argv`` (default ``sys.argv[1:]``); return the exit status."""
+    """Run ``cmsgen`` with ``argv`` (default ``sys.argv[1:]``); return the exit status.
+
+    Ctrl-C is recorded as well as raised (:mod:`cmsgen.interrupt`): whatever a library made
+    of its exception, an interrupted command exits 130 and writes nothing after it."""
+    from cmsgen import interrupt
+
     state = {"debug": argv is not None and "--debug" in argv}
-    try:
-        return _run(argv, state)
-    except KeyboardInterrupt:
-        _say("cmsgen: interrupted")
-        return EXIT_INTERRUPTED
-    except BrokenPipeError:
-        _quiet_stdout()
-        return EXIT_PIPE
-    except SystemExit:
-        raise
-    except BaseException as exc:  # an internal error: say so, exit 1, traceback with --debug
-        if state["debug"]:
+    stdout = sys.stdout
+    with interrupt.watch():
+        sys.stdout = interrupt.GuardedStream(stdout)
+        try:
+            status = _run(argv, state)
+            interrupt.check()                 # an interrupt a library swallowed
+            return status
+        except KeyboardInterrupt:
+            _say("cmsgen: interrupted")
+            return EXIT_INTERRUPTED
+        except BrokenPipeError:
+            _quiet_stdout()
+            return EXIT_PIPE
+        except SystemExit:
             raise
-        _say(f"cmsgen: internal error: {type(exc).__name__}: {' '.join(str(exc).split())} "
-             "(run with --debug for the traceback)")
-        return 1
+        except BaseException as exc:  # an internal error: say so, exit 1, traceback with --debug
+            if interrupt.interrupted():       # e.g. an ImportError made of the interrupt
+                _say("cmsgen: interrupted")
+                return EXIT_INTERRUPTED
+            if state["debug"]:
+                raise
+            _say(f"cmsgen: internal error: {type(exc).__name__}: "
+                 f"{' '.join(str(exc).split())} (run with --debug for the traceback)")
+            return 1
+        finally:
+            sys.stdout = stdout
 
 
 if __name__ == "__main__":  # pragma: no cover
