@@ -70,6 +70,11 @@ PLATFORMS = {
     "0.5 kg of joint hardware on each corner": {"joint_mass": 0.5},
     "members in 1 element and 1 kg of joint hardware on each corner":
         {"subdivisions": 1, "joint_mass": 1.0},
+    "members in 1 element, parallel diagonals":
+        {"subdivisions": 1, "diagonal_pattern": "parallel"},
+    "members in 1 element, braced stations": {"subdivisions": 1, "section_diagonals": True},
+    "members in 1 element, 0.5 kg of joint hardware on each corner":
+        {"subdivisions": 1, "joint_mass": 0.5},
 }
 
 
