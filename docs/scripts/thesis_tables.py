@@ -5,8 +5,9 @@ Run: ``python docs/scripts/thesis_tables.py [--json FILE] [--plots] [--only VII-
 ``models/thesis`` (and the bundled ``spaceframe_cantilever.toml`` / ``timoshenko_beam.toml``
 for the unloaded Tables VII-1 and VII-2) through :mod:`cmsgen.api`, with the ``cmsgen``
 command that gives the same numbers; the thesis's values come from ``tests/data/thesis``
-(:mod:`thesis_tables`). ``--plots`` also writes Figures VII-3 … VII-5 and VII-7 (FRF
-magnitudes, log frequency axis) as PNG into the ignored ``docs/generated/thesis-figures``;
+(:mod:`thesis_tables`). ``--plots`` also writes Figures VII-3 … VII-7 (FRF magnitudes on a
+log frequency axis; VII-6, the natural frequencies of each mode set) as PNG into the ignored
+``docs/generated/thesis-figures`` (:mod:`thesis_figures`);
 the md links them only when they were generated. What the models are and what they miss:
 ``models/thesis/README.md``.
 """
@@ -22,14 +23,16 @@ from pathlib import Path
 
 import numpy as np
 
-from cmsgen.api import component_modes, criterion, eig, fe_eig, frf
+from cmsgen.api import component_modes, criterion, eig, fe_eig
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "tests"))
 from thesis_tables import load_table  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from thesis_figures import plots  # noqa: E402
+
 THESIS = "models/thesis"
-FIGURES = ROOT / "docs" / "generated" / "thesis-figures"
 RIGID_HZ = 1e-3
 
 
@@ -268,51 +271,6 @@ def markdown(results: dict[str, dict], figures: list[Path]) -> str:
     return "\n".join(out) + "\n"
 
 
-#: Figures VII-3 … VII-7: (name, file, response, set overrides, modal counts)
-FRF = [("VII-3 node 71, direct vs modal FE (10, 18, 24, 30 modes)", _t("case_study_3"),
-        "platform:71:uz", [], [10, 18, 24, 30]),
-       ("VII-4 node 71 (interface)", _t("case_study_3"), "platform:71:uz",
-        ["free:30", "fixed:30", "loaded:30", "redundant:24", "constraint:18"], []),
-       ("VII-5 node 1 (away from the interface)", _t("case_study_3"), "platform:1:uz",
-        ["free:30", "fixed:30", "loaded:30", "redundant:24", "constraint:18"], []),
-       ("VII-7 case study IV, node 71", _t("case_study_4"), "platform:71:uz",
-        ["loaded:30", "loaded:18", "constraint:30", "constraint:18", "constraint:6"], [])]
-FORCE = "platform:71:uz"    # the thesis does not say where it forces; the driving point
-
-
-def plots() -> list[Path]:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    FIGURES.mkdir(parents=True, exist_ok=True)
-    done = []
-    for title, file, resp, sets, modal in FRF:
-        fig, ax = plt.subplots(figsize=(7, 4))
-        fe = None
-        curves = [(f"synthesis, {s}", {"platform": s}, None) for s in sets]
-        curves += [(f"modal, {k} modes", {"platform": "loaded:30"}, k) for k in modal]
-        for label, ms, k in curves:
-            from cmsgen.model.loader import load_structure
-            from cmsgen.model.overrides import with_mode_sets
-            s = with_mode_sets(load_structure(ROOT / file), ms)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                rep = frf(s, [FORCE], [resp], 0.1, 20.0, 300, modal=k, compare_fe=fe is None)
-            if fe is None:
-                fe = rep.fe_values[0]
-                ax.loglog(rep.freq_hz, np.abs(fe), "k", lw=2, label="direct FE")
-            ax.loglog(rep.freq_hz, np.abs(rep.values[0]), lw=1, label=label)
-        ax.set(xlabel="frequency (Hz)", ylabel=f"|{resp}| / |F| (m/N)", title="Figure " + title)
-        ax.legend(fontsize=7)
-        path = FIGURES / f"figure_{title.split()[0]}.png"
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
-        done.append(path)
-        print(f"wrote {path.relative_to(ROOT)}", flush=True)
-    return done
-
-
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", type=Path, help="also write the numbers as JSON")
@@ -329,12 +287,12 @@ def main(argv: list[str] | None = None) -> None:
         r = results[spec.table]
         key = next(k for k in ("max_abs_cmsgen_error_pct", "max_abs_pct", "agree") if k in r)
         print(f"{spec.table}: {key} = {r[key]}", flush=True)
-    figures = plots() if a.plots else []
+    figures = plots(results) if a.plots else []
     if a.json:
         a.json.write_text(json.dumps(results, indent=1))
     if not only:
         a.o.write_text(markdown(results, figures))
-        print(f"wrote {a.o.relative_to(ROOT)}")
+        print(f"wrote {a.o}")
 
 
 if __name__ == "__main__":
