@@ -37,14 +37,20 @@ from readings import MODEL, ROOT_FACE, errors, load_table, score, solve, structu
 T22 = load_table("VII-22")["freq_hz"][6:30]
 
 
-def loaded_vii22(data: dict) -> np.ndarray:
-    """The loaded platform's modes 1–24 with the light panels of case study II (ρ = 270)."""
+def loaded(data: dict, n: int = 24, panel_rho: float | None = None) -> np.ndarray:
+    """The loaded platform's modes 1–n, the panels' ρ changed to ``panel_rho`` if given."""
     d = copy.deepcopy(data)
-    d["material"]["panel_aluminium"]["rho"] = 270.0
+    if panel_rho is not None:
+        d["material"]["panel_aluminium"]["rho"] = panel_rho
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return np.asarray(component_modes(structure(d), "platform", "loaded",
-                                          24).sets["loaded"])
+                                          n).sets["loaded"])
+
+
+def loaded_vii22(data: dict) -> np.ndarray:
+    """The loaded platform's modes 1–24 with the light panels of case study II (ρ = 270)."""
+    return loaded(data, panel_rho=270.0)
 
 
 def bare_free(data: dict, n: int = 8) -> np.ndarray:
@@ -64,8 +70,7 @@ def consistency(data: dict) -> None:
     cant = solve(structure(data, panels=False, clamp=list(ROOT_FACE)), 4)[2:4].mean()
     t1 = float(np.mean(load_table("VII-1")["freq_hz"][2:4]))
     free = bare_free(data)[:2].mean()
-    heavy = np.asarray(component_modes(structure(data), "platform", "loaded", 6)
-                       .sets["loaded"])[4:6].mean()
+    heavy = loaded(data, 6)[4:6].mean()
     light = loaded_vii22(data)[4:6].mean()
     t24 = float(np.mean(load_table("VII-24")["freq_hz"][10:12]))
     t22 = float(load_table("VII-22")["freq_hz"][10])

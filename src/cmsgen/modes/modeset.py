@@ -33,7 +33,7 @@ from cmsgen.modes.factor import factorise
 from cmsgen.modes.given import ReducedFE, given_mode_set
 from cmsgen.modes.imaginary import default_imaginary_nodes
 from cmsgen.modes.interface import Interface
-from cmsgen.modes.normal import PROBE_SEED, Probe, default_shift, normal_modes
+from cmsgen.modes.normal import Probe, default_shift, normal_modes, random_probe
 from cmsgen.modes.rank import independent_columns
 from cmsgen.modes.static import static_modes
 
@@ -198,10 +198,8 @@ def _physical_probe(n_dof: int, t: sp.spmatrix, rows: np.ndarray) -> Probe:
     """The probe G of :func:`~cmsgen.modes.normal.normal_modes` drawn on the component's
     physical DOFs (n_dof, c) and written in the pencil's: (Tᵀ G)[rows], so that the sign
     and basis of every mode follow from the structure, not from its joint frames (T)."""
-    def probe(c: int) -> np.ndarray:
-        g = np.random.default_rng(PROBE_SEED).standard_normal((n_dof, c))
-        return np.asarray(t.T @ g)[rows]
-    return probe
+    physical = random_probe(n_dof)
+    return lambda c: np.asarray(t.T @ physical(c))[rows]
 
 
 def _condense(fe: FEModel, k_ee: sp.csr_matrix, m_ee: sp.csr_matrix) -> Condensation:

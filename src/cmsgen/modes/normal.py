@@ -204,14 +204,14 @@ def _one_root(last: float, after: float) -> bool:
 
 def _canonical(lam: np.ndarray, phi: np.ndarray, first: int, cut: int, probe: Probe,
                complete: bool) -> tuple[np.ndarray, np.ndarray]:
-    """λ (cut,), Φ (n, cut): columns ``first:cut`` turned to their canonical form.
+    """λ (cut,), Φ (n, cut): columns ``first:cut`` turned to their canonical form (Φ, the
+    solver's own array, is turned in place).
 
     Each root (a run within ``SPLIT_RTOL`` of its neighbour) Φ_c becomes Φ_c U with
     Φ_cᵀ G = U R (QR, diag R > 0), G = ``probe(c)``; λ are kept. A root that ``cut``
     splits must be held whole: ``complete`` (the whole spectrum) or computed past it, else
     a warning and its columns as they are.
     """
-    lam, phi = lam.copy(), phi.copy()
     runs: list[tuple[int, int]] = []
     a = first
     while a < cut:
