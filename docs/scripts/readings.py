@@ -66,6 +66,8 @@ PLATFORMS = {
     "members in 1 element": {"subdivisions": 1},
     "15 bays of 2 m": {"bays": 15},
     "30 bays of 1 m": {"bays": 30},
+    "30 bays of 1 m, members in 1 element": {"bays": 30, "subdivisions": 1},
+    "30 bays of 1 m, members in 2 elements": {"bays": 30, "subdivisions": 2},
     "1 kg of joint hardware on each of the 84 corners (300 kg with the tubes)": {"joint_mass": 1.0},
     "0.5 kg of joint hardware on each corner": {"joint_mass": 0.5},
     "members in 1 element and 1 kg of joint hardware on each corner":

@@ -30,7 +30,8 @@ from cmsgen.assembly.placement import Placement, place_instances
 from cmsgen.errors import InputError
 from cmsgen.fe.condense import Condensation, massless_condensation
 from cmsgen.fe.model import FEModel
-from cmsgen.model.components import build_components, check_dof, instance_fe
+from cmsgen.model.components import build_components, instance_fe
+from cmsgen.model.references import check_dof
 from cmsgen.model.structure import AXES, DofAddress, Structure
 
 __all__ = ["GlobalFE", "assemble_global", "damper_matrix"]

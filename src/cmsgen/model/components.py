@@ -18,12 +18,12 @@ import scipy.sparse as sp
 
 from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.model import FEModel
+from cmsgen.model.references import check_nodes
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
-__all__ = ["build_component", "build_components", "check_dof", "check_nodes",
-           "estimated_dofs", "instance_fe", "instance_model_pair", "instance_models",
-           "modes_fe", "present_dofs"]
+__all__ = ["build_component", "build_components", "estimated_dofs", "instance_fe",
+           "instance_model_pair", "instance_models", "modes_fe"]
 
 
 def build_component(structure: Structure, name: str) -> FEModel:
@@ -131,149 +131,6 @@ def build_components(structure: Structure) -> dict[str, FEModel]:
            if name in used}
     check_nodes(structure, fes)
     return fes
-
-
-def _need(fe: FEModel, node: int, what: str, key: str, structure: Structure) -> None:
-    if not fe.has_node(node):
-        raise InputError(f"node {node} is not a node of {what}", file=structure.path, key=key)
-
-
-def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
-                partial: bool = False) -> None:
-    """Refuse node ids that the FE models do not have (clamps, joints, payloads, DOFs).
-
-    Also refuses a joint whose interface nodes lack rotational DOFs and two children attached
-    with the same ``node`` at the same ``parent_node``… only the first check is essential;
-    the others guard against silently wrong models.
-
-    With ``partial`` only the components in ``fes`` are checked (the node references into
-    the others wait for their models, :func:`cmsgen.synthesis.stream.instance_reductions`);
-    otherwise every used component must be there. Node tables
-    (:class:`~cmsgen.fe.nodes.NodeTable`) will do.
-
-    Examples
-    --------
-    >>> from pathlib import Path
-    >>> from cmsgen.model.loader import parse_structure
-    >>> beam = {"generator": "beam", "length": 2.0, "elements": 2,
-    ...         "material": {"E": 7e10, "rho": 1000.0},
-    ...         "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
-    >>> s = parse_structure({"name": "demo", "root": "hub", "component": {"hub": {"fe": beam}},
-    ...                      "boundary": {"clamped": [1, 9]}}, Path("."))
-    >>> fes = {"hub": build_component(s, "hub")}          # nodes 1, 2, 3
-    >>> check_nodes(s, fes)
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: boundary.clamped[1]: node 9 is not a node of the root 'hub'
-    """
-    from cmsgen.model.spiders import spider_ids
-
-    def fe_of(inst: str) -> FEModel | None:
-        name = structure.component_of(inst).name
-        return fes.get(name) if partial else fes[name]
-
-    centres = {inst: spider_ids(structure, inst) for inst in structure.instances}
-    for inst in structure.instances:
-        for c in sorted(centres[inst]):
-            if fe_of(inst) is not None and fe_of(inst).has_node(c):
-                a = next(x for x in structure.attachments
-                         if (x.name == inst and x.node_spider and x.node_spider.id == c)
-                         or (x.parent == inst and x.parent_spider and x.parent_spider.id == c))
-                key = (a.node_spider if a.name == inst and a.node_spider
-                       and a.node_spider.id == c else a.parent_spider).key
-                raise InputError(f"spider id {c} is already a node of "
-                                 f"{structure.component_of(inst).name!r}: give the centre a "
-                                 "new id", file=structure.path, key=join(key, "id"))
-
-    def need(inst: str, node: int, what: str, key: str) -> None:
-        if node not in centres[inst] and fe_of(inst) is not None:
-            _need(fe_of(inst), node, what, key, structure)
-
-    for i, n in enumerate(structure.clamped):
-        need(structure.root, n, f"the root {structure.root!r}", f"boundary.clamped[{i}]")
-    for i, a in enumerate(structure.attachments):
-        w = join("attach", i)
-        need(a.parent, a.parent_node, f"parent {a.parent!r}", join(w, "parent_node"))
-        need(a.name, a.node, f"component {a.component!r}", join(w, "node"))
-        for inst, node, key in ((a.parent, a.parent_node, "parent_node"),
-                                (a.name, a.node, "node")):
-            fe = fe_of(inst)
-            if node in centres[inst] or fe is None:
-                continue
-            if np.any(fe.absent[fe.node_dofs(node)]):
-                raise InputError(f"node {node} lacks some of the 6 DOFs a joint needs (its "
-                                 f"DOFs: {' '.join(present_dofs(fe, node)) or 'none'}); join "
-                                 "a solid with a spider: " + key + " = { spider = \"rbe2\", "
-                                 "id = NEW_ID, centre = [x, y, z], nodes = [ids] }",
-                                 file=structure.path, key=join(w, key))
-    used = {structure.component_of(i).name for i in structure.instances}
-    if partial:
-        used &= set(fes)
-    for name in used:
-        for k, d in enumerate(structure.components[name].damping.dampers):
-            w = join(join(join("component", name), "damping"), join("dampers", k))
-            fe = fes[name]
-            for key, node in (("node_a", d.node_a), ("node_b", d.node_b)):
-                if node is not None:
-                    _need(fe, node, f"component {name!r}", join(w, key), structure)
-    for name in used:
-        for k, node in enumerate(structure.components[name].modes.imaginary or ()):
-            _need(fes[name], node, f"component {name!r}",
-                  join(join(join("component", name), "modes"), join("imaginary", k)), structure)
-    for i, p in enumerate(structure.payloads):
-        need(p.instance, p.node, f"instance {p.instance!r}", join(join("payload", i), "node"))
-    for kind, items in (("load", structure.loads), ("output", structure.outputs)):
-        for i, item in enumerate(items):
-            need(item.dof.instance, item.dof.node, f"instance {item.dof.instance!r}",
-                 join(join(kind, i), "dof"))
-
-
-def present_dofs(fe: FEModel, node: int) -> tuple[str, ...]:
-    """Names of the DOFs node ``node`` has in ``fe`` (``ux uy uz`` for a solid's node).
-
-    Examples
-    --------
-    >>> from cmsgen.fe.hexa import solid_block
-    >>> present_dofs(solid_block((1.0, 1, 1), (1, 1, 1), 1e6, 0.3, 1.0), 1)
-    ('ux', 'uy', 'uz')
-    """
-    from cmsgen.fe.model import DOF_NAMES
-
-    mask = fe.absent[fe.node_dofs(node)]
-    return tuple(n for n, a in zip(DOF_NAMES, mask, strict=True) if not a)
-
-
-def check_dof(fe: FEModel, address, where: str = "") -> int:
-    """Matrix row of the DOF ``address`` (INSTANCE:NODE:DOF) of ``fe``; an :class:`InputError`
-    if the node does not carry that DOF (a rotation of a solid's node, a DOF held by its file
-    or tied to a spider centre).
-
-    Examples
-    --------
-    >>> from cmsgen.fe.hexa import solid_block
-    >>> from cmsgen.model.structure import DofAddress
-    >>> fe = solid_block((1.0, 1, 1), (1, 1, 1), 1e6, 0.3, 1.0)
-    >>> check_dof(fe, DofAddress("block", 2, "uy"))
-    7
-    >>> check_dof(fe, DofAddress("block", 2, "rx"), "outputs")
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: outputs: block:2:rx: node 2 of 'block' carries ux uy uz only \
-(a solid's node has no rotations); address one of those
-    """
-    row = fe.dof_index(address.node, address.dof or "ux")
-    if fe.absent[row]:
-        have = present_dofs(fe, address.node)
-        if have:
-            why = (" (a solid's node has no rotations)" if have == ("ux", "uy", "uz") else
-                   " (the others eliminated by a spider or absent in its file)")
-            msg = f"carries {' '.join(have)} only{why}; address one of those"
-        else:
-            msg = ("has no DOFs of its own (held by its file, or tied to a spider: address "
-                   "the spider's centre)")
-        raise InputError(f"{address}: node {address.node} of {address.instance!r} {msg}",
-                         key=where or None)
-    return row
 
 
 def instance_fe(structure: Structure, fes: Mapping[str, FEModel], instance: str) -> FEModel:

@@ -2,7 +2,7 @@
 
 Every fault raises :class:`~cmsgen.errors.InputError` naming the file, the key and what is
 wrong. Node ids are checked later, against the built FE models
-(:func:`cmsgen.model.components.check_nodes`).
+(:func:`cmsgen.model.references.check_nodes`).
 """
 
 from __future__ import annotations

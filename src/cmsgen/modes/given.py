@@ -35,6 +35,7 @@ from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.modes.correction import correct_inboard
 from cmsgen.modes.dofsets import build_dof_sets
 from cmsgen.modes.interface import Interface
+from cmsgen.modes.rigid_columns import null_basis, rigid_columns
 
 if TYPE_CHECKING:
     from cmsgen.modes.modeset import ModeSet
@@ -160,7 +161,7 @@ def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Seque
     >>> ms.kinds, ms.set, np.round(ms.frequencies_hz * 2 * np.pi, 12).tolist()
     (('rigid', 'rigid', 'rigid', 'rigid', 'rigid', 'rigid', 'normal'), 'given', [2.0])
     """
-    from cmsgen.modes.modeset import ModeSet, _null, _rigid_columns  # modeset imports this
+    from cmsgen.modes.modeset import ModeSet  # modeset imports this
 
     if not isinstance(fe, ReducedFE):
         raise ModeSetError(f"{fe.source}: modes.set = \"given\" needs a reduced component "
@@ -175,7 +176,7 @@ def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Seque
     dof, char = build_dof_sets(fe, interfaces, boundary)
     phi_r = dof.transform.T @ rigid_body_modes(fe.coords)
     phi_r[fe.absent] = 0.0
-    rigid = dof.transform @ _rigid_columns(fe, interfaces, phi_r, dof)
+    rigid = dof.transform @ rigid_columns(fe, interfaces, phi_r, dof)
     t = fe.transform()
     k_c, m_c = fe.reduced_matrices()
     nb6 = 6 * fe.n_boundary
@@ -193,7 +194,7 @@ def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Seque
                 and abs(np.linalg.det(rigid[ref])) > 1e-12):                  # DOFs
             cons = t[:, rows[6:]].toarray()
         else:                                     # else combinations independent of them
-            cons = t[:, rows].toarray() @ _null(rigid[rows].T)
+            cons = t[:, rows].toarray() @ null_basis(rigid[rows].T)
     else:
         cons = t[:, rows].toarray()
     vectors = np.hstack([rigid, modal, cons])

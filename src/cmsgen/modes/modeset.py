@@ -25,8 +25,8 @@ import scipy.sparse as sp
 from cmsgen.errors import ModelError, ModeSetError, NumericalWarning
 from cmsgen.fe.condense import Condensation, massless_condensation, massless_dofs
 from cmsgen.fe.model import FEModel
-from cmsgen.fe.rigid import rigid_body_modes, skew
-from cmsgen.modes.characterisation import RANK_TOL, Characterisation
+from cmsgen.fe.rigid import rigid_body_modes
+from cmsgen.modes.characterisation import Characterisation
 from cmsgen.modes.correction import correct_inboard
 from cmsgen.modes.dofsets import DofSets, build_dof_sets
 from cmsgen.modes.factor import factorise
@@ -35,6 +35,7 @@ from cmsgen.modes.imaginary import default_imaginary_nodes
 from cmsgen.modes.interface import Interface
 from cmsgen.modes.normal import Probe, default_shift, normal_modes, random_probe
 from cmsgen.modes.rank import independent_columns
+from cmsgen.modes.rigid_columns import null_basis, rigid_columns, strain_free
 from cmsgen.modes.static import static_modes
 
 if TYPE_CHECKING:
@@ -101,67 +102,6 @@ def _frozen(value) -> np.ndarray:
     arr = np.array(arr, dtype=float)
     arr.setflags(write=False)
     return arr
-
-
-def _null(rows: np.ndarray) -> np.ndarray:
-    """Basis (p, q) of the null space of ``rows`` (k, p)."""
-    if rows.shape[0] == 0:
-        return np.eye(rows.shape[1])
-    _, sv, vt = np.linalg.svd(rows)
-    rank = int(np.count_nonzero(sv > RANK_TOL * max(float(sv[0]), 1e-300)))
-    return vt[rank:].T
-
-
-def _strain_free(k: sp.spmatrix, modes: np.ndarray) -> np.ndarray:
-    """Combinations (q, q') of rigid ``modes`` (n, q) that ``k`` (n, n) leaves strain-free.
-
-    A component grounded through DOFs it does not have (an imported model whose constrained
-    DOFs were removed) has fewer zero-frequency modes than the geometry suggests: keep only
-    the combinations c with ‖K Φ_r c‖ ≤ 1e-8 ‖K‖ ‖Φ_r c‖.
-    """
-    if modes.shape[1] == 0:
-        return np.eye(0)
-    scale = float(abs(k).sum(axis=1).max()) * max(float(np.linalg.norm(modes, 2)), 1e-300)
-    r = k @ modes                                     # (n, q), q ≤ 6: a thin SVD
-    _, sv, vt = np.linalg.svd(r, full_matrices=r.shape[0] < r.shape[1])
-    sv = np.r_[sv, np.zeros(modes.shape[1] - sv.size)]
-    return vt[sv <= 1e-8 * scale].T
-
-
-def _rigid_columns(fe: FEModel, interfaces: Sequence[Interface], phi: np.ndarray,
-                   dof: DofSets) -> np.ndarray:
-    """Rigid motions carried by the synthesis coordinates (6n, n_rigid), local layout."""
-    inboard = [j for j in interfaces if j.inboard]
-    if inboard:
-        j = inboard[0]
-        free_axes = j.frame[:, ~np.asarray(j.locked)]
-        g = np.vstack([np.zeros((3, free_axes.shape[1])), free_axes])
-        base = phi @ _shift_origin(fe.coords[fe.node_index(j.node)]) @ g
-    else:
-        base = phi
-    base = base @ _null(base[dof.boundary])
-    if inboard:
-        return base
-    # A root keeps the rigid motions its DOFs can carry: not zero on every present DOF (a model
-    # with only ux has no rotation about its line) and strain-free in K (a model grounded
-    # through DOFs it does not have, or with only some components, has fewer).
-    present = np.flatnonzero(~fe.absent)
-    if base.shape[1] == 0 or present.size == 0:
-        return base[:, :0]
-    _, sv, vt = np.linalg.svd(base[present], full_matrices=False)
-    carried = sv > RANK_TOL * max(float(sv.max(initial=0.0)), 1e-300)
-    if not carried.all():
-        base = base @ vt[carried].T
-    free = _strain_free(dof.transform.T @ fe.stiffness @ dof.transform, base)
-    # the usual case keeps the rigid-body modes as they are (the symbolic model's coordinates)
-    return base if carried.all() and free.shape[1] == base.shape[1] else base @ free
-
-
-def _shift_origin(p: np.ndarray) -> np.ndarray:
-    """A (6, 6) with Φ_r(p) = Φ_r(0) A (rigid coordinates about p)."""
-    a = np.eye(6)
-    a[0:3, 3:6] = skew(p)
-    return a
 
 
 def _loaded_mass(fe: FEModel, interfaces: Sequence[Interface]) -> sp.csr_matrix:
@@ -263,9 +203,9 @@ def _eigenproblem(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequen
     eig = np.sort(np.concatenate([dof.internal, dof.imaginary,
                                   dof.interface if c_free else dof.boundary[:0]]))
     held = dof.boundary if c_free else np.concatenate([dof.boundary, dof.interface])
-    zero_modes = phi_r @ _null(phi_r[held])
+    zero_modes = phi_r @ null_basis(phi_r[held])
     k_ee, m_ee = k_l[eig][:, eig], m_l[eig][:, eig]
-    zero_modes = zero_modes @ _strain_free(k_ee, zero_modes[eig])
+    zero_modes = zero_modes @ strain_free(k_ee, zero_modes[eig])
     n_zero = zero_modes.shape[1]
     return _Problem(dof, char, t, k_l, phi_r, eig, k_ee, m_ee, zero_modes, n_zero)
 
@@ -346,7 +286,7 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
                               deflate=deflate, source=f"{fe.source}: {set} set",
                               probe=_physical_probe(fe.n_dof, t, eig[cond.kept]))
     phi_n = cond.expand(phi_c)
-    blocks = [_rigid_columns(fe, interfaces, phi_r, dof)]
+    blocks = [rigid_columns(fe, interfaces, phi_r, dof)]
     n_rigid = blocks[0].shape[1]
     full_n = np.zeros((fe.n_dof, lam.size))
     full_n[eig] = phi_n

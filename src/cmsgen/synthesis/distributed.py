@@ -37,7 +37,8 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_mass
-from cmsgen.model.components import build_component, check_nodes, instance_model_pair
+from cmsgen.model.components import build_component, instance_model_pair
+from cmsgen.model.references import check_nodes
 from cmsgen.model.structure import Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.cache import fe_digest, mode_set_key

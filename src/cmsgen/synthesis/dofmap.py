@@ -32,7 +32,7 @@ def _row_index(model: ReducedModel, address: DofAddress, where: str) -> int:
                          f"{address.instance!r}", key=where or None)
     if address.dof is None:
         raise InputError(f"{address}: a DOF (ux uy uz rx ry rz) is needed", key=where or None)
-    from cmsgen.model.components import check_dof
+    from cmsgen.model.references import check_dof
 
     return check_dof(block.fe, address, where)
 

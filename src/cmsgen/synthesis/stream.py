@@ -19,7 +19,7 @@ each one
 Peak memory is then that of the largest component's FE model and reduction (plus the
 components still awaiting another instance, and the mode sets of all, which are the
 result), not that of the structure. Node references of a component are checked when its
-model is built (:func:`~cmsgen.model.components.check_nodes` with ``partial``), so an error
+model is built (:func:`~cmsgen.model.references.check_nodes` with ``partial``), so an error
 in a parent's node may come after its children's reductions.
 """
 
@@ -35,7 +35,8 @@ from cmsgen.fe.model import FEModel
 from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_mass
 from cmsgen.memory import release_freed
-from cmsgen.model.components import build_component, check_nodes, instance_model_pair
+from cmsgen.model.components import build_component, instance_model_pair
+from cmsgen.model.references import check_nodes
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache, compute_mode_set
 from cmsgen.runtime.progress import progress

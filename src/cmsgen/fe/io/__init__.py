@@ -53,9 +53,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import scipy.sparse as sp
 
 from cmsgen.errors import InputError
+from cmsgen.fe.io.matrix_checks import SYMMETRY_TOL, checked_matrix, complete_triangle, solid_to_six
 from cmsgen.fe.io.matrix_market import read_matrix_market, write_matrix_market
 from cmsgen.fe.io.nodes import read_nodes, write_nodes
 from cmsgen.fe.model import DOF_NAMES, FEModel
@@ -78,9 +78,6 @@ __all__ = [
     "write_nodes",
 ]
 
-#: Relative tolerance of the symmetry test, max |A − Aᵀ| ≤ tol · max |A|.
-SYMMETRY_TOL = 1e-8
-
 #: Keys of the ``fe`` table of each import ``format`` (``"mtx"``, the default: Matrix Market).
 FORMAT_KEYS: dict[str, tuple[str, ...]] = {
     "mtx": ("format", "stiffness", "mass", "nodes", "boundary", "dofs_per_node",
@@ -89,86 +86,6 @@ FORMAT_KEYS: dict[str, tuple[str, ...]] = {
     "op4": ("format", "file", "stiffness", "mass", "nodes", "bdf", "frames", "units"),
     "dmig": ("format", "file", "stiffness", "mass", "nodes", "bdf", "frames", "units"),
 }
-
-
-def _dof_name(i: int, node_ids: np.ndarray | None) -> str:
-    if node_ids is None or i // 6 >= node_ids.size:
-        return f"row {i}"
-    return f"row {i} = node {int(node_ids[i // 6])}:{DOF_NAMES[i % 6]}"
-
-
-def complete_triangle(a: sp.spmatrix) -> sp.csr_matrix:
-    """A (n, n) with an empty strict triangle mirrored: ``A + triu(A, 1)ᵀ`` or ``A + tril(A, −1)ᵀ``.
-
-    Any other A is returned unchanged (as CSR).
-
-    Examples
-    --------
-    >>> complete_triangle(sp.csr_matrix(np.array([[1.0, 2.0], [0.0, 3.0]]))).toarray().tolist()
-    [[1.0, 2.0], [2.0, 3.0]]
-    """
-    a = sp.csr_matrix(a)
-    rows = np.repeat(np.arange(a.shape[0]), np.diff(a.indptr))
-    above, below = a.indices > rows, a.indices < rows
-    for strict, other in ((above, below), (below, above)):
-        if strict.any() and not other.any():
-            mirror = sp.csr_matrix((a.data[strict], (a.indices[strict], rows[strict])),
-                                   shape=a.shape)
-            return (a + mirror).tocsr()
-    return a
-
-
-def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, key: str,
-                   node_ids: np.ndarray | None = None) -> sp.csr_matrix:
-    """The symmetric CSR ``(A + Aᵀ)/2`` (n, n) of an imported matrix A after checking it.
-
-    A stored as one strict triangle (the other empty) is completed first,
-    ``A + triu(A, 1)ᵀ`` or ``A + tril(A, −1)ᵀ``.
-
-    Raises
-    ------
-    InputError
-        A not square, not (n, n), with NaN/inf, or ``max|A − Aᵀ| > SYMMETRY_TOL · max|A|``
-        (the message gives the worst entry).
-
-    Examples
-    --------
-    >>> a = sp.csr_matrix(np.array([[2.0, -1.0], [0.0, 2.0]]))   # upper triangle only
-    >>> checked_matrix(a, "K", 2, "K.mtx", "fe.stiffness").toarray().tolist()
-    [[2.0, -1.0], [-1.0, 2.0]]
-    >>> checked_matrix(sp.csr_matrix(np.ones((2, 3))), "K", None, "K.mtx", "fe.stiffness")
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: K.mtx: fe.stiffness: K is not square: shape (2, 3)
-    """
-    a = sp.csr_matrix(a, dtype=float)
-    a.sum_duplicates()
-    if a.shape[0] != a.shape[1]:
-        raise InputError(f"{name} is not square: shape {a.shape}", file=file, key=key)
-    if n is not None and a.shape[0] != n:
-        raise InputError(f"{name} is {a.shape[0]} × {a.shape[1]} but the node table has "
-                         f"{n // 6} rows, so it must be {n} × {n} (6 DOFs per node)",
-                         file=file, key=key)
-    bad = ~np.isfinite(a.data)
-    if bad.any():
-        coo = a.tocoo()
-        k = int(np.flatnonzero(~np.isfinite(coo.data))[0])
-        raise InputError(f"{name} has {int(bad.sum())} non-finite entr(y/ies), first at "
-                         f"({coo.row[k]}, {coo.col[k]}) = {coo.data[k]}", file=file, key=key)
-    a = complete_triangle(a)
-    scale = float(np.abs(a.data).max(initial=0.0))
-    diff = (a - a.T).tocoo()
-    if diff.nnz:
-        k = int(np.argmax(np.abs(diff.data)))
-        worst = abs(float(diff.data[k]))
-        if worst > SYMMETRY_TOL * scale:
-            i, j = int(diff.row[k]), int(diff.col[k])
-            raise InputError(
-                f"{name} is not symmetric: worst |{name}[i,j] − {name}[j,i]| = {worst:.3g} "
-                f"({worst / scale:.2g} of max|{name}|, tolerance {SYMMETRY_TOL:g}) at "
-                f"i = {_dof_name(i, node_ids)}, j = {_dof_name(j, node_ids)}",
-                file=file, key=key)
-    return ((a + a.T) * 0.5).tocsr()
 
 
 def _path(spec: Mapping[str, Any], key: str, base_dir: Path, where: str) -> Path:
@@ -250,35 +167,6 @@ def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
                    absent=absent)
 
 
-def solid_to_six(a: sp.spmatrix, n_nodes: int, name: str, file: str | Path, key: str
-                 ) -> sp.csr_matrix:
-    """A (3n, 3n) over ux, uy, uz of each node, checked and scattered to the 6-per-node layout.
-
-    Row ``3k + d`` goes to ``6k + d``; the rotations' rows and columns are zero (absent).
-
-    Examples
-    --------
-    >>> a6 = solid_to_six(sp.identity(6), 2, "K", "K.mtx", "fe.stiffness")
-    >>> a6.shape, sorted(a6.nonzero()[0].tolist())
-    ((12, 12), [0, 1, 2, 6, 7, 8])
-    >>> solid_to_six(sp.identity(6), 3, "K", "K.mtx", "fe.stiffness")
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: K.mtx: fe.stiffness: K is 6 × 6 but the node table has 3 rows \
-and dofs_per_node = 3, so it must be 9 × 9
-    """
-    a = sp.csr_matrix(a, dtype=float)
-    if a.shape != (3 * n_nodes, 3 * n_nodes):
-        raise InputError(f"{name} is {a.shape[0]} × {a.shape[1]} but the node table has "
-                         f"{n_nodes} rows and dofs_per_node = 3, so it must be "
-                         f"{3 * n_nodes} × {3 * n_nodes}", file=file, key=key)
-    a = checked_matrix(a, name, None, file, key)
-    rows = (6 * np.arange(n_nodes)[:, None] + np.arange(3)).ravel()
-    p = sp.csr_matrix((np.ones(rows.size), (rows, np.arange(rows.size))),
-                      shape=(6 * n_nodes, 3 * n_nodes))
-    return (p @ a @ p.T).tocsr()
-
-
 def _load_ansys(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
     from cmsgen.fe.io.ansys import read_ansys_full, read_ansys_nodes, scatter_dofs
 
@@ -337,6 +225,7 @@ def load_imported(spec: Mapping[str, Any], base_dir: str | Path, where: str) -> 
     Examples
     --------
     >>> import tempfile, pathlib
+    >>> import scipy.sparse as sp
     >>> d = pathlib.Path(tempfile.mkdtemp())
     >>> write_nodes(d / "n.csv", np.array([5]), np.zeros((1, 3)))
     >>> write_matrix_market(d / "K.mtx", sp.identity(6))

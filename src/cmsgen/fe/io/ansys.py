@@ -22,7 +22,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import InputError
-from cmsgen.fe.io import complete_triangle
+from cmsgen.fe.io.matrix_checks import complete_triangle
 
 __all__ = ["AnsysFull", "nodal_frames", "read_ansys_archive_nodes", "read_ansys_full",
            "read_ansys_node_angles", "read_ansys_nodes", "refuse_archive", "scatter_dofs"]

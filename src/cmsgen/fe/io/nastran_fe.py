@@ -18,8 +18,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import InputError
-from cmsgen.fe.io import DMIG_KEYS, FRAMES, OP4_KEYS, _path, checked_matrix
+from cmsgen.fe.io import DMIG_KEYS, FRAMES, OP4_KEYS, _path
 from cmsgen.fe.io.bdf import BdfGeometry
+from cmsgen.fe.io.matrix_checks import checked_matrix
 from cmsgen.fe.io.nodes import read_nodes
 from cmsgen.fe.model import FEModel
 from cmsgen.spec import check_keys, get_str, join
