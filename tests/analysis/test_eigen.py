@@ -121,7 +121,7 @@ def test_indefinite_stiffness_raises_with_the_lowest_mode(n, k_neg, localised):
 
 
 def test_frequencies_hz_never_clips_a_negative_eigenvalue():
-    from cmsgen.analysis.eigen import frequencies_hz, rigid_eigenvalue
+    from cmsgen.analysis.zero_modes import frequencies_hz, rigid_eigenvalue
     from cmsgen.errors import IndefiniteError
 
     lam_c = rigid_eigenvalue(1e-3)

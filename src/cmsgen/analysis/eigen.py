@@ -14,15 +14,7 @@ Solves ``K φ = λ M φ``, ``λ = ω² = (2π f)²``, for the ``n`` lowest eigen
 - small problems (≤ ``dense_limit`` DOFs) use dense LAPACK ``eigh`` (and the same count).
 Eigenvectors are mass-normalised: ``Φᵀ M Φ = I``.
 
-Zero and negative eigenvalues. A mode is a rigid-body (zero-energy) mode when
-
-    |λ_i| ≤ δ_i = max(λ_c, η_i),   λ_c = (2π f_c)²,   η_i = 10 ε |φ_i|ᵀ |K| |φ_i|
-
-with the physical cut-off ``f_c`` (default :data:`RIGID_HZ` = 1e-3 Hz) and η_i the round-off
-of the energy φ_iᵀ K φ_i of a mass-normalised mode (its value for an exact rigid-body mode
-evaluated in floating point, a factor 10 for the growth of the factorisation). Its frequency
-is reported as 0. An eigenvalue below −δ is no round-off: K is not positive semi-definite and
-:class:`cmsgen.errors.IndefiniteError` is raised, after a Sturm count at −δ.
+Zero and negative eigenvalues are classified by :mod:`cmsgen.analysis.zero_modes`.
 """
 
 from __future__ import annotations
@@ -36,23 +28,23 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.sturm import sturm_count, sturm_method
-from cmsgen.errors import IndefiniteError, ModelError, SolverError
+from cmsgen.analysis.zero_modes import (
+    RIGID_HZ,
+    frequencies_hz,
+    indefinite_error,
+    resolve_zeros,
+    rigid_eigenvalue,
+    roundoff,
+)
+from cmsgen.errors import ModelError, SolverError
 from cmsgen.modes.factor import factorise
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
 
-__all__ = ["RIGID_HZ", "EigenResult", "SturmCheck", "eigensolve", "frequencies_hz",
-           "rigid_eigenvalue", "roundoff"]
+__all__ = ["EigenResult", "SturmCheck", "eigensolve"]
 
 #: Relative eigenvalue gap needed to place the Sturm check shift between two eigenvalues.
 _GAP = 1e-6
-
-#: Frequency (Hz) below which a mode is a rigid-body (zero-energy) mode: the physical cut-off
-#: f_c of the module docstring, shared by every command (``--rigid-cutoff``).
-RIGID_HZ = 1e-3
-
-#: Factor of the round-off bound η = c ε |φ|ᵀ|K||φ| (module docstring).
-_ROUNDOFF_FACTOR = 10.0
 
 #: Seed of the fixed Lanczos start vector.
 _V0_SEED = 20240611
@@ -112,19 +104,6 @@ class EigenResult:
         return int(np.sum(self.frequencies_hz == 0.0))
 
 
-def rigid_eigenvalue(rigid_hz: float = RIGID_HZ) -> float:
-    """λ_c = (2π f_c)²: the eigenvalue of the rigid-body cut-off ``rigid_hz`` (Hz).
-
-    Examples
-    --------
-    >>> round(rigid_eigenvalue(1.0 / (2 * np.pi)), 12)
-    1.0
-    """
-    if not rigid_hz >= 0.0:
-        raise ModelError(f"rigid-body cut-off: expected a frequency >= 0 Hz, got {rigid_hz}")
-    return float((2.0 * np.pi * rigid_hz) ** 2)
-
-
 #: Resolution of a Sturm count near 0, relative to λ_max: 100 ε (the factorisation's backward
 #: error is a small multiple of ε ‖K‖, and ‖K‖ / ‖M‖ ≈ λ_max).
 _STURM_RESOLUTION = 100.0 * np.finfo(float).eps
@@ -135,82 +114,6 @@ def _diagonal_ratio(k: sp.spmatrix, m: sp.spmatrix) -> float:
     dk, dm = k.diagonal(), m.diagonal()
     ok = dm > 0
     return float(np.max(dk[ok] / dm[ok], initial=0.0)) if np.any(ok) else 0.0
-
-
-def resolve_zeros(lam: np.ndarray, vec: np.ndarray, k: sp.spmatrix | np.ndarray,
-                  m: sp.spmatrix | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """λ (k,) with the eigenvalues that are mostly solver error replaced by the Rayleigh
-    quotients ρ = φᵀKφ / φᵀMφ of their vectors φ (N, k); re-sorted.
-
-    A factorisation-based solver returns eigenvalues with an absolute error of about
-    ε ‖K‖ ‖M⁻¹‖, which can put zero eigenvalues at ±0.35 rad²/s² (a solid mesh in lbf, in,
-    ‖K‖ ≈ 4e15), while the Rayleigh quotient of the same vector is known to the round-off η of
-    its energy (second order in the vector's error). Where |λ − ρ| > |λ| / 2 the solver's
-    value is mostly its error and ρ is used; elsewhere the solver's value is kept (it is the
-    more accurate one for the higher modes of an ill-conditioned pencil).
-
-    Examples
-    --------
-    >>> k = np.diag([1e-30, 4.0]); m = np.eye(2)
-    >>> resolve_zeros(np.array([-0.3, 4.0 + 1e-15]), np.eye(2), k, m)[0].tolist()
-    [1e-30, 4.000000000000001]
-    """
-    rq = np.einsum("ij,ij->j", vec, k @ vec) / np.einsum("ij,ij->j", vec, m @ vec)
-    bad = np.abs(lam - rq) > 0.5 * np.abs(lam)
-    if not bad.any():
-        return lam, vec
-    lam = np.where(bad, rq, lam)
-    order = np.argsort(lam, kind="stable")
-    return lam[order], vec[:, order]
-
-
-def roundoff(stiffness: sp.spmatrix | np.ndarray, vectors: np.ndarray) -> np.ndarray:
-    """η_i = 10 ε |φ_i|ᵀ |K| |φ_i| (k,) for mass-normalised vectors φ_i (N, k).
-
-    The round-off of the energy φᵀKφ (module docstring): what a zero-energy mode's eigenvalue
-    may be computed as in floating point.
-
-    Examples
-    --------
-    >>> k = np.array([[1.0, -1.0], [-1.0, 1.0]])
-    >>> float(roundoff(k, np.array([[1.0], [1.0]]))[0] / np.finfo(float).eps)
-    40.0
-    """
-    ak = abs(stiffness) if sp.issparse(stiffness) else np.abs(np.asarray(stiffness, float))
-    av = np.abs(np.asarray(vectors, dtype=float))
-    return _ROUNDOFF_FACTOR * np.finfo(float).eps * np.einsum("ij,ij->j", av, ak @ av)
-
-
-def frequencies_hz(eigenvalues: np.ndarray, rigid_hz: float = RIGID_HZ,
-                   bound: np.ndarray | None = None) -> np.ndarray:
-    """f = √λ / 2π (Hz) for eigenvalues λ (n,); 0 for rigid-body modes |λ| ≤ δ.
-
-    δ = max(λ_c, ``bound``) with λ_c = (2π ``rigid_hz``)² and ``bound`` the round-off η of each
-    eigenvalue (module docstring; default none). An eigenvalue below −δ raises
-    :class:`cmsgen.errors.IndefiniteError`: it is never clipped to 0.
-
-    Examples
-    --------
-    >>> frequencies_hz(np.array([-1e-9, (2 * np.pi) ** 2]))
-    array([0., 1.])
-    >>> frequencies_hz(np.array([-1.0, 4.0]))    # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.IndefiniteError: 1 eigenvalue(s) of (K, M) below ... the lowest -1 rad²/s²...
-    """
-    lam = np.asarray(eigenvalues, dtype=float)
-    delta = np.maximum(rigid_eigenvalue(rigid_hz), 0.0 if bound is None else bound)
-    bad = lam < -delta
-    if np.any(bad):
-        raise _indefinite(int(bad.sum()), float(lam[bad].min()), rigid_hz)
-    return np.where(np.abs(lam) <= delta, 0.0, np.sqrt(np.abs(lam)) / (2.0 * np.pi))
-
-
-def _indefinite(count: int, lowest: float, rigid_hz: float) -> IndefiniteError:
-    low = f", the lowest {lowest:.3g} rad²/s²" if np.isfinite(lowest) else ""
-    return IndefiniteError(f"{count} eigenvalue(s) of (K, M) below the rigid-body cut-off "
-                           f"-(2π·{rigid_hz:g} Hz)²{low}: the stiffness is not positive "
-                           "semi-definite")
 
 
 def _check_shift(lam: np.ndarray, n: int) -> tuple[float, int] | None:
@@ -362,7 +265,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
             low, low_vec = float(lam[0]), vec[:, 0]
         else:
             low, low_vec = _lowest_pair(k_s, m_s, -delta_neg, solver)
-        err = _indefinite(negative, low, rigid_hz)
+        err = indefinite_error(negative, low, rigid_hz)
         err.vector = low_vec
         raise err
     check = SturmCheck(sig, count, below, negative, delta, sturm_method(k_s))

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cmsgen.analysis.eigen import RIGID_HZ
+from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.assembly.global_fe import GlobalFE
 from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from cmsgen.analysis.eigen import frequencies_hz, roundoff
 from cmsgen.analysis.mac import REPEATED_RTOL, pair_modes
+from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.api.common import MAC_FLAG, RIGID_HZ, _check_cutoff, _check_modes, _round, _structure
 from cmsgen.api.fe import solve_global
 from cmsgen.assembly.global_fe import assemble_global

@@ -10,7 +10,7 @@ On the active DOFs (absent DOFs removed) of K, M (N, N):
   permutation, stays unchanged;
 - Sturm counts (:func:`cmsgen.analysis.sturm.sturm_count`) of the eigenvalues of (K, M) below
   −δ (negative: K not positive semi-definite) and in [−δ, δ) (zero: rigid-body modes and
-  mechanisms) with the physical cut-off of :mod:`cmsgen.analysis.eigen`,
+  mechanisms) with the physical cut-off of :mod:`cmsgen.analysis.zero_modes`,
   δ = max((2π f_c)², η), f_c = ``rigid_hz`` (default 1e-3 Hz) and η = max_j 10 ε |φ_j|ᵀ|K||φ_j|
   the round-off of the energy of the mass-normalised rigid-body modes φ_j of the coordinates —
   a bound that stays below the first flexible mode on fine meshes, where a fraction of
@@ -36,8 +36,8 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from cmsgen.analysis.eigen import RIGID_HZ, rigid_eigenvalue
 from cmsgen.analysis.sturm import sturm_count
+from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue
 from cmsgen.errors import ModelError, SolverError
 from cmsgen.fe.condense import massless_condensation
 from cmsgen.fe.model import FEModel

@@ -6,7 +6,7 @@ The solve sees the Jacobi-scaled problem ``(D K D) y = λ (D M D) y``, ``D = dia
 ``x = D y``: the generalised coordinates q keep their physical meaning (the scaling lives
 inside the solve only), while the mass matrix the Cholesky reduction of LAPACK ``eigh`` factorises
 has unit diagonal (``cond_mass_scaled`` ≤ ``cond_mass``, both 2-norm condition numbers).
-Rigid-body modes (|λ| ≤ δ, :mod:`cmsgen.analysis.eigen`) are reported at 0 Hz; an eigenvalue
+Rigid-body modes (|λ| ≤ δ, :mod:`cmsgen.analysis.zero_modes`) are reported at 0 Hz; an eigenvalue
 below −δ raises :class:`cmsgen.errors.IndefiniteError`.
 
 The physical mode shapes of any instance follow from X through
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from cmsgen.analysis.eigen import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
+from cmsgen.analysis.zero_modes import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
 from cmsgen.errors import IndefiniteError, ModelError, SolverError
 from cmsgen.fe.condense import MASSLESS_TOL, condensed_eigh
 from cmsgen.runtime.threads import small_dense
@@ -113,7 +113,7 @@ def _singular_mass(mass: np.ndarray) -> bool:
 def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
     """η_k (k,): what the energy x_kᵀ K x_k of mass-normalised vectors (n_q, k) may be in
     floating point — the larger of the round-off of the product with K as assembled
-    (:func:`~cmsgen.analysis.eigen.roundoff`) and that of forming K from the components,
+    (:func:`~cmsgen.analysis.zero_modes.roundoff`) and that of forming K from the components,
 
         η_k = 10 ε |x_k|ᵀ (Σ_j |E_j|ᵀ |Z_j|ᵀ |K_j| |Z_j| |E_j|) |x_k|,
 
