@@ -17,6 +17,7 @@ def library_functions(monkeypatch):
     compiled: the compiler probe is skipped and ``generate_library`` raises ``stop`` after
     appending the CasADi functions it was given to ``functions``."""
     from cmsgen.export.emit import codegen as emit
+    from cmsgen.export.emit import compiler
 
     got: list[dict] = []
 
@@ -24,6 +25,6 @@ def library_functions(monkeypatch):
         got.append(dict(functions))
         raise Built(name)
 
-    monkeypatch.setattr(emit, "check_compiler", lambda cc, cflags: None)
+    monkeypatch.setattr(compiler, "check_compiler", lambda cc, cflags: None)
     monkeypatch.setattr(emit, "generate_library", stand_in)
     return SimpleNamespace(functions=got, stop=Built)

@@ -86,7 +86,8 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
              scheduler) -> CodegenReport:
     from cmsgen.export.dynamics.structure_codegen import model_functions
     from cmsgen.export.emit.casadi_version import check_casadi_version
-    from cmsgen.export.emit.codegen import check_compiler, generate_library
+    from cmsgen.export.emit.codegen import generate_library
+    from cmsgen.export.emit.compiler import check_compiler
 
     check_casadi_version()
     check_compiler(cc, cflags)            # bad flags: refused before the model is built

@@ -4,7 +4,7 @@
 Every C file of the session's tree library (tests/export/conftest.py: its
 ``GeneratedLibrary.sources`` and any other C file in its folder) and the driver
 tests/export/data/static_driver.c are compiled by the package's own
-:func:`~cmsgen.export.emit.codegen.compile_sources` with the cross compiler into one static
+:func:`~cmsgen.export.emit.compiler.compile_sources` with the cross compiler into one static
 executable, run under ``qemu-aarch64 -L SYSROOT``. Without the cross tools the tests skip with
 the reason (``-ra`` prints it); with ``CI`` set they fail instead (.ci/run installs them).
 """
@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cmsgen.export.emit.codegen import compile_sources, load_function
+from cmsgen.export.emit.codegen import load_function
+from cmsgen.export.emit.compiler import compile_sources
 from export.dynamics.test_structured import CASES, _states
 
 CROSS_CC = "aarch64-linux-gnu-gcc"

@@ -30,7 +30,6 @@ import json
 import os
 import re
 import shutil
-import subprocess
 import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -40,11 +39,11 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from cmsgen.errors import CmsgenError, InputError, ModelError
-from cmsgen.export.emit.kernels import KERNEL_DIR, KERNEL_FILES, kernel_flags, plans_of
-from cmsgen.runtime.progress import stage
+from cmsgen.errors import CmsgenError, ModelError
+from cmsgen.export.emit.compiler import compile_sources
+from cmsgen.export.emit.kernels import KERNEL_DIR, KERNEL_FILES, plans_of
 
-__all__ = ["GeneratedLibrary", "compile_sources", "generate_library", "load_function"]
+__all__ = ["GeneratedLibrary", "generate_library", "load_function"]
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -93,120 +92,6 @@ def _io(f: ca.Function) -> dict[str, list[dict[str, Any]]]:
                        for i in range(f.n_in())],
             "outputs": [{"name": f.name_out(i), "shape": list(f.size_out(i))}
                         for i in range(f.n_out())]}
-
-
-#: A C file shaped like the generated code (math, static helpers and tables, some unused).
-_PROBE = """#include <math.h>
-typedef long long int casadi_int;
-static const casadi_int probe_s0[3] = {1, 2, 3};
-static double probe_helper(double x) { return sqrt(fabs(x)); }
-double cmsgen_probe(const double* x) { return probe_helper(x[0]) + (double)probe_s0[0]; }
-"""
-
-
-def _first_error(stderr: str) -> str:
-    lines = [ln.strip() for ln in stderr.splitlines() if ln.strip()]
-    first = next((ln for ln in lines if "error" in ln.lower()), lines[0] if lines else "")
-    return first[:300] or "no message"
-
-
-def check_compiler(cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC")) -> None:
-    """Compile and link a one-line C file with ``cc cflags``: refuse a compiler or flags that
-    cannot build the library, before any model is built.
-
-    Raises :class:`InputError` naming ``--cc`` (no such compiler) or ``--cflags`` (with the
-    compiler's first error line).
-
-    Examples
-    --------
-    >>> check_compiler("cc", ("-O2", "-fPIC"))
-    >>> check_compiler("cc", ("-fno-such-flag",))  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: cflags: 'cc -fno-such-flag' cannot compile C: ...
-    """
-    if shutil.which(cc) is None:
-        raise InputError(f"no C compiler {cc!r} found on PATH (install gcc or clang, or name "
-                         "one)", key="cc")
-    with tempfile.TemporaryDirectory(prefix="cmsgen-cc-") as tmp:
-        src = Path(tmp) / "probe.c"
-        src.write_text(_PROBE)
-        for cmd in ([cc, *cflags, "-c", str(src), "-o", str(src.with_suffix(".o"))],
-                    [cc, *cflags, "-shared", str(src.with_suffix(".o")), "-o",
-                     str(Path(tmp) / "libprobe.so")]):
-            try:
-                run = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-            except (OSError, subprocess.TimeoutExpired) as exc:
-                raise InputError(f"cannot run {cc!r}: {exc}", key="cc") from None
-            if run.returncode:
-                raise InputError(f"{' '.join([cc, *cflags])!r} cannot compile C: "
-                                 f"{_first_error(run.stderr)}", key="cflags")
-
-
-@stage("C compilation")
-def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
-                    cflags: Sequence[str] = ("-O2", "-fPIC"),
-                    link: Sequence[str] = ("-shared",),
-                    kernels: Sequence[Path] = ()) -> Path:
-    """Compile C ``sources`` (in parallel, one process each) and link them into ``library``.
-
-    ``cc cflags -c`` compiles each source; ``kernels`` are cmsgen's own C files
-    (:mod:`cmsgen.export.emit.kernels`), each its own translation unit compiled with
-    :func:`~cmsgen.export.emit.kernels.kernel_flags` of ``cflags`` (warnings are errors) by the
-    same ``cc``. ``cc cflags link OBJECTS -o library -lm`` links: a shared library by
-    default, a (static) executable with ``link=("-static",)`` — e.g. a cross compiler's
-    build of the library's sources with a driver's ``main``.
-
-    Raises :class:`InputError` (key ``cc``) when there is no such compiler, and
-    :class:`CmsgenError` when it fails (its message quoted; :class:`InputError` keyed
-    ``cflags`` when the flags are not the default ones).
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> d = Path(tempfile.mkdtemp())
-    >>> (d / "a.c").write_text("int one(void) { return 1; }\\n")
-    28
-    >>> compile_sources([d / "a.c"], d / "liba.so").name
-    'liba.so'
-    >>> (d / "main.c").write_text("int one(void);\\nint main(void) { return one() - 1; }\\n")
-    52
-    >>> exe = compile_sources([d / "a.c", d / "main.c"], d / "one", link=())
-    >>> subprocess.run([str(exe)]).returncode
-    0
-    """
-    if shutil.which(cc) is None:
-        raise InputError(f"no C compiler {cc!r} found on PATH (install gcc or clang, or name "
-                         "one)", key="cc")
-    library = Path(library)
-    own = kernel_flags(cflags)
-    jobs = [(Path(s), list(cflags)) for s in sources] + [(Path(k), own) for k in kernels]
-    with tempfile.TemporaryDirectory(dir=library.parent, prefix=".objects.") as tmp:
-        # objects beside the output, not the sources (whose folders may not be ours)
-        objects = [Path(tmp) / f"{k}_{s.stem}.o" for k, (s, _) in enumerate(jobs)]
-        procs = [subprocess.Popen([cc, *flags, "-c", str(s), "-o", str(o)],
-                                  stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-                 for (s, flags), o in zip(jobs, objects, strict=True)]
-        errors, kernel_errors = [], []
-        for (s, flags), p in zip(jobs, procs, strict=True):
-            _, err = p.communicate()
-            if p.returncode:
-                (kernel_errors if flags is own else errors).append(
-                    f"{s.name}: {err.strip()[-2000:]}")
-        if kernel_errors:
-            raise CmsgenError(f"cmsgen's C kernels failed to compile ({cc} {' '.join(own)}):\n"
-                              + "\n".join(kernel_errors))
-        if errors:
-            if tuple(cflags) != ("-O2", "-fPIC"):     # the user's flags: their input at fault
-                raise InputError(f"C compilation failed with {' '.join([cc, *cflags])!r}: "
-                                 f"{_first_error(chr(10).join(errors))}", key="cflags")
-            raise CmsgenError(f"C compilation failed ({cc} {' '.join(cflags)}):\n"
-                              + "\n".join(errors))
-        linked = subprocess.run([cc, *cflags, *link, *map(str, objects), "-o", str(library),
-                                 "-lm"], capture_output=True, text=True)
-    if linked.returncode:
-        raise CmsgenError(f"linking {library.name} failed: {linked.stderr.strip()[-2000:]}")
-    return library
 
 
 def _write_kernels(folder: Path, name: str, functions) -> list[Path]:

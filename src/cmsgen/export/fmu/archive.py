@@ -194,7 +194,7 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
     >>> sorted(zipfile.ZipFile(d / "demo.fmu").namelist())[:2]
     ['binaries/linux64/demo.so', 'modelDescription.xml']
     """
-    from cmsgen.export.emit.codegen import compile_sources
+    from cmsgen.export.emit.compiler import compile_sources
     from cmsgen.export.fmu.fmi3_description import model_description_fmi3
 
     if version not in VERSIONS:
