@@ -16,14 +16,15 @@ from cmsgen.api.common import MAC_FLAG, RIGID_HZ, _check_cutoff, _check_modes, _
 from cmsgen.api.fe import solve_global
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import IndefiniteError, InputError
+from cmsgen.geometry.rotations import gimbal_axes
 from cmsgen.model.overrides import with_mode_sets
-from cmsgen.model.structure import Structure
+from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import reduced_eigen, scaled_eigh
 
-__all__ = ['CmsEigReport', 'eig', 'refuse_continuous', 'turned']
+__all__ = ['CmsEigReport', 'eig', 'refuse_continuous', 'turned', 'turned_joint_axes']
 
 
 @dataclass(frozen=True)
@@ -181,9 +182,22 @@ def refuse_continuous(structure: Structure) -> None:
                              key="method")
 
 
-def turned(structure: Structure, angles: dict[str, float]) -> Structure:
-    """``structure`` with free axis AXIS of attachment NAME turned by DEG (``{"NAME:AXIS":
-    DEG}``), i.e. nominal orientation C → C R_AXIS(DEG): the configuration ``--at`` names.
+def _turns(angles: Mapping[str, float]) -> dict[str, np.ndarray]:
+    """``{"NAME:AXIS": DEG}`` as ``{NAME: (α_x, α_y, α_z)}`` (degrees, 0 for axes not named)."""
+    out: dict[str, np.ndarray] = {}
+    for key, deg in angles.items():
+        name, _, axis = key.rpartition(":")
+        out.setdefault(name, np.zeros(3))[AXES.index(axis)] = float(deg)
+    return out
+
+
+def turned(structure: Structure, angles: Mapping[str, float]) -> Structure:
+    """``structure`` with the free axes of its joints turned (``{"NAME:AXIS": DEG}``): the
+    configuration ``--at`` names, its nominal orientations C → C R_x(α_x) R_y(α_y) R_z(α_z).
+
+    A joint turns as the gimbal of the symbolic model (x, then y, then z: eq. III-13 with the
+    sequence ``"xyz"``), whatever the order of ``angles``; turning a later axis moves the
+    earlier free axes in the child frame, which :func:`turned_joint_axes` gives.
 
     Examples
     --------
@@ -191,12 +205,28 @@ def turned(structure: Structure, angles: dict[str, float]) -> Structure:
     >>> turned(s, {}) is s
     True
     """
-    for key, deg in angles.items():
-        name, axis = key.split(":")
+    for name, alpha in _turns(angles).items():
         att = structure.attachment(name)
-        structure = structure.replace_attachment(
-            dataclasses.replace(att, orientation=att.orientation.then(axis, deg)))
+        o = att.orientation
+        for axis, deg in zip(AXES, alpha, strict=True):
+            if deg:
+                o = o.then(axis, deg)
+        structure = structure.replace_attachment(dataclasses.replace(att, orientation=o))
     return structure
+
+
+def turned_joint_axes(angles: Mapping[str, float]) -> dict[str, np.ndarray]:
+    """Child-frame joint axes G (3, 3) of every joint ``angles`` turns: the gimbal's
+    (:func:`cmsgen.geometry.rotations.gimbal_axes`), for
+    :func:`~cmsgen.assembly.global_fe.assemble_global` of :func:`turned`.
+
+    Examples
+    --------
+    >>> g = turned_joint_axes({"arm:y": 90.0})["arm"]
+    >>> (g[:, 0].round(12) + 0.0).tolist()          # x stays in the parent: the child's z
+    [0.0, 0.0, 1.0]
+    """
+    return {name: gimbal_axes(alpha) for name, alpha in _turns(angles).items()}
 
 
 def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compare_fe: bool,
@@ -236,7 +266,7 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compa
     if not compare_fe:
         timing["total"] = t1 - t0
         return CmsEigReport(structure, None, cms, _round(timing), **common)
-    gfe = assemble_global(turned(structure, angles))
+    gfe = assemble_global(turned(structure, angles), joint_axes=turned_joint_axes(angles))
     _check_modes(n_modes, gfe.n_dof - 1)
     fe = solve_global(gfe, n_modes, rigid_hz)
     t2 = time.perf_counter()

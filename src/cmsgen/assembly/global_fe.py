@@ -6,7 +6,10 @@ per free axis), then every DOF it has except absent DOFs, clamped root DOFs and 
 interface node. The interface node of a child with orientation C follows the parent node
 (non-translating joint):
 
-    u_c = Cᵀ u_p,     θ_c = Cᵀ θ_p + Σ_{a free} e_a φ_a
+    u_c = Cᵀ u_p,     θ_c = Cᵀ θ_p + Σ_{a free} g_a φ_a
+
+with g_a the child-frame direction of free axis a: e_a, or the column a of given joint axes
+G (the gimbal's axes at a turned configuration, :func:`cmsgen.geometry.rotations.gimbal_axes`)
 
 so the instance DOFs are ``u_i = L_i z`` with sparse ``L_i`` (6n_i, N), and
 
@@ -27,12 +30,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.assembly.placement import Placement, place_instances
-from cmsgen.errors import InputError
+from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.condense import Condensation, massless_condensation
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.references import check_dof
 from cmsgen.model.structure import AXES, DofAddress, Structure
+from cmsgen.validation import check_shape
 
 __all__ = ["GlobalFE", "assemble_global", "damper_matrix"]
 
@@ -131,8 +135,24 @@ def damper_matrix(fe: FEModel, dampers: tuple) -> sp.csr_matrix:
     return sp.csr_matrix((vals, (rows, cols)), shape=fe.mass.shape)
 
 
-def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = None
-                    ) -> GlobalFE:
+def _joint_axes(structure: Structure, given: Mapping[str, np.ndarray] | None
+                ) -> dict[str, np.ndarray]:
+    """``given`` checked: attachment names of ``structure``, (3, 3) unit columns."""
+    out = {}
+    names = {a.name for a in structure.attachments}
+    for name, g in (given or {}).items():
+        if name not in names:
+            raise ModelError(f"joint axes: {name!r} is not an attachment of the structure")
+        g = np.asarray(g, dtype=float)
+        check_shape(f"joint axes of {name!r}", g, (3, 3))
+        if not np.allclose(np.linalg.norm(g, axis=0), 1.0, rtol=0.0, atol=1e-12):
+            raise ModelError(f"joint axes of {name!r}: the columns must be unit vectors")
+        out[name] = g
+    return out
+
+
+def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = None, *,
+                    joint_axes: Mapping[str, np.ndarray] | None = None) -> GlobalFE:
     """Assemble the global FE model of ``structure`` (see the module docstring).
 
     Parameters
@@ -140,6 +160,9 @@ def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = No
     structure : Structure
     fes : mapping component name → FEModel, optional
         Built with :func:`cmsgen.model.components.build_components` when not given.
+    joint_axes : mapping attachment name → (3, 3) array, optional
+        Child-frame directions G of the joint axes x, y, z (columns, unit) of the named
+        attachments; the others keep G = I, the child's own axes.
 
     Returns
     -------
@@ -170,6 +193,7 @@ def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = No
     """
     if fes is None:
         fes = build_components(structure)
+    axes = _joint_axes(structure, joint_axes)
     placements = place_instances(structure, fes)
     models = {inst: instance_fe(structure, fes, inst) for inst in structure.instances}
     triplets: dict[str, tuple[list, list, list]] = {}
@@ -212,9 +236,11 @@ def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = No
         for axis in a.free_axes:
             k = AXES.index(axis)
             joint_dofs[(a.name, axis)] = n_z
-            r.append(np.array([iface[3 + k]]))
-            c.append(np.array([n_z]))
-            v.append(np.array([1.0]))
+            g = axes.get(a.name, np.eye(3))[:, k]
+            on = np.flatnonzero(g != 0.0)
+            r.append(iface[3 + on])
+            c.append(np.full(on.size, n_z))
+            v.append(g[on])
             n_z += 1
         keep = ~fe.absent.copy()
         keep[iface] = False

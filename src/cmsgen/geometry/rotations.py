@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["SEQUENCES", "dcm", "elementary", "is_rotation"]
+__all__ = ["SEQUENCES", "dcm", "elementary", "gimbal_axes", "is_rotation"]
 
 #: The 12 Euler sequences: 6 Tait-Bryan (three distinct axes) and 6 proper Euler.
 SEQUENCES: tuple[str, ...] = (
@@ -95,3 +95,32 @@ def is_rotation(c: np.ndarray, tol: float = 1e-10) -> bool:
         and np.allclose(c.T @ c, np.eye(3), atol=tol)
         and abs(np.linalg.det(c) - 1.0) < tol
     )
+
+
+def gimbal_axes(angles: Sequence[float], *, degrees: bool = True) -> np.ndarray:
+    """Directions G (3, 3), in the child frame, of the three axes of an x → y → z gimbal.
+
+        C(α) = R_x(α_x) R_y(α_y) R_z(α_z),   ω_child = G α̇,
+        G = [ (R_y R_z)ᵀ e_x,  R_zᵀ e_y,  e_z ]
+
+    The joint of a child (thesis eq. III-13 with the body sequence ``"xyz"``) turns about x
+    fixed in the parent, then y, then z fixed in the child: column k is the unit axis about
+    which angle k turns the child at ``angles`` (α_x, α_y, α_z). At rest G = I; turning a later
+    axis moves the earlier ones in the child frame (``G[:, 0]`` leaves e_x when α_y ≠ 0).
+
+    Examples
+    --------
+    After 90° about y, x (fixed in the parent) is the child's z:
+
+    >>> g = gimbal_axes([0.0, 90.0, 0.0])
+    >>> (g.round(12) + 0.0).tolist()
+    [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 1.0]]
+    """
+    a = np.asarray(angles, dtype=float)
+    if a.shape != (3,):
+        raise ValueError(f"angles: expected 3 values, got {a.shape}")
+    if degrees:
+        a = np.deg2rad(a)
+    ry, rz = elementary("y", a[1]), elementary("z", a[2])
+    return np.column_stack([(ry @ rz).T[:, 0], rz.T[:, 1], np.array([0.0, 0.0, 1.0])])
+

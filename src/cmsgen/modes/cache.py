@@ -37,7 +37,7 @@ from cmsgen.tempfiles import make_temp
 
 __all__ = ["ModeSetCache", "fe_digest", "mode_set_key"]
 
-_VERSION = "cmsgen-modes-3"
+_VERSION = "cmsgen-modes-4"
 _ARRAYS = ("boundary", "interface", "nonredundant", "redundant", "imaginary", "internal",
            "inboard", "interface_owner")
 
@@ -89,7 +89,7 @@ def mode_set_key(fe: FEModel | str, interfaces: Sequence[Interface], boundary: S
     h = hashlib.sha256(_VERSION.encode())
     h.update((fe if isinstance(fe, str) else fe_digest(fe)).encode())
     for j in interfaces:
-        h.update(json.dumps([j.node, list(j.locked), j.inboard]).encode())
+        h.update(json.dumps([j.node, list(j.locked), j.inboard, list(j.driven)]).encode())
         h.update(np.ascontiguousarray(j.frame).tobytes())
         if j.appended_mass is not None:
             h.update(np.ascontiguousarray(j.appended_mass).tobytes())

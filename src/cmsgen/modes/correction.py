@@ -5,9 +5,11 @@ p_J), the matching rigid-body motion about J is removed (eqs. A-7, A-14, A-24, A
 
     φ' = φ − Φ_r(p_J) [u_J ; P θ_J],     P = F_L F_Lᵀ                   (6n, m)
 
-where Φ_r(p_J) (6n, 6) are the rigid-body modes about J and F_L (3, k) the locked joint
-axes, so that φ' has zero translation and zero locked-axis rotation at J. A mode already
-zero there is unchanged; the strain energy φᵀKφ is unchanged (K Φ_r = 0).
+where Φ_r(p_J) (6n, 6) are the rigid-body modes about J and F_L (3, k) the joint axes of
+:attr:`~cmsgen.modes.interface.Interface.corrected_axes` — the locked ones, and the free
+ones a later joint axis turns — so that φ' has zero translation and zero rotation about
+those axes at J. A mode already zero there is unchanged; the strain energy φᵀKφ is
+unchanged (K Φ_r = 0).
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ def correct_inboard(fe: FEModel, joint: Interface, vectors: np.ndarray) -> np.nd
     """
     k = fe.node_index(joint.node)
     at_joint = vectors[6 * k: 6 * k + 6]
-    axes = joint.locked_axes
+    axes = joint.corrected_axes
     amount = np.vstack([at_joint[:3], axes @ (axes.T @ at_joint[3:])])
     rigid = rigid_body_modes(fe.coords, fe.coords[k])
     rigid[fe.absent] = 0.0

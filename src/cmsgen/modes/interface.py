@@ -46,6 +46,9 @@ class Interface:
     appended_mass : ndarray, shape (6, 6), optional
         Rigid-body mass (eq. II-4) of everything appended through this interface, about
         the node and in this component's frame (used by the loaded-interface set).
+    driven : tuple of 3 bool, optional
+        Rotations about joint x, y, z that follow a prescribed angle (locked in ``locked``
+        too); they decide, with the free ones, :attr:`corrected_axes`.
 
     Examples
     --------
@@ -59,6 +62,7 @@ class Interface:
     locked: tuple[bool, bool, bool]
     inboard: bool
     appended_mass: np.ndarray | None = None
+    driven: tuple[bool, bool, bool] = (False, False, False)
 
     def __post_init__(self) -> None:
         frame = np.array(self.frame, dtype=float)
@@ -72,6 +76,11 @@ class Interface:
         if len(locked) != 3:
             raise ModelError(f"Interface at node {self.node}: locked needs 3 flags")
         object.__setattr__(self, "locked", locked)
+        driven = tuple(bool(v) for v in self.driven)
+        if len(driven) != 3 or any(d and not lk for d, lk in zip(driven, locked, strict=True)):
+            raise ModelError(f"Interface at node {self.node}: driven needs 3 flags, each "
+                             "driven axis also locked")
+        object.__setattr__(self, "driven", driven)
         object.__setattr__(self, "node", int(self.node))
         object.__setattr__(self, "inboard", bool(self.inboard))
         if self.appended_mass is not None:
@@ -97,6 +106,38 @@ class Interface:
     def locked_axes(self) -> np.ndarray:
         """Locked joint axes in the component frame, shape (3, k)."""
         return self.frame[:, np.asarray(self.locked)]
+
+    @property
+    def corrected_axes(self) -> np.ndarray:
+        """Joint axes (3, k) about which appendix A's correction removes a mode's rotation at
+        an inboard joint: the locked axes and, unless all three are free, every free axis
+        that a later axis (free or driven) of the x → y → z joint turns.
+
+        The joint turns as C(α) = R_x(α_x) R_y(α_y) R_z(α_z), so free axis k stays fixed in
+        the component frame only when every later axis is locked
+        (:func:`cmsgen.geometry.rotations.gimbal_axes`). A mode that rotated the interface
+        about a free axis that moves would, once a later axis turns, rotate it about a
+        direction the joint locks; removing that rotation removes only a rigid rotation about
+        a free axis, which the joint angle carries, so the span of the mode set with its
+        joint coordinates — and every eigenvalue at rest — is unchanged. A spherical joint
+        (nothing locked) keeps every rotation (eqs. A-15 … A-21).
+
+        Examples
+        --------
+        >>> Interface(1, np.eye(3), (True, False, False), True).corrected_axes.T.tolist()
+        [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+        >>> Interface(1, np.eye(3), (False, True, True), True,
+        ...           driven=(False, False, True)).corrected_axes.shape   # x moves with z
+        (3, 3)
+        >>> Interface(1, np.eye(3), (False, False, False), True).corrected_axes.shape
+        (3, 0)
+        """
+        free = ~np.asarray(self.locked)
+        if free.all():
+            return self.frame[:, :0]
+        moving = free | np.asarray(self.driven)
+        later = np.array([moving[k + 1:].any() for k in range(3)])
+        return self.frame[:, ~free | later]
 
     def truncated_mass(self) -> np.ndarray:
         """Appended rigid mass (6, 6) truncated for the free axes (section II-2).

@@ -28,7 +28,7 @@ from cmsgen.errors import InputError, ModeSetError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_mass, skew
 from cmsgen.memory import check_memory, dense_bytes
-from cmsgen.model.structure import Structure
+from cmsgen.model.structure import AxisKind, Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.modeset import GIVEN, normal_capacity
 from cmsgen.modes.normal import ALL_LIMIT, DENSE_LIMIT
@@ -122,7 +122,8 @@ def instance_interfaces(structure: Structure, models: Mapping[str, FEModel],
     joints: list[Interface] = []
     if instance != structure.root:
         a = structure.attachment(instance)
-        joints.append(Interface(a.node, np.eye(3), a.locked, inboard=True))
+        joints.append(Interface(a.node, np.eye(3), a.locked, inboard=True,
+                                driven=tuple(k is AxisKind.DRIVEN for k in a.axes)))
     for c in structure.children(instance):
         joints.append(Interface(c.parent_node, c.orientation.matrix(), c.locked, inboard=False,
                                 appended_mass=appended_mass(structure, models, placements,
