@@ -11,6 +11,7 @@ from cmsgen.memory import (
     dense_bytes,
     format_bytes,
     frame_bytes,
+    solid_bytes,
     sparse_bytes,
 )
 
@@ -20,9 +21,10 @@ from cmsgen.memory import (
     (sparse_bytes(5, 7), 3 * (24 * 7 + 8 * 6)),
     (dense_bytes(3, 4), 96),
     (frame_bytes(1), 2 * 144 * 36),
+    (solid_bytes(1), 2 * 576 * 44),
     (format_bytes(2**30), "1 GiB"),
     (format_bytes(1023), "1023 B"),
-], ids=["sparse-empty", "sparse", "dense", "frame", "GiB", "bytes"])
+], ids=["sparse-empty", "sparse", "dense", "frame", "solid", "GiB", "bytes"])
 def test_estimates_follow_their_formulas(got, expected):
     assert got == expected
 

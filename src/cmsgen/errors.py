@@ -18,6 +18,7 @@ __all__ = [
     "FastPathWarning",
     "IndefiniteError",
     "InputError",
+    "InputWarning",
     "MechanismError",
     "ModeSetError",
     "ModelError",
@@ -128,6 +129,10 @@ class ClusterError(CmsgenError, RuntimeError):
 
 class NumericalWarning(UserWarning):
     """A numerical condition worth knowing (rank-deficient basis removed, loose residual)."""
+
+
+class InputWarning(UserWarning):
+    """An input accepted but without effect (a component no instance uses)."""
 
 
 class FastPathWarning(UserWarning):

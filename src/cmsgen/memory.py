@@ -8,7 +8,9 @@ machine brought to a halt. The estimates are deliberately simple upper-bound-lik
   indices and values, then CSR, then the symmetrised copy);
 - a dense (array) matrix: ``8 rows cols`` bytes;
 - a frame model of ``e`` elements: ``2 · 144 e · (24 + 12)`` bytes (K and M, one 12 × 12
-  block per element as COO triplets, then CSR).
+  block per element as COO triplets, then CSR);
+- a block of ``e`` hexahedra: ``2 · 576 e · (24 + 12 + 8)`` bytes (K and M, one 24 × 24
+  block per element as COO triplets, then CSR, and the element matrices themselves).
 
 :func:`check_memory` refuses an estimate above the available memory (``MemAvailable`` of
 ``/proc/meminfo``, else the physical pages the OS reports).
@@ -27,6 +29,7 @@ __all__ = [
     "dense_bytes",
     "format_bytes",
     "frame_bytes",
+    "solid_bytes",
     "sparse_bytes",
 ]
 
@@ -102,6 +105,19 @@ def frame_bytes(n_elements: int) -> int:
     10368000
     """
     return 2 * 144 * int(n_elements) * (24 + 12)
+
+
+def solid_bytes(n_elements: int) -> int:
+    """Estimated peak bytes of assembling K and M of ``n_elements`` 8-node hexahedra.
+
+    ``2 · 576 e · (24 + 12 + 8)``.
+
+    Examples
+    --------
+    >>> solid_bytes(1000)
+    50688000
+    """
+    return 2 * 576 * int(n_elements) * (24 + 12 + 8)
 
 
 def check_memory(n_bytes: int, what: str, *, file: str | Path | None = None,

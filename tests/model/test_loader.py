@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cmsgen.errors import InputError
+from cmsgen.errors import InputError, InputWarning
 from cmsgen.model.components import build_components
 from cmsgen.model.loader import load_structure, parse_dof_address
 from cmsgen.model.structure import AxisKind
@@ -180,3 +180,11 @@ def test_continuous_component_gets_an_equivalent_fe_table(write_toml):
     assert comp.continuous is not None and comp.continuous["type"] == "beam"
     assert dict(comp.fe) == {"generator": "beam", "length": 2.0, "elements": 10,
                              "material": "al", "section": "tube"}
+
+
+def test_a_component_no_instance_uses_is_named_in_a_warning(write_toml):
+    spare = '\n[component.spare]\nfe = { stiffness = "none.mtx", mass = "none.mtx", ' \
+            'nodes = "none.csv" }\n'
+    with pytest.warns(InputWarning, match=r"component\.spare: no instance uses it"):
+        s = load_structure(write_toml(two_beam_toml() + spare))
+    assert "spare" not in build_components(s)          # not built, so its files are not read

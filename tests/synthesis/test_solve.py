@@ -73,3 +73,69 @@ def test_rigid_modes_of_a_stiff_structure_are_round_off(tmp_path, e_pa, rho):
     flex = slice(6, 36)
     np.testing.assert_allclose(f[flex], scale * f_ref[flex],
                                rtol=6 * np.finfo(float).eps * ref.cond_mass_scaled)
+
+
+HEAVY = """
+name = "heavy"
+root = "mast"
+
+[component.mast]
+modes = {{ set = "constraint", normal = 6 }}
+fe = {{ generator = "beam", length = 10.0, elements = 10, material = "al", section = "tube" }}
+
+[component.arm]
+modes = {{ set = "fixed", normal = 4 }}
+fe = {{ generator = "beam", length = 4.0, elements = 8, material = "al", section = "tube" }}
+
+[material.al]
+E = 7.2e10
+rho = 2700.0
+
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.1
+thickness = 0.002
+
+[boundary]
+clamped = [1]
+
+[[attach]]
+name = "arm"
+component = "arm"
+parent = "mast"
+parent_node = 11
+node = 1
+orientation = {{ sequence = "zyx", angles = [90, 0, 0] }}
+free_axes = ["z"]
+
+[[payload]]
+instance = "arm"
+node = 9
+mass = {mass}
+"""
+
+
+@pytest.mark.parametrize("mass", [1.0, 1e7, 1e11], ids=["1kg", "1e7kg", "1e11kg"])
+def test_a_heavy_payload_keeps_every_coordinate(tmp_path, recwarn, mass):
+    """A payload 1e11 kg on a 20 kg structure: unit-mass modal coordinates beside 1.6e12 kg m²
+    of arm rotation (cond(M) 2.6e25 as assembled, 1.4e14 Jacobi-scaled) carry mass — none is
+    condensed as massless (they were, silently, at MASSLESS_TOL 1e-12 of the largest), every
+    mode of the low-order model is there, and its flexible frequencies follow the Ritz bound
+    of the global FE model (to the solve's ~cond ε, for which a warning is shown)."""
+    from cmsgen.api.fe import solve_global
+    from cmsgen.assembly.global_fe import assemble_global
+
+    path = tmp_path / "s.toml"
+    path.write_text(HEAVY.format(mass=mass))
+    s = load_structure(path)
+    rm = synthesise(s)
+    e = reduced_eigen(rm)
+    assert e.eigenvalues.size == rm.n_dof
+    fe = solve_global(assemble_global(s), 8).frequencies_hz
+    f = e.frequencies_hz[:8]
+    flex = fe > 0.0
+    rtol = max(1e-9, 10 * e.cond_mass_scaled * np.finfo(float).eps)
+    assert np.all(f[flex] >= fe[flex] * (1 - rtol))
+    np.testing.assert_allclose(f[flex], fe[flex], rtol=5e-3)      # 4 + 6 modes, the 8 lowest
+    warned = [w for w in recwarn if "ill-conditioned" in str(w.message)]
+    assert bool(warned) == (e.cond_mass_scaled > 1e13)

@@ -138,6 +138,7 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
         raise IndefiniteError(f"{structure.path}: {exc.message}", location=exc.location,
                               vector=exc.vector) from None
     t2 = time.perf_counter()
+    _check_modes(n_modes, res.frequencies_hz.size)     # massless coordinates: fewer modes
     timing = {"synthesis": t1 - t0, "solve": t2 - t1}
     cms = res.frequencies_hz[:n_modes]
     reductions = {"done": cache.reductions, "reused": cache.reused}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,11 +14,18 @@ from cmsgen.analysis.eigen import EigenResult, eigensolve
 from cmsgen.analysis.sturm import sturm_count
 from cmsgen.api.common import RIGID_HZ, _check_cutoff, locate_fault
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
-from cmsgen.errors import IndefiniteError, InputError, MechanismError, ModelError, SolverError
+from cmsgen.errors import (
+    IndefiniteError,
+    InputError,
+    InputWarning,
+    MechanismError,
+    ModelError,
+    SolverError,
+)
 from cmsgen.fe.checks import FECheck, check_fe
 from cmsgen.fe.condense import condensed_eigensolve
 from cmsgen.fe.model import FEModel
-from cmsgen.model.components import build_components
+from cmsgen.model.components import build_component, build_components
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 
@@ -154,8 +162,12 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
     """
     rigid_hz = _check_cutoff(rigid_hz)
     t0 = time.perf_counter()
-    structure = load_structure(path)
+    with warnings.catch_warnings():       # unused components: validated here, not ignored
+        warnings.simplefilter("ignore", InputWarning)
+        structure = load_structure(path)
     fes = build_components(structure)
+    for name in sorted(set(structure.components) - set(fes)):
+        build_component(structure, name)      # no instance uses it: validated all the same
     from cmsgen.assembly.placement import place_instances
     from cmsgen.model.components import instance_fe
     from cmsgen.synthesis.modesets import check_mode_counts

@@ -235,14 +235,17 @@ def condensed_eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix 
     return EigenResult(res.eigenvalues, cond.expand(res.vectors), res.sturm, res.timing_s)
 
 
-def condensed_eigh(stiffness: np.ndarray, mass: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def condensed_eigh(stiffness: np.ndarray, mass: np.ndarray, tol: float = MASSLESS_TOL
+                   ) -> tuple[np.ndarray, np.ndarray]:
     """Every finite eigenpair of a small dense pencil whose M may be singular: λ (r,), X (n, r).
 
-    Massless rows are condensed first (:func:`massless_condensation`); what null space of M
-    remains (eigenvalues ≤ ``MASSLESS_TOL`` of its largest) is rotated onto coordinates of
-    their own, ``q = V p`` with ``Vᵀ M V = diag(w)``, and condensed statically
-    (:func:`massless_condensation`): massless combinations of coordinates, not only massless
-    rows. Xᵀ M X = I. A regular M gives plain ``eigh(K, M)``.
+    Massless rows are condensed first (:func:`massless_condensation`, threshold ``tol``); what
+    null space of M remains is found on its Jacobi-scaled form D M D (D = diag(M)^(-1/2), so
+    that coordinates of different units — a modal coordinate of unit mass beside a payload's
+    translation — are compared as masses of their own): eigenvalues w ≤ ``tol`` of the largest
+    are rotated onto coordinates of their own, ``q = D V p`` with ``Vᵀ D M D V = diag(w)``, and
+    condensed statically (:func:`massless_condensation`): massless combinations of
+    coordinates, not only massless rows. Xᵀ M X = I. A regular M gives plain ``eigh(K, M)``.
 
     Examples
     --------
@@ -256,18 +259,24 @@ def condensed_eigh(stiffness: np.ndarray, mass: np.ndarray) -> tuple[np.ndarray,
 
     k = 0.5 * (np.asarray(stiffness, float) + np.asarray(stiffness, float).T)
     m = 0.5 * (np.asarray(mass, float) + np.asarray(mass, float).T)
-    rows = massless_condensation(k, m)                # massless rows first: exact
+    rows = massless_condensation(k, m, tol=tol)       # massless rows first: exact
     k1, m1 = rows.stiffness.toarray(), rows.mass.toarray()
-    w, v = np.linalg.eigh(m1)
-    null = w <= MASSLESS_TOL * max(float(w.max(initial=0.0)), 1e-300)
+    d = np.diag(m1)
+    if np.any(d <= 0.0):
+        raise ModelError("mass matrix: a coordinate with mass has a diagonal entry <= 0 (M is "
+                         "not positive semi-definite)")
+    sc = 1.0 / np.sqrt(d)
+    w, v = np.linalg.eigh(sc[:, None] * m1 * sc[None, :])
+    null = w <= tol * max(float(w.max(initial=0.0)), 1e-300)
     if not null.any():
         lam, x1 = sla.eigh(k1, m1)
         return lam, rows.expand(x1)
     w = np.where(null, 0.0, w)                        # then massless combinations
-    cond = massless_condensation(v.T @ k1 @ v, np.diag(w))
+    t = sc[:, None] * v
+    cond = massless_condensation(t.T @ k1 @ t, np.diag(w), tol=tol)
     kc, mc = cond.stiffness.toarray(), cond.mass.toarray()
     lam, xc = sla.eigh(0.5 * (kc + kc.T), 0.5 * (mc + mc.T))
-    return lam, rows.expand(v @ cond.expand(xc))
+    return lam, rows.expand(t @ cond.expand(xc))
 
 
 def component_massless(fe: FEModel) -> np.ndarray:

@@ -19,8 +19,8 @@ from cmsgen.model.spiders import Spider
 from cmsgen.model.structure import AXES, Attachment, AxisKind, ComponentDef, Orientation
 from cmsgen.spec import check_keys, get_float, get_int, get_str, get_table, get_vector, join
 
-__all__ = ["ATTACH_KEYS", "ORIENTATION_KEYS", "SPIDER_KEYS", "SPIDER_KINDS", "read_attachments",
-           "read_spider"]
+__all__ = ["ATTACH_KEYS", "NAME_PATTERN", "ORIENTATION_KEYS", "SPIDER_KEYS", "SPIDER_KINDS",
+           "read_attachments", "read_spider"]
 
 #: Keys of one ``[[attach]]`` table.
 ATTACH_KEYS = ("name", "component", "parent", "parent_node", "node", "orientation",
@@ -32,7 +32,9 @@ SPIDER_KEYS = ("spider", "id", "centre", "nodes", "radius", "weights")
 #: Spider element kinds.
 SPIDER_KINDS = ("rbe2", "rbe3")
 
-_INSTANCE = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
+#: What an instance or component may be called: it appears in DOF addresses (INSTANCE:NODE:DOF)
+#: and options (--set COMPONENT=SET, --at NAME:AXIS=DEG), so no ':', '=' or space.
+NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
 
 
 def _axes_list(table: Mapping[str, Any], key: str, where: str) -> tuple[str, ...]:
@@ -137,7 +139,7 @@ def read_attachments(raw: Any, components: Mapping[str, ComponentDef],
         check_keys(t, ATTACH_KEYS, w,
                    required=("name", "component", "parent", "parent_node", "node"))
         name = get_str(t, "name", w)
-        if not _INSTANCE.match(name):
+        if not NAME_PATTERN.match(name):
             raise InputError(f"{name!r}: use letters, digits, _ and -", key=join(w, "name"))
         if name in names:
             raise InputError(f"duplicate instance name {name!r} (also {names[name]})",

@@ -9,14 +9,15 @@ from __future__ import annotations
 
 import re
 import tomllib
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from cmsgen.errors import InputError
+from cmsgen.errors import InputError, InputWarning
 from cmsgen.fe.model import DOF_NAMES
 from cmsgen.memory import check_memory, dense_bytes
-from cmsgen.model.attachments import read_attachments
+from cmsgen.model.attachments import NAME_PATTERN, read_attachments
 from cmsgen.model.items import (
     QUANTITIES,
     parse_dof_address,
@@ -183,6 +184,11 @@ generated symbols)
                   for i, t in enumerate(_array(data, "load")))
     outputs = tuple(read_output(t, join("output", i), instances)
                     for i, t in enumerate(_array(data, "output")))
+    used = {root, *(a.component for a in attachments)}
+    for n in sorted(set(components) - used):
+        warnings.warn(f"{path}: component.{n}: no instance uses it (neither root nor any "
+                      "[[attach]] names it): ignored, and checked only by cmsgen check",
+                      InputWarning, stacklevel=2)
     return Structure(name, root, components, attachments, clamped, payloads, loads, outputs,
                      path, materials, sections)
 
@@ -204,6 +210,9 @@ def _named_tables(data: Mapping[str, Any], key: str) -> dict[str, Mapping[str, A
 
 def _component(name: str, table: Mapping[str, Any], base_dir: Path) -> ComponentDef:
     where = join("component", name)
+    if not NAME_PATTERN.match(name):
+        raise InputError(f"{name!r}: a component name uses letters, digits, _ and - (it names "
+                         "the root instance and --set COMPONENT=SET)", key=where)
     if not isinstance(table, Mapping):
         raise InputError("expected a table", key=where)
     check_keys(table, COMPONENT_KEYS, where)

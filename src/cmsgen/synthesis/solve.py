@@ -15,14 +15,15 @@ The physical mode shapes of any instance follow from X through
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
 
 from cmsgen.analysis.zero_modes import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
-from cmsgen.errors import IndefiniteError, ModelError, SolverError
-from cmsgen.fe.condense import MASSLESS_TOL, condensed_eigh
+from cmsgen.errors import IndefiniteError, ModelError, NumericalWarning, SolverError
+from cmsgen.fe.condense import condensed_eigh
 from cmsgen.runtime.threads import small_dense
 from cmsgen.synthesis.dofmap import physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel
@@ -98,16 +99,32 @@ def scaled_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "reduced"
     return lam, s[:, None] * y, float(np.linalg.cond(mass)), float(np.linalg.cond(ms))
 
 
+#: Jacobi-scaled cond(M) of the low-order model above which ``reduced_eigen`` warns: its
+#: eigenvalues may then carry relative errors up to ~cond ε ≥ 2e-3 (the bundled models, whose
+#: frequencies agree with the global FE model to 1e-9, reach 3e10).
+COND_WARN = 1e13
+
+
+def _massless_tol(n: int) -> float:
+    """What a low-order model calls massless, relative to its largest (scaled) mass: n ε, the
+    working precision of an n-term sum. Its coordinates mix units (unit-mass modal coordinates
+    beside a 1e11 kg payload's translation, ``cond(M)`` 1e25 and 1e14 Jacobi-scaled), so the
+    FE models' ``MASSLESS_TOL`` (1e-12, one unit system) would condense coordinates with mass."""
+    return max(n, 1) * float(np.finfo(float).eps)
+
+
 def _singular_mass(mass: np.ndarray) -> bool:
-    """True when M (n, n) has massless rows or combinations: an eigenvalue of its Jacobi-scaled
-    form at most ``MASSLESS_TOL`` of the largest (those coordinates are condensed statically).
+    """True when M (n, n) has massless rows or combinations: a diagonal entry, or an eigenvalue
+    of its Jacobi-scaled form, at most :func:`_massless_tol` of the largest (those coordinates
+    are condensed statically).
     """
     d = np.diag(mass)
-    if not np.all(d > MASSLESS_TOL * max(float(d.max(initial=0.0)), 1e-300)):
+    tol = _massless_tol(d.size)
+    if not np.all(d > tol * max(float(d.max(initial=0.0)), 1e-300)):
         return True
     s = 1.0 / np.sqrt(d)
     w = np.linalg.eigvalsh(s[:, None] * mass * s[None, :])
-    return bool(w[0] <= MASSLESS_TOL * w[-1])
+    return bool(w[0] <= tol * w[-1])
 
 
 def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
@@ -158,13 +175,20 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
     """
     if _singular_mass(model.mass):
         try:    # massless coordinates (e.g. given components' massless boundary) condensed
-            lam, vec = condensed_eigh(model.stiffness, model.mass)
+            lam, vec = condensed_eigh(model.stiffness, model.mass,
+                                      tol=_massless_tol(model.n_dof))
         except (np.linalg.LinAlgError, ModelError) as exc:
             raise SolverError(f"reduced eigenproblem failed (mass matrix not positive "
                               f"definite: dependent component modes?): {exc}") from None
         cond = cond_s = float("inf")
     else:
         lam, vec, cond, cond_s = scaled_eigh(model.stiffness, model.mass)
+        if cond_s > COND_WARN:
+            warnings.warn(f"{model.structure.path}: the low-order mass matrix is "
+                          f"ill-conditioned (cond {cond_s:.2g} Jacobi-scaled, e.g. a payload "
+                          "far heavier than the structure): its eigenvalues may carry relative "
+                          f"errors up to ~{cond_s * np.finfo(float).eps:.1g}; compare with "
+                          "--compare-fe", NumericalWarning, stacklevel=2)
     lam, vec = resolve_zeros(lam, vec, model.stiffness, model.mass)   # zeros: Rayleigh
     bound = eigen_roundoff(model, vec)
     try:

@@ -25,6 +25,7 @@ from cmsgen.errors import InputError
 from cmsgen.fe.hexa import solid_block
 from cmsgen.fe.material import material_from_spec
 from cmsgen.fe.model import FEModel
+from cmsgen.memory import check_memory, solid_bytes
 from cmsgen.spec import check_keys, get_int, get_vector, join
 
 __all__ = ["KEYS", "build"]
@@ -55,6 +56,8 @@ def build(spec: Mapping[str, Any], where: str, *,
             or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in raw)):
         raise InputError(f"expected three integers ≥ 1 such as [10, 2, 2], got {raw!r}",
                          key=join(where, "elements"))
+    n_el = raw[0] * raw[1] * raw[2]
+    check_memory(solid_bytes(n_el), f"K and M of {n_el} hexahedra", key=join(where, "elements"))
     material = material_from_spec(spec["material"], join(where, "material"), materials)
     origin = get_vector(spec, "origin", where, (0.0, 0.0, 0.0))
     first = get_int(spec, "first_node", where, 1)

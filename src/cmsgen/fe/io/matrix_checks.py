@@ -17,10 +17,14 @@ import scipy.sparse as sp
 from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES
 
-__all__ = ["SYMMETRY_TOL", "checked_matrix", "complete_triangle", "solid_to_six"]
+__all__ = ["MAX_ENTRY", "SYMMETRY_TOL", "checked_matrix", "complete_triangle", "solid_to_six"]
 
 #: Relative tolerance of the symmetry test, max |A − Aᵀ| ≤ tol · max |A|.
 SYMMETRY_TOL = 1e-8
+
+#: Largest |entry| of an imported K or M: no stiffness or mass of any unit system comes near
+#: it, and above it the squares of the solvers' norms and residuals (≥ 1e308) overflow.
+MAX_ENTRY = 1e100
 
 
 def _dof_name(i: int, node_ids: np.ndarray | None) -> str:
@@ -60,8 +64,8 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
     Raises
     ------
     InputError
-        A not square, not (n, n), with NaN/inf, or ``max|A − Aᵀ| > SYMMETRY_TOL · max|A|``
-        (the message gives the worst entry).
+        A not square, not (n, n), with NaN/inf or an entry above ``MAX_ENTRY`` in magnitude,
+        or ``max|A − Aᵀ| > SYMMETRY_TOL · max|A|`` (the message gives the worst entry).
 
     Examples
     --------
@@ -89,6 +93,13 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
                          f"({coo.row[k]}, {coo.col[k]}) = {coo.data[k]}", file=file, key=key)
     a = complete_triangle(a)
     scale = float(np.abs(a.data).max(initial=0.0))
+    if scale > MAX_ENTRY:
+        coo = a.tocoo()
+        k = int(np.argmax(np.abs(coo.data)))
+        raise InputError(f"{name} has entries up to {scale:.3g} in magnitude (largest at "
+                         f"{_dof_name(int(coo.row[k]), node_ids)}), above {MAX_ENTRY:g}: not a "
+                         "stiffness or mass of any unit system (check the file's units)",
+                         file=file, key=key)
     diff = (a - a.T).tocoo()
     if diff.nnz:
         k = int(np.argmax(np.abs(diff.data)))
