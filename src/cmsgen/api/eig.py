@@ -13,7 +13,7 @@ import numpy as np
 from cmsgen.analysis.mac import REPEATED_RTOL, pair_modes
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.api.common import MAC_FLAG, RIGID_HZ, _check_cutoff, _check_modes, _round, _structure
-from cmsgen.api.fe import solve_global
+from cmsgen.api.fe import solve_global, warn_zero_modes
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import IndefiniteError, InputError
 from cmsgen.geometry.rotations import gimbal_axes
@@ -139,6 +139,7 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
                               vector=exc.vector) from None
     t2 = time.perf_counter()
     _check_modes(n_modes, res.frequencies_hz.size)     # massless coordinates: fewer modes
+    warn_zero_modes(structure, int(np.sum(res.frequencies_hz == 0.0)), "low-order model")
     timing = {"synthesis": t1 - t0, "solve": t2 - t1}
     cms = res.frequencies_hz[:n_modes]
     reductions = {"done": cache.reductions, "reused": cache.reused}

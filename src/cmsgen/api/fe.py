@@ -20,6 +20,7 @@ from cmsgen.errors import (
     InputWarning,
     MechanismError,
     ModelError,
+    NumericalWarning,
     SolverError,
 )
 from cmsgen.fe.checks import FECheck, check_fe
@@ -30,7 +31,7 @@ from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 
 __all__ = ["CheckReport", "FEEigReport", "GlobalCheck", "check", "fe_eig", "solve_global",
-           "zero_energy_allowance"]
+           "warn_zero_modes", "zero_energy_allowance"]
 
 _ERRORS: dict[str, type[ModelError]] = {"indefinite": IndefiniteError,
                                         "mechanism": MechanismError, "mass": ModelError}
@@ -107,6 +108,30 @@ def zero_energy_allowance(structure: Structure) -> int:
     6
     """
     return (0 if structure.clamped else 6) + sum(len(a.free_axes) for a in structure.attachments)
+
+
+def warn_zero_modes(structure: Structure, n_zero: int, what: str) -> None:
+    """A :class:`~cmsgen.errors.NumericalWarning` when ``what`` (a model of ``structure``)
+    has more zero-frequency modes than :func:`zero_energy_allowance`: a mechanism or
+    disconnected parts, which ``cmsgen check`` refuses and locates.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import warnings
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> with warnings.catch_warnings(record=True) as got:
+    ...     warnings.simplefilter("always")
+    ...     warn_zero_modes(s, 6, "global FE model")
+    ...     warn_zero_modes(s, 8, "global FE model")
+    >>> [str(w.message).split(": ", 1)[1][:40] for w in got]
+    ['global FE model: 8 zero-frequency modes,']
+    """
+    allowed = zero_energy_allowance(structure)
+    if n_zero > allowed:
+        warnings.warn(f"{structure.path}: {what}: {n_zero} zero-frequency modes, the supports "
+                      f"and free joint axes allow {allowed}: a mechanism or disconnected parts "
+                      "(cmsgen check locates it)", NumericalWarning, stacklevel=2)
 
 
 def _global_check(gfe: GlobalFE, delta: float) -> GlobalCheck:
@@ -237,6 +262,7 @@ def fe_eig(path: str | Path | Structure, n_modes: int = 20, *,
     if not 1 <= n_modes < gfe.n_dof:
         raise InputError(f"must be between 1 and {gfe.n_dof - 1}, got {n_modes}", key="n_modes")
     result = solve_global(gfe, n_modes, rigid_hz)
+    warn_zero_modes(structure, result.n_rigid(), "global FE model")
     t2 = time.perf_counter()
     timing = {"assemble": t1 - t0, **result.timing_s, "total": t2 - t0}
     return FEEigReport(structure, gfe, result, {k: float(np.round(v, 6))

@@ -115,8 +115,38 @@ def _run(argv: Sequence[str] | None, state: dict) -> int:
     except CmsgenError as exc:
         if args.debug:
             raise
-        _say(f"cmsgen: {type(exc).__name__}: {' '.join(str(exc).split())}")
+        cause = _input_fault(args, exc)
+        if cause is not None:
+            _say(f"cmsgen: error: {' '.join(str(cause).split())} (found when the solve failed: "
+                 f"{' '.join(str(exc).split())})")
+            return 2
+        file = getattr(args, "file", None)
+        where = f"{file}: " if file is not None and str(file) not in str(exc) else ""
+        _say(f"cmsgen: {type(exc).__name__}: {where}{' '.join(str(exc).split())}")
         return 1
+
+
+def _input_fault(args, exc: BaseException) -> BaseException | None:
+    """The fault ``cmsgen check`` finds in the file of a command whose solve failed (a
+    mechanism, an indefinite or massless model: the input, exit 2), or None (then the failure
+    is cmsgen's, exit 1)."""
+    from cmsgen.errors import InputError, ModelError, SolverError
+
+    file = getattr(args, "file", None)
+    if not isinstance(exc, SolverError) or file is None or args.command == "check":
+        return None
+    from cmsgen.api.fe import check
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            check(file, switch_names={"allow_mechanism": "cmsgen check --allow-mechanism",
+                                      "allow_indefinite": "cmsgen check --allow-indefinite"})
+    except (InputError, ModelError) as fault:
+        return fault
+    except Exception:
+        return None
+    return None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
