@@ -28,6 +28,7 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.errors import ModelError
 from cmsgen.fe.condense import condensed_eigensolve
 from cmsgen.runtime import threads
@@ -173,7 +174,9 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     """Modal response (V-87) with the ``n_modes`` lowest modes: outputs (p, n_f) complex.
 
     The modes come from :func:`cmsgen.analysis.eigen.eigensolve` (Sturm-checked); the
-    damping is projected, not diagonalised.
+    rigid-body ones (:mod:`cmsgen.analysis.zero_modes`) are taken at λ = 0 exactly, not at their
+    round-off (±1e-7 rad²/s² would err by λ / ω² at low ω); the damping is projected, not
+    diagonalised.
 
     Examples
     --------
@@ -188,9 +191,11 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     if n_modes == order and not sp.issparse(stiffness):
         with threads.for_size(order):
             lam, p = sla.eigh(stiffness, mass)
+        hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
     else:
         res = condensed_eigensolve(stiffness, mass, n_modes)
-        lam, p = res.eigenvalues, res.vectors
+        lam, p, hz = res.eigenvalues, res.vectors, res.frequencies_hz
+    lam = np.where(hz == 0.0, 0.0, lam)    # rigid-body modes: their round-off is not a frequency
     d = p.T @ (_zero_like(stiffness, structural) @ p)
     c = p.T @ (_zero_like(stiffness, viscous) @ p)
     y = np.asarray(outputs @ p)

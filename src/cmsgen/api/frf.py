@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -13,14 +14,15 @@ import scipy.sparse as sp
 from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
 from cmsgen.api.common import _check_modes, _round, _structure
 from cmsgen.assembly.global_fe import assemble_global
-from cmsgen.errors import InputError
+from cmsgen.errors import InputError, NumericalWarning
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
 from cmsgen.synthesis.dofmap import dof_rows, force_matrix
-from cmsgen.synthesis.reduced import synthesise
+from cmsgen.synthesis.reduced import ReducedModel, synthesise
+from cmsgen.synthesis.solve import reduced_eigen
 
 __all__ = ['FrfReport', 'frf', 'parse_force']
 
@@ -124,6 +126,31 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
         return _frf(structure, loads, outs, freq, modal, quantity, compare_fe, run, t0)
 
 
+#: How near (relative) a frequency of the sweep may come to an undamped natural frequency
+#: before the response there is reported as unbounded.
+RESONANCE_RTOL = 1e-9
+
+
+def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
+    """Refuse 0 Hz when the model has rigid-body modes (K singular: the response is unbounded,
+    the solve's value round-off), and warn of a frequency at an undamped natural frequency."""
+    if model.n_rigid and np.any(freq == 0.0):
+        raise InputError(f"0 Hz: the model has {model.n_rigid} rigid-body mode(s) (a free root "
+                         "or free joint axes), whose response to a force there is unbounded; "
+                         "start the sweep above 0 Hz", key="fmin")
+    if np.any(model.structural) or np.any(model.viscous):
+        return
+    fn = reduced_eigen(model).frequencies_hz
+    fn = fn[fn > 0.0]
+    near = [float(f) for f in freq
+            if fn.size and np.min(np.abs(fn - f)) <= RESONANCE_RTOL * max(float(f), 1e-300)]
+    if near:
+        warnings.warn(f"{model.structure.path}: {len(near)} frequency(ies) of the sweep "
+                      f"(first {near[0]:.9g} Hz) at an undamped natural frequency: the response "
+                      "there is unbounded and the value shown is round-off; add damping or move "
+                      "the sweep", NumericalWarning, stacklevel=2)
+
+
 def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ...],
          freq: np.ndarray, modal: int | None, quantity: str, compare_fe: bool, run: Runner,
          t0: float) -> FrfReport:
@@ -131,6 +158,7 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         model = synthesise(structure, runner=run)
     if modal is not None:
         _check_modes(modal, model.n_dof, "modal")
+    _check_bounded(model, freq)
     q = force_matrix(model, loads, "forces")
     c = dof_rows(model, outs, "responses")
     t1 = time.perf_counter()
