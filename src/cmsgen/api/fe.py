@@ -261,7 +261,12 @@ def fe_eig(path: str | Path | Structure, n_modes: int = 20, *,
     t1 = time.perf_counter()
     if not 1 <= n_modes < gfe.n_dof:
         raise InputError(f"must be between 1 and {gfe.n_dof - 1}, got {n_modes}", key="n_modes")
-    result = solve_global(gfe, n_modes, rigid_hz)
+    try:
+        result = solve_global(gfe, n_modes, rigid_hz)
+    except ModelError as exc:
+        if str(structure.path) in str(exc):
+            raise
+        raise type(exc)(f"{structure.path}: global FE model: {exc}") from None
     warn_zero_modes(structure, result.n_rigid(), "global FE model")
     t2 = time.perf_counter()
     timing = {"assemble": t1 - t0, **result.timing_s, "total": t2 - t0}
