@@ -1,25 +1,29 @@
 """Temporaries of atomic writes, and the clean-up of those a killed run left behind.
 
-An output file is written through a temporary in its own folder, renamed into place on
-success. The temporary's name carries the writer's process id,
-``.NAME.PID.cmsgen-RANDOM.SUFFIX``, so that the next writer into the same folder can tell a
-live writer's temporary from a dead one's: :func:`remove_stale` removes every temporary whose
-process no longer exists (or, whatever its process, older than :data:`STALE_AFTER_S`, which
-covers a folder shared between machines).
+An output file is written through a temporary in its own folder, renamed into place on success
+(:func:`atomic_write`; several files all or none, :func:`atomic_write_all`, their destinations
+checked first with :func:`check_target`). The temporary's name carries the writer's process id,
+``.NAME.PID.cmsgen-RANDOM.SUFFIX``, so that the next writer into the same folder can tell a live
+writer's temporary from a dead one's: :func:`remove_stale` removes every temporary whose process no
+longer exists (or, whatever its process, older than :data:`STALE_AFTER_S`, which covers a folder
+shared between machines).
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import tempfile
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from cmsgen import interrupt
+from cmsgen.errors import InputError
 
-__all__ = ["STALE_AFTER_S", "atomic_write", "make_temp", "remove_stale"]
+__all__ = ["STALE_AFTER_S", "atomic_write", "atomic_write_all", "check_target", "make_temp",
+           "remove_stale", "writable_ancestor"]
 
 #: Age (s) after which any cmsgen temporary counts as stale, whatever its process.
 STALE_AFTER_S = 24 * 3600.0
@@ -122,3 +126,127 @@ def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
         tmp_path.unlink(missing_ok=True)
         raise
     return path
+
+
+def writable_ancestor(path: str | Path, key: str | None = None) -> Path:
+    """The nearest existing ancestor of ``path``, if it is a folder this process can write
+    into (the missing folders between are made when ``path`` is written); else
+    :class:`~cmsgen.errors.InputError` keyed ``key``, naming ``path``.
+
+    Examples
+    --------
+    >>> d = Path(tempfile.mkdtemp())
+    >>> _ = (d / "f").write_text("x")
+    >>> writable_ancestor(d / "new" / "a.csv") == d
+    True
+    >>> writable_ancestor(d / "f" / "a.csv", "out")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: out: cannot write .../f/a.csv: .../f is a file, not a folder
+    """
+    path = Path(path)
+    parent = path.parent
+    while not parent.exists():
+        if parent == parent.parent:
+            break
+        parent = parent.parent
+    if not parent.is_dir():
+        raise InputError(f"cannot write {path}: {parent} is a file, not a folder", key=key)
+    try:                                  # the honest test (os.access ignores e.g. root, ACLs)
+        fd, probe = tempfile.mkstemp(dir=parent, prefix=".cmsgen-probe.")
+    except OSError as exc:
+        raise InputError(f"cannot write into {parent}: {exc.strerror or exc}", key=key) \
+            from None
+    os.close(fd)
+    os.unlink(probe)
+    return parent
+
+
+def check_target(path: str | Path, key: str | None = None) -> Path:
+    """``path`` if a file can be renamed into place there: missing or a regular file (or a
+    symbolic link, which the rename replaces), in a folder that exists or can be made and
+    is writable; else :class:`~cmsgen.errors.InputError` keyed ``key``, naming ``path``.
+
+    Examples
+    --------
+    >>> d = Path(tempfile.mkdtemp())
+    >>> check_target(d / "a.mtx") == d / "a.mtx"
+    True
+    >>> check_target(d, "out")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: out: cannot write ...: it is a folder
+    """
+    path = Path(path)
+    if path.name in ("", ".", ".."):
+        raise InputError(f"{str(path)!r} is not a file name", key=key)
+    if not path.is_symlink():
+        if path.is_dir():
+            raise InputError(f"cannot write {path}: it is a folder", key=key)
+        if path.exists() and not path.is_file():
+            raise InputError(f"cannot write {path}: it is not a regular file", key=key)
+    writable_ancestor(path, key)
+    return path
+
+
+def _make_parents(folder: Path) -> list[Path]:
+    """Make ``folder`` and its missing ancestors; return those made, outermost first."""
+    missing = []
+    while not folder.exists() and folder != folder.parent:
+        missing.append(folder)
+        folder = folder.parent
+    for d in reversed(missing):
+        d.mkdir(exist_ok=True)
+    return missing[::-1]
+
+
+def atomic_write_all(writes: Sequence[tuple[str | Path, Callable[[Path], None]]]
+                     ) -> list[Path]:
+    """Write several files all or none: each ``write(tmp)`` to a temporary beside its
+    ``path``, and only when every one succeeded are they renamed into place.
+
+    On any exception the temporaries are removed, the folders made for them too (if still
+    empty), and no destination is touched. Check the destinations first
+    (:func:`check_target`): the renames are then all but certain to succeed.
+
+    Returns
+    -------
+    list of Path
+        The paths written, in the order given.
+
+    Examples
+    --------
+    >>> d = Path(tempfile.mkdtemp())
+    >>> def fail(t):
+    ...     raise ValueError("no")
+    >>> atomic_write_all([(d / "a.txt", lambda t: t.write_text("a")), (d / "b.txt", fail)])
+    Traceback (most recent call last):
+    ...
+    ValueError: no
+    >>> sorted(p.name for p in d.iterdir())
+    []
+    >>> [p.name for p in atomic_write_all([(d / "s" / "a.txt", lambda t: t.write_text("a")),
+    ...                                    (d / "b.txt", lambda t: t.write_text("b"))])]
+    ['a.txt', 'b.txt']
+    """
+    targets = [Path(p) for p, _ in writes]
+    made: list[Path] = []
+    temps: list[Path] = []
+    try:
+        for path in targets:
+            made += _make_parents(path.parent)
+        for path, (_, write) in zip(targets, writes, strict=True):
+            temps.append(make_temp(path.parent, path.name, path.suffix))
+            write(temps[-1])
+            os.chmod(temps[-1], 0o666 & ~_umask())
+        interrupt.check()                         # nothing renamed into place after Ctrl-C
+        for tmp, path in zip(temps, targets, strict=True):
+            os.replace(tmp, path)
+    except BaseException:
+        for tmp in temps:
+            tmp.unlink(missing_ok=True)
+        for d in reversed(made):
+            with contextlib.suppress(OSError):
+                d.rmdir()
+        raise
+    return targets

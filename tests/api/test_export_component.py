@@ -72,3 +72,90 @@ def test_op4_round_trip(tmp_path: Path, original, angles) -> None:
 def test_root_cannot_be_exported(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="not attached to a parent"):
         export_component(MODEL, "platform", tmp_path / "p")
+
+
+@pytest.mark.parametrize(("out", "kw", "setup", "key", "match"), [
+    ("arm.xyz", {}, None, "out", "unknown output form '.xyz'"),
+    ("arm.mtx", {}, None, "out", "Matrix Market output is a folder"),
+    ("model.toml", {}, "file", "out", "unknown output form '.toml'"),
+    ("plain", {}, "file", "out", "is a file"),
+    ("d.op4", {}, "folder", "out", "d.op4: it is a folder"),
+    ("f/x.op4", {}, "parent-file", "out", "is a file, not a folder"),
+    ("f/x", {}, "parent-file", "out", "is a file, not a folder"),
+    ("p/p.op4", {}, "table-folder", "out", "panel_component.toml: it is a folder"),
+    ("p/p.op4", {}, "bdf-folder", "out", "p.bdf: it is a folder"),
+    ("p", {}, "mtx-folder", "out", "panel_M.mtx: it is a folder"),
+    ("p", {"binary": True}, None, "binary", "no effect on Matrix Market"),
+    ("p", {"cd_frame": np.eye(3)}, None, "cd_frame", "CD frame"),
+], ids=["unknown-suffix", "mtx-suffix", "existing-file-suffix", "existing-file-no-suffix",
+        "op4-is-folder", "op4-under-file", "folder-under-file", "table-is-folder",
+        "bdf-is-folder", "mtx-is-folder", "binary-matrix-market", "cd-frame-matrix-market"])
+def test_bad_destinations_are_refused_before_any_work(tmp_path: Path, monkeypatch, out, kw,
+                                                      setup, key, match) -> None:
+    """Every destination is checked before the component is reduced; nothing is written."""
+    import cmsgen.api.export_component as ec
+
+    made = {"file": lambda: (tmp_path / out).write_text("x"),
+            "folder": lambda: (tmp_path / out).mkdir(),
+            "parent-file": lambda: (tmp_path / "f").write_text("x"),
+            "table-folder": lambda: (tmp_path / "p" / "panel_component.toml").mkdir(
+                parents=True),
+            "bdf-folder": lambda: (tmp_path / "p" / "p.bdf").mkdir(parents=True),
+            "mtx-folder": lambda: (tmp_path / "p" / "panel_M.mtx").mkdir(parents=True)}
+    if setup:
+        made[setup]()
+    before = sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*"))
+    monkeypatch.setattr(ec, "reduced_component", lambda *a, **k: pytest.fail("reduced"))
+    with pytest.raises(InputError, match=match) as err:
+        export_component(MODEL, "panel", tmp_path / out, **kw)
+    assert err.value.key == key
+    assert sorted(p.relative_to(tmp_path) for p in tmp_path.rglob("*")) == before
+
+
+@pytest.mark.parametrize(("out", "failing"), [
+    ("panel.op4", "write_bdf"),
+    ("panel.op4", "table"),
+    ("panel", "write_nodes"),
+    ("panel", "table"),
+    ("new/deeper/panel", "write_matrix_market"),
+], ids=["op4-bdf-fails", "op4-table-fails", "mtx-nodes-fails", "mtx-table-fails",
+        "mtx-new-folders-fail"])
+def test_a_failing_writer_writes_nothing(tmp_path: Path, monkeypatch, out, failing) -> None:
+    """All or none: a writer that fails after others have written leaves no file, no
+    temporary and no folder made for them; the files already there are untouched."""
+    pytest.importorskip("pyNastran")
+    import cmsgen.api.export_component as ec
+
+    def boom(*args, **kwargs):
+        raise OSError("disk full")
+
+    (tmp_path / "keep.txt").write_text("x")
+    if failing == "write_bdf":
+        from pyNastran.bdf.bdf import BDF
+        monkeypatch.setattr(BDF, "write_bdf", boom)
+    elif failing == "table":                   # the last file, after the matrices
+        monkeypatch.setattr(Path, "write_text", boom)
+    else:
+        calls = []
+
+        def second_fails(*args, **kwargs):     # the first Matrix Market file is written
+            calls.append(args)
+            if len(calls) > 1 or failing != "write_matrix_market":
+                raise OSError("disk full")
+            return write(*args, **kwargs)
+
+        write = getattr(ec, failing)
+        monkeypatch.setattr(ec, failing, second_fails)
+    with pytest.raises(OSError, match="disk full"):
+        export_component(MODEL, "panel", tmp_path / out)
+    assert [p.name for p in tmp_path.rglob("*")] == ["keep.txt"]
+
+
+@pytest.mark.parametrize("out", ["panel.op4", "panel"], ids=["op4", "matrix-market"])
+def test_report_lists_the_files_written(tmp_path: Path, out) -> None:
+    """The files reported are those written, and no temporary is left beside them."""
+    if out.endswith(".op4"):
+        pytest.importorskip("pyNastran")
+    rep = export_component(MODEL, "panel", tmp_path / out)
+    on_disk = sorted(p for p in tmp_path.rglob("*") if p.is_file())
+    assert sorted(rep.files) == on_disk and all(p.stat().st_size for p in on_disk)

@@ -48,3 +48,20 @@ def test_bad_cluster_arguments_name_the_parameter(library_functions, tmp_path, k
     with pytest.raises(InputError) as err:
         fmu(MODELS / "platform_with_panels.toml", tmp_path / "p.fmu", **kw)
     assert err.value.key == key and not library_functions.functions
+
+
+@pytest.mark.parametrize(("kw", "key", "match"), [
+    ({"start": {"platform:eta1": float("nan")}}, "start", "finite number, got nan"),
+    ({"start": {"platform:eta1": float("inf")}}, "start", "finite number, got inf"),
+    ({"start": {"platform:eta1": True}}, "start", "finite number, got True"),
+    ({"nominal": {"platform:eta1": float("inf")}}, "nominal", "positive and finite"),
+    ({"nominal": {"platform:eta1": -1.0}}, "nominal", "positive and finite"),
+], ids=["start-nan", "start-inf", "start-bool", "nominal-inf", "nominal-negative"])
+def test_bad_values_are_refused_before_the_library_is_built(library_functions, tmp_path, kw,
+                                                            key, match):
+    """Start values and nominals go into the FMU's C source: a value that is not a finite
+    number is refused before the model is built (no C compilation error)."""
+    with pytest.raises(InputError, match=match) as err:
+        fmu(MODELS / "platform_with_panels.toml", tmp_path / "p.fmu", **kw)
+    assert err.value.key == key and not library_functions.functions
+    assert not (tmp_path / "p.fmu").exists()

@@ -162,6 +162,10 @@ FRF = ("frf", S, "--force", "arm1:3:uz", "--response", "arm1:3:uz", "--fmin", "1
 SS = ("ss", S, "-o", "out.npz", "--input", "arm1:3:uz", "--output", "arm1:3:uz")
 SWEEP = ("sweep", S, "--attach", "arm1", "--axis", "z", "--angles", "0:90:45")
 CODEGEN = ("codegen", S, "-o", "gen")
+FMU = ("fmu", S, "-o", "m.fmu")
+#: export-component of the arm, attached without free axes (its joint node the boundary).
+EXPORT = ("export-component", S, "--component", "arm", "-o", "arm.op4")
+FIXED_ARM = 'free_axes = ["z"]\n'
 
 
 def frf(**opts: str) -> tuple[str, ...]:
@@ -708,6 +712,48 @@ CASES = [
       ("--input", "twice")),
     C("codegen-input-unknown", (*CODEGEN, "--input", "arm1:3:uw"), ("--input", "uw")),
     C("codegen-bad-file", ("codegen", "none.toml", "-o", "gen"), ("none.toml", "not found")),
+    C("codegen-out-file-is-folder", CODEGEN, ("-o", "gen/demo.json", "is a folder"),
+      {**base(), "gen/demo.json": None, "gen/keep.txt": "x"}),
+    C("codegen-cc-fails", with_opt(CODEGEN, "--cc", "false"), ("--cc", "'false'"),
+      absent=("--cflags",)),
+    C("codegen-cc-fails-own-flags", (*with_opt(CODEGEN, "--cc", "false"), "--cflags=-O3"),
+      ("--cc", "'false'"), absent=("--cflags",)),
+    # --- fmu ---
+    C("fmu-start-nan", (*FMU, "--start", "arm1:z=nan"), ("--start", "finite", "nan")),
+    C("fmu-start-inf", (*FMU, "--start", "arm1:z=-inf"), ("--start", "finite", "inf")),
+    C("fmu-start-overflow", (*FMU, "--start", "arm1:z=1e999"), ("--start", "finite")),
+    C("fmu-start-twice", (*FMU, "--start", "arm1:z=1", "--start", "arm1:z=2"),
+      ("--start", "'arm1:z' is given twice")),
+    C("fmu-nominal-twice", (*FMU, "--nominal", "arm1:z=1", "--nominal", "arm1:z=2"),
+      ("--nominal", "given twice")),
+    C("fmu-cc-fails", (*FMU, "--cc", "false"), ("--cc", "'false'"), absent=("cflags",)),
+    # --- export-component ---
+    C("export-out-onto-input-file", with_opt(EXPORT, "-o", S), ("-o", "'.toml'", ".op4"),
+      base(FIXED_ARM)),
+    C("export-out-unknown-suffix", with_opt(EXPORT, "-o", "arm.xyz"),
+      ("-o", "'.xyz'", "OUT.op4", "folder"), base(FIXED_ARM)),
+    C("export-out-mtx-file", with_opt(EXPORT, "-o", "arm.mtx"), ("-o", "arm.mtx", "folder"),
+      base(FIXED_ARM)),
+    C("export-out-op4-is-folder", with_opt(EXPORT, "-o", "d.op4"), ("-o", "d.op4", "folder"),
+      {**base(FIXED_ARM), "d.op4": None}),
+    C("export-out-under-file", with_opt(EXPORT, "-o", "f/x"), ("-o", "f is a file"),
+      {**base(FIXED_ARM), "f": "x"}),
+    C("export-out-op4-under-file", with_opt(EXPORT, "-o", "f/x.op4"), ("-o", "f is a file"),
+      {**base(FIXED_ARM), "f": "x"}),
+    C("export-out-is-file", with_opt(EXPORT, "-o", "f"), ("-o", "f is a file"),
+      {**base(FIXED_ARM), "f": "x"}),
+    C("export-out-proc", with_opt(EXPORT, "-o", "/proc/x.op4"), ("-o", "/proc")),
+    C("export-out-read-only", with_opt(EXPORT, "-o", "ro/x.op4"), ("-o", "cannot write"),
+      {**base(FIXED_ARM), "ro": None}, root_skip=True),
+    C("export-table-is-folder", with_opt(EXPORT, "-o", "p/p.op4"),
+      ("-o", "arm_component.toml", "is a folder"),
+      {**base(FIXED_ARM), "p/arm_component.toml": None}),
+    C("export-bdf-is-folder", with_opt(EXPORT, "-o", "p/p.op4"), ("-o", "p.bdf", "is a folder"),
+      {**base(FIXED_ARM), "p/p.bdf": None}),
+    C("export-mtx-file-is-folder", with_opt(EXPORT, "-o", "p"), ("-o", "arm_M.mtx", "folder"),
+      {**base(FIXED_ARM), "p/arm_M.mtx": None, "p/keep.txt": "x"}),
+    C("export-binary-folder", (*with_opt(EXPORT, "-o", "p"), "--binary"),
+      ("--binary", "no effect", "Matrix Market")),
     # --- the command line itself ---
     C("cli-no-command", (), ("required",)),
     C("cli-unknown-command", ("eigen", S), ("invalid choice", "'eigen'")),

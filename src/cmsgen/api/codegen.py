@@ -52,11 +52,13 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
             ) -> CodegenReport:
     """Generate and compile the C library of a structure into ``out_dir`` (module docstring).
 
-    ``inputs``/``outputs`` default to the file's loads and outputs; u holds the nodal loads
-    first, then the joint torques. An :class:`~cmsgen.errors.InputError` names the
-    parameter at fault as its key (``inputs``, ``outputs``, ``cc``). Where generated code
-    cannot use cmsgen's fast path (a C kernel that does not apply, a structure with driven
-    axes, a CasADi version outside the tested range) a
+    ``inputs``/``outputs`` default to the file's loads and outputs; u holds the nodal loads first,
+    then the joint torques. An :class:`~cmsgen.errors.InputError` names the parameter at fault as
+    its key (``inputs``, ``outputs``, ``cc``, ``out_dir``: a file of the library that exists there
+    as a folder, refused before the model is built where its name is known then, else before any C
+    is written, so that ``out_dir`` is left as it was). Where generated code cannot use cmsgen's
+    fast path (a C kernel that does not apply, a structure with driven axes, a CasADi version
+    outside the tested range) a
     :class:`~cmsgen.errors.FastPathWarning` says so; ``strict=True`` makes it an
     :class:`~cmsgen.errors.InputError` keyed ``strict``. The distinct component reductions
     run on ``workers`` processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`;
@@ -86,12 +88,13 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
              scheduler) -> CodegenReport:
     from cmsgen.export.dynamics.structure_codegen import model_functions
     from cmsgen.export.emit.casadi_version import check_casadi_version
-    from cmsgen.export.emit.codegen import generate_library
+    from cmsgen.export.emit.codegen import check_destinations, generate_library, library_files
     from cmsgen.export.emit.compiler import check_compiler
 
     check_casadi_version()
     check_compiler(cc, cflags)            # bad flags: refused before the model is built
     structure = _structure(path)
+    check_destinations(out_dir, library_files(structure.name))    # and a folder in the way
     if inputs is None:
         inputs = [str(ld.dof) for ld in structure.loads]
     if outputs is None:

@@ -11,15 +11,18 @@ zero at J) and the rest the modal coordinates — the Craig–Bampton form that
 ``modes = { set = "given" }`` reads back (:mod:`cmsgen.modes.given`), giving the same
 synthesis. OP4 (``OUT.op4``): KAA, MAA and a bulk-data file ``OUT.bdf`` beside it with the
 GRID of J (in a CD frame if one is asked), ASET, SPOINTs and QSET1 of the modal coordinates.
-Matrix Market (any other ``OUT``, a folder): ``NAME_K.mtx``, ``NAME_M.mtx``,
-``NAME_nodes.csv``. Both write ``NAME_component.toml``, the ``[component.NAME]`` table that
-reads the files back.
+Matrix Market (``OUT`` a folder: one that exists, or a new name without an extension):
+``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv``. Both write ``NAME_component.toml``, the
+``[component.NAME]`` table that reads the files back. Any other ``OUT`` is refused, as is a
+destination that cannot be written, before any work; the files are written all or none.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
+import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,8 +38,9 @@ from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
+from cmsgen.tempfiles import atomic_write_all, check_target
 
-__all__ = ["ExportReport", "export_component", "reduced_component"]
+__all__ = ["ExportReport", "export_component", "export_targets", "reduced_component"]
 
 
 @dataclass(frozen=True)
@@ -99,46 +103,112 @@ def _toml_table(name: str, fe: str, structure: Structure) -> str:
     return text
 
 
-def _write_op4(out: Path, name: str, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarray,
-               cd_frame: np.ndarray | None, binary: bool) -> list[Path]:
+def export_targets(out: str | Path, component: str, *, binary: bool = False,
+                   cd_frame: np.ndarray | None = None, source: str | Path | None = None
+                   ) -> list[Path]:
+    """The files ``export_component`` would write for ``out``, checked before any work.
+
+    ``OUT.op4`` (any case) writes ``OUT.op4``, ``OUT.bdf`` and ``NAME_component.toml``
+    beside them; a folder (one that exists, or a new name without an extension) writes
+    ``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv`` and ``NAME_component.toml`` in it.
+    Any other ``out`` (another extension, an existing file), a destination that cannot be
+    written (a folder, under a file, in a read-only folder, the structure file ``source``),
+    ``binary`` or ``cd_frame`` with Matrix Market: :class:`InputError` keyed ``out``,
+    ``binary`` or ``cd_frame``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> [p.name for p in export_targets(d / "arm.op4", "arm")]
+    ['arm.op4', 'arm.bdf', 'arm_component.toml']
+    >>> [p.relative_to(d).as_posix() for p in export_targets(d / "arm", "arm")][:2]
+    ['arm/arm_K.mtx', 'arm/arm_M.mtx']
+    >>> export_targets(d / "arm.mtx", "arm")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: out: .../arm.mtx: Matrix Market output is a folder ...
+    """
+    if str(out).strip() == "":
+        raise InputError(f"{str(out)!r} is not a file or folder name", key="out")
+    out = Path(out)
+    suffix = out.suffix.lower()
+    if suffix == ".op4":
+        files = [out, out.with_suffix(".bdf"), out.parent / f"{component}_component.toml"]
+    elif out.is_dir() or (suffix == "" and not out.exists()):
+        if binary:
+            raise InputError(f"binary is an OP4 form: it has no effect on Matrix Market "
+                             f"output ({out}, a folder); give OUT.op4, or leave it out",
+                             key="binary")
+        if cd_frame is not None:
+            raise InputError("a CD frame is an OP4/BDF notion; Matrix Market rows are in the "
+                             "component frame", key="cd_frame")
+        files = [out / f"{component}_{s}" for s in ("K.mtx", "M.mtx", "nodes.csv",
+                                                    "component.toml")]
+    elif suffix == "":
+        raise InputError(f"{out} is a file: Matrix Market output is a folder (NAME_K.mtx, "
+                         "NAME_M.mtx, …); give a new or existing folder, or OUT.op4",
+                         key="out")
+    elif suffix == ".mtx":
+        raise InputError(f"{out}: Matrix Market output is a folder of several files "
+                         "(NAME_K.mtx, NAME_M.mtx, NAME_nodes.csv): give a folder name without "
+                         "an extension, or OUT.op4 for Nastran OP4", key="out")
+    else:
+        raise InputError(f"{out}: unknown output form {suffix!r}: give OUT.op4 (Nastran OP4, "
+                         "with OUT.bdf beside it) or a folder (a name without an extension) for "
+                         "Matrix Market", key="out")
+    for f in files:
+        check_target(f, key="out")
+        if source is not None and f.exists() and Path(source).exists() \
+                and os.path.samefile(f, source):
+            raise InputError(f"cannot write {f}: it is the structure file", key="out")
+    return files
+
+
+def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarray,
+                cd_frame: np.ndarray | None, binary: bool
+                ) -> list[tuple[Path, Callable[[Path], None]]]:
+    """(path, writer) of ``OUT.op4`` (KAA, MAA) and ``OUT.bdf`` (module docstring)."""
     from pyNastran.bdf.bdf import BDF
 
-    from cmsgen.fe.io.nastran import write_op4_matrices
+    from cmsgen.fe.io.nastran import read_op4_matrices, write_op4_matrices
 
     q = k.shape[0] - 6
     spoints = node + 1 + np.arange(q)
     a = np.eye(3) if cd_frame is None else np.asarray(cd_frame, float)
     t = sp.block_diag([a, a, sp.identity(q)]).toarray()        # K_cd = Tᵀ K T (bdf.py)
     mats = {"KAA": t.T @ k @ t, "MAA": t.T @ m @ t}
-    write_op4_matrices(out, mats, binary=binary)
-    if binary:                     # pyNastran's binary writer is checked by reading back
-        from cmsgen.fe.io.nastran import read_op4_matrices
 
-        try:
-            back = read_op4_matrices(out, {"stiffness": "KAA", "mass": "MAA"})
+    def op4(tmp: Path) -> None:
+        write_op4_matrices(tmp, mats, binary=binary)
+        if not binary:
+            return
+        try:                       # pyNastran's binary writer is checked by reading back
+            back = read_op4_matrices(tmp, {"stiffness": "KAA", "mass": "MAA"})
             ok = all(np.allclose(back[n].toarray(), mats[c], rtol=0, atol=1e-14 * abs(
                 mats[c]).max()) for n, c in (("stiffness", "KAA"), ("mass", "MAA")))
         except InputError:
             ok = False
         if not ok:
-            out.unlink()
             raise InputError("pyNastran's binary OP4 writer produced a file that does not read "
                              "back (its reader refuses it or gets other values); write ASCII "
                              "OP4 instead", key="binary")
-    model = BDF(debug=None)
-    cd = 0
-    if cd_frame is not None:
-        cd = 1
-        model.add_cord2r(cd, origin=[0.0, 0.0, 0.0], zaxis=a[:, 2], xzplane=a[:, 0])
-    model.add_grid(node, [float(v) for v in x], cp=0, cd=cd)
-    model.add_aset([node], ["123456"])
-    if q:
-        model.add_spoint([int(v) for v in spoints])
-        model.add_qset1([int(v) for v in spoints], "0")
-    bdf = out.with_suffix(".bdf")
-    with contextlib.redirect_stdout(io.StringIO()):
-        model.write_bdf(str(bdf), size=16, is_double=True, enddata=True)
-    return [out, bdf]
+
+    def bdf(tmp: Path) -> None:
+        model = BDF(debug=None)
+        cd = 0
+        if cd_frame is not None:
+            cd = 1
+            model.add_cord2r(cd, origin=[0.0, 0.0, 0.0], zaxis=a[:, 2], xzplane=a[:, 0])
+        model.add_grid(node, [float(v) for v in x], cp=0, cd=cd)
+        model.add_aset([node], ["123456"])
+        if q:
+            model.add_spoint([int(v) for v in spoints])
+            model.add_qset1([int(v) for v in spoints], "0")
+        with contextlib.redirect_stdout(io.StringIO()):
+            model.write_bdf(str(tmp), size=16, is_double=True, enddata=True)
+
+    return [(out, op4), (out.with_suffix(".bdf"), bdf)]
 
 
 def export_component(path: str | Path | Structure, component: str, out: str | Path, *,
@@ -148,9 +218,12 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     """Write ``component``'s reduced K and M (module docstring); ``OUT.op4`` or a folder.
 
     ``cd_frame`` (3, 3): axes (columns, component frame) of the CD frame the boundary grid's
-    DOFs are written in (OP4 only); ``binary``: pyNastran's binary OP4 writer. The
-    reductions run on ``workers`` processes or the Dask ``scheduler``
-    (:mod:`cmsgen.runtime.cluster`).
+    DOFs are written in (OP4 only); ``binary``: pyNastran's binary OP4 writer (OP4 only).
+    The reductions run on ``workers`` processes or the Dask ``scheduler``
+    (:mod:`cmsgen.runtime.cluster`). Every destination is checked before any work
+    (:func:`export_targets`) and the files are written all or none, each through a
+    temporary renamed into place once all were written
+    (:func:`cmsgen.tempfiles.atomic_write_all`).
 
     Examples
     --------
@@ -161,27 +234,24 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     >>> rep.boundary_node, rep.n_modal, sorted(p.name for p in rep.files)[:2]
     (1, 12, ['panel_K.mtx', 'panel_M.mtx'])
     """
+    source = None if isinstance(path, Structure) else path
+    targets = export_targets(out, component, binary=binary, cd_frame=cd_frame, source=source)
     structure = path if isinstance(path, Structure) else load_structure(path)
     with open_runner(workers, scheduler) as run:
         inst, node, k, m, x = reduced_component(structure, component, run)
-    out = Path(out)
-    if out.suffix.lower() == ".op4":
-        out.parent.mkdir(parents=True, exist_ok=True)
-        files = _write_op4(out, component, node, x, k, m, cd_frame, binary)
-        fe = f'format = "op4", file = "{out.name}", bdf = "{out.with_suffix(".bdf").name}"'
-        folder = out.parent
+    table = targets[-1]
+    if targets[0].suffix.lower() == ".op4":
+        op4 = targets[0]
+        writes = _op4_writes(op4, node, x, k, m, cd_frame, binary)
+        fe = f'format = "op4", file = "{op4.name}", bdf = "{targets[1].name}"'
     else:
-        if cd_frame is not None:
-            raise InputError("a CD frame is an OP4/BDF notion; Matrix Market rows are in the "
-                             "component frame", key="out")
-        folder = out.with_suffix("") if out.suffix.lower() == ".mtx" else out
-        folder.mkdir(parents=True, exist_ok=True)
-        files = [folder / f"{component}_{s}" for s in ("K.mtx", "M.mtx", "nodes.csv")]
-        write_matrix_market(files[0], k)
-        write_matrix_market(files[1], m)
-        write_nodes(files[2], np.array([node]), x[None, :])
-        fe = (f'stiffness = "{files[0].name}", mass = "{files[1].name}", '
-              f'nodes = "{files[2].name}", boundary = [{node}]')
-    table = folder / f"{component}_component.toml"
-    table.write_text(_toml_table(component, fe, structure), encoding="utf-8")
-    return ExportReport(component, inst, node, k.shape[0] - 6, (*files, table))
+        kf, mf, nf = targets[:3]
+        writes = [(kf, lambda t: write_matrix_market(t, k)),
+                  (mf, lambda t: write_matrix_market(t, m)),
+                  (nf, lambda t: write_nodes(t, np.array([node]), x[None, :]))]
+        fe = (f'stiffness = "{kf.name}", mass = "{mf.name}", '
+              f'nodes = "{nf.name}", boundary = [{node}]')
+    text = _toml_table(component, fe, structure)
+    writes.append((table, lambda t: t.write_text(text, encoding="utf-8")))
+    files = atomic_write_all(writes)
+    return ExportReport(component, inst, node, k.shape[0] - 6, tuple(files))

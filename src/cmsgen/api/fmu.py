@@ -7,6 +7,8 @@ states, inputs and outputs are named as in that library's ``<name>.json``.
 
 from __future__ import annotations
 
+import math
+import numbers
 import os
 import tempfile
 from collections.abc import Mapping, Sequence
@@ -20,7 +22,7 @@ from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 
-__all__ = ["FmuReport", "check_fmu_path", "default_inputs", "fmu"]
+__all__ = ["FmuReport", "check_fmu_path", "check_values", "default_inputs", "fmu"]
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,35 @@ def check_fmu_path(path: str | Path) -> Path:
     if not os.access(parent, os.W_OK | os.X_OK):
         raise InputError(f"cannot be written: folder {parent} is not writable", file=path)
     return path
+
+
+def check_values(start: Mapping[str, float] | None = None,
+                 nominal: Mapping[str, float] | None = None) -> None:
+    """Refuse a start value that is not a finite number, or a nominal that is not a positive
+    finite one (:class:`InputError` keyed ``start`` or ``nominal``): the values are written
+    into the FMU's C source and its model description.
+
+    Examples
+    --------
+    >>> check_values({"mast:eta1": 0.1}, {"mast:eta1": 2.0})
+    >>> check_values({"mast:eta1": float("inf")})
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: start: the start value of 'mast:eta1' must be a finite number, \
+got inf
+    """
+    for name, value in (start or {}).items():
+        if not _is_number(value) or not math.isfinite(value):
+            raise InputError(f"the start value of {name!r} must be a finite number, got "
+                             f"{value!r}", key="start")
+    for name, value in (nominal or {}).items():
+        if not _is_number(value) or not (math.isfinite(value) and value > 0.0):
+            raise InputError(f"the nominal value of {name!r} must be positive and finite, "
+                             f"got {value!r}", key="nominal")
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 def default_inputs(structure: Structure) -> list[str]:
@@ -133,6 +164,7 @@ def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] 
         raise InputError(f"FMI version {version!r} is not one of {', '.join(VERSIONS)}",
                          key="version")
     out = check_fmu_path(out)
+    check_values(start, nominal)          # before the library is built: they go into C
     structure = path if isinstance(path, Structure) else load_structure(path)
     if inputs is None:
         inputs = default_inputs(structure)

@@ -9,32 +9,12 @@ with an answer it cannot save: :func:`check_output_file` for a file (``--csv``, 
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 from cmsgen.errors import InputError
+from cmsgen.tempfiles import writable_ancestor
 
 __all__ = ["check_output_dir", "check_output_file", "check_plot_format"]
-
-
-def _existing_ancestor(path: Path, option: str) -> Path:
-    """The nearest existing ancestor of ``path``: it must be a folder we can write into."""
-    parent = path.parent
-    while not parent.exists():
-        if parent == parent.parent:
-            break
-        parent = parent.parent
-    if not parent.is_dir():
-        raise InputError(f"cannot write {path}: {parent} is a file, not a folder", key=option)
-    try:                                  # the honest test (os.access ignores e.g. root, ACLs)
-        fd, probe = tempfile.mkstemp(dir=parent, prefix=".cmsgen-probe.")
-    except OSError as exc:
-        raise InputError(f"cannot write into {parent}: {exc.strerror or exc}", key=option) \
-            from None
-    os.close(fd)
-    os.unlink(probe)
-    return parent
 
 
 def check_output_file(path: str | Path, option: str) -> Path:
@@ -62,7 +42,7 @@ def check_output_file(path: str | Path, option: str) -> Path:
         raise InputError(f"cannot write {path}: it is a folder", key=option)
     if path.exists() and not path.is_file():
         raise InputError(f"cannot write {path}: it is not a regular file", key=option)
-    _existing_ancestor(path, option)
+    writable_ancestor(path, option)
     return path
 
 
@@ -87,9 +67,9 @@ def check_output_dir(path: str | Path, option: str) -> Path:
     if path.exists() and not path.is_dir():
         raise InputError(f"cannot use {path} as a folder: it is a file", key=option)
     if path.is_dir():
-        _existing_ancestor(path / "x", option)
+        writable_ancestor(path / "x", option)
     else:
-        _existing_ancestor(path, option)
+        writable_ancestor(path, option)
     return path
 
 

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
 
-from cmsgen.errors import CmsgenError, ModelError
+from cmsgen.errors import CmsgenError, InputError, ModelError
+from cmsgen.export.emit import codegen as emit
 from cmsgen.export.emit.codegen import generate_library, load_function
 from export.standin import casadi_functions, dynamics_np, energy_np, mass_np, random_state
 
@@ -109,3 +111,40 @@ def test_function_of_no_input_is_data(tmp_path, shapes):
     meta = json.loads(lib.metadata.read_text())
     assert meta["functions"]["const"]["data"] == lib.data[0].name
     assert str(lib.data[0]) in lib.files
+
+
+@pytest.mark.parametrize("blocking", ["cart_dynamics.c", "cart_energy.h", "cart.h",
+                                      "libcart.so", "cart.json"],
+                         ids=["source", "own-header", "header", "library", "metadata"])
+def test_a_folder_in_the_way_is_refused_before_any_c(tmp_path, monkeypatch, blocking):
+    """A file of the library that exists in ``out_dir`` as a folder: an input error naming
+    it before any C is generated or compiled; ``out_dir`` is left as it was."""
+    out = tmp_path / "o"
+    (out / blocking).mkdir(parents=True)
+    (out / "cart_mass_matrix.c").write_text("old")
+    monkeypatch.setattr(emit, "compile_sources", lambda *a, **k: pytest.fail("compiled"))
+    with pytest.raises(InputError, match=f"{blocking}: it is a folder") as err:
+        generate_library(casadi_functions(), "cart", out)
+    assert err.value.key == "out_dir"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["o"]        # no temporary left
+    assert sorted(p.name for p in out.iterdir()) == sorted([blocking, "cart_mass_matrix.c"])
+    assert (out / "cart_mass_matrix.c").read_text() == "old"
+
+
+@pytest.mark.parametrize("kind", ["folder", "fifo"], ids=["folder", "fifo"])
+def test_move_into_checks_every_destination_before_moving(tmp_path, kind):
+    """A destination that appeared while the library was built (after the first check):
+    nothing is moved, the built files stay in the temporary (removed by the caller)."""
+    built, out = tmp_path / ".o.tmp", tmp_path / "o"
+    built.mkdir()
+    out.mkdir()
+    for n in ("a.c", "b.json", "z.so"):
+        (built / n).write_text(n)
+    (out / "a.c").write_text("old")
+    (out / "z.so").mkdir() if kind == "folder" else os.mkfifo(out / "z.so")
+    with pytest.raises(InputError, match=r"z\.so") as err:
+        emit._move_into(built, out)
+    assert err.value.key == "out_dir"
+    assert sorted(p.name for p in built.iterdir()) == ["a.c", "b.json", "z.so"]
+    assert sorted(p.name for p in out.iterdir()) == ["a.c", "z.so"]
+    assert (out / "a.c").read_text() == "old"

@@ -244,7 +244,9 @@ def _driven_reference(lib: Path, values, inputs, times):
     ({"start": {"nope": 1.0}}, "'nope' is not a state or an input"),
     ({"nominal": {"th_dot": 0.0}}, "must be positive"),
     ({"nominal": {"tau": 1.0}}, "'tau' is not a state"),
-], ids=["start-name", "nominal-zero", "nominal-input"])
+    ({"start": {"th": float("nan")}}, "start value of 'th' must be a finite number"),
+    ({"start": {"tau": float("-inf")}}, "start value of 'tau' must be a finite number"),
+], ids=["start-name", "nominal-zero", "nominal-input", "start-nan", "start-inf"])
 def test_bad_start_or_nominal(tmp_path, kwargs, message):
     """Checked before anything is compiled (the library folder holds only its json)."""
     from cmsgen.errors import InputError

@@ -20,7 +20,7 @@ __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.codegen` (keys of its input errors).
 FLAGS = {"inputs": "--input", "outputs": "--output", "cc": "--cc", "cflags": "--cflags",
-         "strict": "--strict", **CLUSTER_FLAGS}
+         "strict": "--strict", "out_dir": "-o", **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:

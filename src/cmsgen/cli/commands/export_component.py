@@ -26,16 +26,19 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="write a component's reduced K and M (OP4 + BDF or Matrix Market)")
     p.add_argument("file", help="structure file (TOML)")
     p.add_argument("--component", required=True, help="the [component.NAME] to export")
-    p.add_argument("-o", "--output", required=True,
-                   help="OUT.op4 (with OUT.bdf beside it) or a folder for Matrix Market")
-    p.add_argument("--binary", action="store_true", help="binary OP4 (pyNastran's writer)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.op4|FOLDER",
+                   help="OUT.op4 (with OUT.bdf beside it) or a folder (an existing one, or a "
+                        "new name without an extension) for Matrix Market; written all or "
+                        "none")
+    p.add_argument("--binary", action="store_true",
+                   help="binary OP4 (pyNastran's writer); OP4 output only")
     add_runtime_options(p)
     add_cluster_options(p)
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Export and list the files written."""
+    """Export (every destination checked before any work) and list the files written."""
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
         rep = export_component(args.file, args.component, args.output, binary=args.binary,
                                **cluster_arguments(args))

@@ -5,6 +5,7 @@ Exchange FMU of the nonlinear dynamics."""
 from __future__ import annotations
 
 import argparse
+import math
 import shutil
 import tempfile
 from pathlib import Path
@@ -50,15 +51,34 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _pairs(items: list[str], flag: str) -> dict[str, float]:
-    out = {}
+    """``{NAME: VALUE}`` of ``NAME=VALUE`` items: VALUE a finite number, each NAME once.
+
+    Examples
+    --------
+    >>> _pairs(["mast:eta1=0.5", "a=b=2"], "--start")
+    {'mast:eta1': 0.5, 'a=b': 2.0}
+    >>> _pairs(["x=nan"], "--start")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --start: 'x=nan': VALUE must be a finite number, got nan
+    """
+    out: dict[str, float] = {}
+    given: dict[str, str] = {}
     for item in items:
         name, sep, value = item.rpartition("=")
         try:
-            out[name] = float(value)
+            number = float(value)
         except ValueError:
             sep = ""
         if not sep or not name:
             raise InputError(f"{item!r} is not NAME=VALUE with a number VALUE", key=flag)
+        if not math.isfinite(number):
+            raise InputError(f"{item!r}: VALUE must be a finite number, got {number!r}",
+                             key=flag)
+        if name in out:
+            raise InputError(f"{name!r} is given twice ({given[name]!r} and {item!r})",
+                             key=flag)
+        out[name], given[name] = number, item
     return out
 
 

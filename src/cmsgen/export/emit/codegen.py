@@ -31,7 +31,7 @@ import os
 import re
 import shutil
 import tempfile
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -39,11 +39,14 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from cmsgen.errors import CmsgenError, ModelError
+from cmsgen import interrupt
+from cmsgen.errors import InputError, ModelError
 from cmsgen.export.emit.compiler import compile_sources
 from cmsgen.export.emit.kernels import KERNEL_DIR, KERNEL_FILES, plans_of
+from cmsgen.tempfiles import check_target, writable_ancestor
 
-__all__ = ["GeneratedLibrary", "generate_library", "load_function"]
+__all__ = ["GeneratedLibrary", "check_destinations", "generate_library", "library_files",
+           "load_function"]
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
@@ -108,13 +111,61 @@ def _write_kernels(folder: Path, name: str, functions) -> list[Path]:
     return [*out, folder / f"{name}_kernels.c"]
 
 
+def library_files(name: str, functions: Mapping[str, ca.Function] | None = None
+                  ) -> list[str]:
+    """Names of the files :func:`generate_library` writes for ``functions`` (without them:
+    only those every library has, ``<name>.h``, ``lib<name>.so``, ``<name>.json``).
+
+    Examples
+    --------
+    >>> x = ca.SX.sym("x")
+    >>> library_files("demo", {"f": ca.Function("f", [x], [x])})
+    ['demo_f.c', 'demo_f.h', 'demo.h', 'libdemo.so', 'demo.json']
+    """
+    names = []
+    for fn, f in (functions or {}).items():
+        names += [f"{name}_{fn}.c", f"{name}_{fn}.h", *([f"{name}_{fn}.npz"] * (not f.n_in()))]
+    names += [f"{name}.h", f"lib{name}.so", f"{name}.json"]
+    if functions and plans_of(functions.values()):
+        names += [*KERNEL_FILES, f"{name}_kernels.c"]
+    return names
+
+
+def check_destinations(out_dir: str | Path, names: Iterable[str]) -> None:
+    """Refuse to build into ``out_dir`` when it is not a folder, or one of the files
+    ``names`` cannot be replaced there (it is a folder or another non-regular file; the folder
+    is not writable): :class:`~cmsgen.errors.InputError` keyed ``out_dir``, naming the path.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> (d / "demo.json").mkdir()
+    >>> check_destinations(d, library_files("demo"))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: out_dir: cannot write .../demo.json: it is a folder
+    """
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"cannot use {out_dir} as a folder: it is a file", key="out_dir")
+    if not out_dir.is_dir():
+        writable_ancestor(out_dir, key="out_dir")
+        return
+    for n in names:
+        check_target(out_dir / n, key="out_dir")
+
+
 def _move_into(tmp: Path, out_dir: Path) -> None:
+    """Move the built files of ``tmp`` into ``out_dir``: the folder itself when there is none,
+    else each file, every destination checked before the first is moved."""
     if not out_dir.exists():
         os.replace(tmp, out_dir)
         return
-    if not out_dir.is_dir():
-        raise CmsgenError(f"{out_dir} exists and is not a folder")
-    for p in tmp.iterdir():
+    built = sorted(tmp.iterdir())
+    check_destinations(out_dir, [p.name for p in built])
+    interrupt.check()                     # nothing moved into place after Ctrl-C
+    for p in built:
         os.replace(p, out_dir / p.name)
     tmp.rmdir()
 
@@ -132,7 +183,10 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
         C identifier, the prefix of every symbol (the structure's ``name``).
     out_dir : path
         Receives ``<name>_<fn>.c``/``.h`` per function, ``<name>.h``, ``lib<name>.so`` and
-        ``<name>.json``; created (or its files replaced) only when the build succeeded.
+        ``<name>.json``; created (or its files replaced) only when the build succeeded. A
+        destination that cannot be replaced (a folder, say) is an
+        :class:`~cmsgen.errors.InputError` keyed ``out_dir`` before any C is written
+        (:func:`check_destinations`), so that a failure leaves ``out_dir`` as it was.
     metadata : mapping, optional
         Extra JSON content (names of the coordinates, inputs, outputs, …).
     cc, cflags : str, sequence of str
@@ -166,6 +220,7 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
         if not _IDENT.match(fn):
             raise ModelError(f"function name {fn!r} is not a C identifier")
     out_dir = Path(out_dir)
+    check_destinations(out_dir, library_files(name, functions))   # before any C is written
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}."))
     mask = os.umask(0)

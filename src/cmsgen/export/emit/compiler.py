@@ -36,24 +36,13 @@ def _first_error(stderr: str) -> str:
     return first[:300] or "no message"
 
 
-def check_compiler(cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC")) -> None:
-    """Compile and link a one-line C file with ``cc cflags``: refuse a compiler or flags that
-    cannot build the library, before any model is built.
+#: The flags the library is compiled with unless others are given.
+DEFAULT_CFLAGS = ("-O2", "-fPIC")
 
-    Raises :class:`InputError` naming ``--cc`` (no such compiler) or ``--cflags`` (with the
-    compiler's first error line).
 
-    Examples
-    --------
-    >>> check_compiler("cc", ("-O2", "-fPIC"))
-    >>> check_compiler("cc", ("-fno-such-flag",))  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: cflags: 'cc -fno-such-flag' cannot compile C: ...
-    """
-    if shutil.which(cc) is None:
-        raise InputError(f"no C compiler {cc!r} found on PATH (install gcc or clang, or name "
-                         "one)", key="cc")
+def _probe(cc: str, cflags: Sequence[str]) -> str | None:
+    """Compile and link :data:`_PROBE` with ``cc cflags``: None if it builds, else what went
+    wrong (the compiler's first error line, or its exit status when it says nothing)."""
     with tempfile.TemporaryDirectory(prefix="cmsgen-cc-") as tmp:
         src = Path(tmp) / "probe.c"
         src.write_text(_PROBE)
@@ -65,8 +54,46 @@ def check_compiler(cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC")) -> 
             except (OSError, subprocess.TimeoutExpired) as exc:
                 raise InputError(f"cannot run {cc!r}: {exc}", key="cc") from None
             if run.returncode:
-                raise InputError(f"{' '.join([cc, *cflags])!r} cannot compile C: "
-                                 f"{_first_error(run.stderr)}", key="cflags")
+                if not (run.stderr.strip() or run.stdout.strip()):
+                    return f"it exits with status {run.returncode} and no message"
+                return _first_error(run.stderr or run.stdout)
+    return None
+
+
+def check_compiler(cc: str = "cc", cflags: Sequence[str] = DEFAULT_CFLAGS) -> None:
+    """Compile and link a one-line C file with ``cc cflags``: refuse a compiler or flags that
+    cannot build the library, before any model is built.
+
+    Raises :class:`InputError` naming ``--cc`` (no such compiler, or one that cannot build
+    the file with the default flags either) or ``--cflags`` (flags other than the default
+    that the compiler refuses, where it builds the file with the default ones), with the
+    compiler's first error line.
+
+    Examples
+    --------
+    >>> check_compiler("cc", ("-O2", "-fPIC"))
+    >>> check_compiler("cc", ("-fno-such-flag",))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: cflags: 'cc -fno-such-flag' cannot compile C: ...
+    >>> check_compiler("false")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: cc: 'false' cannot compile and link C (with -O2 -fPIC): it \
+exits with status 1 and no message
+    """
+    if shutil.which(cc) is None:
+        raise InputError(f"no C compiler {cc!r} found on PATH (install gcc or clang, or name "
+                         "one)", key="cc")
+    error = _probe(cc, cflags)
+    if error is None:
+        return
+    if tuple(cflags) != DEFAULT_CFLAGS and _probe(cc, DEFAULT_CFLAGS) is None:
+        raise InputError(f"{' '.join([cc, *cflags])!r} cannot compile C: {error}",
+                         key="cflags")
+    tried = " ".join(cflags) + ("" if tuple(cflags) == DEFAULT_CFLAGS else
+                                f", nor with the default {' '.join(DEFAULT_CFLAGS)}")
+    raise InputError(f"{cc!r} cannot compile and link C (with {tried}): {error}", key="cc")
 
 
 @stage("C compilation")

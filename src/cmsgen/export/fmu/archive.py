@@ -110,6 +110,9 @@ def _start_vector(v: FmuVariables, start: Mapping[str, float] | None) -> list[fl
             raise InputError(f"{name!r} is not a state or an input of the FMU (states: "
                              f"{', '.join(v.states)}; inputs: "
                              f"{', '.join((*v.inputs, *v.driven)) or 'none'})", key="start")
+        if not np.isfinite(float(value)):         # it is written into the C source
+            raise InputError(f"the start value of {name!r} must be a finite number, got "
+                             f"{value!r}", key="start")
         values[index[name]] = float(value)
     return values
 
