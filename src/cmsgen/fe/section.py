@@ -178,6 +178,10 @@ def section_from_spec(value: str | Mapping[str, Any], where: str,
                              key=join(at, "thickness"))
         return circular_tube(f["outer_diameter"], f["thickness"])
     if kind == "rectangular_tube":
+        half = 0.5 * min(f["width"], f["height"])
+        if f["thickness"] > half:
+            raise InputError(f"must not exceed half the smaller side, {half:g}",
+                             key=join(at, "thickness"))
         return rectangular_tube(f["width"], f["height"], f["thickness"])
     ky = get_float(table, "ky", at, 5 / 6, positive=True, maximum=1e12)
     kz = get_float(table, "kz", at, 5 / 6, positive=True, maximum=1e12)

@@ -248,6 +248,11 @@ def _component(name: str, table: Mapping[str, Any], base_dir: Path) -> Component
         if not isinstance(imaginary, list) or not all(
                 isinstance(v, int) and not isinstance(v, bool) for v in imaginary):
             raise InputError("expected a list of node ids", key=join(mw, "imaginary"))
+        if len(set(imaginary)) != len(imaginary):
+            raise InputError("a node is listed twice", key=join(mw, "imaginary"))
+        if mset != "constraint":
+            raise InputError(f"imaginary constraints (eq. II-12) belong to the constraint set, "
+                             f"not to modes.set = {mset!r}", key=join(mw, "imaginary"))
         imaginary = tuple(imaginary)
     return ComponentDef(name, fe, ModeSpec(mset, normal, imaginary),
                         _damping(get_table(table, "damping", where, default={}),
@@ -287,6 +292,9 @@ def _damping(table: Mapping[str, Any], where: str) -> Damping:
     for i, t in enumerate(raw):
         w = join(join(where, "dampers"), i)
         check_keys(t, DAMPER_KEYS, w, required=("node_a", "dof", "c"))
+        if t.get("node_b") is not None and t.get("node_b") == t.get("node_a"):
+            raise InputError("node_b is node_a: a damper between a node and itself does "
+                             "nothing (omit node_b to ground it)", key=join(w, "node_b"))
         dampers.append(Damper(get_int(t, "node_a", w), get_int(t, "node_b", w, default=None),
                               get_str(t, "dof", w, choices=DOF_NAMES),
                               get_float(t, "c", w, positive=True)))
