@@ -15,9 +15,14 @@ from typing import Any
 from cmsgen.errors import InputError
 
 __all__ = [
+    "MAX_AMPLITUDE",
+    "MAX_ANGLE_DEG",
+    "MAX_DAMPING_RATIO",
+    "MAX_FREQUENCY_HZ",
     "MAX_LENGTH",
     "MAX_MASS",
     "check_keys",
+    "check_maximum",
     "get_bool",
     "get_float",
     "get_int",
@@ -80,6 +85,37 @@ _REQUIRED = object()
 MAX_LENGTH = 1e6
 #: Largest accepted payload mass (kg).
 MAX_MASS = 1e12
+#: Largest accepted frequency (Hz: ``--fmin``, ``--fmax``, ``--rigid-cutoff``): far above any
+#: structural mode, far from the overflow of ω² and of ω² M.
+MAX_FREQUENCY_HZ = 1e9
+#: Largest accepted angle or phase, either sign (degrees: ``--at``, ``--angles``, a force's
+#: phase): some 2,800 turns, whose sine and cosine keep 1e-10 of their accuracy.
+MAX_ANGLE_DEG = 1e6
+#: Largest accepted force or moment amplitude, either sign (N, N m), or start value of a state.
+MAX_AMPLITUDE = 1e12
+#: Largest accepted modal damping ratio ζ (``--modal-damping``; ζ ≥ 1, overdamped, is legal).
+MAX_DAMPING_RATIO = 100.0
+
+
+def check_maximum(value: float, maximum: float, key: str | None, unit: str = "") -> float:
+    """``value`` if |value| ≤ ``maximum`` (a plausible physical value whose products cannot
+    overflow), else an :class:`InputError` on ``key``; ``unit`` follows the numbers.
+
+    Examples
+    --------
+    >>> check_maximum(-90.0, MAX_ANGLE_DEG, "--at", " deg")
+    -90.0
+    >>> check_maximum(1e300, MAX_FREQUENCY_HZ, "--fmax", " Hz")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --fmax: 1e+300 Hz is above 1e+09 Hz: not a plausible value (and \
+products of it overflow)
+    """
+    if abs(value) > maximum:
+        bound = f"{maximum:g}{unit}" if value > 0 else f"-{maximum:g}{unit}"
+        raise InputError(f"{value:g}{unit} is {'above' if value > 0 else 'below'} {bound}: not "
+                         "a plausible value (and products of it overflow)", key=key)
+    return value
 
 
 def get_float(table: Mapping[str, Any], key: str, where: str, default: Any = _REQUIRED, *,
@@ -110,9 +146,8 @@ def get_float(table: Mapping[str, Any], key: str, where: str, default: Any = _RE
         raise InputError(f"must be positive, got {value!r}", key=join(where, key))
     if nonnegative and value < 0:
         raise InputError(f"must not be negative, got {value!r}", key=join(where, key))
-    if maximum is not None and abs(value) > maximum:
-        raise InputError(f"{value:g} is above {maximum:g}: not a plausible value (and products "
-                         "of it overflow)", key=join(where, key))
+    if maximum is not None:
+        check_maximum(value, maximum, join(where, key))
     return float(value)
 
 

@@ -93,3 +93,76 @@ def test_bad_input_exits_2_naming_the_option(capsys, argv, option):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert option in err and "Traceback" not in err
+
+
+#: A model of order 11 (the hub's 6 and the arm's 4 fixed-interface modes, one free joint
+#: axis), below the default mode counts (20; cost 30), whose FE model has 37 free DOFs.
+SMALL = """\
+name = "demo"
+root = "hub"
+[material.al]
+E = 7.0e10
+rho = 2700.0
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.05
+thickness = 0.002
+[component.hub]
+fe = { generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }
+modes = { set = "fixed", normal = 6 }
+[component.arm]
+fe = { generator = "beam", length = 1.0, elements = 2, material = "al", section = "tube" }
+modes = { set = "fixed", normal = 4 }
+[boundary]
+clamped = [1]
+[[attach]]
+name = "arm1"
+component = "arm"
+parent = "hub"
+parent_node = 5
+node = 1
+free_axes = ["z"]
+"""
+
+
+def _small(tmp_path):
+    (tmp_path / "s.toml").write_text(SMALL)
+    return str(tmp_path / "s.toml")
+
+
+@pytest.mark.parametrize(("argv", "count", "warned"), [
+    (["eig"], lambda o: len(o["cms_hz"]), "11 modes, not the default 20"),
+    (["eig", "--compare-fe"], lambda o: len(o["fe_hz"]), "11 modes, not the default 20"),
+    (["eig", "--method", "II"], lambda o: len(o["cms_hz"]), "modes, not the default 20"),
+    (["eig", "--at", "arm1:z=30"], lambda o: len(o["cms_hz"]), "modes, not the default 20"),
+    (["sweep", "--attach", "arm1", "--axis", "z", "--angles", "0:90:45"],
+     lambda o: len(o["cms_hz"][0]), "11 modes, not the default 20"),
+    (["cost"], lambda o: o["predicted"]["fe"]["eigenvalues"], "11 eigenvalues, not the default 30"),
+    (["fe-eig"], lambda o: len(o["fe_hz"]), None),
+], ids=["eig", "eig-compare-fe", "eig-method-II", "eig-at", "sweep", "cost", "fe-eig-enough"])
+def test_a_default_mode_count_above_the_model_is_reduced_with_a_warning(
+        capsys, tmp_path, argv, count, warned):
+    """Without --modes the default (20; cost 30) becomes what the model has, and a warning
+    says so; an explicit count above it stays an error (test_bad_input.py)."""
+    assert main([argv[0], _small(tmp_path), *argv[1:], "--json", "--quiet"]) == 0
+    captured = capsys.readouterr()
+    out, err = json.loads(captured.out), captured.err
+    if warned is None:
+        assert count(out) == 20 and err == ""
+    else:
+        assert count(out) <= 11 and err.startswith("cmsgen: warning: ") and warned in err
+        assert err.count("\n") == 1, err
+
+
+@pytest.mark.parametrize(("angles", "want"), [
+    (["--angles", "-90:90:90"], [-90.0, 0.0, 90.0]),
+    (["--angles", "-.5:.5:.5"], [-0.5, 0.0, 0.5]),
+    (["--angles", "-1e1:0:5"], [-10.0, -5.0, 0.0]),
+    (["--angles=-90:90:90"], [-90.0, 0.0, 90.0]),
+    (["--angles", "90:-90:-90"], [90.0, 0.0, -90.0]),
+], ids=["negative-start", "negative-fraction", "negative-exponent", "equals-form",
+        "negative-step"])
+def test_sweep_angles_may_start_negative(capsys, angles, want):
+    out = _json(capsys, ["sweep", PLATFORM, "--attach", "panel_left", "--axis", "x", *angles,
+                         "--modes", "8", "--json", "--quiet"])
+    assert out["angles"] == want and np.shape(out["cms_hz"]) == (3, 8)

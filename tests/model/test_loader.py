@@ -158,6 +158,23 @@ def test_missing_file(tmp_path):
         load_structure(tmp_path / "nope.toml")
 
 
+@pytest.mark.parametrize(("encode", "ok"), [
+    (lambda t: t.encode(), True),
+    (lambda t: b"\xef\xbb\xbf" + t.encode(), True),
+    (lambda t: b"\xef\xbb\xbf" + t.replace("\n", "\r\n").encode(), True),
+    (lambda t: b"\xef\xbb\xbf\xef\xbb\xbf" + t.encode(), False),
+], ids=["plain", "utf8-bom", "utf8-bom-crlf", "two-boms"])
+def test_structure_file_may_begin_with_a_byte_order_mark(tmp_path, encode, ok):
+    """A UTF-8 byte-order mark at the start is dropped (as in node CSVs); only one."""
+    path = tmp_path / "s.toml"
+    path.write_bytes(encode(two_beam_toml(free_axes='["x"]')))
+    if ok:
+        assert load_structure(path).instances == ("a", "b1")
+    else:
+        with pytest.raises(InputError, match="invalid TOML"):
+            load_structure(path)
+
+
 @pytest.mark.parametrize(("text", "ok"), [("p:70:uz", True), ("p:70", False), ("p:x:uz", False),
                                           ("p:70:uz:1", False)], ids=["full", "no-dof",
                                                                        "bad-node", "too-long"])

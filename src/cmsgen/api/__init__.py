@@ -13,8 +13,8 @@ True
 """
 
 from cmsgen.api.codegen import CodegenReport, codegen
-from cmsgen.api.common import MAC_FLAG, RIGID_HZ
-from cmsgen.api.cost import CostReport, cost
+from cmsgen.api.common import DEFAULT_MODES, MAC_FLAG, RIGID_HZ
+from cmsgen.api.cost import DEFAULT_COST_MODES, CostReport, cost
 from cmsgen.api.eig import CmsEigReport, eig, refuse_continuous, turned
 from cmsgen.api.fe import CheckReport, FEEigReport, check, fe_eig
 from cmsgen.api.fmu import FmuReport, fmu
@@ -23,7 +23,8 @@ from cmsgen.api.modes import ComponentModesReport, component_modes
 from cmsgen.api.state_space import SsReport, state_space
 from cmsgen.api.sweep import SweepReport, criterion, parse_angles, sweep
 
-__all__ = ["MAC_FLAG", "RIGID_HZ", "CheckReport", "CmsEigReport", "CodegenReport",
+__all__ = ["DEFAULT_COST_MODES", "DEFAULT_MODES", "MAC_FLAG", "RIGID_HZ", "CheckReport",
+           "CmsEigReport", "CodegenReport",
            "ComponentModesReport", "CostReport", "FEEigReport", "FmuReport", "FrfReport",
            "SsReport", "SweepReport", "check", "codegen", "component_modes", "cost",
            "criterion", "eig", "fe_eig", "fmu", "frf", "parse_angles", "parse_force",

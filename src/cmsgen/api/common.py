@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -12,8 +13,12 @@ from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
+from cmsgen.spec import MAX_FREQUENCY_HZ, check_maximum
 
-__all__ = ['MAC_FLAG', 'RIGID_HZ', 'locate_fault']
+__all__ = ['DEFAULT_MODES', 'MAC_FLAG', 'RIGID_HZ', 'locate_fault']
+
+#: Modes of ``eig``, ``fe-eig`` and ``sweep`` when no count is given: at most what the model has.
+DEFAULT_MODES = 20
 
 
 #: MAC below which a CMS/FE mode pair is flagged.
@@ -34,10 +39,36 @@ def _check_modes(n_modes: int, available: int, key: str = "n_modes") -> None:
                          f"{n_modes}", key=key)
 
 
+def _mode_count(n_modes: int | None, available: int, default: int = DEFAULT_MODES,
+                what: str = "the order of the model", key: str = "n_modes") -> int:
+    """``n_modes`` checked against ``available`` (:func:`_check_modes`); None (no count given):
+    ``default``, or all ``available`` modes if fewer, with a warning that says so.
+
+    Examples
+    --------
+    >>> _mode_count(None, 50), _mode_count(8, 50)
+    (20, 8)
+    >>> import warnings
+    >>> with warnings.catch_warnings(record=True) as seen:
+    ...     warnings.simplefilter("always")
+    ...     n = _mode_count(None, 11)
+    >>> n, str(seen[0].message)
+    (11, '11 modes, not the default 20: the model has only 11 (the order of the model)')
+    """
+    if n_modes is not None:
+        _check_modes(n_modes, available, key)
+        return n_modes
+    if available < default:
+        warnings.warn(f"{available} modes, not the default {default}: the model has only "
+                      f"{available} ({what})", UserWarning, stacklevel=3)
+        return max(available, 1)
+    return default
+
+
 def _check_cutoff(rigid_hz: float) -> float:
     if not (np.isfinite(rigid_hz) and rigid_hz > 0):
         raise InputError(f"must be a frequency > 0 Hz, got {rigid_hz}", key="rigid_hz")
-    return float(rigid_hz)
+    return float(check_maximum(rigid_hz, MAX_FREQUENCY_HZ, "rigid_hz", " Hz"))
 
 
 def locate_fault(gfe: GlobalFE, vector: np.ndarray) -> str:

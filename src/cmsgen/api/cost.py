@@ -8,6 +8,8 @@ the predicted ratio s (VI-21) stands beside the measured one.
 
 from __future__ import annotations
 
+import dataclasses
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,7 +20,11 @@ from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.cost import CostModel
 from cmsgen.synthesis.cost_inputs import COLUMNS, cost_model
 
-__all__ = ["CostReport", "cost"]
+__all__ = ["DEFAULT_COST_MODES", "CostReport", "cost"]
+
+#: Eigenvalues of the cost model when no count is given (the thesis's studies extract 30), at
+#: most the order of the synthesised model.
+DEFAULT_COST_MODES = 30
 
 
 @dataclass(frozen=True)
@@ -54,7 +60,7 @@ class CostReport:
                 "measured_cpu_ratio": self.measured_cpu_ratio}
 
 
-def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = False,
+def cost(path: str | Path | Structure, *, n_modes: int | None = None, measure: bool = False,
          columns: str = "profile", workers: int | Runner | None = None,
          scheduler: str | None = None) -> CostReport:
     """Section VI-2's prediction for a structure, optionally with measured times; the active
@@ -64,7 +70,9 @@ def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = Fal
     The prediction reduces no component. The measured ``eig`` runs its distinct component
     reductions on ``workers`` processes or the Dask ``scheduler`` (as :func:`cmsgen.api.eig`:
     a local cluster's start is then part of its wall-clock time, and the CPU times count
-    this process only); ``fe-eig`` runs here.
+    this process only); ``fe-eig`` runs here. ``n_modes`` eigenvalues are wanted (None:
+    :data:`DEFAULT_COST_MODES`, or the order of the synthesised model if lower, with a
+    warning).
 
     Examples
     --------
@@ -79,6 +87,7 @@ def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = Fal
     from cmsgen.api.fe import fe_eig
 
     structure = _structure(path)
+    asked, n_modes = n_modes, DEFAULT_COST_MODES if n_modes is None else n_modes
     if n_modes < 1:
         raise InputError(f"must be at least 1, got {n_modes}", key="n_modes")
     if columns not in COLUMNS:
@@ -86,7 +95,13 @@ def cost(path: str | Path | Structure, *, n_modes: int = 30, measure: bool = Fal
                          key="columns")
     with open_runner(workers, scheduler) as run:     # a bad count: refused before any work
         model = cost_model(structure, n_modes, columns)
-        if n_modes > min(model.n_reduced, model.n_fe - 1):
+        available = min(model.n_reduced, model.n_fe - 1)
+        if asked is None and n_modes > available:
+            warnings.warn(f"{available} eigenvalues, not the default {n_modes}: the "
+                          f"synthesised model has only {available}", UserWarning, stacklevel=2)
+            n_modes = available
+            model = dataclasses.replace(model, e_fe=n_modes)
+        if n_modes > available:
             raise InputError(f"must be at most {min(model.n_reduced, model.n_fe - 1)} (the "
                              f"order of the synthesised model), got {n_modes}", key="n_modes")
         if not measure:

@@ -12,7 +12,15 @@ import numpy as np
 
 from cmsgen.analysis.mac import REPEATED_RTOL, pair_modes
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
-from cmsgen.api.common import MAC_FLAG, RIGID_HZ, _check_cutoff, _check_modes, _round, _structure
+from cmsgen.api.common import (
+    MAC_FLAG,
+    RIGID_HZ,
+    _check_cutoff,
+    _check_modes,
+    _mode_count,
+    _round,
+    _structure,
+)
 from cmsgen.api.fe import solve_global
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import IndefiniteError, InputError
@@ -87,12 +95,15 @@ class CmsEigReport:
         return out
 
 
-def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
+def eig(path: str | Path | Structure, n_modes: int | None = None, *, method: str = "III",
         compare_fe: bool = False, at: Sequence[str] = (),
         cache_dir: str | Path | None = None, rigid_hz: float = RIGID_HZ,
         mode_sets: Mapping[str, str] | None = None, workers: int | Runner | None = None,
         scheduler: str | None = None) -> CmsEigReport:
-    """Eigen-analysis of the synthesised low-order model (method III, model D).
+    """Eigen-analysis of the synthesised low-order model (method III, model D): the lowest
+    ``n_modes`` modes (None: :data:`~cmsgen.api.common.DEFAULT_MODES`, or all the model has
+    if fewer, with a warning; a count above the order of the model is an
+    :class:`~cmsgen.errors.InputError`).
 
     ``mode_sets`` (``{COMPONENT: "SET[:NORMAL]"}``, ``--set``) overrides component mode sets
     for this run (:func:`~cmsgen.model.overrides.with_mode_sets`).
@@ -131,7 +142,7 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     with open_runner(workers, scheduler) as run:
         model = synthesise(structure, cache=cache, runner=run)
     t1 = time.perf_counter()
-    _check_modes(n_modes, model.n_dof)
+    asked, n_modes = n_modes, _mode_count(n_modes, model.n_dof)
     try:
         res = reduced_eigen(model, rigid_hz)
     except IndefiniteError as exc:
@@ -148,7 +159,8 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
         timing["total"] = t2 - t0
         return CmsEigReport(structure, model, cms, _round(timing), **common)
     gfe = assemble_global(structure)
-    _check_modes(n_modes, gfe.n_dof - 1)
+    n_modes = _fe_count(asked, n_modes, gfe.n_dof)
+    cms = cms[:n_modes]
     fe = solve_global(gfe, n_modes, rigid_hz)
     fe_hz = fe.frequencies_hz
     t3 = time.perf_counter()
@@ -164,6 +176,16 @@ def eig(path: str | Path | Structure, n_modes: int = 20, *, method: str = "III",
     timing.update({"fe": t3 - t2, "total": t3 - t0})
     return CmsEigReport(structure, model, cms, _round(timing), fe_hz=fe_hz, fe_dof=gfe.n_dof,
                         mac_pair=idx, mac_value=val, **common)
+
+
+def _fe_count(asked: int | None, n_modes: int, n_fe: int) -> int:
+    """The mode count of a comparison with the global FE model of ``n_fe`` DOFs (whose
+    eigensolver finds at most ``n_fe - 1``): ``n_modes`` checked if the user gave it, else
+    reduced to ``n_fe - 1`` if need be (with a warning)."""
+    if asked is None and n_modes > n_fe - 1:
+        return _mode_count(None, n_fe - 1, n_modes, "the global FE model's DOFs minus one")
+    _check_modes(n_modes, n_fe - 1)
+    return n_modes
 
 
 def refuse_continuous(structure: Structure) -> None:
@@ -229,7 +251,8 @@ def turned_joint_axes(angles: Mapping[str, float]) -> dict[str, np.ndarray]:
     return {name: gimbal_axes(alpha) for name, alpha in _turns(angles).items()}
 
 
-def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compare_fe: bool,
+def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str,
+                  compare_fe: bool,
                   at: Sequence[str], cache_dir: str | Path | None,
                   rigid_hz: float = RIGID_HZ, workers: int | Runner | None = None,
                   scheduler: str | None = None) -> CmsEigReport:
@@ -256,7 +279,7 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compa
                               f"{exc.message}", location=f"coordinate {lin.names[j]}",
                               vector=vec[:, 0]) from None
     t1 = time.perf_counter()
-    _check_modes(n_modes, freq.size)
+    asked, n_modes = n_modes, _mode_count(n_modes, int(freq.size))
     cms = freq[:n_modes]
     timing = {"symbolic": t1 - t0}
     reductions = {"done": cache.reductions, "reused": cache.reused}
@@ -267,7 +290,8 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int, method: str, compa
         timing["total"] = t1 - t0
         return CmsEigReport(structure, None, cms, _round(timing), **common)
     gfe = assemble_global(turned(structure, angles), joint_axes=turned_joint_axes(angles))
-    _check_modes(n_modes, gfe.n_dof - 1)
+    n_modes = _fe_count(asked, n_modes, gfe.n_dof)
+    cms = cms[:n_modes]
     fe = solve_global(gfe, n_modes, rigid_hz)
     t2 = time.perf_counter()
     timing.update({"fe": t2 - t1, "total": t2 - t0})

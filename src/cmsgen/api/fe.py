@@ -11,7 +11,7 @@ import numpy as np
 
 from cmsgen.analysis.eigen import EigenResult, eigensolve
 from cmsgen.analysis.sturm import sturm_count
-from cmsgen.api.common import RIGID_HZ, _check_cutoff, locate_fault
+from cmsgen.api.common import RIGID_HZ, _check_cutoff, _mode_count, locate_fault
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import IndefiniteError, InputError, MechanismError, ModelError, SolverError
 from cmsgen.fe.checks import FECheck, check_fe
@@ -195,7 +195,7 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
                         "global_counts": t4 - t3}, glob, tuple(m for _, m in faults), rigid_hz)
 
 
-def fe_eig(path: str | Path | Structure, n_modes: int = 20, *,
+def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,
            rigid_hz: float = RIGID_HZ) -> FEEigReport:
     """Global finite-element eigen-analysis of the whole assembled structure.
 
@@ -203,8 +203,9 @@ def fe_eig(path: str | Path | Structure, n_modes: int = 20, *,
     ----------
     path : str, Path or Structure
         The structure file (or an already loaded structure).
-    n_modes : int
-        Number of modes, rigid-body modes included.
+    n_modes : int, optional
+        Number of modes, rigid-body modes included (at most the DOFs less one); None:
+        :data:`~cmsgen.api.common.DEFAULT_MODES`, or all there are if fewer (with a warning).
     rigid_hz : float
         Rigid-body cut-off (Hz): modes below it are reported at 0 Hz; eigenvalues below
         −(2π rigid_hz)² (beyond round-off) raise :class:`cmsgen.errors.IndefiniteError`
@@ -222,8 +223,9 @@ def fe_eig(path: str | Path | Structure, n_modes: int = 20, *,
     structure = path if isinstance(path, Structure) else load_structure(path)
     gfe = assemble_global(structure)
     t1 = time.perf_counter()
-    if not 1 <= n_modes < gfe.n_dof:
+    if n_modes is not None and not 1 <= n_modes < gfe.n_dof:
         raise InputError(f"must be between 1 and {gfe.n_dof - 1}, got {n_modes}", key="n_modes")
+    n_modes = _mode_count(n_modes, gfe.n_dof - 1, what="the global FE model's DOFs minus one")
     result = solve_global(gfe, n_modes, rigid_hz)
     t2 = time.perf_counter()
     timing = {"assemble": t1 - t0, **result.timing_s, "total": t2 - t0}

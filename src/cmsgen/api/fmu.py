@@ -19,6 +19,7 @@ from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
+from cmsgen.spec import MAX_AMPLITUDE
 
 __all__ = ["FmuReport", "check_fmu_path", "default_inputs", "fmu"]
 
@@ -86,6 +87,16 @@ def default_inputs(structure: Structure) -> list[str]:
             *(f"{a.name}:{axis}" for a in structure.attachments for axis in a.free_axes)]
 
 
+def _check_values(values: Mapping[str, float] | None, key: str) -> None:
+    """Start values and nominals are finite and within ±:data:`~cmsgen.spec.MAX_AMPLITUDE`
+    (written into C as literals; checked before any build)."""
+    for name, value in (values or {}).items():
+        v = float(value)
+        if not (abs(v) <= MAX_AMPLITUDE):           # also NaN
+            raise InputError(f"{name}={value!r}: the value must be finite and within "
+                             f"±{MAX_AMPLITUDE:g}", key=key)
+
+
 def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] | None = None,
         outputs: Sequence[str] | None = None, start: Mapping[str, float] | None = None,
         nominal: Mapping[str, float] | None = None, version: str = "2.0", cc: str = "cc",
@@ -133,6 +144,8 @@ def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] 
         raise InputError(f"FMI version {version!r} is not one of {', '.join(VERSIONS)}",
                          key="version")
     out = check_fmu_path(out)
+    _check_values(start, "start")
+    _check_values(nominal, "nominal")
     structure = path if isinstance(path, Structure) else load_structure(path)
     if inputs is None:
         inputs = default_inputs(structure)

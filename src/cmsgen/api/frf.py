@@ -19,6 +19,7 @@ from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
+from cmsgen.spec import MAX_AMPLITUDE, MAX_ANGLE_DEG, MAX_FREQUENCY_HZ, check_maximum
 from cmsgen.synthesis.dofmap import dof_rows, force_matrix
 from cmsgen.synthesis.reduced import synthesise
 
@@ -26,7 +27,8 @@ __all__ = ['FrfReport', 'frf', 'parse_force']
 
 
 def parse_force(text: str, where: str = "forces") -> Load:
-    """``INSTANCE:NODE:DOF[:AMP[:PHASE]]`` (phase in degrees) as a :class:`Load`.
+    """``INSTANCE:NODE:DOF[:AMP[:PHASE]]`` (phase in degrees) as a :class:`Load`; |AMP| ≤
+    :data:`~cmsgen.spec.MAX_AMPLITUDE`, |PHASE| ≤ :data:`~cmsgen.spec.MAX_ANGLE_DEG`.
 
     Examples
     --------
@@ -44,6 +46,11 @@ def parse_force(text: str, where: str = "forces") -> Load:
         raise InputError(f"{text!r}: amplitude and phase must be numbers", key=where) from None
     if not np.all(np.isfinite(nums)):
         raise InputError(f"{text!r}: amplitude and phase must be finite", key=where)
+    for value, maximum, what in zip(nums, (MAX_AMPLITUDE, MAX_ANGLE_DEG),
+                                    ("amplitude", "phase (deg)"), strict=False):
+        if abs(value) > maximum:
+            raise InputError(f"{text!r}: the {what} {value:g} is beyond ±{maximum:g}: not a "
+                             "plausible value (and products of it overflow)", key=where)
     return Load(address, *nums)
 
 
@@ -78,9 +85,11 @@ class FrfReport:
 def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
     if not (np.isfinite(fmin) and fmin >= 0):
         raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="fmin")
+    check_maximum(fmin, MAX_FREQUENCY_HZ, "fmin", " Hz")
     if not (np.isfinite(fmax) and fmax > fmin):
         raise InputError(f"must be a finite frequency above the lowest one ({fmin}), got "
                          f"{fmax}", key="fmax")
+    check_maximum(fmax, MAX_FREQUENCY_HZ, "fmax", " Hz")
     if points < 1:
         raise InputError(f"must be at least 1, got {points}", key="points")
     # the grid, and per response a complex value and its FE twin at every frequency

@@ -10,12 +10,13 @@ from pathlib import Path
 
 import numpy as np
 
-from cmsgen.api.common import _check_modes, _round, _structure
+from cmsgen.api.common import _mode_count, _round, _structure
 from cmsgen.errors import InputError
 from cmsgen.model.structure import AXES, Attachment, Structure
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
+from cmsgen.spec import MAX_ANGLE_DEG
 from cmsgen.synthesis.criterion import LocalDeformation, local_deformation
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
 from cmsgen.synthesis.solve import reduced_eigen
@@ -26,24 +27,47 @@ ANGLE_BLOCK = 8     # angles per task: a re-synthesis takes milliseconds, a task
 
 
 def parse_angles(text: str, where: str = "angles") -> np.ndarray:
-    """``START:STOP:STEP`` in degrees, STOP included (``0:350:10`` → 36 angles).
+    """``START:STOP:STEP`` in degrees, STOP included (``0:350:10`` → 36 angles): STEP must
+    lead from START to STOP in a whole number of steps (``0:10:3`` is refused, not cut
+    short at 9), and every angle lie within ±:data:`~cmsgen.spec.MAX_ANGLE_DEG`.
 
     Examples
     --------
     >>> parse_angles("0:350:10").size, parse_angles("0:90:45").tolist()
     (36, [0.0, 45.0, 90.0])
+    >>> parse_angles("-90:90:90").tolist(), parse_angles("30:30:5").tolist()
+    ([-90.0, 0.0, 90.0], [30.0])
+    >>> parse_angles("0:10:3")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: angles: '0:10:3': STEP 3 does not land on STOP 10 (the angles \
+would end at 9, and STOP is included); give a STEP that divides STOP - START
     """
     try:
         start, stop, step = (float(v) for v in text.split(":"))
     except ValueError:
         raise InputError(f"{text!r} is not of the form START:STOP:STEP", key=where) from None
-    if not np.all(np.isfinite([start, stop, step])) or step == 0 or (stop - start) * step < 0:
+    if not np.all(np.isfinite([start, stop, step])):
+        raise InputError(f"{text!r}: START, STOP and STEP must be finite", key=where)
+    for value in (start, stop):
+        if abs(value) > MAX_ANGLE_DEG:
+            raise InputError(f"{text!r}: the angle {value:g} deg is beyond ±{MAX_ANGLE_DEG:g} "
+                             "deg: not a plausible value", key=where)
+    if step == 0 or (stop - start) * step < 0:
         raise InputError(f"{text!r}: STEP must be non-zero and lead from START to STOP",
                          key=where)
-    n = int(np.floor((stop - start) / step + 1e-9)) + 1
-    if n > 100000:
-        raise InputError(f"{text!r}: too many angles ({n})", key=where)
-    return start + step * np.arange(n)
+    steps = (stop - start) / step if stop != start else 0.0
+    whole = round(steps)
+    if whole + 1 > 100000:
+        raise InputError(f"{text!r}: too many angles ({whole + 1})", key=where)
+    if abs(steps - whole) > 1e-9 * max(1.0, abs(steps)):
+        last = start + step * np.floor(steps)
+        raise InputError(f"{text!r}: STEP {step:g} does not land on STOP {stop:g} (the angles "
+                         f"would end at {last:g}, and STOP is included); give a STEP that "
+                         "divides STOP - START", key=where)
+    angles = start + step * np.arange(whole + 1)
+    angles[-1] = stop                  # exactly, whatever the round-off of the steps
+    return angles
 
 
 @dataclass(frozen=True)
@@ -63,10 +87,12 @@ class SweepReport:
 
 
 def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence[float] | str,
-          n_modes: int = 20, *, workers: int | Runner | None = None,
+          n_modes: int | None = None, *, workers: int | Runner | None = None,
           scheduler: str | None = None) -> SweepReport:
     """Turn attachment ``attach`` about its own ``axis`` by each angle (degrees, from its
-    nominal orientation) and re-synthesise without recomputing any mode set (VI-2-5-4).
+    nominal orientation) and re-synthesise without recomputing any mode set (VI-2-5-4); the
+    lowest ``n_modes`` at each angle (None: :data:`~cmsgen.api.common.DEFAULT_MODES`, or all
+    the model has if fewer, with a warning).
 
     The reductions and the angles (in blocks of ``ANGLE_BLOCK``) are tasks of ``workers``
     processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`).
@@ -79,6 +105,9 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
     (2, 8)
     """
     ang = parse_angles(angles) if isinstance(angles, str) else np.asarray(angles, float)
+    if ang.size and not (np.all(np.isfinite(ang)) and np.abs(ang).max() <= MAX_ANGLE_DEG):
+        raise InputError(f"every angle must be finite and within ±{MAX_ANGLE_DEG:g} deg",
+                         key="angles")
     if axis not in AXES:
         raise InputError(f"must be one of x, y, z, got {axis!r}", key="axis")
     t0 = time.perf_counter()
@@ -87,7 +116,7 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
     with open_runner(workers, scheduler) as run:
         with stage("component reductions and synthesis"):
             model = synthesise(structure, runner=run)
-        _check_modes(n_modes, model.n_dof)
+        n_modes = _mode_count(n_modes, model.n_dof)
         t1 = time.perf_counter()
         blocks = [ang[i:i + ANGLE_BLOCK] for i in range(0, ang.size, ANGLE_BLOCK)]
         done = run.map(_angles, blocks, shared=(model, att, axis, n_modes),

@@ -12,6 +12,7 @@ each, ``cmsgen: warning: …``.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import warnings
 from collections.abc import Sequence
@@ -26,6 +27,8 @@ __all__ = ["build_parser", "main"]
 EXIT_PIPE = 141
 #: Exit status of an interrupted command (128 + SIGINT).
 EXIT_INTERRUPTED = 130
+#: Command-line words that are negative values (``-90:90:90``, ``-1e3``, ``-.5``), not options.
+_NEGATIVE_VALUE = re.compile(r"-\.?[0-9]")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -44,6 +47,14 @@ def build_parser() -> argparse.ArgumentParser:
     class _Parser(argparse.ArgumentParser):
         def error(self, message: str) -> None:  # one line, exit 2, as the contract asks
             self.exit(2, f"{self.prog}: error: {message}\n")
+
+        def _parse_optional(self, arg_string: str):  # type: ignore[override]
+            # A word of a minus and a digit is a value, never an option (no cmsgen option
+            # begins so): argparse takes only -5 and -.5 for negative numbers, and would
+            # read "--angles -90:90:90" or "--fmin -1e3" as an option without its value.
+            if _NEGATIVE_VALUE.match(arg_string):
+                return None                     # None: a positional word (every Python)
+            return super()._parse_optional(arg_string)
 
     parser = _Parser(prog="cmsgen", description="Component-mode synthesis and symbolic "
                      "model generation for flexible spacecraft.")

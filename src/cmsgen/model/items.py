@@ -11,6 +11,8 @@ from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES
 from cmsgen.model.structure import DofAddress, Load, Output, Payload
 from cmsgen.spec import (
+    MAX_AMPLITUDE,
+    MAX_ANGLE_DEG,
     MAX_LENGTH,
     MAX_MASS,
     check_keys,
@@ -121,8 +123,8 @@ def read_load(t: Mapping[str, Any], where: str, instances: set[str]) -> Load:
     check_keys(t, LOAD_KEYS, where, required=("dof",))
     return Load(parse_dof_address(get_str(t, "dof", where), join(where, "dof"),
                                   instances=instances),
-                get_float(t, "amplitude", where, default=1.0),
-                get_float(t, "phase", where, default=0.0))
+                get_float(t, "amplitude", where, default=1.0, maximum=MAX_AMPLITUDE),
+                get_float(t, "phase", where, default=0.0, maximum=MAX_ANGLE_DEG))
 
 
 def read_output(t: Mapping[str, Any], where: str, instances: set[str]) -> Output:

@@ -100,7 +100,8 @@ MAX_FILE_BYTES = 64 * 2**20
 
 
 def _read_text(path: Path) -> str:
-    """The UTF-8 text of a structure file, every fault an :class:`InputError`."""
+    """The UTF-8 text of a structure file (a leading byte-order mark dropped, as for node
+    CSVs), every fault an :class:`InputError`."""
     if path.is_dir():
         raise InputError("is a folder, not a structure file", file=path)
     if path.exists() and not path.is_file():
@@ -122,6 +123,7 @@ def _read_text(path: Path) -> str:
         line = raw[:exc.start].count(b"\n") + 1
         raise InputError(f"line {line}: not UTF-8 text (byte {exc.start}); a structure file "
                          "is TOML, UTF-8 encoded", file=path) from None
+    text = text.removeprefix("\ufeff")   # a byte-order mark (some Windows editors write one)
     if "\0" in text:
         line = text[:text.index("\0")].count("\n") + 1
         raise InputError(f"line {line}: a NUL byte; a structure file is TOML text", file=path)

@@ -127,7 +127,9 @@ class Runner:
     workers : int, optional
         1: in this process; N ≥ 2: a local cluster of N processes; None: automatic.
     scheduler : str, optional
-        Address of a running Dask scheduler (beats ``workers``).
+        Address of a running Dask scheduler (beats ``workers``); a malformed one is an
+        :class:`~cmsgen.errors.InputError` here (:func:`~cmsgen.runtime.dask_client.
+        check_address`), an unreachable one at the first map.
     where : str
         The key of input errors about the scheduler (the option or ``CMSGEN_SCHEDULER``).
 
@@ -141,7 +143,9 @@ class Runner:
     def __init__(self, workers: int | None = None, scheduler: str | None = None,
                  where: str = "scheduler") -> None:
         self.workers = parse_workers(workers)
-        self.scheduler = scheduler
+        # a malformed address is refused here, before any work (connected at the first map)
+        self.scheduler = (None if scheduler is None
+                          else dask_client.check_address(scheduler, where))
         self.where = where                    # the key of errors about the scheduler
         self._cluster = None
         self._client = None

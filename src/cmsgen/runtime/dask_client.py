@@ -22,9 +22,14 @@ from typing import Any
 
 from cmsgen.errors import ClusterError, InputError
 
-__all__ = ["CONNECT_S", "close", "connect", "lost_worker", "start_local", "worker_environ"]
+__all__ = ["CONNECT_S", "SCHEMES", "check_address", "close", "connect", "lost_worker",
+           "start_local", "worker_environ"]
 
 CONNECT_S = 10              # seconds to wait for a scheduler that does not answer
+#: The address schemes of Dask's comms cmsgen connects by, ``SCHEME://HOST:PORT`` (``tcp``
+#: when none is written); ``tls`` and ``wss`` need Dask's TLS configuration
+#: (``distributed.comm.tls.*``). Dask's ``inproc://`` names a scheduler inside one process.
+SCHEMES = ("tcp", "tls", "ws", "wss")
 
 
 def _quiet_dask() -> None:
@@ -54,33 +59,84 @@ def _why(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
+def check_address(address: str, where: str = "scheduler") -> str:
+    """``address`` (stripped) if it is a scheduler address: ``[SCHEME://]HOST:PORT`` with
+    SCHEME one of :data:`SCHEMES` (default ``tcp``) and PORT in 1 … 65535 (IPv6 hosts in
+    brackets); else an :class:`InputError` on ``where`` — before any client is made (Dask
+    itself would retry for seconds and fail with a ``ValueError``).
+
+    Examples
+    --------
+    >>> check_address(" tcp://10.0.0.2:8786 "), check_address("[::1]:8786")
+    ('tcp://10.0.0.2:8786', '[::1]:8786')
+    >>> check_address("bogus", "--scheduler")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --scheduler: 'bogus' is not of the form tcp://HOST:PORT: no port \
+(a Dask scheduler address; HOST:PORT and the schemes tls, ws, wss work too)
+    """
+    text = address.strip()
+    scheme, sep, location = text.partition("://")
+    if not sep:
+        scheme, location = "tcp", text
+    if scheme == "inproc":
+        why = "an inproc:// scheduler lives inside one process; give its tcp:// address"
+    elif scheme not in SCHEMES:
+        why = f"unknown scheme {scheme!r}"
+    else:
+        host, colon, port = location.rpartition(":")
+        bracketed = host.startswith("[") and host.endswith("]")
+        if not colon:
+            why = "no port"
+        elif ":" in host and not bracketed:
+            why = "an IPv6 host goes in brackets, e.g. [::1]:8786"
+        elif not host.strip("[]") or any(c in host for c in " /?#@"):
+            why = f"bad host {host!r}"
+        elif not (port.isdigit() and 1 <= int(port) <= 65535):
+            why = f"the port must be an integer in 1 … 65535, got {port!r}"
+        else:
+            return text
+    raise InputError(f"{address!r} is not of the form tcp://HOST:PORT: {why} (a Dask scheduler "
+                     f"address; HOST:PORT and the schemes {', '.join(SCHEMES[1:])} work too)",
+                     key=where)
+
+
 def connect(address: str, where: str = "scheduler") -> Any:
     """A client of the Dask scheduler at ``address``; an :class:`InputError` on ``where``
-    when it is not of the form ``tcp://HOST:PORT`` or cannot be reached.
+    when it is not an address (:func:`check_address`) or cannot be reached.
 
     Examples
     --------
     >>> connect("tcp://nohost", "scheduler")
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: scheduler: 'tcp://nohost' is not of the form tcp://HOST:PORT
+    cmsgen.errors.InputError: scheduler: 'tcp://nohost' is not of the form tcp://HOST:PORT: \
+no port (a Dask scheduler address; HOST:PORT and the schemes tls, ws, wss work too)
     """
+    address = check_address(address, where)
+    scheme, sep, location = address.partition("://")
+    host, _, port = (location if sep else address).rpartition(":")
     try:
-        if address.startswith("tcp://"):      # refused at once here; Dask would retry
-            host, _, port = address[len("tcp://"):].rpartition(":")
-            try:
-                number = int(port)
-            except ValueError:
-                raise InputError(f"{address!r} is not of the form tcp://HOST:PORT",
-                                 key=where) from None
-            socket.create_connection((host.strip("[]"), number), timeout=CONNECT_S).close()
+        # refused at once here; Dask would retry, and a failed Client prints at exit
+        socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_S).close()
         _quiet_dask()
         from distributed import Client
+        from distributed.security import Security
 
+        if scheme in ("tls", "wss") and Security().get_connection_args("client")[
+                "ssl_context"] is None:
+            raise InputError(f"{address!r}: a {scheme}:// scheduler needs Dask's TLS "
+                             "configuration (distributed.comm.tls.ca-file, "
+                             "distributed.comm.tls.client.cert), which is not set", key=where)
         return Client(address, timeout=CONNECT_S, set_as_default=False)
     except (OSError, TimeoutError) as exc:
         raise InputError(f"cannot reach the Dask scheduler {address!r}: {_why(exc)}",
                          key=where) from None
+    except InputError:
+        raise
+    except ValueError as exc:                 # what Dask refuses that check_address let by
+        raise InputError(f"{address!r} is not a Dask scheduler address Dask accepts: "
+                         f"{_why(exc)}", key=where) from None
 
 
 def worker_environ(blas_threads: int) -> dict[str, str | None]:

@@ -23,6 +23,7 @@ from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import AXES, AxisKind, DofAddress, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
+from cmsgen.spec import MAX_ANGLE_DEG
 from cmsgen.symbolic.bodies import NodeLoad
 from cmsgen.symbolic.lagrange import SymbolicModel, build_model
 from cmsgen.symbolic.linearise import LinearModel, configuration, linearise
@@ -49,8 +50,9 @@ def parse_at(items: Sequence[str] | Mapping[str, float] | None,
              structure: Structure | None = None) -> dict[str, float]:
     """``["NAME:AXIS=DEG", …]`` as ``{"NAME:AXIS": DEG}``, checked against ``structure``.
 
-    Raises :class:`InputError` (key ``at``) for a malformed item, a non-finite angle, an
-    axis given twice, an unknown attachment, the root, or an axis that is not free.
+    Raises :class:`InputError` (key ``at``) for a malformed item, a non-finite angle or one
+    beyond ±:data:`~cmsgen.spec.MAX_ANGLE_DEG`, an axis given twice, an unknown attachment,
+    the root, or an axis that is not free.
 
     Examples
     --------
@@ -85,6 +87,9 @@ def parse_at(items: Sequence[str] | Mapping[str, float] | None,
                              key="at") from None
         if not math.isfinite(value):
             raise InputError(f"{text!r}: the angle must be finite", key="at")
+        if abs(value) > MAX_ANGLE_DEG:
+            raise InputError(f"{text!r}: the angle {value:g} deg is beyond ±{MAX_ANGLE_DEG:g} "
+                             "deg: not a plausible value", key="at")
         if axis not in AXES:
             raise InputError(f"{text!r}: AXIS must be one of x, y, z", key="at")
         if key in out:

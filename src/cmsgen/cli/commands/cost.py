@@ -26,8 +26,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``cost`` sub-command."""
     p = sub.add_parser("cost", help="predicted (and measured) cost: global FE vs synthesis")
     p.add_argument("file", help="structure file (TOML)")
-    p.add_argument("--modes", type=int, default=30,
-                   help="eigenvalues extracted (default 30, as in the thesis's studies)")
+    p.add_argument("--modes", type=int, default=None,
+                   help=f"eigenvalues extracted (default {api.DEFAULT_COST_MODES}, as in the "
+                        "thesis's studies, or the order of the synthesised model if lower: a "
+                        "warning says so)")
     p.add_argument("--columns", default="profile", choices=("profile", "factor"),
                    help="active columns C from the RCM matrix profile (banded solver, the "
                         "thesis's; default) or from the sparse factor (one factorisation each)")

@@ -30,7 +30,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``eig`` sub-command."""
     p = sub.add_parser("eig", help="eigen-analysis of the synthesised low-order model")
     p.add_argument("file", help="structure file (TOML)")
-    p.add_argument("--modes", type=int, default=20, help="number of modes (default 20)")
+    p.add_argument("--modes", type=int, default=None,
+                   help=f"number of modes (default {api.DEFAULT_MODES}, or all the model has "
+                        "if fewer: a warning says so)")
     p.add_argument("--method", default="III", choices=("III", "II", "I"),
                    help="synthesis method (default III)")
     p.add_argument("--at", action="append", default=[], metavar="NAME:AXIS=DEG",

@@ -19,7 +19,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``fe-eig`` sub-command."""
     p = sub.add_parser("fe-eig", help="eigen-analysis of the global finite-element model")
     p.add_argument("file", help="structure file (TOML)")
-    p.add_argument("--modes", type=int, default=20, help="number of modes (default 20)")
+    p.add_argument("--modes", type=int, default=None,
+                   help=f"number of modes (default {api.DEFAULT_MODES}, or all the model has "
+                        "if fewer: a warning says so)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     p.add_argument("--rigid-cutoff", type=float, default=api.RIGID_HZ, metavar="HZ",
                    help="frequency below which a mode is a rigid-body mode, reported at 0 Hz; "

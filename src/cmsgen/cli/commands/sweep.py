@@ -30,7 +30,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--axis", required=True, choices=("x", "y", "z"), help="its own axis")
     p.add_argument("--angles", required=True, metavar="START:STOP:STEP",
                    help="angles in degrees, STOP included")
-    p.add_argument("--modes", type=int, default=20, help="number of modes (default 20)")
+    p.add_argument("--modes", type=int, default=None,
+                   help=f"number of modes (default {api.DEFAULT_MODES}, or all the model has "
+                        "if fewer: a warning says so)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
     add_cluster_options(p)

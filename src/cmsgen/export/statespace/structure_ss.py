@@ -39,6 +39,7 @@ from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
+from cmsgen.spec import MAX_DAMPING_RATIO
 from cmsgen.synthesis.dofmap import dof_rows
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
 
@@ -213,10 +214,12 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         raise InputError("at least one input is needed", key="inputs")
     if not outputs:
         raise InputError("at least one output is needed", key="outputs")
-    if modal_damping is not None and not (math.isfinite(modal_damping) and modal_damping >= 0):
-        # zeta < 0 gives unstable poles; zeta >= 1 (overdamped) is legal
-        raise InputError(f"the modal damping ratio must be finite and >= 0 (zeta >= 1 is "
-                         f"overdamped, allowed), got {modal_damping!r}", key="modal_damping")
+    if modal_damping is not None and not (math.isfinite(modal_damping) and modal_damping >= 0
+                                          and modal_damping <= MAX_DAMPING_RATIO):
+        # zeta < 0 gives unstable poles; zeta >= 1 (overdamped) is legal, up to a bound
+        raise InputError(f"the modal damping ratio must be finite, >= 0 and <= "
+                         f"{MAX_DAMPING_RATIO:g} (zeta >= 1 is overdamped, allowed), got "
+                         f"{modal_damping!r}", key="modal_damping")
     cache = ModeSetCache() if cache is None else cache
     model = synthesise(structure, cache=cache, runner=runner)
     mass, stiff, visc = model.mass, model.stiffness, model.viscous
