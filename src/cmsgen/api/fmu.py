@@ -21,6 +21,7 @@ from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
+from cmsgen.spec import MAX_AMPLITUDE
 
 __all__ = ["FmuReport", "check_fmu_path", "check_values", "default_inputs", "fmu"]
 
@@ -72,9 +73,9 @@ def check_fmu_path(path: str | Path) -> Path:
 
 def check_values(start: Mapping[str, float] | None = None,
                  nominal: Mapping[str, float] | None = None) -> None:
-    """Refuse a start value that is not a finite number, or a nominal that is not a positive
-    finite one (:class:`InputError` keyed ``start`` or ``nominal``): the values are written
-    into the FMU's C source and its model description.
+    """Refuse a start value that is not a finite number within ±:data:`~cmsgen.spec.MAX_AMPLITUDE`,
+    or a nominal that is not a positive one within it (:class:`InputError` keyed ``start`` or
+    ``nominal``): the values are written into the FMU's C source and its model description.
 
     Examples
     --------
@@ -89,10 +90,13 @@ got inf
         if not _is_number(value) or not math.isfinite(value):
             raise InputError(f"the start value of {name!r} must be a finite number, got "
                              f"{value!r}", key="start")
+        if abs(value) > MAX_AMPLITUDE:
+            raise InputError(f"the start value of {name!r} must be within ±{MAX_AMPLITUDE:g}, "
+                             f"got {value!r}", key="start")
     for name, value in (nominal or {}).items():
-        if not _is_number(value) or not (math.isfinite(value) and value > 0.0):
-            raise InputError(f"the nominal value of {name!r} must be positive and finite, "
-                             f"got {value!r}", key="nominal")
+        if not _is_number(value) or not (math.isfinite(value) and 0.0 < value <= MAX_AMPLITUDE):
+            raise InputError(f"the nominal value of {name!r} must be positive, finite and at "
+                             f"most {MAX_AMPLITUDE:g}, got {value!r}", key="nominal")
 
 
 def _is_number(value: object) -> bool:

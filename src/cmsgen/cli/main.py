@@ -12,6 +12,7 @@ each, ``cmsgen: warning: …``.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import warnings
 from collections.abc import Sequence
@@ -20,12 +21,36 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     import argparse
 
-__all__ = ["build_parser", "main"]
+__all__ = ["attach_negative_values", "build_parser", "main"]
 
 #: Exit status of a command whose standard output was closed early (128 + SIGPIPE).
 EXIT_PIPE = 141
 #: Exit status of an interrupted command (128 + SIGINT).
 EXIT_INTERRUPTED = 130
+#: Command-line words that are negative values (``-90:90:90``, ``-1e3``, ``-.5``), not options.
+_NEGATIVE_VALUE = re.compile(r"-\.?[0-9]")
+
+
+def attach_negative_values(argv: Sequence[str]) -> list[str]:
+    """``--opt -90:90:90`` as ``--opt=-90:90:90`` (argparse's own form of an option's value).
+
+    argparse takes only ``-5`` and ``-.5`` for negative numbers and reads any other word of a
+    minus and a digit (``-90:90:90``, ``-1e3``) as an unknown option; no cmsgen option begins
+    so, so such a word after a long option is that option's value.
+
+    Examples
+    --------
+    >>> attach_negative_values(["sweep", "s.toml", "--angles", "-90:90:90", "--json"])
+    ['sweep', 's.toml', '--angles=-90:90:90', '--json']
+    """
+    out: list[str] = []
+    for word in argv:
+        if (out and _NEGATIVE_VALUE.match(word) and out[-1].startswith("--")
+                and "=" not in out[-1] and out[-1] != "--"):
+            out[-1] = f"{out[-1]}={word}"
+        else:
+            out.append(word)
+    return out
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -91,7 +116,7 @@ def _run(argv: Sequence[str] | None, state: dict) -> int:
     from cmsgen.errors import CmsgenError, InputError, ModelError
 
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(attach_negative_values(sys.argv[1:] if argv is None else argv))
     state["debug"] = args.debug
     from cmsgen.cli.common import apply_runtime_options
 
