@@ -54,8 +54,8 @@ def test_bad_cluster_arguments_name_the_parameter(library_functions, tmp_path, k
     ({"start": {"platform:eta1": float("nan")}}, "start", "finite number, got nan"),
     ({"start": {"platform:eta1": float("inf")}}, "start", "finite number, got inf"),
     ({"start": {"platform:eta1": True}}, "start", "finite number, got True"),
-    ({"nominal": {"platform:eta1": float("inf")}}, "nominal", "positive and finite"),
-    ({"nominal": {"platform:eta1": -1.0}}, "nominal", "positive and finite"),
+    ({"nominal": {"platform:eta1": float("inf")}}, "nominal", "positive, finite"),
+    ({"nominal": {"platform:eta1": -1.0}}, "nominal", "positive, finite"),
 ], ids=["start-nan", "start-inf", "start-bool", "nominal-inf", "nominal-negative"])
 def test_bad_values_are_refused_before_the_library_is_built(library_functions, tmp_path, kw,
                                                             key, match):

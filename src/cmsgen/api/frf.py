@@ -167,9 +167,9 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         model = synthesise(structure, runner=run)
     if modal is not None:
         _check_modes(modal, model.n_dof, "modal")
-    _check_bounded(model, freq)
     q = force_matrix(model, loads, "forces")
     c = dof_rows(model, outs, "responses")
+    _check_bounded(model, freq)
     t1 = time.perf_counter()
     kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity,
           "runner": run}

@@ -190,10 +190,10 @@ def check_mode_count(structure: Structure, inst: str, model: FEModel,
     except ModeSetError as exc:
         raise InputError(f"the {spec.set} set of instance {inst!r} cannot be formed: "
                          f"{exc}", file=structure.path, key=where) from None
-    if most <= 0 and spec.normal != 0:
-        raise InputError(f"the {spec.set}-interface eigenproblem of instance {inst!r} has no "
-                         "normal mode: no DOF of its mass matrix carries mass beyond its "
-                         "zero-frequency modes (M zero or massless)", file=structure.path,
+    if spec.normal is not None and spec.normal > 0 and most <= 0:
+        raise InputError(f"{spec.normal} normal modes asked, but the {spec.set}-interface "
+                         f"eigenproblem of instance {inst!r} has none: its DOFs are held, "
+                         "zero-frequency or massless (M zero?)", file=structure.path,
                          key=f"{where}.normal")
     if spec.normal is not None and spec.normal > most:
         raise InputError(f"{spec.normal} normal modes asked, but the {spec.set}-interface "
