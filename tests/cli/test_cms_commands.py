@@ -8,6 +8,7 @@ import json
 import numpy as np
 import pytest
 
+from cli.test_bad_input import BASE
 from cmsgen.cli.main import main
 
 from structures import MODELS
@@ -95,34 +96,10 @@ def test_bad_input_exits_2_naming_the_option(capsys, argv, option):
     assert option in err and "Traceback" not in err
 
 
-#: A model of order 11 (the hub's 6 and the arm's 4 fixed-interface modes, one free joint
-#: axis), below the default mode counts (20; cost 30), whose FE model has 37 free DOFs.
-SMALL = """\
-name = "demo"
-root = "hub"
-[material.al]
-E = 7.0e10
-rho = 2700.0
-[section.tube]
-type = "circular_tube"
-outer_diameter = 0.05
-thickness = 0.002
-[component.hub]
-fe = { generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }
-modes = { set = "fixed", normal = 6 }
-[component.arm]
-fe = { generator = "beam", length = 1.0, elements = 2, material = "al", section = "tube" }
-modes = { set = "fixed", normal = 4 }
-[boundary]
-clamped = [1]
-[[attach]]
-name = "arm1"
-component = "arm"
-parent = "hub"
-parent_node = 5
-node = 1
-free_axes = ["z"]
-"""
+#: The bad-input corpus's base file: a model of order 11 (the hub's 6 and the arm's 4
+#: fixed-interface modes, one free joint axis), below the default mode counts (20; cost 30),
+#: whose FE model has 37 free DOFs.
+SMALL = BASE
 
 
 def _small(tmp_path):

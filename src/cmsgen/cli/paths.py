@@ -12,13 +12,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from cmsgen.errors import InputError
-from cmsgen.tempfiles import writable_ancestor
+from cmsgen.tempfiles import check_target, writable_ancestor
 
 __all__ = ["check_output_dir", "check_output_file", "check_plot_format"]
 
 
 def check_output_file(path: str | Path, option: str) -> Path:
-    """Refuse an output file path that cannot be written: a folder, under a file, read-only.
+    """Refuse an output file path that cannot be written: a folder, under a file, read-only
+    (:func:`cmsgen.tempfiles.check_target`).
 
     Missing parent folders are allowed (they are created when the file is written).
 
@@ -35,15 +36,7 @@ def check_output_file(path: str | Path, option: str) -> Path:
     """
     if str(path).strip() == "":
         raise InputError(f"{str(path)!r} is not a file name", key=option)
-    path = Path(path)
-    if path.name in ("", ".", ".."):
-        raise InputError(f"{str(path)!r} is not a file name", key=option)
-    if path.is_dir():
-        raise InputError(f"cannot write {path}: it is a folder", key=option)
-    if path.exists() and not path.is_file():
-        raise InputError(f"cannot write {path}: it is not a regular file", key=option)
-    writable_ancestor(path, option)
-    return path
+    return check_target(path, option)
 
 
 def check_output_dir(path: str | Path, option: str) -> Path:
