@@ -515,6 +515,14 @@ CASES = [
       base('modes = { set = "fixed", normal = 6 }',
            'modes = { set = "fixed", normal = 6 }\ndamping = { dampers = [{ node_a = 3, '
            'node_b = 3, dof = "uz", c = 1.0 }] }')),
+    C("frf-force-on-clamped-node", frf(force="hub:1:uz"), ("--force", "hub:1:uz", "clamped")),
+    C("ss-input-on-clamped-node", with_opt(SS, "--input", "hub:1:ry"),
+      ("--input", "hub:1:ry", "clamped")),
+    C("spaceframe-cross-members-not-built", CHECK,
+      (S, "component.hub.fe.cross_member_stiffness", "centre_nodes"),
+      base(HUB_FE, 'fe = { generator = "spaceframe", length = 6.0, width = 1.5, height = 1.5, '
+                   'bays = 4, material = "al", section = "tube", '
+                   'cross_member_stiffness = 2.0 }')),
     C("component-name-colon", CHECK, (S, "component.h:ub", "letters, digits"),
       base("[component.hub]", "[component.\"h:ub\"]")),
     C("component-name-equals", CHECK, (S, "component.a=rm", "letters, digits"),

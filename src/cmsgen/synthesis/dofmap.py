@@ -16,10 +16,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from cmsgen.errors import InputError
-from cmsgen.model.structure import DofAddress, Load
+from cmsgen.model.structure import DofAddress, Load, Structure
 from cmsgen.synthesis.reduced import ReducedModel
 
-__all__ = ["dof_rows", "force_matrix", "physical_shapes"]
+__all__ = ["check_not_clamped", "dof_rows", "force_matrix", "physical_shapes"]
 
 
 def _row_index(model: ReducedModel, address: DofAddress, where: str) -> int:
@@ -58,6 +58,26 @@ def dof_rows(model: ReducedModel, addresses: Sequence[DofAddress], where: str = 
     return rows
 
 
+def check_not_clamped(structure: Structure, address: DofAddress, where: str = "") -> None:
+    """Refuse a force or input at a clamped node of the root: it would act on the support,
+    never on the structure (a response that is zero whatever the model).
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure, parse_dof_address
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> check_not_clamped(s, parse_dof_address(f"{s.root}:{s.clamped[0]}:uz"), "forces")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: forces: beam:1:uz: node 1 is clamped (boundary.clamped): a force \
+there acts on the support, not on the structure
+    """
+    if address.instance == structure.root and address.node in structure.clamped:
+        raise InputError(f"{address}: node {address.node} is clamped (boundary.clamped): a force "
+                         "there acts on the support, not on the structure", key=where or None)
+
+
 def force_matrix(model: ReducedModel, loads: Sequence[Load], where: str = "") -> np.ndarray:
     """Generalised force (n_q,) complex of harmonic nodal loads ``a e^{iφ}`` (V-73, V-74).
 
@@ -74,6 +94,8 @@ def force_matrix(model: ReducedModel, loads: Sequence[Load], where: str = "") ->
     """
     if not loads:
         return np.zeros(model.n_dof, dtype=complex)
+    for ld in loads:
+        check_not_clamped(model.structure, ld.dof, where)
     g = dof_rows(model, [ld.dof for ld in loads], where).T
     amp = np.array([ld.amplitude * np.exp(1j * np.deg2rad(ld.phase_deg)) for ld in loads])
     return g @ amp

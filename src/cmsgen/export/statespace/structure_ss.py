@@ -40,7 +40,7 @@ from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_DAMPING_RATIO
-from cmsgen.synthesis.dofmap import dof_rows
+from cmsgen.synthesis.dofmap import check_not_clamped, dof_rows
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
 
 __all__ = ["FORMS", "driven_columns", "joint_index", "linear_system", "signal_rows"]
@@ -125,6 +125,8 @@ def signal_rows(model: ReducedModel, items: Sequence[str], where: str
                 raise InputError(f"{text!r}: the quantity must be one of "
                                  f"{', '.join(QUANTITIES)} (outputs only)", key=where)
         addr = parse_dof_address(":".join(parts), where)
+        if where == "inputs":
+            check_not_clamped(model.structure, addr, where)
         rows[i] = dof_rows(model, [addr], where)[0]
         qty.append(kind)
         names.append(f"{addr}" + ("" if where == "inputs" else f":{kind}"))

@@ -264,6 +264,10 @@ def build(spec: Mapping[str, Any], where: str, *,
     centre = get_str(spec, "centre_nodes", where, "none", choices=("none", "root", "tip", "both"))
     factor = get_float(spec, "cross_member_stiffness", where, 1.0, positive=True,
                        maximum=1e6)
+    for key in ("cross_member_stiffness", "cross_member_section"):
+        if centre == "none" and key in spec:
+            raise InputError("applies to the cross-members, which centre_nodes = \"none\" "
+                             "does not build (root, tip or both)", key=join(where, key))
     material = material_from_spec(spec["material"], join(where, "material"), materials)
     secs = []
     for name in FAMILIES:
