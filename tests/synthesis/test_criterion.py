@@ -88,3 +88,14 @@ def test_loaded_spectrum_is_the_loaded_interface_eigenproblem():
                          ids=["low-edge", "below-low", "high-edge", "above-high"])
 def test_class_boundaries(ratio, level):
     assert deformation_class(ratio) == level
+
+
+def test_fewer_modes_than_asked_are_named_in_a_warning(write_toml):
+    from cli.test_bad_input import BASE
+    from cmsgen.errors import NumericalWarning
+    from cmsgen.model.loader import load_structure
+
+    s = load_structure(write_toml(BASE))
+    with pytest.warns(NumericalWarning, match=r"fewer flexible modes than the 200 asked"):
+        c = local_deformation(s, n_modes=200)[0]
+    assert 0 < len(c.comparison()) < 200

@@ -22,6 +22,7 @@ High, Medium, Low, Medium, High, Table VII-18's classes.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -30,6 +31,7 @@ import scipy.sparse as sp
 
 from cmsgen.analysis.eigen import eigensolve
 from cmsgen.assembly.placement import place_instances
+from cmsgen.errors import NumericalWarning
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.structure import Structure
@@ -259,6 +261,11 @@ def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = 
                        shared=(structure, n_modes), work=work, label="component spectra",
                        local=lambda t: here(t[0]))
     spectra = dict(zip(needed, found, strict=True))
+    short = {i: f.size for i, f in spectra.items() if f.size < n_modes}
+    if short:
+        warnings.warn(f"{structure.path}: criterion: fewer flexible modes than the {n_modes} "
+                      "asked, compared as far as they go: " + ", ".join(
+                          f"{i} {k}" for i, k in short.items()), NumericalWarning, stacklevel=2)
 
     def loaded(inst: str) -> float:
         f = spectra[inst]
