@@ -55,7 +55,8 @@ class CheckReport:
     """What ``cmsgen check`` found: the structure, its FE models, their import checks.
 
     ``accepted`` lists the faults a switch (``--allow-mechanism``, ``--allow-indefinite``)
-    accepted on purpose; without the switch they raise.
+    accepted on purpose; without the switch they raise. ``advice`` names mode sets that run
+    but represent the structure poorly (:func:`cmsgen.synthesis.modesets.mode_set_advice`).
     """
 
     structure: Structure
@@ -66,6 +67,7 @@ class CheckReport:
     global_check: GlobalCheck | None = None
     accepted: tuple[str, ...] = ()
     rigid_hz: float = RIGID_HZ
+    advice: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -195,7 +197,7 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
         build_component(structure, name)      # no instance uses it: validated all the same
     from cmsgen.assembly.placement import place_instances
     from cmsgen.model.components import instance_fe
-    from cmsgen.synthesis.modesets import check_mode_counts
+    from cmsgen.synthesis.modesets import check_mode_counts, mode_set_advice
 
     check_mode_counts(structure, {i: instance_fe(structure, fes, i) for i in structure.instances},
                       place_instances(structure, fes))
@@ -229,7 +231,8 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
             msg + switch[k] for k, msg in fatal))
     return CheckReport(structure, fes, checks, gfe,
                        {"load": t1 - t0, "checks": t2 - t1, "assemble": t3 - t2,
-                        "global_counts": t4 - t3}, glob, tuple(m for _, m in faults), rigid_hz)
+                        "global_counts": t4 - t3}, glob, tuple(m for _, m in faults), rigid_hz,
+                       mode_set_advice(structure))
 
 
 def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,

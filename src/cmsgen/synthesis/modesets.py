@@ -36,7 +36,7 @@ from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.reductions import ReductionSpec, reduce_specs
 
 __all__ = ["appended_mass", "check_mode_count", "check_mode_counts", "instance_interfaces",
-           "instance_mode_sets", "subtree"]
+           "instance_mode_sets", "mode_set_advice", "subtree"]
 
 
 def subtree(structure: Structure, instance: str) -> tuple[str, ...]:
@@ -166,6 +166,33 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
             continue                    # already reduced: its modal coordinates are kept
         joints, boundary = instance_interfaces(structure, models, placements, inst)
         check_mode_count(structure, inst, models[inst], joints, boundary)
+
+
+def mode_set_advice(structure: Structure) -> tuple[str, ...]:
+    """Advice on mode sets that run but represent the structure poorly: a ``fixed`` set on
+    an instance with appendages holds the nodes they join still in every mode (no static
+    modes, Table II-3), so their joints move only with its rigid-body motion — the thesis's
+    Table VII-27 (172 % on case study III) — where ``constraint`` or ``redundant`` add them.
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> mode_set_advice(s)
+    ()
+    """
+    out = []
+    for inst in structure.instances:
+        children = structure.children(inst)
+        comp = structure.component_of(inst)
+        if comp.modes.set == "fixed" and children:
+            at = ", ".join(f"{c.name} at node {c.parent_node}" for c in children)
+            out.append(f"component.{comp.name}.modes: the fixed set of instance {inst!r} holds "
+                       f"the nodes its appendages join ({at}) still in every mode, so their "
+                       "joints move only with its rigid-body motion; set = \"constraint\" or "
+                       "\"redundant\" adds static modes there (Table II-3, VII-27)")
+    return tuple(out)
 
 
 def check_mode_count(structure: Structure, inst: str, model: FEModel,

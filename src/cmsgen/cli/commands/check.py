@@ -81,6 +81,7 @@ def _summary(rep: api.CheckReport) -> dict:
                     "massless": int(massless_dofs(rep.global_fe.mass).size)},
             "global": dataclasses.asdict(rep.global_check),
             "rigid_cutoff_hz": rep.rigid_hz, "accepted": list(rep.accepted),
+            "advice": list(rep.advice),
             "ok": all(c.ok for c in rep.checks.values()) and not rep.accepted,
             "timing_s": rep.timing_s}
 
@@ -136,6 +137,8 @@ def run(args: argparse.Namespace) -> int:
           f"negative, |f| <= {np.sqrt(g.zero_threshold) / (2 * np.pi):.2g} Hz")
     for item in rep.accepted:
         print(f"  accepted: {item}")
+    for item in rep.advice:
+        print(f"  advice: {item}")
     n_warn = sum(len(c.warnings) for c in rep.checks.values()) + len(rep.accepted)
     print("  ok" if n_warn == 0 else f"  {n_warn} warning(s): see above")
     return status
