@@ -21,6 +21,7 @@ __all__ = [
     "MAX_FREQUENCY_HZ",
     "MAX_LENGTH",
     "MAX_MASS",
+    "check_item_maximum",
     "check_keys",
     "check_maximum",
     "get_bool",
@@ -115,6 +116,25 @@ products of it overflow)
         bound = f"{maximum:g}{unit}" if value > 0 else f"-{maximum:g}{unit}"
         raise InputError(f"{value:g}{unit} is {'above' if value > 0 else 'below'} {bound}: not "
                          "a plausible value (and products of it overflow)", key=key)
+    return value
+
+
+def check_item_maximum(item: str, what: str, value: float, maximum: float, key: str | None,
+                       unit: str = "") -> float:
+    """``value`` of the command-line ``item`` if |value| ≤ ``maximum``, else an
+    :class:`InputError` on ``key`` that quotes the item (:func:`check_maximum` for a lone value).
+
+    Examples
+    --------
+    >>> check_item_maximum("arm:z=1e7", "angle", 1e7, MAX_ANGLE_DEG, "at", " deg")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: at: 'arm:z=1e7': the angle 1e+07 deg is beyond ±1e+06 deg: not a \
+plausible value
+    """
+    if abs(value) > maximum:
+        raise InputError(f"{item!r}: the {what} {value:g}{unit} is beyond ±{maximum:g}{unit}: "
+                         "not a plausible value", key=key)
     return value
 
 

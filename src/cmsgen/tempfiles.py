@@ -101,8 +101,9 @@ def _umask() -> int:
 def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
     """Write a file through a temporary in the same folder, renamed into place on success.
 
-    ``write(tmp_path)`` produces the content; on any exception the temporary is removed and
-    ``path`` is untouched, so a failed command never leaves a half-written output file. The
+    ``write(tmp_path)`` produces the content; on any exception the temporary (and any folder
+    made for it) is removed and ``path`` is untouched, so a failed command never leaves a
+    half-written output file (:func:`atomic_write_all` of one file). The
     temporary is named after this process (:func:`make_temp`), and the
     temporaries of killed runs in the same folder are removed.
 
@@ -114,18 +115,7 @@ def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
     >>> p.read_text()
     'hi'
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp_path = make_temp(path.parent, path.name, path.suffix)
-    try:
-        write(tmp_path)
-        os.chmod(tmp_path, 0o666 & ~_umask())     # mkstemp makes 0600; give the usual mode
-        interrupt.check()                         # nothing renamed into place after Ctrl-C
-        os.replace(tmp_path, path)
-    except BaseException:
-        tmp_path.unlink(missing_ok=True)
-        raise
-    return path
+    return atomic_write_all([(path, write)])[0]
 
 
 def writable_ancestor(path: str | Path, key: str | None = None) -> Path:
@@ -238,7 +228,7 @@ def atomic_write_all(writes: Sequence[tuple[str | Path, Callable[[Path], None]]]
         for path, (_, write) in zip(targets, writes, strict=True):
             temps.append(make_temp(path.parent, path.name, path.suffix))
             write(temps[-1])
-            os.chmod(temps[-1], 0o666 & ~_umask())
+            os.chmod(temps[-1], 0o666 & ~_umask())  # mkstemp makes 0600; the usual mode
         interrupt.check()                         # nothing renamed into place after Ctrl-C
         for tmp, path in zip(temps, targets, strict=True):
             os.replace(tmp, path)

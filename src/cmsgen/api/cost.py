@@ -102,8 +102,8 @@ def cost(path: str | Path | Structure, *, n_modes: int | None = None, measure: b
             n_modes = available
             model = dataclasses.replace(model, e_fe=n_modes)
         if n_modes > available:
-            raise InputError(f"must be at most {min(model.n_reduced, model.n_fe - 1)} (the "
-                             f"order of the synthesised model), got {n_modes}", key="n_modes")
+            raise InputError(f"must be at most {available} (the order of the synthesised "
+                             f"model), got {n_modes}", key="n_modes")
         if not measure:
             return CostReport(structure, model)
         t0, c0 = time.perf_counter(), time.process_time()

@@ -142,14 +142,14 @@ def eig(path: str | Path | Structure, n_modes: int | None = None, *, method: str
     with open_runner(workers, scheduler) as run:
         model = synthesise(structure, cache=cache, runner=run)
     t1 = time.perf_counter()
-    asked, n_modes = n_modes, _mode_count(n_modes, model.n_dof)
     try:
         res = reduced_eigen(model, rigid_hz)
     except IndefiniteError as exc:
         raise IndefiniteError(f"{structure.path}: {exc.message}", location=exc.location,
                               vector=exc.vector) from None
     t2 = time.perf_counter()
-    _check_modes(n_modes, res.frequencies_hz.size)     # massless coordinates: fewer modes
+    # the modes found: the order of the model, less any massless coordinates condensed
+    asked, n_modes = n_modes, _mode_count(n_modes, res.frequencies_hz.size)
     warn_zero_modes(structure, int(np.sum(res.frequencies_hz == 0.0)), "low-order model")
     timing = {"synthesis": t1 - t0, "solve": t2 - t1}
     cms = res.frequencies_hz[:n_modes]

@@ -20,7 +20,13 @@ from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
-from cmsgen.spec import MAX_AMPLITUDE, MAX_ANGLE_DEG, MAX_FREQUENCY_HZ, check_maximum
+from cmsgen.spec import (
+    MAX_AMPLITUDE,
+    MAX_ANGLE_DEG,
+    MAX_FREQUENCY_HZ,
+    check_item_maximum,
+    check_maximum,
+)
 from cmsgen.synthesis.dofmap import dof_rows, force_matrix
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import reduced_eigen
@@ -48,11 +54,9 @@ def parse_force(text: str, where: str = "forces") -> Load:
         raise InputError(f"{text!r}: amplitude and phase must be numbers", key=where) from None
     if not np.all(np.isfinite(nums)):
         raise InputError(f"{text!r}: amplitude and phase must be finite", key=where)
-    for value, maximum, what in zip(nums, (MAX_AMPLITUDE, MAX_ANGLE_DEG),
-                                    ("amplitude", "phase (deg)"), strict=False):
-        if abs(value) > maximum:
-            raise InputError(f"{text!r}: the {what} {value:g} is beyond ±{maximum:g}: not a "
-                             "plausible value (and products of it overflow)", key=where)
+    for value, maximum, what, unit in zip(nums, (MAX_AMPLITUDE, MAX_ANGLE_DEG),
+                                          ("amplitude", "phase"), ("", " deg"), strict=False):
+        check_item_maximum(text, what, value, maximum, where, unit)
     return Load(address, *nums)
 
 

@@ -16,7 +16,7 @@ from cmsgen.model.structure import AXES, Attachment, Structure
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
-from cmsgen.spec import MAX_ANGLE_DEG
+from cmsgen.spec import MAX_ANGLE_DEG, check_item_maximum
 from cmsgen.synthesis.criterion import LocalDeformation, local_deformation
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
 from cmsgen.synthesis.solve import reduced_eigen
@@ -50,9 +50,7 @@ would end at 9, and STOP is included); give a STEP that divides STOP - START
     if not np.all(np.isfinite([start, stop, step])):
         raise InputError(f"{text!r}: START, STOP and STEP must be finite", key=where)
     for value in (start, stop):
-        if abs(value) > MAX_ANGLE_DEG:
-            raise InputError(f"{text!r}: the angle {value:g} deg is beyond ±{MAX_ANGLE_DEG:g} "
-                             "deg: not a plausible value", key=where)
+        check_item_maximum(text, "angle", value, MAX_ANGLE_DEG, where, " deg")
     if step == 0 or (stop - start) * step < 0:
         raise InputError(f"{text!r}: STEP must be non-zero and lead from START to STOP",
                          key=where)

@@ -23,7 +23,7 @@ from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import AXES, AxisKind, DofAddress, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
-from cmsgen.spec import MAX_ANGLE_DEG
+from cmsgen.spec import MAX_ANGLE_DEG, check_item_maximum
 from cmsgen.symbolic.bodies import NodeLoad
 from cmsgen.symbolic.lagrange import SymbolicModel, build_model
 from cmsgen.symbolic.linearise import LinearModel, configuration, linearise
@@ -87,9 +87,7 @@ def parse_at(items: Sequence[str] | Mapping[str, float] | None,
                              key="at") from None
         if not math.isfinite(value):
             raise InputError(f"{text!r}: the angle must be finite", key="at")
-        if abs(value) > MAX_ANGLE_DEG:
-            raise InputError(f"{text!r}: the angle {value:g} deg is beyond ±{MAX_ANGLE_DEG:g} "
-                             "deg: not a plausible value", key="at")
+        check_item_maximum(text, "angle", value, MAX_ANGLE_DEG, "at", " deg")
         if axis not in AXES:
             raise InputError(f"{text!r}: AXIS must be one of x, y, z", key="at")
         if key in out:

@@ -217,15 +217,11 @@ def check_mode_count(structure: Structure, inst: str, model: FEModel,
     except ModeSetError as exc:
         raise InputError(f"the {spec.set} set of instance {inst!r} cannot be formed: "
                          f"{exc}", file=structure.path, key=where) from None
-    if spec.normal is not None and spec.normal > 0 and most <= 0:
-        raise InputError(f"{spec.normal} normal modes asked, but the {spec.set}-interface "
-                         f"eigenproblem of instance {inst!r} has none: its DOFs are held, "
-                         "zero-frequency or massless (M zero?)", file=structure.path,
-                         key=f"{where}.normal")
     if spec.normal is not None and spec.normal > most:
+        has = (f"has at most {most} (its DOFs minus its zero-frequency modes)" if most > 0 else
+               "has none: its DOFs are held, zero-frequency or massless (M zero?)")
         raise InputError(f"{spec.normal} normal modes asked, but the {spec.set}-interface "
-                         f"eigenproblem of instance {inst!r} has at most {most} (its DOFs "
-                         "minus its zero-frequency modes)", file=structure.path,
+                         f"eigenproblem of instance {inst!r} {has}", file=structure.path,
                          key=f"{where}.normal")
     n = model.n_dof
     if spec.normal is None and n > ALL_LIMIT:

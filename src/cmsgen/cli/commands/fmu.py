@@ -5,7 +5,6 @@ Exchange FMU of the nonlinear dynamics."""
 from __future__ import annotations
 
 import argparse
-import math
 import shutil
 import tempfile
 from pathlib import Path
@@ -51,16 +50,17 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _pairs(items: list[str], flag: str) -> dict[str, float]:
-    """``{NAME: VALUE}`` of ``NAME=VALUE`` items: VALUE a finite number, each NAME once.
+    """``{NAME: VALUE}`` of ``NAME=VALUE`` items: VALUE a number, each NAME once (its range
+    is :func:`cmsgen.api.fmu.check_values`').
 
     Examples
     --------
     >>> _pairs(["mast:eta1=0.5", "a=b=2"], "--start")
     {'mast:eta1': 0.5, 'a=b': 2.0}
-    >>> _pairs(["x=nan"], "--start")
+    >>> _pairs(["x=1", "x=2"], "--start")
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: --start: 'x=nan': VALUE must be a finite number, got nan
+    cmsgen.errors.InputError: --start: 'x' is given twice ('x=1' and 'x=2')
     """
     out: dict[str, float] = {}
     given: dict[str, str] = {}
@@ -72,9 +72,6 @@ def _pairs(items: list[str], flag: str) -> dict[str, float]:
             sep = ""
         if not sep or not name:
             raise InputError(f"{item!r} is not NAME=VALUE with a number VALUE", key=flag)
-        if not math.isfinite(number):
-            raise InputError(f"{item!r}: VALUE must be a finite number, got {number!r}",
-                             key=flag)
         if name in out:
             raise InputError(f"{name!r} is given twice ({given[name]!r} and {item!r})",
                              key=flag)
