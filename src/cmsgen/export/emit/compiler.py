@@ -98,9 +98,10 @@ exits with status 1 and no message
 
 @stage("C compilation")
 def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
-                    cflags: Sequence[str] = ("-O2", "-fPIC"),
+                    cflags: Sequence[str] = DEFAULT_CFLAGS,
                     link: Sequence[str] = ("-shared",),
-                    kernels: Sequence[Path] = ()) -> Path:
+                    kernels: Sequence[Path] = (),
+                    defaults: Sequence[str] = DEFAULT_CFLAGS) -> Path:
     """Compile C ``sources`` (in parallel, one process each) and link them into ``library``.
 
     ``cc cflags -c`` compiles each source; ``kernels`` are cmsgen's own C files
@@ -112,7 +113,8 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
 
     Raises :class:`InputError` (key ``cc``) when there is no such compiler, and
     :class:`CmsgenError` when it fails (its message quoted; :class:`InputError` keyed
-    ``cflags`` when the flags are not the default ones).
+    ``cflags`` when the flags are not ``defaults``, the ones cmsgen chose: the caller's
+    flags are then at fault).
 
     Examples
     --------
@@ -150,7 +152,7 @@ def compile_sources(sources: Sequence[Path], library: Path, *, cc: str = "cc",
             raise CmsgenError(f"cmsgen's C kernels failed to compile ({cc} {' '.join(own)}):\n"
                               + "\n".join(kernel_errors))
         if errors:
-            if tuple(cflags) != ("-O2", "-fPIC"):     # the user's flags: their input at fault
+            if tuple(cflags) != tuple(defaults):     # the user's flags: their input at fault
                 raise InputError(f"C compilation failed with {' '.join([cc, *cflags])!r}: "
                                  f"{_first_error(chr(10).join(errors))}", key="cflags")
             raise CmsgenError(f"C compilation failed ({cc} {' '.join(cflags)}):\n"

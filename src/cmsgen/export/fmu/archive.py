@@ -197,7 +197,7 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
     >>> sorted(zipfile.ZipFile(d / "demo.fmu").namelist())[:2]
     ['binaries/linux64/demo.so', 'modelDescription.xml']
     """
-    from cmsgen.export.emit.compiler import compile_sources
+    from cmsgen.export.emit.compiler import DEFAULT_CFLAGS, compile_sources
     from cmsgen.export.fmu.fmi3_description import model_description_fmi3
 
     if version not in VERSIONS:
@@ -226,7 +226,9 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
         (src / CONFIG).write_text(config_header(name, guid, v, values, nominals))
         c_files = [src / wrapper, *(src / p.name for p in gen_c)]
         so = tmp / f"{name}.so"
-        compile_sources(c_files, so, cc=cc, cflags=[*flags, f"-I{src}"])
+        include = f"-I{src}"       # flags from the library's build are not the caller's here
+        compile_sources(c_files, so, cc=cc, cflags=[*flags, include],
+                        defaults=[*(flags if cflags is None else DEFAULT_CFLAGS), include])
         xml = (model_description(name, guid, v, values, [p.name for p in c_files], nominals)
                if version == "2.0" else model_description_fmi3(name, guid, v, values, nominals))
         with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
