@@ -63,3 +63,36 @@ def test_configuration_rejects_unknown_axis(fe) -> None:
     model = build_model(fe.platform_and_panel())
     with pytest.raises(ModelError, match="not a free joint axis"):
         configuration(model, {"panel:y": 10.0})
+
+
+@pytest.mark.parametrize("moving", [True, False], ids=["moving", "deformed-at-rest"])
+def test_linearisation_away_from_rest_equals_finite_differences(fe, moving: bool) -> None:
+    """About a state that accelerates (rates, or modal displacements held at rest: K q0 ≠ 0),
+    A = [[0, I], [−M0⁻¹K0, −M0⁻¹D0]] is the Jacobian of the nonlinear right-hand side, with
+    K0 holding ∂(M(q) q̈0)/∂q; central differences (step 1e-6, error ~1e-12 ‖f‖) are the
+    oracle, and leaving the term out is off by > 1e-3."""
+    model = build_model(fe.platform_and_panel(orientation=dcm("zyx", [30, -20, 50])))
+    n = model.n_q
+    rng = np.random.default_rng(7)
+    flexible = np.array([":eta" in name or "eta_" in name for name in model.names])
+    assert flexible.any()
+    q0 = np.where(flexible, 0.05, 0.6) * rng.uniform(-1, 1, n)
+    qd0 = 0.3 * rng.uniform(-1, 1, n) if moving else np.zeros(n)
+    x0 = np.concatenate([q0, qd0])
+    f = ca.Function("f", [x := ca.MX.sym("x", 2 * n)], [model.dynamics(x, np.zeros(0))])
+    step = 1e-6
+    jac = np.column_stack([(np.array(f(x0 + d)) - np.array(f(x0 - d))).ravel() / (2 * step)
+                           for d in step * np.eye(2 * n)])
+    lin = linearise(model, q0, qd0)
+    minv = np.linalg.inv(lin.mass)
+
+    def a_of(k: np.ndarray) -> np.ndarray:
+        return np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ k, -minv @ lin.damping]])
+
+    scale = np.abs(jac).max()
+    assert np.abs(a_of(lin.stiffness) - jac).max() <= 1e-7 * scale
+    q = ca.SX.sym("q", n)
+    qdd0 = np.array(f(x0)).ravel()[n:]
+    inertia = np.array(ca.Function("g", [q], [ca.jacobian(
+        ca.mtimes(model.mass_matrix(q), ca.DM(qdd0)), q)])(q0))
+    assert np.abs(a_of(lin.stiffness - inertia) - jac).max() > 1e-3 * scale

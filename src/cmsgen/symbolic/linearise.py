@@ -4,11 +4,14 @@ About a state ``(q0, q̇0)`` with driven inputs ``r0`` and ``u = 0``, the equati
 ``M(q) q̈ + h(q, q̇) + B q̇ + K q = Q(q) u`` give, for ``q = q0 + δq``,
 
     M0 δq̈ + D0 δq̇ + K0 δq = Q0 δu,
-    M0 = M(q0),   D0 = ∂h/∂q̇ + B,   K0 = ∂h/∂q + K,   Q0 = Q(q0)
+    M0 = M(q0),   D0 = ∂h/∂q̇ + B,   K0 = ∂h/∂q + K + ∂(M(q) q̈0)/∂q,   Q0 = Q(q0),
+    q̈0 = −M0⁻¹ (h(q0, q̇0) + B q̇0 + K q0)
 
-(when ``q̇0 = 0`` and the driven angles are at rest, ``h`` is quadratic in the rates
-apart from the dampers' forces ``B_v(q) q̇``, so ``D0 = B + B_v(q0)``, ``K0 = K``: the
-consistent-mass model D of the synthesis; this case skips the Jacobians of h).
+(the last term of K0 is the change of the inertia forces of the reference motion, which
+accelerates unless ``(q0, q̇0)`` is an equilibrium; when ``q̇0 = 0``, the driven angles are at
+rest and ``K q0 = 0``, ``h`` is quadratic in the rates apart from the dampers' forces
+``B_v(q) q̇``, so ``q̈0 = 0``, ``D0 = B + B_v(q0)``, ``K0 = K``: the consistent-mass model D of
+the synthesis; this case skips the Jacobians).
 ``configuration`` builds q0 from joint angles such as ``{"NAME:AXIS": DEG}``.
 """
 
@@ -88,7 +91,8 @@ def linearise(model: SymbolicModel, q0: np.ndarray | None = None,
     extra = [] if nd == 0 else [np.zeros(3 * nd) if r0 is None else np.asarray(r0, float)]
     m0 = np.array(model.mass_matrix(q0, *extra))
     q_in = np.array(model.input_matrix(q0, *extra))
-    at_rest = not np.any(qd0) and (nd == 0 or not np.any(extra[0][nd:]))
+    at_rest = (not np.any(qd0) and (nd == 0 or not np.any(extra[0][nd:]))
+               and not np.any(model.stiffness @ q0))
     if at_rest and model.viscous is not None:
         return LinearModel(
             mass=0.5 * (m0 + m0.T),
@@ -98,7 +102,10 @@ def linearise(model: SymbolicModel, q0: np.ndarray | None = None,
     q, qd = ca.SX.sym("q", n), ca.SX.sym("qd", n)
     rs = [ca.SX.sym("r", 3 * nd)] if nd else []
     h = model.bias(q, qd, *rs)
-    jac = ca.Function("jh", [q, qd, *rs], [ca.jacobian(h, q), ca.jacobian(h, qd)])
+    qdd0 = -np.linalg.solve(m0, np.array(model.bias(q0, qd0, *extra)).ravel()
+                            + model.damping @ qd0 + model.stiffness @ q0)
+    inertia = ca.mtimes(model.mass_matrix(q, *rs), ca.DM(qdd0))
+    jac = ca.Function("jh", [q, qd, *rs], [ca.jacobian(h + inertia, q), ca.jacobian(h, qd)])
     kh, dh = (np.array(a) for a in jac(q0, qd0, *extra))
     return LinearModel(
         mass=0.5 * (m0 + m0.T), damping=dh + model.damping, stiffness=kh + model.stiffness,
