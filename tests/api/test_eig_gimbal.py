@@ -10,12 +10,15 @@ agree to round-off (measured ≤ 4e-10 on these cases; the gaps they replace wer
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from cmsgen.api.eig import turned, turned_joint_axes
+from cmsgen.api.eig import eig, turned, turned_joint_axes
 from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.errors import InputError, NumericalWarning
 from cmsgen.model.loader import load_structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.modes.interface import Interface
@@ -150,3 +153,40 @@ def test_at_items_in_any_order_name_one_configuration(write_toml):
     np.testing.assert_array_equal(ca, cb)
     np.testing.assert_array_equal(turned_joint_axes(a)["arm1"], turned_joint_axes(b)["arm1"])
     assert not np.allclose(sla.expm(np.zeros((3, 3))), ca)        # a real turn
+
+
+@pytest.mark.parametrize("y", [89.0, 89.99], ids=["1deg", "0.01deg"])
+def test_near_gimbal_lock_keeps_every_rigid_mode(write_toml, y):
+    """A spherical joint's x and z axes close in on each other as y → 90° (cond of the
+    Jacobi-scaled M0 1.8e10 at 89°, 1.8e14 at 89.99°): the joint coordinates are deflated
+    (:func:`cmsgen.synthesis.solve.deflated_eigh`), so the three stay at 0 Hz, and at 1° the
+    flexible modes follow the FE gimbal within RTOL (measured 3.9e-9), where the full pencil
+    called a joint mode a negative eigenvalue. At 0.01° (measured 3.6e-5 from FE) the
+    ill-conditioning is said in a warning."""
+    s = _structure(write_toml, '["x", "y", "z"]')
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always", NumericalWarning)
+        r = eig(s, 20, at=[f"arm1:y={y}", "arm1:z=20"], compare_fe=True)
+    assert r.n_rigid == 3 and int(np.sum(r.fe_hz == 0.0)) == 3
+    warned = any("ill-conditioned" in str(w.message) for w in seen)
+    assert warned is (y != 89.0)
+    if y == 89.0:
+        flex = r.fe_hz > 0.0
+        assert np.max(np.abs(r.cms_hz[flex] / r.fe_hz[flex] - 1.0)) <= RTOL
+
+
+@pytest.mark.parametrize("y", ["90", "-90", "270", "89.99999999"],
+                         ids=["90", "minus-90", "270", "1e-8-off"])
+def test_gimbal_lock_is_refused_naming_the_item(write_toml, y):
+    s = _structure(write_toml, '["x", "y", "z"]')
+    with pytest.raises(InputError, match=f"arm1:y={y}.*gimbal lock") as err:
+        eig(s, 10, at=[f"arm1:y={y}"])
+    assert err.value.key == "at"
+
+
+def test_y_at_90_without_free_x_and_z_is_no_lock(write_toml):
+    """Only a joint whose x and z are both free locks: with x, y free, y = 90° is a pose."""
+    r = eig(_structure(write_toml, '["x", "y"]'), 10, at=["arm1:y=90"], compare_fe=True)
+    flex = r.fe_hz > 0.0
+    assert r.n_rigid == 2
+    assert np.max(np.abs(r.cms_hz[flex] / r.fe_hz[flex] - 1.0)) <= RTOL

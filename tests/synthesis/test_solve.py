@@ -7,11 +7,14 @@ import dataclasses
 import numpy as np
 import pytest
 import scipy.linalg as sla
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from cmsgen.errors import IndefiniteError
 from cmsgen.model.loader import load_structure
 from cmsgen.synthesis.reduced import synthesise
-from cmsgen.synthesis.solve import reduced_eigen
+from cmsgen.synthesis.solve import deflated_eigh, reduced_eigen, scaled_eigh
+from profiles import examples
 
 from structures import MODELS
 
@@ -139,3 +142,28 @@ def test_a_heavy_payload_keeps_every_coordinate(tmp_path, recwarn, mass):
     np.testing.assert_allclose(f[flex], fe[flex], rtol=5e-3)      # 4 + 6 modes, the 8 lowest
     warned = [w for w in recwarn if "ill-conditioned" in str(w.message)]
     assert bool(warned) == (e.cond_mass_scaled > 1e13)
+
+
+@settings(max_examples=examples(40), deadline=None)
+@given(n=st.integers(3, 12), n_r=st.integers(1, 6), seed=st.integers(0, 2**32 - 1))
+def test_deflated_solve_is_the_full_solve_of_a_well_conditioned_pencil(n, n_r, seed):
+    """K zero on n_r scattered coordinates (rigid-body and joint coordinates): the deflated
+    modes satisfy K X = M X Λ and Xᵀ M X = I to round-off, the zeros are exact, and the
+    flexible eigenvalues are the full pencil's (cond M ≤ ~1e3 here)."""
+    rng = np.random.default_rng(seed)
+    n_r = min(n_r, n - 1)
+    a = rng.standard_normal((n, n))
+    m = a @ a.T + n * np.eye(n)
+    b = rng.standard_normal((n - n_r, n - n_r))
+    r = rng.permutation(n)[:n_r]
+    f = np.setdiff1d(np.arange(n), r)
+    k = np.zeros((n, n))
+    k[np.ix_(f, f)] = b @ b.T + np.eye(n - n_r)
+    lam, x, cond, _ = deflated_eigh(k, m)
+    assert np.all(lam[:n_r] == 0.0) and np.all(lam[n_r:] > 0.0)
+    scale = np.abs(k).max() + np.abs(m).max() * lam.max()
+    tol = 100 * n * np.finfo(float).eps * cond
+    assert np.abs(k @ x - m @ x * lam).max() <= tol * scale
+    np.testing.assert_allclose(x.T @ m @ x, np.eye(n), atol=tol)
+    full, *_ = scaled_eigh(k, m)
+    np.testing.assert_allclose(lam[n_r:], full[n_r:], rtol=tol)

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from cmsgen.analysis.mac import REPEATED_RTOL, pair_modes
-from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
+from cmsgen.analysis.zero_modes import frequencies_hz, resolve_zeros, roundoff
 from cmsgen.api.common import (
     MAC_FLAG,
     RIGID_HZ,
@@ -23,14 +23,14 @@ from cmsgen.api.common import (
 )
 from cmsgen.api.fe import solve_global, warn_zero_modes
 from cmsgen.assembly.global_fe import assemble_global
-from cmsgen.errors import IndefiniteError, InputError
+from cmsgen.errors import IndefiniteError, InputError, SolverError
 from cmsgen.geometry.rotations import gimbal_axes
 from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
-from cmsgen.synthesis.solve import reduced_eigen, scaled_eigh
+from cmsgen.synthesis.solve import deflated_eigh, reduced_eigen, warn_ill_conditioned
 
 __all__ = ['CmsEigReport', 'eig', 'refuse_continuous', 'turned', 'turned_joint_axes']
 
@@ -261,7 +261,8 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str
     """``eig`` through the symbolic model: methods I, II, or III linearised about ``--at``.
 
     The linearised ``K0 x = ω² M0 x`` is solved as the low-order model is
-    (:func:`cmsgen.synthesis.solve.scaled_eigh`), so ``cond_mass`` is that of M0. The
+    with its rigid-body and joint coordinates deflated
+    (:func:`cmsgen.synthesis.solve.deflated_eigh`), so ``cond_mass`` is that of M0. The
     distinct component reductions run as :func:`eig`'s (``workers``, ``scheduler``).
     """
     from cmsgen.symbolic.linear import linear_model, parse_at
@@ -272,7 +273,16 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str
     cache = ModeSetCache(cache_dir)
     with open_runner(workers, scheduler) as run:
         lin = linear_model(structure, method=method, at=angles, cache=cache, runner=run)
-    lam, vec, cond, cond_s = scaled_eigh(lin.stiffness, lin.mass, "linearised")
+    try:
+        lam, vec, cond, cond_s = deflated_eigh(lin.stiffness, lin.mass, "linearised")
+    except SolverError as exc:
+        if not angles:
+            raise
+        raise InputError(f"{', '.join(at)}: the model is singular at this configuration "
+                         f"(a joint near gimbal lock, y near ±90°?): {exc}", key="at") from None
+    warn_ill_conditioned(f"{structure.path}: the linearised mass matrix", cond_s,
+                         "e.g. a joint near gimbal lock, y near ±90°")
+    lam, vec = resolve_zeros(lam, vec, lin.stiffness, lin.mass)      # zeros: Rayleigh
     try:
         freq = frequencies_hz(lam, rigid_hz, roundoff(lin.stiffness, vec))
     except IndefiniteError as exc:

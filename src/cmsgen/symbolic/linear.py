@@ -95,7 +95,25 @@ def parse_at(items: Sequence[str] | Mapping[str, float] | None,
         if structure is not None:
             _check_free(structure, name, axis, text)
         out[key] = value
+    if structure is not None:
+        _check_gimbal_lock(structure, out)
     return out
+
+
+def _check_gimbal_lock(structure: Structure, angles: Mapping[str, float]) -> None:
+    """Refuse a joint with free x and z axes turned to y = ±90° (the gimbal x → y → z locks:
+    the two rate axes coincide, det G = cos y, and cond M0 grows as 1/cos² y): within
+    |cos y| ≤ √ε, M0 is singular to working precision."""
+    for key, deg in angles.items():
+        name, _, axis = key.rpartition(":")
+        if axis != "y" or abs(math.cos(math.radians(deg))) > math.sqrt(np.finfo(float).eps):
+            continue
+        att = structure.attachment_for_option(name, "at")
+        if att.axes[0] is AxisKind.FREE and att.axes[2] is AxisKind.FREE:
+            raise InputError(f"'{key}={deg:.12g}': the joint's free x and z axes coincide at "
+                             "y = ±90° (gimbal lock of the x → y → z joint angles): its "
+                             "linearised mass matrix is singular; turn y away from ±90°",
+                             key="at")
 
 
 def _check_free(structure: Structure, name: str, axis: str, text: str) -> None:

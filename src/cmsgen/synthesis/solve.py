@@ -28,7 +28,8 @@ from cmsgen.runtime.threads import small_dense
 from cmsgen.synthesis.dofmap import physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel
 
-__all__ = ["ReducedEigen", "eigen_roundoff", "reduced_eigen", "scaled_eigh"]
+__all__ = ["ReducedEigen", "deflated_eigh", "eigen_roundoff", "reduced_eigen", "scaled_eigh",
+           "warn_ill_conditioned"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,10 +100,77 @@ def scaled_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "reduced"
     return lam, s[:, None] * y, float(np.linalg.cond(mass)), float(np.linalg.cond(ms))
 
 
+def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearised"
+                  ) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """:func:`scaled_eigh` with the coordinates r on which K is exactly zero (rows and columns:
+    the rigid-body and free-joint coordinates) deflated:
+
+        λ = 0 (n_r modes),   X_r = [L⁻ᵀ; 0]  (M_rr = L Lᵀ),
+        K_ff y = λ S y,   S = M_ff − M_fr M_rr⁻¹ M_rf,   x = [−M_rr⁻¹ M_rf y; y]
+
+    which are the modes of ``K x = λ M x`` (the rigid rows give M_rr ẍ_r + M_rf ẍ_f = 0), M-
+    orthonormal. The zeros are exact and the flexible modes see the Schur complement S, not
+    M_rr's conditioning: a joint near gimbal lock (cond M_rr 3e11 at 0.01° from it) keeps
+    every rigid mode at 0 Hz and its flexible ones within 1e-6 of the global FE model, where
+    the full pencil put a rigid mode at 0.09 Hz. cond(M), cond(D M D) are of M as a whole.
+
+    Examples
+    --------
+    >>> k = np.diag([0.0, 4.0]); m = np.array([[2.0, 1.0], [1.0, 1.0]])
+    >>> lam, x, _, _ = deflated_eigh(k, m)
+    >>> lam.tolist(), bool(np.allclose(x.T @ m @ x, np.eye(2)))     # 4 / (1 - 1/2)
+    ([0.0, 8.0], True)
+    """
+    r = ~(np.any(stiffness != 0.0, axis=0) | np.any(stiffness != 0.0, axis=1))
+    if not r.any() or r.all():
+        return scaled_eigh(stiffness, mass, what)
+    f = ~r
+    m_rr, m_rf = mass[np.ix_(r, r)], mass[np.ix_(r, f)]
+    d = np.diag(m_rr)
+    if not np.all(d > 0):
+        raise SolverError(f"{what} eigenproblem: the mass matrix has a diagonal entry <= 0 "
+                          "(not positive definite)")
+    s = 1.0 / np.sqrt(d)
+    try:
+        low = np.linalg.cholesky(s[:, None] * m_rr * s[None, :])
+    except np.linalg.LinAlgError as exc:
+        raise SolverError(f"{what} eigenproblem failed (the rigid-body and joint coordinates' "
+                          f"mass matrix is not positive definite: a joint locked?): {exc}"
+                          ) from None
+    coupling = s[:, None] * sla.cho_solve((low, True), s[:, None] * m_rf)     # M_rr⁻¹ M_rf
+    schur = mass[np.ix_(f, f)] - m_rf.T @ coupling
+    lam_f, y, _, _ = scaled_eigh(stiffness[np.ix_(f, f)], 0.5 * (schur + schur.T), what)
+    n_r = int(r.sum())
+    vec = np.zeros_like(mass, dtype=float)
+    vec[np.ix_(r, np.arange(n_r))] = s[:, None] * sla.solve_triangular(
+        low, np.eye(n_r), lower=True, trans="T")
+    vec[np.ix_(r, np.arange(n_r, r.size))] = -coupling @ y
+    vec[np.ix_(f, np.arange(n_r, r.size))] = y
+    lam = np.concatenate([np.zeros(n_r), lam_f])
+    dm = 1.0 / np.sqrt(np.diag(mass))
+    return (lam, vec, float(np.linalg.cond(mass)),
+            float(np.linalg.cond(dm[:, None] * mass * dm[None, :])))
+
+
 #: Jacobi-scaled cond(M) of the low-order model above which ``reduced_eigen`` warns: its
 #: eigenvalues may then carry relative errors up to ~cond ε ≥ 2e-3 (the bundled models, whose
 #: frequencies agree with the global FE model to 1e-9, reach 3e10).
 COND_WARN = 1e13
+
+
+def warn_ill_conditioned(what: str, cond_scaled: float, cause: str) -> None:
+    """A :class:`NumericalWarning` when the Jacobi-scaled cond(M) of a low-order model exceeds
+    :data:`COND_WARN`: its eigenvalues may then carry relative errors up to ~cond ε.
+
+    Examples
+    --------
+    >>> warn_ill_conditioned("M", 1e3, "no cause")          # quiet below COND_WARN
+    """
+    if cond_scaled > COND_WARN:
+        warnings.warn(f"{what} is ill-conditioned (cond {cond_scaled:.2g} Jacobi-scaled, "
+                      f"{cause}): its eigenvalues may carry relative errors up to "
+                      f"~{cond_scaled * np.finfo(float).eps:.1g}; compare with --compare-fe",
+                      NumericalWarning, stacklevel=3)
 
 
 def _massless_tol(n: int) -> float:
@@ -183,12 +251,8 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
         cond = cond_s = float("inf")
     else:
         lam, vec, cond, cond_s = scaled_eigh(model.stiffness, model.mass)
-        if cond_s > COND_WARN:
-            warnings.warn(f"{model.structure.path}: the low-order mass matrix is "
-                          f"ill-conditioned (cond {cond_s:.2g} Jacobi-scaled, e.g. a payload "
-                          "far heavier than the structure): its eigenvalues may carry relative "
-                          f"errors up to ~{cond_s * np.finfo(float).eps:.1g}; compare with "
-                          "--compare-fe", NumericalWarning, stacklevel=2)
+        warn_ill_conditioned(f"{model.structure.path}: the low-order mass matrix", cond_s,
+                             "e.g. a payload far heavier than the structure")
     lam, vec = resolve_zeros(lam, vec, model.stiffness, model.mass)   # zeros: Rayleigh
     bound = eigen_roundoff(model, vec)
     try:
