@@ -160,3 +160,24 @@ def test_modal_block_of_a_leaf_is_diagonal_for_mass_normalised_modes(normalised)
     q = _states(model.n_q, 2)[0][:model.n_q]
     got, ref = np.array(f["mass_matrix"](q)), np.array(model.mass_matrix(q))
     assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
+@pytest.mark.parametrize("offset", [0.0, 1e-10, -1e-9], ids=["lock", "1e-10-off", "1e-9-off"])
+def test_compiled_dynamics_refuse_a_singular_mass_matrix(tree_functions, tree_library, offset):
+    """At the gimbal lock of the free root's Euler angles (φ2 = π/2, within ~1e-8 rad) M is
+    singular to working precision: the C dynamics return an error (the Cholesky pivot test,
+    n ε of the pivot's own diagonal), not an arbitrary split of the coinciding axes' rates;
+    1e-3 rad from it they solve, equal to the CasADi functions within the conditioning."""
+    model, f = tree_functions("free-root")
+    lib = tree_library("free-root")
+    dynamics = load_function(lib, "dynamics")
+    x, u = _states(model.n_q, 3)
+    j = model.names.index("hub:phi2")
+    x[j] = np.pi / 2 + offset
+    with pytest.raises(RuntimeError, match="Evaluation failed"):
+        dynamics(x, u)
+    x[j] = np.pi / 2 - 1e-3
+    m = np.array(f["mass_matrix"](x[:model.n_q]))
+    got, ref = np.array(dynamics(x, u)), np.array(f["dynamics"](x, u))
+    assert np.all(np.isfinite(got))
+    assert np.abs(got - ref).max() <= 1e-12 * np.linalg.cond(m) * np.abs(ref).max()

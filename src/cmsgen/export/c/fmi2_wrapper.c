@@ -101,7 +101,9 @@ static fmi2Status update(Model *m, const char *fn) {
         point_args(m);
         m->res[0] = m->v + CMSGEN_FMU_VR_DX;
         if (DYN(m->arg, m->res, m->iw, m->w, m->mem_dyn))
-            return fail(m, fn, "the generated dynamics returned an error");
+            return fail(m, fn, "the generated dynamics returned an error: the mass "
+                        "matrix is singular to working precision at this state (Euler "
+                        "angles at gimbal lock, a middle angle at +-90 deg?)");
         if (!all_finite(m->v + CMSGEN_FMU_VR_DX, CMSGEN_FMU_NX))
             return fail(m, fn, "the generated dynamics gave a non-finite derivative");
         m->stale_dx = 0;

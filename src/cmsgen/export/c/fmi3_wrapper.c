@@ -81,7 +81,9 @@ static fmi3Status update(Model *m, const char *fn) {
         point_args(m);
         m->res[0] = m->v + CMSGEN_FMU_VR_DX;
         if (DYN(m->arg, m->res, m->iw, m->w, m->mem_dyn))
-            return fail(m, fn, "the generated dynamics returned an error");
+            return fail(m, fn, "the generated dynamics returned an error: the mass "
+                        "matrix is singular to working precision at this state (Euler "
+                        "angles at gimbal lock, a middle angle at +-90 deg?)");
         for (k = 0; k < CMSGEN_FMU_NX; k++)
             if (!isfinite(m->v[CMSGEN_FMU_VR_DX + k]))
                 return fail(m, fn, "the generated dynamics gave a non-finite derivative");

@@ -1,6 +1,7 @@
 /* cmsgen kernels: portable C, and the same C compiled for AVX2/FMA on x86-64, chosen at run
  * time by the processor (see cmsgen_kernels.h). Compiled as its own translation unit, with
  * cmsgen's flags (-Wall -Wextra -Werror), never pasted into CasADi's generated code. */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -217,13 +217,18 @@ CMSGEN_TARGET static int CMSGEN_ISA(assemble)(const cmsgen_int* k, const double*
 }
 
 /* In-place Cholesky A = L L' of the lower triangle of A (n x n, column-major); 1 if A is not
- * positive definite. */
+ * positive definite to working precision: a pivot d_c = a_cc - sum_j l_cj^2 at most n eps a_cc
+ * (a_cc recovered as d_c + sum_j l_cj^2) leaves nothing of that coordinate's own mass, as at
+ * the gimbal lock of Euler angles, where the solve would return an arbitrary split of the
+ * accelerations of the coinciding axes. The test is invariant to the scaling of coordinates. */
 CMSGEN_TARGET static int CMSGEN_ISA(cholesky)(cmsgen_int n, double* restrict a) {
   cmsgen_int j, r, c;
+  const double tol = (double)n * DBL_EPSILON;
   for (c = 0; c < n; ++c) {
     double* restrict ac = a + n * c;
-    double d = ac[c];
-    if (!(d > 0)) return 1;
+    double d = ac[c], taken = 0;
+    for (j = 0; j < c; ++j) taken += a[c + n * j] * a[c + n * j];
+    if (!(d > tol * (d + taken))) return 1;
     d = sqrt(d);
     ac[c] = d;
     d = 1.0 / d;
