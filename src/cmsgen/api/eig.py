@@ -30,7 +30,7 @@ from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
-from cmsgen.synthesis.solve import deflated_eigh, reduced_eigen, warn_ill_conditioned
+from cmsgen.synthesis.solve import COND_WARN, deflated_eigh, reduced_eigen, warn_ill_conditioned
 
 __all__ = ['CmsEigReport', 'eig', 'refuse_continuous', 'turned', 'turned_joint_axes']
 
@@ -280,8 +280,9 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str
             raise
         raise InputError(f"{', '.join(at)}: the model is singular at this configuration "
                          f"(a joint near gimbal lock, y near ±90°?): {exc}", key="at") from None
-    warn_ill_conditioned(f"{structure.path}: the linearised mass matrix", cond_s,
-                         "e.g. a joint near gimbal lock, y near ±90°")
+    if cond_s > COND_WARN:
+        warn_ill_conditioned(f"{structure.path}: the linearised mass matrix", cond_s,
+                             "e.g. a joint near gimbal lock, y near ±90°")
     lam, vec = resolve_zeros(lam, vec, lin.stiffness, lin.mass)      # zeros: Rayleigh
     try:
         freq = frequencies_hz(lam, rigid_hz, roundoff(lin.stiffness, vec))

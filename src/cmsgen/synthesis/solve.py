@@ -118,7 +118,7 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
     --------
     >>> k = np.diag([0.0, 4.0]); m = np.array([[2.0, 1.0], [1.0, 1.0]])
     >>> lam, x, _, _ = deflated_eigh(k, m)
-    >>> lam.tolist(), bool(np.allclose(x.T @ m @ x, np.eye(2)))     # 4 / (1 - 1/2)
+    >>> lam.round(12).tolist(), bool(np.allclose(x.T @ m @ x, np.eye(2)))    # 4 / (1 - 1/2)
     ([0.0, 8.0], True)
     """
     r = ~(np.any(stiffness != 0.0, axis=0) | np.any(stiffness != 0.0, axis=1))
@@ -159,18 +159,20 @@ COND_WARN = 1e13
 
 
 def warn_ill_conditioned(what: str, cond_scaled: float, cause: str) -> None:
-    """A :class:`NumericalWarning` when the Jacobi-scaled cond(M) of a low-order model exceeds
-    :data:`COND_WARN`: its eigenvalues may then carry relative errors up to ~cond ε.
+    """The :class:`NumericalWarning` of a low-order model whose Jacobi-scaled cond(M) exceeds
+    :data:`COND_WARN` (the callers' test): its eigenvalues may carry relative errors up to
+    ~cond ε.
 
     Examples
     --------
-    >>> warn_ill_conditioned("M", 1e3, "no cause")          # quiet below COND_WARN
+    >>> import pytest
+    >>> with pytest.warns(NumericalWarning, match="relative errors up to ~0.002"):
+    ...     warn_ill_conditioned("M", 1e13, "a test")
     """
-    if cond_scaled > COND_WARN:
-        warnings.warn(f"{what} is ill-conditioned (cond {cond_scaled:.2g} Jacobi-scaled, "
-                      f"{cause}): its eigenvalues may carry relative errors up to "
-                      f"~{cond_scaled * np.finfo(float).eps:.1g}; compare with --compare-fe",
-                      NumericalWarning, stacklevel=3)
+    warnings.warn(f"{what} is ill-conditioned (cond {cond_scaled:.2g} Jacobi-scaled, "
+                  f"{cause}): its eigenvalues may carry relative errors up to "
+                  f"~{cond_scaled * np.finfo(float).eps:.1g}; compare with --compare-fe",
+                  NumericalWarning, stacklevel=3)
 
 
 def _massless_tol(n: int) -> float:
@@ -251,8 +253,9 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
         cond = cond_s = float("inf")
     else:
         lam, vec, cond, cond_s = scaled_eigh(model.stiffness, model.mass)
-        warn_ill_conditioned(f"{model.structure.path}: the low-order mass matrix", cond_s,
-                             "e.g. a payload far heavier than the structure")
+        if cond_s > COND_WARN:
+            warn_ill_conditioned(f"{model.structure.path}: the low-order mass matrix", cond_s,
+                                 "e.g. a payload far heavier than the structure")
     lam, vec = resolve_zeros(lam, vec, model.stiffness, model.mass)   # zeros: Rayleigh
     bound = eigen_roundoff(model, vec)
     try:
