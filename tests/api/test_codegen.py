@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from cmsgen.api import codegen, state_space
+from cmsgen.api.fmu import fmu
 from cmsgen.cli.main import main
 from cmsgen.errors import InputError
 from cmsgen.export.dynamics.structure_codegen import model_functions
@@ -282,3 +283,35 @@ def test_codegen_on_two_workers_equals_serial(two_workers, library_functions, tm
     for q in (np.zeros(n), np.random.default_rng(0).uniform(-0.3, 0.3, n)):
         assert_same_wherever(np.array(para["mass_matrix"](q)),
                              np.array(serial["mass_matrix"](q)))
+
+
+def _functions_of(library_functions, entry, path, out):
+    with pytest.raises(library_functions.stop):
+        if entry == "fmu":
+            fmu(path, out / "m.fmu")
+        else:
+            codegen(path, out / "gen")
+    return library_functions.functions[-1]
+
+
+@pytest.mark.parametrize("entry", ["codegen", "fmu"])
+@pytest.mark.parametrize("instance", ["c-2", "arm__x", "_arm"],
+                         ids=["dash", "double-underscore", "leading-underscore"])
+def test_any_instance_name_the_loader_accepts_builds(library_functions, tmp_path, entry,
+                                                     instance):
+    """Instance names that are no CasADi function names (a ``-``, ``__``, a leading ``_``) on
+    a free joint axis: the internal functions are named by the body's
+    index, so codegen and fmu build the same functions as with the name ``b1``."""
+    ref_path, path = tmp_path / "ref.toml", tmp_path / "s.toml"
+    ref_path.write_text(two_beam_toml(free_axes='["z"]'))
+    path.write_text(two_beam_toml(free_axes='["z"]').replace('name = "b1"',
+                                                             f'name = "{instance}"'))
+    got = _functions_of(library_functions, entry, path, tmp_path)
+    ref = _functions_of(library_functions, entry, ref_path, tmp_path)
+    n = ref["mass_matrix"].size1_in(0)
+    rng = np.random.default_rng(0)
+    q, qd = rng.uniform(-0.3, 0.3, n), rng.normal(size=n)
+    assert_same_wherever(np.array(got["mass_matrix"](q)), np.array(ref["mass_matrix"](q)))
+    u = np.zeros(ref["dynamics"].size1_in(1))
+    assert_same_wherever(np.array(got["dynamics"](np.r_[q, qd], u)),
+                         np.array(ref["dynamics"](np.r_[q, qd], u)))

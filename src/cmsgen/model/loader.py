@@ -58,6 +58,10 @@ DAMPER_KEYS = ("node_a", "node_b", "dof", "c")
 #: Keys of the ``[boundary]`` table.
 BOUNDARY_KEYS = ("clamped",)
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+#: A structure name that can prefix CasADi function names (``<name>_mass_matrix``): a letter
+#: first, then letters, digits and single underscores, no ``_`` at the end (CasADi's
+#: ``Function::check_name`` refuses ``__`` and a leading ``_``).
+_PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)*$")
 
 #: ``modes.set`` choices: the mode sets of Table II-3 and ``given`` (a component supplied
 #: already reduced, its own basis); the keys of a ``modes`` table.
@@ -168,6 +172,10 @@ generated symbols)
     name = get_str(data, "name", "")
     if not _IDENT.match(name):
         raise InputError(f"{name!r} is not a valid C identifier (it prefixes generated symbols)",
+                         key="name")
+    if not _PREFIX.match(name):
+        raise InputError(f"{name!r} cannot prefix the generated functions ({name}_mass_matrix, "
+                         "…): start with a letter, use single underscores, and do not end in _",
                          key="name")
     get_str(data, "description", "", default="")
     comps_raw = get_table(data, "component", "")

@@ -21,7 +21,7 @@ R_i = R_p C_i. Generalised forces of body wrenches f_i come from the backward pa
 (model D and the linear models: :mod:`cmsgen.synthesis.reduced`), CasADi SX (the symbolic
 model: :mod:`cmsgen.symbolic.kinematics`) or CasADi MX (generated code:
 :mod:`cmsgen.export.dynamics.structured`; there the maps of each body are one nested SX function
-``jmap_<body>``, and the products J_i = [A_i J_p, B_i Φ_J, E_i] of M are formed in the
+``jmap_b<index>``, and the products J_i = [A_i J_p, B_i Φ_J, E_i] of M are formed in the
 assembly kernel of :mod:`cmsgen.export.emit.kernel_plans`). The numpy path loops over
 bodies only, never over FE nodes or DOFs.
 
@@ -42,7 +42,7 @@ import numpy as np
 
 from cmsgen.errors import ModelError
 from cmsgen.symbolic.bodies import BodyData, Link
-from cmsgen.symbolic.scalars import backend, skew
+from cmsgen.symbolic.scalars import backend, body_function_name, skew
 
 Tree = Sequence[Link] | Sequence[BodyData]
 
@@ -145,18 +145,20 @@ def junctions(bodies: Tree, layout, q, th=None) -> list[Junction | None]:
 
 
 def _mx_junctions(bodies: Tree, layout, q: ca.MX) -> list[Junction | None]:
-    """The SX maps of every body as one nested function ``jmap_<body>`` of q, called on q."""
+    """The SX maps of every body as one nested function ``jmap_b<index>`` of q, called on q
+    (named by the body's index: any instance name the loader accepts, ``c-2`` or ``arm__x``,
+    would not be a valid CasADi function name)."""
     if layout.n_driven:
         raise ModelError("the MX kinematics takes no driven axes (driven: "
                          f"{', '.join(layout.driven_names)})")
     qs = ca.SX.sym("q", layout.n_q)
     out: list[Junction | None] = []
-    for jn, body in zip(junctions(bodies, layout, qs, ca.SX(0, 1)), bodies, strict=True):
+    for i, jn in enumerate(junctions(bodies, layout, qs, ca.SX(0, 1))):
         if jn is None:
             out.append(None)
             continue
         mats = [m for m in (jn.a, jn.b, jn.e) if m is not None]
-        f = ca.Function(f"jmap_{body.name}", [qs], [ca.densify(m) for m in mats])
+        f = ca.Function(body_function_name("jmap", i), [qs], [ca.densify(m) for m in mats])
         vals = iter(f.call([q]))
         a, b = (None if m is None else next(vals) for m in (jn.a, jn.b))
         out.append(Junction(a, b, next(vals), jn.free, ca.MX(6, 0), jn.driven, None, None))

@@ -14,7 +14,48 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-__all__ = ["Scalars", "backend", "skew"]
+__all__ = ["Scalars", "backend", "body_function_name", "body_tag", "skew"]
+
+
+def body_tag(index: int) -> str:
+    """``b<index>``: the part of an internal CasADi function name that tells body ``index``
+    apart (:func:`body_function_name`).
+
+    Examples
+    --------
+    >>> body_tag(12)
+    'b12'
+    """
+    return f"b{int(index)}"
+
+
+def body_function_name(kind: str, index: int) -> str:
+    """The name of the CasADi function ``kind`` of body ``index``: ``<kind>_b<index>``.
+
+    The body's index, not its instance name: the loader accepts instance names (``c-2``,
+    ``arm__x``, ``_arm``) that CasADi refuses as function names (a letter first, then letters,
+    digits and single underscores). ``kind`` is a letter-led identifier without ``__``, so the
+    name is always valid, and distinct bodies get distinct names.
+
+    Parameters
+    ----------
+    kind : str
+        What the function computes (``"jmap"``, ``"mass"``, ``"mgrad"``).
+    index : int
+        The body's position in the model's tree.
+
+    Returns
+    -------
+    str
+        A valid CasADi function name.
+
+    Examples
+    --------
+    >>> body_function_name("jmap", 3)
+    'jmap_b3'
+    >>> _ = ca.Function(body_function_name("mass", 0), [ca.SX.sym("x")], [1])
+    """
+    return f"{kind}_{body_tag(index)}"
 
 
 @cache

@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.symbolic.invariants import Invariants
+from cmsgen.symbolic.scalars import body_tag
 
 __all__ = ["BodyTerms", "body_gradient_kernel", "body_mass_function", "body_mass_gradient",
            "body_mass_kernel", "body_terms", "constant", "scatter", "shared_body_function"]
@@ -289,7 +290,7 @@ def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
             out.append(None)
             continue
         jp, je = jac.jp, jac.je
-        mass = shared_body_function(functions, f"mass{int(omega_cross)}", inv, body.name,
+        mass = shared_body_function(functions, f"mass{int(omega_cross)}", inv, body_tag(i),
                                     lambda v, nm: body_mass_kernel(v, nm, omega_cross))
         mrr, mrf = mass(qm[s0:s1] if s1 > s0 else ca.MX(0, 1))
         c = ca.horzcat(ca.mtimes(mrr, je), mrf)

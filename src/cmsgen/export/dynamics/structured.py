@@ -46,6 +46,7 @@ from cmsgen.export.emit.kernel_plans import assembly_plan, block_solve_plan
 from cmsgen.export.emit.kernels import external
 from cmsgen.symbolic.lagrange import SymbolicModel
 from cmsgen.symbolic.recursion import body_jacobians, body_velocities, junctions, project_wrenches
+from cmsgen.symbolic.scalars import body_tag
 
 __all__ = ["body_mass_function", "structured_functions"]
 
@@ -138,7 +139,7 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
             t_kin += ca.dot(vr, ca.mtimes(t.mrf, eta_d))
             if omega_cross:
                 grad = shared_body_function(shared, "mgrad", model.invariants[t.body],
-                                            model.bodies[t.body].name, body_gradient_kernel)
+                                            body_tag(t.body), body_gradient_kernel)
                 g_parts.append((t.modal, grad(qm[t.modal.tolist()], vr, eta_d)))
         visc = getattr(model.bodies[t.body], "viscous", None)
         if visc is not None:                        # Rayleigh forces Jᵀ C̄ ξ (eq. IV-28)
