@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import json
 import re
+import shlex
 
 import numpy as np
+import pytest
 
 from cmsgen.cli.main import main
 
@@ -25,3 +27,39 @@ def test_readme_toml_example_runs(tmp_path, capsys):
     assert np.sum(hz < 1e-3) == 7                  # free platform + the panel's free x axis
     flexible = [d for d in data["difference_pct"] if d is not None]
     assert flexible and max(abs(d) for d in flexible) < 5.0
+
+
+def readme_commands() -> list[tuple[str, list[str]]]:
+    """(id, argv after ``cmsgen``) of every command of the README's ``cmsgen`` bash block,
+    continuation lines joined and comments dropped; ids number repeated commands."""
+    text = (ROOT / "README.md").read_text()
+    block = next(b for b in re.findall(r"```bash\n(.*?)```", text, re.S)
+                 if "cmsgen check models/" in b)
+    out: list[tuple[str, list[str]]] = []
+    for line in block.replace("\\\n", " ").splitlines():
+        argv = shlex.split(line, comments=True)
+        if not argv:
+            continue
+        assert argv[0] == "cmsgen", line
+        seen = sum(1 for _, a in out if a[0] == argv[1])
+        out.append((f"{argv[1]}-{seen}" if seen else argv[1], argv[1:]))
+    return out
+
+
+COMMANDS = readme_commands()
+
+
+@pytest.mark.parametrize("argv", [a for _, a in COMMANDS], ids=[i for i, _ in COMMANDS])
+def test_readme_command_runs(tmp_path, monkeypatch, capsys, argv):
+    """Every command of the README's command block exits 0, run from a folder whose
+    ``models`` is the repository's (so the files it writes land in tmp_path)."""
+    (tmp_path / "models").symlink_to(ROOT / "models")
+    monkeypatch.chdir(tmp_path)
+    assert main([*argv, "--quiet"]) == 0, capsys.readouterr().err
+    if argv[0] == "equations":
+        out = capsys.readouterr().out
+        assert r"\begin{document}" in out and r"\ddot{q}_{8}" in out
+
+
+def test_readme_commands_are_all_found():
+    assert {a[0] for _, a in COMMANDS} >= {"check", "fe-eig", "eig", "codegen", "equations"}

@@ -1,4 +1,5 @@
-"""``--set COMPONENT=SET[:NORMAL]`` on eig, sweep, frf: same as editing the file; exit 2."""
+"""``--set COMPONENT=SET[:NORMAL]`` on eig, sweep, frf, equations: same as editing the file;
+exit 2."""
 
 from __future__ import annotations
 
@@ -54,6 +55,22 @@ def test_sweep_takes_set(capsys, edited):
     np.testing.assert_allclose(out["cms_hz"], ref["cms_hz"], rtol=1e-10, atol=1e-9)
 
 
+def test_equations_set_equals_the_edited_file(capsys, tmp_path):
+    """``equations --set`` keeps the modes the file would: 6 rigid + 2 free modes of the
+    imported frame, 8 equations (the default --max-coordinates), as with the edited file."""
+    frame = MODELS / "imported_frame"
+    edited = tmp_path / "frame.toml"
+    edited.write_text((frame / "imported_frame.toml").read_text().replace(
+        'modes = { set = "free", normal = 12 }', 'modes = { set = "free", normal = 2 }'))
+    for name in ("K.mtx", "M.mtx", "nodes.csv"):
+        (tmp_path / name).symlink_to(frame / name)
+    assert main(["equations", str(frame / "imported_frame.toml"), "--latex", "--quiet",
+                 "--set", "frame=free:2", "--digits", "2"]) == 0
+    out = capsys.readouterr().out
+    assert main(["equations", str(edited), "--latex", "--quiet", "--digits", "2"]) == 0
+    assert out == capsys.readouterr().out and r"\ddot{q}_{8}" in out
+
+
 @pytest.mark.parametrize(("value", "message"), [
     ("panelx=fixed", "no component named 'panelx'"),
     ("panel=fixd", "unknown mode set 'fixd'"),
@@ -64,7 +81,8 @@ def test_sweep_takes_set(capsys, edited):
     ["eig"], ["sweep", "--attach", "panel_left", "--axis", "y", "--angles", "0:10:10"],
     ["frf", "--force", "panel_left:25:uz", "--response", "panel_left:25:uz", "--fmin", "1",
      "--fmax", "2", "--points", "2"],
-], ids=["eig", "sweep", "frf"])
+    ["equations", "--latex"],
+], ids=["eig", "sweep", "frf", "equations"])
 def test_bad_set_is_exit_2_naming_the_option(capsys, command, value, message):
     assert main([command[0], str(PLATFORM), *command[1:], "--set", value]) == 2
     err = capsys.readouterr().err

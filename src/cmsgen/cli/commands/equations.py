@@ -1,10 +1,12 @@
 """``cmsgen equations FILE --latex [-o OUT.tex] [--max-coordinates N] [--digits D]
-[--no-omega-cross]``: the equations of motion of a small model in LaTeX (section V-2-2).
+[--no-omega-cross] [--set COMPONENT=SET[:NORMAL] …]``: the equations of motion of a small
+model in LaTeX (section V-2-2).
 
 Each coordinate's equation ``Σ M_kj(q) q̈_j + h_k(q, q̇) + Σ B_kj q̇_j + Σ K_kj q_j = 0`` and
 the energies T, V are rendered by sympy from the CasADi graphs
 (:func:`cmsgen.symbolic.latex.latex_equations`). Models with more generalised coordinates
-than ``--max-coordinates`` (default 8) are refused (exit 2): their expressions fill pages.
+than ``--max-coordinates`` (default 8) are refused (exit 2): their expressions fill pages;
+``--set`` keeps fewer modes for this run, as on ``eig``.
 """
 
 from __future__ import annotations
@@ -22,8 +24,8 @@ from cmsgen.cli.common import (
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write
 from cmsgen.cli.paths import check_output_file
+from cmsgen.cli.sets import add_set_option, structure_with_sets
 from cmsgen.errors import InputError
-from cmsgen.model.loader import load_structure
 from cmsgen.runtime.cluster import open_runner
 from cmsgen.symbolic.linear import symbolic_model
 
@@ -50,6 +52,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--digits", type=int, default=4, help="significant digits (default 4)")
     p.add_argument("--no-omega-cross", action="store_true",
                    help="drop the ω × u terms (eq. III-11)")
+    add_set_option(p)
     add_runtime_options(p)
     add_cluster_options(p)
     p.set_defaults(run=run)
@@ -89,13 +92,13 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"must be between 1 and 17, got {args.digits}", key="--digits")
     if args.output:
         check_output_file(args.output, "-o")
-    structure = load_structure(args.file)
+    structure = structure_with_sets(args)
     with flag_keys(CLUSTER_FLAGS), open_runner(**cluster_arguments(args)) as run:
         model = symbolic_model(structure, omega_cross=not args.no_omega_cross, runner=run)
     if model.n_q > args.max_coordinates:
         raise InputError(f"the model has {model.n_q} generalised coordinates, more than "
                          f"{args.max_coordinates}: its equations are too big to print (use "
-                         "fewer modes, or raise --max-coordinates)", file=args.file,
+                         "fewer modes with --set, or raise --max-coordinates)", file=args.file,
                          key="--max-coordinates")
     if model.layout.n_driven:
         raise InputError("LaTeX rendering of driven joint axes is not provided",
