@@ -183,3 +183,25 @@ def test_example_loads_and_builds(example_dir, base, text):
 def test_every_fragment_names_a_complete_example():
     bases = {base for _, base, _ in EXAMPLES if base}
     assert bases and bases <= set(COMPLETE), bases - set(COMPLETE)
+
+
+def test_continuous_section_says_what_the_commands_do(tmp_path, capsys):
+    """The continuous-beam section's example, its rod replacing the base's arm: ``eig`` (method
+    III) refuses it with the message the section quotes, keyed ``--method``; the global FE
+    yardstick and ``frf`` use the equivalent FE beam."""
+    from cmsgen.cli.main import main
+
+    body = _doc()["component.*.continuous"]
+    quoted = re.search(r'"(method III needs[^"]*)"', body)
+    assert quoted, "the section does not say that method III refuses a continuous component"
+    text = next(t for i, b, t in EXAMPLES if i.startswith("component-continuous") and b)
+    path = tmp_path / "rod.toml"
+    path.write_text(COMPLETE["base"].replace('component = "arm"', 'component = "rod"', 1)
+                    + "\n" + text)
+    assert main(["eig", str(path), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--method: " in err and " ".join(quoted.group(1).split()) in err
+    for argv in (["fe-eig", "--modes", "4"],
+                 ["frf", "--force", "arm:9:uz", "--response", "arm:9:uz", "--fmin", "1",
+                  "--fmax", "2", "--points", "2"]):
+        assert main([argv[0], str(path), *argv[1:], "--quiet"]) == 0, capsys.readouterr().err

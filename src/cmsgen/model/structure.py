@@ -127,7 +127,8 @@ class ComponentDef:
     ``fe`` is the (read-only) table of the file, resolved against ``base_dir``. A continuous
     component (``continuous = { type = "beam", … }``, for the symbolic methods I and II) keeps
     its table in ``continuous``; its ``fe`` is then the equivalent ``beam`` generator table
-    (``fe_elements`` elements), which the global FE yardstick and method III use.
+    (``fe_elements`` elements), which the global FE yardstick and the commands synthesising
+    from FE matrices use (``eig`` with method III refuses a continuous component instead).
     """
 
     name: str
