@@ -180,6 +180,40 @@ def test_example_loads_and_builds(example_dir, base, text):
         assert assemble_global(s, fes).n_dof > 0
 
 
+@pytest.mark.parametrize(("base", "text"), [(b, t) for _, b, t in EXAMPLES],
+                         ids=[i for i, _, _ in EXAMPLES])
+def test_example_passes_check(example_dir, capsys, base, text):
+    """Each example as a file (a fragment appended to its complete example) passes
+    ``cmsgen check``: its mode sets are formed and the assembly is no mechanism, which
+    loading and building alone do not show."""
+    from cmsgen.cli.main import main
+
+    full = f"{COMPLETE[base]}\n{text}" if base else text
+    _write_import_files(example_dir, full)
+    path = example_dir / "example.toml"
+    path.write_text(full)
+    assert main(["check", str(path), "--quiet"]) == 0, capsys.readouterr().err
+
+
+def test_spider_example_text_counts_the_radius_nodes(example_dir, capsys):
+    """The spider section's prose says how many nodes ``radius = 0.22`` catches; ``check
+    --json`` lists the same number for that spider (cube_below:100)."""
+    import json
+
+    from cmsgen.cli.main import main
+
+    body = _doc()["attach[*].node with spider"]
+    said = re.search(r"within 0\.22 m of its top-face centre: (\d+) nodes", body)
+    assert said, "the spider section does not say how many nodes radius 0.22 catches"
+    text = next(t for _, b, t in EXAMPLES if "radius = 0.22" in t)
+    path = example_dir / "spider.toml"
+    path.write_text(f"{COMPLETE['base']}\n{text}")
+    assert main(["check", str(path), "--json", "--quiet"]) == 0
+    spiders = json.loads(capsys.readouterr().out)["spiders"]
+    got = next(sp["nodes"] for sp in spiders if sp["instance"] == "cube_below")
+    assert got == int(said.group(1))
+
+
 def test_every_fragment_names_a_complete_example():
     bases = {base for _, base, _ in EXAMPLES if base}
     assert bases and bases <= set(COMPLETE), bases - set(COMPLETE)
