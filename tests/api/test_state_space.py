@@ -441,3 +441,28 @@ def test_cli_modal_truncate_below_rigid_count_exits_2(tmp_path, capsys):
                  "platform:1:rx"]) == 2
     assert "rigid-body modes" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_cli_physical_truncate_names_modal_states(joint_file, tmp_path, capsys):
+    """The physical form cut to K modes has modal coordinates for states: JSON form
+    "truncated", states mode:k as the modal form names the k-th lowest mode."""
+    assert main(["ss", str(joint_file), "-o", str(tmp_path / "m.npz"), "--input", "b1:11:uz",
+                 "--output", "b1:11:uz", "--truncate", "4", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["form"] == "truncated" and rep["states"] == 8
+    assert rep["state_names"] == [f"mode:{k}" for k in range(1, 5)] + [
+        f"mode:{k}_dot" for k in range(1, 5)]
+
+
+def test_physical_truncate_mode_k_is_the_modal_forms_mode_k():
+    """mode:k of the truncated physical form is the k-th lowest mode, as in the modal form:
+    −A[K + k, k] = ω_k² there (mass-normalised), the modal form's ω of mode:k."""
+    cut = state_space(PANELS, TORQUES, COLLOCATED, truncate=10)
+    modal = state_space(PANELS, TORQUES, COLLOCATED, form="modal", truncate=10)
+    assert cut.to_json()["form"] == "truncated" and modal.to_json()["form"] == "modal"
+    w2 = -np.diag(cut.system.A[10:, :10])
+    flex = {m["state"]: m["frequency_hz"] for m in modal.to_json()["modes"]}
+    for k in range(7, 11):
+        np.testing.assert_allclose(np.sqrt(w2[k - 1]) / (2 * np.pi), flex[f"mode:{k}"],
+                                   rtol=1e-8)
+        assert cut.system.state_labels[k - 1] == f"mode:{k}"

@@ -35,12 +35,22 @@ class SsReport:
     at: dict[str, float]
     form: str = "physical"
     modal: ModalSystem | None = None
+    truncate: int | None = None
+
+    @property
+    def form_label(self) -> str:
+        """What the states are: ``"physical"`` (x = [q; q̇]), ``"modal"``, or ``"truncated"``
+        (the physical form cut to its ``truncate`` lowest modes: x = [η; η̇], the mass-
+        normalised modal coordinates ``mode:k``, no longer q)."""
+        return "truncated" if self.form == "physical" and self.truncate is not None \
+            else self.form
 
     def to_json(self, files: Sequence[str] = ()) -> dict:
-        """The contract's JSON object; the modal form adds its rigid states and modes."""
+        """The contract's JSON object (``form``: :attr:`form_label`); the modal form adds its
+        rigid states and modes."""
         s = self.system
         out = {"states": s.nstates, "inputs": s.ninputs, "outputs": s.noutputs,
-               "files": list(files), "form": self.form, "state_names": s.state_labels,
+               "files": list(files), "form": self.form_label, "state_names": s.state_labels,
                "input_names": s.input_labels, "output_names": s.output_labels}
         if self.modal is not None:
             out["rigid_states"] = list(self.modal.basis.rigid_names)
@@ -93,4 +103,4 @@ def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Se
         sys, model, modal = linear_system(
             structure, inputs, outputs, angles, modal_damping=modal_damping,
             structural=structural, truncate=truncate, form=form, cache=cache, runner=run)
-    return SsReport(sys, model, angles, form, modal)
+    return SsReport(sys, model, angles, form, modal, truncate)

@@ -77,7 +77,7 @@ def test_truncation_keeps_lowest_modes():
     keep = keep[np.argsort(np.abs(keep))][:4]
     assert np.allclose(np.sort_complex(np.linalg.eigvals(cut.A)), np.sort_complex(keep),
                        rtol=1e-10)
-    assert cut.state_labels == ["mode1", "mode2", "mode1_dot", "mode2_dot"]
+    assert cut.state_labels == ["mode:1", "mode:2", "mode:1_dot", "mode:2_dot"]
     # static response of the truncated model: the two-mode modal sum
     lam, phi = sla.eigh(K, M0)
     ref = OUT @ phi[:, :2] @ np.diag(1 / lam[:2]) @ phi[:, :2].T @ B

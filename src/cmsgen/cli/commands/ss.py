@@ -47,8 +47,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-structural", action="store_true",
                    help="leave out the structural damping (otherwise zeta = g/2 per mode)")
     p.add_argument("--truncate", type=int, default=None, metavar="K",
-                   help="keep the K lowest modes only (modal form: every rigid-body mode and "
-                        "the K - n_rigid lowest flexible ones)")
+                   help="keep the K lowest modes only (physical form: the states become their "
+                        "modal coordinates [eta; eta_dot], mode:k and mode:k_dot, JSON form "
+                        "'truncated'; modal form: every rigid-body mode and the K - n_rigid "
+                        "lowest flexible ones)")
     p.add_argument("--form", choices=("physical", "modal"), default="physical",
                    help="physical: x = [q; q_dot] (default); modal: rigid-body double "
                         "integrators exactly at 0 and one (omega, zeta) block per flexible mode")

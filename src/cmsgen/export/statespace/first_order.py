@@ -86,7 +86,10 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
     displacement, velocity, acceleration : (p_i, n), optional
         Output rows on q, q̇ and q̈ (outputs are stacked in this order).
     truncate : int, optional
-        Keep only the ``truncate`` lowest modes (states ``mode{k}``, ``mode{k}_dot``).
+        Keep only the ``truncate`` lowest modes: the states are then their mass-normalised
+        modal coordinates, x = [η; η̇], named ``mode:k``, ``mode:k_dot`` (k = 1 … truncate, the
+        k-th lowest mode, as the modal form of :mod:`cmsgen.export.statespace.modal_ss`
+        numbers them).
     coordinate_names, input_names, output_names : sequence of str, optional
     as_system : bool
         False: return the arrays ``(A, B, C, D, state_names)`` instead (any number of inputs
@@ -138,7 +141,7 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
         p = phi[:, :truncate]
         m_, k_, c_tot = np.eye(truncate), np.diag(lam[:truncate]), p.T @ c_tot @ p
         b_, outs = p.T @ b_, [o @ p for o in outs]
-        names, n = [f"mode{k + 1}" for k in range(truncate)], truncate
+        names, n = [f"mode:{k + 1}" for k in range(truncate)], truncate
     fac = sla.cho_factor(m_)
     mk, mc, mb = (sla.cho_solve(fac, a) for a in (k_, c_tot, b_))
     a_mat = np.block([[np.zeros((n, n)), np.eye(n)], [-mk, -mc]])

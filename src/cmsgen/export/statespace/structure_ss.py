@@ -20,6 +20,11 @@ Two forms (``form``): ``physical`` (default), x = [q; q̇] (states ``LABEL``, ``
 ``modal``, the same model on the modal basis with exact rigid-body motions
 (:mod:`cmsgen.export.statespace.modal_ss`): rigid double integrators with eigenvalues exactly 0, one
 2 × 2 block (ω_k, ζ_k) per flexible mode, states ``rigid:tx``, …, ``mode:7``, ….
+``truncate`` K cuts the physical form to the K lowest modes of (K, M): its states are then
+their mass-normalised modal coordinates x = [η; η̇], ``mode:1``, …, ``mode:K``, then
+``mode:1_dot``, … (the k-th lowest mode is ``mode:k`` in both forms; rigid-body modes are
+not told apart there, and ``cmsgen ss --json`` says ``"form": "truncated"``); the modal form
+keeps every rigid-body mode and the K − n_rigid lowest flexible ones.
 """
 
 from __future__ import annotations
