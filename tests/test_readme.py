@@ -63,3 +63,19 @@ def test_readme_command_runs(tmp_path, monkeypatch, capsys, argv):
 
 def test_readme_commands_are_all_found():
     assert {a[0] for _, a in COMMANDS} >= {"check", "fe-eig", "eig", "codegen", "equations"}
+
+
+def test_readme_error_example_is_the_real_message(tmp_path, monkeypatch, capsys):
+    """The README's bad-input example: its own structure file with the sequence it shows
+    ('zzx' for 'zyx') gives exactly the message it prints, and exit status 2."""
+    text = (ROOT / "README.md").read_text()
+    shown = re.search(r"```\n\$ cmsgen (check broken\.toml)\n(cmsgen: error: .*)\n```", text)
+    assert shown, "the README's bad-input example is missing"
+    bad = re.search(r"sequence: '(\w+)'", shown.group(2)).group(1)
+    example = re.search(r"```toml\n(.*?)```", text, re.S).group(1)
+    assert 'sequence = "zyx"' in example
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "broken.toml").write_text(example.replace('sequence = "zyx"',
+                                                          f'sequence = "{bad}"', 1))
+    assert main(shown.group(1).split()) == 2
+    assert capsys.readouterr().err.strip() == shown.group(2)

@@ -239,3 +239,25 @@ def test_continuous_section_says_what_the_commands_do(tmp_path, capsys):
                  ["frf", "--force", "arm:9:uz", "--response", "arm:9:uz", "--fmin", "1",
                   "--fmax", "2", "--points", "2"]):
         assert main([argv[0], str(path), *argv[1:], "--quiet"]) == 0, capsys.readouterr().err
+
+
+def test_payload_in_modes_figures_are_measured(capsys):
+    """The payload section's figures for ``in_modes = false`` are what the command it names
+    gives: the largest |difference| and its mode over the first 30 and over all 40 modes."""
+    import json
+
+    from cmsgen.cli.main import main
+
+    body = _doc()["payload[*]"]
+    model = MODELS / "thesis" / "case_study_1_beam.toml"
+    first = re.search(r"--modes 30 --compare-fe` differs from the\s+global FE model by up to "
+                      r"([\d.]+) % on mode (\d+) of the first 30 modes", body)
+    every = re.search(r"with `--modes 40`, every mode of the 40-coordinate model, by up to "
+                      r"([\d.]+) % on mode (\d+)", body)
+    assert first and every, "the payload section's in_modes figures are missing"
+    for found, n in ((first, 30), (every, 40)):
+        assert main(["eig", str(model), "--modes", str(n), "--compare-fe", "--json",
+                     "--quiet"]) == 0
+        diff = json.loads(capsys.readouterr().out)["difference_pct"]
+        worst = max((abs(d), k + 1) for k, d in enumerate(diff) if d is not None)
+        assert (round(worst[0], 2), worst[1]) == (float(found.group(1)), int(found.group(2)))
