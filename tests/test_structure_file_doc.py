@@ -180,6 +180,84 @@ def test_example_loads_and_builds(example_dir, base, text):
         assert assemble_global(s, fes).n_dof > 0
 
 
+@pytest.mark.parametrize(("base", "text"), [(b, t) for _, b, t in EXAMPLES],
+                         ids=[i for i, _, _ in EXAMPLES])
+def test_example_passes_check(example_dir, capsys, base, text):
+    """Each example as a file (a fragment appended to its complete example) passes
+    ``cmsgen check``: its mode sets are formed and the assembly is no mechanism, which
+    loading and building alone do not show."""
+    from cmsgen.cli.main import main
+
+    full = f"{COMPLETE[base]}\n{text}" if base else text
+    _write_import_files(example_dir, full)
+    path = example_dir / "example.toml"
+    path.write_text(full)
+    assert main(["check", str(path), "--quiet"]) == 0, capsys.readouterr().err
+
+
+def test_spider_example_text_counts_the_radius_nodes(example_dir, capsys):
+    """The spider section's prose says how many nodes ``radius = 0.22`` catches; ``check
+    --json`` lists the same number for that spider (cube_below:100)."""
+    import json
+
+    from cmsgen.cli.main import main
+
+    body = _doc()["attach[*].node with spider"]
+    said = re.search(r"within 0\.22 m of its top-face centre: (\d+) nodes", body)
+    assert said, "the spider section does not say how many nodes radius 0.22 catches"
+    text = next(t for _, b, t in EXAMPLES if "radius = 0.22" in t)
+    path = example_dir / "spider.toml"
+    path.write_text(f"{COMPLETE['base']}\n{text}")
+    assert main(["check", str(path), "--json", "--quiet"]) == 0
+    spiders = json.loads(capsys.readouterr().out)["spiders"]
+    got = next(sp["nodes"] for sp in spiders if sp["instance"] == "cube_below")
+    assert got == int(said.group(1))
+
+
 def test_every_fragment_names_a_complete_example():
     bases = {base for _, base, _ in EXAMPLES if base}
     assert bases and bases <= set(COMPLETE), bases - set(COMPLETE)
+
+
+def test_continuous_section_says_what_the_commands_do(tmp_path, capsys):
+    """The continuous-beam section's example, its rod replacing the base's arm: ``eig`` (method
+    III) refuses it with the message the section quotes, keyed ``--method``; the global FE
+    yardstick and ``frf`` use the equivalent FE beam."""
+    from cmsgen.cli.main import main
+
+    body = _doc()["component.*.continuous"]
+    quoted = re.search(r'"(method III needs[^"]*)"', body)
+    assert quoted, "the section does not say that method III refuses a continuous component"
+    text = next(t for i, b, t in EXAMPLES if i.startswith("component-continuous") and b)
+    path = tmp_path / "rod.toml"
+    path.write_text(COMPLETE["base"].replace('component = "arm"', 'component = "rod"', 1)
+                    + "\n" + text)
+    assert main(["eig", str(path), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--method: " in err and " ".join(quoted.group(1).split()) in err
+    for argv in (["fe-eig", "--modes", "4"],
+                 ["frf", "--force", "arm:9:uz", "--response", "arm:9:uz", "--fmin", "1",
+                  "--fmax", "2", "--points", "2"]):
+        assert main([argv[0], str(path), *argv[1:], "--quiet"]) == 0, capsys.readouterr().err
+
+
+def test_payload_in_modes_figures_are_measured(capsys):
+    """The payload section's figures for ``in_modes = false`` are what the command it names
+    gives: the largest |difference| and its mode over the first 30 and over all 40 modes."""
+    import json
+
+    from cmsgen.cli.main import main
+
+    body = _doc()["payload[*]"]
+    model = MODELS / "thesis" / "case_study_1_beam.toml"
+    first = re.search(r"--modes 30 --compare-fe` differs from the\s+global FE model by up to "
+                      r"([\d.]+) % on mode (\d+) of the first 30 modes", body)
+    every = re.search(r"with `--modes 40`, every mode of the 40-coordinate model, by up to "
+                      r"([\d.]+) % on mode (\d+)", body)
+    assert first and every, "the payload section's in_modes figures are missing"
+    for found, n in ((first, 30), (every, 40)):
+        assert main(["eig", str(model), "--modes", str(n), "--compare-fe", "--json",
+                     "--quiet"]) == 0
+        diff = json.loads(capsys.readouterr().out)["difference_pct"]
+        worst = max((abs(d), k + 1) for k, d in enumerate(diff) if d is not None)
+        assert (round(worst[0], 2), worst[1]) == (float(found.group(1)), int(found.group(2)))
