@@ -142,3 +142,43 @@ def test_symmetric_ordering_cuts_fill_on_the_bundled_platform():
                      options={"SymmetricMode": True})
     plain = spla.splu(z)
     assert 3 * (fast.L.nnz + fast.U.nnz) < plain.L.nnz + plain.U.nnz
+
+
+def _free_pair(k: float = 1e8):
+    """Two unit masses on a spring k: rigid mode [1, 1]/√2 (λ = 0), flexible [1, −1]/√2."""
+    return np.array([[k, -k], [-k, k]]), np.eye(2)
+
+
+@pytest.mark.parametrize("sparse", [False, True], ids=["dense", "sparse"])
+@pytest.mark.parametrize("f_hz", [1e-6, 1e-4, 1.0], ids=["1e-6Hz", "1e-4Hz", "1Hz"])
+def test_rigid_body_response_is_split_off_exactly(f_hz, sparse):
+    """Force on mass 1, response of mass 2, g = 0.02: the modal sum with the exact modes,
+    ``−1/(2ω²) − 1/(2(2k(1+ig) − ω²))`` — to round-off down to 1e-6 Hz, where the whole
+    solve's round-off along the rigid motion (∝ ε k / ω²) was 1e+3 times the response."""
+    k, m = _free_pair()
+    g = 0.02
+    w = 2 * np.pi * f_hz
+    exact = -1 / (2 * w ** 2) - 1 / (2 * (2 * k[0, 0] * (1 + 1j * g) - w ** 2))
+    mats = [k, m, g * k] if not sparse else [sp.csr_matrix(a) for a in (k, m, g * k)]
+    out = frf_direct(mats[0], mats[1], np.array([1.0 + 0j, 0]), np.array([[0.0, 1.0]]),
+                     np.array([f_hz]), structural=mats[2], rigid=np.ones((2, 1)))
+    np.testing.assert_allclose(out[0, 0], exact, rtol=1e-13)
+
+
+@pytest.mark.parametrize(("case", "rigid", "viscous", "expect"), [
+    pytest.param("not-rigid", np.array([[1.0], [0.0]]), None, ModelError, id="not-null-of-K"),
+    pytest.param("damped", np.ones((2, 1)), np.array([[1.0, 0.0], [0.0, 0.0]]), UserWarning,
+                 id="damped-rigid-motion"),
+])
+def test_rigid_split_refused(case, rigid, viscous, expect):
+    """Motions that K does not annihilate are an error; motions a damper acts on are solved
+    whole, with a warning that the low-frequency response carries round-off."""
+    k, m = _free_pair(1.0)
+    args = (k, m, np.array([1.0 + 0j, 0]), np.eye(2), np.array([0.1]))
+    if expect is ModelError:
+        with pytest.raises(ModelError, match="not null vectors of the stiffness"):
+            frf_direct(*args, viscous=viscous, rigid=rigid)
+        return
+    with pytest.warns(UserWarning, match="not split off"):
+        out = frf_direct(*args, viscous=viscous, rigid=rigid)
+    np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=0)

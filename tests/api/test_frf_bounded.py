@@ -51,3 +51,66 @@ def test_modal_rigid_body_modes_are_exact_zeros():
     exact = frf_direct(k + 0j, m, np.array([1.0, 0.0]), np.eye(2), f)
     modal = frf_modal(noisy, m, np.array([1.0, 0.0]), np.eye(2), f, 2)
     np.testing.assert_allclose(modal, exact, rtol=1e-6)
+
+
+FREE_HUB = """\
+name = "s2"
+root = "hub"
+[material.al]
+E = 7.2e10
+rho = 2700.0
+nu = 0.3
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.1
+thickness = 0.002
+[component.hub]
+fe = { generator = "beam", length = 4.0, elements = 4, material = "al", section = "tube" }
+modes = { set = "free", normal = 7 }
+[component.arm]
+fe = { generator = "beam", length = 3.0, elements = 6, material = "al", section = "tube" }
+modes = { set = "fixed", normal = 6 }
+[[attach]]
+name = "arm"
+component = "arm"
+parent = "hub"
+parent_node = 5
+node = 1
+orientation = { sequence = "zyx", angles = [90, 0, 0] }
+free_axes = ["z"]
+[[payload]]
+instance = "hub"
+node = 1
+mass = 10.0
+inertia = [1.0, 1.0, 1.0]
+"""
+
+
+@pytest.mark.parametrize("f_hz", [1e-6, 1e-5, 1e-4, 1.0], ids=["1e-6Hz", "1e-5Hz", "1e-4Hz",
+                                                               "1Hz"])
+def test_direct_response_of_a_free_structure_at_low_frequency(tmp_path, f_hz):
+    """A free hub with an arm on a free joint (7 rigid-body modes): the direct response, CMS
+    and global FE, equals the modal sum with exact rigid modes (every mode, λ_r = 0) — it
+    was 0.15 % off at 1e-4 Hz, 14 % at 1e-5 Hz and of the wrong sign at 1e-6 Hz."""
+    import scipy.linalg as sla
+
+    from cmsgen.assembly.global_fe import assemble_global
+    from cmsgen.model.loader import load_structure, parse_dof_address
+
+    p = tmp_path / "s2.toml"
+    p.write_text(FREE_HUB)
+    fr = [f_hz, 1.001 * f_hz]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", NumericalWarning)
+        rep = frf(p, ["arm:7:uz"], ["hub:1:uz"], *fr, 2, compare_fe=True)
+        n = rep.dof["cms"]
+        modal = frf(p, ["arm:7:uz"], ["hub:1:uz"], *fr, 2, modal=n).values
+    np.testing.assert_allclose(rep.values, modal, rtol=1e-11)
+    g = assemble_global(load_structure(p))
+    b, c = (g.selector(parse_dof_address(a, "x")).toarray()[0] for a in ("arm:7:uz",
+                                                                         "hub:1:uz"))
+    lam, phi = sla.eigh(g.stiffness.toarray(), g.mass.toarray())
+    lam[:7] = 0.0
+    w = 2 * np.pi * np.array(fr)
+    fe_oracle = (c @ phi) @ ((phi.T @ b)[:, None] / (lam[:, None] - w[None, :] ** 2))
+    np.testing.assert_allclose(rep.fe_values[0], fe_oracle, rtol=1e-9)

@@ -10,6 +10,18 @@ The modal form keeps the k lowest mass-normalised eigenvectors P (n, k), ``q = P
 
     (Λ + i PᵀDP + iω PᵀCP − ω² I) p = PᵀQ                            (V-86, V-87)
 
+A model with rigid-body modes (K singular) is solved with them split off exactly: with S
+(n, r) M-orthonormal rigid-body motions (K S = D S = C S = 0) and P = I − S Sᵀ M,
+
+    q = −S Sᵀ Q / ω² + P Z(ω)⁻¹ Pᵀ Q,    Z(ω) = K + i D + iω C − ω² M
+
+(exact: Sᵀ Z = −ω² Sᵀ M). Z is nearly singular in S at low ω, and the solve's round-off
+along S, ∝ ε ‖K‖ / ω², is what P removes (one factorisation per frequency still). A dense
+Z is solved as Z + σ(1+i) M S Sᵀ M (σ = ‖K‖₁/‖M‖₁), which is invertible even where Z is
+singular in floating point and has the same solution for the right side Pᵀ Q (its part
+along S is 0 and that off S is unchanged); a sparse one as the bordered system
+``[[Z, M S], [Sᵀ M, −I / σ(1+i)]]``, which keeps its pattern (r dense rows and columns).
+
 Outputs are ``y = c q`` (displacement), ``iω y`` (velocity) or ``−ω² y`` (acceleration).
 Sparse systems (global FE) are factorised once per frequency by SuperLU in symmetric mode
 (the matrix is complex symmetric): a minimum-degree ordering of the pattern of K + M + D + C,
@@ -23,23 +35,27 @@ Dense (low-order) systems are solved with LAPACK on one thread (small dense work
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
-from cmsgen.errors import ModelError
+from cmsgen.errors import ModelError, NumericalWarning
 from cmsgen.fe.condense import condensed_eigensolve
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner
 
-__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "frf_direct", "frf_modal", "quantity_factor",
-           "symmetric_ordering"]
+__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "RIGID_NULL", "frf_direct", "frf_modal",
+           "quantity_factor", "rigid_split", "symmetric_ordering"]
 
 QUANTITIES: tuple[str, ...] = ("displacement", "velocity", "acceleration")
 FREQ_BLOCK = 8  # frequencies per task of a sparse system (one factorisation each)
 PIVOT = 0.01    # SuperLU threshold: the diagonal pivot is kept if ≥ PIVOT × the column's largest
+#: ‖X S‖ ≤ RIGID_NULL ‖X‖ ‖S‖ (X = K, D, C): the rigid-body motions S are null vectors of X.
+RIGID_NULL = 1e-8
 
 
 def quantity_factor(omega: np.ndarray, quantity: str) -> np.ndarray:
@@ -110,7 +126,17 @@ def _dense_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
     return out
 
 
-def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None) -> np.ndarray:
+def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None,
+                   border: np.ndarray | None = None, corner: complex = 0.0) -> np.ndarray:
+    """The sparse solves; with ``border`` B (n, r) those of ``[[Z, B], [Bᵀ, corner I]]`` on
+    ``[Q; 0]`` (q is their first n entries: ``(Z − B Bᵀ / corner) q = Q``)."""
+    if border is not None:
+        r = border.shape[1]
+        b = sp.csr_matrix(border)
+        k = sp.bmat([[k, b], [b.T, corner * sp.identity(r)]], format="csr")
+        m, d, c = (sp.block_diag([x, sp.csr_matrix((r, r))], format="csr") for x in (m, d, c))
+        force = np.concatenate([force, np.zeros(r, dtype=complex)])
+        outputs = sp.hstack([sp.csr_matrix(outputs), sp.csr_matrix((outputs.shape[0], r))])
     p = symmetric_ordering(k, m, d, c)
 
     def perm(a):
@@ -127,8 +153,52 @@ def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None) -> 
     return np.hstack(done)
 
 
+def _norm(a) -> float:
+    return float(spla.norm(a, 1) if sp.issparse(a) else np.linalg.norm(a, 1))
+
+
+def rigid_split(stiffness, mass, structural, viscous, rigid: np.ndarray
+                ) -> np.ndarray | None:
+    """S (n, r): ``rigid`` (n, r) made M-orthonormal, S = R L⁻ᵀ with Rᵀ M R = L Lᵀ, after
+    checking it is null for K, D and C (‖X R‖ ≤ RIGID_NULL ‖X‖ ‖R‖).
+
+    Not null for K or D: a ModelError (the motions are not rigid). Not null for C (viscous
+    dampers on a rigid-body motion, e.g. a damped free joint): None, with a
+    NumericalWarning — the split of :func:`frf_direct` would not be exact, and the response
+    is solved whole (its round-off along the rigid motions ∝ 1 / ω²).
+
+    Examples
+    --------
+    >>> k = np.array([[1.0, -1.0], [-1.0, 1.0]]); m = np.eye(2)
+    >>> rigid_split(k, m, None, None, np.ones((2, 1))).round(6).tolist()
+    [[0.707107], [0.707107]]
+    """
+    r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
+    cols = np.linalg.norm(r, axis=0)
+    for name, x in (("stiffness", stiffness), ("structural damping", structural),
+                    ("viscous damping", viscous)):
+        if x is None:
+            continue
+        scale = max(_norm(x), 1e-300)
+        res = float((np.linalg.norm(np.asarray(x @ r), axis=0) / cols).max(initial=0.0))
+        if res <= RIGID_NULL * scale:
+            continue
+        what = (f"the rigid-body motions are not null vectors of the {name} (‖X r‖ / ‖X‖ ‖r‖"
+                f" = {res / scale:.2e} > {RIGID_NULL:g})")
+        if name != "viscous damping":
+            raise ModelError(f"{what}: they are not rigid")
+        warnings.warn(f"{what}: dampers act on them, so their response is not split off and "
+                      "the low-frequency response carries round-off ∝ 1/ω²",
+                      NumericalWarning, stacklevel=3)
+        return None
+    mr = r.T @ np.asarray(mass @ r)
+    low = np.linalg.cholesky(0.5 * (mr + mr.T))
+    return sla.solve_triangular(low, r.T, lower=True).T
+
+
 def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray, *,
                structural=None, viscous=None, quantity: str = "displacement",
+               rigid: np.ndarray | None = None,
                runner: Runner | None = None) -> np.ndarray:
     """Direct response (V-82): outputs (p, n_f) complex.
 
@@ -142,6 +212,9 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
         Output rows c.
     freq_hz : ndarray (n_f,)
     quantity : str
+    rigid : ndarray (n, r), optional
+        The rigid-body motions (any basis of them; null vectors of K, D and C,
+        :func:`rigid_split`), split off exactly (module docstring); every frequency > 0.
     runner : Runner, optional
         Where the blocks of ``FREQ_BLOCK`` frequencies of a sparse system run
         (:mod:`cmsgen.runtime.cluster`; default: here); each frequency's solve is the same
@@ -156,16 +229,34 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     d = _zero_like(stiffness, structural)
     c = _zero_like(stiffness, viscous)
     omega = 2.0 * np.pi * np.asarray(freq_hz, dtype=float)
+    rigid_part, shift, border = 0.0, 0.0, (None, 0.0)
+    s_r = None
+    if rigid is not None and np.size(rigid):
+        if np.any(omega == 0.0):
+            raise ModelError("0 Hz: the response of the rigid-body modes is unbounded")
+        s_r = rigid_split(stiffness, mass, structural, viscous, rigid)
+    if s_r is not None:
+        ms = np.asarray(mass @ s_r)                       # M S (n, r)
+        cs = np.asarray(outputs @ s_r)                    # c S (p, r)
+        rigid_part = -(cs @ (s_r.T @ force))[:, None] / (omega ** 2)[None, :]
+        force = force - ms @ (s_r.T @ force)              # Pᵀ Q
+        dense = outputs.toarray() if sp.issparse(outputs) else np.asarray(outputs)
+        outputs = dense - cs @ ms.T                       # c P
+        sigma = (1 + 1j) * _norm(stiffness) / max(_norm(mass), 1e-300)
+        border = (ms, -1.0 / sigma)                       # σ(1+i) M S Sᵀ M: Z invertible
+        if not sp.issparse(stiffness):
+            shift = sigma * (ms @ ms.T)
     if sp.issparse(stiffness):
-        out = _sparse_direct(stiffness, mass, d, c, force, outputs, omega, runner)
-        return out * quantity_factor(omega, quantity)
+        out = _sparse_direct(stiffness, mass, d, c, force, outputs, omega, runner, *border)
+        return (out + rigid_part) * quantity_factor(omega, quantity)
     chunks = [omega[i:i + FREQ_BLOCK] for i in range(0, omega.size, FREQ_BLOCK)]
     runner = Runner(workers=1) if runner is None else runner
-    args = ((stiffness + 1j * d).astype(complex), c, mass, force.astype(complex), outputs)
+    args = ((stiffness + 1j * d + shift).astype(complex), c, mass, force.astype(complex),
+            outputs)
     done = runner.map(_dense_chunk, chunks, shared=args, work=[c.size * stiffness.shape[0]
                                                                for c in chunks],
                       label=f"frequencies (x{FREQ_BLOCK})")
-    return np.hstack(done) * quantity_factor(omega, quantity)
+    return (np.hstack(done) + rigid_part) * quantity_factor(omega, quantity)
 
 
 def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,

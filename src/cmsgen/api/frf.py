@@ -10,11 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
 from cmsgen.api.common import _check_modes, _round, _structure
-from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import InputError, NumericalWarning
+from cmsgen.export.statespace.modal_basis import rigid_columns
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -27,7 +29,7 @@ from cmsgen.spec import (
     check_item_maximum,
     check_maximum,
 )
-from cmsgen.synthesis.dofmap import dof_rows, force_matrix
+from cmsgen.synthesis.dofmap import dof_rows, force_matrix, physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import reduced_eigen
 
@@ -164,6 +166,18 @@ def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
                       "the sweep", NumericalWarning, stacklevel=2)
 
 
+def _fe_rigid(gfe: GlobalFE, model: ReducedModel, rigid: np.ndarray) -> np.ndarray:
+    """The rigid-body motions ``rigid`` (n_q, r) of model D on the global FE DOFs z (N, r):
+    the least-squares solution of L_j z = u_j for every instance (u_j their physical motion,
+    exact where the motion is rigid; :func:`~cmsgen.analysis.frf.rigid_split` checks it)."""
+    insts = list(gfe.expansion)
+    lift = sp.vstack([gfe.expansion[i] for i in insts]).tocsr()
+    u = np.vstack([physical_shapes(model, i, rigid) for i in insts])
+    normal = (lift.T @ lift).tocsc()
+    return np.column_stack([spla.spsolve(normal, lift.T @ u[:, k])
+                            for k in range(rigid.shape[1])])
+
+
 def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ...],
          freq: np.ndarray, modal: int | None, quantity: str, compare_fe: bool, run: Runner,
          t0: float) -> FrfReport:
@@ -177,7 +191,9 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
     t1 = time.perf_counter()
     kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity,
           "runner": run}
-    values = (frf_direct(model.stiffness, model.mass, q, c, freq, **kw) if modal is None
+    rigid = rigid_columns(model)[0] if model.n_rigid else None
+    values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid, **kw)
+              if modal is None
               else frf_modal(model.stiffness, model.mass, q, c, freq, modal, **kw))
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "response": t2 - t1}
@@ -190,7 +206,8 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         sel_o = sp.vstack([gfe.selector(a, "responses") for a in outs]).tocsr()
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
-                               quantity=quantity, runner=run)
+                               quantity=quantity, runner=run,
+                               rigid=None if rigid is None else _fe_rigid(gfe, model, rigid))
         timing["fe"] = time.perf_counter() - t2
         dof["fe"] = gfe.n_dof
     timing["total"] = time.perf_counter() - t0

@@ -150,3 +150,31 @@ def test_undamped_spectrum_property(data):
     w = np.sqrt(sla.eigh(k, m, eigvals_only=True))
     assert np.abs(lam.real).max() <= 1e-10 * w.max()
     assert np.allclose(np.sort(np.abs(lam.imag)), np.repeat(w, 2), rtol=1e-9)
+
+
+#: ω² of a long structure's fundamental (0.01 Hz) and of its top mode (λ1/λmax = 2.7e-12,
+#: the 100 m boom of 200 elements): the fundamental is no rigid-body mode.
+_LOW, _TOP = (2 * np.pi * 0.01) ** 2, (2 * np.pi * 0.01) ** 2 / 2.7e-12
+
+
+@pytest.mark.parametrize(("lam", "rigid"), [
+    pytest.param([_LOW, 4 * _LOW, _TOP], [False, False, False], id="long-structure-fundamental"),
+    pytest.param([0.0, _LOW, _TOP], [True, False, False], id="exact-rigid-mode"),
+    pytest.param([(2 * np.pi * 5e-4) ** 2, _LOW, _TOP], [True, False, False],
+                 id="below-rigid-cutoff"),
+])
+def test_damping_follows_eigs_rigid_classification(lam, rigid):
+    """Poles −ζω ± jω√(1−ζ²) (ζ = 0.01 + g/2) on every mode above the absolute cut-off
+    RIGID_HZ, none on the rigid ones (poles ±jω) — not a cut-off relative to λ_max."""
+    zeta, g = 0.01, 0.02
+    k = np.diag(lam)
+    sys = second_order_to_ss(np.eye(3), k, np.ones((3, 1)), displacement=np.ones((1, 3)),
+                             modal_damping=zeta, structural=g)
+    poles = np.linalg.eigvals(sys.A)
+    z = zeta + g / 2
+    for lk, rk in zip(lam, rigid, strict=True):
+        w = np.sqrt(lk)
+        want = 1j * w if rk else -z * w + 1j * w * np.sqrt(1 - z * z)
+        got = poles[np.argmin(np.abs(poles - want))]
+        assert abs(got - want) <= 1e-9 * w + 1e-12, (lk, got)
+    assert poles.real.max() <= 0.0

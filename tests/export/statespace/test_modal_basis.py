@@ -145,3 +145,58 @@ def test_grounded_root_has_no_root_columns(tmp_path):
     k = model.offsets["b1"].start
     assert np.array_equal(mb.rigid[:, 0], np.eye(model.n_dof)[k])
     assert mb.rigid_blocks == (1,) and mb.flexible.shape[1] == model.n_dof - 1
+
+
+LONG_BOOM = """\
+name = "longboom"
+root = "boom"
+[material.al]
+E = 7.2e10
+rho = 2700.0
+nu = 0.3
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.1
+thickness = 0.002
+[component.boom]
+fe = { generator = "beam", length = 100.0, elements = 60, material = "al", section = "tube" }
+modes = { set = "fixed", normal = "all" }
+damping = { structural = 0.02 }
+[boundary]
+clamped = [1]
+"""
+
+
+@pytest.fixture(scope="module")
+def long_boom(tmp_path_factory):
+    """A clamped 100 m tube: fundamental 0.0100 Hz, λ1 / λmax = 3.4e-11 (no rigid mode)."""
+    p = tmp_path_factory.mktemp("lb") / "longboom.toml"
+    p.write_text(LONG_BOOM)
+    return synthesise(load_structure(p))
+
+
+def test_long_clamped_structure_is_no_mechanism(long_boom):
+    """Its low modes are flexible, as eig says (absolute cut-off RIGID_HZ), at the
+    Euler-Bernoulli cantilever frequency 1.8751² / 2π √(EI / ρA L⁴) (60 elements: 1.6e-6)."""
+    from cmsgen.synthesis.solve import reduced_eigen
+
+    mb = modal_basis(long_boom)
+    eig_hz = reduced_eigen(long_boom).frequencies_hz
+    assert mb.n_rigid == 0 and np.count_nonzero(eig_hz == 0.0) == 0
+    np.testing.assert_allclose(mb.frequencies_hz, eig_hz, rtol=1e-6)   # eig: ~n ε λ_max abs.
+    ro, ri = 0.05, 0.048
+    ei, rho_a = 7.2e10 * np.pi * (ro ** 4 - ri ** 4) / 4, 2700.0 * np.pi * (ro ** 2 - ri ** 2)
+    f1 = 1.8751040687 ** 2 / (2 * np.pi) * np.sqrt(ei / (rho_a * 100.0 ** 4))
+    np.testing.assert_allclose(mb.frequencies_hz[:2], f1, rtol=1e-5)
+
+
+@pytest.mark.parametrize("form", ["physical", "modal"])
+def test_long_clamped_structure_keeps_its_damping(long_boom, form):
+    """ζ = 0.01 (modal) + g/2 = 0.01 (structural) on every pole of the state-space model:
+    the 0.01 Hz modes included (they had ζ = 0, poles up to Re = +1.4e-13)."""
+    from cmsgen.export.statespace.structure_ss import linear_system
+
+    sys, _, _ = linear_system(long_boom.structure, ["boom:61:uz"], ["boom:61:uz"], {},
+                              modal_damping=0.01, form=form)
+    poles = np.linalg.eigvals(sys.A)
+    np.testing.assert_allclose(-poles.real / np.abs(poles), 0.02, rtol=1e-6)

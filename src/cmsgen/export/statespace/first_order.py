@@ -12,13 +12,17 @@ equivalent viscous ratio of the time domain, ζ_k = g_k / 2 with the modal loss 
 
     C = C_v + M Φ diag(2 ζ_k ω_k + φ_kᵀ D_s φ_k / ω_k) Φᵀ M        (rigid modes, ω_k = 0: none)
 
+A mode is rigid as ``cmsgen eig`` classifies it (:mod:`cmsgen.analysis.zero_modes`):
+|λ_k| ≤ max((2π f_c)², η_k), the absolute cut-off f_c (``RIGID_HZ``) and the round-off η_k of
+its energy; never relative to λ_max (a 100 m boom's 0.01 Hz fundamental is 2.7e-12 λ_max).
+
 (exact at the resonances, a frequency-independent approximation of hysteretic damping
 elsewhere). Modal truncation to the K lowest modes projects q = Φ_K p (p mass-normalised).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import control
@@ -26,12 +30,11 @@ import numpy as np
 import scipy.io
 import scipy.linalg as sla
 
+from cmsgen.analysis.zero_modes import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
 from cmsgen.errors import InputError, ModelError, SolverError
 from cmsgen.validation import check_finite, check_shape
 
 __all__ = ["read_ss", "second_order_to_ss", "write_ss"]
-
-_RIGID_REL = 1e-9      # ω_k² below this × max ω² counts as a rigid-body mode (no damping)
 
 
 def _rows(name: str, a: np.ndarray | None, n: int) -> np.ndarray:
@@ -42,11 +45,10 @@ def _rows(name: str, a: np.ndarray | None, n: int) -> np.ndarray:
     return arr
 
 
-def _modal_viscous(mass: np.ndarray, lam: np.ndarray, phi: np.ndarray, zeta, structural
+def _modal_viscous(lam: np.ndarray, phi: np.ndarray, zeta, structural, flex: np.ndarray
                    ) -> np.ndarray:
-    """Diagonal ``2 ζ_k ω_k + φ_kᵀ D_s φ_k / ω_k`` (rigid modes 0)."""
+    """Diagonal ``2 ζ_k ω_k + φ_kᵀ D_s φ_k / ω_k`` (rigid modes, ``flex`` False: 0)."""
     n = lam.size
-    flex = lam > _RIGID_REL * max(float(np.max(lam)), 1e-300)
     omega = np.sqrt(np.where(flex, lam, 1.0))
     z = np.broadcast_to(np.asarray(0.0 if zeta is None else zeta, dtype=float), (n,))
     coeff = 2.0 * z * omega
@@ -65,6 +67,8 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
                        velocity: np.ndarray | None = None,
                        acceleration: np.ndarray | None = None,
                        truncate: int | None = None,
+                       rigid_hz: float = RIGID_HZ,
+                       rigid_bound: Callable[[np.ndarray], np.ndarray] | None = None,
                        coordinate_names: Sequence[str] | None = None,
                        input_names: Sequence[str] | None = None,
                        output_names: Sequence[str] | None = None,
@@ -87,6 +91,12 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
         Output rows on q, q̇ and q̈ (outputs are stacked in this order).
     truncate : int, optional
         Keep only the ``truncate`` lowest modes (states ``mode{k}``, ``mode{k}_dot``).
+    rigid_hz : float
+        Rigid-body cut-off f_c (Hz) of the classification (module docstring).
+    rigid_bound : callable, optional
+        η_k (k,) of mass-normalised vectors (n, k), the round-off of their energy (default
+        :func:`~cmsgen.analysis.zero_modes.roundoff` of K;
+        :func:`~cmsgen.synthesis.solve.eigen_roundoff` for a synthesised model, as eig).
     coordinate_names, input_names, output_names : sequence of str, optional
     as_system : bool
         False: return the arrays ``(A, B, C, D, state_names)`` instead (any number of inputs
@@ -118,13 +128,16 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
         lam, phi = sla.eigh(k_, m_)
     except np.linalg.LinAlgError as exc:
         raise SolverError(f"mass matrix not positive definite: {exc}") from None
+    lam, phi = resolve_zeros(lam, phi, k_, m_)          # zeros: Rayleigh quotients, as eig
+    bound = roundoff(k_, phi) if rigid_bound is None else rigid_bound(phi)
+    flex = frequencies_hz(lam, rigid_hz, bound) > 0.0
     ds = None
     if structural is not None:
         ds = structural * k_ if np.ndim(structural) == 0 else np.asarray(structural, float)
         check_shape("structural", ds, (n, n))
     if modal_damping is not None and np.ndim(modal_damping) == 1:
         check_shape("modal_damping", np.asarray(modal_damping), (n,))
-    coeff = _modal_viscous(m_, lam, phi, modal_damping, ds)
+    coeff = _modal_viscous(lam, phi, modal_damping, ds, flex)
     mp = m_ @ phi
     c_tot = c_v + (mp * coeff) @ mp.T
     names = list(coordinate_names) if coordinate_names is not None else [

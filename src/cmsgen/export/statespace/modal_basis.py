@@ -6,7 +6,9 @@ The rigid-body subspace is not taken from an eigensolver (whose zero eigenvalues
 ±√ε ‖M⁻¹K‖) but written down: its dimension is ``ReducedModel.n_rigid`` (the free root's
 rigid coordinates plus one per free joint axis), confirmed by two cut-offs (the basis must be
 strain-free, ‖K r‖ ≤ 1e-8 ‖K‖ ‖r‖ as for the component mode sets, and the count of
-eigenvalues ``λ ≤ 1e-9 λ_max`` of ``K x = λ M x`` must equal it) — never by clipping.
+rigid-body eigenvalues of ``K x = λ M x`` as ``cmsgen eig`` classifies them, |λ| ≤
+max((2π f_c)², η) with the absolute cut-off f_c = ``RIGID_HZ`` and the round-off η of each
+mode's energy (:mod:`cmsgen.analysis.zero_modes`), must equal it) — never by clipping.
 
 For a free root (6 rigid coordinates: translations along and rotations about the root axes
 through the root origin, :func:`cmsgen.fe.rigid.rigid_body_modes`) the columns of R are
@@ -42,16 +44,16 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from cmsgen.errors import ModelError, SolverError
+from cmsgen.analysis.zero_modes import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
+from cmsgen.errors import ModelError
 from cmsgen.fe.rigid import mass_properties, skew
 from cmsgen.synthesis.reduced import ReducedModel
+from cmsgen.synthesis.solve import eigen_roundoff, scaled_eigh
 
-__all__ = ["RIGID_REL", "STRAIN_FREE", "ModalBasis", "modal_basis"]
+__all__ = ["STRAIN_FREE", "ModalBasis", "modal_basis", "rigid_columns"]
 
 #: ‖K r‖ ≤ STRAIN_FREE ‖K‖ ‖r‖: a rigid-body column is strain-free (as in the mode sets).
 STRAIN_FREE = 1e-8
-#: λ ≤ RIGID_REL λ_max counts as a zero-frequency mode (the physical form's cut-off).
-RIGID_REL = 1e-9
 _COUPLING = 1e-9       # relative size of the rigid mass coupling blocks accepted as round-off
 _AXES = "xyz"
 
@@ -142,6 +144,35 @@ def _block_diagonal(m_r: np.ndarray, sizes: list[int]) -> np.ndarray:
     return 0.5 * (out + out.T)
 
 
+def rigid_columns(model: ReducedModel, mass: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, list[str]]:
+    """R (n_q, n_rigid) and its names: the exact rigid-body motions of the module docstring
+    (root translations and rotations about the centre of mass of ``mass``, default model D's,
+    then the free joint axes made M-orthogonal to them), without an eigensolve.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> from cmsgen.synthesis.reduced import synthesise
+    >>> rm = synthesise(load_structure(Path(__file__).parents[4] / "models"
+    ...                                / "platform_with_panels.toml"))
+    >>> r, names = rigid_columns(rm)
+    >>> r.shape, float(np.abs(rm.stiffness @ r).max() / np.abs(rm.stiffness).max()) < 1e-8
+    ((84, 6), True)
+    """
+    m_ = np.asarray(model.mass if mass is None else mass, dtype=float)
+    r6, names6 = _root_columns(model, m_)
+    mech, names_m = _joint_columns(model)
+    if r6.shape[1] and mech.shape[1]:
+        m6 = r6.T @ m_ @ r6
+        mech = mech - r6 @ np.linalg.solve(0.5 * (m6 + m6.T), r6.T @ (m_ @ mech))
+    rig = np.hstack([r6, mech])
+    if rig.shape[1] != model.n_rigid:
+        raise ModelError(f"{rig.shape[1]} rigid-body columns for n_rigid = {model.n_rigid}")
+    return rig, names6 + names_m
+
+
 def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
                 stiffness: np.ndarray | None = None) -> ModalBasis:
     """The modal basis (module docstring) of ``model`` (or of M, K on its coordinates).
@@ -178,37 +209,35 @@ def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
     n = model.n_dof
     if m_.shape != (n, n) or k_.shape != (n, n):
         raise ModelError(f"mass and stiffness must be ({n}, {n}), got {m_.shape}, {k_.shape}")
-    r6, names6 = _root_columns(model, m_)
-    mech, names_m = _joint_columns(model)
-    if r6.shape[1] and mech.shape[1]:
-        m6 = r6.T @ m_ @ r6
-        mech = mech - r6 @ np.linalg.solve(0.5 * (m6 + m6.T), r6.T @ (m_ @ mech))
-    rig = np.hstack([r6, mech])
-    if rig.shape[1] != model.n_rigid:
-        raise ModelError(f"{rig.shape[1]} rigid-body columns for n_rigid = {model.n_rigid}")
+    rig, names = rigid_columns(model, m_)
+    n6 = model.blocks[model.structure.root].mode_set.n_rigid
+    names6, names_m = list(names[:n6]), list(names[n6:])
+    r6, mech = rig[:, :n6], rig[:, n6:]
     k_norm = max(float(np.linalg.norm(k_, 2)), 1e-300)
     strain = np.linalg.norm(k_ @ rig, axis=0) / (k_norm * np.linalg.norm(rig, axis=0))
     if strain.size and strain.max() > STRAIN_FREE:
         bad = (names6 + names_m)[int(np.argmax(strain))]
         raise ModelError(f"{bad} is not a zero-frequency motion of the model "
                          f"(‖K r‖ / ‖K‖ ‖r‖ = {strain.max():.2e} > {STRAIN_FREE:g})")
-    try:
-        lam = sla.eigh(k_, m_, eigvals_only=True)
-    except np.linalg.LinAlgError as exc:
-        raise SolverError(f"mass matrix not positive definite: {exc}") from None
-    n_zero = int(np.count_nonzero(lam <= RIGID_REL * max(float(lam[-1]), 1e-300)))
+    lam, vec, _, _ = scaled_eigh(k_, m_, "modal basis")    # as eig (reduced_eigen)
+    lam, vec = resolve_zeros(lam, vec, k_, m_)
+    own = mass is None and stiffness is None      # model D's K: eig's round-off bound
+
+    def bound(v: np.ndarray) -> np.ndarray:
+        return eigen_roundoff(model, v) if own else roundoff(k_, v)
+
+    n_zero = int(np.count_nonzero(frequencies_hz(lam, RIGID_HZ, bound(vec)) == 0.0))
     if n_zero != rig.shape[1]:
-        raise ModelError(f"the model has {n_zero} zero-frequency modes (λ ≤ {RIGID_REL:g} "
-                         f"λ_max) but {rig.shape[1]} rigid-body coordinates (n_rigid): a "
-                         "mechanism or constraint the coordinates do not describe")
+        raise ModelError(f"the model has {n_zero} zero-frequency modes (|λ| ≤ max((2π·"
+                         f"{RIGID_HZ:g} Hz)², round-off), as eig counts them) but "
+                         f"{rig.shape[1]} rigid-body coordinates (n_rigid): a mechanism or "
+                         "constraint the coordinates do not describe")
     sizes = ([3, 3] if r6.shape[1] == 6 else [r6.shape[1]]) + [mech.shape[1]]
     m_r = _block_diagonal(rig.T @ m_ @ rig, sizes)
     q, _ = np.linalg.qr(m_ @ rig, mode="complete") if rig.shape[1] else (np.eye(n), None)
     null = q[:, rig.shape[1]:]
     kn, mn = null.T @ k_ @ null, null.T @ m_ @ null
     w2, y = sla.eigh(0.5 * (kn + kn.T), 0.5 * (mn + mn.T))
-    if w2.size and w2[0] <= RIGID_REL * max(float(w2[-1]), 1e-300):
-        raise ModelError(f"a zero-frequency mode outside the rigid-body basis (ω² = {w2[0]:.3e})")
     # One Rayleigh-Ritz pass on span(Φ_f) itself (the same subspace): Φ_fᵀ M Φ_f ≈ I is
     # well conditioned where M is not (cond ≈ 8e11 for the platform), so the refined Φ_f is
     # M-orthonormal to ~1e-8 instead of ~1e-6.
@@ -221,5 +250,9 @@ def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
     mk = np.einsum("ik,ij,jk->k", phi, m_, phi)
     w2 = np.einsum("ik,ij,jk->k", phi, k_, phi) / mk
     order = np.argsort(w2, kind="stable")
+    low = frequencies_hz(w2[order], RIGID_HZ, bound(phi[:, order] / np.sqrt(mk[order]))) == 0.0
+    if low.any():
+        raise ModelError(f"a zero-frequency mode outside the rigid-body basis (ω² = "
+                         f"{w2[order][0]:.3e})")
     return ModalBasis(rig, tuple(names6 + names_m), m_r, tuple(s for s in sizes if s),
                       phi[:, order] / np.sqrt(mk[order]), w2[order])

@@ -42,6 +42,7 @@ from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_DAMPING_RATIO
 from cmsgen.synthesis.dofmap import check_not_clamped, dof_rows
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
+from cmsgen.synthesis.solve import eigen_roundoff
 
 __all__ = ["FORMS", "driven_columns", "joint_index", "linear_system", "signal_rows"]
 
@@ -262,6 +263,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         mass, stiff, g.T, damping=visc, modal_damping=modal_damping,
         structural=model.structural if structural and np.any(model.structural) else None,
         truncate=truncate, coordinate_names=model.labels, input_names=in_names,
+        rigid_bound=None if angles else (lambda v: eigen_roundoff(model, v)),   # as eig
         **{k: c[idx] for k, idx in groups.items() if idx})
     sys = control.ss(sys.A, sys.B, sys.C[perm], sys.D[perm], states=sys.state_labels,
                      inputs=in_names, outputs=out_names)
