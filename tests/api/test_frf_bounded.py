@@ -13,6 +13,7 @@ from cli.test_bad_input import BASE
 from cmsgen.analysis.frf import frf_direct, frf_modal
 from cmsgen.api.frf import frf
 from cmsgen.errors import InputError, NumericalWarning
+from cmsgen.synthesis.reduced import synthesise
 
 
 @pytest.fixture
@@ -114,3 +115,54 @@ def test_direct_response_of_a_free_structure_at_low_frequency(tmp_path, f_hz):
     w = 2 * np.pi * np.array(fr)
     fe_oracle = (c @ phi) @ ((phi.T @ b)[:, None] / (lam[:, None] - w[None, :] ** 2))
     np.testing.assert_allclose(rep.fe_values[0], fe_oracle, rtol=1e-9)
+
+
+BAR = """\
+name = "bar"
+root = "bar"
+[material.al]
+E = 7.0e10
+rho = 2700.0
+nu = 0.3
+[section.rod]
+type = "general"
+A = 1e-4
+Iy = 1e-8
+Iz = 1e-8
+J = 2e-8
+[component.bar]
+fe = { generator = "beam", length = 2.0, elements = 4, material = "al", section = "rod" }
+modes = { set = "fixed", normal = "all" }
+DAMPING
+[boundary]
+clamped = [1]
+"""
+
+
+@pytest.mark.parametrize(("damping", "warns"), [
+    pytest.param('damping = { dampers = [{ node_a = 5, dof = "ux", c = 10.0 }] }', True,
+                 id="axial-damper-leaves-bending-undamped"),
+    pytest.param('damping = { dampers = [{ node_a = 5, dof = "uz", c = 10.0 }] }', True,
+                 id="damper-on-one-of-the-repeated-pair"),
+    pytest.param('damping = { dampers = [{ node_a = 5, dof = "uz", c = 10.0 }, '
+                 '{ node_a = 5, dof = "uy", c = 10.0 }] }', False, id="dampers-on-both"),
+    pytest.param("damping = { structural = 0.02 }", False, id="structural"),
+    pytest.param("", True, id="undamped"),
+])
+def test_undamped_mode_warns_whatever_other_damping(tmp_path, damping, warns):
+    """At the first bending frequency (a repeated root, uy and uz): a damper that acts only
+    axially leaves it undamped (the response 8.4e7 m/N was round-off, with no warning), and
+    so does one in z alone (the y bending mode of the pair has none)."""
+    from cmsgen.model.loader import load_structure
+    from cmsgen.synthesis.solve import reduced_eigen
+
+    p = tmp_path / "bar.toml"
+    p.write_text(BAR.replace("DAMPING", damping))
+    f1 = float(reduced_eigen(synthesise(load_structure(p))).frequencies_hz[0])
+    with warnings.catch_warnings(record=True) as got:
+        warnings.simplefilter("always")
+        frf(p, ["bar:5:uz"], ["bar:5:uz"], f1, 2 * f1, 2)
+    hit = [w for w in got if "at an undamped natural frequency" in str(w.message)]
+    assert bool(hit) is warns
+    if warns:
+        assert "mode(s) 1, 2," in str(hit[0].message)

@@ -148,22 +148,41 @@ RESONANCE_RTOL = 1e-9
 
 def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
     """Refuse 0 Hz when the model has rigid-body modes (K singular: the response is unbounded,
-    the solve's value round-off), and warn of a frequency at an undamped natural frequency."""
+    the solve's value round-off), and warn of a frequency at an undamped natural frequency.
+
+    A mode k (mass-normalised φ_k, natural frequency f_k > 0) is undamped at ω = 2π f when
+
+        min eig(Φ_kᵀ (D + ω C) Φ_k) ≤ max η_k,   η_k = the round-off of the energy φ_kᵀ K φ_k
+
+    (Φ_k the modes of the root at f_k, one column unless it is repeated;
+    :func:`~cmsgen.synthesis.solve.eigen_roundoff`): its damping is nil next to its
+    stiffness, whatever damping other modes have (a damper in y leaves a z mode undamped).
+    Warned when |f − f_k| ≤ RESONANCE_RTOL f.
+    """
     if model.n_rigid and np.any(freq == 0.0):
         raise InputError(f"0 Hz: the model has {model.n_rigid} rigid-body mode(s) (a free root "
                          "or free joint axes), whose response to a force there is unbounded; "
                          "start the sweep above 0 Hz", key="fmin")
-    if np.any(model.structural) or np.any(model.viscous):
-        return
-    fn = reduced_eigen(model).frequencies_hz
-    fn = fn[fn > 0.0]
-    near = [float(f) for f in freq
-            if fn.size and np.min(np.abs(fn - f)) <= RESONANCE_RTOL * max(float(f), 1e-300)]
+    eig = reduced_eigen(model)
+    fn, vec = eig.frequencies_hz, eig.vectors
+    near, modes = [], set()
+    for f in freq:
+        hit = np.flatnonzero((fn > 0.0) & (np.abs(fn - f) <= RESONANCE_RTOL
+                                           * max(float(f), 1e-300)))
+        if not hit.size:
+            continue
+        v = vec[:, hit]           # a repeated root: its least damped combination counts
+        damp = v.T @ (model.structural + (2.0 * np.pi * f) * model.viscous) @ v
+        if np.linalg.eigvalsh(0.5 * (damp + damp.T))[0] <= eig.roundoff[hit].max():
+            near.append(float(f))
+            modes.update(int(k) + 1 for k in hit)
     if near:
+        listed = ", ".join(str(k) for k in sorted(modes))
         warnings.warn(f"{model.structure.path}: {len(near)} frequency(ies) of the sweep "
-                      f"(first {near[0]:.9g} Hz) at an undamped natural frequency: the response "
-                      "there is unbounded and the value shown is round-off; add damping or move "
-                      "the sweep", NumericalWarning, stacklevel=2)
+                      f"(first {near[0]:.9g} Hz) at an undamped natural frequency (mode(s) "
+                      f"{listed}, on which no damping acts): the response there is unbounded "
+                      "and the value shown is round-off; add damping or move the sweep",
+                      NumericalWarning, stacklevel=2)
 
 
 def _fe_rigid(gfe: GlobalFE, model: ReducedModel, rigid: np.ndarray) -> np.ndarray:
