@@ -21,6 +21,8 @@ __all__ = [
     "MAX_FREQUENCY_HZ",
     "MAX_LENGTH",
     "MAX_MASS",
+    "MAX_STRUCTURAL_DAMPING",
+    "MAX_VISCOUS_DAMPING",
     "check_item_maximum",
     "check_keys",
     "check_maximum",
@@ -96,6 +98,12 @@ MAX_ANGLE_DEG = 1e6
 MAX_AMPLITUDE = 1e12
 #: Largest accepted modal damping ratio ζ (``--modal-damping``; ζ ≥ 1, overdamped, is legal).
 MAX_DAMPING_RATIO = 100.0
+#: Largest accepted structural damping factor g (``damping.structural``): ζ = g / 2 in the
+#: state-space model, so g ≤ 2 MAX_DAMPING_RATIO bounds ζ as ``--modal-damping`` is bounded.
+MAX_STRUCTURAL_DAMPING = 2.0 * MAX_DAMPING_RATIO
+#: Largest accepted viscous damper coefficient (N s/m, N m s/rad: ``damping.dampers[*].c``):
+#: a rigid link for any structure, far from the overflow of ω c and of M⁻¹ C.
+MAX_VISCOUS_DAMPING = 1e15
 
 
 def check_maximum(value: float, maximum: float, key: str | None, unit: str = "") -> float:

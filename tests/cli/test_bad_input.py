@@ -459,6 +459,13 @@ CASES = [
       base("normal = 6 }", "normal = 6 }\ndamping = { structural = -0.1 }")),
     C("damping-structural-nan", CHECK, (S, "component.hub.damping.structural", "finite"),
       base("normal = 6 }", "normal = 6 }\ndamping = { structural = nan }")),
+    C("damping-structural-1e300", FRF, (S, "component.hub.damping.structural", "above 200"),
+      base("normal = 6 }", "normal = 6 }\ndamping = { structural = 1e300 }")),
+    C("damping-structural-zeta-150", SS, (S, "component.hub.damping.structural", "ζ = g/2"),
+      base("normal = 6 }", "normal = 6 }\ndamping = { structural = 300 }")),
+    C("damper-c-1e300", FRF, (S, "component.hub.damping.dampers[0].c", "above 1e+15"),
+      base("normal = 6 }", 'normal = 6 }\ndamping = { dampers = [{ node_a = 2, dof = "uz",'
+                           ' c = 1e300 }] }')),
     C("damper-c-zero", CHECK, (S, "component.hub.damping.dampers[0].c", "positive"),
       base("normal = 6 }", 'normal = 6 }\ndamping = { dampers = [{ node_a = 2, dof = "uz",'
                            ' c = 0.0 }] }')),

@@ -34,7 +34,10 @@ from cmsgen.model.structure import (
     Structure,
 )
 from cmsgen.spec import (
+    MAX_DAMPING_RATIO,
     MAX_LENGTH,
+    MAX_STRUCTURAL_DAMPING,
+    MAX_VISCOUS_DAMPING,
     check_keys,
     get_float,
     get_int,
@@ -287,6 +290,10 @@ def _continuous_fe(table: Mapping[str, Any], where: str) -> dict[str, Any]:
 def _damping(table: Mapping[str, Any], where: str) -> Damping:
     check_keys(table, DAMPING_KEYS, where)
     g = get_float(table, "structural", where, default=0.0, nonnegative=True)
+    if g > MAX_STRUCTURAL_DAMPING:
+        raise InputError(f"{g:g} is above {MAX_STRUCTURAL_DAMPING:g}: the state-space model "
+                         f"damps each mode by ζ = g/2, which may not exceed the modal damping "
+                         f"ratio bound {MAX_DAMPING_RATIO:g}", key=join(where, "structural"))
     dampers = []
     raw = table.get("dampers", [])
     if not isinstance(raw, list):
@@ -299,7 +306,8 @@ def _damping(table: Mapping[str, Any], where: str) -> Damping:
                              "nothing (omit node_b to ground it)", key=join(w, "node_b"))
         dampers.append(Damper(get_int(t, "node_a", w), get_int(t, "node_b", w, default=None),
                               get_str(t, "dof", w, choices=DOF_NAMES),
-                              get_float(t, "c", w, positive=True)))
+                              get_float(t, "c", w, positive=True,
+                                        maximum=MAX_VISCOUS_DAMPING)))
     return Damping(g, tuple(dampers))
 
 
