@@ -15,6 +15,10 @@ and ``NAME:AXIS`` a torque on a free joint axis (the pair on child and parent: u
 generalised force on the joint angle). Outputs (rows): ``INSTANCE:NODE:DOF[:QUANTITY]`` the
 nodal displacement, velocity or acceleration (own frame) and ``NAME:AXIS[:angle|rate]``.
 A driven axis (prescribed angle θ(t)) gives the input ``NAME:AXIS:acc``, its acceleration θ̈.
+Nodal outputs beyond a driven axis are relative to the driven frame: θ(t) is no coordinate,
+so the prescribed rotation (θ̈ × r in an acceleration) is excluded, where a free axis's joint
+rotation (a coordinate) is included; D of an acceleration row on ``NAME:AXIS:acc`` is the
+relative one (−3.058 at 3 m from the axis against the inertial −0.058).
 
 Two forms (``form``): ``physical`` (default), x = [q; q̇] (states ``LABEL``, ``LABEL_dot``);
 ``modal``, the same model on the modal basis with exact rigid-body motions
