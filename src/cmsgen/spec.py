@@ -14,26 +14,10 @@ from typing import Any
 
 from cmsgen.errors import InputError
 
-__all__ = [
-    "MAX_AMPLITUDE",
-    "MAX_ANGLE_DEG",
-    "MAX_DAMPING_RATIO",
-    "MAX_FREQUENCY_HZ",
-    "MAX_LENGTH",
-    "MAX_MASS",
-    "MAX_STRUCTURAL_DAMPING",
-    "MAX_VISCOUS_DAMPING",
-    "check_item_maximum",
-    "check_keys",
-    "check_maximum",
-    "get_bool",
-    "get_float",
-    "get_int",
-    "get_str",
-    "get_table",
-    "get_vector",
-    "join",
-]
+__all__ = ["MAX_AMPLITUDE", "MAX_ANGLE_DEG", "MAX_DAMPING_RATIO", "MAX_FREQUENCY_HZ",
+           "MAX_LENGTH", "MAX_MASS", "MAX_STRUCTURAL_DAMPING", "MAX_VISCOUS_DAMPING",
+           "check_item_maximum", "check_keys", "check_maximum", "get_bool", "get_float",
+           "get_int", "get_str", "get_table", "get_vector", "join"]
 
 
 def join(where: str, key: str | int) -> str:
