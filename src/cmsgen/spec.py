@@ -14,24 +14,10 @@ from typing import Any
 
 from cmsgen.errors import InputError
 
-__all__ = [
-    "MAX_AMPLITUDE",
-    "MAX_ANGLE_DEG",
-    "MAX_DAMPING_RATIO",
-    "MAX_FREQUENCY_HZ",
-    "MAX_LENGTH",
-    "MAX_MASS",
-    "check_item_maximum",
-    "check_keys",
-    "check_maximum",
-    "get_bool",
-    "get_float",
-    "get_int",
-    "get_str",
-    "get_table",
-    "get_vector",
-    "join",
-]
+__all__ = ["MAX_AMPLITUDE", "MAX_ANGLE_DEG", "MAX_DAMPING_RATIO", "MAX_FREQUENCY_HZ",
+           "MAX_LENGTH", "MAX_MASS", "MAX_STRUCTURAL_DAMPING", "MAX_VISCOUS_DAMPING",
+           "check_item_maximum", "check_keys", "check_maximum", "get_bool", "get_float",
+           "get_int", "get_str", "get_table", "get_vector", "join"]
 
 
 def join(where: str, key: str | int) -> str:
@@ -96,6 +82,12 @@ MAX_ANGLE_DEG = 1e6
 MAX_AMPLITUDE = 1e12
 #: Largest accepted modal damping ratio ζ (``--modal-damping``; ζ ≥ 1, overdamped, is legal).
 MAX_DAMPING_RATIO = 100.0
+#: Largest accepted structural damping factor g (``damping.structural``): ζ = g / 2 in the
+#: state-space model, so g ≤ 2 MAX_DAMPING_RATIO bounds ζ as ``--modal-damping`` is bounded.
+MAX_STRUCTURAL_DAMPING = 2.0 * MAX_DAMPING_RATIO
+#: Largest accepted viscous damper coefficient (N s/m, N m s/rad: ``damping.dampers[*].c``):
+#: a rigid link for any structure, far from the overflow of ω c and of M⁻¹ C.
+MAX_VISCOUS_DAMPING = 1e15
 
 
 def check_maximum(value: float, maximum: float, key: str | None, unit: str = "") -> float:

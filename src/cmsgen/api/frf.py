@@ -10,11 +10,13 @@ from pathlib import Path
 
 import numpy as np
 import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
 from cmsgen.api.common import _check_modes, _round, _structure
-from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import InputError, NumericalWarning
+from cmsgen.export.statespace.modal_basis import rigid_columns
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -27,7 +29,7 @@ from cmsgen.spec import (
     check_item_maximum,
     check_maximum,
 )
-from cmsgen.synthesis.dofmap import dof_rows, force_matrix
+from cmsgen.synthesis.dofmap import dof_rows, force_matrix, physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import reduced_eigen
 
@@ -146,22 +148,53 @@ RESONANCE_RTOL = 1e-9
 
 def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
     """Refuse 0 Hz when the model has rigid-body modes (K singular: the response is unbounded,
-    the solve's value round-off), and warn of a frequency at an undamped natural frequency."""
+    the solve's value round-off), and warn of a frequency at an undamped natural frequency.
+
+    A mode k (mass-normalised φ_k, natural frequency f_k > 0) is undamped at ω = 2π f when
+
+        min eig(Φ_kᵀ (D + ω C) Φ_k) ≤ max η_k,   η_k = the round-off of the energy φ_kᵀ K φ_k
+
+    (Φ_k the modes of the root at f_k, one column unless it is repeated;
+    :func:`~cmsgen.synthesis.solve.eigen_roundoff`): its damping is nil next to its
+    stiffness, whatever damping other modes have (a damper in y leaves a z mode undamped).
+    Warned when |f − f_k| ≤ RESONANCE_RTOL f.
+    """
     if model.n_rigid and np.any(freq == 0.0):
         raise InputError(f"0 Hz: the model has {model.n_rigid} rigid-body mode(s) (a free root "
                          "or free joint axes), whose response to a force there is unbounded; "
                          "start the sweep above 0 Hz", key="fmin")
-    if np.any(model.structural) or np.any(model.viscous):
-        return
-    fn = reduced_eigen(model).frequencies_hz
-    fn = fn[fn > 0.0]
-    near = [float(f) for f in freq
-            if fn.size and np.min(np.abs(fn - f)) <= RESONANCE_RTOL * max(float(f), 1e-300)]
+    eig = reduced_eigen(model)
+    fn, vec = eig.frequencies_hz, eig.vectors
+    near, modes = [], set()
+    for f in freq:
+        hit = np.flatnonzero((fn > 0.0) & (np.abs(fn - f) <= RESONANCE_RTOL
+                                           * max(float(f), 1e-300)))
+        if not hit.size:
+            continue
+        v = vec[:, hit]           # a repeated root: its least damped combination counts
+        damp = v.T @ (model.structural + (2.0 * np.pi * f) * model.viscous) @ v
+        if np.linalg.eigvalsh(0.5 * (damp + damp.T))[0] <= eig.roundoff[hit].max():
+            near.append(float(f))
+            modes.update(int(k) + 1 for k in hit)
     if near:
+        listed = ", ".join(str(k) for k in sorted(modes))
         warnings.warn(f"{model.structure.path}: {len(near)} frequency(ies) of the sweep "
-                      f"(first {near[0]:.9g} Hz) at an undamped natural frequency: the response "
-                      "there is unbounded and the value shown is round-off; add damping or move "
-                      "the sweep", NumericalWarning, stacklevel=2)
+                      f"(first {near[0]:.9g} Hz) at an undamped natural frequency (mode(s) "
+                      f"{listed}, on which no damping acts): the response there is unbounded "
+                      "and the value shown is round-off; add damping or move the sweep",
+                      NumericalWarning, stacklevel=2)
+
+
+def _fe_rigid(gfe: GlobalFE, model: ReducedModel, rigid: np.ndarray) -> np.ndarray:
+    """The rigid-body motions ``rigid`` (n_q, r) of model D on the global FE DOFs z (N, r):
+    the least-squares solution of L_j z = u_j for every instance (u_j their physical motion,
+    exact where the motion is rigid; :func:`~cmsgen.analysis.frf.rigid_split` checks it)."""
+    insts = list(gfe.expansion)
+    lift = sp.vstack([gfe.expansion[i] for i in insts]).tocsr()
+    u = np.vstack([physical_shapes(model, i, rigid) for i in insts])
+    normal = (lift.T @ lift).tocsc()
+    return np.column_stack([spla.spsolve(normal, lift.T @ u[:, k])
+                            for k in range(rigid.shape[1])])
 
 
 def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ...],
@@ -177,7 +210,9 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
     t1 = time.perf_counter()
     kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity,
           "runner": run}
-    values = (frf_direct(model.stiffness, model.mass, q, c, freq, **kw) if modal is None
+    rigid = rigid_columns(model)[0] if model.n_rigid else None
+    values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid, **kw)
+              if modal is None
               else frf_modal(model.stiffness, model.mass, q, c, freq, modal, **kw))
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "response": t2 - t1}
@@ -190,7 +225,8 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         sel_o = sp.vstack([gfe.selector(a, "responses") for a in outs]).tocsr()
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
-                               quantity=quantity, runner=run)
+                               quantity=quantity, runner=run,
+                               rigid=None if rigid is None else _fe_rigid(gfe, model, rigid))
         timing["fe"] = time.perf_counter() - t2
         dof["fe"] = gfe.n_dof
     timing["total"] = time.perf_counter() - t0

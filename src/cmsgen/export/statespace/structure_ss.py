@@ -15,6 +15,10 @@ and ``NAME:AXIS`` a torque on a free joint axis (the pair on child and parent: u
 generalised force on the joint angle). Outputs (rows): ``INSTANCE:NODE:DOF[:QUANTITY]`` the
 nodal displacement, velocity or acceleration (own frame) and ``NAME:AXIS[:angle|rate]``.
 A driven axis (prescribed angle θ(t)) gives the input ``NAME:AXIS:acc``, its acceleration θ̈.
+Nodal outputs beyond a driven axis are relative to the driven frame: θ(t) is no coordinate,
+so the prescribed rotation (θ̈ × r in an acceleration) is excluded, where a free axis's joint
+rotation (a coordinate) is included; D of an acceleration row on ``NAME:AXIS:acc`` is the
+relative one (−3.058 at 3 m from the axis against the inertial −0.058).
 
 Two forms (``form``): ``physical`` (default), x = [q; q̇] (states ``LABEL``, ``LABEL_dot``);
 ``modal``, the same model on the modal basis with exact rigid-body motions
@@ -47,6 +51,7 @@ from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_DAMPING_RATIO
 from cmsgen.synthesis.dofmap import check_not_clamped, dof_rows
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
+from cmsgen.synthesis.solve import eigen_roundoff
 
 __all__ = ["FORMS", "driven_columns", "joint_index", "linear_system", "signal_rows"]
 
@@ -267,6 +272,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         mass, stiff, g.T, damping=visc, modal_damping=modal_damping,
         structural=model.structural if structural and np.any(model.structural) else None,
         truncate=truncate, coordinate_names=model.labels, input_names=in_names,
+        rigid_bound=None if angles else (lambda v: eigen_roundoff(model, v)),   # as eig
         **{k: c[idx] for k, idx in groups.items() if idx})
     sys = control.ss(sys.A, sys.B, sys.C[perm], sys.D[perm], states=sys.state_labels,
                      inputs=in_names, outputs=out_names)
