@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,6 +18,8 @@ from profiles import examples
 
 DENSE = np.array([[4.0, -1.0, 0.0], [-1.0, 4.0, 0.5], [0.0, 0.5, 2.0]])
 
+SYM = "%%MatrixMarket matrix coordinate real symmetric\n"
+
 GOOD = [
     ("coordinate real symmetric\n3 3 5\n1 1 4\n2 1 -1\n2 2 4\n3 2 0.5\n3 3 2\n", DENSE),
     ("coordinate real general\n3 3 7\n1 1 4\n2 1 -1\n1 2 -1\n2 2 4\n3 2 0.5\n2 3 .5\n3 3 2\n",
@@ -24,12 +28,19 @@ GOOD = [
     ("coordinate real general\n2 2 3\n1 1 1\n1 1 2\n2 2 1\n", np.diag([3.0, 1.0])),
     ("array real general\n2 2\n1\n2\n3\n4\n", np.array([[1.0, 3.0], [2.0, 4.0]])),
     ("array real symmetric\n2 2\n1\n2\n4\n", np.array([[1.0, 2.0], [2.0, 4.0]])),
+    ("coordinate real skew-symmetric\n2 2 1\n2 1 3\n", np.array([[0.0, -3.0], [3.0, 0.0]])),
+    ("array real skew-symmetric\n2 2\n3\n", np.array([[0.0, -3.0], [3.0, 0.0]])),
+    ("coordinate real hermitian\n2 2 2\n1 1 1\n2 1 2\n", np.array([[1.0, 2.0], [2.0, 0.0]])),
+    ("coordinate real symmetric\r\n%c\r\n2 2 2\r\n1 1 1\r\n\r\n% note\r\n2 1 2e0\r\n",
+     np.array([[1.0, 2.0], [2.0, 0.0]])),
+    ("coordinate real general\n2 2 1\n2 1 -1.5E-3\n", np.array([[0.0, 0.0], [-1.5e-3, 0.0]])),
 ]
 
 
 @pytest.mark.parametrize(("body", "expected"), GOOD,
                          ids=["symmetric", "general", "integer", "duplicates-summed", "array",
-                              "array-symmetric"])
+                              "array-symmetric", "skew-symmetric", "array-skew-symmetric",
+                              "hermitian-real", "crlf-comments-blank-lines", "exponent"])
 def test_reads_storage_forms(tmp_path: Path, body: str, expected: np.ndarray) -> None:
     p = tmp_path / "a.mtx"
     p.write_text("%%MatrixMarket matrix " + body)
@@ -45,12 +56,43 @@ BAD = [
     ("hello\n1 1 1\n", "not a Matrix Market file"),
     ("%%MatrixMarket matrix coordinate complex general\n1 1 1\n1 1 1 0\n", "'complex'"),
     ("%%MatrixMarket matrix coordinate pattern general\n1 1 1\n1 1\n", "'pattern'"),
+    # malformed numbers that scipy.io.mmread read silently ("1.0e" as 1.0, "...080x")
+    (SYM + "2 2 2\n1 1 1.0e\n2 2 2.0\n", "line 3: malformed number"),
+    (SYM + "2 2 2\n1 1 1.0\n2 2 2.7165020163832080e\n", "line 4: malformed number"),
+    (SYM + "2 2 2\n1 1 2.7165020163832080x\n2 2 1\n", "line 3: malformed number"),
+    (SYM + "2 2 2\n1 1 1_0\n2 2 1\n", "line 3: malformed number"),
+    (SYM + "2 2 2\n1 1 1.0D+03\n2 2 1\n", "line 3: malformed number"),
+    (SYM + "2 2 2\n1 1 1.0\n2 2\n", "line 4: wrong number of fields"),
+    (SYM + "2 2 2\n1 1 1.0 5.0\n2 2 1 5.0\n", "line 3: 4 fields, expected 3"),
+    (SYM + "% c\n2 2 2\n% c\n\n1 1 1.0\n% c\n2 2 x\n", "line 8: malformed number"),
+    (SYM + "2 2 2\n1 1 1.0\n% c\n\n2 2\n", "line 6: wrong number of fields"),
+    (SYM + "2 2 1\n1 1 1.0\n2 2 1.0\n", "line 4: more entries than the 1"),
+    (SYM + "2 2 2\n1 1 1.0\n", "truncated: 1 entries of the 2"),
+    (SYM + "2 2 1\n1.5 1 1.0\n", "line 3: row or column index is not an integer"),
+    (SYM + "2 2 1\n0 1 1.0\n", "line 3: row or column index out of bounds"),
+    ("%%MatrixMarket matrix coordinate integer general\n2 2 1\n1 1 1.5\n",
+     "line 3: not an integer in an 'integer' field"),
+    ("%%MatrixMarket matrix array real general\n2 2\n1\n2\n3\n", "truncated: 3 entries of"),
+    # symmetric storage holds only the lower triangle: both triangles would be summed
+    (SYM + "2 2 3\n1 1 2.0\n2 1 -1.0\n1 2 -1.0\n",
+     "line 5: entry (1, 2) above the diagonal in symmetric storage"),
+    ("%%MatrixMarket matrix coordinate real skew-symmetric\n2 2 1\n1 1 1.0\n",
+     "line 3: entry (1, 1) on or above the diagonal in skew-symmetric storage"),
+    ("%%MatrixMarket matrix coordinate real symmetric\n2 3 1\n1 1 1.0\n",
+     "symmetry 'symmetric' not supported for a 2 × 3 matrix"),
 ]
 
 
 @pytest.mark.parametrize(("text", "message"), BAD,
                          ids=["bad-index", "truncated", "out-of-bounds", "no-banner", "complex",
-                              "pattern"])
+                              "pattern", "exponent-without-digits",
+                              "exponent-without-digits-last", "trailing-letter", "underscore",
+                              "fortran-d-exponent", "value-missing", "extra-field",
+                              "line-counts-comments", "line-counts-comments-fields",
+                              "too-many-entries", "too-few-entries", "fractional-index",
+                              "zero-index", "integer-field-fraction", "array-truncated",
+                              "symmetric-both-triangles", "skew-diagonal",
+                              "symmetric-not-square"])
 def test_malformed_files_raise_input_error(tmp_path: Path, text: str, message: str) -> None:
     p = tmp_path / "bad.mtx"
     p.write_text(text)
@@ -60,9 +102,35 @@ def test_malformed_files_raise_input_error(tmp_path: Path, text: str, message: s
     assert err.value.file == str(p) and err.value.key == "component.c.fe.stiffness"
 
 
-def test_missing_file(tmp_path: Path) -> None:
+def test_missing_file_and_directory(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="not found"):
         read_matrix_market(tmp_path / "nope.mtx")
+    with pytest.raises(InputError, match="is a directory, not a file"):
+        read_matrix_market(tmp_path)
+
+
+#: A file ending in the middle of an exponent: scipy.io.mmread (fast_matrix_market) crashed
+#: the interpreter on these (segmentation fault), so each is read in a child process.
+CUT_EXPONENT = {"e": SYM + "6 6 3\n1 1 1.0\n2 2 2.0\n3 3 2.4e",
+                "e-plus": SYM + "6 6 3\n1 1 1.0\n2 2 2.0\n3 3 2.4e+",
+                "e-newline": SYM + "6 6 3\n1 1 1.0\n2 2 2.0\n3 3 2.4e\n",
+                "array-e": "%%MatrixMarket matrix array real general\n1 1\n2.4e"}
+CHILD = ("import sys\nfrom cmsgen.errors import InputError\n"
+         "from cmsgen.fe.io.matrix_market import read_matrix_market\n"
+         "try:\n    read_matrix_market(sys.argv[1])\n"
+         "except InputError as exc:\n    print(exc)\n")
+
+
+@pytest.mark.parametrize("name", list(CUT_EXPONENT), ids=list(CUT_EXPONENT))
+def test_file_cut_in_an_exponent_is_refused_not_a_crash(tmp_path: Path, name: str) -> None:
+    p = tmp_path / "k.mtx"
+    p.write_text(CUT_EXPONENT[name])
+    run = subprocess.run([sys.executable, "-c", CHILD, str(p)], capture_output=True,
+                         text=True, timeout=120)
+    assert run.returncode == 0, (run.returncode, run.stderr)
+    assert "malformed number" in run.stdout and str(p) in run.stdout
+    line = 3 if name == "array-e" else 5
+    assert f"line {line}:" in run.stdout
 
 
 @settings(max_examples=examples(20))
