@@ -69,3 +69,33 @@ def test_unknown_dmig_name_and_grid(tmp_path: Path, frame: FEModel) -> None:
     with pytest.raises(InputError, match=r"DMIG row/column \(100, 1\) is not a DOF"):
         load_imported({"format": "dmig", "file": "bus.bdf", "nodes": "nodes.csv"}, tmp_path,
                       WHERE)
+
+
+#: Symmetric (IFO = 6) DMIG cards of K = [[2, −1], [−1, 3]] on grid 7 (components 1, 2): the
+#: off-diagonal term in the upper triangle, the lower one, or in both (refused: summed twice).
+SYMMETRIC = {
+    "upper": "DMIG,KAAX,7,1,,7,1,2.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,-1.0\n",
+    "lower": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n",
+    "both": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,-1.0\n",
+}
+
+
+@pytest.mark.parametrize(("form", "error"),
+                         [("upper", None), ("lower", None),
+                          ("both", r"symmetric \(IFO = 6\) but gives the term at row \(7, \d\), "
+                                   r"column \(7, \d\) and its mirror \(1 such pair")],
+                         ids=["upper-triangle", "lower-triangle", "both-triangles-refused"])
+def test_symmetric_dmig_lists_each_term_once(tmp_path: Path, form: str, error: str | None
+                                             ) -> None:
+    from cmsgen.fe.io.nastran import read_dmig_matrices
+
+    path = tmp_path / "k.bdf"
+    path.write_text("DMIG,KAAX,0,6,1,1,0\n" + SYMMETRIC[form])
+    if error is not None:
+        with pytest.raises(InputError, match=error) as err:
+            read_dmig_matrices(path, {"stiffness": "KAAX"}, WHERE)
+        assert err.value.file == str(path) and err.value.key == f"{WHERE}.stiffness"
+        return
+    a, rows, _ = read_dmig_matrices(path, {"stiffness": "KAAX"}, WHERE)["stiffness"]
+    assert rows.tolist() == [[7, 1], [7, 2]]
+    np.testing.assert_array_equal(a.toarray(), [[2.0, -1.0], [-1.0, 3.0]])

@@ -126,7 +126,8 @@ def read_dmig_matrices(path: str | Path, names: Mapping[str, str], where: str = 
                        ) -> dict[str, tuple[sp.csr_matrix, np.ndarray, np.ndarray]]:
     """DMIG matrices ``names[k]`` of a bulk-data file: ``{k: (A, row_labels, col_labels)}``.
 
-    ``A`` is (nr, nc) CSR (symmetric forms completed), labels are (nr, 2) and (nc, 2) int64
+    ``A`` is (nr, nc) CSR (symmetric forms, IFO = 6, completed from the one triangle they
+    list: a term given in both triangles is refused), labels are (nr, 2) and (nc, 2) int64
     (grid, component). A file without ``BEGIN BULK`` is read as bulk data only.
 
     Examples
@@ -161,14 +162,41 @@ def read_dmig_matrices(path: str | Path, names: Mapping[str, str], where: str = 
             have = _names(model.dmig)
             raise InputError(f"no DMIG matrix {name!r} in the file (it holds: {have})",
                              file=path, key=join(where, spec_key))
-        a, rows, cols = model.dmig[name].get_matrix(is_sparse=True, apply_symmetry=True)
+        dmig = model.dmig[name]
+        a, rows, cols = dmig.get_matrix(is_sparse=True, apply_symmetry=False)
         if np.iscomplexobj(a.data):
             raise InputError(f"DMIG matrix {name!r} is complex; a real matrix is needed",
                              file=path, key=join(where, spec_key))
         labels = [np.array([lab[i] for i in range(len(lab))], dtype=np.int64).reshape(-1, 2)
                   for lab in (rows, cols)]
-        out[spec_key] = (sp.csr_matrix(a, dtype=float), labels[0], labels[1])
+        a = sp.coo_matrix(a, dtype=float)
+        if int(dmig.matrix_form) == 6:
+            a = _mirrored(a, labels[0], name, path, join(where, spec_key))
+        out[spec_key] = (sp.csr_matrix(a), labels[0], labels[1])
     return out
+
+
+def _mirrored(a: sp.coo_matrix, labels: np.ndarray, name: str, path: Path, key: str
+              ) -> sp.csr_matrix:
+    """A + (A − diag A)ᵀ of a symmetric DMIG (IFO = 6) listing each off-diagonal term once.
+
+    A term given in both triangles, (i, j) and (j, i), would be summed twice into the matrix
+    (pyNastran mirrors every entry): it is refused, naming the first pair by its labels.
+    """
+    off = a.row != a.col
+    i, j = a.row[off].astype(np.int64), a.col[off].astype(np.int64)
+    n = max(a.shape)
+    both = np.isin(j * n + i, i * n + j)
+    if both.any():
+        k = int(np.argmax(both))
+        (gi, ci), (gj, cj) = labels[i[k]], labels[j[k]]
+        raise InputError(f"DMIG matrix {name!r} is symmetric (IFO = 6) but gives the term at "
+                         f"row ({gi}, {ci}), column ({gj}, {cj}) and its mirror "
+                         f"({int(both.sum()) // 2} such pair(s)); a symmetric DMIG lists each "
+                         "off-diagonal term once (both would be summed): give one triangle, or "
+                         "IFO = 1 (square)", file=path, key=key)
+    mirror = sp.csr_matrix((a.data[off], (j, i)), shape=a.shape)
+    return (a.tocsr() + mirror).tocsr()
 
 
 def dmig_to_six(node_ids: np.ndarray, a: sp.spmatrix, rows: np.ndarray, cols: np.ndarray,
