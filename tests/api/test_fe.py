@@ -15,7 +15,7 @@ import scipy.sparse as sp
 from cmsgen import api
 from cmsgen.api.fe import zero_energy_allowance
 from cmsgen.cli.main import main
-from cmsgen.errors import IndefiniteError, MechanismError, ModelError
+from cmsgen.errors import IndefiniteError, InputError, MechanismError
 from cmsgen.model.loader import load_structure
 
 from structures import MODELS, two_beam_toml
@@ -112,7 +112,8 @@ def test_check_refuses_negative_mass(tmp_path, edit):
         return -a
 
     path = imported(tmp_path, edit_m=negate)
-    with pytest.raises(ModelError, match=r"negative diagonal|total mass"):
+    with pytest.raises(InputError, match=r"M\.mtx: component\.frame\.fe\.mass: M has \d+ "
+                                         "negative diagonal entr"):  # refused on import
         api.check(path, allow_mechanism=True, allow_indefinite=True)
 
 

@@ -72,6 +72,17 @@ def _asym_k(d: Path, fe: FEModel) -> None:
     _write(d, "K.mtx", k)
 
 
+def _negative_m(d: Path, fe: FEModel) -> None:
+    m = fe.mass.tolil()
+    m[14, 14] = -m[14, 14]                            # node 114:uz
+    _write(d, "M.mtx", m)
+
+
+def _folder(d: Path, name: str) -> None:
+    (d / name).unlink()
+    (d / name).mkdir()
+
+
 FAULTS = [
     ("missing-K", lambda d, fe: (d / "K.mtx").unlink(), "stiffness", "K.mtx", "file not found"),
     ("missing-nodes", lambda d, fe: (d / "nodes.csv").unlink(), "nodes", "nodes.csv",
@@ -95,6 +106,12 @@ FAULTS = [
     ("malformed", lambda d, fe: (d / "M.mtx").write_text("%%MatrixMarket matrix coordinate "
                                                          "real general\n2 2 1\n1 q 1\n"),
      "mass", "M.mtx", "line 3"),
+    ("M-negative-diagonal", _negative_m, "mass", "M.mtx",
+     "M has 1 negative diagonal entry, first M[i,i] = -"),
+    ("M-negative-diagonal-entry", _negative_m, "mass", "M.mtx", "i = row 14 = node 114:uz"),
+    ("M-folder", lambda d, fe: _folder(d, "M.mtx"), "mass", "M.mtx", "is a directory"),
+    ("nodes-folder", lambda d, fe: _folder(d, "nodes.csv"), "nodes", "nodes.csv",
+     "is a directory"),
 ]
 
 
@@ -142,3 +159,19 @@ def test_symmetry_tolerance_and_exact_symmetrisation(relative: float, accepted: 
     got = checked_matrix(sp.csr_matrix(b), "K", 3, "k.mtx", "fe.stiffness").toarray()
     np.testing.assert_array_equal(got, got.T)
     np.testing.assert_allclose(got, a, rtol=0, atol=relative * 2.0)
+
+
+@pytest.mark.parametrize(("name", "diagonal", "message"),
+                         [("M", [1.0, 0.0, 2.0], None), ("K", [1.0, -1.0, 2.0], None),
+                          ("M", [1.0, -1e-30, 2.0], "M has 1 negative diagonal entry, first "
+                                                    "M[i,i] = -1e-30 at i = row 1")],
+                         ids=["M-massless-dof", "K-not-checked-here", "M-negative"])
+def test_mass_diagonal_must_not_be_negative(name: str, diagonal: list, message: str | None
+                                            ) -> None:
+    a = sp.diags(diagonal).tocsr()
+    if message is None:
+        assert _same(checked_matrix(a, name, 3, "m.mtx", "fe.mass"), a)
+        return
+    with pytest.raises(InputError) as err:
+        checked_matrix(a, name, 3, "m.mtx", "fe.mass")
+    assert message in str(err.value) and str(err.value).startswith("m.mtx: fe.mass: ")

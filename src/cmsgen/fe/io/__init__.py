@@ -90,6 +90,8 @@ FORMAT_KEYS: dict[str, tuple[str, ...]] = {
 
 def _path(spec: Mapping[str, Any], key: str, base_dir: Path, where: str) -> Path:
     path = base_dir / get_str(spec, key, where)
+    if path.is_dir():
+        raise InputError("is a directory, not a file", file=path, key=join(where, key))
     if not path.is_file():
         raise InputError("file not found", file=path, key=join(where, key))
     return path

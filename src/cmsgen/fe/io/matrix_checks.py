@@ -1,4 +1,5 @@
-"""Checks of an imported matrix: square, of the node table's size, finite, symmetric.
+"""Checks of an imported matrix: square, of the node table's size, finite, symmetric, and for
+M a non-negative diagonal.
 
     A ← (A + Aᵀ)/2   after   max |A − Aᵀ| ≤ SYMMETRY_TOL · max |A|     (n, n)
 
@@ -54,18 +55,34 @@ def complete_triangle(a: sp.spmatrix) -> sp.csr_matrix:
     return a
 
 
+def _refuse_negative_diagonal(m: sp.csr_matrix, file: str | Path, key: str,
+                              node_ids: np.ndarray | None) -> None:
+    """Raise if a mass matrix M has a negative diagonal entry: e_iᵀ M e_i < 0 is a negative
+    kinetic energy, and every eigen-solver needs M positive (semi-)definite."""
+    d = m.diagonal()
+    neg = np.flatnonzero(d < 0)
+    if neg.size:
+        i = int(neg[0])
+        raise InputError(f"M has {neg.size} negative diagonal entr"
+                         f"{'y' if neg.size == 1 else 'ies'}, first M[i,i] = {d[i]:.6g} at "
+                         f"i = {_dof_name(i, node_ids)}: a mass matrix has none (negative "
+                         "kinetic energy)", file=file, key=key)
+
+
 def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, key: str,
                    node_ids: np.ndarray | None = None) -> sp.csr_matrix:
     """The symmetric CSR ``(A + Aᵀ)/2`` (n, n) of an imported matrix A after checking it.
 
     A stored as one strict triangle (the other empty) is completed first,
-    ``A + triu(A, 1)ᵀ`` or ``A + tril(A, −1)ᵀ``.
+    ``A + triu(A, 1)ᵀ`` or ``A + tril(A, −1)ᵀ``. ``name`` is ``"K"`` or ``"M"``; a mass
+    (``"M"``) must have no negative diagonal entry.
 
     Raises
     ------
     InputError
         A not square, not (n, n), with NaN/inf or an entry above ``MAX_ENTRY`` in magnitude,
-        or ``max|A − Aᵀ| > SYMMETRY_TOL · max|A|`` (the message gives the worst entry).
+        or ``max|A − Aᵀ| > SYMMETRY_TOL · max|A|`` (the message gives the worst entry);
+        M with a negative diagonal entry (the message gives the first).
 
     Examples
     --------
@@ -91,6 +108,8 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
         k = int(np.flatnonzero(~np.isfinite(coo.data))[0])
         raise InputError(f"{name} has {int(bad.sum())} non-finite entr(y/ies), first at "
                          f"({coo.row[k]}, {coo.col[k]}) = {coo.data[k]}", file=file, key=key)
+    if name == "M":
+        _refuse_negative_diagonal(a, file, key, node_ids)
     a = complete_triangle(a)
     scale = float(np.abs(a.data).max(initial=0.0))
     if scale > MAX_ENTRY:
