@@ -105,3 +105,36 @@ def test_dmig_without_node_table(tmp_path: Path, frame: FEModel) -> None:
     # the DMIG double field keeps ~10 significant digits: that, relative to the largest λ
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-8 * ref[-1])
     assert check_fe(fe).rigid_residual < 1e-8
+
+
+#: A QSET1 naming SPOINTs the deck lacks: pyNastran's KeyError lists every id, over lines.
+MISSING_SPOINTS = ("GRID,1,,0.,0.,0.\nSPOINT,100\nQSET1,0,"
+                   + ",".join(str(i) for i in range(101, 109)) + "\n"
+                   + "".join(f",{i},{i + 1},{i + 2},{i + 3},{i + 4},{i + 5},{i + 6},{i + 7}\n"
+                             for i in range(109, 189, 8)))
+
+
+@pytest.mark.parametrize(("exc", "expected"),
+                         [(KeyError("nids=[" + ", ".join(map(str, range(60))) + "] are not "
+                                    "a GRID\nnids=[1 2]\nspoints=[3]"),
+                           "KeyError: nids=[…] are not a GRID"),
+                          (KeyError("short [1, 2]"), "KeyError: short [1, 2]"),
+                          (ValueError("x" * 300), "ValueError: " + "x" * 199 + "…"),
+                          (RuntimeError(""), "RuntimeError")],
+                         ids=["long-list-and-lines", "short-list-kept", "capped", "empty"])
+def test_reader_fault_is_one_short_line(exc: Exception, expected: str) -> None:
+    from cmsgen.fe.io.bdf import reader_fault
+
+    assert reader_fault(exc) == expected
+
+
+def test_unreadable_deck_message_is_one_line(tmp_path: Path) -> None:
+    from cmsgen.errors import InputError
+
+    path = tmp_path / "m.bdf"
+    path.write_text(MISSING_SPOINTS)
+    with pytest.raises(InputError) as err:
+        read_bdf_geometry(path, key=f"{WHERE}.bdf")
+    text = str(err.value)
+    assert "not a readable bulk-data file (KeyError: " in text, text
+    assert "\n" not in text and "\\n" not in text and len(text) < 300, text

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -134,9 +135,32 @@ def _read(path: Path, key: str) -> object:
         with contextlib.redirect_stdout(io.StringIO()):
             model.read_bdf(io.StringIO(text), punch=punch, xref=True)
     except Exception as exc:  # pyNastran raises many kinds on a malformed deck
-        raise InputError(f"not a readable bulk-data file ({type(exc).__name__}: {exc})",
+        raise InputError(f"not a readable bulk-data file ({reader_fault(exc)})",
                          file=path, key=key) from None
     return model
+
+
+#: Longest reader's message quoted (characters) and longest list kept whole in it.
+_MAX_FAULT, _MAX_LIST = 200, 40
+_LIST = re.compile(rf"\[[^\[\]]{{{_MAX_LIST},}}\]")
+
+
+def reader_fault(exc: Exception) -> str:
+    """``Type: message`` of a pyNastran failure on one line: the first line of its message
+    (a KeyError's unquoted), long lists of ids cut to ``[…]``, at most 200 characters.
+
+    Examples
+    --------
+    >>> reader_fault(KeyError("nids=[" + ", ".join(map(str, range(30))) + "] are not a GRID"
+    ...                       "\\nnids=[1 2]"))
+    'KeyError: nids=[…] are not a GRID'
+    """
+    text = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
+    lines = str(text).strip().splitlines()
+    first = _LIST.sub("[…]", " ".join(lines[0].split()) if lines else "")
+    if len(first) > _MAX_FAULT:
+        first = first[:_MAX_FAULT - 1] + "…"
+    return f"{type(exc).__name__}: {first}" if first else type(exc).__name__
 
 
 def read_bdf_geometry(path: str | Path, key: str | None = None) -> BdfGeometry:
