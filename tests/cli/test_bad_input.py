@@ -25,7 +25,7 @@ import pytest
 
 from cmsgen.cli.main import EXIT_INTERRUPTED, EXIT_PIPE, main
 from cmsgen.fe.generators import build_generated
-from cmsgen.fe.io import write_matrix_market, write_nodes
+from cmsgen.fe.io import read_matrix_market, write_matrix_market, write_nodes
 
 BASE = """\
 name = "demo"
@@ -90,6 +90,21 @@ def _imported_files() -> dict[str, str]:
 
 
 IMPORTED = _imported_files()
+
+
+def _indefinite_mass() -> str:
+    """M.mtx of :data:`IMPORTED` with M[0, 6] = M[6, 0] = 10 √(M₀₀ M₆₆) (ux of nodes 1 and 2):
+    every diagonal entry positive, M indefinite."""
+    with tempfile.TemporaryDirectory() as tmp:
+        p = Path(tmp) / "M.mtx"
+        p.write_text(IMPORTED["M.mtx"])
+        m = read_matrix_market(p).tolil()
+        m[0, 6] = m[6, 0] = 10.0 * np.sqrt(m[0, 0] * m[6, 6])
+        write_matrix_market(p, m.tocsr())
+        return p.read_text()
+
+
+INDEFINITE_M = _indefinite_mass()
 IMP_TOML = """\
 name = "imp"
 root = "frame"
@@ -480,8 +495,9 @@ CASES = [
       {k: v for k, v in imported().items() if k != "K.mtx"}),
     C("imp-nodes-missing", CHECK, ("n.csv", "component.frame.fe.nodes", "not found"),
       {k: v for k, v in imported().items() if k != "n.csv"}),
-    C("imp-stiffness-folder", CHECK, ("K.mtx", "component.frame.fe.stiffness"),
-      imported(K_mtx=None)),
+    C("imp-stiffness-folder", CHECK, ("K.mtx", "component.frame.fe.stiffness",
+                                      "is a directory"),
+      imported(K_mtx=None), absent=("not found",)),
     C("imp-mass-key-missing", CHECK, (S, "component.frame.fe.mass", "required"),
       imported(IMP_TOML.replace('mass = "M.mtx", ', ""))),
     C("imp-units-unknown-name", CHECK, (S, "component.frame.fe.units", "'lbf-ft'", "N-mm"),
@@ -584,6 +600,39 @@ CASES = [
       imported(n_csv="id,x,y,z\n1,0,0,0\n2,1e300,0,0\n3,1,0,0\n")),
     C("imp-K-entry-1e308", CHECK, ("K.mtx", "component.frame.fe.stiffness", "above 1e+100"),
       imported(K_mtx=mtx("real general", "18 18 2", "1 2 1e308", "2 1 1e308"))),
+    # malformed numbers: scipy's reader took "1.0e" for 1.0 and crashed on a file ending "2.4e"
+    C("imp-K-ends-in-exponent", CHECK, ("K.mtx", "component.frame.fe.stiffness", "line 4",
+                                        "malformed number"),
+      imported(K_mtx=mtx("real symmetric", "18 18 2", "1 1 1.0", "2 2 2.4e")[:-1])),
+    C("imp-K-ends-in-exponent-sign", CHECK, ("K.mtx", "line 4", "malformed number"),
+      imported(K_mtx=mtx("real symmetric", "18 18 2", "1 1 1.0", "2 2 2.4e+")[:-1])),
+    C("imp-K-exponent-missing", CHECK, ("K.mtx", "component.frame.fe.stiffness", "line 3",
+                                        "malformed number"),
+      imported(K_mtx=mtx("real symmetric", "18 18 2", "1 1 2.7165020163832080e",
+                         "2 2 2.0"))),
+    C("imp-M-trailing-letter", CHECK, ("M.mtx", "component.frame.fe.mass", "line 4",
+                                       "malformed number"),
+      imported(M_mtx=mtx("real symmetric", "18 18 2", "1 1 1.0", "2 2 2.7165020163832080x"))),
+    C("imp-K-entry-missing-value", CHECK, ("K.mtx", "line 4", "wrong number of fields"),
+      imported(K_mtx=mtx("real general", "18 18 2", "1 1 1.0", "2 2"))),
+    C("imp-K-too-many-entries", CHECK, ("K.mtx", "line 4", "more entries than the 1"),
+      imported(K_mtx=mtx("real general", "18 18 1", "1 1 1.0", "2 2 1.0"))),
+    # symmetric storage holds the lower triangle: both triangles would double the couplings
+    C("imp-K-symmetric-both-triangles", CHECK,
+      ("K.mtx", "component.frame.fe.stiffness", "line 5", "entry (1, 2)", "above the diagonal"),
+      imported(K_mtx=mtx("real symmetric", "18 18 3", "1 1 2.0", "2 1 -1.0", "1 2 -1.0"))),
+    # a mass with a negative diagonal entry, refused on import by every command
+    *(C(f"imp-M-negative-diagonal-{cmd}", (cmd, S),
+        ("M.mtx", "component.frame.fe.mass", "1 negative diagonal entry", "node 1:uy"),
+        imported(M_mtx=mtx("real symmetric", "18 18 2", "1 1 1.0", "2 2 -1.0")))
+      for cmd in ("check", "eig", "fe-eig")),
+    # an indefinite mass (positive diagonal): a clear error of the eigen-solvers, not LAPACK's
+    C("imp-M-indefinite-fe-eig", ("fe-eig", S, "--modes", "6"),
+      (S, "global FE model", "M is not positive definite"),
+      imported(M_mtx=INDEFINITE_M), absent=("LinAlgError",)),
+    C("imp-M-indefinite-eig", ("eig", S),
+      ("K.mtx", "free set", "negative-mass", "M is not positive semi-definite"),
+      imported(M_mtx=INDEFINITE_M), absent=("LinAlgError",)),
     C("modes-all-too-big", CHECK, (S, "component.hub.modes.normal", "dense solve"),
       {S: hub_fe(elements="1200")[S].replace('normal = 6', 'normal = "all"')}),
     C("modes-many-normal-memory", CHECK, (S, "component.hub.modes.normal", "memory"),
@@ -597,7 +646,8 @@ CASES = [
        "model/s.toml": IMP_TOML.replace('"n.csv"', '"../secret.csv"'),
        "model/K.mtx": IMPORTED["K.mtx"], "model/M.mtx": IMPORTED["M.mtx"]},
       absent=("TOPSECRET", "password")),
-    C("imp-nodes-folder", CHECK, ("n.csv", "component.frame.fe.nodes"), imported(n_csv=None)),
+    C("imp-nodes-folder", CHECK, ("n.csv", "component.frame.fe.nodes", "is a directory"),
+      imported(n_csv=None), absent=("not found",)),
     C("imp-op4-garbage", CHECK, ("m.op4", "component.frame.fe.file", "OP4"),
       imported('name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "op4", '
                'file = "m.op4", nodes = "n.csv" }\n', m_op4=GARBAGE)),

@@ -23,7 +23,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -37,6 +36,7 @@ from cmsgen.analysis.zero_modes import (
     roundoff,
 )
 from cmsgen.errors import ModelError, SolverError
+from cmsgen.modes.definite import definite_eigh
 from cmsgen.modes.factor import factorise
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
@@ -45,6 +45,10 @@ __all__ = ["EigenResult", "SturmCheck", "eigensolve"]
 
 #: Relative eigenvalue gap needed to place the Sturm check shift between two eigenvalues.
 _GAP = 1e-6
+
+#: The likely cause of a mass matrix that is not positive definite, for the message.
+_MASS_HINT = ("an indefinite mass matrix, e.g. a consistent mass with terms left out, or a "
+              "massless DOF coupled to others")
 
 #: Seed of the fixed Lanczos start vector.
 _V0_SEED = 20240611
@@ -139,8 +143,7 @@ def _default_shift(k: sp.spmatrix, m: sp.spmatrix) -> float:
 
 
 def _dense(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    lam, vec = sla.eigh(k, m, subset_by_index=[0, min(n, k.shape[0]) - 1])
-    return lam, vec
+    return definite_eigh(k, m, subset=[0, min(n, k.shape[0]) - 1], hint=_MASS_HINT)
 
 
 def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,

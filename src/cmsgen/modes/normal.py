@@ -40,7 +40,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.errors import ModeSetError, NumericalWarning
+from cmsgen.errors import ModelError, ModeSetError, NumericalWarning
+from cmsgen.modes.definite import definite_eigh
 from cmsgen.modes.factor import Solver, factorise
 
 __all__ = ["DENSE_LIMIT", "PROBE_SEED", "SPLIT_RTOL", "Probe", "default_shift", "normal_modes",
@@ -86,16 +87,32 @@ def _m_normalise(phi: np.ndarray, mass: sp.spmatrix) -> np.ndarray:
     return phi / np.where(norm > 0, norm, 1.0)
 
 
-def _dense(k: sp.spmatrix, m: sp.spmatrix, shift: float) -> tuple[np.ndarray, np.ndarray]:
-    """All finite eigenpairs: eigh(K, M), or eigh(M, K − σM) when M is singular."""
+#: Relative size of a negative μ = 1/(λ − σ) of eigh(M, K − σM) beyond round-off: M indefinite.
+_NEGATIVE_MU = 1e-9
+
+
+def _dense(k: sp.spmatrix, m: sp.spmatrix, shift: float, source: str = ""
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """All finite eigenpairs: eigh(K, M), or eigh(M, K − σM) when M is singular.
+
+    K − σM (σ ≤ 0) is positive definite for K positive semi-definite and M positive
+    semi-definite, and then μ = 1/(λ − σ) ≥ 0; a K − σM that is not, or a μ below
+    −``_NEGATIVE_MU`` · max μ, means an indefinite M (or K): a :class:`ModelError`.
+    """
     kd, md = k.toarray(), m.toarray()
     try:
         return sla.eigh(0.5 * (kd + kd.T), 0.5 * (md + md.T))
     except sla.LinAlgError:
         pass
     a = kd - shift * md
-    mu, x = sla.eigh(md, 0.5 * (a + a.T))
+    hint = "the mass matrix M is not positive semi-definite, or K is indefinite"
+    mu, x = definite_eigh(md, 0.5 * (a + a.T), b_name=f"K − σM (σ = {shift:.3g})",
+                          source=source, hint=hint)
     mu, x = mu[::-1], x[:, ::-1]
+    if mu[-1] < -_NEGATIVE_MU * max(float(mu[0]), 1e-300):
+        where = f"{source}: " if source else ""
+        raise ModelError(f"{where}(K, M) has {int(np.sum(mu < 0))} negative-mass mode(s) "
+                         "(φᵀMφ < 0): the mass matrix M is not positive semi-definite")
     finite = mu > 1e-13 * max(float(mu[0]), 1e-300)
     mu, x = mu[finite], x[:, finite]
     return shift + 1.0 / mu, x / np.sqrt(mu)
@@ -157,7 +174,7 @@ def normal_modes(stiffness: sp.spmatrix, mass: sp.spmatrix, count: int | None,
         raise ModeSetError(f"all normal modes of a {n}-DOF eigenproblem need a dense "
                            f"solve (limit {ALL_LIMIT} DOFs): give a number of modes")
     if n <= DENSE_LIMIT or count is None or want + n_zero >= n // 2:
-        lam, phi = _dense(k, m, shift)
+        lam, phi = _dense(k, m, shift, source)
         if count is None:
             want = lam.size - n_zero
         elif lam.size < want + n_zero:
