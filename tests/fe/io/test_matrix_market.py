@@ -34,13 +34,16 @@ GOOD = [
     ("coordinate real symmetric\r\n%c\r\n2 2 2\r\n1 1 1\r\n\r\n% note\r\n2 1 2e0\r\n",
      np.array([[1.0, 2.0], [2.0, 0.0]])),
     ("coordinate real general\n2 2 1\n2 1 -1.5E-3\n", np.array([[0.0, 0.0], [-1.5e-3, 0.0]])),
+    # the upper triangle only, as some writers store it: as unambiguous as the lower one
+    ("coordinate real symmetric\n3 3 5\n1 1 4\n1 2 -1\n2 2 4\n2 3 0.5\n3 3 2\n", DENSE),
 ]
 
 
 @pytest.mark.parametrize(("body", "expected"), GOOD,
                          ids=["symmetric", "general", "integer", "duplicates-summed", "array",
                               "array-symmetric", "skew-symmetric", "array-skew-symmetric",
-                              "hermitian-real", "crlf-comments-blank-lines", "exponent"])
+                              "hermitian-real", "crlf-comments-blank-lines", "exponent",
+                              "symmetric-upper-only"])
 def test_reads_storage_forms(tmp_path: Path, body: str, expected: np.ndarray) -> None:
     p = tmp_path / "a.mtx"
     p.write_text("%%MatrixMarket matrix " + body)
@@ -75,7 +78,8 @@ BAD = [
     ("%%MatrixMarket matrix array real general\n2 2\n1\n2\n3\n", "truncated: 3 entries of"),
     # symmetric storage holds only the lower triangle: both triangles would be summed
     (SYM + "2 2 3\n1 1 2.0\n2 1 -1.0\n1 2 -1.0\n",
-     "line 5: entry (1, 2) above the diagonal in symmetric storage"),
+     "line 5: entry (1, 2) above the diagonal in symmetric storage that also holds entries "
+     "below it"),
     ("%%MatrixMarket matrix coordinate real skew-symmetric\n2 2 1\n1 1 1.0\n",
      "line 3: entry (1, 1) on or above the diagonal in skew-symmetric storage"),
     ("%%MatrixMarket matrix coordinate real symmetric\n2 3 1\n1 1 1.0\n",

@@ -1,7 +1,8 @@
 """Matrix Market files (``.mtx``) of imported stiffness and mass matrices.
 
 Coordinate or array storage, field ``real`` or ``integer``, symmetry ``general``,
-``symmetric`` (the lower triangle, mirrored by the reader) or ``skew-symmetric`` (the strict
+``symmetric`` (one triangle, the lower as the standard has it or the upper, mirrored by the
+reader; entries in both are refused, as they would be summed) or ``skew-symmetric`` (the strict
 lower triangle, mirrored with its sign changed). Duplicate coordinate entries are summed, as
 in FE assembly. The header is read with :func:`scipy.io.mminfo`, the entries with
 :func:`numpy.loadtxt` (vectorised and strict: a malformed number such as ``1.0e`` or ``2.4x``
@@ -109,13 +110,16 @@ def _coordinate(data: np.ndarray, shape: tuple[int, int], symmetry: str, path: P
     if symmetry != "general":
         strict = symmetry == "skew-symmetric"
         above = (i <= j) if strict else (i < j)
+        if not strict and above.any() and not (i > j).any():
+            i, j = j, i                # the upper triangle only: as unambiguous as the lower
+            above = np.zeros_like(above)
         if above.any():
             k = int(np.argmax(above))
             where = f"line {_line(path, skip, k)}: entry ({i[k] + 1}, {j[k] + 1})"
             raise InputError(
                 f"{where} on or above the diagonal in skew-symmetric storage" if strict else
-                f"{where} above the diagonal in symmetric storage, which holds only the lower "
-                "triangle (both triangles would be summed: store the lower one or use "
+                f"{where} above the diagonal in symmetric storage that also holds entries "
+                "below it (one triangle is stored: both would be summed; store one or use "
                 "'general')", file=path, key=key)
         off = i != j
         sign = -1.0 if strict else 1.0
