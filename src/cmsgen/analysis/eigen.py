@@ -178,8 +178,8 @@ def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float, solver: str |
 @stage("eigen-solve (shift-invert Lanczos, Sturm check)")
 def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
                n_modes: int, *, sigma: float | None = None, dense_limit: int = 1500,
-               extra: int = 6, rigid_hz: float = RIGID_HZ, solver: str | None = None
-               ) -> EigenResult:
+               extra: int = 6, rigid_hz: float = RIGID_HZ, solver: str | None = None,
+               zero_bound: float = 0.0) -> EigenResult:
     """The ``n_modes`` lowest eigenpairs of ``K φ = λ M φ`` with a Sturm-sequence check.
 
     Parameters
@@ -198,6 +198,9 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         Rigid-body cut-off f_c (Hz, module docstring).
     solver : {"auto", "cholmod", "superlu"}, optional
         Factorisation of K − σM (:mod:`cmsgen.fe.solvers`; default ``$CMSGEN_SOLVER`` or auto).
+    zero_bound : float
+        λ_d (rad²/s²): eigenvalues within it are zero whatever their round-off bound — what
+        the data resolve (:func:`cmsgen.fe.zero_energy.data_zero_bound`).
 
     Returns
     -------
@@ -257,7 +260,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
     else:
         sig, below = found
     count = sturm_count(k_s, m_s, sig)
-    eta = roundoff(k_s, vec)
+    eta = np.maximum(roundoff(k_s, vec), zero_bound)
     delta = max(rigid_eigenvalue(rigid_hz), float(eta.max(initial=0.0)))
     # an LDLᵀ of K + δM resolves eigenvalues near 0 only to its backward error ≈ ε λ_max: the
     # count of negative ones is taken below that too (λ_max ≥ max K_ii / M_ii)

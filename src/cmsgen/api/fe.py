@@ -291,7 +291,8 @@ def solve_global(gfe: GlobalFE, n_modes: int, rigid_hz: float = RIGID_HZ) -> Eig
     0
     """
     try:
-        return condensed_eigensolve(gfe.stiffness, gfe.mass, n_modes, rigid_hz=rigid_hz)
+        return condensed_eigensolve(gfe.stiffness, gfe.mass, n_modes, rigid_hz=rigid_hz,
+                                    zero_bound=gfe.zero_bound)
     except IndefiniteError as exc:
         where = None if exc.vector is None else locate_fault(gfe, exc.vector)
         raise IndefiniteError(f"{gfe.structure.path}: global FE model: {exc.message}",

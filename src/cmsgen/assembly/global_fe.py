@@ -33,6 +33,7 @@ from cmsgen.assembly.placement import Placement, place_instances
 from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.condense import Condensation, massless_condensation
 from cmsgen.fe.model import FEModel
+from cmsgen.fe.zero_energy import data_zero_bound
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.references import check_dof
 from cmsgen.model.structure import AXES, DofAddress, Structure
@@ -54,6 +55,9 @@ class GlobalFE:
     instance_models : mapping instance → FEModel (with payloads)
     placements : mapping instance → Placement in the root frame
     joint_dofs : mapping (instance, axis) → index in z of a free-axis relative rotation
+    zero_bound : float
+        λ_d (rad²/s²): the largest :func:`~cmsgen.fe.zero_energy.data_zero_bound` of the
+        instance models, within which an eigenvalue of the model is zero.
     """
 
     structure: Structure
@@ -65,6 +69,7 @@ class GlobalFE:
     instance_models: Mapping[str, FEModel]
     placements: Mapping[str, Placement]
     joint_dofs: Mapping[tuple[str, str], int]
+    zero_bound: float = 0.0
 
     @property
     def n_dof(self) -> int:
@@ -266,4 +271,6 @@ def assemble_global(structure: Structure, fes: Mapping[str, FEModel] | None = No
         if comp.damping.dampers:
             c_tot = c_tot + (li.T @ damper_matrix(fe, comp.damping.dampers) @ li).tocsr()
     sym = [(0.5 * (x + x.T)).tocsr() for x in (k_tot, m_tot, g_tot, c_tot)]
-    return GlobalFE(structure, *sym, expansion, models, placements, joint_dofs)
+    bound = max((data_zero_bound(fe) for fe in {id(f): f for f in models.values()}.values()),
+                default=0.0)
+    return GlobalFE(structure, *sym, expansion, models, placements, joint_dofs, bound)

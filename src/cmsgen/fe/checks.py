@@ -33,15 +33,21 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
 
 from cmsgen.analysis.sturm import sturm_count
-from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue
+from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.errors import ModelError, SolverError
 from cmsgen.fe.condense import massless_condensation
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import mass_properties, rigid_body_mass, rigid_body_modes
+from cmsgen.fe.zero_energy import (
+    RIGID_TOL,
+    data_zero_bound,
+    rigid_residuals,
+    rigid_ritz_hz,
+    zero_threshold,
+)
 
 __all__ = ["FECheck", "check_fe", "format_check", "zero_threshold"]
 
@@ -121,46 +127,6 @@ def _asymmetry(a: sp.csr_matrix) -> float:
     return float(np.abs(diff.data).max(initial=0.0)) / scale if scale > 0 else 0.0
 
 
-def _rigid_residuals(k: sp.csr_matrix, phi: np.ndarray) -> np.ndarray:
-    knorm = float(np.asarray(abs(k).sum(axis=0)).max(initial=0.0))
-    pnorm = np.linalg.norm(phi, axis=0)
-    if knorm == 0.0:
-        return np.zeros(6)
-    res = np.linalg.norm(k @ phi, axis=0)
-    return np.where(pnorm > 0, res / (knorm * np.where(pnorm > 0, pnorm, 1.0)), 0.0)
-
-
-def zero_threshold(k: sp.spmatrix, m: sp.spmatrix, phi: np.ndarray,
-                   rigid_hz: float = RIGID_HZ) -> float:
-    """δ = max((2π f_c)², max_j 10 ε |φ_j|ᵀ|K||φ_j| / φ_jᵀ M φ_j) for rigid-body modes φ (N, 6).
-
-    Examples
-    --------
-    >>> k = sp.csr_matrix(np.array([[1.0, -1.0], [-1.0, 1.0]]))
-    >>> zero_threshold(k, sp.identity(2), np.ones((2, 1))) == (2 * np.pi * 1e-3) ** 2
-    True
-    """
-    lam_c = rigid_eigenvalue(rigid_hz)
-    mm = np.einsum("ij,ij->j", phi, m @ phi)
-    ok = mm > 0
-    if not ok.any():
-        return lam_c
-    a = np.abs(phi[:, ok])
-    eta = 10.0 * np.finfo(float).eps * np.einsum("ij,ij->j", a, abs(k) @ a) / mm[ok]
-    return max(lam_c, float(eta.max()))
-
-
-def _rigid_hz(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
-    """Largest Rayleigh–Ritz frequency (Hz) of the subspace of ``phi`` (nan if M-singular)."""
-    mr, kr = phi.T @ (m @ phi), phi.T @ (k @ phi)
-    try:
-        lam = sla.eigh(0.5 * (kr + kr.T), 0.5 * (mr + mr.T), eigvals_only=True)
-    except (np.linalg.LinAlgError, ValueError):
-        return float("nan")
-    top = float(lam.max())
-    return float(np.sign(top) * np.sqrt(abs(top)) / (2.0 * np.pi))
-
-
 def _counts(k: sp.csc_matrix, m: sp.csc_matrix, delta: float) -> tuple[int, int, float]:
     if not (m.diagonal() > 0).any():
         return -1, -1, delta
@@ -182,7 +148,7 @@ def _mass_pd(m: sp.csc_matrix) -> bool:
         return False
 
 
-def check_fe(fe: FEModel, *, rigid_tol: float = 1e-6, rigid_hz: float = RIGID_HZ,
+def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIGID_HZ,
              symmetry_tol: float = 1e-8) -> FECheck:
     """Symmetry, rigid-body residual ``‖K Φ_r‖``, Sturm counts and M_rr (eq. II-4) of ``fe``.
 
@@ -215,19 +181,17 @@ def check_fe(fe: FEModel, *, rigid_tol: float = 1e-6, rigid_hz: float = RIGID_HZ
     sk, sm = _asymmetry(k), _asymmetry(m)
     origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
     phi = rigid_body_modes(fe.coords, origin)[act]
-    rig = _rigid_residuals(k, phi)
+    rig = rigid_residuals(k, phi)
     worst = float(rig.max(initial=0.0))
     try:        # counts on the massless-condensed pencil: exactly its finite eigenvalues
         cond = massless_condensation(k, m)
         k_c, m_c, phi_c = cond.stiffness, cond.mass, phi[cond.kept]
     except ModelError:
         k_c, m_c, phi_c = k, m, phi
-    f_rigid = _rigid_hz(k, m, phi)
-    delta = zero_threshold(k_c, m_c, phi_c, rigid_hz)
-    if worst <= rigid_tol and np.isfinite(f_rigid):
-        # the coordinates' rigid-body modes confirm a zero-energy subspace at f_rigid (a file's
-        # limited digits put it above round-off): count up to twice that frequency
-        delta = max(delta, rigid_eigenvalue(2.0 * abs(f_rigid)))
+    f_rigid = rigid_ritz_hz(k, m, phi)
+    # the coordinates' rigid-body modes confirm a zero-energy subspace at f_rigid (a file's
+    # limited digits put it above round-off): count up to twice that frequency
+    delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), data_zero_bound(fe, rigid_tol))
     n_neg, n_zero, delta = _counts(k_c.tocsc(), m_c.tocsc(), delta)
     n_neg_mass = int(np.sum(m.diagonal() < 0))
     mass, centre, inertia = mass_properties(rigid_body_mass(fe.mass, fe.coords))

@@ -23,6 +23,7 @@ from cmsgen.assembly.global_fe import damper_matrix
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_modes
+from cmsgen.fe.zero_energy import data_zero_bound
 from cmsgen.model.structure import Damping, Structure
 from cmsgen.modes import ModeSet
 from cmsgen.runtime.threads import small_dense
@@ -58,6 +59,9 @@ class InstanceBlocks:
     stiffness_abs : ndarray, shape (m + 6, m + 6), optional
         ``|Z|ᵀ |K| |Z|``: what the round-off of the computed ``Zᵀ K Z`` is bounded by (a small
         multiple of ε times it); large on the rigid columns, whose exact energy is zero.
+    zero_bound : float
+        λ_d of the instance's FE model (:func:`cmsgen.fe.zero_energy.data_zero_bound`): what
+        its data's digits resolve as a zero eigenvalue.
     """
 
     fe: NodeTable
@@ -68,6 +72,7 @@ class InstanceBlocks:
     structural: np.ndarray
     viscous: np.ndarray
     stiffness_abs: np.ndarray | None = None
+    zero_bound: float = 0.0
 
     @property
     def n_modes(self) -> int:
@@ -172,7 +177,8 @@ def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
     return InstanceBlocks(fe=node_table(fe), mode_set=mode_set, origin=origin,
                           mass=_project(fe.mass, phi, rigid), stiffness=stiff,
                           structural=damping.structural * stiff, viscous=visc,
-                          stiffness_abs=_project(fe.stiffness, phi, rigid, absolute=True))
+                          stiffness_abs=_project(fe.stiffness, phi, rigid, absolute=True),
+                          zero_bound=data_zero_bound(fe))
 
 
 def shared_instance_blocks(structure: Structure, inst: str, model: FEModel,

@@ -205,7 +205,9 @@ def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
         η_k = 10 ε |x_k|ᵀ (Σ_j |E_j|ᵀ |Z_j|ᵀ |K_j| |Z_j| |E_j|) |x_k|,
 
     which grows with ‖K_j‖ of the FE models: a stiff or fine component's rigid-body rows
-    carry round-off far above ε ‖K‖ of the low-order model.
+    carry round-off far above ε ‖K‖ of the low-order model; and at least the largest λ_d of
+    the components (:attr:`~cmsgen.synthesis.blocks.InstanceBlocks.zero_bound`), to which an
+    imported component's own digits resolve its zero-energy modes.
 
     Examples
     --------
@@ -223,7 +225,9 @@ def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
         if b.stiffness_abs is not None:
             e = np.abs(model.expansion[inst])
             s += e.T @ b.stiffness_abs @ e
-    return np.maximum(roundoff(model.stiffness, vectors), roundoff(s, vectors))
+    data = max((b.zero_bound for b in model.blocks.values()), default=0.0)
+    return np.maximum(np.maximum(roundoff(model.stiffness, vectors), roundoff(s, vectors)),
+                      data)
 
 
 @small_dense()

@@ -1,0 +1,93 @@
+"""What an FE model's own data resolve as zero (:mod:`cmsgen.fe.zero_energy`): a file's
+limited digits perturb K's null space, and every eigen-analysis — ``check``, ``fe-eig``,
+``eig`` — must call the same modes rigid."""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+import scipy.io as sio
+import scipy.linalg as sla
+
+from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue
+from cmsgen.api.eig import eig
+from cmsgen.api.fe import check, fe_eig
+from cmsgen.errors import IndefiniteError
+from cmsgen.fe import zero_energy
+from cmsgen.fe.io.matrix_market import read_matrix_market
+from cmsgen.fe.model import FEModel
+from cmsgen.fe.zero_energy import RIGID_TOL, data_zero_bound
+
+from structures import MODELS
+
+FRAME = MODELS / "imported_frame"
+
+
+def _frame(tmp_path, digits: str | None):
+    """The bundled imported frame, its K and M rounded to single precision (``"single"``) or
+    kept (None), as a structure file in tmp_path."""
+    for name in ("K", "M"):
+        a = sio.mmread(FRAME / f"{name}.mtx").tocsr()
+        if digits == "single":
+            a = a.astype(np.float32).astype(float)
+        sio.mmwrite(tmp_path / f"{name}.mtx", a, symmetry="symmetric", precision=17)
+    shutil.copy(FRAME / "nodes.csv", tmp_path / "nodes.csv")
+    shutil.copy(FRAME / "imported_frame.toml", tmp_path / "s.toml")
+    return tmp_path / "s.toml"
+
+
+def _fe(path) -> FEModel:
+    xyz = np.loadtxt(path.parent / "nodes.csv", delimiter=",", skiprows=1)
+    return FEModel(read_matrix_market(path.parent / "K.mtx"),
+                   read_matrix_market(path.parent / "M.mtx"), xyz[:, 0].astype(int), xyz[:, 1:])
+
+
+@pytest.mark.parametrize("digits", [None, "single"], ids=["double", "single"])
+def test_the_bound_holds_the_rigid_eigenvalues_and_no_flexible_one(tmp_path, digits):
+    """Oracle: dense eigh of (K, M). Single precision puts the six rigid eigenvalues at
+    |λ| ~ 0.1 rad²/s², above the solve's round-off; λ_d holds them and stays 1e4 below the
+    first flexible one. Written with 17 digits, λ_d lies below the 1e-3 Hz cut-off, so it
+    changes nothing."""
+    fe = _fe(_frame(tmp_path, digits))
+    lam = sla.eigh(fe.stiffness.toarray(), fe.mass.toarray(), eigvals_only=True)
+    bound = data_zero_bound(fe)
+    if digits is None:             # the solve's own round-off (1e-8) decides there
+        assert bound < rigid_eigenvalue(RIGID_HZ)
+    else:
+        assert 1e-2 < np.abs(lam[:6]).max() <= bound < 1e-4 * lam[6]
+
+
+def test_a_model_whose_coordinates_miss_its_null_space_has_no_bound(tmp_path):
+    fe = _fe(_frame(tmp_path, "single"))
+    swapped = FEModel(fe.stiffness, fe.mass, fe.node_ids, fe.coords[::-1].copy())
+    assert data_zero_bound(swapped) == 0.0 < data_zero_bound(fe)
+    assert data_zero_bound(fe, rigid_tol=1e-12) == 0.0          # residual 3.4e-9 > 1e-12
+    assert RIGID_TOL == 1e-6
+
+
+def test_every_command_calls_the_single_precision_rigid_modes_rigid(tmp_path):
+    """check, fe-eig and eig (model D, with --compare-fe) agree: six rigid-body modes, and
+    flexible frequencies within single precision (1e-6) of the double-precision frame."""
+    for sub in ("s", "d"):
+        (tmp_path / sub).mkdir()
+    single, double = _frame(tmp_path / "s", "single"), _frame(tmp_path / "d", None)
+    rep = check(single)
+    assert rep.global_check.n_zero == 6 and rep.global_check.n_negative == 0
+    ref = fe_eig(double, 12).result.frequencies_hz
+    got = fe_eig(single, 12).result.frequencies_hz
+    assert np.all(got[:6] == 0.0) and np.all(got[6:] > 0.0)
+    np.testing.assert_allclose(got[6:], ref[6:], rtol=1e-6)
+    r = eig(single, 12, compare_fe=True)
+    assert r.n_rigid == 6 and np.all(r.fe_hz[:6] == 0.0)
+    np.testing.assert_allclose(r.cms_hz[6:], ref[6:], rtol=1e-6)
+
+
+def test_without_the_bound_the_single_precision_frame_is_called_indefinite(tmp_path,
+                                                                          monkeypatch):
+    """The negative control: the solve's round-off bound alone refuses the same file."""
+    single = _frame(tmp_path, "single")
+    monkeypatch.setattr(zero_energy, "rigid_ritz_hz", lambda k, m, phi: 0.0)
+    with pytest.raises(IndefiniteError):
+        fe_eig(single, 12)
