@@ -18,7 +18,7 @@ from cmsgen.errors import IndefiniteError
 from cmsgen.fe import zero_energy
 from cmsgen.fe.io.matrix_market import read_matrix_market
 from cmsgen.fe.model import FEModel
-from cmsgen.fe.zero_energy import RIGID_TOL, data_zero_bound
+from cmsgen.fe.zero_energy import DOUBLE, SINGLE, data_precision, data_zero_bound
 
 from structures import MODELS
 
@@ -59,12 +59,32 @@ def test_the_bound_holds_the_rigid_eigenvalues_and_no_flexible_one(tmp_path, dig
         assert 1e-2 < np.abs(lam[:6]).max() <= bound < 1e-4 * lam[6]
 
 
-def test_a_model_whose_coordinates_miss_its_null_space_has_no_bound(tmp_path):
+@pytest.mark.parametrize(("values", "u"), [
+    (np.array([0.1, 2.0 / 3.0, -7.25e9]), DOUBLE),
+    (np.float32([0.1, 2.0 / 3.0, -7.25e9]).astype(float), SINGLE),
+    (np.array([1.234567e3, -2.5e-7, 9.999999e12]), 5e-7),
+    (np.array([1.5, -2.25]), SINGLE),                        # exact binary fractions
+    (np.array([0.1, 0.25, -30.0]), 0.05),                    # one or two digits
+    (np.array([1.23456789012e-3, 5.0]), 5e-12),
+    (np.array([1.234567890123e-3, 5.0]), DOUBLE),            # beyond 12 digits
+    (np.zeros(3), DOUBLE),
+], ids=["double", "float32", "7-digits", "binary-fractions", "2-digits", "12-digits",
+        "13-digits", "empty"])
+def test_data_precision(values, u):
+    assert data_precision(values) == u
+
+
+def test_a_spring_to_ground_stays_flexible(tmp_path):
+    """A soft spring (1e3 N/m to ground at one node, 0.83 Hz) on the single-precision frame
+    is no rounding: the digits explain at most η_u (8.8 rad²/s²), below its eigenvalue
+    (27), so λ_d stays below it, above the five rigid ones (oracle: dense eigh)."""
     fe = _fe(_frame(tmp_path, "single"))
-    swapped = FEModel(fe.stiffness, fe.mass, fe.node_ids, fe.coords[::-1].copy())
-    assert data_zero_bound(swapped) == 0.0 < data_zero_bound(fe)
-    assert data_zero_bound(fe, rigid_tol=1e-12) == 0.0          # residual 3.4e-9 > 1e-12
-    assert RIGID_TOL == 1e-6
+    k = fe.stiffness.tolil()
+    k[0, 0] += 1e3
+    sprung = FEModel(k.tocsr(), fe.mass, fe.node_ids, fe.coords)
+    lam = sla.eigh(sprung.stiffness.toarray(), sprung.mass.toarray(), eigvals_only=True)
+    assert 5.0 < lam[5] < 50.0 and np.abs(lam[:5]).max() < 1.0
+    assert np.abs(lam[:5]).max() <= data_zero_bound(sprung) < lam[5]
 
 
 def test_every_command_calls_the_single_precision_rigid_modes_rigid(tmp_path):

@@ -189,9 +189,9 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     except ModelError:
         k_c, m_c, phi_c = k, m, phi
     f_rigid = rigid_ritz_hz(k, m, phi)
-    # the coordinates' rigid-body modes confirm a zero-energy subspace at f_rigid (a file's
-    # limited digits put it above round-off): count up to twice that frequency
-    delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), data_zero_bound(fe, rigid_tol))
+    # a file's limited digits put its rigid-body eigenvalues above round-off: count up to λ_d,
+    # as every eigen-analysis of a model built from it does
+    delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), data_zero_bound(fe))
     n_neg, n_zero, delta = _counts(k_c.tocsc(), m_c.tocsc(), delta)
     n_neg_mass = int(np.sum(m.diagonal() < 0))
     mass, centre, inertia = mass_properties(rigid_body_mass(fe.mass, fe.coords))

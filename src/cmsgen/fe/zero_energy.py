@@ -5,6 +5,7 @@ coordinates (:func:`cmsgen.fe.rigid.rigid_body_modes`, about their centroid) aga
   right DOF order and coordinates, O(1e-2 … 1) for permuted rows or swapped DOFs;
 - :func:`rigid_ritz_hz`: the Rayleigh–Ritz frequency of their subspace farthest from 0;
 - :func:`zero_threshold`: δ = max((2π f_c)², η), η the round-off of their energy;
+- :func:`data_precision`: u, the relative rounding of the stored values (their digits);
 - :func:`data_zero_bound`: λ_d, what the data's own digits resolve as zero.
 
 ``cmsgen check`` (:mod:`cmsgen.fe.checks`) counts eigenvalues within max(δ, λ_d) as zero, and
@@ -21,7 +22,11 @@ from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 
-__all__ = ["RIGID_TOL", "data_zero_bound", "rigid_residuals", "rigid_ritz_hz", "zero_threshold"]
+__all__ = ["DOUBLE", "RIGID_TOL", "SINGLE", "data_precision", "data_zero_bound",
+           "rigid_residuals", "rigid_ritz_hz", "zero_threshold"]
+
+#: Unit round-offs of double and single precision (2⁻⁵³, 2⁻²⁴).
+DOUBLE, SINGLE = 2.0 ** -53, 2.0 ** -24
 
 
 def rigid_residuals(k: sp.csr_matrix, phi: np.ndarray) -> np.ndarray:
@@ -70,17 +75,62 @@ def rigid_ritz_hz(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
 RIGID_TOL = 1e-6
 
 
-def data_zero_bound(fe: FEModel, rigid_tol: float = RIGID_TOL) -> float:
-    """λ_d = (2 · f_R)² (2π)² — the eigenvalue magnitude to which ``fe``'s own data resolve
-    its zero-energy modes: f_R the largest |Rayleigh–Ritz frequency| of the rigid-body modes
-    Φ_r of its coordinates, when their residual ‖K Φ_r‖ is at most ``rigid_tol`` (else 0).
+def data_precision(values: np.ndarray) -> float:
+    """u: the relative rounding of stored ``values`` — 2⁻²⁴ when every one is a float32 (a
+    single-precision OP4), else 0.5·10^(1−d) for the fewest significant decimal digits d ≤ 12
+    that write every one (a text file of d digits), else 2⁻⁵³ (double precision: beyond 12
+    digits the test, made in floating point, cannot tell a digit from round-off).
+
+    Examples
+    --------
+    >>> data_precision(np.array([0.1, 2.0 / 3.0]))                  # full double precision
+    1.1102230246251565e-16
+    >>> data_precision(np.array([1.234567e3, -2.5e-7]))             # written with 7 digits
+    5e-07
+    >>> float(data_precision(np.float32([0.1, 2.0 / 3.0]).astype(float)))  # stored as float32
+    5.960464477539063e-08
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[(v != 0.0) & np.isfinite(v)]
+    if not v.size:
+        return DOUBLE
+    if np.array_equal(v.astype(np.float32).astype(float), v):
+        return SINGLE
+    e = np.floor(np.log10(np.abs(v)))
+
+    def written_with(d: int) -> bool:
+        scaled = v / 10.0 ** (e - d + 1)
+        return bool(np.all(np.abs(scaled - np.round(scaled)) <= 8 * DOUBLE * np.abs(scaled)))
+
+    low, high = 1, 13                  # written_with is monotone in d: bisect the fewest
+    if not written_with(high - 1):
+        return DOUBLE
+    while low < high - 1:
+        mid = (low + high) // 2
+        if written_with(mid):
+            high = mid
+        else:
+            low = mid
+    d = low if written_with(low) else high
+    return 0.5 * 10.0 ** (1 - d)
+
+
+def data_zero_bound(fe: FEModel) -> float:
+    """λ_d = min((2 f_R)² (2π)², η_u) — the eigenvalue magnitude to which ``fe``'s own data
+    resolve its zero-energy modes: f_R the |Rayleigh–Ritz frequency| of the rigid-body modes
+    Φ_r of its coordinates farthest from 0, bounded by what the digits of K explain,
+    η_u = max_j 2 u |φ_j|ᵀ|K||φ_j| / φ_jᵀ M φ_j with u = :func:`data_precision` of K (each
+    stored entry is the exact one times 1 + δ, |δ| ≤ u: the energy of φ_j moves by at most
+    u |φ_j|ᵀ|K||φ_j| to first order; the factor 2 covers the second order).
 
     A file's limited digits (a single-precision OP4, DMIG in small fields, a Matrix Market
-    file of 7 digits) perturb K's null space by ~1e-8 relative: its rigid-body eigenvalues
-    come out at ±0.09 rad²/s² on a 462-DOF frame, far above the round-off bound of the
-    solve, yet the modes are rigid. Every eigen-analysis counts eigenvalues within λ_d as
-    zero, as ``cmsgen check`` does; a computed model's λ_d lies far below the 1e-3 Hz
-    cut-off.
+    file of 7 digits) perturb K's null space: a 462-DOF frame stored in single precision has
+    its rigid-body eigenvalues at ±0.09 rad²/s², far above the round-off bound of a double
+    solve (η with u = ε), yet the modes are rigid. Every eigen-analysis counts eigenvalues
+    within λ_d as zero, as ``cmsgen check`` does. A soft spring to ground is no data
+    rounding: its mode stays flexible wherever η_u, the most the digits can explain, is below
+    it; and a model written in full digits, computed or exact (small integers), has λ_d at
+    most its round-off.
 
     Examples
     --------
@@ -90,14 +140,20 @@ def data_zero_bound(fe: FEModel, rigid_tol: float = RIGID_TOL) -> float:
     >>> xyz = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0]])
     >>> fe = assemble_frame(xyz, np.arange(1, 4), np.array([[0, 1], [1, 2]]),
     ...                     Material(E=7e10, rho=2700.0), circular_tube(0.05, 0.002))
-    >>> data_zero_bound(fe) < 1e-12
+    >>> bool(data_zero_bound(fe) < rigid_eigenvalue(RIGID_HZ))     # below the 1e-3 Hz cut-off
     True
     """
     act = fe.active_dofs
     k = fe.stiffness[act][:, act].tocsr()
+    m = fe.mass[act][:, act].tocsr()
     origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
     phi = rigid_body_modes(fe.coords, origin)[act]
-    if not phi.size or float(rigid_residuals(k, phi).max(initial=0.0)) > rigid_tol:
+    mm = np.einsum("ij,ij->j", phi, m @ phi) if phi.size else np.zeros(0)
+    ok = mm > 0
+    if not ok.any():
         return 0.0
-    f_r = abs(rigid_ritz_hz(k, fe.mass[act][:, act].tocsr(), phi))
-    return rigid_eigenvalue(2.0 * f_r) if np.isfinite(f_r) else 0.0
+    a = np.abs(phi[:, ok])
+    eta_u = float((2.0 * data_precision(k.data) * np.einsum("ij,ij->j", a, abs(k) @ a)
+                   / mm[ok]).max())
+    f_r = abs(rigid_ritz_hz(k, m, phi))
+    return min(rigid_eigenvalue(2.0 * f_r), eta_u) if np.isfinite(f_r) else 0.0
