@@ -144,7 +144,7 @@ def test_a_heavy_payload_keeps_every_coordinate(tmp_path, recwarn, mass):
     assert bool(warned) == (e.cond_mass_scaled > 1e13)
 
 
-@settings(max_examples=examples(40), deadline=None)
+@settings(max_examples=examples(40))
 @given(n=st.integers(3, 12), n_r=st.integers(1, 6), seed=st.integers(0, 2**32 - 1))
 def test_deflated_solve_is_the_full_solve_of_a_well_conditioned_pencil(n, n_r, seed):
     """K zero on n_r scattered coordinates (rigid-body and joint coordinates): the deflated
