@@ -76,8 +76,9 @@ def test_data_precision(values, u):
 
 def test_a_spring_to_ground_stays_flexible(tmp_path):
     """A soft spring (1e3 N/m to ground at one node, 0.83 Hz) on the single-precision frame
-    is no rounding: the digits explain at most η_u (8.8 rad²/s²), below its eigenvalue
-    (27), so λ_d stays below it, above the five rigid ones (oracle: dense eigh)."""
+    is no rounding: its Ritz vector's residual (9e-7) is above what single precision
+    explains, so λ_d comes from the five others, above their eigenvalues and below its
+    (27 rad²/s²; oracle: dense eigh)."""
     fe = _fe(_frame(tmp_path, "single"))
     k = fe.stiffness.tolil()
     k[0, 0] += 1e3
@@ -108,6 +109,6 @@ def test_without_the_bound_the_single_precision_frame_is_called_indefinite(tmp_p
                                                                           monkeypatch):
     """The negative control: the solve's round-off bound alone refuses the same file."""
     single = _frame(tmp_path, "single")
-    monkeypatch.setattr(zero_energy, "rigid_ritz_hz", lambda k, m, phi: 0.0)
+    monkeypatch.setattr(zero_energy, "rigid_residuals", lambda k, y: np.ones(y.shape[1]))
     with pytest.raises(IndefiniteError):
         fe_eig(single, 12)

@@ -6,7 +6,8 @@ coordinates (:func:`cmsgen.fe.rigid.rigid_body_modes`, about their centroid) aga
 - :func:`rigid_ritz_hz`: the Rayleigh–Ritz frequency of their subspace farthest from 0;
 - :func:`zero_threshold`: δ = max((2π f_c)², η), η the round-off of their energy;
 - :func:`data_precision`: u, the relative rounding of the stored values (their digits);
-- :func:`data_zero_bound`: λ_d, what the data's own digits resolve as zero.
+- :func:`data_zero_bound`: λ_d, what the data's own digits resolve as zero (from the
+  Rayleigh–Ritz pairs on Φ_r whose residual those digits explain).
 
 ``cmsgen check`` (:mod:`cmsgen.fe.checks`) counts eigenvalues within max(δ, λ_d) as zero, and
 so does every eigen-analysis of a model built from ``fe`` (the global FE model and model D).
@@ -30,10 +31,18 @@ DOUBLE, SINGLE = 2.0 ** -53, 2.0 ** -24
 
 
 def rigid_residuals(k: sp.csr_matrix, phi: np.ndarray) -> np.ndarray:
+    """``‖K φ_j‖₂ / (‖K‖₁ ‖φ_j‖₂)`` (k,) of vectors φ (N, k): 0 for a zero vector or K.
+
+    Examples
+    --------
+    >>> k = sp.csr_matrix(np.array([[1.0, -1.0], [-1.0, 1.0]]))
+    >>> rigid_residuals(k, np.array([[1.0, 1.0], [1.0, -1.0]])).round(6).tolist()
+    [0.0, 1.0]
+    """
     knorm = float(np.asarray(abs(k).sum(axis=0)).max(initial=0.0))
     pnorm = np.linalg.norm(phi, axis=0)
     if knorm == 0.0:
-        return np.zeros(6)
+        return np.zeros(phi.shape[1])
     res = np.linalg.norm(k @ phi, axis=0)
     return np.where(pnorm > 0, res / (knorm * np.where(pnorm > 0, pnorm, 1.0)), 0.0)
 
@@ -116,21 +125,20 @@ def data_precision(values: np.ndarray) -> float:
 
 
 def data_zero_bound(fe: FEModel) -> float:
-    """λ_d = min((2 f_R)² (2π)², η_u) — the eigenvalue magnitude to which ``fe``'s own data
-    resolve its zero-energy modes: f_R the |Rayleigh–Ritz frequency| of the rigid-body modes
-    Φ_r of its coordinates farthest from 0, bounded by what the digits of K explain,
-    η_u = max_j 2 u |φ_j|ᵀ|K||φ_j| / φ_jᵀ M φ_j with u = :func:`data_precision` of K (each
-    stored entry is the exact one times 1 + δ, |δ| ≤ u: the energy of φ_j moves by at most
-    u |φ_j|ᵀ|K||φ_j| to first order; the factor 2 covers the second order).
+    """λ_d = 4 max |θ_i| — the eigenvalue magnitude to which ``fe``'s own data resolve its
+    zero-energy modes: θ_i, y_i the Rayleigh–Ritz pairs of (K, M) on the rigid-body modes Φ_r
+    of its coordinates, over those whose residual ‖K y_i‖ / (‖K‖₁ ‖y_i‖) is at most
+    max(2⁻²⁴, 2u), u = :func:`data_precision` of K: rigid motions whose energy the data's
+    digits (or a double computation's own error, at most single precision) explain.
 
     A file's limited digits (a single-precision OP4, DMIG in small fields, a Matrix Market
-    file of 7 digits) perturb K's null space: a 462-DOF frame stored in single precision has
-    its rigid-body eigenvalues at ±0.09 rad²/s², far above the round-off bound of a double
-    solve (η with u = ε), yet the modes are rigid. Every eigen-analysis counts eigenvalues
-    within λ_d as zero, as ``cmsgen check`` does. A soft spring to ground is no data
-    rounding: its mode stays flexible wherever η_u, the most the digits can explain, is below
-    it; and a model written in full digits, computed or exact (small integers), has λ_d at
-    most its round-off.
+    file of 7 digits) perturb K's null space: a 462-DOF frame stored in single precision
+    (residual 3.4e-9) has its rigid-body eigenvalues at ±0.09 rad²/s², far above the
+    round-off bound of a double solve, yet the modes are rigid; so has a Nastran
+    superelement written in full digits (residual 1.5e-12). Every eigen-analysis counts
+    eigenvalues within λ_d as zero, as ``cmsgen check`` does. A soft spring to ground is no
+    rounding: its Ritz vector's residual (9e-7 for a 0.83 Hz spring on that frame) is far
+    above, and its mode stays flexible.
 
     Examples
     --------
@@ -148,12 +156,15 @@ def data_zero_bound(fe: FEModel) -> float:
     m = fe.mass[act][:, act].tocsr()
     origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
     phi = rigid_body_modes(fe.coords, origin)[act]
-    mm = np.einsum("ij,ij->j", phi, m @ phi) if phi.size else np.zeros(0)
-    ok = mm > 0
-    if not ok.any():
+    phi = phi[:, np.linalg.norm(phi, axis=0) > 0]
+    if not phi.size:
         return 0.0
-    a = np.abs(phi[:, ok])
-    eta_u = float((2.0 * data_precision(k.data) * np.einsum("ij,ij->j", a, abs(k) @ a)
-                   / mm[ok]).max())
-    f_r = abs(rigid_ritz_hz(k, m, phi))
-    return min(rigid_eigenvalue(2.0 * f_r), eta_u) if np.isfinite(f_r) else 0.0
+    kr, mr = phi.T @ (k @ phi), phi.T @ (m @ phi)
+    try:
+        theta, c = sla.eigh(0.5 * (kr + kr.T), 0.5 * (mr + mr.T))
+    except (np.linalg.LinAlgError, ValueError):     # massless rigid motions: no bound
+        return 0.0
+    y = phi @ c
+    res = rigid_residuals(k, y)
+    rigid = res <= max(SINGLE, 2.0 * data_precision(k.data))
+    return 4.0 * float(np.abs(theta[rigid]).max(initial=0.0))
