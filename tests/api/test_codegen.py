@@ -3,6 +3,8 @@ own functions, model D (numpy) and the ``cmsgen ss`` export."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 
 import casadi as ca
@@ -184,13 +186,14 @@ def driven(tmp_path_factory):
         'free_axes = ["x"]', 'free_axes = ["x"]\ndriven_axes = ["z"]'))
     argv = ["codegen", str(path), "-o", str(tmp / "gen"), "--input", "b1:11:uz",
             "--input", "b1:x", "--output", "b1:11:uz:acceleration"]
-    assert main(argv) == 0
+    with contextlib.redirect_stderr(io.StringIO()) as err:        # its one-line warnings
+        assert main(argv) == 0
     sym = symbolic_model(load_structure(path), inputs=[parse_dof_address("b1:11:uz")])
-    return path, tmp / "gen" / "libtwo_beams.so", sym
+    return path, tmp / "gen" / "libtwo_beams.so", sym, err.getvalue()
 
 
 def test_driven_axis_names_and_inputs(driven):
-    _, lib, sym = driven
+    _, lib, sym, _ = driven
     meta = json.loads((lib.parent / "two_beams.json").read_text())
     assert meta["r"] == ["b1:rot_z", "b1:rot_z:rate", "b1:rot_z:acc"]
     assert meta["u"] == ["b1:11:uz", "b1:x"] and len(meta["q"]) == sym.n_q
@@ -203,7 +206,7 @@ def test_driven_axis_names_and_inputs(driven):
 def test_driven_axis_functions_equal_symbolic_model(driven, seed):
     """C (x, u, r) against the symbolic model's own functions; the prescribed angle changes
     M; a unit joint torque on the free axis gives M q̈ = e_k at rest."""
-    _, lib, sym = driven
+    _, lib, sym, _ = driven
     n = sym.n_q
     rng = np.random.default_rng(seed)
     x, r, f = np.r_[0.3 * rng.normal(size=n), rng.normal(size=n)], rng.normal(size=3), \
@@ -233,7 +236,7 @@ def test_driven_axis_functions_equal_symbolic_model(driven, seed):
 
 def test_driven_axis_linear_ss_equals_cmsgen_ss(driven):
     """linear_ss at θ = 0, at rest, against ``cmsgen ss`` (same inputs and outputs)."""
-    path, lib, sym = driven
+    path, lib, sym, _ = driven
     n = sym.n_q
     a, b, c, d = (np.array(v) for v in load_function(lib, "linear_ss").call([]))
     ref = state_space(path, ["b1:11:uz", "b1:x"], ["b1:11:uz:acceleration"]).system
@@ -248,7 +251,6 @@ def test_driven_axes_warn_and_strict_refuses(driven, tmp_path, capsys):
     """A structure with driven axes is built without cmsgen's C kernels: a FastPathWarning
     by default; strict=True / --strict turn it into an error (exit 2, one line, nothing
     written)."""
-    from cmsgen.errors import FastPathWarning
 
     path = driven[0]
     with pytest.raises(InputError) as err:
@@ -259,8 +261,8 @@ def test_driven_axes_warn_and_strict_refuses(driven, tmp_path, capsys):
     err_text = capsys.readouterr().err
     assert err_text.startswith("cmsgen: error: --strict: ") and err_text.count("\n") == 1
     assert not (tmp_path / "cli").exists()
-    with pytest.warns(FastPathWarning, match="driven axes"):
-        codegen(path, tmp_path / "warn", inputs=["b1:11:uz"])
+    warned = [line for line in driven[3].splitlines() if "driven axes" in line]
+    assert warned and warned[0].startswith("cmsgen: warning: ")   # the fixture's build
 
 
 #: 6 rigid + 2 platform + 4 × 1 panel coordinates: CasADi graphs built in a fraction of a

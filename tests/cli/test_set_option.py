@@ -56,19 +56,20 @@ def test_sweep_takes_set(capsys, edited):
 
 
 def test_equations_set_equals_the_edited_file(capsys, tmp_path):
-    """``equations --set`` keeps the modes the file would: 6 rigid + 2 free modes of the
-    imported frame, 8 equations (the default --max-coordinates), as with the edited file."""
+    """``equations --set`` keeps the modes the file would: 6 rigid + 1 free mode of the
+    imported frame, 7 equations, as with the edited file (the README runs its 8)."""
     frame = MODELS / "imported_frame"
     edited = tmp_path / "frame.toml"
     edited.write_text((frame / "imported_frame.toml").read_text().replace(
-        'modes = { set = "free", normal = 12 }', 'modes = { set = "free", normal = 2 }'))
+        'modes = { set = "free", normal = 12 }', 'modes = { set = "free", normal = 1 }'))
     for name in ("K.mtx", "M.mtx", "nodes.csv"):
         (tmp_path / name).symlink_to(frame / name)
     assert main(["equations", str(frame / "imported_frame.toml"), "--latex", "--quiet",
-                 "--set", "frame=free:2", "--digits", "2"]) == 0
+                 "--set", "frame=free:1", "--digits", "2"]) == 0
     out = capsys.readouterr().out
     assert main(["equations", str(edited), "--latex", "--quiet", "--digits", "2"]) == 0
-    assert out == capsys.readouterr().out and r"\ddot{q}_{8}" in out
+    assert out == capsys.readouterr().out and r"\ddot{q}_{7}" in out
+    assert r"\ddot{q}_{8}" not in out
 
 
 @pytest.mark.parametrize(("value", "message"), [
