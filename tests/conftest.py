@@ -103,10 +103,12 @@ def compiler_log(tmp_path_factory) -> CompilerLog:
     return CompilerLog(tmp_path_factory.mktemp("cc"))
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def two_workers():
-    """The session's 2-process local Dask cluster (:class:`cmsgen.runtime.cluster.Runner`,
-    started at its first task, closed at the end of the session): pass it as ``workers=``."""
+    """A 2-process local Dask cluster (:class:`cmsgen.runtime.cluster.Runner`, started at its
+    first task, closed at the end of the module): pass it as ``workers=``. Not the session's:
+    an idle cluster's event loops and heartbeats slow every test after it by ~30 % (tests of
+    the symbolic package: 38 s alone, 50 s beside one) for ~2 s of start-up per module."""
     from cmsgen.runtime.cluster import Runner
 
     with Runner(workers=2) as run:
