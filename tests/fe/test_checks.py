@@ -262,9 +262,9 @@ def test_spine_with_stiff_shear_counts_six_zero_modes() -> None:
 
 
 @pytest.mark.parametrize(("scale_row", "fragment"),
-                         [(0.5, None), (-1.0, "1 negative diagonal entry of M"),
-                          ("all", "total mass")],
-                         ids=["positive", "negative-diagonal", "negative-total"])
+                         [(2.0, None), (0.5, "M is not positive definite"),
+                          (-1.0, "1 negative diagonal entry of M"), ("all", "total mass")],
+                         ids=["positive", "indefinite", "negative-diagonal", "negative-total"])
 def test_negative_mass_is_an_error(frame: FEModel, scale_row, fragment) -> None:
     m = frame.mass.tolil()
     if scale_row == "all":
@@ -272,6 +272,9 @@ def test_negative_mass_is_an_error(frame: FEModel, scale_row, fragment) -> None:
     else:
         m[3, 3] = scale_row * m[3, 3]
     c = check_fe(frame.with_matrices(mass=m.tocsr()))
+    if scale_row in (0.5, 2.0):       # oracle: halving a rotary diagonal of this consistent
+        lowest = sla.eigvalsh(m.toarray())[0]     # mass makes it indefinite, doubling not
+        assert (lowest < 0) is (scale_row == 0.5)
     assert ("mass" in c.kinds) is (fragment is not None)
     if fragment:
         assert any(fragment in e for e in c.errors) and not c.ok

@@ -25,7 +25,8 @@ On the active DOFs (absent DOFs removed) of K, M (N, N):
 
 Findings that make the model unusable are ``errors`` (``cmsgen check`` exits with status 2):
 K not positive semi-definite, more than 6 zero-energy modes (a mechanism or disconnected
-parts), total mass ≤ 0 or a negative mass diagonal entry. Others are ``warnings``.
+parts), total mass ≤ 0, a negative mass diagonal entry, or M not positive definite once its
+massless DOFs are condensed. Others are ``warnings``.
 """
 
 from __future__ import annotations
@@ -240,9 +241,10 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     elif iso > 1e-6:
         notes.append(f"translational mass block is not m·I (relative {iso:.1e}): translations "
                      "and rotations probably mixed up")
-    if not m_pd:
-        notes.append("M is not positive definite once its massless DOFs are condensed "
-                     "(a massless combination of DOFs or a wrong mass matrix)")
+    if not m_pd and mass > 0 and not n_neg_mass:
+        errors.append(("mass", "M is not positive definite once its massless DOFs are "
+                       "condensed (a massless combination of DOFs or a wrong mass matrix: "
+                       "every eigen-solve refuses it)"))
     return FECheck(fe.source, int(act.size), int(fe.absent.sum()), sk, sm, rig, worst,
                    n_neg, n_zero, delta, f_rigid, n_neg_mass, mass, centre, inertia, iso, m_pd,
                    tuple(notes), tuple(e for _, e in errors), tuple(k for k, _ in errors))

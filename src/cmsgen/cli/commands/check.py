@@ -133,8 +133,11 @@ def run(args: argparse.Namespace) -> int:
         where = "in its modes" if p.in_modes else "appended in the synthesis only"
         print(f"  payload {p.name or '-'}: {p.mass:g} kg at {p.instance}:{p.node}, {where}")
     g = rep.global_check
-    print(f"  assembled: {g.n_zero} zero-energy mode(s) (allowed {g.allowed}), {g.n_negative} "
-          f"negative, |f| <= {np.sqrt(g.zero_threshold) / (2 * np.pi):.2g} Hz")
+    if g.n_zero < 0:                    # no mass, or no reliable factorisation of K ± δM
+        print("  assembled: eigenvalue counts not computed (no reliable factorisation)")
+    else:
+        print(f"  assembled: {g.n_zero} zero-energy mode(s) (allowed {g.allowed}), "
+              f"{g.n_negative} negative, |f| <= {np.sqrt(g.zero_threshold) / (2 * np.pi):.2g} Hz")
     for item in rep.accepted:
         print(f"  accepted: {item}")
     for item in rep.advice:
