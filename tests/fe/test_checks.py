@@ -274,7 +274,7 @@ def test_negative_mass_is_an_error(frame: FEModel, scale_row, fragment) -> None:
     c = check_fe(frame.with_matrices(mass=m.tocsr()))
     if scale_row in (0.5, 2.0):       # oracle: halving a rotary diagonal of this consistent
         lowest = sla.eigvalsh(m.toarray())[0]     # mass makes it indefinite, doubling not
-        assert (lowest < 0) is (scale_row == 0.5)
+        assert bool(lowest < 0) is (scale_row == 0.5)
     assert ("mass" in c.kinds) is (fragment is not None)
     if fragment:
         assert any(fragment in e for e in c.errors) and not c.ok
