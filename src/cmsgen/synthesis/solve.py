@@ -74,6 +74,28 @@ class ReducedEigen:
         return np.vstack([self.shapes(i, modes) for i in self.model.structure.instances])
 
 
+def _jacobi(mass: np.ndarray, what: str) -> np.ndarray:
+    """D = diag(M)^(-1/2) (n,), after checking every diagonal entry of M is positive."""
+    d = np.diag(mass)
+    if not np.all(d > 0):
+        raise SolverError(f"{what} eigenproblem: the mass matrix has a diagonal entry <= 0 "
+                          "(not positive definite)")
+    return 1.0 / np.sqrt(d)
+
+
+def _scaled_solve(stiffness: np.ndarray, mass: np.ndarray, s: np.ndarray, what: str
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """λ, X = D Y and D M D of ``(D K D) y = λ (D M D) y``, D = diag(s)."""
+    ms = s[:, None] * mass * s[None, :]
+    ks = s[:, None] * stiffness * s[None, :]
+    try:
+        lam, y = sla.eigh(ks, ms)
+    except np.linalg.LinAlgError as exc:
+        raise SolverError(f"{what} eigenproblem failed (mass matrix not positive definite: "
+                          f"dependent component modes?): {exc}") from None
+    return lam, s[:, None] * y, ms
+
+
 def scaled_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "reduced"
                 ) -> tuple[np.ndarray, np.ndarray, float, float]:
     """λ, X (Xᵀ M X = I), cond(M), cond(D M D) of a dense ``K x = λ M x`` (module docstring).
@@ -85,19 +107,8 @@ def scaled_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "reduced"
     >>> lam.round(12).tolist(), round(c), cs
     ([4.0, 9.0], 1000000, 1.0)
     """
-    d = np.diag(mass)
-    if not np.all(d > 0):
-        raise SolverError(f"{what} eigenproblem: the mass matrix has a diagonal entry <= 0 "
-                          "(not positive definite)")
-    s = 1.0 / np.sqrt(d)
-    ms = s[:, None] * mass * s[None, :]
-    ks = s[:, None] * stiffness * s[None, :]
-    try:
-        lam, y = sla.eigh(ks, ms)
-    except np.linalg.LinAlgError as exc:
-        raise SolverError(f"{what} eigenproblem failed (mass matrix not positive definite: "
-                          f"dependent component modes?): {exc}") from None
-    return lam, s[:, None] * y, float(np.linalg.cond(mass)), float(np.linalg.cond(ms))
+    lam, x, ms = _scaled_solve(stiffness, mass, _jacobi(mass, what), what)
+    return lam, x, float(np.linalg.cond(mass)), float(np.linalg.cond(ms))
 
 
 def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearised"
@@ -110,9 +121,10 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
 
     which are the modes of ``K x = λ M x`` (the rigid rows give M_rr ẍ_r + M_rf ẍ_f = 0), M-
     orthonormal. The zeros are exact and the flexible modes see the Schur complement S, not
-    M_rr's conditioning: a joint near gimbal lock (cond M_rr 3e11 at 0.01° from it) keeps
-    every rigid mode at 0 Hz and its flexible ones within 1e-6 of the global FE model, where
-    the full pencil put a rigid mode at 0.09 Hz. cond(M), cond(D M D) are of M as a whole.
+    M_rr's conditioning: a spherical joint 1° from gimbal lock (cond D M D 1.8e10) keeps its
+    three joint modes at 0 Hz and its flexible ones within 3.9e-9 of the global FE model
+    (0.01° from it, cond 1.8e14: 3.6e-5), where the full pencil called a joint mode
+    indefinite, or put one at 0.034 Hz. cond(M), cond(D M D) are of M as a whole.
 
     Examples
     --------
@@ -125,12 +137,9 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
     if not r.any() or r.all():
         return scaled_eigh(stiffness, mass, what)
     f = ~r
+    d = _jacobi(mass, what)
+    s = d[r]
     m_rr, m_rf = mass[np.ix_(r, r)], mass[np.ix_(r, f)]
-    d = np.diag(m_rr)
-    if not np.all(d > 0):
-        raise SolverError(f"{what} eigenproblem: the mass matrix has a diagonal entry <= 0 "
-                          "(not positive definite)")
-    s = 1.0 / np.sqrt(d)
     try:
         low = np.linalg.cholesky(s[:, None] * m_rr * s[None, :])
     except np.linalg.LinAlgError as exc:
@@ -139,7 +148,8 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
                           ) from None
     coupling = s[:, None] * sla.cho_solve((low, True), s[:, None] * m_rf)     # M_rr⁻¹ M_rf
     schur = mass[np.ix_(f, f)] - m_rf.T @ coupling
-    lam_f, y, _, _ = scaled_eigh(stiffness[np.ix_(f, f)], 0.5 * (schur + schur.T), what)
+    schur = 0.5 * (schur + schur.T)
+    lam_f, y, _ = _scaled_solve(stiffness[np.ix_(f, f)], schur, _jacobi(schur, what), what)
     n_r = int(r.sum())
     vec = np.zeros_like(mass, dtype=float)
     vec[np.ix_(r, np.arange(n_r))] = s[:, None] * sla.solve_triangular(
@@ -147,9 +157,8 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
     vec[np.ix_(r, np.arange(n_r, r.size))] = -coupling @ y
     vec[np.ix_(f, np.arange(n_r, r.size))] = y
     lam = np.concatenate([np.zeros(n_r), lam_f])
-    dm = 1.0 / np.sqrt(np.diag(mass))
     return (lam, vec, float(np.linalg.cond(mass)),
-            float(np.linalg.cond(dm[:, None] * mass * dm[None, :])))
+            float(np.linalg.cond(d[:, None] * mass * d[None, :])))
 
 
 #: Jacobi-scaled cond(M) of the low-order model above which ``reduced_eigen`` warns: its
