@@ -24,7 +24,7 @@ from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 
 __all__ = ["DOUBLE", "RIGID_TOL", "SINGLE", "data_precision", "data_zero_bound",
-           "rigid_residuals", "rigid_ritz_hz", "zero_threshold"]
+           "rigid_residuals", "rigid_ritz", "rigid_ritz_hz", "zero_bound", "zero_threshold"]
 
 #: Unit round-offs of double and single precision (2⁻⁵³, 2⁻²⁴).
 DOUBLE, SINGLE = 2.0 ** -53, 2.0 ** -24
@@ -67,20 +67,38 @@ def zero_threshold(k: sp.spmatrix, m: sp.spmatrix, phi: np.ndarray,
     return max(lam_c, float(eta.max()))
 
 
+def rigid_ritz(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray] | None:
+    """θ (r,), Y = Φ C (N, r): the Rayleigh–Ritz pairs of (K, M) on the span of ``phi``
+    (None if M is singular on it).
+
+    Examples
+    --------
+    >>> k = sp.csr_matrix(np.diag([0.0, 4.0])); m = sp.identity(2, format="csr")
+    >>> rigid_ritz(k, m, np.eye(2))[0].tolist()
+    [0.0, 4.0]
+    """
+    mr, kr = phi.T @ (m @ phi), phi.T @ (k @ phi)
+    try:
+        theta, c = sla.eigh(0.5 * (kr + kr.T), 0.5 * (mr + mr.T))
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    return theta, phi @ c
+
+
 def rigid_ritz_hz(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
     """Rayleigh–Ritz frequency (Hz) of the subspace of ``phi`` farthest from 0 (negative for a
     negative eigenvalue; nan if M-singular)."""
-    mr, kr = phi.T @ (m @ phi), phi.T @ (k @ phi)
-    try:
-        lam = sla.eigh(0.5 * (kr + kr.T), 0.5 * (mr + mr.T), eigvals_only=True)
-    except (np.linalg.LinAlgError, ValueError):
+    ritz = rigid_ritz(k, m, phi)
+    if ritz is None:
         return float("nan")
+    lam = ritz[0]
     top = float(lam[np.argmax(np.abs(lam))])
     return float(np.sign(top) * np.sqrt(abs(top)) / (2.0 * np.pi))
 
 
-#: Rigid-body residual ‖K Φ_r‖ / (‖K‖₁ ‖Φ_r‖) up to which a model's rigid-body modes of the
-#: coordinates are its zero-energy subspace, resolved only to the digits of its data.
+#: Rigid-body residual ‖K Φ_r‖ / (‖K‖₁ ‖Φ_r‖) above which ``cmsgen check`` reports a free
+#: model's DOF order or node coordinates as wrong (:func:`cmsgen.fe.checks.check_fe`).
 RIGID_TOL = 1e-6
 
 
@@ -152,19 +170,28 @@ def data_zero_bound(fe: FEModel) -> float:
     True
     """
     act = fe.active_dofs
-    k = fe.stiffness[act][:, act].tocsr()
-    m = fe.mass[act][:, act].tocsr()
     origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
-    phi = rigid_body_modes(fe.coords, origin)[act]
+    return zero_bound(fe.stiffness[act][:, act].tocsr(), fe.mass[act][:, act].tocsr(),
+                      rigid_body_modes(fe.coords, origin)[act])
+
+
+def zero_bound(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
+    """:func:`data_zero_bound` of K, M (N, N) on their active DOFs and the rigid-body modes
+    ``phi`` (N, 6) of their coordinates.
+
+    Examples
+    --------
+    >>> k = sp.csr_matrix(np.array([[1.0, -1.0], [-1.0, 1.0]]) * (1 + 1e-9 * np.eye(2)))
+    >>> f"{zero_bound(k, sp.identity(2, format='csr'), np.ones((2, 1))):.3g}"   # 4 θ, θ = 1e-9
+    '4e-09'
+    """
     phi = phi[:, np.linalg.norm(phi, axis=0) > 0]
-    if not phi.size:
+    ritz = rigid_ritz(k, m, phi) if phi.size else None
+    if ritz is None:                    # no rigid motion, or massless ones: no bound
         return 0.0
-    kr, mr = phi.T @ (k @ phi), phi.T @ (m @ phi)
-    try:
-        theta, c = sla.eigh(0.5 * (kr + kr.T), 0.5 * (mr + mr.T))
-    except (np.linalg.LinAlgError, ValueError):     # massless rigid motions: no bound
-        return 0.0
-    y = phi @ c
+    theta, y = ritz
     res = rigid_residuals(k, y)
-    rigid = res <= max(SINGLE, 2.0 * data_precision(k.data))
-    return 4.0 * float(np.abs(theta[rigid]).max(initial=0.0))
+    tol = SINGLE
+    if np.any(res > tol):               # the stored digits matter only above single precision
+        tol = max(tol, 2.0 * data_precision(k.data))
+    return 4.0 * float(np.abs(theta[res <= tol]).max(initial=0.0))
