@@ -243,8 +243,9 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
         dense = outputs.toarray() if sp.issparse(outputs) else np.asarray(outputs)
         outputs = dense - cs @ ms.T                       # c P
         sigma = (1 + 1j) * _norm(stiffness) / max(_norm(mass), 1e-300)
-        border = (ms, -1.0 / sigma)                       # σ(1+i) M S Sᵀ M: Z invertible
-        if not sp.issparse(stiffness):
+        if sp.issparse(stiffness):                        # σ(1+i) M S Sᵀ M: Z invertible
+            border = (ms, -1.0 / sigma)
+        else:
             shift = sigma * (ms @ ms.T)
     if sp.issparse(stiffness):
         out = _sparse_direct(stiffness, mass, d, c, force, outputs, omega, runner, *border)

@@ -192,9 +192,9 @@ def _fe_rigid(gfe: GlobalFE, model: ReducedModel, rigid: np.ndarray) -> np.ndarr
     insts = list(gfe.expansion)
     lift = sp.vstack([gfe.expansion[i] for i in insts]).tocsr()
     u = np.vstack([physical_shapes(model, i, rigid) for i in insts])
-    normal = (lift.T @ lift).tocsc()
-    return np.column_stack([spla.spsolve(normal, lift.T @ u[:, k])
-                            for k in range(rigid.shape[1])])
+    solve = spla.factorized((lift.T @ lift).tocsc())    # one factorisation for every column
+    rhs = lift.T @ u
+    return np.column_stack([solve(rhs[:, k]) for k in range(rigid.shape[1])])
 
 
 def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ...],
