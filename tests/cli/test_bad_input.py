@@ -75,9 +75,10 @@ HUB_FE = ('fe = { generator = "beam", length = 2.0, elements = 4, material = "al
           'section = "tube" }')
 
 
-def _imported_files() -> dict[str, str]:
-    """K.mtx, M.mtx and n.csv of a 2-element beam (3 nodes, 18 DOFs), as text."""
-    fe = build_generated({"generator": "beam", "length": 1.0, "elements": 2,
+def _imported_files(elements: int = 2) -> dict[str, str]:
+    """K.mtx, M.mtx and n.csv of a beam of ``elements`` elements (default 2: 3 nodes, 18
+    DOFs), as text."""
+    fe = build_generated({"generator": "beam", "length": 1.0, "elements": elements,
                           "material": {"E": 7e10, "rho": 2700.0},
                           "section": {"type": "circular_tube", "outer_diameter": 0.05,
                                       "thickness": 0.002}}, "fe")
@@ -92,12 +93,17 @@ def _imported_files() -> dict[str, str]:
 IMPORTED = _imported_files()
 
 
-def _indefinite_mass() -> str:
-    """M.mtx of :data:`IMPORTED` with M[0, 6] = M[6, 0] = 10 √(M₀₀ M₆₆) (ux of nodes 1 and 2):
+#: K.mtx, M.mtx and n.csv of a 300-element beam (1806 DOFs): beyond the dense limits of the
+#: eigen-solvers, so shift-invert Lanczos solves it.
+IMPORTED_LONG = _imported_files(300)
+
+
+def _indefinite_mass(files: dict[str, str] = IMPORTED) -> str:
+    """M.mtx of ``files`` with M[0, 6] = M[6, 0] = 10 √(M₀₀ M₆₆) (ux of nodes 1 and 2):
     every diagonal entry positive, M indefinite."""
     with tempfile.TemporaryDirectory() as tmp:
         p = Path(tmp) / "M.mtx"
-        p.write_text(IMPORTED["M.mtx"])
+        p.write_text(files["M.mtx"])
         m = read_matrix_market(p).tolil()
         m[0, 6] = m[6, 0] = 10.0 * np.sqrt(m[0, 0] * m[6, 6])
         write_matrix_market(p, m.tocsr())
@@ -105,6 +111,7 @@ def _indefinite_mass() -> str:
 
 
 INDEFINITE_M = _indefinite_mass()
+INDEFINITE_M_LONG = _indefinite_mass(IMPORTED_LONG)
 IMP_TOML = """\
 name = "imp"
 root = "frame"
@@ -644,8 +651,15 @@ CASES = [
       (S, "global FE model", "M is not positive definite"),
       imported(M_mtx=INDEFINITE_M), absent=("LinAlgError",)),
     C("imp-M-indefinite-eig", ("eig", S),
-      ("K.mtx", "free set", "negative-mass", "M is not positive semi-definite"),
+      ("K.mtx, M.mtx", "free set", "negative-mass", "M is not positive semi-definite"),
       imported(M_mtx=INDEFINITE_M), absent=("LinAlgError",)),
+    # the same beyond the dense limits: shift-invert Lanczos factorises K − σM, not M
+    C("imp-M-indefinite-lanczos-fe-eig", ("fe-eig", S, "--modes", "6"),
+      (S, "global FE model", "M is not positive definite", "1 negative"),
+      {**imported(), **IMPORTED_LONG, "M.mtx": INDEFINITE_M_LONG}),
+    C("imp-M-indefinite-lanczos-eig", ("eig", S),
+      ("K.mtx, M.mtx", "free set", "M is not positive semi-definite", "1 negative pivot"),
+      {**imported(), **IMPORTED_LONG, "M.mtx": INDEFINITE_M_LONG}),
     C("modes-all-too-big", CHECK, (S, "component.hub.modes.normal", "dense solve"),
       {S: hub_fe(elements="1200")[S].replace('normal = 6', 'normal = "all"')}),
     C("modes-many-normal-memory", CHECK, (S, "component.hub.modes.normal", "memory"),

@@ -83,3 +83,40 @@ def test_normal_modes_singular_mass_still_solved() -> None:
     m[3, 3] = 0.0                                    # a massless DOF: M semi-definite
     lam, _ = normal_modes(sp.csr_matrix(K), sp.csr_matrix(m), 2, 1, shift=-1e-3)
     assert lam.size == 2 and np.all(lam > 0)
+
+
+def _long_chain(kind: str, n: int = 1600) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """A free n-DOF spring chain (beyond both dense limits: 1500 for ``eigensolve``, 400
+    for ``normal_modes``) and unit masses spoiled as :func:`_mass` does at DOFs 0 and 1."""
+    k = sp.diags([np.r_[1.0, 2.0 * np.ones(n - 2), 1.0], -np.ones(n - 1), -np.ones(n - 1)],
+                 [0, 1, -1]) * 1e4
+    m = sp.identity(n, format="lil")
+    m[:2, :2] = _mass(kind)[:2, :2]
+    return sp.csr_matrix(k), sp.csr_matrix(m)
+
+
+@pytest.mark.parametrize("n", [1600, 6000], ids=["ldlt", "cholesky-first"])
+@pytest.mark.parametrize("kind", ["negative-diagonal", "indefinite"])
+def test_lanczos_eigensolve_refuses_a_mass_that_is_not_definite(kind: str, n: int) -> None:
+    # the shift-invert path factorises K − σM only: M is factorised on its own to see this
+    # (from CHOLMOD_MIN_DOF = 5000 DOFs a Cholesky first, then the LDLᵀ that counts)
+    k, m = _long_chain(kind, n)
+    with pytest.raises(ModelError, match=r"^M is not positive definite: its LDLᵀ "
+                                         r"factorisation has 1 negative and 0 zero pivots"):
+        eigensolve(k, m, 6)
+
+
+def test_lanczos_eigensolve_accepts_the_definite_mass() -> None:
+    k, m = _long_chain("none")
+    lam = eigensolve(k, m, 3).eigenvalues          # oracle: the chain's closed form
+    exact = 2e4 * (1.0 - np.cos(np.pi * np.arange(3) / 1600))
+    np.testing.assert_allclose(lam, exact, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("kind", ["negative-diagonal", "indefinite"])
+def test_lanczos_normal_modes_refuse_a_mass_that_is_not_semi_definite(kind: str) -> None:
+    k, m = _long_chain(kind)
+    with pytest.raises(ModelError, match=r"^c\.mtx: free set: the mass matrix M is not "
+                                         r"positive semi-definite: its LDLᵀ factorisation has "
+                                         r"1 negative pivot\(s\)$"):
+        normal_modes(k, m, 4, 1, shift=-1e-3, source="c.mtx: free set")

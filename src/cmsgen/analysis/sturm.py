@@ -32,7 +32,7 @@ import scipy.sparse.linalg as spla
 from cmsgen.errors import SolverError
 from cmsgen.fe import solvers
 
-__all__ = ["METHODS", "inertia", "sturm_count", "sturm_method"]
+__all__ = ["METHODS", "definite_inertia", "inertia", "sturm_count", "sturm_method"]
 
 _DENSE_LIMIT = 600
 
@@ -95,6 +95,29 @@ def inertia(a: sp.spmatrix | np.ndarray) -> tuple[int, int, int]:
     d = lu.U.diagonal()
     tol = eps8 * np.asarray(abs(lu.L).multiply(abs(lu.U).T).sum(axis=1)).ravel()
     return (int(np.sum(d < -tol)), int(np.sum(np.abs(d) <= tol)), int(np.sum(d > tol)))
+
+
+def definite_inertia(a: sp.spmatrix) -> tuple[int, int, int]:
+    """:func:`inertia` of the sparse symmetric ``a`` (n, n), a Cholesky factorisation first.
+
+    A positive definite ``a`` (a mass matrix, the usual case) costs one CHOLMOD ``L Lᵀ`` and
+    gives ``(0, 0, n)``; only an ``a`` that CHOLMOD cannot factorise (or a size it does not
+    handle, :func:`cmsgen.fe.solvers.choose`) pays the LDLᵀ of :func:`inertia`, about 4 × the
+    Cholesky's time at 91,434 DOFs.
+
+    Examples
+    --------
+    >>> definite_inertia(sp.diags([-2.0, 1.0, 3.0]).tocsc())
+    (1, 0, 2)
+    >>> definite_inertia(sp.identity(3, format="csc"))
+    (0, 0, 3)
+    """
+    n = a.shape[0]
+    if solvers.choose(n) == "cholmod":
+        with np.errstate(all="ignore"):
+            if solvers.cholmod_factor(sp.csc_matrix(a, dtype=float), "M", False) is not None:
+                return (0, 0, n)
+    return inertia(a)
 
 
 def sturm_count(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,

@@ -32,7 +32,9 @@ def test_contract_form_roundtrip_is_exact(frame_files: Path, frame: FEModel) -> 
     np.testing.assert_array_equal(fe.node_ids, frame.node_ids)
     np.testing.assert_array_equal(fe.coords, frame.coords)
     assert not fe.absent.any()
-    assert fe.source.endswith("K.mtx")
+    # both matrices are named: an eigen-solution's fault may be either's
+    k_file, m_file = fe.source.split(", ")
+    assert k_file.endswith("K.mtx") and m_file.endswith("M.mtx")
 
 
 @pytest.mark.parametrize("storage", ["general", "upper", "lower"])

@@ -156,7 +156,7 @@ def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
                              file=paths["mass"], key=join(where, "mass"))
         return reduced_fe(mats["stiffness"], mats["mass"], bids, bxyz,
                           modal_ids=range(max(int(ids.max()), max(bids)) + 1, 2**62),
-                          source=str(paths["stiffness"]))
+                          source=f"{paths['stiffness']}, {paths['mass']}")
     mats = {}
     for k, name in (("stiffness", "K"), ("mass", "M")):
         raw = read_matrix_market(paths[k], join(where, k))
@@ -165,7 +165,7 @@ def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
         else:
             mats[k] = checked_matrix(raw, name, 6 * ids.size, paths[k], join(where, k), ids)
     absent = None if per_node == 6 else np.tile(np.repeat([False, True], 3), ids.size)
-    return FEModel(mats["stiffness"], mats["mass"], ids, xyz, source=str(paths["stiffness"]),
+    return FEModel(mats["stiffness"], mats["mass"], ids, xyz, source=f"{paths['stiffness']}, {paths['mass']}",
                    absent=absent)
 
 
