@@ -165,8 +165,8 @@ def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
         else:
             mats[k] = checked_matrix(raw, name, 6 * ids.size, paths[k], join(where, k), ids)
     absent = None if per_node == 6 else np.tile(np.repeat([False, True], 3), ids.size)
-    return FEModel(mats["stiffness"], mats["mass"], ids, xyz, source=f"{paths['stiffness']}, {paths['mass']}",
-                   absent=absent)
+    return FEModel(mats["stiffness"], mats["mass"], ids, xyz,
+                   source=f"{paths['stiffness']}, {paths['mass']}", absent=absent)
 
 
 def _load_ansys(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
