@@ -13,13 +13,16 @@ is reported as 0. An eigenvalue below −δ is no round-off: K is not positive s
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import NamedTuple
+
 import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import IndefiniteError, ModelError
 
-__all__ = ["RIGID_HZ", "frequencies_hz", "indefinite_error", "resolve_zeros", "rigid_eigenvalue",
-           "roundoff"]
+__all__ = ["RIGID_HZ", "Spectrum", "classify_modes", "frequencies_hz", "indefinite_error",
+           "resolve_zeros", "rigid_eigenvalue", "roundoff"]
 
 #: Frequency (Hz) below which a mode is a rigid-body (zero-energy) mode: the physical cut-off
 #: f_c of the module docstring, shared by every command (``--rigid-cutoff``).
@@ -124,3 +127,54 @@ rad²/s²: the stiffness is not positive semi-definite'
     return IndefiniteError(f"{count} eigenvalue(s) of (K, M) below the rigid-body cut-off "
                            f"-(2π·{rigid_hz:g} Hz)²{low}: the stiffness is not positive "
                            "semi-definite")
+
+
+class Spectrum(NamedTuple):
+    """Eigenpairs with their zeros resolved: λ (k,), mass-normalised Φ (N, k), f (k,) in Hz
+    (0 for the rigid-body modes) and the round-off bound η (k,) that classified them."""
+
+    eigenvalues: np.ndarray
+    vectors: np.ndarray
+    hz: np.ndarray
+    bound: np.ndarray
+
+
+def classify_modes(lam: np.ndarray, vec: np.ndarray, k: sp.spmatrix | np.ndarray,
+                   m: sp.spmatrix | np.ndarray, rigid_hz: float = RIGID_HZ,
+                   bound: Callable[[np.ndarray], np.ndarray] | None = None) -> Spectrum:
+    """The rigid-body classification every eigen-analysis of a low-order model shares:
+    :func:`resolve_zeros`, the round-off bound η of the resolved vectors (:func:`roundoff`,
+    or ``bound(Φ)``, e.g. model D's own), then :func:`frequencies_hz` with |λ| ≤ max(λ_c, η)
+    a rigid-body mode.
+
+    Parameters
+    ----------
+    lam, vec : ndarray (k,), (N, k)
+        Ascending eigenvalues and mass-normalised vectors of ``K φ = λ M φ``.
+    k, m : sparse or dense (N, N)
+        K and M.
+    rigid_hz : float
+        Rigid-body cut-off f_c (Hz).
+    bound : callable, optional
+        Φ (N, k) → η (k,), in place of :func:`roundoff`.
+
+    Raises
+    ------
+    IndefiniteError
+        An eigenvalue below −δ; its ``vector`` is the lowest resolved mode.
+
+    Examples
+    --------
+    >>> k = np.array([[1.0, -1.0], [-1.0, 1.0]]); m = np.eye(2)
+    >>> lam, vec = np.linalg.eigh(k)
+    >>> classify_modes(lam, vec, k, m).hz.round(6).tolist()
+    [0.0, 0.225079]
+    """
+    lam, vec = resolve_zeros(lam, vec, k, m)
+    eta = roundoff(k, vec) if bound is None else bound(vec)
+    try:
+        hz = frequencies_hz(lam, rigid_hz, eta)
+    except IndefiniteError as exc:
+        exc.vector = vec[:, 0]
+        raise
+    return Spectrum(lam, vec, hz, eta)

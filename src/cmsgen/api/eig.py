@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from cmsgen.analysis.mac import REPEATED_RTOL, pair_modes
-from cmsgen.analysis.zero_modes import frequencies_hz, resolve_zeros, roundoff
+from cmsgen.analysis.zero_modes import classify_modes
 from cmsgen.api.common import (
     MAC_FLAG,
     RIGID_HZ,
@@ -283,14 +283,14 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str
     if cond_s > COND_WARN:
         warn_ill_conditioned(f"{structure.path}: the linearised mass matrix", cond_s,
                              "e.g. a joint near gimbal lock, y near ±90°")
-    lam, vec = resolve_zeros(lam, vec, lin.stiffness, lin.mass)      # zeros: Rayleigh
     try:
-        freq = frequencies_hz(lam, rigid_hz, roundoff(lin.stiffness, vec))
+        lam, vec, freq, _ = classify_modes(lam, vec, lin.stiffness, lin.mass, rigid_hz)
     except IndefiniteError as exc:
-        j = int(np.argmin(vec[:, 0] * (lin.stiffness @ vec[:, 0])))
+        x = exc.vector
+        j = int(np.argmin(x * (lin.stiffness @ x)))
         raise IndefiniteError(f"{structure.path}: linearised model (method {method}): "
                               f"{exc.message}", location=f"coordinate {lin.names[j]}",
-                              vector=vec[:, 0]) from None
+                              vector=x) from None
     t1 = time.perf_counter()
     asked, n_modes = n_modes, _mode_count(n_modes, int(freq.size))
     cms = freq[:n_modes]

@@ -16,7 +16,6 @@ from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
 from cmsgen.api.common import _check_modes, _round, _structure
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import InputError, NumericalWarning
-from cmsgen.export.statespace.modal_basis import rigid_columns
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -31,6 +30,7 @@ from cmsgen.spec import (
 )
 from cmsgen.synthesis.dofmap import dof_rows, force_matrix, physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
+from cmsgen.synthesis.rigid_motion import rigid_columns
 from cmsgen.synthesis.solve import reduced_eigen
 
 __all__ = ['FrfReport', 'frf', 'parse_force']

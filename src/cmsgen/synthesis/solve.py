@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from cmsgen.analysis.zero_modes import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
+from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes, frequencies_hz, roundoff
 from cmsgen.errors import IndefiniteError, ModelError, NumericalWarning, SolverError
 from cmsgen.fe.condense import condensed_eigh
 from cmsgen.runtime.threads import small_dense
@@ -269,12 +269,11 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
         if cond_s > COND_WARN:
             warn_ill_conditioned(f"{model.structure.path}: the low-order mass matrix", cond_s,
                                  "e.g. a payload far heavier than the structure")
-    lam, vec = resolve_zeros(lam, vec, model.stiffness, model.mass)   # zeros: Rayleigh
-    bound = eigen_roundoff(model, vec)
     try:
-        frequencies_hz(lam, rigid_hz, bound)
+        lam, vec, _, bound = classify_modes(lam, vec, model.stiffness, model.mass, rigid_hz,
+                                            lambda v: eigen_roundoff(model, v))
     except IndefiniteError as exc:
-        x = vec[:, 0]
+        x = exc.vector
         j = int(np.argmin(x * (model.stiffness @ x)))
         raise IndefiniteError(f"low-order model: {exc.message}",
                               location=f"generalised coordinate {model.labels[j]}",

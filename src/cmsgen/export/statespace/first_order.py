@@ -30,7 +30,7 @@ import numpy as np
 import scipy.io
 import scipy.linalg as sla
 
-from cmsgen.analysis.zero_modes import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
+from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes
 from cmsgen.errors import InputError, ModelError, SolverError
 from cmsgen.validation import check_finite, check_shape
 
@@ -131,9 +131,8 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
         lam, phi = sla.eigh(k_, m_)
     except np.linalg.LinAlgError as exc:
         raise SolverError(f"mass matrix not positive definite: {exc}") from None
-    lam, phi = resolve_zeros(lam, phi, k_, m_)          # zeros: Rayleigh quotients, as eig
-    bound = roundoff(k_, phi) if rigid_bound is None else rigid_bound(phi)
-    flex = frequencies_hz(lam, rigid_hz, bound) > 0.0
+    lam, phi, hz, _ = classify_modes(lam, phi, k_, m_, rigid_hz, rigid_bound)    # as eig
+    flex = hz > 0.0
     ds = None
     if structural is not None:
         ds = structural * k_ if np.ndim(structural) == 0 else np.asarray(structural, float)

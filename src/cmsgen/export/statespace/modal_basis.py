@@ -10,31 +10,16 @@ rigid-body eigenvalues of ``K x = λ M x`` as ``cmsgen eig`` classifies them, |�
 max((2π f_c)², η) with the absolute cut-off f_c = ``RIGID_HZ`` and the round-off η of each
 mode's energy (:mod:`cmsgen.analysis.zero_modes`), must equal it) — never by clipping.
 
-For a free root (6 rigid coordinates: translations along and rotations about the root axes
-through the root origin, :func:`cmsgen.fe.rigid.rigid_body_modes`) the columns of R are
-
-* ``rigid:tx, ty, tz``: unit translations of the whole structure (the root coordinates e_0,
-  e_1, e_2 themselves);
-* ``rigid:rx, ry, rz``: unit rotations of the whole structure about the **structure (root)
-  axes** through its centre of mass c, ``r = e_{3+i} + [c×] e_i`` on the translations
-  (u = θ × (x − c)); c from the rigid-body mass ``M[:6, :6]`` about the origin
-  (:func:`cmsgen.fe.rigid.mass_properties`). Structure axes, not principal axes: the
-  rotation states then measure the attitude about the axes torques and sensors are given
-  in; the inertia J_c keeps its products of inertia (it appears in B, never in A);
-* ``rigid:joint:NAME:AXIS``: the mechanism of each free joint axis, its joint coordinate
-  made M-orthogonal to the six, ``r = e_j − R₆ M₆⁻¹ R₆ᵀ M e_j`` (the joint turns by one
-  radian while the structure counter-moves so that it keeps zero momentum; its state is the
-  joint angle itself, as R₆ has no joint entry).
-
-A root with fewer rigid coordinates (partly grounded) keeps them as they are
-(``rigid:ROOT:k``); a grounded root has none. The rigid mass ``M_r = Rᵀ M R`` is
-block-diagonal by construction, ``diag(M_tt, J_c, M_mm)``: the coupling blocks are zero by
-the definition of the centre of mass and of the M-orthogonalisation, and are checked to be
-round-off (≤ 1e-9 ‖M_r‖) before they are set to exactly 0. The flexible modes solve the
-eigenproblem restricted to the M-orthogonal complement of R: with N an orthonormal basis of
-the null space of (M R)ᵀ, ``(Nᵀ K N) y = ω² (Nᵀ M N) y`` and ``Φ_f = N Y``, refined by one
-Rayleigh-Ritz pass on span(Φ_f) (well conditioned: Φ_fᵀ M Φ_f ≈ I); ω_k² are the Rayleigh
-quotients of the final vectors.
+The columns of R and their names are those of :mod:`cmsgen.synthesis.rigid_motion`
+(translations, rotations about the centre of mass, free joint axes). The rigid mass
+``M_r = Rᵀ M R`` is block-diagonal by construction, ``diag(M_tt, J_c, M_mm)``: the
+coupling blocks are zero by the definition of the centre of mass and of the
+M-orthogonalisation, and are checked to be round-off (≤ 1e-9 ‖M_r‖) before they are set to
+exactly 0. The flexible modes solve the eigenproblem restricted to the M-orthogonal
+complement of R: with N an orthonormal basis of the null space of (M R)ᵀ,
+``(Nᵀ K N) y = ω² (Nᵀ M N) y`` and ``Φ_f = N Y``, refined by one Rayleigh-Ritz pass on
+span(Φ_f) (well conditioned: Φ_fᵀ M Φ_f ≈ I); ω_k² are the Rayleigh quotients of the final
+vectors.
 """
 
 from __future__ import annotations
@@ -44,18 +29,17 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from cmsgen.analysis.zero_modes import RIGID_HZ, frequencies_hz, resolve_zeros, roundoff
+from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes, frequencies_hz, roundoff
 from cmsgen.errors import ModelError
-from cmsgen.fe.rigid import mass_properties, skew
 from cmsgen.synthesis.reduced import ReducedModel
+from cmsgen.synthesis.rigid_motion import rigid_columns
 from cmsgen.synthesis.solve import eigen_roundoff, scaled_eigh
 
-__all__ = ["STRAIN_FREE", "ModalBasis", "modal_basis", "rigid_columns"]
+__all__ = ["STRAIN_FREE", "ModalBasis", "modal_basis"]
 
 #: ‖K r‖ ≤ STRAIN_FREE ‖K‖ ‖r‖: a rigid-body column is strain-free (as in the mode sets).
 STRAIN_FREE = 1e-8
 _COUPLING = 1e-9       # relative size of the rigid mass coupling blocks accepted as round-off
-_AXES = "xyz"
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,36 +84,6 @@ class ModalBasis:
         return np.sqrt(self.omega2) / (2.0 * np.pi)
 
 
-def _root_columns(model: ReducedModel, mass: np.ndarray) -> tuple[np.ndarray, list[str]]:
-    root = model.structure.root
-    sl, n_r = model.offsets[root], model.blocks[root].mode_set.n_rigid
-    cols = np.zeros((model.n_dof, n_r))
-    cols[np.arange(sl.start, sl.start + n_r), np.arange(n_r)] = 1.0
-    if n_r != 6:
-        return cols, [f"rigid:{root}:{k}" for k in range(n_r)]
-    s = sl.start
-    _, c, _ = mass_properties(mass[s:s + 6, s:s + 6])
-    cols[s:s + 3, 3:6] = skew(c)                 # u = θ × (x − c): t = [c×] θ at the origin
-    return cols, [f"rigid:t{a}" for a in _AXES] + [f"rigid:r{a}" for a in _AXES]
-
-
-def _joint_columns(model: ReducedModel) -> tuple[np.ndarray, list[str]]:
-    cols, names = [], []
-    for inst in model.structure.instances:
-        n_r = model.blocks[inst].mode_set.n_rigid
-        if inst == model.structure.root or not n_r:
-            continue
-        axes = model.structure.attachment(inst).free_axes
-        if len(axes) != n_r:
-            raise ModelError(f"{inst}: {n_r} rigid coordinates for the free axes {axes}")
-        for k, axis in enumerate(axes):
-            e = np.zeros(model.n_dof)
-            e[model.offsets[inst].start + k] = 1.0
-            cols.append(e)
-            names.append(f"rigid:joint:{inst}:{axis}")
-    return np.array(cols).reshape(-1, model.n_dof).T, names
-
-
 def _block_diagonal(m_r: np.ndarray, sizes: list[int]) -> np.ndarray:
     """``m_r`` with its off-diagonal blocks (checked to be round-off) set to exactly 0."""
     out, start = np.zeros_like(m_r), 0
@@ -142,35 +96,6 @@ def _block_diagonal(m_r: np.ndarray, sizes: list[int]) -> np.ndarray:
         raise ModelError("the rigid-body basis is not M-orthogonal (coupling "
                          f"{np.abs(m_r - out).max():.3e} of {scale:.3e})")
     return 0.5 * (out + out.T)
-
-
-def rigid_columns(model: ReducedModel, mass: np.ndarray | None = None
-                  ) -> tuple[np.ndarray, list[str]]:
-    """R (n_q, n_rigid) and its names: the exact rigid-body motions of the module docstring
-    (root translations and rotations about the centre of mass of ``mass``, default model D's,
-    then the free joint axes made M-orthogonal to them), without an eigensolve.
-
-    Examples
-    --------
-    >>> from pathlib import Path
-    >>> from cmsgen.model.loader import load_structure
-    >>> from cmsgen.synthesis.reduced import synthesise
-    >>> rm = synthesise(load_structure(Path(__file__).parents[4] / "models"
-    ...                                / "platform_with_panels.toml"))
-    >>> r, names = rigid_columns(rm)
-    >>> r.shape, float(np.abs(rm.stiffness @ r).max() / np.abs(rm.stiffness).max()) < 1e-8
-    ((84, 6), True)
-    """
-    m_ = np.asarray(model.mass if mass is None else mass, dtype=float)
-    r6, names6 = _root_columns(model, m_)
-    mech, names_m = _joint_columns(model)
-    if r6.shape[1] and mech.shape[1]:
-        m6 = r6.T @ m_ @ r6
-        mech = mech - r6 @ np.linalg.solve(0.5 * (m6 + m6.T), r6.T @ (m_ @ mech))
-    rig = np.hstack([r6, mech])
-    if rig.shape[1] != model.n_rigid:
-        raise ModelError(f"{rig.shape[1]} rigid-body columns for n_rigid = {model.n_rigid}")
-    return rig, names6 + names_m
 
 
 def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
@@ -220,13 +145,13 @@ def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
         raise ModelError(f"{bad} is not a zero-frequency motion of the model "
                          f"(‖K r‖ / ‖K‖ ‖r‖ = {strain.max():.2e} > {STRAIN_FREE:g})")
     lam, vec, _, _ = scaled_eigh(k_, m_, "modal basis")    # as eig (reduced_eigen)
-    lam, vec = resolve_zeros(lam, vec, k_, m_)
     own = mass is None and stiffness is None      # model D's K: eig's round-off bound
 
     def bound(v: np.ndarray) -> np.ndarray:
         return eigen_roundoff(model, v) if own else roundoff(k_, v)
 
-    n_zero = int(np.count_nonzero(frequencies_hz(lam, RIGID_HZ, bound(vec)) == 0.0))
+    lam, vec, hz, _ = classify_modes(lam, vec, k_, m_, RIGID_HZ, bound)
+    n_zero = int(np.count_nonzero(hz == 0.0))
     if n_zero != rig.shape[1]:
         raise ModelError(f"the model has {n_zero} zero-frequency modes (|λ| ≤ max((2π·"
                          f"{RIGID_HZ:g} Hz)², round-off), as eig counts them) but "
