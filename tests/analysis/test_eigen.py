@@ -153,3 +153,54 @@ def test_same_input_same_output():
     a, b = eigensolve(K, M, 10), eigensolve(K, M, 10)
     np.testing.assert_array_equal(a.eigenvalues, b.eigenvalues)
     np.testing.assert_array_equal(a.vectors, b.vectors)
+
+
+# --- clusters longer than the extra pairs, free joints beyond the dense limit -------------
+
+@pytest.mark.parametrize(("repeat", "n_modes"), [(8, 1), (8, 2), (8, 9), (20, 3), (20, 14)],
+                         ids=["x8-first", "x8-inside", "x8-past", "x20-first", "x20-inside"])
+def test_dense_solve_grows_past_a_long_cluster(repeat: int, n_modes: int) -> None:
+    # grounded copies of one chain: each eigenvalue `repeat` times, more than the 6 extra
+    # pairs; the check shift needs a gap, so the dense solve takes more pairs (it raised)
+    K, M = chain(30, 0, 7, repeat)
+    ref = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)[:n_modes]
+    r = eigensolve(K, M, n_modes)
+    assert r.sturm.ok and r.sturm.expected >= repeat
+    np.testing.assert_allclose(r.eigenvalues, ref, rtol=1e-10)
+
+
+HINGED_ARMS = """\
+name = "arms"
+root = "hub"
+
+[component.hub]
+fe = { generator = "beam", length = 1.0, elements = 2, material = { E = 7e10, rho = 2700.0 }, \
+section = { type = "circular_tube", outer_diameter = 0.1, thickness = 0.005 } }
+
+[component.arm]
+fe = { generator = "beam", length = 2.0, elements = 30, material = { E = 7e10, rho = 2700.0 }, \
+section = { type = "circular_tube", outer_diameter = 0.05, thickness = 0.002 } }
+"""
+
+
+def test_lanczos_is_accurate_with_free_joint_axes(tmp_path, monkeypatch) -> None:
+    """Ten arms on free hinges (16 zero modes, 1828 DOFs: Lanczos with SuperLU). A row-pivoted
+    LU of K − σM put mode 25 at 1.0e-6 from the dense solve; the symmetric one, 1e-9."""
+    from cmsgen.assembly.global_fe import assemble_global
+    from cmsgen.model.loader import load_structure
+
+    monkeypatch.setenv("CMSGEN_SOLVER", "superlu")
+    arms = "".join(f'\n[[attach]]\nname = "a{i}"\ncomponent = "arm"\nparent = "hub"\n'
+                   f'parent_node = 1\nnode = 1\nfree_axes = ["z"]\n'
+                   f'orientation = {{ sequence = "zyx", angles = [{36.0 * i}, 0, 0] }}\n'
+                   for i in range(10))
+    path = tmp_path / "arms.toml"
+    path.write_text(HINGED_ARMS + arms)
+    g = assemble_global(load_structure(path))
+    k, m = g.stiffness.tocsc(), g.mass.tocsc()
+    assert k.shape[0] > 1500
+    ref = sla.eigh(k.toarray(), m.toarray(), eigvals_only=True, subset_by_index=[0, 59])
+    r = eigensolve(k, m, 60)
+    flexible = ref > 1.0                    # the 16 zero modes are round-off on both sides
+    assert int(np.sum(~flexible)) == 16 and r.n_rigid() == 16
+    np.testing.assert_allclose(r.eigenvalues[flexible], ref[flexible], rtol=1e-8)

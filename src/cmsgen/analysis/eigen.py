@@ -148,7 +148,11 @@ def _dense(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray
 
 def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,
              solver: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-    solve = factorise(k - sigma * m, "K - sigma M", solver=solver, definite=False)
+    a = (k - sigma * m).tocsc()
+    try:    # K − σM is positive definite (σ < 0, K semi-definite): a symmetric factorisation
+        solve = factorise(a, "K - sigma M", solver=solver)
+    except SolverError:     # K indefinite (the Sturm count reports it): any LU that works
+        solve = factorise(a, "K - sigma M", solver=solver, definite=False)
     op = spla.LinearOperator(k.shape, matvec=solve, dtype=float)
     ncv = min(k.shape[0] - 1, max(2 * n + 1, n + 40))
     v0 = np.random.default_rng(_V0_SEED).uniform(0.5, 1.5, k.shape[0])   # deterministic start
@@ -241,7 +245,11 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
     if order <= dense_limit:
         kd = stiffness.toarray() if sp.issparse(stiffness) else np.asarray(stiffness, float)
         md = mass.toarray() if sp.issparse(mass) else np.asarray(mass, float)
-        lam, vec = _dense(kd, md, min(order, n_modes + extra))
+        want = min(order, n_modes + extra)
+        lam, vec = _dense(kd, md, want)
+        while want < order and _check_shift(lam, n_modes) is None:
+            want = min(order, 2 * want)         # a cluster longer than ``extra``: take more
+            lam, vec = _dense(kd, md, want)
         timing["solve"] = time.perf_counter() - t0
         k_s, m_s = sp.csc_matrix(kd), sp.csc_matrix(md)
     else:
