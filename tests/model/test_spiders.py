@@ -131,3 +131,66 @@ node = 1
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
     assert err.count("\n") == 1
+
+
+TIED = FACE[0]               # a node of the face the RBE2 spider ties to its centre 500
+CORNER = BLOCK.node_ids[-1]  # a node of the block no spider touches (ux uy uz only)
+
+#: What a node an RBE2 eliminates, or a node without rotations, cannot carry: refused, where
+#: it would vanish from the model (a payload's mass at 1e-13 of the spectrum, a damper's c).
+ON_TIED = [
+    pytest.param(f"[[payload]]\ninstance = \"block\"\nnode = {TIED}\nmass = 50.0\n",
+                 f"payload[0].node: node {TIED} of 'block' is tied to the centre 500 of the "
+                 "RBE2 spider attach[0].node, which eliminates its DOFs: put the payload",
+                 id="payload-on-tied-node"),
+    pytest.param(f"[[payload]]\ninstance = \"block\"\nnode = {CORNER}\nmass = 10.0\n"
+                 "offset = [0.0, 0.0, 1.0]\n",
+                 f"payload[0].node: node {CORNER} of 'block' carries ux uy uz only: an offset "
+                 "or inertia needs rx ry rz", id="payload-offset-on-solid-node"),
+    pytest.param(f"[[payload]]\ninstance = \"block\"\nnode = {CORNER}\nmass = 10.0\n"
+                 "inertia = [1.0, 1.0, 1.0]\n",
+                 "an offset or inertia needs rx ry rz", id="payload-inertia-on-solid-node"),
+    pytest.param(f"[[output]]\ndof = \"block:{TIED}:uz\"\n",
+                 f"output[0].dof: node {TIED} of 'block' is tied to the centre 500",
+                 id="output-on-tied-node"),
+    pytest.param(f"[[load]]\ndof = \"block:{TIED}:uz\"\n",
+                 "load[0].dof: node", id="load-on-tied-node"),
+    pytest.param(f"[[component.block.damping.dampers]]\nnode_a = {TIED}\ndof = \"uz\"\n"
+                 "c = 5000.0\n",
+                 "component.block.damping.dampers[0].node_a: node", id="damper-on-tied-node"),
+]
+
+
+@pytest.mark.parametrize(("extra", "message"), ON_TIED)
+def test_what_a_tied_or_solid_node_cannot_carry_is_refused(capsys, tmp_path, extra,
+                                                           message) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(_toml(_rbe(), extra=extra))
+    for cmd in ("check", "fe-eig"):
+        assert main([cmd, str(path)]) == 2
+        err = capsys.readouterr().err
+        assert message in err and "Traceback" not in err and err.count("\n") == 1
+
+
+def test_a_point_mass_on_a_solid_node_is_accepted(capsys, tmp_path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(_toml(_rbe(), extra=f"[[payload]]\ninstance = \"block\"\n"
+                                        f"node = {CORNER}\nmass = 10.0\n"))
+    assert main(["check", str(path)]) == 0
+
+
+def test_clamping_a_tied_node_is_refused(capsys, tmp_path) -> None:
+    """A solid root clamped on the face its RBE2 spider ties: the clamp found no DOF left
+    and the structure stayed free (6 zero modes); clamping the centre is what was meant."""
+    text = _toml("1", _rbe()).replace('root = "platform"', 'root = "block"')
+    text = text.replace('name = "block"\ncomponent = "block"\nparent = "platform"',
+                        'name = "platform"\ncomponent = "platform"\nparent = "block"')
+    path = tmp_path / "s.toml"
+    path.write_text(text + f"\n[boundary]\nclamped = [{TIED}]\n")
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert (f"boundary.clamped[0]: node {TIED} of 'block' is tied to the centre 500 of the "
+            "RBE2 spider attach[0].parent_node, which eliminates its DOFs: clamp the centre "
+            "500") in err
+    path.write_text(text + "\n[boundary]\nclamped = [500]\n")
+    assert main(["check", str(path)]) == 0

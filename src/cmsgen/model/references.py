@@ -110,10 +110,70 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
                   join(join(join("component", name), "modes"), join("imaginary", k)), structure)
     for i, p in enumerate(structure.payloads):
         need(p.instance, p.node, f"instance {p.instance!r}", join(join("payload", i), "node"))
+        fe = fe_of(p.instance)
+        if fe is not None and p.node not in centres[p.instance]:
+            _payload_dofs(fe, p, join("payload", i), structure)
     for kind, items in (("load", structure.loads), ("output", structure.outputs)):
         for i, item in enumerate(items):
             need(item.dof.instance, item.dof.node, f"instance {item.dof.instance!r}",
                  join(join(kind, i), "dof"))
+    _refuse_tied(structure, fe_of)
+
+
+def _payload_dofs(fe: FEModel, payload, key: str, structure: Structure) -> None:
+    """A payload's mass needs its node's translations, its offset and inertia the rotations:
+    on rows a node does not have they would vanish from the model."""
+    absent = fe.absent[fe.node_dofs(payload.node)]
+    rotary = np.any(payload.offset) or np.any(payload.inertia)
+    if absent[:3].any() or (rotary and absent[3:].any()):
+        have = " ".join(present_dofs(fe, payload.node)) or "no DOFs"
+        need = "an offset or inertia needs rx ry rz" if not absent[:3].any() else \
+            "its mass needs ux uy uz"
+        raise InputError(f"node {payload.node} of {payload.instance!r} carries {have} only: "
+                         f"{need}; put the payload on a spider centre (a 6-DOF node)",
+                         file=structure.path, key=join(key, "node"))
+
+
+def _refuse_tied(structure: Structure, fe_of) -> None:
+    """Refuse clamps, payloads, dampers, imaginary constraints, loads and outputs on a node an
+    RBE2 spider ties to its centre: the spider eliminates the node's DOFs, so what was put on
+    them would vanish from the model without a word."""
+    from cmsgen.model.spiders import instance_spiders, spider_nodes
+
+    tied: dict[str, dict[int, object]] = {}
+    for inst in structure.instances:
+        fe = fe_of(inst)
+        if fe is None:
+            continue
+        tied[inst] = {int(n): sp_ for sp_ in instance_spiders(structure, inst)
+                      if sp_.kind == "rbe2" for n in spider_nodes(fe, sp_, structure.path)}
+
+    def refuse(inst: str, node: int, key: str, advice: str) -> None:
+        spider = tied.get(inst, {}).get(int(node))
+        if spider is not None:
+            raise InputError(f"node {node} of {inst!r} is tied to the centre {spider.id} of the "
+                             f"RBE2 spider {spider.key}, which eliminates its DOFs: {advice} "
+                             f"the centre {spider.id}", file=structure.path, key=key)
+
+    for i, n in enumerate(structure.clamped):
+        refuse(structure.root, n, f"boundary.clamped[{i}]", "clamp")
+    for i, p in enumerate(structure.payloads):
+        refuse(p.instance, p.node, join(join("payload", i), "node"),
+               "put the payload (with the offset of its centre of mass) on")
+    for kind, items in (("load", structure.loads), ("output", structure.outputs)):
+        for i, item in enumerate(items):
+            refuse(item.dof.instance, item.dof.node, join(join(kind, i), "dof"), "address")
+    for inst in tied:
+        comp = structure.component_of(inst)
+        base = join("component", comp.name)
+        for k, d in enumerate(comp.damping.dampers):
+            for key, node in (("node_a", d.node_a), ("node_b", d.node_b)):
+                if node is not None:
+                    refuse(inst, node, join(join(join(base, "damping"), join("dampers", k)),
+                                            key), "attach the damper to")
+        for k, node in enumerate(comp.modes.imaginary or ()):
+            refuse(inst, node, join(join(base, "modes"), join("imaginary", k)),
+                   "constrain")
 
 
 def present_dofs(fe: FEModel, node: int) -> tuple[str, ...]:
