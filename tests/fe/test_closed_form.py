@@ -11,6 +11,7 @@ import pytest
 import scipy.linalg as sl
 import scipy.optimize as so
 
+from cmsgen.errors import ModelError
 from cmsgen.fe.frame import assemble_frame
 from cmsgen.fe.material import Material
 from cmsgen.fe.section import Section, circular_tube
@@ -23,13 +24,14 @@ BL = [1.875104068711961, 4.694091132974175, 7.854757438237613, 10.99554073487547
 
 
 def _pencil(n_el: int, section: Section, dofs: list[int], clamp: str,
-            length: float = L, material: Material = STEEL) -> tuple[np.ndarray, np.ndarray]:
+            length: float = L, material: Material = STEEL,
+            theory: str = "timoshenko") -> tuple[np.ndarray, np.ndarray]:
     """K, M (dense) on local DOFs ``dofs`` of every node; clamp 'root' or 'pinned'."""
     n = n_el + 1
     coords = np.column_stack([np.linspace(0, length, n), np.zeros(n), np.zeros(n)])
     fe = assemble_frame(coords, np.arange(n), np.column_stack([np.arange(n_el),
                                                                np.arange(1, n)]),
-                        material, section)
+                        material, section, theory=theory)
     keep = (6 * np.arange(n)[:, None] + np.array(dofs)).ravel()
     if clamp == "root":
         keep = keep[len(dofs):]
@@ -39,9 +41,10 @@ def _pencil(n_el: int, section: Section, dofs: list[int], clamp: str,
 
 
 def _frequencies(n_el: int, section: Section, dofs: list[int], clamp: str,
-                 length: float = L, material: Material = STEEL) -> np.ndarray:
+                 length: float = L, material: Material = STEEL,
+                 theory: str = "timoshenko") -> np.ndarray:
     """Frequencies (Hz) on local DOFs ``dofs`` of every node; clamp 'root' or 'pinned'."""
-    K, M = _pencil(n_el, section, dofs, clamp, length, material)
+    K, M = _pencil(n_el, section, dofs, clamp, length, material, theory)
     return np.sqrt(sl.eigh(K, M, eigvals_only=True)) / (2 * np.pi)
 
 
@@ -80,6 +83,28 @@ def test_timoshenko_correction_on_stocky_beam() -> None:
     euler = a**2 * np.sqrt(STEEL.E * STOCKY.Iz / (STEEL.rho * STOCKY.A)) / (2 * np.pi)
     assert np.all(f < 0.97 * euler)             # the correction is large and captured
     assert np.all(np.diff(f / euler) < 0)       # and grows with mode number
+
+
+@pytest.mark.parametrize("dofs", [[1, 5], [2, 4]], ids=["xy-plane", "xz-plane"])
+def test_euler_bernoulli_theory_on_the_stocky_beam(dofs) -> None:
+    """theory = "euler-bernoulli" on the beam where shear and rotary inertia take > 3 %:
+    the Euler–Bernoulli pinned-pinned values α² √(EI/ρA) / 2π, to the O(h⁴) of the
+    Hermite element, whose consistent-mass error is (α h)⁴ / 720 in λ, half that in f
+    (a large shear coefficient alone keeps the rotary inertia)."""
+    f = _frequencies(60, STOCKY, dofs, "pinned", STOCKY_L, theory="euler-bernoulli")[:4]
+    a = np.arange(1, 5) * np.pi / STOCKY_L
+    euler = a**2 * np.sqrt(STEEL.E * STOCKY.Iz / (STEEL.rho * STOCKY.A)) / (2 * np.pi)
+    # (plus the dense solve's round-off, ~1e-9 of the lowest mode)
+    np.testing.assert_allclose(f / euler - 1.0, (a * STOCKY_L / 60) ** 4 / 1440, rtol=0.02,
+                               atol=2e-9)
+    rigid_shear = Section(STOCKY.A, STOCKY.Iy, STOCKY.Iz, STOCKY.J, 1e12, 1e12)
+    g = _frequencies(60, rigid_shear, dofs, "pinned", STOCKY_L)[:4]
+    assert np.all(g < (1.0 - 1e-3) * euler)     # rotary inertia left: not Euler–Bernoulli
+
+
+def test_unknown_theory_is_refused() -> None:
+    with pytest.raises(ModelError, match="theory must be one of timoshenko, euler-bernoulli"):
+        _pencil(2, STOCKY, [1, 5], "root", theory="rayleigh")
 
 
 def _timoshenko_cantilever_roots(section: Section, length: float, count: int) -> np.ndarray:

@@ -196,7 +196,7 @@ def test_continuous_component_gets_an_equivalent_fe_table(write_toml):
     comp = s.components["b"]
     assert comp.continuous is not None and comp.continuous["type"] == "beam"
     assert dict(comp.fe) == {"generator": "beam", "length": 2.0, "elements": 10,
-                             "material": "al", "section": "tube"}
+                             "material": "al", "section": "tube", "theory": "euler-bernoulli"}
 
 
 def test_a_component_no_instance_uses_is_named_in_a_warning(write_toml):

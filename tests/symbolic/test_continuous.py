@@ -169,20 +169,26 @@ def test_euler_bernoulli_converges_with_points(tmp_path) -> None:
     assert err[-1] < 1e-9
 
 
-@pytest.fixture(scope="module")
-def boom_fe_hz(tmp_path_factory) -> np.ndarray:
-    """Global FE (160 Timoshenko elements) of the boom: first 12 modes = 6 bending pairs."""
-    path = _write(tmp_path_factory.mktemp("fe"), _beam_toml(fe_elements=160))
-    return fe_eig(path, 12).result.frequencies_hz
+@pytest.fixture(scope="module", params=["euler-bernoulli", "timoshenko"])
+def boom_fe(request, tmp_path_factory) -> tuple[str, np.ndarray]:
+    """Global FE (160 elements of the same theory) of the boom: first 12 modes = 6 bending
+    pairs."""
+    path = _write(tmp_path_factory.mktemp("fe"), _beam_toml(request.param, fe_elements=160))
+    return request.param, fe_eig(path, 12).result.frequencies_hz
 
 
-def test_timoshenko_beam_converges_to_global_fe(tmp_path, boom_fe_hz) -> None:
+def test_beam_converges_to_the_global_fe_of_its_theory(tmp_path, boom_fe) -> None:
+    theory, fe_hz = boom_fe
     err = []
     for n in (6, 10, 16):
-        f = eigen(_write(tmp_path, _beam_toml("timoshenko", n, 3 * n)), "I")[:12]
-        err.append(np.abs(f / boom_fe_hz - 1).max())
-    assert err[0] > err[1] > err[2], err
-    assert err[2] < 5e-5, err              # ≈ N⁻³: 1e-4 at N = 6 → ~3e-5 at N = 16
+        f = eigen(_write(tmp_path, _beam_toml(theory, n, 3 * n)), "I")[:12]
+        err.append(np.abs(f / fe_hz - 1).max())
+    if theory == "timoshenko":
+        assert err[0] > err[1] > err[2], err
+        assert err[2] < 5e-5, err          # ≈ N⁻³: 1e-4 at N = 6 → ~3e-5 at N = 16
+    else:   # the admissible functions hold the cantilever modes from N = 6: what is left is
+        # the FE's own error, 1.6e-6 on the sixth bending pair with 160 Hermite elements
+        assert max(err) < 3e-6, err
 
 
 @pytest.mark.parametrize("theory", ["euler-bernoulli", "timoshenko"])

@@ -61,8 +61,8 @@ def _plane(L: np.ndarray, EI: np.ndarray, phi: np.ndarray, rhoA: np.ndarray,
 
 def timoshenko_beam_matrices(lengths: np.ndarray, E: np.ndarray, G: np.ndarray,
                              rho: np.ndarray, A: np.ndarray, Iy: np.ndarray, Iz: np.ndarray,
-                             J: np.ndarray, ky: np.ndarray, kz: np.ndarray
-                             ) -> tuple[np.ndarray, np.ndarray]:
+                             J: np.ndarray, ky: np.ndarray, kz: np.ndarray,
+                             rotary: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Local stiffness and consistent mass (ne, 12, 12) of 3-D Timoshenko beams.
 
     x–y plane, DOFs ``[uy1, rz1, uy2, rz2]``, ``Φ = 12 E Iz / (ky G A L²)``::
@@ -78,7 +78,11 @@ def timoshenko_beam_matrices(lengths: np.ndarray, E: np.ndarray, G: np.ndarray,
     ----------
     lengths, E, G, rho, A, Iy, Iz, J, ky, kz : array_like, shape (ne,)
         Per-element length, moduli, density and section properties (scalars broadcast).
-        ``ky = inf`` (or ``kz``) makes that bending plane shear-rigid (Euler–Bernoulli).
+        ``ky = inf`` (or ``kz``) makes that bending plane shear-rigid.
+    rotary : bool
+        Keep the rotary inertia of bending (``ρ I`` terms); False with ``ky = kz = inf`` is
+        the Euler–Bernoulli element (cubic Hermite stiffness and consistent mass). Torsional
+        inertia ``ρ Ip`` stays either way.
 
     Returns
     -------
@@ -108,7 +112,7 @@ def timoshenko_beam_matrices(lengths: np.ndarray, E: np.ndarray, G: np.ndarray,
         M[:, ix[0], ix[1]] = mass[:, None, None] * cons
     for rows, inertia, k, sign in ((_XY, Iz, ky, None), (_XZ, Iy, kz, _SIGN_XZ)):
         phi = 12.0 * E * inertia / (k * G * A * L**2)
-        kb, mb = _plane(L, E * inertia, phi, rho * A, rho * inertia)
+        kb, mb = _plane(L, E * inertia, phi, rho * A, rho * inertia * float(rotary))
         if sign is not None:
             s = sign[:, None] * sign[None, :]
             kb, mb = kb * s, mb * s

@@ -20,7 +20,10 @@ from cmsgen.fe.model import FEModel
 from cmsgen.fe.section import Section
 from cmsgen.validation import check_finite, check_shape
 
-__all__ = ["assemble_frame", "element_dofs"]
+__all__ = ["THEORIES", "assemble_frame", "element_dofs"]
+
+#: Beam theories of :func:`assemble_frame` (the first is the default).
+THEORIES = ("timoshenko", "euler-bernoulli")
 
 
 def element_dofs(elements: np.ndarray) -> np.ndarray:
@@ -47,7 +50,8 @@ def _per_element(items: object, kind: type, ne: int, name: str) -> list:
 
 def assemble_frame(coords: np.ndarray, node_ids: np.ndarray, elements: np.ndarray,
                    material: Material | Sequence[Material], section: Section | Sequence[Section],
-                   *, reference: np.ndarray | None = None, source: str = "frame") -> FEModel:
+                   *, reference: np.ndarray | None = None, source: str = "frame",
+                   theory: str = "timoshenko") -> FEModel:
     """Global ``K = Σ Lₑᵀ Tₑᵀ Kₑ Tₑ Lₑ`` and ``M`` likewise (6n, 6n) of a beam frame.
 
     Parameters
@@ -64,6 +68,9 @@ def assemble_frame(coords: np.ndarray, node_ids: np.ndarray, elements: np.ndarra
         :func:`~cmsgen.fe.beam.element_rotations`.
     source : str
         Name of the model for messages.
+    theory : {"timoshenko", "euler-bernoulli"}
+        Beam theory: the sections' shear coefficients and rotary inertia (default), or
+        shear-rigid elements without the rotary inertia of bending.
 
     Returns
     -------
@@ -96,10 +103,17 @@ def assemble_frame(coords: np.ndarray, node_ids: np.ndarray, elements: np.ndarra
                  for a in ("E", "rho", "shear_modulus"))
     A, Iy, Iz, J, ky, kz = (np.array([getattr(s, a) for s in secs], float)
                             for a in ("A", "Iy", "Iz", "J", "ky", "kz"))
+    if theory not in THEORIES:
+        raise ModelError(f"assemble_frame: theory must be one of {', '.join(THEORIES)}, "
+                         f"got {theory!r}")
+    timoshenko = theory == THEORIES[0]
+    if not timoshenko:
+        ky = kz = np.full(ne, np.inf)
     x1, x2 = xyz[elem[:, 0]], xyz[elem[:, 1]]
     R = element_rotations(x1, x2, reference)
     k_loc, m_loc = timoshenko_beam_matrices(np.linalg.norm(x2 - x1, axis=1),
-                                            E, G, rho, A, Iy, Iz, J, ky, kz)
+                                            E, G, rho, A, Iy, Iz, J, ky, kz,
+                                            rotary=timoshenko)
     T = np.zeros((ne, 12, 12))
     for b in range(4):          # the four 3x3 diagonal blocks of T
         T[:, 3 * b:3 * b + 3, 3 * b:3 * b + 3] = R

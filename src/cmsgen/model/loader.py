@@ -278,12 +278,14 @@ CONTINUOUS_KEYS = ("type", "length", "material", "section", "theory", "functions
 
 
 def _continuous_fe(table: Mapping[str, Any], where: str) -> dict[str, Any]:
-    """The ``beam`` generator table equivalent to a continuous beam component."""
+    """The ``beam`` generator table equivalent to a continuous beam component: the same
+    theory (Euler–Bernoulli: shear-rigid, no rotary inertia of bending), so the FE yardstick
+    differs from the admissible functions by discretisation only."""
     check_keys(table, CONTINUOUS_KEYS, where, required=("type", "length", "material",
                                                          "section"))
     get_str(table, "type", where, choices=("beam",))
-    get_str(table, "theory", where, default="euler-bernoulli",
-            choices=("euler-bernoulli", "timoshenko"))
+    theory = get_str(table, "theory", where, default="euler-bernoulli",
+                     choices=("euler-bernoulli", "timoshenko"))
     n_f = get_int(table, "functions", where, default=6, minimum=1)
     n_p = get_int(table, "points", where, default=20, minimum=1)
     # the admissible functions at the quadrature points and their dense mass/stiffness
@@ -292,7 +294,7 @@ def _continuous_fe(table: Mapping[str, Any], where: str) -> dict[str, Any]:
     return {"generator": "beam", "length": get_float(table, "length", where, positive=True,
                                                      maximum=MAX_LENGTH),
             "elements": get_int(table, "fe_elements", where, default=40, minimum=1),
-            "material": table["material"], "section": table["section"]}
+            "material": table["material"], "section": table["section"], "theory": theory}
 
 
 def _damping(table: Mapping[str, Any], where: str) -> Damping:

@@ -1,4 +1,4 @@
-"""The ``beam`` generator: a straight, uniform Timoshenko beam of equal elements.
+"""The ``beam`` generator: a straight, uniform beam of equal elements (Timoshenko by default).
 
 Nodes ``first_node … first_node + elements`` run from ``origin`` to the tip
 ``origin + length · direction/|direction|``::
@@ -22,6 +22,9 @@ Keys:
     :func:`cmsgen.fe.beam.element_rotations`).
 ``first_node`` (default 1)
     id of the node at ``origin``.
+``theory`` (default ``"timoshenko"``)
+    ``"euler-bernoulli"``: shear-rigid elements without the rotary inertia of bending
+    (:func:`cmsgen.fe.frame.assemble_frame`).
 """
 
 from __future__ import annotations
@@ -32,18 +35,18 @@ from typing import Any
 import numpy as np
 
 from cmsgen.errors import InputError
-from cmsgen.fe.frame import assemble_frame
+from cmsgen.fe.frame import THEORIES, assemble_frame
 from cmsgen.fe.material import material_from_spec
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.section import section_from_spec
 from cmsgen.memory import check_memory, frame_bytes
-from cmsgen.spec import MAX_LENGTH, check_keys, get_float, get_int, get_vector, join
+from cmsgen.spec import MAX_LENGTH, check_keys, get_float, get_int, get_str, get_vector, join
 
 __all__ = ["KEYS", "build"]
 
 #: Keys of the ``beam`` generator (besides ``generator``).
 KEYS: frozenset[str] = frozenset({"length", "elements", "material", "section", "direction",
-                                  "origin", "reference", "first_node"})
+                                  "origin", "reference", "first_node", "theory"})
 
 
 def build(spec: Mapping[str, Any], where: str, *,
@@ -80,11 +83,13 @@ def build(spec: Mapping[str, Any], where: str, *,
         if rn == 0.0 or np.linalg.norm(np.cross(axis, reference / rn)) < 1e-6:
             raise InputError("must not be zero or parallel to the beam direction",
                              key=join(where, "reference"))
+    theory = get_str(spec, "theory", where, default=THEORIES[0], choices=THEORIES)
     first = get_int(spec, "first_node", where, 1)
     coords = origin + np.outer(np.linspace(0.0, length, n + 1), axis)
     elements = np.column_stack([np.arange(n), np.arange(1, n + 1)])
     return assemble_frame(coords, first + np.arange(n + 1), elements, material, section,
-                          reference=reference, source=f"{where} (beam generator)")
+                          reference=reference, source=f"{where} (beam generator)",
+                          theory=theory)
 
 
 def count_nodes(spec: Mapping[str, Any], where: str) -> int:
