@@ -681,6 +681,10 @@ CASES = [
     C("imp-dmig-garbage", CHECK, ("m.bdf", "component.frame.fe.file"),
       imported('name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "dmig", '
                'file = "m.bdf", nodes = "n.csv" }\n', m_bdf=GARBAGE)),
+    # nodes and bdf: the bdf's CD frames were silently ignored (mass 1.647 for 1.858 kg)
+    C("imp-dmig-nodes-and-bdf", CHECK, (S, "component.frame.fe.nodes", "not both"),
+      imported('name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "dmig", '
+               'file = "m.bdf", nodes = "n.csv", bdf = "m.bdf" }\n', m_bdf=GARBAGE)),
     C("imp-ansys-garbage", CHECK, ("m.full", "component.frame.fe.file", "ANSYS"),
       imported('name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "ansys", '
                'file = "m.full", nodes = "n.csv" }\n', m_full=GARBAGE)),

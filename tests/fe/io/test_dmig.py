@@ -99,3 +99,20 @@ def test_symmetric_dmig_lists_each_term_once(tmp_path: Path, form: str, error: s
     a, rows, _ = read_dmig_matrices(path, {"stiffness": "KAAX"}, WHERE)["stiffness"]
     assert rows.tolist() == [[7, 1], [7, 2]]
     np.testing.assert_array_equal(a.toarray(), [[2.0, -1.0], [-1.0, 3.0]])
+
+
+@pytest.mark.parametrize("header", ["", "BEGIN BULK\n", "$ bulk data only\nBEGIN BULK\n",
+                                    "SOL 103\nCEND\nBEGIN BULK\n"],
+                         ids=["bulk-only", "begin-bulk", "comment-begin-bulk", "whole-deck"])
+def test_dmig_deck_forms_read_alike(tmp_path: Path, frame: FEModel, header: str) -> None:
+    """Bulk data alone, after a bare BEGIN BULK (pyNastran refused it: no executive and case
+    control), or in a whole deck: the same matrices."""
+    frame = frame.with_matrices(eight_digits(frame.stiffness), eight_digits(frame.mass))
+    write_dmig(tmp_path / "bus.bdf", {"KAAX": frame.stiffness, "MAAX": frame.mass},
+               frame.node_ids, np.arange(frame.n_dof))
+    text = (tmp_path / "bus.bdf").read_text()
+    (tmp_path / "deck.bdf").write_text(header + text)
+    write_nodes(tmp_path / "nodes.csv", frame.node_ids, frame.coords)
+    fe = load_imported({"format": "dmig", "file": "deck.bdf", "nodes": "nodes.csv"}, tmp_path,
+                       WHERE)
+    assert (fe.stiffness != frame.stiffness).nnz == 0 and (fe.mass != frame.mass).nnz == 0

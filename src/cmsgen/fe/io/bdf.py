@@ -27,7 +27,7 @@ import scipy.sparse as sp
 
 from cmsgen.errors import InputError
 
-__all__ = ["BdfGeometry", "cd_transform", "read_bdf_geometry"]
+__all__ = ["BdfGeometry", "bulk_deck", "cd_transform", "read_bdf_geometry"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -119,14 +119,38 @@ def _axes_at(coord: object, xyz: np.ndarray) -> np.ndarray:
     return np.column_stack([r, e_ph, e_t])                  # (r, θ polar, φ azimuth)
 
 
+_BEGIN_BULK = re.compile(r"^[ \t]*begin[ \t]+bulk\b.*$", re.IGNORECASE | re.MULTILINE)
+_CEND = re.compile(r"^[ \t]*cend\b", re.IGNORECASE | re.MULTILINE)
+
+
+def bulk_deck(text: str) -> tuple[str, bool]:
+    """The text pyNastran is to read and whether as bulk data only (``punch``): a whole
+    deck (executive and case control up to ``CEND``, then ``BEGIN BULK``) as it is; bulk
+    data after a ``BEGIN BULK`` line with no control sections before it, from that line on;
+    a file without ``BEGIN BULK``, as bulk data.
+
+    Examples
+    --------
+    >>> bulk_deck("BEGIN BULK\\nGRID,1,,0.,0.,0.\\nENDDATA\\n")
+    ('\\nGRID,1,,0.,0.,0.\\nENDDATA\\n', True)
+    >>> bulk_deck("SOL 103\\nCEND\\nBEGIN BULK\\nENDDATA\\n")[1]
+    False
+    """
+    begin = _BEGIN_BULK.search(text)
+    if begin is None:
+        return text, True
+    if _CEND.search(text, 0, begin.start()):
+        return text, False
+    return text[begin.end():], True
+
+
 def _read(path: Path, key: str) -> object:
     try:
         from pyNastran.bdf.bdf import BDF
     except ImportError:
         raise InputError("reading a BDF needs the optional package pyNastran "
                          "(pip install 'cmsgen[nastran]')", file=path, key=key) from None
-    text = path.read_text(errors="replace")
-    punch = "begin bulk" not in text.lower()
+    text, punch = bulk_deck(path.read_text(errors="replace"))
     # a superelement punch (BEGIN SUPER n) is read as the bulk data of that superelement
     text = "\n".join(line for line in text.splitlines()
                      if not line.upper().startswith("BEGIN SUPER"))

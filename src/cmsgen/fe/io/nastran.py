@@ -148,10 +148,16 @@ def read_dmig_matrices(path: str | Path, names: Mapping[str, str], where: str = 
         raise InputError("reading DMIG cards needs the optional package pyNastran "
                          "(pip install 'cmsgen[nastran]')", file=path,
                          key=join(where, "file")) from None
-    punch = "begin bulk" not in path.read_text(errors="replace").lower()
+    from cmsgen.fe.io.bdf import bulk_deck
+
+    raw = path.read_text(errors="replace")
+    text, punch = bulk_deck(raw)
+    # the file itself where pyNastran can read it (INCLUDEs resolve next to it); the bulk
+    # data after BEGIN BULK when the deck has no executive and case control
+    source = str(path) if text is raw else io.StringIO(text)
     try:
         with contextlib.redirect_stdout(io.StringIO()):
-            model = read_bdf(str(path), punch=punch, xref=False, debug=None)
+            model = read_bdf(source, punch=punch, xref=False, debug=None)
     except Exception as exc:  # pyNastran raises many kinds on a malformed deck
         raise InputError(f"not a readable bulk-data file (the reader failed with "
                          f"{type(exc).__name__})",

@@ -99,6 +99,10 @@ def load_dmig(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
     from cmsgen.fe.io.nastran import dmig_to_six, read_dmig_matrices
 
     check_keys(spec, DMIG_KEYS, where, required=("file",))
+    if "nodes" in spec and "bdf" in spec:     # one geometry: the CSV has no CD frames
+        raise InputError("give nodes (CSV id,x,y,z: DOFs in the component frame) or bdf "
+                         "(the bulk data with the GRIDs, CD frames, ASET/QSET and SPOINTs), "
+                         "not both", key=join(where, "nodes"))
     bdf = _path(spec, "file", base_dir, where)
     names = {k: get_str(spec, k, where, d) for k, d in (("stiffness", "KAAX"), ("mass", "MAAX"))}
     raw = read_dmig_matrices(bdf, names, where)
