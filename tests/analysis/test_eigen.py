@@ -204,3 +204,26 @@ def test_lanczos_is_accurate_with_free_joint_axes(tmp_path, monkeypatch) -> None
     flexible = ref > 1.0                    # the 16 zero modes are round-off on both sides
     assert int(np.sum(~flexible)) == 16 and r.n_rigid() == 16
     np.testing.assert_allclose(r.eigenvalues[flexible], ref[flexible], rtol=1e-8)
+
+
+@pytest.mark.parametrize("n_modes", [4, 10, 30], ids=["4", "10", "30"])
+def test_dense_solve_of_an_ill_conditioned_pencil_is_accurate(n_modes: int) -> None:
+    """A clamped 160-element Euler–Bernoulli boom (λ_max/λ_1 = 1.9e11, 960 DOFs: dense).
+    eigh(K, M) resolves λ to ε λ_max: its first pair was 1.6e-6 above the closed form, by an
+    amount that changed with the number of modes asked; the shift-inverted solve is within
+    6e-9 … 3.3e-8 (its floor: the solves with K − σM, cond(K) ≈ 1e11)."""
+    from cmsgen.fe.frame import assemble_frame
+    from cmsgen.fe.material import Material
+    from cmsgen.fe.section import circular_tube
+
+    sec, n, length = circular_tube(0.05, 0.002), 161, 6.0
+    xyz = np.column_stack([np.linspace(0.0, length, n), np.zeros(n), np.zeros(n)])
+    fe = assemble_frame(xyz, np.arange(1, n + 1),
+                        np.column_stack([np.arange(n - 1), np.arange(1, n)]),
+                        Material(E=7.2e10, rho=2700.0, nu=0.3), sec, theory="euler-bernoulli")
+    k, m = fe.stiffness[6:, 6:].tocsc(), fe.mass[6:, 6:].tocsc()
+    bl = np.repeat([1.875104068711961, 4.694091132974175], 2)     # cantilever roots, pairs
+    exact = bl**2 / (2 * np.pi * length**2) * np.sqrt(7.2e10 * sec.Iz / (2700.0 * sec.A))
+    f = eigensolve(k, m, n_modes).frequencies_hz[:4]
+    # the Hermite element's own error on these two pairs is below 1e-11
+    np.testing.assert_allclose(f, exact, rtol=1e-7)

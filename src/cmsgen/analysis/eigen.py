@@ -146,6 +146,32 @@ def _dense(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray
     return definite_eigh(k, m, subset=[0, min(n, k.shape[0]) - 1], hint=_MASS_HINT)
 
 
+#: λ_max / λ_1 (estimated by max K_ii / M_ii) above which the dense solve is repeated in
+#: shift-inverted form: LAPACK's eigh(K, M) resolves λ to ε λ_max, 2e-10 relative at 1e6.
+_ILL_CONDITIONED = 1e6
+
+
+def _shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio: float
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """The ``n`` lowest pairs again from ``M x = μ (K − σM) x``, μ = 1/(λ − σ), when the
+    pencil is ill-conditioned: eigh(K, M) (``lam``, its first solve) resolves each λ only to
+    ε λ_max — 1.6e-6 relative on the first mode of a 160-element Euler–Bernoulli boom
+    (λ_max/λ_1 = 1.9e11) — while the largest μ are resolved to ε μ_max, i.e. λ_1 to a few ε
+    (λ_1 − σ)/|σ| with σ = −λ_1 (the first solve's estimate of the lowest flexible
+    eigenvalue). No second solve (``None``) when the pencil is well conditioned, all rigid,
+    or has a negative eigenvalue beyond round-off."""
+    flexible = lam[lam > 1e-9 * ratio]
+    if (not flexible.size or ratio < _ILL_CONDITIONED * flexible[0]
+            or lam[0] < -1e-9 * ratio):     # K indefinite: the Sturm count reports it
+        return lam, None
+    sigma = -float(flexible[0])
+    order = k.shape[0]
+    mu, x = definite_eigh(m, k - sigma * m, subset=[order - n, order - 1], b_name="K − σM",
+                          hint="K is not positive semi-definite")
+    mu, x = mu[::-1], x[:, ::-1]
+    return sigma + 1.0 / mu, x / np.sqrt(mu)
+
+
 def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,
              solver: str | None = None) -> tuple[np.ndarray, np.ndarray]:
     a = (k - sigma * m).tocsc()
@@ -250,6 +276,9 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         while want < order and _check_shift(lam, n_modes) is None:
             want = min(order, 2 * want)         # a cluster longer than ``extra``: take more
             lam, vec = _dense(kd, md, want)
+        inv, inv_vec = _shift_inverted(kd, md, lam, want, _diagonal_ratio(kd, md))
+        if inv_vec is not None:
+            lam, vec = inv, inv_vec
         timing["solve"] = time.perf_counter() - t0
         k_s, m_s = sp.csc_matrix(kd), sp.csc_matrix(md)
     else:
