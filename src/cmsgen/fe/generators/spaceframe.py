@@ -32,8 +32,9 @@ Node numbering (stable; ``B = bays``, corners ``c = 0 … 3`` at ``(y, z) = (−
 - root-face centre: id ``4B + 5``; tip-face centre: id ``4B + 6`` (when present);
 - the interior nodes of subdivided members: ids from ``4B + 7`` upward, member by member in
   the order longerons, battens, face diagonals, section diagonals, cross-members (within a
-  family in the order of the members' first node), each from the member's first to its
-  second end.
+  family bay by bay — station by station for battens and section diagonals — and corner
+  ``c = 0 … 3`` within it, whichever end an alternating diagonal starts from), each from the
+  member's first to its second end (a flipped diagonal starts at corner ``(c + 1) mod 4``).
 
 Keys: ``length``, ``width``, ``height`` (m, > 0), ``bays`` (≥ 1), ``material`` required;
 ``section`` (default of every family) or ``longeron_section``, ``batten_section``,
