@@ -1,8 +1,8 @@
 """A mechanism in the file: the computing commands say so, as ``cmsgen check`` does.
 
-A hub whose beam section is 1e-20 m⁴ (a numerical mechanism): the global solve fails, and the
-failure is reported as the input's fault check finds (exit 2), not as cmsgen's (exit 1); the
-low-order model runs, and names its surplus zero-frequency modes in a warning."""
+A hub whose beam section is 1e-20 m⁴ (a numerical mechanism): the global and the low-order
+solves run and name their surplus zero-frequency modes in a warning; a global solve that
+fails on it is reported as the input's fault check finds (exit 2), not as cmsgen's (exit 1)."""
 
 from __future__ import annotations
 
@@ -24,7 +24,22 @@ def mechanism(tmp_path: Path, monkeypatch) -> Path:
     return path
 
 
-def test_a_failed_global_solve_reports_what_check_finds(mechanism, capsys):
+def test_the_global_solve_names_the_surplus_zero_frequency_modes(mechanism, capsys):
+    # the dense solve takes pairs past the cluster of zeros (it stopped there, 'no spectral
+    # gap', before): the spectrum, and the mechanism in a warning, as eig does
+    assert main(["fe-eig", str(mechanism), "--modes", "4", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert "global FE model: 4 zero-frequency modes, the supports and free joint axes " \
+        "allow 1: a mechanism" in captured.err
+
+
+def test_a_failed_global_solve_reports_what_check_finds(mechanism, capsys, monkeypatch):
+    from cmsgen.errors import SolverError
+
+    def fail(*args, **kwargs):
+        raise SolverError("no spectral gap found after the requested modes")
+
+    monkeypatch.setattr("cmsgen.api.fe.condensed_eigensolve", fail)
     assert main(["fe-eig", str(mechanism), "--modes", "4"]) == 2
     err = capsys.readouterr().err.strip().splitlines()[-1]
     assert err.startswith(f"cmsgen: error: {mechanism}: component 'hub': ")
