@@ -137,3 +137,95 @@ def test_methods_i_and_ii_agree_on_the_platform_with_panels_low_spectrum() -> No
     flex = np.flatnonzero(a > 1e-9 * a.max())
     assert flex.size >= 30 and flex[0] == 6
     np.testing.assert_allclose(b[flex[:24]], a[flex[:24]], rtol=1e-9)
+
+
+PAYLOAD_BEAM = """\
+name = "pl"
+root = "beam"
+
+[component.beam]
+fe = { generator = "beam", length = 2.0, elements = 8, material = { E = 7.0e10, rho = 2700.0, \
+nu = 0.3 }, section = { type = "general", A = 1.0e-3, Iy = 2.0e-7, Iz = 6.0e-7, J = 3.0e-7 } }
+modes = { set = "fixed", normal = "all" }
+
+[boundary]
+clamped = [1]
+
+[[payload]]
+instance = "beam"
+node = 9
+mass = 5.0
+offset = [1.0, 0.0, 0.0]
+inertia = [[1.5, 0.0, 0.3], [0.0, 2.0, 0.0], [0.3, 0.0, 1.0]]
+"""
+
+
+def test_a_payload_enters_methods_i_and_ii_as_the_rigid_body_it_is(tmp_path) -> None:
+    """Eq. IV-31 sums the kinetic energy of the concentrated masses at their own points: the
+    payload's first moment (m r×) and products of inertia stay. Oracle: the global FE model
+    with the beam's own mass lumped and the payload's exact 6 × 6 block (every mode kept).
+    Lumping the instance's mass (payload included) lost them: f1 36 % high."""
+    import dataclasses as dc
+
+    from cmsgen.assembly.global_fe import assemble_global
+
+    path = tmp_path / "pl.toml"
+    path.write_text(PAYLOAD_BEAM)
+    s = load_structure(path)
+    with_p, without = assemble_global(s), assemble_global(dc.replace(s, payloads=()))
+    beam = without.instance_models["beam"].mass
+    mass = lumped_mass(beam) + (with_p.instance_models["beam"].mass - beam)
+    ell = with_p.expansion["beam"]
+    ref = sla.eigh(with_p.stiffness.toarray(), (ell.T @ mass @ ell).toarray(),
+                   eigvals_only=True)[:6]
+    for method in ("I", "II"):
+        lin = lumped_linear_model(s, method, {})
+        got = sla.eigh(lin.stiffness, lin.mass, eigvals_only=True)[:6]
+        np.testing.assert_allclose(got, ref, rtol=1e-9)
+
+
+def test_a_spider_carries_the_lumped_point_masses(tmp_path) -> None:
+    """A solid block behind an RBE3 and an RBE2 spider: the lumped masses are the nodes'
+    point masses carried by the spiders (no negative mass, total mass kept); lumping the
+    spidered instance's mass gave −1.14 kg entries and, with every mode kept, a mass matrix
+    that was not positive definite."""
+    from cmsgen.fe.rigid import rigid_body_modes
+    from cmsgen.model.components import build_components, instance_fe
+
+    block = ('generator = "solid_block", size = [0.4, 0.2, 0.2], elements = [2, 2, 2], '
+             'origin = [0.0, -0.1, -0.1], material = { E = 7.2e10, rho = 2700.0, nu = 0.3 }')
+    face = "nodes = [1, 4, 7, 10, 13, 16, 19, 22, 25]"
+    path = tmp_path / "sp.toml"
+    path.write_text(f"""name = "sp"
+root = "hub"
+[component.hub]
+fe = {{ generator = "beam", length = 1.0, elements = 2, material = {{ E = 7e10, rho = 2700.0 }}, \
+section = {{ type = "circular_tube", outer_diameter = 0.1, thickness = 0.005 }} }}
+modes = {{ set = "free", normal = "all" }}
+[component.block]
+fe = {{ {block} }}
+modes = {{ set = "fixed", normal = "all" }}
+[[attach]]
+name = "b3"
+component = "block"
+parent = "hub"
+parent_node = 3
+node = {{ spider = "rbe3", id = 500, centre = [0.0, 0.0, 0.0], {face} }}
+[[attach]]
+name = "b2"
+component = "block"
+parent = "hub"
+parent_node = 1
+node = {{ spider = "rbe2", id = 500, centre = [0.0, 0.0, 0.0], {face} }}
+""")
+    s = load_structure(path)
+    lin = lumped_linear_model(s, "I", {})
+    assert np.linalg.eigvalsh(lin.mass).min() > 0.0
+    fes = build_components(s)
+    ml = lumped_mass(fes["block"].mass)
+    for inst in ("b3", "b2"):
+        fe = instance_fe(s, {**fes, "block": fes["block"].with_matrices(mass=ml)}, inst)
+        assert fe.mass.diagonal().min() >= 0.0
+        phi = rigid_body_modes(fe.coords)
+        # the point masses' rigid-body mass, whatever the spider: 0.4 · 0.2 · 0.2 · 2700 kg
+        assert abs((phi.T @ fe.mass @ phi)[0, 0] - 43.2) <= 1e-9 * 43.2

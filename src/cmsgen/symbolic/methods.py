@@ -4,10 +4,11 @@ the kinetic energy summed over lumped nodal masses (discrete components, IV-6-1-
 Nodal velocities follow the linearised kinematics of the tree (the same as
 method III, :mod:`cmsgen.symbolic.kinematics`, at the configuration q0), body i's velocities
 ``ξ_i = [v_i; ω_i; η̇_i] = J_i(q0) q̇``; the masses are concentrated at the nodes (IV-31) by
-a same-direction row-sum lumping of the consistent mass, ``m_ka = Σ_j M[6k+a, 6j+a]``
-(exact total mass; the thesis' sum over translational masses is the a = 0…2 part, here the
-rotational row sums are kept as nodal rotary inertia so that beam torsion keeps its
-inertia):
+a same-direction row-sum lumping of each component's consistent mass,
+``m_ka = Σ_j M[6k+a, 6j+a]`` (exact total mass; the thesis' sum over translational masses is
+the a = 0…2 part, here the rotational row sums are kept as nodal rotary inertia so that beam
+torsion keeps its inertia); spiders then carry those point masses as they carry the nodes,
+and payloads enter as the rigid bodies they are (their full 6 × 6 mass about the node):
 
     T = ½ Σ_k Σ_a m_ka V_ka² = ½ q̇ᵀ M q̇,   M = Σ_i J_iᵀ Z̄_iᵀ M_L,i Z̄_i J_i,   Z̄_i = [Φ_r | Φ_i]
     K = diag(Φ_iᵀ K_i Φ_i)              (eq. IV-20, as method III)
@@ -34,7 +35,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import InputError, ModelError
+from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import mass_properties, rigid_body_modes, skew
+from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
@@ -144,14 +147,15 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
         raise InputError(f"must be I or II for the lumped-mass models, got {method!r}",
                          key="method")
     check_continuous(structure)                     # refuse before any FE reduction
-    sb = structure_bodies(_without_fe_modes(structure), cache=cache, runner=runner)
+    fes = build_components(structure)
+    sb = structure_bodies(_without_fe_modes(structure), cache=cache, fes=fes, runner=runner)
     bodies, modal_stiffness = continuous_bodies(structure, sb.bodies)
     layout = make_layout(bodies)
     q0 = np.zeros(layout.n_q)
     for key, deg in angles.items():
         inst, _, axis = key.rpartition(":")
         q0[layout.names.index(f"{inst}:rot_{axis}")] = np.deg2rad(deg)
-    lumped = [lumped_mass(b.mass_matrix) for b in bodies]
+    lumped = _lumped_instances(structure, fes, bodies)
     n = layout.n_q
     mass, damp, stiff = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
     for i, (b, ml, jac, (s0, s1)) in enumerate(zip(bodies, lumped, _jacobians(bodies, q0),
@@ -172,6 +176,34 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
     return LinearModel(mass=0.5 * (mass + mass.T), damping=0.5 * (damp + damp.T),
                        stiffness=0.5 * (stiff + stiff.T), input_matrix=np.zeros((n, 0)),
                        names=names)
+
+
+def _lumped_instances(structure: Structure, fes: Mapping[str, FEModel],
+                      bodies: list[BodyData]) -> list[sp.csr_matrix]:
+    """Each body's mass with the masses concentrated at the nodes (IV-31): the row sums of
+    its component's own consistent mass (:func:`lumped_mass`), then its spiders and
+    payloads as the instance model builds them (:func:`cmsgen.model.components.instance_fe`):
+    an RBE2 carries its nodes' point masses rigidly onto its centre (TᵀM_L T), a payload
+    stays the rigid body it is (its 6 × 6 block about the node, offset and products of
+    inertia kept: eq. II-4). Lumping the instance's mass itself would sum the spider's
+    transformed rows (negative masses) and the payload's coupling terms away. A continuous
+    component's bodies are its Gauss points, already point masses."""
+    lumped_fes = {name: fe.with_matrices(mass=lumped_mass(fe.mass)) for name, fe in fes.items()}
+    out = []
+    for b in bodies:
+        if structure.component_of(b.name).continuous is not None:
+            out.append(lumped_mass(b.mass_matrix))
+            continue
+        fe = instance_fe(structure, lumped_fes, b.name)
+        ml = sp.csr_matrix(fe.mass)
+        if np.any(fe.absent):
+            keep = sp.diags((~fe.absent).astype(float))
+            ml = sp.csr_matrix(keep @ ml @ keep)
+        if ml.shape != b.mass_matrix.shape:
+            raise ModelError(f"{b.name}: lumped mass {ml.shape} for a body of "
+                             f"{b.mass_matrix.shape} DOFs")
+        out.append(ml)
+    return out
 
 
 def _without_fe_modes(structure: Structure) -> Structure:
