@@ -68,3 +68,15 @@ def test_latex_flexible_terms_present(fe) -> None:
                             rotor[1].mass_matrix, rotor[1].stiffness, rotor[1].coords,
                             rotor[1].modes)
         latex_equations(build_model(rotor))
+
+
+@pytest.mark.parametrize("k", [8.0, 1e10, 1e14], ids=["soft", "stiff", "very-stiff"])
+def test_small_inertia_beside_a_large_stiffness_is_kept(k: float) -> None:
+    """Round-off is dropped group by group (inertial, damping, stiffness): a stiffness of
+    1e10 beside a mass of 2 dropped the inertial term 2 q̈ (below 1e-9 of the largest
+    coefficient of the equation)."""
+    b = BodyData("a", None, np.zeros(3), None, np.eye(3), ("locked",) * 3,
+                 2 * sp.identity(6, format="csr"), k * sp.identity(6, format="csr"),
+                 np.zeros((1, 3)), np.eye(6)[:, :1])
+    eq = latex_equations(build_model([b]), digits=3).equations[0]
+    assert eq.startswith("2 \\ddot{q}_{1} + ") and eq.endswith(" q_{1} = 0"), eq

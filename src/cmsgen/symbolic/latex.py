@@ -5,7 +5,9 @@ instruction by instruction into sympy, then printed as
 
     Σ_j M_kj(q) q̈_j + h_k(q, q̇) + Σ_j B_kj q̇_j + Σ_j K_kj q_j = Σ_l Q_kl(q) u_l
 
-with numbers rounded to ``digits`` significant digits and negligible terms dropped.  Meant
+with numbers rounded to ``digits`` significant digits and negligible terms dropped (below
+``tol`` of the largest coefficient of their group — inertial and gyroscopic, damping,
+stiffness, input — in their equation: round-off of the translation).  Meant
 for insight into the terms of models with a handful of coordinates (the expressions grow
 quickly with the model).
 """
@@ -124,10 +126,14 @@ def latex_equations(model: SymbolicModel, digits: int = 4, tol: float = 1e-9) ->
     (qmat,) = function_to_sympy(model.input_matrix, [q])
     (tv,) = function_to_sympy(model.energy, [q + qd])
     qdd_v, qd_v, q_v = sympy.Matrix(qdd), sympy.Matrix(qd), sympy.Matrix(q)
-    lhs = (mass * qdd_v + bias + sympy.Matrix(model.damping) * qd_v
-           + sympy.Matrix(model.stiffness) * q_v)
+    # inertial (M q̈ + h), damping and stiffness terms are disjoint monomials of very
+    # different sizes: each group drops its own round-off (a stiffness of 1.6e5 beside
+    # inertia coefficients of order 1 dropped thousands of inertial terms: 3.4e-3 of them)
+    parts = (mass * qdd_v + bias, sympy.Matrix(model.damping) * qd_v,
+             sympy.Matrix(model.stiffness) * q_v)
     rhs = qmat * sympy.Matrix(u) if nu else sympy.zeros(n, 1)
-    eqs = tuple(sympy.latex(sympy.Eq(_clean(lhs[k], digits, tol), _clean(rhs[k], digits, tol)))
+    eqs = tuple(sympy.latex(sympy.Eq(sympy.Add(*(_clean(p[k], digits, tol) for p in parts)),
+                                     _clean(rhs[k], digits, tol)))
                 for k in range(n))
     legend = {f"q_{{{k + 1}}}": name for k, name in enumerate(model.names)}
     legend.update({f"u_{{{k + 1}}}": name for k, name in enumerate(model.input_names)})
