@@ -203,6 +203,10 @@ def test_driven_axis_acceleration_input(tmp_path):
     free.write_text(two_beam_toml(free_axes='["z"]'))
     with pytest.raises(InputError, match="not driven"):
         state_space(free, ["b1:z:acc"], ["b1:11:uz"])
+    # a driven input twice, in either spelling: B had 3 columns for 2 names
+    for twice in (["b1:z:acc", "b1:z:acc"], ["b1:z:acc", "b1:z:acceleration"]):
+        with pytest.raises(InputError, match=r"given twice: b1:z:acceleration"):
+            state_space(driven, [*twice, "b1:11:uz"], ["b1:11:uz"])
 
 
 # --- the modal form (--form modal) ------------------------------------------------------
@@ -441,6 +445,20 @@ def test_cli_modal_truncate_below_rigid_count_exits_2(tmp_path, capsys):
                  "platform:1:rx"]) == 2
     assert "rigid-body modes" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_physical_truncate_keeps_the_rigid_body_modes_whole_and_at_zero(tmp_path, capsys):
+    """The free platform: K below its 6 rigid-body modes kept an arbitrary part of their
+    space (s²G of rz by rz 8.7 % off J⁻¹, a spurious rz–rx coupling); at K ≥ 6 the kept rigid
+    modes are at ω² = 0 exactly (they were real poles ±7.9e-6 rad/s, one unstable)."""
+    assert main(["ss", str(PANELS), "-o", str(tmp_path / "m.npz"), "--truncate", "3",
+                 "--input", "platform:1:rx", "--output", "platform:1:rx"]) == 2
+    assert "must be between 6 (the rigid-body modes" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+    cut = state_space(PANELS, TORQUES, COLLOCATED, truncate=10).system
+    n = 10
+    assert np.all(cut.A[n:n + 6, :6] == 0.0)          # −K of the rigid modes: exactly 0
+    assert np.all(np.linalg.eigvals(cut.A).real <= 1e-12)
 
 
 def test_cli_physical_truncate_names_modal_states(joint_file, tmp_path, capsys):

@@ -554,6 +554,9 @@ CASES = [
     C("frf-force-on-clamped-node", frf(force="hub:1:uz"), ("--force", "hub:1:uz", "clamped")),
     C("ss-input-on-clamped-node", with_opt(SS, "--input", "hub:1:ry"),
       ("--input", "hub:1:ry", "clamped")),
+    # an output there was a zero row of C
+    C("ss-output-on-clamped-node", with_opt(SS, "--output", "hub:1:uz:velocity"),
+      ("--output", "hub:1:uz", "clamped", "zero whatever the model")),
     C("spaceframe-cross-members-not-built", CHECK,
       (S, "component.hub.fe.cross_member_stiffness", "centre_nodes"),
       base(HUB_FE, 'fe = { generator = "spaceframe", length = 6.0, width = 1.5, height = 1.5, '

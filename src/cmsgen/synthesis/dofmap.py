@@ -58,9 +58,11 @@ def dof_rows(model: ReducedModel, addresses: Sequence[DofAddress], where: str = 
     return rows
 
 
-def check_not_clamped(structure: Structure, address: DofAddress, where: str = "") -> None:
-    """Refuse a force or input at a clamped node of the root: it would act on the support,
-    never on the structure (a response that is zero whatever the model).
+def check_not_clamped(structure: Structure, address: DofAddress, where: str = "",
+                      what: str = "force") -> None:
+    """Refuse a force or input (``what = "force"``) or an output (``"output"``) at a clamped
+    node of the root: a force would act on the support, never on the structure, an output
+    would be zero whatever the model.
 
     Examples
     --------
@@ -74,8 +76,10 @@ def check_not_clamped(structure: Structure, address: DofAddress, where: str = ""
 there acts on the support, not on the structure
     """
     if address.instance == structure.root and address.node in structure.clamped:
-        raise InputError(f"{address}: node {address.node} is clamped (boundary.clamped): a force "
-                         "there acts on the support, not on the structure", key=where or None)
+        why = ("a force there acts on the support, not on the structure" if what == "force"
+               else "it does not move, so its output is zero whatever the model")
+        raise InputError(f"{address}: node {address.node} is clamped (boundary.clamped): {why}",
+                         key=where or None)
 
 
 def force_matrix(model: ReducedModel, loads: Sequence[Load], where: str = "") -> np.ndarray:

@@ -147,11 +147,15 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
     if len(names) != n:
         raise ModelError(f"{len(names)} coordinate names for {n} coordinates")
     if truncate is not None:
-        if not 1 <= truncate <= n:
-            raise InputError(f"must be between 1 and {n} (the order of the model), got "
-                             f"{truncate}", key="truncate")
+        n_rigid = int(np.count_nonzero(~flex))
+        if not max(1, n_rigid) <= truncate <= n:
+            raise InputError(f"must be between {max(1, n_rigid)} (the rigid-body modes, kept "
+                             f"whole: any fewer is an arbitrary part of them) and {n} (the "
+                             f"order of the model), got {truncate}", key="truncate")
         p = phi[:, :truncate]
-        m_, k_, c_tot = np.eye(truncate), np.diag(lam[:truncate]), p.T @ c_tot @ p
+        # the rigid-body modes at exactly ω² = 0 (as eig classifies them), not at round-off
+        lam_t = np.where(flex[:truncate], lam[:truncate], 0.0)
+        m_, k_, c_tot = np.eye(truncate), np.diag(lam_t), p.T @ c_tot @ p
         b_, outs = p.T @ b_, [o @ p for o in outs]
         names, n = [f"mode:{k + 1}" for k in range(truncate)], truncate
     fac = sla.cho_factor(m_)

@@ -135,8 +135,8 @@ def signal_rows(model: ReducedModel, items: Sequence[str], where: str
                 raise InputError(f"{text!r}: the quantity must be one of "
                                  f"{', '.join(QUANTITIES)} (outputs only)", key=where)
         addr = parse_dof_address(":".join(parts), where)
-        if where == "inputs":
-            check_not_clamped(model.structure, addr, where)
+        check_not_clamped(model.structure, addr, where,
+                          "force" if where == "inputs" else "output")
         rows[i] = dof_rows(model, [addr], where)[0]
         qty.append(kind)
         names.append(f"{addr}" + ("" if where == "inputs" else f":{kind}"))
@@ -245,6 +245,10 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         lin = linear_model(structure, at=angles, cache=cache, runner=runner)  # model D's order
         mass, stiff, visc = lin.mass, lin.stiffness, lin.damping
     driven = [t for t in inputs if _is_driven(t)]
+    twice = sorted({_driven_name(t) for t in driven
+                    if sum(_driven_name(u) == _driven_name(t) for u in driven) > 1})
+    if twice:
+        raise InputError(f"an item is given twice: {', '.join(twice)}", key="inputs")
     g, _, in_names = signal_rows(model, [t for t in inputs if not _is_driven(t)], "inputs")
     if driven:
         g_d, d_names = driven_columns(structure, model, driven, angles, cache)
