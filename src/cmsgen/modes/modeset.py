@@ -35,7 +35,12 @@ from cmsgen.modes.imaginary import default_imaginary_nodes
 from cmsgen.modes.interface import Interface
 from cmsgen.modes.normal import Probe, default_shift, normal_modes, random_probe
 from cmsgen.modes.rank import independent_columns
-from cmsgen.modes.rigid_columns import null_basis, rigid_columns, strain_free
+from cmsgen.modes.rigid_columns import (
+    null_basis,
+    rigid_columns,
+    stored_precision,
+    strain_free,
+)
 from cmsgen.modes.static import static_modes
 
 if TYPE_CHECKING:
@@ -205,7 +210,7 @@ def _eigenproblem(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequen
     held = dof.boundary if c_free else np.concatenate([dof.boundary, dof.interface])
     zero_modes = phi_r @ null_basis(phi_r[held])
     k_ee, m_ee = k_l[eig][:, eig], m_l[eig][:, eig]
-    zero_modes = zero_modes @ strain_free(k_ee, zero_modes[eig])
+    zero_modes = zero_modes @ strain_free(k_ee, zero_modes[eig], lambda: stored_precision(fe))
     n_zero = zero_modes.shape[1]
     return _Problem(dof, char, t, k_l, phi_r, eig, k_ee, m_ee, zero_modes, n_zero)
 

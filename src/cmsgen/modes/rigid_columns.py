@@ -11,7 +11,7 @@ not have carries fewer than six).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import scipy.sparse as sp
@@ -22,7 +22,7 @@ from cmsgen.modes.characterisation import RANK_TOL
 from cmsgen.modes.dofsets import DofSets
 from cmsgen.modes.interface import Interface
 
-__all__ = ["null_basis", "rigid_columns", "shift_origin", "strain_free"]
+__all__ = ["null_basis", "rigid_columns", "shift_origin", "stored_precision", "strain_free"]
 
 
 def null_basis(rows: np.ndarray) -> np.ndarray:
@@ -44,12 +44,17 @@ def null_basis(rows: np.ndarray) -> np.ndarray:
     return vt[rank:].T
 
 
-def strain_free(k: sp.spmatrix, modes: np.ndarray) -> np.ndarray:
+def strain_free(k: sp.spmatrix, modes: np.ndarray,
+                precision: Callable[[], float] | None = None) -> np.ndarray:
     """Combinations (q, q') of rigid ``modes`` (n, q) that ``k`` (n, n) leaves strain-free.
 
     A component grounded through DOFs it does not have (an imported model whose constrained
     DOFs were removed) has fewer zero-frequency modes than the geometry suggests: keep only
-    the combinations c with ‖K Φ_r c‖ ≤ 1e-8 ‖K‖ ‖Φ_r c‖.
+    the combinations c with ‖K Φ_r c‖ ≤ τ ‖K‖ ‖Φ_r c‖, τ = max(1e-8, 2u), u the relative
+    rounding of K's stored values (``precision()``,
+    :func:`cmsgen.fe.zero_energy.data_precision`: 5e-7 for a file of 7 significant digits,
+    whose rigid-body residuals reach a few 1e-8). ``precision`` is called only when a
+    residual lies above 1e-8 (never for a model computed in double precision).
 
     Examples
     --------
@@ -65,7 +70,10 @@ def strain_free(k: sp.spmatrix, modes: np.ndarray) -> np.ndarray:
     r = k @ modes                                     # (n, q), q ≤ 6: a thin SVD
     _, sv, vt = np.linalg.svd(r, full_matrices=r.shape[0] < r.shape[1])
     sv = np.r_[sv, np.zeros(modes.shape[1] - sv.size)]
-    return vt[sv <= 1e-8 * scale].T
+    tol = 1e-8
+    if precision is not None and np.any(sv > tol * scale):
+        tol = max(tol, 2.0 * precision())
+    return vt[sv <= tol * scale].T
 
 
 def rigid_columns(fe: FEModel, interfaces: Sequence[Interface], phi: np.ndarray,
@@ -111,9 +119,24 @@ def rigid_columns(fe: FEModel, interfaces: Sequence[Interface], phi: np.ndarray,
     carried = sv > RANK_TOL * max(float(sv.max(initial=0.0)), 1e-300)
     if not carried.all():
         base = base @ vt[carried].T
-    free = strain_free(dof.transform.T @ fe.stiffness @ dof.transform, base)
+    free = strain_free(dof.transform.T @ fe.stiffness @ dof.transform, base,
+                       lambda: stored_precision(fe))
     # the usual case keeps the rigid-body modes as they are (the symbolic model's coordinates)
     return base if carried.all() and free.shape[1] == base.shape[1] else base @ free
+
+
+def stored_precision(fe: FEModel) -> float:
+    """u of the values ``fe``'s K was read with (:func:`cmsgen.fe.zero_energy.data_precision`).
+
+    Examples
+    --------
+    >>> from cmsgen.fe.hexa import solid_block
+    >>> stored_precision(solid_block((1.0, 1, 1), (1, 1, 1), 1e6, 0.3, 1.0)) < 1e-15
+    True
+    """
+    from cmsgen.fe.zero_energy import data_precision
+
+    return data_precision(sp.csr_matrix(fe.stiffness).data)
 
 
 def shift_origin(p: np.ndarray) -> np.ndarray:

@@ -136,6 +136,20 @@ def _project(a, phi: np.ndarray, rigid: np.ndarray, absolute: bool = False) -> n
     return 0.5 * (p + p.T)
 
 
+def _strain_free_rigid(stiff: np.ndarray, n_rigid: int) -> np.ndarray:
+    """The projected stiffness (m + 6, m + 6) with the rows and columns of the rigid-body
+    motions (the mode set's ``n_rigid`` first columns and the six rigid-body modes last)
+    exactly zero, as model D writes its stiffness (eq. IV-20: modal stiffness only): what
+    K gives them is the rounding of K's stored values (a file of 7 digits: 2.7e-8 ‖K‖,
+    which the projection onto modes of a much smaller ‖K̄‖ turned into a coupling of
+    1.9e-3 and a negative eigenvalue), round-off for a computed model."""
+    out = stiff.copy()
+    rigid = np.r_[np.arange(n_rigid), np.arange(stiff.shape[0] - 6, stiff.shape[0])]
+    out[rigid, :] = 0.0
+    out[:, rigid] = 0.0
+    return out
+
+
 @small_dense()
 def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
                     damping: Damping) -> InstanceBlocks:
@@ -171,7 +185,7 @@ def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
     rigid = rigid_body_modes(fe.coords, origin)
     rigid[fe.absent] = 0.0
     phi = np.asarray(mode_set.vectors)
-    stiff = _project(fe.stiffness, phi, rigid)
+    stiff = _strain_free_rigid(_project(fe.stiffness, phi, rigid), mode_set.n_rigid)
     visc = (_project(damper_matrix(fe, damping.dampers), phi, rigid) if damping.dampers
             else np.zeros_like(stiff))
     return InstanceBlocks(fe=node_table(fe), mode_set=mode_set, origin=origin,

@@ -33,6 +33,7 @@ from cmsgen.analysis.eigen import eigensolve
 from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import NumericalWarning
 from cmsgen.fe.model import FEModel
+from cmsgen.fe.zero_energy import data_zero_bound
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
@@ -140,8 +141,9 @@ def spectrum_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray,
     m = fe.mass if extra_mass is None else fe.mass + extra_mass
     k_r, m_r = fe.stiffness[idx][:, idx], m[idx][:, idx]
     n = min(idx.size - 1, n_modes + 6) if idx.size > 1 else 1
-    f = eigensolve(k_r, m_r, n).frequencies_hz
-    return f[f > 1e-3][:n_modes]
+    # zeros as every eigen-analysis counts them: within the rounding of the stored data
+    f = eigensolve(k_r, m_r, n, zero_bound=data_zero_bound(fe)).frequencies_hz
+    return f[f > 0.0][:n_modes]
 
 
 def fundamental_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray) -> float:
@@ -161,9 +163,9 @@ def fundamental_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarra
     m = fe.mass if extra_mass is None else fe.mass + extra_mass
     k_r, m_r = fe.stiffness[idx][:, idx], m[idx][:, idx]
     n = min(idx.size - 1, 12) if idx.size > 1 else 1
-    res = eigensolve(k_r, m_r, n)
+    res = eigensolve(k_r, m_r, n, zero_bound=data_zero_bound(fe))
     f = res.frequencies_hz
-    flexible = f[f > 1e-3]
+    flexible = f[f > 0.0]
     return float(flexible[0]) if flexible.size else float("nan")
 
 

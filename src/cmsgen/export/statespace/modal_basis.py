@@ -39,7 +39,10 @@ __all__ = ["STRAIN_FREE", "ModalBasis", "modal_basis"]
 
 #: ‖K r‖ ≤ STRAIN_FREE ‖K‖ ‖r‖: a rigid-body column is strain-free (as in the mode sets).
 STRAIN_FREE = 1e-8
-_COUPLING = 1e-9       # relative size of the rigid mass coupling blocks accepted as round-off
+#: Relative size of the rigid mass coupling blocks accepted as rounding: a construction fault
+#: gives O(1); the rounding of M's stored values gives 6e-9 for 7 significant digits, 1e-7
+#: for 6.
+_COUPLING = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
