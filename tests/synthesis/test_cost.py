@@ -107,12 +107,15 @@ def test_ratio_is_vi_21():
          ComponentCost("a2", "a", 200, 210, 10.0, 10, 6, 0, False, 0.02)]
     m = CostModel(1500, 40.0, 30, tuple(c))
     stages = m.stage_ops()
-    # the D_rep sums count the appendage once, the projections twice
+    # the thesis's D_rep sums count the identical appendage once, in every stage but the
+    # reduced solve (VI-9 … VI-18), and VI-19 extracts E_r = E_g = 30 eigenvalues
     assert stages["component_eigen"] == inverse_power_ops(30, 1000, 30.0) + \
         inverse_power_ops(10, 200, 10.0)
     e_m, e_a = 48, 16
     core_m, core_a = e_m * 1020 ** 2 + e_m ** 2 * 1020, e_a * 210 ** 2 + e_a ** 2 * 210
-    assert stages["stiffness"] == pytest.approx(core_m + 2 * core_a, rel=1e-15)
+    assert stages["stiffness"] == pytest.approx(core_m + core_a, rel=1e-15)
+    n_r = e_m + 2 * e_a
+    assert stages["reduced_eigen"] == pytest.approx(5 * n_r ** 3 * (0.5 + 30 / n_r))
     assert m.ratio() == pytest.approx(inverse_power_ops(30, 1500, 40.0) / sum(stages.values()),
                                       rel=1e-15)
     # cmsgen's mapping: one factorisation per eigenproblem (+ the Sturm check's for the FE),
@@ -123,9 +126,11 @@ def test_ratio_is_vi_21():
         + 20 * 10 * 200 * 10.0, rel=1e-15)
     assert m.fe_ops("cmsgen") == pytest.approx(1500 * 40.0 ** 2 + 20 * 30 * 1500 * 40.0,
                                                rel=1e-15)
+    # cmsgen projects every instance (the appendage twice) and solves model D whole
     assert mapped["stiffness"] == pytest.approx(
         0.01 * e_m * 1020 ** 2 + e_m ** 2 * 1020 + 2 * (0.02 * e_a * 210 ** 2 + e_a ** 2 * 210),
         rel=1e-15)
+    assert mapped["reduced_eigen"] == pytest.approx(5 * n_r ** 3 * 1.5)
     with pytest.raises(ValueError, match="variant"):
         m.stage_ops("banded")
 

@@ -25,7 +25,10 @@ power cheaper than Givens when E < 5N²/(C² + 40C), E/N small).
 
 Two variants (``variant``):
 
-- ``"thesis"``: the formulas above as written, C of a banded (skyline) solver.
+- ``"thesis"``: the formulas above as written, C of a banded (skyline) solver: the
+  projection terms over the D_rep distinct components and E_r the eigenvalues extracted
+  (E_g), as in the thesis's Example Case 2 (identical components cut every stage but the
+  final solve).
 - ``"cmsgen"``: the same model mapped to the solvers cmsgen runs. Shift-invert Lanczos
   (ARPACK) factorises K − σM once and reuses it for every eigenvalue, so an eigenproblem
   costs ``½ N C² + 20 E N C`` (the thesis's per-eigenvalue iteration term kept) instead of
@@ -40,10 +43,10 @@ factorisation orders for fill instead; with ``columns = "factor"`` C is the mean
 count of that factor, (nnz(L) + nnz(U)) / 2N, of K − σM with the shift-invert solver's
 ordering: the exact analogue of the band for the sparse solver (a band matrix's factor has C
 non-zeros per column), at the price of one factorisation per matrix
-(:mod:`cmsgen.synthesis.cost_inputs`). Also in both: cmsgen projects every instance
-(Z_jᵀ M_j Z_j, :mod:`cmsgen.synthesis.blocks`) even when its mode set is shared, so the
-projection terms sum over all instances, not D_rep; and it solves model D completely (dense
-``eigh``, every pair): E_r = N_r.
+(:mod:`cmsgen.synthesis.cost_inputs`). In ``"cmsgen"`` also: cmsgen projects every
+instance (Z_jᵀ M_j Z_j, :mod:`cmsgen.synthesis.blocks`) even when its mode set is shared,
+so the projection terms sum over all instances, not D_rep; and it solves model D
+completely (dense ``eigh``, every pair): E_r = N_r.
 """
 
 from __future__ import annotations
@@ -169,6 +172,8 @@ class CostModel:
         stat = sum(static_ops(c.n_eig, c.c, c.e_static) for c in self.components if c.reduced)
         mass = stiff = 0.0
         for k, c in enumerate(self.components):
+            if variant == "thesis" and not c.reduced:
+                continue                # VI-14 … VI-18 sum over the D_rep distinct ones
             n, e = c.n_layout, c.e_basis
             r = 1.0 if variant == "thesis" else c.mass_density
             core = r * e * n * n + e * e * n
@@ -177,8 +182,11 @@ class CostModel:
             if k:                       # appendage: rigid-body and coupling terms
                 mass += (6 * r * n * n + 36 * n + 36 * e + 6 * e * e
                          + 6 * n * e + 6 * e * e + 6 * n * e)
+        # VI-19: the E_r eigenvalues extracted (those of the FE solution it replaces); cmsgen
+        # solves model D completely
+        e_r = min(self.e_fe, self.n_reduced) if variant == "thesis" else self.n_reduced
         return {"component_eigen": eig, "static": stat, "mass": mass, "stiffness": stiff,
-                "reduced_eigen": givens_ops(self.n_reduced, self.n_reduced)}
+                "reduced_eigen": givens_ops(e_r, self.n_reduced)}
 
     def cms_ops(self, variant: str = "thesis") -> float:
         """The denominator of VI-21."""
