@@ -33,7 +33,7 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import InputError
 from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.fe.rigid import rigid_body_modes
-from cmsgen.model.components import build_components, instance_fe
+from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
@@ -59,6 +59,11 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
     """(instance, J, K_r, M_r, position of J) of ``component`` (module docstring); the
     reductions are tasks of ``runner`` (here when None).
 
+    As in the synthesis, the mode set is that of the model the modes see
+    (:func:`~cmsgen.model.components.modes_fe`: a payload with ``in_modes = false`` left
+    out) and K_r, M_r are projected from the instance model with every payload, so that the
+    result does not depend on where the reductions ran.
+
     Examples
     --------
     >>> from pathlib import Path
@@ -83,9 +88,9 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
         raise InputError(f"instance {att.name!r} has free or driven joint axes: its rigid "
                          "joint rotations are not boundary DOFs", key="component")
     fes = build_components(structure)
-    models = {i: instance_fe(structure, fes, i) for i in structure.instances}
+    models, eigen = instance_models(structure, fes)     # payloads in_modes = false: not in eigen
     sets = instance_mode_sets(structure, models, place_instances(structure, fes),
-                              runner=runner)
+                              eigen_models=eigen, runner=runner)
     fe, ms = models[att.name], sets[att.name]
     x_j = fe.coords[fe.node_index(att.node)]
     rigid = rigid_body_modes(fe.coords, x_j)
