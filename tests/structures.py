@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from cmsgen.model.structure import Structure
 
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "models"
@@ -126,3 +130,32 @@ def tree(order: list[str]):
 
 
 ORDERS = {"written": ["a1", "b1", "c1", "b2"], "b-apart": ["b1", "a1", "c1", "b2"]}
+
+
+def _rect_beam(length: float, elements: int, rho: float = 2700.0) -> dict:
+    return {"generator": "beam", "length": length, "elements": elements,
+            "material": {"E": 7.0e10, "rho": rho, "nu": 0.3},
+            "section": {"type": "rectangular_tube", "width": 0.08, "height": 0.04,
+                        "thickness": 0.003}}
+
+
+def arm_on_beam(base: str, arm: str = "fixed", free_axes: tuple[str, ...] = (),
+                mid: str | None = None) -> Structure:
+    """A clamped 4 m beam ``base`` (set ``base``) carrying a heavy 3 m ``arm`` at its node 5
+    (the fault-finder's tS/tF cases), or, with ``mid``, carrying a 2 m beam ``m1`` (set
+    ``mid``, clamped to it) that carries the arm at its tip: the arm two levels down."""
+    comps = {"base": {"fe": _rect_beam(4.0, 6), "modes": {"set": base, "normal": 6}},
+             "arm": {"fe": _rect_beam(3.0, 4, rho=27000.0),
+                     "modes": {"set": arm, "normal": 4}}}
+    atts = [{"name": "a1", "component": "arm", "parent": "base", "parent_node": 5, "node": 1,
+             "free_axes": list(free_axes)}]
+    if mid is not None:
+        comps["mid"] = {"fe": {**_rect_beam(2.0, 3), "direction": [0, 1, 0]},
+                        "modes": {"set": mid, "normal": 4}}
+        atts = [{"name": "m1", "component": "mid", "parent": "base", "parent_node": 4,
+                 "node": 1},
+                {**atts[0], "parent": "m1", "parent_node": 4}]
+    from cmsgen.model.loader import parse_structure
+
+    return parse_structure({"name": "sweep", "root": "base", "component": comps,
+                            "boundary": {"clamped": [1]}, "attach": atts}, Path("."))

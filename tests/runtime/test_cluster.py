@@ -25,7 +25,7 @@ from cmsgen.errors import ClusterError, InputError
 from cmsgen.runtime import cluster, threads
 from cmsgen.runtime.cluster import Runner, open_runner, parse_workers, resolve_scheduler
 
-from structures import MODELS
+from structures import MODELS, arm_on_beam
 
 PLATFORM = MODELS / "platform_with_panels.toml"     # two distinct components, four panels
 #: Same functions on the same numbers wherever they run; only the BLAS threads of dense work
@@ -245,3 +245,14 @@ def test_a_script_without_a_main_guard_is_told_why(tmp_path) -> None:
     last = out.stderr.strip().splitlines()[-1]
     assert last.startswith("cmsgen.errors.ClusterError: cannot start a local Dask cluster")
     assert 'if __name__ == "__main__":' in last
+
+
+def test_sweep_recomputing_a_mode_set_on_two_workers_equals_serial(two_workers):
+    """A loaded parent's set depends on the arm's orientation: each of the 2 tasks builds the
+    parent's component on its worker and recomputes the set at each of its angles."""
+    s = arm_on_beam("loaded")
+    args = (s, "a1", "z", "0:80:10", 8)                        # 9 angles: 2 tasks
+    serial = api.sweep(*args, workers=1)
+    para = api.sweep(*args, workers=two_workers)
+    assert para.recomputed == serial.recomputed == ("base",)
+    np.testing.assert_allclose(para.cms_hz, serial.cms_hz, rtol=RTOL, atol=0)

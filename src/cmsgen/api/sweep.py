@@ -11,14 +11,17 @@ from pathlib import Path
 import numpy as np
 
 from cmsgen.api.common import _mode_count, _round, _structure
-from cmsgen.errors import InputError
+from cmsgen.errors import InputError, ModelError
+from cmsgen.fe.model import FEModel
 from cmsgen.model.structure import AXES, Attachment, Structure
+from cmsgen.modes import ModeSetCache
 from cmsgen.runtime import threads
-from cmsgen.runtime.cluster import Runner, open_runner
+from cmsgen.runtime.cluster import REDUCTION_WORK, Runner, open_runner
 from cmsgen.runtime.progress import stage
 from cmsgen.spec import MAX_ANGLE_DEG, check_item_maximum
 from cmsgen.synthesis.criterion import LocalDeformation, local_deformation
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
+from cmsgen.synthesis.reorientation import dependent_mode_sets, resynthesise
 from cmsgen.synthesis.solve import reduced_eigen
 
 __all__ = ['ANGLE_BLOCK', 'SweepReport', 'criterion', 'parse_angles', 'sweep']
@@ -77,6 +80,8 @@ class SweepReport:
     angles: np.ndarray
     cms_hz: np.ndarray          # (n_angles, n_modes)
     timing_s: dict[str, float]
+    #: Instances whose mode set was recomputed at some angle (it depends on the orientation).
+    recomputed: tuple[str, ...] = ()
 
     def to_json(self) -> dict:
         """The contract's JSON object."""
@@ -88,19 +93,30 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
           n_modes: int | None = None, *, workers: int | Runner | None = None,
           scheduler: str | None = None) -> SweepReport:
     """Turn attachment ``attach`` about its own ``axis`` by each angle (degrees, from its
-    nominal orientation) and re-synthesise without recomputing any mode set (VI-2-5-4); the
-    lowest ``n_modes`` at each angle (None: :data:`~cmsgen.api.common.DEFAULT_MODES`, or all
-    the model has if fewer, with a warning).
+    nominal orientation) and re-synthesise (VI-2-5-4); the lowest ``n_modes`` at each angle
+    (None: :data:`~cmsgen.api.common.DEFAULT_MODES`, or all the model has if fewer, with a
+    warning). Each angle gives the frequencies of a fresh ``eig`` of the turned structure.
+
+    The mode sets of the nominal synthesis are reused, except those that depend on the
+    attachment's orientation, which are recomputed at every angle where they change
+    (:mod:`cmsgen.synthesis.reorientation`): the parent's ``fixed``, ``constraint`` or
+    ``redundant`` set when the joint's locked rotations turn with the child (a joint with
+    free axes, turned about an axis that moves them), and the ``loaded`` set of the parent
+    and of every ancestor, whose appended mass turns (section II-5). Those are listed in
+    :attr:`SweepReport.recomputed`; with none (every other case) an angle costs the
+    synthesis and a low-order eigen-solve only, with some a reduction of each of them.
 
     The reductions and the angles (in blocks of ``ANGLE_BLOCK``) are tasks of ``workers``
-    processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`).
+    processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`); a block that
+    recomputes mode sets builds the components it needs where it runs (here, once for all
+    the blocks).
 
     Examples
     --------
     >>> rep = sweep(Path(__file__).parents[3] / "models" / "platform_with_panels.toml",
     ...             "panel_left", "x", "0:90:90", 8)
-    >>> rep.cms_hz.shape
-    (2, 8)
+    >>> rep.cms_hz.shape, rep.recomputed
+    ((2, 8), ())
     """
     ang = parse_angles(angles) if isinstance(angles, str) else np.asarray(angles, float)
     if ang.size and not (np.all(np.isfinite(ang)) and np.abs(ang).max() <= MAX_ANGLE_DEG):
@@ -116,26 +132,50 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
             model = synthesise(structure, runner=run)
         n_modes = _mode_count(n_modes, model.n_dof)
         t1 = time.perf_counter()
+        changed = [dependent_mode_sets(model, _turned(att, axis, a)) for a in ang]
+        recomputed = tuple(i for i in structure.instances if any(i in c for c in changed))
+        per_angle = model.n_dof + sum(REDUCTION_WORK * model.blocks[i].fe.n_dof
+                                      for i in recomputed)
         blocks = [ang[i:i + ANGLE_BLOCK] for i in range(0, ang.size, ANGLE_BLOCK)]
+        fes: dict[str, FEModel] = {}            # built here for the blocks run here
         done = run.map(_angles, blocks, shared=(model, att, axis, n_modes),
-                       work=[b.size * model.n_dof for b in blocks],
-                       label=f"sweep angles (x{ANGLE_BLOCK})")
+                       work=[b.size * per_angle for b in blocks],
+                       label=f"sweep angles (x{ANGLE_BLOCK})",
+                       local=lambda b: _angles(model, att, axis, n_modes, b, fes))
     rows = [r for block in done for r in block]
     t2 = time.perf_counter()
     timing = {"reduction": t1 - t0, "sweep": t2 - t1, "per_angle": (t2 - t1) / max(ang.size, 1),
               "total": t2 - t0}
     return SweepReport(attach, axis, ang, np.array(rows).reshape(ang.size, n_modes),
-                       _round(timing))
+                       _round(timing), recomputed)
+
+
+def _turned(att: Attachment, axis: str, degrees: float) -> Attachment:
+    """``att`` turned about its own ``axis`` by ``degrees`` from its nominal orientation."""
+    return dataclasses.replace(att, orientation=att.orientation.then(axis, float(degrees)))
 
 
 def _angles(model: ReducedModel, att: Attachment, axis: str, n_modes: int,
-            angles: np.ndarray) -> list[np.ndarray]:
-    """The first ``n_modes`` frequencies of ``model`` with ``att`` turned by each angle."""
+            angles: np.ndarray, fes: dict[str, FEModel] | None = None) -> list[np.ndarray]:
+    """The first ``n_modes`` frequencies of ``model`` with ``att`` turned by each angle, the
+    mode sets that depend on its orientation recomputed (components built into ``fes``)."""
     rows = []
-    with threads.small_dense():          # re-synthesis and eigh of the low-order model
-        for a in angles:
-            turned = dataclasses.replace(att, orientation=att.orientation.then(axis, float(a)))
-            rows.append(reduced_eigen(reorient(model, turned)).frequencies_hz[:n_modes])
+    fes = {} if fes is None else fes
+    cache = ModeSetCache()
+    for a in angles:
+        turned = _turned(att, axis, a)
+        with threads.small_dense():          # re-synthesis and eigh of the low-order model
+            changed = dependent_mode_sets(model, turned)
+            moved = None if changed else reorient(model, turned)
+        if moved is None:                    # reductions: every thread
+            moved = resynthesise(model, turned, fes=fes, cache=cache, dependent=changed)
+        with threads.small_dense():
+            freq = reduced_eigen(moved).frequencies_hz[:n_modes]
+        if freq.size < n_modes:
+            raise ModelError(f"{att.name} turned by {float(a):g} deg about {axis}: the "
+                             f"re-synthesised model has {freq.size} modes, fewer than the "
+                             f"{n_modes} asked (a recomputed mode set lost dependent columns)")
+        rows.append(freq)
     return rows
 
 

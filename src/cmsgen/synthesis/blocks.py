@@ -10,7 +10,8 @@ basis ``Z_j = [Φ_j | Φ_r^(j)]`` (6n_j, m_j + 6) the invariants are
 
 (IV-25 … IV-29), each (m_j + 6, m_j + 6). Their lower-right 6 × 6 block of M̄_j is the
 rigid-body mass about J (II-4). They depend on the component, its payloads and its mode set,
-not on the orientation of any attachment, so a reorientation reuses them.
+not on the orientation of any attachment, so a reorientation reuses them wherever it reuses
+the mode set (:mod:`cmsgen.synthesis.reorientation`).
 """
 
 from __future__ import annotations

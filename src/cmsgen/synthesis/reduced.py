@@ -17,7 +17,8 @@ its node J, from the motion of its parent p at ``parent_node`` P, is
 
 with the per-instance invariants of :mod:`cmsgen.synthesis.blocks`: no transformation over
 the mesh is ever formed. A reorientation (section VI-2-5-4) only changes the A_j of the
-re-oriented attachment and its descendants (:func:`reorient`).
+re-oriented attachment and its descendants (:func:`reorient`), and the mode sets that depend
+on its orientation (:mod:`cmsgen.synthesis.reorientation`).
 """
 
 from __future__ import annotations
@@ -258,7 +259,10 @@ def reorient(model: ReducedModel, *attachments: Attachment) -> ReducedModel:
     Each new attachment replaces the one of the same name; it must keep its component,
     parent and own ``node`` (its orientation, ``parent_node`` and free axes' angles may
     change). Only the junction maps ``A_j`` are rebuilt (section VI-2-5-4): the component
-    mode sets and invariants of the nominal configuration are kept.
+    mode sets and invariants of the nominal configuration are kept. That is model D of the
+    turned structure only where no mode set depends on the orientation (a loaded parent or
+    ancestor, or a parent holding the locked rotations of a joint with free axes, do):
+    :func:`cmsgen.synthesis.reorientation.resynthesise` recomputes those.
 
     Examples
     --------

@@ -1,5 +1,7 @@
 """``cmsgen sweep FILE --attach NAME --axis x|y|z --angles START:STOP:STEP [--modes N]
-[--json]``: reorientation study without recomputing any component mode set."""
+[--json]``: reorientation study, re-synthesising at each angle; only the mode sets that depend on
+the attachment's orientation (a loaded parent or ancestor, a parent holding the locked rotations
+of a joint with free axes) are recomputed there (:func:`cmsgen.api.sweep`)."""
 
 from __future__ import annotations
 
@@ -51,6 +53,9 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"sweep of {rep.attach} about its {rep.axis} axis: {rep.angles.size} angle(s), "
           f"{rep.cms_hz.shape[1]} modes")
+    if rep.recomputed:
+        print("mode sets recomputed where the orientation changes them: "
+              + ", ".join(rep.recomputed))
     for a, row in zip(rep.angles, rep.cms_hz, strict=True):
         print(f"{a:>9.3f} deg: " + " ".join(f"{f:.5f}" for f in row))
     print("time: " + ", ".join(f"{k} {v:.3f} s" for k, v in rep.timing_s.items()))
