@@ -159,3 +159,23 @@ def arm_on_beam(base: str, arm: str = "fixed", free_axes: tuple[str, ...] = (),
 
     return parse_structure({"name": "sweep", "root": "base", "component": comps,
                             "boundary": {"clamped": [1]}, "attach": atts}, Path("."))
+
+
+def arm_with_payload(in_modes: bool) -> dict:
+    """A clamped beam carrying an arm whose tip holds a 3 kg payload (``in_modes`` as given),
+    a structure table (the F2 case of export-component)."""
+    tube = {"type": "circular_tube", "outer_diameter": 0.1, "thickness": 0.003}
+    al = {"E": 7.0e10, "rho": 2700.0, "nu": 0.3}
+    return {"name": "arm_payload", "root": "base",
+            "component": {
+                "base": {"fe": {"generator": "beam", "length": 4.0, "elements": 4,
+                                "material": al, "section": tube},
+                         "modes": {"set": "constraint", "normal": 4}},
+                "arm": {"fe": {"generator": "beam", "length": 2.0, "elements": 4,
+                               "material": al, "section": tube, "direction": [0, 1, 0]},
+                        "modes": {"set": "constraint", "normal": 4}}},
+            "boundary": {"clamped": [1]},
+            "attach": [{"name": "a1", "component": "arm", "parent": "base", "parent_node": 5,
+                        "node": 3, "orientation": {"sequence": "zyx",
+                                                   "angles": [30, 20, 10]}}],
+            "payload": [{"instance": "a1", "node": 5, "mass": 3.0, "in_modes": in_modes}]}

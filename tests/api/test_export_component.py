@@ -15,6 +15,8 @@ from cmsgen.model.loader import parse_structure
 from cmsgen.synthesis.reduced import synthesise
 from cmsgen.synthesis.solve import reduced_eigen
 
+from structures import arm_with_payload
+
 MODEL = Path(__file__).parents[2] / "models" / "platform_with_panels.toml"
 
 
@@ -161,39 +163,19 @@ def test_report_lists_the_files_written(tmp_path: Path, out) -> None:
     assert sorted(rep.files) == on_disk and all(p.stat().st_size for p in on_disk)
 
 
-def _arm_with_payload(in_modes: bool) -> dict:
-    """A clamped beam carrying an arm whose tip holds a 3 kg payload (``in_modes`` as given),
-    a structure table (the F2 case of export-component)."""
-    tube = {"type": "circular_tube", "outer_diameter": 0.1, "thickness": 0.003}
-    al = {"E": 7.0e10, "rho": 2700.0, "nu": 0.3}
-    return {"name": "arm_payload", "root": "base",
-            "component": {
-                "base": {"fe": {"generator": "beam", "length": 4.0, "elements": 4,
-                                "material": al, "section": tube},
-                         "modes": {"set": "constraint", "normal": 4}},
-                "arm": {"fe": {"generator": "beam", "length": 2.0, "elements": 4,
-                               "material": al, "section": tube, "direction": [0, 1, 0]},
-                        "modes": {"set": "constraint", "normal": 4}}},
-            "boundary": {"clamped": [1]},
-            "attach": [{"name": "a1", "component": "arm", "parent": "base", "parent_node": 5,
-                        "node": 3, "orientation": {"sequence": "zyx",
-                                                   "angles": [30, 20, 10]}}],
-            "payload": [{"instance": "a1", "node": 5, "mass": 3.0, "in_modes": in_modes}]}
-
-
 @pytest.mark.parametrize("in_modes", [False, True], ids=["payload-not-in-modes",
                                                          "payload-in-modes"])
-@pytest.mark.parametrize("where", ["here", "two-workers"])
-def test_payload_in_modes_is_kept(tmp_path: Path, request, where, in_modes) -> None:
+def test_payload_in_modes_is_kept(tmp_path: Path, in_modes) -> None:
     """The exported arm, read back as ``given`` (its payload then in K_r, M_r and dropped
     from the file), gives the synthesis of the structure it came from, whether its payload
-    is in its modes or not, and wherever the reduction ran (with ``in_modes = false`` the
-    local path reduced the model with the payload: 10.198 Hz instead of 10.203 Hz)."""
-    data = _arm_with_payload(in_modes)
+    is in its modes or not (with ``in_modes = false`` the reduction here used the model with
+    the payload: 10.198 Hz instead of 10.203 Hz on the fault-finder's t4p; on workers it did
+    not, tests/runtime/test_cluster.py)."""
+    data = arm_with_payload(in_modes)
     s = parse_structure(data, tmp_path)
-    workers = 1 if where == "here" else request.getfixturevalue("two_workers")
-    rep = export_component(s, "arm", tmp_path / "arm", workers=workers)
+    rep = export_component(s, "arm", tmp_path / "arm", workers=1)
     given = {**data, "payload": [],
              "component": {**data["component"],
                            "arm": tomllib.loads(rep.files[-1].read_text())["component"]["arm"]}}
-    assert_same_synthesis(synthesise(s), synthesise(parse_structure(given, rep.files[-1].parent)))
+    assert_same_synthesis(synthesise(s), synthesise(parse_structure(given,
+                                                                    rep.files[-1].parent)))

@@ -25,7 +25,7 @@ from cmsgen.errors import ClusterError, InputError
 from cmsgen.runtime import cluster, threads
 from cmsgen.runtime.cluster import Runner, open_runner, parse_workers, resolve_scheduler
 
-from structures import MODELS, arm_on_beam
+from structures import MODELS, arm_on_beam, arm_with_payload
 
 PLATFORM = MODELS / "platform_with_panels.toml"     # two distinct components, four panels
 #: Same functions on the same numbers wherever they run; only the BLAS threads of dense work
@@ -256,3 +256,22 @@ def test_sweep_recomputing_a_mode_set_on_two_workers_equals_serial(two_workers):
     para = api.sweep(*args, workers=two_workers)
     assert para.recomputed == serial.recomputed == ("base",)
     np.testing.assert_allclose(para.cms_hz, serial.cms_hz, rtol=RTOL, atol=0)
+
+
+def test_export_component_on_two_workers_equals_serial(two_workers, tmp_path):
+    """A payload with ``in_modes = false``: the reductions on workers leave it out of the
+    arm's modes as the one in this process does, so the exported K_r, M_r are the same (they
+    were not: 119.56 Hz against 115.79 Hz on the fault-finder's t4p)."""
+    import scipy.io
+
+    from cmsgen.api.export_component import export_component
+    from cmsgen.model.loader import parse_structure
+
+    s = parse_structure(arm_with_payload(False), tmp_path)
+    out = {}
+    for name, workers in (("serial", 1), ("para", two_workers)):
+        export_component(s, "arm", tmp_path / name, workers=workers)
+        out[name] = [scipy.io.mmread(tmp_path / name / f"arm_{m}.mtx").toarray()
+                     for m in ("K", "M")]
+    for a, b in zip(out["para"], out["serial"], strict=True):
+        np.testing.assert_allclose(a, b, rtol=0, atol=RTOL * np.abs(b).max())
