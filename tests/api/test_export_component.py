@@ -15,6 +15,8 @@ from cmsgen.model.loader import parse_structure
 from cmsgen.synthesis.reduced import synthesise
 from cmsgen.synthesis.solve import reduced_eigen
 
+from structures import arm_with_payload
+
 MODEL = Path(__file__).parents[2] / "models" / "platform_with_panels.toml"
 
 
@@ -159,3 +161,21 @@ def test_report_lists_the_files_written(tmp_path: Path, out) -> None:
     rep = export_component(MODEL, "panel", tmp_path / out)
     on_disk = sorted(p for p in tmp_path.rglob("*") if p.is_file())
     assert sorted(rep.files) == on_disk and all(p.stat().st_size for p in on_disk)
+
+
+@pytest.mark.parametrize("in_modes", [False, True], ids=["payload-not-in-modes",
+                                                         "payload-in-modes"])
+def test_payload_in_modes_is_kept(tmp_path: Path, in_modes) -> None:
+    """The exported arm, read back as ``given`` (its payload then in K_r, M_r and dropped
+    from the file), gives the synthesis of the structure it came from, whether its payload
+    is in its modes or not (with ``in_modes = false`` the reduction here used the model with
+    the payload: 10.198 Hz instead of 10.203 Hz on the fault-finder's t4p; on workers it did
+    not, tests/runtime/test_cluster.py)."""
+    data = arm_with_payload(in_modes)
+    s = parse_structure(data, tmp_path)
+    rep = export_component(s, "arm", tmp_path / "arm", workers=1)
+    given = {**data, "payload": [],
+             "component": {**data["component"],
+                           "arm": tomllib.loads(rep.files[-1].read_text())["component"]["arm"]}}
+    assert_same_synthesis(synthesise(s), synthesise(parse_structure(given,
+                                                                    rep.files[-1].parent)))
