@@ -131,6 +131,22 @@ def test_a_default_mode_count_above_the_model_is_reduced_with_a_warning(
         assert err.count("\n") == 1, err
 
 
+@pytest.mark.parametrize("extra", [[], ["--at", "arm1:z=30"]], ids=["synthesis", "symbolic"])
+def test_a_mode_set_from_the_cache_gives_the_warnings_of_its_reduction(
+        capsys, tmp_path, extra):
+    """The second run reads the hub's set from --cache and says what the first run's
+    reduction said (one free-interface mode of the round tube splits its bending pair)."""
+    argv = ["eig", _small(tmp_path), "--set", "hub=free:1", "--modes", "4", "--quiet",
+            "--cache", str(tmp_path / "cache"), *extra]
+    errs = []
+    for _ in range(2):
+        assert main(argv) == 0
+        errs.append(capsys.readouterr().err)
+    assert "component.hub.fe (beam generator): free set: the 1 normal modes kept end inside " \
+           "a repeated root" in errs[0]
+    assert errs[1] == errs[0]
+
+
 @pytest.mark.parametrize(("angles", "want"), [
     (["--angles", "-90:90:90"], [-90.0, 0.0, 90.0]),
     (["--angles", "-.5:.5:.5"], [-0.5, 0.0, 0.5]),

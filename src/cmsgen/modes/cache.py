@@ -11,6 +11,12 @@ write, :mod:`cmsgen.tempfiles`). An entry that is unreadable, a folder, or does 
 the model (another key, row count or column count) is rebuilt with a visible
 :class:`~cmsgen.errors.NumericalWarning`; a cache folder that cannot be written gives a
 warning, never a lost answer.
+
+A mode set read from disk issues again the warnings its reduction issued (its
+:attr:`~cmsgen.modes.modeset.ModeSet.notes`, :func:`~cmsgen.modes.modeset.issue_notes`):
+a rank-deficient basis or a split repeated root is reported on every run, not only on the
+run that computed it. An entry written before the notes were kept is rebuilt (a visible
+warning), since what its reduction said is not known.
 """
 
 from __future__ import annotations
@@ -32,7 +38,7 @@ from cmsgen.fe.model import FEModel
 from cmsgen.modes.characterisation import Characterisation
 from cmsgen.modes.dofsets import DofSets
 from cmsgen.modes.interface import Interface
-from cmsgen.modes.modeset import ModeSet, reduce_component
+from cmsgen.modes.modeset import ModeSet, issue_notes, reduce_component
 from cmsgen.tempfiles import make_temp
 
 __all__ = ["ModeSetCache", "fe_digest", "mode_set_key"]
@@ -104,7 +110,8 @@ def _to_arrays(key: str, ms: ModeSet) -> dict[str, np.ndarray]:
     t = d.transform.tocsr()
     meta = {"key": key, "set": ms.set, "n_rigid": ms.n_rigid, "n_removed": ms.n_removed,
             "kinds": list(ms.kinds), "characterisation": asdict(ms.characterisation),
-            "imaginary_nodes": list(d.imaginary_nodes), "shape": list(t.shape)}
+            "imaginary_nodes": list(d.imaginary_nodes), "shape": list(t.shape),
+            "notes": [list(n) for n in ms.notes], "source": ms.source}
     out = {"meta": np.array(json.dumps(meta)), "vectors": ms.vectors,
            "frequencies_hz": ms.frequencies_hz, "t_data": t.data,
            "t_indices": t.indices, "t_indptr": t.indptr}
@@ -116,6 +123,8 @@ def _from_arrays(data: np.lib.npyio.NpzFile, key: str, n_dof: int | None = None)
     meta = json.loads(str(data["meta"]))
     if meta["key"] != key:
         raise ValueError("cache file holds another key")
+    if "notes" not in meta:
+        raise ValueError("written by an older cmsgen, without the warnings of its reduction")
     t = sp.csr_matrix((data["t_data"], data["t_indices"], data["t_indptr"]),
                       shape=tuple(meta["shape"]))
     dof = DofSets(transform=t, imaginary_nodes=tuple(meta["imaginary_nodes"]),
@@ -129,7 +138,9 @@ def _from_arrays(data: np.lib.npyio.NpzFile, key: str, n_dof: int | None = None)
                    frequencies_hz=np.array(data["frequencies_hz"]), set=meta["set"],
                    n_rigid=int(meta["n_rigid"]), dof_sets=dof,
                    characterisation=Characterisation(**meta["characterisation"]),
-                   n_removed=int(meta["n_removed"]))
+                   n_removed=int(meta["n_removed"]),
+                   notes=tuple((str(c), str(m)) for c, m in meta["notes"]),
+                   source=str(meta["source"]))
 
 
 class ModeSetCache:
@@ -184,6 +195,7 @@ class ModeSetCache:
             pass                          # _store then warns that it cannot replace it
 
     def _load(self, key: str, n_dof: int | None = None) -> ModeSet | None:
+        """The mode set of ``key`` on disk, or None (absent, or unusable: rebuilt)."""
         if self.directory is None:
             return None
         path = self.directory / f"{key}.npz"
@@ -221,8 +233,13 @@ class ModeSetCache:
                 tmp.unlink(missing_ok=True)
             raise
 
-    def lookup(self, key: str, n_dof: int | None = None) -> ModeSet | None:
+    def lookup(self, key: str, n_dof: int | None = None,
+               source: str | None = None) -> ModeSet | None:
         """The mode set of ``key`` from memory or disk (counted as reused), else None.
+
+        A set read from disk issues the warnings of its reduction again
+        (:func:`~cmsgen.modes.modeset.issue_notes`, naming ``source``, the model it is now
+        for, if given); one from memory was computed or read, and said so, in this run.
 
         Examples
         --------
@@ -236,6 +253,7 @@ class ModeSetCache:
         if ms is not None:
             self.reused += 1
             self._memory[key] = ms
+            issue_notes(ms, source)
         return ms
 
     def add(self, key: str, ms: ModeSet) -> ModeSet:
@@ -252,7 +270,7 @@ class ModeSetCache:
         """The mode set for these inputs: from memory, from disk, or reduced now (after
         ``before()``, if given: checks that only a new reduction needs)."""
         key = mode_set_key(fe, interfaces, boundary, set, normal, imaginary)
-        ms = self.lookup(key, fe.n_dof)
+        ms = self.lookup(key, fe.n_dof, str(fe.source))
         if ms is None:
             if before is not None:
                 before()

@@ -10,10 +10,16 @@ fixed) eigenproblem, zero-frequency modes removed (Table II-2); Ψ: redundant-co
 (II-7) or constraint modes (II-10, or II-12 with imaginary constraints H). Then every
 non-rigid column is corrected at the inboard joint (appendix A) and dependent columns are
 removed (rank test, warning).
+
+Every warning a reduction issues (a rank-deficient basis, a split repeated root, …) is kept
+with its mode set (:attr:`ModeSet.notes`), so that a mode set read back from a cache says
+what its computation said (:func:`issue_notes`).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import importlib
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -41,7 +47,8 @@ from cmsgen.modes.static import static_modes
 if TYPE_CHECKING:
     from cmsgen.modes.cache import ModeSetCache
 
-__all__ = ["GIVEN", "MODE_SETS", "ModeSet", "compute_mode_set", "reduce_component"]
+__all__ = ["GIVEN", "MODE_SETS", "ModeSet", "compute_mode_set", "issue_notes",
+           "reduce_component"]
 
 #: The mode set of a component supplied already reduced (:mod:`cmsgen.modes.given`).
 GIVEN = "given"
@@ -70,6 +77,11 @@ class ModeSet:
     characterisation : Characterisation
     n_removed : int
         Dependent columns removed by the rank test.
+    notes : tuple of (str, str)
+        The warnings its reduction issued, in order, as (category, message): the category's
+        ``module.QualName`` (:func:`issue_notes` issues them again).
+    source : str
+        The model's :attr:`~cmsgen.fe.model.FEModel.source` the notes name.
     """
 
     vectors: np.ndarray
@@ -80,6 +92,8 @@ class ModeSet:
     dof_sets: DofSets
     characterisation: Characterisation
     n_removed: int = 0
+    notes: tuple[tuple[str, str], ...] = ()
+    source: str = ""
 
     def __post_init__(self) -> None:
         for name in ("vectors", "frequencies_hz"):
@@ -102,6 +116,53 @@ def _frozen(value) -> np.ndarray:
     arr = np.array(arr, dtype=float)
     arr.setflags(write=False)
     return arr
+
+
+#: Warnings about the software, not the mode set: issued by a reduction, not kept with it.
+_NOT_NOTES = (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning)
+
+
+def _category_name(category: type[Warning]) -> str:
+    return f"{category.__module__}.{category.__qualname__}"
+
+
+def _category(name: str) -> type[Warning]:
+    """The warning class named ``module.QualName`` (:func:`_category_name`); UserWarning
+    when it is not one that this process can import."""
+    module, _, qualname = name.rpartition(".")
+    try:
+        found = importlib.import_module(module or "builtins")
+        for part in qualname.split("."):
+            found = getattr(found, part)
+    except (ImportError, AttributeError, ValueError):
+        return UserWarning
+    return found if isinstance(found, type) and issubclass(found, Warning) else UserWarning
+
+
+def issue_notes(ms: ModeSet, source: str | None = None) -> None:
+    """Issue again the warnings of the reduction that computed ``ms`` (:attr:`ModeSet.notes`,
+    same categories and texts): a mode set reused from a cache says what its computation
+    said. ``source``, the name of the model it is reused for, replaces the name of the
+    model it was computed on (equal content, another file or component).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> k = sp.csr_matrix(np.kron(np.array([[1.0, -1], [-1, 1]]), np.eye(6)))
+    >>> fe = FEModel(k, sp.identity(12, format="csr"), np.array([1, 2]), np.zeros((2, 3)),
+    ...              source="a.mtx")
+    >>> with warnings.catch_warnings(record=True) as seen:
+    ...     warnings.simplefilter("always")
+    ...     ms = reduce_component(fe, [], [1], "fixed", 1)   # a root of 3, split
+    ...     issue_notes(ms, "b.mtx")
+    >>> [(w.category.__name__, str(w.message)[:40]) for w in seen]  # doctest: +NORMALIZE_WHITESPACE
+    [('NumericalWarning', 'a.mtx: fixed set: the 1 normal modes kep'),
+     ('NumericalWarning', 'b.mtx: fixed set: the 1 normal modes kep')]
+    """
+    for name, message in ms.notes:
+        if source and ms.source and source != ms.source:
+            message = message.replace(ms.source, source)
+        warnings.warn(message, _category(name), stacklevel=2)
 
 
 def _loaded_mass(fe: FEModel, interfaces: Sequence[Interface]) -> sp.csr_matrix:
@@ -241,6 +302,9 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
                      imaginary: Sequence[int] | None = None) -> ModeSet:
     """Compute a mode set without any cache (see :func:`compute_mode_set`).
 
+    The warnings of the reduction are issued, in order, and kept as the set's
+    :attr:`~ModeSet.notes` (:func:`issue_notes`).
+
     Examples
     --------
     A 2 m cantilever (4 elements, EI = 700 N·m², ρA = 1 kg/m) clamped at node 1: its two
@@ -260,6 +324,20 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
     >>> free.n_rigid, free.kinds.count("normal")
     (6, 2)
     """
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        ms = _reduce(fe, interfaces, boundary, set, normal, imaginary)
+    notes = []
+    for w in seen:
+        warnings.warn(w.message, w.category, stacklevel=2)      # as the reduction issued it
+        if not issubclass(w.category, _NOT_NOTES):
+            notes.append((_category_name(w.category), str(w.message)))
+    return dataclasses.replace(ms, notes=tuple(notes), source=str(fe.source))
+
+
+def _reduce(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int], set: str,
+            normal: int | None, imaginary: Sequence[int] | None) -> ModeSet:
+    """:func:`reduce_component` before its warnings are kept."""
     if set == GIVEN or (isinstance(fe, ReducedFE) and fe.n_modal):
         _check_given(fe, set)
         return given_mode_set(fe, interfaces, boundary)

@@ -29,7 +29,7 @@ start vectors are fixed), so the results do not depend on the worker count.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -67,6 +67,9 @@ class Survey:
         Content hash of each instance's eigenproblem model.
     n_dof : mapping instance → int
         DOFs of each instance's eigenproblem model.
+    source : mapping instance → str
+        The name of each instance's eigenproblem model (what the warnings of a mode set
+        read from the cache name, :func:`~cmsgen.modes.modeset.issue_notes`).
     """
 
     table: NodeTable
@@ -74,6 +77,7 @@ class Survey:
     rigid: Mapping[str, np.ndarray]
     digest: Mapping[str, str]
     n_dof: Mapping[str, int]
+    source: Mapping[str, str] = field(default_factory=dict)
 
 
 def _build(structure: Structure, name: str, fe: FEModel | None) -> FEModel:
@@ -99,7 +103,7 @@ def survey(structure: Structure, name: str, fe: FEModel) -> Survey:
     """
     table = node_table(fe)
     check_nodes(structure, {name: table}, partial=True)
-    nodes, rigid, digest, n_dof = {}, {}, {}, {}
+    nodes, rigid, digest, n_dof, source = {}, {}, {}, {}, {}
     own_m0 = own_digest = None                 # of the component's own model, once
     for inst in _instances_of(structure, name):
         model, eigen = instance_model_pair(structure, {name: fe}, inst)
@@ -116,7 +120,8 @@ def survey(structure: Structure, name: str, fe: FEModel) -> Survey:
         else:
             digest[inst] = fe_digest(eigen)
         n_dof[inst] = eigen.n_dof
-    return Survey(table, nodes, rigid, digest, n_dof)
+        source[inst] = str(eigen.source)
+    return Survey(table, nodes, rigid, digest, n_dof, source)
 
 
 def reduce_group(structure: Structure, fe: FEModel,
@@ -186,12 +191,12 @@ def distributed_reductions(structure: Structure, runner: Runner,
                        strict=True))
     tables = {n: sv.table for n, sv in surveys.items()}
     check_nodes(structure, tables)
-    nodes, rigid, digest, n_dof = {}, {}, {}, {}
+    nodes, rigid, digest, n_dof, source = {}, {}, {}, {}, {}
     for sv in surveys.values():
         for inst in sv.rigid:
             nodes[inst] = sv.nodes.get(inst, sv.table)
             rigid[inst], digest[inst] = sv.rigid[inst], sv.digest[inst]
-            n_dof[inst] = sv.n_dof[inst]
+            n_dof[inst], source[inst] = sv.n_dof[inst], sv.source.get(inst)
     placements = place_instances(structure, tables)
     groups: dict[str, list] = {}                 # key → members, in instance order
     for inst in structure.instances:
@@ -202,7 +207,7 @@ def distributed_reductions(structure: Structure, runner: Runner,
         groups.setdefault(key, []).append((inst, tuple(joints), tuple(boundary)))
     found: dict[str, ModeSet | None] = {}
     for key, members in groups.items():
-        found[key] = cache.lookup(key, n_dof[members[0][0]])
+        found[key] = cache.lookup(key, n_dof[members[0][0]], source[members[0][0]])
         cache.reused += len(members) - 1          # identical instances share the set
     pending = [runner.submit(reduce_group, structure,
                              built[structure.component_of(m[0][0]).name], tuple(m), found[k])

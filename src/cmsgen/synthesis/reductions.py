@@ -123,7 +123,8 @@ def reduce_specs(specs: Sequence[ReductionSpec], models: Mapping[str, FEModel],
         if spec.key in found or spec.key in todo:
             cache.reused += 1                     # an identical instance: shares the set
             continue
-        ms = cache.lookup(spec.key, spec.n_dof)
+        model = models.get(spec.instance)
+        ms = cache.lookup(spec.key, spec.n_dof, None if model is None else str(model.source))
         if ms is not None:
             found[spec.key] = ms
         else:
