@@ -20,6 +20,7 @@ __all__ = [
     "InputError",
     "InputWarning",
     "MechanismError",
+    "ModeCountError",
     "ModeSetError",
     "ModelError",
     "NumericalWarning",
@@ -83,6 +84,10 @@ class ModelError(CmsgenError, ValueError):
 
 class ModeSetError(ModelError):
     """A component mode set cannot be formed as asked (e.g. too many normal modes)."""
+
+
+class ModeCountError(ModeSetError):
+    """More normal modes asked than a component eigenproblem has (or can give)."""
 
 
 class IndefiniteError(ModelError):

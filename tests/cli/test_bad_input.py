@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from cmsgen.cli.main import EXIT_INTERRUPTED, EXIT_PIPE, main
 from cmsgen.fe.generators import build_generated
@@ -110,6 +111,18 @@ def _indefinite_mass(files: dict[str, str] = IMPORTED) -> str:
         return p.read_text()
 
 
+def _lumped_mass(files: dict[str, str] = IMPORTED) -> str:
+    """M.mtx of ``files`` lumped on the translations (each row's sum; rotations massless)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        p = Path(tmp) / "M.mtx"
+        p.write_text(files["M.mtx"])
+        m = read_matrix_market(p)
+        lumped = np.asarray(m.sum(axis=1)).ravel() * np.tile([1.0] * 3 + [0.0] * 3,
+                                                              m.shape[0] // 6)
+        write_matrix_market(p, sp.diags(lumped).tocsr())
+        return p.read_text()
+
+
 INDEFINITE_M = _indefinite_mass()
 INDEFINITE_M_LONG = _indefinite_mass(IMPORTED_LONG)
 IMP_TOML = """\
@@ -120,6 +133,21 @@ root = "frame"
 fe = { stiffness = "K.mtx", mass = "M.mtx", nodes = "n.csv" }
 modes = { set = "free", normal = 4 }
 """
+#: The imported 2-element beam with a lumped mass, clamped at node 1, a payload with inertia
+#: on node 2 appended in the synthesis only: its fixed-set eigenproblem has the 6
+#: translations of nodes 2 and 3 (the rotations are massless there, not in the synthesis).
+LUMPED_TOML = IMP_TOML.replace('set = "free", normal = 4', 'set = "fixed", normal = 7') + """
+[boundary]
+clamped = [1]
+
+[[payload]]
+instance = "frame"
+node = 2
+mass = 1.0
+inertia = [1.0, 2.0, 3.0]
+in_modes = false
+"""
+LUMPED = {**IMPORTED, "M.mtx": _lumped_mass(), "s.toml": LUMPED_TOML}
 GARBAGE = bytes(range(256)) * 8 + b"\x00\xff\xfe" * 100
 
 
@@ -362,6 +390,8 @@ CASES = [
       base("normal = 6", "normal = 1000")),
     C("modes-normal-1000-eig", ("eig", S), (S, "component.hub.modes.normal", "at most 19"),
       base("normal = 6", "normal = 1000")),
+    C("modes-normal-payload-not-in-modes", ("eig", S),
+      (S, "component.frame.modes.normal", "7 normal modes asked", "at most 6"), LUMPED),
     C("modes-normal-arm-too-many", CHECK, (S, "component.arm.modes.normal", "at most"),
       base("normal = 4", "normal = 13")),
     C("modes-unknown-key", CHECK, (S, "component.hub.modes.count", "allowed"),

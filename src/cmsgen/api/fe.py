@@ -196,11 +196,12 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
     for name in sorted(set(structure.components) - set(fes)):
         build_component(structure, name)      # no instance uses it: validated all the same
     from cmsgen.assembly.placement import place_instances
-    from cmsgen.model.components import instance_fe
+    from cmsgen.model.components import instance_model_pair
     from cmsgen.synthesis.modesets import check_mode_counts, mode_set_advice
 
-    check_mode_counts(structure, {i: instance_fe(structure, fes, i) for i in structure.instances},
-                      place_instances(structure, fes))
+    pairs = {i: instance_model_pair(structure, fes, i) for i in structure.instances}
+    check_mode_counts(structure, {i: p[0] for i, p in pairs.items()},
+                      place_instances(structure, fes), {i: p[1] for i, p in pairs.items()})
     t1 = time.perf_counter()
     checks = {name: check_fe(fe, rigid_hz=rigid_hz) for name, fe in fes.items()}
     t2 = time.perf_counter()

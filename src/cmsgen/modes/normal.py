@@ -41,7 +41,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.sturm import definite_inertia
-from cmsgen.errors import ModelError, ModeSetError, NumericalWarning
+from cmsgen.errors import ModeCountError, ModelError, NumericalWarning
 from cmsgen.modes.definite import definite_eigh
 from cmsgen.modes.factor import Solver, factorise
 
@@ -179,21 +179,21 @@ def normal_modes(stiffness: sp.spmatrix, mass: sp.spmatrix, count: int | None,
     m = sp.csr_matrix(mass)
     available = n - n_zero
     if count is not None and count > available:
-        raise ModeSetError(f"{count} normal modes asked of an eigenproblem with "
-                           f"{available} (= {n} DOFs − {n_zero} zero-frequency modes)")
+        raise ModeCountError(f"{source}: {count} normal modes asked of an eigenproblem with "
+                             f"{available} (= {n} DOFs − {n_zero} zero-frequency modes)")
     want = available if count is None else count
     if want == 0:
         return np.zeros(0), np.zeros((n, 0))
     if count is None and n > ALL_LIMIT:
-        raise ModeSetError(f"all normal modes of a {n}-DOF eigenproblem need a dense "
-                           f"solve (limit {ALL_LIMIT} DOFs): give a number of modes")
+        raise ModeCountError(f"{source}: all normal modes of a {n}-DOF eigenproblem need a "
+                             f"dense solve (limit {ALL_LIMIT} DOFs): give a number of modes")
     if n <= DENSE_LIMIT or count is None or want + n_zero >= n // 2:
         lam, phi = _dense(k, m, shift, source)
         if count is None:
             want = lam.size - n_zero
         elif lam.size < want + n_zero:
-            raise ModeSetError(f"{count} normal modes asked of an eigenproblem with only "
-                               f"{lam.size - n_zero} finite-frequency modes")
+            raise ModeCountError(f"{source}: {count} normal modes asked of an eigenproblem "
+                                 f"with only {lam.size - n_zero} finite-frequency modes")
         after = lam[want + n_zero] if lam.size > want + n_zero else None
         lam, phi = _canonical(lam, phi, n_zero, want + n_zero, probe or random_probe(n),
                               complete=True)

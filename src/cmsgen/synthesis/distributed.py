@@ -46,6 +46,7 @@ from cmsgen.modes.modeset import reduce_component
 from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.blocks import InstanceBlocks, shared_instance_blocks
 from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
+from cmsgen.synthesis.reductions import located
 
 __all__ = ["Survey", "distributed_reductions"]
 
@@ -148,9 +149,10 @@ def reduce_group(structure: Structure, fe: FEModel,
     for inst, joints, boundary in members:
         model, eigen = instance_model_pair(structure, {name: fe}, inst)
         if mode_set is None:
-            check_mode_count(structure, inst, model, list(joints), list(boundary))
-            mode_set = reduce_component(eigen, list(joints), list(boundary), spec.set,
-                                        spec.normal, spec.imaginary)
+            check_mode_count(structure, inst, eigen, list(joints), list(boundary))
+            with located(structure, inst):
+                mode_set = reduce_component(eigen, list(joints), list(boundary), spec.set,
+                                            spec.normal, spec.imaginary)
         out[inst] = shared_instance_blocks(structure, inst, model, fe, mode_set, plain)
     return mode_set, out
 

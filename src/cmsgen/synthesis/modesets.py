@@ -133,7 +133,8 @@ def instance_interfaces(structure: Structure, models: Mapping[str, FEModel],
 
 
 def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
-                      placements: Mapping[str, Placement]) -> None:
+                      placements: Mapping[str, Placement],
+                      eigen_models: Mapping[str, FEModel] | None = None) -> None:
     """Refuse a component whose mode set cannot be formed as its ``modes`` table asks.
 
     For every instance the normal modes requested must not exceed those of its mode set's
@@ -141,6 +142,11 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
     modes); no eigen-solution is computed. Raises :class:`~cmsgen.errors.InputError` naming the
     file and ``component.NAME.modes.normal`` with the maximum (or ``component.NAME.modes``
     when the set itself cannot be formed).
+
+    ``models`` (every payload folded in) give the joints' appended masses; ``eigen_models``
+    (default ``models``) the eigenproblems (:func:`~cmsgen.model.components.modes_fe`): a
+    payload appended in the synthesis only gives DOFs mass there, not in the eigenproblem,
+    whose massless DOFs are condensed and have no mode.
 
     Examples
     --------
@@ -165,7 +171,8 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
         if structure.component_of(inst).modes.set == GIVEN:
             continue                    # already reduced: its modal coordinates are kept
         joints, boundary = instance_interfaces(structure, models, placements, inst)
-        check_mode_count(structure, inst, models[inst], joints, boundary)
+        eigen = models if eigen_models is None else eigen_models
+        check_mode_count(structure, inst, eigen[inst], joints, boundary)
 
 
 def mode_set_advice(structure: Structure) -> tuple[str, ...]:
@@ -197,7 +204,8 @@ def mode_set_advice(structure: Structure) -> tuple[str, ...]:
 
 def check_mode_count(structure: Structure, inst: str, model: FEModel,
                      joints: list[Interface], boundary: list[int]) -> None:
-    """:func:`check_mode_counts` for one instance, its FE model and interfaces given.
+    """:func:`check_mode_counts` for one instance, the FE model of its eigenproblems
+    (:func:`~cmsgen.model.components.modes_fe`) and its interfaces given.
 
     Examples
     --------
@@ -266,9 +274,9 @@ def instance_mode_sets(structure: Structure, models: Mapping[str, FEModel],
     >>> sets["panel_left"].n_modes, sets["panel_left"] is sets["panel_right"]
     (12, True)
     """
-    check_mode_counts(structure, models, placements)
-    cache = ModeSetCache() if cache is None else cache
     eigen = models if eigen_models is None else eigen_models
+    check_mode_counts(structure, models, placements, eigen)
+    cache = ModeSetCache() if cache is None else cache
     specs = []
     for inst in structure.instances:
         joints, boundary = instance_interfaces(structure, models, placements, inst)

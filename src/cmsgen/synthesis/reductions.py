@@ -14,9 +14,11 @@ fixed), so the mode sets do not depend on where, or in which order, the tasks ra
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import contextlib
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
+from cmsgen.errors import InputError, ModeCountError, ModeSetError
 from cmsgen.fe.model import FEModel
 from cmsgen.model.structure import Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
@@ -24,7 +26,40 @@ from cmsgen.modes.cache import mode_set_key
 from cmsgen.modes.modeset import reduce_component
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
 
-__all__ = ["ReductionSpec", "reduce_on_worker", "reduce_specs"]
+__all__ = ["ReductionSpec", "located", "reduce_on_worker", "reduce_specs"]
+
+
+@contextlib.contextmanager
+def located(structure: Structure, instance: str) -> Iterator[None]:
+    """A :class:`~cmsgen.errors.ModeSetError` of ``instance``'s reduction as an
+    :class:`~cmsgen.errors.InputError` naming the file, the key (``component.NAME.modes``;
+    ``….modes.normal`` for a normal-mode count the eigenproblem cannot give,
+    :class:`~cmsgen.errors.ModeCountError`) and the instance.
+
+    The up-front checks (:func:`~cmsgen.synthesis.modesets.check_mode_count`) refuse such
+    requests before any reduction; this names what they cannot foresee.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> with located(s, "panel_right"):                     # doctest: +ELLIPSIS
+    ...     raise ModeCountError("13 normal modes asked of an eigenproblem with 12")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: ...platform_with_panels.toml: component.panel.modes.normal: \
+instance 'panel_right': 13 normal modes asked of an eigenproblem with 12
+    """
+    try:
+        yield
+    except ModeSetError as exc:
+        comp = structure.component_of(instance)
+        key = f"component.{comp.name}.modes"
+        if isinstance(exc, ModeCountError):
+            key += ".normal"
+        raise InputError(f"instance {instance!r}: {exc}", file=structure.path,
+                         key=key) from None
 
 
 @dataclass(frozen=True)
@@ -70,9 +105,11 @@ class ReductionSpec:
                    spec.normal, imaginary, key, fe.n_dof)
 
     def reduce(self, fe: FEModel) -> ModeSet:
-        """The mode set of this spec on its eigenproblem model ``fe``."""
-        return reduce_component(fe, list(self.interfaces), list(self.boundary), self.set,
-                                self.normal, self.imaginary)
+        """The mode set of this spec on its eigenproblem model ``fe`` (its errors
+        :func:`located`)."""
+        with located(self.structure, self.instance):
+            return reduce_component(fe, list(self.interfaces), list(self.boundary), self.set,
+                                    self.normal, self.imaginary)
 
 
 def reduce_on_worker(spec: ReductionSpec) -> ModeSet:

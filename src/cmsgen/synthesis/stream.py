@@ -42,6 +42,7 @@ from cmsgen.modes import ModeSetCache, compute_mode_set
 from cmsgen.runtime.progress import progress
 from cmsgen.synthesis.blocks import InstanceBlocks, shared_instance_blocks
 from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
+from cmsgen.synthesis.reductions import located
 
 __all__ = ["instance_reductions"]
 
@@ -103,10 +104,11 @@ def instance_reductions(structure: Structure, fes: Mapping[str, FEModel] | None 
         placements = place_instances(structure, tables, top=inst)
         joints, boundary = instance_interfaces(structure, nodes, placements, inst, rigid)
         spec = structure.component_of(inst).modes
-        mode_set = compute_mode_set(
-            eigen, joints, boundary, spec.set, spec.normal, imaginary=spec.imaginary,
-            cache=cache, before=partial(check_mode_count, structure, inst, model, joints,
-                                        boundary))
+        with located(structure, inst):
+            mode_set = compute_mode_set(
+                eigen, joints, boundary, spec.set, spec.normal, imaginary=spec.imaginary,
+                cache=cache, before=partial(check_mode_count, structure, inst, eigen, joints,
+                                            boundary))
         blocks[inst] = shared_instance_blocks(structure, inst, model, component, mode_set,
                                               plain)
         del model, eigen, component        # the instance's FE matrices end here
