@@ -12,9 +12,12 @@ import tomllib
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
-from cmsgen.api import component_modes, fe_eig
+from cmsgen.api import DEFAULT_MODES, component_modes, fe_eig
 from cmsgen.cli.main import main
+from cmsgen.fe.generators import build_generated
+from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.model.loader import parse_structure
 from thesis_tables import load_table
 
@@ -30,7 +33,8 @@ def _json(capsys, argv):
 
 def test_json_keys_and_all_three_sets(capsys):
     out = _json(capsys, ["modes", PLATFORM, "--component", "panel", "--modes", "5", "--json"])
-    assert set(out) == {"name", "component", "instance", "sets", "dof"}
+    assert set(out) == {"name", "component", "instance", "sets", "dof", "zero_modes"}
+    assert out["zero_modes"] == {"free": 0, "fixed": 0, "loaded": 0}
     assert out["component"] == "panel" and out["instance"] == "panel_left"
     assert list(out["sets"]) == ["free", "fixed", "loaded"] and out["dof"] == 150
     assert all(len(v) == 5 and v == sorted(v) for v in out["sets"].values())
@@ -69,9 +73,12 @@ def test_text_output(capsys):
 
 @pytest.mark.parametrize(("argv", "message"), [
     (["--component", "boom"], "--component: no component named 'boom'"),
-    (["--component", "panel", "--modes", "0"], "--modes: must be between 1 and 150"),
+    # the panel's 150 DOFs less its 6 rigid-body modes: the free set has 144 normal modes
+    (["--component", "panel", "--modes", "0"], "--modes: must be between 1 and 144"),
+    (["--component", "panel", "--modes", "145"], "--modes: must be between 1 and 144 (the "
+                                                 "normal modes of the free-interface"),
     (["--component", "panel", "--set", "constraint"], "invalid choice: 'constraint'"),
-], ids=["component", "count", "set"])
+], ids=["component", "count", "count-above-the-free-set", "set"])
 def test_bad_input_is_exit_2(capsys, argv, message):
     try:
         status = main(["modes", str(PLATFORM), *argv])
@@ -79,3 +86,109 @@ def test_bad_input_is_exit_2(capsys, argv, message):
         status = exc.code
     assert status == 2
     assert message in capsys.readouterr().err
+
+
+#: A clamped 2-element tube (3 nodes, 18 DOFs) carrying a 1-element arm at its tip: every set
+#: of the arm has 12 normal modes (18 DOFs, less 6 held or rigid-body ones).
+ARM = """\
+name = "small"
+root = "hub"
+
+[material.al]
+E = 7.0e10
+rho = 2700.0
+
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.05
+thickness = 0.002
+
+[component.hub]
+fe = {{ generator = "beam", length = 2.0, elements = 2, material = "al", section = "tube" }}
+modes = {{ set = "fixed", normal = 3 }}
+
+[component.arm]
+fe = {{ generator = "beam", length = 1.0, elements = 2, material = "al", section = "tube" }}
+modes = {{ set = "fixed", normal = {normal} }}
+
+[boundary]
+clamped = [1]
+
+[[attach]]
+name = "arm1"
+component = "arm"
+parent = "hub"
+parent_node = 3
+node = 1
+"""
+
+
+@pytest.mark.parametrize(("normal", "count", "warned"), [
+    (0, 12, f"12 modes, not the default {DEFAULT_MODES}"),   # keeps none: the default count
+    (4, 4, None),                                              # its own count
+    (30, 12, "12 modes, not the default 30"),                  # above what each set has
+], ids=["normal-0", "normal-4", "normal-above"])
+def test_the_default_count_is_the_components_or_the_commands(capsys, tmp_path, normal, count,
+                                                             warned):
+    """Without --modes: the component's modes.normal, or the default of the other commands
+    when that is 0 (the command lists a spectrum; it was refused as '--modes … got 0'); at most
+    what each eigenproblem has, with a warning."""
+    (tmp_path / "s.toml").write_text(ARM.format(normal=normal))
+    assert main(["modes", str(tmp_path / "s.toml"), "--component", "arm", "--json",
+                 "--quiet"]) == 0
+    captured = capsys.readouterr()
+    out = json.loads(captured.out)
+    assert [len(v) for v in out["sets"].values()] == [count] * 3
+    if warned is None:
+        assert captured.err == ""
+    else:
+        assert captured.err.count(warned) == 3          # one per set
+        assert "fixed-interface eigenproblem of 'arm' has only 12" in captured.err
+
+
+def _hinged(folder):
+    """Two 4-element tubes joined at x = 2 m by a hinge about z (all but rz tied by a
+    penalty spring: no stiffness about it), clamped at node 1. Oracle, by construction: one
+    zero-energy mode, the outer tube turning about the hinge."""
+    beam = {"generator": "beam", "length": 2.0, "elements": 4,
+            "material": {"E": 7e10, "rho": 2700.0},
+            "section": {"type": "circular_tube", "outer_diameter": 0.1, "thickness": 0.003}}
+    a = build_generated(beam, "a")
+    b = build_generated({**beam, "origin": [2.0, 0, 0], "first_node": 10}, "b")
+    k = sp.block_diag([a.stiffness, b.stiffness]).tolil()
+    tie = 1e3 * abs(a.stiffness).max()
+    for d in range(5):                                    # node 5 of a, node 10 of b
+        p, q = 24 + d, 30 + d
+        k[p, p] += tie
+        k[q, q] += tie
+        k[p, q] -= tie
+        k[q, p] -= tie
+    write_matrix_market(folder / "K.mtx", k.tocsr())
+    write_matrix_market(folder / "M.mtx", sp.block_diag([a.mass, b.mass]).tocsr())
+    write_nodes(folder / "n.csv", np.r_[a.node_ids, b.node_ids], np.vstack([a.coords, b.coords]))
+    (folder / "s.toml").write_text(
+        'name = "hinged"\nroot = "m"\n[component.m]\n'
+        'fe = { stiffness = "K.mtx", mass = "M.mtx", nodes = "n.csv" }\n'
+        'modes = { set = "fixed", normal = 4 }\n[boundary]\nclamped = [1]\n')
+    return str(folder / "s.toml")
+
+
+@pytest.mark.parametrize("form", ["json", "text"], ids=["json", "text"])
+def test_a_mechanism_is_listed_at_zero_and_labelled(capsys, tmp_path, form):
+    """A zero-energy mode the held nodes do not explain is listed (at 0 Hz, as every command
+    reports a rigid-body mode), labelled and warned of; not hidden, not printed as a
+    frequency."""
+    argv = ["modes", _hinged(tmp_path), "--component", "m", "--set", "fixed", "--modes", "3",
+            "--quiet", *(["--json"] if form == "json" else [])]
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert "1 in the fixed-interface eigenproblem" in captured.err
+    assert "a mechanism or a part connected to nothing" in captured.err
+    if form == "json":
+        out = json.loads(captured.out)
+        assert out["sets"]["fixed"][0] == 0.0 and out["sets"]["fixed"][1] > 1.0
+        assert out["zero_modes"] == {"fixed": 1}
+    else:
+        rows = captured.out.splitlines()
+        assert rows[2].split(None, 1) == ["1", "0 (zero-energy)"]
+        assert "0.000000" not in captured.out and rows[-1].startswith("zero-energy: ")

@@ -1,5 +1,11 @@
 """``cmsgen modes FILE --component NAME [--set SET] [--modes N] [--json]``: one component's
-own spectrum (free-, fixed- and loaded-interface normal modes, Tables VII-19…24)."""
+own spectrum (free-, fixed- and loaded-interface normal modes, Tables VII-19…24).
+
+The table lists the normal modes each eigenproblem keeps, its rigid-body modes left out; a
+zero-frequency mode that remains (a mechanism, a part connected to nothing:
+:mod:`cmsgen.api.modes`) is listed as ``0 (zero-energy)``, and a warning says so. The JSON
+gives it as 0.0 and counts it in ``zero_modes``.
+"""
 
 from __future__ import annotations
 
@@ -30,7 +36,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--set", default=None, choices=SPECTRUM_SETS,
                    help="one eigenproblem only (default: all three)")
     p.add_argument("--modes", type=int, default=None,
-                   help="normal modes per set (default: the component's modes.normal)")
+                   help="normal modes per set (default: the component's modes.normal, or "
+                        "20 when that is 0; at most what each set has)")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")
     add_runtime_options(p)
     add_cluster_options(p)
@@ -46,11 +53,23 @@ def run(args: argparse.Namespace) -> int:
         emit_json(rep.to_json())
         return 0
     print(f"{rep.structure.name}: component {rep.component!r} (instance {rep.instance!r}), "
-          f"{rep.n_dof} DOFs; normal modes, zero-frequency modes left out")
+          f"{rep.n_dof} DOFs; normal modes, each set's rigid-body modes left out")
     names = list(rep.sets)
     print(f"{'mode':>5}" + "".join(f" {n + ' (Hz)':>16}" for n in names))
-    for k in range(max(len(v) for v in rep.sets.values())):
-        cells = [f"{rep.sets[n][k]:>16.6f}" if k < len(rep.sets[n]) else f"{'-':>16}"
-                 for n in names]
-        print(f"{k + 1:>5} " + " ".join(cells))
+    for k in range(max((len(v) for v in rep.sets.values()), default=0)):
+        print(f"{k + 1:>5} " + " ".join(_cell(rep.sets[n], k, rep.zero.get(n, 0))
+                                         for n in names))
+    if any(rep.zero.values()):
+        print("zero-energy: a zero-frequency mode the set's held nodes do not explain (a "
+              "mechanism or a part connected to nothing: cmsgen check locates it)")
     return 0
+
+
+def _cell(hz, k: int, n_zero: int) -> str:
+    """Mode ``k`` of a set's frequencies ``hz``, 16 wide: ``-`` past its end, ``0
+    (zero-energy)`` for one of its ``n_zero`` leading zero-frequency modes."""
+    if k >= len(hz):
+        return f"{'-':>16}"
+    if k < n_zero:
+        return f"{'0 (zero-energy)':>16}"
+    return f"{hz[k]:>16.6f}"
