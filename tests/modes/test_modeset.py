@@ -13,8 +13,10 @@ import pytest
 import scipy.linalg as sla
 
 from cmsgen.errors import ModeSetError, NumericalWarning
+from cmsgen.fe.generators import build_generated
 from cmsgen.geometry.rotations import dcm
 from cmsgen.modes import MODE_SETS, Interface, compute_mode_set
+from cmsgen.modes.modeset import reduce_component
 
 CL, REV = (True, True, True), (True, False, True)      # revolute: free about joint y
 FRAME = dcm("zyx", [20.0, -35.0, 50.0])
@@ -255,3 +257,21 @@ def test_absent_dofs_are_removed(make_ladder, set_):
     assert a.kinds == b.kinds and np.abs(b.vectors[fe.n_dof:]).max() == 0.0
     np.testing.assert_allclose(b.frequencies_hz, a.frequencies_hz, rtol=1e-10)
     np.testing.assert_allclose(np.abs(b.vectors[: fe.n_dof]), np.abs(a.vectors), atol=1e-9)
+
+
+@pytest.mark.parametrize(("action", "shown"), [("default", 1), ("always", 2)],
+                         ids=["default-once", "always-every-time"])
+def test_a_warning_of_two_reductions_is_shown_as_python_shows_it(action, shown):
+    """A reduction records its warnings (ModeSet.notes) and issues them again; two reductions
+    with the same text (one component, two instances) show it once under the default action,
+    as one warnings.warn line would, and every time under "always"."""
+    fe = build_generated({"generator": "beam", "length": 4.0, "elements": 8,
+                          "material": {"E": 7e10, "rho": 2700.0},
+                          "section": {"type": "circular_tube", "outer_diameter": 0.05,
+                                      "thickness": 0.002}}, "component.boom.fe")
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter(action)
+        for _ in range(2):                       # one split bending pair each
+            ms = reduce_component(fe, [], [], "free", 1)
+    assert len(seen) == shown and "repeated root" in str(seen[0].message)
+    assert len(ms.notes) == 1                    # recorded whether shown or not

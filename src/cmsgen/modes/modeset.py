@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import sys
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -139,6 +140,39 @@ def _category(name: str) -> type[Warning]:
     return found if isinstance(found, type) and issubclass(found, Warning) else UserWarning
 
 
+#: The warnings filters in force when a reduction last issued a warning again, and the
+#: (category, text) pairs issued under them (:func:`_reissue`).
+_issued: tuple[list, tuple, set[tuple[type[Warning], str]]] | None = None
+
+
+def _action(text: str, category: type[Warning], module: str) -> str:
+    """The action of the first of ``warnings.filters`` that matches (as ``warnings.warn``
+    picks it; a filter on a line number is not matched)."""
+    for action, message, cat, mod, lineno in warnings.filters:
+        if ((message is None or message.match(text)) and issubclass(category, cat)
+                and (mod is None or mod.match(module)) and lineno == 0):
+            return action
+    return warnings.defaultaction
+
+
+def _reissue(text: str, category: type[Warning]) -> None:
+    """``warnings.warn(text, category)`` at the caller's caller, once per text under the
+    actions that show a warning once ("default", "module", "once"), as one
+    ``warnings.warn`` line would: the ``catch_warnings`` that records each reduction resets
+    Python's own registry of warnings shown, and the same text (a component reduced for two
+    instances) would be shown again."""
+    global _issued
+    filters = warnings.filters
+    if _issued is None or _issued[0] is not filters or _issued[1] != tuple(filters):
+        _issued = (filters, tuple(filters), set())           # new filters: shown afresh
+    module = sys._getframe(2).f_globals.get("__name__", "<string>")
+    if _action(text, category, module) in ("default", "module", "once"):
+        if (category, text) in _issued[2]:
+            return
+        _issued[2].add((category, text))
+    warnings.warn(text, category, stacklevel=3)
+
+
 def issue_notes(ms: ModeSet, source: str | None = None) -> None:
     """Issue again the warnings of the reduction that computed ``ms`` (:attr:`ModeSet.notes`,
     same categories and texts): a mode set reused from a cache says what its computation
@@ -162,7 +196,7 @@ def issue_notes(ms: ModeSet, source: str | None = None) -> None:
     for name, message in ms.notes:
         if source and ms.source and source != ms.source:
             message = message.replace(ms.source, source)
-        warnings.warn(message, _category(name), stacklevel=2)
+        _reissue(message, _category(name))
 
 
 def _loaded_mass(fe: FEModel, interfaces: Sequence[Interface]) -> sp.csr_matrix:
@@ -329,7 +363,7 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
         ms = _reduce(fe, interfaces, boundary, set, normal, imaginary)
     notes = []
     for w in seen:
-        warnings.warn(w.message, w.category, stacklevel=2)      # as the reduction issued it
+        _reissue(str(w.message), w.category)                    # as the reduction issued it
         if not issubclass(w.category, _NOT_NOTES):
             notes.append((_category_name(w.category), str(w.message)))
     return dataclasses.replace(ms, notes=tuple(notes), source=str(fe.source))
