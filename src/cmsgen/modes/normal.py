@@ -44,6 +44,7 @@ from cmsgen.analysis.sturm import definite_inertia
 from cmsgen.errors import ModeCountError, ModelError, NumericalWarning
 from cmsgen.modes.definite import definite_eigh
 from cmsgen.modes.factor import Solver, factorise
+from cmsgen.runtime.threads import small_dense
 
 __all__ = ["DENSE_LIMIT", "PROBE_SEED", "SPLIT_RTOL", "Probe", "default_shift", "normal_modes",
            "random_probe"]
@@ -105,6 +106,7 @@ def _refuse_indefinite_mass(mass: sp.csr_matrix, source: str) -> None:
 _NEGATIVE_MU = 1e-9
 
 
+@small_dense()
 def _dense(k: sp.spmatrix, m: sp.spmatrix, shift: float, source: str = ""
            ) -> tuple[np.ndarray, np.ndarray]:
     """All finite eigenpairs: eigh(K, M), or eigh(M, K − σM) when M is singular.

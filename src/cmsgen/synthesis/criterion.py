@@ -37,6 +37,7 @@ from cmsgen.fe.zero_energy import data_zero_bound
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
+from cmsgen.runtime.threads import small_dense
 from cmsgen.synthesis.modesets import instance_interfaces
 
 __all__ = ["HIGH_BELOW", "LOW_FROM", "LocalDeformation", "deformation_class", "fundamental_hz",
@@ -123,10 +124,12 @@ def deformation_class(ratio: float) -> str:
     return "low" if ratio >= LOW_FROM else "high" if ratio <= HIGH_BELOW else "medium"
 
 
+@small_dense()
 def spectrum_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray,
                 n_modes: int) -> np.ndarray:
     """The lowest ``n_modes`` non-zero frequencies (Hz) of ``fe`` (mass + ``extra_mass``) with
-    DOFs ``fixed`` held (fewer if the problem has fewer).
+    DOFs ``fixed`` held (fewer if the problem has fewer). On one BLAS thread, so that the
+    spectrum is the same bit for bit in this process and on a worker.
 
     Examples
     --------
@@ -146,6 +149,7 @@ def spectrum_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray,
     return f[f > 0.0][:n_modes]
 
 
+@small_dense()
 def fundamental_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray) -> float:
     """Lowest non-zero frequency (Hz) of ``fe`` (mass + ``extra_mass``) with DOFs ``fixed``
     held.

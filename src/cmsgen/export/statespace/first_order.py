@@ -149,9 +149,10 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
     if truncate is not None:
         n_rigid = int(np.count_nonzero(~flex))
         if not max(1, n_rigid) <= truncate <= n:
-            raise InputError(f"must be between {max(1, n_rigid)} (the rigid-body modes, kept "
-                             f"whole: any fewer is an arbitrary part of them) and {n} (the "
-                             f"order of the model), got {truncate}", key="truncate")
+            low = (f"{n_rigid} (the rigid-body modes, kept whole: any fewer is an arbitrary "
+                   "part of them)" if n_rigid else "1")
+            raise InputError(f"must be between {low} and {n} (the order of the model), got "
+                             f"{truncate}", key="truncate")
         p = phi[:, :truncate]
         # the rigid-body modes at exactly ω² = 0 (as eig classifies them), not at round-off
         lam_t = np.where(flex[:truncate], lam[:truncate], 0.0)
