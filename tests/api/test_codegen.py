@@ -317,3 +317,27 @@ def test_any_instance_name_the_loader_accepts_builds(library_functions, tmp_path
     u = np.zeros(ref["dynamics"].size1_in(1))
     assert_same_wherever(np.array(got["dynamics"](np.r_[q, qd], u)),
                          np.array(ref["dynamics"](np.r_[q, qd], u)))
+
+
+@pytest.mark.parametrize(("inputs", "outputs", "told"),
+                         [(None, None, "no inputs and no outputs"),
+                          (["beam:41:uz"], None, "no outputs"),
+                          (None, ["beam:41:uz"], "no inputs")],
+                         ids=["neither", "no-outputs", "no-inputs"])
+def test_a_library_without_inputs_or_outputs_is_told(tmp_path, monkeypatch, inputs, outputs,
+                                                     told):
+    """The bundled Timoshenko beam has no [[load]] and no [[output]]: its _linear_ss had B
+    of 0 columns and C of 0 rows, without a word."""
+    from cmsgen.errors import InputWarning
+
+    class Built(Exception):
+        pass
+
+    def stop(*args, **kwargs):
+        raise Built
+
+    monkeypatch.setattr("cmsgen.export.dynamics.structure_codegen.model_functions", stop)
+    with pytest.warns(InputWarning, match=told + r" \(the file has no"), \
+            pytest.raises(Built):
+        codegen(MODELS / "timoshenko_beam.toml", tmp_path / "gen", inputs=inputs,
+                outputs=outputs)

@@ -173,7 +173,7 @@ def test_cli_writes_abcd(joint_file, tmp_path, capsys, suffix):
 def test_cli_bad_suffix(joint_file, tmp_path, capsys):
     assert main(["ss", str(joint_file), "-o", str(tmp_path / "m.csv"), "--input", "b1:11:uz",
                  "--output", "b1:11:uz"]) == 2
-    assert ".npz or .mat" in capsys.readouterr().err
+    assert "NAME.npz or NAME.mat" in capsys.readouterr().err
 
 
 def test_driven_axis_acceleration_input(tmp_path):

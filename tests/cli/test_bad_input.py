@@ -861,7 +861,9 @@ CASES = [
       ("--modes", "between 1 and")),
     C("cost-explicit-modes-too-many", ("cost", S, "--modes", "30"), ("--modes", "at most")),
     # --- ss ---
-    C("ss-out-wrong-suffix", with_opt(SS, "-o", "out.txt"), ("-o", ".npz or .mat")),
+    C("ss-out-wrong-suffix", with_opt(SS, "-o", "out.txt"), ("-o", "NAME.npz or NAME.mat")),
+    # a file named '.npz' has no suffix: refused after the computation before
+    C("ss-out-suffix-alone", with_opt(SS, "-o", ".npz"), ("-o", "NAME.npz or NAME.mat")),
     C("ss-out-onto-folder", with_opt(SS, "-o", "o.npz"), ("-o", "folder"),
       {**base(), "o.npz": None}),
     C("ss-out-under-file", with_opt(SS, "-o", "f/o.npz"), ("-o", "is a file"),

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from cmsgen.api.common import _structure
-from cmsgen.errors import FastPathWarning, InputError
+from cmsgen.errors import FastPathWarning, InputError, InputWarning
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
@@ -101,6 +101,14 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
         outputs = [f"{o.dof}:{o.quantity}" for o in structure.outputs]
     if len(set(inputs)) != len(inputs):
         raise InputError(f"an input is given twice: {list(inputs)}", key="inputs")
+    empty = [k for k, v in (("inputs", inputs), ("outputs", outputs)) if not v]
+    if empty:
+        tables = " and no ".join("[[load]]" if k == "inputs" else "[[output]]" for k in empty)
+        shapes = " and ".join("B with 0 columns" if k == "inputs" else "C with 0 rows"
+                              for k in empty)
+        warnings.warn(f"{structure.path}: no {' and no '.join(empty)} (the file has no "
+                      f"{tables} and none were given): {structure.name}_linear_ss has "
+                      f"{shapes}", InputWarning, stacklevel=3)
     with (stage("model functions (synthesis, symbolic model, linear state space)"),
           open_runner(workers, scheduler) as run):
         funcs, names = model_functions(structure, list(inputs), list(outputs), cache=cache,

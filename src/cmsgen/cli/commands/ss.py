@@ -5,6 +5,7 @@ state-space export."""
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from cmsgen.cli.common import (
     CLUSTER_FLAGS,
@@ -63,8 +64,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Build the model, write A, B, C, D and report."""
-    if not str(args.out).lower().endswith((".npz", ".mat")):
-        raise InputError(f"{args.out}: the output file must end in .npz or .mat", key="-o")
+    if Path(args.out).suffix.lower() not in (".npz", ".mat"):   # '.npz' alone has no suffix
+        raise InputError(f"{args.out}: the output file must be NAME.npz or NAME.mat",
+                         key="-o")
     check_output_file(args.out, "-o")
     from cmsgen.api import state_space
     from cmsgen.export.statespace.first_order import write_ss

@@ -200,7 +200,7 @@ def write_ss(path: str | Path, sys: control.StateSpace) -> Path:
     path = Path(path)
     suffix = path.suffix.lower()
     if suffix not in (".npz", ".mat"):
-        raise InputError(f"{path}: the output file must end in .npz or .mat", key="path")
+        raise InputError(f"{path}: the output file must be NAME.npz or NAME.mat", key="path")
     arrays = {"A": sys.A, "B": sys.B, "C": sys.C, "D": sys.D}
     names = {"state_names": sys.state_labels, "input_names": sys.input_labels,
              "output_names": sys.output_labels}
