@@ -155,3 +155,15 @@ def test_cli_json(capsys, write_toml):
 def test_cli_bad_modes(capsys, write_toml):
     assert main(["cost", str(write_toml(beam_tree_toml(normal="3"))), "--modes", "0"]) == 2
     assert "--modes: must be at least 1" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("columns", ["profile", "factor"])
+def test_identical_instances_report_the_c_of_the_one_reduced(columns):
+    """With columns = "factor" an identical instance reported its profile C (2.8 beside its
+    twin's 2.883): it is not factorised again, so it takes its twin's."""
+    m = cost_model(load_structure(PLATFORM), 6, columns=columns)
+    by_component: dict[str, set[float]] = {}
+    for c in m.components:
+        by_component.setdefault(c.component, set()).add(c.c)
+    assert any(sum(c.component == k for c in m.components) > 1 for k in by_component)
+    assert all(len(v) == 1 for v in by_component.values()), by_component

@@ -77,7 +77,7 @@ def factor_columns(stiffness: sp.spmatrix, mass: sp.spmatrix, permc_spec: str = 
     return float(lu.L.nnz + lu.U.nnz) / (2.0 * k.shape[0])
 
 
-def _component(structure: Structure, models, placements, inst: str, seen: set,
+def _component(structure: Structure, models, placements, inst: str, seen: dict,
                columns: str) -> ComponentCost:
     from cmsgen.modes.dofsets import build_dof_sets
     from cmsgen.modes.imaginary import default_imaginary_nodes
@@ -108,11 +108,12 @@ def _component(structure: Structure, models, placements, inst: str, seen: set,
     key = (structure.component_of(inst).name, spec,
            tuple((j.node, tuple(j.locked), j.inboard) for j in joints), tuple(boundary))
     first = key not in seen
-    seen.add(key)
     n = fe.n_dof
     k_ee = fe.stiffness[eig][:, eig]
-    c = (active_columns(k_ee) if columns == "profile" or not first
-         else factor_columns(k_ee, fe.mass[eig][:, eig]))
+    if first:   # an identical instance reports the C of the one reduced (not factorised again)
+        seen[key] = (active_columns(k_ee) if columns == "profile"
+                     else factor_columns(k_ee, fe.mass[eig][:, eig]))
+    c = seen[key]
     return ComponentCost(inst, structure.component_of(inst).name, int(eig.size), n, c,
                          int(normal), int(static), rigid, first, float(fe.mass.nnz) / float(n * n))
 
@@ -143,7 +144,7 @@ def cost_model(structure: Structure, n_modes: int = 30, columns: str = "profile"
     fes = build_components(structure)
     placements = place_instances(structure, fes)
     models = {i: instance_fe(structure, fes, i) for i in structure.instances}
-    seen: set = set()
+    seen: dict = {}
     comps = tuple(_component(structure, models, placements, i, seen, columns)
                   for i in structure.instances)
     g = assemble_global(structure, fes)
