@@ -112,3 +112,37 @@ def test_without_the_bound_the_single_precision_frame_is_called_indefinite(tmp_p
     monkeypatch.setattr(zero_energy, "rigid_residuals", lambda k, y: np.ones(y.shape[1]))
     with pytest.raises(IndefiniteError):
         fe_eig(single, 12)
+
+
+@pytest.mark.parametrize("k_spring", [50.0, 500.0], ids=["50-N-m", "500-N-m"])
+def test_a_soft_spring_on_double_data_is_flexible_in_every_command(tmp_path, k_spring):
+    """A free 4 m tube (10 elements) imported in full digits with a soft spring to ground
+    at node 6 uz: 50 N/m leaves a Ritz residual of 7.5e-8 ‖K‖₁, below the single-precision
+    floor the data bound had for double data, so fe-eig called its 0.40 Hz mode rigid while
+    eig counted 5 rigid-body modes; the floor for double data is now 1e-10 (oracle: dense
+    eigh, 5 zeros then the spring)."""
+    from cmsgen.fe.generators import build_generated
+    from cmsgen.fe.io import write_matrix_market, write_nodes
+
+    fe = build_generated({"generator": "beam", "length": 4.0, "elements": 10,
+                          "direction": [1.0, 0.3, 0.2],
+                          "material": {"E": 7e10, "rho": 2700.0, "nu": 0.3},
+                          "section": {"type": "circular_tube", "outer_diameter": 0.08,
+                                      "thickness": 0.003}}, "b")
+    k = fe.stiffness.tolil()
+    k[6 * 5 + 2, 6 * 5 + 2] += k_spring
+    write_matrix_market(tmp_path / "K.mtx", k.tocsr())
+    write_matrix_market(tmp_path / "M.mtx", fe.mass)
+    write_nodes(tmp_path / "n.csv", fe.node_ids, fe.coords)
+    path = tmp_path / "s.toml"
+    path.write_text('name = "b"\nroot = "b"\n[component.b]\nfe = { stiffness = "K.mtx", '
+                    'mass = "M.mtx", nodes = "n.csv" }\nmodes = { set = "free", normal = 12 }\n')
+    lam = sla.eigh(k.toarray(), fe.mass.toarray(), eigvals_only=True)[:7]
+    spring_hz = np.sqrt(lam[5]) / (2 * np.pi)
+    assert np.abs(lam[:5]).max() < 1e-3 < lam[5]
+    fe_hz = np.asarray(fe_eig(path, 8).result.frequencies_hz)
+    rep = eig(path, 8)
+    for hz in (fe_hz, np.asarray(rep.cms_hz)):
+        assert np.all(hz[:5] == 0.0)
+        assert hz[5] == pytest.approx(spring_hz, rel=1e-8)
+    assert rep.n_rigid == 5

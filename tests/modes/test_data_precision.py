@@ -5,8 +5,11 @@ rigid-body modes for the mode sets, model D, the modal state space and the crite
 The rounding of the stored values leaves K Φ_r at 2.7e-8 (7 digits) and 5.4e-7 (6 digits)
 of ‖K‖ ‖Φ_r‖: above the 1e-8 of the strain-free test, the free set kept 4 (or 0) rigid-body
 modes and two rigid motions as 'normal' modes at 0.18 Hz; projected onto modes whose
-stiffness is 1e4 times smaller than K's, the same rounding coupled the rigid and the
-flexible coordinates of model D (1.9e-3) and gave the criterion a negative eigenvalue."""
+stiffness is 1e4 times smaller than K's, the same rounding couples the rigid and the
+flexible coordinates of model D (a strain of 1.9e-3, which the modal state space refused)
+and gave the criterion a negative eigenvalue. Zeroing model D's rigid stiffness rows instead
+made a constraint-set tree indefinite (−3.3e7 rad²/s²): they are kept, and the modal basis
+accepts a rigid column whose energy is within eig's zero bound."""
 
 from __future__ import annotations
 
@@ -77,3 +80,20 @@ def test_rounded_text_gives_the_criterion_of_the_exact_file(tmp_path, exact, dig
     # the data's own perturbation of the spectrum: ≤ 100 u (u = ½ 10^(1−d)); 2e-5 measured
     # at 7 digits
     assert abs(got / exact[1] - 1.0) <= 100 * 0.5 * 10.0 ** (1 - digits)
+
+
+@pytest.mark.parametrize("digits", [7, 6], ids=["7-digits", "6-digits"])
+def test_rounded_text_in_a_tree_gives_the_exact_files_spectrum(tmp_path, digits):
+    d0, d1 = tmp_path / "exact", tmp_path / "rounded"
+    d0.mkdir()
+    d1.mkdir()
+    p0 = _frame(d0, None, "constraint", arm=True)
+    p1 = _frame(d1, digits, "constraint", arm=True)
+    ref, got = (np.asarray(eig(p, 16).cms_hz) for p in (p0, p1))
+    assert np.all(got[:6] == 0.0) and np.all(ref[:6] == 0.0)
+    # the rounding moves model D's spectrum as much as it moves the global FE model's (the
+    # oracle of what the data resolve): 5.3e-5 against the FE's 6.0e-5 at 7 digits, 1.3e-4
+    # against 1.4e-4 at 6
+    fe0, fe1 = (np.asarray(fe_eig(p, 16).result.frequencies_hz)[6:] for p in (p0, p1))
+    moved = float(np.abs(fe1 / fe0 - 1.0).max())
+    assert 0.0 < moved and float(np.abs(got[6:] / ref[6:] - 1.0).max()) <= 1.5 * moved

@@ -23,11 +23,17 @@ from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 
-__all__ = ["DOUBLE", "RIGID_TOL", "SINGLE", "data_precision", "data_zero_bound",
+__all__ = ["COMPUTED", "DOUBLE", "RIGID_TOL", "SINGLE", "data_precision", "data_zero_bound",
            "rigid_residuals", "rigid_ritz", "rigid_ritz_hz", "zero_bound", "zero_threshold"]
 
 #: Unit round-offs of double and single precision (2⁻⁵³, 2⁻²⁴).
 DOUBLE, SINGLE = 2.0 ** -53, 2.0 ** -24
+
+#: Largest rigid-body residual ‖K y‖ / (‖K‖₁ ‖y‖) of data stored in double precision that
+#: counts as the computation's own error (a Nastran superelement written in full digits:
+#: 1.5e-12); a real soft spring to ground is above it (50 N/m on a beam of ‖K‖₁ 6.7e8:
+#: 7.5e-8, which the single-precision floor this replaced called rounding).
+COMPUTED = 1e-10
 
 
 def rigid_residuals(k: sp.csr_matrix, phi: np.ndarray) -> np.ndarray:
@@ -146,8 +152,8 @@ def data_zero_bound(fe: FEModel) -> float:
     """λ_d = 4 max |θ_i| — the eigenvalue magnitude to which ``fe``'s own data resolve its
     zero-energy modes: θ_i, y_i the Rayleigh–Ritz pairs of (K, M) on the rigid-body modes Φ_r
     of its coordinates, over those whose residual ‖K y_i‖ / (‖K‖₁ ‖y_i‖) is at most
-    max(2⁻²⁴, 2u), u = :func:`data_precision` of K: rigid motions whose energy the data's
-    digits (or a double computation's own error, at most single precision) explain.
+    max(1e-10, 2u), u = :func:`data_precision` of K: rigid motions whose energy the data's
+    digits (or a double computation's own error, up to :data:`COMPUTED`) explain.
 
     A file's limited digits (a single-precision OP4, DMIG in small fields, a Matrix Market
     file of 7 digits) perturb K's null space: a 462-DOF frame stored in single precision
@@ -191,7 +197,7 @@ def zero_bound(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
         return 0.0
     theta, y = ritz
     res = rigid_residuals(k, y)
-    tol = SINGLE
-    if np.any(res > tol):               # the stored digits matter only above single precision
+    tol = COMPUTED
+    if np.any(res > tol):               # the stored digits matter only above that
         tol = max(tol, 2.0 * data_precision(k.data))
     return 4.0 * float(np.abs(theta[res <= tol]).max(initial=0.0))

@@ -27,7 +27,6 @@ from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.fe.zero_energy import data_zero_bound
 from cmsgen.model.structure import Damping, Structure
 from cmsgen.modes import ModeSet
-from cmsgen.modes.rigid_columns import stored_precision
 from cmsgen.runtime.threads import small_dense
 
 __all__ = ["InstanceBlocks", "instance_blocks", "shared_instance_blocks"]
@@ -138,27 +137,6 @@ def _project(a, phi: np.ndarray, rigid: np.ndarray, absolute: bool = False) -> n
     return 0.5 * (p + p.T)
 
 
-def _strain_free_rigid(stiff: np.ndarray, n_rigid: int, fe: FEModel) -> np.ndarray:
-    """The projected stiffness (m + 6, m + 6), with the rows and columns of the rigid-body
-    motions (the mode set's ``n_rigid`` first columns and the six rigid-body modes last) set
-    to exactly zero, as model D writes its stiffness (eq. IV-20: modal stiffness only), when
-    what K gives them is the rounding of values stored with fewer digits than a double
-    (:func:`~cmsgen.modes.rigid_columns.stored_precision` > 1e-12): a file of 7 digits
-    leaves 2.7e-8 ‖K‖ there, which the projection onto modes of a much smaller ‖K̄‖ turned
-    into a coupling of 1.9e-3 and a negative eigenvalue. A model computed or stored in
-    double precision keeps its projection as it is (its round-off, and a superelement's own
-    1e-8, are what its global FE model has too)."""
-    rigid = np.r_[np.arange(n_rigid), np.arange(stiff.shape[0] - 6, stiff.shape[0])]
-    scale = float(np.abs(stiff).max(initial=0.0))
-    if (scale == 0.0 or np.abs(stiff[rigid]).max(initial=0.0) <= 1e-12 * scale
-            or stored_precision(fe) <= 1e-12):
-        return stiff
-    out = stiff.copy()
-    out[rigid, :] = 0.0
-    out[:, rigid] = 0.0
-    return out
-
-
 @small_dense()
 def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
                     damping: Damping) -> InstanceBlocks:
@@ -194,7 +172,7 @@ def instance_blocks(fe: FEModel, mode_set: ModeSet, junction_node: int | None,
     rigid = rigid_body_modes(fe.coords, origin)
     rigid[fe.absent] = 0.0
     phi = np.asarray(mode_set.vectors)
-    stiff = _strain_free_rigid(_project(fe.stiffness, phi, rigid), mode_set.n_rigid, fe)
+    stiff = _project(fe.stiffness, phi, rigid)
     visc = (_project(damper_matrix(fe, damping.dampers), phi, rigid) if damping.dampers
             else np.zeros_like(stiff))
     return InstanceBlocks(fe=node_table(fe), mode_set=mode_set, origin=origin,

@@ -118,7 +118,7 @@ def test_mat_readable_arrays_named_abcd(tmp_path):
 
 def test_bad_suffix_writes_nothing(tmp_path):
     sys = second_order_to_ss(M0, K, B, displacement=OUT)
-    with pytest.raises(InputError, match=r"\.npz or \.mat"):
+    with pytest.raises(InputError, match=r"NAME\.npz or NAME\.mat"):
         write_ss(tmp_path / "m.txt", sys)
     assert list(tmp_path.iterdir()) == []
 

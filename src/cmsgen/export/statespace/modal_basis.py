@@ -29,7 +29,13 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes, frequencies_hz, roundoff
+from cmsgen.analysis.zero_modes import (
+    RIGID_HZ,
+    classify_modes,
+    frequencies_hz,
+    rigid_eigenvalue,
+    roundoff,
+)
 from cmsgen.errors import ModelError
 from cmsgen.synthesis.reduced import ReducedModel
 from cmsgen.synthesis.rigid_motion import rigid_columns
@@ -141,17 +147,30 @@ def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
     n6 = model.blocks[model.structure.root].mode_set.n_rigid
     names6, names_m = list(names[:n6]), list(names[n6:])
     r6, mech = rig[:, :n6], rig[:, n6:]
-    k_norm = max(float(np.linalg.norm(k_, 2)), 1e-300)
-    strain = np.linalg.norm(k_ @ rig, axis=0) / (k_norm * np.linalg.norm(rig, axis=0))
-    if strain.size and strain.max() > STRAIN_FREE:
-        bad = (names6 + names_m)[int(np.argmax(strain))]
-        raise ModelError(f"{bad} is not a zero-frequency motion of the model "
-                         f"(‖K r‖ / ‖K‖ ‖r‖ = {strain.max():.2e} > {STRAIN_FREE:g})")
-    lam, vec, _, _ = scaled_eigh(k_, m_, "modal basis")    # as eig (reduced_eigen)
-    own = mass is None and stiffness is None      # model D's K: eig's round-off bound
+    # model D's own K (not one linearised elsewhere): eig's round-off and data bound
+    own = ((mass is None or mass is model.mass)
+           and (stiffness is None or stiffness is model.stiffness))
 
     def bound(v: np.ndarray) -> np.ndarray:
         return eigen_roundoff(model, v) if own else roundoff(k_, v)
+
+    k_norm = max(float(np.linalg.norm(k_, 2)), 1e-300)
+    strain = np.linalg.norm(k_ @ rig, axis=0) / (k_norm * np.linalg.norm(rig, axis=0))
+    # or a zero-frequency motion as eig classifies one: its Rayleigh quotient within the
+    # cut-off and the round-off (or data) bound — a file of 7 digits leaves 2.7e-8 ‖K‖ in
+    # K Φ_r, which model D's much smaller ‖K‖ sees as a strain of 1.9e-3
+    mr = np.einsum("ij,ij->j", rig, m_ @ rig)
+    unit = rig / np.sqrt(np.where(mr > 0, mr, 1.0))
+    rho = np.einsum("ij,ij->j", unit, k_ @ unit)
+    zero = np.abs(rho) <= np.maximum(rigid_eigenvalue(RIGID_HZ), bound(unit))
+    bad_cols = (strain > STRAIN_FREE) & ~zero
+    if bad_cols.any():
+        i = int(np.argmax(np.where(bad_cols, strain, -1.0)))
+        raise ModelError(f"{(names6 + names_m)[i]} is not a zero-frequency motion of the "
+                         f"model (‖K r‖ / ‖K‖ ‖r‖ = {strain[i]:.2e} > {STRAIN_FREE:g}, and "
+                         f"its energy rᵀKr / rᵀMr = {rho[i]:.3g} rad²/s² is above the zero "
+                         "bound)")
+    lam, vec, _, _ = scaled_eigh(k_, m_, "modal basis")    # as eig (reduced_eigen)
 
     lam, vec, hz, _ = classify_modes(lam, vec, k_, m_, RIGID_HZ, bound)
     n_zero = int(np.count_nonzero(hz == 0.0))
