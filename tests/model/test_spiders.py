@@ -194,3 +194,28 @@ def test_clamping_a_tied_node_is_refused(capsys, tmp_path) -> None:
             "500") in err
     path.write_text(text + "\n[boundary]\nclamped = [500]\n")
     assert main(["check", str(path)]) == 0
+
+
+def test_an_rbe3_refuses_exactly_the_dofs_it_eliminates(capsys, tmp_path) -> None:
+    """An RBE3 solves six of its nodes' translations for its centre: a load or output on one
+    of them vanished (check accepted it, frf refused it). Oracle: the DOFs absent from the
+    spidered instance model; every other DOF of the face is accepted."""
+    from cmsgen.model.components import build_components, instance_fe
+    from cmsgen.model.loader import load_structure
+
+    path = tmp_path / "s.toml"
+    path.write_text(_toml(_rbe("rbe3")))
+    s = load_structure(path)
+    fe = instance_fe(s, build_components(s), "block")
+    absent = {(int(n), d) for n in FACE for d, name in enumerate(("ux", "uy", "uz"))
+              if fe.absent[fe.node_dofs(n)[d]]}
+    assert len(absent) == 6
+    for n in FACE:
+        for d, name in enumerate(("ux", "uy", "uz")):
+            path.write_text(_toml(_rbe("rbe3"), extra=f'[[load]]\ndof = "block:{n}:{name}"\n'))
+            code = main(["check", str(path)])
+            err = capsys.readouterr().err
+            assert code == (2 if (n, d) in absent else 0), (n, name, err)
+            if code == 2:
+                assert f"load[0].dof: node {n} of 'block' is tied to the centre 500 of the " \
+                       "RBE3 spider attach[0].node" in err

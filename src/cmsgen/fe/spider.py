@@ -42,7 +42,7 @@ from cmsgen.errors import ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import skew
 
-__all__ = ["RANK_TOL", "rbe2", "rbe3", "rbe3_fit", "rigid_map"]
+__all__ = ["RANK_TOL", "rbe2", "rbe3", "rbe3_eliminated", "rbe3_fit", "rigid_map"]
 
 #: Smallest eigenvalue, relative to the largest, of the length-scaled 6 × 6 normal matrix of
 #: a spider's rigid fit below which the centre's motion is not determined (collinear nodes).
@@ -190,6 +190,21 @@ def _held(fe: FEModel, centre_id: int, centre: np.ndarray, nodes: np.ndarray) ->
     return _extended(fe, centre_id, centre, s, fe.absent.copy(), "rbe2 (held nodes)", p)
 
 
+def rbe3_eliminated(g: np.ndarray) -> np.ndarray:
+    """The six of the nodes' translations (columns of the RBE3 map G (6, 3k),
+    :func:`rbe3_fit`: node j's ux, uy, uz are columns 3j … 3j + 2) that :func:`rbe3`
+    eliminates: those a column-pivoted QR of G picks first, ascending.
+
+    Examples
+    --------
+    >>> xyz = np.array([[1.0, 0, 0], [0, 1.0, 0], [-1.0, -1.0, 0]])
+    >>> rbe3_eliminated(rbe3_fit(xyz, np.ones(3))).size
+    6
+    """
+    piv = sla.qr(g, mode="r", pivoting=True)[1]
+    return np.sort(piv[:6])
+
+
 def rbe3(fe: FEModel, centre_id: int, centre: np.ndarray, nodes: np.ndarray,
          weights: np.ndarray | None = None) -> FEModel:
     """``fe`` with a centre node ``centre_id`` at ``centre`` that interpolates ``nodes`` (RBE3).
@@ -225,8 +240,8 @@ def rbe3(fe: FEModel, centre_id: int, centre: np.ndarray, nodes: np.ndarray,
         bad = int(nodes[np.flatnonzero(fe.absent[trans].reshape(-1, 3).any(axis=1))[0]])
         raise ModelError(f"rbe3: node {bad} lacks some of its translations ux, uy, uz")
     g = rbe3_fit(fe.coords[k] - centre, w)
-    piv = sla.qr(g, mode="r", pivoting=True)[1]
-    m, o = np.sort(piv[:6]), np.sort(piv[6:])
+    m = rbe3_eliminated(g)
+    o = np.setdiff1d(np.arange(g.shape[1]), m)
     gm_inv = np.linalg.inv(g[:, m])
     n6 = fe.n_dof
     keep = np.setdiff1d(np.arange(n6), trans[m])

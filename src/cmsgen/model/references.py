@@ -12,8 +12,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from cmsgen.errors import InputError
-from cmsgen.fe.model import FEModel
+from cmsgen.errors import InputError, ModelError
+from cmsgen.fe.model import DOF_NAMES, FEModel
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
@@ -135,9 +135,11 @@ def _payload_dofs(fe: FEModel, payload, key: str, structure: Structure) -> None:
 
 
 def _refuse_tied(structure: Structure, fe_of) -> None:
-    """Refuse clamps, payloads, dampers, imaginary constraints, loads and outputs on a node an
-    RBE2 spider ties to its centre: the spider eliminates the node's DOFs, so what was put on
+    """Refuse clamps, payloads, dampers, imaginary constraints, loads and outputs on a node
+    whose DOFs a spider eliminates — every node of an RBE2, the nodes of the six translations
+    an RBE3 solves for its centre (:func:`cmsgen.fe.spider.rbe3_eliminated`): what was put on
     them would vanish from the model without a word."""
+    from cmsgen.fe.spider import rbe3_eliminated, rbe3_fit
     from cmsgen.model.spiders import instance_spiders, spider_nodes
 
     tied: dict[str, dict[int, object]] = {}
@@ -145,15 +147,36 @@ def _refuse_tied(structure: Structure, fe_of) -> None:
         fe = fe_of(inst)
         if fe is None:
             continue
-        tied[inst] = {int(n): sp_ for sp_ in instance_spiders(structure, inst)
-                      if sp_.kind == "rbe2" for n in spider_nodes(fe, sp_, structure.path)}
+        tied[inst] = {}
+        for sp_ in instance_spiders(structure, inst):
+            nodes = spider_nodes(fe, sp_, structure.path)
+            if sp_.kind == "rbe2":
+                tied[inst].update({int(n): (sp_, set(range(6))) for n in nodes})
+                continue
+            # an RBE3 eliminates six of its nodes' translations
+            if sp_.weights is not None and len(sp_.weights) != nodes.size:
+                continue                    # the spider's build says what is wrong
+            w = np.ones(nodes.size) if sp_.weights is None else np.asarray(sp_.weights)
+            xyz = fe.coords[fe.node_indices(nodes)] - np.asarray(sp_.centre)
+            try:
+                g = rbe3_fit(xyz, w)
+            except ModelError as exc:       # as the spider's own build says it
+                raise InputError(str(exc), file=structure.path, key=sp_.key) from None
+            for col in rbe3_eliminated(g):
+                tied[inst].setdefault(int(nodes[col // 3]), (sp_, set()))[1].add(int(col % 3))
 
-    def refuse(inst: str, node: int, key: str, advice: str) -> None:
-        spider = tied.get(inst, {}).get(int(node))
+    def refuse(inst: str, node: int, key: str, advice: str, dof: str | None = None) -> None:
+        spider, dofs = tied.get(inst, {}).get(int(node), (None, set()))
+        if dof is not None and DOF_NAMES.index(dof) not in dofs:
+            spider = None                   # that DOF of the node stays
         if spider is not None:
+            what = ("DOFs" if spider.kind == "rbe2"
+                    else " ".join(DOF_NAMES[d] for d in sorted(dofs)))
             raise InputError(f"node {node} of {inst!r} is tied to the centre {spider.id} of the "
-                             f"RBE2 spider {spider.key}, which eliminates its DOFs: {advice} "
-                             f"the centre {spider.id}", file=structure.path, key=key)
+                             f"{spider.kind.upper()} spider {spider.key}, which eliminates "
+                             f"its {what}: {advice} the centre {spider.id}"
+                             + (" (or a DOF the spider keeps)" if spider.kind == "rbe3" else ""),
+                             file=structure.path, key=key)
 
     for i, n in enumerate(structure.clamped):
         refuse(structure.root, n, f"boundary.clamped[{i}]", "clamp")
@@ -162,7 +185,8 @@ def _refuse_tied(structure: Structure, fe_of) -> None:
                "put the payload (with the offset of its centre of mass) on")
     for kind, items in (("load", structure.loads), ("output", structure.outputs)):
         for i, item in enumerate(items):
-            refuse(item.dof.instance, item.dof.node, join(join(kind, i), "dof"), "address")
+            refuse(item.dof.instance, item.dof.node, join(join(kind, i), "dof"), "address",
+                   item.dof.dof or "ux")
     for inst in tied:
         comp = structure.component_of(inst)
         base = join("component", comp.name)
@@ -170,7 +194,7 @@ def _refuse_tied(structure: Structure, fe_of) -> None:
             for key, node in (("node_a", d.node_a), ("node_b", d.node_b)):
                 if node is not None:
                     refuse(inst, node, join(join(join(base, "damping"), join("dampers", k)),
-                                            key), "attach the damper to")
+                                            key), "attach the damper to", d.dof)
         for k, node in enumerate(comp.modes.imaginary or ()):
             refuse(inst, node, join(join(base, "modes"), join("imaginary", k)),
                    "constrain")
