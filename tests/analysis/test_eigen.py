@@ -206,6 +206,28 @@ def test_lanczos_is_accurate_with_free_joint_axes(tmp_path, monkeypatch) -> None
     np.testing.assert_allclose(r.eigenvalues[flexible], ref[flexible], rtol=1e-8)
 
 
+def _eb_boom():
+    from cmsgen.fe.frame import assemble_frame
+    from cmsgen.fe.material import Material
+    from cmsgen.fe.section import circular_tube
+
+    sec, n, length = circular_tube(0.05, 0.002), 161, 6.0
+    xyz = np.column_stack([np.linspace(0.0, length, n), np.zeros(n), np.zeros(n)])
+    fe = assemble_frame(xyz, np.arange(1, n + 1),
+                        np.column_stack([np.arange(n - 1), np.arange(1, n)]),
+                        Material(E=7.2e10, rho=2700.0, nu=0.3), sec, theory="euler-bernoulli")
+    return fe.stiffness[6:, 6:].tocsc(), fe.mass[6:, 6:].tocsc()
+
+
+def test_a_request_reaching_the_top_of_an_ill_conditioned_spectrum_keeps_eighs_pairs():
+    """900 of the boom's 954 pairs: above √(λ_max λ_1) eigh's pairs are the better ones; the
+    shift-inverted pass replacing them all lost M-orthogonality (4e-7 on a larger boom)."""
+    k, m = _eb_boom()
+    r = eigensolve(k, m, 900)
+    v = r.vectors
+    assert np.abs(v.T @ (m @ v) - np.eye(900)).max() < 1e-12
+
+
 @pytest.mark.parametrize("n_modes", [4, 10, 30], ids=["4", "10", "30"])
 def test_dense_solve_of_an_ill_conditioned_pencil_is_accurate(n_modes: int) -> None:
     """A clamped 160-element Euler–Bernoulli boom (λ_max/λ_1 = 1.9e11, 960 DOFs: dense).

@@ -159,10 +159,15 @@ def _shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio
     (λ_max/λ_1 = 1.9e11) — while the largest μ are resolved to ε μ_max, i.e. λ_1 to a few ε
     (λ_1 − σ)/|σ| with σ = −λ_1 (the first solve's estimate of the lowest flexible
     eigenvalue). No second solve (``None``) when the pencil is well conditioned, all rigid,
-    or has a negative eigenvalue beyond round-off."""
+    has a negative eigenvalue beyond round-off, or when the pairs asked reach above
+    √(λ_max λ_1), where eigh's own are the more accurate (a 1,300-mode request of a
+    1,400-DOF boom: 4e-7 off M-orthogonality the other way)."""
     flexible = lam[lam > 1e-9 * ratio]
     if (not flexible.size or ratio < _ILL_CONDITIONED * flexible[0]
-            or lam[0] < -1e-9 * ratio):     # K indefinite: the Sturm count reports it
+            or lam[0] < -1e-9 * ratio       # K indefinite: the Sturm count reports it
+            or lam[-1] ** 2 > ratio * flexible[0]):
+        # the inverted form resolves λ_i to ε λ_i/λ_1, eigh(K, M) to ε λ_max/λ_i: it is the
+        # better one only below √(λ_max λ_1); a request reaching above keeps eigh's pairs
         return lam, None
     sigma = -float(flexible[0])
     order = k.shape[0]
