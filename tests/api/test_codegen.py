@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import warnings
 
 import casadi as ca
 import numpy as np
@@ -333,11 +334,23 @@ def test_a_library_without_inputs_or_outputs_is_told(tmp_path, monkeypatch, inpu
     class Built(Exception):
         pass
 
+    def names_only(structure, inputs, outputs, **kwargs):
+        return {}, {"inputs": list(inputs), "outputs": list(outputs), "states": [],
+                    "coordinates": []}
+
     def stop(*args, **kwargs):
         raise Built
 
-    monkeypatch.setattr("cmsgen.export.dynamics.structure_codegen.model_functions", stop)
+    # the functions are not built: the warning comes once the items are checked
+    monkeypatch.setattr("cmsgen.export.dynamics.structure_codegen.model_functions",
+                        names_only)
+    monkeypatch.setattr("cmsgen.export.emit.codegen.generate_library", stop)
     with pytest.warns(InputWarning, match=told + r" \(the file has no"), \
             pytest.raises(Built):
         codegen(MODELS / "timoshenko_beam.toml", tmp_path / "gen", inputs=inputs,
                 outputs=outputs)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", InputWarning)          # an FMU does not say it
+        with pytest.raises(Built):
+            codegen(MODELS / "timoshenko_beam.toml", tmp_path / "gen", inputs=inputs,
+                    outputs=outputs, warn_empty=False)

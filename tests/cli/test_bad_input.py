@@ -584,6 +584,12 @@ CASES = [
     C("frf-force-on-clamped-node", frf(force="hub:1:uz"), ("--force", "hub:1:uz", "clamped")),
     C("ss-input-on-clamped-node", with_opt(SS, "--input", "hub:1:ry"),
       ("--input", "hub:1:ry", "clamped")),
+    # [[output]] and [[load]] tables there: check accepted them, codegen and fmu blamed
+    # --output / --input, options never given
+    C("output-table-on-clamped-node", CHECK, (S, "output[0].dof", "hub:1:uz", "clamped"),
+      base('[[output]]\ndof = "arm1:3:uz"', '[[output]]\ndof = "hub:1:uz"')),
+    C("load-table-on-clamped-node", CHECK, (S, "load[0].dof", "hub:1:uz", "clamped"),
+      base('[[load]]\ndof = "arm1:3:uz"', '[[load]]\ndof = "hub:1:uz"')),
     # an output there was a zero row of C
     C("ss-output-on-clamped-node", with_opt(SS, "--output", "hub:1:uz:velocity"),
       ("--output", "hub:1:uz", "clamped", "zero whatever the model")),

@@ -291,3 +291,18 @@ def test_refused_uses_name_the_key(tmp_path, method, kind, extra, key) -> None:
     with pytest.raises(InputError) as exc:
         eigen(s, method)
     assert exc.value.key == key, str(exc.value)
+
+
+@pytest.mark.parametrize(("argv", "text", "key"),
+                         [(["check"], _beam_toml(functions=8, points=4), "continuous.points"),
+                          (["eig", "--method", "I"],
+                           _beam_toml().replace('set = "fixed"', 'set = "free"'),
+                           "component.boom.modes.set")],
+                         ids=["points-below-functions", "set-not-fixed"])
+def test_bad_continuous_tables_name_the_file_and_key(tmp_path, capsys, argv, text, key):
+    """points < functions passed check (the Ritz rule was tested only when methods I or II
+    built the model), and the methods' refusals named the key without the file."""
+    path = _write(tmp_path, text)
+    assert main([argv[0], str(path), *argv[1:]]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"cmsgen: error: {path}: ") and key in err and err.count("\n") == 1

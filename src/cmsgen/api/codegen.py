@@ -48,8 +48,8 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
             inputs: Sequence[str] | None = None, outputs: Sequence[str] | None = None,
             cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC"),
             cache: ModeSetCache | None = None, strict: bool = False,
-            workers: int | Runner | None = None, scheduler: str | None = None
-            ) -> CodegenReport:
+            workers: int | Runner | None = None, scheduler: str | None = None,
+            warn_empty: bool = True) -> CodegenReport:
     """Generate and compile the C library of a structure into ``out_dir`` (module docstring).
 
     ``inputs``/``outputs`` default to the file's loads and outputs; u holds the nodal loads first,
@@ -62,7 +62,10 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
     :class:`~cmsgen.errors.FastPathWarning` says so; ``strict=True`` makes it an
     :class:`~cmsgen.errors.InputError` keyed ``strict``. The distinct component reductions
     run on ``workers`` processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`;
-    by default in this process unless they are large), with the same library.
+    by default in this process unless they are large), with the same library. A library
+    without inputs or outputs gets an :class:`~cmsgen.errors.InputWarning` (its
+    ``_linear_ss`` has B with 0 columns or C with 0 rows) unless ``warn_empty`` is False (an
+    FMU, which does not export ``_linear_ss``).
 
     Examples
     --------
@@ -79,13 +82,13 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
             warnings.simplefilter("error", FastPathWarning)
         try:
             return _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
-                            scheduler)
+                            scheduler, warn_empty)
         except FastPathWarning as w:
             raise InputError(f"{w} (refused: strict)", key="strict") from None
 
 
 def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
-             scheduler) -> CodegenReport:
+             scheduler, warn_empty: bool = True) -> CodegenReport:
     from cmsgen.export.dynamics.structure_codegen import model_functions
     from cmsgen.export.emit.casadi_version import check_casadi_version
     from cmsgen.export.emit.codegen import check_destinations, generate_library, library_files
@@ -101,18 +104,18 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
         outputs = [f"{o.dof}:{o.quantity}" for o in structure.outputs]
     if len(set(inputs)) != len(inputs):
         raise InputError(f"an input is given twice: {list(inputs)}", key="inputs")
-    empty = [k for k, v in (("inputs", inputs), ("outputs", outputs)) if not v]
-    if empty:
-        tables = " and no ".join("[[load]]" if k == "inputs" else "[[output]]" for k in empty)
-        shapes = " and ".join("B with 0 columns" if k == "inputs" else "C with 0 rows"
-                              for k in empty)
-        warnings.warn(f"{structure.path}: no {' and no '.join(empty)} (the file has no "
-                      f"{tables} and none were given): {structure.name}_linear_ss has "
-                      f"{shapes}", InputWarning, stacklevel=3)
     with (stage("model functions (synthesis, symbolic model, linear state space)"),
           open_runner(workers, scheduler) as run):
         funcs, names = model_functions(structure, list(inputs), list(outputs), cache=cache,
                                        runner=run)
+    empty = [k for k in ("inputs", "outputs") if not names[k]]
+    if empty and warn_empty:              # after the items are checked: one line if bad
+        tables = " and no ".join("[[load]]" if k == "inputs" else "[[output]]" for k in empty)
+        shapes = " and ".join("B with 0 columns" if k == "inputs" else "C with 0 rows"
+                              for k in empty)
+        warnings.warn(f"{structure.path or structure.name}: no {' and no '.join(empty)} (the "
+                      f"file has no {tables} and none were given): {structure.name}_linear_ss "
+                      f"has {shapes}", InputWarning, stacklevel=3)
     meta = {**names, "x": names["states"], "q": names["coordinates"], "u": names["inputs"],
             "y": names["outputs"], **({"r": names["rheonomic"]} if "rheonomic" in names else {}),
             "model": "method III, nonlinear (symbolic)"}

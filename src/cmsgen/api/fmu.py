@@ -174,7 +174,8 @@ def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] 
         inputs = default_inputs(structure)
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-gen-") as tmp:
         rep = codegen(structure, Path(tmp) / "gen", inputs=inputs, outputs=outputs, cc=cc,
-                      cflags=cflags, cache=cache, workers=workers, scheduler=scheduler)
+                      cflags=cflags, cache=cache, workers=workers, scheduler=scheduler,
+                      warn_empty=False)
         v = build_fmu(rep.library.directory, rep.library.name, out, start=start,
                       nominal=nominal, version=version, cc=cc)
     return FmuReport(out, rep.library.name, v, version)

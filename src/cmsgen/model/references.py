@@ -117,6 +117,12 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
         for i, item in enumerate(items):
             need(item.dof.instance, item.dof.node, f"instance {item.dof.instance!r}",
                  join(join(kind, i), "dof"))
+            if item.dof.instance == structure.root and item.dof.node in structure.clamped:
+                why = ("a load there acts on the support, not on the structure"
+                       if kind == "load" else "it does not move, so its output is zero")
+                raise InputError(f"{item.dof}: node {item.dof.node} is clamped "
+                                 f"(boundary.clamped): {why}", file=structure.path,
+                                 key=join(join(kind, i), "dof"))
     _refuse_tied(structure, fe_of)
 
 

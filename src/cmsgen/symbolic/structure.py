@@ -203,25 +203,29 @@ def check_continuous(structure: Structure) -> tuple[str, ...]:
         what = f"{inst!r} is a continuous beam (clamped admissible functions at node 1)"
         if comp.modes.set != "fixed":
             raise InputError(f'{what}: only modes.set = "fixed" applies, got '
-                             f"{comp.modes.set!r}", key=join(join(cw, "modes"), "set"))
+                             f"{comp.modes.set!r}", key=join(join(cw, "modes"), "set"),
+                             file=structure.path)
         if comp.damping.dampers:
             raise InputError(f"{what}: viscous dampers need FE nodes; not supported",
-                             key=join(join(cw, "damping"), "dampers"))
+                             key=join(join(cw, "damping"), "dampers"), file=structure.path)
         if inst == structure.root and structure.clamped != (1,):
             raise InputError(f"{what}: as the root it must be clamped at node 1 only "
                              f"(boundary.clamped = [1]), got {list(structure.clamped)}",
-                             key="boundary.clamped" if structure.clamped else "root")
+                             key="boundary.clamped" if structure.clamped else "root",
+                             file=structure.path)
         if inst != structure.root and structure.attachment(inst).node != 1:
             raise InputError(f"{what}: it must be attached by its node 1, got node "
                              f"{structure.attachment(inst).node}",
-                             key=_attach_key(structure, inst, "node"))
+                             key=_attach_key(structure, inst, "node"), file=structure.path)
         for child in structure.children(inst):
             raise InputError(f"{what}: nothing can be attached to it ({child.name!r})",
-                             key=_attach_key(structure, child.name, "parent"))
+                             key=_attach_key(structure, child.name, "parent"),
+                             file=structure.path)
         for k, p in enumerate(structure.payloads):
             if p.instance == inst:
                 raise InputError(f"{what}: payloads on it are not supported",
-                                 key=join(join("payload", k), "instance"))
+                                 key=join(join("payload", k), "instance"),
+                                 file=structure.path)
     return out
 
 
