@@ -17,7 +17,11 @@ the first two sums over the D_rep distinct reductions, identical instances reduc
     T_red   = 5 N_r³ (½ + E_r / N_r)                                 (VI-19, Givens)
     s = T_FE / (T_eig + T_stat + T_mass + T_stiff + T_red)           (VI-21)
 
-with E the normal modes of a component, E_stat its static (constraint or redundant) modes,
+with E the normal modes of a component in VI-9 (the eigenvalues extracted) and, in the
+projection terms VI-13 … VI-18, the columns of its basis Z that the products multiply
+(normal, static and rigid: the thesis writes E there too, and does not say which; read as
+the normal modes alone, the three sizes of docs/performance.md give s = 1.92, 1.95, 1.35 in
+place of 1.33, 0.91, 0.39), E_stat its static (constraint or redundant) modes,
 N its order: that of its eigenproblem (the DOFs left free by the set) in VI-9 and VI-10,
 its whole DOF layout in the projections, and N_r the order of model D (VI-20). The OCR of
 VI-2/VI-19 is garbled; ``5 N³ (½ + E/N)`` is the reading consistent with VI-3 (inverse
