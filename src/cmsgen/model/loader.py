@@ -288,11 +288,11 @@ def _continuous_fe(table: Mapping[str, Any], where: str) -> dict[str, Any]:
                      choices=("euler-bernoulli", "timoshenko"))
     n_f = get_int(table, "functions", where, default=6, minimum=1)
     n_p = get_int(table, "points", where, default=20, minimum=1)
-    if n_p < n_f:           # as the Ritz discretisation requires (checked at load, by check)
-        raise InputError(f"must be >= functions = {n_f}, got {n_p}", key=join(where, "points"))
     # the admissible functions at the quadrature points and their dense mass/stiffness
     check_memory(dense_bytes(6 * n_f, 6 * n_f + n_p), f"{n_f} admissible functions at {n_p} "
                  "points", key=join(where, "functions"))
+    if n_p < n_f:           # as the Ritz discretisation requires (checked at load, by check)
+        raise InputError(f"must be >= functions = {n_f}, got {n_p}", key=join(where, "points"))
     return {"generator": "beam", "length": get_float(table, "length", where, positive=True,
                                                      maximum=MAX_LENGTH),
             "elements": get_int(table, "fe_elements", where, default=40, minimum=1),
