@@ -484,3 +484,15 @@ def test_physical_truncate_mode_k_is_the_modal_forms_mode_k():
         np.testing.assert_allclose(np.sqrt(w2[k - 1]) / (2 * np.pi), flex[f"mode:{k}"],
                                    rtol=1e-8)
         assert cut.system.state_labels[k - 1] == f"mode:{k}"
+
+
+def test_a_free_rotation_at_a_child_joined_to_a_clamped_node_is_an_output(tmp_path):
+    """The child's rotation about its free axis moves where its translations and locked
+    rotations are held by the clamped node its joint sits on (those are refused)."""
+    path = tmp_path / "pin.toml"
+    path.write_text(two_beam_toml(free_axes='["z"]').replace("parent_node = 11",
+                                                            "parent_node = 1"))
+    rep = state_space(path, ["b1:11:uy"], ["b1:1:rz"], structural=False)
+    assert np.abs(rep.system.C).max() > 0.0
+    with pytest.raises(InputError, match="joined to the clamped node 1"):
+        state_space(path, ["b1:11:uy"], ["b1:1:uy"], structural=False)

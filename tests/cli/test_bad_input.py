@@ -590,9 +590,18 @@ CASES = [
       base('[[output]]\ndof = "arm1:3:uz"', '[[output]]\ndof = "hub:1:uz"')),
     C("load-table-on-clamped-node", CHECK, (S, "load[0].dof", "hub:1:uz", "clamped"),
       base('[[load]]\ndof = "arm1:3:uz"', '[[load]]\ndof = "hub:1:uz"')),
+    C("output-table-on-child-of-clamped-node", CHECK,
+      (S, "output[0].dof", "arm1:1:uz", "joined to the clamped node 1"),
+      {S: base("parent_node = 5", "parent_node = 1")[S].replace(
+          '[[output]]\ndof = "arm1:3:uz"', '[[output]]\ndof = "arm1:1:uz"')}),
     # an output there was a zero row of C
     C("ss-output-on-clamped-node", with_opt(SS, "--output", "hub:1:uz:velocity"),
       ("--output", "hub:1:uz", "clamped", "zero whatever the model")),
+    # the node of a child joined there: its translations and locked rotations are held too
+    *(C(f"ss-output-on-child-of-clamped-node-{dof}", with_opt(SS, "--output", f"arm1:1:{dof}"),
+        ("--output", f"arm1:1:{dof}", "joined to the clamped node 1", held),
+        base("parent_node = 5", "parent_node = 1"))
+      for dof, held in (("uy", "its translations"), ("rx", "its rotation rx (a locked axis)"))),
     C("spaceframe-cross-members-not-built", CHECK,
       (S, "component.hub.fe.cross_member_stiffness", "centre_nodes"),
       base(HUB_FE, 'fe = { generator = "spaceframe", length = 6.0, width = 1.5, height = 1.5, '
@@ -889,7 +898,7 @@ CASES = [
     C("ss-modal-damping-101", with_opt(SS, "--modal-damping", "101"),
       ("--modal-damping", "<= 100")),
     C("ss-at-1e300", (*SS, "--at", "arm1:z=1e300"), ("--at", "±1e+06")),
-    C("ss-truncate-zero", with_opt(SS, "--truncate", "0"), ("--truncate",)),
+    C("ss-truncate-zero", with_opt(SS, "--truncate", "0"), ("--truncate", "rigid-body modes")),
     C("ss-truncate-huge", with_opt(SS, "--truncate", "100000"), ("--truncate",)),
     C("ss-input-bad", with_opt(SS, "--input", "arm1:3:uw"), ("--input", "uw")),
     C("ss-input-unknown-instance", with_opt(SS, "--input", "arm9:3:uz"), ("--input", "arm9")),

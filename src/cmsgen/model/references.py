@@ -17,7 +17,7 @@ from cmsgen.fe.model import DOF_NAMES, FEModel
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
-__all__ = ["check_dof", "check_nodes", "present_dofs"]
+__all__ = ["check_dof", "check_nodes", "held_by_clamp", "present_dofs"]
 
 
 def _need(fe: FEModel, node: int, what: str, key: str, structure: Structure) -> None:
@@ -117,11 +117,11 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
         for i, item in enumerate(items):
             need(item.dof.instance, item.dof.node, f"instance {item.dof.instance!r}",
                  join(join(kind, i), "dof"))
-            if item.dof.instance == structure.root and item.dof.node in structure.clamped:
+            held = held_by_clamp(structure, item.dof)
+            if held is not None:
                 why = ("a load there acts on the support, not on the structure"
                        if kind == "load" else "it does not move, so its output is zero")
-                raise InputError(f"{item.dof}: node {item.dof.node} is clamped "
-                                 f"(boundary.clamped): {why}", file=structure.path,
+                raise InputError(f"{item.dof}: {held}: {why}", file=structure.path,
                                  key=join(join(kind, i), "dof"))
     _refuse_tied(structure, fe_of)
 
@@ -204,6 +204,39 @@ def _refuse_tied(structure: Structure, fe_of) -> None:
         for k, node in enumerate(comp.modes.imaginary or ()):
             refuse(inst, node, join(join(base, "modes"), join("imaginary", k)),
                    "constrain")
+
+
+def held_by_clamp(structure: Structure, address) -> str | None:
+    """Why the DOF ``address`` (INSTANCE:NODE:DOF) cannot move, or None: a clamped node of
+    the root, or the node of a child joined to one — its translations, and its rotations
+    about locked joint axes, are held there.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure, parse_dof_address
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> held_by_clamp(s, parse_dof_address(f"{s.root}:{s.clamped[0]}:uz"))
+    'node 1 is clamped (boundary.clamped)'
+    """
+    from cmsgen.model.structure import AxisKind
+
+    if address.instance == structure.root:
+        return (f"node {address.node} is clamped (boundary.clamped)"
+                if address.node in structure.clamped else None)
+    if not structure.clamped:
+        return None
+    a = structure.attachment(address.instance)
+    if a.parent != structure.root or a.parent_node not in structure.clamped \
+            or address.node != a.node:
+        return None
+    dof = address.dof or "ux"
+    rotation = dof in ("rx", "ry", "rz")
+    if rotation and a.axes["xyz".index(dof[1])] is not AxisKind.LOCKED:
+        return None
+    held = f"its rotation {dof} (a locked axis)" if rotation else "its translations"
+    return (f"node {address.node} of {address.instance!r} is joined to the clamped node "
+            f"{a.parent_node} of the root, which holds {held}")
 
 
 def present_dofs(fe: FEModel, node: int) -> tuple[str, ...]:

@@ -16,6 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from cmsgen.errors import InputError
+from cmsgen.model.references import held_by_clamp
 from cmsgen.model.structure import DofAddress, Load, Structure
 from cmsgen.synthesis.reduced import ReducedModel
 
@@ -61,8 +62,9 @@ def dof_rows(model: ReducedModel, addresses: Sequence[DofAddress], where: str = 
 def check_not_clamped(structure: Structure, address: DofAddress, where: str = "",
                       what: str = "force") -> None:
     """Refuse a force or input (``what = "force"``) or an output (``"output"``) at a clamped
-    node of the root: a force would act on the support, never on the structure, an output
-    would be zero whatever the model.
+    node of the root, or at the node of a child joined to one (its translations, and its
+    rotations about locked axes): a force would act on the support, never on the structure,
+    an output would be zero whatever the model.
 
     Examples
     --------
@@ -75,11 +77,11 @@ def check_not_clamped(structure: Structure, address: DofAddress, where: str = ""
     cmsgen.errors.InputError: forces: beam:1:uz: node 1 is clamped (boundary.clamped): a force \
 there acts on the support, not on the structure
     """
-    if address.instance == structure.root and address.node in structure.clamped:
-        why = ("a force there acts on the support, not on the structure" if what == "force"
-               else "it does not move, so its output is zero whatever the model")
-        raise InputError(f"{address}: node {address.node} is clamped (boundary.clamped): {why}",
-                         key=where or None)
+    held = held_by_clamp(structure, address)
+    if held is not None:
+        then = ("a force there acts on the support, not on the structure" if what == "force"
+                else "it does not move, so its output is zero whatever the model")
+        raise InputError(f"{address}: {held}: {then}", key=where or None)
 
 
 def force_matrix(model: ReducedModel, loads: Sequence[Load], where: str = "") -> np.ndarray:

@@ -258,9 +258,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         g, in_names = g[order], [in_names[i] for i in order]
     c, qty, out_names = signal_rows(model, outputs, "outputs")
     groups = {k: [i for i, qk in enumerate(qty) if qk == k] for k in QUANTITIES}
-    if truncate is not None and not 1 <= truncate <= mass.shape[0]:
-        raise InputError(f"must be between 1 and {mass.shape[0]} (the order of the model), got "
-                         f"{truncate}", key="truncate")
+    # --truncate is checked by each form, against its rigid-body modes and its order
     perm = np.argsort(np.concatenate([groups[k] for k in QUANTITIES]))
     if form == "modal":
         ms = modal_to_ss(modal_basis(model, mass, stiff), g.T, damping=visc,
