@@ -224,8 +224,8 @@ def held_by_clamp(structure: Structure, address) -> str | None:
     if address.instance == structure.root:
         return (f"node {address.node} is clamped (boundary.clamped)"
                 if address.node in structure.clamped else None)
-    if not structure.clamped:
-        return None
+    if not structure.clamped or address.instance not in structure.instances:
+        return None                         # an unknown instance is told where it is looked up
     a = structure.attachment(address.instance)
     if a.parent != structure.root or a.parent_node not in structure.clamped \
             or address.node != a.node:
