@@ -58,7 +58,7 @@ def main() -> None:
                 eigensolve(k, m, 30)
 
             with_check = _best(solve, args.repeat)
-            with mock.patch.object(eigen, "_check_mass_definite", lambda _m: None):
+            with mock.patch.object(eigen, "refuse_indefinite_mass", lambda *a, **k: None):
                 without = _best(solve, args.repeat)
             print(f"| fe-eig solve, M check | {k.shape[0]:,} | {with_check:.3f} | "
                   f"{without:.3f} | {with_check / without:.2f} |", flush=True)

@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.analysis.sturm import definite_inertia, sturm_count, sturm_method
+from cmsgen.analysis.sturm import sturm_count, sturm_method
 from cmsgen.analysis.zero_modes import (
     RIGID_HZ,
     frequencies_hz,
@@ -36,7 +36,7 @@ from cmsgen.analysis.zero_modes import (
     roundoff,
 )
 from cmsgen.errors import ModelError, SolverError
-from cmsgen.modes.definite import definite_eigh
+from cmsgen.modes.definite import definite_eigh, refuse_indefinite_mass
 from cmsgen.modes.factor import factorise
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
@@ -193,18 +193,6 @@ def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,
     return lam[order], vec[:, order]
 
 
-def _check_mass_definite(m: sp.csc_matrix) -> None:
-    """Raise :class:`ModelError` unless M (N, N) is positive definite: its inertia
-    (:func:`cmsgen.analysis.sturm.definite_inertia`: one Cholesky when it is) has no negative
-    or zero pivot. The dense path learns the same from LAPACK's Cholesky factor of M;
-    shift-invert Lanczos does not (it factorises K − σM only), so an indefinite M would pass
-    with a spectrum that is not the structure's."""
-    neg, zero, _ = definite_inertia(m)
-    if neg or zero:
-        raise ModelError(f"M is not positive definite: its LDLᵀ factorisation has {neg} "
-                         f"negative and {zero} zero pivots ({_MASS_HINT})")
-
-
 def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float, solver: str | None
                  ) -> tuple[float, np.ndarray | None]:
     """The lowest eigenpair when some eigenvalue lies below ``below`` < 0: a shift σ with no
@@ -288,7 +276,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         k_s, m_s = sp.csc_matrix(kd), sp.csc_matrix(md)
     else:
         k_s, m_s = sp.csc_matrix(stiffness, dtype=float), sp.csc_matrix(mass, dtype=float)
-        _check_mass_definite(m_s)
+        refuse_indefinite_mass(m_s, hint=_MASS_HINT)     # Lanczos factorises K − σM only
         shift = _default_shift(k_s, m_s) if sigma is None else float(sigma)
         want = min(order - 2, n_modes + extra)
         for _attempt in range(4):

@@ -22,7 +22,7 @@ import scipy.sparse as sp
 from cmsgen.errors import IndefiniteError, ModelError
 
 __all__ = ["RIGID_HZ", "Spectrum", "classify_modes", "frequencies_hz", "indefinite_error",
-           "resolve_zeros", "rigid_eigenvalue", "roundoff"]
+           "resolve_zeros", "rigid_eigenvalue", "roundoff", "zero_bounds"]
 
 #: Frequency (Hz) below which a mode is a rigid-body (zero-energy) mode: the physical cut-off
 #: f_c of the module docstring, shared by every command (``--rigid-cutoff``).
@@ -107,11 +107,27 @@ def frequencies_hz(eigenvalues: np.ndarray, rigid_hz: float = RIGID_HZ,
     cmsgen.errors.IndefiniteError: 1 eigenvalue(s) of (K, M) below ... the lowest -1 rad²/s²...
     """
     lam = np.asarray(eigenvalues, dtype=float)
-    delta = np.maximum(rigid_eigenvalue(rigid_hz), 0.0 if bound is None else bound)
+    delta = zero_bounds(lam, rigid_hz, bound)
     bad = lam < -delta
     if np.any(bad):
         raise indefinite_error(int(bad.sum()), float(lam[bad].min()), rigid_hz)
     return np.where(np.abs(lam) <= delta, 0.0, np.sqrt(np.abs(lam)) / (2.0 * np.pi))
+
+
+def zero_bounds(eigenvalues: np.ndarray, rigid_hz: float = RIGID_HZ,
+                bound: np.ndarray | None = None) -> np.ndarray:
+    """δ_i = max(λ_c, η_i) (k,) of eigenvalues (or Rayleigh quotients) λ (k,): |λ_i| ≤ δ_i is
+    a zero-frequency (rigid-body) mode (module docstring), λ_c = (2π ``rigid_hz``)², η_i
+    ``bound`` (default none).
+
+    Examples
+    --------
+    >>> zero_bounds(np.zeros(2), 1e-3, np.array([0.0, 1.0])).round(8).tolist()
+    [3.948e-05, 1.0]
+    """
+    lam = np.asarray(eigenvalues, dtype=float)
+    return np.maximum(np.full(lam.shape, rigid_eigenvalue(rigid_hz)),
+                      0.0 if bound is None else bound)
 
 
 def indefinite_error(count: int, lowest: float, rigid_hz: float = RIGID_HZ) -> IndefiniteError:

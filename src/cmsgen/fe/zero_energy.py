@@ -19,7 +19,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue
+from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue, roundoff
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 
@@ -68,8 +68,7 @@ def zero_threshold(k: sp.spmatrix, m: sp.spmatrix, phi: np.ndarray,
     ok = mm > 0
     if not ok.any():
         return lam_c
-    a = np.abs(phi[:, ok])
-    eta = 10.0 * np.finfo(float).eps * np.einsum("ij,ij->j", a, abs(k) @ a) / mm[ok]
+    eta = roundoff(k, phi[:, ok]) / mm[ok]      # η of the mass-normalised modes
     return max(lam_c, float(eta.max()))
 
 

@@ -17,7 +17,7 @@ from cmsgen.fe.model import DOF_NAMES, FEModel
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
-__all__ = ["check_dof", "check_nodes", "held_by_clamp", "present_dofs"]
+__all__ = ["check_dof", "check_nodes", "clamp_refusal", "held_by_clamp", "present_dofs"]
 
 
 def _need(fe: FEModel, node: int, what: str, key: str, structure: Structure) -> None:
@@ -117,12 +117,9 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
         for i, item in enumerate(items):
             need(item.dof.instance, item.dof.node, f"instance {item.dof.instance!r}",
                  join(join(kind, i), "dof"))
-            held = held_by_clamp(structure, item.dof)
-            if held is not None:
-                why = ("a load there acts on the support, not on the structure"
-                       if kind == "load" else "it does not move, so its output is zero")
-                raise InputError(f"{item.dof}: {held}: {why}", file=structure.path,
-                                 key=join(join(kind, i), "dof"))
+            refusal = clamp_refusal(structure, item.dof, kind)
+            if refusal is not None:
+                raise InputError(refusal, file=structure.path, key=join(join(kind, i), "dof"))
     _refuse_tied(structure, fe_of)
 
 
@@ -204,6 +201,27 @@ def _refuse_tied(structure: Structure, fe_of) -> None:
         for k, node in enumerate(comp.modes.imaginary or ()):
             refuse(inst, node, join(join(base, "modes"), join("imaginary", k)),
                    "constrain")
+
+
+def clamp_refusal(structure: Structure, address, what: str) -> str | None:
+    """Why a ``what`` (``"force"``, ``"load"`` or ``"output"``) at the DOF ``address`` is
+    refused (:func:`held_by_clamp`), or None where the DOF moves.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure, parse_dof_address
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> clamp_refusal(s, parse_dof_address(f"{s.root}:{s.clamped[0]}:uz"), "output")
+    'beam:1:uz: node 1 is clamped (boundary.clamped): it does not move, so its output is \
+zero whatever the model'
+    """
+    held = held_by_clamp(structure, address)
+    if held is None:
+        return None
+    then = ("it does not move, so its output is zero whatever the model" if what == "output"
+            else f"a {what} there acts on the support, not on the structure")
+    return f"{address}: {held}: {then}"
 
 
 def held_by_clamp(structure: Structure, address) -> str | None:

@@ -17,7 +17,7 @@ import scipy.linalg as sla
 
 from cmsgen.errors import ModelError, SolverError
 
-__all__ = ["definite_eigh", "not_definite"]
+__all__ = ["definite_eigh", "not_definite", "refuse_indefinite_mass"]
 
 _MINOR = re.compile(r"leading minor of order (\d+) of B", re.IGNORECASE)
 
@@ -85,3 +85,35 @@ fails at DOF 1 of the eigenproblem
         raise ModelError(f"{where}{b_name} is not positive definite: its Cholesky "
                          f"factorisation fails at DOF {order - 1} of the eigenproblem"
                          f"{tail}") from None
+
+
+def refuse_indefinite_mass(mass, *, singular: bool = False, source: str = "",
+                           hint: str = "", name: str = "M") -> None:
+    """A :class:`~cmsgen.errors.ModelError` unless the sparse M (n, n) is positive definite
+    (``singular``: semi-definite, zero pivots of massless DOFs allowed), from its inertia
+    (:func:`cmsgen.analysis.sturm.definite_inertia`: one Cholesky when M is definite). For
+    the shift-invert eigen-solvers, which factorise K − σM only and would take an indefinite
+    M for a structure's. ``name`` is what the message calls M.
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> refuse_indefinite_mass(sp.identity(3, format="csc"))
+    >>> refuse_indefinite_mass(sp.diags([1.0, 0.0, 1.0]).tocsc(), singular=True)
+    >>> refuse_indefinite_mass(sp.diags([1.0, -1.0]).tocsc(), source="M.mtx")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.ModelError: M.mtx: M is not positive definite: its LDLᵀ factorisation has \
+1 negative and 0 zero pivots
+    """
+    from cmsgen.analysis.sturm import definite_inertia
+
+    neg, zero, _ = definite_inertia(mass)
+    if neg or (zero and not singular):
+        where = f"{source}: " if source else ""
+        kind = "semi-definite" if singular else "definite"
+        pivots = (f"{neg} negative pivot(s)" if singular
+                  else f"{neg} negative and {zero} zero pivots")
+        tail = f" ({hint})" if hint else ""
+        raise ModelError(f"{where}{name} is not positive {kind}: its LDLᵀ factorisation "
+                         f"has {pivots}{tail}")

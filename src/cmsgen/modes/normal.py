@@ -40,9 +40,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.analysis.sturm import definite_inertia
 from cmsgen.errors import ModeCountError, ModelError, NumericalWarning
-from cmsgen.modes.definite import definite_eigh
+from cmsgen.modes.definite import definite_eigh, refuse_indefinite_mass
 from cmsgen.modes.factor import Solver, factorise
 from cmsgen.runtime.threads import small_dense
 
@@ -87,19 +86,6 @@ def default_shift(stiffness: sp.spmatrix, mass: sp.spmatrix) -> float:
 def _m_normalise(phi: np.ndarray, mass: sp.spmatrix) -> np.ndarray:
     norm = np.sqrt(np.einsum("ij,ij->j", phi, mass @ phi))
     return phi / np.where(norm > 0, norm, 1.0)
-
-
-def _refuse_indefinite_mass(mass: sp.csr_matrix, source: str) -> None:
-    """A :class:`ModelError` when M (n, n) has a negative pivot (its inertia:
-    :func:`cmsgen.analysis.sturm.definite_inertia`, one Cholesky when M is definite):
-    shift-invert Lanczos factorises K − σM only, so an indefinite M would give modes of a
-    pencil that is no structure's. Zero pivots (massless DOFs) are allowed, as in the dense
-    solve."""
-    negative = definite_inertia(mass)[0]
-    if negative:
-        where = f"{source}: " if source else ""
-        raise ModelError(f"{where}the mass matrix M is not positive semi-definite: its LDLᵀ "
-                         f"factorisation has {negative} negative pivot(s)")
 
 
 #: Relative size of a negative μ = 1/(λ − σ) of eigh(M, K − σM) beyond round-off: M indefinite.
@@ -200,7 +186,8 @@ def normal_modes(stiffness: sp.spmatrix, mass: sp.spmatrix, count: int | None,
         lam, phi = _canonical(lam, phi, n_zero, want + n_zero, probe or random_probe(n),
                               complete=True)
     else:
-        _refuse_indefinite_mass(m, source)
+        refuse_indefinite_mass(m, singular=True, source=source,   # Lanczos: K − σM only
+                               name="the mass matrix M")
         if solve is None:
             solve = factorise(k - shift * m, "K - sigma M")
         op = spla.LinearOperator((n, n), matvec=solve, dtype=float)

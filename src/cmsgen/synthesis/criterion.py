@@ -149,7 +149,6 @@ def spectrum_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray,
     return f[f > 0.0][:n_modes]
 
 
-@small_dense()
 def fundamental_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray) -> float:
     """Lowest non-zero frequency (Hz) of ``fe`` (mass + ``extra_mass``) with DOFs ``fixed``
     held.
@@ -161,15 +160,7 @@ def fundamental_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarra
     >>> round(fundamental_hz(fe, None, np.arange(6)) * 2 * np.pi, 9)
     1.0
     """
-    keep = ~fe.absent.copy()
-    keep[np.asarray(fixed, dtype=np.int64)] = False
-    idx = np.flatnonzero(keep)
-    m = fe.mass if extra_mass is None else fe.mass + extra_mass
-    k_r, m_r = fe.stiffness[idx][:, idx], m[idx][:, idx]
-    n = min(idx.size - 1, 12) if idx.size > 1 else 1
-    res = eigensolve(k_r, m_r, n, zero_bound=data_zero_bound(fe))
-    f = res.frequencies_hz
-    flexible = f[f > 0.0]
+    flexible = spectrum_hz(fe, extra_mass, fixed, 6)     # the same 12-pair solve
     return float(flexible[0]) if flexible.size else float("nan")
 
 

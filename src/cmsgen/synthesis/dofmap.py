@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from cmsgen.errors import InputError
-from cmsgen.model.references import held_by_clamp
+from cmsgen.model.references import clamp_refusal
 from cmsgen.model.structure import DofAddress, Load, Structure
 from cmsgen.synthesis.reduced import ReducedModel
 
@@ -77,11 +77,9 @@ def check_not_clamped(structure: Structure, address: DofAddress, where: str = ""
     cmsgen.errors.InputError: forces: beam:1:uz: node 1 is clamped (boundary.clamped): a force \
 there acts on the support, not on the structure
     """
-    held = held_by_clamp(structure, address)
-    if held is not None:
-        then = ("a force there acts on the support, not on the structure" if what == "force"
-                else "it does not move, so its output is zero whatever the model")
-        raise InputError(f"{address}: {held}: {then}", key=where or None)
+    refusal = clamp_refusal(structure, address, what)
+    if refusal is not None:
+        raise InputError(refusal, key=where or None)
 
 
 def force_matrix(model: ReducedModel, loads: Sequence[Load], where: str = "") -> np.ndarray:

@@ -33,8 +33,8 @@ from cmsgen.analysis.zero_modes import (
     RIGID_HZ,
     classify_modes,
     frequencies_hz,
-    rigid_eigenvalue,
     roundoff,
+    zero_bounds,
 )
 from cmsgen.errors import ModelError
 from cmsgen.synthesis.reduced import ReducedModel
@@ -162,7 +162,7 @@ def modal_basis(model: ReducedModel, mass: np.ndarray | None = None,
     mr = np.einsum("ij,ij->j", rig, m_ @ rig)
     unit = rig / np.sqrt(np.where(mr > 0, mr, 1.0))
     rho = np.einsum("ij,ij->j", unit, k_ @ unit)
-    zero = np.abs(rho) <= np.maximum(rigid_eigenvalue(RIGID_HZ), bound(unit))
+    zero = np.abs(rho) <= zero_bounds(rho, RIGID_HZ, bound(unit))
     bad_cols = (strain > STRAIN_FREE) & ~zero
     if bad_cols.any():
         i = int(np.argmax(np.where(bad_cols, strain, -1.0)))
