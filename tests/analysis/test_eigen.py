@@ -169,6 +169,40 @@ def test_dense_solve_grows_past_a_long_cluster(repeat: int, n_modes: int) -> Non
     np.testing.assert_allclose(r.eigenvalues, ref, rtol=1e-10)
 
 
+def _twenty_fold(kind: str) -> tuple[sp.csc_matrix, sp.csc_matrix, np.ndarray]:
+    """K, M past the dense limit with a 20-fold root, and their spectrum: 20 identical
+    fixed-fixed chains (each eigenvalue of one chain 20 times), or a diagonal pencil whose
+    third eigenvalue is 20-fold (a Krylov space holds one direction of that eigenspace but
+    for round-off)."""
+    if kind == "chains":
+        n = 80
+        t = sp.diags([-np.ones(n - 1), 2.0 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1]) * 1e4
+        m = sp.diags(np.linspace(1.0, 2.0, n))
+        one = sla.eigh(t.toarray(), m.toarray(), eigvals_only=True)
+        return (sp.block_diag([t] * 20).tocsc(), sp.block_diag([m] * 20).tocsc(),
+                np.repeat(one, 20))
+    d = np.concatenate([[0.5, 0.7], np.full(20, 1.0), np.linspace(1.5, 100.0, 1982)])
+    return sp.diags(d).tocsc(), sp.identity(d.size, format="csc"), d
+
+
+@pytest.mark.parametrize(("kind", "n_modes"),
+                         [("chains", 1), ("chains", 10), ("chains", 30), ("diagonal", 1),
+                          ("diagonal", 10), ("diagonal", 30)],
+                         ids=["chains-first", "chains-inside", "chains-past", "diagonal-below",
+                              "diagonal-inside", "diagonal-past"])
+def test_lanczos_finds_every_copy_of_a_many_fold_root(kind: str, n_modes: int) -> None:
+    # ARPACK drops copies of the root and a larger solve drops them again ("MODES MISSED" in
+    # every case but the last before the deflated runs); the copies found again are exact
+    # eigenpairs, M-orthonormal to the rest
+    K, M, ref = _twenty_fold(kind)
+    r = eigensolve(K, M, n_modes)
+    assert r.sturm.ok and r.sturm.count == np.sum(ref < r.sturm.sigma)
+    np.testing.assert_allclose(r.eigenvalues, ref[:n_modes], rtol=1e-10)
+    np.testing.assert_allclose(r.vectors.T @ (M @ r.vectors), np.eye(n_modes), atol=1e-10)
+    res = K @ r.vectors - (M @ r.vectors) * r.eigenvalues
+    assert np.abs(res).max() <= 1e-9 * abs(K).max()
+
+
 HINGED_ARMS = """\
 name = "arms"
 root = "hub"

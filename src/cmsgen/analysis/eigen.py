@@ -10,7 +10,8 @@ Solves ``K φ = λ M φ``, ``λ = ω² = (2π f)²``, for the ``n`` lowest eigen
   gives the same output;
 - a few more pairs than asked are computed so the check shift can sit in a gap of the spectrum,
   then a Sturm count (:func:`cmsgen.analysis.sturm.sturm_count`) at that shift proves that no
-  eigenvalue below it was missed; missed modes trigger a larger solve;
+  eigenvalue below it was missed; missed pairs (ARPACK drops copies of a many-fold root) are
+  sought by a Lanczos run deflated of the pairs found, with the same factorisation;
 - small problems (≤ ``dense_limit`` DOFs) use dense LAPACK ``eigh`` (and the same count).
 Eigenvectors are mass-normalised: ``Φᵀ M Φ = I``.
 
@@ -49,6 +50,9 @@ _GAP = 1e-6
 #: The likely cause of a mass matrix that is not positive definite, for the message.
 _MASS_HINT = ("an indefinite mass matrix, e.g. a consistent mass with terms left out, or a "
               "massless DOF coupled to others")
+
+#: Deflated Lanczos runs after the first, for a gap or for pairs the Sturm count says missed.
+_ATTEMPTS = 8
 
 #: Seed of the fixed Lanczos start vector.
 _V0_SEED = 20240611
@@ -177,19 +181,50 @@ def _shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio
     return sigma + 1.0 / mu, x / np.sqrt(mu)
 
 
-def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,
-             solver: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+def _shift_solver(k: sp.csc_matrix, m: sp.csc_matrix, sigma: float,
+                  solver: str | None = None) -> spla.LinearOperator:
+    """``b ↦ (K − σM)⁻¹ b``, factorised once for every Lanczos run about σ."""
     a = (k - sigma * m).tocsc()
     try:    # K − σM is positive definite (σ < 0, K semi-definite): a symmetric factorisation
         solve = factorise(a, "K - sigma M", solver=solver)
     except SolverError:     # K indefinite (the Sturm count reports it): any LU that works
         solve = factorise(a, "K - sigma M", solver=solver, definite=False)
-    op = spla.LinearOperator(k.shape, matvec=solve, dtype=float)
-    ncv = min(k.shape[0] - 1, max(2 * n + 1, n + 40))
-    v0 = np.random.default_rng(_V0_SEED).uniform(0.5, 1.5, k.shape[0])   # deterministic start
+    return spla.LinearOperator(k.shape, matvec=solve, dtype=float)
+
+
+def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,
+             op: spla.LinearOperator, found: np.ndarray | None = None
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """The ``n`` eigenpairs nearest σ that are not in ``found`` (N, f), M-orthonormal.
+
+    With ``found``, the operator is P (K − σM)⁻¹ M, P = I − Φ_f Φ_fᵀ M: the pairs found are
+    sent to the null space of the operator, so ARPACK returns the next ones, copies of a
+    repeated root that it dropped included. P commutes with (K − σM)⁻¹ M (Φ_f are its
+    eigenvectors) and is M-self-adjoint, so the operator stays M-symmetric.
+    """
+    size = k.shape[0]
+    v0 = np.random.default_rng(_V0_SEED).uniform(0.5, 1.5, size)   # deterministic start
+    if found is not None and found.shape[1]:
+        phi, mf, solve = found, (m @ found).T, op.matvec              # mf: (f, N)
+
+        def deflated(b: np.ndarray) -> np.ndarray:
+            x = solve(b)
+            return x - phi @ (mf @ x)
+
+        op = spla.LinearOperator(k.shape, matvec=deflated, dtype=float)
+        v0 = v0 - phi @ (mf @ v0)
+    ncv = min(size - 1, max(2 * n + 1, n + 40))
     lam, vec = spla.eigsh(k, k=n, M=m, sigma=sigma, which="LM", OPinv=op, ncv=ncv, v0=v0,
                           tol=1e-13, maxiter=max(1000, 20 * n))
     order = np.argsort(lam)
+    return lam[order], vec[:, order]
+
+
+def _merged(lam: np.ndarray, vec: np.ndarray, more: tuple[np.ndarray, np.ndarray]
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """Two sets of eigenpairs as one, ascending."""
+    lam, vec = np.concatenate([lam, more[0]]), np.hstack([vec, more[1]])
+    order = np.argsort(lam, kind="stable")
     return lam[order], vec[:, order]
 
 
@@ -206,7 +241,7 @@ def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float, solver: str |
         return -np.inf, None
     if k.shape[0] <= 2:
         return -np.inf, None
-    lam, vec = _lanczos(k, m, 1, sigma, solver)
+    lam, vec = _lanczos(k, m, 1, sigma, _shift_solver(k, m, sigma, solver))
     return float(lam[0]), vec[:, 0]
 
 
@@ -278,18 +313,22 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         k_s, m_s = sp.csc_matrix(stiffness, dtype=float), sp.csc_matrix(mass, dtype=float)
         refuse_indefinite_mass(m_s, hint=_MASS_HINT)     # Lanczos factorises K − σM only
         shift = _default_shift(k_s, m_s) if sigma is None else float(sigma)
-        want = min(order - 2, n_modes + extra)
-        for _attempt in range(4):
-            lam, vec = _lanczos(k_s, m_s, want, shift, solver)
-            found = _check_shift(lam, n_modes) if want < order - 2 else None
-            if found is None:
-                want = min(order - 2, want + max(extra, want // 2))
-                continue
-            sig, below = found
-            count = sturm_count(k_s, m_s, sig)
-            if count == below:
+        op = _shift_solver(k_s, m_s, shift, solver)
+        limit = order - 2                               # ARPACK: k < N − 1
+        lam, vec = _lanczos(k_s, m_s, min(limit, n_modes + extra), shift, op)
+        for _attempt in range(_ATTEMPTS):
+            found = _check_shift(lam, n_modes)
+            if found is None:                           # no gap yet: the next pairs up
+                more = max(extra, lam.size // 2)
+            else:
+                sig, below = found
+                more = sturm_count(k_s, m_s, sig) - below + extra  # the pairs ARPACK dropped
+                if more == extra:
+                    break
+            more = min(more, limit - lam.size)
+            if more <= 0:
                 break
-            want = min(order - 2, count + extra)      # modes were missed: solve for more
+            lam, vec = _merged(lam, vec, _lanczos(k_s, m_s, more, shift, op, found=vec))
         timing["solve"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     lam, vec = resolve_zeros(lam, vec, k_s, m_s)
