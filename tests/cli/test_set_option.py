@@ -77,14 +77,21 @@ def test_equations_set_equals_the_edited_file(capsys, tmp_path):
     ("panel=fixd", "unknown mode set 'fixd'"),
     ("panel=fixed:many", "got 'many'"),
     ("panel", "not of the form COMPONENT=SET[:NORMAL]"),
-], ids=["component", "set", "count", "form"])
+    ("panel=fixed:5000", "panel=fixed:5000: 5000 normal modes asked, but the fixed-interface "
+     "eigenproblem of instance 'panel_"),
+], ids=["component", "set", "count", "form", "count-too-large"])
 @pytest.mark.parametrize("command", [
     ["eig"], ["sweep", "--attach", "panel_left", "--axis", "y", "--angles", "0:10:10"],
     ["frf", "--force", "panel_left:25:uz", "--response", "panel_left:25:uz", "--fmin", "1",
      "--fmax", "2", "--points", "2"],
     ["equations", "--latex"],
-], ids=["eig", "sweep", "frf", "equations"])
-def test_bad_set_is_exit_2_naming_the_option(capsys, command, value, message):
+    ["ss", "-o", "never.npz", "--input", "panel_left:25:uz", "--output", "panel_left:25:uz"],
+], ids=["eig", "sweep", "frf", "equations", "ss"])
+def test_bad_set_is_exit_2_naming_the_option(capsys, monkeypatch, tmp_path, command, value,
+                                             message):
+    monkeypatch.chdir(tmp_path)                     # ss's -o, never written
+    # a count the file did not give is the option's fault (it was blamed on the file's
+    # component.panel.modes.normal)
     assert main([command[0], str(PLATFORM), *command[1:], "--set", value]) == 2
     err = capsys.readouterr().err
     assert err.startswith("cmsgen: error: --set: ") and message in err

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from cmsgen.errors import InputError
 from cmsgen.model.structure import MODE_SETS, ModeSpec, Structure
 
-__all__ = ["OPTION", "parse_set_options", "with_mode_sets"]
+__all__ = ["OPTION", "mode_request_error", "parse_set_options", "with_mode_sets"]
 
 #: The key of the messages (the parameter ``mode_sets`` of the API; ``--set`` on the
 #: command line).
@@ -104,6 +104,34 @@ def with_mode_sets(structure: Structure, overrides: Mapping[str, str]) -> Struct
         mset, normal = _parse_value(name, value)
         old = components[name]
         spec = ModeSpec(mset, old.modes.normal if normal is _KEEP else normal,  # type: ignore
-                        old.modes.imaginary)
+                        old.modes.imaginary, override=value)
         components[name] = dataclasses.replace(old, modes=spec)
     return dataclasses.replace(structure, components=components)
+
+
+def mode_request_error(structure: Structure, component: str, message: str, *,
+                       count: bool = False) -> InputError:
+    """An :class:`InputError` about ``component``'s mode-set request, located where the
+    request was made: the override (key ``mode_sets``, ``--set`` on the command line; a count
+    kept from the file is named) or the file's ``component.NAME.modes`` (``….normal`` when
+    ``count``: the normal-mode count is at fault).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> mode_request_error(s, "panel", "too many", count=True).key
+    'component.panel.modes.normal'
+    >>> print(mode_request_error(with_mode_sets(s, {"panel": "free:500"}), "panel", "too many"))
+    mode_sets: panel=free:500: too many
+    >>> print(mode_request_error(with_mode_sets(s, {"panel": "free"}), "panel", "too many"))
+    mode_sets: panel=free (normal = 12 from component.panel.modes.normal): too many
+    """
+    spec = structure.components[component].modes
+    where = f"component.{component}.modes"
+    if spec.override is None:
+        return InputError(message, file=structure.path,
+                          key=f"{where}.normal" if count else where)
+    kept = "" if ":" in spec.override else f" (normal = {spec.normal} from {where}.normal)"
+    return InputError(f"{component}={spec.override}{kept}: {message}", key=OPTION)

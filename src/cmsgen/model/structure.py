@@ -94,11 +94,14 @@ class Orientation:
 @dataclass(frozen=True)
 class ModeSpec:
     """Component mode set request: ``set`` (one of free, fixed, loaded, redundant, constraint),
-    ``normal`` modes kept (``None`` = all), optional imaginary-constraint nodes."""
+    ``normal`` modes kept (``None`` = all), optional imaginary-constraint nodes. ``override``:
+    the ``mode_sets`` value that made the request (``"fixed:40"``, :mod:`cmsgen.model.overrides`),
+    None when the file's ``modes`` table did; messages about the request name its source."""
 
     set: str = "fixed"
     normal: int | None = 12
     imaginary: tuple[int, ...] | None = None
+    override: str | None = field(default=None, compare=False, repr=False)
 
 
 @dataclass(frozen=True)

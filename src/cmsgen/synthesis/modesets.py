@@ -28,6 +28,7 @@ from cmsgen.errors import InputError, ModeSetError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_mass, skew
 from cmsgen.memory import check_memory, dense_bytes
+from cmsgen.model.overrides import mode_request_error
 from cmsgen.model.structure import AxisKind, Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.modeset import GIVEN, normal_capacity
@@ -217,31 +218,32 @@ def check_mode_count(structure: Structure, inst: str, model: FEModel,
     """
     comp = structure.component_of(inst)
     spec = comp.modes
-    where = f"component.{comp.name}.modes"
     if spec.set == GIVEN:               # already reduced: its modal coordinates are kept
         return
     try:
         most = normal_capacity(model, joints, boundary, spec.set, spec.imaginary)
     except ModeSetError as exc:
-        raise InputError(f"the {spec.set} set of instance {inst!r} cannot be formed: "
-                         f"{exc}", file=structure.path, key=where) from None
+        raise mode_request_error(structure, comp.name, f"the {spec.set} set of instance "
+                                 f"{inst!r} cannot be formed: {exc}") from None
     if spec.normal is not None and spec.normal > most:
         has = (f"has at most {most} (its DOFs minus its zero-frequency modes)" if most > 0 else
                "has none: its DOFs are held, zero-frequency or massless (M zero?)")
-        raise InputError(f"{spec.normal} normal modes asked, but the {spec.set}-interface "
-                         f"eigenproblem of instance {inst!r} {has}", file=structure.path,
-                         key=f"{where}.normal")
+        raise mode_request_error(structure, comp.name, f"{spec.normal} normal modes asked, "
+                                 f"but the {spec.set}-interface eigenproblem of instance "
+                                 f"{inst!r} {has}", count=True)
     n = model.n_dof
     if spec.normal is None and n > ALL_LIMIT:
-        raise InputError(f'"all" normal modes of instance {inst!r} need a dense solve of '
-                         f"its {n} DOFs (limit {ALL_LIMIT}): give a number of modes",
-                         file=structure.path, key=f"{where}.normal")
+        raise mode_request_error(structure, comp.name, f'"all" normal modes of instance '
+                                 f"{inst!r} need a dense solve of its {n} DOFs (limit "
+                                 f"{ALL_LIMIT}): give a number of modes", count=True)
     want = most if spec.normal is None else spec.normal
     dense = n <= DENSE_LIMIT or spec.normal is None or 2 * want >= n
     # dense: K, M and the eigenvectors (n, n); Lanczos: a basis of about 2·want vectors
-    check_memory(3 * dense_bytes(n, n) if dense else 3 * dense_bytes(n, 2 * want + 1),
-                 f"{want} normal modes of instance {inst!r} ({n} DOFs)",
-                 file=structure.path, key=f"{where}.normal")
+    try:
+        check_memory(3 * dense_bytes(n, n) if dense else 3 * dense_bytes(n, 2 * want + 1),
+                     f"{want} normal modes of instance {inst!r} ({n} DOFs)")
+    except InputError as exc:
+        raise mode_request_error(structure, comp.name, exc.message, count=True) from None
 
 
 def instance_mode_sets(structure: Structure, models: Mapping[str, FEModel],

@@ -18,8 +18,9 @@ import contextlib
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
-from cmsgen.errors import InputError, ModeCountError, ModeSetError
+from cmsgen.errors import ModeCountError, ModeSetError
 from cmsgen.fe.model import FEModel
+from cmsgen.model.overrides import mode_request_error
 from cmsgen.model.structure import Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.cache import mode_set_key
@@ -54,12 +55,9 @@ instance 'panel_right': 13 normal modes asked of an eigenproblem with 12
     try:
         yield
     except ModeSetError as exc:
-        comp = structure.component_of(instance)
-        key = f"component.{comp.name}.modes"
-        if isinstance(exc, ModeCountError):
-            key += ".normal"
-        raise InputError(f"instance {instance!r}: {exc}", file=structure.path,
-                         key=key) from None
+        raise mode_request_error(structure, structure.component_of(instance).name,
+                                 f"instance {instance!r}: {exc}",
+                                 count=isinstance(exc, ModeCountError)) from None
 
 
 @dataclass(frozen=True)

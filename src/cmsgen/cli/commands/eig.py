@@ -17,13 +17,14 @@ from cmsgen.cli.common import (
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.paths import check_output_dir
+from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, mode_sets
 
 __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.eig` (keys of its input errors).
 FLAGS = {"n_modes": "--modes", "method": "--method", "at": "--at", "rigid_hz": "--rigid-cutoff",
-         "mode_sets": "--set", **CLUSTER_FLAGS}
+         **SET_FLAGS, **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -24,6 +24,7 @@ from cmsgen.cli.common import (
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write
 from cmsgen.cli.paths import check_output_file
+from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 from cmsgen.errors import InputError
 from cmsgen.runtime.cluster import open_runner
@@ -93,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     if args.output:
         check_output_file(args.output, "-o")
     structure = structure_with_sets(args)
-    with flag_keys(CLUSTER_FLAGS), open_runner(**cluster_arguments(args)) as run:
+    with flag_keys({**CLUSTER_FLAGS, **SET_FLAGS}), open_runner(**cluster_arguments(args)) as run:
         model = symbolic_model(structure, omega_cross=not args.no_omega_cross, runner=run)
     if model.n_q > args.max_coordinates:
         raise InputError(f"the model has {model.n_q} generalised coordinates, more than "

@@ -20,13 +20,14 @@ from cmsgen.cli.common import (
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
 from cmsgen.cli.paths import check_output_file, check_plot_format
+from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 
 __all__ = ["FLAGS", "register", "run", "write_csv", "write_plot"]
 
 #: The flag of each parameter of :func:`cmsgen.api.frf` (keys of its input errors).
 FLAGS = {"forces": "--force", "responses": "--response", "fmin": "--fmin", "fmax": "--fmax",
-         "points": "--points", "modal": "--modal", "quantity": "--quantity"}
+         "points": "--points", "modal": "--modal", "quantity": "--quantity", **SET_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:

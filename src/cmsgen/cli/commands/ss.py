@@ -16,6 +16,7 @@ from cmsgen.cli.common import (
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.paths import check_output_file
+from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 from cmsgen.errors import InputError
 
@@ -24,7 +25,7 @@ __all__ = ["FLAGS", "register", "run"]
 #: The flag of each parameter of :func:`cmsgen.api.state_space` (keys of its input errors).
 FLAGS = {"inputs": "--input", "outputs": "--output", "at": "--at", "form": "--form",
          "modal_damping": "--modal-damping", "truncate": "--truncate", "path": "-o",
-         **CLUSTER_FLAGS}
+         **CLUSTER_FLAGS, **SET_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -16,12 +16,14 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
+from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 
 __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.sweep` (keys of its input errors).
-FLAGS = {"angles": "--angles", "attach": "--attach", "axis": "--axis", "n_modes": "--modes"}
+FLAGS = {"angles": "--angles", "attach": "--attach", "axis": "--axis", "n_modes": "--modes",
+         **SET_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:
