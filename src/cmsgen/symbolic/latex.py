@@ -21,6 +21,14 @@ import numpy as np
 import sympy
 
 from cmsgen.symbolic.lagrange import SymbolicModel
+from cmsgen.symbolic.polynomial import (
+    Generators,
+    Polynomial,
+    add,
+    function_to_polynomials,
+    multiply,
+    to_sympy,
+)
 
 __all__ = ["LatexEquations", "function_to_sympy", "latex_equations"]
 
@@ -87,15 +95,26 @@ class LatexEquations:
     legend: dict[str, str]
 
 
-def _clean(expr: sympy.Expr, digits: int, tol: float) -> sympy.Expr:
-    expr = sympy.expand(expr)
-    terms = sympy.Add.make_args(expr)
-    coeffs = [abs(float(t.as_coeff_Mul()[0])) for t in terms]
-    big = max(coeffs, default=0.0)
-    kept = [t for t, c in zip(terms, coeffs, strict=True) if c > tol * big]
-    out = sympy.Add(*kept)
+def _clean(p: Polynomial, gens: Generators, digits: int, tol: float) -> sympy.Expr:
+    """The polynomial ``p`` without its terms below ``tol`` of its largest coefficient,
+    numbers rounded to ``digits`` significant digits."""
+    big = max((abs(c) for c in p.values()), default=0.0)
+    out = to_sympy({m: c for m, c in p.items() if abs(c) > tol * big}, gens)
     return out.xreplace({f: sympy.Integer(int(f)) if float(f).is_integer()
                          else sympy.Float(f, digits) for f in out.atoms(sympy.Float)})
+
+
+def _sum(terms: list[Polynomial]) -> Polynomial:
+    out: Polynomial = {}
+    for t in terms:
+        out = add(out, t)
+    return out
+
+
+def _linear(matrix: np.ndarray, x: list[Polynomial]) -> list[Polynomial]:
+    """``matrix @ x`` for a numeric matrix and generators ``x``."""
+    return [_sum([{m: a * c for m, c in xj.items()} for a, xj in zip(row, x, strict=True)
+                  if a != 0.0]) for row in np.asarray(matrix, dtype=float)]
 
 
 def latex_equations(model: SymbolicModel, digits: int = 4, tol: float = 1e-9) -> LatexEquations:
@@ -121,21 +140,24 @@ def latex_equations(model: SymbolicModel, digits: int = 4, tol: float = 1e-9) ->
     qdd = [sympy.Symbol(rf"\ddot{{q}}_{{{k + 1}}}") for k in range(n)]
     nu = model.input_matrix.size2_out(0)
     u = [sympy.Symbol(f"u_{{{k + 1}}}") for k in range(nu)]
-    (mass,) = function_to_sympy(model.mass_matrix, [q])
-    (bias,) = function_to_sympy(model.bias, [q, qd])
-    (qmat,) = function_to_sympy(model.input_matrix, [q])
-    (tv,) = function_to_sympy(model.energy, [q + qd])
-    qdd_v, qd_v, q_v = sympy.Matrix(qdd), sympy.Matrix(qd), sympy.Matrix(q)
+    gens = Generators()
+    (mass,) = function_to_polynomials(model.mass_matrix, [q], gens)
+    (bias,) = function_to_polynomials(model.bias, [q, qd], gens)
+    (qmat,) = function_to_polynomials(model.input_matrix, [q], gens)
+    (tv,) = function_to_polynomials(model.energy, [q + qd], gens)
+    qdd_p, qd_p, q_p, u_p = ([gens(s) for s in v] for v in (qdd, qd, q, u))
     # inertial (M q̈ + h), damping and stiffness terms are disjoint monomials of very
     # different sizes: each group drops its own round-off (a stiffness of 1.6e5 beside
     # inertia coefficients of order 1 dropped thousands of inertial terms: 3.4e-3 of them)
-    parts = (mass * qdd_v + bias, sympy.Matrix(model.damping) * qd_v,
-             sympy.Matrix(model.stiffness) * q_v)
-    rhs = qmat * sympy.Matrix(u) if nu else sympy.zeros(n, 1)
-    eqs = tuple(sympy.latex(sympy.Eq(sympy.Add(*(_clean(p[k], digits, tol) for p in parts)),
-                                     _clean(rhs[k], digits, tol)))
+    inertial = [_sum([*(multiply(mass[k][j], qdd_p[j]) for j in range(n)), bias[k][0]])
+                for k in range(n)]
+    parts = (inertial, _linear(model.damping, qd_p), _linear(model.stiffness, q_p))
+    rhs = [_sum([multiply(qmat[k][j], u_p[j]) for j in range(nu)]) for k in range(n)]
+    eqs = tuple(sympy.latex(sympy.Eq(sympy.Add(*(_clean(p[k], gens, digits, tol)
+                                                 for p in parts)),
+                                     _clean(rhs[k], gens, digits, tol)))
                 for k in range(n))
     legend = {f"q_{{{k + 1}}}": name for k, name in enumerate(model.names)}
     legend.update({f"u_{{{k + 1}}}": name for k, name in enumerate(model.input_names)})
-    return LatexEquations(eqs, sympy.latex(_clean(tv[0], digits, tol)),
-                          sympy.latex(_clean(tv[1], digits, tol)), legend)
+    return LatexEquations(eqs, sympy.latex(_clean(tv[0][0], gens, digits, tol)),
+                          sympy.latex(_clean(tv[1][0], gens, digits, tol)), legend)
