@@ -770,6 +770,11 @@ CASES = [
     C("eig-cache-empty-name", ("eig", S, "--cache", ""), ("--cache", "not a folder name")),
     C("eig-bad-file", ("eig", "none.toml"), ("none.toml", "not found")),
     C("eig-workers-zero", ("eig", S, "--workers", "0"), ("--workers", "integer >= 1", "'0'")),
+    # 100,000 local workers hung the run (a LocalCluster of that many processes)
+    C("attach-name-digit-first", CHECK, (S, "attach[0].name", "'1b'", "a letter or _ first"),
+      base('name = "arm1"', 'name = "1b"')),
+    C("eig-workers-huge", ("eig", S, "--workers", "100000"),
+      ("--workers", "must be at most", "cores this process may use", "got 100000")),
     C("sweep-workers-text", ("sweep", S, "--attach", "arm1", "--axis", "z", "--angles",
                              "0:90:45", "--workers", "two"), ("--workers", "'two'")),
     C("frf-workers-and-scheduler", ("frf", S, "--force", "arm1:3:uz", "--response",

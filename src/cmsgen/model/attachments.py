@@ -140,7 +140,8 @@ def read_attachments(raw: Any, components: Mapping[str, ComponentDef],
                    required=("name", "component", "parent", "parent_node", "node"))
         name = get_str(t, "name", w)
         if not NAME_PATTERN.match(name):
-            raise InputError(f"{name!r}: use letters, digits, _ and -", key=join(w, "name"))
+            raise InputError(f"{name!r}: use letters, digits, _ and -, a letter or _ first",
+                             key=join(w, "name"))
         if name in names:
             raise InputError(f"duplicate instance name {name!r} (also {names[name]})",
                              key=join(w, "name"))

@@ -224,8 +224,9 @@ def _named_tables(data: Mapping[str, Any], key: str) -> dict[str, Mapping[str, A
 def _component(name: str, table: Mapping[str, Any], base_dir: Path) -> ComponentDef:
     where = join("component", name)
     if not NAME_PATTERN.match(name):
-        raise InputError(f"{name!r}: a component name uses letters, digits, _ and - (it names "
-                         "the root instance and --set COMPONENT=SET)", key=where)
+        raise InputError(f"{name!r}: a component name uses letters, digits, _ and -, a letter "
+                         "or _ first (it names the root instance and --set COMPONENT=SET)",
+                         key=where)
     if not isinstance(table, Mapping):
         raise InputError("expected a table", key=where)
     check_keys(table, COMPONENT_KEYS, where)

@@ -127,11 +127,15 @@ def mode_request_error(structure: Structure, component: str, message: str, *,
     mode_sets: panel=free:500: too many
     >>> print(mode_request_error(with_mode_sets(s, {"panel": "free"}), "panel", "too many"))
     mode_sets: panel=free (normal = 12 from component.panel.modes.normal): too many
+    >>> t = with_mode_sets(s, {"panel": "free:all"})
+    >>> print(mode_request_error(with_mode_sets(t, {"panel": "fixed"}), "panel", "too many"))
+    mode_sets: panel=fixed (normal = "all" from component.panel.modes.normal): too many
     """
     spec = structure.components[component].modes
     where = f"component.{component}.modes"
     if spec.override is None:
         return InputError(message, file=structure.path,
                           key=f"{where}.normal" if count else where)
-    kept = "" if ":" in spec.override else f" (normal = {spec.normal} from {where}.normal)"
+    count_text = '"all"' if spec.normal is None else spec.normal
+    kept = "" if ":" in spec.override else f" (normal = {count_text} from {where}.normal)"
     return InputError(f"{component}={spec.override}{kept}: {message}", key=OPTION)

@@ -50,8 +50,13 @@ AUTO_WORK = 2_000_000       # factorised DOFs off the longest task that repay a 
 REDUCTION_WORK = 10         # a reduction: a factorisation and some 10 Lanczos solves of it
 
 
+#: Local worker processes allowed per core (``workers`` above it is refused: 100,000 hung).
+MAX_WORKERS_PER_CORE = 4
+
+
 def parse_workers(value: int | str | None, where: str = "workers") -> int | None:
-    """A worker count (an integer ≥ 1), or None (automatic) for None.
+    """A worker count (an integer from 1 to ``MAX_WORKERS_PER_CORE`` × the cores), or None
+    (automatic) for None.
 
     Examples
     --------
@@ -68,6 +73,12 @@ def parse_workers(value: int | str | None, where: str = "workers") -> int | None
     if not text.isdigit() or int(text) < 1:
         raise InputError(f"must be an integer >= 1 (1: in this process), got {str(value)!r}",
                          key=where)
+    most = MAX_WORKERS_PER_CORE * threads.cores()
+    if int(text) > most:
+        raise InputError(f"must be at most {most} ({MAX_WORKERS_PER_CORE} × the "
+                         f"{threads.cores()} cores this process may use: more local worker "
+                         f"processes only compete for them; a Dask scheduler spreads work "
+                         f"over machines), got {text}", key=where)
     return int(text)
 
 
