@@ -158,6 +158,13 @@ ON_TIED = [
     pytest.param(f"[[component.block.damping.dampers]]\nnode_a = {TIED}\ndof = \"uz\"\n"
                  "c = 5000.0\n",
                  "component.block.damping.dampers[0].node_a: node", id="damper-on-tied-node"),
+    # a component's table names its own nodes: the advice was "attach the damper to the
+    # centre 500", which is then refused as "not a node of component 'block'"
+    pytest.param(f"[[component.block.damping.dampers]]\nnode_a = {TIED}\ndof = \"uz\"\n"
+                 "c = 5000.0\n",
+                 "eliminates its DOFs: attach the damper to a node the spider does not tie; "
+                 "the centre 500 is attach[0].node's, not a node of component 'block'",
+                 id="damper-advice-names-a-node-it-can-take"),
 ]
 
 

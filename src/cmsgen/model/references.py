@@ -168,18 +168,24 @@ def _refuse_tied(structure: Structure, fe_of) -> None:
             for col in rbe3_eliminated(g):
                 tied[inst].setdefault(int(nodes[col // 3]), (sp_, set()))[1].add(int(col % 3))
 
-    def refuse(inst: str, node: int, key: str, advice: str, dof: str | None = None) -> None:
+    def refuse(inst: str, node: int, key: str, advice: str, dof: str | None = None,
+               on_centre: bool = True) -> None:
         spider, dofs = tied.get(inst, {}).get(int(node), (None, set()))
         if dof is not None and DOF_NAMES.index(dof) not in dofs:
             spider = None                   # that DOF of the node stays
-        if spider is not None:
-            what = ("DOFs" if spider.kind == "rbe2"
-                    else " ".join(DOF_NAMES[d] for d in sorted(dofs)))
-            raise InputError(f"node {node} of {inst!r} is tied to the centre {spider.id} of the "
-                             f"{spider.kind.upper()} spider {spider.key}, which eliminates "
-                             f"its {what}: {advice} the centre {spider.id}"
-                             + (" (or a DOF the spider keeps)" if spider.kind == "rbe3" else ""),
-                             file=structure.path, key=key)
+        if spider is None:
+            return
+        what = "DOFs" if spider.kind == "rbe2" else " ".join(DOF_NAMES[d] for d in sorted(dofs))
+        keeps = " (or a DOF the spider keeps)" if spider.kind == "rbe3" else ""
+        if on_centre:
+            where = f"the centre {spider.id}{keeps}"
+        else:                               # a component's table names the component's nodes
+            where = (f"a node the spider does not tie{keeps}; the centre {spider.id} is "
+                     f"{spider.key}'s, not a node of component "
+                     f"{structure.component_of(inst).name!r}")
+        raise InputError(f"node {node} of {inst!r} is tied to the centre {spider.id} of the "
+                         f"{spider.kind.upper()} spider {spider.key}, which eliminates its "
+                         f"{what}: {advice} {where}", file=structure.path, key=key)
 
     for i, n in enumerate(structure.clamped):
         refuse(structure.root, n, f"boundary.clamped[{i}]", "clamp")
@@ -197,10 +203,11 @@ def _refuse_tied(structure: Structure, fe_of) -> None:
             for key, node in (("node_a", d.node_a), ("node_b", d.node_b)):
                 if node is not None:
                     refuse(inst, node, join(join(join(base, "damping"), join("dampers", k)),
-                                            key), "attach the damper to", d.dof)
+                                            key), "attach the damper to", d.dof,
+                           on_centre=False)
         for k, node in enumerate(comp.modes.imaginary or ()):
             refuse(inst, node, join(join(base, "modes"), join("imaginary", k)),
-                   "constrain")
+                   "constrain", on_centre=False)
 
 
 def clamp_refusal(structure: Structure, address, what: str) -> str | None:
