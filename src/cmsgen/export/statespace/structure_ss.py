@@ -5,8 +5,9 @@ The second-order model ``M q̈ + C q̇ + K q = G u`` in the coordinates of model
 by :func:`~cmsgen.export.statespace.first_order.second_order_to_ss`. At the nominal configuration M,
 K are model D's; with joint angles ``{"NAME:AXIS": DEG}`` (``angles``) they are the nonlinear
 symbolic model linearised about the turned configuration
-(:func:`cmsgen.symbolic.linear.linear_model`, mapped onto the model-D coordinates) and the
-output rows and input columns are those of the re-oriented model D. Damping: the model's
+(:func:`cmsgen.symbolic.linear.linear_model`, on the model-D coordinates), and so are the
+nodal input columns and output rows (:mod:`cmsgen.export.statespace.turned`: the joint turns
+as the model's gimbal x → y → z, in whatever order the angles come). Damping: the model's
 viscous damping, plus modal ζ (``modal_damping``), plus the structural damping g of every
 component as ζ_k = g_k / 2 per mode (time domain).
 
@@ -50,7 +51,7 @@ from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_DAMPING_RATIO
 from cmsgen.synthesis.dofmap import check_not_clamped, dof_rows
-from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
+from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import eigen_roundoff
 
 __all__ = ["FORMS", "driven_columns", "joint_index", "linear_system", "signal_rows"]
@@ -204,8 +205,9 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
                   runner: Runner | None = None
                   ) -> tuple[control.StateSpace, ReducedModel, ModalSystem | None]:
     """A, B, C, D of the linear model of ``structure`` (module docstring): the system, the
-    model D it is built on (re-oriented by ``angles``, as :func:`cmsgen.symbolic.linear.
-    parse_at` checks them) and, for ``form="modal"``, the modal system. The reductions are
+    model D it is built on (the nominal one, whose coordinates are those of the model
+    linearised about ``angles``, as :func:`cmsgen.symbolic.linear.parse_at` checks them) and,
+    for ``form="modal"``, the modal system. The reductions are
     tasks of ``runner`` (here when None); the symbolic model of ``angles`` reuses them.
 
     Examples
@@ -218,7 +220,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     (True, ['panel_left:25:uz:displacement'])
     """
     from cmsgen.export.statespace.first_order import second_order_to_ss
-    from cmsgen.symbolic.linear import linear_model
+    from cmsgen.export.statespace.turned import turned_signals
 
     if form not in FORMS:
         raise InputError(f"{form!r}: the form must be one of {', '.join(FORMS)}", key="form")
@@ -235,15 +237,6 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     cache = ModeSetCache() if cache is None else cache
     model = synthesise(structure, cache=cache, runner=runner)
     mass, stiff, visc = model.mass, model.stiffness, model.viscous
-    if angles:
-        turned = {}
-        for key, deg in angles.items():
-            name, _, axis = key.rpartition(":")
-            att = turned.get(name, structure.attachment(name))
-            turned[name] = dataclasses.replace(att, orientation=att.orientation.then(axis, deg))
-        model = reorient(model, *turned.values())
-        lin = linear_model(structure, at=angles, cache=cache, runner=runner)  # model D's order
-        mass, stiff, visc = lin.mass, lin.stiffness, lin.damping
     driven = [t for t in inputs if _is_driven(t)]
     twice = sorted({_driven_name(t) for t in driven
                     if sum(_driven_name(u) == _driven_name(t) for u in driven) > 1})
@@ -257,6 +250,10 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
                  for t in inputs]
         g, in_names = g[order], [in_names[i] for i in order]
     c, qty, out_names = signal_rows(model, outputs, "outputs")
+    if angles:
+        lin, g, c = turned_signals(structure, angles, in_names, out_names, g, c,
+                                   cache=cache, runner=runner)   # the gimbal's, not D's
+        mass, stiff, visc = lin.mass, lin.stiffness, lin.damping
     groups = {k: [i for i, qk in enumerate(qty) if qk == k] for k in QUANTITIES}
     # --truncate is checked by each form, against its rigid-body modes and its order
     perm = np.argsort(np.concatenate([groups[k] for k in QUANTITIES]))
