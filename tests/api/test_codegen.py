@@ -76,13 +76,20 @@ def test_mass_matrix_equals_model_d(generated):
 
 @pytest.mark.parametrize("seed", [0, 1], ids=["s0", "s1"])
 def test_dynamics_equals_symbolic_model(generated, seed):
-    _, lib, model_d, sym = generated
+    """The symbolic model's own dynamics, plus the structural damping (component b, g =
+    0.03) as the constant viscous C_s of ``cmsgen ss`` at rest: M(q) Δq̈ = −C_s q̇."""
+    path, lib, model_d, sym = generated
     n = model_d.n_dof
     rng = np.random.default_rng(seed)
     x, f = np.r_[0.3 * rng.normal(size=n), rng.normal(size=n)], rng.normal()
     dyn = load_function(lib, "dynamics")
     got = np.array(dyn(x, [f, 0.0])).ravel()
+    a_g, a_0 = (state_space(path, INPUTS, OUTPUTS, structural=on).system.A[n:, n:]
+                for on in (True, False))
+    c_s = model_d.mass @ (a_0 - a_g)
+    assert np.abs(c_s).max() > 1e-3 * np.abs(model_d.mass @ a_0).max()     # it is there
     ref = np.array(sym.dynamics(x, [f])).ravel()
+    ref[n:] -= np.linalg.solve(np.array(sym.mass_matrix(x[:n])), c_s @ x[n:])
     assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
     m = np.array(sym.mass_matrix(np.zeros(n)))
     k = sym.names.index("b1:rot_z")
@@ -102,10 +109,13 @@ def test_linearised_dynamics_and_linear_ss_equal_cmsgen_ss(generated):
     cols = [np.array(ext(h * e, np.zeros(2)) - ext(-h * e, np.zeros(2))).ravel() / (2 * h)
             for e in np.eye(2 * n)]
     a_num = np.array(cols).T
-    ref0 = state_space(path, INPUTS, OUTPUTS, structural=False).system
-    assert np.abs(a_num - ref0.A).max() <= 1e-8 * np.abs(ref0.A).max()
+    ref = state_space(path, INPUTS, OUTPUTS).system        # structural damping included
+    for rows in (slice(0, n), slice(n, 2 * n)):             # each block to its own scale
+        for cols_ in (slice(0, n), slice(n, 2 * n)):
+            want = ref.A[rows, cols_]
+            assert np.abs(a_num[rows, cols_] - want).max() <= 1e-8 * max(np.abs(want).max(),
+                                                                        1.0)
     a, b, c, d = (np.array(v) for v in load_function(lib, "linear_ss").call([]))
-    ref = state_space(path, INPUTS, OUTPUTS).system
     assert np.abs(a - ref.A).max() <= 1e-8 * np.abs(ref.A).max()
     assert np.abs(b - ref.B).max() <= 1e-8 * np.abs(ref.B).max()
     assert np.abs(c - ref.C).max() <= 1e-8 * np.abs(ref.C).max()

@@ -10,7 +10,12 @@ from hypothesis import strategies as st
 
 from cmsgen.analysis.frf import frf_direct
 from cmsgen.errors import InputError
-from cmsgen.export.statespace.first_order import read_ss, second_order_to_ss, write_ss
+from cmsgen.export.statespace.first_order import (
+    read_ss,
+    second_order_to_ss,
+    structural_viscous,
+    write_ss,
+)
 from export.standin import DAMP, B, K, mass_np
 from profiles import examples
 
@@ -48,6 +53,35 @@ def test_structural_damping_is_zeta_g_over_two():
                        rtol=1e-10, atol=0)
     same = second_order_to_ss(M0, K, B, structural=g * K, displacement=OUT)
     assert np.allclose(same.A, sys.A, rtol=0, atol=1e-12 * np.abs(sys.A).max())
+
+
+def _free(m: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The stand-in with a free first coordinate (no stiffness, inertia coupled)."""
+    n = k.shape[0] + 1
+    m2, k2 = np.zeros((n, n)), np.zeros((n, n))
+    m2[1:, 1:], k2[1:, 1:] = m, k
+    m2[0, 0] = 10.0 * np.trace(m)
+    m2[0, 1:] = m2[1:, 0] = 0.5 * m.sum(axis=0)
+    return m2, k2
+
+
+# (M, K, structural): uniform g, a matrix D_s, a free coordinate (rigid: undamped)
+VISCOUS = {"uniform": (M0, K, 0.04), "matrix": (M0, K, np.diag([0.01, 0.03, 0.02]) @ K),
+           "free-coordinate": (*_free(M0, K), 0.04)}
+
+
+@pytest.mark.parametrize("case", list(VISCOUS), ids=list(VISCOUS))
+def test_structural_viscous_is_the_damping_of_the_structural_form(case):
+    m, k, ds = VISCOUS[case]
+    b = np.ones((m.shape[0], 1))
+    c_s = structural_viscous(m, k, ds)
+    want = second_order_to_ss(m, k, b, structural=ds, displacement=np.eye(m.shape[0]))
+    got = second_order_to_ss(m, k, b, damping=c_s, displacement=np.eye(m.shape[0]))
+    assert np.allclose(got.A, want.A, rtol=0, atol=1e-12 * np.abs(want.A).max())
+    assert np.array_equal(c_s, c_s.T)
+    assert np.linalg.eigvalsh(c_s).min() >= -1e-13 * np.abs(c_s).max()     # dissipates
+    free = ~k.any(axis=0)
+    assert np.all(c_s[free] == 0.0) and np.all(c_s[:, free] == 0.0)     # no rigid damping
 
 
 @pytest.mark.parametrize("quantity", ["displacement", "velocity", "acceleration"],

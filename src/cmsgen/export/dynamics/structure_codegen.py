@@ -10,7 +10,13 @@ form of :mod:`cmsgen.export.dynamics.structured` gives ``<name>_mass_matrix`` q 
 with the output rows of the nominal model D in the symbolic coordinates (nodal DOFs in the
 instance's own frame, joint angles and rates) and ``linear_ss`` the linearised model
 (:func:`cmsgen.symbolic.linearise.linearise`) through
-:func:`~cmsgen.export.statespace.first_order.second_order_to_ss` (structural damping as ζ = g/2).
+:func:`~cmsgen.export.statespace.first_order.second_order_to_ss`.
+Structural damping (``damping = { structural = g }``) has no exact time-domain form; the
+dynamics carry its viscous equivalent on the modes of rest,
+``C_s = M Φ diag(2 ζ_k ω_k) Φᵀ M`` with ζ_k = g_k / 2
+(:func:`~cmsgen.export.statespace.first_order.structural_viscous`: constant, on the elastic
+coordinates only, q̇ᵀ C_s q̇ ≥ 0), added to the viscous damping, so that the dynamics
+linearised at rest are ``linear_ss`` (whose damping is the same C_s).
 Inputs u: the nodal loads ``INSTANCE:NODE:DOF`` first, then the joint torques ``NAME:AXIS``
 (each group in the order given). ``linear_ss`` has no input: its outputs are constant data
 (:func:`cmsgen.export.emit.codegen.generate_library` writes them as arrays).
@@ -32,7 +38,7 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import FastPathWarning
-from cmsgen.export.statespace.first_order import second_order_to_ss
+from cmsgen.export.statespace.first_order import second_order_to_ss, structural_viscous
 from cmsgen.export.statespace.structure_ss import signal_rows
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import AXES, Structure
@@ -95,8 +101,14 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
         warnings.warn(f"{structure.name} has driven axes: its mass matrix and dynamics are the "
                       "symbolic model's own CasADi functions, without cmsgen's C kernels",
                       FastPathWarning, stacklevel=2)
-    funcs = (structured_functions(model, extra_inputs=extra) if not nd
-             else _rheonomic_functions(model, extra))
+    lin = linearise(model)                                   # at rest (and r = 0)
+    structural = model_d.structural
+    # structural damping in the time domain: its viscous equivalent ζ = g/2 on the modes of
+    # rest, a constant C_s on the elastic coordinates, in the dynamics as in linear_ss
+    c_s = (structural_viscous(lin.mass, lin.stiffness, structural) if np.any(structural)
+           else None)
+    funcs = (structured_functions(model, extra_inputs=extra, damping=c_s) if not nd
+             else _rheonomic_functions(model, extra, c_s))
     rx = [ca.MX.sym("r", 3 * nd)] if nd else []
     c, qty, out_names = signal_rows(model_d, outputs, "outputs")
     pick = {k: np.array([qk == k for qk in qty], dtype=bool) for k in
@@ -110,15 +122,12 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
         y = y + ca.mtimes(ca.DM(c_a), funcs["dynamics"](x, u, *rx)[n:])
     funcs["output"] = ca.Function("output", [x, u, *rx], [y], ["x", "u", *(["r"] * bool(nd))],
                                   ["y"])
-    lin = linearise(model)
     g = np.asarray(lin.input_matrix).reshape(n, -1)          # Q at q = 0 (and r = 0)
     if extra is not None:
         g = np.hstack([g, extra])
-    structural = model_d.structural
     in_names = [str(parse_dof_address(t)) for t in nodal] + joints
     sys = second_order_to_ss(
-        lin.mass, lin.stiffness, g, damping=lin.damping,
-        structural=structural if np.any(structural) else None,
+        lin.mass, lin.stiffness, g, damping=lin.damping if c_s is None else lin.damping + c_s,
         displacement=c[pick["displacement"]], velocity=c[pick["velocity"]],
         acceleration=c[pick["acceleration"]], coordinate_names=model.names, as_system=False)
     a_m, b_m, c_m, d_m, states = sys
@@ -135,12 +144,14 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     return funcs, names
 
 
-def _rheonomic_functions(model, extra: np.ndarray | None) -> dict[str, ca.Function]:
+def _rheonomic_functions(model, extra: np.ndarray | None, damping: np.ndarray | None
+                         ) -> dict[str, ca.Function]:
     """``mass_matrix`` (q, r), ``dynamics`` (x, u, r) and ``energy`` (x, r) of a model with
     driven axes, r = [θ; θ̇; θ̈] (n_d each): the symbolic model's own functions, with the
-    joint torques ``extra`` (n_q, k) added to its generalised forces,
+    joint torques ``extra`` (n_q, k) added to its generalised forces and the constant
+    ``damping`` C_s (or None) to its B,
 
-        q̈ = M(q, r)⁻¹ (Q(q, r) u_n + E u_j − h(q, q̇, r) − B q̇ − K q).
+        q̈ = M(q, r)⁻¹ (Q(q, r) u_n + E u_j − h(q, q̇, r) − (B + C_s) q̇ − K q).
     """
     n, nd = model.n_q, model.layout.n_driven
     k = 0 if extra is None else extra.shape[1]
@@ -149,7 +160,8 @@ def _rheonomic_functions(model, extra: np.ndarray | None) -> dict[str, ca.Functi
     q, qd = x[:n], x[n:]
     u_n = u[:len(model.input_names)]
     rhs = (ca.mtimes(model.input_matrix(q, r), u_n) - model.bias(q, qd, r)
-           - ca.mtimes(ca.DM(model.damping), qd) - ca.mtimes(ca.DM(model.stiffness), q))
+           - ca.mtimes(ca.DM(model.damping if damping is None else model.damping + damping),
+                       qd) - ca.mtimes(ca.DM(model.stiffness), q))
     if k:
         rhs = rhs + ca.mtimes(ca.DM(extra), u[len(model.input_names):])
     acc = ca.solve(model.mass_matrix(q, r), rhs, "qr")

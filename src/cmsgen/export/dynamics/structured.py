@@ -85,12 +85,16 @@ def _solve(mass: ca.MX, moving: list[BodyTerms], leaf: set[int], rhs: ca.MX) -> 
 
 
 def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
-                         extra_inputs: np.ndarray | None = None) -> dict[str, ca.Function]:
+                         extra_inputs: np.ndarray | None = None,
+                         damping: np.ndarray | None = None) -> dict[str, ca.Function]:
     """``mass_matrix``, ``dynamics``, ``energy`` of ``model`` in the compact form above.
 
     Same values as the model's own functions (one expanded graph each) to round-off; the
     model must have no driven axes. ``extra_inputs`` (n_q, k) are constant generalised-force
-    columns (e.g. joint torques) appended to the model's nodal inputs ``Q(q)``.
+    columns (e.g. joint torques) appended to the model's nodal inputs ``Q(q)``; ``damping``
+    (n_q, n_q) is a constant generalised damping added to the model's B (e.g. structural
+    damping as its viscous equivalent,
+    :func:`~cmsgen.export.statespace.first_order.structural_viscous`).
 
     Examples
     --------
@@ -155,7 +159,8 @@ def structured_functions(model: SymbolicModel, *, omega_cross: bool = True,
     # ∂T/∂q = ∂T/∂q|_{qm} + Σ_i ∂T_i/∂η_i|_ξ (explicit gradients, no run-time transposes)
     h = (ca.jtimes(p, ca.vertcat(q, qm), ca.vertcat(qd, qd)) - ca.gradient(t_kin, q)
          - scatter(n, g_parts) + scatter(n, v_parts))
-    k_dm, b_dm = constant(model.stiffness), constant(model.damping)
+    b_all = model.damping if damping is None else model.damping + np.asarray(damping, float)
+    k_dm, b_dm = constant(model.stiffness), constant(b_all)
     v_el = 0.5 * ca.dot(q, ca.mtimes(k_dm, q))
     forces = ca.mtimes(model.input_matrix(q), u[:n_u]) if n_u else ca.MX(n, 1)
     if extra.shape[1]:

@@ -34,7 +34,7 @@ from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes
 from cmsgen.errors import InputError, ModelError, SolverError
 from cmsgen.validation import check_finite, check_shape
 
-__all__ = ["read_ss", "second_order_to_ss", "write_ss"]
+__all__ = ["read_ss", "second_order_to_ss", "structural_viscous", "write_ss"]
 
 
 def _rows(name: str, a: np.ndarray | None, n: int) -> np.ndarray:
@@ -57,6 +57,45 @@ def _modal_viscous(lam: np.ndarray, phi: np.ndarray, zeta, structural, flex: np.
         g_k = np.einsum("ik,ij,jk->k", phi, ds, phi) / omega ** 2
         coeff = coeff + g_k * omega            # 2 (g_k / 2) ω_k
     return np.where(flex, coeff, 0.0)
+
+
+def structural_viscous(mass: np.ndarray, stiffness: np.ndarray,
+                       structural: float | np.ndarray, *, rigid_hz: float = RIGID_HZ,
+                       rigid_bound: Callable[[np.ndarray], np.ndarray] | None = None
+                       ) -> np.ndarray:
+    """The viscous equivalent of structural damping D_s on the undamped modes of (K, M):
+
+        C_s = M Φ diag(φ_kᵀ D_s φ_k / ω_k) Φᵀ M,   ζ_k = g_k / 2,   g_k = φ_kᵀ D_s φ_k / ω_k²
+
+    (module docstring; rigid modes as eig classifies them: none). It is symmetric positive
+    semi-definite for D_s ⪰ 0 (q̇ᵀ C_s q̇ ≥ 0: energy is only dissipated), and the rows and
+    columns of coordinates without stiffness (rigid-body and joint coordinates, K's row and
+    column exactly zero, to which the flexible modes are M-orthogonal) are exactly zero:
+    it damps no rigid motion, at rest or turned. ``second_order_to_ss(M, K, B,
+    damping=C_v + C_s)`` is ``second_order_to_ss(M, K, B, damping=C_v, structural=D_s)``.
+
+    Examples
+    --------
+    >>> m, k = np.diag([1.0, 2.0]), np.array([[0.0, 0.0], [0.0, 8.0]])
+    >>> structural_viscous(m, k, 0.1).round(12).tolist()   # 2 ζ ω m = 2 (0.05) (2) (2)
+    [[0.0, 0.0], [0.0, 0.4]]
+    """
+    m_, k_ = np.asarray(mass, dtype=float), np.asarray(stiffness, dtype=float)
+    n = m_.shape[0]
+    ds = structural * k_ if np.ndim(structural) == 0 else np.asarray(structural, float)
+    check_shape("structural", ds, (n, n))
+    try:
+        lam, phi = sla.eigh(k_, m_)
+    except np.linalg.LinAlgError as exc:
+        raise SolverError(f"mass matrix not positive definite: {exc}") from None
+    lam, phi, hz, _ = classify_modes(lam, phi, k_, m_, rigid_hz, rigid_bound)    # as eig
+    mp = m_ @ phi
+    c_s = (mp * _modal_viscous(lam, phi, None, ds, hz > 0.0)) @ mp.T
+    c_s = 0.5 * (c_s + c_s.T)
+    free = np.flatnonzero(~k_.any(axis=0) & ~k_.any(axis=1))
+    c_s[free, :] = 0.0
+    c_s[:, free] = 0.0
+    return c_s
 
 
 def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np.ndarray, *,

@@ -9,7 +9,10 @@ symbolic model linearised about the turned configuration
 nodal input columns and output rows (:mod:`cmsgen.export.statespace.turned`: the joint turns
 as the model's gimbal x → y → z, in whatever order the angles come). Damping: the model's
 viscous damping, plus modal ζ (``modal_damping``), plus the structural damping g of every
-component as ζ_k = g_k / 2 per mode (time domain).
+component as ζ_k = g_k / 2 per mode (time domain); at turned joints that is the viscous
+equivalent on the modes of rest that the nonlinear model (the generated dynamics) carries,
+:func:`~cmsgen.export.statespace.first_order.structural_viscous`, so that ``ss --at`` is its
+linearisation there (ζ ≈ g/2 on the turned modes).
 
 Inputs (columns of G): ``INSTANCE:NODE:DOF`` a nodal force or torque (virtual work, V-73)
 and ``NAME:AXIS`` a torque on a free joint axis (the pair on child and parent: unit
@@ -219,7 +222,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     >>> sys.nstates == 2 * model.n_dof, sys.output_labels
     (True, ['panel_left:25:uz:displacement'])
     """
-    from cmsgen.export.statespace.first_order import second_order_to_ss
+    from cmsgen.export.statespace.first_order import second_order_to_ss, structural_viscous
     from cmsgen.export.statespace.turned import turned_signals
 
     if form not in FORMS:
@@ -254,13 +257,16 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         lin, g, c = turned_signals(structure, angles, in_names, out_names, g, c,
                                    cache=cache, runner=runner)   # the gimbal's, not D's
         mass, stiff, visc = lin.mass, lin.stiffness, lin.damping
+    ds = model.structural if structural and np.any(model.structural) else None
+    if angles and ds is not None:       # the nonlinear model's: ζ = g/2 on the modes of rest
+        visc, ds = visc + structural_viscous(model.mass, model.stiffness, ds), None
     groups = {k: [i for i, qk in enumerate(qty) if qk == k] for k in QUANTITIES}
     # --truncate is checked by each form, against its rigid-body modes and its order
     perm = np.argsort(np.concatenate([groups[k] for k in QUANTITIES]))
     if form == "modal":
         ms = modal_to_ss(modal_basis(model, mass, stiff), g.T, damping=visc,
                          modal_damping=modal_damping,
-                         structural=model.structural if structural else None,
+                         structural=ds,
                          truncate=truncate, input_names=in_names,
                          **{k: c[idx] for k, idx in groups.items() if idx})
         s = ms.system
@@ -269,7 +275,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
         return sys, model, dataclasses.replace(ms, system=sys)
     sys = second_order_to_ss(
         mass, stiff, g.T, damping=visc, modal_damping=modal_damping,
-        structural=model.structural if structural and np.any(model.structural) else None,
+        structural=ds,
         truncate=truncate, coordinate_names=model.labels, input_names=in_names,
         rigid_bound=None if angles else (lambda v: eigen_roundoff(model, v)),   # as eig
         **{k: c[idx] for k, idx in groups.items() if idx})
