@@ -496,3 +496,26 @@ def test_a_free_rotation_at_a_child_joined_to_a_clamped_node_is_an_output(tmp_pa
     assert np.abs(rep.system.C).max() > 0.0
     with pytest.raises(InputError, match="joined to the clamped node 1"):
         state_space(path, ["b1:11:uy"], ["b1:1:uy"], structural=False)
+
+
+@pytest.mark.parametrize(("form", "kept", "expect"), [
+    pytest.param("physical", 1, r"truncate: 1 modes end inside a repeated root.*keep 2 modes",
+                 id="physical-inside-pair"),
+    pytest.param("modal", 1, r"truncate: 1 modes end inside a repeated root.*keep 2 modes",
+                 id="modal-inside-pair"),
+    pytest.param("physical", 2, None, id="physical-pair-whole"),
+    pytest.param("modal", 2, None, id="modal-pair-whole"),
+])
+def test_truncation_inside_a_repeated_root_is_refused(tmp_path, form, kept, expect):
+    """The clamped tube's first bending roots are y/z pairs (23.96 Hz): --truncate 1 kept
+    whichever of the two the solver returned (a z input then drove the y mode or not)."""
+    from api.test_frf_modal import CLAMPED
+
+    p = tmp_path / "tube.toml"
+    p.write_text(CLAMPED)
+    if expect is None:
+        rep = state_space(p, ["b:11:uz"], ["b:11:uz"], form=form, truncate=kept)
+        assert rep.system.nstates == 2 * kept
+        return
+    with pytest.raises(InputError, match=expect):
+        state_space(p, ["b:11:uz"], ["b:11:uz"], form=form, truncate=kept)

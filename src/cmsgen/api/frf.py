@@ -213,7 +213,8 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
     rigid = rigid_columns(model)[0] if model.n_rigid else None
     values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid, **kw)
               if modal is None
-              else frf_modal(model.stiffness, model.mass, q, c, freq, modal, **kw))
+              else frf_modal(model.stiffness, model.mass, q, c, freq, modal, key="modal",
+                             **kw))
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "response": t2 - t1}
     fe_values, dof = None, {"cms": model.n_dof}

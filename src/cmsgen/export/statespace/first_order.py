@@ -30,6 +30,7 @@ import numpy as np
 import scipy.io
 import scipy.linalg as sla
 
+from cmsgen.analysis.mode_cut import check_mode_cut
 from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes
 from cmsgen.errors import InputError, ModelError, SolverError
 from cmsgen.validation import check_finite, check_shape
@@ -153,6 +154,7 @@ def second_order_to_ss(mass: np.ndarray, stiffness: np.ndarray, input_matrix: np
                    "part of them)" if n_rigid else "1")
             raise InputError(f"must be between {low} and {n} (the order of the model), got "
                              f"{truncate}", key="truncate")
+        check_mode_cut(np.where(flex, lam, 0.0), truncate, "truncate")
         p = phi[:, :truncate]
         # the rigid-body modes at exactly ω² = 0 (as eig classifies them), not at round-off
         lam_t = np.where(flex[:truncate], lam[:truncate], 0.0)

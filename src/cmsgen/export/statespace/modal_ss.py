@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from cmsgen.analysis.mode_cut import check_mode_cut
 from cmsgen.errors import InputError
 from cmsgen.export.statespace.modal_basis import ModalBasis
 from cmsgen.validation import check_shape
@@ -146,6 +147,7 @@ def modal_to_ss(basis: ModalBasis, input_matrix: np.ndarray, *,
             raise InputError(f"must be between {max(r, 1)} and {n} (the modal form keeps "
                              f"every one of the {r} rigid-body modes), got {truncate}",
                              key="truncate")
+        check_mode_cut(np.concatenate([np.zeros(r), basis.omega2]), truncate, "truncate")
         f = truncate - r
     g = np.asarray(input_matrix, dtype=float).reshape(n, -1)
     outs = []
