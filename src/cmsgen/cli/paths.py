@@ -9,6 +9,7 @@ with an answer it cannot save: :func:`check_output_file` for a file (``--csv``, 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 from cmsgen.errors import InputError
@@ -17,11 +18,16 @@ from cmsgen.tempfiles import check_target, writable_ancestor
 __all__ = ["check_output_dir", "check_output_file", "check_plot_format"]
 
 
-def check_output_file(path: str | Path, option: str) -> Path:
+def check_output_file(path: str | Path, option: str,
+                      keep: Mapping[str, str | Path | None] | None = None) -> Path:
     """Refuse an output file path that cannot be written: a folder, under a file, read-only
-    (:func:`cmsgen.tempfiles.check_target`).
+    (:func:`cmsgen.tempfiles.check_target`), or one of the files ``keep`` names (label → path:
+    the structure file the command reads, another output of the same run), which writing
+    would destroy.
 
-    Missing parent folders are allowed (they are created when the file is written).
+    Missing parent folders are allowed (they are created when the file is written). The same
+    file is the same folder entry (the folder resolved, links followed) or the file a link
+    there leads to.
 
     Examples
     --------
@@ -33,10 +39,37 @@ def check_output_file(path: str | Path, option: str) -> Path:
     Traceback (most recent call last):
     ...
     cmsgen.errors.InputError: --csv: cannot write ...: it is a folder
+    >>> check_output_file(d / "s.toml", "--csv", {"the structure file FILE": d / "s.toml"})
+    ... # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --csv: ...s.toml is the structure file FILE: writing it would \
+destroy it; give another name
     """
     if str(path).strip() == "":
         raise InputError(f"{str(path)!r} is not a file name", key=option)
-    return check_target(path, option)
+    target = check_target(path, option)
+    for label, other in (keep or {}).items():
+        if other is not None and str(other).strip() and _same_file(target, Path(other)):
+            raise InputError(f"{path} is {label}: writing it would destroy it; give another "
+                             "name", key=option)
+    return target
+
+
+def _places(path: Path) -> set[Path]:
+    """Where ``path`` is: its folder entry (folder resolved) and, for a link, its target."""
+    entry = path.absolute().parent.resolve() / path.name
+    return {entry, path.resolve()}
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether writing ``a`` would replace ``b`` (or the file it is)."""
+    if _places(a) & _places(b):
+        return True
+    try:
+        return a.exists() and b.exists() and a.samefile(b)
+    except OSError:
+        return False
 
 
 def check_output_dir(path: str | Path, option: str) -> Path:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from cmsgen.api.export_component import export_component
 from cmsgen.cli.common import (
@@ -12,6 +13,7 @@ from cmsgen.cli.common import (
     cluster_arguments,
 )
 from cmsgen.cli.flags import flag_keys
+from cmsgen.cli.paths import check_output_file
 
 __all__ = ["FLAGS", "register", "run"]
 
@@ -39,6 +41,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Export (every destination checked before any work) and list the files written."""
+    out = Path(args.output)
+    if out.suffix.lower() == ".op4":       # OUT.op4 and OUT.bdf beside it
+        for name in (out, out.with_suffix(".bdf")):
+            check_output_file(name, "-o", {"the structure file FILE": args.file})
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
         rep = export_component(args.file, args.component, args.output, binary=args.binary,
                                **cluster_arguments(args))

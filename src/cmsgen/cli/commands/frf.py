@@ -106,10 +106,11 @@ def write_plot(rep: api.FrfReport, path: str | Path) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print (or write) the responses."""
+    keep = {"the structure file FILE": args.file}
     if args.csv is not None:
-        check_output_file(args.csv, "--csv")
+        check_output_file(args.csv, "--csv", keep)
     if args.plot is not None:
-        check_output_file(args.plot, "--plot")
+        check_output_file(args.plot, "--plot", {**keep, "the --csv file of this run": args.csv})
         check_plot_format(args.plot)
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
         rep = api.frf(structure_with_sets(args), args.force, args.response, args.fmin,

@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     if Path(args.out).suffix.lower() not in (".npz", ".mat"):   # '.npz' alone has no suffix
         raise InputError(f"{args.out}: the output file must be NAME.npz or NAME.mat",
                          key="-o")
-    check_output_file(args.out, "-o")
+    check_output_file(args.out, "-o", {"the structure file FILE": args.file})
     from cmsgen.api import state_space
     from cmsgen.export.statespace.first_order import write_ss
 
