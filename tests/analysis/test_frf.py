@@ -182,3 +182,12 @@ def test_rigid_split_refused(case, rigid, viscous, expect):
     with pytest.warns(UserWarning, match="not split off"):
         out = frf_direct(*args, viscous=viscous, rigid=rigid)
     np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=0)
+
+
+@pytest.mark.parametrize("quantity", ["displacement", "acceleration"])
+def test_rigid_body_response_that_overflows_is_refused(quantity):
+    """At 1e-170 Hz ω² underflows to 0: the rigid-body part was inf (NaN for acceleration)."""
+    k, m = _free_pair(1.0)
+    with pytest.raises(ModelError, match="1e-170 Hz: the response of the rigid-body modes"):
+        frf_direct(k, m, np.array([1.0 + 0j, 0]), np.eye(2), np.array([1e-170]),
+                   quantity=quantity, rigid=np.ones((2, 1)))

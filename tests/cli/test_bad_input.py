@@ -823,6 +823,9 @@ CASES = [
     C("frf-fmin-negative", frf(fmin="-1"), ("--fmin",)),
     C("frf-fmin-above-fmax", frf(fmin="20"), ("--fmax",)),
     C("frf-fmin-nan", frf(fmin="nan"), ("--fmin",)),
+    # the arm's free joint axis: a rigid-body mode, ω² of 1e-170 Hz underflowed (NaN, exit 0)
+    C("frf-fmin-tiny-with-rigid-mode", frf(fmin="1e-170"), ("--fmin", "1e-170 Hz",
+                                                            "rigid-body", "1e-100 Hz")),
     C("frf-fmax-inf", frf(fmax="inf"), ("--fmax",)),
     C("frf-fmin-text", frf(fmin="one"), ("--fmin", "invalid float")),
     C("frf-points-zero", frf(points="0"), ("--points",)),

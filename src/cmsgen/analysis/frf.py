@@ -244,7 +244,11 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     if s_r is not None:
         ms = np.asarray(mass @ s_r)                       # M S (n, r)
         cs = np.asarray(outputs @ s_r)                    # c S (p, r)
-        rigid_part = -(cs @ (s_r.T @ force))[:, None] / (omega ** 2)[None, :]
+        with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+            rigid_part = -(cs @ (s_r.T @ force))[:, None] / (omega ** 2)[None, :]
+        if not np.all(np.isfinite(rigid_part)):
+            raise ModelError(f"{float(freq_hz.min()):g} Hz: the response of the rigid-body "
+                             "modes, ∝ 1/ω², overflows there")
         force = force - ms @ (s_r.T @ force)              # Pᵀ Q
         dense = outputs.toarray() if sp.issparse(outputs) else np.asarray(outputs)
         outputs = dense - cs @ ms.T                       # c P

@@ -144,11 +144,16 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
 #: How near (relative) a frequency of the sweep may come to an undamped natural frequency
 #: before the response there is reported as unbounded.
 RESONANCE_RTOL = 1e-9
+#: The lowest frequency (Hz) of a sweep of a model with rigid-body modes, whose response
+#: ∝ 1 / ω² then stays far inside the doubles (ω² ≈ 4e-199; below 1e-154 Hz ω² underflows
+#: and the response was NaN).
+MIN_RIGID_HZ = 1e-100
 
 
 def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
     """Refuse 0 Hz when the model has rigid-body modes (K singular: the response is unbounded,
-    the solve's value round-off), and warn of a frequency at an undamped natural frequency.
+    the solve's value round-off) and any frequency below MIN_RIGID_HZ (1/ω² not representable),
+    and warn of a frequency at an undamped natural frequency.
 
     A mode k (mass-normalised φ_k, natural frequency f_k > 0) is undamped at ω = 2π f when
 
@@ -163,6 +168,10 @@ def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
         raise InputError(f"0 Hz: the model has {model.n_rigid} rigid-body mode(s) (a free root "
                          "or free joint axes), whose response to a force there is unbounded; "
                          "start the sweep above 0 Hz", key="fmin")
+    if model.n_rigid and np.any(freq < MIN_RIGID_HZ):
+        raise InputError(f"{float(freq.min()):g} Hz: the model has {model.n_rigid} rigid-body "
+                         "mode(s), whose response ∝ 1/ω² is not representable that low; start "
+                         f"the sweep at {MIN_RIGID_HZ:g} Hz or above", key="fmin")
     eig = reduced_eigen(model)
     fn, vec = eig.frequencies_hz, eig.vectors
     near, modes = [], set()
