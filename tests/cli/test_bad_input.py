@@ -590,6 +590,17 @@ CASES = [
       base('[[output]]\ndof = "arm1:3:uz"', '[[output]]\ndof = "hub:1:uz"')),
     C("load-table-on-clamped-node", CHECK, (S, "load[0].dof", "hub:1:uz", "clamped"),
       base('[[load]]\ndof = "arm1:3:uz"', '[[load]]\ndof = "hub:1:uz"')),
+    # a damper to ground on the clamped node (was: dropped, results bit-identical, exit 0)
+    *(C(f"damper-on-clamped-node-{cmd[0]}", cmd,
+        (S, "component.hub.damping.dampers[0].node_a", "hub:1:uz", "clamped",
+         "acts on the support"),
+        base("normal = 6 }", 'normal = 6 }\ndamping = { dampers = [{ node_a = 1, dof = "uz",'
+                             ' c = 10.0 }] }')) for cmd in (CHECK, FRF, SS)),
+    C("damper-on-child-of-clamped-node", CHECK,
+      (S, "component.arm.damping.dampers[0].node_a", "arm1:1:ux", "joined to the clamped node 1"),
+      {S: base("parent_node = 5", "parent_node = 1")[S].replace(
+          'normal = 4 }', 'normal = 4 }\ndamping = { dampers = [{ node_a = 1, dof = "ux", '
+          'c = 10.0 }] }')}),
     C("output-table-on-child-of-clamped-node", CHECK,
       (S, "output[0].dof", "arm1:1:uz", "joined to the clamped node 1"),
       {S: base("parent_node = 5", "parent_node = 1")[S].replace(

@@ -120,7 +120,33 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
             refusal = clamp_refusal(structure, item.dof, kind)
             if refusal is not None:
                 raise InputError(refusal, file=structure.path, key=join(join(kind, i), "dof"))
+    _refuse_clamped_dampers(structure)
     _refuse_tied(structure, fe_of)
+
+
+def _refuse_clamped_dampers(structure: Structure) -> None:
+    """Refuse a damper whose every end is held by a clamp (:func:`held_by_clamp`) in every
+    instance of its component: node_a to ground, or both nodes, clamped — it would act on the
+    support and be dropped without a word. One end clamped, the other moving, is a damper to
+    ground: kept."""
+    from cmsgen.model.structure import DofAddress
+
+    by_component: dict[str, list[str]] = {}
+    for inst in structure.instances:
+        by_component.setdefault(structure.component_of(inst).name, []).append(inst)
+    for name, insts in by_component.items():
+        for k, d in enumerate(structure.components[name].damping.dampers):
+            ends = [n for n in (d.node_a, d.node_b) if n is not None]
+            held = [[held_by_clamp(structure, DofAddress(i, n, d.dof)) for n in ends]
+                    for i in insts]
+            if not all(all(h) for h in held):
+                continue
+            key = join(join(join("component", name), "damping"), join("dampers", k))
+            raise InputError(f"{insts[0]}:{ends[0]}:{d.dof}: {held[0][0]}"
+                             + ("" if len(ends) == 1 else f", and so is node_b {ends[1]}")
+                             + ": the damper acts on the support, not on the structure; "
+                             "remove it, or join it (node_b) to a node that moves",
+                             file=structure.path, key=join(key, "node_a"))
 
 
 def _payload_dofs(fe: FEModel, payload, key: str, structure: Structure) -> None:
