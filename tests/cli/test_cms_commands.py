@@ -51,6 +51,19 @@ def test_frf_json_csv_plot(capsys, tmp_path):
     assert (tmp_path / "r.png").stat().st_size > 1000
 
 
+@pytest.mark.parametrize(("quantity", "symbol"), [("displacement", "|x|"),
+                                                   ("velocity", "|v|"),
+                                                   ("acceleration", "|a|")],
+                         ids=["displacement", "velocity", "acceleration"])
+def test_frf_text_names_the_quantity(capsys, tmp_path, quantity, symbol):
+    """The peak line said |x| for velocity and acceleration too."""
+    p = tmp_path / "s.toml"
+    p.write_text(BASE)
+    assert main(["frf", str(p), "--force", "arm1:3:uz", "--response", "arm1:3:uz", "--fmin",
+                 "1", "--fmax", "2", "--points", "2", "--quantity", quantity]) == 0
+    assert f"arm1:3:uz: peak {symbol} " in capsys.readouterr().out
+
+
 def test_sweep_json_angles_inclusive(capsys):
     out = _json(capsys, ["sweep", PLATFORM, "--attach", "panel_left", "--axis", "y",
                          "--angles", "0:90:45", "--modes", "8", "--json"])

@@ -90,16 +90,36 @@ class FrfReport:
                 "responses": resp, "dof": self.dof, "timing_s": self.timing_s}
 
 
+def _integer(value, key: str) -> int:
+    """``value`` if it is an integer (not a bool, not a float), else an InputError."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise InputError(f"must be an integer, got {value!r}", key=key)
+    return int(value)
+
+
+def _number(value, key: str) -> float:
+    """``value`` as a float if it is a real number (not a bool, not a string)."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise InputError(f"must be a number, got {value!r}", key=key)
+    return float(value)
+
+
 def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
+    """``points`` frequencies from ``fmin`` to ``fmax``; one point is one frequency, so
+    ``fmax`` must then equal ``fmin`` (it was ignored)."""
+    fmin, fmax, points = _number(fmin, "fmin"), _number(fmax, "fmax"), _integer(points, "points")
     if not (np.isfinite(fmin) and fmin >= 0):
         raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="fmin")
     check_maximum(fmin, MAX_FREQUENCY_HZ, "fmin", " Hz")
-    if not (np.isfinite(fmax) and fmax > fmin):
+    if points < 1:
+        raise InputError(f"must be at least 1, got {points}", key="points")
+    if points == 1 and fmax != fmin:
+        raise InputError(f"one point is one frequency: it must equal the lowest one ({fmin}), "
+                         f"got {fmax}", key="fmax")
+    if points > 1 and not (np.isfinite(fmax) and fmax > fmin):
         raise InputError(f"must be a finite frequency above the lowest one ({fmin}), got "
                          f"{fmax}", key="fmax")
     check_maximum(fmax, MAX_FREQUENCY_HZ, "fmax", " Hz")
-    if points < 1:
-        raise InputError(f"must be at least 1, got {points}", key="points")
     # the grid, and per response a complex value and its FE twin at every frequency
     check_memory(points * 8 * 16, f"{points} frequencies", key="points")
     return np.linspace(fmin, fmax, points)
@@ -132,6 +152,7 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     if not responses:
         raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
+    modal = None if modal is None else _integer(modal, "modal")
     loads = [f if isinstance(f, Load) else parse_force(f) for f in forces]
     outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)

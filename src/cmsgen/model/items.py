@@ -97,12 +97,20 @@ def parse_dof_address(text: str, where: str = "", *, need_dof: bool = True,
     --------
     >>> str(parse_dof_address("panel_left:70:uz"))
     'panel_left:70:uz'
+    >>> parse_dof_address("panel_left:70.0:uz", "responses")
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: responses: 'panel_left:70.0:uz': the node must be an integer \
+node id, got '70.0'
     """
     parts = text.split(":") if isinstance(text, str) else []
     ok = len(parts) == 3 or (not need_dof and len(parts) == 2)
-    if not ok or not parts[1].lstrip("-").isdigit():
+    if not ok:
         form = "INSTANCE:NODE:DOF" if need_dof else "INSTANCE:NODE[:DOF]"
         raise InputError(f"{text!r} is not of the form {form}", key=where or None)
+    if not parts[1].lstrip("-").isdigit():
+        raise InputError(f"{text!r}: the node must be an integer node id, got {parts[1]!r}",
+                         key=where or None)
     dof = parts[2] if len(parts) == 3 else None
     if dof is not None and dof not in DOF_NAMES:
         raise InputError(f"{text!r}: unknown DOF {dof!r}; DOFs are {' '.join(DOF_NAMES)}",

@@ -125,9 +125,11 @@ def run(args: argparse.Namespace) -> int:
         return 0
     kind = "direct" if rep.modal is None else f"modal ({rep.modal} modes)"
     print(f"{kind} {rep.quantity} response, {rep.freq_hz.size} frequencies")
+    symbol = {"displacement": "x", "velocity": "v", "acceleration": "a"}[rep.quantity]
     for k, a in enumerate(rep.responses):
         peak = int(np.argmax(np.abs(rep.values[k])))
-        line = (f"{a}: peak |x| {abs(rep.values[k][peak]):.6g} at {rep.freq_hz[peak]:.4f} Hz")
+        line = (f"{a}: peak |{symbol}| {abs(rep.values[k][peak]):.6g} at "
+                f"{rep.freq_hz[peak]:.4f} Hz")
         if rep.fe_values is not None:
             err = np.max(np.abs(rep.values[k] - rep.fe_values[k])) / max(
                 np.max(np.abs(rep.fe_values[k])), 1e-300)

@@ -1,0 +1,43 @@
+"""``cmsgen.api.frf``'s arguments of the wrong type: an InputError keyed by the argument (they
+raised a raw TypeError, and True was taken as 1); one point is one frequency."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cli.test_bad_input import BASE
+from cmsgen.api.frf import frf
+from cmsgen.errors import InputError
+
+
+@pytest.fixture
+def base(tmp_path):
+    p = tmp_path / "s.toml"
+    p.write_text(BASE)
+    return p
+
+
+@pytest.mark.parametrize(("changes", "key", "expect"), [
+    ({"points": 2.5}, "points", "must be an integer, got 2.5"),
+    ({"points": True}, "points", "must be an integer, got True"),
+    ({"points": "3"}, "points", "must be an integer, got '3'"),
+    ({"modal": 2.5}, "modal", "must be an integer, got 2.5"),
+    ({"modal": True}, "modal", "must be an integer, got True"),
+    ({"fmin": "1"}, "fmin", "must be a number, got '1'"),
+    ({"fmax": None}, "fmax", "must be a number, got None"),
+    ({"fmin": False}, "fmin", "must be a number, got False"),
+    ({"points": 1}, "fmax", r"one point is one frequency: it must equal the lowest one \(1.0\)"),
+], ids=["points-float", "points-bool", "points-str", "modal-float", "modal-bool", "fmin-str",
+        "fmax-none", "fmin-bool", "one-point-two-frequencies"])
+def test_bad_argument_is_an_input_error(base, changes, key, expect):
+    args = {"fmin": 1.0, "fmax": 2.0, "points": 2, **changes}
+    with pytest.raises(InputError, match=expect) as info:
+        frf(base, ["arm1:3:uz"], ["arm1:3:uz"], **args)
+    assert info.value.key == key
+
+
+@pytest.mark.parametrize("points", [1, np.int64(1)], ids=["int", "numpy-int"])
+def test_one_point_at_one_frequency(base, points):
+    rep = frf(base, ["arm1:3:uz"], ["arm1:3:uz"], 1.5, 1.5, points, modal=np.int64(2))
+    assert rep.freq_hz.tolist() == [1.5] and rep.modal == 2
