@@ -87,6 +87,25 @@ inertia = [1.0, 1.0, 1.0]
 """
 
 
+def test_a_sweep_through_an_undamped_fe_natural_frequency_warns(hinged):
+    """compare_fe at a natural frequency of the global FE model (not of the low-order one):
+    its FE value was round-off, without a word (the warning covered the CMS model only)."""
+    from cmsgen.api.fe import fe_eig
+
+    hz = fe_eig(hinged, 3).result.frequencies_hz
+    f_fe = float(hz[hz > 0][0])
+    args = (["arm1:3:uz"], ["arm1:3:uz"], f_fe, f_fe, 1)
+    with pytest.warns(NumericalWarning, match=r"at an undamped natural frequency of the "
+                      r"global FE model \(" + f"{f_fe:.9g}"[:8]) as got:
+        frf(hinged, *args, compare_fe=True)
+    assert not any("low-order" in str(w.message) or "mode(s)" in str(w.message) for w in got)
+    with warnings.catch_warnings(record=True) as off:       # off it (and without FE): none
+        warnings.simplefilter("always")
+        frf(hinged, ["arm1:3:uz"], ["arm1:3:uz"], 1.01 * f_fe, 1.01 * f_fe, 1, compare_fe=True)
+        frf(hinged, *args)
+    assert not [w for w in off if "undamped natural frequency" in str(w.message)]
+
+
 @pytest.mark.parametrize("f_hz", [1e-6, 1e-5, 1e-4, 1.0], ids=["1e-6Hz", "1e-5Hz", "1e-4Hz",
                                                                "1Hz"])
 def test_direct_response_of_a_free_structure_at_low_frequency(tmp_path, f_hz):

@@ -13,9 +13,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
+from cmsgen.analysis.resonance import undamped_at
 from cmsgen.api.common import _check_modes, _round, _structure
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
-from cmsgen.errors import InputError, NumericalWarning
+from cmsgen.errors import InputError, NumericalWarning, SolverError
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -215,6 +216,28 @@ def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
                       NumericalWarning, stacklevel=2)
 
 
+def _warn_fe_undamped(structure: Structure, gfe: GlobalFE, freq: np.ndarray) -> None:
+    """Warn of sweep frequencies at an undamped natural frequency of the global FE model (the
+    ``compare_fe`` values), as :func:`_check_bounded` does of the low-order model's
+    (:func:`~cmsgen.analysis.resonance.undamped_at`: two Sturm counts per frequency)."""
+    try:
+        with stage("global FE undamped natural frequencies"):
+            at, fn = undamped_at(gfe.stiffness, gfe.mass, gfe.structural, gfe.viscous, freq,
+                                 RESONANCE_RTOL)
+    except SolverError as exc:
+        warnings.warn(f"{structure.path}: whether a frequency of the sweep is at an undamped "
+                      f"natural frequency of the global FE model was not checked ({exc})",
+                      NumericalWarning, stacklevel=3)
+        return
+    if at:
+        listed = ", ".join(f"{f:.9g}" for f in fn)
+        warnings.warn(f"{structure.path}: {len(at)} frequency(ies) of the sweep (first "
+                      f"{at[0]:.9g} Hz) at an undamped natural frequency of the global FE model "
+                      f"({listed} Hz, on which no damping acts): its response there (the FE "
+                      "values) is unbounded and the value shown is round-off; add damping or "
+                      "move the sweep", NumericalWarning, stacklevel=3)
+
+
 def _fe_rigid(gfe: GlobalFE, model: ReducedModel, rigid: np.ndarray) -> np.ndarray:
     """The rigid-body motions ``rigid`` (n_q, r) of model D on the global FE DOFs z (N, r):
     the least-squares solution of L_j z = u_j for every instance (u_j their physical motion,
@@ -254,6 +277,7 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         sel_f = sp.vstack([gfe.selector(ld.dof, "forces") for ld in loads]).T.tocsr()
         amp = np.array([ld.amplitude * np.exp(1j * np.deg2rad(ld.phase_deg)) for ld in loads])
         sel_o = sp.vstack([gfe.selector(a, "responses") for a in outs]).tocsr()
+        _warn_fe_undamped(structure, gfe, freq)
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
                                quantity=quantity, runner=run,
