@@ -8,7 +8,8 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cmsgen.analysis.frf import frf_direct, frf_modal, quantity_factor, symmetric_ordering
+from cmsgen.analysis.frf import frf_direct, quantity_factor, symmetric_ordering
+from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.errors import ModelError
 from profiles import examples
 

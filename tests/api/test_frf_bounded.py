@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from cli.test_bad_input import BASE
-from cmsgen.analysis.frf import frf_direct, frf_modal
+from cmsgen.analysis.frf import frf_direct
+from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.api.frf import frf
 from cmsgen.errors import InputError, NumericalWarning
 from cmsgen.synthesis.reduced import synthesise

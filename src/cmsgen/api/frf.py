@@ -12,7 +12,8 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
+from cmsgen.analysis.frf import QUANTITIES, frf_direct
+from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.analysis.resonance import undamped_at
 from cmsgen.api.common import _check_modes, _round, _structure
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global

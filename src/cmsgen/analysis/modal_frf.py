@@ -1,0 +1,94 @@
+"""Modal frequency response (thesis V-86, V-87) with the k lowest modes, P (n, k), q = P p:
+
+    (Λ + i PᵀDP + iω PᵀCP − ω² I) p = PᵀQ
+
+solved as a k × k system by :func:`~cmsgen.analysis.frf.frf_direct`. The count k holds whole
+roots (:func:`~cmsgen.analysis.mode_cut.check_mode_cut`: never part of a repeated root, the
+rigid-body modes one root); the rigid-body modes are taken at λ = 0 exactly, their rows and
+columns of PᵀDP and PᵀCP (round-off, where D and C are null on them) set to 0, and their
+response split off exactly as in the direct solve (``rigid``), so that the solve is
+Λ-conditioned rather than ∝ 1/ω² at low frequency.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+
+from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, null_residual
+from cmsgen.analysis.mode_cut import check_mode_cut, root_of
+from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
+from cmsgen.errors import ModelError
+from cmsgen.fe.condense import condensed_eigensolve
+from cmsgen.runtime import threads
+from cmsgen.runtime.cluster import Runner
+
+__all__ = ["frf_modal"]
+
+
+def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
+              n_modes: int, *, structural=None, viscous=None,
+              quantity: str = "displacement", runner: Runner | None = None,
+              key: str = "n_modes") -> np.ndarray:
+    """Modal response (V-87) with the ``n_modes`` lowest modes: outputs (p, n_f) complex.
+
+    The modes come from :func:`cmsgen.analysis.eigen.eigensolve` (Sturm-checked), one more
+    than kept, so that a count ending inside a repeated root (the rigid-body modes one root)
+    is refused (:func:`~cmsgen.analysis.mode_cut.check_mode_cut`, keyed ``key``). The
+    rigid-body ones (:mod:`cmsgen.analysis.zero_modes`) are taken at λ = 0 exactly, not at
+    their round-off (±1e-7 rad²/s² would err by λ / ω² at low ω); the damping is projected,
+    not diagonalised, and its rows and columns of the rigid-body modes, round-off of
+    Φᵀ D Φ where D is null on them (:func:`rigid_split`'s test), are set to 0. The rigid-body
+    modes (unit columns of the modal coordinates) are then split off exactly as in
+    :func:`frf_direct`: the modal solve is Λ-conditioned, not 1 / ω².
+
+    Examples
+    --------
+    >>> k, m = np.diag([1.0, 4.0, 100.0]), np.eye(3)
+    >>> r = frf_modal(k, m, np.ones(3), np.eye(3), np.array([0.0]), 2)
+    >>> np.round(r.real[:, 0], 12).tolist()
+    [1.0, 0.25, 0.0]
+    """
+    order = stiffness.shape[0]
+    if not 1 <= n_modes <= order:
+        raise ModelError(f"modal response: modes must be between 1 and {order}, got {n_modes}")
+    wanted = min(n_modes + 1, order)       # one more: does the count end inside a root?
+    lam, p, hz = _lowest_modes(stiffness, mass, wanted)
+    while lam.size < order and root_of(lam, n_modes - 1)[1] == lam.size:
+        wanted = min(2 * wanted, order)    # the root goes on past the modes computed
+        lam, p, hz = _lowest_modes(stiffness, mass, wanted)
+    check_mode_cut(lam, n_modes, key)
+    lam, p, rigid = lam[:n_modes], p[:, :n_modes], hz[:n_modes] == 0.0
+    d = _rigid_free(_zero_like(stiffness, structural), p, rigid)
+    c = _rigid_free(_zero_like(stiffness, viscous), p, rigid)
+    y = np.asarray(outputs @ p)
+    return frf_direct(np.diag(lam), np.eye(lam.size), p.T @ force, y, freq_hz,
+                      structural=d, viscous=c, quantity=quantity, runner=runner,
+                      rigid=np.eye(lam.size)[:, rigid] if rigid.any() else None)
+
+
+def _lowest_modes(stiffness, mass, wanted: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """λ, Φ, f (Hz) of the ``wanted`` lowest modes, λ = 0 exactly for the rigid-body ones
+    (their round-off is not a frequency)."""
+    if wanted == stiffness.shape[0] and not sp.issparse(stiffness):
+        with threads.for_size(wanted):
+            lam, p = sla.eigh(stiffness, mass)
+        hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
+    else:
+        res = condensed_eigensolve(stiffness, mass, wanted)
+        lam, p, hz = res.eigenvalues, res.vectors, res.frequencies_hz
+    return np.where(hz == 0.0, 0.0, lam), p, hz
+
+
+def _rigid_free(x, p: np.ndarray, rigid: np.ndarray) -> np.ndarray:
+    """Pᵀ X P (k, k) with the rows and columns of the ``rigid`` modes set to 0 when X is null
+    on them (‖X φ_r‖ ≤ RIGID_NULL ‖X‖ ‖φ_r‖, the test of :func:`rigid_split`: those entries
+    are round-off), else as it is (a damper on a rigid-body motion: :func:`rigid_split`
+    warns and the modal solve is whole)."""
+    x_m = np.asarray(p.T @ np.asarray(x @ p), dtype=float)
+    if not rigid.any() or null_residual(x, p[:, rigid]) > RIGID_NULL:
+        return x_m
+    x_m[rigid] = 0.0
+    x_m[:, rigid] = 0.0
+    return x_m
