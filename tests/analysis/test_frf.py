@@ -192,3 +192,17 @@ def test_rigid_body_response_that_overflows_is_refused(quantity):
     with pytest.raises(ModelError, match="1e-170 Hz: the response of the rigid-body modes"):
         frf_direct(k, m, np.array([1.0 + 0j, 0]), np.eye(2), np.array([1e-170]),
                    quantity=quantity, rigid=np.ones((2, 1)))
+
+
+@pytest.mark.parametrize("n_modes", [1, 2], ids=["one", "every-finite"])
+def test_modal_with_a_massless_coordinate(n_modes):
+    """A chain with a massless middle DOF has 2 finite eigenvalues: every finite mode is the
+    direct response, and asking one mode past the count (to see if a root goes on) stops at
+    the finite spectrum (it raised LinAlgError from eigh on the singular M)."""
+    k = np.array([[2.0, -1, 0], [-1, 2, -1], [0, -1, 1]]) * 100
+    m = np.diag([1.0, 0.0, 1.0])
+    f, freq = np.array([1.0 + 0j, 0, 0]), np.array([0.3])
+    modal = frf_modal(k, m, f, np.eye(3), freq, n_modes)
+    if n_modes == 2:
+        np.testing.assert_allclose(modal, frf_direct(k, m, f, np.eye(3), freq), rtol=1e-12)
+    assert np.all(np.isfinite(modal))

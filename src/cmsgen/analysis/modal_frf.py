@@ -39,9 +39,10 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     rigid-body ones (:mod:`cmsgen.analysis.zero_modes`) are taken at λ = 0 exactly, not at
     their round-off (±1e-7 rad²/s² would err by λ / ω² at low ω); the damping is projected,
     not diagonalised, and its rows and columns of the rigid-body modes, round-off of
-    Φᵀ D Φ where D is null on them (:func:`rigid_split`'s test), are set to 0. The rigid-body
-    modes (unit columns of the modal coordinates) are then split off exactly as in
-    :func:`frf_direct`: the modal solve is Λ-conditioned, not 1 / ω².
+    Φᵀ D Φ where D is null on them (:func:`~cmsgen.analysis.frf.rigid_split`'s test), are
+    set to 0. The rigid-body modes (unit columns of the modal coordinates) are then split
+    off exactly as in :func:`~cmsgen.analysis.frf.frf_direct`: the modal solve is
+    Λ-conditioned, not 1 / ω².
 
     Examples
     --------
@@ -54,10 +55,10 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     if not 1 <= n_modes <= order:
         raise ModelError(f"modal response: modes must be between 1 and {order}, got {n_modes}")
     wanted = min(n_modes + 1, order)       # one more: does the count end inside a root?
-    lam, p, hz = _lowest_modes(stiffness, mass, wanted)
-    while lam.size < order and root_of(lam, n_modes - 1)[1] == lam.size:
+    lam, p, hz = _lowest_modes(stiffness, mass, wanted, n_modes)
+    while lam.size == wanted < order and root_of(lam, n_modes - 1)[1] == lam.size:
         wanted = min(2 * wanted, order)    # the root goes on past the modes computed
-        lam, p, hz = _lowest_modes(stiffness, mass, wanted)
+        lam, p, hz = _lowest_modes(stiffness, mass, wanted, n_modes)
     check_mode_cut(lam, n_modes, key)
     lam, p, rigid = lam[:n_modes], p[:, :n_modes], hz[:n_modes] == 0.0
     d = _rigid_free(_zero_like(stiffness, structural), p, rigid)
@@ -68,24 +69,35 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
                       rigid=np.eye(lam.size)[:, rigid] if rigid.any() else None)
 
 
-def _lowest_modes(stiffness, mass, wanted: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """λ, Φ, f (Hz) of the ``wanted`` lowest modes, λ = 0 exactly for the rigid-body ones
-    (their round-off is not a frequency)."""
+def _lowest_modes(stiffness, mass, wanted: int, least: int
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """λ, Φ, f (Hz) of the ``wanted`` lowest modes — or of ``least`` where the pencil has
+    fewer finite eigenvalues (massless coordinates: then no root goes on past them) — λ = 0
+    exactly for the rigid-body ones (their round-off is not a frequency)."""
     if wanted == stiffness.shape[0] and not sp.issparse(stiffness):
-        with threads.for_size(wanted):
-            lam, p = sla.eigh(stiffness, mass)
-        hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
-    else:
+        try:
+            with threads.for_size(wanted):
+                lam, p = sla.eigh(stiffness, mass)
+        except np.linalg.LinAlgError:     # M singular: the finite ones, condensed
+            lam = None
+        if lam is not None:
+            hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
+            return np.where(hz == 0.0, 0.0, lam), p, hz
+    try:
         res = condensed_eigensolve(stiffness, mass, wanted)
-        lam, p, hz = res.eigenvalues, res.vectors, res.frequencies_hz
+    except ModelError:
+        if wanted <= least:
+            raise
+        res = condensed_eigensolve(stiffness, mass, least)
+    lam, p, hz = res.eigenvalues, res.vectors, res.frequencies_hz
     return np.where(hz == 0.0, 0.0, lam), p, hz
 
 
 def _rigid_free(x, p: np.ndarray, rigid: np.ndarray) -> np.ndarray:
     """Pᵀ X P (k, k) with the rows and columns of the ``rigid`` modes set to 0 when X is null
-    on them (‖X φ_r‖ ≤ RIGID_NULL ‖X‖ ‖φ_r‖, the test of :func:`rigid_split`: those entries
-    are round-off), else as it is (a damper on a rigid-body motion: :func:`rigid_split`
-    warns and the modal solve is whole)."""
+    on them (‖X φ_r‖ ≤ RIGID_NULL ‖X‖ ‖φ_r‖, the test of :func:`~cmsgen.analysis.frf.rigid_split`:
+    those entries are round-off), else as it is (a damper on a rigid-body motion:
+    :func:`~cmsgen.analysis.frf.rigid_split` warns and the modal solve is whole)."""
     x_m = np.asarray(p.T @ np.asarray(x @ p), dtype=float)
     if not rigid.any() or null_residual(x, p[:, rigid]) > RIGID_NULL:
         return x_m
