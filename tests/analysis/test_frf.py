@@ -206,3 +206,20 @@ def test_modal_with_a_massless_coordinate(n_modes):
     if n_modes == 2:
         np.testing.assert_allclose(modal, frf_direct(k, m, f, np.eye(3), freq), rtol=1e-12)
     assert np.all(np.isfinite(modal))
+
+
+def test_a_solve_singular_to_round_off_is_one_cmsgen_warning():
+    """At an undamped resonance (to round-off) LAPACK's own "ill-conditioned matrix" warning
+    came out raw; it is now one NumericalWarning naming the frequency."""
+    import warnings
+
+    from cmsgen.errors import NumericalWarning
+
+    k, m = np.diag([4.0, 9e4]), np.eye(2)
+    f_hz = 2.0 * (1 + 4e-16) / (2 * np.pi)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        frf_direct(k, m, np.ones(2, dtype=complex), np.eye(2), np.array([f_hz, 0.1]))
+    assert [w.category for w in seen] == [NumericalWarning]
+    assert f"1 frequency(ies) (first {f_hz:.9g} Hz)" in str(seen[0].message)
+    assert "singular to round-off" in str(seen[0].message)

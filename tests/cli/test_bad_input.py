@@ -501,7 +501,7 @@ CASES = [
       base('dof = "arm1:3:uz"\n\n[[output]]', 'dof = "arm9:3:uz"\n\n[[output]]')),
     C("load-dof-node-99", CHECK, (S, "load[0].dof", "node 99"),
       base('dof = "arm1:3:uz"\n\n[[output]]', 'dof = "arm1:99:uz"\n\n[[output]]')),
-    C("load-dof-node-text", CHECK, (S, "load[0].dof", "INSTANCE:NODE:DOF"),
+    C("load-dof-node-text", CHECK, (S, "load[0].dof", "node must be an integer", "'x'"),
       base('dof = "arm1:3:uz"\n\n[[output]]', 'dof = "arm1:x:uz"\n\n[[output]]')),
     C("load-amplitude-nan", CHECK, (S, "load[0].amplitude", "finite"),
       base('dof = "arm1:3:uz"\n\n[[output]]',

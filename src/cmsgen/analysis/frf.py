@@ -116,12 +116,27 @@ def _sparse_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
 
 
 def _dense_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
-    """Outputs (p, len(omega)) of the dense system, LAPACK on one thread below LARGE_DENSE."""
+    """Outputs (p, len(omega)) of the dense system, LAPACK on one thread below LARGE_DENSE.
+
+    LAPACK's "ill-conditioned matrix" warning becomes one NumericalWarning naming the
+    frequencies where Z(ω) is singular to round-off (an undamped resonance, a rigid-body
+    motion a damper holds)."""
     out = np.zeros((outputs.shape[0], omega.size), dtype=complex)
+    singular: list[tuple[float, float]] = []
     with threads.for_size(base.shape[0]):
         for i, w in enumerate(omega):
             z = base + (1j * w) * viscous - (w * w) * mass
-            out[:, i] = outputs @ sla.solve(z, force, assume_a="sym")
+            with warnings.catch_warnings(record=True) as seen:
+                warnings.simplefilter("always", sla.LinAlgWarning)
+                out[:, i] = outputs @ sla.solve(z, force, assume_a="sym")
+            if any(issubclass(x.category, sla.LinAlgWarning) for x in seen):
+                singular.append((float(w / (2.0 * np.pi)), 1.0 / np.linalg.cond(z, 1)))
+    if singular:
+        warnings.warn(f"{len(singular)} frequency(ies) (first {singular[0][0]:.9g} Hz) where "
+                      "the system matrix K + iD + iωC − ω²M is singular to round-off "
+                      f"(reciprocal condition {singular[0][1]:.1e}): the response there is "
+                      "unbounded or not resolved, the value shown round-off", NumericalWarning,
+                      stacklevel=2)
     return out
 
 
