@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from cmsgen.errors import InputError
-from cmsgen.model.references import clamp_refusal
+from cmsgen.model.clamps import clamp_refusal
 from cmsgen.model.structure import DofAddress, Load, Structure
 from cmsgen.synthesis.reduced import ReducedModel
 

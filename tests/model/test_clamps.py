@@ -1,4 +1,4 @@
-"""References to nodes: a damper held by clamps at every end is refused (tests/cli rows); one
+"""What a clamp holds: a damper held by clamps at every end is refused (tests/cli rows); one
 from a moving node to a clamped one is a damper to ground, kept."""
 
 from __future__ import annotations
