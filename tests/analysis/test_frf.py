@@ -8,7 +8,8 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cmsgen.analysis.frf import frf_direct, frf_modal, quantity_factor, symmetric_ordering
+from cmsgen.analysis.frf import frf_direct, quantity_factor, symmetric_ordering
+from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.errors import ModelError
 from profiles import examples
 
@@ -182,3 +183,43 @@ def test_rigid_split_refused(case, rigid, viscous, expect):
     with pytest.warns(UserWarning, match="not split off"):
         out = frf_direct(*args, viscous=viscous, rigid=rigid)
     np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=0)
+
+
+@pytest.mark.parametrize("quantity", ["displacement", "acceleration"])
+def test_rigid_body_response_that_overflows_is_refused(quantity):
+    """At 1e-170 Hz ω² underflows to 0: the rigid-body part was inf (NaN for acceleration)."""
+    k, m = _free_pair(1.0)
+    with pytest.raises(ModelError, match="1e-170 Hz: the response of the rigid-body modes"):
+        frf_direct(k, m, np.array([1.0 + 0j, 0]), np.eye(2), np.array([1e-170]),
+                   quantity=quantity, rigid=np.ones((2, 1)))
+
+
+@pytest.mark.parametrize("n_modes", [1, 2], ids=["one", "every-finite"])
+def test_modal_with_a_massless_coordinate(n_modes):
+    """A chain with a massless middle DOF has 2 finite eigenvalues: every finite mode is the
+    direct response, and asking one mode past the count (to see if a root goes on) stops at
+    the finite spectrum (it raised LinAlgError from eigh on the singular M)."""
+    k = np.array([[2.0, -1, 0], [-1, 2, -1], [0, -1, 1]]) * 100
+    m = np.diag([1.0, 0.0, 1.0])
+    f, freq = np.array([1.0 + 0j, 0, 0]), np.array([0.3])
+    modal = frf_modal(k, m, f, np.eye(3), freq, n_modes)
+    if n_modes == 2:
+        np.testing.assert_allclose(modal, frf_direct(k, m, f, np.eye(3), freq), rtol=1e-12)
+    assert np.all(np.isfinite(modal))
+
+
+def test_a_solve_singular_to_round_off_is_one_cmsgen_warning():
+    """At an undamped resonance (to round-off) LAPACK's own "ill-conditioned matrix" warning
+    came out raw; it is now one NumericalWarning naming the frequency."""
+    import warnings
+
+    from cmsgen.errors import NumericalWarning
+
+    k, m = np.diag([4.0, 9e4]), np.eye(2)
+    f_hz = 2.0 * (1 + 4e-16) / (2 * np.pi)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        frf_direct(k, m, np.ones(2, dtype=complex), np.eye(2), np.array([f_hz, 0.1]))
+    assert [w.category for w in seen] == [NumericalWarning]
+    assert f"1 frequency(ies) (first {f_hz:.9g} Hz)" in str(seen[0].message)
+    assert "singular to round-off" in str(seen[0].message)

@@ -6,7 +6,8 @@ force ``Q = G f`` the steady response ``q e^{iωt}`` solves, at every frequency,
     (K + i D + iω C − ω² M) q = Q                                    (V-82)
 
 (D the structural damping Σ g_j K_j of V-83/V-84, C the viscous damping IV-25 … IV-29).
-The modal form keeps the k lowest mass-normalised eigenvectors P (n, k), ``q = P p``:
+The modal form (:mod:`cmsgen.analysis.modal_frf`) keeps the k lowest mass-normalised
+eigenvectors P (n, k), ``q = P p``:
 
     (Λ + i PᵀDP + iω PᵀCP − ω² I) p = PᵀQ                            (V-86, V-87)
 
@@ -42,13 +43,11 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.errors import ModelError, NumericalWarning
-from cmsgen.fe.condense import condensed_eigensolve
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner
 
-__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "RIGID_NULL", "frf_direct", "frf_modal",
+__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "RIGID_NULL", "frf_direct", "null_residual",
            "quantity_factor", "rigid_split", "symmetric_ordering"]
 
 QUANTITIES: tuple[str, ...] = ("displacement", "velocity", "acceleration")
@@ -117,12 +116,27 @@ def _sparse_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
 
 
 def _dense_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
-    """Outputs (p, len(omega)) of the dense system, LAPACK on one thread below LARGE_DENSE."""
+    """Outputs (p, len(omega)) of the dense system, LAPACK on one thread below LARGE_DENSE.
+
+    LAPACK's "ill-conditioned matrix" warning becomes one NumericalWarning naming the
+    frequencies where Z(ω) is singular to round-off (an undamped resonance, a rigid-body
+    motion a damper holds)."""
     out = np.zeros((outputs.shape[0], omega.size), dtype=complex)
+    singular: list[tuple[float, float]] = []
     with threads.for_size(base.shape[0]):
         for i, w in enumerate(omega):
             z = base + (1j * w) * viscous - (w * w) * mass
-            out[:, i] = outputs @ sla.solve(z, force, assume_a="sym")
+            with warnings.catch_warnings(record=True) as seen:
+                warnings.simplefilter("always", sla.LinAlgWarning)
+                out[:, i] = outputs @ sla.solve(z, force, assume_a="sym")
+            if any(issubclass(x.category, sla.LinAlgWarning) for x in seen):
+                singular.append((float(w / (2.0 * np.pi)), 1.0 / np.linalg.cond(z, 1)))
+    if singular:
+        warnings.warn(f"{len(singular)} frequency(ies) (first {singular[0][0]:.9g} Hz) where "
+                      "the system matrix K + iD + iωC − ω²M is singular to round-off "
+                      f"(reciprocal condition {singular[0][1]:.1e}): the response there is "
+                      "unbounded or not resolved, the value shown round-off", NumericalWarning,
+                      stacklevel=2)
     return out
 
 
@@ -157,6 +171,20 @@ def _norm(a) -> float:
     return float(spla.norm(a, 1) if sp.issparse(a) else np.linalg.norm(a, 1))
 
 
+def null_residual(x, r: np.ndarray) -> float:
+    """max over the columns r_j of ‖X r_j‖ / (‖X‖₁ ‖r_j‖) (0 for X = 0): r is null for X
+    when this is at most RIGID_NULL.
+
+    Examples
+    --------
+    >>> null_residual(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.ones((2, 1)))
+    0.0
+    """
+    scale = max(_norm(x), 1e-300)
+    cols = np.linalg.norm(r, axis=0)
+    return float((np.linalg.norm(np.asarray(x @ r), axis=0) / cols).max(initial=0.0)) / scale
+
+
 def rigid_split(stiffness, mass, structural, viscous, rigid: np.ndarray
                 ) -> np.ndarray | None:
     """S (n, r): ``rigid`` (n, r) made M-orthonormal, S = R L⁻ᵀ with Rᵀ M R = L Lᵀ, after
@@ -174,17 +202,15 @@ def rigid_split(stiffness, mass, structural, viscous, rigid: np.ndarray
     [[0.707107], [0.707107]]
     """
     r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
-    cols = np.linalg.norm(r, axis=0)
     for name, x in (("stiffness", stiffness), ("structural damping", structural),
                     ("viscous damping", viscous)):
         if x is None:
             continue
-        scale = max(_norm(x), 1e-300)
-        res = float((np.linalg.norm(np.asarray(x @ r), axis=0) / cols).max(initial=0.0))
-        if res <= RIGID_NULL * scale:
+        res = null_residual(x, r)
+        if res <= RIGID_NULL:
             continue
         what = (f"the rigid-body motions are not null vectors of the {name} (‖X r‖ / ‖X‖ ‖r‖"
-                f" = {res / scale:.2e} > {RIGID_NULL:g})")
+                f" = {res:.2e} > {RIGID_NULL:g})")
         if name != "viscous damping":
             raise ModelError(f"{what}: they are not rigid")
         warnings.warn(f"{what}: dampers act on them, so their response is not split off and "
@@ -238,7 +264,11 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     if s_r is not None:
         ms = np.asarray(mass @ s_r)                       # M S (n, r)
         cs = np.asarray(outputs @ s_r)                    # c S (p, r)
-        rigid_part = -(cs @ (s_r.T @ force))[:, None] / (omega ** 2)[None, :]
+        with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+            rigid_part = -(cs @ (s_r.T @ force))[:, None] / (omega ** 2)[None, :]
+        if not np.all(np.isfinite(rigid_part)):
+            raise ModelError(f"{float(freq_hz.min()):g} Hz: the response of the rigid-body "
+                             "modes, ∝ 1/ω², overflows there")
         force = force - ms @ (s_r.T @ force)              # Pᵀ Q
         dense = outputs.toarray() if sp.issparse(outputs) else np.asarray(outputs)
         outputs = dense - cs @ ms.T                       # c P
@@ -258,38 +288,3 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
                                                                for c in chunks],
                       label=f"frequencies (x{FREQ_BLOCK})")
     return (np.hstack(done) + rigid_part) * quantity_factor(omega, quantity)
-
-
-def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
-              n_modes: int, *, structural=None, viscous=None,
-              quantity: str = "displacement", runner: Runner | None = None) -> np.ndarray:
-    """Modal response (V-87) with the ``n_modes`` lowest modes: outputs (p, n_f) complex.
-
-    The modes come from :func:`cmsgen.analysis.eigen.eigensolve` (Sturm-checked); the
-    rigid-body ones (:mod:`cmsgen.analysis.zero_modes`) are taken at λ = 0 exactly, not at their
-    round-off (±1e-7 rad²/s² would err by λ / ω² at low ω); the damping is projected, not
-    diagonalised.
-
-    Examples
-    --------
-    >>> k, m = np.diag([1.0, 4.0, 100.0]), np.eye(3)
-    >>> r = frf_modal(k, m, np.ones(3), np.eye(3), np.array([0.0]), 2)
-    >>> np.round(r.real[:, 0], 12).tolist()
-    [1.0, 0.25, 0.0]
-    """
-    order = stiffness.shape[0]
-    if not 1 <= n_modes <= order:
-        raise ModelError(f"modal response: modes must be between 1 and {order}, got {n_modes}")
-    if n_modes == order and not sp.issparse(stiffness):
-        with threads.for_size(order):
-            lam, p = sla.eigh(stiffness, mass)
-        hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
-    else:
-        res = condensed_eigensolve(stiffness, mass, n_modes)
-        lam, p, hz = res.eigenvalues, res.vectors, res.frequencies_hz
-    lam = np.where(hz == 0.0, 0.0, lam)    # rigid-body modes: their round-off is not a frequency
-    d = p.T @ (_zero_like(stiffness, structural) @ p)
-    c = p.T @ (_zero_like(stiffness, viscous) @ p)
-    y = np.asarray(outputs @ p)
-    return frf_direct(np.diag(lam), np.eye(lam.size), p.T @ force, y, freq_hz,
-                      structural=d, viscous=c, quantity=quantity, runner=runner)

@@ -12,10 +12,12 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
+from cmsgen.analysis.frf import QUANTITIES, frf_direct
+from cmsgen.analysis.modal_frf import frf_modal
+from cmsgen.analysis.resonance import undamped_at
 from cmsgen.api.common import _check_modes, _round, _structure
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
-from cmsgen.errors import InputError, NumericalWarning
+from cmsgen.errors import InputError, NumericalWarning, SolverError
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -90,16 +92,36 @@ class FrfReport:
                 "responses": resp, "dof": self.dof, "timing_s": self.timing_s}
 
 
+def _integer(value, key: str) -> int:
+    """``value`` if it is an integer (not a bool, not a float), else an InputError."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer):
+        raise InputError(f"must be an integer, got {value!r}", key=key)
+    return int(value)
+
+
+def _number(value, key: str) -> float:
+    """``value`` as a float if it is a real number (not a bool, not a string)."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise InputError(f"must be a number, got {value!r}", key=key)
+    return float(value)
+
+
 def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
+    """``points`` frequencies from ``fmin`` to ``fmax``; one point is one frequency, so
+    ``fmax`` must then equal ``fmin`` (it was ignored)."""
+    fmin, fmax, points = _number(fmin, "fmin"), _number(fmax, "fmax"), _integer(points, "points")
     if not (np.isfinite(fmin) and fmin >= 0):
         raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="fmin")
     check_maximum(fmin, MAX_FREQUENCY_HZ, "fmin", " Hz")
-    if not (np.isfinite(fmax) and fmax > fmin):
+    if points < 1:
+        raise InputError(f"must be at least 1, got {points}", key="points")
+    if points == 1 and fmax != fmin:
+        raise InputError(f"one point is one frequency: it must equal the lowest one ({fmin}), "
+                         f"got {fmax}", key="fmax")
+    if points > 1 and not (np.isfinite(fmax) and fmax > fmin):
         raise InputError(f"must be a finite frequency above the lowest one ({fmin}), got "
                          f"{fmax}", key="fmax")
     check_maximum(fmax, MAX_FREQUENCY_HZ, "fmax", " Hz")
-    if points < 1:
-        raise InputError(f"must be at least 1, got {points}", key="points")
     # the grid, and per response a complex value and its FE twin at every frequency
     check_memory(points * 8 * 16, f"{points} frequencies", key="points")
     return np.linspace(fmin, fmax, points)
@@ -132,6 +154,7 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     if not responses:
         raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
+    modal = None if modal is None else _integer(modal, "modal")
     loads = [f if isinstance(f, Load) else parse_force(f) for f in forces]
     outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)
@@ -144,11 +167,16 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
 #: How near (relative) a frequency of the sweep may come to an undamped natural frequency
 #: before the response there is reported as unbounded.
 RESONANCE_RTOL = 1e-9
+#: The lowest frequency (Hz) of a sweep of a model with rigid-body modes, whose response
+#: ∝ 1 / ω² then stays far inside the doubles (ω² ≈ 4e-199; below 1e-154 Hz ω² underflows
+#: and the response was NaN).
+MIN_RIGID_HZ = 1e-100
 
 
 def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
     """Refuse 0 Hz when the model has rigid-body modes (K singular: the response is unbounded,
-    the solve's value round-off), and warn of a frequency at an undamped natural frequency.
+    the solve's value round-off) and any frequency below MIN_RIGID_HZ (1/ω² not representable),
+    and warn of a frequency at an undamped natural frequency.
 
     A mode k (mass-normalised φ_k, natural frequency f_k > 0) is undamped at ω = 2π f when
 
@@ -163,6 +191,10 @@ def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
         raise InputError(f"0 Hz: the model has {model.n_rigid} rigid-body mode(s) (a free root "
                          "or free joint axes), whose response to a force there is unbounded; "
                          "start the sweep above 0 Hz", key="fmin")
+    if model.n_rigid and np.any(freq < MIN_RIGID_HZ):
+        raise InputError(f"{float(freq.min()):g} Hz: the model has {model.n_rigid} rigid-body "
+                         "mode(s), whose response ∝ 1/ω² is not representable that low; start "
+                         f"the sweep at {MIN_RIGID_HZ:g} Hz or above", key="fmin")
     eig = reduced_eigen(model)
     fn, vec = eig.frequencies_hz, eig.vectors
     near, modes = [], set()
@@ -183,6 +215,28 @@ def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
                       f"{listed}, on which no damping acts): the response there is unbounded "
                       "and the value shown is round-off; add damping or move the sweep",
                       NumericalWarning, stacklevel=2)
+
+
+def _warn_fe_undamped(structure: Structure, gfe: GlobalFE, freq: np.ndarray) -> None:
+    """Warn of sweep frequencies at an undamped natural frequency of the global FE model (the
+    ``compare_fe`` values), as :func:`_check_bounded` does of the low-order model's
+    (:func:`~cmsgen.analysis.resonance.undamped_at`: two Sturm counts per frequency)."""
+    try:
+        with stage("global FE undamped natural frequencies"):
+            at, fn = undamped_at(gfe.stiffness, gfe.mass, gfe.structural, gfe.viscous, freq,
+                                 RESONANCE_RTOL)
+    except SolverError as exc:
+        warnings.warn(f"{structure.path}: whether a frequency of the sweep is at an undamped "
+                      f"natural frequency of the global FE model was not checked ({exc})",
+                      NumericalWarning, stacklevel=3)
+        return
+    if at:
+        listed = ", ".join(f"{f:.9g}" for f in fn)
+        warnings.warn(f"{structure.path}: {len(at)} frequency(ies) of the sweep (first "
+                      f"{at[0]:.9g} Hz) at an undamped natural frequency of the global FE model "
+                      f"({listed} Hz, on which no damping acts): its response there (the FE "
+                      "values) is unbounded and the value shown is round-off; add damping or "
+                      "move the sweep", NumericalWarning, stacklevel=3)
 
 
 def _fe_rigid(gfe: GlobalFE, model: ReducedModel, rigid: np.ndarray) -> np.ndarray:
@@ -213,7 +267,8 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
     rigid = rigid_columns(model)[0] if model.n_rigid else None
     values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid, **kw)
               if modal is None
-              else frf_modal(model.stiffness, model.mass, q, c, freq, modal, **kw))
+              else frf_modal(model.stiffness, model.mass, q, c, freq, modal, key="modal",
+                             **kw))
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "response": t2 - t1}
     fe_values, dof = None, {"cms": model.n_dof}
@@ -223,6 +278,7 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         sel_f = sp.vstack([gfe.selector(ld.dof, "forces") for ld in loads]).T.tocsr()
         amp = np.array([ld.amplitude * np.exp(1j * np.deg2rad(ld.phase_deg)) for ld in loads])
         sel_o = sp.vstack([gfe.selector(a, "responses") for a in outs]).tocsr()
+        _warn_fe_undamped(structure, gfe, freq)
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
                                quantity=quantity, runner=run,

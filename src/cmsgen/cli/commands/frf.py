@@ -106,10 +106,11 @@ def write_plot(rep: api.FrfReport, path: str | Path) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print (or write) the responses."""
+    keep = {"the structure file FILE": args.file}
     if args.csv is not None:
-        check_output_file(args.csv, "--csv")
+        check_output_file(args.csv, "--csv", keep)
     if args.plot is not None:
-        check_output_file(args.plot, "--plot")
+        check_output_file(args.plot, "--plot", {**keep, "the --csv file of this run": args.csv})
         check_plot_format(args.plot)
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
         rep = api.frf(structure_with_sets(args), args.force, args.response, args.fmin,
@@ -124,9 +125,11 @@ def run(args: argparse.Namespace) -> int:
         return 0
     kind = "direct" if rep.modal is None else f"modal ({rep.modal} modes)"
     print(f"{kind} {rep.quantity} response, {rep.freq_hz.size} frequencies")
+    symbol = {"displacement": "x", "velocity": "v", "acceleration": "a"}[rep.quantity]
     for k, a in enumerate(rep.responses):
         peak = int(np.argmax(np.abs(rep.values[k])))
-        line = (f"{a}: peak |x| {abs(rep.values[k][peak]):.6g} at {rep.freq_hz[peak]:.4f} Hz")
+        line = (f"{a}: peak |{symbol}| {abs(rep.values[k][peak]):.6g} at "
+                f"{rep.freq_hz[peak]:.4f} Hz")
         if rep.fe_values is not None:
             err = np.max(np.abs(rep.values[k] - rep.fe_values[k])) / max(
                 np.max(np.abs(rep.fe_values[k])), 1e-300)
