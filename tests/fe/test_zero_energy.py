@@ -16,7 +16,7 @@ from cmsgen.api.eig import eig
 from cmsgen.api.fe import check, fe_eig
 from cmsgen.errors import IndefiniteError
 from cmsgen.fe import zero_energy
-from cmsgen.fe.io.matrix_market import read_matrix_market
+from cmsgen.fe.io import load_imported
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.zero_energy import DOUBLE, SINGLE, data_precision, data_zero_bound
 
@@ -39,9 +39,9 @@ def _frame(tmp_path, digits: str | None):
 
 
 def _fe(path) -> FEModel:
-    xyz = np.loadtxt(path.parent / "nodes.csv", delimiter=",", skiprows=1)
-    return FEModel(read_matrix_market(path.parent / "K.mtx"),
-                   read_matrix_market(path.parent / "M.mtx"), xyz[:, 0].astype(int), xyz[:, 1:])
+    """The imported FE model, its precision that of the files (float32 values: single)."""
+    return load_imported({"stiffness": "K.mtx", "mass": "M.mtx", "nodes": "nodes.csv"},
+                         path.parent, "component.frame.fe")
 
 
 @pytest.mark.parametrize("digits", [None, "single"], ids=["double", "single"])
@@ -82,7 +82,7 @@ def test_a_spring_to_ground_stays_flexible(tmp_path):
     fe = _fe(_frame(tmp_path, "single"))
     k = fe.stiffness.tolil()
     k[0, 0] += 1e3
-    sprung = FEModel(k.tocsr(), fe.mass, fe.node_ids, fe.coords)
+    sprung = FEModel(k.tocsr(), fe.mass, fe.node_ids, fe.coords, precision=fe.precision)
     lam = sla.eigh(sprung.stiffness.toarray(), sprung.mass.toarray(), eigvals_only=True)
     assert 5.0 < lam[5] < 50.0 and np.abs(lam[:5]).max() < 1.0
     assert np.abs(lam[:5]).max() <= data_zero_bound(sprung) < lam[5]
@@ -146,3 +146,43 @@ def test_a_soft_spring_on_double_data_is_flexible_in_every_command(tmp_path, k_s
         assert np.all(hz[:5] == 0.0)
         assert hz[5] == pytest.approx(spring_hz, rel=1e-8)
     assert rep.n_rigid == 5
+
+
+@pytest.mark.parametrize("k_spring, spring_hz", [(1e2, 0.6849), (1e3, 2.1658), (1e5, 21.648)],
+                         ids=["100-N-m", "1e3-N-m", "1e5-N-m"])
+def test_a_spring_on_a_round_valued_full_digit_file_stays_flexible(tmp_path, k_spring,
+                                                                    spring_hz):
+    """A 2 m Euler–Bernoulli beam of 6 elements, E = 70e9, A = 1e-3: K's values are round
+    (2.1e8, 6.804e6), which the values-only precision took for text of few digits (K[0,0] =
+    2.101e8: u = 5e-4; 2.10001e8: 5e-6) and so called the spring to ground at node 1 ux rigid
+    (6 zeros; 2.17 Hz and 21.6 Hz lost). Written with 17 digits, the file is full precision:
+    5 zeros, then the spring (oracle: dense eigh)."""
+    from cmsgen.fe.generators import build_generated
+    from cmsgen.fe.io import write_matrix_market, write_nodes
+
+    fe = build_generated({"generator": "beam", "length": 2.0, "elements": 6,
+                          "theory": "euler-bernoulli",
+                          "material": {"E": 7e10, "rho": 2700.0, "nu": 0.4},   # G = 25e9
+                          "section": {"type": "general", "A": 1e-3, "Iy": 2e-7, "Iz": 3e-7,
+                                      "J": 4e-7}}, "b")
+    k = fe.stiffness.copy()
+    # the exact round values (the assembly leaves 1e-9 of cancellation where they are 0)
+    k.data = np.array([float(f"{v:.12g}") if abs(v) > 1.0 else 0.0 for v in k.data])
+    k.eliminate_zeros()
+    k = k.tolil()
+    k[0, 0] += k_spring
+    assert data_precision(k.tocsr().data) > DOUBLE      # what the values alone suggest
+    write_matrix_market(tmp_path / "K.mtx", k.tocsr())
+    write_matrix_market(tmp_path / "M.mtx", fe.mass)
+    write_nodes(tmp_path / "n.csv", fe.node_ids, fe.coords)
+    path = tmp_path / "s.toml"
+    path.write_text('name = "b"\nroot = "b"\n[component.b]\nfe = { stiffness = "K.mtx", '
+                    'mass = "M.mtx", nodes = "n.csv" }\nmodes = { set = "free", normal = 12 }\n')
+    lam = sla.eigh(k.toarray(), fe.mass.toarray(), eigvals_only=True)[:7]
+    assert np.sqrt(lam[5]) / (2 * np.pi) == pytest.approx(spring_hz, rel=1e-4)
+    rep = check(path)
+    assert rep.global_check.n_zero == 5
+    for hz in (np.asarray(fe_eig(path, 8).result.frequencies_hz), np.asarray(eig(path, 8).cms_hz)):
+        assert np.all(hz[:5] == 0.0)
+        assert hz[5] == pytest.approx(np.sqrt(lam[5]) / (2 * np.pi), rel=1e-8)
+    assert eig(path, 8).n_rigid == 5

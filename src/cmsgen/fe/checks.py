@@ -192,7 +192,7 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     f_rigid = rigid_ritz_hz(k, m, phi)
     # a file's limited digits put its rigid-body eigenvalues above round-off: count up to λ_d,
     # as every eigen-analysis of a model built from it does
-    delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), zero_bound(k, m, phi))
+    delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), zero_bound(k, m, phi, fe.precision))
     n_neg, n_zero, delta = _counts(k_c.tocsc(), m_c.tocsc(), delta)
     n_neg_mass = int(np.sum(m.diagonal() < 0))
     mass, centre, inertia = mass_properties(rigid_body_mass(fe.mass, fe.coords))

@@ -105,6 +105,12 @@ class FEModel(NodeLookup):
     absent : array of bool, shape (6n,), optional
         DOFs the model does not have (e.g. rotations of solid-element nodes): their rows
         and columns of K and M are zero and every analysis removes them. Default: none.
+    precision : float, optional
+        u, the relative rounding of K's stored values: 2⁻⁵³ (double precision, the default:
+        a generated model), or what an imported file's digits resolve
+        (:func:`cmsgen.fe.io.digits.written_precision`: 5e-7 for text of 7 significant
+        digits). It sets how far the rigid-body modes may be off zero and stay rigid
+        (:func:`cmsgen.fe.zero_energy.data_zero_bound`).
 
     Examples
     --------
@@ -121,6 +127,7 @@ class FEModel(NodeLookup):
     coords: np.ndarray
     source: str = "<memory>"
     absent: np.ndarray | None = None
+    precision: float = 2.0 ** -53
     _index: dict[int, int] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -148,5 +155,5 @@ class FEModel(NodeLookup):
             self.stiffness if stiffness is None else stiffness,
             self.mass if mass is None else mass,
             self.node_ids, self.coords, self.source if source is None else source,
-            self.absent,
+            self.absent, self.precision,
         )

@@ -113,7 +113,7 @@ def _extended(fe: FEModel, centre_id: int, centre: np.ndarray, t: sp.csr_matrix,
     return FEModel(k, m, np.r_[fe.node_ids, centre_id],
                    np.vstack([fe.coords, np.asarray(centre, float).reshape(1, 3)]),
                    source=f"{fe.source} + {kind} spider {centre_id}",
-                   absent=np.r_[absent, np.zeros(6, dtype=bool)])
+                   absent=np.r_[absent, np.zeros(6, dtype=bool)], precision=fe.precision)
 
 
 def _node_rows(fe: FEModel, nodes: np.ndarray) -> np.ndarray:

@@ -5,9 +5,15 @@ coordinates (:func:`cmsgen.fe.rigid.rigid_body_modes`, about their centroid) aga
   right DOF order and coordinates, O(1e-2 … 1) for permuted rows or swapped DOFs;
 - :func:`rigid_ritz_hz`: the Rayleigh–Ritz frequency of their subspace farthest from 0;
 - :func:`zero_threshold`: δ = max((2π f_c)², η), η the round-off of their energy;
-- :func:`data_precision`: u, the relative rounding of the stored values (their digits);
-- :func:`data_zero_bound`: λ_d, what the data's own digits resolve as zero (from the
-  Rayleigh–Ritz pairs on Φ_r whose residual those digits explain).
+- :func:`data_precision`: u guessed from the stored values (float32, or few decimal digits),
+  for formats whose reader does not know the digits it read;
+- :func:`data_zero_bound`: λ_d, what the data's own digits (``FEModel.precision``: a text
+  file's written digits, :mod:`cmsgen.fe.io.digits`; 2⁻⁵³ for a generated model) resolve as
+  zero (from the Rayleigh–Ritz pairs on Φ_r whose residual those digits explain).
+
+Precision is a property of the file, not of the values: a full-precision K of round numbers
+(E = 70e9 on a 2 m beam: 2.1e8, 6.804e6, written with 17 digits) read as 5-digit text took a
+100 N/m spring to ground (0.68 Hz) for a rigid-body mode.
 
 ``cmsgen check`` (:mod:`cmsgen.fe.checks`) counts eigenvalues within max(δ, λ_d) as zero, and
 so does every eigen-analysis of a model built from ``fe`` (the global FE model and model D).
@@ -23,8 +29,9 @@ from cmsgen.analysis.zero_modes import RIGID_HZ, rigid_eigenvalue, roundoff
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 
-__all__ = ["COMPUTED", "DOUBLE", "RIGID_TOL", "SINGLE", "data_precision", "data_zero_bound",
-           "rigid_residuals", "rigid_ritz", "rigid_ritz_hz", "zero_bound", "zero_threshold"]
+__all__ = ["COMPUTED", "DOUBLE", "RIGID_TOL", "SINGLE", "binary_precision", "data_precision",
+           "data_zero_bound", "rigid_residuals", "rigid_ritz", "rigid_ritz_hz", "zero_bound",
+           "zero_threshold"]
 
 #: Unit round-offs of double and single precision (2⁻⁵³, 2⁻²⁴).
 DOUBLE, SINGLE = 2.0 ** -53, 2.0 ** -24
@@ -107,6 +114,22 @@ def rigid_ritz_hz(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
 RIGID_TOL = 1e-6
 
 
+def binary_precision(values: np.ndarray) -> float:
+    """2⁻²⁴ when every nonzero finite value is a float32 (data once stored in single
+    precision, whatever digits they were written with later), else 2⁻⁵³.
+
+    Examples
+    --------
+    >>> binary_precision(np.float32([0.1, 2.0 / 3.0]).astype(float)) == SINGLE
+    True
+    >>> binary_precision(np.array([0.1, 2.1e8])) == DOUBLE
+    True
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[(v != 0.0) & np.isfinite(v)]
+    return SINGLE if v.size and np.array_equal(v.astype(np.float32).astype(float), v) else DOUBLE
+
+
 def data_precision(values: np.ndarray) -> float:
     """u: the relative rounding of stored ``values`` — 2⁻²⁴ when every one is a float32 (a
     single-precision OP4), else 0.5·10^(1−d) for the fewest significant decimal digits d ≤ 12
@@ -151,8 +174,9 @@ def data_zero_bound(fe: FEModel) -> float:
     """λ_d = 4 max |θ_i| — the eigenvalue magnitude to which ``fe``'s own data resolve its
     zero-energy modes: θ_i, y_i the Rayleigh–Ritz pairs of (K, M) on the rigid-body modes Φ_r
     of its coordinates, over those whose residual ‖K y_i‖ / (‖K‖₁ ‖y_i‖) is at most
-    max(1e-10, 2u), u = :func:`data_precision` of K: rigid motions whose energy the data's
-    digits (or a double computation's own error, up to :data:`COMPUTED`) explain.
+    max(1e-10, 2u), u = ``fe.precision`` (the digits K was read with): rigid motions whose
+    energy the data's digits (or a double computation's own error, up to :data:`COMPUTED`)
+    explain.
 
     A file's limited digits (a single-precision OP4, DMIG in small fields, a Matrix Market
     file of 7 digits) perturb K's null space: a 462-DOF frame stored in single precision
@@ -177,17 +201,18 @@ def data_zero_bound(fe: FEModel) -> float:
     act = fe.active_dofs
     origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
     return zero_bound(fe.stiffness[act][:, act].tocsr(), fe.mass[act][:, act].tocsr(),
-                      rigid_body_modes(fe.coords, origin)[act])
+                      rigid_body_modes(fe.coords, origin)[act], fe.precision)
 
 
-def zero_bound(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
+def zero_bound(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray,
+               precision: float = DOUBLE) -> float:
     """:func:`data_zero_bound` of K, M (N, N) on their active DOFs and the rigid-body modes
-    ``phi`` (N, 6) of their coordinates.
+    ``phi`` (N, 6) of their coordinates, K stored to a relative ``precision`` u.
 
     Examples
     --------
     >>> k = sp.csr_matrix(np.array([[1.0, -1.0], [-1.0, 1.0]]) * (1 + 1e-9 * np.eye(2)))
-    >>> f"{zero_bound(k, sp.identity(2, format='csr'), np.ones((2, 1))):.3g}"   # 4 θ, θ = 1e-9
+    >>> f"{zero_bound(k, sp.identity(2, format='csr'), np.ones((2, 1)), 5e-7):.3g}"  # 4 θ
     '4e-09'
     """
     phi = phi[:, np.linalg.norm(phi, axis=0) > 0]
@@ -198,5 +223,5 @@ def zero_bound(k: sp.csr_matrix, m: sp.csr_matrix, phi: np.ndarray) -> float:
     res = rigid_residuals(k, y)
     tol = COMPUTED
     if np.any(res > tol):               # the stored digits matter only above that
-        tol = max(tol, 2.0 * data_precision(k.data))
+        tol = max(tol, 2.0 * precision)
     return 4.0 * float(np.abs(theta[res <= tol]).max(initial=0.0))

@@ -65,7 +65,7 @@ class ReducedFE(FEModel):
         return ReducedFE(self.stiffness if stiffness is None else stiffness,
                          self.mass if mass is None else mass, self.node_ids, self.coords,
                          self.source if source is None else source, self.absent,
-                         n_boundary=self.n_boundary, n_modal=self.n_modal)
+                         self.precision, n_boundary=self.n_boundary, n_modal=self.n_modal)
 
     @property
     def boundary_nodes(self) -> np.ndarray:
@@ -93,7 +93,8 @@ class ReducedFE(FEModel):
 
 def reduced_fe(stiffness: sp.spmatrix, mass: sp.spmatrix, boundary_ids: Sequence[int],
                boundary_xyz: np.ndarray, modal_ids: Iterable[int] | None = None,
-               source: str = "<memory>", absent: np.ndarray | None = None) -> ReducedFE:
+               source: str = "<memory>", absent: np.ndarray | None = None,
+               precision: float = 2.0 ** -53) -> ReducedFE:
     """The :class:`ReducedFE` of K, M (6n_b + q) over ``[u_b; q]`` (module docstring).
 
     ``modal_ids`` name the pseudo-nodes (one per 6 modal coordinates; default: the ids
@@ -143,7 +144,7 @@ def reduced_fe(stiffness: sp.spmatrix, mass: sp.spmatrix, boundary_ids: Sequence
                         np.repeat(np.asarray(boundary_xyz, float).reshape(nb, 3)[:1], p, 0)])
     return ReducedFE(k_x, m_x, np.r_[np.asarray(boundary_ids, np.int64),
                                      np.asarray(modal_ids, np.int64)],
-                     coords, source, mask, n_boundary=nb, n_modal=q)
+                     coords, source, mask, precision, n_boundary=nb, n_modal=q)
 
 
 def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int]

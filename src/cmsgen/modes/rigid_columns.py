@@ -51,8 +51,8 @@ def strain_free(k: sp.spmatrix, modes: np.ndarray,
     A component grounded through DOFs it does not have (an imported model whose constrained
     DOFs were removed) has fewer zero-frequency modes than the geometry suggests: keep only
     the combinations c with ‖K Φ_r c‖ ≤ τ ‖K‖ ‖Φ_r c‖, τ = max(1e-8, 2u), u the relative
-    rounding of K's stored values (``precision()``,
-    :func:`cmsgen.fe.zero_energy.data_precision`: 5e-7 for a file of 7 significant digits,
+    rounding of K's stored values (``precision()``, :func:`stored_precision`: 5e-7 for a
+    file of 7 significant digits,
     whose rigid-body residuals reach a few 1e-8). ``precision`` is called only when a
     residual lies above 1e-8 (never for a model computed in double precision).
 
@@ -126,7 +126,8 @@ def rigid_columns(fe: FEModel, interfaces: Sequence[Interface], phi: np.ndarray,
 
 
 def stored_precision(fe: FEModel) -> float:
-    """u of the values ``fe``'s K was read with (:func:`cmsgen.fe.zero_energy.data_precision`).
+    """u of the values ``fe``'s K was read with (``fe.precision``: the digits an imported
+    file writes, :mod:`cmsgen.fe.io.digits`; 2⁻⁵³ for a generated model).
 
     Examples
     --------
@@ -134,9 +135,7 @@ def stored_precision(fe: FEModel) -> float:
     >>> stored_precision(solid_block((1.0, 1, 1), (1, 1, 1), 1e6, 0.3, 1.0)) < 1e-15
     True
     """
-    from cmsgen.fe.zero_energy import data_precision
-
-    return data_precision(sp.csr_matrix(fe.stiffness).data)
+    return float(fe.precision)
 
 
 def shift_origin(p: np.ndarray) -> np.ndarray:

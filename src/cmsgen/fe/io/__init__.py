@@ -48,11 +48,13 @@ kind and never quote the file's content.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
 
 from cmsgen.errors import InputError
 from cmsgen.fe.io.matrix_checks import SYMMETRY_TOL, checked_matrix, complete_triangle, solid_to_six
@@ -116,6 +118,15 @@ def _boundary_ids(spec: Mapping[str, Any], where: str) -> list[int]:
     return [int(v) for v in value]
 
 
+def _stored_precision(path: Path, k: sp.spmatrix) -> float:
+    """u of a Matrix Market K: the digits its text writes, or single precision if its values
+    are all float32 (:mod:`cmsgen.fe.io.digits`; never the values' decimal roundness)."""
+    from cmsgen.fe.io.matrix_market import matrix_market_precision
+    from cmsgen.fe.zero_energy import binary_precision
+
+    return max(matrix_market_precision(path), binary_precision(sp.csr_matrix(k).data))
+
+
 def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
     from cmsgen.fe.io.ansys import refuse_archive
 
@@ -147,6 +158,8 @@ def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
         for k, name in (("stiffness", "K"), ("mass", "M")):
             raw = read_matrix_market(paths[k], join(where, k))
             mats[k] = checked_matrix(raw, name, None, paths[k], join(where, k))
+            if k == "stiffness":
+                u = _stored_precision(paths[k], raw)
             if mats[k].shape[0] < 6 * len(bids):
                 raise InputError(f"{name} is {mats[k].shape[0]} × {mats[k].shape[0]}: fewer "
                                  f"rows than the 6 × {len(bids)} boundary DOFs",
@@ -156,17 +169,19 @@ def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
                              file=paths["mass"], key=join(where, "mass"))
         return reduced_fe(mats["stiffness"], mats["mass"], bids, bxyz,
                           modal_ids=range(max(int(ids.max()), max(bids)) + 1, 2**62),
-                          source=f"{paths['stiffness']}, {paths['mass']}")
+                          source=f"{paths['stiffness']}, {paths['mass']}", precision=u)
     mats = {}
     for k, name in (("stiffness", "K"), ("mass", "M")):
         raw = read_matrix_market(paths[k], join(where, k))
+        if k == "stiffness":
+            u = _stored_precision(paths[k], raw)
         if per_node == 3:
             mats[k] = solid_to_six(raw, ids.size, name, paths[k], join(where, k))
         else:
             mats[k] = checked_matrix(raw, name, 6 * ids.size, paths[k], join(where, k), ids)
     absent = None if per_node == 6 else np.tile(np.repeat([False, True], 3), ids.size)
     return FEModel(mats["stiffness"], mats["mass"], ids, xyz,
-                   source=f"{paths['stiffness']}, {paths['mass']}", absent=absent)
+                   source=f"{paths['stiffness']}, {paths['mass']}", absent=absent, precision=u)
 
 
 def _load_ansys(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
@@ -254,4 +269,9 @@ def load_imported(spec: Mapping[str, Any], base_dir: str | Path, where: str) -> 
         fe = (load_op4 if fmt == "op4" else load_dmig)(spec, base, where)
     else:
         fe = _load_mtx(spec, base, where)
+    if fmt != "mtx":       # a binary .full is double; OP4 and DMIG: judged from the values
+        from cmsgen.fe.zero_energy import binary_precision, data_precision
+
+        guess = binary_precision if fmt == "ansys" else data_precision
+        fe = dataclasses.replace(fe, precision=guess(fe.stiffness.data))
     return convert(fe, length, force)

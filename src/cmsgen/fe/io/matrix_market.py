@@ -25,7 +25,7 @@ import scipy.sparse as sp
 from cmsgen.errors import InputError
 from cmsgen.memory import check_memory, dense_bytes, sparse_bytes
 
-__all__ = ["read_matrix_market", "write_matrix_market"]
+__all__ = ["matrix_market_precision", "read_matrix_market", "write_matrix_market"]
 
 _FIELDS = ("real", "integer", "double")
 _SYMMETRIES = ("general", "symmetric", "skew-symmetric", "hermitian")
@@ -213,6 +213,25 @@ def read_matrix_market(path: str | Path, key: str | None = None) -> sp.csr_matri
     if fmt == "array":
         return _array(data[:, 0], (rows, cols), symmetry)
     return _coordinate(data, (rows, cols), symmetry, path, skip, key)
+
+
+def matrix_market_precision(path: str | Path) -> float:
+    """u, the relative rounding of the values a Matrix Market file (read by
+    :func:`read_matrix_market`) writes: from their longest mantissa
+    (:func:`cmsgen.fe.io.digits.written_precision`), not from the values.
+
+    Examples
+    --------
+    >>> import tempfile, os
+    >>> p = os.path.join(tempfile.mkdtemp(), "k.mtx")
+    >>> write_matrix_market(p, sp.identity(2) * 2.1e8)     # round values, 17 digits
+    >>> matrix_market_precision(p) == 2.0 ** -53
+    True
+    """
+    from cmsgen.fe.io.digits import written_precision
+
+    fmt = sio.mminfo(str(path))[3]
+    return written_precision(path, _header_lines(Path(path)), 1 if fmt == "array" else 3)
 
 
 def write_matrix_market(path: str | Path, matrix: sp.spmatrix | np.ndarray, *,

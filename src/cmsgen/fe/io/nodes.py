@@ -16,7 +16,11 @@ import numpy as np
 from cmsgen.errors import InputError
 from cmsgen.spec import MAX_LENGTH
 
-__all__ = ["NODE_HEADER", "read_nodes", "write_nodes"]
+__all__ = ["MAX_ID", "NODE_HEADER", "read_nodes", "write_nodes"]
+
+#: Node ids must be below 2^53 in magnitude: the CSV is read as floating-point numbers,
+#: which hold every integer exactly only up to 2^53.
+MAX_ID = 2.0 ** 53
 
 #: The required header of a node CSV file.
 NODE_HEADER: tuple[str, ...] = ("id", "x", "y", "z")
@@ -58,7 +62,8 @@ def read_nodes(path: str | Path, key: str | None = None) -> tuple[np.ndarray, np
     Raises
     ------
     InputError
-        Missing file, wrong header, a row without 4 values, a non-integer id, a non-finite
+        Missing file, wrong header, a row without 4 values, a non-integer id or one of
+        magnitude :data:`MAX_ID` or more, a non-finite
         coordinate, duplicate ids or no node at all; the message names the line.
 
     Examples
@@ -98,11 +103,18 @@ def read_nodes(path: str | Path, key: str | None = None) -> tuple[np.ndarray, np
                          f"got {width[bad[0]] + 1}", file=path, key=key)
     table = _parse(rows, numbers, path, key)
     ids_f, xyz = table[:, 0], table[:, 1:]
-    integral = np.isfinite(ids_f) & (ids_f == np.round(ids_f)) & (np.abs(ids_f) < 2.0**53)
+    integral = np.isfinite(ids_f) & (ids_f == np.round(ids_f))
     if not integral.all():
         k = int(np.flatnonzero(~integral)[0])
         raise InputError(f"line {numbers[k]}: the node id must be an integer", file=path,
                          key=key)
+    huge = np.abs(ids_f) >= MAX_ID
+    if huge.any():
+        k = int(np.flatnonzero(huge)[0])
+        raise InputError(f"line {numbers[k]}: the node id is above the largest allowed in "
+                         f"magnitude, 2^53 − 1 = {int(MAX_ID) - 1} (ids are read as "
+                         "floating-point numbers, exact up to it): renumber the nodes",
+                         file=path, key=key)
     ids = ids_f.astype(np.int64)
     finite = np.isfinite(xyz).all(axis=1)
     if not finite.all():

@@ -119,7 +119,7 @@ def convert(fe: FEModel, length: float, force: float) -> FEModel:
         return reduced_fe(scaled(kc, dd), scaled(mc, dd),
                           fe.boundary_nodes, length * fe.coords[:nb],
                           modal_ids=fe.node_ids[nb:], source=fe.source,
-                          absent=fe.absent[:6 * nb])
+                          absent=fe.absent[:6 * nb], precision=fe.precision)
     dd = sp.diags(np.tile(np.repeat([1.0 / length, 1.0], 3), fe.n_nodes))
     return FEModel(scaled(fe.stiffness, dd), scaled(fe.mass, dd), fe.node_ids, length * fe.coords,
-                   source=fe.source, absent=fe.absent)
+                   source=fe.source, absent=fe.absent, precision=fe.precision)
