@@ -88,10 +88,12 @@ def test_root_cannot_be_exported(tmp_path: Path) -> None:
     ("p/p.op4", {}, "bdf-folder", "out", "p.bdf: it is a folder"),
     ("p", {}, "mtx-folder", "out", "panel_M.mtx: it is a folder"),
     ("p", {"binary": True}, None, "binary", "no effect on Matrix Market"),
+    ("p.op4", {"binary": True}, None, "binary", "binary OP4 cannot be written"),
     ("p", {"cd_frame": np.eye(3)}, None, "cd_frame", "CD frame"),
 ], ids=["unknown-suffix", "mtx-suffix", "existing-file-suffix", "existing-file-no-suffix",
         "op4-is-folder", "op4-under-file", "folder-under-file", "table-is-folder",
-        "bdf-is-folder", "mtx-is-folder", "binary-matrix-market", "cd-frame-matrix-market"])
+        "bdf-is-folder", "mtx-is-folder", "binary-matrix-market", "binary-op4",
+        "cd-frame-matrix-market"])
 def test_bad_destinations_are_refused_before_any_work(tmp_path: Path, monkeypatch, out, kw,
                                                       setup, key, match) -> None:
     """Every destination is checked before the component is reduced; nothing is written."""

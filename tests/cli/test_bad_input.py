@@ -985,6 +985,9 @@ CASES = [
       {**base(FIXED_ARM), "p/arm_M.mtx": None, "p/keep.txt": "x"}),
     C("export-binary-folder", (*with_opt(EXPORT, "-o", "p"), "--binary"),
       ("--binary", "no effect", "Matrix Market")),
+    # pyNastran 1.4.1's binary OP4 writer crashed ("pack expected 4 items", exit 1)
+    C("export-binary-op4", (*EXPORT, "--binary"),
+      ("--binary", "binary OP4 cannot be written", "ASCII OP4"), base(FIXED_ARM)),
     # --- the command line itself ---
     C("cli-no-command", (), ("required",)),
     C("cli-unknown-command", ("eigen", S), ("invalid choice", "'eigen'")),

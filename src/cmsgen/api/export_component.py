@@ -108,6 +108,16 @@ def _toml_table(name: str, fe: str, structure: Structure) -> str:
     return text
 
 
+#: Why ``binary`` is refused for OP4: pyNastran 1.4.1 (the OP4 writer) has no working binary
+#: form — its dense writer packs wrong records ("pack expected 4 items for packing (got 5)"),
+#: or writes a file its own reader cannot read back, and its sparse writer is not
+#: implemented. ASCII OP4 (the default) holds the same matrices to 17 significant digits.
+BINARY_OP4 = ("binary OP4 cannot be written: pyNastran's binary OP4 writer is broken (its "
+              "dense form packs wrong records or writes a file it cannot read back; its sparse "
+              "form is not implemented); leave it out to write ASCII OP4, which Nastran reads "
+              "as well")
+
+
 def export_targets(out: str | Path, component: str, *, binary: bool = False,
                    cd_frame: np.ndarray | None = None, source: str | Path | None = None
                    ) -> list[Path]:
@@ -118,8 +128,8 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     ``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv`` and ``NAME_component.toml`` in it.
     Any other ``out`` (another extension, an existing file), a destination that cannot be
     written (a folder, under a file, in a read-only folder, the structure file ``source``),
-    ``binary`` or ``cd_frame`` with Matrix Market: :class:`InputError` keyed ``out``,
-    ``binary`` or ``cd_frame``.
+    ``binary`` or ``cd_frame`` with Matrix Market, ``binary`` with OP4
+    (:data:`BINARY_OP4`): :class:`InputError` keyed ``out``, ``binary`` or ``cd_frame``.
 
     Examples
     --------
@@ -139,6 +149,8 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     out = Path(out)
     suffix = out.suffix.lower()
     if suffix == ".op4":
+        if binary:
+            raise InputError(BINARY_OP4, key="binary")
         files = [out, out.with_suffix(".bdf"), out.parent / f"{component}_component.toml"]
     elif out.is_dir() or (suffix == "" and not out.exists()):
         if binary:
@@ -171,12 +183,11 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
 
 
 def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarray,
-                cd_frame: np.ndarray | None, binary: bool
-                ) -> list[tuple[Path, Callable[[Path], None]]]:
+                cd_frame: np.ndarray | None) -> list[tuple[Path, Callable[[Path], None]]]:
     """(path, writer) of ``OUT.op4`` (KAA, MAA) and ``OUT.bdf`` (module docstring)."""
     from pyNastran.bdf.bdf import BDF
 
-    from cmsgen.fe.io.nastran import read_op4_matrices, write_op4_matrices
+    from cmsgen.fe.io.nastran import write_op4_matrices
 
     q = k.shape[0] - 6
     spoints = node + 1 + np.arange(q)
@@ -185,19 +196,7 @@ def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarra
     mats = {"KAA": t.T @ k @ t, "MAA": t.T @ m @ t}
 
     def op4(tmp: Path) -> None:
-        write_op4_matrices(tmp, mats, binary=binary)
-        if not binary:
-            return
-        try:                       # pyNastran's binary writer is checked by reading back
-            back = read_op4_matrices(tmp, {"stiffness": "KAA", "mass": "MAA"})
-            ok = all(np.allclose(back[n].toarray(), mats[c], rtol=0, atol=1e-14 * abs(
-                mats[c]).max()) for n, c in (("stiffness", "KAA"), ("mass", "MAA")))
-        except InputError:
-            ok = False
-        if not ok:
-            raise InputError("pyNastran's binary OP4 writer produced a file that does not read "
-                             "back (its reader refuses it or gets other values); write ASCII "
-                             "OP4 instead", key="binary")
+        write_op4_matrices(tmp, mats)
 
     def bdf(tmp: Path) -> None:
         model = BDF(debug=None)
@@ -223,7 +222,8 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     """Write ``component``'s reduced K and M (module docstring); ``OUT.op4`` or a folder.
 
     ``cd_frame`` (3, 3): axes (columns, component frame) of the CD frame the boundary grid's
-    DOFs are written in (OP4 only); ``binary``: pyNastran's binary OP4 writer (OP4 only).
+    DOFs are written in (OP4 only); ``binary``: refused (:data:`BINARY_OP4`, kept so the
+    request is answered, not ignored).
     The reductions run on ``workers`` processes or the Dask ``scheduler``
     (:mod:`cmsgen.runtime.cluster`). Every destination is checked before any work
     (:func:`export_targets`) and the files are written all or none, each through a
@@ -247,7 +247,7 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     table = targets[-1]
     if targets[0].suffix.lower() == ".op4":
         op4 = targets[0]
-        writes = _op4_writes(op4, node, x, k, m, cd_frame, binary)
+        writes = _op4_writes(op4, node, x, k, m, cd_frame)
         fe = f'format = "op4", file = "{op4.name}", bdf = "{targets[1].name}"'
     else:
         kf, mf, nf = targets[:3]

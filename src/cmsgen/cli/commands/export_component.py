@@ -31,7 +31,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "new name without an extension) for Matrix Market; written all or "
                         "none")
     p.add_argument("--binary", action="store_true",
-                   help="binary OP4 (pyNastran's writer); OP4 output only")
+                   help="binary OP4: refused (pyNastran's binary writer is broken); "
+                   "ASCII OP4 is written without it")
     add_runtime_options(p)
     add_cluster_options(p)
     p.set_defaults(run=run)

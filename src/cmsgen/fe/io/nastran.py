@@ -96,12 +96,13 @@ def _names(found: Mapping[str, Any]) -> str:
     return text
 
 
-def write_op4_matrices(path: str | Path, matrices: Mapping[str, Any], *,
-                       binary: bool = False) -> None:
-    """Write named real matrices to an OP4 file (symmetric form 6 where A = Aᵀ, else 2).
+def write_op4_matrices(path: str | Path, matrices: Mapping[str, Any]) -> None:
+    """Write named real matrices to an ASCII OP4 file (symmetric form 6 where A = Aᵀ, else 2;
+    17 significant digits).
 
-    Sparse matrices are written in sparse ASCII form. pyNastran's binary writer is only
-    used on request (``binary=True``).
+    Sparse matrices are written in sparse ASCII form. There is no binary form: pyNastran
+    1.4.1's dense binary writer packs wrong records (or writes a file its reader cannot read
+    back) and its sparse one is not implemented.
 
     Examples
     --------
@@ -119,7 +120,7 @@ def write_op4_matrices(path: str | Path, matrices: Mapping[str, Any], *,
         data = sp.coo_matrix(a, dtype=float) if sp.issparse(a) else np.asarray(a, float)
         table[name] = (6 if sym else 2, data)
     with contextlib.redirect_stdout(io.StringIO()):
-        writer.write_op4(str(path), table, is_binary=binary)
+        writer.write_op4(str(path), table, is_binary=False)
 
 
 def read_dmig_matrices(path: str | Path, names: Mapping[str, str], where: str = ""
