@@ -127,7 +127,9 @@ def binary_precision(values: np.ndarray) -> float:
     """
     v = np.asarray(values, dtype=float)
     v = v[(v != 0.0) & np.isfinite(v)]
-    return SINGLE if v.size and np.array_equal(v.astype(np.float32).astype(float), v) else DOUBLE
+    with np.errstate(over="ignore"):          # above 3.4e38: inf, not a float32
+        single = bool(v.size) and np.array_equal(v.astype(np.float32).astype(float), v)
+    return SINGLE if single else DOUBLE
 
 
 def data_precision(values: np.ndarray) -> float:
@@ -149,7 +151,7 @@ def data_precision(values: np.ndarray) -> float:
     v = v[(v != 0.0) & np.isfinite(v)]
     if not v.size:
         return DOUBLE
-    if np.array_equal(v.astype(np.float32).astype(float), v):
+    if binary_precision(v) == SINGLE:
         return SINGLE
     e = np.floor(np.log10(np.abs(v)))
 

@@ -173,12 +173,12 @@ def _load_mtx(spec: Mapping[str, Any], base_dir: Path, where: str) -> FEModel:
     mats = {}
     for k, name in (("stiffness", "K"), ("mass", "M")):
         raw = read_matrix_market(paths[k], join(where, k))
-        if k == "stiffness":
-            u = _stored_precision(paths[k], raw)
         if per_node == 3:
             mats[k] = solid_to_six(raw, ids.size, name, paths[k], join(where, k))
         else:
             mats[k] = checked_matrix(raw, name, 6 * ids.size, paths[k], join(where, k), ids)
+        if k == "stiffness":
+            u = _stored_precision(paths[k], raw)
     absent = None if per_node == 6 else np.tile(np.repeat([False, True], 3), ids.size)
     return FEModel(mats["stiffness"], mats["mass"], ids, xyz,
                    source=f"{paths['stiffness']}, {paths['mass']}", absent=absent, precision=u)
