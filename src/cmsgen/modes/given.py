@@ -40,7 +40,7 @@ from cmsgen.modes.rigid_columns import null_basis, rigid_columns
 if TYPE_CHECKING:
     from cmsgen.modes.modeset import ModeSet
 
-__all__ = ["ReducedFE", "given_mode_set", "reduced_fe"]
+__all__ = ["ReducedFE", "check_given", "given_mode_set", "reduced_fe"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,6 +147,32 @@ def reduced_fe(stiffness: sp.spmatrix, mass: sp.spmatrix, boundary_ids: Sequence
                      coords, source, mask, precision, n_boundary=nb, n_modal=q)
 
 
+def check_given(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int]
+                ) -> None:
+    """Raise :class:`ModeSetError` unless ``fe`` is reduced and every joint or clamped node
+    is one of its boundary nodes: what the given set needs (``cmsgen check`` asks it too).
+
+    Examples
+    --------
+    >>> fe = FEModel(sp.identity(6, format="csr"), sp.identity(6, format="csr"),
+    ...              np.array([1]), np.zeros((1, 3)), source="K.mtx, M.mtx")
+    >>> check_given(fe, [], [])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.ModeSetError: K.mtx, M.mtx: modes.set = "given" needs a reduced component ...
+    """
+    if not isinstance(fe, ReducedFE):
+        raise ModeSetError(f"{fe.source}: modes.set = \"given\" needs a reduced component "
+                           "(fe with boundary = [...] for Matrix Market, or an OP4/DMIG with "
+                           "its bdf)")
+    bnodes = {int(v) for v in fe.boundary_nodes}
+    for node in [*(j.node for j in interfaces), *boundary]:
+        if int(node) not in bnodes:
+            raise ModeSetError(f"{fe.source}: node {node} (a joint or clamped node) is not a "
+                               f"boundary node of the reduced component "
+                               f"({sorted(bnodes)}): its motion is not one of the coordinates")
+
+
 def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int]
                    ) -> ModeSet:
     """The mode set of a reduced component: its own basis (module docstring).
@@ -164,16 +190,7 @@ def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Seque
     """
     from cmsgen.modes.modeset import ModeSet  # modeset imports this
 
-    if not isinstance(fe, ReducedFE):
-        raise ModeSetError(f"{fe.source}: modes.set = \"given\" needs a reduced component "
-                           "(fe with boundary = [...] for Matrix Market, or an OP4/DMIG with "
-                           "its bdf)")
-    bnodes = {int(v) for v in fe.boundary_nodes}
-    for node in [*(j.node for j in interfaces), *boundary]:
-        if int(node) not in bnodes:
-            raise ModeSetError(f"{fe.source}: node {node} (a joint or clamped node) is not a "
-                               f"boundary node of the reduced component "
-                               f"({sorted(bnodes)}): its motion is not one of the coordinates")
+    check_given(fe, interfaces, boundary)
     dof, char = build_dof_sets(fe, interfaces, boundary)
     phi_r = dof.transform.T @ rigid_body_modes(fe.coords)
     phi_r[fe.absent] = 0.0

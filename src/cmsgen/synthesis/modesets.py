@@ -31,6 +31,7 @@ from cmsgen.memory import check_memory, dense_bytes
 from cmsgen.model.overrides import mode_request_error
 from cmsgen.model.structure import AxisKind, Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
+from cmsgen.modes.given import check_given
 from cmsgen.modes.modeset import GIVEN, normal_capacity
 from cmsgen.modes.normal import ALL_LIMIT, DENSE_LIMIT
 from cmsgen.runtime.cluster import Runner
@@ -169,8 +170,6 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
     cmsgen.errors.InputError: ...: component.beam.modes.normal: 1000000 normal modes asked, ...
     """
     for inst in structure.instances:
-        if structure.component_of(inst).modes.set == GIVEN:
-            continue                    # already reduced: its modal coordinates are kept
         joints, boundary = instance_interfaces(structure, models, placements, inst)
         eigen = models if eigen_models is None else eigen_models
         check_mode_count(structure, inst, eigen[inst], joints, boundary)
@@ -219,6 +218,10 @@ def check_mode_count(structure: Structure, inst: str, model: FEModel,
     comp = structure.component_of(inst)
     spec = comp.modes
     if spec.set == GIVEN:               # already reduced: its modal coordinates are kept
+        try:
+            check_given(model, joints, boundary)
+        except ModeSetError as exc:
+            raise mode_request_error(structure, comp.name, f"instance {inst!r}: {exc}") from None
         return
     try:
         most = normal_capacity(model, joints, boundary, spec.set, spec.imaginary)
