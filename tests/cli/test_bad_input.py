@@ -99,14 +99,14 @@ IMPORTED = _imported_files()
 IMPORTED_LONG = _imported_files(300)
 
 
-def _indefinite_mass(files: dict[str, str] = IMPORTED) -> str:
-    """M.mtx of ``files`` with M[0, 6] = M[6, 0] = 10 √(M₀₀ M₆₆) (ux of nodes 1 and 2):
+def _indefinite_mass(files: dict[str, str] = IMPORTED, factor: float = 10.0) -> str:
+    """M.mtx of ``files`` with M[0, 6] = M[6, 0] = factor √(M₀₀ M₆₆) (ux of nodes 1 and 2):
     every diagonal entry positive, M indefinite."""
     with tempfile.TemporaryDirectory() as tmp:
         p = Path(tmp) / "M.mtx"
         p.write_text(files["M.mtx"])
         m = read_matrix_market(p).tolil()
-        m[0, 6] = m[6, 0] = 10.0 * np.sqrt(m[0, 0] * m[6, 6])
+        m[0, 6] = m[6, 0] = factor * np.sqrt(m[0, 0] * m[6, 6])
         write_matrix_market(p, m.tocsr())
         return p.read_text()
 
@@ -125,6 +125,9 @@ def _lumped_mass(files: dict[str, str] = IMPORTED) -> str:
 
 INDEFINITE_M = _indefinite_mass()
 INDEFINITE_M_LONG = _indefinite_mass(IMPORTED_LONG)
+#: Barely indefinite (1.5 √(M₀₀ M₆₆)): its negative-mass direction misses the modes eig and
+#: frf keep, which accepted it (exit 0, no warning) before M was checked on import.
+INDEFINITE_M_MILD = _indefinite_mass(factor=1.5)
 IMP_TOML = """\
 name = "imp"
 root = "frame"
@@ -702,20 +705,37 @@ CASES = [
         ("M.mtx", "component.frame.fe.mass", "1 negative diagonal entry", "node 1:uy"),
         imported(M_mtx=mtx("real symmetric", "18 18 2", "1 1 1.0", "2 2 -1.0")))
       for cmd in ("check", "eig", "fe-eig")),
-    # an indefinite mass (positive diagonal): a clear error of the eigen-solvers, not LAPACK's
-    C("imp-M-indefinite-fe-eig", ("fe-eig", S, "--modes", "6"),
-      (S, "global FE model", "M is not positive definite"),
-      imported(M_mtx=INDEFINITE_M), absent=("LinAlgError",)),
-    C("imp-M-indefinite-eig", ("eig", S),
-      ("K.mtx, M.mtx", "free set", "negative-mass", "M is not positive semi-definite"),
-      imported(M_mtx=INDEFINITE_M), absent=("LinAlgError",)),
-    # the same beyond the dense limits: shift-invert Lanczos factorises K − σM, not M
-    C("imp-M-indefinite-lanczos-fe-eig", ("fe-eig", S, "--modes", "6"),
-      (S, "global FE model", "M is not positive definite", "1 negative"),
-      {**imported(), **IMPORTED_LONG, "M.mtx": INDEFINITE_M_LONG}),
-    C("imp-M-indefinite-lanczos-eig", ("eig", S),
-      ("K.mtx, M.mtx", "free set", "M is not positive semi-definite", "1 negative pivot"),
-      {**imported(), **IMPORTED_LONG, "M.mtx": INDEFINITE_M_LONG}),
+    # an indefinite mass (positive diagonal; lowest eigenvalue < 0): refused on import by every
+    # command, naming the file, the key and the row where its Cholesky factorisation fails
+    # (eig and frf accepted it when the negative-mass direction missed their kept modes;
+    # fe-eig named neither M.mtx nor the key: 'global FE model: … fails at DOF 6')
+    *(C(f"imp-M-indefinite-{cmd}", (cmd, S, *extra),
+        ("M.mtx", "component.frame.fe.mass", "M is not positive semi-definite",
+         "1 negative pivot", "fails at row 6 = node 2:ux"),
+        imported(M_mtx=INDEFINITE_M), absent=("LinAlgError",))
+      for cmd, extra in (("check", ()), ("eig", ()), ("fe-eig", ("--modes", "6")),
+                         ("frf", ("--force", "frame:3:uz", "--response", "frame:3:uz",
+                                  "--fmin", "1", "--fmax", "10", "--points", "5",
+                                  "--compare-fe")))),
+    *(C(f"imp-M-mildly-indefinite-{cmd}", (cmd, S, *extra),
+        ("M.mtx", "component.frame.fe.mass", "fails at row 6 = node 2:ux"),
+        imported(M_mtx=INDEFINITE_M_MILD))
+      for cmd, extra in (("eig", ("--modes", "4")),
+                         ("frf", ("--force", "frame:3:uz", "--response", "frame:3:uz",
+                                  "--fmin", "1", "--fmax", "10", "--points", "5",
+                                  "--compare-fe")))),
+    # the same beyond the dense limits (1806 DOFs: a sparse factorisation)
+    *(C(f"imp-M-indefinite-long-{cmd}", (cmd, S, *extra),
+        ("M.mtx", "component.frame.fe.mass", "1 negative pivot", "fails at row 6 = node 2:ux"),
+        {**imported(), **IMPORTED_LONG, "M.mtx": INDEFINITE_M_LONG})
+      for cmd, extra in (("eig", ()), ("fe-eig", ("--modes", "6")))),
+    # a massless DOF (zero diagonal) coupled through M: indefinite, whatever the rest
+    C("imp-M-massless-coupled", ("eig", S),
+      ("M.mtx", "component.frame.fe.mass", "row 1 = node 1:uy has no mass", "couples"),
+      imported(M_mtx=mtx("real symmetric", "18 18 3", "1 1 1.0", "2 1 0.5", "3 3 1.0"))),
+    # a mass of zeros: no DOF has mass (it blamed s.toml: 'modes.normal: … (M zero?)')
+    C("imp-M-zero", ("eig", S), ("M.mtx", "component.frame.fe.mass", "M is zero"),
+      imported(M_mtx=mtx("real symmetric", "18 18 1", "1 1 0.0"))),
     C("modes-all-too-big", CHECK, (S, "component.hub.modes.normal", "dense solve"),
       {S: hub_fe(elements="1200")[S].replace('normal = 6', 'normal = "all"')}),
     C("modes-many-normal-memory", CHECK, (S, "component.hub.modes.normal", "memory"),

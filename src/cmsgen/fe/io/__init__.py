@@ -38,7 +38,8 @@ time in seconds); K, M and the coordinates are converted to SI on import
 
 Every matrix is checked: square, 6 × (node rows), finite, symmetric to a relative 1e-8 of its
 largest entry (a matrix stored as one triangle, as ANSYS writes it, is completed first), and M
-without a negative diagonal entry. It is then symmetrised exactly, ``(A + Aᵀ)/2``. Every
+without a negative diagonal entry, not zero and positive semi-definite
+(:mod:`cmsgen.fe.io.mass_checks`). It is then symmetrised exactly, ``(A + Aᵀ)/2``. Every
 fault raises :class:`~cmsgen.errors.InputError` naming the file and the dotted key.
 
 Paths may lead outside the structure file's folder (``nodes = "../common/nodes.csv"``: shared

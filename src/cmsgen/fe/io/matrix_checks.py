@@ -1,5 +1,5 @@
 """Checks of an imported matrix: square, of the node table's size, finite, symmetric, and for
-M a non-negative diagonal.
+M a non-negative diagonal and positive semi-definite (:mod:`cmsgen.fe.io.mass_checks`).
 
     A ← (A + Aᵀ)/2   after   max |A − Aᵀ| ≤ SYMMETRY_TOL · max |A|     (n, n)
 
@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import InputError
-from cmsgen.fe.model import DOF_NAMES
+from cmsgen.fe.io.mass_checks import dof_name, refuse_indefinite_mass_matrix
 
 __all__ = ["MAX_ENTRY", "SYMMETRY_TOL", "checked_matrix", "complete_triangle", "solid_to_six"]
 
@@ -28,10 +28,7 @@ SYMMETRY_TOL = 1e-8
 MAX_ENTRY = 1e100
 
 
-def _dof_name(i: int, node_ids: np.ndarray | None) -> str:
-    if node_ids is None or i // 6 >= node_ids.size:
-        return f"row {i}"
-    return f"row {i} = node {int(node_ids[i // 6])}:{DOF_NAMES[i % 6]}"
+_dof_name = dof_name
 
 
 def complete_triangle(a: sp.spmatrix) -> sp.csr_matrix:
@@ -75,14 +72,16 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
 
     A stored as one strict triangle (the other empty) is completed first,
     ``A + triu(A, 1)ᵀ`` or ``A + tril(A, −1)ᵀ``. ``name`` is ``"K"`` or ``"M"``; a mass
-    (``"M"``) must have no negative diagonal entry.
+    (``"M"``) must have no negative diagonal entry, be positive semi-definite and not zero
+    (:func:`~cmsgen.fe.io.mass_checks.refuse_indefinite_mass_matrix`).
 
     Raises
     ------
     InputError
         A not square, not (n, n), with NaN/inf or an entry above ``MAX_ENTRY`` in magnitude,
         or ``max|A − Aᵀ| > SYMMETRY_TOL · max|A|`` (the message gives the worst entry);
-        M with a negative diagonal entry (the message gives the first).
+        M with a negative diagonal entry (the message gives the first), not positive
+        semi-definite (the row where its Cholesky factorisation fails) or zero.
 
     Examples
     --------
@@ -130,7 +129,10 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
                 f"({worst / scale:.2g} of max|{name}|, tolerance {SYMMETRY_TOL:g}) at "
                 f"i = {_dof_name(i, node_ids)}, j = {_dof_name(j, node_ids)}",
                 file=file, key=key)
-    return ((a + a.T) * 0.5).tocsr()
+    a = ((a + a.T) * 0.5).tocsr()
+    if name == "M":
+        refuse_indefinite_mass_matrix(a, file, key, node_ids)
+    return a
 
 
 def solid_to_six(a: sp.spmatrix, n_nodes: int, name: str, file: str | Path, key: str
