@@ -9,8 +9,8 @@ import pytest
 import scipy.sparse as sp
 
 from cmsgen.errors import InputError
-from cmsgen.fe.io.matrix_checks import checked_matrix
 from cmsgen.fe.io.mass_checks import first_negative_pivot
+from cmsgen.fe.io.matrix_checks import checked_matrix
 
 IDS = np.array([1, 2])
 
