@@ -40,7 +40,7 @@ from cmsgen.modes.rigid_columns import null_basis, rigid_columns
 if TYPE_CHECKING:
     from cmsgen.modes.modeset import ModeSet
 
-__all__ = ["ReducedFE", "given_mode_set", "reduced_fe"]
+__all__ = ["ReducedFE", "check_given", "given_mode_set", "reduced_fe"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -65,7 +65,7 @@ class ReducedFE(FEModel):
         return ReducedFE(self.stiffness if stiffness is None else stiffness,
                          self.mass if mass is None else mass, self.node_ids, self.coords,
                          self.source if source is None else source, self.absent,
-                         n_boundary=self.n_boundary, n_modal=self.n_modal)
+                         self.precision, n_boundary=self.n_boundary, n_modal=self.n_modal)
 
     @property
     def boundary_nodes(self) -> np.ndarray:
@@ -93,7 +93,8 @@ class ReducedFE(FEModel):
 
 def reduced_fe(stiffness: sp.spmatrix, mass: sp.spmatrix, boundary_ids: Sequence[int],
                boundary_xyz: np.ndarray, modal_ids: Iterable[int] | None = None,
-               source: str = "<memory>", absent: np.ndarray | None = None) -> ReducedFE:
+               source: str = "<memory>", absent: np.ndarray | None = None,
+               precision: float = 2.0 ** -53) -> ReducedFE:
     """The :class:`ReducedFE` of K, M (6n_b + q) over ``[u_b; q]`` (module docstring).
 
     ``modal_ids`` name the pseudo-nodes (one per 6 modal coordinates; default: the ids
@@ -143,7 +144,33 @@ def reduced_fe(stiffness: sp.spmatrix, mass: sp.spmatrix, boundary_ids: Sequence
                         np.repeat(np.asarray(boundary_xyz, float).reshape(nb, 3)[:1], p, 0)])
     return ReducedFE(k_x, m_x, np.r_[np.asarray(boundary_ids, np.int64),
                                      np.asarray(modal_ids, np.int64)],
-                     coords, source, mask, n_boundary=nb, n_modal=q)
+                     coords, source, mask, precision, n_boundary=nb, n_modal=q)
+
+
+def check_given(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int]
+                ) -> None:
+    """Raise :class:`ModeSetError` unless ``fe`` is reduced and every joint or clamped node
+    is one of its boundary nodes: what the given set needs (``cmsgen check`` asks it too).
+
+    Examples
+    --------
+    >>> fe = FEModel(sp.identity(6, format="csr"), sp.identity(6, format="csr"),
+    ...              np.array([1]), np.zeros((1, 3)), source="K.mtx, M.mtx")
+    >>> check_given(fe, [], [])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.ModeSetError: K.mtx, M.mtx: modes.set = "given" needs a reduced component ...
+    """
+    if not isinstance(fe, ReducedFE):
+        raise ModeSetError(f"{fe.source}: modes.set = \"given\" needs a reduced component "
+                           "(fe with boundary = [...] for Matrix Market, or an OP4/DMIG with "
+                           "its bdf)")
+    bnodes = {int(v) for v in fe.boundary_nodes}
+    for node in [*(j.node for j in interfaces), *boundary]:
+        if int(node) not in bnodes:
+            raise ModeSetError(f"{fe.source}: node {node} (a joint or clamped node) is not a "
+                               f"boundary node of the reduced component "
+                               f"({sorted(bnodes)}): its motion is not one of the coordinates")
 
 
 def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int]
@@ -163,16 +190,7 @@ def given_mode_set(fe: FEModel, interfaces: Sequence[Interface], boundary: Seque
     """
     from cmsgen.modes.modeset import ModeSet  # modeset imports this
 
-    if not isinstance(fe, ReducedFE):
-        raise ModeSetError(f"{fe.source}: modes.set = \"given\" needs a reduced component "
-                           "(fe with boundary = [...] for Matrix Market, or an OP4/DMIG with "
-                           "its bdf)")
-    bnodes = {int(v) for v in fe.boundary_nodes}
-    for node in [*(j.node for j in interfaces), *boundary]:
-        if int(node) not in bnodes:
-            raise ModeSetError(f"{fe.source}: node {node} (a joint or clamped node) is not a "
-                               f"boundary node of the reduced component "
-                               f"({sorted(bnodes)}): its motion is not one of the coordinates")
+    check_given(fe, interfaces, boundary)
     dof, char = build_dof_sets(fe, interfaces, boundary)
     phi_r = dof.transform.T @ rigid_body_modes(fe.coords)
     phi_r[fe.absent] = 0.0
