@@ -879,7 +879,16 @@ CASES = [
       ("--modes", "between 1 and 11")),
     C("eig-method-II-explicit-modes-too-many", ("eig", S, "--modes", "20", "--method", "II"),
       ("--modes", "between 1 and")),
-    C("cost-explicit-modes-too-many", ("cost", S, "--modes", "30"), ("--modes", "at most")),
+    C("cost-explicit-modes-too-many", ("cost", S, "--modes", "30"), ("--modes", "at most",
+                                                                   "predicted order")),
+    # cost refuses what eig refuses: arm1's fixed set has 13 DOFs (its free z axis), one of
+    # them the zero-frequency joint rotation, so 12 normal modes at most
+    C("cost-normal-beyond-free-axis-capacity", ("cost", S),
+      ("s.toml", "component.arm.modes.normal", "13 normal modes", "at most 12"),
+      base('set = "fixed", normal = 4', 'set = "fixed", normal = 13')),
+    C("cost-redundant-set-on-determinate", ("cost", S),
+      ("s.toml", "component.arm.modes", "redundant-constraint modes are not defined"),
+      base('set = "fixed", normal = 4', 'set = "redundant", normal = 4')),
     # --- ss ---
     C("ss-out-wrong-suffix", with_opt(SS, "-o", "out.txt"), ("-o", "NAME.npz or NAME.mat")),
     # a file named '.npz' has no suffix: refused after the computation before

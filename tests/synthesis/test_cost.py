@@ -24,7 +24,7 @@ from cmsgen.synthesis.cost import (
 )
 from cmsgen.synthesis.cost_inputs import active_columns, cost_model, factor_columns
 
-from structures import MODELS, beam_tree_toml
+from structures import BEAM_LIB, MODELS, beam_tree_toml
 
 PLATFORM = MODELS / "platform_with_panels.toml"
 
@@ -87,6 +87,98 @@ def test_inputs_are_what_the_synthesis_builds(sets):
         assert c.n_layout == rm.blocks[c.instance].fe.n_dof
     # D_rep: the cache reduced as many instances as the model counts
     assert sum(c.reduced for c in m.components) == cache.reductions
+
+
+def _bus_arms(arm_modes: str, *, free_axes: str = "[]", extra: str = "") -> str:
+    """A free bus (constraint set, imaginary node 1) with two ``arm`` instances, ``arm2``
+    turned 90° about z."""
+    return f"""
+name = "arms"
+root = "bus"
+{BEAM_LIB}
+[component.bus]
+fe = {{ generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "constraint", normal = 6, imaginary = [1] }}
+
+[component.arm]
+fe = {{ generator = "beam", length = 3.0, elements = 6, material = "al", section = "tube" }}
+modes = {arm_modes}
+
+[[attach]]
+name = "arm1"
+component = "arm"
+parent = "bus"
+parent_node = 5
+node = 1
+free_axes = {free_axes}
+
+[[attach]]
+name = "arm2"
+component = "arm"
+parent = "bus"
+parent_node = 3
+node = 1
+free_axes = {free_axes}
+orientation = {{ sequence = "zyx", angles = [90, 0, 0] }}
+{extra}"""
+
+
+_PAYLOAD = '\n[[payload]]\ninstance = "arm1"\nnode = 4\nmass = 20.0\nin_modes = {}\n'
+_TIPBOXES = """
+[component.box]
+fe = { generator = "beam", length = 0.3, elements = 2, material = "al", section = "tube" }
+modes = { set = "fixed", normal = 2 }
+
+[[attach]]
+name = "box1"
+component = "box"
+parent = "arm1"
+parent_node = 7
+node = 1
+
+[[attach]]
+name = "box2"
+component = "box"
+parent = "arm2"
+parent_node = 7
+node = 1
+orientation = { sequence = "zyx", angles = [0, 90, 0] }
+"""
+
+
+@pytest.mark.parametrize(("text", "reduced"), [
+    # arm1 carries a 20 kg payload in its modes: two reductions (cost said arm2 "shared")
+    (_bus_arms('{ set = "fixed", normal = 6 }', extra=_PAYLOAD.format("true")),
+     {"arm1": True, "arm2": True}),
+    # appended in the synthesis only: the eigenproblems are equal, one reduction
+    (_bus_arms('{ set = "fixed", normal = 6 }', extra=_PAYLOAD.format("false")),
+     {"arm1": True, "arm2": False}),
+    # loaded sets with the tip boxes' inertia in different orientations: two reductions
+    (_bus_arms('{ set = "loaded", normal = 6 }', extra=_TIPBOXES),
+     {"arm1": True, "arm2": True, "box1": True, "box2": False}),
+    # a fixed set with a free joint axis, every normal mode: 36 + 1 DOFs, 1 zero mode (cost
+    # counted 37 normal modes, the reduction 36)
+    (_bus_arms('{ set = "fixed", normal = "all" }', free_axes='["y"]'),
+     {"arm1": True, "arm2": False}),
+], ids=["payload-in-modes", "payload-in-synthesis-only", "loaded-tip-boxes",
+        "fixed-free-axis-all"])
+def test_cost_counts_and_shares_as_the_reduction_does(write_toml, text, reduced):
+    """Each instance's normal, static and rigid columns are those of its mode set, and it is
+    reduced (not shared) exactly when the synthesis reduces it."""
+    s = load_structure(write_toml(text))
+    m = cost_model(s, 6)
+    cache = ModeSetCache()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        rm = synthesise(s, cache=cache)
+    assert {c.instance: c.reduced for c in m.components if c.instance != "bus"} == reduced
+    assert sum(c.reduced for c in m.components) == cache.reductions
+    for c in m.components:
+        kinds = rm.blocks[c.instance].mode_set.kinds
+        assert (c.e_rigid, c.e_normal, c.e_static) == (
+            kinds.count("rigid"), kinds.count("normal"),
+            len(kinds) - kinds.count("rigid") - kinds.count("normal")), c.instance
+    assert m.n_reduced == rm.n_dof
 
 
 @pytest.mark.parametrize("sets", [{"a": "constraint:4", "b": "constraint:3"},

@@ -98,12 +98,14 @@ def cost(path: str | Path | Structure, *, n_modes: int | None = None, measure: b
         available = min(model.n_reduced, model.n_fe - 1)
         if asked is None and n_modes > available:
             warnings.warn(f"{available} eigenvalues, not the default {n_modes}: the "
-                          f"synthesised model has only {available}", UserWarning, stacklevel=2)
+                          f"synthesised model's predicted order is {available}", UserWarning,
+                          stacklevel=2)
             n_modes = available
             model = dataclasses.replace(model, e_fe=n_modes)
         if n_modes > available:
-            raise InputError(f"must be at most {available} (the order of the synthesised "
-                             f"model), got {n_modes}", key="n_modes")
+            raise InputError(f"must be at most {available} (the predicted order of the "
+                             "synthesised model; eig keeps fewer if the reduction removes "
+                             f"linearly dependent modes), got {n_modes}", key="n_modes")
         if not measure:
             return CostReport(structure, model)
         t0, c0 = time.perf_counter(), time.process_time()

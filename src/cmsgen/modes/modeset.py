@@ -53,8 +53,8 @@ from cmsgen.modes.static import static_modes
 if TYPE_CHECKING:
     from cmsgen.modes.cache import ModeSetCache
 
-__all__ = ["GIVEN", "MODE_SETS", "ModeSet", "compute_mode_set", "issue_notes",
-           "reduce_component"]
+__all__ = ["GIVEN", "MODE_SETS", "EigenCounts", "ModeSet", "compute_mode_set",
+           "eigenproblem_counts", "issue_notes", "reduce_component"]
 
 #: The mode set of a component supplied already reduced (:mod:`cmsgen.modes.given`).
 GIVEN = "given"
@@ -310,6 +310,50 @@ def _eigenproblem(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequen
     return _Problem(dof, char, t, k_l, phi_r, eig, k_ee, m_ee, zero_modes, n_zero)
 
 
+@dataclass(frozen=True)
+class EigenCounts:
+    """The sizes of a mode set's reduction, before any eigen-solution: ``order`` DOFs of its
+    normal-mode eigenproblem, at most ``normal`` normal modes (its DOFs minus its massless and
+    zero-frequency ones), ``static`` static modes."""
+
+    order: int
+    normal: int
+    static: int
+
+
+def eigenproblem_counts(fe: FEModel, interfaces: Sequence[Interface],
+                        boundary: Sequence[int], set: str,
+                        imaginary: Sequence[int] | None = None) -> EigenCounts:
+    """:class:`EigenCounts` of the mode set, from the eigenproblem :func:`reduce_component`
+    solves (the same DOF sets, zero modes and refusals); no eigen-solution is computed.
+
+    Examples
+    --------
+    A 4-element cantilever clamped at node 1; free with a constraint set and imaginary
+    constraints at node 1, all 30 DOFs, less its 6 rigid-body modes (no interface, so no
+    static modes):
+
+    >>> from cmsgen.fe.generators import build_generated
+    >>> fe = build_generated({"generator": "beam", "length": 2.0, "elements": 4,
+    ...                       "material": {"E": 7e10, "rho": 1000.0},
+    ...                       "section": {"type": "general", "A": 1e-3, "Iy": 1e-8,
+    ...                                   "Iz": 1e-8, "J": 2e-8}}, "fe")
+    >>> eigenproblem_counts(fe, [], [1], "fixed")
+    EigenCounts(order=24, normal=24, static=0)
+    >>> eigenproblem_counts(fe, [], [], "constraint", [1])
+    EigenCounts(order=30, normal=24, static=0)
+    """
+    if set == GIVEN or (isinstance(fe, ReducedFE) and fe.n_modal):
+        _check_given(fe, set)
+        n = int(getattr(fe, "n_modal", 0))
+        return EigenCounts(n, n, 0)
+    p = _eigenproblem(fe, interfaces, boundary, set, imaginary)
+    massless = int(massless_dofs(p.m_ee).size)       # condensed statically
+    static = {"redundant": p.dof.redundant, "constraint": p.dof.interface}.get(set)
+    return EigenCounts(int(p.eig.size), int(p.eig.size - massless - p.n_zero),
+                       0 if static is None else int(static.size))
+
+
 def normal_capacity(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
                     set: str, imaginary: Sequence[int] | None = None) -> int:
     """The most normal modes the mode set's eigenproblem has: its DOFs minus its zero modes.
@@ -328,12 +372,7 @@ def normal_capacity(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequ
     >>> normal_capacity(fe, [], [1], "fixed"), normal_capacity(fe, [], [], "free")
     (24, 24)
     """
-    if set == GIVEN or (isinstance(fe, ReducedFE) and fe.n_modal):
-        _check_given(fe, set)
-        return int(getattr(fe, "n_modal", 0))
-    p = _eigenproblem(fe, interfaces, boundary, set, imaginary)
-    massless = int(massless_dofs(p.m_ee).size)       # condensed statically
-    return int(p.eig.size - massless - p.n_zero)
+    return eigenproblem_counts(fe, interfaces, boundary, set, imaginary).normal
 
 
 def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],

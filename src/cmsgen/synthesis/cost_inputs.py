@@ -77,15 +77,51 @@ def factor_columns(stiffness: sp.spmatrix, mass: sp.spmatrix, permc_spec: str = 
     return float(lu.L.nnz + lu.U.nnz) / (2.0 * k.shape[0])
 
 
-def _component(structure: Structure, models, placements, inst: str, seen: dict,
+def _component(structure: Structure, models, eigen, placements, inst: str, seen: dict,
                columns: str) -> ComponentCost:
+    """The cost inputs of ``inst``: its reduction checked and sized as ``eig`` does it
+    (:func:`~cmsgen.synthesis.modesets.check_mode_count`), shared with an earlier instance
+    exactly when the synthesis shares it (the same mode-set key, :class:`~cmsgen.synthesis.
+    reductions.ReductionSpec`)."""
     from cmsgen.modes.dofsets import build_dof_sets
-    from cmsgen.modes.imaginary import default_imaginary_nodes
-    from cmsgen.synthesis.modesets import instance_interfaces
+    from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
+    from cmsgen.synthesis.reductions import ReductionSpec
 
-    fe = models[inst]
+    fe = eigen[inst]
     spec = structure.component_of(inst).modes
     joints, boundary = instance_interfaces(structure, models, placements, inst)
+    counts = check_mode_count(structure, inst, fe, joints, boundary)   # eig's refusals
+    if inst == structure.root:
+        rigid = 0 if structure.clamped else 6
+    else:
+        rigid = len(structure.attachment(inst).free_axes)
+    if counts is None:              # given: its modal coordinates, no eigen-solution
+        dof, _ = build_dof_sets(fe, joints, boundary, ())
+        eig = np.sort(np.concatenate([dof.internal, dof.imaginary])).astype(np.int64)
+        order, normal, static = int(eig.size), int(eig.size), 0
+    else:
+        order, static = counts.order, counts.static
+        normal = counts.normal if spec.normal is None else int(spec.normal)
+        eig = None
+    key = ReductionSpec.of(structure, inst, fe, joints, boundary).key
+    first = key not in seen
+    n = fe.n_dof
+    if first:   # an identical instance reports the C of the one reduced (not factorised again)
+        if eig is None:
+            eig = _eigen_dofs(fe, joints, boundary, spec)
+        k_ee = fe.stiffness[eig][:, eig]
+        seen[key] = (active_columns(k_ee) if columns == "profile"
+                     else factor_columns(k_ee, fe.mass[eig][:, eig]))
+    c = seen[key]
+    return ComponentCost(inst, structure.component_of(inst).name, order, n, c, normal,
+                         static, rigid, first, float(fe.mass.nnz) / float(n * n))
+
+
+def _eigen_dofs(fe, joints, boundary, spec) -> np.ndarray:
+    """The DOFs of the normal-mode eigenproblem of ``spec``'s set (Table II-3)."""
+    from cmsgen.modes.dofsets import build_dof_sets
+    from cmsgen.modes.imaginary import default_imaginary_nodes
+
     h_nodes: tuple[int, ...] = ()
     if spec.set == "constraint":
         if spec.imaginary is not None:
@@ -96,26 +132,7 @@ def _component(structure: Structure, models, placements, inst: str, seen: dict,
     parts = [dof.internal, dof.imaginary]
     if spec.set in ("free", "loaded"):
         parts.append(dof.interface)
-    eig = np.sort(np.concatenate(parts)).astype(np.int64)
-    if inst == structure.root:
-        rigid = 0 if structure.clamped else 6
-    else:
-        rigid = len(structure.attachment(inst).free_axes)
-    zero = rigid if spec.set in ("free", "loaded") or inst == structure.root else 0
-    normal = eig.size - zero if spec.normal is None else min(spec.normal, eig.size - zero)
-    static = {"constraint": dof.interface.size, "redundant": dof.redundant.size}.get(
-        spec.set, 0)
-    key = (structure.component_of(inst).name, spec,
-           tuple((j.node, tuple(j.locked), j.inboard) for j in joints), tuple(boundary))
-    first = key not in seen
-    n = fe.n_dof
-    k_ee = fe.stiffness[eig][:, eig]
-    if first:   # an identical instance reports the C of the one reduced (not factorised again)
-        seen[key] = (active_columns(k_ee) if columns == "profile"
-                     else factor_columns(k_ee, fe.mass[eig][:, eig]))
-    c = seen[key]
-    return ComponentCost(inst, structure.component_of(inst).name, int(eig.size), n, c,
-                         int(normal), int(static), rigid, first, float(fe.mass.nnz) / float(n * n))
+    return np.sort(np.concatenate(parts)).astype(np.int64)
 
 
 def cost_model(structure: Structure, n_modes: int = 30, columns: str = "profile"
@@ -139,13 +156,14 @@ def cost_model(structure: Structure, n_modes: int = 30, columns: str = "profile"
         raise ValueError(f"columns must be one of {', '.join(COLUMNS)}, got {columns!r}")
     from cmsgen.assembly.global_fe import assemble_global
     from cmsgen.assembly.placement import place_instances
-    from cmsgen.model.components import build_components, instance_fe
+    from cmsgen.model.components import build_components, instance_fe, modes_fe
 
     fes = build_components(structure)
     placements = place_instances(structure, fes)
     models = {i: instance_fe(structure, fes, i) for i in structure.instances}
+    eigen = {i: modes_fe(structure, fes, i) for i in structure.instances}
     seen: dict = {}
-    comps = tuple(_component(structure, models, placements, i, seen, columns)
+    comps = tuple(_component(structure, models, eigen, placements, i, seen, columns)
                   for i in structure.instances)
     g = assemble_global(structure, fes)
     c_fe = (active_columns(g.stiffness) if columns == "profile"

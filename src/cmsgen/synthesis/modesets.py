@@ -31,7 +31,7 @@ from cmsgen.memory import check_memory, dense_bytes
 from cmsgen.model.overrides import mode_request_error
 from cmsgen.model.structure import AxisKind, Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
-from cmsgen.modes.modeset import GIVEN, normal_capacity
+from cmsgen.modes.modeset import GIVEN, EigenCounts, eigenproblem_counts
 from cmsgen.modes.normal import ALL_LIMIT, DENSE_LIMIT
 from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.reductions import ReductionSpec, reduce_specs
@@ -204,9 +204,10 @@ def mode_set_advice(structure: Structure) -> tuple[str, ...]:
 
 
 def check_mode_count(structure: Structure, inst: str, model: FEModel,
-                     joints: list[Interface], boundary: list[int]) -> None:
+                     joints: list[Interface], boundary: list[int]) -> EigenCounts | None:
     """:func:`check_mode_counts` for one instance, the FE model of its eigenproblems
-    (:func:`~cmsgen.model.components.modes_fe`) and its interfaces given.
+    (:func:`~cmsgen.model.components.modes_fe`) and its interfaces given; the sizes of the
+    reduction it checked (None for a ``given`` component, whose modes are kept).
 
     Examples
     --------
@@ -215,13 +216,15 @@ def check_mode_count(structure: Structure, inst: str, model: FEModel,
     >>> from pathlib import Path
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
     >>> check_mode_count(s, s.root, instance_fe(s, build_components(s), s.root), [], [])
+    EigenCounts(order=246, normal=240, static=0)
     """
     comp = structure.component_of(inst)
     spec = comp.modes
     if spec.set == GIVEN:               # already reduced: its modal coordinates are kept
-        return
+        return None
     try:
-        most = normal_capacity(model, joints, boundary, spec.set, spec.imaginary)
+        counts = eigenproblem_counts(model, joints, boundary, spec.set, spec.imaginary)
+        most = counts.normal
     except ModeSetError as exc:
         raise mode_request_error(structure, comp.name, f"the {spec.set} set of instance "
                                  f"{inst!r} cannot be formed: {exc}") from None
@@ -244,6 +247,7 @@ def check_mode_count(structure: Structure, inst: str, model: FEModel,
                      f"{want} normal modes of instance {inst!r} ({n} DOFs)")
     except InputError as exc:
         raise mode_request_error(structure, comp.name, exc.message, count=True) from None
+    return counts
 
 
 def instance_mode_sets(structure: Structure, models: Mapping[str, FEModel],
