@@ -12,12 +12,14 @@ from __future__ import annotations
 
 import copy
 import tomllib
+import warnings
 
 import numpy as np
 import pytest
 
 from cmsgen.api import component_modes
-from cmsgen.model.loader import parse_structure
+from cmsgen.model.loader import load_structure, parse_structure
+from cmsgen.model.overrides import with_mode_sets
 from cmsgen.synthesis.criterion import deformation_class, local_deformation
 from thesis_tables import load_table
 
@@ -99,3 +101,82 @@ def test_fewer_modes_than_asked_are_named_in_a_warning(write_toml):
     with pytest.warns(NumericalWarning, match=r"fewer flexible modes than the 200 asked"):
         c = local_deformation(s, n_modes=200)[0]
     assert 0 < len(c.comparison()) < 200
+
+
+def _base(old: str = "", new: str = "", *, cut_payload: bool = False) -> str:
+    from cli.test_bad_input import BASE
+
+    text = BASE.replace(old, new, 1) if old else BASE
+    assert not old or old in BASE, old
+    return text[:text.index("[[payload]]")] if cut_payload else text
+
+
+_ARM = 'fe = { generator = "beam", length = 1.0, elements = 2'
+_NO_MODES_PAYLOAD = "mass = 1.0\n"
+
+
+@pytest.mark.parametrize(("text", "component", "instance", "mode_set"), [
+    # the hub held at node 1 (24 DOFs): the 24th loaded mode was dropped (23 listed)
+    (_base(), "hub", "hub", "loaded"),
+    # arm1 held at its joint but its free z axis: 12 flexible modes, 11 listed
+    (_base(), "arm", "arm1", "fixed"),
+    # a payload appended in the synthesis only: the fixed spectrum of `modes` leaves it out
+    # (criterion folded it in: another eigenproblem under the same label)
+    (_base(_NO_MODES_PAYLOAD, _NO_MODES_PAYLOAD + "in_modes = false\n"), "arm", "arm1",
+     "fixed"),
+], ids=["loaded-every-mode", "fixed-every-mode", "fixed-payload-in-synthesis-only"])
+def test_spectra_are_those_of_cmsgen_modes(write_toml, text, component, instance, mode_set):
+    s = load_structure(write_toml(text))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        (c,) = local_deformation(s, n_modes=200)
+        ref = component_modes(with_mode_sets(s, {component: f"{mode_set}:all"}), component,
+                              mode_set).sets[mode_set]
+    got = c.loaded_spectrum_hz if instance == c.instance else c.appendage_spectra_hz[instance]
+    np.testing.assert_allclose(got, ref, rtol=1e-7)
+
+
+_HUB = 'length = 2.0, elements = 4'
+
+
+@pytest.mark.parametrize(("hub_length", "arm_length", "hub_normal", "compared", "level",
+                          "normal"), [
+    # a short hub, a long arm: low local deformation (rho 2.96); the fixed set recommended
+    # before holds the arm's joint still in every mode (check's own advice): constraint
+    ("0.5", "6.0", "6", 12, "low", 6),
+    ("0.5", "1.0", "6", 12, "medium", 6),
+    ("2.0", "1.0", "6", 12, "high", 12),
+    # 0 normal modes: twice the 6 compared (it said 0 and "about twice as many")
+    ("2.0", "1.0", "0", 6, "high", 12),
+    # every mode: all (it said 24, a hard-coded 12 x 2)
+    ("2.0", "1.0", '"all"', 12, "high", "all"),
+    # twice 10 is more than the 19 normal modes of the hub's constraint set: all
+    ("2.0", "1.0", "10", 12, "high", "all"),
+], ids=["low", "medium", "high", "high-none-kept", "high-all-kept", "high-beyond-the-set"])
+def test_recommendation_for_a_component_with_appendages(write_toml, hub_length, arm_length,
+                                                        hub_normal, compared, level, normal):
+    text = _base(_ARM, _ARM.replace("1.0", arm_length)).replace(
+        _HUB, _HUB.replace("2.0", hub_length)).replace("normal = 6", f"normal = {hub_normal}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        (c,) = local_deformation(load_structure(write_toml(text)), n_modes=compared)
+    assert (c.level, c.recommended_set, c.recommended_normal) == (level, "constraint", normal)
+
+
+def test_a_component_without_flexible_modes_is_reported_not_an_error(tmp_path):
+    """A component exported with normal = 0 (boundary DOFs only): criterion stopped with
+    "n_modes: expected 1 … 0, got 1"; now a warning names it and it is left out."""
+    from cmsgen.api.export_component import export_component
+    from cmsgen.errors import NumericalWarning
+
+    fixed = _base('set = "fixed", normal = 4', 'set = "fixed", normal = 0').replace(
+        'free_axes = ["z"]\n', "")
+    (tmp_path / "s.toml").write_text(fixed)
+    export_component(tmp_path / "s.toml", "arm", tmp_path / "exp")
+    arm = _ARM + ', material = "al", section = "tube" }\nmodes = { set = "fixed", normal = 4 }'
+    given = _base(arm, 'fe = { stiffness = "exp/arm_K.mtx", mass = "exp/arm_M.mtx", '
+                  'nodes = "exp/arm_nodes.csv", boundary = [1] }\nmodes = { set = "given" }',
+                  cut_payload=True).replace('free_axes = ["z"]\n', "")
+    (tmp_path / "g.toml").write_text(given)
+    with pytest.warns(NumericalWarning, match=r"no flexible mode .* in arm1: left out"):
+        assert local_deformation(load_structure(tmp_path / "g.toml")) == []

@@ -166,8 +166,10 @@ def instance_fe(structure: Structure, fes: Mapping[str, FEModel], instance: str)
     return _with_payloads(_spidered(structure, fes, instance), structure.payloads_on(instance))
 
 
-def modes_fe(structure: Structure, fes: Mapping[str, FEModel], instance: str) -> FEModel:
-    """The FE model of one instance as its component-mode eigenproblems see it.
+def modes_fe(structure: Structure, fes: Mapping[str, FEModel], instance: str,
+             mode_set: str | None = None) -> FEModel:
+    """The FE model of one instance as its component-mode eigenproblems see it (those of
+    ``mode_set``; default its component's ``modes.set``).
 
     Its component's model plus the payloads with ``in_modes = true``; with the
     loaded-interface set (``modes.set = "loaded"``) every payload, whose rigid-body inertia
@@ -194,8 +196,13 @@ def modes_fe(structure: Structure, fes: Mapping[str, FEModel], instance: str) ->
     ...                              build_components(s)["hub"].coords, np.zeros(3))[0, 0]), 9)
     ...  for s in (demo("free"), demo("loaded"))]
     [2.0, 3.0]
+    >>> s = demo("free")
+    >>> round(float(modes_fe(s, build_components(s), "hub", "loaded").mass.sum()
+    ...             - modes_fe(s, build_components(s), "hub").mass.sum()), 9)
+    3.0
     """
-    return _with_payloads(_spidered(structure, fes, instance), _modes_payloads(structure, instance))
+    return _with_payloads(_spidered(structure, fes, instance),
+                          _modes_payloads(structure, instance, mode_set))
 
 
 def instance_models(structure: Structure, fes: Mapping[str, FEModel]
@@ -242,10 +249,13 @@ def instance_model_pair(structure: Structure, fes: Mapping[str, FEModel], instan
     return model, (model if len(in_modes) == len(every) else _with_payloads(base, in_modes))
 
 
-def _modes_payloads(structure: Structure, instance: str) -> tuple:
-    """The payloads of ``instance`` its eigenproblems see (all of them for the loaded set)."""
+def _modes_payloads(structure: Structure, instance: str, mode_set: str | None = None
+                    ) -> tuple:
+    """The payloads of ``instance`` the eigenproblems of ``mode_set`` (default its own set)
+    see (all of them for the loaded set)."""
     payloads = structure.payloads_on(instance)
-    if structure.component_of(instance).modes.set != "loaded":
+    mode_set = structure.component_of(instance).modes.set if mode_set is None else mode_set
+    if mode_set != "loaded":
         payloads = tuple(p for p in payloads if p.in_modes)
     return payloads
 

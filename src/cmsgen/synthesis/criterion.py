@@ -17,7 +17,9 @@ carries the first ``n_modes`` flexible frequencies of the loaded component (Tabl
 VII-22…24) and of each appendage held at its joint (fixed interface, Tables VII-19…21),
 compared mode by mode in :meth:`LocalDeformation.comparison`. Read on the thesis's own
 tables, the fundamentals give ρ = 0.142, 1.42, 14.2, 1.42, 0.198 for Tables VII-13…17:
-High, Medium, Low, Medium, High, Table VII-18's classes.
+High, Medium, Low, Medium, High, Table VII-18's classes. Loaded problems see every payload,
+an appendage's plain fixed one those with ``in_modes`` (``modes_fe``); a spectrum with no
+flexible mode is left out with a warning; the recommendation: :mod:`.criterion_advice`.
 """
 
 from __future__ import annotations
@@ -34,10 +36,11 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import NumericalWarning
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.zero_energy import data_zero_bound
-from cmsgen.model.components import build_components, instance_fe
+from cmsgen.model.components import build_components, instance_fe, modes_fe
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
 from cmsgen.runtime.threads import small_dense
+from cmsgen.synthesis.criterion_advice import ADVICE, constraint_capacity, recommended_normal
 from cmsgen.synthesis.modesets import instance_interfaces
 
 __all__ = ["HIGH_BELOW", "LOW_FROM", "LocalDeformation", "deformation_class", "fundamental_hz",
@@ -50,17 +53,6 @@ LOW_FROM = 2.0
 #: loaded component's or more).
 HIGH_BELOW = 1.0 / 3.0
 
-_ADVICE = {
-    "low": ("free- or fixed-interface normal modes are adequate (section VII-7); keep the "
-            "modes below about twice the highest frequency of interest"),
-    "medium": ("use constraint modes (or redundant-constraint modes for a statically "
-               "indeterminate component) with fixed-interface normal modes"),
-    "high": ("use constraint or redundant-constraint modes with fixed-interface normal modes "
-             "and increase the number of normal modes (about twice as many); avoid free- and "
-             "fixed-interface sets"),
-}
-
-
 @dataclass(frozen=True)
 class LocalDeformation:
     """Prediction for one inboard component (module docstring)."""
@@ -71,10 +63,11 @@ class LocalDeformation:
     ratio: float
     level: str
     recommended_set: str
-    recommended_normal: int
+    recommended_normal: int | str
     advice: str
     loaded_spectrum_hz: tuple[float, ...] = ()
     appendage_spectra_hz: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
+    rigid_appendages: tuple[str, ...] = ()
 
     @property
     def critical_appendage(self) -> str:
@@ -87,7 +80,7 @@ class LocalDeformation:
 
         Examples
         --------
-        >>> c = LocalDeformation("p", 2.0, {"a": 1.0}, 4.0, "low", "fixed", 12, "",
+        >>> c = LocalDeformation("p", 2.0, {"a": 1.0}, 4.0, "low", "constraint", 12, "",
         ...                      (2.0, 6.0), {"a": (1.0, 2.0, 3.0)})
         >>> [(r["mode"], r["eigenvalue_ratio"]) for r in c.comparison()]
         [(1, 4.0), (2, 9.0)]
@@ -107,6 +100,7 @@ class LocalDeformation:
                 "appendage_spectra_hz": {k: list(v)
                                          for k, v in self.appendage_spectra_hz.items()},
                 "critical_appendage": self.critical_appendage,
+                "rigid_appendages": list(self.rigid_appendages),
                 "comparison": self.comparison()}
 
 
@@ -137,13 +131,20 @@ def spectrum_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray,
     >>> fe = FEModel(k, sp.identity(12, format="csr"), np.array([1, 2]), np.zeros((2, 3)))
     >>> np.round(spectrum_hz(fe, None, np.arange(0), 2) * 2 * np.pi, 9).tolist()
     [1.414213562, 1.414213562]
+
+    Held at one node, the last mode of the 6-DOF problem is there too:
+
+    >>> spectrum_hz(fe, None, np.arange(6), 10).size
+    6
     """
     keep = ~fe.absent.copy()
     keep[np.asarray(fixed, dtype=np.int64)] = False
     idx = np.flatnonzero(keep)
+    if idx.size == 0:                   # every DOF held: no mode at all
+        return np.zeros(0)
     m = fe.mass if extra_mass is None else fe.mass + extra_mass
     k_r, m_r = fe.stiffness[idx][:, idx], m[idx][:, idx]
-    n = min(idx.size - 1, n_modes + 6) if idx.size > 1 else 1
+    n = min(idx.size, n_modes + 6)      # every pair of a small problem, as eigensolve allows
     # zeros as every eigen-analysis counts them: within the rounding of the stored data
     f = eigensolve(k_r, m_r, n, zero_bound=data_zero_bound(fe)).frequencies_hz
     return f[f > 0.0][:n_modes]
@@ -206,8 +207,15 @@ def instance_spectrum(structure: Structure, inst: str, joints: tuple, n_modes: i
     from cmsgen.model.components import build_component
 
     name = structure.component_of(inst).name
-    fe = instance_fe(structure, {name: build_component(structure, name)}, inst)
+    fe = _criterion_fe(structure, {name: build_component(structure, name)}, inst)
     return _spectrum(structure, fe, inst, joints, n_modes)
+
+
+def _criterion_fe(structure: Structure, fes: Mapping[str, FEModel], inst: str) -> FEModel:
+    """The model of ``inst``'s criterion eigenproblem: loaded with appended inertia when it
+    carries appendages (every payload, as the loaded set sees them), else the fixed-interface
+    problem of ``cmsgen modes --set fixed`` (the payloads with ``in_modes = true``)."""
+    return modes_fe(structure, fes, inst, "loaded" if structure.children(inst) else "fixed")
 
 
 def _spectrum(structure: Structure, fe: FEModel, inst: str, joints: tuple, n_modes: int
@@ -250,7 +258,8 @@ def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = 
               for i in needed}
 
     def here(inst: str) -> np.ndarray:
-        return _spectrum(structure, models[inst], inst, joints[inst], n_modes)
+        fe = _criterion_fe(structure, fes, inst)
+        return _spectrum(structure, fe, inst, joints[inst], n_modes)
 
     runner = Runner(workers=1) if runner is None else runner
     work = [REDUCTION_WORK * models[i].n_dof for i in needed]
@@ -258,29 +267,34 @@ def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = 
                        shared=(structure, n_modes), work=work, label="component spectra",
                        local=lambda t: here(t[0]))
     spectra = dict(zip(needed, found, strict=True))
-    short = {i: f.size for i, f in spectra.items() if f.size < n_modes}
+    rigid = [i for i, f in spectra.items() if f.size == 0]
+    if rigid:
+        warnings.warn(f"{structure.path}: criterion: no flexible mode (every DOF held, or a "
+                      "reduced component kept none) in " + ", ".join(rigid) + ": left out of "
+                      "the comparison; a component without appendages to compare, or that "
+                      "has none itself, gets no prediction", NumericalWarning, stacklevel=2)
+    short = {i: f.size for i, f in spectra.items() if 0 < f.size < n_modes}
     if short:
         warnings.warn(f"{structure.path}: criterion: fewer flexible modes than the {n_modes} "
                       "asked, compared as far as they go: " + ", ".join(
                           f"{i} {k}" for i, k in short.items()), NumericalWarning, stacklevel=2)
 
-    def loaded(inst: str) -> float:
-        f = spectra[inst]
-        return float(f[0]) if f.size else float("nan")
-
     out = []
     for inst in inboard:
         children = structure.children(inst)
-        f_in = loaded(inst)
-        apps = {c.name: loaded(c.name) for c in children}
-        f_app = min(apps.values())
-        ratio = float((f_in / f_app) ** 2)
+        apps = {c.name: float(spectra[c.name][0]) for c in children if spectra[c.name].size}
+        if not spectra[inst].size or not apps:
+            continue
+        f_in = float(spectra[inst][0])
+        ratio = float((f_in / min(apps.values())) ** 2)
         level = deformation_class(ratio)
-        spec = structure.component_of(inst).modes
-        normal = 12 if spec.normal is None else spec.normal
-        rec_set = "fixed" if level == "low" else "constraint"
+        normal = structure.component_of(inst).modes.normal
         out.append(LocalDeformation(
-            inst, f_in, apps, ratio, level, rec_set, 2 * normal if level == "high" else normal,
-            _ADVICE[level], tuple(float(f) for f in spectra[inst]),
-            {c.name: tuple(float(f) for f in spectra[c.name]) for c in children}))
+            inst, f_in, apps, ratio, level, "constraint",
+            recommended_normal(level, normal, n_modes,
+                               constraint_capacity(structure, fes, models, placements, inst)),
+            ADVICE[level],
+            tuple(float(f) for f in spectra[inst]),
+            {c: tuple(float(f) for f in spectra[c]) for c in apps},
+            tuple(c.name for c in children if c.name not in apps)))
     return out
