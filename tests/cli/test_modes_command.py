@@ -192,3 +192,28 @@ def test_a_mechanism_is_listed_at_zero_and_labelled(capsys, tmp_path, form):
         rows = captured.out.splitlines()
         assert rows[2].split(None, 1) == ["1", "0 (zero-energy)"]
         assert "0.000000" not in captured.out and rows[-1].startswith("zero-energy: ")
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--set", "fixed", "--modes", "4"], "--set: "),
+    ([], "--component: "),
+], ids=["one-set", "every-set"])
+def test_a_given_component_is_refused_naming_the_option(capsys, tmp_path, argv, message):
+    """It said "mode_sets: arm=fixed (normal = 12 from component.arm.modes.normal)": an
+    internal key and a count neither the file nor the command line gave."""
+    from cmsgen.api.export_component import export_component
+
+    (tmp_path / "s.toml").write_text(ARM.format(normal=4))
+    export_component(tmp_path / "s.toml", "arm", tmp_path / "exp")
+    given = ARM.format(normal=4).replace(
+        'fe = { generator = "beam", length = 1.0, elements = 2, material = "al", '
+        'section = "tube" }\nmodes = { set = "fixed", normal = 4 }',
+        'fe = { stiffness = "exp/arm_K.mtx", mass = "exp/arm_M.mtx", '
+        'nodes = "exp/arm_nodes.csv", boundary = [1] }\nmodes = { set = "given" }')
+    assert 'set = "given"' in given
+    (tmp_path / "g.toml").write_text(given)
+    assert main(["modes", str(tmp_path / "g.toml"), "--component", "arm", *argv]) == 2
+    err = capsys.readouterr().err
+    assert message + f"{tmp_path / 'g.toml'}: component 'arm' is supplied already reduced" \
+        in err
+    assert "mode_sets" not in err and "normal = 12" not in err

@@ -23,7 +23,8 @@ stiffness.
 :data:`~cmsgen.api.common.DEFAULT_MODES` when that is 0 (a component that keeps no normal
 mode still has a spectrum); a default above what an eigenproblem has becomes all it has,
 with a warning. An explicit ``N`` must be between 1 and the normal modes of every
-eigenproblem asked.
+eigenproblem asked. A component supplied already reduced (``modes.set = "given"``) has no
+FE model to form them from: refused (exit 2, naming ``--component`` or ``--set``).
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ from cmsgen.errors import InputError, NumericalWarning
 from cmsgen.model.components import build_components, instance_fe, modes_fe
 from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import Structure
-from cmsgen.modes.modeset import normal_capacity
+from cmsgen.modes.modeset import GIVEN, normal_capacity
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner, open_runner
 from cmsgen.synthesis.modesets import instance_interfaces
 from cmsgen.synthesis.reductions import ReductionSpec, located, reduce_on_worker
@@ -122,6 +123,14 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
     if mode_set is not None and mode_set not in SPECTRUM_SETS:
         raise InputError(f"unknown set {mode_set!r}; sets: {', '.join(SPECTRUM_SETS)}",
                          key="mode_set")
+    if structure.components[component].modes.set == GIVEN:
+        which = ("free-, fixed- and loaded-interface eigenproblems" if mode_set is None
+                 else f"{mode_set}-interface eigenproblem")
+        raise InputError(f"{structure.path}: component {component!r} is supplied already "
+                         f'reduced (component.{component}.modes.set = "given": boundary DOFs '
+                         f"and modal coordinates): it has no FE model to form the {which} "
+                         "from; its modal coordinates enter the synthesis as they are "
+                         "(cmsgen eig)", key="component" if mode_set is None else "mode_set")
     fes = build_components(structure)
     models = {i: instance_fe(structure, fes, i) for i in structure.instances}
     joints, boundary = instance_interfaces(structure, models, place_instances(structure, fes),
@@ -152,8 +161,8 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
         warnings.warn(f"{structure.path}: component {component!r}: zero-frequency normal "
                       f"modes (below {RIGID_HZ:g} Hz) besides the rigid-body modes the held "
                       f"nodes allow ({where}): a mechanism or a part connected to nothing "
-                      "(cmsgen check locates it); listed at 0 Hz", NumericalWarning,
-                      stacklevel=2)
+                      "(cmsgen check names a component's disconnected parts); listed at 0 Hz",
+                      NumericalWarning, stacklevel=2)
     return ComponentModesReport(structure, component, inst, sets, models[inst].n_dof, zero)
 
 
