@@ -302,3 +302,18 @@ def test_fine_mesh_has_six_zero_energy_modes(fine_panel: FEModel) -> None:
     assert lam[6] > 1e4 * c.zero_threshold              # first flexible mode, about 2.3 Hz
     # the former threshold, 1e-10 max K_ii / M_ii, lies above it (it counted 7 zero modes)
     assert 1e-10 * np.max(fe.stiffness.diagonal() / fe.mass.diagonal()) > lam[6]
+
+
+@pytest.mark.parametrize("copies", [2, 3], ids=["two-parts", "three-parts"])
+def test_disconnected_parts_are_located(frame: FEModel, copies: int) -> None:
+    """The promise "cmsgen check locates it" held no node: the error names each part."""
+    parts = [frame] + [box(shift=np.array([0.0, 5.0 * c, 0.0]))[0] for c in range(1, copies)]
+    fe = FEModel(sp.block_diag([p.stiffness for p in parts]),
+                 sp.block_diag([p.mass for p in parts]),
+                 np.concatenate([p.node_ids + 1000 * c for c, p in enumerate(parts)]),
+                 np.vstack([p.coords for p in parts]))
+    (error,) = check_fe(fe).errors
+    lo, hi = int(frame.node_ids.min()), int(frame.node_ids.max())
+    named = "; ".join(f"nodes {lo + 1000 * c}–{hi + 1000 * c}" for c in range(copies))
+    assert f"{6 * copies} zero-energy modes" in error
+    assert f"disconnected parts (K connects its nodes in {copies} parts: {named})" in error

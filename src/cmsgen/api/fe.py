@@ -133,7 +133,8 @@ def warn_zero_modes(structure: Structure, n_zero: int, what: str) -> None:
     if n_zero > allowed:
         warnings.warn(f"{structure.path}: {what}: {n_zero} zero-frequency modes, the supports "
                       f"and free joint axes allow {allowed}: a mechanism or disconnected parts "
-                      "(cmsgen check locates it)", NumericalWarning, stacklevel=2)
+                      "(cmsgen check names a component's disconnected parts)", NumericalWarning,
+                      stacklevel=2)
 
 
 def _global_check(gfe: GlobalFE, delta: float) -> GlobalCheck:

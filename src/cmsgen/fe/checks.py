@@ -40,6 +40,7 @@ from cmsgen.analysis.sturm import sturm_count
 from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.errors import ModelError, SolverError
 from cmsgen.fe.condense import massless_condensation
+from cmsgen.fe.connectivity import connected_parts, describe_parts
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import mass_properties, rigid_body_mass, rigid_body_modes
 from cmsgen.fe.zero_energy import (
@@ -230,9 +231,13 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
         notes.append(f"{n_zero} zero eigenvalues but the rigid-body modes of the coordinates "
                      f"reach {f_rigid:.3g} Hz: they do not span the near-null space")
     if n_zero > 6:
+        parts, n_parts = describe_parts(fe), len(connected_parts(fe))
+        other = "a mechanism or unrestrained massless DOFs"
+        where = (f"disconnected parts ({parts})" + (f", and {other}" if n_zero > 6 * n_parts
+                                                     else "")
+                 if parts else f"{other} (K connects all its nodes)")
         errors.append(("mechanism", f"{n_zero} zero-energy modes (> 6 rigid-body modes; "
-                       f"|f| <= {np.sqrt(delta) / (2 * np.pi):.2g} Hz): a mechanism, "
-                       "disconnected parts or unrestrained massless DOFs"))
+                       f"|f| <= {np.sqrt(delta) / (2 * np.pi):.2g} Hz): {where}"))
     if n_neg_mass:
         errors.append(("mass", f"{n_neg_mass} negative diagonal entr"
                        f"{'y' if n_neg_mass == 1 else 'ies'} of M"))

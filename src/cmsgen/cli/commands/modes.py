@@ -61,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
                                          for n in names))
     if any(rep.zero.values()):
         print("zero-energy: a zero-frequency mode the set's held nodes do not explain (a "
-              "mechanism or a part connected to nothing: cmsgen check locates it)")
+              "mechanism or a part connected to nothing: cmsgen check names a component's "
+              "disconnected parts)")
     return 0
 
 
