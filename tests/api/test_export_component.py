@@ -84,14 +84,24 @@ def test_root_cannot_be_exported(tmp_path: Path) -> None:
     ("d.op4", {}, "folder", "out", "d.op4: it is a folder"),
     ("f/x.op4", {}, "parent-file", "out", "is a file, not a folder"),
     ("f/x", {}, "parent-file", "out", "is a file, not a folder"),
-    ("p/p.op4", {}, "table-folder", "out", "panel_component.toml: it is a folder"),
+    ("p/p.op4", {}, "table-folder", "out", "p_component.toml: it is a folder"),
     ("p/p.op4", {}, "bdf-folder", "out", "p.bdf: it is a folder"),
     ("p", {}, "mtx-folder", "out", "panel_M.mtx: it is a folder"),
     ("p", {"binary": True}, None, "binary", "no effect on Matrix Market"),
     ("p", {"cd_frame": np.eye(3)}, None, "cd_frame", "CD frame"),
+    # a CD frame that is not a rotation: 2 I wrote the arm with 4 x its mass, silently
+    ("p.op4", {"cd_frame": 2 * np.eye(3)}, None, "cd_frame", r"max \|AᵀA − I\| = 3"),
+    ("p.op4", {"cd_frame": np.eye(3) + 1e-8}, None, "cd_frame", "proper rotation"),
+    ("p.op4", {"cd_frame": np.diag([1.0, 1.0, -1.0])}, None, "cd_frame", "det -1"),
+    ("p.op4", {"cd_frame": np.eye(2)}, None, "cd_frame", r"shape \(2, 2\)"),
+    ("p.op4", {"cd_frame": "eye"}, None, "cd_frame", "got 'eye'"),
+    ("p.op4", {"cd_frame": np.full((3, 3), np.nan)}, None, "cd_frame", "non-finite"),
+    ("p.op4", {"binary": "no"}, None, "binary", "true or false, got 'no'"),
 ], ids=["unknown-suffix", "mtx-suffix", "existing-file-suffix", "existing-file-no-suffix",
         "op4-is-folder", "op4-under-file", "folder-under-file", "table-is-folder",
-        "bdf-is-folder", "mtx-is-folder", "binary-matrix-market", "cd-frame-matrix-market"])
+        "bdf-is-folder", "mtx-is-folder", "binary-matrix-market", "cd-frame-matrix-market",
+        "cd-frame-scaled", "cd-frame-skewed-1e-8", "cd-frame-reflection", "cd-frame-2x2",
+        "cd-frame-string", "cd-frame-nan", "binary-string"])
 def test_bad_destinations_are_refused_before_any_work(tmp_path: Path, monkeypatch, out, kw,
                                                       setup, key, match) -> None:
     """Every destination is checked before the component is reduced; nothing is written."""
@@ -100,7 +110,7 @@ def test_bad_destinations_are_refused_before_any_work(tmp_path: Path, monkeypatc
     made = {"file": lambda: (tmp_path / out).write_text("x"),
             "folder": lambda: (tmp_path / out).mkdir(),
             "parent-file": lambda: (tmp_path / "f").write_text("x"),
-            "table-folder": lambda: (tmp_path / "p" / "panel_component.toml").mkdir(
+            "table-folder": lambda: (tmp_path / "p" / "p_component.toml").mkdir(
                 parents=True),
             "bdf-folder": lambda: (tmp_path / "p" / "p.bdf").mkdir(parents=True),
             "mtx-folder": lambda: (tmp_path / "p" / "panel_M.mtx").mkdir(parents=True)}
@@ -161,6 +171,18 @@ def test_report_lists_the_files_written(tmp_path: Path, out) -> None:
     rep = export_component(MODEL, "panel", tmp_path / out)
     on_disk = sorted(p for p in tmp_path.rglob("*") if p.is_file())
     assert sorted(rep.files) == on_disk and all(p.stat().st_size for p in on_disk)
+
+
+def test_two_op4_exports_into_one_folder_keep_their_own_tables(tmp_path: Path) -> None:
+    """The table beside ``OUT.op4`` is ``OUT_component.toml``: exporting e1.op4 then e3.op4
+    into one folder left one ``panel_component.toml``, pointing to e3."""
+    pytest.importorskip("pyNastran")
+    for out in ("e1", "e3"):
+        rep = export_component(MODEL, "panel", tmp_path / f"{out}.op4")
+        assert rep.files[-1] == tmp_path / f"{out}_component.toml"
+    for out in ("e1", "e3"):
+        fe = tomllib.loads((tmp_path / f"{out}_component.toml").read_text())
+        assert fe["component"]["panel"]["fe"]["file"] == f"{out}.op4"
 
 
 @pytest.mark.parametrize("in_modes", [False, True], ids=["payload-not-in-modes",

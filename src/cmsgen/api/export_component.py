@@ -12,8 +12,9 @@ zero at J) and the rest the modal coordinates — the Craig–Bampton form that
 synthesis. OP4 (``OUT.op4``): KAA, MAA and a bulk-data file ``OUT.bdf`` beside it with the
 GRID of J (in a CD frame if one is asked), ASET, SPOINTs and QSET1 of the modal coordinates.
 Matrix Market (``OUT`` a folder: one that exists, or a new name without an extension):
-``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv``. Both write ``NAME_component.toml``, the
-``[component.NAME]`` table that reads the files back. Any other ``OUT`` is refused, as is a
+``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv``. Both write the ``[component.NAME]`` table
+that reads them back: ``OUT_component.toml`` beside ``OUT.op4``, ``NAME_component.toml`` in
+the folder. Any other ``OUT`` is refused, as is a
 destination that cannot be written, before any work; the files are written all or none.
 """
 
@@ -33,6 +34,7 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import InputError
 from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.fe.rigid import rigid_body_modes
+from cmsgen.geometry.rotations import is_rotation
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
@@ -40,7 +42,8 @@ from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
 from cmsgen.tempfiles import atomic_write_all, check_target
 
-__all__ = ["ExportReport", "export_component", "export_targets", "reduced_component"]
+__all__ = ["ExportReport", "check_cd_frame", "export_component", "export_targets",
+           "reduced_component"]
 
 
 @dataclass(frozen=True)
@@ -113,13 +116,14 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
                    ) -> list[Path]:
     """The files ``export_component`` would write for ``out``, checked before any work.
 
-    ``OUT.op4`` (any case) writes ``OUT.op4``, ``OUT.bdf`` and ``NAME_component.toml``
+    ``OUT.op4`` (any case) writes ``OUT.op4``, ``OUT.bdf`` and ``OUT_component.toml``
     beside them; a folder (one that exists, or a new name without an extension) writes
     ``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv`` and ``NAME_component.toml`` in it.
     Any other ``out`` (another extension, an existing file), a destination that cannot be
     written (a folder, under a file, in a read-only folder, the structure file ``source``),
-    ``binary`` or ``cd_frame`` with Matrix Market: :class:`InputError` keyed ``out``,
-    ``binary`` or ``cd_frame``.
+    ``binary`` or ``cd_frame`` with Matrix Market, a ``binary`` that is not a bool, a
+    ``cd_frame`` that is not a 3 × 3 finite proper rotation (:func:`check_cd_frame`):
+    :class:`InputError` keyed ``out``, ``binary`` or ``cd_frame``.
 
     Examples
     --------
@@ -127,6 +131,8 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     >>> d = Path(tempfile.mkdtemp())
     >>> [p.name for p in export_targets(d / "arm.op4", "arm")]
     ['arm.op4', 'arm.bdf', 'arm_component.toml']
+    >>> [p.name for p in export_targets(d / "e3.op4", "arm")][-1]
+    'e3_component.toml'
     >>> [p.relative_to(d).as_posix() for p in export_targets(d / "arm", "arm")][:2]
     ['arm/arm_K.mtx', 'arm/arm_M.mtx']
     >>> export_targets(d / "arm.mtx", "arm")  # doctest: +ELLIPSIS
@@ -136,10 +142,14 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     """
     if str(out).strip() == "":
         raise InputError(f"{str(out)!r} is not a file or folder name", key="out")
+    if not isinstance(binary, (bool, np.bool_)):
+        raise InputError(f"binary must be true or false, got {binary!r}", key="binary")
+    if cd_frame is not None:
+        check_cd_frame(cd_frame)
     out = Path(out)
     suffix = out.suffix.lower()
     if suffix == ".op4":
-        files = [out, out.with_suffix(".bdf"), out.parent / f"{component}_component.toml"]
+        files = [out, out.with_suffix(".bdf"), out.with_name(f"{out.stem}_component.toml")]
     elif out.is_dir() or (suffix == "" and not out.exists()):
         if binary:
             raise InputError(f"binary is an OP4 form: it has no effect on Matrix Market "
@@ -170,6 +180,34 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     return files
 
 
+def check_cd_frame(cd_frame: object) -> np.ndarray:
+    """``cd_frame`` as a (3, 3) array if it is a rotation A, AᵀA = I and det A = +1 (to
+    1e-9: round-off, or 10 written digits), else :class:`InputError` keyed ``cd_frame``.
+
+    K and M are written as Tᵀ K T, T = diag(A, A, I): only a rotation keeps the mass and the
+    energies (2 I wrote the arm with 4 × its mass, 3.2572 kg instead of 0.8143 kg).
+
+    Examples
+    --------
+    >>> check_cd_frame(2 * np.eye(3))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    cmsgen.errors.InputError: cd_frame: must be a 3 x 3 proper rotation ...
+    """
+    try:
+        a = np.asarray(cd_frame, dtype=float)
+    except (TypeError, ValueError):
+        a = None
+    if a is None or not is_rotation(a, tol=1e-9):
+        what = (repr(cd_frame) if a is None else f"shape {a.shape}" if a.shape != (3, 3)
+                else "non-finite entries" if not np.all(np.isfinite(a)) else
+                f"max |AᵀA − I| = {np.abs(a.T @ a - np.eye(3)).max():.3g}, "
+                f"det {np.linalg.det(a):.6g}")
+        raise InputError(f"must be a 3 x 3 proper rotation (orthonormal columns, det +1) "
+                         f"to 1e-9, got {what}: another frame would change the exported "
+                         "mass and stiffness", key="cd_frame")
+    return a
+
+
 def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarray,
                 cd_frame: np.ndarray | None, binary: bool
                 ) -> list[tuple[Path, Callable[[Path], None]]]:
@@ -180,7 +218,7 @@ def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarra
 
     q = k.shape[0] - 6
     spoints = node + 1 + np.arange(q)
-    a = np.eye(3) if cd_frame is None else np.asarray(cd_frame, float)
+    a = np.eye(3) if cd_frame is None else check_cd_frame(cd_frame)
     t = sp.block_diag([a, a, sp.identity(q)]).toarray()        # K_cd = Tᵀ K T (bdf.py)
     mats = {"KAA": t.T @ k @ t, "MAA": t.T @ m @ t}
 
