@@ -140,3 +140,26 @@ def test_fe_eig_reports_rigid_modes_at_zero(write_toml, capsys):
     assert data["sturm"]["negative"] == 0 and data["sturm"]["ok"]
     code, _, err = run(capsys, "fe-eig", str(path), "--rigid-cutoff", "-1")
     assert code == 2 and "--rigid-cutoff" in err
+
+
+@pytest.mark.parametrize("command", ["eig", "fe_eig"], ids=["eig", "fe-eig"])
+def test_rigid_cutoff_above_flexible_modes_names_them(write_toml, command):
+    """A cut-off above flexible modes shows them as 0 Hz (as asked) and the warning says so
+    with their frequencies; it said "10 zero-frequency modes … a mechanism or disconnected
+    parts" for small.toml under --rigid-cutoff 100 (34.3, 65.7, 83.9 Hz shown as 0)."""
+    import warnings
+
+    path = write_toml(two_beam_toml(clamped="", free_axes='["z"]'))
+
+    def hz(rep):
+        return np.asarray(rep.cms_hz if command == "eig" else rep.result.frequencies_hz)
+
+    flex = hz(getattr(api, command)(path, 11))[7:]
+    cut = float(np.sqrt(flex[2] * flex[3]))              # between the 3rd and 4th mode
+    with warnings.catch_warnings(record=True) as got:
+        warnings.simplefilter("always")
+        assert np.all(hz(getattr(api, command)(path, 11, rigid_hz=cut))[:10] == 0.0)
+    text = [str(w.message) for w in got]
+    assert not any("mechanism" in t for t in text), text
+    assert any(f"3 mode(s) at {flex[0]:.4g} … {flex[2]:.4g} Hz are below the rigid-body "
+               f"cut-off {cut:g} Hz" in t for t in text), text

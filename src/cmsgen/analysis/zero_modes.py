@@ -21,8 +21,8 @@ import scipy.sparse as sp
 
 from cmsgen.errors import IndefiniteError, ModelError
 
-__all__ = ["RIGID_HZ", "Spectrum", "classify_modes", "frequencies_hz", "indefinite_error",
-           "resolve_zeros", "rigid_eigenvalue", "roundoff", "zero_bounds"]
+__all__ = ["RIGID_HZ", "Spectrum", "classify_modes", "cutoff_zeros", "frequencies_hz",
+           "indefinite_error", "resolve_zeros", "rigid_eigenvalue", "roundoff", "zero_bounds"]
 
 #: Frequency (Hz) below which a mode is a rigid-body (zero-energy) mode: the physical cut-off
 #: f_c of the module docstring, shared by every command (``--rigid-cutoff``).
@@ -128,6 +128,32 @@ def zero_bounds(eigenvalues: np.ndarray, rigid_hz: float = RIGID_HZ,
     lam = np.asarray(eigenvalues, dtype=float)
     return np.maximum(np.full(lam.shape, rigid_eigenvalue(rigid_hz)),
                       0.0 if bound is None else bound)
+
+
+def cutoff_zeros(eigenvalues: np.ndarray, rigid_hz: float = RIGID_HZ,
+                 bound: np.ndarray | None = None) -> tuple[int, str | None]:
+    """(zeros, note): the modes of eigenvalues λ (k,) that are zero-frequency modes by the
+    physical bound, |λ_i| ≤ max((2π :data:`RIGID_HZ`)², η_i), and a note naming the others a
+    cut-off ``rigid_hz`` above :data:`RIGID_HZ` classes as zero (shown as 0 Hz), with their
+    frequencies √λ / 2π; None when there are none.
+
+    Examples
+    --------
+    >>> lam = (2 * np.pi * np.array([0.0, 34.33, 83.9, 120.0])) ** 2
+    >>> cutoff_zeros(lam, 100.0)
+    (1, '2 mode(s) at 34.33 … 83.9 Hz are below the rigid-body cut-off 100 Hz asked for \
+(default 0.001 Hz) and shown as 0 Hz')
+    """
+    lam = np.abs(np.asarray(eigenvalues, dtype=float))
+    zero = lam <= zero_bounds(lam, RIGID_HZ, bound)
+    cut = (lam <= zero_bounds(lam, rigid_hz, bound)) & ~zero
+    if not cut.any():
+        return int(zero.sum()), None
+    hz = np.sqrt(lam[cut]) / (2.0 * np.pi)
+    at = f"{hz[0]:.4g} Hz" if hz.size == 1 else f"{hz.min():.4g} … {hz.max():.4g} Hz"
+    return int(zero.sum()), (f"{int(cut.sum())} mode(s) at {at} are below the rigid-body "
+                             f"cut-off {rigid_hz:g} Hz asked for (default {RIGID_HZ:g} Hz) and "
+                             "shown as 0 Hz")
 
 
 def indefinite_error(count: int, lowest: float, rigid_hz: float = RIGID_HZ) -> IndefiniteError:

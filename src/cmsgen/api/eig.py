@@ -150,7 +150,8 @@ def eig(path: str | Path | Structure, n_modes: int | None = None, *, method: str
     t2 = time.perf_counter()
     # the modes found: the order of the model, less any massless coordinates condensed
     asked, n_modes = n_modes, _mode_count(n_modes, res.frequencies_hz.size)
-    warn_zero_modes(structure, int(np.sum(res.frequencies_hz == 0.0)), "low-order model")
+    warn_zero_modes(structure, int(np.sum(res.frequencies_hz == 0.0)), "low-order model",
+                    eigenvalues=res.eigenvalues, rigid_hz=rigid_hz, bound=res.roundoff)
     timing = {"synthesis": t1 - t0, "solve": t2 - t1}
     cms = res.frequencies_hz[:n_modes]
     reductions = {"done": cache.reductions, "reused": cache.reused}

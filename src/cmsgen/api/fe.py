@@ -13,6 +13,7 @@ import numpy as np
 from cmsgen.analysis.eigen import EigenResult, eigensolve
 from cmsgen.analysis.sturm import sturm_count
 from cmsgen.api.common import RIGID_HZ, _check_cutoff, _mode_count, locate_fault
+from cmsgen.api.zero_energy import warn_zero_modes, zero_energy_allowance
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import (
     IndefiniteError,
@@ -20,7 +21,6 @@ from cmsgen.errors import (
     InputWarning,
     MechanismError,
     ModelError,
-    NumericalWarning,
     SolverError,
 )
 from cmsgen.fe.checks import FECheck, check_fe
@@ -96,44 +96,6 @@ class FEEigReport:
 
 def _is_imported(structure: Structure, name: str) -> bool:
     return "generator" not in structure.components[name].fe
-
-
-def zero_energy_allowance(structure: Structure) -> int:
-    """Zero-energy modes the supports and joints allow: 6 for a free root (0 clamped), plus
-    one per free joint axis.
-
-    Examples
-    --------
-    >>> from pathlib import Path
-    >>> zero_energy_allowance(load_structure(Path(__file__).parents[3] / "models" /
-    ...                                      "platform_with_panels.toml"))
-    6
-    """
-    return (0 if structure.clamped else 6) + sum(len(a.free_axes) for a in structure.attachments)
-
-
-def warn_zero_modes(structure: Structure, n_zero: int, what: str) -> None:
-    """A :class:`~cmsgen.errors.NumericalWarning` when ``what`` (a model of ``structure``)
-    has more zero-frequency modes than :func:`zero_energy_allowance`: a mechanism or
-    disconnected parts, which ``cmsgen check`` refuses and locates.
-
-    Examples
-    --------
-    >>> from pathlib import Path
-    >>> import warnings
-    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
-    >>> with warnings.catch_warnings(record=True) as got:
-    ...     warnings.simplefilter("always")
-    ...     warn_zero_modes(s, 6, "global FE model")
-    ...     warn_zero_modes(s, 8, "global FE model")
-    >>> [str(w.message).split(": ", 1)[1][:40] for w in got]
-    ['global FE model: 8 zero-frequency modes,']
-    """
-    allowed = zero_energy_allowance(structure)
-    if n_zero > allowed:
-        warnings.warn(f"{structure.path}: {what}: {n_zero} zero-frequency modes, the supports "
-                      f"and free joint axes allow {allowed}: a mechanism or disconnected parts "
-                      "(cmsgen check locates it)", NumericalWarning, stacklevel=2)
 
 
 def _global_check(gfe: GlobalFE, delta: float) -> GlobalCheck:
@@ -273,7 +235,8 @@ def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,
         if str(structure.path) in str(exc):
             raise
         raise type(exc)(f"{structure.path}: global FE model: {exc}") from None
-    warn_zero_modes(structure, result.n_rigid(), "global FE model")
+    warn_zero_modes(structure, result.n_rigid(), "global FE model",
+                    eigenvalues=result.eigenvalues, rigid_hz=rigid_hz, bound=result.roundoff)
     t2 = time.perf_counter()
     timing = {"assemble": t1 - t0, **result.timing_s, "total": t2 - t0}
     return FEEigReport(structure, gfe, result, {k: float(np.round(v, 6))
