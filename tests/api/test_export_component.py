@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.io
 
 from cmsgen.api.export_component import export_component
 from cmsgen.errors import InputError
@@ -69,6 +70,25 @@ def test_op4_round_trip(tmp_path: Path, original, angles) -> None:
     text = rep.files[1].read_text()
     assert "ASET" in text and "QSET1" in text and ("CORD2R" in text) == (angles is not None)
     assert_same_synthesis(original, synthesise(with_given_panel(rep.files[-1])))
+
+
+@pytest.mark.parametrize("normal", [0, 4], ids=["rigid-only", "with-modes"])
+def test_rigid_rows_of_k_are_exact_zeros(tmp_path: Path, normal) -> None:
+    """K Φ_r = 0 for a free component: K_r's rigid rows and columns are written as exact
+    zeros, not round-off (a rigid-only arm wrote |K| ~ 1e-5 with a diagonal -3.8e-6, and
+    check read it back with a false 'K Φ_r residual 7.9e-01: DOF order … wrong')."""
+    from cmsgen.fe.checks import check_fe
+    from cmsgen.model.components import build_component
+
+    data = tomllib.loads(MODEL.read_text())
+    data["component"]["panel"]["modes"] = {"set": "fixed", "normal": normal}
+    rep = export_component(parse_structure(data, tmp_path), "panel", tmp_path / "panel")
+    k = scipy.io.mmread(rep.files[0]).toarray()
+    assert k.shape == (6 + normal,) * 2 and not np.any(k[:6]) and not np.any(k[:, :6])
+    assert np.all(np.diag(k)[6:] > 0)
+    data["component"]["panel"] = tomllib.loads(rep.files[-1].read_text())["component"]["panel"]
+    fe = build_component(parse_structure(data, rep.files[-1].parent), "panel")
+    assert check_fe(fe).rigid_residual == 0.0
 
 
 def test_root_cannot_be_exported(tmp_path: Path) -> None:

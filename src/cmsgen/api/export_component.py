@@ -34,7 +34,7 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import InputError
 from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.fe.rigid import rigid_body_modes
-from cmsgen.geometry.rotations import is_rotation
+from cmsgen.geometry.rotations import check_rotation
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
@@ -42,8 +42,7 @@ from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
 from cmsgen.tempfiles import atomic_write_all, check_target
 
-__all__ = ["ExportReport", "check_cd_frame", "export_component", "export_targets",
-           "reduced_component"]
+__all__ = ["ExportReport", "export_component", "export_targets", "reduced_component"]
 
 
 @dataclass(frozen=True)
@@ -62,6 +61,8 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
     """(instance, J, K_r, M_r, position of J) of ``component`` (module docstring); the
     reductions are tasks of ``runner`` (here when None).
 
+    K_r's rigid rows and columns (K Φ_r = 0 for a free component) are written as exact
+    zeros where they are round-off, so that a check of the file reads no false residual.
     As in the synthesis, the mode set is that of the model the modes see
     (:func:`~cmsgen.model.components.modes_fe`: a payload with ``in_modes = false`` left
     out) and K_r, M_r are projected from the instance model with every payload, so that the
@@ -100,7 +101,10 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
     rigid[fe.absent] = 0.0
     z = np.hstack([rigid, np.asarray(ms.vectors[:, ms.n_rigid:])])
     k, m = z.T @ (fe.stiffness @ z), z.T @ (fe.mass @ z)
-    return att.name, int(att.node), 0.5 * (k + k.T), 0.5 * (m + m.T), x_j
+    k = 0.5 * (k + k.T)       # K Φ_r = 0: entries of its rows within 10 ε |Φ_r|ᵀ|K||Z| are 0
+    noise = np.abs(k[:6]) <= 10 * np.finfo(float).eps * (abs(fe.stiffness) @ abs(rigid)).T @ abs(z)
+    k[:6][noise], k[:, :6][noise.T] = 0.0, 0.0
+    return att.name, int(att.node), k, 0.5 * (m + m.T), x_j
 
 
 def _toml_table(name: str, fe: str, structure: Structure) -> str:
@@ -122,7 +126,8 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     Any other ``out`` (another extension, an existing file), a destination that cannot be
     written (a folder, under a file, in a read-only folder, the structure file ``source``),
     ``binary`` or ``cd_frame`` with Matrix Market, a ``binary`` that is not a bool, a
-    ``cd_frame`` that is not a 3 × 3 finite proper rotation (:func:`check_cd_frame`):
+    ``cd_frame`` that is not a finite 3 × 3 proper rotation (T = diag(A, A, I) keeps K, M
+    only then: :func:`~cmsgen.geometry.rotations.check_rotation`):
     :class:`InputError` keyed ``out``, ``binary`` or ``cd_frame``.
 
     Examples
@@ -145,7 +150,7 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     if not isinstance(binary, (bool, np.bool_)):
         raise InputError(f"binary must be true or false, got {binary!r}", key="binary")
     if cd_frame is not None:
-        check_cd_frame(cd_frame)
+        check_rotation(cd_frame, "cd_frame")
     out = Path(out)
     suffix = out.suffix.lower()
     if suffix == ".op4":
@@ -180,34 +185,6 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     return files
 
 
-def check_cd_frame(cd_frame: object) -> np.ndarray:
-    """``cd_frame`` as a (3, 3) array if it is a rotation A, AᵀA = I and det A = +1 (to
-    1e-9: round-off, or 10 written digits), else :class:`InputError` keyed ``cd_frame``.
-
-    K and M are written as Tᵀ K T, T = diag(A, A, I): only a rotation keeps the mass and the
-    energies (2 I wrote the arm with 4 × its mass, 3.2572 kg instead of 0.8143 kg).
-
-    Examples
-    --------
-    >>> check_cd_frame(2 * np.eye(3))  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    cmsgen.errors.InputError: cd_frame: must be a 3 x 3 proper rotation ...
-    """
-    try:
-        a = np.asarray(cd_frame, dtype=float)
-    except (TypeError, ValueError):
-        a = None
-    if a is None or not is_rotation(a, tol=1e-9):
-        what = (repr(cd_frame) if a is None else f"shape {a.shape}" if a.shape != (3, 3)
-                else "non-finite entries" if not np.all(np.isfinite(a)) else
-                f"max |AᵀA − I| = {np.abs(a.T @ a - np.eye(3)).max():.3g}, "
-                f"det {np.linalg.det(a):.6g}")
-        raise InputError(f"must be a 3 x 3 proper rotation (orthonormal columns, det +1) "
-                         f"to 1e-9, got {what}: another frame would change the exported "
-                         "mass and stiffness", key="cd_frame")
-    return a
-
-
 def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarray,
                 cd_frame: np.ndarray | None, binary: bool
                 ) -> list[tuple[Path, Callable[[Path], None]]]:
@@ -218,7 +195,7 @@ def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarra
 
     q = k.shape[0] - 6
     spoints = node + 1 + np.arange(q)
-    a = np.eye(3) if cd_frame is None else check_cd_frame(cd_frame)
+    a = np.eye(3) if cd_frame is None else check_rotation(cd_frame, "cd_frame")
     t = sp.block_diag([a, a, sp.identity(q)]).toarray()        # K_cd = Tᵀ K T (bdf.py)
     mats = {"KAA": t.T @ k @ t, "MAA": t.T @ m @ t}
 

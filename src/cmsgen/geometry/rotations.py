@@ -16,7 +16,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["SEQUENCES", "dcm", "elementary", "gimbal_axes", "is_rotation"]
+from cmsgen.errors import InputError
+
+__all__ = ["SEQUENCES", "check_rotation", "dcm", "elementary", "gimbal_axes", "is_rotation"]
 
 #: The 12 Euler sequences: 6 Tait-Bryan (three distinct axes) and 6 proper Euler.
 SEQUENCES: tuple[str, ...] = (
@@ -95,6 +97,35 @@ def is_rotation(c: np.ndarray, tol: float = 1e-10) -> bool:
         and np.allclose(c.T @ c, np.eye(3), atol=tol)
         and abs(np.linalg.det(c) - 1.0) < tol
     )
+
+
+def check_rotation(a: object, key: str, tol: float = 1e-9) -> np.ndarray:
+    """``a`` as a (3, 3) array if it is a proper rotation, AᵀA = I and det A = +1 to ``tol``
+    (round-off, or 10 written digits), else :class:`InputError` keyed ``key``.
+
+    A frame that is not (2 I as an export's CD frame wrote the arm with 4 × its mass,
+    3.2572 kg instead of 0.8143 kg) changes what it transforms.
+
+    Examples
+    --------
+    >>> check_rotation(2 * np.eye(3), "cd_frame")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: cd_frame: must be ... rotation ..., got max |AᵀA − I| = 3, det 8...
+    """
+    try:
+        c = np.asarray(a, dtype=float)
+    except (TypeError, ValueError):
+        c = None
+    if c is None or not is_rotation(c, tol=tol):
+        what = (repr(a) if c is None else f"shape {c.shape}" if c.shape != (3, 3)
+                else "non-finite entries" if not np.all(np.isfinite(c)) else
+                f"max |AᵀA − I| = {np.abs(c.T @ c - np.eye(3)).max():.3g}, "
+                f"det {np.linalg.det(c):.6g}")
+        raise InputError(f"must be a 3 x 3 proper rotation (orthonormal columns, det +1) to "
+                         f"{tol:g}, got {what}: another frame would change the mass and "
+                         "stiffness it transforms", key=key)
+    return c
 
 
 def gimbal_axes(angles: Sequence[float], *, degrees: bool = True) -> np.ndarray:
