@@ -221,3 +221,34 @@ def test_payload_in_modes_is_kept(tmp_path: Path, in_modes) -> None:
                            "arm": tomllib.loads(rep.files[-1].read_text())["component"]["arm"]}}
     assert_same_synthesis(synthesise(s), synthesise(parse_structure(given,
                                                                     rep.files[-1].parent)))
+
+
+@pytest.mark.parametrize("form", ["json", "text"], ids=["json", "text"])
+def test_check_counts_the_nodes_of_an_exported_component(tmp_path: Path, capsys, form) -> None:
+    """A reduced component has its boundary nodes, not the pseudo-nodes holding its modal
+    coordinates in the 6-per-node layout: check said "3 nodes" for an arm exported with one
+    boundary node and 8 modal coordinates."""
+    import json
+
+    from cmsgen.cli.main import main
+
+    from structures import BEAM_LIB
+
+    arm = '{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }'
+    head = f'name = "g"\nroot = "hub"\n{BEAM_LIB}\n[component.hub]\nfe = {arm}\n' \
+           'modes = { set = "free", normal = 2 }\n'
+    tail = '[[attach]]\nname = "arm"\ncomponent = "arm"\nparent = "hub"\nparent_node = 5\n' \
+           'node = 1\n'
+    (tmp_path / "s.toml").write_text(head + f'[component.arm]\nfe = {arm}\nmodes = {{ set = '
+                                     '"fixed", normal = 8 }\n' + tail)
+    rep = export_component(tmp_path / "s.toml", "arm", tmp_path / "exp")
+    (tmp_path / "g.toml").write_text(head + rep.files[-1].read_text().replace(
+        '"arm_', '"exp/arm_') + tail)
+    argv = ["check", str(tmp_path / "g.toml")] + (["--json"] if form == "json" else [])
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    if form == "json":
+        assert {k: json.loads(out)["components"]["arm"][k] for k in ("nodes", "dof")} == {
+            "nodes": 1, "dof": 14}
+    else:
+        assert "1 node(s) + 8 modal coordinates, 14 DOFs" in out

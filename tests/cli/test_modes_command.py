@@ -21,7 +21,7 @@ from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.model.loader import parse_structure
 from thesis_tables import load_table
 
-from structures import MODELS
+from structures import BEAM_LIB, MODELS
 
 PLATFORM = MODELS / "platform_with_panels.toml"
 
@@ -33,10 +33,12 @@ def _json(capsys, argv):
 
 def test_json_keys_and_all_three_sets(capsys):
     out = _json(capsys, ["modes", PLATFORM, "--component", "panel", "--modes", "5", "--json"])
-    assert set(out) == {"name", "component", "instance", "sets", "dof", "zero_modes"}
+    assert set(out) == {"name", "component", "instance", "sets", "dof", "dof_independent",
+                        "zero_modes"}
     assert out["zero_modes"] == {"free": 0, "fixed": 0, "loaded": 0}
     assert out["component"] == "panel" and out["instance"] == "panel_left"
     assert list(out["sets"]) == ["free", "fixed", "loaded"] and out["dof"] == 150
+    assert out["dof_independent"] == 150
     assert all(len(v) == 5 and v == sorted(v) for v in out["sets"].values())
     # a leaf carries nothing: its loaded interface is its free interface
     np.testing.assert_allclose(out["sets"]["loaded"], out["sets"]["free"], rtol=1e-12)
@@ -192,3 +194,44 @@ def test_a_mechanism_is_listed_at_zero_and_labelled(capsys, tmp_path, form):
         rows = captured.out.splitlines()
         assert rows[2].split(None, 1) == ["1", "0 (zero-energy)"]
         assert "0.000000" not in captured.out and rows[-1].startswith("zero-energy: ")
+
+
+@pytest.mark.parametrize("form", ["json", "text"], ids=["json", "text"])
+def test_dofs_of_a_solid_on_a_spider_are_dofs_not_layout_slots(capsys, tmp_path, form):
+    """A 7 x 3 x 3-node solid block (3 DOFs a node: 189) on an RBE2 centre at its x = 0 face
+    (9 nodes, 27 DOFs eliminated): 189 + 6 = 195 DOFs, 168 independent. It said "384
+    DOFs", the 6-per-node layout of its 64 nodes, the solid's rotation slots included."""
+    from cmsgen.fe.hexa import solid_block
+
+    block = solid_block((0.6, 0.2, 0.2), (6, 2, 2), 7.2e10, 0.3, 2700.0,
+                        origin=(0.0, -0.1, -0.1))
+    face = block.node_ids[np.isclose(block.coords[:, 0], 0.0)].tolist()
+    (tmp_path / "s.toml").write_text(f"""
+name = "spidered"
+root = "platform"
+{BEAM_LIB}
+[component.platform]
+fe = {{ generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "free", normal = 2 }}
+[component.block]
+modes = {{ set = "fixed", normal = 2 }}
+[component.block.fe]
+generator = "solid_block"
+size = [0.6, 0.2, 0.2]
+elements = [6, 2, 2]
+origin = [0.0, -0.1, -0.1]
+material = {{ E = 7.2e10, rho = 2700.0, nu = 0.3 }}
+[[attach]]
+name = "block"
+component = "block"
+parent = "platform"
+parent_node = 5
+node = {{ spider = "rbe2", id = 1000, centre = [0.0, 0.0, 0.0], nodes = {face} }}
+""")
+    argv = ["modes", tmp_path / "s.toml", "--component", "block", "--modes", "2"]
+    if form == "json":
+        out = _json(capsys, [*argv, "--json"])
+        assert (out["dof"], out["dof_independent"]) == (195, 168)
+    else:
+        assert main([str(a) for a in argv]) == 0
+        assert "195 DOFs (168 independent after its spiders)" in capsys.readouterr().out

@@ -228,9 +228,19 @@ def test_invariant_under_a_rigid_change_of_frame(angles: list[float], shift: lis
                                atol=1e-9 * base.inertia.max())
 
 
+@pytest.mark.parametrize(("model", "head"), [
+    ("frame", "box: 96 DOFs; asymmetry"),
+    # 12 DOFs of a 3-DOF model; it said "12 DOFs (12 absent)", as if the rotations were DOFs
+    ("truss", "<memory>: 12 DOFs (12 slots of the 6-per-node layout hold none); asymmetry"),
+], ids=["six-dof", "three-dof"])
+def test_format_check_counts_dofs_not_slots(frame: FEModel, model, head) -> None:
+    fe = frame if model == "frame" else tetra_truss()
+    assert format_check(check_fe(fe))[0].startswith(head)
+
+
 def test_format_check_lines(frame: FEModel) -> None:
     good = format_check(check_fe(frame))
-    assert len(good) == 3 and good[0].startswith("box: 96 DOFs (0 absent)")
+    assert len(good) == 3 and good[0].startswith("box: 96 DOFs;")
     assert "6 zero, 0 negative" in good[2]
     p = _perm_nodes(frame.n_nodes)
     bad: FECheck = check_fe(frame.with_matrices(frame.stiffness[p][:, p], frame.mass[p][:, p]))

@@ -64,15 +64,22 @@ class ComponentModesReport:
     sets: Mapping[str, np.ndarray]
     n_dof: int
     zero: Mapping[str, int] = field(default_factory=dict)
+    #: DOFs left after the instance's spiders eliminate theirs (``n_dof`` when none).
+    n_independent: int | None = None
 
     def to_json(self) -> dict:
         """``{"name", "component", "instance", "sets": {SET: [Hz]}, "dof": N,
-        "zero_modes": {SET: n}}``."""
+        "dof_independent": N', "zero_modes": {SET: n}}``."""
         return {"name": self.structure.name, "component": self.component,
                 "instance": self.instance,
                 "sets": {k: [float(f) for f in v] for k, v in self.sets.items()},
-                "dof": self.n_dof,
+                "dof": self.n_dof, "dof_independent": self.independent,
                 "zero_modes": {k: int(self.zero.get(k, 0)) for k in self.sets}}
+
+    @property
+    def independent(self) -> int:
+        """DOFs after the spiders' eliminations (:attr:`n_independent`, else ``n_dof``)."""
+        return self.n_dof if self.n_independent is None else self.n_independent
 
 
 def component_instance(structure: Structure, component: str, key: str = "component") -> str:
@@ -154,7 +161,12 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
                       f"nodes allow ({where}): a mechanism or a part connected to nothing "
                       "(cmsgen check locates it); listed at 0 Hz", NumericalWarning,
                       stacklevel=2)
-    return ComponentModesReport(structure, component, inst, sets, models[inst].n_dof, zero)
+    # the model's DOFs (not the 6-per-node layout's slots): the component's, plus 6 for each
+    # spider centre, of which the spiders eliminate the dependent ones
+    model, comp = models[inst], fes[component]
+    n_dof = int(comp.active_dofs.size) + 6 * (model.n_nodes - comp.n_nodes)
+    return ComponentModesReport(structure, component, inst, sets, n_dof, zero,
+                                int(model.active_dofs.size))
 
 
 def _counts(normal: int | None, n_modes: int | None, most: Mapping[str, int],

@@ -264,8 +264,9 @@ def format_check(check: FECheck) -> list[str]:
     c = check
     principal = np.linalg.eigvalsh(c.inertia)
     lines = [
-        f"{c.source}: {c.n_dof} DOFs ({c.n_absent} absent); asymmetry K {c.symmetry_residual_k:.1e}"
-        f", M {c.symmetry_residual_m:.1e}",
+        f"{c.source}: {c.n_dof} DOFs"
+        + (f" ({c.n_absent} slots of the 6-per-node layout hold none)" if c.n_absent else "")
+        + f"; asymmetry K {c.symmetry_residual_k:.1e}, M {c.symmetry_residual_m:.1e}",
         f"mass {c.mass:.6g} kg, centre ({', '.join(f'{x:.4g}' for x in c.centre_of_mass)}) m, "
         f"principal inertias {', '.join(f'{x:.4g}' for x in principal)} kg m²",
         f"eigenvalues of (K, M): {c.n_zero} zero, {c.n_negative} negative (|f| <= "

@@ -50,12 +50,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(run=run)
 
 
+def _nodes(fe) -> int:
+    """The nodes of ``fe``: a reduced component's boundary nodes, not the pseudo-nodes that
+    hold its modal coordinates in the 6-per-node layout (exp/arm: 1, not 3)."""
+    return int(fe.n_boundary) if isinstance(fe, ReducedFE) else int(fe.n_nodes)
+
+
 def _summary(rep: api.CheckReport) -> dict:
     s = rep.structure
     comps = {}
     for name, fe in rep.components.items():
         chk = rep.checks[name]
-        comps[name] = {"source": fe.source, "nodes": fe.n_nodes, "dof": int(fe.active_dofs.size),
+        comps[name] = {"source": fe.source, "nodes": _nodes(fe), "dof": int(fe.active_dofs.size),
                        "dofs_per_node": dofs_per_node(fe),
                        "modes": {"set": s.components[name].modes.set,
                                  "normal": s.components[name].modes.normal},
@@ -107,7 +113,9 @@ def run(args: argparse.Namespace) -> int:
           + (f" ({n_massless} massless, condensed statically)" if n_massless else ""))
     for name, fe in rep.components.items():
         m = s.components[name].modes
-        print(f"  component {name}: {fe.source}, {fe.n_nodes} nodes, {fe.active_dofs.size} DOFs,"
+        nodes = (f"{fe.n_boundary} node(s) + {fe.n_modal} modal coordinates"
+                 if isinstance(fe, ReducedFE) else f"{fe.n_nodes} nodes")
+        print(f"  component {name}: {fe.source}, {nodes}, {fe.active_dofs.size} DOFs,"
               f" modes {m.set}" + ("" if m.set == "given" else
                                     f"/{'all' if m.normal is None else m.normal}"))
         print(f"    DOFs per node: {summary['components'][name]['dofs_per_node']}")

@@ -53,7 +53,9 @@ def run(args: argparse.Namespace) -> int:
         emit_json(rep.to_json())
         return 0
     print(f"{rep.structure.name}: component {rep.component!r} (instance {rep.instance!r}), "
-          f"{rep.n_dof} DOFs; normal modes, each set's rigid-body modes left out")
+          f"{rep.n_dof} DOFs" + (f" ({rep.independent} independent after its spiders)"
+                                 if rep.independent != rep.n_dof else "")
+          + "; normal modes, each set's rigid-body modes left out")
     names = list(rep.sets)
     print(f"{'mode':>5}" + "".join(f" {n + ' (Hz)':>16}" for n in names))
     for k in range(max((len(v) for v in rep.sets.values()), default=0)):
