@@ -261,3 +261,23 @@ def test_payload_in_modes_figures_are_measured(capsys):
         diff = json.loads(capsys.readouterr().out)["difference_pct"]
         worst = max((abs(d), k + 1) for k, d in enumerate(diff) if d is not None)
         assert (round(worst[0], 2), worst[1]) == (float(found.group(1)), int(found.group(2)))
+
+
+@pytest.mark.parametrize(("kind", "dims", "limit", "row"), [
+    ("circular_tube", {"outer_diameter": 0.04}, 0.02, "≤ ro"),
+    ("rectangular_tube", {"width": 0.04, "height": 0.08}, 0.02, "≤ min(b, h)/2"),
+], ids=["circular", "rectangular"])
+def test_section_thickness_limit_is_the_loaders(kind, dims, limit, row):
+    """The documented largest thickness is the loader's: it is accepted (a solid bar) and
+    just above is refused (the page said '2t ≥ min(b, h): solid', the loader refused
+    t = 0.021 with b = 0.04: 'must not exceed half the smaller side, 0.02')."""
+    from cmsgen.errors import InputError
+    from cmsgen.fe.section import section_from_spec as parse_section
+
+    body = dict(sections(DOC.read_text(encoding="utf-8")))[f"section.* with type = \"{kind}\""]
+    assert any(line.startswith("| `thickness` |") and row in line
+               for line in body.splitlines())
+    solid = parse_section({"type": kind, **dims, "thickness": limit}, "section.s")
+    assert solid.A == pytest.approx(np.pi * limit**2 if kind == "circular_tube" else 0.04 * 0.08)
+    with pytest.raises(InputError, match="must not exceed"):
+        parse_section({"type": kind, **dims, "thickness": 1.05 * limit}, "section.s")

@@ -39,7 +39,7 @@ def test_material_rejects_invalid(kwargs: dict) -> None:
 
 @pytest.mark.parametrize(("value", "expected"), [
     ({"E": 7e10, "rho": 2700}, Material(E=7e10, rho=2700.0)),
-    ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 3e10}, Material(7e10, 2700.0, 0.25, 3e10)),
+    ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 2.8e10}, Material(7e10, 2700.0, 0.25, 2.8e10)),
     ("al", Material(E=7.0e10, rho=2700.0, nu=0.33)),
 ], ids=["inline", "inline-all-keys", "named"])
 def test_material_from_spec(value: object, expected: Material) -> None:
@@ -69,3 +69,29 @@ def test_material_from_spec_errors(value: object, key: str) -> None:
 def test_unknown_name_lists_known_materials() -> None:
     with pytest.raises(InputError, match="al, bad"):
         material_from_spec("steel", "fe.material", NAMED)
+
+
+@pytest.mark.parametrize(("value", "warned"), [
+    ({"E": 7e10, "rho": 2700, "nu": 0.3, "G": 1e10},
+     "G = 1e+10 Pa, E / (2 (1 + nu)) = 2.69231e+10"),
+    ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 2.8e10 * (1 + 2e-6)}, "+0.000%"),
+    ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 2.8e10 * (1 + 5e-7)}, None),
+    ({"E": 7e10, "rho": 2700, "G": 1e10}, None),
+    ({"E": 7e10, "rho": 2700, "nu": 0.3}, None),
+], ids=["G-wins-silently", "just-above-1e-6", "round-off", "no-nu", "no-G"])
+def test_inconsistent_e_nu_g_warns(value: dict, warned: str | None) -> None:
+    """E, nu and G all given and disagreeing: a warning naming both values (nu = 0.3 with
+    G = 1e10 against E/2.6 = 2.69e10 took G silently: torsion 395.85 -> 241.25 Hz)."""
+    import warnings
+
+    from cmsgen.errors import InputWarning
+
+    with warnings.catch_warnings(record=True) as got:
+        warnings.simplefilter("always")
+        material_from_spec(value, "fe.material")
+    text = [str(w.message) for w in got if issubclass(w.category, InputWarning)]
+    if warned is None:
+        assert text == []
+    else:
+        assert len(text) == 1 and "fe.material: E, nu and G disagree" in text[0]
+        assert warned in text[0]

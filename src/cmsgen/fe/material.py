@@ -19,11 +19,12 @@ In a structure file a material is an inline table or the name of a top-level tab
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from cmsgen.errors import InputError, ModelError
+from cmsgen.errors import InputError, InputWarning, ModelError
 from cmsgen.spec import check_keys, get_float, join, named_table
 
 __all__ = ["MATERIAL_KEYS", "Material", "material_from_spec"]
@@ -87,7 +88,9 @@ def material_from_spec(value: str | Mapping[str, Any], where: str,
                        materials: Mapping[str, Mapping[str, Any]] | None = None) -> Material:
     """Read a material: an inline table ``{E, rho, nu?, G?}`` or the name of ``[material.NAME]``.
 
-    ``G = E / (2 (1 + ν))`` when ``G`` is absent.
+    ``G = E / (2 (1 + ν))`` when ``G`` is absent. All three given and disagreeing by more
+    than 1e-6 relative: an :class:`~cmsgen.errors.InputWarning` (beams use ``G``, solid blocks
+    ``E`` and ``nu``).
 
     Parameters
     ----------
@@ -125,4 +128,10 @@ def material_from_spec(value: str | Mapping[str, Any], where: str,
         if value is not None and value > top:
             raise InputError(f"{value:g} is above {top:g} ({PLAUSIBLE_WHY[key]}): not a real "
                              "material, and products of it overflow", key=join(at, key))
+    if G is not None and "nu" in table:
+        iso = E / (2.0 * (1.0 + nu))
+        if abs(G - iso) > 1e-6 * iso:
+            warnings.warn(f"{at}: E, nu and G disagree: G = {G:g} Pa, E / (2 (1 + nu)) = "
+                          f"{iso:.6g} Pa ({G / iso - 1.0:+.3%}); beams use G (torsion, shear), "
+                          "solid blocks E and nu; give two of them", InputWarning, stacklevel=2)
     return Material(E=E, rho=rho, nu=nu, G=G)

@@ -113,7 +113,8 @@ def rectangular_tube(width: float, height: float, thickness: float) -> Section:
     ``A = bh − bᵢhᵢ``, ``Iy = (bh³ − bᵢhᵢ³)/12``, ``Iz = (hb³ − hᵢbᵢ³)/12`` with
     ``bᵢ = b − 2t``, ``hᵢ = h − 2t``. ``J``: Bredt ``2t(b−t)²(h−t)²/(b+h−2t)`` for a tube,
     Saint-Venant ``a c³(1/3 − 0.21 (c/a)(1 − c⁴/(12a⁴)))`` (a ≥ c) when ``2t ≥ min(b, h)``
-    (solid). Shear coefficients: solid 5/6; tube: wall area parallel to the shear over ``A``.
+    (solid; the structure-file loader refuses ``2t > min(b, h)``). Shear coefficients: solid
+    5/6; tube: wall area parallel to the shear over ``A``.
 
     Examples
     --------
