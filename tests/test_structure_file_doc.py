@@ -281,3 +281,40 @@ def test_section_thickness_limit_is_the_loaders(kind, dims, limit, row):
     assert solid.A == pytest.approx(np.pi * limit**2 if kind == "circular_tube" else 0.04 * 0.08)
     with pytest.raises(InputError, match="must not exceed"):
         parse_section({"type": kind, **dims, "thickness": 1.05 * limit}, "section.s")
+
+
+@pytest.mark.parametrize(("units", "expected"), [
+    ({}, (1.0, 1.0)), ({"length": 1.0}, (1.0, 1.0)), ({"force": 4.0}, (1.0, 4.0)),
+    ({"length": 1e-3}, (1e-3, 1.0)),
+], ids=["empty", "length-only", "force-only", "mm"])
+def test_units_table_defaults_are_documented(units, expected):
+    """A key of ``units = { length, force }`` left out is 1, as the page says (it showed
+    only ``{ length = L, force = F }``; {}, { length = 1.0 }, { force = 4.0 } were taken
+    with a silent 1)."""
+    from cmsgen.fe.io.units import parse_units
+
+    text = DOC.read_text(encoding="utf-8")
+    assert "a key left out is 1" in text and text.count("so `{ length = 1e-3 }` is mm") == 4
+    assert parse_units({"units": units}, "c.fe") == expected
+
+
+@pytest.mark.parametrize(("angle", "ok"), [(1e6, True), (-1e6, True), (1.01e6, False)],
+                         ids=["at-limit", "minus-limit", "above"])
+def test_orientation_angle_limit_is_documented(angle, ok):
+    """The page gives the ±1e6 deg limit the loader enforces (it was undocumented)."""
+    from cmsgen.errors import InputError
+
+    body = dict(sections(DOC.read_text(encoding="utf-8")))[
+        "attach[*].orientation — the nominal rotation of a child"]
+    assert any(line.startswith("| `angles` |") and "±1e6" in line for line in body.splitlines())
+    beam = {"generator": "beam", "length": 1.0, "elements": 2,
+            "material": {"E": 7e10, "rho": 2700.0},
+            "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    data = {"name": "a", "root": "b", "component": {"b": {"fe": beam}},
+            "attach": [{"name": "c", "component": "b", "parent": "b", "parent_node": 3,
+                        "node": 1, "orientation": {"angles": [angle, 0.0, 0.0]}}]}
+    if ok:
+        parse_structure(data, ROOT)
+    else:
+        with pytest.raises(InputError, match=r"attach\[0\]\.orientation\.angles: 1\.01e\+06 is above"):
+            parse_structure(data, ROOT)
