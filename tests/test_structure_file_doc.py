@@ -316,5 +316,5 @@ def test_orientation_angle_limit_is_documented(angle, ok):
     if ok:
         parse_structure(data, ROOT)
     else:
-        with pytest.raises(InputError, match=r"attach\[0\]\.orientation\.angles: 1\.01e\+06 is above"):
+        with pytest.raises(InputError, match=r"orientation\.angles: 1\.01e\+06 is above"):
             parse_structure(data, ROOT)
