@@ -189,3 +189,33 @@ def test_atomic_write_failure_leaves_nothing_and_success_has_usual_mode(tmp_path
     mask = os.umask(0)
     os.umask(mask)
     assert target.read_text() == "ok" and (target.stat().st_mode & 0o777) == 0o666 & ~mask
+
+
+def _sub_commands() -> dict:
+    import argparse
+
+    from cmsgen.cli.main import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return dict(sub.choices)
+
+
+@pytest.mark.parametrize("command", sorted(_sub_commands()))
+def test_every_option_has_help(command):
+    """Every argument of every sub-command says what it is in ``--help`` (frf's --fmin,
+    --fmax, --points, --force, --response, --quantity and -o of ss, codegen and fmu had
+    none: the unit Hz was stated nowhere)."""
+    import argparse
+
+    bare = [a.option_strings or [a.dest] for a in _sub_commands()[command]._actions
+            if not isinstance(a, argparse._HelpAction)
+            and (not a.help or a.help == argparse.SUPPRESS)]
+    assert bare == []
+
+
+def test_frf_help_states_the_frequency_unit(capsys):
+    with pytest.raises(SystemExit):
+        main(["frf", "--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    assert "--fmin HZ lowest frequency of the sweep (Hz" in out
+    assert "--fmax HZ highest frequency of the sweep (Hz" in out

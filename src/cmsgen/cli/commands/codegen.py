@@ -27,7 +27,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``codegen`` sub-command."""
     p = sub.add_parser("codegen", help="emit and compile the C functions of the model")
     p.add_argument("file", help="structure file (TOML)")
-    p.add_argument("-o", "--out", required=True, metavar="DIR")
+    p.add_argument("-o", "--out", required=True, metavar="DIR",
+                   help="folder for the generated C sources and the compiled library")
     p.add_argument("--input", action="append", default=None, metavar="DOFADDR|NAME:AXIS",
                    help="inputs u (default: the file's loads)")
     p.add_argument("--output", action="append", default=None,

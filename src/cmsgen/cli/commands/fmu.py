@@ -30,7 +30,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``fmu`` sub-command."""
     p = sub.add_parser("fmu", help="FMI 2.0 Model Exchange FMU of the nonlinear dynamics")
     p.add_argument("file", help="structure file (TOML)")
-    p.add_argument("-o", "--out", required=True, metavar="NAME.fmu")
+    p.add_argument("-o", "--out", required=True, metavar="NAME.fmu",
+                   help="the FMU archive to write (NAME.fmu; FMI version: --fmi)")
     p.add_argument("--input", action="append", default=None, metavar="DOFADDR|NAME:AXIS",
                    help="inputs u (default: the file's loads and a torque on every free axis)")
     p.add_argument("--output", action="append", default=None,

@@ -34,14 +34,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``frf`` sub-command."""
     p = sub.add_parser("frf", help="frequency response of the synthesised model")
     p.add_argument("file", help="structure file (TOML)")
-    p.add_argument("--force", action="append", required=True, metavar="DOFADDR[:AMP[:PHASE]]")
-    p.add_argument("--response", action="append", required=True, metavar="DOFADDR")
-    p.add_argument("--fmin", type=float, required=True)
-    p.add_argument("--fmax", type=float, required=True)
-    p.add_argument("--points", type=int, required=True)
+    p.add_argument("--force", action="append", required=True, metavar="DOFADDR[:AMP[:PHASE]]",
+                   help="harmonic force or torque at INSTANCE:NODE:DOF, amplitude AMP (N or "
+                        "N·m, default 1) and phase PHASE (deg, default 0); repeatable: applied "
+                        "together")
+    p.add_argument("--response", action="append", required=True, metavar="DOFADDR",
+                   help="response DOF INSTANCE:NODE:DOF; repeatable")
+    p.add_argument("--fmin", type=float, required=True, metavar="HZ",
+                   help="lowest frequency of the sweep (Hz, >= 0; above 0 with "
+                        "rigid-body modes)")
+    p.add_argument("--fmax", type=float, required=True, metavar="HZ",
+                   help="highest frequency of the sweep (Hz, above --fmin)")
+    p.add_argument("--points", type=int, required=True, metavar="N",
+                   help="number of frequencies, evenly spaced from --fmin to --fmax inclusive "
+                        "(1: --fmin alone)")
     p.add_argument("--modal", type=int, default=None, metavar="K",
                    help="modal response with K system modes (default: direct)")
-    p.add_argument("--quantity", default="displacement", choices=QUANTITIES)
+    p.add_argument("--quantity", default="displacement", choices=QUANTITIES,
+                   help="response quantity (default displacement)")
     p.add_argument("--compare-fe", action="store_true",
                    help="also the global FE direct response")
     p.add_argument("--json", action="store_true", help="one JSON object on standard output")

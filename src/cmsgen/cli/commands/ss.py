@@ -32,7 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``ss`` sub-command."""
     p = sub.add_parser("ss", help="linear state-space export (A, B, C, D)")
     p.add_argument("file", help="structure file (TOML)")
-    p.add_argument("-o", "--out", required=True, metavar="OUT.npz|OUT.mat")
+    p.add_argument("-o", "--out", required=True, metavar="OUT.npz|OUT.mat",
+                   help="file for A, B, C, D and their names: NumPy .npz or MATLAB .mat")
     p.add_argument("--input", action="append", required=True,
                    metavar="DOFADDR|NAME:AXIS|NAME:AXIS:acc",
                    help="nodal force/torque INSTANCE:NODE:DOF, torque NAME:AXIS on a free "
