@@ -318,3 +318,24 @@ def test_orientation_angle_limit_is_documented(angle, ok):
     else:
         with pytest.raises(InputError, match=r"orientation\.angles: 1\.01e\+06 is above"):
             parse_structure(data, ROOT)
+
+
+def test_driven_axis_figures_are_measured(tmp_path):
+    """The driven-axis figures are what the command they name gives on the base example
+    with the arm driven about z (the page said −3.058 relative, −0.058 inertial; the
+    command gives D = −3.0859)."""
+    from cmsgen.api import state_space
+
+    body = _doc()["attach[*]"]
+    found = re.search(r"gives D = −([\d.]+) relative to the driven frame \(node 7 is 3 m out\), "
+                      r"so per unit θ̈ the\s+inertial acceleration is −[\d.]+ \+ 3 = −(\d+\.\d+)",
+                      body)
+    assert found, "the driven-axis figures are missing"
+    text = COMPLETE["base"].replace('free_axes = ["z"]', 'driven_axes = ["z"]')
+    assert 'driven_axes = ["z"]' in text
+    (tmp_path / "base.toml").write_text(text)
+    d = float(state_space(tmp_path / "base.toml", ["arm:z:acc"],
+                          ["arm:7:uy:acceleration"]).system.D[0, 0])
+    assert f"{-d:.3f}" == found.group(1) and f"{-(d + 3.0):.3f}" == found.group(2)
+    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    assert f"−{-d:.3f} relative against −{-(d + 3.0):.3f} inertial" in readme
