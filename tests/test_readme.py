@@ -79,3 +79,23 @@ def test_readme_error_example_is_the_real_message(tmp_path, monkeypatch, capsys)
                                                           f'sequence = "{bad}"', 1))
     assert main(shown.group(1).split()) == 2
     assert capsys.readouterr().err.strip() == shown.group(2)
+
+
+def test_truncation_compliance_figures_are_measured():
+    """The README's truncated-model compliance is what its named model and flags give (it
+    said 3.42e-4 with 2 modes against 3.53e-4 with all, which no bundled cantilever gives);
+    with all modes it is the static L³/3EI of the clamped beam."""
+    import control
+
+    from cmsgen.api import state_space
+
+    text = " ".join((ROOT / "README.md").read_text().split())
+    found = re.search(r"`models/timoshenko_beam\.toml`, `--input beam:41:uz --output "
+                      r"beam:41:uz`: tip compliance ([\d.e-]+) m/N with `--truncate 2` against "
+                      r"([\d.e-]+) with all 40 modes, L³/3EI", text)
+    assert found, "the README's truncation figures are missing"
+    model = ROOT / "models" / "timoshenko_beam.toml"
+    for truncate, figure in ((2, found.group(1)), (None, found.group(2))):
+        sys = state_space(model, ["beam:41:uz"], ["beam:41:uz"], truncate=truncate).system
+        assert float(f"{float(np.squeeze(control.dcgain(sys))):.4g}") == float(figure)
+    assert float(f"{30.0**3 / (3 * 7.2e10 * 7.52e-5):.4g}") == float(found.group(2))
