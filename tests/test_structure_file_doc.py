@@ -261,3 +261,81 @@ def test_payload_in_modes_figures_are_measured(capsys):
         diff = json.loads(capsys.readouterr().out)["difference_pct"]
         worst = max((abs(d), k + 1) for k, d in enumerate(diff) if d is not None)
         assert (round(worst[0], 2), worst[1]) == (float(found.group(1)), int(found.group(2)))
+
+
+@pytest.mark.parametrize(("kind", "dims", "limit", "row"), [
+    ("circular_tube", {"outer_diameter": 0.04}, 0.02, "≤ ro"),
+    ("rectangular_tube", {"width": 0.04, "height": 0.08}, 0.02, "≤ min(b, h)/2"),
+], ids=["circular", "rectangular"])
+def test_section_thickness_limit_is_the_loaders(kind, dims, limit, row):
+    """The documented largest thickness is the loader's: it is accepted (a solid bar) and
+    just above is refused (the page said '2t ≥ min(b, h): solid', the loader refused
+    t = 0.021 with b = 0.04: 'must not exceed half the smaller side, 0.02')."""
+    from cmsgen.errors import InputError
+    from cmsgen.fe.section import section_from_spec as parse_section
+
+    body = dict(sections(DOC.read_text(encoding="utf-8")))[f"section.* with type = \"{kind}\""]
+    assert any(line.startswith("| `thickness` |") and row in line
+               for line in body.splitlines())
+    solid = parse_section({"type": kind, **dims, "thickness": limit}, "section.s")
+    assert solid.A == pytest.approx(np.pi * limit**2 if kind == "circular_tube" else 0.04 * 0.08)
+    with pytest.raises(InputError, match="must not exceed"):
+        parse_section({"type": kind, **dims, "thickness": 1.05 * limit}, "section.s")
+
+
+@pytest.mark.parametrize(("units", "expected"), [
+    ({}, (1.0, 1.0)), ({"length": 1.0}, (1.0, 1.0)), ({"force": 4.0}, (1.0, 4.0)),
+    ({"length": 1e-3}, (1e-3, 1.0)),
+], ids=["empty", "length-only", "force-only", "mm"])
+def test_units_table_defaults_are_documented(units, expected):
+    """A key of ``units = { length, force }`` left out is 1, as the page says (it showed
+    only ``{ length = L, force = F }``; {}, { length = 1.0 }, { force = 4.0 } were taken
+    with a silent 1)."""
+    from cmsgen.fe.io.units import parse_units
+
+    text = DOC.read_text(encoding="utf-8")
+    assert "a key left out is 1" in text and text.count("so `{ length = 1e-3 }` is mm") == 4
+    assert parse_units({"units": units}, "c.fe") == expected
+
+
+@pytest.mark.parametrize(("angle", "ok"), [(1e6, True), (-1e6, True), (1.01e6, False)],
+                         ids=["at-limit", "minus-limit", "above"])
+def test_orientation_angle_limit_is_documented(angle, ok):
+    """The page gives the ±1e6 deg limit the loader enforces (it was undocumented)."""
+    from cmsgen.errors import InputError
+
+    body = dict(sections(DOC.read_text(encoding="utf-8")))[
+        "attach[*].orientation — the nominal rotation of a child"]
+    assert any(line.startswith("| `angles` |") and "±1e6" in line for line in body.splitlines())
+    beam = {"generator": "beam", "length": 1.0, "elements": 2,
+            "material": {"E": 7e10, "rho": 2700.0},
+            "section": {"type": "general", "A": 1e-3, "Iy": 1e-8, "Iz": 1e-8, "J": 2e-8}}
+    data = {"name": "a", "root": "b", "component": {"b": {"fe": beam}},
+            "attach": [{"name": "c", "component": "b", "parent": "b", "parent_node": 3,
+                        "node": 1, "orientation": {"angles": [angle, 0.0, 0.0]}}]}
+    if ok:
+        parse_structure(data, ROOT)
+    else:
+        with pytest.raises(InputError, match=r"orientation\.angles: 1\.01e\+06 is above"):
+            parse_structure(data, ROOT)
+
+
+def test_driven_axis_figures_are_measured(tmp_path):
+    """The driven-axis figures are what the command they name gives on the base example
+    with the arm driven about z (the page said −3.058 relative, −0.058 inertial; the
+    command gives D = −3.0859)."""
+    from cmsgen.api import state_space
+
+    body = _doc()["attach[*]"]
+    found = re.search(r"gives D = −([\d.]+) relative to the driven frame \(node 7 is 3 m out\), "
+                      r"so per unit θ̈ the\s+inertial acceleration is −[\d.]+ \+ 3 = −(\d+\.\d+)",
+                      body)
+    assert found, "the driven-axis figures are missing"
+    text = COMPLETE["base"].replace('free_axes = ["z"]', 'driven_axes = ["z"]')
+    assert 'driven_axes = ["z"]' in text
+    (tmp_path / "base.toml").write_text(text)
+    d = float(state_space(tmp_path / "base.toml", ["arm:z:acc"],
+                          ["arm:7:uy:acceleration"]).system.D[0, 0])
+    assert f"{-d:.3f}" == found.group(1) and f"{-(d + 3.0):.3f}" == found.group(2)
+    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    assert f"−{-d:.3f} relative against −{-(d + 3.0):.3f} inertial" in readme

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.io
 
 from cmsgen.api.export_component import export_component
 from cmsgen.errors import InputError
@@ -71,6 +72,25 @@ def test_op4_round_trip(tmp_path: Path, original, angles) -> None:
     assert_same_synthesis(original, synthesise(with_given_panel(rep.files[-1])))
 
 
+@pytest.mark.parametrize("normal", [0, 4], ids=["rigid-only", "with-modes"])
+def test_rigid_rows_of_k_are_exact_zeros(tmp_path: Path, normal) -> None:
+    """K Φ_r = 0 for a free component: K_r's rigid rows and columns are written as exact
+    zeros, not round-off (a rigid-only arm wrote |K| ~ 1e-5 with a diagonal -3.8e-6, and
+    check read it back with a false 'K Φ_r residual 7.9e-01: DOF order … wrong')."""
+    from cmsgen.fe.checks import check_fe
+    from cmsgen.model.components import build_component
+
+    data = tomllib.loads(MODEL.read_text())
+    data["component"]["panel"]["modes"] = {"set": "fixed", "normal": normal}
+    rep = export_component(parse_structure(data, tmp_path), "panel", tmp_path / "panel")
+    k = scipy.io.mmread(rep.files[0]).toarray()
+    assert k.shape == (6 + normal,) * 2 and not np.any(k[:6]) and not np.any(k[:, :6])
+    assert np.all(np.diag(k)[6:] > 0)
+    data["component"]["panel"] = tomllib.loads(rep.files[-1].read_text())["component"]["panel"]
+    fe = build_component(parse_structure(data, rep.files[-1].parent), "panel")
+    assert check_fe(fe).rigid_residual == 0.0
+
+
 def test_root_cannot_be_exported(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="not attached to a parent"):
         export_component(MODEL, "platform", tmp_path / "p")
@@ -84,16 +104,26 @@ def test_root_cannot_be_exported(tmp_path: Path) -> None:
     ("d.op4", {}, "folder", "out", "d.op4: it is a folder"),
     ("f/x.op4", {}, "parent-file", "out", "is a file, not a folder"),
     ("f/x", {}, "parent-file", "out", "is a file, not a folder"),
-    ("p/p.op4", {}, "table-folder", "out", "panel_component.toml: it is a folder"),
+    ("p/p.op4", {}, "table-folder", "out", "p_component.toml: it is a folder"),
     ("p/p.op4", {}, "bdf-folder", "out", "p.bdf: it is a folder"),
     ("p", {}, "mtx-folder", "out", "panel_M.mtx: it is a folder"),
     ("p", {"binary": True}, None, "binary", "no effect on Matrix Market"),
     ("p.op4", {"binary": True}, None, "binary", "binary OP4 cannot be written"),
     ("p", {"cd_frame": np.eye(3)}, None, "cd_frame", "CD frame"),
+    # a CD frame that is not a rotation: 2 I wrote the arm with 4 x its mass, silently
+    ("p.op4", {"cd_frame": 2 * np.eye(3)}, None, "cd_frame", r"max \|AᵀA − I\| = 3"),
+    ("p.op4", {"cd_frame": np.eye(3) + 1e-8}, None, "cd_frame", "proper rotation"),
+    ("p.op4", {"cd_frame": np.diag([1.0, 1.0, -1.0])}, None, "cd_frame", "det -1"),
+    ("p.op4", {"cd_frame": np.eye(2)}, None, "cd_frame", r"shape \(2, 2\)"),
+    ("p.op4", {"cd_frame": "eye"}, None, "cd_frame", "got 'eye'"),
+    ("p.op4", {"cd_frame": np.full((3, 3), np.nan)}, None, "cd_frame", "non-finite"),
+    ("p.op4", {"binary": "no"}, None, "binary", "true or false, got 'no'"),
 ], ids=["unknown-suffix", "mtx-suffix", "existing-file-suffix", "existing-file-no-suffix",
         "op4-is-folder", "op4-under-file", "folder-under-file", "table-is-folder",
         "bdf-is-folder", "mtx-is-folder", "binary-matrix-market", "binary-op4",
-        "cd-frame-matrix-market"])
+        "cd-frame-matrix-market",
+        "cd-frame-scaled", "cd-frame-skewed-1e-8", "cd-frame-reflection", "cd-frame-2x2",
+        "cd-frame-string", "cd-frame-nan", "binary-string"])
 def test_bad_destinations_are_refused_before_any_work(tmp_path: Path, monkeypatch, out, kw,
                                                       setup, key, match) -> None:
     """Every destination is checked before the component is reduced; nothing is written."""
@@ -102,7 +132,7 @@ def test_bad_destinations_are_refused_before_any_work(tmp_path: Path, monkeypatc
     made = {"file": lambda: (tmp_path / out).write_text("x"),
             "folder": lambda: (tmp_path / out).mkdir(),
             "parent-file": lambda: (tmp_path / "f").write_text("x"),
-            "table-folder": lambda: (tmp_path / "p" / "panel_component.toml").mkdir(
+            "table-folder": lambda: (tmp_path / "p" / "p_component.toml").mkdir(
                 parents=True),
             "bdf-folder": lambda: (tmp_path / "p" / "p.bdf").mkdir(parents=True),
             "mtx-folder": lambda: (tmp_path / "p" / "panel_M.mtx").mkdir(parents=True)}
@@ -165,6 +195,18 @@ def test_report_lists_the_files_written(tmp_path: Path, out) -> None:
     assert sorted(rep.files) == on_disk and all(p.stat().st_size for p in on_disk)
 
 
+def test_two_op4_exports_into_one_folder_keep_their_own_tables(tmp_path: Path) -> None:
+    """The table beside ``OUT.op4`` is ``OUT_component.toml``: exporting e1.op4 then e3.op4
+    into one folder left one ``panel_component.toml``, pointing to e3."""
+    pytest.importorskip("pyNastran")
+    for out in ("e1", "e3"):
+        rep = export_component(MODEL, "panel", tmp_path / f"{out}.op4")
+        assert rep.files[-1] == tmp_path / f"{out}_component.toml"
+    for out in ("e1", "e3"):
+        fe = tomllib.loads((tmp_path / f"{out}_component.toml").read_text())
+        assert fe["component"]["panel"]["fe"]["file"] == f"{out}.op4"
+
+
 @pytest.mark.parametrize("in_modes", [False, True], ids=["payload-not-in-modes",
                                                          "payload-in-modes"])
 def test_payload_in_modes_is_kept(tmp_path: Path, in_modes) -> None:
@@ -181,3 +223,34 @@ def test_payload_in_modes_is_kept(tmp_path: Path, in_modes) -> None:
                            "arm": tomllib.loads(rep.files[-1].read_text())["component"]["arm"]}}
     assert_same_synthesis(synthesise(s), synthesise(parse_structure(given,
                                                                     rep.files[-1].parent)))
+
+
+@pytest.mark.parametrize("form", ["json", "text"], ids=["json", "text"])
+def test_check_counts_the_nodes_of_an_exported_component(tmp_path: Path, capsys, form) -> None:
+    """A reduced component has its boundary nodes, not the pseudo-nodes holding its modal
+    coordinates in the 6-per-node layout: check said "3 nodes" for an arm exported with one
+    boundary node and 8 modal coordinates."""
+    import json
+
+    from cmsgen.cli.main import main
+
+    from structures import BEAM_LIB
+
+    arm = '{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }'
+    head = f'name = "g"\nroot = "hub"\n{BEAM_LIB}\n[component.hub]\nfe = {arm}\n' \
+           'modes = { set = "free", normal = 2 }\n'
+    tail = '[[attach]]\nname = "arm"\ncomponent = "arm"\nparent = "hub"\nparent_node = 5\n' \
+           'node = 1\n'
+    (tmp_path / "s.toml").write_text(head + f'[component.arm]\nfe = {arm}\nmodes = {{ set = '
+                                     '"fixed", normal = 8 }\n' + tail)
+    rep = export_component(tmp_path / "s.toml", "arm", tmp_path / "exp")
+    (tmp_path / "g.toml").write_text(head + rep.files[-1].read_text().replace(
+        '"arm_', '"exp/arm_') + tail)
+    argv = ["check", str(tmp_path / "g.toml")] + (["--json"] if form == "json" else [])
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    if form == "json":
+        assert {k: json.loads(out)["components"]["arm"][k] for k in ("nodes", "dof")} == {
+            "nodes": 1, "dof": 14}
+    else:
+        assert "1 node(s) + 8 modal coordinates, 14 DOFs" in out

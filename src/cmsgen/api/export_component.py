@@ -12,8 +12,9 @@ zero at J) and the rest the modal coordinates — the Craig–Bampton form that
 synthesis. OP4 (``OUT.op4``): KAA, MAA and a bulk-data file ``OUT.bdf`` beside it with the
 GRID of J (in a CD frame if one is asked), ASET, SPOINTs and QSET1 of the modal coordinates.
 Matrix Market (``OUT`` a folder: one that exists, or a new name without an extension):
-``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv``. Both write ``NAME_component.toml``, the
-``[component.NAME]`` table that reads the files back. Any other ``OUT`` is refused, as is a
+``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv``. Both write the ``[component.NAME]`` table
+that reads them back: ``OUT_component.toml`` beside ``OUT.op4``, ``NAME_component.toml`` in
+the folder. Any other ``OUT`` is refused, as is a
 destination that cannot be written, before any work; the files are written all or none.
 """
 
@@ -33,6 +34,7 @@ from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import InputError
 from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.fe.rigid import rigid_body_modes
+from cmsgen.geometry.rotations import check_rotation
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
@@ -59,6 +61,8 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
     """(instance, J, K_r, M_r, position of J) of ``component`` (module docstring); the
     reductions are tasks of ``runner`` (here when None).
 
+    K_r's rigid rows and columns (K Φ_r = 0 for a free component) are written as exact
+    zeros where they are round-off, so that a check of the file reads no false residual.
     As in the synthesis, the mode set is that of the model the modes see
     (:func:`~cmsgen.model.components.modes_fe`: a payload with ``in_modes = false`` left
     out) and K_r, M_r are projected from the instance model with every payload, so that the
@@ -97,7 +101,10 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
     rigid[fe.absent] = 0.0
     z = np.hstack([rigid, np.asarray(ms.vectors[:, ms.n_rigid:])])
     k, m = z.T @ (fe.stiffness @ z), z.T @ (fe.mass @ z)
-    return att.name, int(att.node), 0.5 * (k + k.T), 0.5 * (m + m.T), x_j
+    k = 0.5 * (k + k.T)       # K Φ_r = 0: entries of its rows within 10 ε |Φ_r|ᵀ|K||Z| are 0
+    noise = np.abs(k[:6]) <= 10 * np.finfo(float).eps * (abs(fe.stiffness) @ abs(rigid)).T @ abs(z)
+    k[:6][noise], k[:, :6][noise.T] = 0.0, 0.0
+    return att.name, int(att.node), k, 0.5 * (m + m.T), x_j
 
 
 def _toml_table(name: str, fe: str, structure: Structure) -> str:
@@ -123,13 +130,15 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
                    ) -> list[Path]:
     """The files ``export_component`` would write for ``out``, checked before any work.
 
-    ``OUT.op4`` (any case) writes ``OUT.op4``, ``OUT.bdf`` and ``NAME_component.toml``
+    ``OUT.op4`` (any case) writes ``OUT.op4``, ``OUT.bdf`` and ``OUT_component.toml``
     beside them; a folder (one that exists, or a new name without an extension) writes
     ``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv`` and ``NAME_component.toml`` in it.
     Any other ``out`` (another extension, an existing file), a destination that cannot be
     written (a folder, under a file, in a read-only folder, the structure file ``source``),
-    ``binary`` or ``cd_frame`` with Matrix Market, ``binary`` with OP4
-    (:data:`BINARY_OP4`): :class:`InputError` keyed ``out``, ``binary`` or ``cd_frame``.
+    ``binary`` or ``cd_frame`` with Matrix Market, ``binary`` with OP4 (:data:`BINARY_OP4`),
+    a ``binary`` that is not a bool, a ``cd_frame`` that is not a finite 3 × 3 proper rotation
+    (T = diag(A, A, I) keeps K, M only then: :func:`~cmsgen.geometry.rotations.check_rotation`):
+    :class:`InputError` keyed ``out``, ``binary`` or ``cd_frame``.
 
     Examples
     --------
@@ -137,6 +146,8 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     >>> d = Path(tempfile.mkdtemp())
     >>> [p.name for p in export_targets(d / "arm.op4", "arm")]
     ['arm.op4', 'arm.bdf', 'arm_component.toml']
+    >>> [p.name for p in export_targets(d / "e3.op4", "arm")][-1]
+    'e3_component.toml'
     >>> [p.relative_to(d).as_posix() for p in export_targets(d / "arm", "arm")][:2]
     ['arm/arm_K.mtx', 'arm/arm_M.mtx']
     >>> export_targets(d / "arm.mtx", "arm")  # doctest: +ELLIPSIS
@@ -146,12 +157,16 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     """
     if str(out).strip() == "":
         raise InputError(f"{str(out)!r} is not a file or folder name", key="out")
+    if not isinstance(binary, (bool, np.bool_)):
+        raise InputError(f"binary must be true or false, got {binary!r}", key="binary")
+    if cd_frame is not None:
+        check_rotation(cd_frame, "cd_frame")
     out = Path(out)
     suffix = out.suffix.lower()
     if suffix == ".op4":
         if binary:
             raise InputError(BINARY_OP4, key="binary")
-        files = [out, out.with_suffix(".bdf"), out.parent / f"{component}_component.toml"]
+        files = [out, out.with_suffix(".bdf"), out.with_name(f"{out.stem}_component.toml")]
     elif out.is_dir() or (suffix == "" and not out.exists()):
         if binary:
             raise InputError(f"binary is an OP4 form: it has no effect on Matrix Market "
@@ -191,7 +206,7 @@ def _op4_writes(out: Path, node: int, x: np.ndarray, k: np.ndarray, m: np.ndarra
 
     q = k.shape[0] - 6
     spoints = node + 1 + np.arange(q)
-    a = np.eye(3) if cd_frame is None else np.asarray(cd_frame, float)
+    a = np.eye(3) if cd_frame is None else check_rotation(cd_frame, "cd_frame")
     t = sp.block_diag([a, a, sp.identity(q)]).toarray()        # K_cd = Tᵀ K T (bdf.py)
     mats = {"KAA": t.T @ k @ t, "MAA": t.T @ m @ t}
 
