@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from cmsgen.geometry.rotations import dcm, elementary
+from cmsgen.model.tables import frozen
 
 if TYPE_CHECKING:
     from cmsgen.model.spiders import Spider
@@ -140,6 +141,11 @@ class ComponentDef:
     damping: Damping
     base_dir: Path
     continuous: Mapping[str, Any] | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "fe", frozen(self.fe))
+        if self.continuous is not None:
+            object.__setattr__(self, "continuous", frozen(self.continuous))
 
 
 @dataclass(frozen=True)
@@ -275,8 +281,8 @@ class Structure:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "components", _ro(self.components))
-        object.__setattr__(self, "materials", _ro(self.materials))
-        object.__setattr__(self, "sections", _ro(self.sections))
+        object.__setattr__(self, "materials", frozen(self.materials))
+        object.__setattr__(self, "sections", frozen(self.sections))
         object.__setattr__(self, "instances",
                            (self.root, *(a.name for a in self.attachments)))
 

@@ -52,9 +52,10 @@ def build(spec: Mapping[str, Any], where: str, *,
         raise InputError(f"every edge must be positive, got {list(size)}",
                          key=join(where, "size"))
     raw = spec["elements"]
-    if (not isinstance(raw, list) or len(raw) != 3
+    if (not isinstance(raw, list | tuple) or len(raw) != 3
             or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in raw)):
-        raise InputError(f"expected three integers ≥ 1 such as [10, 2, 2], got {raw!r}",
+        shown = list(raw) if isinstance(raw, tuple) else raw     # as the file wrote it
+        raise InputError(f"expected three integers ≥ 1 such as [10, 2, 2], got {shown!r}",
                          key=join(where, "elements"))
     n_el = raw[0] * raw[1] * raw[2]
     check_memory(solid_bytes(n_el), f"K and M of {n_el} hexahedra", key=join(where, "elements"))
@@ -74,8 +75,9 @@ def count_nodes(spec: Mapping[str, Any], where: str) -> int:
     12
     """
     raw = spec.get("elements")
-    if (not isinstance(raw, list) or len(raw) != 3
+    if (not isinstance(raw, list | tuple) or len(raw) != 3
             or not all(isinstance(v, int) and not isinstance(v, bool) and v >= 1 for v in raw)):
-        raise InputError(f"expected three integers ≥ 1 such as [10, 2, 2], got {raw!r}",
+        shown = list(raw) if isinstance(raw, tuple) else raw     # as the file wrote it
+        raise InputError(f"expected three integers ≥ 1 such as [10, 2, 2], got {shown!r}",
                          key=join(where, "elements"))
     return int(np.prod([v + 1 for v in raw]))

@@ -108,7 +108,7 @@ FRAMES = ("cd", "cp")
 
 def _boundary_ids(spec: Mapping[str, Any], where: str) -> list[int]:
     value = spec["boundary"]
-    if not isinstance(value, list) or not value or not all(
+    if not isinstance(value, list | tuple) or not value or not all(
             isinstance(v, int) and not isinstance(v, bool) for v in value):
         raise InputError("expected a non-empty list of node ids", key=join(where, "boundary"))
     if len(set(value)) != len(value):
