@@ -25,7 +25,21 @@ __all__ = [
     "ModelError",
     "NumericalWarning",
     "SolverError",
+    "file_prefix",
 ]
+
+
+def file_prefix(file: str | Path | None) -> str:
+    """``"FILE: "``, the start of a message about a file as :class:`InputError` puts it, or
+    nothing when there is no file (a structure built in memory:
+    :func:`cmsgen.model.loader.parse_structure` without a path).
+
+    Examples
+    --------
+    >>> file_prefix("a.toml") + "bad", file_prefix(None) + "bad"
+    ('a.toml: bad', 'bad')
+    """
+    return "" if file is None else f"{file}: "
 
 
 class CmsgenError(Exception):

@@ -140,3 +140,11 @@ def test_fe_eig_reports_rigid_modes_at_zero(write_toml, capsys):
     assert data["sturm"]["negative"] == 0 and data["sturm"]["ok"]
     code, _, err = run(capsys, "fe-eig", str(path), "--rigid-cutoff", "-1")
     assert code == 2 and "--rigid-cutoff" in err
+
+
+def test_check_takes_a_loaded_structure(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text(two_beam_toml())
+    from_file, loaded = api.check(f), api.check(load_structure(f))
+    assert loaded.global_fe.n_dof == from_file.global_fe.n_dof
+    assert loaded.global_check == from_file.global_check

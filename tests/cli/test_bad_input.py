@@ -538,6 +538,12 @@ CASES = [
     C("continuous-functions-huge", CHECK, (S, "component.hub.continuous.functions"),
       base(HUB_FE, 'continuous = { type = "beam", length = 2.0, material = "al", '
                    'section = "tube", functions = 1_000_000_000 }')),
+    C("continuous-method-iii", ("eig", S, "--modes", "3"),
+      (S, "component.hub.continuous", "method III needs FE matrices"),
+      base(HUB_FE, 'continuous = { type = "beam", length = 2.0, material = "al", '
+                   'section = "tube" }')),
+    C("eig-cache-empty", ("eig", S, "--cache", ""), ("--cache", "is not a folder name"),
+      base()),
     C("description-number", CHECK, (S, "description", "expected a string"),
       base('root = "hub"', 'root = "hub"\ndescription = 3')),
     # --- imported matrices ---

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from cmsgen.api import arguments
 from cmsgen.api.common import _structure
 from cmsgen.errors import FastPathWarning, InputError, InputWarning
 from cmsgen.model.structure import Structure
@@ -94,6 +95,12 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
     from cmsgen.export.emit.codegen import check_destinations, generate_library, library_files
     from cmsgen.export.emit.compiler import check_compiler
 
+    out_dir = arguments.path(out_dir, "out_dir", "folder")
+    inputs = None if inputs is None else list(arguments.names(inputs, "inputs"))
+    outputs = None if outputs is None else list(arguments.names(outputs, "outputs"))
+    cflags = arguments.names(cflags, "cflags")
+    if not isinstance(cc, str):
+        raise InputError(f"give the compiler's name or path as a str, got {cc!r}", key="cc")
     check_casadi_version()
     check_compiler(cc, cflags)            # bad flags: refused before the model is built
     structure = _structure(path)

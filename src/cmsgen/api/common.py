@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+import numbers
 import warnings
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
 from cmsgen.analysis.zero_modes import RIGID_HZ
+from cmsgen.api.arguments import count, mapping
+from cmsgen.api.arguments import path as path_argument
 from cmsgen.assembly.global_fe import GlobalFE
 from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES
 from cmsgen.model.loader import load_structure
+from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import Structure
 from cmsgen.spec import MAX_FREQUENCY_HZ, check_maximum
 
@@ -26,17 +31,27 @@ MAC_FLAG = 0.9
 
 
 def _structure(path: str | Path | Structure) -> Structure:
-    return path if isinstance(path, Structure) else load_structure(path)
+    return path if isinstance(path, Structure) else load_structure(path_argument(path, "path"))
+
+
+def _with_sets(structure: Structure, mode_sets: Mapping[str, str] | None) -> Structure:
+    """``structure`` with the ``mode_sets`` overrides (``{COMPONENT: "SET[:NORMAL]"}``,
+    ``--set``: :func:`~cmsgen.model.overrides.with_mode_sets`), checked to be a mapping."""
+    if mode_sets is None:
+        return structure
+    return with_mode_sets(structure, mapping(mode_sets, "mode_sets", 'COMPONENT: "SET[:NORMAL]"'))
 
 
 def _round(t: dict[str, float]) -> dict[str, float]:
     return {k: float(np.round(v, 6)) for k, v in t.items()}
 
 
-def _check_modes(n_modes: int, available: int, key: str = "n_modes") -> None:
+def _check_modes(n_modes: int, available: int, key: str = "n_modes") -> int:
+    n_modes = count(n_modes, key, None)
     if not 1 <= n_modes <= available:
         raise InputError(f"must be between 1 and {available} (the order of the model), got "
                          f"{n_modes}", key=key)
+    return n_modes
 
 
 def _mode_count(n_modes: int | None, available: int, default: int = DEFAULT_MODES,
@@ -56,8 +71,7 @@ def _mode_count(n_modes: int | None, available: int, default: int = DEFAULT_MODE
     (11, '11 modes, not the default 20: the model has only 11 (the order of the model)')
     """
     if n_modes is not None:
-        _check_modes(n_modes, available, key)
-        return n_modes
+        return _check_modes(n_modes, available, key)
     if available < default:
         warnings.warn(f"{available} modes, not the default {default}: the model has only "
                       f"{available} ({what})", UserWarning, stacklevel=3)
@@ -66,8 +80,10 @@ def _mode_count(n_modes: int | None, available: int, default: int = DEFAULT_MODE
 
 
 def _check_cutoff(rigid_hz: float) -> float:
-    if not (np.isfinite(rigid_hz) and rigid_hz > 0):
-        raise InputError(f"must be a frequency > 0 Hz, got {rigid_hz}", key="rigid_hz")
+    if isinstance(rigid_hz, bool) or not isinstance(rigid_hz, numbers.Real) or not (
+            np.isfinite(rigid_hz) and rigid_hz > 0):
+        shown = repr(rigid_hz) if isinstance(rigid_hz, str) else rigid_hz
+        raise InputError(f"must be a frequency > 0 Hz, got {shown}", key="rigid_hz")
     return float(check_maximum(rigid_hz, MAX_FREQUENCY_HZ, "rigid_hz", " Hz"))
 
 

@@ -13,6 +13,7 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
+from cmsgen.api.arguments import count
 from cmsgen.api.common import _structure
 from cmsgen.errors import InputError
 from cmsgen.model.structure import Structure
@@ -86,10 +87,9 @@ def cost(path: str | Path | Structure, *, n_modes: int | None = None, measure: b
     from cmsgen.api.eig import eig
     from cmsgen.api.fe import fe_eig
 
+    n_modes = None if n_modes is None else count(n_modes, "n_modes")
     structure = _structure(path)
     asked, n_modes = n_modes, DEFAULT_COST_MODES if n_modes is None else n_modes
-    if n_modes < 1:
-        raise InputError(f"must be at least 1, got {n_modes}", key="n_modes")
     if columns not in COLUMNS:
         raise InputError(f"must be one of {', '.join(COLUMNS)}, got {columns!r}",
                          key="columns")

@@ -12,6 +12,7 @@ import numpy as np
 
 from cmsgen.analysis.mac import REPEATED_RTOL, pair_modes
 from cmsgen.analysis.zero_modes import classify_modes
+from cmsgen.api.arguments import count, folder, names
 from cmsgen.api.common import (
     MAC_FLAG,
     RIGID_HZ,
@@ -20,12 +21,12 @@ from cmsgen.api.common import (
     _mode_count,
     _round,
     _structure,
+    _with_sets,
 )
 from cmsgen.api.fe import solve_global, warn_zero_modes
 from cmsgen.assembly.global_fe import assemble_global
-from cmsgen.errors import IndefiniteError, InputError, SolverError
+from cmsgen.errors import IndefiniteError, InputError, SolverError, file_prefix
 from cmsgen.geometry.rotations import gimbal_axes
-from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import AXES, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner, open_runner
@@ -131,7 +132,10 @@ def eig(path: str | Path | Structure, n_modes: int | None = None, *, method: str
     if method not in ("I", "II", "III"):
         raise InputError(f"unknown method {method!r}; use I, II or III", key="method")
     rigid_hz = _check_cutoff(rigid_hz)
-    structure = with_mode_sets(_structure(path), mode_sets or {})
+    n_modes = None if n_modes is None else count(n_modes, "n_modes", None)
+    at = names(at, "at")
+    cache_dir = None if cache_dir is None else folder(cache_dir, "cache_dir")
+    structure = _with_sets(_structure(path), mode_sets)
     if method == "III":
         refuse_continuous(structure)
     if method != "III" or at:
@@ -145,7 +149,7 @@ def eig(path: str | Path | Structure, n_modes: int | None = None, *, method: str
     try:
         res = reduced_eigen(model, rigid_hz)
     except IndefiniteError as exc:
-        raise IndefiniteError(f"{structure.path}: {exc.message}", location=exc.location,
+        raise IndefiniteError(f"{file_prefix(structure.path)}{exc.message}", location=exc.location,
                               vector=exc.vector) from None
     t2 = time.perf_counter()
     # the modes found: the order of the model, less any massless coordinates condensed
@@ -201,9 +205,9 @@ def refuse_continuous(structure: Structure) -> None:
     used = {structure.component_of(i).name for i in structure.instances}
     for name in sorted(used):
         if structure.components[name].continuous is not None:
-            raise InputError(f"component {name!r} is continuous (closed-form admissible "
-                             "functions): method III needs its FE matrices; use method I or II",
-                             key="method")
+            raise InputError("a continuous component (closed-form admissible functions): "
+                             "method III needs FE matrices; use method I or II",
+                             file=structure.path, key=f"component.{name}.continuous")
 
 
 def _turns(angles: Mapping[str, float]) -> dict[str, np.ndarray]:
@@ -281,14 +285,14 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str
         raise InputError(f"{', '.join(at)}: the model is singular at this configuration "
                          f"(a joint near gimbal lock, y near ±90°?): {exc}", key="at") from None
     if cond_s > COND_WARN:
-        warn_ill_conditioned(f"{structure.path}: the linearised mass matrix", cond_s,
+        warn_ill_conditioned(f"{file_prefix(structure.path)}the linearised mass matrix", cond_s,
                              "e.g. a joint near gimbal lock, y near ±90°")
     try:
         lam, vec, freq, _ = classify_modes(lam, vec, lin.stiffness, lin.mass, rigid_hz)
     except IndefiniteError as exc:
         x = exc.vector
         j = int(np.argmin(x * (lin.stiffness @ x)))
-        raise IndefiniteError(f"{structure.path}: linearised model (method {method}): "
+        raise IndefiniteError(f"{file_prefix(structure.path)}linearised model (method {method}): "
                               f"{exc.message}", location=f"coordinate {lin.names[j]}",
                               vector=x) from None
     t1 = time.perf_counter()

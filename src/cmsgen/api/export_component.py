@@ -29,12 +29,13 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
+from cmsgen.api.arguments import path as path_argument
+from cmsgen.api.common import _structure
 from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import InputError
 from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.components import build_components, instance_models
-from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
@@ -67,6 +68,7 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
     Examples
     --------
     >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> inst, j, k, m, x = reduced_component(s, "panel")
     >>> inst, j, k.shape, bool(np.allclose(k[:6], 0.0, atol=1e-6 * abs(k).max()))
@@ -136,7 +138,7 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     """
     if str(out).strip() == "":
         raise InputError(f"{str(out)!r} is not a file or folder name", key="out")
-    out = Path(out)
+    out = path_argument(out, "out")
     suffix = out.suffix.lower()
     if suffix == ".op4":
         files = [out, out.with_suffix(".bdf"), out.parent / f"{component}_component.toml"]
@@ -241,7 +243,7 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     """
     source = None if isinstance(path, Structure) else path
     targets = export_targets(out, component, binary=binary, cd_frame=cd_frame, source=source)
-    structure = path if isinstance(path, Structure) else load_structure(path)
+    structure = _structure(path)
     with open_runner(workers, scheduler) as run:
         inst, node, k, m, x = reduced_component(structure, component, run)
     table = targets[-1]

@@ -12,7 +12,8 @@ import numpy as np
 
 from cmsgen.analysis.eigen import EigenResult, eigensolve
 from cmsgen.analysis.sturm import sturm_count
-from cmsgen.api.common import RIGID_HZ, _check_cutoff, _mode_count, locate_fault
+from cmsgen.api.arguments import count
+from cmsgen.api.common import RIGID_HZ, _check_cutoff, _mode_count, _structure, locate_fault
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import (
     IndefiniteError,
@@ -22,12 +23,12 @@ from cmsgen.errors import (
     ModelError,
     NumericalWarning,
     SolverError,
+    file_prefix,
 )
 from cmsgen.fe.checks import FECheck, check_fe
 from cmsgen.fe.condense import condensed_eigensolve
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_component, build_components
-from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 
 __all__ = ["CheckReport", "FEEigReport", "GlobalCheck", "check", "fe_eig", "solve_global",
@@ -105,6 +106,7 @@ def zero_energy_allowance(structure: Structure) -> int:
     Examples
     --------
     >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
     >>> zero_energy_allowance(load_structure(Path(__file__).parents[3] / "models" /
     ...                                      "platform_with_panels.toml"))
     6
@@ -121,6 +123,7 @@ def warn_zero_modes(structure: Structure, n_zero: int, what: str) -> None:
     --------
     >>> from pathlib import Path
     >>> import warnings
+    >>> from cmsgen.model.loader import load_structure
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> with warnings.catch_warnings(record=True) as got:
     ...     warnings.simplefilter("always")
@@ -131,7 +134,8 @@ def warn_zero_modes(structure: Structure, n_zero: int, what: str) -> None:
     """
     allowed = zero_energy_allowance(structure)
     if n_zero > allowed:
-        warnings.warn(f"{structure.path}: {what}: {n_zero} zero-frequency modes, the supports "
+        warnings.warn(f"{file_prefix(structure.path)}"
+                      f"{what}: {n_zero} zero-frequency modes, the supports "
                       f"and free joint axes allow {allowed}: a mechanism or disconnected parts "
                       "(cmsgen check locates it)", NumericalWarning, stacklevel=2)
 
@@ -155,10 +159,10 @@ def _global_check(gfe: GlobalFE, delta: float) -> GlobalCheck:
     return GlobalCheck(neg, zero, allowed, delta, where)
 
 
-def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool = False,
-          allow_indefinite: bool = False,
+def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
+          allow_mechanism: bool = False, allow_indefinite: bool = False,
           switch_names: Mapping[str, str] | None = None) -> CheckReport:
-    """Validate a structure file and every referenced matrix.
+    """Validate a structure file (or a loaded structure) and every referenced matrix.
 
     Every component is checked (symmetry, rigid-body null space, Sturm counts at the
     rigid-body cut-off ``rigid_hz``, mass properties: :func:`cmsgen.fe.checks.check_fe`); the
@@ -191,7 +195,7 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
     t0 = time.perf_counter()
     with warnings.catch_warnings():       # unused components: validated here, not ignored
         warnings.simplefilter("ignore", InputWarning)
-        structure = load_structure(path)
+        structure = _structure(path)
     fes = build_components(structure)
     for name in sorted(set(structure.components) - set(fes)):
         build_component(structure, name)      # no instance uses it: validated all the same
@@ -228,7 +232,7 @@ def check(path: str | Path, *, rigid_hz: float = RIGID_HZ, allow_mechanism: bool
         names.update(switch_names or {})
         switch = {"mechanism": f" ({names['allow_mechanism']} accepts it)",
                   "indefinite": f" ({names['allow_indefinite']} accepts it)", "mass": ""}
-        raise _ERRORS[fatal[0][0]](f"{structure.path}: " + "; ".join(
+        raise _ERRORS[fatal[0][0]](f"{file_prefix(structure.path)}" + "; ".join(
             msg + switch[k] for k, msg in fatal))
     return CheckReport(structure, fes, checks, gfe,
                        {"load": t1 - t0, "checks": t2 - t1, "assemble": t3 - t2,
@@ -261,7 +265,8 @@ def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,
     """
     rigid_hz = _check_cutoff(rigid_hz)
     t0 = time.perf_counter()
-    structure = path if isinstance(path, Structure) else load_structure(path)
+    n_modes = None if n_modes is None else count(n_modes, "n_modes", None)
+    structure = _structure(path)
     gfe = assemble_global(structure)
     t1 = time.perf_counter()
     if n_modes is not None and not 1 <= n_modes < gfe.n_dof:
@@ -270,9 +275,9 @@ def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,
     try:
         result = solve_global(gfe, n_modes, rigid_hz)
     except ModelError as exc:
-        if str(structure.path) in str(exc):
+        if structure.path is not None and str(structure.path) in str(exc):
             raise
-        raise type(exc)(f"{structure.path}: global FE model: {exc}") from None
+        raise type(exc)(f"{file_prefix(structure.path)}global FE model: {exc}") from None
     warn_zero_modes(structure, result.n_rigid(), "global FE model")
     t2 = time.perf_counter()
     timing = {"assemble": t1 - t0, **result.timing_s, "total": t2 - t0}
@@ -287,6 +292,7 @@ def solve_global(gfe: GlobalFE, n_modes: int, rigid_hz: float = RIGID_HZ) -> Eig
     Examples
     --------
     >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
     >>> solve_global(assemble_global(s), 3).n_rigid()
     0
@@ -296,5 +302,5 @@ def solve_global(gfe: GlobalFE, n_modes: int, rigid_hz: float = RIGID_HZ) -> Eig
                                     zero_bound=gfe.zero_bound)
     except IndefiniteError as exc:
         where = None if exc.vector is None else locate_fault(gfe, exc.vector)
-        raise IndefiniteError(f"{gfe.structure.path}: global FE model: {exc.message}",
+        raise IndefiniteError(f"{file_prefix(gfe.structure.path)}global FE model: {exc.message}",
                               location=where, vector=exc.vector) from None

@@ -15,9 +15,11 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from cmsgen.api.arguments import names
+from cmsgen.api.arguments import path as path_argument
+from cmsgen.api.common import _structure
 from cmsgen.errors import InputError
 from cmsgen.export.fmu.archive import VERSIONS, FmuVariables, build_fmu
-from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
@@ -86,6 +88,9 @@ def check_values(start: Mapping[str, float] | None = None,
     cmsgen.errors.InputError: start: the start value of 'mast:eta1' must be a finite number, \
 got inf
     """
+    for key, table in (("start", start), ("nominal", nominal)):
+        if table is not None and not isinstance(table, Mapping):
+            raise InputError(f"give {{NAME: VALUE}}, got {table!r}", key=key)
     for name, value in (start or {}).items():
         if not _is_number(value) or not math.isfinite(value):
             raise InputError(f"the start value of {name!r} must be a finite number, got "
@@ -111,6 +116,7 @@ def default_inputs(structure: Structure) -> list[str]:
     --------
     >>> import dataclasses
     >>> from cmsgen.model.structure import AxisKind
+    >>> from cmsgen.model.loader import load_structure
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> free, locked = AxisKind.FREE, AxisKind.LOCKED
     >>> left = dataclasses.replace(s.attachments[0], axes=(free, locked, free))
@@ -167,9 +173,11 @@ def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] 
     if version not in VERSIONS:
         raise InputError(f"FMI version {version!r} is not one of {', '.join(VERSIONS)}",
                          key="version")
-    out = check_fmu_path(out)
+    out = check_fmu_path(path_argument(out, "out"))
+    inputs = None if inputs is None else list(names(inputs, "inputs"))
+    outputs = None if outputs is None else list(names(outputs, "outputs"))
     check_values(start, nominal)          # before the library is built: they go into C
-    structure = path if isinstance(path, Structure) else load_structure(path)
+    structure = _structure(path)
     if inputs is None:
         inputs = default_inputs(structure)
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-gen-") as tmp:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -13,9 +13,10 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.frf import QUANTITIES, frf_direct, frf_modal
-from cmsgen.api.common import _check_modes, _round, _structure
+from cmsgen.api.arguments import check_load, names
+from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
-from cmsgen.errors import InputError, NumericalWarning
+from cmsgen.errors import InputError, NumericalWarning, file_prefix
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -108,9 +109,13 @@ def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
 def frf(path: str | Path | Structure, forces: Sequence[str | Load],
         responses: Sequence[str | DofAddress], fmin: float, fmax: float, points: int, *,
         modal: int | None = None, quantity: str = "displacement",
-        compare_fe: bool = False, workers: int | Runner | None = None,
-        scheduler: str | None = None) -> FrfReport:
+        compare_fe: bool = False, mode_sets: Mapping[str, str] | None = None,
+        workers: int | Runner | None = None, scheduler: str | None = None) -> FrfReport:
     """Frequency response of the synthesised model, direct (V-82) or modal (V-87).
+
+    ``forces`` and ``responses`` are lists (of ``INSTANCE:NODE:DOF[:AMP[:PHASE]]`` strings or
+    :class:`Load` objects, of ``INSTANCE:NODE:DOF`` strings or :class:`DofAddress` objects);
+    ``mode_sets`` overrides component mode sets as :func:`~cmsgen.api.eig` does (``--set``).
 
     The component reductions and the blocks of frequencies (of the low-order model, and with
     ``compare_fe`` of the global FE model) are tasks of ``workers`` processes or the Dask
@@ -127,16 +132,18 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     if quantity not in QUANTITIES:
         raise InputError(f"must be one of {', '.join(QUANTITIES)}, got {quantity!r}",
                          key="quantity")
+    forces = names(forces, "forces", (str, Load))
+    responses = names(responses, "responses", (str, DofAddress))
     if not forces:
         raise InputError("at least one force is needed", key="forces")
     if not responses:
         raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
-    loads = [f if isinstance(f, Load) else parse_force(f) for f in forces]
+    loads = [check_load(f) if isinstance(f, Load) else parse_force(f) for f in forces]
     outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)
     t0 = time.perf_counter()
-    structure = _structure(path)
+    structure = _with_sets(_structure(path), mode_sets)
     with open_runner(workers, scheduler) as run:
         return _frf(structure, loads, outs, freq, modal, quantity, compare_fe, run, t0)
 
@@ -178,7 +185,7 @@ def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
             modes.update(int(k) + 1 for k in hit)
     if near:
         listed = ", ".join(str(k) for k in sorted(modes))
-        warnings.warn(f"{model.structure.path}: {len(near)} frequency(ies) of the sweep "
+        warnings.warn(f"{file_prefix(model.structure.path)}{len(near)} frequency(ies) of the sweep "
                       f"(first {near[0]:.9g} Hz) at an undamped natural frequency (mode(s) "
                       f"{listed}, on which no damping acts): the response there is unbounded "
                       "and the value shown is round-off; add damping or move the sweep",

@@ -36,9 +36,10 @@ from pathlib import Path
 import numpy as np
 
 from cmsgen.analysis.zero_modes import RIGID_HZ
+from cmsgen.api.arguments import count
 from cmsgen.api.common import DEFAULT_MODES, _structure
 from cmsgen.assembly.placement import place_instances
-from cmsgen.errors import InputError, NumericalWarning
+from cmsgen.errors import InputError, NumericalWarning, file_prefix
 from cmsgen.model.components import build_components, instance_fe, modes_fe
 from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import Structure
@@ -117,6 +118,7 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
     >>> rep.instance, np.round(rep.sets["fixed"], 4).tolist()
     ('panel_left', [1.6217, 1.6217, 10.1615])
     """
+    n_modes = None if n_modes is None else count(n_modes, "n_modes", None)
     structure = _structure(path)
     inst = component_instance(structure, component)
     if mode_set is not None and mode_set not in SPECTRUM_SETS:
@@ -149,7 +151,8 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
     if any(zero.values()):
         where = ", ".join(f"{k} in the {name}-interface eigenproblem"
                           for name, k in zero.items() if k)
-        warnings.warn(f"{structure.path}: component {component!r}: zero-frequency normal "
+        warnings.warn(f"{file_prefix(structure.path)}"
+                      f"component {component!r}: zero-frequency normal "
                       f"modes (below {RIGID_HZ:g} Hz) besides the rigid-body modes the held "
                       f"nodes allow ({where}): a mechanism or a part connected to nothing "
                       "(cmsgen check locates it); listed at 0 Hz", NumericalWarning,

@@ -7,12 +7,13 @@ outputs, damping and the two forms are described there).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from cmsgen.api.common import _structure
+from cmsgen.api.arguments import count, names, number
+from cmsgen.api.common import _structure, _with_sets
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 
@@ -63,12 +64,15 @@ def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Se
                 *, at: Sequence[str] = (), modal_damping: float | None = None,
                 structural: bool = True, truncate: int | None = None,
                 form: str = "physical", cache: ModeSetCache | None = None,
+                mode_sets: Mapping[str, str] | None = None,
                 workers: int | Runner | None = None, scheduler: str | None = None) -> SsReport:
     """A, B, C, D of the linear model of a structure (module docstring) as a StateSpace.
 
     ``at`` holds ``"NAME:AXIS=DEG"`` items (:func:`cmsgen.symbolic.linear.parse_at`); an
     :class:`~cmsgen.errors.InputError` names the parameter at fault as its key
-    (``inputs``, ``outputs``, ``at``, ``form``). The component reductions run on ``workers``
+    (``inputs``, ``outputs``, ``at``, ``form``; ``inputs``, ``outputs`` and ``at`` are lists,
+    a plain string is refused). ``mode_sets`` overrides component mode sets as
+    :func:`~cmsgen.api.eig` does (``--set``). The component reductions run on ``workers``
     processes or the Dask ``scheduler`` (:mod:`cmsgen.runtime.cluster`).
 
     Examples
@@ -94,13 +98,19 @@ def state_space(path: str | Path | Structure, inputs: Sequence[str], outputs: Se
     ...
     cmsgen.errors.InputError: outputs: at least one output is needed
     """
+    inputs, outputs = names(inputs, "inputs"), names(outputs, "outputs")
+    at = names(at, "at")
+    if modal_damping is not None:
+        modal_damping = number(modal_damping, "modal_damping")
+    truncate = None if truncate is None else count(truncate, "truncate", None)
+
     from cmsgen.export.statespace.structure_ss import linear_system
     from cmsgen.symbolic.linear import parse_at
 
-    structure = _structure(path)
+    structure = _with_sets(_structure(path), mode_sets)
     angles = parse_at(list(at), structure)
     with open_runner(workers, scheduler) as run:
         sys, model, modal = linear_system(
-            structure, inputs, outputs, angles, modal_damping=modal_damping,
+            structure, list(inputs), list(outputs), angles, modal_damping=modal_damping,
             structural=structural, truncate=truncate, form=form, cache=cache, runner=run)
     return SsReport(sys, model, angles, form, modal, truncate)

@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import dataclasses
+import numbers
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from cmsgen.api.common import _mode_count, _round, _structure
+from cmsgen.api.arguments import count, names
+from cmsgen.api.common import _mode_count, _round, _structure, _with_sets
 from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.model.structure import AXES, Attachment, Structure
@@ -90,12 +92,14 @@ class SweepReport:
 
 
 def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence[float] | str,
-          n_modes: int | None = None, *, workers: int | Runner | None = None,
-          scheduler: str | None = None) -> SweepReport:
+          n_modes: int | None = None, *, mode_sets: Mapping[str, str] | None = None,
+          workers: int | Runner | None = None, scheduler: str | None = None) -> SweepReport:
     """Turn attachment ``attach`` about its own ``axis`` by each angle (degrees, from its
     nominal orientation) and re-synthesise (VI-2-5-4); the lowest ``n_modes`` at each angle
     (None: :data:`~cmsgen.api.common.DEFAULT_MODES`, or all the model has if fewer, with a
     warning). Each angle gives the frequencies of a fresh ``eig`` of the turned structure.
+    ``angles`` is ``"START:STOP:STEP"`` (:func:`parse_angles`) or a non-empty list of numbers;
+    ``mode_sets`` overrides component mode sets as :func:`~cmsgen.api.eig` does (``--set``).
 
     The mode sets of the nominal synthesis are reused, except those that depend on the
     attachment's orientation, which are recomputed at every angle where they change
@@ -118,14 +122,15 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
     >>> rep.cms_hz.shape, rep.recomputed
     ((2, 8), ())
     """
-    ang = parse_angles(angles) if isinstance(angles, str) else np.asarray(angles, float)
-    if ang.size and not (np.all(np.isfinite(ang)) and np.abs(ang).max() <= MAX_ANGLE_DEG):
+    ang = parse_angles(angles) if isinstance(angles, str) else _angle_list(angles)
+    if not (np.all(np.isfinite(ang)) and np.abs(ang).max() <= MAX_ANGLE_DEG):
         raise InputError(f"every angle must be finite and within ±{MAX_ANGLE_DEG:g} deg",
                          key="angles")
+    n_modes = None if n_modes is None else count(n_modes, "n_modes", None)
     if axis not in AXES:
         raise InputError(f"must be one of x, y, z, got {axis!r}", key="axis")
     t0 = time.perf_counter()
-    structure = _structure(path)
+    structure = _with_sets(_structure(path), mode_sets)
     att = structure.attachment_for_option(attach, "attach")
     with open_runner(workers, scheduler) as run:
         with stage("component reductions and synthesis"):
@@ -148,6 +153,18 @@ def sweep(path: str | Path | Structure, attach: str, axis: str, angles: Sequence
               "total": t2 - t0}
     return SweepReport(attach, axis, ang, np.array(rows).reshape(ang.size, n_modes),
                        _round(timing), recomputed)
+
+
+def _angle_list(angles: object) -> np.ndarray:
+    """``angles`` (a list of numbers, or an array) as a float array; none, or not numbers,
+    is an :class:`InputError` keyed ``angles``."""
+    if isinstance(angles, np.ndarray):
+        angles = angles.tolist() if angles.ndim == 1 else angles
+    values = names(angles, "angles", numbers.Real) if angles is not None else None
+    if not values or any(isinstance(v, bool) for v in values):
+        raise InputError(f"give START:STOP:STEP or a non-empty list of angles in degrees, got "
+                         f"{angles!r}", key="angles")
+    return np.asarray(values, float)
 
 
 def _turned(att: Attachment, axis: str, degrees: float) -> Attachment:
@@ -194,7 +211,6 @@ def criterion(path: str | Path | Structure, n_modes: int = 12, *,
     >>> [(c.instance, c.level, len(c.comparison())) for c in out]
     [('platform', 'high', 4)]
     """
-    if n_modes < 1:
-        raise InputError(f"must be at least 1, got {n_modes}", key="n_modes")
+    n_modes = count(n_modes, "n_modes")
     with open_runner(workers, scheduler) as run:
         return local_deformation(_structure(path), n_modes=n_modes, runner=run)

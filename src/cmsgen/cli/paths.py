@@ -11,8 +11,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from cmsgen.api.arguments import folder
 from cmsgen.errors import InputError
-from cmsgen.tempfiles import check_target, writable_ancestor
+from cmsgen.tempfiles import check_target
 
 __all__ = ["check_output_dir", "check_output_file", "check_plot_format"]
 
@@ -41,6 +42,7 @@ def check_output_file(path: str | Path, option: str) -> Path:
 
 def check_output_dir(path: str | Path, option: str) -> Path:
     """Refuse an output folder that cannot be created or written: a file, under a file, …
+    (:func:`cmsgen.api.arguments.folder`, as the API refuses its ``cache_dir``).
 
     Examples
     --------
@@ -54,16 +56,7 @@ def check_output_dir(path: str | Path, option: str) -> Path:
     ...
     cmsgen.errors.InputError: -o: cannot use ...f as a folder: it is a file
     """
-    if str(path).strip() == "":
-        raise InputError(f"{str(path)!r} is not a folder name", key=option)
-    path = Path(path)
-    if path.exists() and not path.is_dir():
-        raise InputError(f"cannot use {path} as a folder: it is a file", key=option)
-    if path.is_dir():
-        writable_ancestor(path / "x", option)
-    else:
-        writable_ancestor(path, option)
-    return path
+    return folder(path, option)            # the API's check of its folders (``cache_dir``)
 
 
 def check_plot_format(path: str | Path, option: str = "--plot") -> str:

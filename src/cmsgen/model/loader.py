@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from cmsgen.errors import InputError, InputWarning
+from cmsgen.errors import InputError, InputWarning, file_prefix
 from cmsgen.fe.model import DOF_NAMES
 from cmsgen.memory import check_memory, dense_bytes
 from cmsgen.model.attachments import NAME_PATTERN, read_attachments
@@ -199,7 +199,8 @@ generated symbols)
                     for i, t in enumerate(_array(data, "output")))
     used = {root, *(a.component for a in attachments)}
     for n in sorted(set(components) - used):
-        warnings.warn(f"{path}: component.{n}: no instance uses it (neither root nor any "
+        warnings.warn(f"{file_prefix(path)}"
+                      f"component.{n}: no instance uses it (neither root nor any "
                       "[[attach]] names it): ignored, and checked only by cmsgen check",
                       InputWarning, stacklevel=2)
     return Structure(name, root, components, attachments, clamped, payloads, loads, outputs,

@@ -31,7 +31,7 @@ import scipy.sparse as sp
 
 from cmsgen.analysis.eigen import eigensolve
 from cmsgen.assembly.placement import place_instances
-from cmsgen.errors import NumericalWarning
+from cmsgen.errors import NumericalWarning, file_prefix
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.zero_energy import data_zero_bound
 from cmsgen.model.components import build_components, instance_fe
@@ -260,7 +260,8 @@ def local_deformation(structure: Structure, fes: Mapping[str, FEModel] | None = 
     spectra = dict(zip(needed, found, strict=True))
     short = {i: f.size for i, f in spectra.items() if f.size < n_modes}
     if short:
-        warnings.warn(f"{structure.path}: criterion: fewer flexible modes than the {n_modes} "
+        warnings.warn(f"{file_prefix(structure.path)}"
+                      f"criterion: fewer flexible modes than the {n_modes} "
                       "asked, compared as far as they go: " + ", ".join(
                           f"{i} {k}" for i, k in short.items()), NumericalWarning, stacklevel=2)
 

@@ -22,7 +22,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes, frequencies_hz, roundoff
-from cmsgen.errors import IndefiniteError, ModelError, NumericalWarning, SolverError
+from cmsgen.errors import IndefiniteError, ModelError, NumericalWarning, SolverError, file_prefix
 from cmsgen.fe.condense import condensed_eigh
 from cmsgen.runtime.threads import small_dense
 from cmsgen.synthesis.dofmap import physical_shapes
@@ -267,7 +267,8 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
     else:
         lam, vec, cond, cond_s = scaled_eigh(model.stiffness, model.mass)
         if cond_s > COND_WARN:
-            warn_ill_conditioned(f"{model.structure.path}: the low-order mass matrix", cond_s,
+            warn_ill_conditioned(f"{file_prefix(model.structure.path)}"
+                                 "the low-order mass matrix", cond_s,
                                  "e.g. a payload far heavier than the structure")
     try:
         lam, vec, _, bound = classify_modes(lam, vec, model.stiffness, model.mass, rigid_hz,

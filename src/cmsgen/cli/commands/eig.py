@@ -24,7 +24,7 @@ __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.eig` (keys of its input errors).
 FLAGS = {"n_modes": "--modes", "method": "--method", "at": "--at", "rigid_hz": "--rigid-cutoff",
-         **SET_FLAGS, **CLUSTER_FLAGS}
+         "cache_dir": "--cache", **SET_FLAGS, **CLUSTER_FLAGS}
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -21,7 +21,7 @@ from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
 from cmsgen.cli.paths import check_output_file, check_plot_format
 from cmsgen.cli.sets import FLAGS as SET_FLAGS
-from cmsgen.cli.sets import add_set_option, structure_with_sets
+from cmsgen.cli.sets import add_set_option, mode_sets
 
 __all__ = ["FLAGS", "register", "run", "write_csv", "write_plot"]
 
@@ -112,9 +112,10 @@ def run(args: argparse.Namespace) -> int:
         check_output_file(args.plot, "--plot")
         check_plot_format(args.plot)
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
-        rep = api.frf(structure_with_sets(args), args.force, args.response, args.fmin,
-                      args.fmax, args.points, modal=args.modal, quantity=args.quantity,
-                      compare_fe=args.compare_fe, **cluster_arguments(args))
+        rep = api.frf(args.file, args.force, args.response, args.fmin, args.fmax,
+                      args.points, modal=args.modal, quantity=args.quantity,
+                      compare_fe=args.compare_fe, mode_sets=mode_sets(args),
+                      **cluster_arguments(args))
     if args.csv:
         write_csv(rep, args.csv)
     if args.plot:

@@ -17,7 +17,7 @@ from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.paths import check_output_file
 from cmsgen.cli.sets import FLAGS as SET_FLAGS
-from cmsgen.cli.sets import add_set_option, structure_with_sets
+from cmsgen.cli.sets import add_set_option, mode_sets
 from cmsgen.errors import InputError
 
 __all__ = ["FLAGS", "register", "run"]
@@ -73,9 +73,10 @@ def run(args: argparse.Namespace) -> int:
     from cmsgen.export.statespace.first_order import write_ss
 
     with flag_keys(FLAGS):
-        rep = state_space(structure_with_sets(args), args.input, args.output, at=args.at,
+        rep = state_space(args.file, args.input, args.output, at=args.at,
                           modal_damping=args.modal_damping, structural=not args.no_structural,
-                          truncate=args.truncate, form=args.form, **cluster_arguments(args))
+                          truncate=args.truncate, form=args.form, mode_sets=mode_sets(args),
+                          **cluster_arguments(args))
         path = write_ss(args.out, rep.system)
     if args.json:
         emit_json(rep.to_json([str(path)]))

@@ -17,7 +17,7 @@ from cmsgen.cli.common import (
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
 from cmsgen.cli.sets import FLAGS as SET_FLAGS
-from cmsgen.cli.sets import add_set_option, structure_with_sets
+from cmsgen.cli.sets import add_set_option, mode_sets
 
 __all__ = ["FLAGS", "register", "run"]
 
@@ -48,8 +48,8 @@ def run(args: argparse.Namespace) -> int:
     """Sweep and print one row of frequencies per angle (or the contract's JSON)."""
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
         angles = api.parse_angles(args.angles)
-        rep = api.sweep(structure_with_sets(args), args.attach, args.axis, angles, args.modes,
-                        **cluster_arguments(args))
+        rep = api.sweep(args.file, args.attach, args.axis, angles, args.modes,
+                        mode_sets=mode_sets(args), **cluster_arguments(args))
     if args.json:
         emit_json(rep.to_json())
         return 0
