@@ -91,6 +91,8 @@ REFUSED = [
                                           1.0, 2.0, 2), "forces", "amplitude must be a finite"),
     ("frf-load-str", lambda p, t: api.frf(p, [Load(DofAddress("b1", 5, "uz"), "2")], IO, 1.0,
                                           2.0, 2), "forces", "got '2'"),
+    ("frf-response-dof", lambda p, t: api.frf(p, IO, [DofAddress("b1", 5, "uq")], 1.0, 2.0,
+                                              2), "responses", "unknown DOF 'uq'"),
     ("frf-load-no-dof", lambda p, t: api.frf(p, [Load(DofAddress("b1", 5))], IO, 1.0, 2.0, 2),
      "forces", "INSTANCE:NODE:DOF"),
 ]

@@ -140,7 +140,8 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
         raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
     loads = [check_load(f) if isinstance(f, Load) else parse_force(f) for f in forces]
-    outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
+    outs = tuple(parse_dof_address(str(r), "responses", need_dof=False)   # checked as text
+                 if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)
     t0 = time.perf_counter()
     structure = _with_sets(_structure(path), mode_sets)
