@@ -163,3 +163,11 @@ def test_rigid_cutoff_above_flexible_modes_names_them(write_toml, command):
     assert not any("mechanism" in t for t in text), text
     assert any(f"3 mode(s) at {flex[0]:.4g} … {flex[2]:.4g} Hz are below the rigid-body "
                f"cut-off {cut:g} Hz" in t for t in text), text
+
+
+def test_check_takes_a_loaded_structure(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text(two_beam_toml())
+    from_file, loaded = api.check(f), api.check(load_structure(f))
+    assert loaded.global_fe.n_dof == from_file.global_fe.n_dof
+    assert loaded.global_check == from_file.global_check

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -15,9 +15,10 @@ import scipy.sparse.linalg as spla
 from cmsgen.analysis.frf import QUANTITIES, frf_direct
 from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.analysis.resonance import undamped_at
-from cmsgen.api.common import _check_modes, _round, _structure
+from cmsgen.api.arguments import check_load, names
+from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
-from cmsgen.errors import InputError, NumericalWarning, SolverError
+from cmsgen.errors import InputError, NumericalWarning, SolverError, file_prefix
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -130,9 +131,13 @@ def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
 def frf(path: str | Path | Structure, forces: Sequence[str | Load],
         responses: Sequence[str | DofAddress], fmin: float, fmax: float, points: int, *,
         modal: int | None = None, quantity: str = "displacement",
-        compare_fe: bool = False, workers: int | Runner | None = None,
-        scheduler: str | None = None) -> FrfReport:
+        compare_fe: bool = False, mode_sets: Mapping[str, str] | None = None,
+        workers: int | Runner | None = None, scheduler: str | None = None) -> FrfReport:
     """Frequency response of the synthesised model, direct (V-82) or modal (V-87).
+
+    ``forces`` and ``responses`` are lists (of ``INSTANCE:NODE:DOF[:AMP[:PHASE]]`` strings or
+    :class:`Load` objects, of ``INSTANCE:NODE:DOF`` strings or :class:`DofAddress` objects);
+    ``mode_sets`` overrides component mode sets as :func:`~cmsgen.api.eig` does (``--set``).
 
     The component reductions and the blocks of frequencies (of the low-order model, and with
     ``compare_fe`` of the global FE model) are tasks of ``workers`` processes or the Dask
@@ -149,17 +154,20 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     if quantity not in QUANTITIES:
         raise InputError(f"must be one of {', '.join(QUANTITIES)}, got {quantity!r}",
                          key="quantity")
+    forces = names(forces, "forces", (str, Load))
+    responses = names(responses, "responses", (str, DofAddress))
     if not forces:
         raise InputError("at least one force is needed", key="forces")
     if not responses:
         raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
     modal = None if modal is None else _integer(modal, "modal")
-    loads = [f if isinstance(f, Load) else parse_force(f) for f in forces]
-    outs = tuple(r if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
+    loads = [check_load(f) if isinstance(f, Load) else parse_force(f) for f in forces]
+    outs = tuple(parse_dof_address(str(r), "responses", need_dof=False)   # checked as text
+                 if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)
     t0 = time.perf_counter()
-    structure = _structure(path)
+    structure = _with_sets(_structure(path), mode_sets)
     with open_runner(workers, scheduler) as run:
         return _frf(structure, loads, outs, freq, modal, quantity, compare_fe, run, t0)
 
@@ -210,7 +218,7 @@ def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
             modes.update(int(k) + 1 for k in hit)
     if near:
         listed = ", ".join(str(k) for k in sorted(modes))
-        warnings.warn(f"{model.structure.path}: {len(near)} frequency(ies) of the sweep "
+        warnings.warn(f"{file_prefix(model.structure.path)}{len(near)} frequency(ies) of the sweep "
                       f"(first {near[0]:.9g} Hz) at an undamped natural frequency (mode(s) "
                       f"{listed}, on which no damping acts): the response there is unbounded "
                       "and the value shown is round-off; add damping or move the sweep",
@@ -226,13 +234,14 @@ def _warn_fe_undamped(structure: Structure, gfe: GlobalFE, freq: np.ndarray) -> 
             at, fn = undamped_at(gfe.stiffness, gfe.mass, gfe.structural, gfe.viscous, freq,
                                  RESONANCE_RTOL)
     except SolverError as exc:
-        warnings.warn(f"{structure.path}: whether a frequency of the sweep is at an undamped "
+        warnings.warn(f"{file_prefix(structure.path)}"
+                      f"whether a frequency of the sweep is at an undamped "
                       f"natural frequency of the global FE model was not checked ({exc})",
                       NumericalWarning, stacklevel=3)
         return
     if at:
         listed = ", ".join(f"{f:.9g}" for f in fn)
-        warnings.warn(f"{structure.path}: {len(at)} frequency(ies) of the sweep (first "
+        warnings.warn(f"{file_prefix(structure.path)}{len(at)} frequency(ies) of the sweep (first "
                       f"{at[0]:.9g} Hz) at an undamped natural frequency of the global FE model "
                       f"({listed} Hz, on which no damping acts): its response there (the FE "
                       "values) is unbounded and the value shown is round-off; add damping or "

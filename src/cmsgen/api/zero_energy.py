@@ -10,7 +10,7 @@ import warnings
 import numpy as np
 
 from cmsgen.analysis.zero_modes import RIGID_HZ, cutoff_zeros
-from cmsgen.errors import NumericalWarning
+from cmsgen.errors import NumericalWarning, file_prefix
 from cmsgen.model.structure import Structure
 
 __all__ = ["warn_zero_modes", "zero_energy_allowance"]
@@ -58,10 +58,12 @@ def warn_zero_modes(structure: Structure, n_zero: int, what: str, *,
     if eigenvalues is not None:
         n_zero, note = cutoff_zeros(eigenvalues, rigid_hz, bound)
         if note:
-            warnings.warn(f"{structure.path}: {what}: {note}", NumericalWarning, stacklevel=2)
+            warnings.warn(f"{file_prefix(structure.path)}"
+                          f"{what}: {note}", NumericalWarning, stacklevel=2)
     allowed = zero_energy_allowance(structure)
     if n_zero > allowed:
-        warnings.warn(f"{structure.path}: {what}: {n_zero} zero-frequency modes, the supports "
+        warnings.warn(f"{file_prefix(structure.path)}"
+                      f"{what}: {n_zero} zero-frequency modes, the supports "
                       f"and free joint axes allow {allowed}: a mechanism or disconnected parts "
                       "(cmsgen check names a component's disconnected parts)", NumericalWarning,
                       stacklevel=2)
