@@ -234,7 +234,8 @@ def test_continuous_section_says_what_the_commands_do(tmp_path, capsys):
                     + "\n" + text)
     assert main(["eig", str(path), "--quiet"]) == 2
     err = capsys.readouterr().err
-    assert "--method: " in err and " ".join(quoted.group(1).split()) in err
+    assert f"{path}: component.rod.continuous: " in err
+    assert " ".join(quoted.group(1).split()) in err
     for argv in (["fe-eig", "--modes", "4"],
                  ["frf", "--force", "arm:9:uz", "--response", "arm:9:uz", "--fmin", "1",
                   "--fmax", "2", "--points", "2"]):

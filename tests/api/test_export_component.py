@@ -72,6 +72,22 @@ def test_op4_round_trip(tmp_path: Path, original, angles) -> None:
     assert_same_synthesis(original, synthesise(with_given_panel(rep.files[-1])))
 
 
+@pytest.mark.parametrize("out", ["panel.op4", "panel"], ids=["op4", "matrix-market"])
+def test_a_component_reduced_to_its_boundary_reads_back(tmp_path: Path, out) -> None:
+    """normal = 0: boundary DOFs and no modal coordinate. The OP4's bdf has the ASET grid and
+    no SPOINT, and was read as a plain FE model, so check and eig refused it as 'not a
+    reduced component'; its synthesis equals the original's."""
+    pytest.importorskip("pyNastran")
+    data = tomllib.loads(MODEL.read_text())
+    data["component"]["panel"]["modes"] = {"set": "fixed", "normal": 0}
+    source = parse_structure(data, tmp_path)
+    rep = export_component(source, "panel", tmp_path / out)
+    data["component"]["panel"] = tomllib.loads(rep.files[-1].read_text())["component"]["panel"]
+    assert data["component"]["panel"]["modes"]["set"] == "given"
+    assert_same_synthesis(synthesise(source),
+                          synthesise(parse_structure(data, rep.files[-1].parent)))
+
+
 @pytest.mark.parametrize("normal", [0, 4], ids=["rigid-only", "with-modes"])
 def test_rigid_rows_of_k_are_exact_zeros(tmp_path: Path, normal) -> None:
     """K Φ_r = 0 for a free component: K_r's rigid rows and columns are written as exact

@@ -816,6 +816,8 @@ CASES = [
     C("eig-bad-file", ("eig", "none.toml"), ("none.toml", "not found")),
     C("eig-workers-zero", ("eig", S, "--workers", "0"), ("--workers", "integer >= 1", "'0'")),
     # 100,000 local workers hung the run (a LocalCluster of that many processes)
+    C("attach-name-trailing-newline", CHECK, (S, "attach[0].name", "a letter or _ first"),
+      base('name = "arm1"', 'name = "arm1\\n"')),
     C("attach-name-digit-first", CHECK, (S, "attach[0].name", "'1b'", "a letter or _ first"),
       base('name = "arm1"', 'name = "1b"')),
     C("eig-workers-huge", ("eig", S, "--workers", "100000"),

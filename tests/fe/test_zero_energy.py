@@ -63,7 +63,9 @@ def test_the_bound_holds_the_rigid_eigenvalues_and_no_flexible_one(tmp_path, dig
     (np.array([0.1, 2.0 / 3.0, -7.25e9]), DOUBLE),
     (np.float32([0.1, 2.0 / 3.0, -7.25e9]).astype(float), SINGLE),
     (np.array([1.234567e3, -2.5e-7, 9.999999e12]), 5e-7),
-    (np.array([1.5, -2.25]), SINGLE),                        # exact binary fractions
+    # short decimals are float32 numbers too, so no sign of single precision: the decimal
+    # rule (3 digits); only values that are not short decimals show float32 storage
+    (np.array([1.5, -2.25]), 0.005),
     (np.array([0.1, 0.25, -30.0]), 0.05),                    # one or two digits
     (np.array([1.23456789012e-3, 5.0]), 5e-12),
     (np.array([1.234567890123e-3, 5.0]), DOUBLE),            # beyond 12 digits

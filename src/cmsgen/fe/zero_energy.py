@@ -115,8 +115,9 @@ RIGID_TOL = 1e-6
 
 
 def binary_precision(values: np.ndarray) -> float:
-    """2⁻²⁴ when every nonzero finite value is a float32 (data once stored in single
-    precision, whatever digits they were written with later), else 2⁻⁵³.
+    """2⁻²⁴ when every nonzero finite value is a float32 and one at least is not a short
+    decimal (data once stored in single precision, whatever digits they were written with
+    later; :func:`_short_decimal`), else 2⁻⁵³.
 
     Examples
     --------
@@ -124,12 +125,24 @@ def binary_precision(values: np.ndarray) -> float:
     True
     >>> binary_precision(np.array([0.1, 2.1e8])) == DOUBLE
     True
+    >>> binary_precision(np.array([2.1e8, 6.804e6, 42000.0])) == DOUBLE   # round doubles
+    True
     """
     v = np.asarray(values, dtype=float)
     v = v[(v != 0.0) & np.isfinite(v)]
     with np.errstate(over="ignore"):          # above 3.4e38: inf, not a float32
         single = bool(v.size) and np.array_equal(v.astype(np.float32).astype(float), v)
-    return SINGLE if single else DOUBLE
+    return SINGLE if single and np.any(~_short_decimal(v)) else DOUBLE
+
+
+def _short_decimal(v: np.ndarray) -> np.ndarray:
+    """Whether each nonzero finite value is a decimal of at most 9 significant digits (to
+    1e-12): round engineering values (2.1e8, 6.804e6, 42000) are float32 numbers too, so
+    only a value that is not short (0.1 stored in single precision: 0.10000000149011612)
+    shows data once stored as float32."""
+    e = np.floor(np.log10(np.abs(v)))
+    scale = 10.0 ** (8.0 - e)
+    return np.abs(np.round(v * scale) / scale - v) <= 1e-12 * np.abs(v)
 
 
 def data_precision(values: np.ndarray) -> float:

@@ -34,7 +34,7 @@ SPIDER_KINDS = ("rbe2", "rbe3")
 
 #: What an instance or component may be called: it appears in DOF addresses (INSTANCE:NODE:DOF)
 #: and options (--set COMPONENT=SET, --at NAME:AXIS=DEG), so no ':', '=' or space.
-NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*$")
+NAME_PATTERN = re.compile(r"^[A-Za-z_][A-Za-z0-9_\-]*\Z")
 
 
 def _axes_list(table: Mapping[str, Any], key: str, where: str) -> tuple[str, ...]:

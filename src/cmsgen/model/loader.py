@@ -60,11 +60,11 @@ DAMPING_KEYS = ("structural", "dampers")
 DAMPER_KEYS = ("node_a", "node_b", "dof", "c")
 #: Keys of the ``[boundary]`` table.
 BOUNDARY_KEYS = ("clamped",)
-_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\Z")
 #: A structure name that can prefix CasADi function names (``<name>_mass_matrix``): a letter
 #: first, then letters, digits and single underscores, no ``_`` at the end (CasADi's
 #: ``Function::check_name`` refuses ``__`` and a leading ``_``).
-_PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)*$")
+_PREFIX = re.compile(r"^[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)*\Z")
 
 #: ``modes.set`` choices: the mode sets of Table II-3 and ``given`` (a component supplied
 #: already reduced, its own basis); the keys of a ``modes`` table.

@@ -27,7 +27,10 @@ def _m(*couplings: tuple[int, int, float], diag=None) -> sp.csr_matrix:
     _m(diag=[1.0, 1, 1, 0, 0, 0] * 2),                 # lumped: massless rotations
     _m((0, 6, 1.0)),                                    # singular, semi-definite (1, 1; 1, 1)
     _m((0, 6, 0.5), (1, 7, -0.9)),                      # definite, coupled
-], ids=["identity", "lumped", "semi-definite-coupled", "definite-coupled"])
+    # BᵀB of rank 8: semi-definite, its zero eigenvalues computed either side of 0 (a rigid
+    # mass spread over several nodes; refused as "negative pivots")
+    sp.csr_matrix((lambda b: b.T @ b)(np.random.default_rng(4).normal(size=(8, 12)))),
+], ids=["identity", "lumped", "semi-definite-coupled", "definite-coupled", "rank-8-of-12"])
 def test_a_semi_definite_mass_is_accepted(m):
     out = checked_matrix(m, "M", 12, "M.mtx", "component.c.fe.mass", IDS)
     assert (out != m).nnz == 0
@@ -36,9 +39,11 @@ def test_a_semi_definite_mass_is_accepted(m):
 @pytest.mark.parametrize("m, match", [
     (_m((0, 6, 1.5)), r"1 negative pivot\(s\).* fails at row 6 = node 2:ux"),
     (_m((1, 7, -1.5)), r"fails at row 7 = node 2:uy"),
+    # an exactly singular block before the indefinite one: the location was left out
+    (_m((0, 6, 1.0), (1, 7, -1.5)), r"fails at row 7 = node 2:uy"),
     (_m((3, 4, 0.5), diag=[1.0, 1, 1, 0, 1, 1] * 2), r"row 3 = node 1:rx has no mass"),
     (sp.csr_matrix((12, 12)), "M is zero"),
-], ids=["ux-coupling", "uy-coupling", "massless-coupled", "zero"])
+], ids=["ux-coupling", "uy-coupling", "singular-then-indefinite", "massless-coupled", "zero"])
 def test_an_indefinite_or_zero_mass_is_refused_naming_file_key_and_row(m, match):
     with pytest.raises(InputError, match=match) as err:
         checked_matrix(m, "M", 12, "M.mtx", "component.c.fe.mass", IDS)

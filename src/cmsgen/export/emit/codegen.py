@@ -48,7 +48,7 @@ from cmsgen.tempfiles import check_target, writable_ancestor
 __all__ = ["GeneratedLibrary", "check_destinations", "generate_library", "library_files",
            "load_function"]
 
-_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\Z")
 
 
 @dataclass(frozen=True)

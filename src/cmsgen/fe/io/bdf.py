@@ -48,6 +48,9 @@ class BdfGeometry:
         Grids of the a-set (ascending; all GRIDs when the file has no ASET).
     q_spoints : ndarray (q,)
         SPOINTs of the a-set (QSET; all SPOINTs when the file has none).
+    explicit_aset : bool
+        Whether ASET cards name the a-set: a reduced component's boundary, even without
+        SPOINTs (a component reduced to its boundary DOFs, no modal coordinate).
     """
 
     grid_ids: np.ndarray
@@ -58,11 +61,12 @@ class BdfGeometry:
     q_spoints: np.ndarray
     cp_frames: np.ndarray | None = None
     """``A`` of each grid's CP (position) frame, (n, 3, 3)."""
+    explicit_aset: bool = False
 
     def in_cp_frames(self) -> BdfGeometry:
         """The same geometry with each grid's CP frame axes as its displacement frame."""
         return BdfGeometry(self.grid_ids, self.xyz, self.cp_frames, self.spoints,
-                           self.a_grids, self.q_spoints, self.cp_frames)
+                           self.a_grids, self.q_spoints, self.cp_frames, self.explicit_aset)
 
     def a_set_labels(self) -> np.ndarray:
         """(grid or SPOINT id, component) of every a-set row in order, (6g + q, 2).
@@ -249,7 +253,7 @@ def read_bdf_geometry(path: str | Path, key: str | None = None) -> BdfGeometry:
     return BdfGeometry(ids, xyz, frames, spoints,
                        np.array(sorted(a_grids), dtype=np.int64) if model.asets else ids,
                        np.array(sorted(q), dtype=np.int64) if model.qsets else spoints,
-                       cp_frames)
+                       cp_frames, bool(model.asets))
 
 
 def _ids_components(card: object) -> tuple[list[int], list[str]]:

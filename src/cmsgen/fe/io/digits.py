@@ -1,12 +1,18 @@
 """The precision a text file's numbers were written with: its significant digits.
 
-    u = max(½ · 10^(1−d), 2⁻⁵³),   d = max over the file's values of the mantissa's digits
+    u = max(½ · 10^(1−d), 2⁻⁵³),   d = max(the most digits a value carries, W)
 
 A value's digits are those its token writes, leading zeros excluded and trailing ones
-included (``2.10000000000000000e+08``: 18; ``6.804e6``: 4; ``0.5``: 1). The longest mantissa
-is the writer's format: ``%.6e`` writes 7 digits in every token, ``%.7g`` up to 7 (dropping
-trailing zeros). The values themselves cannot tell it: a full-precision stiffness of round
-numbers (E = 70e9 on a 2 m beam: 2.1e8, 6.804e6) reads like 4-digit text.
+included (``2.10000000000000000e+08``: 18; ``6.804e6``: 4; ``0.5``: 1); the digits it
+carries leave out the trailing zeros (``2.1e8`` and ``2.100000e+08`` both carry 2). The
+most a value carries is a lower bound of the writer's digits, and is them for ``%g`` and
+``repr`` writers, which drop trailing zeros; a fixed writer (``%.16e``) shows its width W
+in the tokens that end in zeros, which are many where values are round: W counts when at
+least 2 tokens, and a tenth of the nonzero ones, write it. The values themselves cannot
+tell it: a full-precision stiffness of round numbers (E = 70e9 on a 2 m beam: 2.1e8,
+6.804e6) reads like 2-digit text. Not the longest token: a value retyped in full
+(``27165020.0`` in a ``%.6e`` file, ``repr``'s ``.0`` of a whole number) does not make a
+7-digit file double precision (its rigid-body modes were refused as negative eigenvalues).
 """
 
 from __future__ import annotations
@@ -16,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["digits_precision", "mantissa_digits", "written_precision"]
+__all__ = ["carried_digits", "digits_precision", "mantissa_digits", "written_precision"]
 
 _COMMENT = re.compile(rb"%[^\n]*")
 
@@ -37,6 +43,22 @@ def mantissa_digits(tokens: np.ndarray) -> np.ndarray:
     return np.char.str_len(t).astype(np.int64)
 
 
+def carried_digits(tokens: np.ndarray) -> np.ndarray:
+    """The significant digits each number token (bytes) carries: :func:`mantissa_digits`
+    without the trailing zeros (0 for a zero).
+
+    Examples
+    --------
+    >>> carried_digits(np.array([b"2.10000000000000000e+08", b"27165020.0", b"0.5"])).tolist()
+    [2, 7, 1]
+    """
+    t = np.char.lower(np.asarray(tokens, dtype=bytes))
+    for exponent in (b"e", b"d"):
+        t = np.char.partition(t, exponent)[..., 0]
+    t = np.char.replace(np.char.lstrip(t, b"+-"), b".", b"")
+    return np.char.str_len(np.char.rstrip(np.char.lstrip(t, b"0"), b"0")).astype(np.int64)
+
+
 def digits_precision(d: int) -> float:
     """u = max(½ · 10^(1−d), 2⁻⁵³): the relative rounding of numbers of d digits.
 
@@ -50,8 +72,8 @@ def digits_precision(d: int) -> float:
 
 def written_precision(path: str | Path, skip: int, width: int) -> float:
     """u of the numbers in column ``width`` of every ``width`` tokens after ``skip`` lines
-    of a text file (``%`` comments dropped): :func:`digits_precision` of their longest
-    mantissa; 2⁻⁵³ for a file of zeros.
+    of a text file (``%`` comments dropped): :func:`digits_precision` of the digits they
+    were written with (module docstring); 2⁻⁵³ for a file of zeros.
 
     Examples
     --------
@@ -63,7 +85,20 @@ def written_precision(path: str | Path, skip: int, width: int) -> float:
     5e-07
     """
     text = Path(path).read_bytes().split(b"\n", skip)[-1] if skip else Path(path).read_bytes()
-    tokens = _COMMENT.sub(b"", text).split()[width - 1::width]
-    if not tokens:
+    tokens = np.array(_COMMENT.sub(b"", text).split()[width - 1::width] or [b"0"])
+    written, carried = mantissa_digits(tokens), carried_digits(tokens)
+    nonzero = carried > 0
+    if not np.any(nonzero):
         return 2.0 ** -53
-    return digits_precision(int(mantissa_digits(np.array(tokens)).max()))
+    d = int(carried.max())
+    # a fixed writer's width: the commonest one of the tokens that end in zeros, but not
+    # repr's "NNN.0" of a whole number
+    whole = np.char.endswith(np.char.lstrip(tokens, b"+-"), b".0") & (
+        np.char.find(np.char.lower(tokens), b"e") < 0)
+    padded = written[nonzero & (written > carried) & ~whole]
+    if padded.size:
+        counts = np.bincount(padded)
+        w = int(np.flatnonzero(counts == counts.max())[-1])
+        if counts[w] >= max(2, 0.1 * int(nonzero.sum())):
+            d = max(d, w)
+    return digits_precision(d)

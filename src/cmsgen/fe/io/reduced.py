@@ -77,7 +77,7 @@ def labelled_model(k: sp.csr_matrix, m: sp.csr_matrix, present: np.ndarray,
     # solid elements in a superelement's boundary): absent, not an undefined coordinate
     absent |= (abs(k).max(axis=1).toarray().ravel() == 0) & (
         abs(m).max(axis=1).toarray().ravel() == 0)
-    if spoints.size == 0:
+    if spoints.size == 0 and not geom.explicit_aset:    # a plain FE model of the grids
         return FEModel(k, m, grids, xyz, source=source, absent=absent)
     return reduced_fe(k, m, grids, xyz, modal_ids=spoints[::6], source=source,
                       absent=absent[: 6 * grids.size])
