@@ -1,8 +1,10 @@
 """docs/convergence.md is what docs/scripts/convergence.py gives: one cell recomputed.
 
-The whole page takes ~12 s to regenerate; this checks the cell that had gone stale
-(Timoshenko boom, N = 12, P = N + 2: the page said 5.4e-08, the script gives 7.9e-08) with
-the script's own functions, so a change of the code that moves the numbers fails here.
+The whole page takes ~12 s to regenerate; this checks two cells of the Timoshenko boom with
+the script's own functions, so a change of the code that moves the numbers fails here. Not
+the cell that had gone stale (N = 12, P = N + 2: 5.4e-08, then 7.9e-08): it sits at the
+reference's round-off, 7.9e-08 on one BLAS thread and 8.8e-08 on two, so a test of it would
+depend on the machine; N = 6 (6.7e-06) and 3N/2 at N = 12 (2.9e-06) are the method's own.
 """
 
 from __future__ import annotations
@@ -36,8 +38,9 @@ def _cell(theory: str, method: str, rule: str, n: int) -> str:
     return [c.strip() for c in row.strip("|").split("|")][1:][cols.index(str(n))]
 
 
-@pytest.mark.parametrize(("theory", "rule", "n"), [("timoshenko", "N+2", 12)],
-                         ids=["timoshenko-N12-N+2"])
+@pytest.mark.parametrize(("theory", "rule", "n"), [("timoshenko", "N+2", 6),
+                                                 ("timoshenko", "3N/2", 12)],
+                         ids=["timoshenko-N6-N+2", "timoshenko-N12-3N/2"])
 def test_boom_cell_is_the_scripts(tmp_path, theory, rule, n):
     conv = _script()
     rigid, k = conv.CASES["boom"][1], conv.K
