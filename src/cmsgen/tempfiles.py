@@ -16,14 +16,14 @@ import os
 import re
 import tempfile
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 from cmsgen import interrupt
 from cmsgen.errors import InputError
 
-__all__ = ["STALE_AFTER_S", "atomic_write", "atomic_write_all", "check_target", "make_temp",
-           "remove_stale", "writable_ancestor"]
+__all__ = ["STALE_AFTER_S", "atomic_write", "atomic_write_all", "check_not_input",
+           "check_target", "make_temp", "remove_stale", "writable_ancestor"]
 
 #: Age (s) after which any cmsgen temporary counts as stale, whatever its process.
 STALE_AFTER_S = 24 * 3600.0
@@ -177,6 +177,50 @@ def check_target(path: str | Path, key: str | None = None) -> Path:
             raise InputError(f"cannot write {path}: it is not a regular file", key=key)
     writable_ancestor(path, key)
     return path
+
+
+def check_not_input(path: str | Path, keep: Mapping[str, str | Path | None] | None,
+                    key: str | None = None) -> Path:
+    """``path`` unless it is one of the files ``keep`` names (label → path: the files the
+    command reads, :func:`cmsgen.model.inputs.input_files`, another output of the same run),
+    which writing would destroy: then :class:`~cmsgen.errors.InputError` keyed ``key``,
+    naming the label.
+
+    The same file is the same folder entry (the folder resolved, links followed) or the file
+    a link there leads to.
+
+    Examples
+    --------
+    >>> d = Path(tempfile.mkdtemp())
+    >>> check_not_input(d / "K.mtx", {"the K": d / "sub" / ".." / "K.mtx"}, "--csv")
+    ... # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --csv: ...K.mtx is the K: writing it would destroy it; give \
+another name
+    """
+    target = Path(path)
+    for label, other in (keep or {}).items():
+        if other is not None and str(other).strip() and _same_file(target, Path(other)):
+            raise InputError(f"{path} is {label}: writing it would destroy it; give another "
+                             "name", key=key)
+    return target
+
+
+def _places(path: Path) -> set[Path]:
+    """Where ``path`` is: its folder entry (folder resolved) and, for a link, its target."""
+    entry = path.absolute().parent.resolve() / path.name
+    return {entry, path.resolve()}
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    """Whether writing ``a`` would replace ``b`` (or the file it is)."""
+    if _places(a) & _places(b):
+        return True
+    try:
+        return a.exists() and b.exists() and a.samefile(b)
+    except OSError:
+        return False
 
 
 def _make_parents(folder: Path) -> list[Path]:

@@ -221,6 +221,20 @@ EXPORT = ("export-component", S, "--component", "arm", "-o", "arm.op4")
 FIXED_ARM = 'free_axes = ["z"]\n'
 
 
+#: frf of the imported beam (IMP_TOML, free), tip to tip.
+IMP_FRF = ("frf", S, "--force", "frame:3:uz", "--response", "frame:3:uz", "--fmin", "1",
+           "--fmax", "2", "--points", "2")
+#: The base structure whose arm is imported from the files export-component writes for it
+#: (arm_K.mtx, arm_M.mtx, arm_nodes.csv), attached without free axes.
+EXPORTED_ARM = {
+    "s.toml": BASE.replace(FIXED_ARM, "").replace(
+        'fe = { generator = "beam", length = 1.0, elements = 2, material = "al", '
+        'section = "tube" }',
+        'fe = { stiffness = "arm_K.mtx", mass = "arm_M.mtx", nodes = "arm_nodes.csv" }'),
+    "arm_K.mtx": IMPORTED["K.mtx"], "arm_M.mtx": IMPORTED["M.mtx"],
+    "arm_nodes.csv": IMPORTED["n.csv"]}
+
+
 def frf(**opts: str) -> tuple[str, ...]:
     argv = list(FRF)
     for k, v in opts.items():
@@ -912,6 +926,16 @@ CASES = [
       {"s.bdf": BASE.replace(FIXED_ARM, "")}),
     C("equations-out-onto-structure-file", ("equations", S, "--latex", "-o", S),
       ("-o", "structure file FILE"), base()),
+    # an output onto a file the structure imports (was: frf --csv K.mtx replaced the Matrix
+    # Market K by CSV, export-component -o . its own frame_K.mtx, ... ; exit 0)
+    C("frf-csv-onto-imported-stiffness", (*IMP_FRF, "--csv", "K.mtx"),
+      ("--csv", "K.mtx is component.frame.fe.stiffness", "destroy"), imported()),
+    C("frf-plot-onto-imported-nodes", (*IMP_FRF, "--plot", "./n.csv"),
+      ("--plot", "n.csv is component.frame.fe.nodes"), imported()),
+    C("equations-out-onto-imported-mass", ("equations", S, "--latex", "-o", "M.mtx"),
+      ("-o", "M.mtx is component.frame.fe.mass"), imported()),
+    C("export-folder-onto-imported-files", with_opt(EXPORT, "-o", "."),
+      ("-o", "arm_K.mtx is component.arm.fe.stiffness"), EXPORTED_ARM),
     C("frf-plot-onto-folder", frf(plot="out.png"), ("--plot", "folder"),
       {**base(), "out.png": None}),
     C("frf-plot-under-file", frf(plot="f/out.png"), ("--plot", "is a file"),

@@ -21,8 +21,7 @@ from __future__ import annotations
 
 import contextlib
 import io
-import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,11 +33,12 @@ from cmsgen.errors import InputError
 from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.components import build_components, instance_models
+from cmsgen.model.inputs import input_files
 from cmsgen.model.loader import load_structure
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
-from cmsgen.tempfiles import atomic_write_all, check_target
+from cmsgen.tempfiles import atomic_write_all, check_not_input, check_target
 
 __all__ = ["ExportReport", "export_component", "export_targets", "reduced_component"]
 
@@ -119,15 +119,17 @@ BINARY_OP4 = ("binary OP4 cannot be written: pyNastran's binary OP4 writer is br
 
 
 def export_targets(out: str | Path, component: str, *, binary: bool = False,
-                   cd_frame: np.ndarray | None = None, source: str | Path | None = None
-                   ) -> list[Path]:
+                   cd_frame: np.ndarray | None = None, source: str | Path | None = None,
+                   keep: Mapping[str, str | Path | None] | None = None) -> list[Path]:
     """The files ``export_component`` would write for ``out``, checked before any work.
 
     ``OUT.op4`` (any case) writes ``OUT.op4``, ``OUT.bdf`` and ``NAME_component.toml``
     beside them; a folder (one that exists, or a new name without an extension) writes
     ``NAME_K.mtx``, ``NAME_M.mtx``, ``NAME_nodes.csv`` and ``NAME_component.toml`` in it.
     Any other ``out`` (another extension, an existing file), a destination that cannot be
-    written (a folder, under a file, in a read-only folder, the structure file ``source``),
+    written (a folder, under a file, in a read-only folder, the structure file ``source``, a
+    file ``keep`` names: label → path, the files the structure reads,
+    :func:`~cmsgen.model.inputs.input_files`),
     ``binary`` or ``cd_frame`` with Matrix Market, ``binary`` with OP4
     (:data:`BINARY_OP4`): :class:`InputError` keyed ``out``, ``binary`` or ``cd_frame``.
 
@@ -174,11 +176,9 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
         raise InputError(f"{out}: unknown output form {suffix!r}: give OUT.op4 (Nastran OP4, "
                          "with OUT.bdf beside it) or a folder (a name without an extension) for "
                          "Matrix Market", key="out")
+    keep = {**({} if source is None else {"the structure file": source}), **(keep or {})}
     for f in files:
-        check_target(f, key="out")
-        if source is not None and f.exists() and Path(source).exists() \
-                and os.path.samefile(f, source):
-            raise InputError(f"cannot write {f}: it is the structure file", key="out")
+        check_not_input(check_target(f, key="out"), keep, key="out")
     return files
 
 
@@ -240,8 +240,9 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     (1, 12, ['panel_K.mtx', 'panel_M.mtx'])
     """
     source = None if isinstance(path, Structure) else path
-    targets = export_targets(out, component, binary=binary, cd_frame=cd_frame, source=source)
     structure = path if isinstance(path, Structure) else load_structure(path)
+    targets = export_targets(out, component, binary=binary, cd_frame=cd_frame, source=source,
+                             keep=input_files(structure))
     with open_runner(workers, scheduler) as run:
         inst, node, k, m, x = reduced_component(structure, component, run)
     table = targets[-1]

@@ -9,13 +9,14 @@ with an answer it cannot save: :func:`check_output_file` for a file (``--csv``, 
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Mapping
 from pathlib import Path
 
 from cmsgen.errors import InputError
-from cmsgen.tempfiles import check_target, writable_ancestor
+from cmsgen.tempfiles import check_not_input, check_target, writable_ancestor
 
-__all__ = ["check_output_dir", "check_output_file", "check_plot_format"]
+__all__ = ["check_output_dir", "check_output_file", "check_plot_format", "structure_keep"]
 
 
 def check_output_file(path: str | Path, option: str,
@@ -48,28 +49,29 @@ destroy it; give another name
     """
     if str(path).strip() == "":
         raise InputError(f"{str(path)!r} is not a file name", key=option)
-    target = check_target(path, option)
-    for label, other in (keep or {}).items():
-        if other is not None and str(other).strip() and _same_file(target, Path(other)):
-            raise InputError(f"{path} is {label}: writing it would destroy it; give another "
-                             "name", key=option)
-    return target
+    return check_not_input(check_target(path, option), keep, option)
 
 
-def _places(path: Path) -> set[Path]:
-    """Where ``path`` is: its folder entry (folder resolved) and, for a link, its target."""
-    entry = path.absolute().parent.resolve() / path.name
-    return {entry, path.resolve()}
+def structure_keep(file: str | Path) -> dict[str, Path]:
+    """Label → path of every file the structure ``file`` reads
+    (:func:`cmsgen.model.inputs.input_files`: the TOML, every imported K, M, node table, OP4,
+    DMIG, bulk-data and ANSYS file), the ``keep`` of an output check. A file that does not
+    load yet gives the TOML alone (the command then stops on its fault).
 
+    Examples
+    --------
+    >>> list(structure_keep("missing.toml"))
+    ['the structure file FILE']
+    """
+    from cmsgen.model.inputs import input_files
+    from cmsgen.model.loader import load_structure
 
-def _same_file(a: Path, b: Path) -> bool:
-    """Whether writing ``a`` would replace ``b`` (or the file it is)."""
-    if _places(a) & _places(b):
-        return True
     try:
-        return a.exists() and b.exists() and a.samefile(b)
-    except OSError:
-        return False
+        with warnings.catch_warnings():     # the command itself warns once
+            warnings.simplefilter("ignore")
+            return input_files(load_structure(file))
+    except InputError:
+        return {"the structure file FILE": Path(file)}
 
 
 def check_output_dir(path: str | Path, option: str) -> Path:

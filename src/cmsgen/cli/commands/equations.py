@@ -23,7 +23,7 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write
-from cmsgen.cli.paths import check_output_file
+from cmsgen.cli.paths import check_output_file, structure_keep
 from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 from cmsgen.errors import InputError
@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     if not 1 <= args.digits <= 17:
         raise InputError(f"must be between 1 and 17, got {args.digits}", key="--digits")
     if args.output:
-        check_output_file(args.output, "-o", {"the structure file FILE": args.file})
+        check_output_file(args.output, "-o", structure_keep(args.file))
     structure = structure_with_sets(args)
     with flag_keys({**CLUSTER_FLAGS, **SET_FLAGS}), open_runner(**cluster_arguments(args)) as run:
         model = symbolic_model(structure, omega_cross=not args.no_omega_cross, runner=run)

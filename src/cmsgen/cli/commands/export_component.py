@@ -13,7 +13,7 @@ from cmsgen.cli.common import (
     cluster_arguments,
 )
 from cmsgen.cli.flags import flag_keys
-from cmsgen.cli.paths import check_output_file
+from cmsgen.cli.paths import check_output_file, structure_keep
 
 __all__ = ["FLAGS", "register", "run"]
 
@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.output)
     if out.suffix.lower() == ".op4":       # OUT.op4 and OUT.bdf beside it
         for name in (out, out.with_suffix(".bdf")):
-            check_output_file(name, "-o", {"the structure file FILE": args.file})
+            check_output_file(name, "-o", structure_keep(args.file))
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
         rep = export_component(args.file, args.component, args.output, binary=args.binary,
                                **cluster_arguments(args))

@@ -17,7 +17,7 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
-from cmsgen.cli.paths import check_output_file
+from cmsgen.cli.paths import check_output_file, structure_keep
 from cmsgen.errors import InputError
 
 __all__ = ["FLAGS", "register", "run"]
@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
         check_fmu_path(args.out)
     except InputError as exc:
         raise exc.at(key="-o") from None
-    check_output_file(args.out, "-o", {"the structure file FILE": args.file})
+    check_output_file(args.out, "-o", structure_keep(args.file))
     start = _pairs(args.start, "--start")
     nominal = _pairs(args.nominal, "--nominal")
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-") as tmp:

@@ -19,7 +19,7 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import atomic_write, emit_json
-from cmsgen.cli.paths import check_output_file, check_plot_format
+from cmsgen.cli.paths import check_output_file, check_plot_format, structure_keep
 from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 
@@ -106,7 +106,7 @@ def write_plot(rep: api.FrfReport, path: str | Path) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print (or write) the responses."""
-    keep = {"the structure file FILE": args.file}
+    keep = structure_keep(args.file)
     if args.csv is not None:
         check_output_file(args.csv, "--csv", keep)
     if args.plot is not None:

@@ -15,7 +15,7 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
-from cmsgen.cli.paths import check_output_file
+from cmsgen.cli.paths import check_output_file, structure_keep
 from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, structure_with_sets
 from cmsgen.errors import InputError
@@ -68,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     if Path(args.out).suffix.lower() not in (".npz", ".mat"):   # '.npz' alone has no suffix
         raise InputError(f"{args.out}: the output file must be NAME.npz or NAME.mat",
                          key="-o")
-    check_output_file(args.out, "-o", {"the structure file FILE": args.file})
+    check_output_file(args.out, "-o", structure_keep(args.file))
     from cmsgen.api import state_space
     from cmsgen.export.statespace.first_order import write_ss
 
