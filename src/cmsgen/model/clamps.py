@@ -1,6 +1,7 @@
-"""What a clamp holds: a clamped node of the root, and the node of a child joined to one (its
-translations, its rotations about locked axes). A force, load, output or damper there acts on
-the support, not on the structure, and is refused, for ``check`` and the commands alike."""
+"""What a clamp holds: a clamped node of the root, and the joint node of a child joined to a
+held node, to any depth (its translations, its rotations about locked axes). A force, load,
+output or damper there acts on the support, not on the structure, and is refused, for
+``check`` and the commands alike."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from cmsgen.errors import InputError
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
-__all__ = ["clamp_refusal", "held_by_clamp", "refuse_clamped_dampers"]
+__all__ = ["clamp_refusal", "held_by_clamp", "held_dofs", "refuse_clamped_dampers"]
 
 
 def clamp_refusal(structure: Structure, address, what: str) -> str | None:
@@ -34,8 +35,8 @@ zero whatever the model'
 
 def held_by_clamp(structure: Structure, address) -> str | None:
     """Why the DOF ``address`` (INSTANCE:NODE:DOF) cannot move, or None: a clamped node of
-    the root, or the node of a child joined to one — its translations, and its rotations
-    about locked joint axes, are held there.
+    the root, or the joint node of a child whose parent node is held (:func:`held_dofs`,
+    down the tree to any depth).
 
     Examples
     --------
@@ -45,24 +46,68 @@ def held_by_clamp(structure: Structure, address) -> str | None:
     >>> held_by_clamp(s, parse_dof_address(f"{s.root}:{s.clamped[0]}:uz"))
     'node 1 is clamped (boundary.clamped)'
     """
+    if address.instance not in structure.instances:
+        return None                         # an unknown instance is told where it is looked up
+    found = held_dofs(structure, address.instance, address.node)
+    dof = address.dof or "ux"
+    if found is None or dof not in found[0]:
+        return None
+    if address.instance == structure.root:
+        return f"node {address.node} is clamped (boundary.clamped)"
+    a = structure.attachment(address.instance)
+    rotation = dof in ("rx", "ry", "rz")
+    held = f"its rotation {dof} (a locked axis)" if rotation else "its translations"
+    path = found[1]
+    if a.parent == structure.root:
+        return (f"node {address.node} of {address.instance!r} is joined to the clamped node "
+                f"{a.parent_node} of the root, which holds {held}")
+    return (f"node {address.node} of {address.instance!r} is joined to node {a.parent_node} "
+            f"of {a.parent!r}, held through {' -> '.join(map(repr, path))} by the clamped "
+            f"node {found[2]} of the root, which holds {held}")
+
+
+def held_dofs(structure: Structure, instance: str, node: int
+              ) -> tuple[frozenset[str], tuple[str, ...], int] | None:
+    """The DOFs a clamp certainly holds at ``node`` of ``instance``, the instances between
+    it and the root, and the clamped root node; None where it holds none.
+
+    A clamped root node holds all six. A joint does not translate, so a child's joint node
+    has its translations held wherever its parent node's are; its rotation about its own
+    axis e is held where the joint locks that axis and the parent node holds its rotation
+    about C e (C the joint orientation): about every parent axis C e has a part along —
+    only what is certainly held, never a DOF that moves.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> sorted(held_dofs(s, s.root, s.clamped[0])[0])
+    ['rx', 'ry', 'rz', 'ux', 'uy', 'uz']
+    """
     from cmsgen.model.structure import AxisKind
 
-    if address.instance == structure.root:
-        return (f"node {address.node} is clamped (boundary.clamped)"
-                if address.node in structure.clamped else None)
-    if not structure.clamped or address.instance not in structure.instances:
-        return None                         # an unknown instance is told where it is looked up
-    a = structure.attachment(address.instance)
-    if a.parent != structure.root or a.parent_node not in structure.clamped \
-            or address.node != a.node:
+    if instance == structure.root:
+        if node in structure.clamped:
+            return frozenset(("ux", "uy", "uz", "rx", "ry", "rz")), (), node
         return None
-    dof = address.dof or "ux"
-    rotation = dof in ("rx", "ry", "rz")
-    if rotation and a.axes["xyz".index(dof[1])] is not AxisKind.LOCKED:
+    a = structure.attachment(instance)
+    if node != a.node:
         return None
-    held = f"its rotation {dof} (a locked axis)" if rotation else "its translations"
-    return (f"node {address.node} of {address.instance!r} is joined to the clamped node "
-            f"{a.parent_node} of the root, which holds {held}")
+    parent = held_dofs(structure, a.parent, a.parent_node)
+    if parent is None:
+        return None
+    up, path, root_node = parent
+    held = {"ux", "uy", "uz"} if {"ux", "uy", "uz"} <= up else set()
+    c = a.orientation.matrix()
+    for i, axis in enumerate("xyz"):
+        parts = [f"r{k}" for k, v in zip("xyz", c[:, i], strict=True) if abs(v) > 1e-9]
+        if a.axes[i] is AxisKind.LOCKED and all(r in up for r in parts):
+            held.add(f"r{axis}")
+    if not held:
+        return None
+    via = path if a.parent == structure.root else (*path, a.parent)
+    return frozenset(held), via, root_node
 
 
 def refuse_clamped_dampers(structure: Structure) -> None:
