@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -23,6 +24,10 @@ from cmsgen.spec import (
     get_vector,
     join,
 )
+
+#: A node field of a DOF address: ASCII digits, one optional leading minus (at most 18 digits,
+#: so that int() takes it whatever its length).
+NODE_PATTERN = re.compile(r"-?[0-9]{1,18}")
 
 __all__ = ["LOAD_KEYS", "OUTPUT_KEYS", "PAYLOAD_KEYS", "QUANTITIES", "parse_dof_address",
            "read_load", "read_output", "read_payload"]
@@ -108,7 +113,7 @@ node id, got '70.0'
     if not ok:
         form = "INSTANCE:NODE:DOF" if need_dof else "INSTANCE:NODE[:DOF]"
         raise InputError(f"{text!r} is not of the form {form}", key=where or None)
-    if not parts[1].lstrip("-").isdigit():
+    if not NODE_PATTERN.fullmatch(parts[1]):     # not '²' (isdigit), not '--5'
         raise InputError(f"{text!r}: the node must be an integer node id, got {parts[1]!r}",
                          key=where or None)
     dof = parts[2] if len(parts) == 3 else None
