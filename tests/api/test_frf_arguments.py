@@ -41,3 +41,19 @@ def test_bad_argument_is_an_input_error(base, changes, key, expect):
 def test_one_point_at_one_frequency(base, points):
     rep = frf(base, ["arm1:3:uz"], ["arm1:3:uz"], 1.5, 1.5, points, modal=np.int64(2))
     assert rep.freq_hz.tolist() == [1.5] and rep.modal == 2
+
+
+@pytest.mark.parametrize("fmin", [np.array(1.0), np.float32(1.0), np.array(1), np.int64(1)],
+                         ids=["0d-float-array", "numpy-float32", "0d-int-array", "numpy-int"])
+def test_numpy_scalar_frequency_is_a_number(base, fmin):
+    # np.array(1.0) was "fmin: must be a number, got array(1.)" (it worked before fc36098)
+    rep = frf(base, ["arm1:3:uz"], ["arm1:3:uz"], fmin, 2.0, 2)
+    assert rep.freq_hz.tolist() == [1.0, 2.0]
+
+
+@pytest.mark.parametrize("fmin", [np.array(True), np.array([1.0]), np.bool_(True)],
+                         ids=["0d-bool-array", "1d-array", "numpy-bool"])
+def test_numpy_non_number_frequency_is_refused(base, fmin):
+    with pytest.raises(InputError, match="must be a number") as info:
+        frf(base, ["arm1:3:uz"], ["arm1:3:uz"], fmin, 2.0, 2)
+    assert info.value.key == "fmin"

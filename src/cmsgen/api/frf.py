@@ -100,7 +100,10 @@ def _integer(value, key: str) -> int:
 
 
 def _number(value, key: str) -> float:
-    """``value`` as a float if it is a real number (not a bool, not a string)."""
+    """``value`` as a float if it is a real number (not a bool, not a string; a numpy scalar
+    or 0-d array of one is)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value[()]
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise InputError(f"must be a number, got {value!r}", key=key)
     return float(value)
