@@ -223,3 +223,16 @@ def test_a_solve_singular_to_round_off_is_one_cmsgen_warning():
     assert [w.category for w in seen] == [NumericalWarning]
     assert f"1 frequency(ies) (first {f_hz:.9g} Hz)" in str(seen[0].message)
     assert "singular to round-off" in str(seen[0].message)
+
+
+@pytest.mark.parametrize("n_modes", [1, 3], ids=["one", "three"])
+def test_modal_with_massless_coordinates_refuses_a_count_inside_a_root(n_modes):
+    """Two identical massless-middle chains: 4 finite modes in two double roots. 3 modes was
+    accepted (the one-past retry failed on the singular M and fell back to the 3 asked, so
+    the root going on was not seen) and gave different responses for identical chains."""
+    from cmsgen.errors import InputError
+
+    k = np.kron(np.eye(2), np.array([[2.0, -1, 0], [-1, 2, -1], [0, -1, 1]]) * 100)
+    m = np.kron(np.eye(2), np.diag([1.0, 0.0, 1.0]))
+    with pytest.raises(InputError, match=f"{n_modes} modes end inside a repeated root"):
+        frf_modal(k, m, np.r_[1.0 + 0j, 0, 0, 1, 0, 0], np.eye(6), np.array([0.3]), n_modes)

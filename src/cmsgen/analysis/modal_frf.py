@@ -20,7 +20,7 @@ from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, null_residua
 from cmsgen.analysis.mode_cut import check_mode_cut, root_of
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.errors import ModelError
-from cmsgen.fe.condense import condensed_eigensolve
+from cmsgen.fe.condense import condensed_eigensolve, massless_condensation
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner
 
@@ -71,9 +71,10 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
 
 def _lowest_modes(stiffness, mass, wanted: int, least: int
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """λ, Φ, f (Hz) of the ``wanted`` lowest modes — or of ``least`` where the pencil has
-    fewer finite eigenvalues (massless coordinates: then no root goes on past them) — λ = 0
-    exactly for the rigid-body ones (their round-off is not a frequency)."""
+    """λ, Φ, f (Hz) of the ``wanted`` lowest modes — or of every finite one (at least
+    ``least``) where the pencil has fewer finite eigenvalues (massless coordinates), so that a
+    root going on past ``least`` is still seen — λ = 0 exactly for the rigid-body ones (their
+    round-off is not a frequency)."""
     if wanted == stiffness.shape[0] and not sp.issparse(stiffness):
         try:
             with threads.for_size(wanted):
@@ -88,7 +89,10 @@ def _lowest_modes(stiffness, mass, wanted: int, least: int
     except ModelError:
         if wanted <= least:
             raise
-        res = condensed_eigensolve(stiffness, mass, least)
+        finite = massless_condensation(stiffness, mass).kept.size
+        # every finite mode, the one past ``least`` included when it exists: a root going on
+        # past the count is still seen (the twin massless chains: 3 of 2 double roots)
+        res = condensed_eigensolve(stiffness, mass, max(min(wanted, finite), least))
     lam, p, hz = res.eigenvalues, res.vectors, res.frequencies_hz
     return np.where(hz == 0.0, 0.0, lam), p, hz
 
