@@ -85,3 +85,74 @@ def test_modal_with_rigid_modes_and_structural_damping_equals_direct(tube, f_hz)
         direct = frf(p, *args).values
         modal = frf(p, *args, modal=66).values
     np.testing.assert_allclose(modal, direct, rtol=1e-9)
+
+
+#: A clamped platform with an arm on a free joint axis x (one rigid-body mode, the joint
+#: coordinate), structural damping 0.05 / 0.01: 10 coordinates in all.
+M1C = """\
+name = "m1c"
+root = "plat"
+[material.al]
+E = 7.0e10
+rho = 2700.0
+nu = 0.3
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.1
+thickness = 0.005
+[component.plat]
+fe = { generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }
+modes = { set = "constraint", normal = 2 }
+damping = { structural = 0.05 }
+[component.arm]
+fe = { generator = "beam", length = 1.5, elements = 4, material = "al", section = "tube" }
+modes = { set = "fixed", normal = 2 }
+damping = { structural = 0.01 }
+[[attach]]
+name = "arm"
+component = "arm"
+parent = "plat"
+parent_node = 5
+node = 1
+orientation = { sequence = "zyx", angles = [30, 20, 10] }
+free_axes = ["x"]
+[[payload]]
+instance = "arm"
+node = 5
+mass = 3.0
+offset = [0.1, 0.05, 0.0]
+inertia = [[0.2, 0.01, 0.0], [0.01, 0.25, 0.0], [0.0, 0.0, 0.1]]
+[boundary]
+clamped = [1]
+"""
+
+
+@pytest.mark.parametrize("f_hz", [1e-100, 1e-12, 1e-6, 1.0],
+                         ids=["1e-100Hz", "1e-12Hz", "1e-6Hz", "1Hz"])
+def test_modal_with_every_mode_equals_direct_on_a_free_joint(tube, f_hz):
+    """Every mode of m1c: the modal response is the direct one (= an 80-digit solve,
+    −7.5994e-5 for arm:3:rx) at every frequency. The rigid block was eigh's λ ≈ 0 vector,
+    whose round-off projection of the force (0 on the joint coordinate) was divided by ω²:
+    −0.00188 at 1e-6 Hz, −1.8e9 at 1e-12 Hz, −1.8e185 at 1e-100 Hz, without a warning."""
+    p = tube(M1C)
+    args = (["arm:5:uz"], ["arm:5:uz", "arm:3:rx"], f_hz, f_hz, 1)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        direct = frf(p, *args).values
+        modal = frf(p, *args, modal=10).values
+    np.testing.assert_allclose(modal, direct, rtol=1e-9)
+
+
+def test_modal_with_a_damper_on_a_rigid_motion_keeps_the_rest_undisturbed(tube):
+    """The free tube with a damper to ground at its tip (uz, c = 50), every mode, 1e-6 Hz:
+    the force and moment in the x-z plane leave rx unexcited, and the tip's uz is the damped
+    rigid response ∝ 1/ω. The λ ≈ 0 vectors' round-off gave b:3:rx 2.86 (the tip 796)."""
+    p = tube(FREE.replace("structural = 0.03", 'structural = 0.03, dampers = [{ node_a = 11, '
+                          'dof = "uz", c = 50.0 }]'))
+    args = (["b:11:uz", "b:6:ry"], ["b:11:uz", "b:3:rx"])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")     # the rigid block is damped: solved whole
+        low = frf(p, *args, 1e-6, 1e-6, 1, modal=66).values[:, 0]
+        lower = frf(p, *args, 1e-7, 1e-7, 1, modal=66).values[:, 0]
+    assert abs(low[1]) < 1e-15 * abs(low[0])
+    np.testing.assert_allclose(lower[0], 10 * low[0], rtol=1e-6)

@@ -47,8 +47,8 @@ from cmsgen.errors import ModelError, NumericalWarning
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner
 
-__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "RIGID_NULL", "frf_direct", "null_residual",
-           "quantity_factor", "rigid_split", "symmetric_ordering"]
+__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "RIGID_NULL", "frf_direct", "m_orthonormal",
+           "null_residual", "quantity_factor", "rigid_split", "symmetric_ordering"]
 
 QUANTITIES: tuple[str, ...] = ("displacement", "velocity", "acceleration")
 FREQ_BLOCK = 8  # frequencies per task of a sparse system (one factorisation each)
@@ -217,6 +217,19 @@ def rigid_split(stiffness, mass, structural, viscous, rigid: np.ndarray
                       "the low-frequency response carries round-off ∝ 1/ω²",
                       NumericalWarning, stacklevel=3)
         return None
+    return m_orthonormal(r, mass)
+
+
+def m_orthonormal(r: np.ndarray, mass) -> np.ndarray:
+    """S = R L⁻ᵀ (n, k), Rᵀ M R = L Lᵀ: the columns of R made M-orthonormal (Sᵀ M S = I),
+    spanning the same space.
+
+    Examples
+    --------
+    >>> m_orthonormal(np.ones((2, 1)), np.diag([1.0, 3.0])).round(6).tolist()
+    [[0.5], [0.5]]
+    """
+    r = np.asarray(r, dtype=float)
     mr = r.T @ np.asarray(mass @ r)
     low = np.linalg.cholesky(0.5 * (mr + mr.T))
     return sla.solve_triangular(low, r.T, lower=True).T

@@ -4,7 +4,8 @@
 
 solved as a k × k system by :func:`~cmsgen.analysis.frf.frf_direct`. The count k holds whole
 roots (:func:`~cmsgen.analysis.mode_cut.check_mode_cut`: never part of a repeated root, the
-rigid-body modes one root); the rigid-body modes are taken at λ = 0 exactly, their rows and
+rigid-body modes one root); the rigid-body modes are taken at λ = 0 exactly (the exact
+rigid-body motions when given, not the eigensolver's vectors), their rows and
 columns of PᵀDP and PᵀCP (round-off, where D and C are null on them) set to 0, and their
 response split off exactly as in the direct solve (``rigid``), so that the solve is
 Λ-conditioned rather than ∝ 1/ω² at low frequency.
@@ -16,7 +17,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, null_residual
+from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, m_orthonormal, null_residual
 from cmsgen.analysis.mode_cut import check_mode_cut, root_of
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.errors import ModelError
@@ -29,8 +30,8 @@ __all__ = ["frf_modal"]
 
 def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
               n_modes: int, *, structural=None, viscous=None,
-              quantity: str = "displacement", runner: Runner | None = None,
-              key: str = "n_modes") -> np.ndarray:
+              quantity: str = "displacement", rigid: np.ndarray | None = None,
+              runner: Runner | None = None, key: str = "n_modes") -> np.ndarray:
     """Modal response (V-87) with the ``n_modes`` lowest modes: outputs (p, n_f) complex.
 
     The modes come from :func:`cmsgen.analysis.eigen.eigensolve` (Sturm-checked), one more
@@ -43,6 +44,14 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     set to 0. The rigid-body modes (unit columns of the modal coordinates) are then split
     off exactly as in :func:`~cmsgen.analysis.frf.frf_direct`: the modal solve is
     Λ-conditioned, not 1 / ω².
+
+    ``rigid`` (n, r): the exact rigid-body motions
+    (:func:`~cmsgen.synthesis.rigid_motion.rigid_columns`). Given, they replace the r lowest
+    modes, M-orthonormalised, the flexible modes made M-orthogonal to them
+    (:func:`_exact_rigid_block`): the eigensolver's λ ≈ 0 vectors are the null space to
+    round-off only, and their projection of the force, divided by ω², swamped the response at
+    low frequency. With every mode kept the modal response is then the direct one at every
+    frequency.
 
     Examples
     --------
@@ -60,13 +69,34 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
         wanted = min(2 * wanted, order)    # the root goes on past the modes computed
         lam, p, hz = _lowest_modes(stiffness, mass, wanted, n_modes)
     check_mode_cut(lam, n_modes, key)
-    lam, p, rigid = lam[:n_modes], p[:, :n_modes], hz[:n_modes] == 0.0
-    d = _rigid_free(_zero_like(stiffness, structural), p, rigid)
-    c = _rigid_free(_zero_like(stiffness, viscous), p, rigid)
+    lam, p, hz = lam[:n_modes], p[:, :n_modes], hz[:n_modes]
+    if rigid is not None and 0 < np.shape(rigid)[1] <= n_modes:
+        lam, p, hz = _exact_rigid_block(lam, p, hz, np.asarray(rigid, dtype=float), mass)
+    is_rigid = hz == 0.0
+    d = _rigid_free(_zero_like(stiffness, structural), p, is_rigid)
+    c = _rigid_free(_zero_like(stiffness, viscous), p, is_rigid)
     y = np.asarray(outputs @ p)
     return frf_direct(np.diag(lam), np.eye(lam.size), p.T @ force, y, freq_hz,
                       structural=d, viscous=c, quantity=quantity, runner=runner,
-                      rigid=np.eye(lam.size)[:, rigid] if rigid.any() else None)
+                      rigid=np.eye(lam.size)[:, is_rigid] if is_rigid.any() else None)
+
+
+def _exact_rigid_block(lam: np.ndarray, p: np.ndarray, hz: np.ndarray, rigid: np.ndarray,
+                       mass) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The modes with the r lowest (the rigid-body ones) replaced by the exact motions
+    ``rigid`` (n, r), M-orthonormalised (S), λ = 0, and the flexible ones made M-orthogonal
+    to them, Φ_f − S Sᵀ M Φ_f.
+
+    The eigensolver's λ ≈ 0 vectors are the null space to round-off only: their projection
+    of a force the exact motions see as 0 (on a joint coordinate), divided by ω², was the
+    response at low frequency (m1c.toml, every mode: −1.8e9 at 1e-12 Hz for −7.6e-5)."""
+    r = rigid.shape[1]
+    s = m_orthonormal(rigid, mass)
+    flex = p[:, r:]
+    flex = flex - s @ (s.T @ np.asarray(mass @ flex))
+    lam, hz = lam.copy(), hz.copy()
+    lam[:r], hz[:r] = 0.0, 0.0
+    return lam, np.hstack([s, flex]), hz
 
 
 def _lowest_modes(stiffness, mass, wanted: int, least: int

@@ -271,7 +271,7 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
     values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid, **kw)
               if modal is None
               else frf_modal(model.stiffness, model.mass, q, c, freq, modal, key="modal",
-                             **kw))
+                             rigid=rigid, **kw))
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "response": t2 - t1}
     fe_values, dof = None, {"cms": model.n_dof}
