@@ -172,17 +172,26 @@ def test_rigid_body_response_is_split_off_exactly(f_hz, sparse):
                  id="damped-rigid-motion"),
 ])
 def test_rigid_split_refused(case, rigid, viscous, expect):
-    """Motions that K does not annihilate are an error; motions a damper acts on are solved
-    whole, with a warning that the low-frequency response carries round-off."""
+    """Motions that K does not annihilate are an error; motions a damper acts on are not
+    split off: sparse, solved whole with a warning that the low-frequency response carries
+    round-off; dense, solved whole in the coordinates [S N] (analysis.damped_rigid), without
+    one, the whole solve's answer where that is resolved (0.1 Hz)."""
     k, m = _free_pair(1.0)
     args = (k, m, np.array([1.0 + 0j, 0]), np.eye(2), np.array([0.1]))
     if expect is ModelError:
         with pytest.raises(ModelError, match="not null vectors of the stiffness"):
             frf_direct(*args, viscous=viscous, rigid=rigid)
         return
+    sparse_args = (sp.csr_matrix(k), sp.csr_matrix(m), *args[2:])
     with pytest.warns(UserWarning, match="not split off"):
-        out = frf_direct(*args, viscous=viscous, rigid=rigid)
-    np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=0)
+        out = frf_direct(*sparse_args, viscous=sp.csr_matrix(viscous), rigid=rigid)
+    np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=1e-12)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        dense = frf_direct(*args, viscous=viscous, rigid=rigid)
+    np.testing.assert_allclose(dense, frf_direct(*args, viscous=viscous), rtol=1e-12)
 
 
 @pytest.mark.parametrize("quantity", ["displacement", "acceleration"])

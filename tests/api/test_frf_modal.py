@@ -143,16 +143,21 @@ def test_modal_with_every_mode_equals_direct_on_a_free_joint(tube, f_hz):
     np.testing.assert_allclose(modal, direct, rtol=1e-9)
 
 
-def test_modal_with_a_damper_on_a_rigid_motion_keeps_the_rest_undisturbed(tube):
-    """The free tube with a damper to ground at its tip (uz, c = 50), every mode, 1e-6 Hz:
-    the force and moment in the x-z plane leave rx unexcited, and the tip's uz is the damped
-    rigid response ∝ 1/ω. The λ ≈ 0 vectors' round-off gave b:3:rx 2.86 (the tip 796)."""
+@pytest.mark.parametrize("f_hz", [1e-6, 1e-4, 1e-3], ids=["1e-6Hz", "1e-4Hz", "1e-3Hz"])
+def test_a_damper_on_a_rigid_motion_direct_and_modal(tube, f_hz):
+    """The free tube with a damper to ground at its tip (uz, c = 50), every mode: direct and
+    modal agree, without a warning; the force and moment in the x-z plane leave rx
+    unexcited, and the tip's uz is the damped rigid response ∝ 1/ω (−795.77j at 1e-6 Hz).
+    Solved whole in the original coordinates the direct one was K's null-space round-off
+    over ω² (−6964j at 1e-6 Hz, flagged "singular to round-off"), the modal one took the
+    λ ≈ 0 vectors' round-off (b:3:rx 2.86)."""
     p = tube(FREE.replace("structural = 0.03", 'structural = 0.03, dampers = [{ node_a = 11, '
                           'dof = "uz", c = 50.0 }]'))
-    args = (["b:11:uz", "b:6:ry"], ["b:11:uz", "b:3:rx"])
+    args = (["b:11:uz", "b:6:ry"], ["b:11:uz", "b:3:rx"], f_hz, f_hz, 1)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")     # the rigid block is damped: solved whole
-        low = frf(p, *args, 1e-6, 1e-6, 1, modal=66).values[:, 0]
-        lower = frf(p, *args, 1e-7, 1e-7, 1, modal=66).values[:, 0]
-    assert abs(low[1]) < 1e-15 * abs(low[0])
-    np.testing.assert_allclose(lower[0], 10 * low[0], rtol=1e-6)
+        warnings.simplefilter("error")
+        direct = frf(p, *args).values[:, 0]
+        modal = frf(p, *args, modal=66).values[:, 0]
+    np.testing.assert_allclose(modal, direct, rtol=0, atol=1e-9 * abs(direct[0]))
+    assert abs(direct[1]) < 1e-15 * abs(direct[0])
+    np.testing.assert_allclose(direct[0].imag * f_hz, -795.774715e-6, rtol=1e-6)

@@ -43,18 +43,28 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from cmsgen.analysis.rigid_split import (
+    RIGID_NULL,
+    _norm,
+    m_orthonormal,
+    null_residual,
+    rigid_coordinates,
+    rigid_split,
+)
 from cmsgen.errors import ModelError, NumericalWarning
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner
 
-__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "RIGID_NULL", "frf_direct", "m_orthonormal",
-           "null_residual", "quantity_factor", "rigid_split", "symmetric_ordering"]
+__all__ = ["FREQ_BLOCK", "PIVOT", "QUANTITIES", "RESOLVED_RCOND", "RIGID_NULL", "frf_direct",
+           "m_orthonormal", "null_residual", "quantity_factor", "rigid_coordinates",
+           "rigid_split", "symmetric_ordering"]
 
 QUANTITIES: tuple[str, ...] = ("displacement", "velocity", "acceleration")
 FREQ_BLOCK = 8  # frequencies per task of a sparse system (one factorisation each)
 PIVOT = 0.01    # SuperLU threshold: the diagonal pivot is kept if ≥ PIVOT × the column's largest
-#: ‖X S‖ ≤ RIGID_NULL ‖X‖ ‖S‖ (X = K, D, C): the rigid-body motions S are null vectors of X.
-RIGID_NULL = 1e-8
+#: A dense solve LAPACK calls ill-conditioned is resolved when its scaled reciprocal
+#: condition is at least this (relative error ≲ ε / RESOLVED_RCOND ≈ 2e-4).
+RESOLVED_RCOND = 1e-12
 
 
 def quantity_factor(omega: np.ndarray, quantity: str) -> np.ndarray:
@@ -115,12 +125,26 @@ def _sparse_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
     return out
 
 
+def _scaled_rcond(z, base, viscous, mass, w: float) -> float:
+    """Reciprocal 1-norm condition of W Z W, W = diag(s)^(-1/2), s_i = |K_ii + iD_ii| +
+    ω |C_ii| + ω² M_ii: the size of the terms Z's diagonal is formed from. A small entry of
+    Z formed without cancellation (a damped rigid block, iω Sᵀ C S − ω² I) is then of unit
+    size, one that is the round-off of a cancellation (K − ω² M at an undamped resonance) is
+    still ε."""
+    s = (np.abs(np.diag(base)) + w * np.abs(np.diag(np.asarray(viscous)))
+         + w * w * np.abs(np.diag(np.asarray(mass))))
+    s = 1.0 / np.sqrt(np.where(s > 0.0, s, 1.0))
+    return float(1.0 / abs(np.linalg.cond(s[:, None] * z * s[None, :], 1)))
+
+
 def _dense_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
     """Outputs (p, len(omega)) of the dense system, LAPACK on one thread below LARGE_DENSE.
 
     LAPACK's "ill-conditioned matrix" warning becomes one NumericalWarning naming the
     frequencies where Z(ω) is singular to round-off (an undamped resonance, a rigid-body
-    motion a damper holds)."""
+    motion K's round-off holds) and the response not resolved: where Z, scaled by the size of
+    the terms it is formed from (:func:`_scaled_rcond`), is still conditioned worse than
+    ``RESOLVED_RCOND`` (a damped rigid block, tiny but formed exactly, is resolved)."""
     out = np.zeros((outputs.shape[0], omega.size), dtype=complex)
     singular: list[tuple[float, float]] = []
     with threads.for_size(base.shape[0]):
@@ -130,7 +154,9 @@ def _dense_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
                 warnings.simplefilter("always", sla.LinAlgWarning)
                 out[:, i] = outputs @ sla.solve(z, force, assume_a="sym")
             if any(issubclass(x.category, sla.LinAlgWarning) for x in seen):
-                singular.append((float(w / (2.0 * np.pi)), 1.0 / np.linalg.cond(z, 1)))
+                rc = _scaled_rcond(z, base, viscous, mass, w)
+                if rc < RESOLVED_RCOND:
+                    singular.append((float(w / (2.0 * np.pi)), rc))
     if singular:
         warnings.warn(f"{len(singular)} frequency(ies) (first {singular[0][0]:.9g} Hz) where "
                       "the system matrix K + iD + iωC − ω²M is singular to round-off "
@@ -165,74 +191,6 @@ def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None,
                                                                 for c in chunks],
                       label=f"FE frequencies (x{FREQ_BLOCK})")
     return np.hstack(done)
-
-
-def _norm(a) -> float:
-    return float(spla.norm(a, 1) if sp.issparse(a) else np.linalg.norm(a, 1))
-
-
-def null_residual(x, r: np.ndarray) -> float:
-    """max over the columns r_j of ‖X r_j‖ / (‖X‖₁ ‖r_j‖) (0 for X = 0): r is null for X
-    when this is at most RIGID_NULL.
-
-    Examples
-    --------
-    >>> null_residual(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.ones((2, 1)))
-    0.0
-    """
-    scale = max(_norm(x), 1e-300)
-    cols = np.linalg.norm(r, axis=0)
-    return float((np.linalg.norm(np.asarray(x @ r), axis=0) / cols).max(initial=0.0)) / scale
-
-
-def rigid_split(stiffness, mass, structural, viscous, rigid: np.ndarray
-                ) -> np.ndarray | None:
-    """S (n, r): ``rigid`` (n, r) made M-orthonormal, S = R L⁻ᵀ with Rᵀ M R = L Lᵀ, after
-    checking it is null for K, D and C (‖X R‖ ≤ RIGID_NULL ‖X‖ ‖R‖).
-
-    Not null for K or D: a ModelError (the motions are not rigid). Not null for C (viscous
-    dampers on a rigid-body motion, e.g. a damped free joint): None, with a
-    NumericalWarning — the split of :func:`frf_direct` would not be exact, and the response
-    is solved whole (its round-off along the rigid motions ∝ 1 / ω²).
-
-    Examples
-    --------
-    >>> k = np.array([[1.0, -1.0], [-1.0, 1.0]]); m = np.eye(2)
-    >>> rigid_split(k, m, None, None, np.ones((2, 1))).round(6).tolist()
-    [[0.707107], [0.707107]]
-    """
-    r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
-    for name, x in (("stiffness", stiffness), ("structural damping", structural),
-                    ("viscous damping", viscous)):
-        if x is None:
-            continue
-        res = null_residual(x, r)
-        if res <= RIGID_NULL:
-            continue
-        what = (f"the rigid-body motions are not null vectors of the {name} (‖X r‖ / ‖X‖ ‖r‖"
-                f" = {res:.2e} > {RIGID_NULL:g})")
-        if name != "viscous damping":
-            raise ModelError(f"{what}: they are not rigid")
-        warnings.warn(f"{what}: dampers act on them, so their response is not split off and "
-                      "the low-frequency response carries round-off ∝ 1/ω²",
-                      NumericalWarning, stacklevel=3)
-        return None
-    return m_orthonormal(r, mass)
-
-
-def m_orthonormal(r: np.ndarray, mass) -> np.ndarray:
-    """S = R L⁻ᵀ (n, k), Rᵀ M R = L Lᵀ: the columns of R made M-orthonormal (Sᵀ M S = I),
-    spanning the same space.
-
-    Examples
-    --------
-    >>> m_orthonormal(np.ones((2, 1)), np.diag([1.0, 3.0])).round(6).tolist()
-    [[0.5], [0.5]]
-    """
-    r = np.asarray(r, dtype=float)
-    mr = r.T @ np.asarray(mass @ r)
-    low = np.linalg.cholesky(0.5 * (mr + mr.T))
-    return sla.solve_triangular(low, r.T, lower=True).T
 
 
 def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray, *,
@@ -273,7 +231,16 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     if rigid is not None and np.size(rigid):
         if np.any(omega == 0.0):
             raise ModelError("0 Hz: the response of the rigid-body modes is unbounded")
-        s_r = rigid_split(stiffness, mass, structural, viscous, rigid)
+        r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
+        if not sp.issparse(stiffness) and null_residual(c, r) > RIGID_NULL:
+            # a damper holds them: solved whole in the coordinates [S N], exactly
+            s_r = rigid_split(stiffness, mass, structural, None, r)
+            stiffness, mass, d, c, force, outputs = rigid_coordinates(
+                stiffness, mass, d, c, force, outputs.toarray() if sp.issparse(outputs)
+                else outputs, s_r)
+            s_r = None
+        else:
+            s_r = rigid_split(stiffness, mass, structural, viscous, r)
     if s_r is not None:
         ms = np.asarray(mass @ s_r)                       # M S (n, r)
         cs = np.asarray(outputs @ s_r)                    # c S (p, r)

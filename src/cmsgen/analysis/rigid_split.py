@@ -1,0 +1,145 @@
+"""The rigid-body motions of a frequency solve: null vectors of K, D and C, split off exactly
+(:func:`rigid_split`, :func:`~cmsgen.analysis.frf.frf_direct`), or, where a damper holds them
+(C S ≠ 0), kept in the solve in coordinates where their block is formed exactly
+(:func:`rigid_coordinates`).
+
+A dense model whose rigid-body motions a damper holds: with S (n, r) the M-orthonormal
+rigid-body motions (K S = D S = 0, C S ≠ 0: a damper to ground on a free structure, a damped
+free joint) the response cannot be split off as
+:func:`~cmsgen.analysis.frf.frf_direct` does where C S = 0; solved whole in the original
+coordinates it is the round-off of K's null space divided by ω² (the free tube with a damper
+to ground, 1e-6 Hz: the tip 8.75 times its value, a moment-free rx 7e-18 where it is 0).
+It is solved whole instead in the coordinates T = [S N] (N a basis of the M-orthogonal
+complement of S, Sᵀ M N = 0), q = T y:
+
+    Tᵀ (K + i D + iω C − ω² M) T y = Tᵀ Q,     Sᵀ K = Sᵀ D = 0 exactly, Sᵀ M S = I,
+
+so that the rigid block holds iω Sᵀ C S − ω² I only, formed without cancellation.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from cmsgen.errors import ModelError, NumericalWarning
+
+__all__ = ["RIGID_NULL", "m_orthonormal", "null_residual", "rigid_coordinates", "rigid_split"]
+
+#: ‖X S‖ ≤ RIGID_NULL ‖X‖ ‖S‖ (X = K, D, C): the rigid-body motions S are null vectors of X.
+RIGID_NULL = 1e-8
+
+
+def _norm(a) -> float:
+    return float(spla.norm(a, 1) if sp.issparse(a) else np.linalg.norm(a, 1))
+
+
+def null_residual(x, r: np.ndarray) -> float:
+    """max over the columns r_j of ‖X r_j‖ / (‖X‖₁ ‖r_j‖) (0 for X = 0): r is null for X
+    when this is at most RIGID_NULL.
+
+    Examples
+    --------
+    >>> null_residual(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.ones((2, 1)))
+    0.0
+    """
+    scale = max(_norm(x), 1e-300)
+    cols = np.linalg.norm(r, axis=0)
+    return float((np.linalg.norm(np.asarray(x @ r), axis=0) / cols).max(initial=0.0)) / scale
+
+
+def rigid_split(stiffness, mass, structural, viscous, rigid: np.ndarray
+                ) -> np.ndarray | None:
+    """S (n, r): ``rigid`` (n, r) made M-orthonormal, S = R L⁻ᵀ with Rᵀ M R = L Lᵀ, after
+    checking it is null for K, D and C (‖X R‖ ≤ RIGID_NULL ‖X‖ ‖R‖).
+
+    Not null for K or D: a ModelError (the motions are not rigid). Not null for C (viscous
+    dampers on a rigid-body motion, e.g. a damped free joint): None, with a
+    NumericalWarning — the split would not be exact, and the (sparse) response is solved
+    whole (its round-off along the rigid motions ∝ 1 / ω²; a dense one is solved in
+    :func:`rigid_coordinates` instead, without this check of C).
+
+    Examples
+    --------
+    >>> k = np.array([[1.0, -1.0], [-1.0, 1.0]]); m = np.eye(2)
+    >>> rigid_split(k, m, None, None, np.ones((2, 1))).round(6).tolist()
+    [[0.707107], [0.707107]]
+    """
+    r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
+    for name, x in (("stiffness", stiffness), ("structural damping", structural),
+                    ("viscous damping", viscous)):
+        if x is None:
+            continue
+        res = null_residual(x, r)
+        if res <= RIGID_NULL:
+            continue
+        what = (f"the rigid-body motions are not null vectors of the {name} (‖X r‖ / ‖X‖ ‖r‖"
+                f" = {res:.2e} > {RIGID_NULL:g})")
+        if name != "viscous damping":
+            raise ModelError(f"{what}: they are not rigid")
+        warnings.warn(f"{what}: dampers act on them, so their response is not split off and "
+                      "the low-frequency response carries round-off ∝ 1/ω²",
+                      NumericalWarning, stacklevel=3)
+        return None
+    return m_orthonormal(r, mass)
+
+
+def m_orthonormal(r: np.ndarray, mass) -> np.ndarray:
+    """S = R L⁻ᵀ (n, k), Rᵀ M R = L Lᵀ: the columns of R made M-orthonormal (Sᵀ M S = I),
+    spanning the same space.
+
+    Examples
+    --------
+    >>> m_orthonormal(np.ones((2, 1)), np.diag([1.0, 3.0])).round(6).tolist()
+    [[0.5], [0.5]]
+    """
+    r = np.asarray(r, dtype=float)
+    mr = r.T @ np.asarray(mass @ r)
+    low = np.linalg.cholesky(0.5 * (mr + mr.T))
+    return sla.solve_triangular(low, r.T, lower=True).T
+
+
+def rigid_coordinates(stiffness: np.ndarray, mass: np.ndarray, structural: np.ndarray,
+                      viscous: np.ndarray, force: np.ndarray, outputs: np.ndarray,
+                      s: np.ndarray) -> tuple[np.ndarray, ...]:
+    """K, M, D, C, Q and the output rows in the coordinates T = [S N] (module docstring):
+    the rows and columns of S in Tᵀ K T and Tᵀ D T, and the S-N block of Tᵀ M T, set to 0.
+
+    ``s`` (n, r): the rigid-body motions, M-orthonormal
+    (:func:`~cmsgen.analysis.frf.m_orthonormal`).
+
+    Examples
+    --------
+    A free pair of unit masses on a unit spring, a damper to ground on the first:
+
+    >>> k, m = np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2)
+    >>> c = np.diag([1.0, 0.0])
+    >>> s = np.ones((2, 1)) / np.sqrt(2)
+    >>> kt, mt, dt, ct, qt, yt = rigid_coordinates(k, m, 0 * k, c, np.array([1.0, 0]),
+    ...                                            np.eye(2), s)
+    >>> np.round(kt, 12).tolist(), np.round(mt, 12).tolist()
+    ([[0.0, 0.0], [0.0, 2.0]], [[1.0, 0.0], [0.0, 1.0]])
+    """
+    r = s.shape[1]
+    q_full = sla.qr(np.asarray(mass @ s), mode="full")[0]
+    t = np.hstack([s, q_full[:, r:]])                   # Sᵀ M N = 0: N ⟂ M S
+
+    def congruent(x, rigid_zero: bool) -> np.ndarray:
+        y = t.T @ np.asarray(x @ t)
+        y = 0.5 * (y + y.T)
+        if rigid_zero:
+            y[:r] = 0.0
+            y[:, :r] = 0.0
+        return y
+
+    kt, dt = congruent(stiffness, True), congruent(structural, True)
+    mt = congruent(mass, False)
+    mt[:r, :r] = np.eye(r)
+    mt[:r, r:] = 0.0
+    mt[r:, :r] = 0.0
+    ct = congruent(viscous, False)
+    return kt, mt, dt, ct, t.T @ force, np.asarray(outputs @ t)
