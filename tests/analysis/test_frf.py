@@ -172,17 +172,26 @@ def test_rigid_body_response_is_split_off_exactly(f_hz, sparse):
                  id="damped-rigid-motion"),
 ])
 def test_rigid_split_refused(case, rigid, viscous, expect):
-    """Motions that K does not annihilate are an error; motions a damper acts on are solved
-    whole, with a warning that the low-frequency response carries round-off."""
+    """Motions that K does not annihilate are an error; motions a damper acts on are not
+    split off: sparse, solved whole with a warning that the low-frequency response carries
+    round-off; dense, solved whole in the coordinates [S N] (analysis.damped_rigid), without
+    one, the whole solve's answer where that is resolved (0.1 Hz)."""
     k, m = _free_pair(1.0)
     args = (k, m, np.array([1.0 + 0j, 0]), np.eye(2), np.array([0.1]))
     if expect is ModelError:
         with pytest.raises(ModelError, match="not null vectors of the stiffness"):
             frf_direct(*args, viscous=viscous, rigid=rigid)
         return
+    sparse_args = (sp.csr_matrix(k), sp.csr_matrix(m), *args[2:])
     with pytest.warns(UserWarning, match="not split off"):
-        out = frf_direct(*args, viscous=viscous, rigid=rigid)
-    np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=0)
+        out = frf_direct(*sparse_args, viscous=sp.csr_matrix(viscous), rigid=rigid)
+    np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=1e-12)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        dense = frf_direct(*args, viscous=viscous, rigid=rigid)
+    np.testing.assert_allclose(dense, frf_direct(*args, viscous=viscous), rtol=1e-12)
 
 
 @pytest.mark.parametrize("quantity", ["displacement", "acceleration"])
@@ -223,3 +232,16 @@ def test_a_solve_singular_to_round_off_is_one_cmsgen_warning():
     assert [w.category for w in seen] == [NumericalWarning]
     assert f"1 frequency(ies) (first {f_hz:.9g} Hz)" in str(seen[0].message)
     assert "singular to round-off" in str(seen[0].message)
+
+
+@pytest.mark.parametrize("n_modes", [1, 3], ids=["one", "three"])
+def test_modal_with_massless_coordinates_refuses_a_count_inside_a_root(n_modes):
+    """Two identical massless-middle chains: 4 finite modes in two double roots. 3 modes was
+    accepted (the one-past retry failed on the singular M and fell back to the 3 asked, so
+    the root going on was not seen) and gave different responses for identical chains."""
+    from cmsgen.errors import InputError
+
+    k = np.kron(np.eye(2), np.array([[2.0, -1, 0], [-1, 2, -1], [0, -1, 1]]) * 100)
+    m = np.kron(np.eye(2), np.diag([1.0, 0.0, 1.0]))
+    with pytest.raises(InputError, match=f"{n_modes} modes end inside a repeated root"):
+        frf_modal(k, m, np.r_[1.0 + 0j, 0, 0, 1, 0, 0], np.eye(6), np.array([0.3]), n_modes)

@@ -101,7 +101,10 @@ def _integer(value, key: str) -> int:
 
 
 def _number(value, key: str) -> float:
-    """``value`` as a float if it is a real number (not a bool, not a string)."""
+    """``value`` as a float if it is a real number (not a bool, not a string; a numpy scalar
+    or 0-d array of one is)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value[()]
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise InputError(f"must be a number, got {value!r}", key=key)
     return float(value)
@@ -277,7 +280,7 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
     values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid, **kw)
               if modal is None
               else frf_modal(model.stiffness, model.mass, q, c, freq, modal, key="modal",
-                             **kw))
+                             rigid=rigid, **kw))
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "response": t2 - t1}
     fe_values, dof = None, {"cms": model.n_dof}
