@@ -121,6 +121,10 @@ ACCEPTED = [
         "fixed"].size, 2),
     ("frf-load-int-amplitude", lambda p: api.frf(p, [Load(DofAddress("b1", 5, "uz"), 2)], IO,
                                                  1.0, 2.0, 2).values.shape, (1, 2)),
+    # 0-d arrays worked at 6a965a0 and were refused by the checker ("got array(5)")
+    ("eig-0d-array", lambda p: api.eig(p, np.array(3)).cms_hz.size, 3),
+    ("frf-0d-array-points", lambda p: api.frf(p, IO, IO, 1.0, 2.0, np.array(2),
+                                              modal=np.array(4)).values.shape, (1, 2)),
 ]
 
 

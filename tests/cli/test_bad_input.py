@@ -834,6 +834,9 @@ CASES = [
       base('name = "arm1"', 'name = "arm1\\n"')),
     C("attach-name-digit-first", CHECK, (S, "attach[0].name", "'1b'", "a letter or _ first"),
       base('name = "arm1"', 'name = "1b"')),
+    # str.isdigit() takes '²': int() then raised, exit 1 (also at 6a965a0)
+    C("eig-workers-superscript", ("eig", S, "--workers", "²"), ("--workers", "'²'")),
+    C("eig-set-count-superscript", ("eig", S, "--set", "hub=free:²"), ("--set", "'²'")),
     C("eig-workers-huge", ("eig", S, "--workers", "100000"),
       ("--workers", "must be at most", "cores this process may use", "got 100000")),
     C("sweep-workers-text", ("sweep", S, "--attach", "arm1", "--axis", "z", "--angles",

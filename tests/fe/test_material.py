@@ -74,11 +74,13 @@ def test_unknown_name_lists_known_materials() -> None:
 @pytest.mark.parametrize(("value", "warned"), [
     ({"E": 7e10, "rho": 2700, "nu": 0.3, "G": 1e10},
      "G = 1e+10 Pa, E / (2 (1 + nu)) = 2.69231e+10"),
-    ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 2.8e10 * (1 + 2e-6)}, "+0.000%"),
+    ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 2.8e10 * (1 + 2e-3)}, "+0.200%"),
     ({"E": 7e10, "rho": 2700, "nu": 0.25, "G": 2.8e10 * (1 + 5e-7)}, None),
+    # G written to 3 digits (E / 2.66 = 26.3158e9): consistent, it warned at 1e-6
+    ({"E": 7e10, "rho": 2700, "nu": 0.33, "G": 26.3e9}, None),
     ({"E": 7e10, "rho": 2700, "G": 1e10}, None),
     ({"E": 7e10, "rho": 2700, "nu": 0.3}, None),
-], ids=["G-wins-silently", "just-above-1e-6", "round-off", "no-nu", "no-G"])
+], ids=["G-wins-silently", "just-above-1e-3", "round-off", "three-digit-G", "no-nu", "no-G"])
 def test_inconsistent_e_nu_g_warns(value: dict, warned: str | None) -> None:
     """E, nu and G all given and disagreeing: a warning naming both values (nu = 0.3 with
     G = 1e10 against E/2.6 = 2.69e10 took G silently: torsion 395.85 -> 241.25 Hz)."""

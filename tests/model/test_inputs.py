@@ -40,3 +40,19 @@ def test_input_files_lists_every_imported_file(fe, expect):
     assert got.pop("the structure file FILE") == base / "s.toml"
     assert got == {f"component.unused.fe.{k}, a file the structure reads": base / v
                    for k, v in expect.items()}
+
+
+@pytest.mark.parametrize("fe", [
+    pytest.param({"format": "dmig", "file": "main.bdf", "nodes": "n.csv"}, id="dmig-file"),
+    pytest.param({"format": "op4", "file": "m.op4", "bdf": "main.bdf"}, id="op4-bdf"),
+])
+def test_bulk_data_includes_are_inputs(tmp_path, fe):
+    """A bulk-data file's INCLUDE files are read too (frf --csv mats.bdf replaced the DMIG
+    cards that main.bdf includes, exit 0)."""
+    (tmp_path / "main.bdf").write_text("BEGIN BULK\nINCLUDE 'mats.bdf'\nENDDATA\n")
+    (tmp_path / "mats.bdf").write_text("INCLUDE 'sub/grids.bdf'\n")
+    s = parse_structure({"name": "x", "root": "hub", "component": {
+        "hub": {"fe": GEN, "modes": {"set": "free"}},
+        "unused": {"fe": fe, "modes": {"set": "free"}}}}, tmp_path, tmp_path / "s.toml")
+    got = set(input_files(s).values())
+    assert {tmp_path / "mats.bdf", tmp_path / "sub" / "grids.bdf"} <= got

@@ -27,6 +27,13 @@ from cmsgen.tempfiles import writable_ancestor
 __all__ = ["check_load", "count", "folder", "mapping", "names", "number", "path"]
 
 
+def _scalar(value: object) -> object:
+    """A 0-d numpy array of integers or floats as its scalar (``np.array(5)`` is 5)."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        return value[()]
+    return value
+
+
 def count(value: object, key: str, lo: int | None = 1, hi: int | None = None) -> int:
     """``value`` as an int in ``[lo, hi]`` (``lo`` None: any): an integer (numpy's too) or an
     integral float; a bool, a string, a fraction is refused.
@@ -45,6 +52,7 @@ def count(value: object, key: str, lo: int | None = 1, hi: int | None = None) ->
     ...
     cmsgen.errors.InputError: n_modes: must be a whole number, got 3.5
     """
+    value = _scalar(value)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (
             isinstance(value, numbers.Integral) or (math.isfinite(value)
                                                     and float(value).is_integer())):
@@ -70,6 +78,7 @@ def number(value: object, key: str, lo: float | None = None, hi: float | None = 
     ...
     cmsgen.errors.InputError: modal_damping: must be a finite number, got '0.01'
     """
+    value = _scalar(value)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) \
             or not math.isfinite(value):
         raise InputError(f"must be a finite number, got {value!r}", key=key)

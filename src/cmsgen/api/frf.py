@@ -94,7 +94,10 @@ class FrfReport:
 
 
 def _integer(value, key: str) -> int:
-    """``value`` if it is an integer (not a bool, not a float), else an InputError."""
+    """``value`` if it is an integer (not a bool, not a float; a 0-d integer array is),
+    else an InputError."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iu":
+        value = value[()]
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise InputError(f"must be an integer, got {value!r}", key=key)
     return int(value)

@@ -27,7 +27,11 @@ from typing import Any
 from cmsgen.errors import InputError, InputWarning, ModelError
 from cmsgen.spec import check_keys, get_float, join, named_table
 
-__all__ = ["MATERIAL_KEYS", "Material", "material_from_spec"]
+__all__ = ["G_RTOL", "MATERIAL_KEYS", "Material", "material_from_spec"]
+
+#: E, ν and G all given disagree when G is off E / (2 (1 + ν)) by more than this: values
+#: written to 3 or 4 digits (E = 70e9, ν = 0.33, G = 26.3e9: 6e-4) are consistent.
+G_RTOL = 1e-3
 
 #: Largest accepted moduli (Pa) and density (kg/m³): far above any real material.
 PLAUSIBLE_MAX: dict[str, float] = {"E": 1e13, "G": 1e13, "rho": 1e6}
@@ -89,8 +93,8 @@ def material_from_spec(value: str | Mapping[str, Any], where: str,
     """Read a material: an inline table ``{E, rho, nu?, G?}`` or the name of ``[material.NAME]``.
 
     ``G = E / (2 (1 + ν))`` when ``G`` is absent. All three given and disagreeing by more
-    than 1e-6 relative: an :class:`~cmsgen.errors.InputWarning` (beams use ``G``, solid blocks
-    ``E`` and ``nu``).
+    than ``G_RTOL`` (1e-3) relative: an :class:`~cmsgen.errors.InputWarning` (beams use
+    ``G``, solid blocks ``E`` and ``nu``).
 
     Parameters
     ----------
@@ -130,7 +134,7 @@ def material_from_spec(value: str | Mapping[str, Any], where: str,
                              "material, and products of it overflow", key=join(at, key))
     if G is not None and "nu" in table:
         iso = E / (2.0 * (1.0 + nu))
-        if abs(G - iso) > 1e-6 * iso:
+        if abs(G - iso) > G_RTOL * iso:
             warnings.warn(f"{at}: E, nu and G disagree: G = {G:g} Pa, E / (2 (1 + nu)) = "
                           f"{iso:.6g} Pa ({G / iso - 1.0:+.3%}); beams use G (torsion, shear), "
                           "solid blocks E and nu; give two of them", InputWarning, stacklevel=2)

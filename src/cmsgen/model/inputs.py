@@ -8,11 +8,18 @@ input: ``frf s.toml --csv K.mtx`` once replaced the Matrix Market K a component 
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from cmsgen.model.structure import Structure
 
-__all__ = ["FILE_KEYS", "input_files"]
+__all__ = ["BULK_KEYS", "FILE_KEYS", "included_files", "input_files"]
+
+#: Keys naming Nastran bulk data, whose ``INCLUDE`` files the structure reads too.
+BULK_KEYS = {("dmig", "file"), ("op4", "bdf"), ("dmig", "bdf")}
+
+_INCLUDE = re.compile(r"^[ \t]*INCLUDE[ \t]+(?:'([^']+)'|\"([^\"]+)\"|(\S+))",
+                      re.IGNORECASE | re.MULTILINE)
 
 #: Keys of an ``fe`` table naming a file, per import ``format`` (:mod:`cmsgen.fe.io`); an OP4
 #: or DMIG table's ``stiffness`` and ``mass`` name matrices inside ``file``, not files.
@@ -57,4 +64,39 @@ def input_files(structure: Structure) -> dict[str, Path]:
             if isinstance(value, str) and value.strip():
                 label = f"component.{name}.fe.{key}, a file the structure reads"
                 files[label] = Path(comp.base_dir) / value
+                if (fmt, key) in BULK_KEYS:
+                    for inc in included_files(files[label]):
+                        files[f"included by component.{name}.fe.{key} ({inc.name}), a "
+                              "file the structure reads"] = inc
     return files
+
+
+def included_files(path: Path) -> list[Path]:
+    r"""The files a Nastran bulk-data file names in ``INCLUDE`` lines, recursively (paths
+    relative to the including file's folder, as pyNastran reads them); an unreadable file
+    includes none.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> _ = (d / "main.bdf").write_text("BEGIN BULK\nINCLUDE 'mats.bdf'\nENDDATA\n")
+    >>> _ = (d / "mats.bdf").write_text("include 'sub/grids.bdf'\n")
+    >>> [p.relative_to(d).as_posix() for p in included_files(d / "main.bdf")]
+    ['mats.bdf', 'sub/grids.bdf']
+    """
+    out: list[Path] = []
+    todo, seen = [Path(path)], {Path(path).resolve()}
+    while todo:
+        here = todo.pop(0)
+        try:
+            text = here.read_text(errors="replace")
+        except OSError:
+            continue
+        for m in _INCLUDE.finditer(text):
+            inc = here.parent / next(g for g in m.groups() if g)
+            if inc.resolve() not in seen:
+                seen.add(inc.resolve())
+                out.append(inc)
+                todo.append(inc)
+    return out

@@ -33,7 +33,7 @@ def _parse_value(component: str, value: str) -> tuple[str, object]:
         return mset, _KEEP
     if count == "all":
         return mset, None
-    if not count.isdigit():
+    if not (count.isascii() and count.isdigit()):
         raise InputError(f"{component}={value}: the normal-mode count must be an integer "
                          f"≥ 0 or 'all', got {count!r}", key=OPTION)
     return mset, int(count)

@@ -70,7 +70,7 @@ def parse_workers(value: int | str | None, where: str = "workers") -> int | None
     if value is None:
         return None
     text = str(value).strip()
-    if not text.isdigit() or int(text) < 1:
+    if not (text.isascii() and text.isdigit()) or int(text) < 1:
         raise InputError(f"must be an integer >= 1 (1: in this process), got {str(value)!r}",
                          key=where)
     most = MAX_WORKERS_PER_CORE * threads.cores()

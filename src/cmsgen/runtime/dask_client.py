@@ -92,7 +92,7 @@ def check_address(address: str, where: str = "scheduler") -> str:
             why = "an IPv6 host goes in brackets, e.g. [::1]:8786"
         elif not host.strip("[]") or any(c in host for c in " /?#@"):
             why = f"bad host {host!r}"
-        elif not (port.isdigit() and 1 <= int(port) <= 65535):
+        elif not (port.isascii() and port.isdigit() and 1 <= int(port) <= 65535):
             why = f"the port must be an integer in 1 … 65535, got {port!r}"
         else:
             return text
