@@ -125,6 +125,12 @@ ACCEPTED = [
     ("eig-0d-array", lambda p: api.eig(p, np.array(3)).cms_hz.size, 3),
     ("frf-0d-array-points", lambda p: api.frf(p, IO, IO, 1.0, 2.0, np.array(2),
                                               modal=np.array(4)).values.shape, (1, 2)),
+    ("frf-integral-float-points", lambda p: api.frf(p, IO, IO, 1.0, 2.0, 2.0,
+                                                    modal=4.0).values.shape, (1, 2)),
+    ("frf-0d-array-amplitude", lambda p: api.frf(
+        p, [Load(DofAddress("b1", 5, "uz"), np.array(2.0))], IO, 1.0, 2.0, 2).values.shape,
+     (1, 2)),
+    ("eig-0d-array-cutoff", lambda p: api.eig(p, 3, rigid_hz=np.array(1e-3)).cms_hz.size, 3),
 ]
 
 

@@ -180,3 +180,26 @@ def test_a_component_without_flexible_modes_is_reported_not_an_error(tmp_path):
     (tmp_path / "g.toml").write_text(given)
     with pytest.warns(NumericalWarning, match=r"no flexible mode .* in arm1: left out"):
         assert local_deformation(load_structure(tmp_path / "g.toml")) == []
+
+
+@pytest.mark.parametrize("n_modes", [50, 10_000], ids=["some", "every"])
+def test_every_mode_of_a_lanczos_sized_component(monkeypatch, n_modes):
+    """Above the dense limit Lanczos gives N − 2 pairs, less the gap it needs: asking every
+    mode of a 1,560-DOF component exited 1 ("no spectral gap found"). The dense limit is
+    lowered so that a 240-DOF free chain takes the Lanczos path; its spectrum is eigh's."""
+    import scipy.linalg as sla
+    import scipy.sparse as sp
+
+    import cmsgen.synthesis.criterion as criterion
+    from cmsgen.fe.model import FEModel
+
+    monkeypatch.setattr(criterion, "DENSE_LIMIT", 200)
+    n = 40
+    k1 = sp.diags([-np.ones(n - 1), 2.0 * np.ones(n), -np.ones(n - 1)], [-1, 0, 1]) * 1e4
+    k = sp.kron(k1, sp.identity(6)).tocsr()                   # 6 identical chains, 240 DOFs
+    m = sp.kron(sp.diags(np.linspace(1.0, 2.0, n)), sp.identity(6)).tocsr()
+    fe = FEModel(k, m, np.arange(1, n + 1), np.zeros((n, 3)))
+    got = criterion.spectrum_hz(fe, None, np.arange(0), n_modes)
+    ref = np.sqrt(sla.eigh(k.toarray(), m.toarray(), eigvals_only=True)) / (2 * np.pi)
+    assert got.size == min(n_modes, 240 - 2 - 6)
+    np.testing.assert_allclose(got, ref[:got.size], rtol=1e-9)

@@ -42,7 +42,7 @@ from cmsgen.modes.factor import factorise
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
 
-__all__ = ["EigenResult", "SturmCheck", "eigensolve"]
+__all__ = ["DENSE_LIMIT", "EigenResult", "SturmCheck", "eigensolve"]
 
 #: Relative eigenvalue gap needed to place the Sturm check shift between two eigenvalues.
 _GAP = 1e-6
@@ -50,6 +50,10 @@ _GAP = 1e-6
 #: The likely cause of a mass matrix that is not positive definite, for the message.
 _MASS_HINT = ("an indefinite mass matrix, e.g. a consistent mass with terms left out, or a "
               "massless DOF coupled to others")
+
+#: Problems of at most this order are solved with dense LAPACK (``eigensolve``'s default);
+#: above it, shift-invert Lanczos gives at most N − 2 pairs.
+DENSE_LIMIT = 1500
 
 #: Deflated Lanczos runs after the first, for a gap or for pairs the Sturm count says missed.
 _ATTEMPTS = 8
@@ -247,7 +251,7 @@ def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float, solver: str |
 
 @stage("eigen-solve (shift-invert Lanczos, Sturm check)")
 def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
-               n_modes: int, *, sigma: float | None = None, dense_limit: int = 1500,
+               n_modes: int, *, sigma: float | None = None, dense_limit: int = DENSE_LIMIT,
                extra: int = 6, rigid_hz: float = RIGID_HZ, solver: str | None = None,
                zero_bound: float = 0.0) -> EigenResult:
     """The ``n_modes`` lowest eigenpairs of ``K φ = λ M φ`` with a Sturm-sequence check.

@@ -208,6 +208,7 @@ def check_load(load: Load, key: str = "forces") -> Load:
     values = []
     for what, value, maximum, unit in (("amplitude", load.amplitude, MAX_AMPLITUDE, ""),
                                        ("phase", load.phase_deg, MAX_ANGLE_DEG, " deg")):
+        value = _scalar(value)
         if isinstance(value, bool) or not isinstance(value, numbers.Real) \
                 or not math.isfinite(value):
             raise InputError(f"{str(address)!r}: the {what} must be a finite number, got "

@@ -94,10 +94,12 @@ class FrfReport:
 
 
 def _integer(value, key: str) -> int:
-    """``value`` if it is an integer (not a bool, not a float; a 0-d integer array is),
-    else an InputError."""
-    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iu":
+    """``value`` as an int if it is an integer or an integral float (not a bool; a 0-d
+    array of one is), else an InputError."""
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
         value = value[()]
+    if isinstance(value, float | np.floating) and np.isfinite(value) and float(value).is_integer():
+        value = int(value)                  # 3.0 is a count, as everywhere in the API
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
         raise InputError(f"must be an integer, got {value!r}", key=key)
     return int(value)
