@@ -49,10 +49,14 @@ def test_input_files_lists_every_imported_file(fe, expect):
 def test_bulk_data_includes_are_inputs(tmp_path, fe):
     """A bulk-data file's INCLUDE files are read too (frf --csv mats.bdf replaced the DMIG
     cards that main.bdf includes, exit 0)."""
-    (tmp_path / "main.bdf").write_text("BEGIN BULK\nINCLUDE 'mats.bdf'\nENDDATA\n")
-    (tmp_path / "mats.bdf").write_text("INCLUDE 'sub/grids.bdf'\n")
+    (tmp_path / "main.bdf").write_text("BEGIN BULK\nINCLUDE 'sub/mats.bdf'\nENDDATA\n")
+    (tmp_path / "sub").mkdir()
+    # pyNastran reads an INCLUDE of an included file beside the top file: grids.bdf, not
+    # sub/grids.bdf (which was protected while grids.bdf was overwritten)
+    (tmp_path / "sub" / "mats.bdf").write_text("INCLUDE 'grids.bdf'\n")
     s = parse_structure({"name": "x", "root": "hub", "component": {
         "hub": {"fe": GEN, "modes": {"set": "free"}},
         "unused": {"fe": fe, "modes": {"set": "free"}}}}, tmp_path, tmp_path / "s.toml")
     got = set(input_files(s).values())
-    assert {tmp_path / "mats.bdf", tmp_path / "sub" / "grids.bdf"} <= got
+    assert {tmp_path / "sub" / "mats.bdf", tmp_path / "grids.bdf"} <= got
+    assert tmp_path / "sub" / "grids.bdf" not in got

@@ -72,20 +72,23 @@ def input_files(structure: Structure) -> dict[str, Path]:
 
 
 def included_files(path: Path) -> list[Path]:
-    r"""The files a Nastran bulk-data file names in ``INCLUDE`` lines, recursively (paths
-    relative to the including file's folder, as pyNastran reads them); an unreadable file
-    includes none.
+    r"""The files a Nastran bulk-data file names in ``INCLUDE`` lines, recursively (every
+    path relative to the folder of ``path``, the top file, as pyNastran reads them: an
+    ``INCLUDE 'b.bdf'`` inside ``sub/a.bdf`` is ``b.bdf`` beside the top file); an unreadable
+    file includes none.
 
     Examples
     --------
     >>> import tempfile
     >>> d = Path(tempfile.mkdtemp())
-    >>> _ = (d / "main.bdf").write_text("BEGIN BULK\nINCLUDE 'mats.bdf'\nENDDATA\n")
-    >>> _ = (d / "mats.bdf").write_text("include 'sub/grids.bdf'\n")
+    >>> _ = (d / "main.bdf").write_text("BEGIN BULK\nINCLUDE 'sub/mats.bdf'\nENDDATA\n")
+    >>> (d / "sub").mkdir()
+    >>> _ = (d / "sub" / "mats.bdf").write_text("include 'grids.bdf'\n")
     >>> [p.relative_to(d).as_posix() for p in included_files(d / "main.bdf")]
-    ['mats.bdf', 'sub/grids.bdf']
+    ['sub/mats.bdf', 'grids.bdf']
     """
     out: list[Path] = []
+    top = Path(path).parent                 # pyNastran's include_dir: every level's base
     todo, seen = [Path(path)], {Path(path).resolve()}
     while todo:
         here = todo.pop(0)
@@ -94,7 +97,7 @@ def included_files(path: Path) -> list[Path]:
         except OSError:
             continue
         for m in _INCLUDE.finditer(text):
-            inc = here.parent / next(g for g in m.groups() if g)
+            inc = top / next(g for g in m.groups() if g)
             if inc.resolve() not in seen:
                 seen.add(inc.resolve())
                 out.append(inc)

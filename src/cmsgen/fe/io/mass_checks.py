@@ -7,7 +7,8 @@ and then, in a semi-definite M, a zero row: a zero diagonal with an off-diagonal
 already indefinite (M_ii = 0, M_ij ≠ 0: xᵀ M x = 2 t M_ij + t² M_jj < 0 for some t). The rest,
 M_rr, gets one factorisation (:func:`cmsgen.analysis.sturm.definite_inertia`: a Cholesky
 when M_rr is definite, the usual case; its LDLᵀ inertia otherwise, zero pivots allowed). A
-negative pivot of M_rr + 1e-10 diag|M_rr| (round-off of a singular M is not one) is refused at
+negative pivot of M_rr + max(1e-10, min(10 u, 1e-6)) diag|M_rr| (round-off of a singular M,
+or the rounding u of its values, is not one) is refused at
 import, whatever the command: it used to surface only in the
 eigen-solves whose kept modes reach the negative-mass direction. The message names the row
 where the Cholesky factorisation in the file's DOF order (SuperLU, natural order, no
@@ -25,13 +26,17 @@ import scipy.sparse.linalg as spla
 from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES
 
-__all__ = ["SINGULAR_ROUNDOFF", "dof_name", "first_negative_pivot",
+__all__ = ["DATA_ROUNDOFF", "SINGULAR_ROUNDOFF", "dof_name", "first_negative_pivot",
            "refuse_indefinite_mass_matrix"]
 
 #: Negative eigenvalues of M above −SINGULAR_ROUNDOFF · M_ii are round-off of a singular M:
 #: M + SINGULAR_ROUNDOFF · diag|M| is factorised (a BᵀB of rank 500 of 600 has −2.5e-13
 #: beside 902 and was refused as "45 negative pivots").
 SINGULAR_ROUNDOFF = 1e-10
+
+#: The most of the diagonal the rounding of an M of few digits may shift its eigenvalues by
+#: and M still count as semi-definite (the eigen-solves check M again).
+DATA_ROUNDOFF = 1e-6
 
 
 def dof_name(i: int, node_ids: np.ndarray | None) -> str:
@@ -73,7 +78,8 @@ def first_negative_pivot(a: sp.spmatrix) -> int | None:
 
 
 def refuse_indefinite_mass_matrix(m: sp.csr_matrix, file: str | Path, key: str,
-                                  node_ids: np.ndarray | None = None) -> None:
+                                  node_ids: np.ndarray | None = None,
+                                  precision: float = 0.0) -> None:
     """Raise :class:`InputError` (naming ``file``, ``key`` and the row) unless the symmetric
     M (n, n) is positive semi-definite and not zero (module docstring).
 
@@ -107,8 +113,12 @@ fails at row 6 = node 2:ux ...
     kept = np.flatnonzero(~zero)
     mk = m[kept][:, kept].tocsc()
     # a singular M (a rigid mass spread over several nodes: BᵀB of rank < n) has eigenvalues
-    # of round-off either side of 0: those within SINGULAR_ROUNDOFF of the diagonal are 0
-    mk = (mk + sp.diags(SINGULAR_ROUNDOFF * np.abs(mk.diagonal()))).tocsc()
+    # of round-off either side of 0, and of the data's rounding u for text of few digits
+    # (eccentric point masses written with %.6e: -5e-8 of the largest): those within
+    # max(SINGULAR_ROUNDOFF, min(10 u, DATA_ROUNDOFF)) of the diagonal are 0 (u from the
+    # values can be coarse for round ones: no more than DATA_ROUNDOFF)
+    shift = max(SINGULAR_ROUNDOFF, min(10.0 * precision, DATA_ROUNDOFF))
+    mk = (mk + sp.diags(shift * np.abs(mk.diagonal()))).tocsc()
     neg = definite_inertia(mk)[0]
     if not neg:
         return

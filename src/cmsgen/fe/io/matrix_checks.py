@@ -131,7 +131,9 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
                 file=file, key=key)
     a = ((a + a.T) * 0.5).tocsr()
     if name == "M":
-        refuse_indefinite_mass_matrix(a, file, key, node_ids)
+        from cmsgen.fe.zero_energy import data_precision
+
+        refuse_indefinite_mass_matrix(a, file, key, node_ids, data_precision(a.data))
     return a
 
 
