@@ -59,3 +59,31 @@ def test_first_negative_pivot_is_the_leading_minor_that_fails(n):
     m[0, k] = m[k, 0] = 1.5
     assert first_negative_pivot(m.tocsc()) == k
     assert first_negative_pivot(sp.identity(n, format="csc")) is None
+
+
+def test_the_rounding_of_a_few_digit_mass_is_not_indefiniteness():
+    """Eccentric point masses without rotary inertia (m TᵀT per node: rank 3 of 6) written
+    with 7 digits: eigenvalues of -1e-7 of the largest, the rounding of the values, not a
+    negative kinetic energy. Refused as "negative pivots" when only round-off (1e-10 of the
+    diagonal) was allowed; the same M with a real negative mass stays refused."""
+    from cmsgen.fe.io.mass_checks import refuse_indefinite_mass_matrix
+
+    rng = np.random.default_rng(2)
+    blocks = []
+    for _ in range(4):
+        r = rng.uniform(-0.5, 0.5, 3)
+        t = np.hstack([np.eye(3), -np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]],
+                                             [-r[1], r[0], 0]])])
+        blocks.append(rng.uniform(1.0, 3.0) * t.T @ t)
+    exact = sp.block_diag(blocks).toarray()
+    rounded = np.vectorize(lambda v: float(f"{v:.6e}"))(exact)
+    rounded = (rounded + rounded.T) / 2
+    assert np.linalg.eigvalsh(rounded).min() < -1e-9 * np.abs(rounded).max()
+    ids = np.arange(1, 5)
+    refuse_indefinite_mass_matrix(sp.csr_matrix(rounded), "M.mtx", "c.fe.mass", ids, 5e-7)
+    with pytest.raises(InputError, match="negative pivot"):
+        refuse_indefinite_mass_matrix(sp.csr_matrix(rounded), "M.mtx", "c.fe.mass", ids)
+    bad = rounded.copy()
+    bad[0, 6] = bad[6, 0] = 1.5 * np.sqrt(bad[0, 0] * bad[6, 6])
+    with pytest.raises(InputError, match="negative pivot"):
+        refuse_indefinite_mass_matrix(sp.csr_matrix(bad), "M.mtx", "c.fe.mass", ids, 5e-7)
