@@ -24,11 +24,18 @@ from cmsgen.model.structure import DofAddress, Load
 from cmsgen.spec import MAX_AMPLITUDE, MAX_ANGLE_DEG, check_item_maximum
 from cmsgen.tempfiles import writable_ancestor
 
-__all__ = ["check_load", "count", "folder", "mapping", "names", "number", "path"]
+__all__ = ["check_load", "count", "folder", "mapping", "names", "number", "path", "scalar"]
 
 
-def _scalar(value: object) -> object:
-    """A 0-d numpy array of integers or floats as its scalar (``np.array(5)`` is 5)."""
+def scalar(value: object) -> object:
+    """A 0-d numpy array of integers or floats as its scalar (``np.array(5)`` is 5); any
+    other value as it is.
+
+    Examples
+    --------
+    >>> scalar(np.array(5)), scalar("5")
+    (5, '5')
+    """
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
         return value[()]
     return value
@@ -52,7 +59,7 @@ def count(value: object, key: str, lo: int | None = 1, hi: int | None = None) ->
     ...
     cmsgen.errors.InputError: n_modes: must be a whole number, got 3.5
     """
-    value = _scalar(value)
+    value = scalar(value)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (
             isinstance(value, numbers.Integral) or (math.isfinite(value)
                                                     and float(value).is_integer())):
@@ -78,7 +85,7 @@ def number(value: object, key: str, lo: float | None = None, hi: float | None = 
     ...
     cmsgen.errors.InputError: modal_damping: must be a finite number, got '0.01'
     """
-    value = _scalar(value)
+    value = scalar(value)
     if isinstance(value, bool) or not isinstance(value, numbers.Real) \
             or not math.isfinite(value):
         raise InputError(f"must be a finite number, got {value!r}", key=key)
@@ -208,7 +215,7 @@ def check_load(load: Load, key: str = "forces") -> Load:
     values = []
     for what, value, maximum, unit in (("amplitude", load.amplitude, MAX_AMPLITUDE, ""),
                                        ("phase", load.phase_deg, MAX_ANGLE_DEG, " deg")):
-        value = _scalar(value)
+        value = scalar(value)
         if isinstance(value, bool) or not isinstance(value, numbers.Real) \
                 or not math.isfinite(value):
             raise InputError(f"{str(address)!r}: the {what} must be a finite number, got "

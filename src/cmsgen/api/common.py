@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from cmsgen.analysis.zero_modes import RIGID_HZ
-from cmsgen.api.arguments import count, mapping
+from cmsgen.api.arguments import count, mapping, scalar
 from cmsgen.api.arguments import path as path_argument
 from cmsgen.assembly.global_fe import GlobalFE
 from cmsgen.errors import InputError
@@ -80,8 +80,7 @@ def _mode_count(n_modes: int | None, available: int, default: int = DEFAULT_MODE
 
 
 def _check_cutoff(rigid_hz: float) -> float:
-    if isinstance(rigid_hz, np.ndarray) and rigid_hz.ndim == 0 and rigid_hz.dtype.kind in "iuf":
-        rigid_hz = rigid_hz[()]             # a 0-d array is its number
+    rigid_hz = scalar(rigid_hz)             # a 0-d array is its number
     if isinstance(rigid_hz, bool) or not isinstance(rigid_hz, numbers.Real) or not (
             np.isfinite(rigid_hz) and rigid_hz > 0):
         shown = repr(rigid_hz) if isinstance(rigid_hz, str) else rigid_hz

@@ -15,7 +15,7 @@ import scipy.sparse.linalg as spla
 from cmsgen.analysis.frf import QUANTITIES, frf_direct
 from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.analysis.resonance import undamped_at
-from cmsgen.api.arguments import check_load, names
+from cmsgen.api.arguments import check_load, names, scalar
 from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import InputError, NumericalWarning, SolverError, file_prefix
@@ -96,8 +96,7 @@ class FrfReport:
 def _integer(value, key: str) -> int:
     """``value`` as an int if it is an integer or an integral float (not a bool; a 0-d
     array of one is), else an InputError."""
-    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
-        value = value[()]
+    value = scalar(value)
     if isinstance(value, float | np.floating) and np.isfinite(value) and float(value).is_integer():
         value = int(value)                  # 3.0 is a count, as everywhere in the API
     if isinstance(value, bool) or not isinstance(value, int | np.integer):
@@ -108,8 +107,7 @@ def _integer(value, key: str) -> int:
 def _number(value, key: str) -> float:
     """``value`` as a float if it is a real number (not a bool, not a string; a numpy scalar
     or 0-d array of one is)."""
-    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
-        value = value[()]
+    value = scalar(value)
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise InputError(f"must be a number, got {value!r}", key=key)
     return float(value)

@@ -27,6 +27,14 @@ __all__ = ["carried_digits", "digits_precision", "mantissa_digits", "written_pre
 _COMMENT = re.compile(rb"%[^\n]*")
 
 
+def _significand(tokens: np.ndarray) -> np.ndarray:
+    """Each token's mantissa digits: no sign, point, exponent or leading zeros (bytes)."""
+    t = np.char.lower(np.asarray(tokens, dtype=bytes))
+    for exponent in (b"e", b"d"):
+        t = np.char.partition(t, exponent)[..., 0]
+    return np.char.lstrip(np.char.replace(np.char.lstrip(t, b"+-"), b".", b""), b"0")
+
+
 def mantissa_digits(tokens: np.ndarray) -> np.ndarray:
     """d (n,): the significant digits each number token (bytes) writes (0 for a zero).
 
@@ -36,11 +44,7 @@ def mantissa_digits(tokens: np.ndarray) -> np.ndarray:
     ...                           b"1.5D-3", b"0.0", b"120"])).tolist()
     [18, 4, 1, 2, 0, 3]
     """
-    t = np.char.lower(np.asarray(tokens, dtype=bytes))
-    for exponent in (b"e", b"d"):
-        t = np.char.partition(t, exponent)[..., 0]
-    t = np.char.lstrip(np.char.replace(np.char.lstrip(t, b"+-"), b".", b""), b"0")
-    return np.char.str_len(t).astype(np.int64)
+    return np.char.str_len(_significand(tokens)).astype(np.int64)
 
 
 def carried_digits(tokens: np.ndarray) -> np.ndarray:
@@ -52,11 +56,7 @@ def carried_digits(tokens: np.ndarray) -> np.ndarray:
     >>> carried_digits(np.array([b"2.10000000000000000e+08", b"27165020.0", b"0.5"])).tolist()
     [2, 7, 1]
     """
-    t = np.char.lower(np.asarray(tokens, dtype=bytes))
-    for exponent in (b"e", b"d"):
-        t = np.char.partition(t, exponent)[..., 0]
-    t = np.char.replace(np.char.lstrip(t, b"+-"), b".", b"")
-    return np.char.str_len(np.char.rstrip(np.char.lstrip(t, b"0"), b"0")).astype(np.int64)
+    return np.char.str_len(np.char.rstrip(_significand(tokens), b"0")).astype(np.int64)
 
 
 def digits_precision(d: int) -> float:
