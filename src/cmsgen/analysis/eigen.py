@@ -42,7 +42,7 @@ from cmsgen.modes.factor import factorise
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
 
-__all__ = ["DENSE_LIMIT", "EigenResult", "SturmCheck", "eigensolve"]
+__all__ = ["DENSE_LIMIT", "EXTRA_PAIRS", "EigenResult", "SturmCheck", "eigensolve"]
 
 #: Relative eigenvalue gap needed to place the Sturm check shift between two eigenvalues.
 _GAP = 1e-6
@@ -54,6 +54,9 @@ _MASS_HINT = ("an indefinite mass matrix, e.g. a consistent mass with terms left
 #: Problems of at most this order are solved with dense LAPACK (``eigensolve``'s default);
 #: above it, shift-invert Lanczos gives at most N − 2 pairs.
 DENSE_LIMIT = 1500
+
+#: Pairs computed past the ones asked, so that the Sturm check shift can sit in a gap.
+EXTRA_PAIRS = 6
 
 #: Deflated Lanczos runs after the first, for a gap or for pairs the Sturm count says missed.
 _ATTEMPTS = 8
@@ -252,7 +255,7 @@ def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float, solver: str |
 @stage("eigen-solve (shift-invert Lanczos, Sturm check)")
 def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
                n_modes: int, *, sigma: float | None = None, dense_limit: int = DENSE_LIMIT,
-               extra: int = 6, rigid_hz: float = RIGID_HZ, solver: str | None = None,
+               extra: int = EXTRA_PAIRS, rigid_hz: float = RIGID_HZ, solver: str | None = None,
                zero_bound: float = 0.0) -> EigenResult:
     """The ``n_modes`` lowest eigenpairs of ``K φ = λ M φ`` with a Sturm-sequence check.
 

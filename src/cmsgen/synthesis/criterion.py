@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from cmsgen.analysis.eigen import DENSE_LIMIT, eigensolve
+from cmsgen.analysis.eigen import DENSE_LIMIT, EXTRA_PAIRS, eigensolve
 from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import NumericalWarning, file_prefix
 from cmsgen.fe.model import FEModel
@@ -103,9 +103,6 @@ class LocalDeformation:
                 "rigid_appendages": list(self.rigid_appendages),
                 "comparison": self.comparison()}
 
-#: Pairs past the last one a Lanczos solve needs to place its Sturm check in a gap.
-_GAP_PAIRS = 6
-
 
 def deformation_class(ratio: float) -> str:
     """``"low"``, ``"medium"`` or ``"high"`` local deformation for the eigenvalue ratio ρ.
@@ -149,7 +146,7 @@ def spectrum_hz(fe: FEModel, extra_mass: sp.spmatrix | None, fixed: np.ndarray,
     k_r, m_r = fe.stiffness[idx][:, idx], m[idx][:, idx]
     # every pair of a small problem; Lanczos (above DENSE_LIMIT) gives N − 2, less the
     # pairs it needs past the last one to find a gap (every mode of 1,560 DOFs exited 1)
-    most = idx.size if idx.size <= DENSE_LIMIT else idx.size - 2 - _GAP_PAIRS
+    most = idx.size if idx.size <= DENSE_LIMIT else idx.size - 2 - EXTRA_PAIRS
     n = min(most, n_modes + 6)
     # zeros as every eigen-analysis counts them: within the rounding of the stored data
     f = eigensolve(k_r, m_r, n, zero_bound=data_zero_bound(fe),
