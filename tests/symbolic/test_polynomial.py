@@ -7,10 +7,19 @@ import casadi as ca
 import numpy as np
 import pytest
 import sympy
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from cmsgen.symbolic import NodeLoad, build_model
 from cmsgen.symbolic.latex import function_to_sympy, latex_equations
-from cmsgen.symbolic.polynomial import Generators, function_to_polynomials, to_sympy
+from cmsgen.symbolic.polynomial import (
+    Generators,
+    add,
+    function_to_polynomials,
+    multiply,
+    pythagorean,
+    to_sympy,
+)
 
 EXPRESSIONS = [
     ("polynomial", lambda x: (x[0] + 2 * x[1]) ** 3 - x[0] * x[1] / 4),
@@ -47,9 +56,30 @@ def test_negated_sine_terms_cancel() -> None:
     assert out[0][0] == {}
 
 
+def _reduced(expr: sympy.Expr) -> sympy.Expr:
+    """sympy's own division of the expanded ``expr`` by the ideal of sin²a + cos²a − 1, one
+    for each argument a (:func:`sympy.reduced`, cosines first: the oracle of
+    :func:`~cmsgen.symbolic.polynomial.pythagorean`)."""
+    expr = sympy.expand(expr)
+    args = sorted({f.args[0] for f in expr.atoms(sympy.sin, sympy.cos)}, key=sympy.default_sort_key)
+    if not args:
+        return expr
+    c = sympy.symbols(f"C0:{len(args)}")
+    s = sympy.symbols(f"S0:{len(args)}")
+    back = {**dict(zip(c, map(sympy.cos, args), strict=True)),
+            **dict(zip(s, map(sympy.sin, args), strict=True))}
+    poly = sympy.expand(expr.xreplace({sympy.cos(a): ci for a, ci in zip(args, c, strict=True)})
+                        .xreplace({sympy.sin(a): si for a, si in zip(args, s, strict=True)}))
+    rest = sorted(poly.free_symbols - set(c) - set(s), key=sympy.default_sort_key)
+    ideal = [ci**2 + si**2 - 1 for ci, si in zip(c, s, strict=True)]
+    _, r = sympy.reduced(poly, ideal, *c, *s, *rest, domain="RR")
+    return sympy.expand(r).xreplace(back)
+
+
 def _old_clean(expr: sympy.Expr, digits: int, tol: float) -> sympy.Expr:
-    """The replaced route: sympy.expand of the translated tree, then the same rounding."""
-    terms = sympy.Add.make_args(sympy.expand(expr))
+    """The replaced route: sympy.expand of the translated tree, reduced by sin² + cos² = 1
+    (:func:`_reduced`), then the same rounding."""
+    terms = sympy.Add.make_args(_reduced(expr))
     coeffs = [abs(float(t.as_coeff_Mul()[0])) for t in terms]
     big = max(coeffs, default=0.0)
     out = sympy.Add(*(t for t, c in zip(terms, coeffs, strict=True) if c > tol * big))
@@ -57,12 +87,14 @@ def _old_clean(expr: sympy.Expr, digits: int, tol: float) -> sympy.Expr:
                          else sympy.Float(f, digits) for f in out.atoms(sympy.Float)})
 
 
-def test_equations_equal_the_expanded_sympy_tree(fe) -> None:
+@pytest.mark.parametrize("axes", [("locked", "free", "locked"), ("free", "free", "locked")],
+                         ids=["one-free-axis", "two-free-axes"])
+def test_equations_equal_the_expanded_sympy_tree(fe, axes) -> None:
     """Panel on a hub, free about y, with its first bending mode and a torque input: every
     printed equation equals the one of the sympy-expand route (which took 116 s on a model
-    of 6 coordinates)."""
+    of 6 coordinates), reduced by sympy's Gröbner division."""
     bodies = fe.platform_and_panel(m_root=0, m_panel=1, root_axes=("locked",) * 3,
-                                   panel_axes=("locked", "free", "locked"))
+                                   panel_axes=axes)
     model = build_model(bodies, [NodeLoad(1, 3, (4,))])
     out = latex_equations(model, digits=4)
     n = model.n_q
@@ -82,3 +114,52 @@ def test_equations_equal_the_expanded_sympy_tree(fe) -> None:
         ref = sympy.latex(sympy.Eq(sympy.Add(*(_old_clean(p[k], 4, 1e-9) for p in parts)),
                                    _old_clean(rhs[k], 4, 1e-9)))
         assert out.equations[k] == ref
+    if axes.count("free") > 1:      # two angles: sin² + cos² = 1 is used, no cos² is left
+        assert not any(r"\cos^{2}" in e for e in (*out.equations, out.kinetic))
+
+
+TRIG = [
+    ("square-sum", lambda x: 47 * ca.sin(x[0]) ** 2 + 47 * ca.cos(x[0]) ** 2, "47"),
+    ("nested-sum", lambda x: 3 * ca.sin(x[0]) ** 2 + 3 * ca.sin(x[1]) ** 2 * ca.cos(x[0]) ** 2
+     + 3 * ca.cos(x[0]) ** 2 * ca.cos(x[1]) ** 2, "3"),
+    ("odd-power", lambda x: ca.cos(x[0]) ** 3 + ca.sin(x[0]) ** 2 * ca.cos(x[0]),
+     "cos(a)"),
+    ("of-a-sum", lambda x: x[1] * (ca.sin(x[0] + x[1]) ** 2 + ca.cos(x[0] + x[1]) ** 2), "b"),
+]
+
+
+@pytest.mark.parametrize(("build", "expected"), [(e[1], e[2]) for e in TRIG],
+                         ids=[e[0] for e in TRIG])
+def test_pythagorean_reduces_to_the_closed_form(build, expected: str) -> None:
+    x = ca.SX.sym("x", 2)
+    a, b = sympy.symbols("a b")
+    gens = Generators()
+    (out,) = function_to_polynomials(ca.Function("f", [x], [build(x)]), [[a, b]], gens)
+    reduced = pythagorean(out[0][0], gens)
+    expr = to_sympy({m: c for m, c in reduced.items() if abs(c) > 1e-12}, gens)
+    assert sympy.simplify(expr - sympy.sympify(expected, locals={"a": a, "b": b})) == 0
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.tuples(st.floats(-3, 3), st.integers(0, 4), st.integers(0, 4),
+                          st.integers(0, 2)), min_size=1, max_size=6),
+       st.floats(-2, 2), st.floats(-2, 2))
+def test_pythagorean_keeps_the_value_and_leaves_no_cosine_square(terms, u, v) -> None:
+    """Σ c sinᵖ(a) cosʳ(a) bᵏ: the reduced polynomial has the same value everywhere, and no
+    power of a cosine above 1."""
+    a, b = sympy.symbols("a b")
+    gens = Generators()
+    s, c, bb = gens(sympy.sin(a)), gens(sympy.cos(a)), gens(b)
+    p: dict = {}
+    for coef, ps, pc, pb in terms:
+        t = {(): coef}
+        for base, n in ((s, ps), (c, pc), (bb, pb)):
+            for _ in range(n):
+                t = multiply(t, base)
+        p = add(p, t)
+    reduced = pythagorean(p, gens)
+    at = {a: u, b: v}
+    assert float(to_sympy(reduced, gens).subs(at) if reduced else 0.0) == pytest.approx(
+        float(to_sympy(p, gens).subs(at) if p else 0.0), abs=1e-9)
+    cosines = {g for g, e in enumerate(gens.exprs) if isinstance(e, sympy.cos)}
+    assert all(e <= 1 for m in reduced for g, e in m if g in cosines)

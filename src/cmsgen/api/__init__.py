@@ -16,6 +16,7 @@ from cmsgen.api.codegen import CodegenReport, codegen
 from cmsgen.api.common import DEFAULT_MODES, MAC_FLAG, RIGID_HZ
 from cmsgen.api.cost import DEFAULT_COST_MODES, CostReport, cost
 from cmsgen.api.eig import CmsEigReport, eig, refuse_continuous, turned
+from cmsgen.api.equations import EquationsReport, equations
 from cmsgen.api.fe import CheckReport, FEEigReport, check, fe_eig
 from cmsgen.api.fmu import FmuReport, fmu
 from cmsgen.api.frf import FrfReport, frf, parse_force
@@ -25,7 +26,8 @@ from cmsgen.api.sweep import SweepReport, criterion, parse_angles, sweep
 
 __all__ = ["DEFAULT_COST_MODES", "DEFAULT_MODES", "MAC_FLAG", "RIGID_HZ", "CheckReport",
            "CmsEigReport", "CodegenReport",
-           "ComponentModesReport", "CostReport", "FEEigReport", "FmuReport", "FrfReport",
+           "ComponentModesReport", "CostReport", "EquationsReport", "FEEigReport", "FmuReport",
+           "FrfReport",
            "SsReport", "SweepReport", "check", "codegen", "component_modes", "cost",
-           "criterion", "eig", "fe_eig", "fmu", "frf", "parse_angles", "parse_force",
+           "criterion", "eig", "equations", "fe_eig", "fmu", "frf", "parse_angles", "parse_force",
            "refuse_continuous", "state_space", "sweep", "turned"]

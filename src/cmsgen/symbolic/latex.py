@@ -27,6 +27,7 @@ from cmsgen.symbolic.polynomial import (
     add,
     function_to_polynomials,
     multiply,
+    pythagorean,
     to_sympy,
 )
 
@@ -149,15 +150,17 @@ def latex_equations(model: SymbolicModel, digits: int = 4, tol: float = 1e-9) ->
     # inertial (M q̈ + h), damping and stiffness terms are disjoint monomials of very
     # different sizes: each group drops its own round-off (a stiffness of 1.6e5 beside
     # inertia coefficients of order 1 dropped thousands of inertial terms: 3.4e-3 of them)
-    inertial = [_sum([*(multiply(mass[k][j], qdd_p[j]) for j in range(n)), bias[k][0]])
-                for k in range(n)]
+    inertial = [pythagorean(_sum([*(multiply(mass[k][j], qdd_p[j]) for j in range(n)),
+                                  bias[k][0]]), gens) for k in range(n)]
     parts = (inertial, _linear(model.damping, qd_p), _linear(model.stiffness, q_p))
-    rhs = [_sum([multiply(qmat[k][j], u_p[j]) for j in range(nu)]) for k in range(n)]
+    rhs = [pythagorean(_sum([multiply(qmat[k][j], u_p[j]) for j in range(nu)]), gens)
+           for k in range(n)]
     eqs = tuple(sympy.latex(sympy.Eq(sympy.Add(*(_clean(p[k], gens, digits, tol)
                                                  for p in parts)),
                                      _clean(rhs[k], gens, digits, tol)))
                 for k in range(n))
     legend = {f"q_{{{k + 1}}}": name for k, name in enumerate(model.names)}
     legend.update({f"u_{{{k + 1}}}": name for k, name in enumerate(model.input_names)})
-    return LatexEquations(eqs, sympy.latex(_clean(tv[0][0], gens, digits, tol)),
-                          sympy.latex(_clean(tv[1][0], gens, digits, tol)), legend)
+    kinetic, potential = (sympy.latex(_clean(pythagorean(e[0], gens), gens, digits, tol))
+                          for e in tv)
+    return LatexEquations(eqs, kinetic, potential, legend)

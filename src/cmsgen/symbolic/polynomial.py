@@ -22,7 +22,8 @@ import casadi as ca
 import numpy as np
 import sympy
 
-__all__ = ["Generators", "Polynomial", "add", "function_to_polynomials", "multiply", "to_sympy"]
+__all__ = ["Generators", "Polynomial", "add", "function_to_polynomials", "multiply",
+           "pythagorean", "to_sympy"]
 
 Monomial = tuple[tuple[int, int], ...]
 Polynomial = dict[Monomial, float]
@@ -111,6 +112,43 @@ def to_sympy(p: Polynomial, gens: Generators) -> sympy.Expr:
 
 def _number(c: float) -> sympy.Number:
     return sympy.Integer(int(c)) if c.is_integer() else sympy.Float(c)
+
+
+def pythagorean(p: Polynomial, gens: Generators) -> Polynomial:
+    """``p`` reduced by cos²a = 1 − sin²a: every power of a generator ``cos(a)`` above 1 is
+    traded for powers of ``sin(a)`` (a generator of its own, added if it was not one). The
+    identities sin²a + cos²a = 1 of distinct arguments a have coprime leading terms cos²a, so
+    the reduced form is unique: ``p`` and ``q`` equal as functions reduce to the same
+    polynomial (up to round-off), and 47 sin²a + 47 cos²a becomes 47.
+
+    Examples
+    --------
+    >>> g = Generators()
+    >>> a = sympy.Symbol("a")
+    >>> s, c = g(sympy.sin(a)), g(sympy.cos(a))
+    >>> to_sympy(pythagorean(add(multiply(s, s), multiply(c, multiply(c, c))), g), g)
+    -sin(a)**2*cos(a) + sin(a)**2 + cos(a)
+    >>> pythagorean(add(multiply(s, s), multiply(c, c)), g)
+    {(): 1.0}
+    """
+    sine: dict[int, Polynomial] = {}
+    for k, e in enumerate(list(gens.exprs)):
+        if isinstance(e, sympy.cos):
+            sine[k] = add(_constant(1.0), multiply(*(2 * [gens(sympy.sin(e.args[0]))])), -1.0)
+    out: Polynomial = {}
+    for m, c in p.items():
+        if not any(g in sine and e > 1 for g, e in m):
+            out = add(out, {m: c})
+            continue
+        term = _constant(c)
+        for g, e in m:
+            if g in sine and e > 1:
+                term = multiply(term, _power(sine[g], e // 2))
+                e %= 2
+            if e:
+                term = multiply(term, {((g, e),): 1.0})
+        out = add(out, term)
+    return out
 
 
 def _nonpolynomial(op: int, args: Sequence[Polynomial], gens: Generators) -> Polynomial:
