@@ -44,7 +44,7 @@ from cmsgen.errors import InputError, NumericalWarning, file_prefix
 from cmsgen.model.components import build_components, instance_fe, modes_fe
 from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import Structure
-from cmsgen.modes.modeset import GIVEN, normal_capacity
+from cmsgen.modes.eigenproblem import GIVEN, normal_capacity
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner, open_runner
 from cmsgen.synthesis.modesets import instance_interfaces
 from cmsgen.synthesis.reductions import ReductionSpec, located, reduce_on_worker

@@ -13,7 +13,7 @@ the model (another key, row count or column count) is rebuilt with a visible
 warning, never a lost answer.
 
 A mode set read from disk issues again the warnings its reduction issued (its
-:attr:`~cmsgen.modes.modeset.ModeSet.notes`, :func:`~cmsgen.modes.modeset.issue_notes`):
+:attr:`~cmsgen.modes.modeset.ModeSet.notes`, :func:`~cmsgen.modes.notes.issue_notes`):
 a rank-deficient basis or a split repeated root is reported on every run, not only on the
 run that computed it. An entry written before the notes were kept is rebuilt (a visible
 warning), since what its reduction said is not known.
@@ -38,7 +38,8 @@ from cmsgen.fe.model import FEModel
 from cmsgen.modes.characterisation import Characterisation
 from cmsgen.modes.dofsets import DofSets
 from cmsgen.modes.interface import Interface
-from cmsgen.modes.modeset import ModeSet, issue_notes, reduce_component
+from cmsgen.modes.modeset import ModeSet, reduce_component
+from cmsgen.modes.notes import issue_notes
 from cmsgen.tempfiles import make_temp
 
 __all__ = ["ModeSetCache", "fe_digest", "mode_set_key"]
@@ -238,7 +239,7 @@ class ModeSetCache:
         """The mode set of ``key`` from memory or disk (counted as reused), else None.
 
         A set read from disk issues the warnings of its reduction again
-        (:func:`~cmsgen.modes.modeset.issue_notes`, naming ``source``, the model it is now
+        (:func:`~cmsgen.modes.notes.issue_notes`, naming ``source``, the model it is now
         for, if given); one from memory was computed or read, and said so, in this run.
 
         Examples

@@ -11,16 +11,15 @@ fixed) eigenproblem, zero-frequency modes removed (Table II-2); Ψ: redundant-co
 non-rigid column is corrected at the inboard joint (appendix A) and dependent columns are
 removed (rank test, warning).
 
-Every warning a reduction issues (a rank-deficient basis, a split repeated root, …) is kept
-with its mode set (:attr:`ModeSet.notes`), so that a mode set read back from a cache says
-what its computation said (:func:`issue_notes`).
+The eigenproblem of each set is :mod:`cmsgen.modes.eigenproblem`. Every warning a reduction
+issues (a rank-deficient basis, a split repeated root, …) is kept with its mode set
+(:attr:`ModeSet.notes`), so that a mode set read back from a cache says what its computation
+said (:func:`~cmsgen.modes.notes.issue_notes`).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import importlib
-import sys
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -30,37 +29,30 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import ModelError, ModeSetError, NumericalWarning
-from cmsgen.fe.condense import Condensation, massless_condensation, massless_dofs
+from cmsgen.fe.condense import Condensation, massless_condensation
 from cmsgen.fe.model import FEModel
-from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.modes.characterisation import Characterisation
 from cmsgen.modes.correction import correct_inboard
-from cmsgen.modes.dofsets import DofSets, build_dof_sets
+from cmsgen.modes.dofsets import DofSets
+from cmsgen.modes.eigenproblem import (
+    GIVEN,
+    MODE_SETS,
+    check_given,
+    eigenproblem,
+)
 from cmsgen.modes.factor import factorise
 from cmsgen.modes.given import ReducedFE, given_mode_set
-from cmsgen.modes.imaginary import default_imaginary_nodes
 from cmsgen.modes.interface import Interface
 from cmsgen.modes.normal import Probe, default_shift, normal_modes, random_probe
+from cmsgen.modes.notes import NOT_NOTES, category_name, reissue
 from cmsgen.modes.rank import independent_columns
-from cmsgen.modes.rigid_columns import (
-    null_basis,
-    rigid_columns,
-    stored_precision,
-    strain_free,
-)
+from cmsgen.modes.rigid_columns import rigid_columns
 from cmsgen.modes.static import static_modes
 
 if TYPE_CHECKING:
     from cmsgen.modes.cache import ModeSetCache
 
-__all__ = ["GIVEN", "MODE_SETS", "EigenCounts", "ModeSet", "compute_mode_set",
-           "eigenproblem_counts", "issue_notes", "reduce_component"]
-
-#: The mode set of a component supplied already reduced (:mod:`cmsgen.modes.given`).
-GIVEN = "given"
-
-#: The component mode sets of Table II-3.
-MODE_SETS: tuple[str, ...] = ("free", "fixed", "loaded", "redundant", "constraint")
+__all__ = ["GIVEN", "MODE_SETS", "ModeSet", "compute_mode_set", "reduce_component"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,7 +77,7 @@ class ModeSet:
         Dependent columns removed by the rank test.
     notes : tuple of (str, str)
         The warnings its reduction issued, in order, as (category, message): the category's
-        ``module.QualName`` (:func:`issue_notes` issues them again).
+        ``module.QualName`` (:func:`~cmsgen.modes.notes.issue_notes` issues them again).
     source : str
         The model's :attr:`~cmsgen.fe.model.FEModel.source` the notes name.
     """
@@ -124,101 +116,6 @@ def _frozen(value) -> np.ndarray:
     return arr
 
 
-#: Warnings about the software, not the mode set: issued by a reduction, not kept with it.
-_NOT_NOTES = (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning)
-
-
-def _category_name(category: type[Warning]) -> str:
-    return f"{category.__module__}.{category.__qualname__}"
-
-
-def _category(name: str) -> type[Warning]:
-    """The warning class named ``module.QualName`` (:func:`_category_name`); UserWarning
-    when it is not one that this process can import."""
-    module, _, qualname = name.rpartition(".")
-    try:
-        found = importlib.import_module(module or "builtins")
-        for part in qualname.split("."):
-            found = getattr(found, part)
-    except (ImportError, AttributeError, ValueError):
-        return UserWarning
-    return found if isinstance(found, type) and issubclass(found, Warning) else UserWarning
-
-
-#: The warnings filters in force when a reduction last issued a warning again, and the
-#: (category, text) pairs issued under them (:func:`_reissue`).
-_issued: tuple[list, tuple, set[tuple[type[Warning], str]]] | None = None
-
-
-def _action(text: str, category: type[Warning], module: str) -> str:
-    """The action of the first of ``warnings.filters`` that matches (as ``warnings.warn``
-    picks it; a filter on a line number is not matched)."""
-    for action, message, cat, mod, lineno in warnings.filters:
-        if ((message is None or message.match(text)) and issubclass(category, cat)
-                and (mod is None or mod.match(module)) and lineno == 0):
-            return action
-    return warnings.defaultaction
-
-
-def _reissue(text: str, category: type[Warning]) -> None:
-    """``warnings.warn(text, category)`` at the caller's caller, once per text under the
-    actions that show a warning once ("default", "module", "once"), as one
-    ``warnings.warn`` line would: the ``catch_warnings`` that records each reduction resets
-    Python's own registry of warnings shown, and the same text (a component reduced for two
-    instances) would be shown again."""
-    global _issued
-    filters = warnings.filters
-    if _issued is None or _issued[0] is not filters or _issued[1] != tuple(filters):
-        _issued = (filters, tuple(filters), set())           # new filters: shown afresh
-    module = sys._getframe(2).f_globals.get("__name__", "<string>")
-    if _action(text, category, module) in ("default", "module", "once"):
-        if (category, text) in _issued[2]:
-            return
-        _issued[2].add((category, text))
-    warnings.warn(text, category, stacklevel=3)
-
-
-def issue_notes(ms: ModeSet, source: str | None = None) -> None:
-    """Issue again the warnings of the reduction that computed ``ms`` (:attr:`ModeSet.notes`,
-    same categories and texts): a mode set reused from a cache says what its computation
-    said. ``source``, the name of the model it is reused for, replaces the name of the
-    model it was computed on (equal content, another file or component).
-
-    Examples
-    --------
-    >>> import scipy.sparse as sp
-    >>> k = sp.csr_matrix(np.kron(np.array([[1.0, -1], [-1, 1]]), np.eye(6)))
-    >>> fe = FEModel(k, sp.identity(12, format="csr"), np.array([1, 2]), np.zeros((2, 3)),
-    ...              source="a.mtx")
-    >>> with warnings.catch_warnings(record=True) as seen:
-    ...     warnings.simplefilter("always")
-    ...     ms = reduce_component(fe, [], [1], "fixed", 1)   # a root of 3, split
-    ...     issue_notes(ms, "b.mtx")
-    >>> [(w.category.__name__, str(w.message)[:40]) for w in seen]  # doctest: +NORMALIZE_WHITESPACE
-    [('NumericalWarning', 'a.mtx: fixed set: the 1 normal modes kep'),
-     ('NumericalWarning', 'b.mtx: fixed set: the 1 normal modes kep')]
-    """
-    for name, message in ms.notes:
-        if source and ms.source and source != ms.source:
-            message = message.replace(ms.source, source)
-        _reissue(message, _category(name))
-
-
-def _loaded_mass(fe: FEModel, interfaces: Sequence[Interface]) -> sp.csr_matrix:
-    rows, cols, vals = [], [], []
-    for j in interfaces:
-        if j.appended_mass is not None and not j.inboard:
-            d = fe.node_dofs(j.node)
-            rows.append(np.repeat(d, 6))
-            cols.append(np.tile(d, 6))
-            vals.append(j.truncated_mass().reshape(-1))
-    if not rows:
-        return fe.mass
-    extra = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows),
-                                                  np.concatenate(cols))), shape=fe.mass.shape)
-    return fe.mass + extra
-
-
 def _massive(modes: np.ndarray, mass: sp.csr_matrix) -> np.ndarray:
     """A basis of the combinations of ``modes`` (n, z) that carry mass (M-orthonormal).
 
@@ -249,139 +146,13 @@ def _condense(fe: FEModel, k_ee: sp.csr_matrix, m_ee: sp.csr_matrix) -> Condensa
         raise ModeSetError(f"{fe.source}: {exc}") from None
 
 
-def _check_given(fe: FEModel, set: str) -> None:
-    """A reduced component (boundary DOFs + modal coordinates) takes only the given set."""
-    if set != GIVEN:
-        raise ModeSetError(f"{fe.source}: a reduced component (boundary DOFs + "
-                           f"{getattr(fe, 'n_modal', 0)} modal coordinates) takes modes.set = "
-                           f"\"given\", not {set!r}")
-
-
-@dataclass(frozen=True)
-class _Problem:
-    """The normal-mode eigenproblem of a mode set, before any eigen-solution."""
-
-    dof: DofSets
-    char: Characterisation
-    t: sp.spmatrix
-    k_l: sp.csr_matrix
-    phi_r: np.ndarray
-    eig: np.ndarray
-    k_ee: sp.csr_matrix
-    m_ee: sp.csr_matrix
-    zero_modes: np.ndarray
-    n_zero: int
-
-
-def _eigenproblem(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
-                  set: str, imaginary: Sequence[int] | None) -> _Problem:
-    if set not in MODE_SETS:
-        raise ModeSetError(f"unknown mode set {set!r}; expected one of {', '.join(MODE_SETS)}")
-    h_nodes: tuple[int, ...] = ()
-    if set == "constraint":
-        if imaginary is not None:
-            h_nodes = tuple(int(v) for v in imaginary)
-        elif len(boundary) == 0:
-            h_nodes = default_imaginary_nodes(fe, [*boundary, *(j.node for j in interfaces)])
-    dof, char = build_dof_sets(fe, interfaces, boundary, h_nodes)
-    if set == "redundant" and char.category != "indeterminate":
-        raise ModeSetError(f"{fe.source}: redundant-constraint modes are not defined for a "
-                           f"statically {char.category} component (s = {char.s}, "
-                           f"r = {char.r}, n_r = {char.n_r}); use the constraint set")
-    if set == "constraint" and not h_nodes and char.n_mechanism > 0:
-        raise ModeSetError(f"{fe.source}: constraint modes need K_ii regular, but the "
-                           f"component is statically underdeterminate (s = {char.s} < n_r = "
-                           f"{char.n_r}); use imaginary constraints")
-    t = dof.transform
-    k_l = (t.T @ fe.stiffness @ t).tocsr()
-    mass = _loaded_mass(fe, interfaces) if set == "loaded" else fe.mass
-    m_l = (t.T @ mass @ t).tocsr()
-    phi_r = t.T @ rigid_body_modes(fe.coords)
-    phi_r[fe.absent] = 0.0
-
-    c_free = set in ("free", "loaded")
-    eig = np.sort(np.concatenate([dof.internal, dof.imaginary,
-                                  dof.interface if c_free else dof.boundary[:0]]))
-    held = dof.boundary if c_free else np.concatenate([dof.boundary, dof.interface])
-    zero_modes = phi_r @ null_basis(phi_r[held])
-    k_ee, m_ee = k_l[eig][:, eig], m_l[eig][:, eig]
-    zero_modes = zero_modes @ strain_free(k_ee, zero_modes[eig], lambda: stored_precision(fe))
-    n_zero = zero_modes.shape[1]
-    return _Problem(dof, char, t, k_l, phi_r, eig, k_ee, m_ee, zero_modes, n_zero)
-
-
-@dataclass(frozen=True)
-class EigenCounts:
-    """The sizes of a mode set's reduction, before any eigen-solution: ``order`` DOFs of its
-    normal-mode eigenproblem, at most ``normal`` normal modes (its DOFs minus its massless and
-    zero-frequency ones), ``static`` static modes."""
-
-    order: int
-    normal: int
-    static: int
-
-
-def eigenproblem_counts(fe: FEModel, interfaces: Sequence[Interface],
-                        boundary: Sequence[int], set: str,
-                        imaginary: Sequence[int] | None = None) -> EigenCounts:
-    """:class:`EigenCounts` of the mode set, from the eigenproblem :func:`reduce_component`
-    solves (the same DOF sets, zero modes and refusals); no eigen-solution is computed.
-
-    Examples
-    --------
-    A 4-element cantilever clamped at node 1; free with a constraint set and imaginary
-    constraints at node 1, all 30 DOFs, less its 6 rigid-body modes (no interface, so no
-    static modes):
-
-    >>> from cmsgen.fe.generators import build_generated
-    >>> fe = build_generated({"generator": "beam", "length": 2.0, "elements": 4,
-    ...                       "material": {"E": 7e10, "rho": 1000.0},
-    ...                       "section": {"type": "general", "A": 1e-3, "Iy": 1e-8,
-    ...                                   "Iz": 1e-8, "J": 2e-8}}, "fe")
-    >>> eigenproblem_counts(fe, [], [1], "fixed")
-    EigenCounts(order=24, normal=24, static=0)
-    >>> eigenproblem_counts(fe, [], [], "constraint", [1])
-    EigenCounts(order=30, normal=24, static=0)
-    """
-    if set == GIVEN or (isinstance(fe, ReducedFE) and fe.n_modal):
-        _check_given(fe, set)
-        n = int(getattr(fe, "n_modal", 0))
-        return EigenCounts(n, n, 0)
-    p = _eigenproblem(fe, interfaces, boundary, set, imaginary)
-    massless = int(massless_dofs(p.m_ee).size)       # condensed statically
-    static = {"redundant": p.dof.redundant, "constraint": p.dof.interface}.get(set)
-    return EigenCounts(int(p.eig.size), int(p.eig.size - massless - p.n_zero),
-                       0 if static is None else int(static.size))
-
-
-def normal_capacity(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
-                    set: str, imaginary: Sequence[int] | None = None) -> int:
-    """The most normal modes the mode set's eigenproblem has: its DOFs minus its zero modes.
-
-    No eigen-solution is computed; :func:`reduce_component` refuses a larger ``normal``.
-
-    Examples
-    --------
-    A 4-element cantilever clamped at node 1: 24 free DOFs, no zero mode; free: 30 − 6.
-
-    >>> from cmsgen.fe.generators import build_generated
-    >>> fe = build_generated({"generator": "beam", "length": 2.0, "elements": 4,
-    ...                       "material": {"E": 7e10, "rho": 1000.0},
-    ...                       "section": {"type": "general", "A": 1e-3, "Iy": 1e-8,
-    ...                                   "Iz": 1e-8, "J": 2e-8}}, "fe")
-    >>> normal_capacity(fe, [], [1], "fixed"), normal_capacity(fe, [], [], "free")
-    (24, 24)
-    """
-    return eigenproblem_counts(fe, interfaces, boundary, set, imaginary).normal
-
-
 def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int],
                      set: str, normal: int | None,
                      imaginary: Sequence[int] | None = None) -> ModeSet:
     """Compute a mode set without any cache (see :func:`compute_mode_set`).
 
     The warnings of the reduction are issued, in order, and kept as the set's
-    :attr:`~ModeSet.notes` (:func:`issue_notes`).
+    :attr:`~ModeSet.notes` (:func:`~cmsgen.modes.notes.issue_notes`).
 
     Examples
     --------
@@ -407,9 +178,9 @@ def reduce_component(fe: FEModel, interfaces: Sequence[Interface], boundary: Seq
         ms = _reduce(fe, interfaces, boundary, set, normal, imaginary)
     notes = []
     for w in seen:
-        _reissue(str(w.message), w.category)                    # as the reduction issued it
-        if not issubclass(w.category, _NOT_NOTES):
-            notes.append((_category_name(w.category), str(w.message)))
+        reissue(str(w.message), w.category)                    # as the reduction issued it
+        if not issubclass(w.category, NOT_NOTES):
+            notes.append((category_name(w.category), str(w.message)))
     return dataclasses.replace(ms, notes=tuple(notes), source=str(fe.source))
 
 
@@ -417,11 +188,11 @@ def _reduce(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequence[int
             normal: int | None, imaginary: Sequence[int] | None) -> ModeSet:
     """:func:`reduce_component` before its warnings are kept."""
     if set == GIVEN or (isinstance(fe, ReducedFE) and fe.n_modal):
-        _check_given(fe, set)
+        check_given(fe, set)
         return given_mode_set(fe, interfaces, boundary)
     if normal is not None and (int(normal) != normal or normal < 0):
         raise ModeSetError(f"number of normal modes must be >= 0 or 'all', got {normal!r}")
-    p = _eigenproblem(fe, interfaces, boundary, set, imaginary)
+    p = eigenproblem(fe, interfaces, boundary, set, imaginary)
     dof, char, t, k_l, phi_r = p.dof, p.char, p.t, p.k_l, p.phi_r
     eig, k_ee, m_ee, zero_modes = p.eig, p.k_ee, p.m_ee, p.zero_modes
     statics = {"redundant": dof.redundant, "constraint": dof.interface}.get(set)

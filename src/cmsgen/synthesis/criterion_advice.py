@@ -80,7 +80,7 @@ def constraint_capacity(structure: Structure, fes: Mapping[str, FEModel],
     True
     """
     from cmsgen.model.components import modes_fe
-    from cmsgen.modes.modeset import normal_capacity
+    from cmsgen.modes.eigenproblem import normal_capacity
     from cmsgen.synthesis.modesets import instance_interfaces
 
     joints, boundary = instance_interfaces(structure, models, placements, inst)

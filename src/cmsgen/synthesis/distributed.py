@@ -70,7 +70,7 @@ class Survey:
         DOFs of each instance's eigenproblem model.
     source : mapping instance → str
         The name of each instance's eigenproblem model (what the warnings of a mode set
-        read from the cache name, :func:`~cmsgen.modes.modeset.issue_notes`).
+        read from the cache name, :func:`~cmsgen.modes.notes.issue_notes`).
     """
 
     table: NodeTable

@@ -31,8 +31,8 @@ from cmsgen.memory import check_memory, dense_bytes
 from cmsgen.model.overrides import mode_request_error
 from cmsgen.model.structure import AxisKind, Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
+from cmsgen.modes.eigenproblem import GIVEN, EigenCounts, eigenproblem_counts
 from cmsgen.modes.given import check_given
-from cmsgen.modes.modeset import GIVEN, EigenCounts, eigenproblem_counts
 from cmsgen.modes.normal import ALL_LIMIT, DENSE_LIMIT
 from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.reductions import ReductionSpec, reduce_specs
@@ -140,7 +140,7 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
     """Refuse a component whose mode set cannot be formed as its ``modes`` table asks.
 
     For every instance the normal modes requested must not exceed those of its mode set's
-    eigenproblem (:func:`~cmsgen.modes.modeset.normal_capacity`: its DOFs minus its zero
+    eigenproblem (:func:`~cmsgen.modes.eigenproblem.normal_capacity`: its DOFs minus its zero
     modes); no eigen-solution is computed. Raises :class:`~cmsgen.errors.InputError` naming the
     file and ``component.NAME.modes.normal`` with the maximum (or ``component.NAME.modes``
     when the set itself cannot be formed).
