@@ -3,11 +3,8 @@
 Solves ``K φ = λ M φ``, ``λ = ω² = (2π f)²``, for the ``n`` lowest eigenpairs of sparse symmetric
 ``K`` (positive semi-definite: rigid-body modes allowed) and ``M`` (positive definite):
 
-- shift-invert Lanczos (ARPACK through :func:`scipy.sparse.linalg.eigsh`) about a shift
-  σ < 0, so that a singular ``K`` (free structure, free joint axes) is factorised safely;
-  ``(K − σM)`` is factorised once (CHOLMOD or SuperLU: :mod:`cmsgen.fe.solvers`) and reused
-  by every Lanczos step; the start vector is a fixed pseudo-random vector, so the same input
-  gives the same output;
+- shift-invert Lanczos (:mod:`cmsgen.analysis.lanczos`) about a shift σ < 0, so that a
+  singular ``K`` (free structure, free joint axes) is factorised safely, once for every run;
 - a few more pairs than asked are computed so the check shift can sit in a gap of the spectrum,
   then a Sturm count (:func:`cmsgen.analysis.sturm.sturm_count`) at that shift proves that no
   eigenvalue below it was missed; missed pairs (ARPACK drops copies of a many-fold root) are
@@ -25,8 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
+from cmsgen.analysis.lanczos import lanczos, lowest_pair, merged, shift_solver
 from cmsgen.analysis.sturm import sturm_count, sturm_method
 from cmsgen.analysis.zero_modes import (
     RIGID_HZ,
@@ -38,7 +35,6 @@ from cmsgen.analysis.zero_modes import (
 )
 from cmsgen.errors import ModelError, SolverError
 from cmsgen.modes.definite import definite_eigh, refuse_indefinite_mass
-from cmsgen.modes.factor import factorise
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
 
@@ -60,9 +56,6 @@ EXTRA_PAIRS = 6
 
 #: Deflated Lanczos runs after the first, for a gap or for pairs the Sturm count says missed.
 _ATTEMPTS = 8
-
-#: Seed of the fixed Lanczos start vector.
-_V0_SEED = 20240611
 
 
 @dataclass(frozen=True)
@@ -188,70 +181,6 @@ def _shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio
     return sigma + 1.0 / mu, x / np.sqrt(mu)
 
 
-def _shift_solver(k: sp.csc_matrix, m: sp.csc_matrix, sigma: float,
-                  solver: str | None = None) -> spla.LinearOperator:
-    """``b ↦ (K − σM)⁻¹ b``, factorised once for every Lanczos run about σ."""
-    a = (k - sigma * m).tocsc()
-    try:    # K − σM is positive definite (σ < 0, K semi-definite): a symmetric factorisation
-        solve = factorise(a, "K - sigma M", solver=solver)
-    except SolverError:     # K indefinite (the Sturm count reports it): any LU that works
-        solve = factorise(a, "K - sigma M", solver=solver, definite=False)
-    return spla.LinearOperator(k.shape, matvec=solve, dtype=float)
-
-
-def _lanczos(k: sp.csc_matrix, m: sp.csc_matrix, n: int, sigma: float,
-             op: spla.LinearOperator, found: np.ndarray | None = None
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """The ``n`` eigenpairs nearest σ that are not in ``found`` (N, f), M-orthonormal.
-
-    With ``found``, the operator is P (K − σM)⁻¹ M, P = I − Φ_f Φ_fᵀ M: the pairs found are
-    sent to the null space of the operator, so ARPACK returns the next ones, copies of a
-    repeated root that it dropped included. P commutes with (K − σM)⁻¹ M (Φ_f are its
-    eigenvectors) and is M-self-adjoint, so the operator stays M-symmetric.
-    """
-    size = k.shape[0]
-    v0 = np.random.default_rng(_V0_SEED).uniform(0.5, 1.5, size)   # deterministic start
-    if found is not None and found.shape[1]:
-        phi, mf, solve = found, (m @ found).T, op.matvec              # mf: (f, N)
-
-        def deflated(b: np.ndarray) -> np.ndarray:
-            x = solve(b)
-            return x - phi @ (mf @ x)
-
-        op = spla.LinearOperator(k.shape, matvec=deflated, dtype=float)
-        v0 = v0 - phi @ (mf @ v0)
-    ncv = min(size - 1, max(2 * n + 1, n + 40))
-    lam, vec = spla.eigsh(k, k=n, M=m, sigma=sigma, which="LM", OPinv=op, ncv=ncv, v0=v0,
-                          tol=1e-13, maxiter=max(1000, 20 * n))
-    order = np.argsort(lam)
-    return lam[order], vec[:, order]
-
-
-def _merged(lam: np.ndarray, vec: np.ndarray, more: tuple[np.ndarray, np.ndarray]
-            ) -> tuple[np.ndarray, np.ndarray]:
-    """Two sets of eigenpairs as one, ascending."""
-    lam, vec = np.concatenate([lam, more[0]]), np.hstack([vec, more[1]])
-    order = np.argsort(lam, kind="stable")
-    return lam[order], vec[:, order]
-
-
-def _lowest_pair(k: sp.csc_matrix, m: sp.csc_matrix, below: float, solver: str | None
-                 ) -> tuple[float, np.ndarray | None]:
-    """The lowest eigenpair when some eigenvalue lies below ``below`` < 0: a shift σ with no
-    eigenvalue under it (Sturm counts, decades down), then the eigenvalue nearest σ."""
-    sigma = 2.0 * below
-    for _ in range(40):
-        if sturm_count(k, m, sigma) == 0:
-            break
-        sigma *= 10.0
-    else:
-        return -np.inf, None
-    if k.shape[0] <= 2:
-        return -np.inf, None
-    lam, vec = _lanczos(k, m, 1, sigma, _shift_solver(k, m, sigma, solver))
-    return float(lam[0]), vec[:, 0]
-
-
 @stage("eigen-solve (shift-invert Lanczos, Sturm check)")
 def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
                n_modes: int, *, sigma: float | None = None, dense_limit: int = DENSE_LIMIT,
@@ -320,9 +249,9 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         k_s, m_s = sp.csc_matrix(stiffness, dtype=float), sp.csc_matrix(mass, dtype=float)
         refuse_indefinite_mass(m_s, hint=_MASS_HINT)     # Lanczos factorises K − σM only
         shift = _default_shift(k_s, m_s) if sigma is None else float(sigma)
-        op = _shift_solver(k_s, m_s, shift, solver)
+        op = shift_solver(k_s, m_s, shift, solver)
         limit = order - 2                               # ARPACK: k < N − 1
-        lam, vec = _lanczos(k_s, m_s, min(limit, n_modes + extra), shift, op)
+        lam, vec = lanczos(k_s, m_s, min(limit, n_modes + extra), shift, op)
         for _attempt in range(_ATTEMPTS):
             found = _check_shift(lam, n_modes)
             if found is None:                           # no gap yet: the next pairs up
@@ -335,7 +264,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
             more = min(more, limit - lam.size)
             if more <= 0:
                 break
-            lam, vec = _merged(lam, vec, _lanczos(k_s, m_s, more, shift, op, found=vec))
+            lam, vec = merged(lam, vec, lanczos(k_s, m_s, more, shift, op, found=vec))
         timing["solve"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     lam, vec = resolve_zeros(lam, vec, k_s, m_s)
@@ -359,7 +288,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         if count == below and lam[0] < -delta_neg:  # complete below sig: lam[0] is the lowest
             low, low_vec = float(lam[0]), vec[:, 0]
         else:
-            low, low_vec = _lowest_pair(k_s, m_s, -delta_neg, solver)
+            low, low_vec = lowest_pair(k_s, m_s, -delta_neg, solver)
         err = indefinite_error(negative, low, rigid_hz)
         err.vector = low_vec
         raise err
