@@ -14,8 +14,8 @@ import cmsgen.export.dynamics.structured as structured
 import cmsgen.symbolic.kinematics as kinematics
 import cmsgen.synthesis.reduced as reduced
 from cmsgen.geometry.rotations import dcm
-from cmsgen.symbolic import BodyData
-from cmsgen.symbolic import recursion as rec
+from cmsgen.symbolic import BodyData, recursion
+from cmsgen.symbolic import jacobians as jp
 from cmsgen.symbolic.bodies import Link
 from cmsgen.symbolic.kinematics import make_layout
 from profiles import examples
@@ -52,9 +52,9 @@ TREES = {"free": _tree(("free",) * 3), "clamped": _tree(("locked",) * 3)}
 
 def _evaluate(bodies, lay, q, qd, fs):
     """(J_i, ξ_i, pieces of Σ J_iᵀ f_i) of the recursion in the scalar type of q."""
-    maps = rec.junctions(bodies, lay, q)
-    return (rec.body_jacobians(bodies, lay, maps), rec.body_velocities(bodies, lay, maps, qd),
-            rec.project_wrenches(bodies, lay, maps, fs))
+    maps = recursion.junctions(bodies, lay, q)
+    return (jp.body_jacobians(bodies, lay, maps), jp.body_velocities(bodies, lay, maps, qd),
+            jp.project_wrenches(bodies, lay, maps, fs))
 
 
 def _values(n, jacs, xis, parts, value=np.asarray):
@@ -79,14 +79,14 @@ def _abs_bound(bodies, lay, qv):
     it (k ≤ 3 · 6 + m_p terms per product at depth ≤ 2). The bound is normwise, not
     entrywise: the maps are sums of products of sines, cosines and arms whose rounding is
     relative to those products, and entries like (C_iᵀ [r×])_jk cancel to ~1e-3 of them."""
-    maps = rec.junctions(bodies, lay, qv)
+    maps = recursion.junctions(bodies, lay, qv)
     absmaps = [None if m is None else m._replace(
         a=None if m.a is None else np.abs(m.a), b=None if m.b is None else np.abs(m.b),
         e=np.abs(m.e)) for m in maps]
     absb = [Link(b.name, b.parent, b.joint_position, None if b.parent_node_modes is None
                  else np.abs(b.parent_node_modes), b.orientation) for b in bodies]
     out = []
-    for jac in rec.body_jacobians(absb, lay, absmaps):
+    for jac in jp.body_jacobians(absb, lay, absmaps):
         scale = 0.0 if jac is None else float(np.abs(jac.full()).max())
         out.append(np.full((6, lay.n_q), scale))
     return out
@@ -130,27 +130,27 @@ def test_recursion_jacobian_is_the_ad_derivative_of_the_velocities(case):
     bodies, lay = TREES[case]
     n = lay.n_q
     q, qd = ca.SX.sym("q", n), ca.SX.sym("qd", n)
-    maps = rec.junctions(bodies, lay, q)
-    jacs = rec.body_jacobians(bodies, lay, maps)
-    xis = rec.body_velocities(bodies, lay, maps, qd)
+    maps = recursion.junctions(bodies, lay, q)
+    jacs = jp.body_jacobians(bodies, lay, maps)
+    xis = jp.body_velocities(bodies, lay, maps, qd)
     rng = np.random.default_rng(3)
     qv = 0.4 * rng.normal(size=n)
     for jac, xi in zip(jacs, xis, strict=True):
         if jac is None:
             assert xi is None
             continue
-        f = ca.Function("j", [q], [rec.dense_jacobian(jac, n), ca.jacobian(xi, qd)])
+        f = ca.Function("j", [q], [jp.dense_jacobian(jac, n), ca.jacobian(xi, qd)])
         got, want = (np.array(v) for v in f(qv))
         # ξ is linear in q̇: AD returns the very coefficients, up to the re-association of
         # sums of ≤ 3 terms of size ≤ |J|
         np.testing.assert_allclose(got, want, rtol=0, atol=8 * EPS * np.abs(want).max())
     fs = [rng.normal(size=6) for _ in bodies]
-    mapv = rec.junctions(bodies, lay, qv)
-    parts = rec.project_wrenches(bodies, lay, mapv, fs)
+    mapv = recursion.junctions(bodies, lay, qv)
+    parts = jp.project_wrenches(bodies, lay, mapv, fs)
     got = np.zeros(n)
     for idx, v in parts:
         np.add.at(got, idx, v)
-    dense = [rec.dense_jacobian(j, n, like=qv) for j in rec.body_jacobians(bodies, lay, mapv)]
+    dense = [jp.dense_jacobian(j, n, like=qv) for j in jp.body_jacobians(bodies, lay, mapv)]
     want = sum(j.T @ f for j, f in zip(dense, fs, strict=True))
     scale = sum(np.abs(j).T @ np.abs(f) for j, f in zip(dense, fs, strict=True))
     np.testing.assert_array_less(np.abs(got - want), 64 * EPS * scale + 1e-300)
@@ -162,9 +162,9 @@ def test_poses_agree_in_numpy_and_sx():
     n = lay.n_q
     q = ca.SX.sym("q", n)
     qv = 0.5 * np.random.default_rng(5).normal(size=n)
-    sx = rec.body_poses(bodies, rec.junctions(bodies, lay, q), q)
+    sx = jp.body_poses(bodies, recursion.junctions(bodies, lay, q), q)
     f = ca.Function("p", [q], [v for pose in sx for v in pose])(qv)
-    num = [v for pose in rec.body_poses(bodies, rec.junctions(bodies, lay, qv), qv)
+    num = [v for pose in jp.body_poses(bodies, recursion.junctions(bodies, lay, qv), qv)
            for v in pose]
     for got, want in zip(f, num, strict=True):
         # products of ≤ 3 rotations and arms of size ≤ 2 m: a few ε of 2
@@ -180,5 +180,7 @@ def test_poses_agree_in_numpy_and_sx():
     ids=lambda v: getattr(v, "__name__", v))
 def test_the_three_users_call_the_one_recursion(module, name):
     """Model D, the symbolic model and the generated code take their kinematics from
-    cmsgen.symbolic.recursion (no copy of their own)."""
-    assert getattr(module, name) is getattr(rec, name)
+    cmsgen.symbolic.recursion and its passes, cmsgen.symbolic.jacobians (no copy of their
+    own)."""
+    home = recursion if name == "junctions" else jp
+    assert getattr(module, name) is getattr(home, name)

@@ -21,13 +21,13 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.symbolic.bodies import BodyData, check_tree
-from cmsgen.symbolic.recursion import (
+from cmsgen.symbolic.jacobians import (
     body_jacobians,
     body_poses,
     body_velocities,
     dense_jacobian,
-    junctions,
 )
+from cmsgen.symbolic.recursion import junctions
 
 __all__ = ["BodyMotion", "Layout", "body_motions", "make_layout"]
 

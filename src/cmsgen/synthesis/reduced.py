@@ -36,8 +36,9 @@ from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
 from cmsgen.symbolic.bodies import Link
+from cmsgen.symbolic.jacobians import body_jacobians, dense_jacobian
 from cmsgen.symbolic.kinematics import Layout
-from cmsgen.symbolic.recursion import body_jacobians, dense_jacobian, junctions
+from cmsgen.symbolic.recursion import junctions
 from cmsgen.synthesis.blocks import InstanceBlocks
 from cmsgen.synthesis.distributed import distributed_reductions
 from cmsgen.synthesis.stream import instance_reductions

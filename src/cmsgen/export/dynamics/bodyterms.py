@@ -260,7 +260,7 @@ def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
                functions: dict | None = None) -> list[BodyTerms | None]:
     """:class:`BodyTerms` of every body (None for a body at rest, J = 0).
 
-    ``jacobians[i]`` is the :class:`~cmsgen.symbolic.recursion.BodyJacobian` of body i. The
+    ``jacobians[i]`` is the :class:`~cmsgen.symbolic.jacobians.BodyJacobian` of body i. The
     body masses 𝕄_i(η_i) take their η from ``q_mass`` (default ``q``): a second symbol
     there keeps them out of reverse-mode gradients in q (:func:`body_mass_gradient`).
     Instances with the same invariants share one mass function when ``functions`` is a dict
@@ -269,7 +269,8 @@ def body_terms(model, q: ca.MX, jacobians: list, omega_cross: bool = True,
     Examples
     --------
     >>> from cmsgen.symbolic import BodyData, build_model
-    >>> from cmsgen.symbolic.recursion import body_jacobians, junctions
+    >>> from cmsgen.symbolic.jacobians import body_jacobians
+    >>> from cmsgen.symbolic.recursion import junctions
     >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
     ...              sp.diags([2.0] * 3 + [1.0] * 3, format="csr"), sp.csr_matrix((6, 6)),
     ...              np.zeros((1, 3)), np.zeros((6, 0)))

@@ -44,8 +44,9 @@ from cmsgen.export.dynamics.bodyterms import (
 )
 from cmsgen.export.emit.kernel_plans import assembly_plan, block_solve_plan
 from cmsgen.export.emit.kernels import external
+from cmsgen.symbolic.jacobians import body_jacobians, body_velocities, project_wrenches
 from cmsgen.symbolic.lagrange import SymbolicModel
-from cmsgen.symbolic.recursion import body_jacobians, body_velocities, junctions, project_wrenches
+from cmsgen.symbolic.recursion import junctions
 from cmsgen.symbolic.scalars import body_tag
 
 __all__ = ["body_mass_function", "structured_functions"]
