@@ -179,3 +179,36 @@ def arm_with_payload(in_modes: bool) -> dict:
                         "node": 3, "orientation": {"sequence": "zyx",
                                                    "angles": [30, 20, 10]}}],
             "payload": [{"instance": "a1", "node": 5, "mass": 3.0, "in_modes": in_modes}]}
+
+
+def rounded_box_frame(folder: Path, digits: int, structural: float = 0.0) -> Path:
+    """A free 2 m box frame of 12 nodes (72 DOFs: longerons, rings, diagonals) imported from
+    Matrix Market files of ``digits`` significant digits in ``folder`` (created; K.mtx, M.mtx,
+    n.csv), every free mode kept: the structure file ``s.toml``, component and root ``f``."""
+    import numpy as np
+    import scipy.io as sio
+    import scipy.sparse as sp
+
+    from cmsgen.fe.frame import assemble_frame
+    from cmsgen.fe.io import write_nodes
+    from cmsgen.fe.material import Material
+    from cmsgen.fe.section import circular_tube
+
+    corners = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
+    xyz = np.column_stack([np.repeat([0.0, 1.0, 2.0], 4), np.tile(corners, (3, 1))])
+    k = np.arange(12).reshape(3, 4)
+    el = np.vstack([np.column_stack([k[:-1].ravel(), k[1:].ravel()]),
+                    np.column_stack([k.ravel(), np.roll(k, -1, axis=1).ravel()]),
+                    np.column_stack([k[:-1].ravel(), np.roll(k[1:], -1, axis=1).ravel()])])
+    fe = assemble_frame(xyz, 1 + np.arange(12), el, Material(E=7e10, rho=2700.0),
+                        circular_tube(0.05, 0.002))
+    folder.mkdir(parents=True)
+    for name, a in (("K", fe.stiffness), ("M", fe.mass)):
+        sio.mmwrite(folder / f"{name}.mtx", sp.csr_matrix(a), symmetry="symmetric",
+                    precision=digits)
+    write_nodes(folder / "n.csv", fe.node_ids, fe.coords)
+    path = folder / "s.toml"
+    path.write_text('name = "s"\nroot = "f"\n[component.f]\nfe = { stiffness = "K.mtx", '
+                    'mass = "M.mtx", nodes = "n.csv" }\nmodes = { set = "free", normal = '
+                    f'"all" }}\ndamping = {{ structural = {structural} }}\n')
+    return path

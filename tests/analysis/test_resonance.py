@@ -40,3 +40,42 @@ def test_undamped_at(monkeypatch, limit, damper, shift, hit):
     assert at == ([freq[1]] if hit else [])
     if hit:
         np.testing.assert_allclose(fn, [f3], rtol=1e-12)
+
+
+def _rounded(folder, digits: int):
+    from cmsgen.fe.io import load_imported
+    from cmsgen.fe.zero_energy import data_zero_bound
+
+    from structures import rounded_box_frame
+
+    rounded_box_frame(folder, digits)
+    fe = load_imported({"stiffness": "K.mtx", "mass": "M.mtx", "nodes": "n.csv"}, folder,
+                       "component.f.fe")
+    return fe.stiffness, fe.mass, data_zero_bound(fe)
+
+
+def test_rounded_rigid_body_modes_are_not_indefinite(tmp_path):
+    """A free frame read from 5-digit text: its rigid-body eigenvalues (down to −444
+    rad²/s²) are within what the digits resolve as zero (λ_d = 1777): counted as rigid-body
+    modes (an IndefiniteError without ``zero_bound``, as frf --compare-fe of the 7-digit
+    bundled frame exited 2 on −0.183 rad²/s²)."""
+    from cmsgen.errors import IndefiniteError
+
+    k, m, bound = _rounded(tmp_path / "f", 5)
+    freq = np.array([1.0, 30.0])
+    with pytest.raises(IndefiniteError):
+        undamped_at(k, m, None, None, freq, 1e-2)
+    assert undamped_at(k, m, None, None, freq, 1e-2, zero_bound=bound) == ([], [])
+
+
+def test_a_rounded_rigid_body_mode_is_no_natural_frequency(tmp_path):
+    """6 digits: the rigid-body eigenvalues come out at 4.2 … 11.3 rad²/s² (λ_d = 45); a
+    sweep frequency on one of them (0.535 Hz), undamped, is no undamped natural frequency:
+    they are at 0 (it was reported as one, at 0.535 Hz)."""
+    from cmsgen.analysis.eigen import eigensolve
+
+    k, m, bound = _rounded(tmp_path / "f", 6)
+    lam = eigensolve(k, m, 7, zero_bound=bound).eigenvalues[:6]
+    assert np.all((lam > 0.0) & (lam < bound))
+    freq = np.array([np.sqrt(lam[-1]) / (2.0 * np.pi), 30.0])
+    assert undamped_at(k, m, None, None, freq, 1e-6, zero_bound=bound) == ([], [])

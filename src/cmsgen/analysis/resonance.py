@@ -49,11 +49,16 @@ def _modes_near(stiffness, mass, sigma: float, count: int) -> tuple[np.ndarray, 
 
 
 def undamped_at(stiffness, mass, structural, viscous, freq_hz: np.ndarray, rtol: float,
-                rigid_hz: float = RIGID_HZ) -> tuple[list[float], list[float]]:
+                rigid_hz: float = RIGID_HZ, zero_bound: float = 0.0
+                ) -> tuple[list[float], list[float]]:
     """The sweep frequencies (Hz) at an undamped natural frequency (module docstring), and
     those natural frequencies (Hz). Frequencies at or below ``rigid_hz`` are not looked at:
     a mode there is a rigid-body mode (:mod:`cmsgen.analysis.zero_modes`; the response to it
     is split off and bounded at every ω > 0), and K − σ M is singular to round-off there.
+    ``zero_bound``: λ_d, what the data's digits resolve as a zero eigenvalue
+    (:func:`~cmsgen.fe.zero_energy.data_zero_bound`; a free 7-digit imported component's
+    rigid-body modes at ±0.18 rad²/s² were refused as indefinite); the modes within it are
+    rigid-body modes, at 0.
 
     Examples
     --------
@@ -70,8 +75,8 @@ def undamped_at(stiffness, mass, structural, viscous, freq_hz: np.ndarray, rtol:
     below = sturm_count(stiffness, mass, top * top) if top > 0 else 0
     spectrum = None
     if 0 < below <= SPECTRUM_LIMIT:
-        res = condensed_eigensolve(stiffness, mass, below)
-        spectrum = (res.eigenvalues, res.vectors)
+        res = condensed_eigensolve(stiffness, mass, below, zero_bound=zero_bound)
+        spectrum = (np.where(res.frequencies_hz == 0.0, 0.0, res.eigenvalues), res.vectors)
     at: list[float] = []
     natural: set[float] = set()
     for f in freq if below else ():
