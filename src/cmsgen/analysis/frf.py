@@ -22,6 +22,10 @@ Z is solved as Z + σ(1+i) M S Sᵀ M (σ = ‖K‖₁/‖M‖₁), which is inv
 singular in floating point and has the same solution for the right side Pᵀ Q (its part
 along S is 0 and that off S is unchanged); a sparse one as the bordered system
 ``[[Z, M S], [Sᵀ M, −I / σ(1+i)]]``, which keeps its pattern (r dense rows and columns).
+Data of limited digits (``precision``: a free imported component of 7 digits) leave K and D
+null on S only to their rounding; they are made exactly null, Pᵀ X P, by a rank-2r update
+(:func:`~cmsgen.analysis.rigid_split.null_correction`, bordered when sparse), as ``eig``
+counts those motions rigid-body modes.
 
 Outputs are ``y = c q`` (displacement), ``iω y`` (velocity) or ``−ω² y`` (acceleration).
 Sparse systems (global FE) are factorised once per frequency by SuperLU in symmetric mode
@@ -45,8 +49,12 @@ import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.rigid_split import (
     RIGID_NULL,
+    NullPrecision,
     _norm,
+    bordered,
+    exact_null,
     m_orthonormal,
+    null_correction,
     null_residual,
     rigid_coordinates,
     rigid_split,
@@ -167,13 +175,14 @@ def _dense_chunk(base, viscous, mass, force, outputs, omega) -> np.ndarray:
 
 
 def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None,
-                   border: np.ndarray | None = None, corner: complex = 0.0) -> np.ndarray:
-    """The sparse solves; with ``border`` B (n, r) those of ``[[Z, B], [Bᵀ, corner I]]`` on
-    ``[Q; 0]`` (q is their first n entries: ``(Z − B Bᵀ / corner) q = Q``)."""
+                   border: np.ndarray | None = None, corner: np.ndarray | None = None
+                   ) -> np.ndarray:
+    """The sparse solves; with ``border`` B (n, r) those of ``[[Z, B], [Bᵀ, corner]]`` on
+    ``[Q; 0]`` (q is their first n entries: ``(Z − B corner⁻¹ Bᵀ) q = Q``)."""
     if border is not None:
         r = border.shape[1]
         b = sp.csr_matrix(border)
-        k = sp.bmat([[k, b], [b.T, corner * sp.identity(r)]], format="csr")
+        k = sp.bmat([[k, b], [b.T, sp.csr_matrix(corner)]], format="csr")
         m, d, c = (sp.block_diag([x, sp.csr_matrix((r, r))], format="csr") for x in (m, d, c))
         force = np.concatenate([force, np.zeros(r, dtype=complex)])
         outputs = sp.hstack([sp.csr_matrix(outputs), sp.csr_matrix((outputs.shape[0], r))])
@@ -195,7 +204,7 @@ def _sparse_direct(k, m, d, c, force, outputs, omega, runner: Runner | None,
 
 def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray, *,
                structural=None, viscous=None, quantity: str = "displacement",
-               rigid: np.ndarray | None = None,
+               rigid: np.ndarray | None = None, precision: NullPrecision | None = None,
                runner: Runner | None = None) -> np.ndarray:
     """Direct response (V-82): outputs (p, n_f) complex.
 
@@ -212,6 +221,10 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     rigid : ndarray (n, r), optional
         The rigid-body motions (any basis of them; null vectors of K, D and C,
         :func:`rigid_split`), split off exactly (module docstring); every frequency > 0.
+    precision : NullPrecision, optional
+        What the data resolve as zero energy on them (a model read with limited digits):
+        K and D null on them only to it are made exactly null
+        (:func:`~cmsgen.analysis.rigid_split.exact_null`, ``null_correction``), not refused.
     runner : Runner, optional
         Where the blocks of ``FREQ_BLOCK`` frequencies of a sparse system run
         (:mod:`cmsgen.runtime.cluster`; default: here); each frequency's solve is the same
@@ -226,21 +239,28 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     d = _zero_like(stiffness, structural)
     c = _zero_like(stiffness, viscous)
     omega = 2.0 * np.pi * np.asarray(freq_hz, dtype=float)
-    rigid_part, shift, border = 0.0, 0.0, (None, 0.0)
-    s_r = None
+    rigid_part, shift, border = 0.0, 0.0, (None, None)
+    s_r, rounded = None, False
     if rigid is not None and np.size(rigid):
         if np.any(omega == 0.0):
             raise ModelError("0 Hz: the response of the rigid-body modes is unbounded")
         r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
+        # K, D null on them to the data's digits only: checked here, made exactly null below
+        s_m = None if precision is None else m_orthonormal(r, mass)
+        rounded = s_m is not None and exact_null(stiffness, structural, s_m, precision)
+        k_chk, d_chk = (None, None) if rounded else (stiffness, structural)
         if not sp.issparse(stiffness) and null_residual(c, r) > RIGID_NULL:
             # a damper holds them: solved whole in the coordinates [S N], exactly
-            s_r = rigid_split(stiffness, mass, structural, None, r)
+            s_r = rigid_split(k_chk, mass, d_chk, None, r)
             stiffness, mass, d, c, force, outputs = rigid_coordinates(
                 stiffness, mass, d, c, force, outputs.toarray() if sp.issparse(outputs)
                 else outputs, s_r)
             s_r = None
         else:
-            s_r = rigid_split(stiffness, mass, structural, viscous, r)
+            s_r = rigid_split(k_chk, mass, d_chk, viscous, r)
+            if s_r is None and rounded:     # a damper holds them, sparse: K, D made null
+                border = bordered(*null_correction(stiffness + 1j * d,
+                                                   np.asarray(mass @ s_m), s_m))
     if s_r is not None:
         ms = np.asarray(mass @ s_r)                       # M S (n, r)
         cs = np.asarray(outputs @ s_r)                    # c S (p, r)
@@ -253,8 +273,14 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
         dense = outputs.toarray() if sp.issparse(outputs) else np.asarray(outputs)
         outputs = dense - cs @ ms.T                       # c P
         sigma = (1 + 1j) * _norm(stiffness) / max(_norm(mass), 1e-300)
-        if sp.issparse(stiffness):                        # σ(1+i) M S Sᵀ M: Z invertible
-            border = (ms, -1.0 / sigma)
+        if rounded:                                       # Pᵀ Z P + σ(1+i) M S Sᵀ M
+            u, g = null_correction(stiffness + 1j * d, ms, s_r, sigma)
+            if sp.issparse(stiffness):
+                border = bordered(u, g)
+            else:
+                shift = u @ g @ u.T
+        elif sp.issparse(stiffness):                      # σ(1+i) M S Sᵀ M: Z invertible
+            border = (ms, -np.eye(ms.shape[1]) / sigma)
         else:
             shift = sigma * (ms @ ms.T)
     if sp.issparse(stiffness):

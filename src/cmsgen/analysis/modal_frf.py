@@ -19,6 +19,7 @@ import scipy.sparse as sp
 
 from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, m_orthonormal, null_residual
 from cmsgen.analysis.mode_cut import check_mode_cut, root_of
+from cmsgen.analysis.rigid_split import NullPrecision, exact_null, null_correction
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.errors import ModelError
 from cmsgen.fe.condense import condensed_eigensolve, massless_condensation
@@ -31,7 +32,8 @@ __all__ = ["frf_modal"]
 def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
               n_modes: int, *, structural=None, viscous=None,
               quantity: str = "displacement", rigid: np.ndarray | None = None,
-              runner: Runner | None = None, key: str = "n_modes") -> np.ndarray:
+              precision: NullPrecision | None = None, runner: Runner | None = None,
+              key: str = "n_modes") -> np.ndarray:
     """Modal response (V-87) with the ``n_modes`` lowest modes: outputs (p, n_f) complex.
 
     The modes come from :func:`cmsgen.analysis.eigen.eigensolve` (Sturm-checked), one more
@@ -53,6 +55,11 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     low frequency. With every mode kept the modal response is then the direct one at every
     frequency.
 
+    ``precision``: what the data resolve as zero energy on ``rigid`` (a model read with
+    limited digits, :class:`~cmsgen.analysis.rigid_split.NullPrecision`); a dense K and D
+    null on them only to it are first made exactly null, Pᵀ X P (:func:`_exact_null`), as
+    the direct solve makes them, so that the modes are those of the same K.
+
     Examples
     --------
     >>> k, m = np.diag([1.0, 4.0, 100.0]), np.eye(3)
@@ -63,6 +70,8 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     order = stiffness.shape[0]
     if not 1 <= n_modes <= order:
         raise ModelError(f"modal response: modes must be between 1 and {order}, got {n_modes}")
+    if precision is not None and rigid is not None and np.size(rigid):
+        stiffness, structural = _exact_null(stiffness, mass, structural, rigid, precision)
     wanted = min(n_modes + 1, order)       # one more: does the count end inside a root?
     lam, p, hz = _lowest_modes(stiffness, mass, wanted, n_modes)
     while lam.size == wanted < order and root_of(lam, n_modes - 1)[1] == lam.size:
@@ -79,6 +88,25 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     return frf_direct(np.diag(lam), np.eye(lam.size), p.T @ force, y, freq_hz,
                       structural=d, viscous=c, quantity=quantity, runner=runner,
                       rigid=np.eye(lam.size)[:, is_rigid] if is_rigid.any() else None)
+
+
+def _exact_null(stiffness, mass, structural, rigid: np.ndarray, precision: NullPrecision):
+    """K and D made exactly null on ``rigid`` where they are null on it only to the data's
+    precision (:func:`~cmsgen.analysis.rigid_split.exact_null`; dense only: a sparse K is
+    left to the checks, which refuse it), else as they are."""
+    if sp.issparse(stiffness):
+        return stiffness, structural
+    s = m_orthonormal(np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1), mass)
+    if not exact_null(stiffness, structural, s, precision):
+        return stiffness, structural
+    ms = np.asarray(mass @ s)
+
+    def project(x):
+        u, g = null_correction(x, ms, s)
+        y = np.asarray(x) + u @ g @ u.T
+        return 0.5 * (y + y.T)
+
+    return project(stiffness), None if structural is None else project(structural)
 
 
 def _exact_rigid_block(lam: np.ndarray, p: np.ndarray, hz: np.ndarray, rigid: np.ndarray,

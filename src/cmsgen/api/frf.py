@@ -15,6 +15,8 @@ import scipy.sparse.linalg as spla
 from cmsgen.analysis.frf import QUANTITIES, frf_direct
 from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.analysis.resonance import undamped_at
+from cmsgen.analysis.rigid_split import NullPrecision
+from cmsgen.analysis.zero_modes import roundoff
 from cmsgen.api.arguments import check_load, names, scalar
 from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
@@ -34,7 +36,7 @@ from cmsgen.spec import (
 from cmsgen.synthesis.dofmap import dof_rows, force_matrix, physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.rigid_motion import rigid_columns
-from cmsgen.synthesis.solve import reduced_eigen
+from cmsgen.synthesis.solve import eigen_roundoff, reduced_eigen
 
 __all__ = ['FrfReport', 'frf', 'parse_force']
 
@@ -238,7 +240,7 @@ def _warn_fe_undamped(structure: Structure, gfe: GlobalFE, freq: np.ndarray) -> 
     try:
         with stage("global FE undamped natural frequencies"):
             at, fn = undamped_at(gfe.stiffness, gfe.mass, gfe.structural, gfe.viscous, freq,
-                                 RESONANCE_RTOL)
+                                 RESONANCE_RTOL, zero_bound=gfe.zero_bound)
     except SolverError as exc:
         warnings.warn(f"{file_prefix(structure.path)}"
                       f"whether a frequency of the sweep is at an undamped "
@@ -280,10 +282,15 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
     kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity,
           "runner": run}
     rigid = rigid_columns(model)[0] if model.n_rigid else None
-    values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid, **kw)
+    # what eig resolves as zero energy (round-off, an imported file's digits): the rigid
+    # motions of a free 7-digit component are null in K only to that
+    loss = max(structure.component_of(i).damping.structural for i in structure.instances)
+    precision = NullPrecision(lambda v: eigen_roundoff(model, v), loss)
+    values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid,
+                         precision=precision, **kw)
               if modal is None
               else frf_modal(model.stiffness, model.mass, q, c, freq, modal, key="modal",
-                             rigid=rigid, **kw))
+                             rigid=rigid, precision=precision, **kw))
     t2 = time.perf_counter()
     timing = {"synthesis": t1 - t0, "response": t2 - t1}
     fe_values, dof = None, {"cms": model.n_dof}
@@ -297,7 +304,9 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
                                quantity=quantity, runner=run,
-                               rigid=None if rigid is None else _fe_rigid(gfe, model, rigid))
+                               rigid=None if rigid is None else _fe_rigid(gfe, model, rigid),
+                               precision=NullPrecision(lambda v: np.maximum(
+                                   roundoff(gfe.stiffness, v), gfe.zero_bound), loss))
         timing["fe"] = time.perf_counter() - t2
         dof["fe"] = gfe.n_dof
     timing["total"] = time.perf_counter() - t0
