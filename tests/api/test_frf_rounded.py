@@ -119,9 +119,11 @@ def test_seven_digits_are_the_full_files_response_to_their_rounding(files, repor
 
 
 def test_a_soft_spring_to_ground_is_not_rigid(files):
-    """A 50 N/m spring to ground (uz of node 12) in the 7-digit K: eig's bound calls its mode
-    flexible (0.23 Hz, five zero-frequency modes), and so does the split: refused, not split
-    off as a rigid-body motion. Without the spring the same motions are accepted."""
+    """A 50 N/m spring to ground (uz of node 12) in the 7-digit K: its mode, 0.436 Hz (7.5
+    rad²/s²), is above what the digits resolve as zero (λ_d = 6.0 rad²/s², 0.39 Hz; the
+    rounded rigid-body modes come out at 0.17 Hz), so eig's bound calls it flexible (five
+    zero-frequency modes) and so does the split: refused, not split off as a rigid-body
+    motion. Without the spring the same motions are accepted."""
     fe = load_imported({"stiffness": "K.mtx", "mass": "M.mtx", "nodes": "n.csv"},
                        files[1].parent, "component.f.fe")
     spring = sp.csr_matrix(([50.0], ([fe.n_dof - 4], [fe.n_dof - 4])), shape=fe.stiffness.shape)
