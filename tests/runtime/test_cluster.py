@@ -23,7 +23,8 @@ from cmsgen import api
 from cmsgen.cli.main import main
 from cmsgen.errors import ClusterError, InputError
 from cmsgen.runtime import cluster, threads
-from cmsgen.runtime.cluster import Runner, open_runner, parse_workers, resolve_scheduler
+from cmsgen.runtime.cluster import Runner, open_runner
+from cmsgen.runtime.options import ENV, parse_workers, resolve_scheduler
 
 from structures import MODELS, arm_on_beam, arm_with_payload
 
@@ -47,8 +48,8 @@ def test_parse_workers_refuses(value):
 
 
 @pytest.mark.parametrize(("option", "env", "want"), [
-    (None, {}, None), (None, {cluster.ENV: "tcp://h:1"}, "tcp://h:1"),
-    ("tcp://a:2", {cluster.ENV: "tcp://h:1"}, "tcp://a:2"), ("  ", {}, None)],
+    (None, {}, None), (None, {ENV: "tcp://h:1"}, "tcp://h:1"),
+    ("tcp://a:2", {ENV: "tcp://h:1"}, "tcp://a:2"), ("  ", {}, None)],
     ids=["none", "environment", "option-beats-environment", "blank"])
 def test_resolve_scheduler(option, env, want):
     assert resolve_scheduler(option, env) == want
@@ -80,7 +81,7 @@ def test_workers_and_scheduler_together_refused():
 
 
 def test_workers_given_ignore_the_environment(monkeypatch):
-    monkeypatch.setenv(cluster.ENV, "tcp://127.0.0.1:1")
+    monkeypatch.setenv(ENV, "tcp://127.0.0.1:1")
     with open_runner(1) as run:
         assert run.scheduler is None and run.map(abs, [-2]) == [2] and not run.distributed
 
@@ -95,7 +96,7 @@ def test_unreachable_scheduler_is_bad_input(tmp_path, capsys):
 
 
 def test_a_scheduler_from_the_environment_is_named_in_errors(monkeypatch):
-    monkeypatch.setenv(cluster.ENV, "tcp://nohost")
+    monkeypatch.setenv(ENV, "tcp://nohost")
     with pytest.raises(InputError, match=r"^CMSGEN_SCHEDULER: 'tcp://nohost' is not of"):
         with open_runner() as run:
             run.map(abs, [1])

@@ -13,7 +13,7 @@ import argparse
 
 from cmsgen.cli.flags import flag_keys
 from cmsgen.fe import solvers
-from cmsgen.runtime import cluster, progress, threads
+from cmsgen.runtime import options, progress, threads
 
 __all__ = ["CLUSTER_FLAGS", "add_cluster_options", "add_runtime_options",
            "apply_runtime_options", "cluster_arguments"]
@@ -76,7 +76,7 @@ def add_cluster_options(parser: argparse.ArgumentParser) -> None:
                              "core")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help=f"run those tasks on this Dask scheduler (tcp://HOST:PORT; "
-                             f"environment {cluster.ENV})")
+                             f"environment {options.ENV})")
 
 
 def cluster_arguments(args: argparse.Namespace) -> dict:
@@ -88,5 +88,5 @@ def cluster_arguments(args: argparse.Namespace) -> dict:
     >>> cluster_arguments(argparse.Namespace(workers="2", scheduler=None))
     {'workers': 2, 'scheduler': None}
     """
-    return {"workers": cluster.parse_workers(args.workers, "--workers"),
+    return {"workers": options.parse_workers(args.workers, "--workers"),
             "scheduler": args.scheduler}

@@ -5,8 +5,9 @@ A :class:`Runner` maps one function over a list of tasks and returns the results
 order of the tasks, whichever worker ran which task and in whatever order they finished, so
 that a result never depends on the worker count. Where it runs:
 
-* ``scheduler`` (``CMSGEN_SCHEDULER`` when not given): a running Dask scheduler
-  (``tcp://HOST:PORT``); its workers must import the same cmsgen and read the same files;
+* ``scheduler`` (``CMSGEN_SCHEDULER`` when not given; both options are read by
+  :mod:`cmsgen.runtime.options`): a running Dask scheduler (``tcp://HOST:PORT``); its
+  workers must import the same cmsgen and read the same files;
 * ``workers = 1``: serially, in this process (no cluster, no extra process);
 * ``workers = N ≥ 2``: a ``LocalCluster`` of N processes, started at the first map and closed
   with the runner;
@@ -32,7 +33,6 @@ unreachable scheduler an :class:`~cmsgen.errors.InputError`.
 from __future__ import annotations
 
 import contextlib
-import os
 import warnings
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import Any
@@ -40,62 +40,13 @@ from typing import Any
 from cmsgen.errors import ClusterError, InputError
 from cmsgen.memory import release_freed
 from cmsgen.runtime import dask_client, threads
+from cmsgen.runtime.options import ENV, parse_workers, resolve_scheduler
 from cmsgen.runtime.progress import progress
 
-__all__ = ["AUTO_WORK", "ENV", "REDUCTION_WORK", "Pending", "Runner", "open_runner",
-           "parse_workers", "resolve_scheduler"]
+__all__ = ["AUTO_WORK", "REDUCTION_WORK", "Pending", "Runner", "open_runner"]
 
-ENV = "CMSGEN_SCHEDULER"
 AUTO_WORK = 2_000_000       # factorised DOFs off the longest task that repay a local cluster
 REDUCTION_WORK = 10         # a reduction: a factorisation and some 10 Lanczos solves of it
-
-
-#: Local worker processes allowed per core (``workers`` above it is refused: 100,000 hung).
-MAX_WORKERS_PER_CORE = 4
-
-
-def parse_workers(value: int | str | None, where: str = "workers") -> int | None:
-    """A worker count (an integer from 1 to ``MAX_WORKERS_PER_CORE`` × the cores), or None
-    (automatic) for None.
-
-    Examples
-    --------
-    >>> parse_workers("2"), parse_workers(None)
-    (2, None)
-    >>> parse_workers(0)
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: workers: must be an integer >= 1 (1: in this process), got '0'
-    """
-    if value is None:
-        return None
-    text = str(value).strip()
-    if not (text.isascii() and text.isdigit()) or int(text) < 1:
-        raise InputError(f"must be an integer >= 1 (1: in this process), got {str(value)!r}",
-                         key=where)
-    most = MAX_WORKERS_PER_CORE * threads.cores()
-    if int(text) > most:
-        raise InputError(f"must be at most {most} ({MAX_WORKERS_PER_CORE} × the "
-                         f"{threads.cores()} cores this process may use: more local worker "
-                         f"processes only compete for them; a Dask scheduler spreads work "
-                         f"over machines), got {text}", key=where)
-    return int(text)
-
-
-def resolve_scheduler(option: str | None, environ: Mapping[str, str] | None = None
-                      ) -> str | None:
-    """The scheduler address: ``option`` if given, else ``CMSGEN_SCHEDULER``, else None.
-
-    Examples
-    --------
-    >>> resolve_scheduler(None, {"CMSGEN_SCHEDULER": "tcp://10.0.0.2:8786"})
-    'tcp://10.0.0.2:8786'
-    >>> resolve_scheduler("", {}) is None
-    True
-    """
-    env = os.environ if environ is None else environ
-    text = option if option is not None else env.get(ENV, "")
-    return text.strip() or None
 
 
 def _task(fn: Callable, n_threads: int | Mapping[str, int], *args: Any,
