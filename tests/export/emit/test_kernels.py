@@ -15,13 +15,9 @@ import scipy.sparse as sp
 
 from cmsgen.errors import ModelError
 from cmsgen.export.emit.codegen import load_function
-from cmsgen.export.emit.kernel_plans import (
-    assembly_plan,
-    block_solve_plan,
-    mass_pattern,
-    quadratic_plan,
-)
+from cmsgen.export.emit.kernel_plans import assembly_plan, block_solve_plan, mass_pattern
 from cmsgen.export.emit.kernels import KERNEL_CFLAGS, KERNEL_DIR, external, plans_of
+from cmsgen.export.emit.quadratic_plan import quadratic_plan
 
 EPS = np.finfo(float).eps
 DRIVER = Path(__file__).parents[3] / "codegen" / "driver.c"

@@ -178,7 +178,7 @@ def body_gradient_kernel(inv: Invariants, name: str) -> ca.Function:
 
 def body_mass_kernel(inv: Invariants, name: str, omega_cross: bool = True) -> ca.Function:
     """:func:`body_mass_function` as cmsgen's quadratic C kernel (an external function with
-    its forward and reverse derivatives, :func:`~cmsgen.export.emit.kernel_plans.quadratic_plan`):
+    its forward and reverse derivatives, :func:`~cmsgen.export.emit.quadratic_plan.quadratic_plan`):
     the products with the invariants' constant arrays in C, not as CasADi's dense products.
     A body without modes keeps the MX function (constants only).
 
@@ -191,8 +191,8 @@ def body_mass_kernel(inv: Invariants, name: str, omega_cross: bool = True) -> ca
     >>> bool(np.allclose(np.array(k(0.3)[1]), np.array(f(0.3)[1]), rtol=1e-14, atol=0))
     True
     """
-    from cmsgen.export.emit.kernel_plans import quadratic_plan
     from cmsgen.export.emit.kernels import external
+    from cmsgen.export.emit.quadratic_plan import quadratic_plan
 
     f = body_mass_function(inv, name, omega_cross)
     return external(quadratic_plan(f)) if inv.n_modes else f

@@ -53,7 +53,7 @@ __all__ = ["body_mass_function", "structured_functions"]
 
 def _mass(n: int, mass_c: np.ndarray, moving: list[BodyTerms], model: SymbolicModel,
           maps: list) -> ca.MX:
-    """M (n, n) by the assembly kernel (:func:`~cmsgen.export.kernel_plans.assembly_plan`:
+    """M (n, n) by the assembly kernel (:func:`~cmsgen.export.emit.kernel_plans.assembly_plan`:
     the bodies' Jacobians J_i = [A_i J_p, B_i Φ_J, E_i] from their junction maps, the dense
     products and their scatter into M, in C)."""
     if not moving:                      # every body at rest: M is its constant part
