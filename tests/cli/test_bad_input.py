@@ -605,6 +605,18 @@ CASES = [
            'modes = { set = "fixed", normal = 6 }\ndamping = { dampers = [{ node_a = 3, '
            'node_b = 3, dof = "uz", c = 1.0 }] }')),
     C("frf-force-on-clamped-node", frf(force="hub:1:uz"), ("--force", "hub:1:uz", "clamped")),
+    # a response there was a column of zeros, exit 0
+    C("frf-response-on-clamped-node", frf(response="hub:1:uz"),
+      ("--response", "hub:1:uz", "clamped", "its response is zero whatever the model")),
+    *(C(f"frf-response-on-child-of-clamped-node-{dof}", frf(response=f"arm1:1:{dof}"),
+        ("--response", f"arm1:1:{dof}", "joined to the clamped node 1", held, "zero"),
+        base("parent_node = 5", "parent_node = 1"))
+      for dof, held in (("uz", "its translations"), ("rx", "its rotation rx (a locked axis)"))),
+    # a driven axis stays at its angle in the frequency response: held as a locked one
+    *(C(f"frf-{flag[2:]}-on-driven-axis-of-child-of-clamped-node", frf(**{flag[2:]: "arm1:1:rz"}),
+        (flag, "arm1:1:rz", "joined to the clamped node 1", "a driven axis", why),
+        base("parent_node = 5\nnode = 1\nfree_axes", "parent_node = 1\nnode = 1\ndriven_axes"))
+      for flag, why in (("--response", "zero"), ("--force", "acts on the support"))),
     C("ss-input-on-clamped-node", with_opt(SS, "--input", "hub:1:ry"),
       ("--input", "hub:1:ry", "clamped")),
     # [[output]] and [[load]] tables there: check accepted them, codegen and fmu blamed

@@ -107,7 +107,9 @@ def test_clamp_holds_down_the_tree(tmp_path, c_axes, g_axes, dof, held):
      "component.g.damping.dampers[0].node_a"),
     ("", ("g:1:uz", "g:2:uz"), "force"),
     ("", ("h:1:ry", "g:2:uz"), "force"),
-], ids=["damper-grandchild", "force-grandchild", "force-great-grandchild"])
+    ("", ("g:2:uz", "h:1:ry"), "its response is zero"),
+], ids=["damper-grandchild", "force-grandchild", "force-great-grandchild",
+        "response-great-grandchild"])
 def test_held_grandchild_dof_is_refused(tmp_path, damper, args, expect):
     from cmsgen.errors import InputError
 
@@ -120,3 +122,20 @@ def test_free_axis_in_the_chain_keeps_the_moving_dofs(tmp_path):
     # c turns about its z = g's -x: g:1:rx moves (a force there is accepted and answered)
     rep = frf(_chain(tmp_path, FREE_Z), ["g:1:rx"], ["g:1:rx"], 1.0, 2.0, 2)
     assert np.all(np.abs(rep.values) > 0)
+
+
+def test_held_response_address_is_refused_by_the_api(tmp_path):
+    # a DofAddress object, not only the CLI's text: was a row of zeros
+    from cmsgen.errors import InputError
+    from cmsgen.model.structure import DofAddress
+
+    with pytest.raises(InputError, match="responses: b:1:uz: node 1 is clamped") as e:
+        frf(_chain(tmp_path), ["g:2:uz"], ["g:2:uz", DofAddress("b", 1, "uz")], 1.0, 2.0, 2)
+    assert e.value.key == "responses"
+
+
+def test_free_axis_response_of_a_held_joint_node_is_kept(tmp_path):
+    # c turns about its z = g's -x: the response g:1:rx to a force turning c is accepted
+    # and answered (rotations of order 1e-3 rad, beside the 1e-3 m of c's tip)
+    rep = frf(_chain(tmp_path, FREE_Z), ["c:2:uy"], ["g:1:rx", "c:2:uy"], 1.0, 2.0, 2)
+    assert np.all(np.abs(rep.values[0]) > 0.1 * np.abs(rep.values[1]))

@@ -31,7 +31,12 @@ from cmsgen.spec import (
     check_item_maximum,
     check_maximum,
 )
-from cmsgen.synthesis.dofmap import dof_rows, force_matrix, physical_shapes
+from cmsgen.synthesis.dofmap import (
+    check_not_clamped,
+    dof_rows,
+    force_matrix,
+    physical_shapes,
+)
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.rigid_motion import rigid_columns
 from cmsgen.synthesis.solve import reduced_eigen
@@ -174,8 +179,21 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
                  for r in responses)
     t0 = time.perf_counter()
     structure = _with_sets(_structure(path), mode_sets)
+    _refuse_held(structure, loads, outs)
     with open_runner(workers, scheduler) as run:
         return _frf(structure, loads, outs, freq, modal, quantity, compare_fe, run, t0)
+
+
+def _refuse_held(structure: Structure, loads: Sequence[Load], outs: Sequence[DofAddress]
+                 ) -> None:
+    """Refuse a force or a response at a DOF a clamp holds (a clamped node, a joint node
+    joined to one through its locked or driven axes, :func:`~cmsgen.model.clamps.held_by_clamp`;
+    a driven axis stays at its angle here): the force would act on the support, the
+    response would be zero at every frequency. A DOF a free joint axis turns is kept."""
+    for ld in loads:
+        check_not_clamped(structure, ld.dof, "forces", driven=True)
+    for a in outs:
+        check_not_clamped(structure, a, "responses", "response", driven=True)
 
 
 #: How near (relative) a frequency of the sweep may come to an undamped natural frequency

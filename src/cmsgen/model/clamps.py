@@ -6,15 +6,18 @@ output or damper there acts on the support, not on the structure, and is refused
 from __future__ import annotations
 
 from cmsgen.errors import InputError
-from cmsgen.model.structure import Structure
+from cmsgen.model.structure import AxisKind, Structure
 from cmsgen.spec import join
 
 __all__ = ["clamp_refusal", "held_by_clamp", "held_dofs", "refuse_clamped_dampers"]
 
 
-def clamp_refusal(structure: Structure, address, what: str) -> str | None:
-    """Why a ``what`` (``"force"``, ``"load"`` or ``"output"``) at the DOF ``address`` is
-    refused (:func:`held_by_clamp`), or None where the DOF moves.
+def clamp_refusal(structure: Structure, address, what: str, *, driven: bool = False
+                  ) -> str | None:
+    """Why a ``what`` (``"force"``, ``"load"``, ``"output"`` or ``"response"``) at the DOF
+    ``address`` is
+    refused (:func:`held_by_clamp`; ``driven``: a driven axis held as a locked one), or None
+    where the DOF moves.
 
     Examples
     --------
@@ -25,18 +28,20 @@ def clamp_refusal(structure: Structure, address, what: str) -> str | None:
     'beam:1:uz: node 1 is clamped (boundary.clamped): it does not move, so its output is \
 zero whatever the model'
     """
-    held = held_by_clamp(structure, address)
+    held = held_by_clamp(structure, address, driven=driven)
     if held is None:
         return None
-    then = ("it does not move, so its output is zero whatever the model" if what == "output"
+    then = (f"it does not move, so its {what} is zero whatever the model"
+            if what in ("output", "response")
             else f"a {what} there acts on the support, not on the structure")
     return f"{address}: {held}: {then}"
 
 
-def held_by_clamp(structure: Structure, address) -> str | None:
+def held_by_clamp(structure: Structure, address, *, driven: bool = False) -> str | None:
     """Why the DOF ``address`` (INSTANCE:NODE:DOF) cannot move, or None: a clamped node of
     the root, or the joint node of a child whose parent node is held (:func:`held_dofs`,
-    down the tree to any depth).
+    down the tree to any depth). ``driven``: a driven axis holds its rotation as a locked one
+    does (the linear models of ``frf``, where it stays at its angle).
 
     Examples
     --------
@@ -48,7 +53,7 @@ def held_by_clamp(structure: Structure, address) -> str | None:
     """
     if address.instance not in structure.instances:
         return None                         # an unknown instance is told where it is looked up
-    found = held_dofs(structure, address.instance, address.node)
+    found = held_dofs(structure, address.instance, address.node, driven=driven)
     dof = address.dof or "ux"
     if found is None or dof not in found[0]:
         return None
@@ -56,7 +61,9 @@ def held_by_clamp(structure: Structure, address) -> str | None:
         return f"node {address.node} is clamped (boundary.clamped)"
     a = structure.attachment(address.instance)
     rotation = dof in ("rx", "ry", "rz")
-    held = f"its rotation {dof} (a locked axis)" if rotation else "its translations"
+    kind = ("a driven axis, at its angle in the linear model"
+            if rotation and a.axes["xyz".index(dof[1])] is AxisKind.DRIVEN else "a locked axis")
+    held = f"its rotation {dof} ({kind})" if rotation else "its translations"
     path = found[1]
     if a.parent == structure.root:
         return (f"node {address.node} of {address.instance!r} is joined to the clamped node "
@@ -66,7 +73,7 @@ def held_by_clamp(structure: Structure, address) -> str | None:
             f"node {found[2]} of the root, which holds {held}")
 
 
-def held_dofs(structure: Structure, instance: str, node: int
+def held_dofs(structure: Structure, instance: str, node: int, *, driven: bool = False
               ) -> tuple[frozenset[str], tuple[str, ...], int] | None:
     """The DOFs a clamp certainly holds at ``node`` of ``instance``, the instances between
     it and the root, and the clamped root node; None where it holds none.
@@ -75,7 +82,8 @@ def held_dofs(structure: Structure, instance: str, node: int
     has its translations held wherever its parent node's are; its rotation about its own
     axis e is held where the joint locks that axis and the parent node holds its rotation
     about C e (C the joint orientation): about every parent axis C e has a part along —
-    only what is certainly held, never a DOF that moves.
+    only what is certainly held, never a DOF that moves. ``driven``: a driven axis counts as
+    locked (it stays at its angle in a linear model without its acceleration as an input).
 
     Examples
     --------
@@ -85,8 +93,6 @@ def held_dofs(structure: Structure, instance: str, node: int
     >>> sorted(held_dofs(s, s.root, s.clamped[0])[0])
     ['rx', 'ry', 'rz', 'ux', 'uy', 'uz']
     """
-    from cmsgen.model.structure import AxisKind
-
     if instance == structure.root:
         if node in structure.clamped:
             return frozenset(("ux", "uy", "uz", "rx", "ry", "rz")), (), node
@@ -94,7 +100,7 @@ def held_dofs(structure: Structure, instance: str, node: int
     a = structure.attachment(instance)
     if node != a.node:
         return None
-    parent = held_dofs(structure, a.parent, a.parent_node)
+    parent = held_dofs(structure, a.parent, a.parent_node, driven=driven)
     if parent is None:
         return None
     up, path, root_node = parent
@@ -102,7 +108,9 @@ def held_dofs(structure: Structure, instance: str, node: int
     c = a.orientation.matrix()
     for i, axis in enumerate("xyz"):
         parts = [f"r{k}" for k, v in zip("xyz", c[:, i], strict=True) if abs(v) > 1e-9]
-        if a.axes[i] is AxisKind.LOCKED and all(r in up for r in parts):
+        kind = a.axes[i]
+        if (kind is AxisKind.LOCKED or (driven and kind is AxisKind.DRIVEN)) \
+                and all(r in up for r in parts):
             held.add(f"r{axis}")
     if not held:
         return None

@@ -60,11 +60,12 @@ def dof_rows(model: ReducedModel, addresses: Sequence[DofAddress], where: str = 
 
 
 def check_not_clamped(structure: Structure, address: DofAddress, where: str = "",
-                      what: str = "force") -> None:
+                      what: str = "force", *, driven: bool = False) -> None:
     """Refuse a force or input (``what = "force"``) or an output (``"output"``) at a clamped
     node of the root, or at the node of a child joined to one (its translations, and its
     rotations about locked axes): a force would act on the support, never on the structure,
-    an output would be zero whatever the model.
+    an output would be zero whatever the model. ``driven``: a driven axis holds its rotation
+    as a locked one (:func:`~cmsgen.model.clamps.held_by_clamp`).
 
     Examples
     --------
@@ -77,7 +78,7 @@ def check_not_clamped(structure: Structure, address: DofAddress, where: str = ""
     cmsgen.errors.InputError: forces: beam:1:uz: node 1 is clamped (boundary.clamped): a force \
 there acts on the support, not on the structure
     """
-    refusal = clamp_refusal(structure, address, what)
+    refusal = clamp_refusal(structure, address, what, driven=driven)
     if refusal is not None:
         raise InputError(refusal, key=where or None)
 
