@@ -19,17 +19,24 @@ def base(tmp_path):
 
 
 @pytest.mark.parametrize(("changes", "key", "expect"), [
-    ({"points": 2.5}, "points", "must be an integer, got 2.5"),
-    ({"points": True}, "points", "must be an integer, got True"),
-    ({"points": "3"}, "points", "must be an integer, got '3'"),
-    ({"modal": 2.5}, "modal", "must be an integer, got 2.5"),
-    ({"modal": True}, "modal", "must be an integer, got True"),
-    ({"fmin": "1"}, "fmin", "must be a number, got '1'"),
-    ({"fmax": None}, "fmax", "must be a number, got None"),
-    ({"fmin": False}, "fmin", "must be a number, got False"),
+    ({"points": 2.5}, "points", "must be a whole number, got 2.5"),
+    ({"points": True}, "points", "must be a whole number, got True"),
+    ({"points": "3"}, "points", "must be a whole number, got '3'"),
+    ({"modal": 2.5}, "modal", "must be a whole number, got 2.5"),
+    ({"modal": True}, "modal", "must be a whole number, got True"),
+    ({"fmin": "1"}, "fmin", "must be a finite number, got '1'"),
+    ({"fmax": None}, "fmax", "must be a finite number, got None"),
+    ({"fmin": False}, "fmin", "must be a finite number, got False"),
+    # the API's own checks (api.arguments), as every other function's count and number
+    ({"fmin": float("nan")}, "fmin", "must be a finite number, got nan"),
+    ({"fmax": float("inf")}, "fmax", "must be a finite number, got inf"),
+    ({"fmin": -1.0}, "fmin", "must be at least 0, got -1"),
+    ({"points": 0}, "points", "must be at least 1, got 0"),
+    ({"fmax": 0.5}, "fmax", r"must be a frequency above the lowest one \(1.0\), got 0.5"),
     ({"points": 1}, "fmax", r"one point is one frequency: it must equal the lowest one \(1.0\)"),
 ], ids=["points-float", "points-bool", "points-str", "modal-float", "modal-bool", "fmin-str",
-        "fmax-none", "fmin-bool", "one-point-two-frequencies"])
+        "fmax-none", "fmin-bool", "fmin-nan", "fmax-inf", "fmin-negative", "points-zero",
+        "fmax-below-fmin", "one-point-two-frequencies"])
 def test_bad_argument_is_an_input_error(base, changes, key, expect):
     args = {"fmin": 1.0, "fmax": 2.0, "points": 2, **changes}
     with pytest.raises(InputError, match=expect) as info:
@@ -54,6 +61,6 @@ def test_numpy_scalar_frequency_is_a_number(base, fmin):
 @pytest.mark.parametrize("fmin", [np.array(True), np.array([1.0]), np.bool_(True)],
                          ids=["0d-bool-array", "1d-array", "numpy-bool"])
 def test_numpy_non_number_frequency_is_refused(base, fmin):
-    with pytest.raises(InputError, match="must be a number") as info:
+    with pytest.raises(InputError, match="must be a finite number") as info:
         frf(base, ["arm1:3:uz"], ["arm1:3:uz"], fmin, 2.0, 2)
     assert info.value.key == "fmin"

@@ -893,7 +893,7 @@ CASES = [
     C("frf-fmax-1e300", frf(fmax="1e300"), ("--fmax", "1e+300 Hz", "above 1e+09 Hz")),
     C("frf-fmax-2e9", frf(fmax="2e9"), ("--fmax", "above 1e+09 Hz")),
     C("frf-fmin-and-fmax-1e300", frf(fmin="1e300", fmax="1e301"), ("--fmin", "above")),
-    C("frf-fmin-negative-spaced", frf(fmin="-1e3"), ("--fmin", ">= 0")),
+    C("frf-fmin-negative-spaced", frf(fmin="-1e3"), ("--fmin", "at least 0", "-1000")),
     C("load-amplitude-1e300", CHECK, (S, "load[0].amplitude", "above"),
       base('dof = "arm1:3:uz"\n', 'dof = "arm1:3:uz"\namplitude = 1e300\n')),
     C("load-phase-1e7", CHECK, (S, "load[0].phase", "above"),

@@ -15,7 +15,7 @@ import scipy.sparse.linalg as spla
 from cmsgen.analysis.frf import QUANTITIES, frf_direct
 from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.analysis.resonance import undamped_at
-from cmsgen.api.arguments import check_load, names, scalar
+from cmsgen.api.arguments import check_load, count, names, number
 from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import InputError, NumericalWarning, SolverError, file_prefix
@@ -98,41 +98,18 @@ class FrfReport:
                 "responses": resp, "dof": self.dof, "timing_s": self.timing_s}
 
 
-def _integer(value, key: str) -> int:
-    """``value`` as an int if it is an integer or an integral float (not a bool; a 0-d
-    array of one is), else an InputError."""
-    value = scalar(value)
-    if isinstance(value, float | np.floating) and np.isfinite(value) and float(value).is_integer():
-        value = int(value)                  # 3.0 is a count, as everywhere in the API
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise InputError(f"must be an integer, got {value!r}", key=key)
-    return int(value)
-
-
-def _number(value, key: str) -> float:
-    """``value`` as a float if it is a real number (not a bool, not a string; a numpy scalar
-    or 0-d array of one is)."""
-    value = scalar(value)
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise InputError(f"must be a number, got {value!r}", key=key)
-    return float(value)
-
-
 def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
     """``points`` frequencies from ``fmin`` to ``fmax``; one point is one frequency, so
     ``fmax`` must then equal ``fmin`` (it was ignored)."""
-    fmin, fmax, points = _number(fmin, "fmin"), _number(fmax, "fmax"), _integer(points, "points")
-    if not (np.isfinite(fmin) and fmin >= 0):
-        raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="fmin")
+    fmin, fmax = number(fmin, "fmin", 0.0), number(fmax, "fmax")
     check_maximum(fmin, MAX_FREQUENCY_HZ, "fmin", " Hz")
-    if points < 1:
-        raise InputError(f"must be at least 1, got {points}", key="points")
+    points = count(points, "points")
     if points == 1 and fmax != fmin:
         raise InputError(f"one point is one frequency: it must equal the lowest one ({fmin}), "
                          f"got {fmax}", key="fmax")
-    if points > 1 and not (np.isfinite(fmax) and fmax > fmin):
-        raise InputError(f"must be a finite frequency above the lowest one ({fmin}), got "
-                         f"{fmax}", key="fmax")
+    if points > 1 and not fmax > fmin:
+        raise InputError(f"must be a frequency above the lowest one ({fmin}), got {fmax}",
+                         key="fmax")
     check_maximum(fmax, MAX_FREQUENCY_HZ, "fmax", " Hz")
     # the grid, and per response a complex value and its FE twin at every frequency
     check_memory(points * 8 * 16, f"{points} frequencies", key="points")
@@ -172,7 +149,7 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     if not responses:
         raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
-    modal = None if modal is None else _integer(modal, "modal")
+    modal = None if modal is None else count(modal, "modal", None)
     loads = [check_load(f) if isinstance(f, Load) else parse_force(f) for f in forces]
     outs = tuple(parse_dof_address(str(r), "responses", need_dof=False)   # checked as text
                  if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
