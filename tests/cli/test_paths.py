@@ -65,3 +65,59 @@ def test_check_plot_format(name, fmt):
             check_plot_format(name)
     else:
         assert check_plot_format(name) == fmt
+
+
+# --- the structure loaded once: for its inputs (the outputs' check) and for the run ---
+ARM_FIXED = ("export-component", "s.toml", "--component", "arm", "-o", "arm.op4")
+ONCE = {
+    "frf": ("frf", "s.toml", "--force", "arm1:3:uz", "--response", "arm1:3:uz", "--fmin", "1",
+            "--fmax", "2", "--points", "2", "--csv", "out.csv"),
+    "ss": ("ss", "s.toml", "-o", "out.npz", "--input", "arm1:3:uz", "--output", "arm1:3:uz"),
+    "equations": ("equations", "s.toml", "--latex", "-o", "t.tex", "--max-coordinates", "20"),
+    "export-component": ARM_FIXED,
+    "eig-cache": ("eig", "s.toml", "--modes", "2", "--cache", "c"),
+}
+
+
+def _count_loads(monkeypatch) -> list:
+    import cmsgen.model.loader as loader
+
+    calls, parse = [], loader.parse_structure
+    monkeypatch.setattr(loader, "parse_structure",
+                        lambda *a, **k: calls.append(a[-1]) or parse(*a, **k))
+    return calls
+
+
+@pytest.mark.parametrize("argv", ONCE.values(), ids=ONCE.keys())
+def test_structure_is_loaded_once(tmp_path, monkeypatch, capsys, argv):
+    # structure_keep loaded it to list its inputs, the command's API call again
+    from cli.test_bad_input import BASE, FIXED_ARM
+    from cmsgen.cli.main import main
+
+    (tmp_path / "s.toml").write_text(BASE.replace(FIXED_ARM, "") if argv is ARM_FIXED
+                                     else BASE)
+    monkeypatch.chdir(tmp_path)
+    calls = _count_loads(monkeypatch)
+    assert main(list(argv)) == 0, capsys.readouterr().err
+    assert len(calls) == 1
+
+
+UNUSED = "\n[component.spare]\nfe = { generator = \"beam\", length = 1.0, elements = 1, " \
+         "material = \"al\", section = \"tube\" }\n"
+
+
+@pytest.mark.parametrize("csv, status, lines", [("out.csv", 0, 1), ("s.toml", 2, 1)],
+                         ids=["run-warns-once", "refused-output-one-line"])
+def test_load_warning_is_issued_once_when_the_command_runs(tmp_path, monkeypatch, capsys, csv,
+                                                           status, lines):
+    # the warning of the single load comes when the command runs on it, not before the
+    # outputs are checked: a refused output is its one line of error alone
+    from cli.test_bad_input import BASE
+    from cmsgen.cli.main import main
+
+    (tmp_path / "s.toml").write_text(BASE + UNUSED)
+    monkeypatch.chdir(tmp_path)
+    assert main([*ONCE["frf"][:-1], csv]) == status
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == lines
+    assert ("no instance uses it" in err[0]) is (status == 0)

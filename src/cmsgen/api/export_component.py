@@ -256,8 +256,8 @@ def export_component(path: str | Path | Structure, component: str, out: str | Pa
     >>> rep.boundary_node, rep.n_modal, sorted(p.name for p in rep.files)[:2]
     (1, 12, ['panel_K.mtx', 'panel_M.mtx'])
     """
-    source = None if isinstance(path, Structure) else path
     structure = _structure(path)
+    source = structure.path if isinstance(path, Structure) else path
     targets = export_targets(out, component, binary=binary, cd_frame=cd_frame, source=source,
                              keep=input_files(structure))
     with open_runner(workers, scheduler) as run:

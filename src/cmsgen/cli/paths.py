@@ -4,20 +4,25 @@ A command that writes files checks every output path first, so that a long run n
 with an answer it cannot save: :func:`check_output_file` for a file (``--csv``, ``--plot``,
 ``ss -o``, ``equations -o``), :func:`check_output_dir` for a folder (``codegen -o``,
 ``--cache``), :func:`check_plot_format` for the suffix of an image. Each raises
-:class:`~cmsgen.errors.InputError` naming the option and the path.
+:class:`~cmsgen.errors.InputError` naming the option and the path. No output may replace a
+file the structure reads: :func:`structure_keep` loads the structure once, lists those files,
+and hands the loaded structure on to the command.
 """
 
 from __future__ import annotations
 
 import warnings
 from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 from cmsgen.api.arguments import folder
 from cmsgen.errors import InputError
+from cmsgen.model.structure import Structure
 from cmsgen.tempfiles import check_not_input, check_target
 
-__all__ = ["check_output_dir", "check_output_file", "check_plot_format", "structure_keep"]
+__all__ = ["StructureFile", "check_output_dir", "check_output_file", "check_plot_format",
+           "structure_keep"]
 
 
 def check_output_file(path: str | Path, option: str,
@@ -53,26 +58,50 @@ destroy it; give another name
     return check_not_input(check_target(path, option), keep, option)
 
 
-def structure_keep(file: str | Path) -> dict[str, Path]:
-    """Label → path of every file the structure ``file`` reads
+@dataclass(frozen=True, eq=False)
+class StructureFile:
+    """The structure file a command reads, loaded once (:func:`structure_keep`).
+
+    ``keep`` is label → path of every file it reads, the ``keep`` of the output checks;
+    :meth:`source` is what the command's API call then reads: the structure already loaded
+    (its warnings issued at that point, not while the outputs are checked, so that a refused
+    output stays one line), or ``file`` itself when it did not load, for the API to stop on
+    its fault where it always has (after its own checks of the other arguments).
+    """
+
+    file: str | Path
+    keep: dict[str, Path]
+    structure: Structure | None = None
+    caught: tuple[warnings.WarningMessage, ...] = ()
+
+    def source(self) -> Structure | str | Path:
+        """The loaded structure (its load's warnings issued now), else ``file``."""
+        for w in self.caught:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno,
+                                   source=w.source)
+        return self.file if self.structure is None else self.structure
+
+
+def structure_keep(file: str | Path) -> StructureFile:
+    """The structure ``file`` loaded once, with every file it reads
     (:func:`cmsgen.model.inputs.input_files`: the TOML, every imported K, M, node table, OP4,
-    DMIG, bulk-data and ANSYS file), the ``keep`` of an output check. A file that does not
-    load yet gives the TOML alone (the command then stops on its fault).
+    DMIG, bulk-data and ANSYS file) as its ``keep``. A file that does not load yet keeps the
+    TOML alone (the command then stops on its fault, :meth:`StructureFile.source`).
 
     Examples
     --------
-    >>> list(structure_keep("missing.toml"))
-    ['the structure file FILE']
+    >>> list(structure_keep("missing.toml").keep), structure_keep("missing.toml").source()
+    (['the structure file FILE'], 'missing.toml')
     """
     from cmsgen.model.inputs import input_files
     from cmsgen.model.loader import load_structure
 
     try:
-        with warnings.catch_warnings():     # the command itself warns once
-            warnings.simplefilter("ignore")
-            return input_files(load_structure(file))
+        with warnings.catch_warnings(record=True) as caught:   # issued by source(), once
+            structure = load_structure(file)
     except InputError:
-        return {"the structure file FILE": Path(file)}
+        return StructureFile(file, {"the structure file FILE": Path(file)})
+    return StructureFile(file, input_files(structure), structure, tuple(caught))
 
 
 def check_output_dir(path: str | Path, option: str) -> Path:

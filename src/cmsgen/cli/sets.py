@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from cmsgen.cli.flags import flag_keys
 from cmsgen.model.loader import load_structure
@@ -42,8 +43,10 @@ def mode_sets(args: argparse.Namespace) -> dict[str, str]:
         return parse_set_options(getattr(args, "set", None) or [])
 
 
-def structure_with_sets(args: argparse.Namespace) -> Structure:
-    """The structure of ``args.file`` with the ``--set`` overrides applied.
+def structure_with_sets(args: argparse.Namespace,
+                        source: Structure | str | Path | None = None) -> Structure:
+    """The structure of ``args.file`` (``source`` when it is the structure already loaded,
+    :meth:`cmsgen.cli.paths.StructureFile.source`) with the ``--set`` overrides applied.
 
     Examples
     --------
@@ -53,6 +56,6 @@ def structure_with_sets(args: argparse.Namespace) -> Structure:
     >>> s.components["panel"].modes.set
     'loaded'
     """
-    structure = load_structure(args.file)
+    structure = source if isinstance(source, Structure) else load_structure(args.file)
     with flag_keys(FLAGS):
         return with_mode_sets(structure, mode_sets(args))

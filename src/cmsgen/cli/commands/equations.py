@@ -57,9 +57,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Check the output, build the equations (:func:`cmsgen.api.equations.equations`), print
     or write the LaTeX."""
-    if args.output:
-        check_output_file(args.output, "-o", structure_keep(args.file))
-    structure = structure_with_sets(args)
+    read = structure_keep(args.file) if args.output else None
+    if read is not None:
+        check_output_file(args.output, "-o", read.keep)
+    structure = structure_with_sets(args, None if read is None else read.source())
     try:
         with flag_keys({**CLUSTER_FLAGS, **SET_FLAGS, **FLAGS}):
             rep = equations(structure, digits=args.digits, omega_cross=not args.no_omega_cross,

@@ -43,11 +43,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Export (every destination checked before any work) and list the files written."""
     out = Path(args.output)
+    read = structure_keep(args.file)
     if out.suffix.lower() == ".op4":       # OUT.op4 and OUT.bdf beside it
         for name in (out, out.with_suffix(".bdf")):
-            check_output_file(name, "-o", structure_keep(args.file))
+            check_output_file(name, "-o", read.keep)
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
-        rep = export_component(args.file, args.component, args.output, binary=args.binary,
+        rep = export_component(read.source(), args.component, args.output, binary=args.binary,
                                **cluster_arguments(args))
     print(f"{rep.component} (instance {rep.instance}): boundary node {rep.boundary_node} "
           f"(6 DOFs) + {rep.n_modal} modal coordinates")

@@ -89,13 +89,14 @@ def run(args: argparse.Namespace) -> int:
         check_fmu_path(args.out)
     except InputError as exc:
         raise exc.at(key="-o") from None
-    check_output_file(args.out, "-o", structure_keep(args.file))
+    read = structure_keep(args.file)
+    check_output_file(args.out, "-o", read.keep)
     start = _pairs(args.start, "--start")
     nominal = _pairs(args.nominal, "--nominal")
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-") as tmp:
         built = Path(tmp) / Path(args.out).name       # built aside: a failure writes nothing
         with flag_keys(FLAGS):
-            rep = fmu(args.file, built, inputs=args.input, outputs=args.output, start=start,
+            rep = fmu(read.source(), built, inputs=args.input, outputs=args.output, start=start,
                       nominal=nominal, version=f"{args.fmi}.0", cc=args.cc,
                       **cluster_arguments(args))
         path = atomic_write(args.out, lambda t: shutil.copyfile(built, t))

@@ -116,14 +116,15 @@ def write_plot(rep: api.FrfReport, path: str | Path) -> Path:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print (or write) the responses."""
-    keep = structure_keep(args.file)
+    read = structure_keep(args.file)
+    keep = read.keep
     if args.csv is not None:
         check_output_file(args.csv, "--csv", keep)
     if args.plot is not None:
         check_output_file(args.plot, "--plot", {**keep, "the --csv file of this run": args.csv})
         check_plot_format(args.plot)
     with flag_keys({**FLAGS, **CLUSTER_FLAGS}):
-        rep = api.frf(args.file, args.force, args.response, args.fmin, args.fmax,
+        rep = api.frf(read.source(), args.force, args.response, args.fmin, args.fmax,
                       args.points, modal=args.modal, quantity=args.quantity,
                       compare_fe=args.compare_fe, mode_sets=mode_sets(args),
                       **cluster_arguments(args))

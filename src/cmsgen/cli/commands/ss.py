@@ -69,12 +69,13 @@ def run(args: argparse.Namespace) -> int:
     if Path(args.out).suffix.lower() not in (".npz", ".mat"):   # '.npz' alone has no suffix
         raise InputError(f"{args.out}: the output file must be NAME.npz or NAME.mat",
                          key="-o")
-    check_output_file(args.out, "-o", structure_keep(args.file))
+    read = structure_keep(args.file)
+    check_output_file(args.out, "-o", read.keep)
     from cmsgen.api import state_space
     from cmsgen.export.statespace.first_order import write_ss
 
     with flag_keys(FLAGS):
-        rep = state_space(args.file, args.input, args.output, at=args.at,
+        rep = state_space(read.source(), args.input, args.output, at=args.at,
                           modal_damping=args.modal_damping, structural=not args.no_structural,
                           truncate=args.truncate, form=args.form, mode_sets=mode_sets(args),
                           **cluster_arguments(args))
