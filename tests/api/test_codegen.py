@@ -178,6 +178,17 @@ def test_api_errors_name_the_parameter(generated, tmp_path, kw, key):
     assert err.value.key == key and err.value.file is None
 
 
+@pytest.mark.parametrize("structure_file", ["two_beams.json", "two_beams_output.h"])
+def test_api_refuses_to_write_over_the_structure_file(tmp_path, structure_file):
+    # out_dir holding the structure file under a name of the library (was: replaced by it)
+    path = tmp_path / structure_file
+    path.write_text(two_beam_toml())
+    with pytest.raises(InputError, match=f"{structure_file} is the structure file") as err:
+        codegen(path, tmp_path)
+    assert err.value.key == "out_dir"
+    assert [p.name for p in tmp_path.iterdir()] == [structure_file]
+
+
 def test_cli_json(generated, tmp_path, capsys):
     path = generated[0]
     out = tmp_path / "gen"

@@ -65,3 +65,13 @@ def test_bad_values_are_refused_before_the_library_is_built(library_functions, t
         fmu(MODELS / "platform_with_panels.toml", tmp_path / "p.fmu", **kw)
     assert err.value.key == key and not library_functions.functions
     assert not (tmp_path / "p.fmu").exists()
+
+
+def test_out_onto_the_structure_file_is_refused(library_functions, tmp_path):
+    # the API's out (was: the structure file s.fmu replaced by the FMU, as cmsgen fmu -o
+    # refuses already)
+    s = tmp_path / "s.fmu"
+    s.write_text((MODELS / "platform_with_panels.toml").read_text())
+    with pytest.raises(InputError, match=r"s\.fmu is the structure file") as err:
+        fmu(s, s)
+    assert err.value.key == "out" and not library_functions.functions

@@ -215,6 +215,8 @@ FRF = ("frf", S, "--force", "arm1:3:uz", "--response", "arm1:3:uz", "--fmin", "1
 SS = ("ss", S, "-o", "out.npz", "--input", "arm1:3:uz", "--output", "arm1:3:uz")
 SWEEP = ("sweep", S, "--attach", "arm1", "--axis", "z", "--angles", "0:90:45")
 CODEGEN = ("codegen", S, "-o", "gen")
+#: A file name of the form of a mode-set cache entry, <SHA-256>.npz.
+CACHE_ENTRY = "0123456789abcdef" * 4 + ".npz"
 FMU = ("fmu", S, "-o", "m.fmu")
 #: export-component of the arm, attached without free axes (its joint node the boundary).
 EXPORT = ("export-component", S, "--component", "arm", "-o", "arm.op4")
@@ -839,6 +841,9 @@ CASES = [
     C("eig-cache-read-only", ("eig", S, "--cache", "ro/c"), ("--cache", "cannot write"),
       {**base(), "ro": None}, root_skip=True),
     C("eig-cache-empty-name", ("eig", S, "--cache", ""), ("--cache", "not a folder name")),
+    # a file the structure reads, named as an entry of the cache folder (rebuilt over)
+    C("eig-cache-onto-structure-file", ("eig", CACHE_ENTRY, "--cache", "."),
+      ("--cache", f"{CACHE_ENTRY} is the structure file FILE"), {CACHE_ENTRY: BASE}),
     C("eig-bad-file", ("eig", "none.toml"), ("none.toml", "not found")),
     C("eig-workers-zero", ("eig", S, "--workers", "0"), ("--workers", "integer >= 1", "'0'")),
     # 100,000 local workers hung the run (a LocalCluster of that many processes)
@@ -1060,6 +1065,15 @@ CASES = [
     C("equations-no-latex", ("equations", S), ("--latex", "required")),
     # --- codegen ---
     C("codegen-out-onto-file", CODEGEN, ("-o", "it is a file"), {**base(), "gen": "x"}),
+    # a file of the library onto a file the structure reads (was: codegen -o . replaced the
+    # structure file demo.json by the library's JSON, imp.h, the node table, by a header)
+    C("codegen-out-onto-structure-file", ("codegen", "demo.json", "-o", "."),
+      ("-o", "demo.json is the structure file FILE", "destroy"), {"demo.json": BASE}),
+    C("codegen-out-onto-structure-file-in-subfolder", ("codegen", "sub/demo.json", "-o", "sub"),
+      ("-o", "demo.json is the structure file FILE"), {"sub": None, "sub/demo.json": BASE}),
+    C("codegen-out-onto-imported-nodes", ("codegen", S, "-o", "."),
+      ("-o", "imp.h is component.frame.fe.nodes", "destroy"),
+      imported(IMP_TOML.replace('nodes = "n.csv"', 'nodes = "imp.h"'), imp_h=IMPORTED["n.csv"])),
     C("codegen-out-under-file", with_opt(CODEGEN, "-o", "f/gen"), ("-o", "is a file"),
       {**base(), "f": "x"}),
     C("codegen-out-read-only", with_opt(CODEGEN, "-o", "ro/gen"), ("-o", "cannot write"),

@@ -121,3 +121,17 @@ def test_load_warning_is_issued_once_when_the_command_runs(tmp_path, monkeypatch
     err = capsys.readouterr().err.splitlines()
     assert len(err) == lines
     assert ("no instance uses it" in err[0]) is (status == 0)
+
+
+@pytest.mark.parametrize("name, refused", [("lib.so", True), ("K.mtx", False)],
+                         ids=["written-there", "not-written"])
+def test_output_dir_keeps_the_files_read(tmp_path, name, refused):
+    # only a file the command writes in the folder (``writes``) is refused, not any input there
+    keep = {"component.x.fe.stiffness, a file the structure reads": tmp_path / name}
+    (tmp_path / name).write_text("x")
+    if refused:
+        with pytest.raises(InputError, match=r"lib\.so is component\.x\.fe\.stiffness") as err:
+            check_output_dir(tmp_path, "-o", keep, {"lib.so"}.__contains__)
+        assert err.value.key == "-o"
+    else:
+        assert check_output_dir(tmp_path, "-o", keep, {"lib.so"}.__contains__) == tmp_path

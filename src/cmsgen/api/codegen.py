@@ -26,7 +26,30 @@ if TYPE_CHECKING:                   # CasADi's code generator is loaded on the f
     from cmsgen.export.emit.codegen import GeneratedLibrary
     from cmsgen.modes import ModeSetCache
 
-__all__ = ["CodegenReport", "codegen"]
+__all__ = ["FUNCTIONS", "CodegenReport", "codegen", "library_outputs"]
+
+#: The functions of every generated library (the contract's, and ``output``); ``linear_ss``
+#: takes no input, so its matrices are ``<name>_linear_ss.npz`` as well.
+FUNCTIONS = ("mass_matrix", "dynamics", "energy", "output", "linear_ss")
+
+
+def library_outputs(name: str) -> list[str]:
+    """Names of every file :func:`codegen` may write into its ``out_dir`` for a structure
+    named ``name`` (cmsgen's kernel files included, written where the functions call them),
+    the files an output check compares with those the structure reads.
+
+    Examples
+    --------
+    >>> library_outputs("demo")[:3], library_outputs("demo")[10:13]
+    (['demo_mass_matrix.c', 'demo_mass_matrix.h', 'demo_dynamics.c'], \
+['demo_linear_ss.npz', 'demo.h', 'libdemo.so'])
+    """
+    from cmsgen.export.emit.codegen import library_files
+    from cmsgen.export.emit.kernels import KERNEL_FILES
+
+    own = [f"{name}_{fn}{ext}" for fn in FUNCTIONS for ext in (".c", ".h")]
+    return [*own, f"{name}_linear_ss.npz", *library_files(name), *KERNEL_FILES,
+            f"{name}_kernels.c"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,7 +80,8 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
     then the joint torques. An :class:`~cmsgen.errors.InputError` names the parameter at fault as
     its key (``inputs``, ``outputs``, ``cc``, ``out_dir``: a file of the library that exists there
     as a folder, refused before the model is built where its name is known then, else before any C
-    is written, so that ``out_dir`` is left as it was). Where generated code cannot use cmsgen's
+    is written, so that ``out_dir`` is left as it was; one that is a file the structure reads,
+    :func:`library_outputs`, before the model is built). Where generated code cannot use cmsgen's
     fast path (a C kernel that does not apply, a structure with driven axes, a CasADi version
     outside the tested range) a
     :class:`~cmsgen.errors.FastPathWarning` says so; ``strict=True`` makes it an
@@ -94,6 +118,8 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
     from cmsgen.export.emit.casadi_version import check_casadi_version
     from cmsgen.export.emit.codegen import check_destinations, generate_library, library_files
     from cmsgen.export.emit.compiler import check_compiler
+    from cmsgen.model.inputs import input_files
+    from cmsgen.tempfiles import check_not_input
 
     out_dir = arguments.path(out_dir, "out_dir", "folder")
     inputs = None if inputs is None else list(arguments.names(inputs, "inputs"))
@@ -105,6 +131,9 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
     check_compiler(cc, cflags)            # bad flags: refused before the model is built
     structure = _structure(path)
     check_destinations(out_dir, library_files(structure.name))    # and a folder in the way
+    keep = input_files(structure)         # nor a file the structure reads
+    for n in library_outputs(structure.name):
+        check_not_input(out_dir / n, keep, "out_dir")
     if inputs is None:
         inputs = [str(ld.dof) for ld in structure.loads]
     if outputs is None:

@@ -20,10 +20,12 @@ from cmsgen.api.arguments import path as path_argument
 from cmsgen.api.common import _structure
 from cmsgen.errors import InputError
 from cmsgen.export.fmu.archive import VERSIONS, FmuVariables, build_fmu
+from cmsgen.model.inputs import input_files
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_AMPLITUDE
+from cmsgen.tempfiles import check_not_input
 
 __all__ = ["FmuReport", "check_fmu_path", "check_values", "default_inputs", "fmu"]
 
@@ -178,6 +180,7 @@ def fmu(path: str | Path | Structure, out: str | Path, *, inputs: Sequence[str] 
     outputs = None if outputs is None else list(names(outputs, "outputs"))
     check_values(start, nominal)          # before the library is built: they go into C
     structure = _structure(path)
+    check_not_input(out, input_files(structure), "out")     # nor a file the structure reads
     if inputs is None:
         inputs = default_inputs(structure)
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-gen-") as tmp:

@@ -12,7 +12,7 @@ and hands the loaded structure on to the command.
 from __future__ import annotations
 
 import warnings
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -104,9 +104,14 @@ def structure_keep(file: str | Path) -> StructureFile:
     return StructureFile(file, input_files(structure), structure, tuple(caught))
 
 
-def check_output_dir(path: str | Path, option: str) -> Path:
+def check_output_dir(path: str | Path, option: str,
+                     keep: Mapping[str, str | Path | None] | None = None,
+                     writes: Callable[[str], bool] | None = None) -> Path:
     """Refuse an output folder that cannot be created or written: a file, under a file, …
-    (:func:`cmsgen.api.arguments.folder`, as the API refuses its ``cache_dir``).
+    (:func:`cmsgen.api.arguments.folder`, as the API refuses its ``cache_dir``), or one in
+    which the command would write over a file ``keep`` names (label → path, as for
+    :func:`check_output_file`): a file of that folder whose name ``writes`` accepts (the
+    names the command writes there).
 
     Examples
     --------
@@ -119,8 +124,18 @@ def check_output_dir(path: str | Path, option: str) -> Path:
     Traceback (most recent call last):
     ...
     cmsgen.errors.InputError: -o: cannot use ...f as a folder: it is a file
+    >>> check_output_dir(d, "-o", {"the structure file FILE": d / "f"}, {"f", "g"}.__contains__)
+    ... # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: -o: ...f is the structure file FILE: writing it would destroy \
+it; give another name
     """
-    return folder(path, option)            # the API's check of its folders (``cache_dir``)
+    out = folder(path, option)             # the API's check of its folders (``cache_dir``)
+    for label, kept in (keep or {}).items():
+        if kept is not None and writes is not None and writes(Path(kept).name):
+            check_not_input(out / Path(kept).name, {label: kept}, option)
+    return out
 
 
 def check_plot_format(path: str | Path, option: str = "--plot") -> str:

@@ -24,6 +24,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import shutil
 import warnings
 from collections.abc import Callable, Sequence
@@ -42,11 +43,26 @@ from cmsgen.modes.modeset import ModeSet, reduce_component
 from cmsgen.modes.notes import issue_notes
 from cmsgen.tempfiles import make_temp
 
-__all__ = ["ModeSetCache", "fe_digest", "mode_set_key"]
+__all__ = ["ModeSetCache", "fe_digest", "is_entry", "mode_set_key"]
 
 _VERSION = "cmsgen-modes-4"
 _ARRAYS = ("boundary", "interface", "nonredundant", "redundant", "imaginary", "internal",
            "inboard", "interface_owner")
+
+
+_ENTRY = re.compile(r"[0-9a-f]{64}\.npz")
+
+
+def is_entry(name: str) -> bool:
+    """Whether a file named ``name`` is an entry of a cache folder (``<key>.npz``, the key a
+    :func:`mode_set_key`), which the cache writes or rebuilds.
+
+    Examples
+    --------
+    >>> is_entry("0" * 64 + ".npz"), is_entry("K.npz")
+    (True, False)
+    """
+    return _ENTRY.fullmatch(name) is not None
 
 
 def _update_sparse(h: hashlib._Hash, a: sp.spmatrix) -> None:

@@ -14,7 +14,7 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
-from cmsgen.cli.paths import check_output_dir
+from cmsgen.cli.paths import check_output_dir, structure_keep
 
 __all__ = ["FLAGS", "register", "run"]
 
@@ -48,10 +48,13 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Generate, compile and report."""
     from cmsgen.api import codegen
+    from cmsgen.api.codegen import library_outputs
 
-    check_output_dir(args.out, "-o")
+    read = structure_keep(args.file)
+    writes = None if read.structure is None else set(library_outputs(read.structure.name))
+    check_output_dir(args.out, "-o", read.keep, None if writes is None else writes.__contains__)
     with flag_keys(FLAGS):
-        rep = codegen(args.file, args.out, inputs=args.input, outputs=args.output, cc=args.cc,
+        rep = codegen(read.source(), args.out, inputs=args.input, outputs=args.output, cc=args.cc,
                       cflags=tuple(shlex.split(args.cflags)), strict=args.strict,
                       **cluster_arguments(args))
     if args.json:

@@ -16,7 +16,7 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
-from cmsgen.cli.paths import check_output_dir
+from cmsgen.cli.paths import check_output_dir, structure_keep
 from cmsgen.cli.sets import FLAGS as SET_FLAGS
 from cmsgen.cli.sets import add_set_option, mode_sets
 
@@ -55,11 +55,16 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Synthesise, solve and print the frequencies (or the contract's JSON)."""
-    if args.cache is not None:
-        check_output_dir(args.cache, "--cache")
+    read = None
+    if args.cache is not None:            # entries written over a file the structure reads
+        from cmsgen.modes.cache import is_entry
+
+        read = structure_keep(args.file)
+        check_output_dir(args.cache, "--cache", read.keep, is_entry)
     with flag_keys(FLAGS):
-        rep = api.eig(args.file, args.modes, method=args.method, compare_fe=args.compare_fe,
-                      at=args.at, cache_dir=args.cache, rigid_hz=args.rigid_cutoff,
+        rep = api.eig(args.file if read is None else read.source(), args.modes,
+                      method=args.method, compare_fe=args.compare_fe, at=args.at,
+                      cache_dir=args.cache, rigid_hz=args.rigid_cutoff,
                       mode_sets=mode_sets(args), **cluster_arguments(args))
     if args.json:
         emit_json(rep.to_json())
