@@ -215,6 +215,8 @@ FRF = ("frf", S, "--force", "arm1:3:uz", "--response", "arm1:3:uz", "--fmin", "1
 SS = ("ss", S, "-o", "out.npz", "--input", "arm1:3:uz", "--output", "arm1:3:uz")
 SWEEP = ("sweep", S, "--attach", "arm1", "--axis", "z", "--angles", "0:90:45")
 CODEGEN = ("codegen", S, "-o", "gen")
+#: A file name of the form of a mode-set cache entry, <SHA-256>.npz.
+CACHE_ENTRY = "0123456789abcdef" * 4 + ".npz"
 FMU = ("fmu", S, "-o", "m.fmu")
 #: export-component of the arm, attached without free axes (its joint node the boundary).
 EXPORT = ("export-component", S, "--component", "arm", "-o", "arm.op4")
@@ -605,6 +607,18 @@ CASES = [
            'modes = { set = "fixed", normal = 6 }\ndamping = { dampers = [{ node_a = 3, '
            'node_b = 3, dof = "uz", c = 1.0 }] }')),
     C("frf-force-on-clamped-node", frf(force="hub:1:uz"), ("--force", "hub:1:uz", "clamped")),
+    # a response there was a column of zeros, exit 0
+    C("frf-response-on-clamped-node", frf(response="hub:1:uz"),
+      ("--response", "hub:1:uz", "clamped", "its response is zero whatever the model")),
+    *(C(f"frf-response-on-child-of-clamped-node-{dof}", frf(response=f"arm1:1:{dof}"),
+        ("--response", f"arm1:1:{dof}", "joined to the clamped node 1", held, "zero"),
+        base("parent_node = 5", "parent_node = 1"))
+      for dof, held in (("uz", "its translations"), ("rx", "its rotation rx (a locked axis)"))),
+    # a driven axis stays at its angle in the frequency response: held as a locked one
+    *(C(f"frf-{flag[2:]}-on-driven-axis-of-child-of-clamped-node", frf(**{flag[2:]: "arm1:1:rz"}),
+        (flag, "arm1:1:rz", "joined to the clamped node 1", "a driven axis", why),
+        base("parent_node = 5\nnode = 1\nfree_axes", "parent_node = 1\nnode = 1\ndriven_axes"))
+      for flag, why in (("--response", "zero"), ("--force", "acts on the support"))),
     C("ss-input-on-clamped-node", with_opt(SS, "--input", "hub:1:ry"),
       ("--input", "hub:1:ry", "clamped")),
     # [[output]] and [[load]] tables there: check accepted them, codegen and fmu blamed
@@ -827,6 +841,9 @@ CASES = [
     C("eig-cache-read-only", ("eig", S, "--cache", "ro/c"), ("--cache", "cannot write"),
       {**base(), "ro": None}, root_skip=True),
     C("eig-cache-empty-name", ("eig", S, "--cache", ""), ("--cache", "not a folder name")),
+    # a file the structure reads, named as an entry of the cache folder (rebuilt over)
+    C("eig-cache-onto-structure-file", ("eig", CACHE_ENTRY, "--cache", "."),
+      ("--cache", f"{CACHE_ENTRY} is the structure file FILE"), {CACHE_ENTRY: BASE}),
     C("eig-bad-file", ("eig", "none.toml"), ("none.toml", "not found")),
     C("eig-workers-zero", ("eig", S, "--workers", "0"), ("--workers", "integer >= 1", "'0'")),
     # 100,000 local workers hung the run (a LocalCluster of that many processes)
@@ -881,7 +898,7 @@ CASES = [
     C("frf-fmax-1e300", frf(fmax="1e300"), ("--fmax", "1e+300 Hz", "above 1e+09 Hz")),
     C("frf-fmax-2e9", frf(fmax="2e9"), ("--fmax", "above 1e+09 Hz")),
     C("frf-fmin-and-fmax-1e300", frf(fmin="1e300", fmax="1e301"), ("--fmin", "above")),
-    C("frf-fmin-negative-spaced", frf(fmin="-1e3"), ("--fmin", ">= 0")),
+    C("frf-fmin-negative-spaced", frf(fmin="-1e3"), ("--fmin", "at least 0", "-1000")),
     C("load-amplitude-1e300", CHECK, (S, "load[0].amplitude", "above"),
       base('dof = "arm1:3:uz"\n', 'dof = "arm1:3:uz"\namplitude = 1e300\n')),
     C("load-phase-1e7", CHECK, (S, "load[0].phase", "above"),
@@ -1048,6 +1065,15 @@ CASES = [
     C("equations-no-latex", ("equations", S), ("--latex", "required")),
     # --- codegen ---
     C("codegen-out-onto-file", CODEGEN, ("-o", "it is a file"), {**base(), "gen": "x"}),
+    # a file of the library onto a file the structure reads (was: codegen -o . replaced the
+    # structure file demo.json by the library's JSON, imp.h, the node table, by a header)
+    C("codegen-out-onto-structure-file", ("codegen", "demo.json", "-o", "."),
+      ("-o", "demo.json is the structure file FILE", "destroy"), {"demo.json": BASE}),
+    C("codegen-out-onto-structure-file-in-subfolder", ("codegen", "sub/demo.json", "-o", "sub"),
+      ("-o", "demo.json is the structure file FILE"), {"sub": None, "sub/demo.json": BASE}),
+    C("codegen-out-onto-imported-nodes", ("codegen", S, "-o", "."),
+      ("-o", "imp.h is component.frame.fe.nodes", "destroy"),
+      imported(IMP_TOML.replace('nodes = "n.csv"', 'nodes = "imp.h"'), imp_h=IMPORTED["n.csv"])),
     C("codegen-out-under-file", with_opt(CODEGEN, "-o", "f/gen"), ("-o", "is a file"),
       {**base(), "f": "x"}),
     C("codegen-out-read-only", with_opt(CODEGEN, "-o", "ro/gen"), ("-o", "cannot write"),

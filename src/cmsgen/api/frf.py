@@ -17,7 +17,7 @@ from cmsgen.analysis.modal_frf import frf_modal
 from cmsgen.analysis.resonance import undamped_at
 from cmsgen.analysis.rigid_split import NullPrecision
 from cmsgen.analysis.zero_modes import roundoff
-from cmsgen.api.arguments import check_load, names, scalar
+from cmsgen.api.arguments import check_load, count, names, number
 from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import InputError, NumericalWarning, SolverError, file_prefix
@@ -33,7 +33,12 @@ from cmsgen.spec import (
     check_item_maximum,
     check_maximum,
 )
-from cmsgen.synthesis.dofmap import dof_rows, force_matrix, physical_shapes
+from cmsgen.synthesis.dofmap import (
+    check_not_clamped,
+    dof_rows,
+    force_matrix,
+    physical_shapes,
+)
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.rigid_motion import rigid_columns
 from cmsgen.synthesis.solve import eigen_roundoff, reduced_eigen
@@ -95,41 +100,18 @@ class FrfReport:
                 "responses": resp, "dof": self.dof, "timing_s": self.timing_s}
 
 
-def _integer(value, key: str) -> int:
-    """``value`` as an int if it is an integer or an integral float (not a bool; a 0-d
-    array of one is), else an InputError."""
-    value = scalar(value)
-    if isinstance(value, float | np.floating) and np.isfinite(value) and float(value).is_integer():
-        value = int(value)                  # 3.0 is a count, as everywhere in the API
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise InputError(f"must be an integer, got {value!r}", key=key)
-    return int(value)
-
-
-def _number(value, key: str) -> float:
-    """``value`` as a float if it is a real number (not a bool, not a string; a numpy scalar
-    or 0-d array of one is)."""
-    value = scalar(value)
-    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
-        raise InputError(f"must be a number, got {value!r}", key=key)
-    return float(value)
-
-
 def _frequencies(fmin: float, fmax: float, points: int) -> np.ndarray:
     """``points`` frequencies from ``fmin`` to ``fmax``; one point is one frequency, so
     ``fmax`` must then equal ``fmin`` (it was ignored)."""
-    fmin, fmax, points = _number(fmin, "fmin"), _number(fmax, "fmax"), _integer(points, "points")
-    if not (np.isfinite(fmin) and fmin >= 0):
-        raise InputError(f"must be a finite frequency >= 0, got {fmin}", key="fmin")
+    fmin, fmax = number(fmin, "fmin", 0.0), number(fmax, "fmax")
     check_maximum(fmin, MAX_FREQUENCY_HZ, "fmin", " Hz")
-    if points < 1:
-        raise InputError(f"must be at least 1, got {points}", key="points")
+    points = count(points, "points")
     if points == 1 and fmax != fmin:
         raise InputError(f"one point is one frequency: it must equal the lowest one ({fmin}), "
                          f"got {fmax}", key="fmax")
-    if points > 1 and not (np.isfinite(fmax) and fmax > fmin):
-        raise InputError(f"must be a finite frequency above the lowest one ({fmin}), got "
-                         f"{fmax}", key="fmax")
+    if points > 1 and not fmax > fmin:
+        raise InputError(f"must be a frequency above the lowest one ({fmin}), got {fmax}",
+                         key="fmax")
     check_maximum(fmax, MAX_FREQUENCY_HZ, "fmax", " Hz")
     # the grid, and per response a complex value and its FE twin at every frequency
     check_memory(points * 8 * 16, f"{points} frequencies", key="points")
@@ -169,15 +151,28 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     if not responses:
         raise InputError("at least one response DOF is needed", key="responses")
     freq = _frequencies(fmin, fmax, points)
-    modal = None if modal is None else _integer(modal, "modal")
+    modal = None if modal is None else count(modal, "modal", None)
     loads = [check_load(f) if isinstance(f, Load) else parse_force(f) for f in forces]
     outs = tuple(parse_dof_address(str(r), "responses", need_dof=False)   # checked as text
                  if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)
     t0 = time.perf_counter()
     structure = _with_sets(_structure(path), mode_sets)
+    _refuse_held(structure, loads, outs)
     with open_runner(workers, scheduler) as run:
         return _frf(structure, loads, outs, freq, modal, quantity, compare_fe, run, t0)
+
+
+def _refuse_held(structure: Structure, loads: Sequence[Load], outs: Sequence[DofAddress]
+                 ) -> None:
+    """Refuse a force or a response at a DOF a clamp holds (a clamped node, a joint node
+    joined to one through its locked or driven axes, :func:`~cmsgen.model.clamps.held_by_clamp`;
+    a driven axis stays at its angle here): the force would act on the support, the
+    response would be zero at every frequency. A DOF a free joint axis turns is kept."""
+    for ld in loads:
+        check_not_clamped(structure, ld.dof, "forces", driven=True)
+    for a in outs:
+        check_not_clamped(structure, a, "responses", "response", driven=True)
 
 
 #: How near (relative) a frequency of the sweep may come to an undamped natural frequency
