@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import time
-import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,13 +13,13 @@ import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.frf import QUANTITIES, frf_direct
 from cmsgen.analysis.modal_frf import frf_modal
-from cmsgen.analysis.resonance import undamped_at
 from cmsgen.analysis.rigid_split import NullPrecision
 from cmsgen.analysis.zero_modes import roundoff
 from cmsgen.api.arguments import check_load, count, names, number
 from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
+from cmsgen.api.frf_bounds import check_bounded, warn_fe_undamped
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
-from cmsgen.errors import InputError, NumericalWarning, SolverError, file_prefix
+from cmsgen.errors import InputError
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import DofAddress, Load, Structure
@@ -41,7 +40,7 @@ from cmsgen.synthesis.dofmap import (
 )
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.rigid_motion import rigid_columns
-from cmsgen.synthesis.solve import eigen_roundoff, reduced_eigen
+from cmsgen.synthesis.solve import eigen_roundoff
 
 __all__ = ['FrfReport', 'frf', 'parse_force']
 
@@ -175,82 +174,6 @@ def _refuse_held(structure: Structure, loads: Sequence[Load], outs: Sequence[Dof
         check_not_clamped(structure, a, "responses", "response", driven=True)
 
 
-#: How near (relative) a frequency of the sweep may come to an undamped natural frequency
-#: before the response there is reported as unbounded.
-RESONANCE_RTOL = 1e-9
-#: The lowest frequency (Hz) of a sweep of a model with rigid-body modes, whose response
-#: ∝ 1 / ω² then stays far inside the doubles (ω² ≈ 4e-199; below 1e-154 Hz ω² underflows
-#: and the response was NaN).
-MIN_RIGID_HZ = 1e-100
-
-
-def _check_bounded(model: ReducedModel, freq: np.ndarray) -> None:
-    """Refuse 0 Hz when the model has rigid-body modes (K singular: the response is unbounded,
-    the solve's value round-off) and any frequency below MIN_RIGID_HZ (1/ω² not representable),
-    and warn of a frequency at an undamped natural frequency.
-
-    A mode k (mass-normalised φ_k, natural frequency f_k > 0) is undamped at ω = 2π f when
-
-        min eig(Φ_kᵀ (D + ω C) Φ_k) ≤ max η_k,   η_k = the round-off of the energy φ_kᵀ K φ_k
-
-    (Φ_k the modes of the root at f_k, one column unless it is repeated;
-    :func:`~cmsgen.synthesis.solve.eigen_roundoff`): its damping is nil next to its
-    stiffness, whatever damping other modes have (a damper in y leaves a z mode undamped).
-    Warned when |f − f_k| ≤ RESONANCE_RTOL f.
-    """
-    if model.n_rigid and np.any(freq == 0.0):
-        raise InputError(f"0 Hz: the model has {model.n_rigid} rigid-body mode(s) (a free root "
-                         "or free joint axes), whose response to a force there is unbounded; "
-                         "start the sweep above 0 Hz", key="fmin")
-    if model.n_rigid and np.any(freq < MIN_RIGID_HZ):
-        raise InputError(f"{float(freq.min()):g} Hz: the model has {model.n_rigid} rigid-body "
-                         "mode(s), whose response ∝ 1/ω² is not representable that low; start "
-                         f"the sweep at {MIN_RIGID_HZ:g} Hz or above", key="fmin")
-    eig = reduced_eigen(model)
-    fn, vec = eig.frequencies_hz, eig.vectors
-    near, modes = [], set()
-    for f in freq:
-        hit = np.flatnonzero((fn > 0.0) & (np.abs(fn - f) <= RESONANCE_RTOL
-                                           * max(float(f), 1e-300)))
-        if not hit.size:
-            continue
-        v = vec[:, hit]           # a repeated root: its least damped combination counts
-        damp = v.T @ (model.structural + (2.0 * np.pi * f) * model.viscous) @ v
-        if np.linalg.eigvalsh(0.5 * (damp + damp.T))[0] <= eig.roundoff[hit].max():
-            near.append(float(f))
-            modes.update(int(k) + 1 for k in hit)
-    if near:
-        listed = ", ".join(str(k) for k in sorted(modes))
-        warnings.warn(f"{file_prefix(model.structure.path)}{len(near)} frequency(ies) of the sweep "
-                      f"(first {near[0]:.9g} Hz) at an undamped natural frequency (mode(s) "
-                      f"{listed}, on which no damping acts): the response there is unbounded "
-                      "and the value shown is round-off; add damping or move the sweep",
-                      NumericalWarning, stacklevel=2)
-
-
-def _warn_fe_undamped(structure: Structure, gfe: GlobalFE, freq: np.ndarray) -> None:
-    """Warn of sweep frequencies at an undamped natural frequency of the global FE model (the
-    ``compare_fe`` values), as :func:`_check_bounded` does of the low-order model's
-    (:func:`~cmsgen.analysis.resonance.undamped_at`: two Sturm counts per frequency)."""
-    try:
-        with stage("global FE undamped natural frequencies"):
-            at, fn = undamped_at(gfe.stiffness, gfe.mass, gfe.structural, gfe.viscous, freq,
-                                 RESONANCE_RTOL, zero_bound=gfe.zero_bound)
-    except SolverError as exc:
-        warnings.warn(f"{file_prefix(structure.path)}"
-                      f"whether a frequency of the sweep is at an undamped "
-                      f"natural frequency of the global FE model was not checked ({exc})",
-                      NumericalWarning, stacklevel=3)
-        return
-    if at:
-        listed = ", ".join(f"{f:.9g}" for f in fn)
-        warnings.warn(f"{file_prefix(structure.path)}{len(at)} frequency(ies) of the sweep (first "
-                      f"{at[0]:.9g} Hz) at an undamped natural frequency of the global FE model "
-                      f"({listed} Hz, on which no damping acts): its response there (the FE "
-                      "values) is unbounded and the value shown is round-off; add damping or "
-                      "move the sweep", NumericalWarning, stacklevel=3)
-
-
 def _fe_rigid(gfe: GlobalFE, model: ReducedModel, rigid: np.ndarray) -> np.ndarray:
     """The rigid-body motions ``rigid`` (n_q, r) of model D on the global FE DOFs z (N, r):
     the least-squares solution of L_j z = u_j for every instance (u_j their physical motion,
@@ -272,7 +195,7 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         _check_modes(modal, model.n_dof, "modal")
     q = force_matrix(model, loads, "forces")
     c = dof_rows(model, outs, "responses")
-    _check_bounded(model, freq)
+    check_bounded(model, freq)
     t1 = time.perf_counter()
     kw = {"structural": model.structural, "viscous": model.viscous, "quantity": quantity,
           "runner": run}
@@ -295,7 +218,7 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
         sel_f = sp.vstack([gfe.selector(ld.dof, "forces") for ld in loads]).T.tocsr()
         amp = np.array([ld.amplitude * np.exp(1j * np.deg2rad(ld.phase_deg)) for ld in loads])
         sel_o = sp.vstack([gfe.selector(a, "responses") for a in outs]).tocsr()
-        _warn_fe_undamped(structure, gfe, freq)
+        warn_fe_undamped(structure, gfe, freq)
         fe_values = frf_direct(gfe.stiffness, gfe.mass, sel_f @ amp, sel_o, freq,
                                structural=gfe.structural, viscous=gfe.viscous,
                                quantity=quantity, runner=run,
