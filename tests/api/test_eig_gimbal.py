@@ -1,6 +1,6 @@
 """``eig --at`` on joints with two free axes: the symbolic model's x → y → z gimbal, turned,
-against the global FE model of the same gimbal (:func:`cmsgen.api.eig.turned`,
-:func:`~cmsgen.api.eig.turned_joint_axes`).
+against the global FE model of the same gimbal (:func:`cmsgen.api.turned.turned`,
+:func:`~cmsgen.api.turned.turned_joint_axes`).
 
 Turning a joint's later (inner) axis moves its earlier (outer) free axis in the child frame;
 the FE model follows it (``assemble_global(..., joint_axes=...)``), and so must every mode of
@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
-from cmsgen.api.eig import eig, turned, turned_joint_axes
+from cmsgen.api.eig import eig
+from cmsgen.api.turned import turned, turned_joint_axes
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import InputError, NumericalWarning
 from cmsgen.model.loader import load_structure

@@ -15,7 +15,7 @@ True
 from cmsgen.api.codegen import CodegenReport, codegen
 from cmsgen.api.common import DEFAULT_MODES, MAC_FLAG, RIGID_HZ
 from cmsgen.api.cost import DEFAULT_COST_MODES, CostReport, cost
-from cmsgen.api.eig import CmsEigReport, eig, refuse_continuous, turned
+from cmsgen.api.eig import CmsEigReport, eig, refuse_continuous
 from cmsgen.api.equations import EquationsReport, equations
 from cmsgen.api.fe import CheckReport, FEEigReport, check, fe_eig
 from cmsgen.api.fmu import FmuReport, fmu
@@ -23,6 +23,7 @@ from cmsgen.api.frf import FrfReport, frf, parse_force
 from cmsgen.api.modes import ComponentModesReport, component_modes
 from cmsgen.api.state_space import SsReport, state_space
 from cmsgen.api.sweep import SweepReport, criterion, parse_angles, sweep
+from cmsgen.api.turned import turned
 
 __all__ = ["DEFAULT_COST_MODES", "DEFAULT_MODES", "MAC_FLAG", "RIGID_HZ", "CheckReport",
            "CmsEigReport", "CodegenReport",
