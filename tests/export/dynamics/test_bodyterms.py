@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from cmsgen.export.dynamics.bodyterms import (
+from cmsgen.export.dynamics.body_mass import (
     body_gradient_kernel,
     body_mass_function,
     body_mass_gradient,

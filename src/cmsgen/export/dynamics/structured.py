@@ -10,8 +10,8 @@ o_i):
 
 M_c = Σ_i S_iᵀ M_ff S_i is the constant block. In h, ∂T/∂q is reverse-mode AD through
 the kinematics with the body masses held at a copy qm of q, plus each body's explicit
-η-gradient (:func:`~cmsgen.export.bodyterms.body_mass_gradient`, in C:
-:func:`~cmsgen.export.bodyterms.body_gradient_kernel`); AD through the masses
+η-gradient (:func:`~cmsgen.export.dynamics.body_mass.body_mass_gradient`, in C:
+:func:`~cmsgen.export.dynamics.body_mass.body_gradient_kernel`); AD through the masses
 would transpose their constant arrays on every call. The solve for q̈ eliminates
 every leaf body's own coordinates first (block elimination, an articulated inertia):
 
@@ -33,15 +33,13 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import FastPathWarning, ModelError
-from cmsgen.export.dynamics.bodyterms import (
-    BodyTerms,
+from cmsgen.export.dynamics.body_mass import (
     body_gradient_kernel,
     body_mass_function,
-    body_terms,
     constant,
-    scatter,
     shared_body_function,
 )
+from cmsgen.export.dynamics.bodyterms import BodyTerms, body_terms, scatter
 from cmsgen.export.emit.kernel_plans import assembly_plan, block_solve_plan
 from cmsgen.export.emit.kernels import external
 from cmsgen.symbolic.jacobians import body_jacobians, body_velocities, project_wrenches
