@@ -20,6 +20,7 @@ from cmsgen.symbolic.polynomial import (
     pythagorean,
     to_sympy,
 )
+from profiles import examples
 
 EXPRESSIONS = [
     ("polynomial", lambda x: (x[0] + 2 * x[1]) ** 3 - x[0] * x[1] / 4),
@@ -140,7 +141,7 @@ def test_pythagorean_reduces_to_the_closed_form(build, expected: str) -> None:
     assert sympy.simplify(expr - sympy.sympify(expected, locals={"a": a, "b": b})) == 0
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25))
 @given(st.lists(st.tuples(st.floats(-3, 3), st.integers(0, 4), st.integers(0, 4),
                           st.integers(0, 2)), min_size=1, max_size=6),
        st.floats(-2, 2), st.floats(-2, 2))
