@@ -260,6 +260,10 @@ C = Case
 CASES = [
     # --- the structure file itself ---
     C("file-missing", ("check", "none.toml"), ("none.toml", "file not found")),
+    # an empty FILE is blamed on FILE, not on the API's parameter name (path) or on -o
+    C("file-name-empty-eig", ("eig", ""), ("FILE: give a file name",), absent=("path:",)),
+    C("file-name-empty-ss", ("ss", "", "-o", "o.npz", "--input", "a:1:ux", "--output",
+                             "a:1:ux"), ("FILE: give a file name",), absent=("-o:",)),
     C("file-is-folder", CHECK, (S, "folder"), {S: None}),
     C("file-empty", CHECK, (S, "name", "required key is missing"), {S: ""}),
     C("file-not-utf8", CHECK, (S, "line 2", "not UTF-8"),

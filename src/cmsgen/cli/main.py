@@ -135,6 +135,8 @@ def _run(argv: Sequence[str] | None, state: dict) -> int:
     except (InputError, ModelError) as exc:
         if args.debug:
             raise
+        if isinstance(exc, InputError) and exc.key == "path" and exc.file is None:
+            exc = InputError(exc.message, key="FILE")   # the API's path: the command's FILE
         _say(f"cmsgen: error: {' '.join(str(exc).split())}")
         return 2
     except CmsgenError as exc:

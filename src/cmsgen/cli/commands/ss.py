@@ -24,7 +24,7 @@ __all__ = ["FLAGS", "register", "run"]
 
 #: The flag of each parameter of :func:`cmsgen.api.state_space` (keys of its input errors).
 FLAGS = {"inputs": "--input", "outputs": "--output", "at": "--at", "form": "--form",
-         "modal_damping": "--modal-damping", "truncate": "--truncate", "path": "-o",
+         "modal_damping": "--modal-damping", "truncate": "--truncate",
          **CLUSTER_FLAGS, **SET_FLAGS}
 
 
@@ -79,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
                           modal_damping=args.modal_damping, structural=not args.no_structural,
                           truncate=args.truncate, form=args.form, mode_sets=mode_sets(args),
                           **cluster_arguments(args))
+    with flag_keys({"path": "-o"}):             # write_ss's own parameter
         path = write_ss(args.out, rep.system)
     if args.json:
         emit_json(rep.to_json([str(path)]))
