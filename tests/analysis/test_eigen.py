@@ -85,6 +85,23 @@ def test_bad_mode_count():
         eigensolve(K, M, 0)
 
 
+@pytest.mark.parametrize(("n_modes", "dense_limit"), [(60, 1500), (59, 1500), (30, 10),
+                                                      (60, 10)],
+                         ids=["all-dense", "all-but-one-dense", "a-third-past-the-limit",
+                              "all-past-the-limit"])
+def test_a_large_share_of_the_spectrum_is_solved_dense(n_modes: int, dense_limit: int) -> None:
+    """Every pair of the model (N = 60), or a third of it and more above the dense limit,
+    where Lanczos would be asked for nearly all of them (ARPACK failed, 'no shifts could be
+    applied', at N − 2 of 3,460): solved dense, equal to LAPACK, Sturm-checked."""
+    K, M = chain(60, 1, 0)
+    r = eigensolve(K, M, n_modes, dense_limit=dense_limit)
+    ref = sla.eigh(K.toarray(), M.toarray(), eigvals_only=True)[:n_modes]
+    assert r.sturm.ok and r.eigenvalues.size == n_modes
+    np.testing.assert_allclose(r.eigenvalues[1:], ref[1:], rtol=1e-10)
+    with pytest.raises(ModelError, match="expected 1 … 60"):
+        eigensolve(K, M, 61, dense_limit=dense_limit)
+
+
 # --- zero, negative and repeated eigenvalues: the rigid-body cut-off ------------------------
 
 def _negative_spring(n: int, dof: int, k_neg: float):

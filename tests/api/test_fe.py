@@ -142,6 +142,20 @@ def test_fe_eig_reports_rigid_modes_at_zero(write_toml, capsys):
     assert code == 2 and "--rigid-cutoff" in err
 
 
+def test_fe_eig_gives_every_mode(write_toml, capsys):
+    """All N modes of the global FE model (it refused N: 'between 1 and N − 1'), equal to
+    LAPACK's eigh of the assembled K, M; N + 1 refused naming --modes."""
+    path = write_toml(two_beam_toml(clamped="", free_axes='["z"]'))
+    gfe = api.fe_eig(path, 1).global_fe
+    n = gfe.n_dof
+    rep = api.fe_eig(path, n)
+    ref = sla.eigh(gfe.stiffness.toarray(), gfe.mass.toarray(), eigvals_only=True)
+    assert rep.result.sturm.ok and rep.result.eigenvalues.size == n
+    np.testing.assert_allclose(rep.result.eigenvalues[7:], ref[7:], rtol=1e-9)
+    code, _, err = run(capsys, "fe-eig", str(path), "--modes", str(n + 1))
+    assert code == 2 and f"--modes: must be between 1 and {n}" in err
+
+
 @pytest.mark.parametrize("command", ["eig", "fe_eig"], ids=["eig", "fe-eig"])
 def test_rigid_cutoff_above_flexible_modes_names_them(write_toml, command):
     """A cut-off above flexible modes shows them as 0 Hz (as asked) and the warning says so

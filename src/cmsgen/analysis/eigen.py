@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from cmsgen.analysis.dense_eigen import MASS_HINT, dense_pairs, shift_inverted
 from cmsgen.analysis.lanczos import lanczos, lowest_pair, merged, shift_solver
 from cmsgen.analysis.sturm import sturm_count, sturm_method
 from cmsgen.analysis.zero_modes import (
@@ -34,22 +35,27 @@ from cmsgen.analysis.zero_modes import (
     roundoff,
 )
 from cmsgen.errors import ModelError, SolverError
-from cmsgen.modes.definite import definite_eigh, refuse_indefinite_mass
+from cmsgen.modes.definite import refuse_indefinite_mass
 from cmsgen.runtime.progress import stage
 from cmsgen.validation import check_square
 
-__all__ = ["DENSE_LIMIT", "EXTRA_PAIRS", "EigenResult", "SturmCheck", "eigensolve"]
+__all__ = ["DENSE_LIMIT", "DENSE_MAX", "EXTRA_PAIRS", "LANCZOS_SHARE", "EigenResult",
+           "SturmCheck", "eigensolve", "mode_capacity"]
 
 #: Relative eigenvalue gap needed to place the Sturm check shift between two eigenvalues.
 _GAP = 1e-6
 
-#: The likely cause of a mass matrix that is not positive definite, for the message.
-_MASS_HINT = ("an indefinite mass matrix, e.g. a consistent mass with terms left out, or a "
-              "massless DOF coupled to others")
-
 #: Problems of at most this order are solved with dense LAPACK (``eigensolve``'s default);
-#: above it, shift-invert Lanczos gives at most N − 2 pairs.
+#: above it, shift-invert Lanczos, for at most N // ``LANCZOS_SHARE`` pairs (extra included).
 DENSE_LIMIT = 1500
+
+#: Lanczos is asked for at most N // LANCZOS_SHARE pairs: a larger share of the spectrum is
+#: solved dense (ARPACK failed with "no shifts could be applied" at N − 2 of 3,460).
+LANCZOS_SHARE = 3
+
+#: The largest order solved dense when Lanczos cannot take the share asked (K, M and the
+#: eigenvectors dense: 1.5 GB at 8,000); above, such a request is refused.
+DENSE_MAX = 8000
 
 #: Pairs computed past the ones asked, so that the Sturm check shift can sit in a gap.
 EXTRA_PAIRS = 6
@@ -146,39 +152,17 @@ def _default_shift(k: sp.spmatrix, m: sp.spmatrix) -> float:
     return -1e-9 * ratio
 
 
-def _dense(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    return definite_eigh(k, m, subset=[0, min(n, k.shape[0]) - 1], hint=_MASS_HINT)
+def mode_capacity(order: int, dense_limit: int = DENSE_LIMIT, extra: int = EXTRA_PAIRS
+                  ) -> int:
+    """The most pairs :func:`eigensolve` gives of an order-N pencil: all N when it is solved
+    dense (N ≤ ``DENSE_MAX``), N // ``LANCZOS_SHARE`` − ``extra`` above.
 
-
-#: λ_max / λ_1 (estimated by max K_ii / M_ii) above which the dense solve is repeated in
-#: shift-inverted form: LAPACK's eigh(K, M) resolves λ to ε λ_max, 2e-10 relative at 1e6.
-_ILL_CONDITIONED = 1e6
-
-
-def _shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio: float
-                    ) -> tuple[np.ndarray, np.ndarray]:
-    """The ``n`` lowest pairs again from ``M x = μ (K − σM) x``, μ = 1/(λ − σ), when the
-    pencil is ill-conditioned: eigh(K, M) (``lam``, its first solve) resolves each λ only to
-    ε λ_max — 1.6e-6 relative on the first mode of a 160-element Euler–Bernoulli boom
-    (λ_max/λ_1 = 1.9e11) — while the largest μ are resolved to ε μ_max, i.e. λ_1 to a few ε
-    (λ_1 − σ)/|σ| with σ = −λ_1 (the first solve's estimate of the lowest flexible
-    eigenvalue). No second solve (``None``) when the pencil is well conditioned, all rigid,
-    has a negative eigenvalue beyond round-off, or when the pairs asked reach above
-    √(λ_max λ_1), where eigh's own are the more accurate (a 1,300-mode request of a
-    1,400-DOF boom: 4e-7 off M-orthogonality the other way)."""
-    flexible = lam[lam > 1e-9 * ratio]
-    if (not flexible.size or ratio < _ILL_CONDITIONED * flexible[0]
-            or lam[0] < -1e-9 * ratio       # K indefinite: the Sturm count reports it
-            or lam[-1] ** 2 > ratio * flexible[0]):
-        # the inverted form resolves λ_i to ε λ_i/λ_1, eigh(K, M) to ε λ_max/λ_i: it is the
-        # better one only below √(λ_max λ_1); a request reaching above keeps eigh's pairs
-        return lam, None
-    sigma = -float(flexible[0])
-    order = k.shape[0]
-    mu, x = definite_eigh(m, k - sigma * m, subset=[order - n, order - 1], b_name="K − σM",
-                          hint="K is not positive semi-definite")
-    mu, x = mu[::-1], x[:, ::-1]
-    return sigma + 1.0 / mu, x / np.sqrt(mu)
+    Examples
+    --------
+    >>> mode_capacity(240), mode_capacity(9000)
+    (240, 2994)
+    """
+    return order if order <= max(dense_limit, DENSE_MAX) else order // LANCZOS_SHARE - extra
 
 
 @stage("eigen-solve (shift-invert Lanczos, Sturm check)")
@@ -228,26 +212,27 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
     """
     order = check_square("K", stiffness)
     check_square("M", mass, order)
-    if not 1 <= n_modes <= order:
-        raise ModelError(f"n_modes: expected 1 … {order}, got {n_modes}")
+    if not 1 <= n_modes <= mode_capacity(order, dense_limit, extra):
+        raise ModelError(f"n_modes: expected 1 … {mode_capacity(order, dense_limit, extra)} "
+                         f"(of {order} DOFs), got {n_modes}")
     t0 = time.perf_counter()
     timing: dict[str, float] = {}
-    if order <= dense_limit:
+    if order <= dense_limit or n_modes + extra > order // LANCZOS_SHARE:
         kd = stiffness.toarray() if sp.issparse(stiffness) else np.asarray(stiffness, float)
         md = mass.toarray() if sp.issparse(mass) else np.asarray(mass, float)
         want = min(order, n_modes + extra)
-        lam, vec = _dense(kd, md, want)
+        lam, vec = dense_pairs(kd, md, want)
         while want < order and _check_shift(lam, n_modes) is None:
             want = min(order, 2 * want)         # a cluster longer than ``extra``: take more
-            lam, vec = _dense(kd, md, want)
-        inv, inv_vec = _shift_inverted(kd, md, lam, want, _diagonal_ratio(kd, md))
+            lam, vec = dense_pairs(kd, md, want)
+        inv, inv_vec = shift_inverted(kd, md, lam, want, _diagonal_ratio(kd, md))
         if inv_vec is not None:
             lam, vec = inv, inv_vec
         timing["solve"] = time.perf_counter() - t0
         k_s, m_s = sp.csc_matrix(kd), sp.csc_matrix(md)
     else:
         k_s, m_s = sp.csc_matrix(stiffness, dtype=float), sp.csc_matrix(mass, dtype=float)
-        refuse_indefinite_mass(m_s, hint=_MASS_HINT)     # Lanczos factorises K − σM only
+        refuse_indefinite_mass(m_s, hint=MASS_HINT)     # Lanczos factorises K − σM only
         shift = _default_shift(k_s, m_s) if sigma is None else float(sigma)
         op = shift_solver(k_s, m_s, shift, solver)
         limit = order - 2                               # ARPACK: k < N − 1

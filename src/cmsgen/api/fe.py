@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cmsgen.analysis.eigen import EigenResult, eigensolve
+from cmsgen.analysis.eigen import EigenResult, eigensolve, mode_capacity
 from cmsgen.analysis.sturm import sturm_count
 from cmsgen.api.arguments import count
 from cmsgen.api.common import RIGID_HZ, _check_cutoff, _mode_count, _structure, locate_fault
@@ -18,7 +18,6 @@ from cmsgen.api.zero_energy import warn_zero_modes, zero_energy_allowance
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import (
     IndefiniteError,
-    InputError,
     InputWarning,
     MechanismError,
     ModelError,
@@ -26,12 +25,13 @@ from cmsgen.errors import (
     file_prefix,
 )
 from cmsgen.fe.checks import FECheck, check_fe
-from cmsgen.fe.condense import condensed_eigensolve
+from cmsgen.fe.condense import condensed_eigensolve, massless_dofs
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_component, build_components
 from cmsgen.model.structure import Structure
 
-__all__ = ["CheckReport", "FEEigReport", "GlobalCheck", "check", "fe_eig", "solve_global",
+__all__ = ["CheckReport", "FEEigReport", "GlobalCheck", "check", "fe_eig", "fe_mode_capacity",
+           "solve_global",
            "warn_zero_modes", "zero_energy_allowance"]
 
 _ERRORS: dict[str, type[ModelError]] = {"indefinite": IndefiniteError,
@@ -208,7 +208,7 @@ def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,
     path : str, Path or Structure
         The structure file (or an already loaded structure).
     n_modes : int, optional
-        Number of modes, rigid-body modes included (at most the DOFs less one); None:
+        Number of modes, rigid-body modes included (at most :func:`fe_mode_capacity`); None:
         :data:`~cmsgen.api.common.DEFAULT_MODES`, or all there are if fewer (with a warning).
     rigid_hz : float
         Rigid-body cut-off (Hz): modes below it are reported at 0 Hz; eigenvalues below
@@ -228,9 +228,8 @@ def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,
     structure = _structure(path)
     gfe = assemble_global(structure)
     t1 = time.perf_counter()
-    if n_modes is not None and not 1 <= n_modes < gfe.n_dof:
-        raise InputError(f"must be between 1 and {gfe.n_dof - 1}, got {n_modes}", key="n_modes")
-    n_modes = _mode_count(n_modes, gfe.n_dof - 1, what="the global FE model's DOFs minus one")
+    n_modes = _mode_count(n_modes, fe_mode_capacity(gfe),
+                          what="the global FE model's DOFs that carry mass")
     try:
         result = solve_global(gfe, n_modes, rigid_hz)
     except ModelError as exc:
@@ -243,6 +242,23 @@ def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,
     timing = {"assemble": t1 - t0, **result.timing_s, "total": t2 - t0}
     return FEEigReport(structure, gfe, result, {k: float(np.round(v, 6))
                                                 for k, v in timing.items()})
+
+
+def fe_mode_capacity(gfe: GlobalFE) -> int:
+    """The most modes :func:`solve_global` gives: those of the pencil of the DOFs that carry
+    mass (the massless ones are condensed out), :func:`~cmsgen.analysis.eigen.mode_capacity`
+    — all of them up to ``DENSE_MAX`` DOFs.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> g = assemble_global(s)
+    >>> g.n_dof, fe_mode_capacity(g)
+    (240, 240)
+    """
+    return mode_capacity(gfe.n_dof - int(massless_dofs(gfe.mass).size))
 
 
 def solve_global(gfe: GlobalFE, n_modes: int, rigid_hz: float = RIGID_HZ) -> EigenResult:

@@ -1,0 +1,72 @@
+"""Dense generalised symmetric eigen-solutions (LAPACK), accurate on ill-conditioned pencils.
+
+``K φ = λ M φ`` for the n lowest pairs by ``eigh(K, M)`` (:func:`dense_pairs`; M must be
+positive definite: :func:`~cmsgen.modes.definite.definite_eigh` says why not), repeated in
+shift-inverted form ``M x = μ (K − σM) x`` when λ_max / λ_1 is large, where ``eigh``
+resolves λ only to ε λ_max (:func:`shift_inverted`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cmsgen.modes.definite import definite_eigh
+
+__all__ = ["MASS_HINT", "dense_pairs", "shift_inverted"]
+
+#: The likely cause of a mass matrix that is not positive definite, for the message.
+MASS_HINT = ("an indefinite mass matrix, e.g. a consistent mass with terms left out, or a "
+              "massless DOF coupled to others")
+
+
+def dense_pairs(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``n`` lowest pairs (n,), (N, n) of ``K φ = λ M φ``, M-orthonormal.
+
+    Examples
+    --------
+    >>> lam, vec = dense_pairs(np.diag([4.0, 1.0, 9.0]), np.eye(3), 2)
+    >>> lam.tolist(), np.abs(vec[:, 0]).tolist()
+    ([1.0, 4.0], [0.0, 1.0, 0.0])
+    """
+    return definite_eigh(k, m, subset=[0, min(n, k.shape[0]) - 1], hint=MASS_HINT)
+
+
+#: λ_max / λ_1 (estimated by max K_ii / M_ii) above which the dense solve is repeated in
+#: shift-inverted form: LAPACK's eigh(K, M) resolves λ to ε λ_max, 2e-10 relative at 1e6.
+_ILL_CONDITIONED = 1e6
+
+
+def shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio: float
+                   ) -> tuple[np.ndarray, np.ndarray | None]:
+    """The ``n`` lowest pairs again from ``M x = μ (K − σM) x``, μ = 1/(λ − σ), when the
+    pencil is ill-conditioned: eigh(K, M) (``lam``, its first solve) resolves each λ only to
+    ε λ_max — 1.6e-6 relative on the first mode of a 160-element Euler–Bernoulli boom
+    (λ_max/λ_1 = 1.9e11) — while the largest μ are resolved to ε μ_max, i.e. λ_1 to a few ε
+    (λ_1 − σ)/|σ| with σ = −λ_1 (the first solve's estimate of the lowest flexible
+    eigenvalue). No second solve (``None``) when the pencil is well conditioned, all rigid,
+    has a negative eigenvalue beyond round-off, or when the pairs asked reach above
+    √(λ_max λ_1), where eigh's own are the more accurate (a 1,300-mode request of a
+    1,400-DOF boom: 4e-7 off M-orthogonality the other way).
+
+    Examples
+    --------
+    >>> k, m = np.diag([1.0, 2e7, 3e7]), np.eye(3)
+    >>> lam, vec = shift_inverted(k, m, np.array([1.0]), 1, 3e7)
+    >>> lam.round(12).tolist(), vec is not None
+    ([1.0], True)
+    >>> shift_inverted(k, m, np.array([1.0]), 1, 10.0)[1] is None    # well conditioned
+    True
+    """
+    flexible = lam[lam > 1e-9 * ratio]
+    if (not flexible.size or ratio < _ILL_CONDITIONED * flexible[0]
+            or lam[0] < -1e-9 * ratio       # K indefinite: the Sturm count reports it
+            or lam[-1] ** 2 > ratio * flexible[0]):
+        # the inverted form resolves λ_i to ε λ_i/λ_1, eigh(K, M) to ε λ_max/λ_i: it is the
+        # better one only below √(λ_max λ_1); a request reaching above keeps eigh's pairs
+        return lam, None
+    sigma = -float(flexible[0])
+    order = k.shape[0]
+    mu, x = definite_eigh(m, k - sigma * m, subset=[order - n, order - 1], b_name="K − σM",
+                          hint="K is not positive semi-definite")
+    mu, x = mu[::-1], x[:, ::-1]
+    return sigma + 1.0 / mu, x / np.sqrt(mu)
