@@ -142,6 +142,16 @@ def test_fe_eig_reports_rigid_modes_at_zero(write_toml, capsys):
     assert code == 2 and "--rigid-cutoff" in err
 
 
+@pytest.mark.parametrize("n_modes", [1, 2, 7], ids=["one", "two", "seven"])
+def test_fewer_modes_than_the_rigid_cluster(write_toml, n_modes):
+    """1 or 2 modes of a structure with 7 rigid-body modes: the dense solve's zeros (±7e-7
+    rad²/s², its error) were spread enough to seem a gap inside the cluster, and the
+    Sturm check then found none: 'no spectral gap found after the requested modes'."""
+    path = write_toml(two_beam_toml(clamped="", free_axes='["z"]'))
+    rep = api.fe_eig(path, n_modes)
+    assert rep.result.sturm.ok and rep.result.frequencies_hz.tolist() == [0.0] * n_modes
+
+
 def test_fe_eig_gives_every_mode(write_toml, capsys):
     """All N modes of the global FE model (it refused N: 'between 1 and N − 1'), equal to
     LAPACK's eigh of the assembled K, M; N + 1 refused naming --modes."""

@@ -222,7 +222,10 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
         md = mass.toarray() if sp.issparse(mass) else np.asarray(mass, float)
         want = min(order, n_modes + extra)
         lam, vec = dense_pairs(kd, md, want)
-        while want < order and _check_shift(lam, n_modes) is None:
+        # the gap is sought among the resolved values: LAPACK's zeros are its error (±7e-7
+        # on a free frame), whose spread put a "gap" inside the rigid-body cluster
+        while want < order and _check_shift(resolve_zeros(lam, vec, kd, md)[0],
+                                            n_modes) is None:
             want = min(order, 2 * want)         # a cluster longer than ``extra``: take more
             lam, vec = dense_pairs(kd, md, want)
         inv, inv_vec = shift_inverted(kd, md, lam, want, _diagonal_ratio(kd, md))
