@@ -171,3 +171,25 @@ def test_check_takes_a_loaded_structure(tmp_path):
     from_file, loaded = api.check(f), api.check(load_structure(f))
     assert loaded.global_fe.n_dof == from_file.global_fe.n_dof
     assert loaded.global_check == from_file.global_check
+
+
+def free_rotations(a):
+    """Node ``NODE``'s rotations condensed out of K and put back without stiffness (its
+    elements pinned together there)."""
+    k = a.toarray()
+    r = 6 * 39 + np.arange(3, 6)
+    o = np.setdiff1d(np.arange(k.shape[0]), r)
+    out = np.zeros_like(k)
+    out[np.ix_(o, o)] = k[np.ix_(o, o)] - k[np.ix_(o, r)] @ np.linalg.solve(k[np.ix_(r, r)],
+                                                                           k[np.ix_(r, o)])
+    return sp.lil_matrix(out)
+
+
+def test_check_names_the_node_of_a_mechanism(tmp_path, capsys):
+    """One part, 9 zero-energy modes: the error said "a mechanism … (K connects all its
+    nodes)" and no node; it names the node whose rotations have no stiffness."""
+    path = imported(tmp_path, edit_k=free_rotations)
+    code, _, err = run(capsys, "check", str(path))
+    assert code == 2 and "component 'frame': 9 zero-energy modes" in err
+    assert (f"(K connects all its nodes): 3 mechanism mode(s): node {NODE}'s rotations have "
+            "no stiffness (--allow-mechanism accepts it)") in err, err

@@ -24,9 +24,10 @@ On the active DOFs (absent DOFs removed) of K, M (N, N):
   of the eigenvalues of M below 1e-13 · max M_ii).
 
 Findings that make the model unusable are ``errors`` (``cmsgen check`` exits with status 2):
-K not positive semi-definite, more than 6 zero-energy modes (a mechanism or disconnected
-parts), total mass ≤ 0, a negative mass diagonal entry, or M not positive definite once its
-massless DOFs are condensed. Others are ``warnings``.
+K not positive semi-definite, more than 6 zero-energy modes (disconnected parts, named by
+:mod:`cmsgen.fe.connectivity`, or a mechanism, located by :mod:`cmsgen.fe.mechanisms`), total
+mass ≤ 0, a negative mass diagonal entry, or M not positive definite once its massless DOFs
+are condensed. Others are ``warnings``.
 """
 
 from __future__ import annotations
@@ -39,8 +40,9 @@ import scipy.sparse as sp
 from cmsgen.analysis.sturm import sturm_count
 from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.errors import ModelError, SolverError
-from cmsgen.fe.condense import massless_condensation
+from cmsgen.fe.condense import Condensation, massless_condensation
 from cmsgen.fe.connectivity import connected_parts, describe_parts
+from cmsgen.fe.mechanisms import locate_mechanisms
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import mass_properties, rigid_body_mass, rigid_body_modes
 from cmsgen.fe.zero_energy import (
@@ -150,6 +152,27 @@ def _mass_pd(m: sp.csc_matrix) -> bool:
         return False
 
 
+def _mechanism_error(fe: FEModel, k: sp.csr_matrix, m: sp.csr_matrix, n_zero: int,
+                     delta: float, cond: Condensation | None) -> str:
+    """The error for ``n_zero`` > 6 zero-energy modes: the disconnected parts, and the
+    mechanisms within them (:func:`~cmsgen.fe.mechanisms.locate_mechanisms`)."""
+    parts, n_parts = describe_parts(fe), len(connected_parts(fe))
+    mech = "a mechanism or unrestrained massless DOFs"
+    if n_zero > 6 * n_parts:
+        try:
+            found = locate_mechanisms(fe, k, m, n_zero, delta, cond)
+        except (ModelError, SolverError, np.linalg.LinAlgError) as exc:
+            found = f"not located ({exc})"
+    else:
+        found = ""
+    found = f": {found}" if found else ""
+    where = (f"disconnected parts ({parts})" + (f", and {mech}{found}" if n_zero > 6 * n_parts
+                                                 else "")
+             if parts else f"{mech} (K connects all its nodes){found}")
+    return (f"{n_zero} zero-energy modes (> 6 rigid-body modes; "
+            f"|f| <= {np.sqrt(delta) / (2 * np.pi):.2g} Hz): {where}")
+
+
 def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIGID_HZ,
              symmetry_tol: float = 1e-8) -> FECheck:
     """Symmetry, rigid-body residual ``‖K Φ_r‖``, Sturm counts and M_rr (eq. II-4) of ``fe``.
@@ -185,11 +208,12 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     phi = rigid_body_modes(fe.coords, origin)[act]
     rig = rigid_residuals(k, phi)
     worst = float(rig.max(initial=0.0))
+    cond: Condensation | None
     try:        # counts on the massless-condensed pencil: exactly its finite eigenvalues
         cond = massless_condensation(k, m)
         k_c, m_c, phi_c = cond.stiffness, cond.mass, phi[cond.kept]
     except ModelError:
-        k_c, m_c, phi_c = k, m, phi
+        k_c, m_c, phi_c, cond = k, m, phi, None
     f_rigid = rigid_ritz_hz(k, m, phi)
     # a file's limited digits put its rigid-body eigenvalues above round-off: count up to λ_d,
     # as every eigen-analysis of a model built from it does
@@ -231,13 +255,8 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
         notes.append(f"{n_zero} zero eigenvalues but the rigid-body modes of the coordinates "
                      f"reach {f_rigid:.3g} Hz: they do not span the near-null space")
     if n_zero > 6:
-        parts, n_parts = describe_parts(fe), len(connected_parts(fe))
-        other = "a mechanism or unrestrained massless DOFs"
-        where = (f"disconnected parts ({parts})" + (f", and {other}" if n_zero > 6 * n_parts
-                                                     else "")
-                 if parts else f"{other} (K connects all its nodes)")
-        errors.append(("mechanism", f"{n_zero} zero-energy modes (> 6 rigid-body modes; "
-                       f"|f| <= {np.sqrt(delta) / (2 * np.pi):.2g} Hz): {where}"))
+        errors.append(("mechanism", _mechanism_error(fe, k_c.tocsr(), m_c.tocsr(), n_zero,
+                                                     delta, cond)))
     if n_neg_mass:
         errors.append(("mass", f"{n_neg_mass} negative diagonal entr"
                        f"{'y' if n_neg_mass == 1 else 'ies'} of M"))

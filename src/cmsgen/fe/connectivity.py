@@ -15,7 +15,25 @@ from scipy.sparse.csgraph import connected_components
 
 from cmsgen.fe.model import FEModel
 
-__all__ = ["connected_parts", "describe_parts"]
+__all__ = ["connected_parts", "describe_parts", "name_nodes", "part_labels"]
+
+
+def part_labels(fe: FEModel) -> np.ndarray:
+    """The part (n,) of each node: nodes K couples, directly or not, share a label.
+
+    Examples
+    --------
+    >>> k = sp.block_diag([np.eye(6), np.eye(6)]).tocsr()
+    >>> fe = FEModel(k, sp.identity(12, format="csr"), np.array([1, 2]), np.zeros((2, 3)))
+    >>> part_labels(fe).tolist()
+    [0, 1]
+    """
+    n = fe.n_nodes
+    k = sp.coo_matrix(fe.stiffness)
+    nz = k.data != 0
+    rows, cols = k.row[nz] // 6, k.col[nz] // 6
+    graph = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
 
 
 def connected_parts(fe: FEModel) -> list[np.ndarray]:
@@ -30,28 +48,33 @@ def connected_parts(fe: FEModel) -> list[np.ndarray]:
     >>> [p.tolist() for p in connected_parts(fe)]
     [[1], [2]]
     """
-    n = fe.n_nodes
-    k = sp.coo_matrix(fe.stiffness)
-    nz = k.data != 0
-    rows, cols = k.row[nz] // 6, k.col[nz] // 6
-    graph = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
-    _, labels = connected_components(graph, directed=False)
+    labels = part_labels(fe)
     present = ~np.all(fe.absent.reshape(-1, 6), axis=1)
     parts = [fe.node_ids[(labels == c) & present] for c in np.unique(labels[present])]
     return sorted(parts, key=lambda p: (-p.size, int(p[0])))
 
 
-def _ids(ids: np.ndarray) -> str:
-    """``nodes 1–10`` for a contiguous run of ids, else the first few, the last and a
-    count."""
-    ids = np.sort(ids)
+def name_nodes(ids: np.ndarray, runs: int = 3) -> str:
+    """``nodes 1–10`` for a contiguous run of ids, ``nodes 1–5, 9, 12–14`` for a few runs,
+    else the first ``runs`` runs, the last id and a count.
+
+    Examples
+    --------
+    >>> name_nodes(np.array([7, 8, 9, 106])), name_nodes(np.array([3]))
+    ('nodes 7–9, 106', 'node 3')
+    >>> name_nodes(np.array([1, 3, 5, 7, 9]))
+    'nodes 1, 3, 5, … 9 (5 nodes)'
+    """
+    ids = np.unique(np.asarray(ids, dtype=np.int64))
     if ids.size == 1:
         return f"node {int(ids[0])}"
-    if ids[-1] - ids[0] == ids.size - 1:
-        return f"nodes {int(ids[0])}–{int(ids[-1])}"
-    head = ", ".join(str(int(i)) for i in ids[:4])
-    tail = f", … {int(ids[-1])}" if ids.size > 4 else ""
-    return f"nodes {head}{tail} ({ids.size} nodes)"
+    starts = np.flatnonzero(np.r_[True, np.diff(ids) != 1])
+    ends = np.r_[starts[1:], ids.size] - 1
+    said = [f"{ids[a]}" if a == b else f"{ids[a]}–{ids[b]}"
+            for a, b in zip(starts[:runs + 1], ends[:runs + 1], strict=True)]
+    if starts.size <= runs + 1:
+        return f"nodes {', '.join(said)}"
+    return f"nodes {', '.join(said[:runs])}, … {int(ids[-1])} ({ids.size} nodes)"
 
 
 def describe_parts(fe: FEModel, most: int = 4) -> str:
@@ -67,6 +90,6 @@ def describe_parts(fe: FEModel, most: int = 4) -> str:
     parts = connected_parts(fe)
     if len(parts) < 2:
         return ""
-    named = "; ".join(_ids(p) for p in parts[:most])
+    named = "; ".join(name_nodes(p) for p in parts[:most])
     more = f"; and {len(parts) - most} more" if len(parts) > most else ""
     return f"K connects its nodes in {len(parts)} parts: {named}{more}"
