@@ -172,7 +172,8 @@ def component_modes(path: str | Path | Structure, component: str, mode_set: str 
                       f"component {component!r}: zero-frequency normal "
                       f"modes (below {RIGID_HZ:g} Hz) besides the rigid-body modes the held "
                       f"nodes allow ({where}): a mechanism or a part connected to nothing "
-                      "(cmsgen check names a component's disconnected parts); listed at 0 Hz",
+                      "(cmsgen check names a component's disconnected parts and where its "
+                      "mechanisms are); listed at 0 Hz",
                       NumericalWarning, stacklevel=2)
     # the model's DOFs (not the 6-per-node layout's slots): the component's, plus 6 for each
     # spider centre, of which the spiders eliminate the dependent ones

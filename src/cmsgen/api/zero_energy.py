@@ -65,5 +65,5 @@ def warn_zero_modes(structure: Structure, n_zero: int, what: str, *,
         warnings.warn(f"{file_prefix(structure.path)}"
                       f"{what}: {n_zero} zero-frequency modes, the supports "
                       f"and free joint axes allow {allowed}: a mechanism or disconnected parts "
-                      "(cmsgen check names a component's disconnected parts)", NumericalWarning,
-                      stacklevel=2)
+                      "(cmsgen check names a component's disconnected parts and where its "
+                      "mechanisms are)", NumericalWarning, stacklevel=2)

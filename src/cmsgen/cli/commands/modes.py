@@ -64,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     if any(rep.zero.values()):
         print("zero-energy: a zero-frequency mode the set's held nodes do not explain (a "
               "mechanism or a part connected to nothing: cmsgen check names a component's "
-              "disconnected parts)")
+              "disconnected parts and where its mechanisms are)")
     return 0
 
 
