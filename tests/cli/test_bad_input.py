@@ -220,7 +220,6 @@ FMU = ("fmu", S, "-o", "m.fmu")
 EXPORT = ("export-component", S, "--component", "arm", "-o", "arm.op4")
 FIXED_ARM = 'free_axes = ["z"]\n'
 
-
 #: frf of the imported beam (IMP_TOML, free), tip to tip.
 IMP_FRF = ("frf", S, "--force", "frame:3:uz", "--response", "frame:3:uz", "--fmin", "1",
            "--fmax", "2", "--points", "2")
@@ -324,6 +323,20 @@ CASES = [
     C("solid-elements-8e9", CHECK, (S, "component.hub.fe.elements", "hexahedra", "memory"),
       base(HUB_FE, 'fe = { generator = "solid_block", size = [1.0, 1.0, 1.0], '
                    'elements = [2000, 2000, 2000], material = "al" }')),
+    # eig counts a generated component's DOFs from its layout before building it: the
+    # layout of a huge truss or panel was built first (OverflowError, exit 1, or gigabytes)
+    C("eig-spaceframe-bays-int64-max", ("eig", S), (S, "component.hub.fe", "memory"),
+      base(HUB_FE, 'fe = { generator = "spaceframe", length = 2.0, width = 1.0, height = 1.0, '
+                   'bays = 9223372036854775807, material = "al", section = "tube" }')),
+    C("eig-spaceframe-bays-1e9", ("eig", S), (S, "component.hub.fe", "memory"),
+      base(HUB_FE, 'fe = { generator = "spaceframe", length = 2.0, width = 1.0, height = 1.0, '
+                   'bays = 1_000_000_000, material = "al", section = "tube" }')),
+    C("eig-spine-nx-int64-max", ("eig", S), (S, "component.hub.fe.nx", "memory"),
+      base(HUB_FE, 'fe = { generator = "panel", layout = "spine", length = 2.0, '
+                   'nx = 9223372036854775807, material = "al", section = "tube" }')),
+    C("eig-grid-ny-1e9", ("eig", S), (S, "component.hub.fe", "memory"),
+      base(HUB_FE, 'fe = { generator = "panel", length = 2.0, width = 1.0, nx = 4, '
+                   'ny = 1_000_000_000, material = "al", section = "tube" }')),
     C("length-zero", CHECK, (S, "component.hub.fe.length", "positive"), hub_fe(length="0.0")),
     C("length-negative", CHECK, (S, "component.hub.fe.length", "positive"),
       hub_fe(length="-2.0")),

@@ -147,9 +147,7 @@ interface node), got 3
     """
     check_keys(spec, KEYS | {"generator"}, where, required=("length", "nx", "material"))
     layout = get_str(spec, "layout", where, "grid", choices=("grid", "spine"))
-    length = get_float(spec, "length", where, positive=True, maximum=MAX_LENGTH)
-    nx = get_int(spec, "nx", where, minimum=1)
-    check_memory(frame_bytes(nx), f"K and M of {nx} elements", key=join(where, "nx"))
+    length, nx = _length_nx(spec, where)
     source = f"{where} (panel generator, {layout})"
     if layout == "spine":
         for key in _GRID_ONLY:
@@ -161,15 +159,7 @@ interface node), got 3
         return assemble_frame(lay.coords, lay.node_ids, lay.elements, material, section,
                               source=source)
     check_keys(spec, spec.keys(), where, required=("width", "ny"))
-    width = get_float(spec, "width", where, positive=True, maximum=MAX_LENGTH)
-    ny = get_int(spec, "ny", where, minimum=2)
-    if ny % 2:
-        raise InputError(f"must be even (the root mid-edge is the interface node), got {ny}",
-                         key=join(where, "ny"))
-    k = get_int(spec, "subdivisions", where, 1, minimum=1)
-    n_el = (nx * (ny + 1) + (nx + 1) * ny) * k          # spars and ribs, each subdivided
-    check_memory(frame_bytes(n_el), f"K and M of about {n_el} elements (nx = {nx}, ny = {ny}, "
-                 f"subdivisions = {k})", key=where)
+    width, ny, k = _grid_keys(spec, where, nx)
     material = material_from_spec(spec["material"], join(where, "material"), materials)
     secs = np.array([_section(spec, "spar_section", where, sections),
                      _section(spec, "rib_section", where, sections)], dtype=object)
@@ -187,11 +177,32 @@ def count_nodes(spec: Mapping[str, Any], where: str) -> int:
     >>> count_nodes({"layout": "spine", "length": 6.0, "nx": 6}, "component.p.fe")
     7
     """
-    length = get_float(spec, "length", where, positive=True, maximum=MAX_LENGTH)
-    nx = get_int(spec, "nx", where, minimum=1)
+    length, nx = _length_nx(spec, where)
     if get_str(spec, "layout", where, "grid", choices=("grid", "spine")) == "spine":
         return int(spine_layout(length, nx).node_ids.size)
+    width, ny, k = _grid_keys(spec, where, nx)
+    return int(grid_layout(length, width, nx, ny, k).node_ids.size)
+
+
+def _length_nx(spec: Mapping[str, Any], where: str) -> tuple[float, int]:
+    """``length`` and ``nx`` of ``spec``; ``nx`` refused here when its K and M would not fit
+    in memory, before a layout (:func:`count_nodes` builds one) is."""
+    length = get_float(spec, "length", where, positive=True, maximum=MAX_LENGTH)
+    nx = get_int(spec, "nx", where, minimum=1)
+    check_memory(frame_bytes(nx), f"K and M of {nx} elements", key=join(where, "nx"))
+    return length, nx
+
+
+def _grid_keys(spec: Mapping[str, Any], where: str, nx: int) -> tuple[float, int, int]:
+    """``width``, ``ny`` and ``subdivisions`` of a grid ``spec``, checked as :func:`_length_nx`
+    checks ``nx``."""
     width = get_float(spec, "width", where, positive=True, maximum=MAX_LENGTH)
     ny = get_int(spec, "ny", where, minimum=2)
+    if ny % 2:
+        raise InputError(f"must be even (the root mid-edge is the interface node), got {ny}",
+                         key=join(where, "ny"))
     k = get_int(spec, "subdivisions", where, 1, minimum=1)
-    return int(grid_layout(length, width, nx, ny, k).node_ids.size)
+    n_el = (nx * (ny + 1) + (nx + 1) * ny) * k          # spars and ribs, each subdivided
+    check_memory(frame_bytes(n_el), f"K and M of about {n_el} elements (nx = {nx}, ny = {ny}, "
+                 f"subdivisions = {k})", key=where)
+    return width, ny, k

@@ -252,17 +252,8 @@ def build(spec: Mapping[str, Any], where: str, *,
     """
     check_keys(spec, KEYS | {"generator"}, where,
                required=("length", "width", "height", "bays", "material"))
-    length, width, height = (get_float(spec, k, where, positive=True, maximum=MAX_LENGTH)
-                             for k in ("length", "width", "height"))
-    bays = get_int(spec, "bays", where, minimum=1)
-    k = get_int(spec, "subdivisions", where, 1, minimum=1)
-    n_el = 16 * (bays + 1) * k          # at most 4 longerons, 4 battens, 8 diagonals per bay
-    check_memory(frame_bytes(n_el), f"K and M of about {n_el} elements (bays = {bays}, "
-                 f"subdivisions = {k})", key=where)
-    pattern = get_str(spec, "diagonal_pattern", where, "alternating",
-                      choices=("alternating", "parallel"))
-    sdiag = get_bool(spec, "section_diagonals", where, False)
-    centre = get_str(spec, "centre_nodes", where, "none", choices=("none", "root", "tip", "both"))
+    args, kw = _layout_keys(spec, where)
+    centre = kw["centre_nodes"]
     factor = get_float(spec, "cross_member_stiffness", where, 1.0, positive=True,
                        maximum=1e6)
     for key in ("cross_member_stiffness", "cross_member_section"):
@@ -283,9 +274,7 @@ def build(spec: Mapping[str, Any], where: str, *,
             raise InputError("required key is missing (no 'section' default given)",
                              key=join(where, key))
     stiff = replace(material, E=material.E * factor, G=material.shear_modulus * factor)
-    lay = spaceframe_layout(length, width, height, bays, subdivisions=k,
-                            diagonal_pattern=pattern, section_diagonals=sdiag,
-                            centre_nodes=centre)
+    lay = spaceframe_layout(*args, **kw)
     mats = np.array([material, material, material, stiff], dtype=object)[lay.family]
     per_elem = np.array(secs, dtype=object)[lay.family]
     return assemble_frame(lay.coords, lay.node_ids, lay.elements, mats.tolist(),
@@ -301,14 +290,23 @@ def count_nodes(spec: Mapping[str, Any], where: str) -> int:
     ...              "centre_nodes": "both"}, "component.truss.fe")
     22
     """
+    args, kw = _layout_keys(spec, where)
+    return int(spaceframe_layout(*args, **kw).node_ids.size)
+
+
+def _layout_keys(spec: Mapping[str, Any], where: str) -> tuple[tuple, dict[str, Any]]:
+    """The arguments of :func:`spaceframe_layout` from ``spec``; a truss whose K and M would
+    not fit in memory is refused here, before its layout (:func:`count_nodes` builds one)."""
     length, width, height = (get_float(spec, k, where, positive=True, maximum=MAX_LENGTH)
                              for k in ("length", "width", "height"))
-    lay = spaceframe_layout(
-        length, width, height, get_int(spec, "bays", where, minimum=1),
-        subdivisions=get_int(spec, "subdivisions", where, 1, minimum=1),
-        diagonal_pattern=get_str(spec, "diagonal_pattern", where, "alternating",
-                                 choices=("alternating", "parallel")),
+    bays = get_int(spec, "bays", where, minimum=1)
+    k = get_int(spec, "subdivisions", where, 1, minimum=1)
+    n_el = 16 * (bays + 1) * k          # at most 4 longerons, 4 battens, 8 diagonals per bay
+    check_memory(frame_bytes(n_el), f"K and M of about {n_el} elements (bays = {bays}, "
+                 f"subdivisions = {k})", key=where)
+    return (length, width, height, bays), dict(
+        subdivisions=k, diagonal_pattern=get_str(spec, "diagonal_pattern", where, "alternating",
+                                                 choices=("alternating", "parallel")),
         section_diagonals=get_bool(spec, "section_diagonals", where, False),
         centre_nodes=get_str(spec, "centre_nodes", where, "none",
                              choices=("none", "root", "tip", "both")))
-    return int(lay.node_ids.size)
