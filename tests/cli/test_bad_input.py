@@ -220,6 +220,11 @@ FMU = ("fmu", S, "-o", "m.fmu")
 EXPORT = ("export-component", S, "--component", "arm", "-o", "arm.op4")
 FIXED_ARM = 'free_axes = ["z"]\n'
 
+#: The base structure clamped, without free joint axes, keeping no normal modes.
+NO_COORDINATES = {S: BASE.replace(FIXED_ARM, "").replace("normal = 6 }", "normal = 0 }")
+                  .replace("normal = 4 }", "normal = 0 }")}
+
+
 #: frf of the imported beam (IMP_TOML, free), tip to tip.
 IMP_FRF = ("frf", S, "--force", "frame:3:uz", "--response", "frame:3:uz", "--fmin", "1",
            "--fmax", "2", "--points", "2")
@@ -874,6 +879,14 @@ CASES = [
       ("--scheduler", "brackets")),
     C("cost-scheduler-no-host", ("cost", S, "--scheduler", "tcp://:8786"),
       ("--scheduler", "bad host")),
+    # clamped, no free joint axis and no mode kept: a model of no coordinates (IndexError,
+    # ZeroDivisionError in cost: exit 1)
+    *(C(f"no-coordinates-{'-'.join(a for a in argv[:3] if a != S)}", argv,
+        (S, "component.hub.modes.normal", "no generalised coordinates"), NO_COORDINATES)
+      for argv in (("eig", S), FRF, SS, ("cost", S), ("cost", S, "--json"))),
+    C("no-coordinates-set", ("eig", S, "--set", "hub=fixed:0"),
+      ("--set", "hub=fixed:0", "no generalised coordinates"),
+      {S: NO_COORDINATES[S].replace("normal = 0 }", "normal = 6 }", 1)}),
     C("fe-eig-modes-zero", ("fe-eig", S, "--modes", "0"), ("--modes",)),
     C("fe-eig-modes-huge", ("fe-eig", S, "--modes", "10000"), ("--modes",)),
     C("fe-eig-modes-float", ("fe-eig", S, "--modes", "2.5"), ("--modes", "invalid int")),

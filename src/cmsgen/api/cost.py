@@ -16,6 +16,7 @@ from pathlib import Path
 from cmsgen.api.arguments import count
 from cmsgen.api.common import _structure
 from cmsgen.errors import InputError
+from cmsgen.model.overrides import no_coordinates_error
 from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.cost import CostModel
@@ -95,6 +96,8 @@ def cost(path: str | Path | Structure, *, n_modes: int | None = None, measure: b
                          key="columns")
     with open_runner(workers, scheduler) as run:     # a bad count: refused before any work
         model = cost_model(structure, n_modes, columns)
+        if model.n_reduced == 0:
+            raise no_coordinates_error(structure)
         available = min(model.n_reduced, model.n_fe - 1)
         if asked is None and n_modes > available:
             warnings.warn(f"{available} eigenvalues, not the default {n_modes}: the "

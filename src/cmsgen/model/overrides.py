@@ -16,7 +16,8 @@ from collections.abc import Iterable, Mapping
 from cmsgen.errors import InputError
 from cmsgen.model.structure import MODE_SETS, ModeSpec, Structure
 
-__all__ = ["OPTION", "mode_request_error", "parse_set_options", "with_mode_sets"]
+__all__ = ["OPTION", "mode_request_error", "no_coordinates_error", "parse_set_options",
+           "with_mode_sets"]
 
 #: The key of the messages (the parameter ``mode_sets`` of the API; ``--set`` on the
 #: command line).
@@ -139,3 +140,24 @@ def mode_request_error(structure: Structure, component: str, message: str, *,
     count_text = '"all"' if spec.normal is None else spec.normal
     kept = "" if ":" in spec.override else f" (normal = {count_text} from {where}.normal)"
     return InputError(f"{component}={spec.override}{kept}: {message}", key=OPTION)
+
+
+def no_coordinates_error(structure: Structure) -> InputError:
+    """The :func:`mode_request_error` of a low-order model with no generalised coordinates (a
+    clamped structure without free joint axes whose mode sets keep no mode: ``normal = 0``,
+    or every mode linearly dependent), on the first component asking ``normal = 0`` (else
+    the root's).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> print(no_coordinates_error(with_mode_sets(s, {"beam": "fixed:0"})))  # doctest: +ELLIPSIS
+    mode_sets: beam=fixed:0: the low-order model has no generalised coordinates: ...
+    """
+    comp = next((c.name for c in map(structure.component_of, structure.instances)
+                 if c.modes.normal == 0), structure.root)
+    return mode_request_error(structure, comp, "the low-order model has no generalised "
+                              "coordinates: no instance keeps a mode (normal, static or "
+                              "rigid-body) and no joint axis is free", count=True)

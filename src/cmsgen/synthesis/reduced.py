@@ -32,6 +32,7 @@ import numpy as np
 from cmsgen.errors import ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import estimated_dofs
+from cmsgen.model.overrides import no_coordinates_error
 from cmsgen.model.structure import Attachment, Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
@@ -182,6 +183,8 @@ def junction_tree(structure: Structure, blocks: Mapping[str, InstanceBlocks],
 def _assemble(structure: Structure, blocks: Mapping[str, InstanceBlocks],
               offsets: Mapping[str, slice], exp: Mapping[str, np.ndarray]) -> ReducedModel:
     n_q = max(s.stop for s in offsets.values())
+    if n_q == 0:        # clamped, no free joint axis, no mode kept (normal = 0, or dependent)
+        raise no_coordinates_error(structure)
     mats = {name: np.zeros((n_q, n_q)) for name in ("mass", "stiffness", "structural",
                                                      "viscous")}
     for inst in structure.instances:
