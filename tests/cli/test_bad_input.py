@@ -377,6 +377,11 @@ CASES = [
     C("rho-zero", CHECK, (S, "material.al.rho", "positive"), material("rho", "0.0")),
     C("rho-1e300", CHECK, (S, "material.al.rho", "above"), material("rho", "1e300")),
     C("rho-negative-inf", CHECK, (S, "material.al.rho", "finite"), material("rho", "-inf")),
+    # a density whose mass matrix leaves floating point: eig/sweep were exit 1 ("array must
+    # not contain infs or NaNs", IndexError), ss a keyless "needs at least one input"
+    C("rho-1e-300", CHECK, (S, "material.al.rho", "below 1e-100"), material("rho", "1e-300")),
+    C("rho-2e-308-eig", ("eig", S), (S, "material.al.rho", "below 1e-100"),
+      material("rho", "2.2e-308")),
     C("nu-half", CHECK, (S, "material.al.nu", "(-1, 0.5)"), material("nu", "0.5")),
     C("nu-minus-one", CHECK, (S, "material.al.nu", "(-1, 0.5)"), material("nu", "-1.0")),
     C("G-negative", CHECK, (S, "material.al.G", "positive"), material("G", "-1.0")),
@@ -605,6 +610,10 @@ CASES = [
     C("imp-K-header-3e9", CHECK, ("K.mtx", "component.frame.fe.stiffness", "memory",
                                   "available"),
       imported(K_mtx=mtx("real symmetric", "3000000000 3000000000 1", "1 1 1.0"))),
+    C("imp-M-scale-1e-310", ("eig", S), ("M.mtx", "component.frame.fe.mass", "below 1e-100"),
+      imported(M_mtx=mtx("real general", "18 18 1", "1 1 3e-310"))),
+    C("imp-K-scale-1e-200", CHECK, ("K.mtx", "component.frame.fe.stiffness", "below 1e-100"),
+      imported(K_mtx=mtx("real general", "18 18 1", "1 1 1e-200"))),
     C("imp-K-entries-huge", CHECK, ("K.mtx", "component.frame.fe.stiffness", "memory"),
       imported(K_mtx=mtx("real general", "18 18 100000000000", "1 1 1.0"))),
     C("section-rect-thickness-over-half", CHECK,

@@ -18,7 +18,8 @@ import scipy.sparse as sp
 from cmsgen.errors import InputError
 from cmsgen.fe.io.mass_checks import dof_name, refuse_indefinite_mass_matrix
 
-__all__ = ["MAX_ENTRY", "SYMMETRY_TOL", "checked_matrix", "complete_triangle", "solid_to_six"]
+__all__ = ["MAX_ENTRY", "MIN_SCALE", "SYMMETRY_TOL", "checked_matrix", "complete_triangle",
+           "solid_to_six"]
 
 #: Relative tolerance of the symmetry test, max |A − Aᵀ| ≤ tol · max |A|.
 SYMMETRY_TOL = 1e-8
@@ -26,6 +27,9 @@ SYMMETRY_TOL = 1e-8
 #: Largest |entry| of an imported K or M: no stiffness or mass of any unit system comes near
 #: it, and above it the squares of the solvers' norms and residuals (≥ 1e308) overflow.
 MAX_ENTRY = 1e100
+#: Smallest largest |entry| of a non-zero imported K or M: below it the matrix's scale leaves
+#: floating point (the Jacobi scaling 1/√A_ii and the quotients K/M overflow).
+MIN_SCALE = 1e-100
 
 
 _dof_name = dof_name
@@ -118,6 +122,10 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
                          f"{_dof_name(int(coo.row[k]), node_ids)}), above {MAX_ENTRY:g}: not a "
                          "stiffness or mass of any unit system (check the file's units)",
                          file=file, key=key)
+    if 0.0 < scale < MIN_SCALE:
+        raise InputError(f"{name} has entries of at most {scale:.3g} in magnitude, below "
+                         f"{MIN_SCALE:g}: not a stiffness or mass of any unit system (check the "
+                         "file's units)", file=file, key=key)
     diff = (a - a.T).tocoo()
     if diff.nnz:
         k = int(np.argmax(np.abs(diff.data)))
