@@ -342,6 +342,12 @@ CASES = [
     C("eig-grid-ny-1e9", ("eig", S), (S, "component.hub.fe", "memory"),
       base(HUB_FE, 'fe = { generator = "panel", length = 2.0, width = 1.0, nx = 4, '
                    'ny = 1_000_000_000, material = "al", section = "tube" }')),
+    # a truss 1.5e-12 m wide beside 0.7 m diagonals: no reliable factorisation of its K (this
+    # one: exit 0, fe-eig 'MODES MISSED'; on platform_two_panels.toml fe-eig exit 1 SolverError)
+    *(C(f"spaceframe-width-1e-12-{argv[0]}", argv, (S, "component.hub.fe", "ratio below 1e-09"),
+        base(HUB_FE, 'fe = { generator = "spaceframe", length = 30.0, width = 1.5e-12, '
+                     'height = 1.5, bays = 20, subdivisions = 3, material = "al", '
+                     'section = "tube" }')) for argv in (CHECK, ("fe-eig", S))),
     C("length-zero", CHECK, (S, "component.hub.fe.length", "positive"), hub_fe(length="0.0")),
     C("length-negative", CHECK, (S, "component.hub.fe.length", "positive"),
       hub_fe(length="-2.0")),

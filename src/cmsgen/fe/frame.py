@@ -20,10 +20,13 @@ from cmsgen.fe.model import FEModel
 from cmsgen.fe.section import Section
 from cmsgen.validation import check_finite, check_shape
 
-__all__ = ["THEORIES", "assemble_frame", "element_dofs"]
+__all__ = ["MIN_LENGTH_RATIO", "THEORIES", "assemble_frame", "element_dofs"]
 
 #: Beam theories of :func:`assemble_frame` (the first is the default).
 THEORIES = ("timoshenko", "euler-bernoulli")
+#: Smallest ratio of the shortest element to the longest of a frame: below it their bending
+#: stiffnesses (∝ 1/L³, ratio beyond 1e27) leave K without a reliable factorisation.
+MIN_LENGTH_RATIO = 1e-9
 
 
 def element_dofs(elements: np.ndarray) -> np.ndarray:
@@ -111,7 +114,12 @@ def assemble_frame(coords: np.ndarray, node_ids: np.ndarray, elements: np.ndarra
         ky = kz = np.full(ne, np.inf)
     x1, x2 = xyz[elem[:, 0]], xyz[elem[:, 1]]
     R = element_rotations(x1, x2, reference)
-    k_loc, m_loc = timoshenko_beam_matrices(np.linalg.norm(x2 - x1, axis=1),
+    lengths = np.linalg.norm(x2 - x1, axis=1)
+    if ne and lengths.min() < MIN_LENGTH_RATIO * lengths.max():
+        raise ModelError(f"its elements are {lengths.min():.3g} to {lengths.max():.3g} m long, "
+                         f"a ratio below {MIN_LENGTH_RATIO:g}: no reliable factorisation of K "
+                         "holds both")
+    k_loc, m_loc = timoshenko_beam_matrices(lengths,
                                             E, G, rho, A, Iy, Iz, J, ky, kz,
                                             rotary=timoshenko)
     T = np.zeros((ne, 12, 12))
