@@ -388,6 +388,8 @@ CASES = [
     C("rho-1e-300", CHECK, (S, "material.al.rho", "below 1e-100"), material("rho", "1e-300")),
     C("rho-2e-308-eig", ("eig", S), (S, "material.al.rho", "below 1e-100"),
       material("rho", "2.2e-308")),
+    C("E-7e-290", CHECK, (S, "material.al.E", "below 1e-100"), material("E", "7.2e-290")),
+    C("G-1e-300", CHECK, (S, "material.al.G", "below 1e-100"), material("G", "1e-300")),
     C("nu-half", CHECK, (S, "material.al.nu", "(-1, 0.5)"), material("nu", "0.5")),
     C("nu-minus-one", CHECK, (S, "material.al.nu", "(-1, 0.5)"), material("nu", "-1.0")),
     C("G-negative", CHECK, (S, "material.al.G", "positive"), material("G", "-1.0")),

@@ -37,9 +37,9 @@ G_RTOL = 1e-3
 PLAUSIBLE_MAX: dict[str, float] = {"E": 1e13, "G": 1e13, "rho": 1e6}
 PLAUSIBLE_WHY: dict[str, str] = {"E": "Pa; diamond is 1.2e12", "G": "Pa; diamond is 5e11",
                                  "rho": "kg/m³; osmium is 2.26e4"}
-#: Smallest accepted density (kg/m³): below it the mass matrix's scale leaves floating point
-#: (its Jacobi scaling 1/√M_ii and the quotients K/M overflow).
-PLAUSIBLE_MIN: dict[str, float] = {"rho": 1e-100}
+#: Smallest accepted moduli (Pa) and density (kg/m³): below them K or M leaves floating point
+#: (the Jacobi scaling 1/√M_ii and the quotients K/M overflow, the solvers' pivots underflow).
+PLAUSIBLE_MIN: dict[str, float] = {"E": 1e-100, "G": 1e-100, "rho": 1e-100}
 
 #: Keys of a material table.
 MATERIAL_KEYS: frozenset[str] = frozenset({"E", "rho", "nu", "G"})
@@ -135,9 +135,9 @@ def material_from_spec(value: str | Mapping[str, Any], where: str,
         if value is not None and value > top:
             raise InputError(f"{value:g} is above {top:g} ({PLAUSIBLE_WHY[key]}): not a real "
                              "material, and products of it overflow", key=join(at, key))
-        if value is not None and value < PLAUSIBLE_MIN.get(key, 0.0):
-            raise InputError(f"{value:g} is below {PLAUSIBLE_MIN[key]:g} (kg/m³; air is 1.2): "
-                             "not a real material, and quotients by it overflow",
+        if value is not None and value < PLAUSIBLE_MIN[key]:
+            raise InputError(f"{value:g} is below {PLAUSIBLE_MIN[key]:g} ({PLAUSIBLE_WHY[key]}): "
+                             "not a real material, and its matrices leave floating point",
                              key=join(at, key))
     if G is not None and "nu" in table:
         iso = E / (2.0 * (1.0 + nu))
