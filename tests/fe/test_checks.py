@@ -120,6 +120,20 @@ def test_scrambled_dof_order_is_flagged(frame: FEModel, dofs, coords) -> None:
     assert not c.ok
 
 
+def test_residual_without_counts_quotes_no_count(frame: FEModel, monkeypatch) -> None:
+    """A K whose counts have no reliable factorisation (n_zero -1) and strained by rigid-body
+    motions: warned of the residual, not as 'only -1 zero eigenvalue(s)' (found by fuzzing:
+    an imported K with a third of its entries scaled by 1e16)."""
+    import cmsgen.fe.checks as checks
+
+    monkeypatch.setattr(checks, "_counts", lambda k, m, delta: (-1, -1, delta))
+    p = _per_node([0, 1, 2, 5, 4, 3])(frame.n_nodes)
+    c = check_fe(FEModel(frame.stiffness[p][:, p], frame.mass[p][:, p], frame.node_ids,
+                         frame.coords, source="scrambled"))
+    assert any("rigid-body motions of the nodes strain the model" in w for w in c.warnings)
+    assert not any("-1" in w for w in c.warnings), c.warnings
+
+
 def test_rotation_translation_swap_also_breaks_translational_mass(frame: FEModel) -> None:
     p = _per_node([3, 4, 5, 0, 1, 2])(frame.n_nodes)
     c = check_fe(FEModel(frame.stiffness[p][:, p], frame.mass[p][:, p], frame.node_ids,

@@ -216,7 +216,7 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
         notes.append("eigenvalue counts not computed (no mass or no reliable factorisation)")
     if worst > rigid_tol:
         res = f"K Φ_r residual {worst:.1e}"
-        if n_neg > 0:
+        if n_neg != 0:          # indefinite, or no counts (no reliable factorisation)
             notes.append(f"{res}: rigid-body motions of the nodes strain the model")
         elif n_zero == 0:
             notes.append(f"no zero eigenvalue: the component is grounded (constrained DOFs) in "
