@@ -222,6 +222,10 @@ FMU = ("fmu", S, "-o", "m.fmu")
 EXPORT = ("export-component", S, "--component", "arm", "-o", "arm.op4")
 FIXED_ARM = 'free_axes = ["z"]\n'
 
+#: The base structure clamped, without free joint axes, keeping no normal modes.
+NO_COORDINATES = {S: BASE.replace(FIXED_ARM, "").replace("normal = 6 }", "normal = 0 }")
+                  .replace("normal = 4 }", "normal = 0 }")}
+
 
 #: frf of the imported beam (IMP_TOML, free), tip to tip.
 IMP_FRF = ("frf", S, "--force", "frame:3:uz", "--response", "frame:3:uz", "--fmin", "1",
@@ -330,6 +334,26 @@ CASES = [
     C("solid-elements-8e9", CHECK, (S, "component.hub.fe.elements", "hexahedra", "memory"),
       base(HUB_FE, 'fe = { generator = "solid_block", size = [1.0, 1.0, 1.0], '
                    'elements = [2000, 2000, 2000], material = "al" }')),
+    # eig counts a generated component's DOFs from its layout before building it: the
+    # layout of a huge truss or panel was built first (OverflowError, exit 1, or gigabytes)
+    C("eig-spaceframe-bays-int64-max", ("eig", S), (S, "component.hub.fe", "memory"),
+      base(HUB_FE, 'fe = { generator = "spaceframe", length = 2.0, width = 1.0, height = 1.0, '
+                   'bays = 9223372036854775807, material = "al", section = "tube" }')),
+    C("eig-spaceframe-bays-1e9", ("eig", S), (S, "component.hub.fe", "memory"),
+      base(HUB_FE, 'fe = { generator = "spaceframe", length = 2.0, width = 1.0, height = 1.0, '
+                   'bays = 1_000_000_000, material = "al", section = "tube" }')),
+    C("eig-spine-nx-int64-max", ("eig", S), (S, "component.hub.fe.nx", "memory"),
+      base(HUB_FE, 'fe = { generator = "panel", layout = "spine", length = 2.0, '
+                   'nx = 9223372036854775807, material = "al", section = "tube" }')),
+    C("eig-grid-ny-1e9", ("eig", S), (S, "component.hub.fe", "memory"),
+      base(HUB_FE, 'fe = { generator = "panel", length = 2.0, width = 1.0, nx = 4, '
+                   'ny = 1_000_000_000, material = "al", section = "tube" }')),
+    # a truss 1.5e-12 m wide beside 0.7 m diagonals: no reliable factorisation of its K (this
+    # one: exit 0, fe-eig 'MODES MISSED'; on platform_two_panels.toml fe-eig exit 1 SolverError)
+    *(C(f"spaceframe-width-1e-12-{argv[0]}", argv, (S, "component.hub.fe", "ratio below 1e-09"),
+        base(HUB_FE, 'fe = { generator = "spaceframe", length = 30.0, width = 1.5e-12, '
+                     'height = 1.5, bays = 20, subdivisions = 3, material = "al", '
+                     'section = "tube" }')) for argv in (CHECK, ("fe-eig", S))),
     C("length-zero", CHECK, (S, "component.hub.fe.length", "positive"), hub_fe(length="0.0")),
     C("length-negative", CHECK, (S, "component.hub.fe.length", "positive"),
       hub_fe(length="-2.0")),
@@ -365,6 +389,13 @@ CASES = [
     C("rho-zero", CHECK, (S, "material.al.rho", "positive"), material("rho", "0.0")),
     C("rho-1e300", CHECK, (S, "material.al.rho", "above"), material("rho", "1e300")),
     C("rho-negative-inf", CHECK, (S, "material.al.rho", "finite"), material("rho", "-inf")),
+    # a density whose mass matrix leaves floating point: eig/sweep were exit 1 ("array must
+    # not contain infs or NaNs", IndexError), ss a keyless "needs at least one input"
+    C("rho-1e-300", CHECK, (S, "material.al.rho", "below 1e-100"), material("rho", "1e-300")),
+    C("rho-2e-308-eig", ("eig", S), (S, "material.al.rho", "below 1e-100"),
+      material("rho", "2.2e-308")),
+    C("E-7e-290", CHECK, (S, "material.al.E", "below 1e-100"), material("E", "7.2e-290")),
+    C("G-1e-300", CHECK, (S, "material.al.G", "below 1e-100"), material("G", "1e-300")),
     C("nu-half", CHECK, (S, "material.al.nu", "(-1, 0.5)"), material("nu", "0.5")),
     C("nu-minus-one", CHECK, (S, "material.al.nu", "(-1, 0.5)"), material("nu", "-1.0")),
     C("G-negative", CHECK, (S, "material.al.G", "positive"), material("G", "-1.0")),
@@ -593,6 +624,10 @@ CASES = [
     C("imp-K-header-3e9", CHECK, ("K.mtx", "component.frame.fe.stiffness", "memory",
                                   "available"),
       imported(K_mtx=mtx("real symmetric", "3000000000 3000000000 1", "1 1 1.0"))),
+    C("imp-M-scale-1e-310", ("eig", S), ("M.mtx", "component.frame.fe.mass", "below 1e-100"),
+      imported(M_mtx=mtx("real general", "18 18 1", "1 1 3e-310"))),
+    C("imp-K-scale-1e-200", CHECK, ("K.mtx", "component.frame.fe.stiffness", "below 1e-100"),
+      imported(K_mtx=mtx("real general", "18 18 1", "1 1 1e-200"))),
     C("imp-K-entries-huge", CHECK, ("K.mtx", "component.frame.fe.stiffness", "memory"),
       imported(K_mtx=mtx("real general", "18 18 100000000000", "1 1 1.0"))),
     C("section-rect-thickness-over-half", CHECK,
@@ -882,6 +917,14 @@ CASES = [
       ("--scheduler", "brackets")),
     C("cost-scheduler-no-host", ("cost", S, "--scheduler", "tcp://:8786"),
       ("--scheduler", "bad host")),
+    # clamped, no free joint axis and no mode kept: a model of no coordinates (IndexError,
+    # ZeroDivisionError in cost: exit 1)
+    *(C(f"no-coordinates-{'-'.join(a for a in argv[:3] if a != S)}", argv,
+        (S, "component.hub.modes.normal", "no generalised coordinates"), NO_COORDINATES)
+      for argv in (("eig", S), FRF, SS, ("cost", S), ("cost", S, "--json"))),
+    C("no-coordinates-set", ("eig", S, "--set", "hub=fixed:0"),
+      ("--set", "hub=fixed:0", "no generalised coordinates"),
+      {S: NO_COORDINATES[S].replace("normal = 0 }", "normal = 6 }", 1)}),
     C("fe-eig-modes-zero", ("fe-eig", S, "--modes", "0"), ("--modes",)),
     C("fe-eig-modes-huge", ("fe-eig", S, "--modes", "10000"), ("--modes",)),
     C("fe-eig-modes-float", ("fe-eig", S, "--modes", "2.5"), ("--modes", "invalid int")),
