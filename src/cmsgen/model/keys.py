@@ -27,16 +27,15 @@ from cmsgen.fe.io import FORMAT_KEYS
 from cmsgen.fe.material import MATERIAL_KEYS
 from cmsgen.fe.section import SECTION_TYPES
 from cmsgen.model.attachments import ATTACH_KEYS, ORIENTATION_KEYS, SPIDER_KEYS
-from cmsgen.model.items import LOAD_KEYS, OUTPUT_KEYS, PAYLOAD_KEYS
-from cmsgen.model.loader import (
-    BOUNDARY_KEYS,
+from cmsgen.model.component_table import (
     COMPONENT_KEYS,
     CONTINUOUS_KEYS,
     DAMPER_KEYS,
     DAMPING_KEYS,
     MODES_KEYS,
-    TOP_KEYS,
 )
+from cmsgen.model.items import LOAD_KEYS, OUTPUT_KEYS, PAYLOAD_KEYS
+from cmsgen.model.loader import BOUNDARY_KEYS, TOP_KEYS
 
 __all__ = ["ACCEPTED_KEYS", "TOP_LEVEL"]
 
