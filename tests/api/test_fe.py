@@ -152,6 +152,26 @@ def test_fewer_modes_than_the_rigid_cluster(write_toml, n_modes):
     assert rep.result.sturm.ok and rep.result.frequencies_hz.tolist() == [0.0] * n_modes
 
 
+def test_a_numerically_singular_indefinite_k_is_an_input_fault(tmp_path, capsys):
+    """30 % of the bundled frame's K entries scaled by 1e16 (still symmetric, indefinite,
+    numerically singular: no LDLᵀ of K ± δM is reliable): eig exited 1, 'SolverError: K -
+    sigma M … singular', and check only warned 'eigenvalue counts not computed'. The counts
+    come from dense eigenvalues (462 DOFs): both exit 2 naming the indefinite K."""
+    shutil.copytree(MODELS / "imported_frame", tmp_path / "f")
+    k = sp.coo_matrix(scipy.io.mmread(tmp_path / "f" / "K.mtx"))
+    up = k.row <= k.col
+    r, c, v = k.row[up], k.col[up], k.data[up]
+    v = np.where(np.random.default_rng(0).random(v.size) < 0.3, v * 1e16, v)
+    off = r != c
+    scipy.io.mmwrite(tmp_path / "f" / "K.mtx", sp.coo_matrix(
+        (np.r_[v, v[off]], (np.r_[r, c[off]], np.r_[c, r[off]])), shape=k.shape).tocsr(),
+        symmetry="symmetric")
+    toml = str(tmp_path / "f" / "imported_frame.toml")
+    for argv in (["eig", toml, "--modes", "6"], ["check", toml]):
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and "K not positive semi-definite" in err, err
+
+
 def test_fe_eig_gives_every_mode(write_toml, capsys):
     """All N modes of the global FE model (it refused N: 'between 1 and N − 1'), equal to
     LAPACK's eigh of the assembled K, M; N + 1 refused naming --modes."""

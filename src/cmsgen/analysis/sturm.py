@@ -32,7 +32,8 @@ import scipy.sparse.linalg as spla
 from cmsgen.errors import SolverError
 from cmsgen.fe import solvers
 
-__all__ = ["METHODS", "definite_inertia", "inertia", "sturm_count", "sturm_method"]
+__all__ = ["METHODS", "counts_about_zero", "definite_inertia", "inertia", "sturm_count",
+           "sturm_method"]
 
 _DENSE_LIMIT = 600
 
@@ -149,3 +150,36 @@ def sturm_count(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndar
                 return neg
         shift += 1e-9 * max(abs(shift), 1e-6)
     raise SolverError(f"Sturm count at sigma={sigma:g}: no reliable factorisation of K - sigma M")
+
+
+def counts_about_zero(stiffness: sp.spmatrix, mass: sp.spmatrix, delta: float,
+                      dense_limit: int = 1500) -> tuple[int, int, str]:
+    """(negative, zero, how): the eigenvalues of ``K φ = λ M φ`` (n, n) below −δ and within
+    [−δ, δ], by two Sturm counts; where K ± δM has no reliable LDLᵀ (numerically singular:
+    a K whose entries span 1e16) and n ≤ ``dense_limit``, from the eigenvalues of a dense
+    ``eigh(K, M)`` (``how`` says so); (−1, −1, …) when neither can count (M not positive
+    definite, or too large to solve dense).
+
+    Examples
+    --------
+    >>> counts_about_zero(sp.diags([0.0, -2.0, 3.0]).tocsc(), sp.identity(3, format="csc"),
+    ...                   1e-6)
+    (1, 1, 'Sturm counts')
+    """
+    try:
+        neg = sturm_count(stiffness, mass, -delta)
+        return neg, sturm_count(stiffness, mass, delta) - neg, "Sturm counts"
+    except SolverError:
+        pass
+    if stiffness.shape[0] > dense_limit:
+        return -1, -1, "no reliable factorisation"
+    try:
+        lam = sla.eigh(_dense(stiffness), _dense(mass), eigvals_only=True)
+    except (np.linalg.LinAlgError, ValueError):
+        return -1, -1, "no reliable factorisation, and M not positive definite"
+    return (int(np.sum(lam < -delta)), int(np.sum(np.abs(lam) <= delta)),
+            "dense eigenvalues (K ± δM has no reliable LDLᵀ)")
+
+
+def _dense(a: sp.spmatrix | np.ndarray) -> np.ndarray:
+    return a.toarray() if sp.issparse(a) else np.asarray(a, dtype=float)

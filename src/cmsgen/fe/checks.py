@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from cmsgen.analysis.sturm import sturm_count
+from cmsgen.analysis.sturm import counts_about_zero, sturm_count
 from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.errors import ModelError, SolverError
 from cmsgen.fe.condense import Condensation, massless_condensation
@@ -131,15 +131,10 @@ def _asymmetry(a: sp.csr_matrix) -> float:
     return float(np.abs(diff.data).max(initial=0.0)) / scale if scale > 0 else 0.0
 
 
-def _counts(k: sp.csc_matrix, m: sp.csc_matrix, delta: float) -> tuple[int, int, float]:
+def _counts(k: sp.csc_matrix, m: sp.csc_matrix, delta: float) -> tuple[int, int, str]:
     if not (m.diagonal() > 0).any():
-        return -1, -1, delta
-    try:
-        below_neg = sturm_count(k, m, -delta)
-        below_pos = sturm_count(k, m, delta)
-    except SolverError:
-        return -1, -1, delta
-    return below_neg, below_pos - below_neg, delta
+        return -1, -1, "no mass"
+    return counts_about_zero(k, m, delta)
 
 
 def _mass_pd(m: sp.csc_matrix) -> bool:
@@ -218,7 +213,7 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     # a file's limited digits put its rigid-body eigenvalues above round-off: count up to λ_d,
     # as every eigen-analysis of a model built from it does
     delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), zero_bound(k, m, phi, fe.precision))
-    n_neg, n_zero, delta = _counts(k_c.tocsc(), m_c.tocsc(), delta)
+    n_neg, n_zero, how = _counts(k_c.tocsc(), m_c.tocsc(), delta)
     n_neg_mass = int(np.sum(m.diagonal() < 0))
     mass, centre, inertia = mass_properties(rigid_body_mass(fe.mass, fe.coords))
     mrr_t = rigid_body_mass(fe.mass, fe.coords)[:3, :3]
@@ -236,8 +231,8 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     if n_neg > 0:
         errors.append(("indefinite", f"K not positive semi-definite: {n_neg} eigenvalue(s) of "
                        f"(K, M) below -{delta:.2g} rad²/s² (the rigid-body cut-off)"))
-    if n_neg < 0:
-        notes.append("eigenvalue counts not computed (no mass or no reliable factorisation)")
+    if n_neg < 0 or how.startswith("dense"):
+        notes.append(f"eigenvalue counts {'not computed' if n_neg < 0 else 'from'} ({how})")
     if worst > rigid_tol:
         res = f"K Φ_r residual {worst:.1e}"
         if n_neg != 0:          # indefinite, or no counts (no reliable factorisation)
@@ -254,7 +249,7 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     elif n_zero >= 6 and not f_rigid <= np.sqrt(delta) / (2 * np.pi):
         notes.append(f"{n_zero} zero eigenvalues but the rigid-body modes of the coordinates "
                      f"reach {f_rigid:.3g} Hz: they do not span the near-null space")
-    if n_zero > 6:
+    if n_zero > 6 and n_neg == 0:    # an indefinite K's zeros are no diagnosis: it comes first
         errors.append(("mechanism", _mechanism_error(fe, k_c.tocsr(), m_c.tocsr(), n_zero,
                                                      delta, cond)))
     if n_neg_mass:
