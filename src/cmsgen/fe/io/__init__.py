@@ -92,7 +92,10 @@ FORMAT_KEYS: dict[str, tuple[str, ...]] = {
 
 
 def _path(spec: Mapping[str, Any], key: str, base_dir: Path, where: str) -> Path:
-    path = base_dir / get_str(spec, key, where)
+    name = get_str(spec, key, where)
+    if not name.strip():
+        raise InputError("expected a file name, got an empty string", key=join(where, key))
+    path = base_dir / name
     if path.is_dir():
         raise InputError("is a directory, not a file", file=path, key=join(where, key))
     if not path.is_file():
