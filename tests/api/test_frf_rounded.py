@@ -28,12 +28,12 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 
 from cmsgen.analysis.frf import frf_direct, m_orthonormal
-from cmsgen.analysis.rigid_split import NullPrecision
+from cmsgen.analysis.rigid_energy import NullPrecision, rigid_part
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.api.frf import frf
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.cli.main import main
-from cmsgen.errors import ModelError, NumericalWarning
+from cmsgen.errors import NumericalWarning
 from cmsgen.fe.io import load_imported
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.fe.zero_energy import data_zero_bound
@@ -122,8 +122,10 @@ def test_a_soft_spring_to_ground_is_not_rigid(files):
     """A 50 N/m spring to ground (uz of node 12) in the 7-digit K: its mode, 0.436 Hz (7.5
     rad²/s²), is above what the digits resolve as zero (λ_d = 6.0 rad²/s², 0.39 Hz; the
     rounded rigid-body modes come out at 0.17 Hz), so eig's bound calls it flexible (five
-    zero-frequency modes) and so does the split: refused, not split off as a rigid-body
-    motion. Without the spring the same motions are accepted."""
+    zero-frequency modes) and so does the split: of the six motions given, the five of
+    span(R)'s null sub-space are split off (made exactly null), the held one is left to the
+    solve — the dense solve of Pᵀ K P − ω² M, P = I − S Sᵀ M on those five (it was refused).
+    Without the spring all six are split off."""
     fe = load_imported({"stiffness": "K.mtx", "mass": "M.mtx", "nodes": "n.csv"},
                        files[1].parent, "component.f.fe")
     spring = sp.csr_matrix(([50.0], ([fe.n_dof - 4], [fe.n_dof - 4])), shape=fe.stiffness.shape)
@@ -138,14 +140,18 @@ def test_a_soft_spring_to_ground_is_not_rigid(files):
 
     free = fe.stiffness.toarray()
     zeros, precision = zeros_and_precision(free)
-    assert zeros == 6
+    assert zeros == 6 == rigid_part(free, None, m, r, precision).basis.shape[1]
     assert np.all(np.isfinite(frf_direct(free, m, q, c, freq, rigid=r, precision=precision)))
     held = (fe.stiffness + spring).toarray()
     zeros, precision = zeros_and_precision(held)
-    assert zeros == 5
-    with pytest.raises(ModelError, match=r"not null vectors of the stiffness: its energy"
-                                         r".* above the .* its data resolve as zero"):
-        frf_direct(held, m, q, c, freq, rigid=r, precision=precision)
+    part = rigid_part(held, None, m, r, precision)
+    assert zeros == 5 == part.basis.shape[1] and part.rounded
+    s = m_orthonormal(part.basis, m)
+    p = np.eye(fe.n_dof) - s @ (m @ s).T
+    w2 = (2.0 * np.pi * freq[0]) ** 2
+    want = c @ np.linalg.solve(p.T @ held @ p - w2 * m, q)
+    got = frf_direct(held, m, q, c, freq, rigid=r, precision=precision)[:, 0]
+    assert np.all(np.abs(got - want) <= 1e-10 * np.abs(want))
 
 
 def test_five_digits_compare_fe_checks_resonance_with_the_data_bound(tmp_path):

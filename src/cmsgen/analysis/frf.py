@@ -22,10 +22,11 @@ Z is solved as Z + σ(1+i) M S Sᵀ M (σ = ‖K‖₁/‖M‖₁), which is inv
 singular in floating point and has the same solution for the right side Pᵀ Q (its part
 along S is 0 and that off S is unchanged); a sparse one as the bordered system
 ``[[Z, M S], [Sᵀ M, −I / σ(1+i)]]``, which keeps its pattern (r dense rows and columns).
-Data of limited digits (``precision``: a free imported component of 7 digits) leave K and D
-null on S only to their rounding; they are made exactly null, Pᵀ X P, by a rank-2r update
-(:func:`~cmsgen.analysis.rigid_split.null_correction`, bordered when sparse), as ``eig``
-counts those motions rigid-body modes.
+With ``precision`` the motions are rigid on their energies, as ``eig`` counts them
+(:func:`~cmsgen.analysis.rigid_energy.rigid_part`: a soft spring's direction is left to the
+solve); data of limited digits (a free 7-digit imported component) leave K and D null on S
+only to their rounding, and they are made exactly null, Pᵀ X P, by a rank-2r update
+(:func:`~cmsgen.analysis.rigid_split.null_correction`, bordered when sparse).
 
 Outputs are ``y = c q`` (displacement), ``iω y`` (velocity) or ``−ω² y`` (acceleration).
 Sparse systems (global FE) are factorised once per frequency by SuperLU in symmetric mode
@@ -47,12 +48,11 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from cmsgen.analysis.rigid_energy import NullPrecision, rigid_part
 from cmsgen.analysis.rigid_split import (
     RIGID_NULL,
-    NullPrecision,
     _norm,
     bordered,
-    exact_null,
     m_orthonormal,
     null_correction,
     null_residual,
@@ -222,9 +222,10 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
         The rigid-body motions (any basis of them; null vectors of K, D and C,
         :func:`rigid_split`), split off exactly (module docstring); every frequency > 0.
     precision : NullPrecision, optional
-        What the data resolve as zero energy on them (a model read with limited digits):
-        K and D null on them only to it are made exactly null
-        (:func:`~cmsgen.analysis.rigid_split.exact_null`, ``null_correction``), not refused.
+        What the data resolve as zero energy on them: the motions are rigid on their energies
+        (:func:`~cmsgen.analysis.rigid_energy.rigid_part`, as ``eig`` counts them; directions
+        above it are left to the solve), and K and D null on them only to it (limited digits)
+        are made exactly null (``null_correction``), not refused.
     runner : Runner, optional
         Where the blocks of ``FREQ_BLOCK`` frequencies of a sparse system run
         (:mod:`cmsgen.runtime.cluster`; default: here); each frequency's solve is the same
@@ -239,15 +240,16 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     d = _zero_like(stiffness, structural)
     c = _zero_like(stiffness, viscous)
     omega = 2.0 * np.pi * np.asarray(freq_hz, dtype=float)
-    rigid_part, shift, border = 0.0, 0.0, (None, None)
+    rigid_resp, shift, border = 0.0, 0.0, (None, None)
     s_r, rounded = None, False
-    if rigid is not None and np.size(rigid):
+    r = None if rigid is None else np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
+    if r is not None and r.size and precision is not None:
+        # rigid on their energies, as eig counts them; only to the data's digits: made null
+        r, rounded = rigid_part(stiffness, structural, mass, r, precision)
+    if r is not None and r.size:
         if np.any(omega == 0.0):
             raise ModelError("0 Hz: the response of the rigid-body modes is unbounded")
-        r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
-        # K, D null on them to the data's digits only: checked here, made exactly null below
-        s_m = None if precision is None else m_orthonormal(r, mass)
-        rounded = s_m is not None and exact_null(stiffness, structural, s_m, precision)
+        s_m = m_orthonormal(r, mass) if rounded else None
         k_chk, d_chk = (None, None) if rounded else (stiffness, structural)
         if not sp.issparse(stiffness) and null_residual(c, r) > RIGID_NULL:
             # a damper holds them: solved whole in the coordinates [S N], exactly
@@ -265,8 +267,8 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
         ms = np.asarray(mass @ s_r)                       # M S (n, r)
         cs = np.asarray(outputs @ s_r)                    # c S (p, r)
         with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
-            rigid_part = -(cs @ (s_r.T @ force))[:, None] / (omega ** 2)[None, :]
-        if not np.all(np.isfinite(rigid_part)):
+            rigid_resp = -(cs @ (s_r.T @ force))[:, None] / (omega ** 2)[None, :]
+        if not np.all(np.isfinite(rigid_resp)):
             raise ModelError(f"{float(freq_hz.min()):g} Hz: the response of the rigid-body "
                              "modes, ∝ 1/ω², overflows there")
         force = force - ms @ (s_r.T @ force)              # Pᵀ Q
@@ -285,7 +287,7 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
             shift = sigma * (ms @ ms.T)
     if sp.issparse(stiffness):
         out = _sparse_direct(stiffness, mass, d, c, force, outputs, omega, runner, *border)
-        return (out + rigid_part) * quantity_factor(omega, quantity)
+        return (out + rigid_resp) * quantity_factor(omega, quantity)
     chunks = [omega[i:i + FREQ_BLOCK] for i in range(0, omega.size, FREQ_BLOCK)]
     runner = Runner(workers=1) if runner is None else runner
     args = ((stiffness + 1j * d + shift).astype(complex), c, mass, force.astype(complex),
@@ -293,4 +295,4 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     done = runner.map(_dense_chunk, chunks, shared=args, work=[c.size * stiffness.shape[0]
                                                                for c in chunks],
                       label=f"frequencies (x{FREQ_BLOCK})")
-    return (np.hstack(done) + rigid_part) * quantity_factor(omega, quantity)
+    return (np.hstack(done) + rigid_resp) * quantity_factor(omega, quantity)

@@ -19,7 +19,8 @@ import scipy.sparse as sp
 
 from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, m_orthonormal, null_residual
 from cmsgen.analysis.mode_cut import check_mode_cut, root_of
-from cmsgen.analysis.rigid_split import NullPrecision, exact_null, null_correction
+from cmsgen.analysis.rigid_energy import NullPrecision, rigid_part
+from cmsgen.analysis.rigid_split import null_correction
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.errors import ModelError
 from cmsgen.fe.condense import condensed_eigensolve, massless_condensation
@@ -55,10 +56,12 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     low frequency. With every mode kept the modal response is then the direct one at every
     frequency.
 
-    ``precision``: what the data resolve as zero energy on ``rigid`` (a model read with
-    limited digits, :class:`~cmsgen.analysis.rigid_split.NullPrecision`); a dense K and D
-    null on them only to it are first made exactly null, Pᵀ X P (:func:`_exact_null`), as
-    the direct solve makes them, so that the modes are those of the same K.
+    ``precision``: what the data resolve as zero energy on ``rigid``
+    (:class:`~cmsgen.analysis.rigid_energy.NullPrecision`): only the motions rigid on their
+    energies are taken as rigid-body modes (a soft spring's direction is a flexible mode, as
+    in ``eig`` and the direct solve), and a dense K and D null on them only to it (limited
+    digits) are first made exactly null, Pᵀ X P (:func:`_exact_null`), as the direct solve
+    makes them, so that the modes are those of the same K.
 
     Examples
     --------
@@ -71,7 +74,8 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     if not 1 <= n_modes <= order:
         raise ModelError(f"modal response: modes must be between 1 and {order}, got {n_modes}")
     if precision is not None and rigid is not None and np.size(rigid):
-        stiffness, structural = _exact_null(stiffness, mass, structural, rigid, precision)
+        stiffness, structural, rigid = _exact_null(stiffness, mass, structural, rigid,
+                                                   precision)
     wanted = min(n_modes + 1, order)       # one more: does the count end inside a root?
     lam, p, hz = _lowest_modes(stiffness, mass, wanted, n_modes)
     while lam.size == wanted < order and root_of(lam, n_modes - 1)[1] == lam.size:
@@ -91,14 +95,15 @@ def frf_modal(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
 
 
 def _exact_null(stiffness, mass, structural, rigid: np.ndarray, precision: NullPrecision):
-    """K and D made exactly null on ``rigid`` where they are null on it only to the data's
-    precision (:func:`~cmsgen.analysis.rigid_split.exact_null`; dense only: a sparse K is
-    left to the checks, which refuse it), else as they are."""
-    if sp.issparse(stiffness):
-        return stiffness, structural
-    s = m_orthonormal(np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1), mass)
-    if not exact_null(stiffness, structural, s, precision):
-        return stiffness, structural
+    """K, D and the rigid-body motions: those of ``rigid`` that are rigid on their energies
+    (:func:`~cmsgen.analysis.rigid_energy.rigid_part`, as the direct solve and ``eig``
+    count them: a soft spring's direction is a flexible mode), K and D made exactly null on
+    them where they are null only to the data's precision (dense only: a sparse K is left to
+    the checks, which refuse it), else as they are."""
+    rigid, rounded = rigid_part(stiffness, structural, mass, rigid, precision)
+    if sp.issparse(stiffness) or not rounded:
+        return stiffness, structural, rigid
+    s = m_orthonormal(rigid, mass)
     ms = np.asarray(mass @ s)
 
     def project(x):
@@ -106,7 +111,7 @@ def _exact_null(stiffness, mass, structural, rigid: np.ndarray, precision: NullP
         y = np.asarray(x) + u @ g @ u.T
         return 0.5 * (y + y.T)
 
-    return project(stiffness), None if structural is None else project(structural)
+    return project(stiffness), None if structural is None else project(structural), rigid
 
 
 def _exact_rigid_block(lam: np.ndarray, p: np.ndarray, hz: np.ndarray, rigid: np.ndarray,

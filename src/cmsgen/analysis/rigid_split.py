@@ -20,28 +20,26 @@ A model read with limited digits (a free imported component of 7 significant dig
 K is null on the rigid-body motions only to the rounding of its values (‖K R‖ / ‖K‖ ‖R‖
 = 1.9e-3 on model D of the 7-digit imported frame, far above ``RIGID_NULL``), yet the
 motions are rigid — ``eig`` counts them so, their energy within the bound its digits resolve
-as zero (:func:`~cmsgen.synthesis.solve.eigen_roundoff`). :func:`exact_null` accepts them
-on that bound (:class:`NullPrecision`), and :func:`null_correction` makes K and D exactly
-null on them, ``Pᵀ X P`` with P = I − S Sᵀ M (the exact-null coordinates of
-:func:`rigid_coordinates`, as a rank-2r update): a change of X within its rounding.
+as zero (:func:`~cmsgen.synthesis.solve.eigen_roundoff`).
+:func:`~cmsgen.analysis.rigid_energy.rigid_part` accepts them on that bound (on their
+energies, not on this residual), and :func:`null_correction` makes K and D exactly null on
+them, ``Pᵀ X P`` with P = I − S Sᵀ M (the exact-null coordinates of :func:`rigid_coordinates`,
+as a rank-2r update): a change of X within its rounding.
 """
 
 from __future__ import annotations
 
 import warnings
-from collections.abc import Callable
-from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from cmsgen.analysis.zero_modes import RIGID_HZ, zero_bounds
 from cmsgen.errors import ModelError, NumericalWarning
 
-__all__ = ["RIGID_NULL", "NullPrecision", "bordered", "exact_null", "m_orthonormal",
-           "null_correction", "null_residual", "rigid_coordinates", "rigid_split"]
+__all__ = ["RIGID_NULL", "bordered", "m_orthonormal", "null_correction", "null_residual",
+           "rigid_coordinates", "rigid_split"]
 
 #: ‖X S‖ ≤ RIGID_NULL ‖X‖ ‖S‖ (X = K, D, C): the rigid-body motions S are null vectors of X.
 RIGID_NULL = 1e-8
@@ -156,77 +154,6 @@ def rigid_coordinates(stiffness: np.ndarray, mass: np.ndarray, structural: np.nd
     mt[r:, :r] = 0.0
     ct = congruent(viscous, False)
     return kt, mt, dt, ct, t.T @ force, np.asarray(outputs @ t)
-
-
-class NullPrecision(NamedTuple):
-    """What a model's data resolve as zero energy on its rigid-body motions.
-
-    Attributes
-    ----------
-    bound : callable
-        Φ (n, k), M-normalised → η (k,) rad²/s²: the energy φᵀ K φ each may have and still
-        be a zero-energy mode (``eig``'s bound, :func:`~cmsgen.synthesis.solve.eigen_roundoff`:
-        round-off and the digits of imported data).
-    loss : float
-        The largest structural loss factor g of the model (D = Σ g_j K_j: its energy on a
-        rigid motion at most g times K's).
-    """
-
-    bound: Callable[[np.ndarray], np.ndarray]
-    loss: float = 0.0
-
-
-def exact_null(stiffness, structural, s: np.ndarray, precision: NullPrecision) -> bool:
-    """Whether K and D must be made null on the M-orthonormal rigid-body motions ``s`` (n, r)
-    (:func:`null_correction`): False when they are null to ``RIGID_NULL`` already; True when
-    only to the data's precision — the Rayleigh–Ritz values θ of K on span(S) within
-    max((2π·RIGID_HZ)², η) (``precision.bound``, as ``eig`` counts a zero-energy mode), those
-    of D within g (``precision.loss``) times that.
-
-    Raises :class:`~cmsgen.errors.ModelError` when not even to the precision: the motions
-    are not rigid (a spring to ground, however soft, above the bound).
-
-    Examples
-    --------
-    A free pair of unit masses whose spring was written with 3 digits, the rigid motion's
-    energy 5e-4 within a bound of 1e-3:
-
-    >>> k = np.array([[1.0, -1.0005], [-1.0005, 1.0]]); s = np.ones((2, 1)) / np.sqrt(2)
-    >>> exact_null(k, None, s, NullPrecision(lambda v: np.full(v.shape[1], 1e-3)))
-    True
-    >>> exact_null(k, None, s, NullPrecision(lambda v: np.full(v.shape[1], 1e-4)))
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.ModelError: the rigid-body motions are not null vectors of the stiffness: \
-its energy on them reaches -0.0005 (‖X r‖ / ‖X‖ ‖r‖ = 2.50e-04 > 1e-08), above the 0.0001 \
-its data resolve as zero: they are not rigid
-    """
-    mats = [("stiffness", stiffness, 1.0), ("structural damping", structural, precision.loss)]
-    res = [0.0 if x is None else null_residual(x, s) for _, x, _ in mats]
-    if max(res) <= RIGID_NULL:
-        return False
-    theta, c = np.linalg.eigh(_congruent(stiffness, s))
-    allowed = zero_bounds(theta, RIGID_HZ, precision.bound(s @ c))
-    for (name, x, scale), r in zip(mats, res, strict=True):
-        if r <= RIGID_NULL:
-            continue
-        if x is stiffness:                    # each Ritz value within its vector's bound
-            energy, limit = theta, allowed
-        else:                                 # D's, within g times K's largest
-            energy = np.linalg.eigvalsh(_congruent(x, s))
-            limit = np.full(energy.shape, scale * float(allowed.max()))
-        worst = int(np.argmax(np.abs(energy) - limit))
-        if abs(energy[worst]) > limit[worst]:
-            raise ModelError(f"the rigid-body motions are not null vectors of the {name}: its "
-                             f"energy on them reaches {energy[worst]:.3g} (‖X r‖ / ‖X‖ ‖r‖ = "
-                             f"{r:.2e} > {RIGID_NULL:g}), above the {limit[worst]:.3g} its "
-                             "data resolve as zero: they are not rigid")
-    return True
-
-
-def _congruent(x, s: np.ndarray) -> np.ndarray:
-    y = s.T @ np.asarray(x @ s)
-    return 0.5 * (y + y.T)
 
 
 def null_correction(x, ms: np.ndarray, s: np.ndarray, shift: complex = 0.0

@@ -13,7 +13,7 @@ import scipy.sparse.linalg as spla
 
 from cmsgen.analysis.frf import QUANTITIES, frf_direct
 from cmsgen.analysis.modal_frf import frf_modal
-from cmsgen.analysis.rigid_split import NullPrecision
+from cmsgen.analysis.rigid_energy import NullPrecision
 from cmsgen.analysis.zero_modes import roundoff
 from cmsgen.api.arguments import check_load, count, names, number
 from cmsgen.api.common import _check_modes, _round, _structure, _with_sets
@@ -201,9 +201,11 @@ def _frf(structure: Structure, loads: Sequence[Load], outs: tuple[DofAddress, ..
           "runner": run}
     rigid = rigid_columns(model)[0] if model.n_rigid else None
     # what eig resolves as zero energy (round-off, an imported file's digits): the rigid
-    # motions of a free 7-digit component are null in K only to that
+    # motions of a free 7-digit component are null in K only to that; above it they are not
+    # rigid (a soft spring to ground), as eig counts them
     loss = max(structure.component_of(i).damping.structural for i in structure.instances)
-    precision = NullPrecision(lambda v: eigen_roundoff(model, v), loss)
+    precision = NullPrecision(lambda v: eigen_roundoff(model, v), loss,
+                              lambda v: eigen_roundoff(model, v, data=False))
     values = (frf_direct(model.stiffness, model.mass, q, c, freq, rigid=rigid,
                          precision=precision, **kw)
               if modal is None

@@ -206,7 +206,8 @@ def _singular_mass(mass: np.ndarray) -> bool:
     return bool(w[0] <= tol * w[-1])
 
 
-def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
+def eigen_roundoff(model: ReducedModel, vectors: np.ndarray, data: bool = True
+                   ) -> np.ndarray:
     """η_k (k,): what the energy x_kᵀ K x_k of mass-normalised vectors (n_q, k) may be in
     floating point — the larger of the round-off of the product with K as assembled
     (:func:`~cmsgen.analysis.zero_modes.roundoff`) and that of forming K from the components,
@@ -216,7 +217,8 @@ def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
     which grows with ‖K_j‖ of the FE models: a stiff or fine component's rigid-body rows
     carry round-off far above ε ‖K‖ of the low-order model; and at least the largest λ_d of
     the components (:attr:`~cmsgen.synthesis.blocks.InstanceBlocks.zero_bound`), to which an
-    imported component's own digits resolve its zero-energy modes.
+    imported component's own digits resolve its zero-energy modes (``data``; without it the
+    round-off alone, what an exactly null vector's energy may be).
 
     Examples
     --------
@@ -234,9 +236,9 @@ def eigen_roundoff(model: ReducedModel, vectors: np.ndarray) -> np.ndarray:
         if b.stiffness_abs is not None:
             e = np.abs(model.expansion[inst])
             s += e.T @ b.stiffness_abs @ e
-    data = max((b.zero_bound for b in model.blocks.values()), default=0.0)
+    zero = max((b.zero_bound for b in model.blocks.values()), default=0.0) if data else 0.0
     return np.maximum(np.maximum(roundoff(model.stiffness, vectors), roundoff(s, vectors)),
-                      data)
+                      zero)
 
 
 @small_dense()
