@@ -168,29 +168,29 @@ def test_rigid_body_response_is_split_off_exactly(f_hz, sparse):
 
 @pytest.mark.parametrize(("case", "rigid", "viscous", "expect"), [
     pytest.param("not-rigid", np.array([[1.0], [0.0]]), None, ModelError, id="not-null-of-K"),
-    pytest.param("damped", np.ones((2, 1)), np.array([[1.0, 0.0], [0.0, 0.0]]), UserWarning,
+    pytest.param("damped", np.ones((2, 1)), np.array([[1.0, 0.0], [0.0, 0.0]]), None,
                  id="damped-rigid-motion"),
 ])
 def test_rigid_split_refused(case, rigid, viscous, expect):
     """Motions that K does not annihilate are an error; motions a damper acts on are not
-    split off: sparse, solved whole with a warning that the low-frequency response carries
-    round-off; dense, solved whole in the coordinates [S N] (analysis.damped_rigid), without
-    one, the whole solve's answer where that is resolved (0.1 Hz)."""
+    split off: solved whole, dense in the coordinates [S N] (analysis.rigid_split), sparse in
+    (w, y) with q = w + S y (held_extension; it was the whole sparse solve, with a warning
+    that the low-frequency response carries round-off), without a warning: the whole solve's
+    answer where that is resolved (0.1 Hz)."""
     k, m = _free_pair(1.0)
     args = (k, m, np.array([1.0 + 0j, 0]), np.eye(2), np.array([0.1]))
     if expect is ModelError:
         with pytest.raises(ModelError, match="not null vectors of the stiffness"):
             frf_direct(*args, viscous=viscous, rigid=rigid)
         return
-    sparse_args = (sp.csr_matrix(k), sp.csr_matrix(m), *args[2:])
-    with pytest.warns(UserWarning, match="not split off"):
-        out = frf_direct(*sparse_args, viscous=sp.csr_matrix(viscous), rigid=rigid)
-    np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=1e-12)
     import warnings
 
+    sparse_args = (sp.csr_matrix(k), sp.csr_matrix(m), *args[2:])
     with warnings.catch_warnings():
         warnings.simplefilter("error")
+        out = frf_direct(*sparse_args, viscous=sp.csr_matrix(viscous), rigid=rigid)
         dense = frf_direct(*args, viscous=viscous, rigid=rigid)
+    np.testing.assert_allclose(out, frf_direct(*args, viscous=viscous), rtol=1e-12)
     np.testing.assert_allclose(dense, frf_direct(*args, viscous=viscous), rtol=1e-12)
 
 

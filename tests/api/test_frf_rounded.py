@@ -20,6 +20,7 @@ flexible response only, the rigid one being split off exactly). That bound is �
 from __future__ import annotations
 
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -166,18 +167,20 @@ def test_five_digits_compare_fe_checks_resonance_with_the_data_bound(tmp_path):
 
 def test_a_damper_to_ground_on_the_seven_digit_frame(tmp_path):
     """A damper to ground (uz of node 12, c = 50) holds the rigid-body motions: model D is
-    solved whole in exact-null coordinates, the sparse global FE whole with K and D made
-    null on them (bordered). At 1e-4 Hz the FE values were 0.9999 off model D's (K's rounding,
-    ±1 rad²/s² on the rigid motions, over ω² = 4e-7); now 3.5e-7 (uz) and 2e-5 (rx) of each
-    response's largest, within the 1e-3 the 17-digit file's own sparse whole solve needs
-    (its round-off along the rigid motions ∝ 1/ω²: 6.7e-4 on rx)."""
+    solved whole in exact-null coordinates, the sparse global FE with K and D made null on
+    them and their block formed exactly (analysis.rigid_split.held_extension). At 1e-4 Hz the
+    FE values were 0.9999 off model D's (K's rounding, ±1 rad²/s² on the rigid motions, over
+    ω² = 4e-7), then, solved whole with K and D made null, 3.5e-7 (uz) and 2e-5 (rx) of each
+    response's largest (K's round-off along them over ω²: 6.7e-4 on rx of the 17-digit file);
+    now 3.3e-16 and 2.1e-12, without the warning that they are not split off."""
     path = rounded_box_frame(tmp_path / "d7", 7, G)
     path.write_text(path.read_text().replace(
         f"structural = {G} }}",
         f'structural = {G}, dampers = [{{ node_a = 12, dof = "uz", c = 50.0 }}] }}'))
-    with pytest.warns(NumericalWarning, match="not null vectors of the viscous damping"):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", NumericalWarning)
         got = frf(path, FORCES[:1], ["f:12:uz", "f:1:rx"], 1e-4, 300.0, 4, compare_fe=True)
         modal = frf(path, FORCES[:1], ["f:12:uz", "f:1:rx"], 1e-4, 300.0, 4, modal=72)
     scale = np.abs(got.values).max(axis=1, keepdims=True)
     assert np.all(np.abs(modal.values - got.values) <= 1e-12 * scale)
-    assert np.all(np.abs(got.fe_values - got.values) <= 1e-3 * scale)
+    assert np.all(np.abs(got.fe_values - got.values) <= 1e-10 * scale)

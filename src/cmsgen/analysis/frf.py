@@ -26,7 +26,8 @@ With ``precision`` the motions are rigid on their energies, as ``eig`` counts th
 (:func:`~cmsgen.analysis.rigid_energy.rigid_part`: a soft spring's direction is left to the
 solve); data of limited digits (a free 7-digit imported component) leave K and D null on S
 only to their rounding, and they are made exactly null, Pᵀ X P, by a rank-2r update
-(:func:`~cmsgen.analysis.rigid_split.null_correction`, bordered when sparse).
+(:func:`~cmsgen.analysis.rigid_split.null_correction`, bordered when sparse). Motions a
+damper holds (C S ≠ 0) are solved whole with their block exact (:mod:`~.rigid_split`).
 
 Outputs are ``y = c q`` (displacement), ``iω y`` (velocity) or ``−ω² y`` (acceleration).
 Sparse systems (global FE) are factorised once per frequency by SuperLU in symmetric mode
@@ -53,6 +54,7 @@ from cmsgen.analysis.rigid_split import (
     RIGID_NULL,
     _norm,
     bordered,
+    held_extension,
     m_orthonormal,
     null_correction,
     null_residual,
@@ -249,20 +251,20 @@ def frf_direct(stiffness, mass, force: np.ndarray, outputs, freq_hz: np.ndarray,
     if r is not None and r.size:
         if np.any(omega == 0.0):
             raise ModelError("0 Hz: the response of the rigid-body modes is unbounded")
-        s_m = m_orthonormal(r, mass) if rounded else None
         k_chk, d_chk = (None, None) if rounded else (stiffness, structural)
-        if not sp.issparse(stiffness) and null_residual(c, r) > RIGID_NULL:
-            # a damper holds them: solved whole in the coordinates [S N], exactly
-            s_r = rigid_split(k_chk, mass, d_chk, None, r)
-            stiffness, mass, d, c, force, outputs = rigid_coordinates(
-                stiffness, mass, d, c, force, outputs.toarray() if sp.issparse(outputs)
-                else outputs, s_r)
-            s_r = None
+        if null_residual(c, r) > RIGID_NULL:
+            # a damper holds them: solved whole in coordinates where their block is exact
+            s_h = rigid_split(k_chk, mass, d_chk, None, r)
+            if sp.issparse(stiffness):                    # (w, border, y): K, D made null
+                stiffness, mass, d, c, force, outputs = held_extension(
+                    stiffness, mass, d, c, force, outputs, s_h,
+                    (1 + 1j) * _norm(stiffness) / max(_norm(mass), 1e-300))
+            else:                                         # the coordinates [S N]
+                stiffness, mass, d, c, force, outputs = rigid_coordinates(
+                    stiffness, mass, d, c, force, outputs.toarray() if sp.issparse(outputs)
+                    else outputs, s_h)
         else:
             s_r = rigid_split(k_chk, mass, d_chk, viscous, r)
-            if s_r is None and rounded:     # a damper holds them, sparse: K, D made null
-                border = bordered(*null_correction(stiffness + 1j * d,
-                                                   np.asarray(mass @ s_m), s_m))
     if s_r is not None:
         ms = np.asarray(mass @ s_r)                       # M S (n, r)
         cs = np.asarray(outputs @ s_r)                    # c S (p, r)

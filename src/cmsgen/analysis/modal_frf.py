@@ -163,8 +163,8 @@ def _lowest_modes(stiffness, mass, wanted: int, least: int
 def _rigid_free(x, p: np.ndarray, rigid: np.ndarray) -> np.ndarray:
     """Pᵀ X P (k, k) with the rows and columns of the ``rigid`` modes set to 0 when X is null
     on them (‖X φ_r‖ ≤ RIGID_NULL ‖X‖ ‖φ_r‖, the test of :func:`~cmsgen.analysis.frf.rigid_split`:
-    those entries are round-off), else as it is (a damper on a rigid-body motion:
-    :func:`~cmsgen.analysis.frf.rigid_split` warns and the modal solve is whole)."""
+    those entries are round-off), else as it is (a damper on a rigid-body motion: the modal
+    solve is whole, in :func:`~cmsgen.analysis.rigid_split.rigid_coordinates`)."""
     x_m = np.asarray(p.T @ np.asarray(x @ p), dtype=float)
     if not rigid.any() or null_residual(x, p[:, rigid]) > RIGID_NULL:
         return x_m

@@ -1,7 +1,7 @@
 """The rigid-body motions of a frequency solve: null vectors of K, D and C, split off exactly
 (:func:`rigid_split`, :func:`~cmsgen.analysis.frf.frf_direct`), or, where a damper holds them
 (C S ≠ 0), kept in the solve in coordinates where their block is formed exactly
-(:func:`rigid_coordinates`).
+(:func:`rigid_coordinates`; sparse, :func:`held_extension`).
 
 A dense model whose rigid-body motions a damper holds: with S (n, r) the M-orthonormal
 rigid-body motions (K S = D S = 0, C S ≠ 0: a damper to ground on a free structure, a damped
@@ -14,7 +14,19 @@ complement of S, Sᵀ M N = 0), q = T y:
 
     Tᵀ (K + i D + iω C − ω² M) T y = Tᵀ Q,     Sᵀ K = Sᵀ D = 0 exactly, Sᵀ M S = I,
 
-so that the rigid block holds iω Sᵀ C S − ω² I only, formed without cancellation.
+so that the rigid block holds iω Sᵀ C S − ω² I only, formed without cancellation. A sparse
+model (the global FE) keeps its pattern with q = w + S y, Sᵀ M w = 0 (y = Sᵀ M q), and
+X = K + i D made exactly null on S (X̃ = Pᵀ X P, :func:`null_correction`):
+
+    [ X̃ + σ M S Sᵀ M + iω C − ω² M    (iω C − ω² M) S   ] [w]   [ Q  ]
+    [ Sᵀ (iω C − ω² M)                iω Sᵀ C S − ω² I  ] [y] = [SᵀQ ]
+
+(its Sᵀ-projected first row less the second gives σ Sᵀ M w = 0, so q = w + S y solves
+(X̃ + iω C − ω² M) q = Q), the rank-2r update of X̃ + σ M S Sᵀ M bordered
+(:func:`held_extension`). Solved whole instead, K's round-off along S divided by ω² is the
+answer where the exact one is small: a joint rotation about a free axis whose torque no
+hinge passes (the 17-digit frame's arm spinning between collinear free axes, exactly 0) was
+−1.7e-6 rad at 0.05 Hz next to 0.39 rad elsewhere.
 
 A model read with limited digits (a free imported component of 7 significant digits): its
 K is null on the rigid-body motions only to the rounding of its values (‖K R‖ / ‖K‖ ‖R‖
@@ -38,8 +50,8 @@ import scipy.sparse.linalg as spla
 
 from cmsgen.errors import ModelError, NumericalWarning
 
-__all__ = ["RIGID_NULL", "bordered", "m_orthonormal", "null_correction", "null_residual",
-           "rigid_coordinates", "rigid_split"]
+__all__ = ["RIGID_NULL", "bordered", "held_extension", "m_orthonormal", "null_correction",
+           "null_residual", "rigid_coordinates", "rigid_split"]
 
 #: ‖X S‖ ≤ RIGID_NULL ‖X‖ ‖S‖ (X = K, D, C): the rigid-body motions S are null vectors of X.
 RIGID_NULL = 1e-8
@@ -197,3 +209,46 @@ def bordered(u: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     corner[:r, r:] = corner[r:, :r] = np.eye(r)
     corner[r:, r:] = g[:r, :r]
     return u, corner
+
+
+def held_extension(stiffness, mass, structural, viscous, force: np.ndarray, outputs,
+                   s: np.ndarray, sigma: complex) -> tuple:
+    """K, M, D, C, Q and the output rows (sparse, n + 3r) of the module docstring's system
+    in (w, the 2r border of the update, y) for M-orthonormal rigid-body motions ``s`` (n, r)
+    that a damper holds; K + iD made exactly null on them (its S part set to 0) and shifted by
+    ``sigma`` M S Sᵀ M. The response is the solve's output, nothing added.
+
+    Examples
+    --------
+    The free pair on a unit spring with a damper to ground: the whole dense solve.
+
+    >>> k, m, c = np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(2), np.diag([1.0, 0.0])
+    >>> x = held_extension(sp.csr_matrix(k), sp.csr_matrix(m), sp.csr_matrix((2, 2)),
+    ...                    sp.csr_matrix(c), np.array([1.0, 0j]), np.eye(2),
+    ...                    np.ones((2, 1)) / np.sqrt(2), 1.0 + 1j)
+    >>> w = 0.5
+    >>> z = (x[0] + 1j * x[2] + 1j * w * x[3] - w * w * x[1]).toarray()
+    >>> got = x[5] @ np.linalg.solve(z, x[4])
+    >>> bool(np.allclose(got, np.linalg.solve(k + 1j * w * c - w * w * m, [1.0, 0])))
+    True
+    """
+    n, r = s.shape
+    ms, cs = np.asarray(mass @ s), np.asarray(viscous @ s)
+    border, corner = bordered(*null_correction(stiffness + 1j * structural, ms, s, sigma))
+    z2, zr = sp.csr_matrix((2 * r, 2 * r)), sp.csr_matrix((2 * r, r))
+    b = sp.csr_matrix(border)
+    k = sp.bmat([[stiffness, b, None], [b.T, sp.csr_matrix(corner), None],
+                 [None, None, sp.csr_matrix((r, r))]], format="csr")
+
+    def coupled(x, xs, corner_block):      # [[X, 0, X S], [0, 0, 0], [Sᵀ X, 0, corner]]
+        xs = sp.csr_matrix(xs)
+        return sp.bmat([[x, sp.csr_matrix((n, 2 * r)), xs], [None, z2, zr],
+                        [xs.T, zr.T, sp.csr_matrix(corner_block)]], format="csr")
+
+    m = coupled(mass, ms, np.eye(r))
+    c = coupled(viscous, cs, 0.5 * (s.T @ cs + (s.T @ cs).T))
+    d = sp.block_diag([structural, sp.csr_matrix((3 * r, 3 * r))], format="csr")
+    f = np.concatenate([force, np.zeros(2 * r), s.T @ force])
+    out = sp.hstack([sp.csr_matrix(outputs), sp.csr_matrix((outputs.shape[0], 2 * r)),
+                     sp.csr_matrix(outputs @ s)], format="csr")
+    return k, m, d, c, f, out
