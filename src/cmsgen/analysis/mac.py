@@ -100,6 +100,16 @@ def _orthonormal(a: np.ndarray, weight) -> np.ndarray:
     return a @ (v / np.sqrt(np.clip(w, np.finfo(float).tiny, None)))
 
 
+def _group_span(x: np.ndarray, members: np.ndarray, weight, weighted: bool):
+    """(slice of the group's columns, its orthonormal basis Q, or W Q if ``weighted``): the
+    factors :func:`subspace_mac` computes of the group's columns."""
+    cols = np.flatnonzero(members)
+    q = _orthonormal(x[:, members], weight)
+    if weighted and weight is not None:
+        q = weight @ q
+    return slice(cols[0], cols[-1] + 1), q
+
+
 def subspace_mac(a: np.ndarray, b: np.ndarray, weight=None) -> float:
     """Mean squared cosine of the principal angles between span(a) and span(b) (module
     docstring); the MAC when both have one column.
@@ -145,11 +155,17 @@ def pair_modes(a: np.ndarray, freq_a: np.ndarray, b: np.ndarray, freq_b: np.ndar
     ga, gb = group_repeated(freq_a, rtol), group_repeated(freq_b, rtol)
     check_shape("a", a, (None, ga.size))
     check_shape("b", b, (a.shape[0], gb.size))
+    # subspace_mac of every pair of groups, each group's basis orthonormalised once (not once
+    # per pair: thousands of modes kept made that quadratic number of QRs the whole cost);
+    # the labels are consecutive, so a group is a slice
     groups = np.zeros((ga.size, gb.size))
-    for i in np.unique(ga):
-        for j in np.unique(gb):
-            groups[np.ix_(ga == i, gb == j)] = subspace_mac(a[:, ga == i], b[:, gb == j],
-                                                            weight)
+    spans_a = [_group_span(a, ga == i, weight, False) for i in np.unique(ga)]
+    spans_b = [_group_span(b, gb == j, weight, True) for j in np.unique(gb)]
+    for rows, qa in spans_a:
+        qah = qa.conj().T
+        for cols, wqb in spans_b:
+            r = min(qa.shape[1], wqb.shape[1])
+            groups[rows, cols] = float(min(1.0, np.sum(np.abs(qah @ wqb) ** 2) / r))
     idx, _ = pair_by_mac(groups + 1e-9 * mac(a, b, weight))
     val = np.where(idx >= 0, groups[np.arange(ga.size), np.maximum(idx, 0)], 0.0)
     return idx, val
