@@ -201,10 +201,14 @@ def test_cli_json(generated, tmp_path, capsys):
 
 @pytest.fixture(scope="module")
 def driven(tmp_path_factory):
-    """Beam b1 on a free axis x and a driven axis z (prescribed θ(t))."""
+    """Beam b1 on a free axis x and a driven axis z (prescribed θ(t)), b keeping 4 of its
+    fixed-interface modes (not the default 12): a driven structure is built without cmsgen's
+    C kernels, so its generated C (compiled at -O2) grows steeply with the coordinates, and
+    nothing checked here depends on how many elastic modes b has (11 coordinates, not 19)."""
     tmp = tmp_path_factory.mktemp("cgd")
     path = tmp / "driven.toml"
-    path.write_text(two_beam_toml(free_axes='["x"]').replace(
+    b_modes = '[component.b.modes]\nset = "fixed"\nnormal = 4\n'
+    path.write_text(two_beam_toml(free_axes='["x"]', extra=b_modes).replace(
         'free_axes = ["x"]', 'free_axes = ["x"]\ndriven_axes = ["z"]'))
     argv = ["codegen", str(path), "-o", str(tmp / "gen"), "--input", "b1:11:uz",
             "--input", "b1:x", "--output", "b1:11:uz:acceleration"]
