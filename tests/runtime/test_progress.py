@@ -11,6 +11,7 @@ import struct
 import subprocess
 import sys
 import termios
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -60,14 +61,17 @@ def _besides_warnings(err: str) -> list[str]:
     (FRF, ("component reductions", "global FE assembly", "FE frequencies")),
 ], ids=["sweep", "frf"])
 def test_progress_on_a_terminal_only(args, shown):
-    code, out, err = _run(args, tty=True)
+    # the three runs are independent processes: started together, checked in turn
+    cases = ((args, True), ([*args, "--quiet"], True), (args, False))
+    with ThreadPoolExecutor(len(cases)) as pool:
+        runs = [pool.submit(_run, a, tty) for a, tty in cases]
+        (code, out, err), (code_q, out_q, err_q), (code_p, out_p, err_p) = \
+            [r.result() for r in runs]
     assert code == 0, err
     assert all(s in err for s in shown), err
-    code, out_q, err_q = _run([*args, "--quiet"], tty=True)
-    assert code == 0 and _besides_warnings(err_q) == []
+    assert code_q == 0 and _besides_warnings(err_q) == []
     assert _results(out_q) == _results(out)      # the display does not change the results
-    code, out_p, err_p = _run(args, tty=False)
-    assert code == 0 and _besides_warnings(err_p) == [] and _results(out_p) == _results(out)
+    assert code_p == 0 and _besides_warnings(err_p) == [] and _results(out_p) == _results(out)
 
 
 def _results(stdout: str) -> dict:
