@@ -217,12 +217,18 @@ def test_generated_library_runs_clean_under_sanitizers(tree_library, tree_functi
     for f in lib.directory.iterdir():
         if f.suffix in (".c", ".h"):
             shutil.copyfile(f, tmp_path / f.name)
-    sources = sorted(str(p) for p in tmp_path.glob("*.c") if p.name != "probe.c")
+    sources = sorted(p for p in tmp_path.glob("*.c") if p.name != "probe.c")
     so = tmp_path / "libsan.so"
-    subprocess.run(["cc", *flags, "-fPIC", "-shared", *sources, "-o", str(so), "-lm"],
-                   check=True)
     exe = tmp_path / "driver"
-    subprocess.run(["cc", *flags, str(DRIVER), "-o", str(exe), "-ldl"], check=True)
+    # every translation unit and the driver compiled at once (as cmsgen's compile_sources
+    # does), then the objects linked: the same flags and the same code as one cc command
+    objects = [tmp_path / f"{k}_{p.stem}.o" for k, p in enumerate(sources)]
+    compiles = [subprocess.Popen(["cc", *flags, "-fPIC", "-c", str(p), "-o", str(o)])
+                for p, o in zip(sources, objects, strict=True)]
+    compiles.append(subprocess.Popen(["cc", *flags, str(DRIVER), "-o", str(exe), "-ldl"]))
+    assert [c.wait() for c in compiles] == [0] * len(compiles)
+    subprocess.run(["cc", *flags, "-fPIC", "-shared", *map(str, objects), "-o", str(so),
+                    "-lm"], check=True)
     n = model.n_q
     rng = np.random.default_rng(6)
     x = np.r_[0.4 * rng.normal(size=n), rng.normal(size=n)]
