@@ -6,6 +6,7 @@ import json
 import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -57,6 +58,7 @@ def _compare(a, b, cutoff: float, where: str = "") -> None:
 
 @pytest.mark.parametrize("argv", [c[1] for c in COMMANDS], ids=[c[0] for c in COMMANDS])
 def test_json_does_not_depend_on_the_thread_count(argv):
-    one, two = _run(argv, 1), _run(argv, 2)
+    with ThreadPoolExecutor(2) as pool:          # two independent processes, run together
+        one, two = pool.map(_run, [argv, argv], [1, 2])
     _compare(one, two, one["rigid_cutoff_hz"])
     assert np.all(np.diff(one["fe_hz"]) >= 0)
