@@ -159,7 +159,11 @@ def test_thirty_modes_within_a_third_of_a_percent(capsys, tmp_path, case) -> Non
 
 
 def test_a_rotation_of_a_solid_node_is_refused(capsys, case) -> None:
+    # the structure with 30 normal modes a component, not every mode: the refusal is of the
+    # address, whatever the reductions kept (every mode of the solid is a dense solve)
     path, face, _ = case
+    path = path.with_name("s30_refused.toml")
+    path.write_text(_toml(face, "30"))
     node = int(np.setdiff1d(np.arange(1, 322), face)[0])
     code = main(["frf", str(path), "--force", f"beam:{node}:rx", "--response",
                  f"beam:{node}:ux", "--fmin", "1", "--fmax", "2", "--points", "2"])
