@@ -51,6 +51,33 @@ free_axes = {free_axes}
 """
 
 
+def small_tree_toml(b_normal: int = 1, joint: str = 'free_axes = ["x"]\ndriven_axes = ["z"]'
+                    ) -> str:
+    """A clamped 4-element beam ``a`` (2 fixed-interface modes) with a 3-element beam ``b1``
+    (``b_normal`` modes) at its tip node 5, turned 90° about z, its joint axes ``joint``."""
+    return f"""
+name = "small"
+root = "a"
+{BEAM_LIB}
+[component.a]
+fe = {{ generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "fixed", normal = 2 }}
+[component.b]
+fe = {{ generator = "beam", length = 1.0, elements = 3, material = "al", section = "tube" }}
+modes = {{ set = "fixed", normal = {b_normal} }}
+[boundary]
+clamped = [1]
+[[attach]]
+name = "b1"
+component = "b"
+parent = "a"
+parent_node = 5
+node = 1
+orientation = {{ sequence = "zyx", angles = [90, 0, 0] }}
+{joint}
+"""
+
+
 def beam_tree_toml(root_set: str = "constraint", child_set: str = "free",
                    free_axes: str = "[]", clamped: bool = False, normal: str = '"all"',
                    dampers: str = "", *, child_normal: str | None = None,
@@ -211,4 +238,38 @@ def rounded_box_frame(folder: Path, digits: int, structural: float = 0.0) -> Pat
     path.write_text('name = "s"\nroot = "f"\n[component.f]\nfe = { stiffness = "K.mtx", '
                     'mass = "M.mtx", nodes = "n.csv" }\nmodes = { set = "free", normal = '
                     f'"all" }}\ndamping = {{ structural = {structural} }}\n')
+    return path
+
+
+#: A damped beam ``arm`` (6 elements, 4 fixed-interface modes, a damper between its nodes 3 and
+#: 7 on uy) on node 12 of :func:`rounded_box_frame`'s ``f``, free about its own axis x.
+DAMPED_ARM = """
+[material.al]
+E = 7.0e10
+rho = 2700.0
+nu = 0.3
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.05
+thickness = 0.002
+[component.arm]
+fe = { generator = "beam", length = 1.5, elements = 6, material = "al", section = "tube" }
+modes = { set = "fixed", normal = 4 }
+damping = { structural = 0.05, dampers = [{ node_a = 3, node_b = 7, dof = "uy", c = 30.0 }] }
+[[attach]]
+name = "arm"
+component = "arm"
+parent = "f"
+parent_node = 12
+node = 1
+orientation = { sequence = "zyx", angles = [0, -90, 0] }
+free_axes = ["x"]
+"""
+
+
+def with_damped_arm(path: Path, extra: str = "") -> Path:
+    """:func:`rounded_box_frame`'s structure file ``path`` with 20 of the frame's modes kept
+    and :data:`DAMPED_ARM` (and ``extra``) appended, written back."""
+    path.write_text(path.read_text().replace('normal = "all"', "normal = 20") + DAMPED_ARM
+                    + extra)
     return path

@@ -10,29 +10,9 @@ from cmsgen.cli.main import main
 from cmsgen.errors import InputError
 from cmsgen.model.loader import load_structure
 
-from structures import BEAM_LIB
+from structures import small_tree_toml
 
-TWO_BEAMS = f"""
-name = "two_beams"
-root = "a"
-{BEAM_LIB}
-[component.a]
-fe = {{ generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }}
-modes = {{ set = "fixed", normal = 2 }}
-[component.b]
-fe = {{ generator = "beam", length = 1.0, elements = 3, material = "al", section = "tube" }}
-modes = {{ set = "fixed", normal = 2 }}
-[boundary]
-clamped = [1]
-[[attach]]
-name = "b1"
-component = "b"
-parent = "a"
-parent_node = 5
-node = 1
-orientation = {{ sequence = "zyx", angles = [90, 0, 0] }}
-free_axes = ["x"]
-"""
+TWO_BEAMS = small_tree_toml(b_normal=2, joint='free_axes = ["x"]')
 
 
 @pytest.fixture

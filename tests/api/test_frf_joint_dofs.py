@@ -22,7 +22,7 @@ import pytest
 
 from cmsgen.api.frf import frf
 
-from structures import rounded_box_frame, two_beam_toml
+from structures import rounded_box_frame, two_beam_toml, with_damped_arm
 
 FORCES = ["a:6:uz", "b1:11:uy:2:30", "b1:6:rx"]
 DOFS = ("ux", "uy", "uz", "rx", "ry", "rz")
@@ -62,27 +62,8 @@ def test_a_joint_node_response_is_the_global_fe_one(responses, dof):
         np.abs(rep.values[k] - rep.fe_values[k]) / scale)
 
 
-ARMS = """
-[material.al]
-E = 7.0e10
-rho = 2700.0
-nu = 0.3
-[section.tube]
-type = "circular_tube"
-outer_diameter = 0.05
-thickness = 0.002
-[component.arm]
-fe = { generator = "beam", length = 1.5, elements = 6, material = "al", section = "tube" }
-modes = { set = "fixed", normal = 4 }
-damping = { structural = 0.05, dampers = [{ node_a = 3, node_b = 7, dof = "uy", c = 30.0 }] }
-[[attach]]
-name = "arm"
-component = "arm"
-parent = "f"
-parent_node = 12
-node = 1
-orientation = { sequence = "zyx", angles = [0, -90, 0] }
-free_axes = ["x"]
+#: A second damped arm on the first one's tip, free about y (along the first arm) and z.
+ARM2 = """
 [[attach]]
 name = "arm2"
 component = "arm"
@@ -100,7 +81,7 @@ def test_a_rotation_no_hinge_drives_is_zero_in_the_global_fe_too(tmp_path):
     0 at every frequency. At 0.05 Hz model D gave 1.1e-12 rad, the global FE −1.7e-6 rad
     (4e-6 of f:1:rx, 0.39 rad); now both within 1e-11 of f:1:rx (measured 2.9e-12)."""
     path = rounded_box_frame(tmp_path / "d17", 17, 0.02)
-    path.write_text(path.read_text().replace('normal = "all"', "normal = 20") + ARMS)
+    path = with_damped_arm(path, ARM2)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         rep = frf(path, ["f:1:uz", "arm:7:uy:2:45", "arm2:7:uz"], ["arm:1:rx", "f:1:rx"],

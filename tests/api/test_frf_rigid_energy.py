@@ -25,45 +25,16 @@ import scipy.sparse as sp
 from cmsgen.api import eig
 from cmsgen.api.frf import frf
 
-from structures import rounded_box_frame
+from structures import rounded_box_frame, with_damped_arm
 
 G = 0.02
 U7 = 5e-7                                   # ½ 10^(1−7): the 7-digit rounding
-ARM = """
-[material.al]
-E = 7.0e10
-rho = 2700.0
-nu = 0.3
-[section.tube]
-type = "circular_tube"
-outer_diameter = 0.05
-thickness = 0.002
-[component.arm]
-fe = { generator = "beam", length = 1.5, elements = 6, material = "al", section = "tube" }
-modes = { set = "fixed", normal = 4 }
-damping = { structural = 0.05, dampers = [{ node_a = 3, node_b = 7, dof = "uy", c = 30.0 }] }
-[[attach]]
-name = "arm"
-component = "arm"
-parent = "f"
-parent_node = 12
-node = 1
-orientation = { sequence = "zyx", angles = [0, -90, 0] }
-free_axes = ["x"]
-"""
-
-
-def _with_arm(path: Path) -> Path:
-    path.write_text(path.read_text().replace('normal = "all"', "normal = 20") + ARM)
-    return path
-
-
 def test_rounded_rigid_motions_held_by_a_damper_are_made_null_in_the_global_fe(tmp_path):
     """7 digits against 17, model D and global FE: within 4 u of the rounding (measured
     ≤ 2.7e-7); the global FE was 0.60 off at 0.05 Hz (0.114 for 0.283), 6 % at 0.525 Hz."""
     got = {}
     for digits in (17, 7):
-        path = _with_arm(rounded_box_frame(tmp_path / f"d{digits}", digits, G))
+        path = with_damped_arm(rounded_box_frame(tmp_path / f"d{digits}", digits, G))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")      # the damper: rigid response not split off
             got[digits] = frf(path, ["f:1:uz", "arm:7:uy:2:45"], ["f:12:uz", "f:1:rx"],

@@ -16,30 +16,9 @@ from cmsgen.symbolic.linear import eigen, linear_model, parse_at
 from cmsgen.synthesis import reduced_eigen, synthesise
 from roundoff import assert_same_matrix, clean_rigid, eigenvalue_bounds, roundoff
 
-from structures import BEAM_LIB, MODELS
+from structures import MODELS, small_tree_toml
 
-SMALL = f"""
-name = "small"
-root = "a"
-{BEAM_LIB}
-[component.a]
-fe = {{ generator = "beam", length = 2.0, elements = 4, material = "al", section = "tube" }}
-modes = {{ set = "fixed", normal = 2 }}
-[component.b]
-fe = {{ generator = "beam", length = 1.0, elements = 3, material = "al", section = "tube" }}
-modes = {{ set = "fixed", normal = 1 }}
-[boundary]
-clamped = [1]
-[[attach]]
-name = "b1"
-component = "b"
-parent = "a"
-parent_node = 5
-node = 1
-orientation = {{ sequence = "zyx", angles = [90, 0, 0] }}
-free_axes = ["x"]
-driven_axes = ["z"]
-"""
+SMALL = small_tree_toml()
 
 
 @pytest.fixture
