@@ -15,7 +15,35 @@ from scipy.sparse.csgraph import connected_components
 
 from cmsgen.fe.model import FEModel
 
-__all__ = ["connected_parts", "describe_parts", "name_nodes", "part_labels"]
+__all__ = ["connected_parts", "describe_parts", "edge_labels", "name_nodes", "node_edges",
+           "part_labels"]
+
+
+def node_edges(fe: FEModel) -> np.ndarray:
+    """The node pairs (e, 2) K couples, a < b, as rows of the node table.
+
+    Examples
+    --------
+    >>> k = sp.csr_matrix(np.kron(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(6)))
+    >>> node_edges(FEModel(k, sp.identity(12), np.array([4, 9]), np.zeros((2, 3)))).tolist()
+    [[0, 1]]
+    """
+    k = sp.coo_matrix(fe.stiffness)
+    a, b = k.row[k.data != 0] // 6, k.col[k.data != 0] // 6
+    pairs = np.column_stack([a, b])[a < b]
+    return np.unique(pairs, axis=0) if pairs.size else np.zeros((0, 2), dtype=np.int64)
+
+
+def edge_labels(n: int, edges: np.ndarray) -> np.ndarray:
+    """The connected component (n,) of each of ``n`` nodes joined by ``edges`` (e, 2).
+
+    Examples
+    --------
+    >>> edge_labels(4, np.array([[0, 2]])).tolist()
+    [0, 1, 0, 2]
+    """
+    graph = sp.csr_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
+    return connected_components(graph, directed=False)[1]
 
 
 def part_labels(fe: FEModel) -> np.ndarray:
@@ -28,12 +56,7 @@ def part_labels(fe: FEModel) -> np.ndarray:
     >>> part_labels(fe).tolist()
     [0, 1]
     """
-    n = fe.n_nodes
-    k = sp.coo_matrix(fe.stiffness)
-    nz = k.data != 0
-    rows, cols = k.row[nz] // 6, k.col[nz] // 6
-    graph = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
-    return connected_components(graph, directed=False)[1]
+    return edge_labels(fe.n_nodes, node_edges(fe))
 
 
 def connected_parts(fe: FEModel) -> list[np.ndarray]:

@@ -23,42 +23,21 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import connected_components
 
-from cmsgen.fe.connectivity import name_nodes
+from cmsgen.fe.connectivity import edge_labels, name_nodes, node_edges
 from cmsgen.fe.model import DOF_NAMES, FEModel
 
-__all__ = ["JUMP", "describe_hinges", "kinetic_share", "node_edges"]
+__all__ = ["JUMP", "describe_hinges", "kinetic_share"]
 
 #: J_ab / max J above which an edge is a jump (module docstring).
 JUMP = 1e-2
-
-
-def node_edges(fe: FEModel) -> np.ndarray:
-    """The node pairs (e, 2) K couples, a < b, as rows of the node table.
-
-    Examples
-    --------
-    >>> k = sp.csr_matrix(np.kron(np.array([[1.0, -1.0], [-1.0, 1.0]]), np.eye(6)))
-    >>> node_edges(FEModel(k, sp.identity(12), np.array([4, 9]), np.zeros((2, 3)))).tolist()
-    [[0, 1]]
-    """
-    k = sp.coo_matrix(fe.stiffness)
-    a, b = k.row[k.data != 0] // 6, k.col[k.data != 0] // 6
-    pairs = np.column_stack([a, b])[a < b]
-    return np.unique(pairs, axis=0) if pairs.size else np.zeros((0, 2), dtype=np.int64)
-
-
-def _components(n: int, edges: np.ndarray) -> np.ndarray:
-    graph = sp.csr_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(n, n))
-    return connected_components(graph, directed=False)[1]
 
 
 def _hinge_names(fe: FEModel, edges: np.ndarray, d: np.ndarray, most: int) -> str:
     """``node 6 (rz)``: each cluster of jump ``edges`` (e, 2) with their whitened relative
     rotations ``d`` (e, 3, q) (module docstring)."""
     n = fe.n_nodes
-    cluster = _components(n, edges)[edges[:, 0]]
+    cluster = edge_labels(n, edges)[edges[:, 0]]
     weight = np.bincount(edges.ravel(), np.repeat((d ** 2).sum(axis=(1, 2)), 2), minlength=n)
     ids, inverse = np.unique(cluster, return_inverse=True)
     axes_j = np.zeros((ids.size, 3, 3))
@@ -119,7 +98,7 @@ def describe_hinges(fe: FEModel, modes: np.ndarray, present: np.ndarray,
     d = _whitened(d)
     je = (d ** 2).sum(axis=(1, 2))
     cut = je > JUMP * je.max()
-    groups = _components(n, edges[~cut])
+    groups = edge_labels(n, edges[~cut])
     moved = np.isin(labels, labels[edges[cut, 0]]) & present.reshape(n, 6).any(axis=1)
     ids, size = np.unique(groups[moved], return_counts=True)
     ids = ids[np.argsort(-size, kind="stable")]
