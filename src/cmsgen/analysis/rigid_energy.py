@@ -26,7 +26,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from cmsgen.analysis.rigid_split import RIGID_NULL, m_orthonormal, null_residual
+from cmsgen.analysis.rigid_split import (
+    RIGID_NULL,
+    m_orthonormal,
+    null_residual,
+    symmetric_congruence,
+)
 from cmsgen.analysis.zero_modes import RIGID_HZ, roundoff, zero_bounds
 from cmsgen.errors import ModelError
 
@@ -66,11 +71,6 @@ class RigidPart(NamedTuple):
     rounded: bool
 
 
-def _congruent(x, s: np.ndarray) -> np.ndarray:
-    y = s.T @ np.asarray(x @ s)
-    return 0.5 * (y + y.T)
-
-
 def rigid_part(stiffness, structural, mass, rigid: np.ndarray, precision: NullPrecision
                ) -> RigidPart:
     """The rigid part of ``rigid`` (n, r) for K (``stiffness``) and D (``structural``,
@@ -95,7 +95,7 @@ def rigid_part(stiffness, structural, mass, rigid: np.ndarray, precision: NullPr
     """
     r = np.asarray(rigid, dtype=float).reshape(mass.shape[0], -1)
     s = m_orthonormal(r, mass)
-    theta, c = np.linalg.eigh(_congruent(stiffness, s))
+    theta, c = np.linalg.eigh(symmetric_congruence(stiffness, s))
     v = s @ c
     allowed = zero_bounds(theta, RIGID_HZ, precision.bound(v))
     worst = int(np.argmin(theta + allowed))
@@ -112,7 +112,7 @@ def rigid_part(stiffness, structural, mass, rigid: np.ndarray, precision: NullPr
     exact = roundoff(stiffness, v) if precision.exact is None else precision.exact(v)
     rounded = bool(np.any(np.abs(theta) > exact)) or null_residual(stiffness, r) > RIGID_NULL
     if structural is not None:
-        energy = np.linalg.eigvalsh(_congruent(structural, s))
+        energy = np.linalg.eigvalsh(symmetric_congruence(structural, s))
         null = roundoff(structural, v).max() + precision.loss * float(exact.max())
         limit = max(precision.loss * float(allowed.max()), null)
         if float(np.abs(energy).max()) > limit:

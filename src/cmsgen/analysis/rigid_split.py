@@ -51,7 +51,7 @@ import scipy.sparse.linalg as spla
 from cmsgen.errors import ModelError, NumericalWarning
 
 __all__ = ["RIGID_NULL", "bordered", "held_extension", "m_orthonormal", "null_correction",
-           "null_residual", "rigid_coordinates", "rigid_split"]
+           "null_residual", "rigid_coordinates", "rigid_split", "symmetric_congruence"]
 
 #: ‖X S‖ ≤ RIGID_NULL ‖X‖ ‖S‖ (X = K, D, C): the rigid-body motions S are null vectors of X.
 RIGID_NULL = 1e-8
@@ -111,6 +111,19 @@ def rigid_split(stiffness, mass, structural, viscous, rigid: np.ndarray
     return m_orthonormal(r, mass)
 
 
+def symmetric_congruence(x, t: np.ndarray) -> np.ndarray:
+    """Tᵀ X T (k, k) of a symmetric X (n, n; dense or sparse) and T (n, k), symmetrised
+    against round-off.
+
+    Examples
+    --------
+    >>> symmetric_congruence(np.diag([1.0, 3.0]), np.ones((2, 1))).tolist()
+    [[4.0]]
+    """
+    y = t.T @ np.asarray(x @ t)
+    return 0.5 * (y + y.T)
+
+
 def m_orthonormal(r: np.ndarray, mass) -> np.ndarray:
     """S = R L⁻ᵀ (n, k), Rᵀ M R = L Lᵀ: the columns of R made M-orthonormal (Sᵀ M S = I),
     spanning the same space.
@@ -152,8 +165,7 @@ def rigid_coordinates(stiffness: np.ndarray, mass: np.ndarray, structural: np.nd
     t = np.hstack([s, q_full[:, r:]])                   # Sᵀ M N = 0: N ⟂ M S
 
     def congruent(x, rigid_zero: bool) -> np.ndarray:
-        y = t.T @ np.asarray(x @ t)
-        y = 0.5 * (y + y.T)
+        y = symmetric_congruence(x, t)
         if rigid_zero:
             y[:r] = 0.0
             y[:, :r] = 0.0

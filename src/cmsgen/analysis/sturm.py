@@ -77,7 +77,7 @@ def inertia(a: sp.spmatrix | np.ndarray) -> tuple[int, int, int]:
     if method == METHODS[1]:
         return solvers.ldlt_inertia(a)
     if method == METHODS[0]:
-        dense = a.toarray() if sp.issparse(a) else np.asarray(a, dtype=float)
+        dense = _dense(a)
         low, d, perm = sla.ldl(dense)
         scale = np.einsum("ij,ij->i", np.abs(low), np.abs(low) @ np.abs(d))[perm]
         ev, tol = [], []
