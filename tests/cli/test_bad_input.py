@@ -924,7 +924,8 @@ CASES = [
     # ZeroDivisionError in cost: exit 1)
     *(C(f"no-coordinates-{'-'.join(a for a in argv[:3] if a != S)}", argv,
         (S, "component.hub.modes.normal", "no generalised coordinates"), NO_COORDINATES)
-      for argv in (("eig", S), FRF, SS, ("cost", S), ("cost", S, "--json"))),
+      for argv in (("eig", S), FRF, SS, ("cost", S), ("cost", S, "--json"), ("check", S),
+                   ("check", S, "--json"))),
     C("no-coordinates-set", ("eig", S, "--set", "hub=fixed:0"),
       ("--set", "hub=fixed:0", "no generalised coordinates"),
       {S: NO_COORDINATES[S].replace("normal = 0 }", "normal = 6 }", 1)}),

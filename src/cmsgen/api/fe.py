@@ -138,6 +138,9 @@ def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
         unless ``allow_mechanism``.
     ModelError
         Total mass ≤ 0 or a negative mass diagonal entry (no switch accepts these).
+    InputError
+        A mode set that cannot be formed as asked, or mode sets that leave the low-order model
+        no generalised coordinates (as every computing command refuses them).
 
     The message of the first two says which switch accepts the fault: the keyword
     (``allow_mechanism=True``), or its name in ``switch_names`` (keyed ``allow_mechanism``,
@@ -160,11 +163,15 @@ def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
         build_component(structure, name)      # no instance uses it: validated all the same
     from cmsgen.assembly.placement import place_instances
     from cmsgen.model.components import instance_model_pair
-    from cmsgen.synthesis.modesets import check_mode_counts, mode_set_advice
+    from cmsgen.model.overrides import no_coordinates_error
+    from cmsgen.synthesis.modesets import asks_no_coordinates, check_mode_counts, mode_set_advice
 
     pairs = {i: instance_model_pair(structure, fes, i) for i in structure.instances}
-    check_mode_counts(structure, {i: p[0] for i, p in pairs.items()},
-                      place_instances(structure, fes), {i: p[1] for i, p in pairs.items()})
+    counts = check_mode_counts(structure, {i: p[0] for i, p in pairs.items()},
+                               place_instances(structure, fes),
+                               {i: p[1] for i, p in pairs.items()})
+    if asks_no_coordinates(structure, counts):      # every computing command refuses it
+        raise no_coordinates_error(structure)
     t1 = time.perf_counter()
     checks = {name: check_fe(fe, rigid_hz=rigid_hz) for name, fe in fes.items()}
     t2 = time.perf_counter()

@@ -37,8 +37,8 @@ from cmsgen.modes.normal import ALL_LIMIT, DENSE_LIMIT
 from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.reductions import ReductionSpec, reduce_specs
 
-__all__ = ["appended_mass", "check_mode_count", "check_mode_counts", "instance_interfaces",
-           "instance_mode_sets", "mode_set_advice", "subtree"]
+__all__ = ["appended_mass", "asks_no_coordinates", "check_mode_count", "check_mode_counts",
+           "instance_interfaces", "instance_mode_sets", "mode_set_advice", "subtree"]
 
 
 def subtree(structure: Structure, instance: str) -> tuple[str, ...]:
@@ -136,8 +136,10 @@ def instance_interfaces(structure: Structure, models: Mapping[str, FEModel],
 
 def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
                       placements: Mapping[str, Placement],
-                      eigen_models: Mapping[str, FEModel] | None = None) -> None:
-    """Refuse a component whose mode set cannot be formed as its ``modes`` table asks.
+                      eigen_models: Mapping[str, FEModel] | None = None
+                      ) -> dict[str, EigenCounts | None]:
+    """Refuse a component whose mode set cannot be formed as its ``modes`` table asks; return
+    the sizes of each instance's reduction (:func:`check_mode_count`).
 
     For every instance the normal modes requested must not exceed those of its mode set's
     eigenproblem (:func:`~cmsgen.modes.eigenproblem.normal_capacity`: its DOFs minus its zero
@@ -161,6 +163,7 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
     >>> fes = build_components(s)
     >>> models = {i: instance_fe(s, fes, i) for i in s.instances}
     >>> check_mode_counts(s, models, place_instances(s, fes))
+    {'beam': EigenCounts(order=240, normal=240, static=0)}
     >>> c = s.components[s.root]
     >>> big = dataclasses.replace(c, modes=dataclasses.replace(c.modes, normal=10**6))
     >>> s2 = dataclasses.replace(s, components={**s.components, s.root: big})
@@ -169,10 +172,37 @@ def check_mode_counts(structure: Structure, models: Mapping[str, FEModel],
     ...
     cmsgen.errors.InputError: ...: component.beam.modes.normal: 1000000 normal modes asked, ...
     """
+    eigen = models if eigen_models is None else eigen_models
+    counts = {}
     for inst in structure.instances:
         joints, boundary = instance_interfaces(structure, models, placements, inst)
-        eigen = models if eigen_models is None else eigen_models
-        check_mode_count(structure, inst, eigen[inst], joints, boundary)
+        counts[inst] = check_mode_count(structure, inst, eigen[inst], joints, boundary)
+    return counts
+
+
+def asks_no_coordinates(structure: Structure,
+                        counts: Mapping[str, EigenCounts | None]) -> bool:
+    """Whether the mode sets ask for a low-order model without generalised coordinates: a
+    clamped root, no free joint axis, and no instance keeping a normal or static mode
+    (``counts`` from :func:`check_mode_counts`; a ``given`` component, None, keeps its modal
+    coordinates and is taken to have some). Modes the reduction finds dependent are not
+    foreseen: the synthesis refuses that case itself.
+
+    Examples
+    --------
+    >>> from cmsgen.model.loader import load_structure
+    >>> from pathlib import Path
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "timoshenko_beam.toml")
+    >>> asks_no_coordinates(s, {"beam": EigenCounts(order=246, normal=240, static=0)})
+    False
+    """
+    if not structure.clamped or any(a.free_axes for a in structure.attachments):
+        return False
+    for inst, c in counts.items():
+        spec = structure.component_of(inst).modes
+        if c is None or c.static > 0 or (c.normal if spec.normal is None else spec.normal) > 0:
+            return False
+    return True
 
 
 def mode_set_advice(structure: Structure) -> tuple[str, ...]:
