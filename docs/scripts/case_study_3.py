@@ -20,9 +20,10 @@ import numpy as np
 
 from cmsgen.analysis.eigen import eigensolve
 from cmsgen.assembly.global_fe import GlobalFE, assemble_global
-from cmsgen.fe.generators.spaceframe import FAMILIES, spaceframe_layout
+from cmsgen.fe.generators.spaceframe_layout import FAMILIES, spaceframe_layout
+from cmsgen.model.component_def import ModeSpec
 from cmsgen.model.loader import parse_structure
-from cmsgen.model.structure import ModeSpec, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.synthesis import reduced_eigen, synthesise
 
 ROOT = Path(__file__).resolve().parents[2]

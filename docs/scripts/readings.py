@@ -42,7 +42,7 @@ import scipy.optimize as so
 
 from cmsgen.api.fe import fe_eig
 from cmsgen.api.modes import component_modes
-from cmsgen.fe.generators.spaceframe import spaceframe_layout
+from cmsgen.fe.generators.spaceframe_layout import spaceframe_layout
 from cmsgen.fe.rigid import rigid_body_mass
 from cmsgen.model.components import build_components
 from cmsgen.model.loader import parse_structure

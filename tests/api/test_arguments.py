@@ -8,7 +8,7 @@ import pytest
 from cmsgen import api
 from cmsgen.api import arguments
 from cmsgen.errors import InputError
-from cmsgen.model.structure import DofAddress, Load
+from cmsgen.model.node_items import DofAddress, Load
 
 from structures import two_beam_toml
 

@@ -15,8 +15,8 @@ from cmsgen.analysis.mac import mac, pair_by_mac
 from cmsgen.api.fe import solve_global
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.cli.main import main
+from cmsgen.model.joints import AxisKind
 from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import AxisKind
 from cmsgen.runtime import threads
 from cmsgen.synthesis.reduced import synthesise
 from cmsgen.synthesis.solve import reduced_eigen

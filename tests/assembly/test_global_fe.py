@@ -131,7 +131,7 @@ inertia = [[3.0, 0.1, 0.0], [0.1, 4.0, 0.2], [0.0, 0.2, 5.0]]
 def test_selector_reaches_dependent_interface_dof(write_toml):
     s = load_structure(write_toml(two_beam_toml(angles="[90, 0, 0]")))
     g = assemble_global(s)
-    from cmsgen.model.structure import DofAddress
+    from cmsgen.model.node_items import DofAddress
 
     row_child = g.selector(DofAddress("b1", 1, "ux"))    # child x = parent y at the joint
     row_parent = g.selector(DofAddress("a", 11, "uy"))

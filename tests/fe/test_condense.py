@@ -1,4 +1,5 @@
-"""Static condensation of massless DOFs (cmsgen.fe.condense) and its use by fe-eig and eig."""
+"""Static condensation of massless DOFs (cmsgen.fe.condense), the condensed eigen-solutions
+(cmsgen.analysis.condensed_eigen) and their use by fe-eig and eig."""
 
 from __future__ import annotations
 
@@ -11,13 +12,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 
 from cmsgen import api
+from cmsgen.analysis.condensed_eigen import condensed_eigensolve, condensed_eigh
 from cmsgen.assembly.global_fe import assemble_global
-from cmsgen.fe.condense import (
-    condensed_eigensolve,
-    condensed_eigh,
-    massless_condensation,
-    massless_dofs,
-)
+from cmsgen.fe.condense import massless_condensation, massless_dofs
 from cmsgen.fe.generators import build_generated
 from cmsgen.fe.io import write_matrix_market, write_nodes
 

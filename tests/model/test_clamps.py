@@ -127,7 +127,7 @@ def test_free_axis_in_the_chain_keeps_the_moving_dofs(tmp_path):
 def test_held_response_address_is_refused_by_the_api(tmp_path):
     # a DofAddress object, not only the CLI's text: was a row of zeros
     from cmsgen.errors import InputError
-    from cmsgen.model.structure import DofAddress
+    from cmsgen.model.node_items import DofAddress
 
     with pytest.raises(InputError, match="responses: b:1:uz: node 1 is clamped") as e:
         frf(_chain(tmp_path), ["g:2:uz"], ["g:2:uz", DofAddress("b", 1, "uz")], 1.0, 2.0, 2)

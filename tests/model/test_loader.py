@@ -7,8 +7,8 @@ import pytest
 
 from cmsgen.errors import InputError, InputWarning
 from cmsgen.model.components import build_components
+from cmsgen.model.joints import AxisKind
 from cmsgen.model.loader import load_structure, parse_dof_address
-from cmsgen.model.structure import AxisKind
 
 from structures import two_beam_toml
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from cmsgen.errors import InputError
+from cmsgen.model.component_def import ModeSpec
 from cmsgen.model.loader import load_structure
 from cmsgen.model.overrides import parse_set_options, with_mode_sets
-from cmsgen.model.structure import ModeSpec
 from cmsgen.synthesis import synthesise
 
 from structures import MODELS

@@ -11,9 +11,9 @@ import scipy.sparse.linalg as spla
 
 from cmsgen.assembly.placement import place_instances
 from cmsgen.errors import ModeSetError, NumericalWarning
+from cmsgen.model.component_def import MODE_SETS
 from cmsgen.model.components import build_components, instance_fe
 from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import MODE_SETS
 from cmsgen.modes import compute_mode_set
 from cmsgen.synthesis.modesets import instance_interfaces
 

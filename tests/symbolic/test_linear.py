@@ -9,8 +9,8 @@ import pytest
 
 from cmsgen.cli.main import main
 from cmsgen.errors import InputError
+from cmsgen.model.joints import AxisKind
 from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import AxisKind
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.linear import eigen, linear_model, parse_at
 from cmsgen.synthesis import reduced_eigen, synthesise

@@ -14,8 +14,10 @@ import scipy.linalg as sla
 
 from cmsgen.errors import InputError
 from cmsgen.fe.rigid import mass_properties, rigid_body_mass
+from cmsgen.model.component_def import ModeSpec
+from cmsgen.model.joints import AxisKind
 from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import AxisKind, ModeSpec, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.linear import linear_model
 from cmsgen.symbolic.methods import lumped_linear_model, lumped_mass, method_ii_transform

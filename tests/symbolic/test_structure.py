@@ -12,8 +12,10 @@ import dataclasses
 import numpy as np
 import pytest
 
+from cmsgen.model.component_def import ModeSpec
+from cmsgen.model.joints import AxisKind
 from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import AxisKind, ModeSpec, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.lagrange import build_model

@@ -11,8 +11,8 @@ import pytest
 
 from cmsgen.analysis.eigen import eigensolve
 from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.model.component_def import ModeSpec
 from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import ModeSpec
 from cmsgen.synthesis import reduced_eigen, synthesise
 
 from structures import MODELS

@@ -15,7 +15,7 @@ from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import ModelError
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.loader import load_structure, parse_dof_address
-from cmsgen.model.structure import Load
+from cmsgen.model.node_items import Load
 from cmsgen.synthesis import dof_rows, force_matrix, reduced_eigen, reorient, synthesise
 from roundoff import EPS, eigenvalue_bounds, roundoff
 

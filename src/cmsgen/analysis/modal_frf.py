@@ -17,13 +17,14 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from cmsgen.analysis.condensed_eigen import condensed_eigensolve
 from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, m_orthonormal, null_residual
 from cmsgen.analysis.mode_cut import check_mode_cut, root_of
 from cmsgen.analysis.rigid_energy import NullPrecision, rigid_part
 from cmsgen.analysis.rigid_split import null_correction
 from cmsgen.analysis.zero_modes import frequencies_hz, roundoff
 from cmsgen.errors import ModelError
-from cmsgen.fe.condense import condensed_eigensolve, massless_condensation
+from cmsgen.fe.condense import massless_condensation
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import Runner
 

@@ -9,10 +9,10 @@ A mode k (mass-normalised φ_k, λ_k = ω_k² > 0) is undamped at ω = 2π f whe
 solve's value round-off. The modes within ``rtol`` of each sweep frequency, |f − f_k| ≤ rtol f,
 are found from the spectrum below the sweep's top, counted by a Sturm count there
 (:func:`~cmsgen.analysis.sturm.sturm_count`) and computed once (Sturm-checked,
-:func:`~cmsgen.fe.condense.condensed_eigensolve`) when it holds at most ``SPECTRUM_LIMIT``
-modes; above that, at each frequency, as the difference of two Sturm counts at
-ω² (1 ∓ rtol)² (two factorisations of K − σ M), computed (shift-invert at ω²) only where it
-is not 0.
+:func:`~cmsgen.analysis.condensed_eigen.condensed_eigensolve`) when it holds at most
+``SPECTRUM_LIMIT`` modes; above that, at each frequency, as the difference of two Sturm counts
+at ω² (1 ∓ rtol)² (two factorisations of K − σ M), computed (shift-invert at ω²) only where
+it is not 0.
 """
 
 from __future__ import annotations
@@ -22,9 +22,9 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from cmsgen.analysis.condensed_eigen import condensed_eigensolve
 from cmsgen.analysis.sturm import sturm_count
 from cmsgen.analysis.zero_modes import RIGID_HZ, roundoff
-from cmsgen.fe.condense import condensed_eigensolve
 
 __all__ = ["SPECTRUM_LIMIT", "undamped_at"]
 

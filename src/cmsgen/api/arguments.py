@@ -20,7 +20,7 @@ import numpy as np
 
 from cmsgen.errors import InputError
 from cmsgen.model.items import parse_dof_address
-from cmsgen.model.structure import DofAddress, Load
+from cmsgen.model.node_items import DofAddress, Load
 from cmsgen.spec import MAX_AMPLITUDE, MAX_ANGLE_DEG, check_item_maximum
 from cmsgen.tempfiles import writable_ancestor
 
@@ -190,7 +190,7 @@ def folder(value: object, key: str) -> Path:
 
 
 def check_load(load: Load, key: str = "forces") -> Load:
-    """A :class:`~cmsgen.model.structure.Load` given as an object checked as its text form
+    """A :class:`~cmsgen.model.node_items.Load` given as an object checked as its text form
     would be (:func:`cmsgen.api.frf.parse_force`): ``INSTANCE:NODE:DOF`` with a known DOF, a
     finite amplitude and phase within the plausible bounds.
 

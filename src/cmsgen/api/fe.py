@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from cmsgen.analysis.condensed_eigen import condensed_eigensolve
 from cmsgen.analysis.eigen import EigenResult, eigensolve, mode_capacity
 from cmsgen.analysis.sturm import sturm_count
 from cmsgen.api.arguments import count
@@ -25,7 +26,7 @@ from cmsgen.errors import (
     file_prefix,
 )
 from cmsgen.fe.checks import FECheck, check_fe
-from cmsgen.fe.condense import condensed_eigensolve, massless_dofs
+from cmsgen.fe.condense import massless_dofs
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import build_component, build_components
 from cmsgen.model.structure import Structure

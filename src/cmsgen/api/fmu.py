@@ -117,7 +117,7 @@ def default_inputs(structure: Structure) -> list[str]:
     Examples
     --------
     >>> import dataclasses
-    >>> from cmsgen.model.structure import AxisKind
+    >>> from cmsgen.model.joints import AxisKind
     >>> from cmsgen.model.loader import load_structure
     >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
     >>> free, locked = AxisKind.FREE, AxisKind.LOCKED

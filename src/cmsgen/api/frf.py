@@ -22,7 +22,8 @@ from cmsgen.assembly.global_fe import GlobalFE, assemble_global
 from cmsgen.errors import InputError
 from cmsgen.memory import check_memory
 from cmsgen.model.loader import parse_dof_address
-from cmsgen.model.structure import DofAddress, Load, Structure
+from cmsgen.model.node_items import DofAddress, Load
+from cmsgen.model.structure import Structure
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.runtime.progress import stage
 from cmsgen.spec import (

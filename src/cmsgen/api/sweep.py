@@ -15,7 +15,8 @@ from cmsgen.api.arguments import count, names
 from cmsgen.api.common import _mode_count, _round, _structure, _with_sets
 from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.model import FEModel
-from cmsgen.model.structure import AXES, Attachment, Structure
+from cmsgen.model.joints import AXES, Attachment
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner, open_runner

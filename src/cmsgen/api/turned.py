@@ -14,7 +14,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from cmsgen.geometry.rotations import gimbal_axes
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.joints import AXES
+from cmsgen.model.structure import Structure
 
 __all__ = ["turned", "turned_joint_axes"]
 

@@ -35,8 +35,10 @@ from cmsgen.fe.condense import Condensation, massless_condensation
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.zero_energy import data_zero_bound
 from cmsgen.model.components import build_components, instance_fe
+from cmsgen.model.joints import AXES
+from cmsgen.model.node_items import DofAddress
 from cmsgen.model.references import check_dof
-from cmsgen.model.structure import AXES, DofAddress, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.validation import check_shape
 
 __all__ = ["GlobalFE", "assemble_global", "damper_matrix"]
@@ -97,7 +99,7 @@ class GlobalFE:
         The global pencil with massless DOFs (lumped mass without rotary inertia, DMIG
         without rotational mass) is singular in M; ``fe-eig``, ``eig --compare-fe`` and the
         modal ``frf`` solve the condensed pencil, which has exactly its finite eigenvalues
-        (:func:`~cmsgen.fe.condense.condensed_eigensolve`).
+        (:func:`~cmsgen.analysis.condensed_eigen.condensed_eigensolve`).
         """
         return massless_condensation(self.stiffness, self.mass, name="global K")
 
@@ -115,7 +117,7 @@ def damper_matrix(fe: FEModel, dampers: tuple) -> sp.csr_matrix:
     Examples
     --------
     >>> from cmsgen.fe.generators import build_generated
-    >>> from cmsgen.model.structure import Damper
+    >>> from cmsgen.model.component_def import Damper
     >>> fe = build_generated({"generator": "beam", "length": 2.0, "elements": 2,
     ...                       "material": {"E": 7e10, "rho": 1000.0},
     ...                       "section": {"type": "general", "A": 1e-3, "Iy": 1e-8,

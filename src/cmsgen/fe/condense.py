@@ -12,14 +12,14 @@ with a finite λ satisfies the b rows without inertia, so u_b = R u_a and λ is 
 of (K_c, M_c); conversely T φ_c is an eigenvector of (K, M). The massless DOFs only add
 infinite eigenvalues, which is why a Sturm count on (K_c, M_c) counts the finite spectrum
 of (K, M) (Sylvester's law applied to K_c − σM_c, the Schur complement of K_bb in K − σM).
-K_bb is factorised once; the recovery reuses it.
+K_bb is factorised once; the recovery reuses it. The eigen-solutions of such pencils are in
+:mod:`cmsgen.analysis.condensed_eigen`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
@@ -27,11 +27,8 @@ import scipy.sparse as sp
 from cmsgen.errors import ModelError, SolverError
 from cmsgen.fe.model import DOF_NAMES, FEModel
 
-if TYPE_CHECKING:
-    from cmsgen.analysis.eigen import EigenResult
-
-__all__ = ["MASSLESS_TOL", "Condensation", "component_massless", "condensed_eigensolve",
-           "condensed_eigh", "describe_massless", "massless_condensation", "massless_dofs"]
+__all__ = ["MASSLESS_TOL", "Condensation", "component_massless", "describe_massless",
+           "massless_condensation", "massless_dofs"]
 
 #: A DOF is massless when every entry of its row of M is at most this fraction of max |M_ii|.
 MASSLESS_TOL = 1e-12
@@ -199,84 +196,6 @@ def _null_regularised(k_bb: sp.csr_matrix, why: str
         return sla.cho_solve(factor, np.asarray(rhs, dtype=float))
 
     return solve, int(z.shape[1])
-
-
-def condensed_eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
-                         n_modes: int, **kwargs: object) -> EigenResult:
-    """:func:`~cmsgen.analysis.eigen.eigensolve` on the massless-condensed pencil, vectors
-    expanded to all n DOFs (T φ_c; still M-normalised since Tᵀ M T = M_c).
-
-    The Sturm check runs on (K_c, M_c), which has exactly the finite eigenvalues of (K, M)
-    (module docstring), so it proves the same completeness as on a regular pencil.
-
-    Examples
-    --------
-    A free chain of three unit springs whose inner two DOFs are massless, unit end masses:
-    a rigid mode and the two masses on a series spring 1/3, λ = 2/3.
-
-    >>> k = np.array([[1.0, -1, 0, 0], [-1, 2, -1, 0], [0, -1, 2, -1], [0, 0, -1, 1]])
-    >>> r = condensed_eigensolve(k, np.diag([1.0, 0.0, 0.0, 1.0]), 2)
-    >>> np.round(r.eigenvalues, 12).tolist(), r.sturm.ok, r.vectors.shape
-    ([0.0, 0.666666666667], True, (4, 2))
-    """
-    from cmsgen.analysis.eigen import EigenResult, eigensolve
-    from cmsgen.errors import IndefiniteError
-
-    cond = massless_condensation(stiffness, mass)
-    if cond.dropped.size == 0:
-        return eigensolve(stiffness, mass, n_modes, **kwargs)  # type: ignore[arg-type]
-    if cond.kept.size == 0:
-        raise ModelError("every DOF is massless: no finite eigenvalue")
-    try:
-        res = eigensolve(cond.stiffness, cond.mass, n_modes, **kwargs)  # type: ignore[arg-type]
-    except IndefiniteError as exc:   # the fault's vector on all n DOFs, for locating it
-        vec = None if exc.vector is None else cond.expand(np.asarray(exc.vector)[:, None])[:, 0]
-        raise IndefiniteError(exc.message, location=exc.location, vector=vec) from None
-    return EigenResult(res.eigenvalues, cond.expand(res.vectors), res.sturm, res.timing_s)
-
-
-def condensed_eigh(stiffness: np.ndarray, mass: np.ndarray, tol: float = MASSLESS_TOL
-                   ) -> tuple[np.ndarray, np.ndarray]:
-    """Every finite eigenpair of a small dense pencil whose M may be singular: λ (r,), X (n, r).
-
-    Massless rows are condensed first (:func:`massless_condensation`, threshold ``tol``); what
-    null space of M remains is found on its Jacobi-scaled form D M D (D = diag(M)^(-1/2), so
-    that coordinates of different units — a modal coordinate of unit mass beside a payload's
-    translation — are compared as masses of their own): eigenvalues w ≤ ``tol`` of the largest
-    are rotated onto coordinates of their own, ``q = D V p`` with ``Vᵀ D M D V = diag(w)``, and
-    condensed statically (:func:`massless_condensation`): massless combinations of
-    coordinates, not only massless rows. Xᵀ M X = I. A regular M gives plain ``eigh(K, M)``.
-
-    Examples
-    --------
-    >>> k = np.array([[2.0, -1.0], [-1.0, 1.0]])
-    >>> m = np.array([[0.5, 0.5], [0.5, 0.5]])     # only q1 + q2 carries mass
-    >>> lam, x = condensed_eigh(k, m)
-    >>> np.round(lam, 12).tolist(), np.round(x.T @ m @ x, 12).tolist()
-    ([0.4], [[1.0]])
-    """
-    import scipy.linalg as sla
-
-    k = 0.5 * (np.asarray(stiffness, float) + np.asarray(stiffness, float).T)
-    m = 0.5 * (np.asarray(mass, float) + np.asarray(mass, float).T)
-    rows = massless_condensation(k, m, tol=tol)       # massless rows first: exact
-    k1, m1 = rows.stiffness.toarray(), rows.mass.toarray()
-    d = np.diag(m1)
-    if np.any(d <= 0.0):
-        raise ModelError("mass matrix: a coordinate with mass has a diagonal entry <= 0 (M is "
-                         "not positive semi-definite)")
-    sc = 1.0 / np.sqrt(d)
-    w, v = np.linalg.eigh(sc[:, None] * m1 * sc[None, :])
-    null = w <= tol * max(float(w.max(initial=0.0)), 1e-300)
-    if not null.any():
-        lam, x1 = sla.eigh(k1, m1)
-        return lam, rows.expand(x1)
-    w = np.where(null, 0.0, w)                        # then massless combinations
-    t = sc[:, None] * v
-    cond = massless_condensation(t.T @ k1 @ t, np.diag(w), tol=tol)
-    kc, mc = cond.stiffness.toarray(), cond.mass.toarray()
-    lam, xc = sla.eigh(0.5 * (kc + kc.T), 0.5 * (mc + mc.T))
-    return lam, rows.expand(t @ cond.expand(xc))
 
 
 def component_massless(fe: FEModel) -> np.ndarray:

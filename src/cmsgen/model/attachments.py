@@ -15,8 +15,9 @@ from typing import Any
 
 from cmsgen.errors import InputError
 from cmsgen.geometry.rotations import SEQUENCES
+from cmsgen.model.component_def import ComponentDef
+from cmsgen.model.joints import AXES, Attachment, AxisKind, Orientation
 from cmsgen.model.spiders import Spider
-from cmsgen.model.structure import AXES, Attachment, AxisKind, ComponentDef, Orientation
 from cmsgen.spec import check_keys, get_float, get_int, get_str, get_table, get_vector, join
 
 __all__ = ["ATTACH_KEYS", "NAME_PATTERN", "ORIENTATION_KEYS", "SPIDER_KEYS", "SPIDER_KINDS",

@@ -6,7 +6,8 @@ output or damper there acts on the support, not on the structure, and is refused
 from __future__ import annotations
 
 from cmsgen.errors import InputError
-from cmsgen.model.structure import AxisKind, Structure
+from cmsgen.model.joints import AxisKind
+from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
 __all__ = ["clamp_refusal", "held_by_clamp", "held_dofs", "refuse_clamped_dampers"]
@@ -123,7 +124,7 @@ def refuse_clamped_dampers(structure: Structure) -> None:
     instance of its component: node_a to ground, or both nodes, clamped — it would act on the
     support and be dropped without a word. One end clamped, the other moving, is a damper to
     ground: kept."""
-    from cmsgen.model.structure import DofAddress
+    from cmsgen.model.node_items import DofAddress
 
     by_component: dict[str, list[str]] = {}
     for inst in structure.instances:

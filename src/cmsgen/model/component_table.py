@@ -17,7 +17,7 @@ from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES
 from cmsgen.memory import check_memory, dense_bytes
 from cmsgen.model.attachments import NAME_PATTERN
-from cmsgen.model.structure import MODE_SETS, ComponentDef, Damper, Damping, ModeSpec
+from cmsgen.model.component_def import MODE_SETS, ComponentDef, Damper, Damping, ModeSpec
 from cmsgen.spec import (
     MAX_DAMPING_RATIO,
     MAX_LENGTH,

@@ -10,7 +10,7 @@ import numpy as np
 
 from cmsgen.errors import InputError
 from cmsgen.fe.model import DOF_NAMES
-from cmsgen.model.structure import DofAddress, Load, Output, Payload
+from cmsgen.model.node_items import DofAddress, Load, Output, Payload
 from cmsgen.spec import (
     MAX_AMPLITUDE,
     MAX_ANGLE_DEG,

@@ -24,9 +24,7 @@ from cmsgen.model.items import (
     read_output,
     read_payload,
 )
-from cmsgen.model.structure import (
-    Structure,
-)
+from cmsgen.model.structure import Structure
 from cmsgen.spec import (
     check_keys,
     get_str,

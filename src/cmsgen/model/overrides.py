@@ -14,7 +14,8 @@ import dataclasses
 from collections.abc import Iterable, Mapping
 
 from cmsgen.errors import InputError
-from cmsgen.model.structure import MODE_SETS, ModeSpec, Structure
+from cmsgen.model.component_def import MODE_SETS, ModeSpec
+from cmsgen.model.structure import Structure
 
 __all__ = ["OPTION", "mode_request_error", "no_coordinates_error", "parse_set_options",
            "with_mode_sets"]

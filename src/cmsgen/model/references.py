@@ -235,7 +235,7 @@ def check_dof(fe: FEModel, address, where: str = "") -> int:
     Examples
     --------
     >>> from cmsgen.fe.hexa import solid_block
-    >>> from cmsgen.model.structure import DofAddress
+    >>> from cmsgen.model.node_items import DofAddress
     >>> fe = solid_block((1.0, 1, 1), (1, 1, 1), 1e6, 0.3, 1.0)
     >>> check_dof(fe, DofAddress("block", 2, "uy"))
     7

@@ -38,7 +38,8 @@ import scipy.linalg as sla
 from cmsgen.errors import InputError
 from cmsgen.fe.material import Material, material_from_spec
 from cmsgen.fe.section import Section, section_from_spec
-from cmsgen.model.structure import ComponentDef, Structure
+from cmsgen.model.component_def import ComponentDef
+from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
 __all__ = ["ContinuousBeam", "RitzBeam", "beam_modes", "cantilever_roots", "cantilever_shapes",
@@ -143,7 +144,7 @@ def continuous_beam(component: ComponentDef, structure: Structure) -> Continuous
     Examples
     --------
     >>> from pathlib import Path
-    >>> from cmsgen.model.structure import Damping, ModeSpec
+    >>> from cmsgen.model.component_def import Damping, ModeSpec
     >>> table = {"type": "beam", "length": 2.0, "material": {"E": 7e10, "rho": 2700.0},
     ...          "section": {"type": "circular_tube", "outer_diameter": 0.05,
     ...                      "thickness": 0.002}, "functions": 4, "points": 3}

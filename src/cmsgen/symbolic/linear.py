@@ -19,8 +19,10 @@ import numpy as np
 import scipy.linalg as sla
 
 from cmsgen.errors import InputError, SolverError
+from cmsgen.model.joints import AXES, AxisKind
 from cmsgen.model.loader import load_structure
-from cmsgen.model.structure import AXES, AxisKind, DofAddress, Structure
+from cmsgen.model.node_items import DofAddress
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_ANGLE_DEG, check_item_maximum

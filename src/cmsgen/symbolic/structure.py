@@ -41,7 +41,8 @@ from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.components import build_components, instance_models
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.joints import AXES
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSet, ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import join

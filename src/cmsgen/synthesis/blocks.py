@@ -25,7 +25,8 @@ from cmsgen.fe.model import FEModel
 from cmsgen.fe.nodes import NodeTable, node_table
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.fe.zero_energy import data_zero_bound
-from cmsgen.model.structure import Damping, Structure
+from cmsgen.model.component_def import Damping
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSet
 from cmsgen.runtime.threads import small_dense
 

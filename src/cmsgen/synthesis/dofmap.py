@@ -17,7 +17,8 @@ import numpy as np
 
 from cmsgen.errors import InputError
 from cmsgen.model.clamps import clamp_refusal
-from cmsgen.model.structure import DofAddress, Load, Structure
+from cmsgen.model.node_items import DofAddress, Load
+from cmsgen.model.structure import Structure
 from cmsgen.synthesis.reduced import ReducedModel
 
 __all__ = ["check_not_clamped", "dof_rows", "force_matrix", "physical_shapes"]

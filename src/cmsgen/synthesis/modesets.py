@@ -28,8 +28,9 @@ from cmsgen.errors import InputError, ModeSetError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_mass, skew
 from cmsgen.memory import check_memory, dense_bytes
+from cmsgen.model.joints import AxisKind
 from cmsgen.model.overrides import mode_request_error
-from cmsgen.model.structure import AxisKind, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.eigenproblem import GIVEN, EigenCounts, eigenproblem_counts
 from cmsgen.modes.given import check_given

@@ -32,8 +32,9 @@ import numpy as np
 from cmsgen.errors import ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.model.components import estimated_dofs
+from cmsgen.model.joints import Attachment
 from cmsgen.model.overrides import no_coordinates_error
-from cmsgen.model.structure import Attachment, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
 from cmsgen.symbolic.bodies import Link

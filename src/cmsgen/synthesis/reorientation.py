@@ -49,7 +49,8 @@ from cmsgen.errors import ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.nodes import NodeTable
 from cmsgen.model.components import build_component, instance_model_pair
-from cmsgen.model.structure import Attachment, Structure
+from cmsgen.model.joints import Attachment
+from cmsgen.model.structure import Structure
 from cmsgen.modes import Interface, ModeSetCache, compute_mode_set
 from cmsgen.modes.dofsets import joint_frames
 from cmsgen.modes.rigid_columns import shift_origin

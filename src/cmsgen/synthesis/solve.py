@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
+from cmsgen.analysis.condensed_eigen import condensed_eigh
 from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes, frequencies_hz, roundoff
 from cmsgen.errors import IndefiniteError, ModelError, NumericalWarning, SolverError, file_prefix
-from cmsgen.fe.condense import condensed_eigh
 from cmsgen.runtime.threads import small_dense
 from cmsgen.synthesis.dofmap import physical_shapes
 from cmsgen.synthesis.reduced import ReducedModel

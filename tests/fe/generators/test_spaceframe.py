@@ -1,4 +1,5 @@
-"""Tests of the ``spaceframe`` generator: topology, numbering, mass, rigid modes, input errors."""
+"""Tests of the ``spaceframe`` generator and its layout: topology, numbering, mass, rigid modes,
+input errors."""
 
 from __future__ import annotations
 
@@ -12,12 +13,12 @@ from hypothesis import strategies as st
 
 from cmsgen.errors import InputError
 from cmsgen.fe.generators import build_generated
-from cmsgen.fe.generators.spaceframe import (
+from cmsgen.fe.generators.spaceframe import build
+from cmsgen.fe.generators.spaceframe_layout import (
     BATTEN,
     CROSS_MEMBER,
     DIAGONAL,
     LONGERON,
-    build,
     centre_node_id,
     face_node_ids,
     spaceframe_layout,

@@ -40,8 +40,9 @@ import numpy as np
 from cmsgen.errors import FastPathWarning
 from cmsgen.export.statespace.first_order import second_order_to_ss, structural_viscous
 from cmsgen.export.statespace.structure_ss import signal_rows
+from cmsgen.model.joints import AXES
 from cmsgen.model.loader import parse_dof_address
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 
 if TYPE_CHECKING:

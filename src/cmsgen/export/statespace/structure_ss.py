@@ -48,8 +48,9 @@ from cmsgen.analysis.frf import QUANTITIES
 from cmsgen.errors import InputError
 from cmsgen.export.statespace.modal_basis import modal_basis
 from cmsgen.export.statespace.modal_ss import ModalSystem, modal_to_ss
+from cmsgen.model.joints import AXES
 from cmsgen.model.loader import parse_dof_address
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_DAMPING_RATIO

@@ -20,8 +20,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from cmsgen.model.joints import AXES
 from cmsgen.model.loader import parse_dof_address
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.linearise import LinearModel

@@ -3,7 +3,9 @@
 Each generator module exposes ``KEYS: frozenset[str]`` (its allowed keys besides
 ``generator``), ``build(spec, where, *, materials=None, sections=None) -> FEModel`` and
 ``count_nodes(spec, where) -> int`` (the nodes it would build, from its layout alone).
-Modules are imported lazily, on first use.
+Modules are imported lazily, on first use. The layout modules beside them
+(:mod:`~cmsgen.fe.generators.frame_layout`, :mod:`~cmsgen.fe.generators.spaceframe_layout`)
+are helpers of the generators, not generators.
 """
 
 from __future__ import annotations

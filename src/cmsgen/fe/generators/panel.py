@@ -43,7 +43,7 @@ import numpy as np
 
 from cmsgen.errors import InputError
 from cmsgen.fe.frame import assemble_frame
-from cmsgen.fe.generators.spaceframe import FrameLayout, subdivide
+from cmsgen.fe.generators.frame_layout import FrameLayout, subdivide
 from cmsgen.fe.material import material_from_spec
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.section import Section, section_from_spec
