@@ -195,3 +195,28 @@ def test_condensed_eigensolve_regular_pencil_unchanged() -> None:
     k, m = sp.diags([0.0, 1.0, 4.0, 9.0]).tocsr(), sp.identity(4, format="csr")
     r = condensed_eigensolve(k, m, 2)
     np.testing.assert_allclose(r.eigenvalues, [0.0, 1.0], atol=1e-12)
+
+
+@pytest.mark.parametrize("modal", [None, 20, 86], ids=["direct", "modal-20", "modal-every"])
+def test_frf_of_a_lumped_mass_structure(tmp_path: Path, modal: int | None) -> None:
+    # model D of lumped-mass components has a massless coordinate and massless combinations
+    # (88 coordinates, 86 finite modes): --modal failed, "M is not positive definite … fails
+    # at DOF 40", where eig condenses them (condensed_eigh)
+    path = lumped_structure(tmp_path, "constraint", "fixed")
+    text = path.read_text().replace("normal = 30 }", "normal = 30 }\ndamping = "
+                                    "{ structural = 0.02 }", 1)
+    path.write_text(text)
+    kw = {"forces": ["arm1:21:uz"], "responses": ["arm2:21:uy", "hub:41:uz"], "fmin": 0.5,
+          "fmax": 50.0, "points": 40}
+    ref = api.frf(path, **kw)
+    assert ref.dof["cms"] == 88
+    if modal is None:               # the direct solve against the global FE model
+        fe = api.frf(path, compare_fe=True, **kw)
+        h, h_ref = fe.values, fe.fe_values
+        tol = 1e-4       # 30 + 2 × 20 normal modes: the reduction's own error (4.2e-5)
+    else:
+        h, h_ref = api.frf(path, modal=modal, **kw).values, ref.values
+        # every finite mode: the direct response to round-off; 20 modes: the truncation
+        tol = 1e-9 if modal == 86 else 1e-2
+    err = np.abs(h - h_ref).max(axis=1) / np.abs(h_ref).max(axis=1)
+    assert np.all(err < tol), err

@@ -21,7 +21,7 @@ from cmsgen.fe.condense import MASSLESS_TOL, massless_condensation
 if TYPE_CHECKING:
     from cmsgen.analysis.eigen import EigenResult
 
-__all__ = ["condensed_eigensolve", "condensed_eigh"]
+__all__ = ["condensed_eigensolve", "condensed_eigh", "massless_tol", "singular_mass"]
 
 
 def condensed_eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarray,
@@ -100,3 +100,37 @@ def condensed_eigh(stiffness: np.ndarray, mass: np.ndarray, tol: float = MASSLES
     kc, mc = cond.stiffness.toarray(), cond.mass.toarray()
     lam, xc = sla.eigh(0.5 * (kc + kc.T), 0.5 * (mc + mc.T))
     return lam, rows.expand(t @ cond.expand(xc))
+
+
+def massless_tol(n: int) -> float:
+    """What a low-order model calls massless, relative to its largest (scaled) mass: n ε, the
+    working precision of an n-term sum. Its coordinates mix units (unit-mass modal coordinates
+    beside a 1e11 kg payload's translation, ``cond(M)`` 1e25 and 1e14 Jacobi-scaled), so the
+    FE models' ``MASSLESS_TOL`` (1e-12, one unit system) would condense coordinates with mass.
+
+    Examples
+    --------
+    >>> massless_tol(100) == 100 * np.finfo(float).eps
+    True
+    """
+    return max(n, 1) * float(np.finfo(float).eps)
+
+
+def singular_mass(mass: np.ndarray) -> bool:
+    """True when a dense M (n, n) has massless rows or combinations: a diagonal entry, or an
+    eigenvalue of its Jacobi-scaled form, at most :func:`massless_tol` of the largest (those
+    coordinates are condensed statically, :func:`condensed_eigh`).
+
+    Examples
+    --------
+    >>> singular_mass(np.eye(2)), singular_mass(np.array([[0.5, 0.5], [0.5, 0.5]]))
+    (False, True)
+    """
+    mass = np.asarray(mass, dtype=float)
+    d = np.diag(mass)
+    tol = massless_tol(d.size)
+    if not np.all(d > tol * max(float(d.max(initial=0.0)), 1e-300)):
+        return True
+    s = 1.0 / np.sqrt(d)
+    w = np.linalg.eigvalsh(s[:, None] * mass * s[None, :])
+    return bool(w[0] <= tol * w[-1])

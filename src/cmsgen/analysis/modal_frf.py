@@ -17,7 +17,12 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-from cmsgen.analysis.condensed_eigen import condensed_eigensolve
+from cmsgen.analysis.condensed_eigen import (
+    condensed_eigensolve,
+    condensed_eigh,
+    massless_tol,
+    singular_mass,
+)
 from cmsgen.analysis.frf import RIGID_NULL, _zero_like, frf_direct, m_orthonormal, null_residual
 from cmsgen.analysis.mode_cut import check_mode_cut, root_of
 from cmsgen.analysis.rigid_energy import NullPrecision, rigid_part
@@ -139,15 +144,24 @@ def _lowest_modes(stiffness, mass, wanted: int, least: int
     ``least``) where the pencil has fewer finite eigenvalues (massless coordinates), so that a
     root going on past ``least`` is still seen — λ = 0 exactly for the rigid-body ones (their
     round-off is not a frequency)."""
-    if wanted == stiffness.shape[0] and not sp.issparse(stiffness):
-        try:
-            with threads.for_size(wanted):
-                lam, p = sla.eigh(stiffness, mass)
-        except np.linalg.LinAlgError:     # M singular: the finite ones, condensed
-            lam = None
-        if lam is not None:
-            hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
-            return np.where(hz == 0.0, 0.0, lam), p, hz
+    n = stiffness.shape[0]
+    if not sp.issparse(stiffness) and singular_mass(mass):
+        # massless rows or combinations of coordinates (a low-order model of lumped-mass
+        # components): every finite pair, as eig finds them (Lanczos on the row-condensed
+        # pencil met M's null combinations: "M is not positive definite")
+        with threads.for_size(n):
+            lam, p = condensed_eigh(stiffness, mass, tol=massless_tol(n))
+        if lam.size < min(wanted, least):
+            raise ModelError(f"modal response: {least} modes asked, the model has "
+                             f"{lam.size} of finite frequency (massless coordinates)")
+        lam, p = lam[:wanted], p[:, :wanted]
+        hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
+        return np.where(hz == 0.0, 0.0, lam), p, hz
+    if wanted == n and not sp.issparse(stiffness):
+        with threads.for_size(wanted):
+            lam, p = sla.eigh(stiffness, mass)
+        hz = frequencies_hz(lam, bound=roundoff(stiffness, p))
+        return np.where(hz == 0.0, 0.0, lam), p, hz
     try:
         res = condensed_eigensolve(stiffness, mass, wanted)
     except ModelError:

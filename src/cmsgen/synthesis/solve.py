@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from cmsgen.analysis.condensed_eigen import condensed_eigh
+from cmsgen.analysis.condensed_eigen import condensed_eigh, massless_tol, singular_mass
 from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes, frequencies_hz, roundoff
 from cmsgen.errors import IndefiniteError, ModelError, NumericalWarning, SolverError, file_prefix
 from cmsgen.runtime.threads import small_dense
@@ -184,28 +184,6 @@ def warn_ill_conditioned(what: str, cond_scaled: float, cause: str) -> None:
                   NumericalWarning, stacklevel=3)
 
 
-def _massless_tol(n: int) -> float:
-    """What a low-order model calls massless, relative to its largest (scaled) mass: n ε, the
-    working precision of an n-term sum. Its coordinates mix units (unit-mass modal coordinates
-    beside a 1e11 kg payload's translation, ``cond(M)`` 1e25 and 1e14 Jacobi-scaled), so the
-    FE models' ``MASSLESS_TOL`` (1e-12, one unit system) would condense coordinates with mass."""
-    return max(n, 1) * float(np.finfo(float).eps)
-
-
-def _singular_mass(mass: np.ndarray) -> bool:
-    """True when M (n, n) has massless rows or combinations: a diagonal entry, or an eigenvalue
-    of its Jacobi-scaled form, at most :func:`_massless_tol` of the largest (those coordinates
-    are condensed statically).
-    """
-    d = np.diag(mass)
-    tol = _massless_tol(d.size)
-    if not np.all(d > tol * max(float(d.max(initial=0.0)), 1e-300)):
-        return True
-    s = 1.0 / np.sqrt(d)
-    w = np.linalg.eigvalsh(s[:, None] * mass * s[None, :])
-    return bool(w[0] <= tol * w[-1])
-
-
 def eigen_roundoff(model: ReducedModel, vectors: np.ndarray, data: bool = True
                    ) -> np.ndarray:
     """η_k (k,): what the energy x_kᵀ K x_k of mass-normalised vectors (n_q, k) may be in
@@ -258,10 +236,10 @@ def reduced_eigen(model: ReducedModel, rigid_hz: float = RIGID_HZ) -> ReducedEig
     >>> int(np.sum(e.frequencies_hz == 0.0)), e.vectors.shape, e.cond_mass > e.cond_mass_scaled
     (6, (84, 84), True)
     """
-    if _singular_mass(model.mass):
+    if singular_mass(model.mass):
         try:    # massless coordinates (e.g. given components' massless boundary) condensed
             lam, vec = condensed_eigh(model.stiffness, model.mass,
-                                      tol=_massless_tol(model.n_dof))
+                                      tol=massless_tol(model.n_dof))
         except (np.linalg.LinAlgError, ModelError) as exc:
             raise SolverError(f"reduced eigenproblem failed (mass matrix not positive "
                               f"definite: dependent component modes?): {exc}") from None
