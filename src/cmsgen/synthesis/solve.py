@@ -124,7 +124,10 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
     M_rr's conditioning: a spherical joint 1° from gimbal lock (cond D M D 1.8e10) keeps its
     three joint modes at 0 Hz and its flexible ones within 3.9e-9 of the global FE model
     (0.01° from it, cond 1.8e14: 3.6e-5), where the full pencil called a joint mode
-    indefinite, or put one at 0.034 Hz. cond(M), cond(D M D) are of M as a whole.
+    indefinite, or put one at 0.034 Hz. cond(M), cond(D M D) are of M as a whole. An M with
+    massless directions (point masses without rotary inertia) is solved as model D's is: every
+    finite pair, those directions condensed (:func:`~cmsgen.analysis.condensed_eigen.
+    condensed_eigh`), cond = inf.
 
     Examples
     --------
@@ -133,6 +136,13 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
     >>> lam.round(12).tolist(), bool(np.allclose(x.T @ m @ x, np.eye(2)))    # 4 / (1 - 1/2)
     ([0.0, 8.0], True)
     """
+    if singular_mass(mass):     # massless directions (lumped masses): condensed, as model D's
+        try:
+            lam, vec = condensed_eigh(stiffness, mass, tol=massless_tol(mass.shape[0]))
+        except (np.linalg.LinAlgError, ModelError) as exc:
+            raise SolverError(f"{what} eigenproblem failed (mass matrix not positive "
+                              f"semi-definite): {exc}") from None
+        return lam, vec, float("inf"), float("inf")
     r = ~(np.any(stiffness != 0.0, axis=0) | np.any(stiffness != 0.0, axis=1))
     if not r.any() or r.all():
         return scaled_eigh(stiffness, mass, what)
