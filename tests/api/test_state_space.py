@@ -198,14 +198,14 @@ def test_driven_axis_acceleration_input(tmp_path):
     got = rep.model.mass @ rep.system.B[n:, 1]        # M q̈ = G u: the generalised force
     assert np.abs(col).max() > 0
     assert np.abs(got - col).max() <= 1e-9 * np.abs(col).max()
-    assert rep.system.input_labels == ["b1:11:uz", "b1:z:acceleration"]
+    assert rep.system.input_labels == ["b1:11:uz", "b1:rot_z:acc"]      # as the FMU's r
     free = tmp_path / "free.toml"
     free.write_text(two_beam_toml(free_axes='["z"]'))
     with pytest.raises(InputError, match="not driven"):
         state_space(free, ["b1:z:acc"], ["b1:11:uz"])
     # a driven input twice, in either spelling: B had 3 columns for 2 names
     for twice in (["b1:z:acc", "b1:z:acc"], ["b1:z:acc", "b1:z:acceleration"]):
-        with pytest.raises(InputError, match=r"given twice: b1:z:acceleration"):
+        with pytest.raises(InputError, match=r"given twice: b1:rot_z:acc"):
             state_space(driven, [*twice, "b1:11:uz"], ["b1:11:uz"])
 
 

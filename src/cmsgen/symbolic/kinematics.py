@@ -10,11 +10,20 @@ linear models and the generated code index q alike. :func:`body_motions` evaluat
 recursive kinematics of :mod:`cmsgen.symbolic.recursion` (eqs. III-13…III-16, A-24/25) in
 SX: velocities v_i, ω_i in body components, poses r_i, R_i (inertial) and the Jacobians
 ∂[v_i; ω_i; η̇_i]/∂q̇.
+
+The layout also names the coordinates (:func:`coordinate_layout`, the one naming of every
+export: ``cmsgen ss``, ``cmsgen codegen``'s ``<name>.json``, the FMU's variables):
+``ROOT:pos_x`` … ``ROOT:phi3`` (a free root), ``INSTANCE:rot_AXIS`` (a free joint axis),
+``INSTANCE:eta1`` … (its elastic coordinates); the states x = [q; q̇] add ``NAME_dot``. A driven
+axis is no coordinate: its prescribed angle, rate and acceleration are ``INSTANCE:rot_AXIS``,
+``…:rate`` and ``…:acc`` (:func:`rheonomic_names`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -29,7 +38,8 @@ from cmsgen.symbolic.jacobians import (
 )
 from cmsgen.symbolic.recursion import junctions
 
-__all__ = ["BodyMotion", "Layout", "body_motions", "make_layout"]
+__all__ = ["BodyMotion", "Coordinates", "Layout", "body_motions", "coordinate_layout",
+           "joint_name", "make_layout", "rheonomic_names"]
 
 _AXES = "xyz"
 
@@ -64,21 +74,51 @@ class Layout:
         return len(self.driven_names)
 
 
-def make_layout(bodies: list[BodyData]) -> Layout:
-    """Coordinate layout, the one order of every model (model D's too): instance by
-    instance, root first, each its frame coordinates (the root: pos_x…phi3 if free; a
-    child: its free joint axes, x before y before z) followed by its modal coordinates.
+class Coordinates(NamedTuple):
+    """What the layout reads of a body: its ``name``, the kinds of its joint ``axes`` x, y, z
+    (``"free"``, ``"driven"``, ``"locked"``; the root's ``"free"`` or ``"locked"``) and its
+    number of elastic coordinates ``n_modes`` (:class:`~cmsgen.symbolic.bodies.BodyData`
+    has the same three)."""
+
+    name: str
+    axes: tuple[str, ...]
+    n_modes: int
+
+
+def joint_name(instance: str, axis: str) -> str:
+    """The name of the joint angle about ``axis`` of ``instance`` (a coordinate if free, a
+    prescribed angle if driven).
 
     Examples
     --------
-    >>> import numpy as np, scipy.sparse as sp
-    >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
-    ...              sp.identity(6, format="csr"), sp.csr_matrix((6, 6)),
-    ...              np.zeros((1, 3)), np.zeros((6, 0)))
-    >>> make_layout([b]).names
-    ('hub:pos_x', 'hub:pos_y', 'hub:pos_z', 'hub:phi1', 'hub:phi2', 'hub:phi3')
+    >>> joint_name("panel", "z")
+    'panel:rot_z'
     """
-    check_tree(bodies)
+    return f"{instance}:rot_{axis}"
+
+
+def rheonomic_names(driven: Sequence[str]) -> tuple[str, ...]:
+    """Names of r = [θ; θ̇; θ̈] of the driven angles ``driven`` (their :func:`joint_name`).
+
+    Examples
+    --------
+    >>> rheonomic_names(["arm:rot_z"])
+    ('arm:rot_z', 'arm:rot_z:rate', 'arm:rot_z:acc')
+    """
+    return (*driven, *(f"{a}:rate" for a in driven), *(f"{a}:acc" for a in driven))
+
+
+def coordinate_layout(bodies: Sequence[Coordinates] | Sequence[BodyData]) -> Layout:
+    """Coordinate layout and names of ``bodies`` (root first; module docstring), reading
+    only their name, axes and number of modes: the one order and naming of every model
+    (model D's, the symbolic model's, the exports').
+
+    Examples
+    --------
+    >>> coordinate_layout([Coordinates("a", ("locked",) * 3, 1),
+    ...                    Coordinates("b", ("free", "locked", "driven"), 2)]).names
+    ('a:eta1', 'b:rot_x', 'b:eta1', 'b:eta2')
+    """
     names: list[str] = []
     driven: list[str] = []
     root = bodies[0]
@@ -94,10 +134,10 @@ def make_layout(bodies: list[BodyData]) -> Layout:
         for axis, kind in zip(_AXES, b.axes, strict=True):
             if i and kind == "free":
                 row.append(("free", len(names)))
-                names.append(f"{b.name}:rot_{axis}")
+                names.append(joint_name(b.name, axis))
             elif i and kind == "driven":
                 row.append(("driven", len(driven)))
-                driven.append(f"{b.name}:rot_{axis}")
+                driven.append(joint_name(b.name, axis))
             else:
                 row.append(("locked", -1))
         joint.append(tuple(row))
@@ -105,6 +145,25 @@ def make_layout(bodies: list[BodyData]) -> Layout:
         names += [f"{b.name}:eta{j + 1}" for j in range(b.n_modes)]
         modal.append((start, len(names)))
     return Layout(tuple(names), tuple(driven), root_rigid, tuple(joint), tuple(modal))
+
+
+def make_layout(bodies: list[BodyData]) -> Layout:
+    """Coordinate layout of a checked tree (:func:`~cmsgen.symbolic.bodies.check_tree`),
+    the one order of every model (model D's too): instance by instance, root first, each
+    its frame coordinates (the root: pos_x…phi3 if free; a child: its free joint axes, x
+    before y before z) followed by its modal coordinates (:func:`coordinate_layout`).
+
+    Examples
+    --------
+    >>> import numpy as np, scipy.sparse as sp
+    >>> b = BodyData("hub", None, np.zeros(3), None, np.eye(3), ("free",) * 3,
+    ...              sp.identity(6, format="csr"), sp.csr_matrix((6, 6)),
+    ...              np.zeros((1, 3)), np.zeros((6, 0)))
+    >>> make_layout([b]).names
+    ('hub:pos_x', 'hub:pos_y', 'hub:pos_z', 'hub:phi1', 'hub:phi2', 'hub:phi3')
+    """
+    check_tree(bodies)
+    return coordinate_layout(bodies)
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,7 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import ModelError
+from cmsgen.symbolic.kinematics import joint_name
 from cmsgen.symbolic.lagrange import SymbolicModel
 
 __all__ = ["LinearModel", "configuration", "linearise"]
@@ -61,7 +62,7 @@ def configuration(model: SymbolicModel, angles_deg: Mapping[str, float]) -> np.n
         name = key
         if name not in model.names:
             inst, _, axis = key.rpartition(":")
-            name = f"{inst}:rot_{axis}"
+            name = joint_name(inst, axis)
         if name not in model.names:
             raise ModelError(f"{key}: not a free joint axis of the model "
                              f"(free axes: {[n for n in model.names if ':rot_' in n]})")

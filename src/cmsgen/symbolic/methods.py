@@ -42,7 +42,7 @@ from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.bodies import BodyData
-from cmsgen.symbolic.kinematics import body_motions, make_layout
+from cmsgen.symbolic.kinematics import body_motions, joint_name, make_layout
 from cmsgen.symbolic.linearise import LinearModel
 from cmsgen.symbolic.structure import check_continuous, continuous_bodies, structure_bodies
 
@@ -154,7 +154,7 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
     q0 = np.zeros(layout.n_q)
     for key, deg in angles.items():
         inst, _, axis = key.rpartition(":")
-        q0[layout.names.index(f"{inst}:rot_{axis}")] = np.deg2rad(deg)
+        q0[layout.names.index(joint_name(inst, axis))] = np.deg2rad(deg)
     lumped = _lumped_instances(structure, fes, bodies)
     n = layout.n_q
     mass, damp, stiff = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))

@@ -41,15 +41,17 @@ from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.model.components import build_components, instance_models
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSet, ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import join
 from cmsgen.symbolic.bodies import BodyData
 from cmsgen.symbolic.continuous import beam_modes, continuous_beam, ritz_beam
+from cmsgen.symbolic.kinematics import Coordinates, Layout, coordinate_layout
 from cmsgen.synthesis.modesets import instance_mode_sets
 
-__all__ = ["StructureBodies", "check_continuous", "continuous_bodies", "structure_bodies"]
+__all__ = ["StructureBodies", "check_continuous", "continuous_bodies", "structure_bodies",
+           "structure_layout"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -84,17 +86,41 @@ def _viscous(fe: FEModel, structure: Structure, inst: str, coords: np.ndarray,
     return 0.5 * (c + c.T)
 
 
-def _names(structure: Structure, sets: Mapping[str, ModeSet]) -> list[str]:
-    """Coordinate names, instance by instance (model D's order)."""
-    root = structure.root
-    rigid = [f"{root}:pos_{a}" for a in AXES] + [f"{root}:phi{k}" for k in (1, 2, 3)]
-    names = rigid[:sets[root].n_rigid]
-    for inst in structure.instances:
+def structure_layout(structure: Structure, sets: Mapping[str, ModeSet]) -> Layout:
+    """The coordinate layout and names of ``structure`` with the mode sets ``sets`` (instance →
+    ModeSet): :func:`~cmsgen.symbolic.kinematics.coordinate_layout` of its instances, the
+    symbolic model's and model D's order (:func:`cmsgen.synthesis.synthesise`). A mode set
+    whose rigid columns are not the root's six (free) or none (clamped), or a child's free
+    joint axes, is a :class:`ModelError`.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> from cmsgen.synthesis.reduced import synthesise
+    >>> s = load_structure(Path(__file__).parents[3] / "models" / "platform_with_panels.toml")
+    >>> rm = synthesise(s)
+    >>> names = structure_layout(s, {i: b.mode_set for i, b in rm.blocks.items()}).names
+    >>> len(names) == rm.n_dof, names[5:7], rm.labels[5:7]
+    (True, ('platform:phi3', 'platform:eta1'), ('platform:rigid:5', 'platform:normal:6'))
+    """
+    bodies = []
+    for inst in structure.instances:                # as structure_bodies builds them
         ms = sets[inst]
-        if inst != root:
-            names += [f"{inst}:rot_{ax}" for ax in structure.attachment(inst).free_axes]
-        names += [f"{inst}:eta{j + 1}" for j in range(ms.n_modes - ms.n_rigid)]
-    return names
+        if inst == structure.root:
+            want = 6 if structure.free else 0
+            if ms.n_rigid != want:
+                raise ModelError(f"{inst}: the root mode set has {ms.n_rigid} rigid columns, "
+                                 f"expected {want}")
+            axes = ("free" if structure.free else "locked",) * 3
+        else:
+            a = structure.attachment(inst)
+            if ms.n_rigid != len(a.free_axes):
+                raise ModelError(f"{inst}: its mode set has {ms.n_rigid} rigid columns for "
+                                 f"{len(a.free_axes)} free joint axes")
+            axes = tuple(str(k) for k in a.axes)
+        bodies.append(Coordinates(inst, axes, ms.n_modes - ms.n_rigid))
+    return coordinate_layout(bodies)
 
 
 def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
@@ -130,6 +156,7 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
     models, eigen = instance_models(structure, fes)   # spiders applied once per instance
     sets = instance_mode_sets(structure, models, placements, cache, eigen_models=eigen,
                               runner=runner)
+    layout = structure_layout(structure, sets)       # checks the rigid columns
     index = {inst: k for k, inst in enumerate(structure.instances)}
     origins: dict[str, np.ndarray] = {}
     bodies: list[BodyData] = []
@@ -138,10 +165,6 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
         phi = np.asarray(ms.vectors[:, ms.n_rigid:])
         mass = _masked(fe.mass, fe.absent)
         if inst == structure.root:
-            want = 6 if structure.free else 0
-            if ms.n_rigid != want:
-                raise ModelError(f"{inst}: the root mode set has {ms.n_rigid} rigid columns, "
-                                 f"expected {want}")
             origins[inst] = np.zeros(3)
             axes = ("free",) * 3 if structure.free else ("locked",) * 3
             bodies.append(BodyData(inst, None, np.zeros(3), None, np.eye(3), axes, mass,
@@ -150,9 +173,6 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
                                                                   fe.coords, phi)))
             continue
         a = structure.attachment(inst)
-        if ms.n_rigid != len(a.free_axes):
-            raise ModelError(f"{inst}: its mode set has {ms.n_rigid} rigid columns for "
-                             f"{len(a.free_axes)} free joint axes")
         origin = fe.coords[fe.node_index(a.node)]
         origins[inst] = origin
         coords = fe.coords - origin
@@ -164,8 +184,7 @@ def structure_bodies(structure: Structure, *, cache: ModeSetCache | None = None,
                                a.orientation.matrix(), tuple(str(k) for k in a.axes), mass,
                                fe.stiffness, coords, phi,
                                viscous=_viscous(fe, structure, inst, coords, phi)))
-    return StructureBodies(structure, tuple(bodies), models, sets,
-                           tuple(_names(structure, sets)))
+    return StructureBodies(structure, tuple(bodies), models, sets, layout.names)
 
 
 def _attach_key(structure: Structure, name: str, field: str) -> str:

@@ -82,6 +82,7 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     (['dynamics', 'energy', 'linear_ss', 'mass_matrix', 'output'], 18)
     """
     from cmsgen.export.dynamics.structured import structured_functions
+    from cmsgen.symbolic.kinematics import rheonomic_names
     from cmsgen.symbolic.linear import symbolic_model
     from cmsgen.symbolic.linearise import linearise
     from cmsgen.synthesis.reduced import synthesise
@@ -139,8 +140,7 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     names = {"coordinates": list(model.names), "states": states,
              "inputs": in_names, "outputs": out_names}
     if nd:
-        d = model.layout.driven_names
-        names["rheonomic"] = [*d, *(f"{a}:rate" for a in d), *(f"{a}:acc" for a in d)]
+        names["rheonomic"] = list(rheonomic_names(model.layout.driven_names))
     return funcs, names
 
 

@@ -1,7 +1,8 @@
 """The linear state-space model of a structure, method III (:func:`linear_system`).
 
 The second-order model ``M q̈ + C q̇ + K q = G u`` in the coordinates of model D
-(:func:`cmsgen.synthesis.synthesise`, labels ``INSTANCE:KIND:k``) is put in first-order form
+(:func:`cmsgen.synthesis.synthesise`; named as the symbolic model names them,
+:func:`coordinate_names`) is put in first-order form
 by :func:`~cmsgen.export.statespace.first_order.second_order_to_ss`. At the nominal configuration M,
 K are model D's; with joint angles ``{"NAME:AXIS": DEG}`` (``angles``) they are the nonlinear
 symbolic model linearised about the turned configuration
@@ -18,16 +19,20 @@ Inputs (columns of G): ``INSTANCE:NODE:DOF`` a nodal force or torque (virtual wo
 and ``NAME:AXIS`` a torque on a free joint axis (the pair on child and parent: unit
 generalised force on the joint angle). Outputs (rows): ``INSTANCE:NODE:DOF[:QUANTITY]`` the
 nodal displacement, velocity or acceleration (own frame) and ``NAME:AXIS[:angle|rate]``.
-A driven axis (prescribed angle θ(t)) gives the input ``NAME:AXIS:acc``, its acceleration θ̈.
+A driven axis (prescribed angle θ(t)) gives the input ``NAME:AXIS:acc``, its acceleration θ̈,
+named ``NAME:rot_AXIS:acc`` as in the generated code's r and the FMU.
 Nodal outputs beyond a driven axis are relative to the driven frame: θ(t) is no coordinate,
 so the prescribed rotation (θ̈ × r in an acceleration) is excluded, where a free axis's joint
 rotation (a coordinate) is included; D of an acceleration row on ``NAME:AXIS:acc`` is the
 relative one (−3.058 at 3 m from the axis against the inertial −0.058).
 
-Two forms (``form``): ``physical`` (default), x = [q; q̇] (states ``LABEL``, ``LABEL_dot``);
+Two forms (``form``): ``physical`` (default), x = [q; q̇] (states ``NAME``, ``NAME_dot``, the
+names of ``cmsgen codegen``'s ``<name>.json`` and of the FMU's states: ``ROOT:pos_x`` …
+``ROOT:phi3``, ``INSTANCE:rot_AXIS``, ``INSTANCE:eta1`` …);
 ``modal``, the same model on the modal basis with exact rigid-body motions
 (:mod:`cmsgen.export.statespace.modal_ss`): rigid double integrators with eigenvalues exactly 0, one
-2 × 2 block (ω_k, ζ_k) per flexible mode, states ``rigid:tx``, …, ``mode:7``, ….
+2 × 2 block (ω_k, ζ_k) per flexible mode, states ``rigid:tx``, …, ``mode:7``, … (modal
+coordinates, not q: named apart, :mod:`~cmsgen.export.statespace.modal_ss`).
 ``truncate`` K cuts the physical form to the K lowest modes of (K, M): its states are then
 their mass-normalised modal coordinates x = [η; η̇], ``mode:1``, …, ``mode:K``, then
 ``mode:1_dot``, … (the k-th lowest mode is ``mode:k`` in both forms; rigid-body modes are
@@ -57,7 +62,7 @@ from cmsgen.synthesis.dofmap import check_not_clamped, dof_rows
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import eigen_roundoff
 
-__all__ = ["FORMS", "driven_columns", "joint_index", "linear_system", "signal_rows"]
+__all__ = ["FORMS", "coordinate_names", "joint_index", "linear_system", "signal_rows"]
 
 #: The state-space forms (``form`` of :func:`linear_system`).
 FORMS = ("physical", "modal")
@@ -88,8 +93,8 @@ def joint_index(model: ReducedModel, name: str, axis: str, where: str) -> int:
     ...                                  "orientation": {"angles": [90, 0, 0]}}]}, Path("."))
     >>> rm = synthesise(s)
     >>> k = joint_index(rm, "arm", "z", "inputs")
-    >>> k, rm.labels[k]
-    (10, 'arm:rigid:0')
+    >>> k, coordinate_names(rm)[k]
+    (10, 'arm:rot_z')
     >>> joint_index(rm, "arm", "x", "inputs")
     Traceback (most recent call last):
     ...
@@ -104,6 +109,21 @@ def joint_index(model: ReducedModel, name: str, axis: str, where: str) -> int:
         raise InputError(f"{name}:{axis}: not a free joint axis (free axes of {name!r}: "
                          f"{free})", key=where)
     return model.offsets[name].start + att.free_axes.index(axis)
+
+
+def coordinate_names(model: ReducedModel) -> tuple[str, ...]:
+    """Names of the coordinates of model D: the symbolic model's
+    (:func:`cmsgen.symbolic.structure.structure_layout`), which the generated code and the
+    FMU name their states by.
+
+    Examples
+    --------
+    See :func:`joint_index`.
+    """
+    from cmsgen.symbolic.structure import structure_layout
+
+    sets = {inst: b.mode_set for inst, b in model.blocks.items()}
+    return structure_layout(model.structure, sets).names
 
 
 def signal_rows(model: ReducedModel, items: Sequence[str], where: str
@@ -149,56 +169,9 @@ def signal_rows(model: ReducedModel, items: Sequence[str], where: str
     return rows, qty, names
 
 
-def _is_driven(text: str) -> bool:
-    parts = str(text).split(":")
-    return len(parts) == 3 and parts[1] in AXES and parts[2] in ("acc", "acceleration")
-
-
-def _driven_name(text: str) -> str:
-    name, axis, _ = str(text).split(":")
-    return f"{name}:{axis}:acceleration"
-
-
 def _plain(text: str) -> str:
     parts = str(text).split(":")
     return str(text) if len(parts) == 2 else str(parse_dof_address(str(text), "inputs"))
-
-
-def driven_columns(structure: Structure, model: ReducedModel, items: Sequence[str],
-                   angles: dict[str, float], cache: ModeSetCache
-                   ) -> tuple[np.ndarray, list[str]]:
-    """Input rows (k, n_q) of driven-axis accelerations ``NAME:AXIS:acc``: ``−∂h/∂θ̈``.
-
-    The prescribed angle θ(t) enters the linearised equations through the inertia coupling
-    ``M_qθ θ̈`` (the bias h of :mod:`cmsgen.symbolic.lagrange`), so the generalised force per
-    unit driven acceleration is ``−∂h/∂θ̈`` at the configuration (rows on model-D order).
-
-    Examples
-    --------
-    See :func:`cmsgen.api.state_space`.
-    """
-    import casadi as ca
-
-    from cmsgen.symbolic.linear import symbolic_model
-    from cmsgen.symbolic.linearise import configuration
-
-    sym = symbolic_model(structure, cache=cache)
-    names = sym.layout.driven_names
-    for text in items:
-        name, axis, _ = str(text).split(":")
-        if f"{name}:rot_{axis}" not in names:
-            raise InputError(f"{text!r}: axis {axis} of {name!r} is not driven (driven axes: "
-                             f"{', '.join(names) or 'none'})", key="inputs")
-    n, nd = sym.n_q, len(names)
-    q, qd, r = ca.SX.sym("q", n), ca.SX.sym("qd", n), ca.SX.sym("r", 3 * nd)
-    dh = ca.Function("dh", [q, qd, r], [ca.jacobian(sym.bias(q, qd, r), r[2 * nd:])])
-    cols = -np.array(dh(configuration(sym, angles), np.zeros(n), np.zeros(3 * nd)))
-    rows, out = np.zeros((len(items), model.n_dof)), []
-    for i, text in enumerate(items):
-        name, axis, _ = str(text).split(":")
-        rows[i] = cols[:, names.index(f"{name}:rot_{axis}")]   # model D's coordinate order
-        out.append(_driven_name(text))
-    return rows, out
 
 
 def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence[str],
@@ -222,6 +195,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     >>> sys.nstates == 2 * model.n_dof, sys.output_labels
     (True, ['panel_left:25:uz:displacement'])
     """
+    from cmsgen.export.statespace.driven import driven_columns, driven_name, is_driven
     from cmsgen.export.statespace.first_order import second_order_to_ss, structural_viscous
     from cmsgen.export.statespace.turned import turned_signals
 
@@ -240,16 +214,16 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     cache = ModeSetCache() if cache is None else cache
     model = synthesise(structure, cache=cache, runner=runner)
     mass, stiff, visc = model.mass, model.stiffness, model.viscous
-    driven = [t for t in inputs if _is_driven(t)]
-    twice = sorted({_driven_name(t) for t in driven
-                    if sum(_driven_name(u) == _driven_name(t) for u in driven) > 1})
+    driven = [t for t in inputs if is_driven(t)]
+    twice = sorted({driven_name(t) for t in driven
+                    if sum(driven_name(u) == driven_name(t) for u in driven) > 1})
     if twice:
         raise InputError(f"an item is given twice: {', '.join(twice)}", key="inputs")
-    g, _, in_names = signal_rows(model, [t for t in inputs if not _is_driven(t)], "inputs")
+    g, _, in_names = signal_rows(model, [t for t in inputs if not is_driven(t)], "inputs")
     if driven:
         g_d, d_names = driven_columns(structure, model, driven, angles, cache)
         g, in_names = np.vstack([g, g_d]), in_names + d_names
-        order = [in_names.index(_driven_name(t) if _is_driven(t) else _plain(t))
+        order = [in_names.index(driven_name(t) if is_driven(t) else _plain(t))
                  for t in inputs]
         g, in_names = g[order], [in_names[i] for i in order]
     c, qty, out_names = signal_rows(model, outputs, "outputs")
@@ -276,7 +250,7 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
     sys = second_order_to_ss(
         mass, stiff, g.T, damping=visc, modal_damping=modal_damping,
         structural=ds,
-        truncate=truncate, coordinate_names=model.labels, input_names=in_names,
+        truncate=truncate, coordinate_names=coordinate_names(model), input_names=in_names,
         rigid_bound=None if angles else (lambda v: eigen_roundoff(model, v)),   # as eig
         **{k: c[idx] for k, idx in groups.items() if idx})
     sys = control.ss(sys.A, sys.B, sys.C[perm], sys.D[perm], states=sys.state_labels,

@@ -21,7 +21,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from cmsgen.model.loader import parse_dof_address
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.symbolic.linearise import LinearModel
@@ -31,9 +31,9 @@ __all__ = ["turned_signals"]
 
 def _nodal(name: str) -> bool:
     """Whether a signal name is a nodal item ``INSTANCE:NODE:DOF[:QUANTITY]`` (not a joint
-    ``NAME:AXIS[…]``)."""
+    ``NAME:AXIS[…]`` nor a driven axis's ``NAME:rot_AXIS:acc``): its node is an integer."""
     parts = name.split(":")
-    return len(parts) >= 3 and parts[1] not in AXES
+    return len(parts) >= 3 and parts[1].lstrip("+-").isdigit()
 
 
 def turned_signals(structure: Structure, angles: Mapping[str, float],
