@@ -20,7 +20,6 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from cmsgen.model.joints import AXES
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
