@@ -237,7 +237,7 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str
             raise
         raise InputError(f"{', '.join(at)}: the model is singular at this configuration "
                          f"(a joint near gimbal lock, y near ±90°?): {exc}", key="at") from None
-    if cond_s > COND_WARN:
+    if COND_WARN < cond_s < float("inf"):      # inf: massless directions, condensed
         warn_ill_conditioned(f"{file_prefix(structure.path)}the linearised mass matrix", cond_s,
                              "e.g. a joint near gimbal lock, y near ±90°")
     try:

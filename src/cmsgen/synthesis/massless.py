@@ -31,7 +31,8 @@ SHARE = 0.1
 
 def massless_directions(mass: np.ndarray, labels: Sequence[str]) -> list[str]:
     """The massless directions of a dense M (n, n), each written as its main coordinates
-    (``labels``, the largest share first; those of at least ``SHARE`` of the largest).
+    (``labels``, the largest share first; those of at least ``SHARE`` of the largest, the
+    shares taken on the Jacobi-scaled M, where each coordinate's own mass is its unit).
 
     Examples
     --------
@@ -53,7 +54,7 @@ def massless_directions(mass: np.ndarray, labels: Sequence[str]) -> list[str]:
         s = 1.0 / np.sqrt(d[keep])
         w, v = np.linalg.eigh(s[:, None] * m[np.ix_(keep, keep)] * s[None, :])
         for k in np.flatnonzero(w <= tol * max(float(w[-1]), 1e-300)):
-            x = s * v[:, k]                     # the direction in the coordinates' own units
+            x = v[:, k]              # shares by mass: each coordinate's own mass a unit
             x = x / x[np.argmax(np.abs(x))]
             main = np.argsort(-np.abs(x), kind="stable")
             main = [j for j in main if abs(x[j]) >= SHARE][:NAMED + 1]
@@ -65,10 +66,11 @@ def massless_directions(mass: np.ndarray, labels: Sequence[str]) -> list[str]:
     return out
 
 
-def require_mass(model: ReducedModel, what: str) -> None:
+def require_mass(model: ReducedModel, what: str, names: Sequence[str] | None = None) -> None:
     """Refuse model D for ``what`` (the export that needs M invertible) when its mass matrix
-    has massless directions: a :class:`~cmsgen.errors.ModelError` naming them (exit status 2
-    on the command line). A regular M passes.
+    has massless directions: a :class:`~cmsgen.errors.ModelError` naming them by ``names``
+    (default model D's labels; an export passes the names its states carry), exit status 2
+    on the command line. A regular M passes.
 
     Examples
     --------
@@ -80,7 +82,7 @@ def require_mass(model: ReducedModel, what: str) -> None:
     """
     if not singular_mass(model.mass):
         return
-    dirs = massless_directions(model.mass, model.labels)
+    dirs = massless_directions(model.mass, model.labels if names is None else names)
     shown = "; ".join(dirs[:4]) + (f"; and {len(dirs) - 4} more" if len(dirs) > 4 else "")
     raise ModelError(f"{file_prefix(model.structure.path)}{what} needs the low-order mass "
                      f"matrix invertible, and {len(dirs)} direction(s) of its coordinates carry "

@@ -136,19 +136,14 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
     >>> lam.round(12).tolist(), bool(np.allclose(x.T @ m @ x, np.eye(2)))    # 4 / (1 - 1/2)
     ([0.0, 8.0], True)
     """
-    if singular_mass(mass):     # massless directions (lumped masses): condensed, as model D's
-        try:
-            lam, vec = condensed_eigh(stiffness, mass, tol=massless_tol(mass.shape[0]))
-        except (np.linalg.LinAlgError, ModelError) as exc:
-            raise SolverError(f"{what} eigenproblem failed (mass matrix not positive "
-                              f"semi-definite): {exc}") from None
-        return lam, vec, float("inf"), float("inf")
     r = ~(np.any(stiffness != 0.0, axis=0) | np.any(stiffness != 0.0, axis=1))
     if not r.any() or r.all():
+        if singular_mass(mass):
+            lam, vec = _condensed(stiffness, mass, what)
+            return lam, vec, float("inf"), float("inf")
         return scaled_eigh(stiffness, mass, what)
     f = ~r
-    d = _jacobi(mass, what)
-    s = d[r]
+    s = _jacobi(mass[np.ix_(r, r)], what)
     m_rr, m_rf = mass[np.ix_(r, r)], mass[np.ix_(r, f)]
     try:
         low = np.linalg.cholesky(s[:, None] * m_rr * s[None, :])
@@ -159,16 +154,34 @@ def deflated_eigh(stiffness: np.ndarray, mass: np.ndarray, what: str = "linearis
     coupling = s[:, None] * sla.cho_solve((low, True), s[:, None] * m_rf)     # M_rr⁻¹ M_rf
     schur = mass[np.ix_(f, f)] - m_rf.T @ coupling
     schur = 0.5 * (schur + schur.T)
-    lam_f, y, _ = _scaled_solve(stiffness[np.ix_(f, f)], schur, _jacobi(schur, what), what)
+    massless = singular_mass(schur)
+    if massless:     # massless directions (point masses without rotary inertia): condensed
+        lam_f, y = _condensed(stiffness[np.ix_(f, f)], schur, what)
+    else:
+        lam_f, y, _ = _scaled_solve(stiffness[np.ix_(f, f)], schur, _jacobi(schur, what), what)
     n_r = int(r.sum())
-    vec = np.zeros_like(mass, dtype=float)
+    n_c = n_r + lam_f.size
+    vec = np.zeros((r.size, n_c))
     vec[np.ix_(r, np.arange(n_r))] = s[:, None] * sla.solve_triangular(
         low, np.eye(n_r), lower=True, trans="T")
-    vec[np.ix_(r, np.arange(n_r, r.size))] = -coupling @ y
-    vec[np.ix_(f, np.arange(n_r, r.size))] = y
+    vec[np.ix_(r, np.arange(n_r, n_c))] = -coupling @ y
+    vec[np.ix_(f, np.arange(n_r, n_c))] = y
     lam = np.concatenate([np.zeros(n_r), lam_f])
+    if massless:
+        return lam, vec, float("inf"), float("inf")
+    d = _jacobi(mass, what)
     return (lam, vec, float(np.linalg.cond(mass)),
             float(np.linalg.cond(d[:, None] * mass * d[None, :])))
+
+
+def _condensed(stiffness: np.ndarray, mass: np.ndarray, what: str
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Every finite pair of a pencil whose M has massless directions (condensed_eigh)."""
+    try:
+        return condensed_eigh(stiffness, mass, tol=massless_tol(mass.shape[0]))
+    except (np.linalg.LinAlgError, ModelError) as exc:
+        raise SolverError(f"{what} eigenproblem failed (mass matrix not positive "
+                          f"semi-definite): {exc}") from None
 
 
 #: Jacobi-scaled cond(M) of the low-order model above which ``reduced_eigen`` warns: its

@@ -39,7 +39,7 @@ import numpy as np
 
 from cmsgen.errors import FastPathWarning
 from cmsgen.export.statespace.first_order import second_order_to_ss, structural_viscous
-from cmsgen.export.statespace.structure_ss import signal_rows
+from cmsgen.export.statespace.structure_ss import coordinate_names, signal_rows
 from cmsgen.model.joints import AXES
 from cmsgen.model.loader import parse_dof_address
 from cmsgen.model.structure import Structure
@@ -86,6 +86,7 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     from cmsgen.symbolic.kinematics import rheonomic_names
     from cmsgen.symbolic.linear import symbolic_model
     from cmsgen.symbolic.linearise import linearise
+    from cmsgen.synthesis.massless import require_mass
     from cmsgen.synthesis.reduced import synthesise
 
     cache = ModeSetCache() if cache is None else cache
@@ -93,6 +94,7 @@ def model_functions(structure: Structure, inputs: Sequence[str], outputs: Sequen
     joints = [t for t in inputs if is_joint(t)]
     # model D: its coordinates are the symbolic model's
     model_d = synthesise(structure, cache=cache, runner=runner)
+    require_mass(model_d, "the generated dynamics (q̈ = M⁻¹ (…))", coordinate_names(model_d))
     n = model_d.n_dof
     signal_rows(model_d, nodal + joints, "inputs")           # checks every item
     addrs = [parse_dof_address(t, "inputs") for t in nodal]

@@ -14,7 +14,8 @@ import casadi as ca
 import numpy as np
 
 from cmsgen.errors import InputError
-from cmsgen.model.structure import AXES, Structure
+from cmsgen.model.joints import AXES
+from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
 from cmsgen.symbolic.kinematics import joint_name, rheonomic_names
 from cmsgen.symbolic.linear import symbolic_model

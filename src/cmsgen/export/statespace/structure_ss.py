@@ -60,6 +60,7 @@ from cmsgen.modes import ModeSetCache
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_DAMPING_RATIO
 from cmsgen.synthesis.dofmap import check_not_clamped, dof_rows
+from cmsgen.synthesis.massless import require_mass
 from cmsgen.synthesis.reduced import ReducedModel, synthesise
 from cmsgen.synthesis.solve import eigen_roundoff
 
@@ -214,6 +215,8 @@ def linear_system(structure: Structure, inputs: Sequence[str], outputs: Sequence
                          f"{modal_damping!r}", key="modal_damping")
     cache = ModeSetCache() if cache is None else cache
     model = synthesise(structure, cache=cache, runner=runner)
+    require_mass(model, "the state-space model (x = [q; q̇], and the modal form's basis)",
+                 coordinate_names(model))
     mass, stiff, visc = model.mass, model.stiffness, model.viscous
     driven = [t for t in inputs if is_driven(t)]
     twice = sorted({driven_name(t) for t in driven
