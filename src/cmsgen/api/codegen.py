@@ -73,7 +73,7 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
             cc: str = "cc", cflags: Sequence[str] = ("-O2", "-fPIC"),
             cache: ModeSetCache | None = None, strict: bool = False,
             workers: int | Runner | None = None, scheduler: str | None = None,
-            warn_empty: bool = True) -> CodegenReport:
+            warn_empty: bool = True, compiled: bool = True) -> CodegenReport:
     """Generate and compile the C library of a structure into ``out_dir`` (module docstring).
 
     ``inputs``/``outputs`` default to the file's loads and outputs; u holds the nodal loads first,
@@ -90,7 +90,9 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
     by default in this process unless they are large), with the same library. A library
     without inputs or outputs gets an :class:`~cmsgen.errors.InputWarning` (its
     ``_linear_ss`` has B with 0 columns or C with 0 rows) unless ``warn_empty`` is False (an
-    FMU, which does not export ``_linear_ss``).
+    FMU, which does not export ``_linear_ss``). ``compiled=False`` writes the C and
+    ``<name>.json`` but no ``lib<name>.so``: an FMU compiles the sources once, with its wrapper
+    (:func:`cmsgen.export.fmu.archive.build_fmu`); the flags are probed all the same.
 
     Examples
     --------
@@ -107,17 +109,18 @@ def codegen(path: str | Path | Structure, out_dir: str | Path, *,
             warnings.simplefilter("error", FastPathWarning)
         try:
             return _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
-                            scheduler, warn_empty)
+                            scheduler, warn_empty, compiled)
         except FastPathWarning as w:
             raise InputError(f"{w} (refused: strict)", key="strict") from None
 
 
 def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
-             scheduler, warn_empty: bool = True) -> CodegenReport:
+             scheduler, warn_empty: bool = True, compiled: bool = True) -> CodegenReport:
     from cmsgen.export.dynamics.structure_codegen import model_functions
     from cmsgen.export.emit.casadi_version import check_casadi_version
-    from cmsgen.export.emit.codegen import check_destinations, generate_library, library_files
+    from cmsgen.export.emit.codegen import generate_library, library_files
     from cmsgen.export.emit.compiler import check_compiler
+    from cmsgen.export.emit.destinations import check_destinations
     from cmsgen.model.inputs import input_files
     from cmsgen.tempfiles import check_not_input
 
@@ -155,8 +158,9 @@ def _codegen(path, out_dir, inputs, outputs, cc, cflags, cache, workers,
     meta = {**names, "x": names["states"], "q": names["coordinates"], "u": names["inputs"],
             "y": names["outputs"], **({"r": names["rheonomic"]} if "rheonomic" in names else {}),
             "model": "method III, nonlinear (symbolic)"}
-    with stage(f"C code of {len(funcs)} functions, compiled with {cc}"):
+    built = f", compiled with {cc}" if compiled else " (not compiled)"
+    with stage(f"C code of {len(funcs)} functions{built}"):
         lib = generate_library(funcs, structure.name, out_dir, cc=cc, cflags=cflags,
-                               metadata=meta)
+                               metadata=meta, compiled=compiled)
     return CodegenReport(lib, tuple(names["coordinates"]), tuple(names["inputs"]),
                          tuple(names["outputs"]))

@@ -11,6 +11,7 @@ import pytest
 from cmsgen.errors import CmsgenError, InputError, ModelError
 from cmsgen.export.emit import codegen as emit
 from cmsgen.export.emit.codegen import generate_library, load_function
+from cmsgen.export.emit.destinations import move_into
 from export.standin import casadi_functions, dynamics_np, energy_np, mass_np, random_state
 
 
@@ -143,8 +144,20 @@ def test_move_into_checks_every_destination_before_moving(tmp_path, kind):
     (out / "a.c").write_text("old")
     (out / "z.so").mkdir() if kind == "folder" else os.mkfifo(out / "z.so")
     with pytest.raises(InputError, match=r"z\.so") as err:
-        emit._move_into(built, out)
+        move_into(built, out)
     assert err.value.key == "out_dir"
     assert sorted(p.name for p in built.iterdir()) == ["a.c", "b.json", "z.so"]
     assert sorted(p.name for p in out.iterdir()) == ["a.c", "z.so"]
     assert (out / "a.c").read_text() == "old"
+
+
+def test_not_compiled_writes_the_c_and_json_only(tmp_path, monkeypatch):
+    """``compiled=False`` (the FMU's library, compiled once by build_fmu): every source, header
+    and the JSON, with the flags to build them with, and no library; no compiler is run."""
+    monkeypatch.setattr(emit, "compile_sources", lambda *a, **k: pytest.fail("compiled"))
+    lib = generate_library(casadi_functions(), "cart", tmp_path / "o", cflags=("-O3",),
+                           compiled=False)
+    assert not lib.library.exists() and str(lib.library) not in lib.files
+    assert all(os.path.exists(p) for p in lib.files)
+    meta = json.loads(lib.metadata.read_text())
+    assert meta["compiler"] == {"cc": "cc", "cflags": ["-O3"], "kernels": []}

@@ -17,7 +17,11 @@ from fmpy import read_model_description  # the fmu extra: pip install -e '.[fmu]
 from fmpy.fmi2 import FMU2Model
 from fmpy.validation import validate_fmu
 
+from cmsgen.api.fmu import fmu
 from cmsgen.cli.main import main
+from cmsgen.errors import InputError
+from cmsgen.export.emit import codegen as emit
+from cmsgen.export.emit import compiler
 
 _SCRIPT = Path(__file__).resolve().parents[3] / "docs" / "scripts" / "simulate.py"
 _spec = importlib.util.spec_from_file_location("simulate_example", _SCRIPT)
@@ -29,8 +33,9 @@ STATES = [*COORDS, *(f"{c}_dot" for c in COORDS)]
 OUTPUTS = ["panel:7:uy:acceleration", "panel:z:rate"]
 
 
-def _build(d: Path, version: str) -> Path:
-    """The example's FMU, built through the command line."""
+def _build(d: Path, version: str) -> tuple[Path, list[tuple[list[str], list[str]]]]:
+    """The example's FMU, built through the command line, and the C files of each
+    ``compile_sources`` call of the build (sources, kernels)."""
     toml = d / "spin.toml"
     toml.write_text(sim.SPIN_TOML)
     argv = ["fmu", str(toml), "-o", str(d / "spin.fmu"), "--json", "--fmi", version[0]]
@@ -42,19 +47,30 @@ def _build(d: Path, version: str) -> Path:
         argv += ["--start", f"{s}={v}"]
     for s in STATES:
         argv += ["--nominal", f"{s}={sim.NOMINAL}"]
-    assert main(argv) == 0
-    return d / "spin.fmu"
+    calls, compile_sources = [], compiler.compile_sources
+
+    def recording(sources, library, **kw):
+        calls.append(([Path(p).name for p in sources],
+                      [Path(p).name for p in kw.get("kernels", ())]))
+        return compile_sources(sources, library, **kw)
+
+    with pytest.MonkeyPatch.context() as mp:
+        for module in (compiler, emit):
+            mp.setattr(module, "compile_sources", recording)
+        assert main(argv) == 0
+    return d / "spin.fmu", calls
 
 
 @pytest.fixture(scope="module")
 def builds(tmp_path_factory):
-    """Each FMI version's FMU, built once when first asked for."""
-    cache: dict[str, tuple[Path, Path]] = {}
+    """Each FMI version's FMU, built once when first asked for: (folder, FMU, the C files
+    compiled, :func:`_build`)."""
+    cache: dict[str, tuple] = {}
 
     def get(version: str) -> tuple[Path, Path]:
         if version not in cache:
             d = tmp_path_factory.mktemp(f"fmu{version[0]}")
-            cache[version] = (d, _build(d, version))
+            cache[version] = (d, *_build(d, version))
         return cache[version]
     return get
 
@@ -106,7 +122,7 @@ def test_simulate_equals_solve_ivp(built):
     output points. The reference is good to ~1.5e-11 of each state's peak (DOP853 at rtol
     1e-13, atol 1e-16 differs by that); CVode's global error, measured 1.4e-9 of the peak of
     the 3.49 Hz modal velocity (the worst signal), sets the bound 1e-8."""
-    d, path = built
+    d, path, _ = built
     res = sim.fmu_trajectory(path, [*STATES, *OUTPUTS], {**sim.INPUTS, **sim.X0})
     assert res["time"][0] == 0.0 and np.isclose(res["time"][-1], sim.STOP)
     assert len(res) == round(sim.STOP / sim.INTERVAL) + 1
@@ -138,7 +154,7 @@ def _instance(path: Path, d: Path, guid: str | None = None) -> FMU2Model:
 
 
 def test_wrong_guid_is_refused(built2):
-    d, path = built2
+    d, path, _ = built2
     fmu = _instance(path, d, guid="{00000000-0000-4000-8000-000000000000}")
     with pytest.raises(Exception, match="instantiate"):
         fmu.instantiate()
@@ -152,7 +168,7 @@ def test_wrong_guid_is_refused(built2):
     ("output", False, False),
 ], ids=["x0", "x-late", "u", "der", "y"])
 def test_which_variables_can_be_set(built2, what, initialised, ok):
-    d, path = built2
+    d, path, _ = built2
     md = read_model_description(str(path))
     pick = {"state": lambda v: v.name == STATES[0], "input": lambda v: v.causality == "input",
             "derivative": lambda v: v.derivative is not None,
@@ -272,9 +288,12 @@ def test_variable_names_unique(names):
         FmuVariables(*names)
 
 
-def test_wrapper_compiles_warning_free(built, tmp_path):
-    """The wrapper, as shipped in the FMU's sources/, is clean C99 under -Wall -Wextra
-    -Werror with the header generated for this model."""
+def test_sources_compile_warning_free(built, tmp_path):
+    """The FMU's sources/ under -Wall -Wextra -Werror: cmsgen's own C (the wrapper with the
+    header generated for this model, the kernels and their plans, ``compiler.kernels`` of
+    the JSON) as clean C99; CasADi's files too but for -Wunused-parameter, which its fixed
+    calling convention (arg, res, iw, w, mem) raises in every function that does not use
+    them all, in text cmsgen does not edit."""
     import shutil
     import subprocess
 
@@ -282,9 +301,40 @@ def test_wrapper_compiles_warning_free(built, tmp_path):
     assert cc is not None
     with zipfile.ZipFile(built[1]) as z:
         z.extractall(tmp_path, [n for n in z.namelist() if n.startswith("sources/")])
+        own = {next(n.name for n in (tmp_path / "sources").glob("fmi*_wrapper.c")),
+               *json.loads(z.read("resources/spin.json"))["compiler"]["kernels"]}
     src = tmp_path / "sources"
-    wrapper = next(src.glob("fmi*_wrapper.c"))
-    run = subprocess.run([cc, "-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-fPIC",
-                          f"-I{src}", "-c", str(wrapper), "-o", str(tmp_path / "w.o")],
-                         capture_output=True, text=True)
-    assert run.returncode == 0, run.stderr
+    assert len(own) == 3                             # the wrapper, the kernels, their plans
+    strict = ["-std=c99", "-Wall", "-Wextra", "-Werror", "-O2", "-fPIC", f"-I{src}"]
+    for c in sorted(src.glob("*.c")):
+        flags = strict if c.name in own else [*strict, "-Wno-unused-parameter"]
+        run = subprocess.run([cc, *flags, "-c", str(c), "-o", str(tmp_path / "o.o")],
+                             capture_output=True, text=True)
+        assert run.returncode == 0, f"{c.name}: {run.stderr}"
+
+
+def test_sources_are_compiled_once(built):
+    """One C build per FMU (was two: the library's lib<name>.so, then the FMU's binary):
+    the wrapper and CasADi's files with the FMU's flags, cmsgen's kernels (the JSON's
+    ``compiler.kernels``) as kernels, with their own flags (warnings are errors)."""
+    calls = built[2]
+    meta = json.loads(zipfile.ZipFile(built[1]).read("resources/spin.json"))
+    assert len(calls) == 1
+    sources, kernels = calls[0]
+    assert sorted(kernels) == sorted(meta["compiler"]["kernels"]) == ["cmsgen_kernels.c",
+                                                                      "spin_kernels.c"]
+    assert sources[0].startswith("fmi") and "spin_dynamics.c" in sources
+    assert not set(sources) & set(kernels)
+
+
+def test_cflags_that_break_the_generated_code_are_named(tmp_path):
+    """Flags the compiler probe accepts but the generated code does not build with, on the
+    FMU's one build: an input error keyed ``cflags`` (the command line's exit 2), no FMU."""
+    toml = tmp_path / "spin.toml"
+    toml.write_text(sim.SPIN_TOML)
+    bad = ["-O2", "-fPIC", "-Dcasadi_real=void"]
+    with pytest.raises(InputError, match="C compilation failed with 'cc -O2 -fPIC "
+                       "-Dcasadi_real=void") as err:
+        fmu(toml, tmp_path / "spin.fmu", inputs=list(sim.INPUTS), cflags=bad)
+    assert err.value.key == "cflags"
+    assert not (tmp_path / "spin.fmu").exists()

@@ -31,7 +31,7 @@ import os
 import re
 import shutil
 import tempfile
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -39,14 +39,12 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from cmsgen import interrupt
-from cmsgen.errors import InputError, ModelError
+from cmsgen.errors import ModelError
 from cmsgen.export.emit.compiler import compile_sources
+from cmsgen.export.emit.destinations import check_destinations, move_into
 from cmsgen.export.emit.kernels import KERNEL_DIR, KERNEL_FILES, plans_of
-from cmsgen.tempfiles import check_target, writable_ancestor
 
-__all__ = ["GeneratedLibrary", "check_destinations", "generate_library", "library_files",
-           "load_function"]
+__all__ = ["GeneratedLibrary", "generate_library", "library_files", "load_function"]
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*\Z")
 
@@ -64,13 +62,15 @@ class GeneratedLibrary:
     functions: tuple[str, ...]      # exported symbols <name>_<fn>
     data: tuple[Path, ...] = ()     # <name>_<fn>.npz: the values of the functions of no input
     kernels: tuple[Path, ...] = ()  # cmsgen's C kernels (.c, .h) and <name>_kernels.c (plans)
+    compiled: bool = True           # False: the C only, no ``library`` (generate_library)
 
     @property
     def files(self) -> list[str]:
         """Every written file, as strings (the ``files`` list of the JSON output)."""
         own = [s.with_suffix(".h") for s in self.sources]
         return [str(p) for p in (*self.sources, *own, self.header, *self.kernels,
-                                 self.library, self.metadata, *self.data)]
+                                 *([self.library] if self.compiled else []), self.metadata,
+                                 *self.data)]
 
     @property
     def source_bytes(self) -> int:
@@ -131,48 +131,10 @@ def library_files(name: str, functions: Mapping[str, ca.Function] | None = None
     return names
 
 
-def check_destinations(out_dir: str | Path, names: Iterable[str]) -> None:
-    """Refuse to build into ``out_dir`` when it is not a folder, or one of the files
-    ``names`` cannot be replaced there (it is a folder or another non-regular file; the folder
-    is not writable): :class:`~cmsgen.errors.InputError` keyed ``out_dir``, naming the path.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> d = Path(tempfile.mkdtemp())
-    >>> (d / "demo.json").mkdir()
-    >>> check_destinations(d, library_files("demo"))  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    cmsgen.errors.InputError: out_dir: cannot write .../demo.json: it is a folder
-    """
-    out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise InputError(f"cannot use {out_dir} as a folder: it is a file", key="out_dir")
-    if not out_dir.is_dir():
-        writable_ancestor(out_dir, key="out_dir")
-        return
-    for n in names:
-        check_target(out_dir / n, key="out_dir")
-
-
-def _move_into(tmp: Path, out_dir: Path) -> None:
-    """Move the built files of ``tmp`` into ``out_dir``: the folder itself when there is none,
-    else each file, every destination checked before the first is moved."""
-    if not out_dir.exists():
-        os.replace(tmp, out_dir)
-        return
-    built = sorted(tmp.iterdir())
-    check_destinations(out_dir, [p.name for p in built])
-    interrupt.check()                     # nothing moved into place after Ctrl-C
-    for p in built:
-        os.replace(p, out_dir / p.name)
-    tmp.rmdir()
-
-
 def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: str | Path,
                      *, metadata: Mapping[str, Any] | None = None, cc: str = "cc",
-                     cflags: Sequence[str] = ("-O2", "-fPIC")) -> GeneratedLibrary:
+                     cflags: Sequence[str] = ("-O2", "-fPIC"),
+                     compiled: bool = True) -> GeneratedLibrary:
     """Generate, compile and describe ``lib<name>.so`` exporting ``<name>_<fn>`` for each fn.
 
     Parameters
@@ -186,13 +148,17 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
         ``<name>.json``; created (or its files replaced) only when the build succeeded. A
         destination that cannot be replaced (a folder, say) is an
         :class:`~cmsgen.errors.InputError` keyed ``out_dir`` before any C is written
-        (:func:`check_destinations`), so that a failure leaves ``out_dir`` as it was.
+        (:func:`~cmsgen.export.emit.destinations.check_destinations`), so that a failure
+        leaves ``out_dir`` as it was.
     metadata : mapping, optional
         Extra JSON content (names of the coordinates, inputs, outputs, …).
     cc, cflags : str, sequence of str
         The compiler and its flags (``-c`` and ``-shared`` are added) of CasADi's files;
         cmsgen's kernels, where the functions call them, are compiled by ``cc`` with their
-        own flags (:func:`~cmsgen.export.emit.kernels.kernel_flags`).
+        own flags (:func:`~cmsgen.export.emit.kernels.kernel_flags`); ``<name>.json`` records
+        them (``compiler``: ``cc``, ``cflags``, ``kernels``, the kernels' C files).
+    compiled : bool
+        False: the C and the JSON only, no ``lib<name>.so`` (the FMU compiles them, once).
 
     Examples
     --------
@@ -248,19 +214,21 @@ def generate_library(functions: Mapping[str, ca.Function], name: str, out_dir: s
             f"#ifndef {guard}\n#define {guard}\n"
             + "".join(f'#include "{h}"\n' for h in headers) + f"#endif /* {guard} */\n")
         kernels = _write_kernels(tmp, name, functions.values())
-        compile_sources(sources, tmp / f"lib{name}.so", cc=cc, cflags=cflags,
-                        kernels=[k for k in kernels if k.suffix == ".c"])
-        meta = {"name": name, **dict(metadata or {}), "functions": io,
-                "compiler": {"cc": cc, "cflags": list(cflags)}}
+        kernel_c = [k for k in kernels if k.suffix == ".c"]
+        if compiled:
+            compile_sources(sources, tmp / f"lib{name}.so", cc=cc, cflags=cflags,
+                            kernels=kernel_c)
+        meta = {"name": name, **dict(metadata or {}), "functions": io, "compiler": {
+            "cc": cc, "cflags": list(cflags), "kernels": [k.name for k in kernel_c]}}
         (tmp / f"{name}.json").write_text(json.dumps(meta, indent=2) + "\n")
-        _move_into(tmp, out_dir)
+        move_into(tmp, out_dir)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return GeneratedLibrary(name, out_dir, out_dir / f"lib{name}.so", out_dir / f"{name}.h",
                             tuple(out_dir / s.name for s in sources), out_dir / f"{name}.json",
                             tuple(symbols), tuple(out_dir / p.name for p in data),
-                            tuple(out_dir / p.name for p in kernels))
+                            tuple(out_dir / p.name for p in kernels), compiled)
 
 
 def load_function(lib: GeneratedLibrary | str | Path, fn: str,

@@ -14,10 +14,12 @@ all named exactly as in ``<name>.json`` (``x``, ``u``, ``r``, ``y``). The wrappe
 ``c/fmi2_wrapper.c`` of this package, configured by a generated header
 ``cmsgen_fmu_config.h`` of sizes, value-reference offsets, the GUID and the start values;
 it is compiled with the generated sources and the vendored FMI 2.0 headers (``c/fmi2/``,
-BSD-2-Clause) into ``binaries/linux64/<name>.so``. The FMU also carries ``sources/`` (every C
-file and header it was built from), ``resources/<name>.json`` (the library's description) and
-``modelDescription.xml``. Damping is the structure
-file's, built into the dynamics: it is not a parameter of the FMU. ``version="3.0"`` builds
+BSD-2-Clause) into ``binaries/linux64/<name>.so``, the one build of those sources (the
+library need not have been compiled: ``codegen(compiled=False)``; cmsgen's kernels among them
+with their own flags, warnings as errors, as in ``lib<name>.so``). The FMU also carries
+``sources/`` (every C file and header it was built from), ``resources/<name>.json`` (the
+library's description) and ``modelDescription.xml``. Damping is the structure file's, built
+into the dynamics: it is not a parameter of the FMU. ``version="3.0"`` builds
 the FMI 3.0 FMU instead: ``c/fmi3_wrapper.c`` with the same header and the vendored FMI 3.0
 headers (``c/fmi3/``), the binary in ``binaries/x86_64-linux/``, the variable ``time`` added
 (:mod:`cmsgen.export.fmu.fmi3_description`).
@@ -180,7 +182,11 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
     the states' nominal magnitudes (default 1; an integrator's absolute tolerance is its
     relative tolerance times the nominal, fmi2GetNominalsOfContinuousStates); an FMI 3.0 FMU
     has its binary in ``binaries/x86_64-linux/`` and the variable ``time``; ``cflags``
-    default to those the library was compiled with (``<name>.json``), plus the include paths.
+    default to those the library was generated for (``<name>.json``).
+    The C files of cmsgen's kernels (``compiler.kernels`` of ``<name>.json``) are compiled
+    with :func:`~cmsgen.export.emit.kernels.kernel_flags` (warnings are errors); a failure
+    with ``cflags`` given other than the defaults is an :class:`InputError` keyed ``cflags``
+    (:func:`~cmsgen.export.emit.compiler.compile_sources`).
 
     Examples
     --------
@@ -209,8 +215,9 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
     v = FmuVariables.from_metadata(meta)
     values = _start_vector(v, start)
     nominals = _nominal_vector(v, nominal)
-    flags = list(meta.get("compiler", {}).get("cflags", ["-O2", "-fPIC"]) if cflags is None
-                 else cflags)
+    built = meta.get("compiler", {})
+    flags = list(built.get("cflags", ["-O2", "-fPIC"]) if cflags is None else cflags)
+    kernels = set(built.get("kernels", ()))         # cmsgen's own C: compiled with its flags
     gen_c = sorted(library_dir.glob("*.c"))          # every C file the library was built from
     gen_h = sorted(library_dir.glob("*.h"))
     with tempfile.TemporaryDirectory(prefix="cmsgen-fmu-") as tmp_name:
@@ -226,9 +233,11 @@ def build_fmu(library_dir: str | Path, name: str, out: str | Path, *,
         (src / CONFIG).write_text(config_header(name, guid, v, values, nominals))
         c_files = [src / wrapper, *(src / p.name for p in gen_c)]
         so = tmp / f"{name}.so"
-        include = f"-I{src}"       # flags from the library's build are not the caller's here
-        compile_sources(c_files, so, cc=cc, cflags=[*flags, include],
-                        defaults=[*(flags if cflags is None else DEFAULT_CFLAGS), include])
+        # every #include is quoted, of a file beside the includer: no -I, so that an error
+        # names the caller's flags only; those of the library's JSON are not the caller's
+        compile_sources([p for p in c_files if p.name not in kernels], so, cc=cc,
+                        cflags=flags, kernels=[p for p in c_files if p.name in kernels],
+                        defaults=flags if cflags is None else DEFAULT_CFLAGS)
         xml = (model_description(name, guid, v, values, [p.name for p in c_files], nominals)
                if version == "2.0" else model_description_fmi3(name, guid, v, values, nominals))
         with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
