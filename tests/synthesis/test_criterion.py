@@ -20,7 +20,8 @@ import pytest
 from cmsgen.api import component_modes
 from cmsgen.model.loader import load_structure, parse_structure
 from cmsgen.model.overrides import with_mode_sets
-from cmsgen.synthesis.criterion import deformation_class, local_deformation
+from cmsgen.synthesis.criterion import local_deformation
+from cmsgen.synthesis.deformation import deformation_class
 from thesis_tables import load_table
 
 from structures import MODELS

@@ -58,7 +58,7 @@ class CheckReport:
 
     ``accepted`` lists the faults a switch (``--allow-mechanism``, ``--allow-indefinite``)
     accepted on purpose; without the switch they raise. ``advice`` names mode sets that run
-    but represent the structure poorly (:func:`cmsgen.synthesis.modesets.mode_set_advice`).
+    but represent the structure poorly (:func:`cmsgen.synthesis.mode_advice.mode_set_advice`).
     """
 
     structure: Structure
@@ -165,7 +165,8 @@ def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
     from cmsgen.assembly.placement import place_instances
     from cmsgen.model.components import instance_model_pair
     from cmsgen.model.overrides import no_coordinates_error
-    from cmsgen.synthesis.modesets import asks_no_coordinates, check_mode_counts, mode_set_advice
+    from cmsgen.synthesis.mode_advice import asks_no_coordinates, mode_set_advice
+    from cmsgen.synthesis.modesets import check_mode_counts
 
     pairs = {i: instance_model_pair(structure, fes, i) for i in structure.instances}
     counts = check_mode_counts(structure, {i: p[0] for i, p in pairs.items()},

@@ -22,7 +22,8 @@ from cmsgen.runtime import threads
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner, open_runner
 from cmsgen.runtime.progress import stage
 from cmsgen.spec import MAX_ANGLE_DEG, check_item_maximum
-from cmsgen.synthesis.criterion import LocalDeformation, local_deformation
+from cmsgen.synthesis.criterion import local_deformation
+from cmsgen.synthesis.deformation import LocalDeformation
 from cmsgen.synthesis.reduced import ReducedModel, reorient, synthesise
 from cmsgen.synthesis.reorientation import dependent_mode_sets, resynthesise
 from cmsgen.synthesis.solve import reduced_eigen

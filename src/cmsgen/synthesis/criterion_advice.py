@@ -2,7 +2,7 @@
 VII-7), for a component that carries appendages.
 
 Such a component is never recommended the fixed set: it holds the nodes its appendages join
-still in every mode (:func:`~cmsgen.synthesis.modesets.mode_set_advice`, Table VII-27). The
+still in every mode (:func:`~cmsgen.synthesis.mode_advice.mode_set_advice`, Table VII-27). The
 constraint set is recommended at every class (or the redundant-constraint set for a
 statically indeterminate component): its static modes carry the interface deformation, so a
 low class needs only a few normal modes (section VII-7). The count:

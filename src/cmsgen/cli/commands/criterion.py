@@ -16,7 +16,7 @@ from cmsgen.cli.common import (
 )
 from cmsgen.cli.flags import flag_keys
 from cmsgen.cli.output import emit_json
-from cmsgen.synthesis.criterion import deformation_class
+from cmsgen.synthesis.deformation import deformation_class
 
 __all__ = ["FLAGS", "register", "run"]
 
