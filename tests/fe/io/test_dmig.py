@@ -116,3 +116,21 @@ def test_dmig_deck_forms_read_alike(tmp_path: Path, frame: FEModel, header: str)
     fe = load_imported({"format": "dmig", "file": "deck.bdf", "nodes": "nodes.csv"}, tmp_path,
                        WHERE)
     assert (fe.stiffness != frame.stiffness).nnz == 0 and (fe.mass != frame.mass).nnz == 0
+
+
+@pytest.mark.parametrize("names", [("kaax", "maax"), ("Kaax", "mAAX"), ("KAAX", "MAAX")],
+                         ids=["lower", "mixed", "upper"])
+def test_dmig_names_are_case_insensitive(tmp_path: Path, frame: FEModel,
+                                         names: tuple[str, str]) -> None:
+    """pyNastran upper-cases DMIG names: a deck that writes 'DMIG,kaax' and a spec naming
+    'kaax', as written, was refused ("no DMIG matrix 'kaax' in the file (it holds: KAAX,
+    MAAX)")."""
+    write_dmig(tmp_path / "bus.bdf", {"kaax": frame.stiffness, "maax": frame.mass},
+               frame.node_ids, np.arange(frame.n_dof))
+    write_nodes(tmp_path / "nodes.csv", frame.node_ids, frame.coords)
+    spec = {"format": "dmig", "file": "bus.bdf", "nodes": "nodes.csv",
+            "stiffness": names[0], "mass": names[1]}
+    fe = load_imported(spec, tmp_path, WHERE)
+    assert fe.n_dof == frame.n_dof
+    for got, ref in ((fe.stiffness, frame.stiffness), (fe.mass, frame.mass)):
+        assert abs(got - ref).max() <= 1e-9 * abs(ref).max()     # 10-digit large fields

@@ -80,3 +80,27 @@ def test_missing_optional_package(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     monkeypatch.setitem(sys.modules, "pyNastran.op4.op4", None)
     with pytest.raises(InputError, match="pyNastran"):
         read_op4_matrices(tmp_path / "a.op4", {"stiffness": "KAA"}, WHERE)
+
+
+@pytest.mark.parametrize(("written", "asked"), [
+    (("kaa", "maa"), ("KAA", "MAA")),       # a lower-case header, the default names
+    (("Kaa", "mAA"), ("kAA", "MAA")),
+    (("KAA", "MAA"), ("kaa", "maa")),
+    (("KAA", "kaa"), ("KAA", "kaa")),       # the exact name wins over its case twin
+], ids=["lower-file", "mixed", "lower-spec", "exact-first"])
+def test_op4_names_are_case_insensitive(tmp_path: Path, written: tuple, asked: tuple) -> None:
+    """Nastran names are case-insensitive: an OP4 whose header says 'kaa' holds KAA
+    (pyNastran keeps the case it reads; cmsgen refused 'KAA': "no matrix 'KAA' in the OP4
+    file (it holds: kaa, maa)")."""
+    write_op4_matrices(tmp_path / "a.op4", {written[0]: 2 * np.eye(6), written[1]: np.eye(6)})
+    names = dict(zip(("stiffness", "mass"), asked, strict=True))
+    got = read_op4_matrices(tmp_path / "a.op4", names, WHERE)
+    assert got["stiffness"].diagonal().tolist() == [2.0] * 6
+    assert got["mass"].diagonal().tolist() == [1.0] * 6
+
+
+def test_op4_names_equal_up_to_case_are_ambiguous(tmp_path: Path) -> None:
+    write_op4_matrices(tmp_path / "a.op4", {"KAA": np.eye(6), "kaa": np.eye(6)})
+    with pytest.raises(InputError, match="2 matrices named 'Kaa' up to case") as err:
+        read_op4_matrices(tmp_path / "a.op4", {"stiffness": "Kaa"}, WHERE)
+    assert err.value.key == f"{WHERE}.stiffness"

@@ -74,16 +74,30 @@ def read_op4_matrices(path: str | Path, names: Mapping[str, str],
                          file=path, key=join(where, "file")) from None
     out: dict[str, sp.csr_matrix] = {}
     for spec_key, name in names.items():
-        if name not in found:
-            have = _names(found)
-            raise InputError(f"no matrix {name!r} in the OP4 file (it holds: {have})",
-                             file=path, key=join(where, spec_key))
-        data = found[name].data
+        data = found[_lookup(found, name, "matrix", "the OP4 file", path,
+                             join(where, spec_key))].data
         if np.iscomplexobj(data.data if sp.issparse(data) else data):
             raise InputError(f"matrix {name!r} is complex; a real matrix is needed",
                              file=path, key=join(where, spec_key))
         out[spec_key] = sp.csr_matrix(data, dtype=float)
     return out
+
+
+def _lookup(found: Mapping[str, Any], name: str, what: str, where: str, path: Path,
+            key: str) -> str:
+    """The key of ``found`` that is matrix ``name``: the same text, or the one that differs
+    from it in case only (Nastran names are case-insensitive: a ``kaa`` OP4 header is KAA
+    to Nastran, and pyNastran reads DMIG names upper-cased); several such are refused."""
+    if name in found:
+        return name
+    same = [str(n) for n in found if str(n).upper() == name.upper()]
+    if len(same) == 1:
+        return same[0]
+    if same:
+        raise InputError(f"{len(same)} matrices named {name!r} up to case in {where}: "
+                         "Nastran names are case-insensitive, rename one", file=path, key=key)
+    raise InputError(f"no {what} {name!r} in {where} (it holds: {_names(found)})",
+                     file=path, key=key)
 
 
 def _names(found: Mapping[str, Any]) -> str:
@@ -165,11 +179,8 @@ def read_dmig_matrices(path: str | Path, names: Mapping[str, str], where: str = 
                          file=path, key=join(where, "file")) from None
     out = {}
     for spec_key, name in names.items():
-        if name not in model.dmig:
-            have = _names(model.dmig)
-            raise InputError(f"no DMIG matrix {name!r} in the file (it holds: {have})",
-                             file=path, key=join(where, spec_key))
-        dmig = model.dmig[name]
+        dmig = model.dmig[_lookup(model.dmig, name, "DMIG matrix", "the file", path,
+                                  join(where, spec_key))]
         a, rows, cols = dmig.get_matrix(is_sparse=True, apply_symmetry=False)
         if np.iscomplexobj(a.data):
             raise InputError(f"DMIG matrix {name!r} is complex; a real matrix is needed",
