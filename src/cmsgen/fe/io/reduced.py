@@ -63,6 +63,11 @@ def labelled_model(k: sp.csr_matrix, m: sp.csr_matrix, present: np.ndarray,
 
     ``present`` are the rows of c some label names; ``grids`` must be GRIDs of ``geom``.
     """
+    if grids.size == 0 and spoints.size:
+        raise InputError(f"the matrices have {spoints.size} SPOINT (modal) rows and no grid: "
+                         "a reduced component needs its boundary grids (ASET, six components "
+                         "each in the a-set) to be attached and to move as a rigid body; "
+                         "modal coordinates alone have neither", file=file, key=key)
     missing = np.setdiff1d(grids, geom.grid_ids)
     if missing.size:
         raise InputError(f"grid {int(missing[0])} has no GRID card in the bulk data",
