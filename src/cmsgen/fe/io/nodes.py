@@ -2,7 +2,10 @@
 
 Row ``k`` of the table (``k = 0, 1, …``, header excluded) is node ``k`` of the component:
 it owns matrix rows and columns ``6k … 6k+5`` (ux, uy, uz, rx, ry, rz). Blank lines and
-lines starting with ``#`` are ignored. Parsing is vectorised (:func:`numpy.loadtxt`).
+lines starting with ``#`` are ignored. The columns are found by their header names (case and
+spaces aside): a table exported with more columns (``id,x,y,z,cp,cd,label``) or in another
+order (``x,y,z,id``) is read by its ``id``, ``x``, ``y`` and ``z`` columns, the others are
+ignored (not parsed). Parsing is vectorised (:func:`numpy.loadtxt`).
 """
 
 from __future__ import annotations
@@ -36,21 +39,39 @@ def _data_lines(text: str) -> tuple[list[str], list[int]]:
     return [lines[i] for i in keep], [i + 1 for i in keep]
 
 
-def _parse(rows: list[str], numbers: list[int], path: Path, key: str | None) -> np.ndarray:
-    """The (n, 4) float table of the data rows, errors naming the file line."""
+def _columns(header: list[str], line: int, path: Path, key: str | None) -> tuple[int, ...]:
+    """The positions of the ``id, x, y, z`` columns in ``header`` (each named once)."""
+    names = [h.strip().lower() for h in header]
+    for name in NODE_HEADER:
+        count = names.count(name)
+        if count != 1:
+            fault = f"no column {name!r}" if count == 0 else f"column {name!r} named {count} times"
+            if len(names) == 1 and any(c in header[0] for c in ";\t"):
+                fault += " (the columns must be separated by commas)"
+            raise InputError(f"line {line}: the header must be 'id,x,y,z' (those four columns, "
+                             f"in any order, others ignored): {fault}", file=path, key=key)
+    return tuple(names.index(name) for name in NODE_HEADER)
+
+
+def _parse(rows: list[str], numbers: list[int], use: tuple[int, ...], path: Path,
+           key: str | None) -> np.ndarray:
+    """The (n, 4) float table (id, x, y, z) of columns ``use`` of the data rows, errors
+    naming the file line."""
     try:
-        return np.loadtxt(io.StringIO("\n".join(rows)), delimiter=",", dtype=float, ndmin=2)
+        return np.loadtxt(io.StringIO("\n".join(rows)), delimiter=",", dtype=float, ndmin=2,
+                          usecols=use)
     except ValueError as exc:
         m, c = _ROW.search(str(exc)), _COLUMN.search(str(exc))
         where = f"line {numbers[int(m.group(1))]}: " if m and int(m.group(1)) < len(numbers) else ""
         j = int(c.group(1)) - 1 if c else -1          # numpy counts columns from 1
-        col = f" in column {NODE_HEADER[j]}" if 0 <= j < 4 else ""
+        col = f" in column {NODE_HEADER[use.index(j)]}" if j in use else ""
         raise InputError(f"{where}not a number{col} (expected id,x,y,z numbers)", file=path,
                          key=key) from None
 
 
 def read_nodes(path: str | Path, key: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Node ids (n,) int64 and coordinates (n, 3) from a CSV file with header ``id,x,y,z``.
+    """Node ids (n,) int64 and coordinates (n, 3) from a CSV file with header ``id,x,y,z``
+    (or those four columns among others, in any order: module docstring).
 
     Parameters
     ----------
@@ -62,7 +83,8 @@ def read_nodes(path: str | Path, key: str | None = None) -> tuple[np.ndarray, np
     Raises
     ------
     InputError
-        Missing file, wrong header, a row without 4 values, a non-integer id or one of
+        Missing file, a header without one of id, x, y, z (or with one twice), a row
+        without as many values as the header, a non-integer id or one of
         magnitude :data:`MAX_ID` or more, a non-finite
         coordinate, duplicate ids or no node at all; the message names the line.
 
@@ -89,19 +111,18 @@ def read_nodes(path: str | Path, key: str | None = None) -> tuple[np.ndarray, np
     rows, numbers = _data_lines(text)
     if not rows:
         raise InputError("empty node file (expected header id,x,y,z)", file=path, key=key)
-    header = tuple(h.strip().lower() for h in rows[0].split(","))
-    if header != NODE_HEADER:
-        raise InputError(f"line {numbers[0]}: the header must be 'id,x,y,z' (got "
-                         f"{len(header)} other column name(s))", file=path, key=key)
+    header = rows[0].split(",")
+    use = _columns(header, numbers[0], path, key)
     rows, numbers = rows[1:], numbers[1:]
     if not rows:
         raise InputError("the node file lists no node", file=path, key=key)
     width = np.array([r.count(",") for r in rows])
-    bad = np.flatnonzero(width != 3)
+    bad = np.flatnonzero(width != len(header) - 1)
     if bad.size:
-        raise InputError(f"line {numbers[bad[0]]}: expected 4 comma-separated values id,x,y,z, "
-                         f"got {width[bad[0]] + 1}", file=path, key=key)
-    table = _parse(rows, numbers, path, key)
+        what = "id,x,y,z" if len(header) == 4 else "(the header's columns)"
+        raise InputError(f"line {numbers[bad[0]]}: expected {len(header)} comma-separated "
+                         f"values {what}, got {width[bad[0]] + 1}", file=path, key=key)
+    table = _parse(rows, numbers, use, path, key)
     ids_f, xyz = table[:, 0], table[:, 1:]
     integral = np.isfinite(ids_f) & (ids_f == np.round(ids_f))
     if not integral.all():
