@@ -156,9 +156,11 @@ def counts_about_zero(stiffness: sp.spmatrix, mass: sp.spmatrix, delta: float,
                       dense_limit: int = 1500) -> tuple[int, int, str]:
     """(negative, zero, how): the eigenvalues of ``K φ = λ M φ`` (n, n) below −δ and within
     [−δ, δ], by two Sturm counts; where K ± δM has no reliable LDLᵀ (numerically singular:
-    a K whose entries span 1e16) and n ≤ ``dense_limit``, from the eigenvalues of a dense
-    ``eigh(K, M)`` (``how`` says so); (−1, −1, …) when neither can count (M not positive
-    definite, or too large to solve dense).
+    a K whose entries span 1e16) and n ≤ ``dense_limit``, from the Rayleigh quotients
+    xᵀ K x / xᵀ M x of the eigenvectors of a dense ``eigh(K, M)`` (``how`` says so; its
+    eigenvalues near 0 err by up to ε ‖K‖ ‖M⁻¹‖, their quotients by ε |x|ᵀ|K||x|);
+    (−1, −1, …) when neither can count (M not positive definite, or too large to solve
+    dense).
 
     Examples
     --------
@@ -173,11 +175,17 @@ def counts_about_zero(stiffness: sp.spmatrix, mass: sp.spmatrix, delta: float,
         pass
     if stiffness.shape[0] > dense_limit:
         return -1, -1, "no reliable factorisation"
+    k, m = _dense(stiffness), _dense(mass)
     try:
-        lam = sla.eigh(_dense(stiffness), _dense(mass), eigvals_only=True)
+        x = sla.eigh(k, m)[1]
     except (np.linalg.LinAlgError, ValueError):
         return -1, -1, "no reliable factorisation, and M not positive definite"
-    return (int(np.sum(lam < -delta)), int(np.sum(np.abs(lam) <= delta)),
+    # near 0 the eigenvalues of the Cholesky-reduced problem carry an error up to
+    # ε ‖K‖ ‖M⁻¹‖ (4e-2 rad²/s² for a reduced beam with ‖K‖ = 5e9 and λ_min(M) = 3e-5; a
+    # null mode came out at −1.1e-4, below δ = 8.5e-5); the Rayleigh quotients of their
+    # vectors, xᵀ K x / xᵀ M x, are accurate to ε |x|ᵀ|K||x| / xᵀ M x, which δ covers
+    rq = np.einsum("ij,ij->j", x, k @ x) / np.einsum("ij,ij->j", x, m @ x)
+    return (int(np.sum(rq < -delta)), int(np.sum(np.abs(rq) <= delta)),
             "dense eigenvalues (K ± δM has no reliable LDLᵀ)")
 
 
