@@ -138,3 +138,32 @@ def test_unreadable_deck_message_is_one_line(tmp_path: Path) -> None:
     text = str(err.value)
     assert "not a readable bulk-data file (KeyError: " in text, text
     assert "\n" not in text and "\\n" not in text and len(text) < 300, text
+
+
+@pytest.mark.parametrize(("asets", "grids", "fault"), [
+    ("ASET1,123456,1,2\n", [1, 2], None),
+    ("ASET1,123,1,2\nASET1,456,1,2\n", [1, 2], None),            # split over two cards
+    ("ASET,1,123,2,123456\nASET,1,456\n", [1, 2], None),
+    ("ASET,1,12,1,3\nASET1,645,1\nASET1,123456,2\n", [1, 2], None),
+    ("ASET,1,123,2,123456\n", None, "ASET grid 1 has components 123"),
+    ("ASET1,12,1\nASET1,45,1\n", None, "ASET grid 1 has components 1245"),
+], ids=["one-card", "aset1-split", "aset-split", "three-pieces", "missing-456",
+        "missing-36"])
+def test_aset_components_add_up_over_cards(tmp_path: Path, asets: str, grids: list | None,
+                                           fault: str | None) -> None:
+    """Nastran adds up a grid's a-set components over every ASET/ASET1 card: ASET1,123 and
+    ASET1,456 of the same grids were refused ("ASET grid 19 has components 123: a boundary
+    grid of a reduced component needs all six") though the a-set holds all six."""
+    from cmsgen.errors import InputError
+
+    path = tmp_path / "a.bdf"
+    path.write_text("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,2.,0.,0.\nSPOINT,100\n"
+                    "QSET1,0,100\n" + asets)
+    if fault is None:
+        geom = read_bdf_geometry(path, key=f"{WHERE}.bdf")
+        assert geom.a_grids.tolist() == grids and geom.explicit_aset
+        assert geom.a_set_labels().shape == (6 * len(grids) + 1, 2)
+        return
+    with pytest.raises(InputError, match=fault) as err:
+        read_bdf_geometry(path, key=f"{WHERE}.bdf")
+    assert err.value.key == f"{WHERE}.bdf"

@@ -228,7 +228,7 @@ def read_bdf_geometry(path: str | Path, key: str | None = None) -> BdfGeometry:
         frames[n] = _axes_at(model.coords[cd], xyz[n])
         cp_frames[n] = _axes_at(model.coords[cp], xyz[n])
     spoints = np.array(sorted(model.spoints), dtype=np.int64)
-    a_grids: set[int] = set()
+    a_comps: dict[int, set[str]] = {}      # a grid's components over every ASET card
     for card in model.asets:
         for nid, comp in zip(*_ids_components(card), strict=True):
             if nid in model.spoints:
@@ -237,11 +237,13 @@ def read_bdf_geometry(path: str | Path, key: str | None = None) -> BdfGeometry:
             if nid not in model.nodes:
                 raise InputError(f"ASET names grid {nid}, which the file does not define",
                                  file=path, key=key)
-            if sorted(str(comp)) != list("123456"):
-                raise InputError(f"ASET grid {nid} has components {comp}: a boundary grid of "
-                                 "a reduced component needs all six (123456)",
-                                 file=path, key=key)
-            a_grids.add(int(nid))
+            a_comps.setdefault(int(nid), set()).update(str(comp))
+    for nid, comps in sorted(a_comps.items()):
+        if sorted(comps) != list("123456"):
+            raise InputError(f"ASET grid {nid} has components {''.join(sorted(comps))}: a "
+                             "boundary grid of a reduced component needs all six (123456)",
+                             file=path, key=key)
+    a_grids = set(a_comps)
     q: set[int] = set()
     for card in model.qsets:
         for nid, _ in zip(*_ids_components(card), strict=True):
