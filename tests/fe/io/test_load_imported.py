@@ -68,6 +68,12 @@ def _nan_k(d: Path, fe: FEModel) -> None:
     _write(d, "K.mtx", k)
 
 
+def _inf_k(d: Path, fe: FEModel) -> None:
+    k = fe.stiffness.tolil()
+    k[13, 1] = k[1, 13] = np.inf                      # node 114:uy against node 100:uy
+    _write(d, "K.mtx", k, symmetric=True)
+
+
 def _asym_k(d: Path, fe: FEModel) -> None:
     k = fe.stiffness.tolil()
     k[13, 2] += 1e-6 * abs(fe.stiffness).max()       # node 114:uy against node 100:uz
@@ -97,7 +103,12 @@ FAULTS = [
      "M is 102 × 102"),
     ("nodes-size", lambda d, fe: write_nodes(d / "nodes.csv", fe.node_ids[:-1], fe.coords[:-1]),
      "stiffness", "K.mtx", "the node table has 15 rows"),
-    ("nan", _nan_k, "stiffness", "K.mtx", "non-finite entr(y/ies), first at (3, 3)"),
+    # it said "non-finite entr(y/ies), first at (3, 3)": 0-based indices of no file's
+    # convention, no node; now as the other faults, the DOF by its node
+    ("nan", _nan_k, "stiffness", "K.mtx", "K has 1 non-finite entry, first K[i,j] = nan at "
+     "i = row 3 = node 100:rx, j = row 3 = node 100:rx"),
+    ("inf-off-diagonal", _inf_k, "stiffness", "K.mtx", "K has 2 non-finite entries, first "
+     "K[i,j] = inf at i = row 1 = node 100:uy, j = row 13 = node 114:uy"),
     ("asymmetric", _asym_k, "stiffness", "K.mtx",
      "K is not symmetric: worst |K[i,j] − K[j,i]|"),
     ("asymmetric-worst-entry", _asym_k, "stiffness", "K.mtx",

@@ -109,8 +109,11 @@ def checked_matrix(a: sp.spmatrix, name: str, n: int | None, file: str | Path, k
     if bad.any():
         coo = a.tocoo()
         k = int(np.flatnonzero(~np.isfinite(coo.data))[0])
-        raise InputError(f"{name} has {int(bad.sum())} non-finite entr(y/ies), first at "
-                         f"({coo.row[k]}, {coo.col[k]}) = {coo.data[k]}", file=file, key=key)
+        count = int(bad.sum())
+        raise InputError(f"{name} has {count} non-finite entr{'y' if count == 1 else 'ies'}, "
+                         f"first {name}[i,j] = {coo.data[k]} at i = "
+                         f"{_dof_name(int(coo.row[k]), node_ids)}, j = "
+                         f"{_dof_name(int(coo.col[k]), node_ids)}", file=file, key=key)
     if name == "M":
         _refuse_negative_diagonal(a, file, key, node_ids)
     a = complete_triangle(a)
