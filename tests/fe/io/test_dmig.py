@@ -77,14 +77,17 @@ SYMMETRIC = {
     "upper": "DMIG,KAAX,7,1,,7,1,2.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,-1.0\n",
     "lower": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n",
     "both": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,-1.0\n",
+    # the lower triangle and an explicit 0.0 at its mirror: no term twice (it was refused)
+    "lower-and-zero": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,0.0\n",
 }
 
 
 @pytest.mark.parametrize(("form", "error"),
-                         [("upper", None), ("lower", None),
+                         [("upper", None), ("lower", None), ("lower-and-zero", None),
                           ("both", r"symmetric \(IFO = 6\) but gives the term at row \(7, \d\), "
                                    r"column \(7, \d\) and its mirror \(1 such pair")],
-                         ids=["upper-triangle", "lower-triangle", "both-triangles-refused"])
+                         ids=["upper-triangle", "lower-triangle", "explicit-zero-mirror",
+                              "both-triangles-refused"])
 def test_symmetric_dmig_lists_each_term_once(tmp_path: Path, form: str, error: str | None
                                              ) -> None:
     from cmsgen.fe.io.nastran import read_dmig_matrices

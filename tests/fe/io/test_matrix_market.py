@@ -36,6 +36,12 @@ GOOD = [
     ("coordinate real general\n2 2 1\n2 1 -1.5E-3\n", np.array([[0.0, 0.0], [-1.5e-3, 0.0]])),
     # the upper triangle only, as some writers store it: as unambiguous as the lower one
     ("coordinate real symmetric\n3 3 5\n1 1 4\n1 2 -1\n2 2 4\n2 3 0.5\n3 3 2\n", DENSE),
+    # explicit zeros across the diagonal are no term of either triangle (summed twice, 0);
+    # "1 3 0" in a lower-triangle file was refused as "entries in both triangles"
+    ("coordinate real symmetric\n3 3 6\n1 1 4\n2 1 -1\n2 2 4\n3 2 0.5\n3 3 2\n1 3 0\n",
+     DENSE),
+    ("coordinate real symmetric\n3 3 6\n1 1 4\n1 2 -1\n3 1 0.0\n2 2 4\n2 3 0.5\n3 3 2\n",
+     DENSE),
 ]
 
 
@@ -43,7 +49,8 @@ GOOD = [
                          ids=["symmetric", "general", "integer", "duplicates-summed", "array",
                               "array-symmetric", "skew-symmetric", "array-skew-symmetric",
                               "hermitian-real", "crlf-comments-blank-lines", "exponent",
-                              "symmetric-upper-only"])
+                              "symmetric-upper-only", "lower-with-zero-above",
+                              "upper-with-zero-below"])
 def test_reads_storage_forms(tmp_path: Path, body: str, expected: np.ndarray) -> None:
     p = tmp_path / "a.mtx"
     p.write_text("%%MatrixMarket matrix " + body)

@@ -1,15 +1,17 @@
 """Matrix Market files (``.mtx``) of imported stiffness and mass matrices.
 
-Coordinate or array storage, field ``real`` or ``integer``, symmetry ``general``,
-``symmetric`` (one triangle, the lower as the standard has it or the upper, mirrored by the
-reader; entries in both are refused, as they would be summed) or ``skew-symmetric`` (the strict
-lower triangle, mirrored with its sign changed). Duplicate coordinate entries are summed, as
-in FE assembly. The header is read with :func:`scipy.io.mminfo`, the entries with
-:func:`numpy.loadtxt` (vectorised and strict: a malformed number such as ``1.0e`` or ``2.4x``
-is refused with its line; :func:`scipy.io.mmread` reads ``1.0e`` as 1.0 and crashes on a file
-ending in ``2.4e``). Every fault is an :class:`~cmsgen.errors.InputError` naming the file and,
-for an entry, its line (never the file's content). The header's size is checked against the
-available memory (:func:`cmsgen.memory.check_memory`) before the entries are read.
+Coordinate or array storage, field ``real`` or ``integer``, symmetry ``general``, ``symmetric``
+(one triangle, the lower as the standard has it or the upper, mirrored by the reader; entries
+in both are refused, as they would be summed) or ``skew-symmetric`` (the strict lower triangle,
+mirrored with its sign changed). Duplicate coordinate entries are summed, as in FE assembly.
+Explicit zeros are entries of no triangle: a zero above the diagonal of a file that stores the
+lower one is harmless (summed twice, it stays 0) and accepted. The header is read with
+:func:`scipy.io.mminfo`, the entries with :func:`numpy.loadtxt` (vectorised and strict: a
+malformed number such as ``1.0e`` or ``2.4x`` is refused with its line; :func:`scipy.io.mmread`
+reads ``1.0e`` as 1.0 and crashes on a file ending in ``2.4e``). Every fault is an
+:class:`~cmsgen.errors.InputError` naming the file and, for an entry, its line (never the
+file's content). The header's size is checked against the available memory
+(:func:`cmsgen.memory.check_memory`) before the entries are read.
 """
 
 from __future__ import annotations
@@ -109,8 +111,9 @@ def _coordinate(data: np.ndarray, shape: tuple[int, int], symmetry: str, path: P
     v = data[:, 2]
     if symmetry != "general":
         strict = symmetry == "skew-symmetric"
-        above = (i <= j) if strict else (i < j)
-        if not strict and above.any() and not (i > j).any():
+        # an explicit zero is no term of either triangle (summed twice, it stays 0)
+        above = ((i <= j) if strict else (i < j)) & (v != 0)
+        if not strict and above.any() and not ((i > j) & (v != 0)).any():
             i, j = j, i                # the upper triangle only: as unambiguous as the lower
             above = np.zeros_like(above)
         if above.any():

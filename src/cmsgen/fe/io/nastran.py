@@ -201,7 +201,7 @@ def _mirrored(a: sp.coo_matrix, labels: np.ndarray, name: str, path: Path, key: 
     A term given in both triangles, (i, j) and (j, i), would be summed twice into the matrix
     (pyNastran mirrors every entry): it is refused, naming the first pair by its labels.
     """
-    off = a.row != a.col
+    off = (a.row != a.col) & (a.data != 0)      # an explicit zero is no term: summed, 0
     i, j = a.row[off].astype(np.int64), a.col[off].astype(np.int64)
     n = max(a.shape)
     both = np.isin(j * n + i, i * n + j)
