@@ -341,3 +341,34 @@ def test_disconnected_parts_are_located(frame: FEModel, copies: int) -> None:
     named = "; ".join(f"nodes {lo + 1000 * c}–{hi + 1000 * c}" for c in range(copies))
     assert f"{6 * copies} zero-energy modes" in error
     assert f"disconnected parts (K connects its nodes in {copies} parts: {named})" in error
+
+
+@pytest.mark.parametrize(("flip", "counts", "errors"), [
+    (False, (0, 6), ()),
+    (True, (1, 5), ("indefinite",)),
+], ids=["sound", "indefinite"])
+def test_dense_counts_are_no_warning(monkeypatch: pytest.MonkeyPatch, frame: FEModel,
+                                     flip: bool, counts: tuple, errors: tuple) -> None:
+    """Where no LDLᵀ of K ± δM is reliable the counts come from a dense solve: that alone
+    was a warning ('eigenvalue counts from (dense eigenvalues …)'), so `cmsgen check
+    --strict` exited 2 on a sound Craig–Bampton component (2 boundary grids + 42 modes from
+    Matrix Market). Its counts now use the Rayleigh quotients of the eigenvectors, as
+    reliable as Sturm's: a sound model passes, an indefinite one is still an error."""
+    from cmsgen.analysis import sturm
+    from cmsgen.errors import SolverError
+
+    fe = frame
+    if flip:                         # K[0, 0] → −K[0, 0]: one negative eigenvalue
+        k = fe.stiffness.tolil()
+        k[0, 0] = -k[0, 0]
+        fe = fe.with_matrices(stiffness=k.tocsr())
+
+    def singular(*args, **kwargs):
+        raise SolverError("K - sigma M is numerically singular")
+
+    monkeypatch.setattr(sturm, "sturm_count", singular)
+    c = check_fe(fe)
+    assert (c.n_negative, c.n_zero) == counts and c.kinds == errors
+    assert not any("eigenvalue counts" in w for w in c.warnings)
+    if not flip:
+        assert c.ok and c.warnings == ()

@@ -231,8 +231,8 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     if n_neg > 0:
         errors.append(("indefinite", f"K not positive semi-definite: {n_neg} eigenvalue(s) of "
                        f"(K, M) below -{delta:.2g} rad²/s² (the rigid-body cut-off)"))
-    if n_neg < 0 or how.startswith("dense"):
-        notes.append(f"eigenvalue counts {'not computed' if n_neg < 0 else 'from'} ({how})")
+    if n_neg < 0:        # dense counts (Rayleigh quotients: as exact as Sturm's) are no fault
+        notes.append(f"eigenvalue counts not computed ({how})")
     if worst > rigid_tol:
         res = f"K Φ_r residual {worst:.1e}"
         if n_neg != 0:          # indefinite, or no counts (no reliable factorisation)
