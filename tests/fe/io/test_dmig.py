@@ -77,14 +77,17 @@ SYMMETRIC = {
     "upper": "DMIG,KAAX,7,1,,7,1,2.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,-1.0\n",
     "lower": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n",
     "both": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,-1.0\n",
+    # the lower triangle and an explicit 0.0 at its mirror: no term twice (it was refused)
+    "lower-and-zero": "DMIG,KAAX,7,1,,7,1,2.0\n,7,2,-1.0\nDMIG,KAAX,7,2,,7,2,3.0\n,7,1,0.0\n",
 }
 
 
 @pytest.mark.parametrize(("form", "error"),
-                         [("upper", None), ("lower", None),
+                         [("upper", None), ("lower", None), ("lower-and-zero", None),
                           ("both", r"symmetric \(IFO = 6\) but gives the term at row \(7, \d\), "
                                    r"column \(7, \d\) and its mirror \(1 such pair")],
-                         ids=["upper-triangle", "lower-triangle", "both-triangles-refused"])
+                         ids=["upper-triangle", "lower-triangle", "explicit-zero-mirror",
+                              "both-triangles-refused"])
 def test_symmetric_dmig_lists_each_term_once(tmp_path: Path, form: str, error: str | None
                                              ) -> None:
     from cmsgen.fe.io.nastran import read_dmig_matrices
@@ -116,3 +119,21 @@ def test_dmig_deck_forms_read_alike(tmp_path: Path, frame: FEModel, header: str)
     fe = load_imported({"format": "dmig", "file": "deck.bdf", "nodes": "nodes.csv"}, tmp_path,
                        WHERE)
     assert (fe.stiffness != frame.stiffness).nnz == 0 and (fe.mass != frame.mass).nnz == 0
+
+
+@pytest.mark.parametrize("names", [("kaax", "maax"), ("Kaax", "mAAX"), ("KAAX", "MAAX")],
+                         ids=["lower", "mixed", "upper"])
+def test_dmig_names_are_case_insensitive(tmp_path: Path, frame: FEModel,
+                                         names: tuple[str, str]) -> None:
+    """pyNastran upper-cases DMIG names: a deck that writes 'DMIG,kaax' and a spec naming
+    'kaax', as written, was refused ("no DMIG matrix 'kaax' in the file (it holds: KAAX,
+    MAAX)")."""
+    write_dmig(tmp_path / "bus.bdf", {"kaax": frame.stiffness, "maax": frame.mass},
+               frame.node_ids, np.arange(frame.n_dof))
+    write_nodes(tmp_path / "nodes.csv", frame.node_ids, frame.coords)
+    spec = {"format": "dmig", "file": "bus.bdf", "nodes": "nodes.csv",
+            "stiffness": names[0], "mass": names[1]}
+    fe = load_imported(spec, tmp_path, WHERE)
+    assert fe.n_dof == frame.n_dof
+    for got, ref in ((fe.stiffness, frame.stiffness), (fe.mass, frame.mass)):
+        assert abs(got - ref).max() <= 1e-9 * abs(ref).max()     # 10-digit large fields
