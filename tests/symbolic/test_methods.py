@@ -25,7 +25,7 @@ from cmsgen.symbolic.structure import structure_bodies
 from cmsgen.synthesis import synthesise
 from cmsgen.synthesis.reduced import expansions
 
-from structures import MODELS
+from structures import BEAM_LIB, MODELS
 
 BUNDLED = ["platform_with_panels.toml", "spaceframe_cantilever.toml", "timoshenko_beam.toml",
            "imported_frame/imported_frame.toml"]
@@ -231,3 +231,47 @@ node = {{ spider = "rbe2", id = 500, centre = [0.0, 0.0, 0.0], {face} }}
         phi = rigid_body_modes(fe.coords)
         # the point masses' rigid-body mass, whatever the spider: 0.4 · 0.2 · 0.2 · 2700 kg
         assert abs((phi.T @ fe.mass @ phi)[0, 0] - 43.2) <= 1e-9 * 43.2
+
+
+def _given_tree(folder) -> object:
+    """A free 2-element beam ``core`` carrying a grid panel supplied already reduced: the
+    panel's fixed-interface set exported (boundary node 2 + 48 modal coordinates) and read
+    back with ``modes = { set = "given" }``."""
+    from cmsgen.api.export_component import export_component
+
+    beam = ('fe = { generator = "beam", length = 1.0, elements = 2, material = "al", '
+            'section = "tube" }\nmodes = { set = "fixed", normal = "all" }\n')
+    head = f'name = "g"\nroot = "core"\n{BEAM_LIB}\n[component.core]\n{beam}'
+    joint = ('[[attach]]\nname = "pan"\ncomponent = "pan"\nparent = "core"\nparent_node = 3\n'
+             'node = 2\n')
+    src = folder / "src.toml"
+    src.write_text(head + '[component.pan]\nfe = { generator = "panel", length = 2.0, '
+                   'width = 1.0, nx = 2, ny = 2, material = "al", section = "tube" }\n'
+                   'modes = { set = "fixed", normal = "all" }\n' + joint)
+    rep = export_component(src, "pan", folder / "exp")
+    path = folder / "given.toml"
+    path.write_text(head + rep.files[-1].read_text().replace('"pan_', '"exp/pan_') + joint)
+    return path
+
+
+@pytest.mark.parametrize("method", ["I", "II"], ids=["method-I", "method-II"])
+@pytest.mark.parametrize("via", ["api", "cli"], ids=["api", "cli"])
+def test_methods_i_ii_refuse_a_given_component(tmp_path, capsys, method, via) -> None:
+    """A given component has no nodal masses to lump: its pseudo-nodes' row sums gave a
+    lumped diagonal <= 0 and eig failed with exit 1 ('SolverError: … mass matrix not
+    positive semi-definite'); now exit 2 naming the file and component.pan.modes.set.
+    Method III of the same file still runs."""
+    from cmsgen.api import eig
+    from cmsgen.cli.main import main
+
+    path = _given_tree(tmp_path)
+    key = "component.pan.modes.set"
+    if via == "api":
+        with pytest.raises(InputError, match="use method III") as err:
+            eig(path, 8, method=method)
+        assert err.value.key == key and err.value.file == str(path)
+    else:
+        assert main(["eig", str(path), "--modes", "8", "--method", method]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith(f"cmsgen: error: {path}: {key}: ") and err.count("\n") == 1
+    assert eig(path, 8).cms_hz[6] > 1.0

@@ -147,6 +147,7 @@ def lumped_linear_model(structure: Structure, method: str, angles: Mapping[str, 
         raise InputError(f"must be I or II for the lumped-mass models, got {method!r}",
                          key="method")
     check_continuous(structure)                     # refuse before any FE reduction
+    refuse_given(structure, method)
     fes = build_components(structure)
     sb = structure_bodies(_without_fe_modes(structure), cache=cache, fes=fes, runner=runner)
     bodies, modal_stiffness = continuous_bodies(structure, sb.bodies)
@@ -204,6 +205,28 @@ def _lumped_instances(structure: Structure, fes: Mapping[str, FEModel],
                              f"{b.mass_matrix.shape} DOFs")
         out.append(ml)
     return out
+
+
+def refuse_given(structure: Structure, method: str) -> None:
+    """Methods I and II lump each component's consistent FE mass at its nodes: refuse a
+    component supplied already reduced (``modes.set = "given"``), whose K and M are over
+    boundary DOFs and modal coordinates, not nodes (row sums of its pseudo-nodes mix modal
+    and boundary masses: a negative or zero lumped mass).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from cmsgen.model.loader import load_structure
+    >>> refuse_given(load_structure(Path(__file__).parents[3] / "models" /
+    ...                             "timoshenko_beam.toml"), "I")
+    """
+    used = {structure.component_of(i).name for i in structure.instances}
+    for name in sorted(used):
+        if structure.components[name].modes.set == "given":
+            raise InputError(f"a component supplied already reduced (boundary DOFs + modal "
+                             f"coordinates): method {method} lumps an FE model's mass at its "
+                             "nodes, and it has none; use method III",
+                             file=structure.path, key=f"component.{name}.modes.set")
 
 
 def _without_fe_modes(structure: Structure) -> Structure:
