@@ -237,3 +237,65 @@ def test_check_names_the_node_of_a_mechanism(tmp_path, capsys):
     assert code == 2 and "component 'frame': 9 zero-energy modes" in err
     assert (f"(K connects all its nodes): 3 mechanism mode(s): node {NODE}'s rotations have "
             "no stiffness (--allow-mechanism accepts it)") in err, err
+
+
+PLATE_ROD_CUBE = """
+name = "plate_rod_cube"
+root = "base"
+[material.steel]
+E = 2.1e11
+rho = 7800.0
+nu = 0.29
+[component.base]
+fe = { generator = "solid_block", size = [0.6, 0.6, 0.1], elements = [3, 3, 1], material = "steel" }
+[section.bar]
+type = "circular_tube"
+outer_diameter = 0.03
+thickness = 0.015
+[component.rod]
+fe = { generator = "beam", length = 1.5, elements = 5, material = "steel", section = "bar", \
+direction = [0, 0, -1] }
+[component.tip.fe]
+generator = "solid_block"
+size = [0.1, 0.1, 0.1]
+elements = [1, 1, 1]
+material = "steel"
+origin = [-0.05, -0.05, 0.0]
+[boundary]
+clamped = [1, 4, 13, 16]
+[[attach]]
+name = "rod"
+component = "rod"
+parent = "base"
+parent_node = { spider = "rbe2", id = 500, centre = [0.3, 0.3, 0.1], radius = 0.15 }
+node = 1
+free_axes = ROD
+[[attach]]
+name = "tip"
+component = "tip"
+parent = "rod"
+parent_node = 6
+node = { spider = "rbe3", id = 9, centre = [0.0, 0.0, 0.0], nodes = [1, 2, 3, 4] }
+free_axes = TIP
+"""
+
+
+@pytest.mark.parametrize(("rod", "tip", "zero"),
+                         [('["z"]', '["x", "y", "z"]', 4), ('["z"]', '["z"]', 2),
+                          ("[]", '["x", "y", "z"]', 3)],
+                         ids=["rod-z-tip-xyz", "rod-z-tip-z", "rod-clamped-tip-xyz"])
+def test_check_counts_the_joint_modes_of_solids_on_spiders(tmp_path, capsys, rod, tip, zero):
+    """A clamped steel plate (hexahedra) carrying a rod on an RBE2, a steel cube on an RBE3 at
+    its tip. K ± δM at the cut-off δ = 3.9e-5 rad²/s² (0.001 Hz) has a null pivot (δ M
+    beside ε ‖K‖, λ_max ≈ 5e10): with the rod's free axis the check printed 'eigenvalue
+    counts not computed (no reliable factorisation)' and skipped the mechanism test; it now
+    counts at the shift the eigen-solve resolves (100 ε λ_max: 1.1e-3 rad²/s², 0.0052 Hz),
+    the free joint axes' modes exactly, as fe-eig finds them."""
+    path = tmp_path / "s.toml"
+    path.write_text(PLATE_ROD_CUBE.replace("ROD", rod).replace("TIP", tip))
+    g = api.check(path).global_check
+    assert (g.n_zero, g.allowed, g.n_negative) == (zero, zero, 0)
+    assert g.zero_threshold < (2 * np.pi * 0.01) ** 2
+    code, out, _ = run(capsys, "check", str(path))
+    assert code == 0 and f"assembled: {zero} zero-energy mode(s) (allowed {zero})" in out
+    assert api.fe_eig(path, zero + 1).result.n_rigid() == zero

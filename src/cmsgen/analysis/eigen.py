@@ -25,7 +25,7 @@ import scipy.sparse as sp
 
 from cmsgen.analysis.dense_eigen import MASS_HINT, dense_pairs, shift_inverted
 from cmsgen.analysis.lanczos import lanczos, lowest_pair, merged, shift_solver
-from cmsgen.analysis.sturm import sturm_count, sturm_method
+from cmsgen.analysis.sturm import count_resolution, sturm_count, sturm_method
 from cmsgen.analysis.zero_modes import (
     RIGID_HZ,
     frequencies_hz,
@@ -116,11 +116,6 @@ class EigenResult:
     def n_rigid(self) -> int:
         """Number of rigid-body (zero-energy) modes, |λ| ≤ δ (module docstring)."""
         return int(np.sum(self.frequencies_hz == 0.0))
-
-
-#: Resolution of a Sturm count near 0, relative to λ_max: 100 ε (the factorisation's backward
-#: error is a small multiple of ε ‖K‖, and ‖K‖ / ‖M‖ ≈ λ_max).
-_STURM_RESOLUTION = 100.0 * np.finfo(float).eps
 
 
 def _diagonal_ratio(k: sp.spmatrix, m: sp.spmatrix) -> float:
@@ -270,7 +265,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
     delta = max(rigid_eigenvalue(rigid_hz), float(eta.max(initial=0.0)))
     # an LDLᵀ of K + δM resolves eigenvalues near 0 only to its backward error ≈ ε λ_max: the
     # count of negative ones is taken below that too (λ_max ≥ max K_ii / M_ii)
-    delta_neg = max(delta, _STURM_RESOLUTION * _diagonal_ratio(k_s, m_s))
+    delta_neg = max(delta, count_resolution(k_s, m_s))
     negative = sturm_count(k_s, m_s, -delta_neg)
     if negative:
         if count == below and lam[0] < -delta_neg:  # complete below sig: lam[0] is the lowest

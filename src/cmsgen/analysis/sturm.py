@@ -32,8 +32,8 @@ import scipy.sparse.linalg as spla
 from cmsgen.errors import SolverError
 from cmsgen.fe import solvers
 
-__all__ = ["METHODS", "counts_about_zero", "definite_inertia", "inertia", "sturm_count",
-           "sturm_method"]
+__all__ = ["METHODS", "count_resolution", "counts_about_zero", "definite_inertia", "inertia",
+           "sturm_count", "sturm_method"]
 
 _DENSE_LIMIT = 600
 
@@ -150,6 +150,28 @@ def sturm_count(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndar
                 return neg
         shift += 1e-9 * max(abs(shift), 1e-6)
     raise SolverError(f"Sturm count at sigma={sigma:g}: no reliable factorisation of K - sigma M")
+
+
+#: Resolution of a Sturm count near 0, relative to λ_max: 100 ε (the factorisation's backward
+#: error is a small multiple of ε ‖K‖, and ‖K‖ / ‖M‖ ≈ λ_max).
+STURM_RESOLUTION = 100.0 * np.finfo(float).eps
+
+
+def count_resolution(stiffness: sp.spmatrix, mass: sp.spmatrix) -> float:
+    """The smallest |σ| (rad²/s²) at which an LDLᵀ of ``K − σM`` resolves the eigenvalues
+    near 0: :data:`STURM_RESOLUTION` × max_i K_ii / M_ii (a lower bound of λ_max) over the
+    DOFs with mass. Closer to 0, the pivots of zero-energy modes (δ M next to ε ‖K‖) are
+    round-off: the count fails (a null pivot) or is arbitrary.
+
+    Examples
+    --------
+    >>> float(count_resolution(sp.diags([0.0, 4.0]), sp.diags([1.0, 2.0]))) == 200 * 2.0 ** -52
+    True
+    """
+    dk, dm = stiffness.diagonal(), mass.diagonal()
+    ok = dm > 0
+    ratio = float(np.max(dk[ok] / dm[ok], initial=0.0)) if np.any(ok) else 0.0
+    return STURM_RESOLUTION * ratio
 
 
 def counts_about_zero(stiffness: sp.spmatrix, mass: sp.spmatrix, delta: float,

@@ -12,7 +12,7 @@ import numpy as np
 
 from cmsgen.analysis.condensed_eigen import condensed_eigensolve
 from cmsgen.analysis.eigen import EigenResult, eigensolve, mode_capacity
-from cmsgen.analysis.sturm import sturm_count
+from cmsgen.analysis.sturm import count_resolution, sturm_count
 from cmsgen.api.arguments import count
 from cmsgen.api.common import RIGID_HZ, _check_cutoff, _mode_count, _structure, locate_fault
 from cmsgen.api.zero_energy import warn_zero_modes, zero_energy_allowance
@@ -103,11 +103,18 @@ def _is_imported(structure: Structure, name: str) -> bool:
 def _global_check(gfe: GlobalFE, delta: float) -> GlobalCheck:
     k, m = gfe.stiffness.tocsc(), gfe.mass.tocsc()
     allowed = zero_energy_allowance(gfe.structure)
-    try:
-        neg = sturm_count(k, m, -delta)
-        zero = sturm_count(k, m, delta) - neg
-    except SolverError:
+    # where K ± δM has no reliable LDLᵀ (δ below its resolution, e.g. solids on spiders with
+    # free joints: δ M beside ε ‖K‖), count at the shift the eigen-solve resolves instead
+    for shift in dict.fromkeys((delta, max(delta, count_resolution(k, m)))):
+        try:
+            neg = sturm_count(k, m, -shift)
+            zero = sturm_count(k, m, shift) - neg
+            break
+        except SolverError:
+            continue
+    else:
         return GlobalCheck(-1, -1, allowed, delta)
+    delta = shift
     where = None
     if neg > 0:
         try:
@@ -186,7 +193,8 @@ def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
     if glob.n_negative > 0:
         at = f" (most negative strain energy at {glob.location})" if glob.location else ""
         faults.append(("indefinite", f"assembled model: K not positive semi-definite: "
-                       f"{glob.n_negative} eigenvalue(s) below -{delta:.2g} rad²/s²{at}"))
+                       f"{glob.n_negative} eigenvalue(s) below "
+                       f"-{glob.zero_threshold:.2g} rad²/s²{at}"))
     if glob.n_zero > glob.allowed:
         faults.append(("mechanism", f"assembled model: {glob.n_zero} zero-energy modes, the "
                        f"supports and free joint axes allow {glob.allowed}: a mechanism or "
