@@ -279,6 +279,21 @@ def test_a_request_reaching_the_top_of_an_ill_conditioned_spectrum_keeps_eighs_p
     assert np.abs(v.T @ (m @ v) - np.eye(900)).max() < 1e-12
 
 
+@pytest.mark.parametrize("n_modes", [60, 300, 900], ids=["60", "300", "900"])
+def test_a_request_reaching_above_the_crossover_keeps_the_low_pairs_accurate(n_modes):
+    """The boom's pairs below √(λ_max λ_1) (46 of them) are the shift-inverted ones whatever
+    the request: a request reaching above kept eigh's pairs for all, its first four
+    eigenvalues 8.6e-6 … 1.4e-5 off those of a 4-pair request (1.2e-8 now), so that a
+    --compare-fe asking many modes compared against a yardstick worse than the model
+    (a 923-DOF truss: fe-eig's first mode 4e-8 off, model D's 1e-9); still M-orthonormal."""
+    k, m = _eb_boom()
+    ref = eigensolve(k, m, 4).eigenvalues
+    r = eigensolve(k, m, n_modes)
+    assert np.abs(r.eigenvalues[:4] / ref - 1.0).max() < 5e-8
+    v = r.vectors
+    assert np.abs(v.T @ (m @ v) - np.eye(n_modes)).max() < 1e-12
+
+
 @pytest.mark.parametrize("n_modes", [4, 10, 30], ids=["4", "10", "30"])
 def test_dense_solve_of_an_ill_conditioned_pencil_is_accurate(n_modes: int) -> None:
     """A clamped 160-element Euler–Bernoulli boom (λ_max/λ_1 = 1.9e11, 960 DOFs: dense).

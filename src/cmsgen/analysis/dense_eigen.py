@@ -36,17 +36,20 @@ def dense_pairs(k: np.ndarray, m: np.ndarray, n: int) -> tuple[np.ndarray, np.nd
 _ILL_CONDITIONED = 1e6
 
 
-def shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio: float
-                   ) -> tuple[np.ndarray, np.ndarray | None]:
+def shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio: float,
+                   vec: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
     """The ``n`` lowest pairs again from ``M x = μ (K − σM) x``, μ = 1/(λ − σ), when the
     pencil is ill-conditioned: eigh(K, M) (``lam``, its first solve) resolves each λ only to
     ε λ_max — 1.6e-6 relative on the first mode of a 160-element Euler–Bernoulli boom
     (λ_max/λ_1 = 1.9e11) — while the largest μ are resolved to ε μ_max, i.e. λ_1 to a few ε
     (λ_1 − σ)/|σ| with σ = −λ_1 (the first solve's estimate of the lowest flexible
-    eigenvalue). No second solve (``None``) when the pencil is well conditioned, all rigid,
-    has a negative eigenvalue beyond round-off, or when the pairs asked reach above
-    √(λ_max λ_1), where eigh's own are the more accurate (a 1,300-mode request of a
-    1,400-DOF boom: 4e-7 off M-orthogonality the other way).
+    eigenvalue). No second solve (``None``) when the pencil is well conditioned, all rigid or
+    has a negative eigenvalue beyond round-off. Where the pairs asked reach above
+    √(λ_max λ_1), eigh's own are the more accurate there (a 1,300-mode request of a
+    1,400-DOF boom, all inverted: 4e-7 off M-orthogonality): given eigh's vectors ``vec``,
+    the pairs below √(λ_max λ_1) are the inverted ones (M-orthonormalised) and those above
+    eigh's, made M-orthogonal to them (a 923-DOF truss asked for 306 pairs: its first mode
+    3e-7 off with eigh's alone, 3e-12 so); without ``vec``, ``None``.
 
     Examples
     --------
@@ -59,14 +62,22 @@ def shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio:
     """
     flexible = lam[lam > 1e-9 * ratio]
     if (not flexible.size or ratio < _ILL_CONDITIONED * flexible[0]
-            or lam[0] < -1e-9 * ratio       # K indefinite: the Sturm count reports it
-            or lam[-1] ** 2 > ratio * flexible[0]):
-        # the inverted form resolves λ_i to ε λ_i/λ_1, eigh(K, M) to ε λ_max/λ_i: it is the
-        # better one only below √(λ_max λ_1); a request reaching above keeps eigh's pairs
+            or lam[0] < -1e-9 * ratio):     # K indefinite: the Sturm count reports it
+        return lam, None
+    # the inverted form resolves λ_i to ε λ_i/λ_1, eigh(K, M) to ε λ_max/λ_i: it is the
+    # better one only below √(λ_max λ_1); above, eigh's pairs are kept
+    low = n if lam[-1] ** 2 <= ratio * flexible[0] else int(np.sum(lam ** 2 <= ratio
+                                                                    * flexible[0]))
+    if low < n and (vec is None or low == 0):
         return lam, None
     sigma = -float(flexible[0])
     order = k.shape[0]
-    mu, x = definite_eigh(m, k - sigma * m, subset=[order - n, order - 1], b_name="K − σM",
+    mu, x = definite_eigh(m, k - sigma * m, subset=[order - low, order - 1], b_name="K − σM",
                           hint="K is not positive semi-definite")
     mu, x = mu[::-1], x[:, ::-1]
-    return sigma + 1.0 / mu, x / np.sqrt(mu)
+    inv, x = sigma + 1.0 / mu, x / np.sqrt(mu)
+    if low == n:
+        return inv, x
+    x = x @ np.linalg.inv(np.linalg.cholesky(x.T @ (m @ x))).T     # Xᵀ M X = I exactly
+    high = vec[:, low:n] - x @ (x.T @ (m @ vec[:, low:n]))
+    return np.r_[inv, lam[low:n]], np.hstack([x, high])

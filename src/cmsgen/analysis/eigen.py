@@ -223,7 +223,7 @@ def eigensolve(stiffness: sp.spmatrix | np.ndarray, mass: sp.spmatrix | np.ndarr
                                             n_modes) is None:
             want = min(order, 2 * want)         # a cluster longer than ``extra``: take more
             lam, vec = dense_pairs(kd, md, want)
-        inv, inv_vec = shift_inverted(kd, md, lam, want, _diagonal_ratio(kd, md))
+        inv, inv_vec = shift_inverted(kd, md, lam, want, _diagonal_ratio(kd, md), vec)
         if inv_vec is not None:
             lam, vec = inv, inv_vec
         timing["solve"] = time.perf_counter() - t0
