@@ -167,3 +167,35 @@ def test_deflated_solve_is_the_full_solve_of_a_well_conditioned_pencil(n, n_r, s
     np.testing.assert_allclose(x.T @ m @ x, np.eye(n), atol=tol)
     full, *_ = scaled_eigh(k, m)
     np.testing.assert_allclose(lam[n_r:], full[n_r:], rtol=tol)
+
+
+BOOM = """name = "boom"
+root = "boom"
+[component.boom]
+fe = {{ generator = "beam", length = 6.0, elements = {n}, theory = "euler-bernoulli", \
+material = {{ E = 7.2e10, rho = 2700.0 }}, \
+section = {{ type = "circular_tube", outer_diameter = 0.05, thickness = 0.002 }} }}
+modes = {{ set = "fixed", normal = "all" }}
+[boundary]
+clamped = [1]
+"""
+
+
+@pytest.mark.parametrize(("elements", "before"), [(80, 4.3e-8), (160, 4.0e-6)],
+                         ids=["80-elements", "160-elements"])
+def test_every_mode_kept_gives_the_global_fe_low_modes(tmp_path, elements, before):
+    """A clamped Euler–Bernoulli boom with every fixed-interface mode kept: model D is the FE
+    model in another basis, λ_max/λ_1 ≈ 1e10 … 2e11. Its eigh resolved λ_1 only to
+    ε λ_max: the first bending pair ``before`` off fe-eig's (shift-inverted) pairs and split
+    by as much (160 elements: 1.36340743 and 1.36341287 Hz); its pairs below √(λ_max λ_1)
+    are now solved shift-inverted too (1.4e-8; fe-eig's own floor is about 1e-8)."""
+    from cmsgen import api
+
+    path = tmp_path / "boom.toml"
+    path.write_text(BOOM.format(n=elements))
+    ref = api.fe_eig(path, 4).result.frequencies_hz
+    e = reduced_eigen(synthesise(load_structure(path)))
+    got = e.frequencies_hz[:4]
+    assert np.abs(got / ref - 1.0).max() < min(before / 2, 3e-8)
+    x, m = e.vectors, e.model.mass
+    assert np.abs(x.T @ m @ x - np.eye(x.shape[1])).max() < 1e-10

@@ -78,6 +78,11 @@ def shift_inverted(k: np.ndarray, m: np.ndarray, lam: np.ndarray, n: int, ratio:
     inv, x = sigma + 1.0 / mu, x / np.sqrt(mu)
     if low == n:
         return inv, x
-    x = x @ np.linalg.inv(np.linalg.cholesky(x.T @ (m @ x))).T     # Xᵀ M X = I exactly
+    x = _orthonormal(x, m)
     high = vec[:, low:n] - x @ (x.T @ (m @ vec[:, low:n]))
-    return np.r_[inv, lam[low:n]], np.hstack([x, high])
+    return np.r_[inv, lam[low:n]], np.hstack([x, _orthonormal(high, m)])
+
+
+def _orthonormal(x: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """``x`` (n, k), nearly M-orthonormal, made so: X L⁻ᵀ with Xᵀ M X = L Lᵀ."""
+    return x @ np.linalg.inv(np.linalg.cholesky(x.T @ (m @ x))).T

@@ -6,6 +6,8 @@ The solve sees the Jacobi-scaled problem ``(D K D) y = λ (D M D) y``, ``D = dia
 ``x = D y``: the generalised coordinates q keep their physical meaning (the scaling lives
 inside the solve only), while the mass matrix the Cholesky reduction of LAPACK ``eigh`` factorises
 has unit diagonal (``cond_mass_scaled`` ≤ ``cond_mass``, both 2-norm condition numbers).
+``eigh`` resolves λ_i to ε λ_max/λ_i; on an ill-conditioned pencil the pairs below
+√(λ_max λ_1) are solved again shift-inverted (:func:`cmsgen.analysis.dense_eigen.shift_inverted`).
 Rigid-body modes (|λ| ≤ δ, :mod:`cmsgen.analysis.zero_modes`) are reported at 0 Hz; an eigenvalue
 below −δ raises :class:`cmsgen.errors.IndefiniteError`.
 
@@ -22,6 +24,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from cmsgen.analysis.condensed_eigen import condensed_eigh, massless_tol, singular_mass
+from cmsgen.analysis.dense_eigen import shift_inverted
 from cmsgen.analysis.zero_modes import RIGID_HZ, classify_modes, frequencies_hz, roundoff
 from cmsgen.errors import IndefiniteError, ModelError, NumericalWarning, SolverError, file_prefix
 from cmsgen.runtime.threads import small_dense
@@ -93,6 +96,15 @@ def _scaled_solve(stiffness: np.ndarray, mass: np.ndarray, s: np.ndarray, what: 
     except np.linalg.LinAlgError as exc:
         raise SolverError(f"{what} eigenproblem failed (mass matrix not positive definite: "
                           f"dependent component modes?): {exc}") from None
+    # eigh resolves λ_i to ε λ_max/λ_i: the pairs below √(λ_max λ_1) again, shift-inverted
+    # (λ_max ≥ max of diag(D K D), diag(D M D) = 1); where that solve fails, eigh's are kept
+    try:
+        inv, y_inv = shift_inverted(ks, ms, lam, lam.size,
+                                    float(np.max(np.diag(ks), initial=0.0)), y)
+    except (np.linalg.LinAlgError, ModelError, SolverError):
+        y_inv = None
+    if y_inv is not None:
+        lam, y = inv, y_inv
     return lam, s[:, None] * y, ms
 
 
