@@ -150,3 +150,52 @@ def test_symbolic_eig_on_two_workers_equals_serial(two_workers, method, at, done
     rigid = 6 + len(at)
     assert para.n_rigid == serial.n_rigid == rigid and para.cms_hz[rigid] > 0.1
     np.testing.assert_allclose(para.cms_hz, serial.cms_hz, rtol=WHEREVER_RTOL, atol=0)
+
+
+EVERY_MODE = """name = "every_mode"
+root = "a"
+[material.al]
+E = 7.0e10
+rho = 2700.0
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.05
+thickness = 0.003
+[component.a]
+fe = { generator = "beam", length = 1.0, elements = 3, material = "al", section = "tube" }
+modes = { set = "constraint", normal = "all" }
+[component.b]
+fe = { generator = "beam", length = 0.8, elements = 2, material = "al", section = "tube" }
+modes = { set = "fixed", normal = "all" }
+[boundary]
+clamped = [1]
+[[attach]]
+name = "b1"
+component = "b"
+parent = "a"
+parent_node = 4
+node = 1
+orientation = { sequence = "zxz", angles = [37, -113, 90] }
+free_axes = ["y", "z"]
+"""
+
+
+@pytest.mark.parametrize(("method", "at"), [("III", []), ("III", ["b1:z=0"]), ("I", [])],
+                         ids=["model-D", "at-0", "method-I"])
+def test_compare_fe_takes_every_mode(tmp_path, capsys, method, at):
+    """Every mode kept, so model D is the global FE model (32 DOFs, 2 joint modes): eig
+    --compare-fe --modes 32 was refused ('must be between 1 and 31 (the order of the model)')
+    by the Lanczos rule N − 1, though fe-eig solves it dense and gives all 32. Now the count
+    is bounded by what the FE eigen-solve gives (fe_mode_capacity), and named so."""
+    path = tmp_path / "every_mode.toml"
+    path.write_text(EVERY_MODE)
+    n = assemble_global(load_structure(path)).n_dof
+    rep = api.eig(path, n, method=method, at=at, compare_fe=True)
+    assert rep.cms_hz.size == rep.fe_hz.size == n == 32
+    if method == "III":
+        flex = rep.fe_hz > 0
+        assert int(np.sum(~flex)) == 2
+        assert np.abs(rep.cms_hz[flex] / rep.fe_hz[flex] - 1).max() < 1e-8
+    argv = ["eig", str(path), "--modes", str(n + 1), "--compare-fe", "--method", method]
+    assert main([*argv, *(f"--at={a}" for a in at)]) == 2
+    assert f"must be between 1 and {n} (" in capsys.readouterr().err

@@ -46,11 +46,11 @@ def _round(t: dict[str, float]) -> dict[str, float]:
     return {k: float(np.round(v, 6)) for k, v in t.items()}
 
 
-def _check_modes(n_modes: int, available: int, key: str = "n_modes") -> int:
+def _check_modes(n_modes: int, available: int, key: str = "n_modes",
+                 what: str = "the order of the model") -> int:
     n_modes = count(n_modes, key, None)
     if not 1 <= n_modes <= available:
-        raise InputError(f"must be between 1 and {available} (the order of the model), got "
-                         f"{n_modes}", key=key)
+        raise InputError(f"must be between 1 and {available} ({what}), got {n_modes}", key=key)
     return n_modes
 
 

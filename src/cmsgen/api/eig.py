@@ -22,7 +22,7 @@ from cmsgen.api.common import (
     _structure,
     _with_sets,
 )
-from cmsgen.api.fe import solve_global, warn_zero_modes
+from cmsgen.api.fe import fe_mode_capacity, solve_global, warn_zero_modes
 from cmsgen.api.turned import turned, turned_joint_axes
 from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import IndefiniteError, InputError, SolverError, file_prefix
@@ -165,7 +165,7 @@ def eig(path: str | Path | Structure, n_modes: int | None = None, *, method: str
         timing["total"] = t2 - t0
         return CmsEigReport(structure, model, cms, _round(timing), **common)
     gfe = assemble_global(structure)
-    n_modes = _fe_count(asked, n_modes, gfe.n_dof)
+    n_modes = _fe_count(asked, n_modes, fe_mode_capacity(gfe))
     cms = cms[:n_modes]
     fe = solve_global(gfe, n_modes, rigid_hz)
     fe_hz = fe.frequencies_hz
@@ -184,13 +184,15 @@ def eig(path: str | Path | Structure, n_modes: int | None = None, *, method: str
                         mac_pair=idx, mac_value=val, **common)
 
 
-def _fe_count(asked: int | None, n_modes: int, n_fe: int) -> int:
-    """The mode count of a comparison with the global FE model of ``n_fe`` DOFs (whose
-    eigensolver finds at most ``n_fe - 1``): ``n_modes`` checked if the user gave it, else
-    reduced to ``n_fe - 1`` if need be (with a warning)."""
-    if asked is None and n_modes > n_fe - 1:
-        return _mode_count(None, n_fe - 1, n_modes, "the global FE model's DOFs minus one")
-    _check_modes(n_modes, n_fe - 1)
+def _fe_count(asked: int | None, n_modes: int, capacity: int) -> int:
+    """The mode count of a comparison with the global FE model, whose eigen-solve gives at
+    most ``capacity`` pairs (:func:`~cmsgen.api.fe.fe_mode_capacity`: every one of a model
+    solved dense, as ``fe-eig`` gives): ``n_modes`` checked if the user gave it, else reduced
+    to ``capacity`` if need be (with a warning)."""
+    what = "the modes the global FE model's eigen-solve gives"
+    if asked is None and n_modes > capacity:
+        return _mode_count(None, capacity, n_modes, what)
+    _check_modes(n_modes, capacity, what=what)
     return n_modes
 
 
@@ -260,7 +262,7 @@ def _eig_symbolic(path: str | Path | Structure, n_modes: int | None, method: str
         timing["total"] = t1 - t0
         return CmsEigReport(structure, None, cms, _round(timing), **common)
     gfe = assemble_global(turned(structure, angles), joint_axes=turned_joint_axes(angles))
-    n_modes = _fe_count(asked, n_modes, gfe.n_dof)
+    n_modes = _fe_count(asked, n_modes, fe_mode_capacity(gfe))
     cms = cms[:n_modes]
     fe = solve_global(gfe, n_modes, rigid_hz)
     t2 = time.perf_counter()
