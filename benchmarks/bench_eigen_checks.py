@@ -5,7 +5,8 @@ without it, in the same run (best of ``--repeat``):
   M from 5,000 DOFs, an LDLᵀ below): ``fe-eig`` of the free spaceframe platform with panels
   (``benchmarks/_structures.py``) at two sizes;
 - the shift-inverted second dense solve of an ill-conditioned pencil (λ_max/λ_1 > 1e6):
-  a clamped 160-element Euler–Bernoulli boom, 960 DOFs.
+  a clamped 160-element Euler–Bernoulli boom, 960 DOFs, asked for 30, 60 and 300 modes (the
+  last two reach above √(λ_max λ_1), where only the pairs below it are solved again).
 
     python benchmarks/bench_eigen_checks.py [--repeat 3]
 """
@@ -70,14 +71,15 @@ def main() -> None:
                         theory="euler-bernoulli")
     kb, mb = fe.stiffness[6:, 6:].tocsc(), fe.mass[6:, 6:].tocsc()
 
-    def boom() -> None:
-        eigensolve(kb, mb, 30)
+    for n_modes in (30, 60, 300):
+        def boom(n_modes=n_modes) -> None:
+            eigensolve(kb, mb, n_modes)
 
-    with_check = _best(boom, args.repeat)
-    with mock.patch.object(eigen, "_shift_inverted", lambda *a: (a[2], None)):
-        without = _best(boom, args.repeat)
-    print(f"| dense solve, shift-inverted second pass | {kb.shape[0]} | {with_check:.3f} | "
-          f"{without:.3f} | {with_check / without:.2f} |")
+        with_check = _best(boom, args.repeat)
+        with mock.patch.object(eigen, "shift_inverted", lambda *a: (a[2], None)):
+            without = _best(boom, args.repeat)
+        print(f"| dense solve ({n_modes} modes), shift-inverted second pass | {kb.shape[0]} | "
+              f"{with_check:.3f} | {without:.3f} | {with_check / without:.2f} |", flush=True)
 
 
 if __name__ == "__main__":
