@@ -11,7 +11,7 @@ import pytest
 
 from cmsgen.cli.main import main
 
-from structures import two_beam_toml
+from structures import small_tree_toml, two_beam_toml
 
 
 def run(capsys, *argv: str) -> tuple[int, str, str]:
@@ -46,6 +46,19 @@ def test_check_text_and_json(capsys, write_toml):
     code, out, _ = run(capsys, "check", str(path), "--json")
     data = json.loads(out)
     assert code == 0 and data["dof"]["fe"] == 120 and set(data["components"]) == {"a", "b"}
+
+
+@pytest.mark.parametrize(("joint", "line"), [
+    ('free_axes = ["x"]\ndriven_axes = ["z"]', "free axes x, driven axes z"),
+    ('driven_axes = ["y", "z"]', "free axes none, driven axes y,z"),
+    ('free_axes = ["x", "z"]', "free axes x,z"),
+    ("", "free axes none"),
+], ids=["free-and-driven", "driven-only", "free-only", "locked"])
+def test_check_names_the_joint_axes(capsys, write_toml, joint, line):
+    path = write_toml(small_tree_toml(joint=joint))
+    code, out, _ = run(capsys, "check", str(path))
+    inst = next(x for x in out.splitlines() if x.strip().startswith("instance b1"))
+    assert code == 0 and inst.endswith(line)
 
 
 BAD = [

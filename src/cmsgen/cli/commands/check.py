@@ -132,8 +132,10 @@ def run(args: argparse.Namespace) -> int:
             print(f"  instance {item['name']} (root)")
             continue
         axes = ",".join(item["free_axes"]) or "none"
+        driven = ",".join(item["driven_axes"])
         print(f"  instance {item['name']}: {item['component']} node {item['node']} on "
-              f"{item['parent']}:{item['parent_node']}, free axes {axes}")
+              f"{item['parent']}:{item['parent_node']}, free axes {axes}"
+              + (f", driven axes {driven}" if driven else ""))
     for sp_ in summary["spiders"]:
         print(f"  spider {sp_['kind']} {sp_['instance']}:{sp_['id']} ({sp_['key']}): centre "
               f"{sp_['centre']}, {sp_['nodes']} nodes; {sp_['note']}")
