@@ -167,7 +167,11 @@ def run(spec: Spec) -> dict:
 
 
 def _fmt(x: float, nd: int = 4) -> str:
-    return "–" if x is None or not np.isfinite(x) else f"{x:.{nd}f}"
+    """``x`` to ``nd`` decimals; a value that rounds to zero prints unsigned (round-off of
+    either sign is one number, not a sign flip between runs)."""
+    if x is None or not np.isfinite(x):
+        return "–"
+    return f"{x:.{nd}f}" if round(x, nd) != 0 else f"{0.0:.{nd}f}"
 
 
 def targets(results: dict[str, dict]) -> list[tuple[str, float, bool]]:
