@@ -45,8 +45,9 @@ from cmsgen.modes.cache import fe_digest, mode_set_key
 from cmsgen.modes.modeset import reduce_component
 from cmsgen.runtime.cluster import Runner
 from cmsgen.synthesis.blocks import InstanceBlocks, shared_instance_blocks
-from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
+from cmsgen.synthesis.modesets import instance_interfaces
 from cmsgen.synthesis.reductions import located
+from cmsgen.synthesis.stiffness_check import before_reduction
 
 __all__ = ["Survey", "distributed_reductions"]
 
@@ -149,7 +150,7 @@ def reduce_group(structure: Structure, fe: FEModel,
     for inst, joints, boundary in members:
         model, eigen = instance_model_pair(structure, {name: fe}, inst)
         if mode_set is None:
-            check_mode_count(structure, inst, eigen, list(joints), list(boundary))
+            before_reduction(structure, inst, eigen, joints, boundary)
             with located(structure, inst):
                 mode_set = reduce_component(eigen, list(joints), list(boundary), spec.set,
                                             spec.normal, spec.imaginary)

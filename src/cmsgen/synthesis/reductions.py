@@ -26,6 +26,7 @@ from cmsgen.modes import Interface, ModeSet, ModeSetCache
 from cmsgen.modes.cache import mode_set_key
 from cmsgen.modes.modeset import reduce_component
 from cmsgen.runtime.cluster import REDUCTION_WORK, Runner
+from cmsgen.synthesis.stiffness_check import is_imported, refuse_indefinite_stiffness
 
 __all__ = ["ReductionSpec", "located", "reduce_on_worker", "reduce_specs"]
 
@@ -105,6 +106,8 @@ class ReductionSpec:
     def reduce(self, fe: FEModel) -> ModeSet:
         """The mode set of this spec on its eigenproblem model ``fe`` (its errors
         :func:`located`)."""
+        if is_imported(self.structure, self.structure.component_of(self.instance).name):
+            refuse_indefinite_stiffness(self.structure, self.instance, fe)
         with located(self.structure, self.instance):
             return reduce_component(fe, list(self.interfaces), list(self.boundary), self.set,
                                     self.normal, self.imaginary)
