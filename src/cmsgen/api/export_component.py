@@ -82,6 +82,10 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
         raise InputError(f"no component {component!r} (have: "
                          f"{', '.join(sorted(structure.components))})", key="component")
     atts = [a for a in structure.attachments if a.component == component]
+    if not atts and component != structure.root:
+        raise InputError(f"component {component!r} is not used by any instance (neither the "
+                         "root nor any [[attach]] names it): there is no reduced model of it "
+                         "to export", key="component")
     if not atts:
         raise InputError(f"component {component!r} is not attached to a parent: its joint node "
                          "is the boundary of the exported form", key="component")

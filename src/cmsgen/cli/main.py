@@ -124,33 +124,53 @@ def _run(argv: Sequence[str] | None, state: dict) -> int:
         apply_runtime_options(args)
     except InputError as exc:
         parser.exit(2, f"cmsgen: error: {exc}\n")
+    held: list[tuple] = []     # warnings, shown when the command ends (dropped on exit 2)
     try:
         with warnings.catch_warnings():
             if not args.debug:
                 warnings.simplefilter("ignore", DeprecationWarning)
-                warnings.showwarning = _one_line_warning
-            status = int(args.run(args) or 0)
+                warnings.showwarning = lambda *w, **kw: held.append((w, kw))
+            try:
+                status = int(args.run(args) or 0)
+            except BaseException:
+                if not isinstance(sys.exc_info()[1], CmsgenError | KeyboardInterrupt):
+                    _show(held)           # an internal error: the warnings before it count
+                raise
+            _show(held)
             sys.stdout.flush()            # a closed pipe shows here, not at interpreter exit
             return status
-    except (InputError, ModelError) as exc:
+    except InputError as exc:
         if args.debug:
             raise
-        if isinstance(exc, InputError) and exc.key == "path" and exc.file is None:
+        if exc.key == "path" and exc.file is None:
             exc = InputError(exc.message, key="FILE")   # the API's path: the command's FILE
         _say(f"cmsgen: error: {' '.join(str(exc).split())}")
         return 2
     except CmsgenError as exc:
         if args.debug:
             raise
-        cause = _input_fault(args, exc)
+        file = getattr(args, "file", None)
+        where = f"{file}: " if file is not None and str(file) not in str(exc) else ""
+        # a solve that failed, or a model error that names no file: the file's fault, if
+        # cmsgen check finds one, is the message (exit 2)
+        cause = _input_fault(args, exc) if where or not isinstance(exc, ModelError) else None
         if cause is not None:
             _say(f"cmsgen: error: {' '.join(str(cause).split())} (found when the solve failed: "
                  f"{' '.join(str(exc).split())})")
             return 2
-        file = getattr(args, "file", None)
-        where = f"{file}: " if file is not None and str(file) not in str(exc) else ""
+        if isinstance(exc, ModelError):
+            _say(f"cmsgen: error: {where}{' '.join(str(exc).split())}")
+            return 2
+        _show(held)
         _say(f"cmsgen: {type(exc).__name__}: {where}{' '.join(str(exc).split())}")
         return 1
+
+
+def _show(held: list[tuple]) -> None:
+    """Print the warnings ``held`` (``showwarning`` arguments), one line each."""
+    for w, kw in held:
+        _one_line_warning(*w, **kw)
+    held.clear()
 
 
 def _input_fault(args, exc: BaseException) -> BaseException | None:
@@ -160,7 +180,8 @@ def _input_fault(args, exc: BaseException) -> BaseException | None:
     from cmsgen.errors import InputError, ModelError, SolverError
 
     file = getattr(args, "file", None)
-    if not isinstance(exc, SolverError) or file is None or args.command == "check":
+    if (not isinstance(exc, SolverError | ModelError) or isinstance(exc, InputError)
+            or file is None or args.command == "check"):
         return None
     from cmsgen.api.fe import check
 
