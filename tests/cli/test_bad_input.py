@@ -128,6 +128,25 @@ INDEFINITE_M_LONG = _indefinite_mass(IMPORTED_LONG)
 #: Barely indefinite (1.5 √(M₀₀ M₆₆)): its negative-mass direction misses the modes eig and
 #: frf keep, which accepted it (exit 0, no warning) before M was checked on import.
 INDEFINITE_M_MILD = _indefinite_mass(factor=1.5)
+
+
+def _negated_stiffness_entry(files: dict[str, str] = IMPORTED) -> str:
+    """K.mtx of ``files`` with K[0, 0] (ux of node 1) of the wrong sign: K indefinite, one
+    eigenvalue of (K, M) far below 0 (-3.3e8 rad²/s²), the rest as before."""
+    with tempfile.TemporaryDirectory() as tmp:
+        p = Path(tmp) / "K.mtx"
+        p.write_text(files["K.mtx"])
+        k = read_matrix_market(p).tolil()
+        k[0, 0] = -k[0, 0]
+        write_matrix_market(p, k.tocsr())
+        return p.read_text()
+
+
+#: An imported K with one diagonal entry of the wrong sign: the free set's Lanczos never saw
+#: its negative eigenvalue and dropped it with the rigid-body modes (eig, frf, modes: exit 0,
+#: 5 rigid-body modes of a free structure; ss, codegen: 'frame: the root mode set has 5 rigid
+#: columns, expected 6', no file named, after two warnings).
+INDEFINITE_K = _negated_stiffness_entry()
 IMP_TOML = """\
 name = "imp"
 root = "frame"
@@ -598,6 +617,18 @@ CASES = [
                    'section = "tube" }')),
     C("eig-cache-empty", ("eig", S, "--cache", ""), ("--cache", "is not a folder name"),
       base()),
+    # a component's description of the wrong type was accepted (the top level's was not)
+    C("component-description-number", CHECK, (S, "component.arm.description",
+                                               "expected a string"),
+      base("[component.arm]", "[component.arm]\ndescription = 1")),
+    # a payload on a clamped node was dropped from every model, exit 0
+    C("payload-on-clamped-node", CHECK, (S, "payload[0].node", "hub:1", "clamped",
+                                         "sits on the support"),
+      base('instance = "arm1"\nnode = 3', 'instance = "hub"\nnode = 1')),
+    C("payload-point-mass-on-child-of-clamped-node", ("eig", S),
+      (S, "payload[0].node", "arm1:1", "joined to the clamped node 1", "sits on the support"),
+      {S: base("parent_node = 5", "parent_node = 1")[S].replace(
+          'instance = "arm1"\nnode = 3', 'instance = "arm1"\nnode = 1')}),
     C("description-number", CHECK, (S, "description", "expected a string"),
       base('root = "hub"', 'root = "hub"\ndescription = 3')),
     # --- imported matrices ---
@@ -823,6 +854,17 @@ CASES = [
     # a mass of zeros: no DOF has mass (it blamed s.toml: 'modes.normal: … (M zero?)')
     C("imp-M-zero", ("eig", S), ("M.mtx", "component.frame.fe.mass", "M is zero"),
       imported(M_mtx=mtx("real symmetric", "18 18 1", "1 1 0.0"))),
+    # an indefinite imported K, refused by every command that reduces it, naming the DOF
+    *(C(f"imp-K-indefinite-{name}", argv,
+        (S, "component.frame.fe", "K is not positive semi-definite", "1 eigenvalue(s)",
+         "most negative strain energy at frame:1:ux"), imported(K_mtx=INDEFINITE_K))
+      for name, argv in (("eig", ("eig", S)), ("eig-method-II", ("eig", S, "--method", "II")),
+                         ("modes", ("modes", S, "--component", "frame")), ("frf", IMP_FRF),
+                         ("ss", ("ss", S, "-o", "o.npz", "--input", "frame:3:uz", "--output",
+                                 "frame:3:uz")), ("codegen", ("codegen", S, "-o", "gen")))),
+    # a warning before the error (here: 18 modes, not the default 20) made it two lines
+    C("imp-K-indefinite-fe-eig", ("fe-eig", S),
+      (S, "global FE model", "not positive semi-definite"), imported(K_mtx=INDEFINITE_K)),
     C("modes-all-too-big", CHECK, (S, "component.hub.modes.normal", "dense solve"),
       {S: hub_fe(elements="1200")[S].replace('normal = 6', 'normal = "all"')}),
     C("modes-many-normal-memory", CHECK, (S, "component.hub.modes.normal", "memory"),
@@ -1182,6 +1224,16 @@ CASES = [
       {**base(FIXED_ARM), "p/p.bdf": None}),
     C("export-mtx-file-is-folder", with_opt(EXPORT, "-o", "p"), ("-o", "arm_M.mtx", "folder"),
       {**base(FIXED_ARM), "p/arm_M.mtx": None, "p/keep.txt": "x"}),
+    # a component no instance uses: a warning about it, then an error blaming its joint
+    C("export-unused-component", with_opt(EXPORT, "--component", "spare"),
+      ("--component", "'spare' is not used by any instance"), absent=("warning",),
+      files=base(FIXED_ARM, extra='\n[component.spare]\nfe = { generator = "beam", length = '
+                 '1.0, elements = 2, material = "al", section = "tube" }\n')),
+    # any error after a warning was two lines (here the unused component's warning)
+    C("frf-bad-force-after-warning", frf(force="nosuch:1:ux"), ("--force", "nosuch"),
+      absent=("warning",), files=base(extra='\n[component.spare]\nfe = { generator = "beam", '
+                                      'length = 1.0, elements = 2, material = "al", '
+                                      'section = "tube" }\n')),
     C("export-binary-folder", (*with_opt(EXPORT, "-o", "p"), "--binary"),
       ("--binary", "no effect", "Matrix Market")),
     # pyNastran 1.4.1's binary OP4 writer crashed ("pack expected 4 items", exit 1)

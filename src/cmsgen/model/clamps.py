@@ -1,7 +1,7 @@
 """What a clamp holds: a clamped node of the root, and the joint node of a child joined to a
 held node, to any depth (its translations, its rotations about locked axes). A force, load,
-output or damper there acts on the support, not on the structure, and is refused, for
-``check`` and the commands alike."""
+output, damper or payload there acts on the support, not on the structure, and is refused,
+for ``check`` and the commands alike."""
 
 from __future__ import annotations
 
@@ -10,7 +10,8 @@ from cmsgen.model.joints import AxisKind
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
-__all__ = ["clamp_refusal", "held_by_clamp", "held_dofs", "refuse_clamped_dampers"]
+__all__ = ["clamp_refusal", "held_by_clamp", "held_dofs", "refuse_clamped_dampers",
+           "refuse_clamped_payloads"]
 
 
 def clamp_refusal(structure: Structure, address, what: str, *, driven: bool = False
@@ -142,3 +143,26 @@ def refuse_clamped_dampers(structure: Structure) -> None:
                              + ": the damper acts on the support, not on the structure; "
                              "remove it, or join it (node_b) to a node that moves",
                              file=structure.path, key=join(key, "node_a"))
+
+
+def refuse_clamped_payloads(structure: Structure) -> None:
+    """Refuse a payload on a node whose every DOF its mass acts on is held by a clamp
+    (:func:`held_dofs`): the translations, and the rotations too when it has an offset or
+    an inertia. Its mass would sit on the support and be dropped from every model without a
+    word (a point mass on the joint node of a child turning about a free axis is such a
+    payload; with an inertia about that axis it is not)."""
+    for k, p in enumerate(structure.payloads):
+        found = held_dofs(structure, p.instance, p.node)
+        if found is None:
+            continue
+        acts = {"ux", "uy", "uz"}
+        if any(p.offset) or any(v for row in p.inertia for v in row):
+            acts |= {"rx", "ry", "rz"}
+        if not acts <= found[0]:
+            continue
+        from cmsgen.model.node_items import DofAddress
+
+        why = held_by_clamp(structure, DofAddress(p.instance, p.node, "ux"))
+        raise InputError(f"{p.instance}:{p.node}: {why}: the payload's mass sits on the support "
+                         "and would be dropped from every model; put it on a node that moves",
+                         file=structure.path, key=join(join("payload", k), "node"))

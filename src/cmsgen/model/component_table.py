@@ -77,6 +77,7 @@ def read_component(name: str, table: Mapping[str, Any], base_dir: Path) -> Compo
     if not isinstance(table, Mapping):
         raise InputError("expected a table", key=where)
     check_keys(table, COMPONENT_KEYS, where)
+    get_str(table, "description", where, default="")
     if ("fe" in table) == ("continuous" in table):
         raise InputError("needs exactly one of fe = {...} (finite elements) or "
                          "continuous = {...} (a continuous beam)", key=where)

@@ -14,7 +14,12 @@ import numpy as np
 
 from cmsgen.errors import InputError, ModelError
 from cmsgen.fe.model import DOF_NAMES, FEModel
-from cmsgen.model.clamps import clamp_refusal, held_by_clamp, refuse_clamped_dampers
+from cmsgen.model.clamps import (
+    clamp_refusal,
+    held_by_clamp,
+    refuse_clamped_dampers,
+    refuse_clamped_payloads,
+)
 from cmsgen.model.structure import Structure
 from cmsgen.spec import join
 
@@ -122,6 +127,7 @@ def check_nodes(structure: Structure, fes: Mapping[str, FEModel], *,
             if refusal is not None:
                 raise InputError(refusal, file=structure.path, key=join(join(kind, i), "dof"))
     refuse_clamped_dampers(structure)
+    refuse_clamped_payloads(structure)
     _refuse_tied(structure, fe_of)
 
 
