@@ -171,6 +171,8 @@ in_modes = false
 """
 LUMPED = {**IMPORTED, "M.mtx": _lumped_mass(), "s.toml": LUMPED_TOML}
 GARBAGE = bytes(range(256)) * 8 + b"\x00\xff\xfe" * 100
+#: pyNastran's test superelement (11 boundary grids, 39 modal coordinates) as OP4 text.
+SE_OP4 = (Path(__file__).parents[1] / "data" / "nastran" / "se_test_n11.op4").read_text()
 
 
 @dataclass(frozen=True)
@@ -900,6 +902,12 @@ CASES = [
       (S, "component.frame.fe.nodes", "give exactly one of nodes"),
       imported('name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "op4", '
                'file = "m.op4" }\n', m_op4=GARBAGE)),
+    # an empty bdf: pyNastran's message named '<_io.StringIO object at 0x7f…>'
+    C("imp-op4-bdf-empty", CHECK, ("m.bdf", "component.frame.fe.bdf", "no bulk data", "empty"),
+      {S: 'name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "op4", '
+          'file = "m.op4", stiffness = "KAA", mass = "MAA", bdf = "m.bdf" }\n'
+          'modes = { set = "given" }\n', "m.op4": SE_OP4, "m.bdf": "$ comment only\n"},
+      absent=("object at",)),
     # --- command-line options: eig, fe-eig ---
     C("eig-modes-zero", ("eig", S, "--modes", "0"), ("--modes", "between 1 and")),
     C("eig-modes-negative", ("eig", S, "--modes", "-1"), ("--modes",)),
@@ -997,6 +1005,9 @@ CASES = [
     C("load-phase-1e7", CHECK, (S, "load[0].phase", "above"),
       base('dof = "arm1:3:uz"\n', 'dof = "arm1:3:uz"\nphase = 1e7\n')),
     C("frf-force-amp-text", frf(force="arm1:3:uz:big"), ("--force", "numbers")),
+    # forces of amplitude 0 only: a response of zeros, exit 0
+    C("frf-force-amp-zero", frf(force="arm1:3:uz:0"), ("--force", "every force has amplitude 0",
+                                                       "zero whatever the model")),
     C("frf-response-bad", frf(response="arm1"), ("--response",)),
     C("frf-force-node-float", frf(force="arm1:3.0:uz"),
       ("--force", "'arm1:3.0:uz'", "node must be an integer", "'3.0'"),

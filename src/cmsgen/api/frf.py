@@ -153,6 +153,9 @@ def frf(path: str | Path | Structure, forces: Sequence[str | Load],
     freq = _frequencies(fmin, fmax, points)
     modal = None if modal is None else count(modal, "modal", None)
     loads = [check_load(f) if isinstance(f, Load) else parse_force(f) for f in forces]
+    if all(ld.amplitude == 0.0 for ld in loads):
+        raise InputError(f"{', '.join(str(ld.dof) for ld in loads)}: every force has amplitude "
+                         "0, so the response is zero whatever the model", key="forces")
     outs = tuple(parse_dof_address(str(r), "responses", need_dof=False)   # checked as text
                  if isinstance(r, DofAddress) else parse_dof_address(r, "responses")
                  for r in responses)

@@ -158,6 +158,11 @@ def _read(path: Path, key: str) -> object:
     # a superelement punch (BEGIN SUPER n) is read as the bulk data of that superelement
     text = "\n".join(line for line in text.splitlines()
                      if not line.upper().startswith("BEGIN SUPER"))
+    if not any(line.strip() and not line.lstrip().startswith("$")
+               for line in text.splitlines()):
+        raise InputError("no bulk data: the file is empty (or holds only comments); expected "
+                         "the GRID, ASET/QSET and SPOINT cards of the a-set",
+                         file=path, key=key)
     model = BDF(debug=None)
     try:
         with contextlib.redirect_stdout(io.StringIO()):
@@ -171,6 +176,8 @@ def _read(path: Path, key: str) -> object:
 #: Longest reader's message quoted (characters) and longest list kept whole in it.
 _MAX_FAULT, _MAX_LIST = 200, 40
 _LIST = re.compile(rf"\[[^\[\]]{{{_MAX_LIST},}}\]")
+#: The repr of an object (pyNastran names its input stream so).
+_OBJECT = re.compile(r"<[\w.]+ object at 0x[0-9a-fA-F]+>")
 
 
 def reader_fault(exc: Exception) -> str:
@@ -186,6 +193,8 @@ def reader_fault(exc: Exception) -> str:
     text = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
     lines = str(text).strip().splitlines()
     first = _LIST.sub("[…]", " ".join(lines[0].split()) if lines else "")
+    first = _OBJECT.sub("the file", first)         # no '<_io.StringIO object at 0x…>'
+
     if len(first) > _MAX_FAULT:
         first = first[:_MAX_FAULT - 1] + "…"
     return f"{type(exc).__name__}: {first}" if first else type(exc).__name__
