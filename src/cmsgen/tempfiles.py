@@ -21,6 +21,7 @@ from pathlib import Path
 
 from cmsgen import interrupt
 from cmsgen.errors import InputError
+from cmsgen.pathnames import check_name_lengths, existing_ancestor
 
 __all__ = ["STALE_AFTER_S", "atomic_write", "atomic_write_all", "check_not_input",
            "check_target", "make_temp", "remove_stale", "writable_ancestor"]
@@ -170,6 +171,7 @@ def check_target(path: str | Path, key: str | None = None) -> Path:
     path = Path(path)
     if path.name in ("", ".", ".."):
         raise InputError(f"{str(path)!r} is not a file name", key=key)
+    check_name_lengths(path, existing_ancestor(path), key)   # before any stat fails on it
     if not path.is_symlink():
         if path.is_dir():
             raise InputError(f"cannot write {path}: it is a folder", key=key)

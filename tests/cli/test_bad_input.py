@@ -1250,6 +1250,33 @@ CASES = [
     # pyNastran 1.4.1's binary OP4 writer crashed ("pack expected 4 items", exit 1)
     C("export-binary-op4", (*EXPORT, "--binary"),
       ("--binary", "binary OP4 cannot be written", "ASCII OP4"), base(FIXED_ARM)),
+    # names too long for the file system (255 bytes): OSError 'File name too long', exit 1,
+    # from a stat of the path or from the temporary it is written through, after the work
+    *(C(f"name-too-long-{cid}", argv, (opt, "a name of", "above the 255 bytes"))
+      for cid, opt, argv in (
+        ("ss-o", "-o", with_opt(SS, "-o", "a" * 300 + ".npz")),
+        ("ss-o-temporary", "-o", with_opt(SS, "-o", "a" * 240 + ".npz")),
+        ("ss-o-folder", "-o", with_opt(SS, "-o", "a" * 300 + "/o.npz")),
+        ("frf-csv", "--csv", frf(csv="a" * 300 + ".csv")),
+        ("frf-plot", "--plot", frf(plot="a" * 300 + ".png")),
+        ("codegen-o", "-o", with_opt(CODEGEN, "-o", "a" * 300)),
+        ("eig-cache", "--cache", ("eig", S, "--cache", "a" * 300)),
+        ("fmu-o", "-o", with_opt(FMU, "-o", "a" * 300 + ".fmu")),
+        ("export-o", "-o", with_opt(EXPORT, "-o", "a" * 300 + ".op4")),
+        ("export-folder", "-o", with_opt(EXPORT, "-o", "a" * 300)))),
+    C("name-too-long-export-component-files",
+      with_opt(with_opt(EXPORT, "-o", "p"), "--component", "b" * 250),
+      ("-o", "_K.mtx", "a name of 256 bytes"),
+      {S: BASE.replace(FIXED_ARM, "").replace("[component.arm]", f"[component.{'b' * 250}]")
+       .replace('component = "arm"', f'component = "{"b" * 250}"')}),
+    C("name-too-long-structure-file", ("check", "a" * 300 + ".toml"),
+      ("aaaa…aaaa", ".toml: cannot read: File name too long")),
+    C("name-too-long-imported-stiffness", CHECK,
+      ("component.frame.fe.stiffness", "cannot read: File name too long"),
+      imported(IMP_TOML.replace('"K.mtx"', f'"{"k" * 300}.mtx"'))),
+    # a structure name of 300 characters named files CasADi could not open (exit 1)
+    C("name-over-100-codegen", CODEGEN, (S, "name", "300 characters, above 100"),
+      base('name = "demo"', f'name = "{"d" * 300}"')),
     # --- the command line itself ---
     C("cli-no-command", (), ("required",)),
     C("cli-unknown-command", ("eigen", S), ("invalid choice", "'eigen'")),

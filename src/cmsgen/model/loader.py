@@ -34,6 +34,8 @@ from cmsgen.spec import (
 
 __all__ = ["QUANTITIES", "load_structure", "parse_dof_address", "parse_structure"]
 
+#: Longest structure name: it names the generated files, whose temporaries add some 40.
+MAX_NAME = 100
 TOP_KEYS = ("name", "description", "root", "component", "material", "section", "boundary",
             "attach", "payload", "load", "output")
 #: Keys of the ``[boundary]`` table.
@@ -84,9 +86,15 @@ MAX_FILE_BYTES = 64 * 2**20
 def _read_text(path: Path) -> str:
     """The UTF-8 text of a structure file (a leading byte-order mark dropped, as for node
     CSVs), every fault an :class:`InputError`."""
-    if path.is_dir():
+    try:
+        is_dir, exists, is_file = path.is_dir(), path.exists(), path.is_file()
+    except OSError as exc:          # e.g. a name too long for the file system
+        text = str(path)
+        shown = text if len(text) <= 60 else f"{text[:28]}…{text[-28:]}"
+        raise InputError(f"cannot read: {exc.strerror or exc}", file=shown) from None
+    if is_dir:
         raise InputError("is a folder, not a structure file", file=path)
-    if path.exists() and not path.is_file():
+    if exists and not is_file:
         raise InputError("is not a regular file (a device or a pipe?)", file=path)
     try:
         size = path.stat().st_size
@@ -150,6 +158,10 @@ generated symbols)
     if not _IDENT.match(name):
         raise InputError(f"{name!r} is not a valid C identifier (it prefixes generated symbols)",
                          key="name")
+    if len(name) > MAX_NAME:
+        raise InputError(f"{name[:12]}…: {len(name)} characters, above {MAX_NAME}: the name "
+                         f"names the generated files ({name[:4]}…_linear_ss.npz, lib….so, …), "
+                         "whose names must fit the file system's", key="name")
     if not _PREFIX.match(name):
         raise InputError(f"{name!r} cannot prefix the generated functions ({name}_mass_matrix, "
                          "…): start with a letter, use single underscores, and do not end in _",

@@ -96,11 +96,22 @@ def _path(spec: Mapping[str, Any], key: str, base_dir: Path, where: str) -> Path
     if not name.strip():
         raise InputError("expected a file name, got an empty string", key=join(where, key))
     path = base_dir / name
-    if path.is_dir():
+    try:
+        is_dir, is_file = path.is_dir(), path.is_file()
+    except OSError as exc:          # e.g. a name too long for the file system
+        raise InputError(f"cannot read: {exc.strerror or exc}", file=_shown(path),
+                         key=join(where, key)) from None
+    if is_dir:
         raise InputError("is a directory, not a file", file=path, key=join(where, key))
-    if not path.is_file():
+    if not is_file:
         raise InputError("file not found", file=path, key=join(where, key))
     return path
+
+
+def _shown(path: Path) -> str:
+    """``path`` for a message, a name of more than 60 characters cut in its middle."""
+    text = str(path)
+    return text if len(text) <= 60 else f"{text[:28]}…{text[-28:]}"
 
 
 #: Keys of the ``fe`` table of each imported format (the entries of :data:`FORMAT_KEYS`).
