@@ -3,7 +3,9 @@ or the temporary an output is written through (``.NAME.PID.cmsgen-RANDOM SUFFIX`
 :func:`cmsgen.tempfiles.make_temp`), has a name above the file system's ``NAME_MAX`` failed
 with 'File name too long' — an internal error, exit 1, after the work (``ss -o`` of a
 300-character name, ``export-component`` of a component of a 250-character name) — or made
-every ``Path.is_dir`` on it raise."""
+every ``Path.is_dir`` on it raise; and a folder on the way that is a symbolic link to
+nothing (a loop, a missing target): 'Symlink loop from …' or 'File exists' when it was made,
+exit 1."""
 
 from __future__ import annotations
 
@@ -12,7 +14,7 @@ from pathlib import Path
 
 from cmsgen.errors import InputError
 
-__all__ = ["check_name_lengths", "existing_ancestor"]
+__all__ = ["check_name_lengths", "existing_ancestor", "refuse_broken_links"]
 
 #: Bytes a temporary's name adds to its file's (``.NAME.PID.cmsgen-RANDOM SUFFIX``), besides
 #: the pid and the suffix: the dots, ``cmsgen-`` and mkstemp's 8 random characters.
@@ -77,3 +79,32 @@ def existing_ancestor(path: str | Path) -> Path:
         parent = parent.parent
     return parent
 
+
+
+def refuse_broken_links(path: str | Path, key: str | None = None, *, itself: bool = False
+                        ) -> None:
+    """Refuse ``path`` when a folder on its way (``itself``: or ``path``, a folder to be
+    written) is a symbolic link that leads nowhere: a loop, or a target that does not exist.
+    A file written over such a link is fine (the rename replaces the link).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> (d / "loop").symlink_to("loop")
+    >>> refuse_broken_links(d / "x.csv")
+    >>> refuse_broken_links(d / "loop" / "x.csv", "--csv")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    cmsgen.errors.InputError: --csv: cannot write .../loop/x.csv: .../loop is a symbolic link \
+to nothing (a loop, or its target is missing)
+    """
+    path = Path(path)
+    for q in ([path] if itself else []) + list(path.parents):
+        try:
+            broken = q.is_symlink() and not q.exists()
+        except OSError:
+            broken = False
+        if broken:
+            raise InputError(f"cannot write {path}: {q} is a symbolic link to nothing (a loop, "
+                             "or its target is missing)", key=key)

@@ -21,7 +21,7 @@ from pathlib import Path
 
 from cmsgen import interrupt
 from cmsgen.errors import InputError
-from cmsgen.pathnames import check_name_lengths, existing_ancestor
+from cmsgen.pathnames import check_name_lengths, existing_ancestor, refuse_broken_links
 
 __all__ = ["STALE_AFTER_S", "atomic_write", "atomic_write_all", "check_not_input",
            "check_target", "make_temp", "remove_stale", "writable_ancestor"]
@@ -172,6 +172,7 @@ def check_target(path: str | Path, key: str | None = None) -> Path:
     if path.name in ("", ".", ".."):
         raise InputError(f"{str(path)!r} is not a file name", key=key)
     check_name_lengths(path, existing_ancestor(path), key)   # before any stat fails on it
+    refuse_broken_links(path, key)
     if not path.is_symlink():
         if path.is_dir():
             raise InputError(f"cannot write {path}: it is a folder", key=key)
@@ -211,8 +212,11 @@ another name
 
 def _places(path: Path) -> set[Path]:
     """Where ``path`` is: its folder entry (folder resolved) and, for a link, its target."""
-    entry = path.absolute().parent.resolve() / path.name
-    return {entry, path.resolve()}
+    try:
+        entry = path.absolute().parent.resolve() / path.name
+        return {entry, path.resolve()}
+    except (OSError, RuntimeError):     # a link loop: it is only where it is
+        return {path.absolute()}
 
 
 def _same_file(a: Path, b: Path) -> bool:

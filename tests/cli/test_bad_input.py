@@ -1274,6 +1274,21 @@ CASES = [
     C("name-too-long-imported-stiffness", CHECK,
       ("component.frame.fe.stiffness", "cannot read: File name too long"),
       imported(IMP_TOML.replace('"K.mtx"', f'"{"k" * 300}.mtx"'))),
+    # a folder on the way that is a link to nothing: 'Symlink loop from …' (ss, codegen,
+    # export-component, fmu) or 'FileExistsError' when it was made (a dangling link), exit 1
+    *(C(f"link-to-nothing-{cid}", argv, (opt, "is a symbolic link to nothing"),
+        setup=lambda d, target=target: (d / "ld").symlink_to(target))
+      for cid, opt, argv, target in (
+          ("ss-o-loop", "-o", with_opt(SS, "-o", "ld/o.npz"), "ld"),
+          ("ss-o-dangling", "-o", with_opt(SS, "-o", "ld/o.npz"), "nowhere/deeper"),
+          ("codegen-o", "-o", with_opt(CODEGEN, "-o", "ld"), "ld"),
+          ("codegen-o-under", "-o", with_opt(CODEGEN, "-o", "ld/gen"), "ld"),
+          ("eig-cache", "--cache", ("eig", S, "--cache", "ld"), "ld"),
+          ("fmu-o", "-o", with_opt(FMU, "-o", "ld/m.fmu"), "ld"),
+          ("frf-csv", "--csv", frf(csv="ld/o.csv"), "ld"))),
+    C("link-to-nothing-export-folder", with_opt(EXPORT, "-o", "ld"),
+      ("-o", "is a symbolic link to nothing"), base(FIXED_ARM),
+      setup=lambda d: (d / "ld").symlink_to("ld")),
     # a structure name of 300 characters named files CasADi could not open (exit 1)
     C("name-over-100-codegen", CODEGEN, (S, "name", "300 characters, above 100"),
       base('name = "demo"', f'name = "{"d" * 300}"')),

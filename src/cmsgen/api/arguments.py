@@ -21,7 +21,7 @@ import numpy as np
 from cmsgen.errors import InputError
 from cmsgen.model.items import parse_dof_address
 from cmsgen.model.node_items import DofAddress, Load
-from cmsgen.pathnames import check_name_lengths, existing_ancestor
+from cmsgen.pathnames import check_name_lengths, existing_ancestor, refuse_broken_links
 from cmsgen.spec import MAX_AMPLITUDE, MAX_ANGLE_DEG, check_item_maximum
 from cmsgen.tempfiles import writable_ancestor
 
@@ -186,6 +186,7 @@ def folder(value: object, key: str) -> Path:
     p = Path(value)
     # its name, and that of the temporary folder .NAME.RANDOM a folder is written as
     check_name_lengths(p, existing_ancestor(p), key, extra=10)
+    refuse_broken_links(p, key, itself=True)
     if p.exists() and not p.is_dir():
         raise InputError(f"cannot use {p} as a folder: it is a file", key=key)
     writable_ancestor(p / "x" if p.is_dir() else p, key)

@@ -39,7 +39,7 @@ from cmsgen.geometry.rotations import check_rotation
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.inputs import input_files
 from cmsgen.model.structure import Structure
-from cmsgen.pathnames import check_name_lengths, existing_ancestor
+from cmsgen.pathnames import check_name_lengths, existing_ancestor, refuse_broken_links
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
 from cmsgen.tempfiles import atomic_write_all, check_not_input, check_target
@@ -172,6 +172,7 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
         check_rotation(cd_frame, "cd_frame")
     out = path_argument(out, "out")
     check_name_lengths(out, existing_ancestor(out), "out", extra=0)   # before is_dir fails
+    refuse_broken_links(out, "out", itself=out.suffix.lower() != ".op4")
     suffix = out.suffix.lower()
     if suffix == ".op4":
         if binary:

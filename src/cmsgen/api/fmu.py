@@ -24,7 +24,7 @@ from cmsgen.export.fmu.archive import VERSIONS, FmuVariables, build_fmu
 from cmsgen.model.inputs import input_files
 from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache
-from cmsgen.pathnames import check_name_lengths, existing_ancestor
+from cmsgen.pathnames import check_name_lengths, existing_ancestor, refuse_broken_links
 from cmsgen.runtime.cluster import Runner
 from cmsgen.spec import MAX_AMPLITUDE
 from cmsgen.tempfiles import check_not_input
@@ -67,6 +67,7 @@ def check_fmu_path(path: str | Path) -> Path:
         raise InputError("an FMU file name must end in .fmu", file=path)
     try:
         check_name_lengths(path, existing_ancestor(path))
+        refuse_broken_links(path)
     except InputError as exc:
         raise InputError(exc.message) from None
     if path.is_dir():
