@@ -171,6 +171,12 @@ in_modes = false
 """
 LUMPED = {**IMPORTED, "M.mtx": _lumped_mass(), "s.toml": LUMPED_TOML}
 GARBAGE = bytes(range(256)) * 8 + b"\x00\xff\xfe" * 100
+try:            # ansys-mapdl-reader's example .full and .rst (a 1 × 1 × 5 block of hexahedra)
+    from ansys.mapdl.reader import examples as _ansys_examples
+    ANSYS_FULL = Path(_ansys_examples.fullfile).read_bytes()
+    ANSYS_RST = Path(_ansys_examples.rstfile).read_bytes()
+except ImportError:                 # the optional reader: its rows are left out
+    ANSYS_FULL = ANSYS_RST = None
 #: pyNastran's test superelement (11 boundary grids, 39 modal coordinates) as OP4 text.
 SE_OP4 = (Path(__file__).parents[1] / "data" / "nastran" / "se_test_n11.op4").read_text()
 
@@ -908,6 +914,13 @@ CASES = [
           'file = "m.op4", stiffness = "KAA", mass = "MAA", bdf = "m.bdf" }\n'
           'modes = { set = "given" }\n', "m.op4": SE_OP4, "m.bdf": "$ comment only\n"},
       absent=("object at",)),
+    # a .full cut short: the reader's C code aborted the process (std::bad_alloc, SIGABRT)
+    *(C(f"imp-ansys-full-truncated-{cut}", CHECK,
+        ("m.full", "component.frame.fe.file", "truncated", "partial copy"),
+        {S: 'name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "ansys", '
+            'file = "m.full", result = "m.rst" }\n', "m.full": ANSYS_FULL[:cut],
+         "m.rst": ANSYS_RST})
+      for cut in ((2000, len(ANSYS_FULL or b"") // 2) if ANSYS_FULL else ())),
     # --- command-line options: eig, fe-eig ---
     C("eig-modes-zero", ("eig", S, "--modes", "0"), ("--modes", "between 1 and")),
     C("eig-modes-negative", ("eig", S, "--modes", "-1"), ("--modes",)),

@@ -22,6 +22,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from cmsgen.errors import InputError
+from cmsgen.fe.io.ansys_records import refuse_truncated
 from cmsgen.fe.io.matrix_checks import complete_triangle
 
 __all__ = ["AnsysFull", "nodal_frames", "read_ansys_archive_nodes", "read_ansys_full",
@@ -92,6 +93,8 @@ def read_ansys_full(path: str | Path, key: str | None = None) -> AnsysFull:
     path = Path(path)
     refuse_archive(path, key)
     obj = _reader(path, key)
+    if hasattr(obj, "load_km"):
+        refuse_truncated(path, key)          # the reader's C code aborts on a cut file
     if not hasattr(obj, "load_km"):
         raise InputError(f"not an ANSYS .full file (read as {type(obj).__name__})",
                          file=path, key=key)
