@@ -34,8 +34,8 @@ def refuse_truncated(path: str | Path, key: str | None = None) -> None:
     >>> refuse_truncated(p, "fe.file")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: ...cut.full: fe.file: truncated: record 4 (at byte 848) \
-declares 321 words, but the file ends 1152 bytes later...
+    cmsgen.errors.InputError: ...cut.full: fe.file: truncated or damaged: record 4 (at byte \
+848) declares 321 words, but the file ends 1152 bytes later...
     """
     words = np.fromfile(path, dtype="<i4")
     pos, record = 0, 0
@@ -44,8 +44,8 @@ declares 321 words, but the file ends 1152 bytes later...
         if n < 0:
             return
         if pos + n + 3 > words.size:
-            raise InputError(f"truncated: record {record + 1} (at byte {4 * pos}) declares {n} "
-                             f"words, but the file ends {4 * (words.size - pos)} bytes later "
-                             "(a partial copy or download?)", file=path, key=key)
+            raise InputError(f"truncated or damaged: record {record + 1} (at byte {4 * pos}) "
+                             f"declares {n} words, but the file ends {4 * (words.size - pos)} "
+                             "bytes later (a partial copy or download?)", file=path, key=key)
         pos += n + 3
         record += 1
