@@ -1302,6 +1302,17 @@ CASES = [
     C("link-to-nothing-export-folder", with_opt(EXPORT, "-o", "ld"),
       ("-o", "is a symbolic link to nothing"), base(FIXED_ARM),
       setup=lambda d: (d / "ld").symlink_to("ld")),
+    # an RBE2 whose centre is 100 km from its nodes: the message named collinear, coincident
+    # or too few nodes only
+    C("spider-centre-far", CHECK, (S, "attach[0].node", "the centre is far from them"),
+      {S: BASE.replace('fe = { generator = "beam", length = 1.0, elements = 2, material = "al", '
+                       'section = "tube" }',
+                       'fe = { generator = "solid_block", size = [0.2, 0.2, 0.2], elements = '
+                       '[2, 2, 2], material = { E = 7e10, rho = 2700.0, nu = 0.3 } }')
+       .replace("node = 1\nfree", 'node = { spider = "rbe2", id = 100, centre = [1e5, 0.1, '
+                '0.1], nodes = [1, 4, 7, 10, 13, 16, 19, 22, 25] }\nfree')
+       .replace('instance = "arm1"\nnode = 3', 'instance = "hub"\nnode = 3')
+       .replace('dof = "arm1:3:uz"', 'dof = "hub:3:uz"')}),
     # a structure name of 300 characters named files CasADi could not open (exit 1)
     C("name-over-100-codegen", CODEGEN, (S, "name", "300 characters, above 100"),
       base('name = "demo"', f'name = "{"d" * 300}"')),

@@ -73,8 +73,9 @@ def _scaled_rank_check(b: np.ndarray, w: np.ndarray, length: float, what: str) -
     lam = np.linalg.eigvalsh(bs.T @ (w[:, None] * bs))
     if lam[0] <= RANK_TOL * lam[-1]:
         raise ModelError(f"{what}: the centre's motion is not determined by the nodes (they "
-                         "are collinear, coincident or too few; smallest/largest eigenvalue "
-                         f"of the rigid fit {max(lam[0], 0.0) / lam[-1]:.1e})")
+                         "are collinear, coincident or too few, or the centre is far from "
+                         "them; smallest/largest eigenvalue of the rigid fit "
+                         f"{max(lam[0], 0.0) / lam[-1]:.1e})")
 
 
 def rbe3_fit(offsets: np.ndarray, weights: np.ndarray) -> np.ndarray:

@@ -125,8 +125,8 @@ def apply_spiders(fe: FEModel, spiders: tuple[Spider, ...], file=None) -> FEMode
     Traceback (most recent call last):
     ...
     cmsgen.errors.InputError: attach[0].node: rbe2: the centre's motion is not determined \
-by the nodes (they are collinear, coincident or too few; smallest/largest eigenvalue of the \
-rigid fit 0.0e+00)
+by the nodes (they are collinear, coincident or too few, or the centre is far from them; \
+smallest/largest eigenvalue of the rigid fit 0.0e+00)
     """
     used: dict[int, str] = {}
     for s in spiders:
