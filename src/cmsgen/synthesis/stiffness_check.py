@@ -15,7 +15,7 @@ semi-definite by construction and are not counted.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -42,16 +42,18 @@ def is_imported(structure: Structure, component: str) -> bool:
 
 
 def before_reduction(structure: Structure, instance: str, fe: FEModel,
-                     interfaces: Sequence[Interface], boundary: Sequence[int]) -> None:
+                     interfaces: Sequence[Interface], boundary: Sequence[int],
+                     check: Callable | None = None) -> None:
     """The checks of ``instance``'s reduction on its eigenproblem model ``fe``, run before
     it is reduced (not on a mode-set cache hit): an imported K positive semi-definite
-    (:func:`refuse_indefinite_stiffness`), then the request
-    (:func:`~cmsgen.synthesis.modesets.check_mode_count`)."""
-    from cmsgen.synthesis.modesets import check_mode_count
+    (:func:`refuse_indefinite_stiffness`), then the request (``check``, by default
+    :func:`~cmsgen.synthesis.modesets.check_mode_count`)."""
+    if check is None:
+        from cmsgen.synthesis.modesets import check_mode_count as check
 
     if is_imported(structure, structure.component_of(instance).name):
         refuse_indefinite_stiffness(structure, instance, fe)
-    check_mode_count(structure, instance, fe, list(interfaces), list(boundary))
+    check(structure, instance, fe, list(interfaces), list(boundary))
 
 
 def refuse_indefinite_stiffness(structure: Structure, instance: str, fe: FEModel,

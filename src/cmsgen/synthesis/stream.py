@@ -41,7 +41,7 @@ from cmsgen.model.structure import Structure
 from cmsgen.modes import ModeSetCache, compute_mode_set
 from cmsgen.runtime.progress import progress
 from cmsgen.synthesis.blocks import InstanceBlocks, shared_instance_blocks
-from cmsgen.synthesis.modesets import instance_interfaces
+from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
 from cmsgen.synthesis.reductions import located
 from cmsgen.synthesis.stiffness_check import before_reduction
 
@@ -109,7 +109,7 @@ def instance_reductions(structure: Structure, fes: Mapping[str, FEModel] | None 
             mode_set = compute_mode_set(
                 eigen, joints, boundary, spec.set, spec.normal, imaginary=spec.imaginary,
                 cache=cache, before=partial(before_reduction, structure, inst, eigen, joints,
-                                            boundary))
+                                            boundary, check_mode_count))
         blocks[inst] = shared_instance_blocks(structure, inst, model, component, mode_set,
                                               plain)
         del model, eigen, component        # the instance's FE matrices end here
