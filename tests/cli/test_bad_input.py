@@ -128,6 +128,25 @@ INDEFINITE_M_LONG = _indefinite_mass(IMPORTED_LONG)
 #: Barely indefinite (1.5 √(M₀₀ M₆₆)): its negative-mass direction misses the modes eig and
 #: frf keep, which accepted it (exit 0, no warning) before M was checked on import.
 INDEFINITE_M_MILD = _indefinite_mass(factor=1.5)
+
+
+def _negated_stiffness_entry(files: dict[str, str] = IMPORTED) -> str:
+    """K.mtx of ``files`` with K[0, 0] (ux of node 1) of the wrong sign: K indefinite, one
+    eigenvalue of (K, M) far below 0 (-3.3e8 rad²/s²), the rest as before."""
+    with tempfile.TemporaryDirectory() as tmp:
+        p = Path(tmp) / "K.mtx"
+        p.write_text(files["K.mtx"])
+        k = read_matrix_market(p).tolil()
+        k[0, 0] = -k[0, 0]
+        write_matrix_market(p, k.tocsr())
+        return p.read_text()
+
+
+#: An imported K with one diagonal entry of the wrong sign: the free set's Lanczos never saw
+#: its negative eigenvalue and dropped it with the rigid-body modes (eig, frf, modes: exit 0,
+#: 5 rigid-body modes of a free structure; ss, codegen: 'frame: the root mode set has 5 rigid
+#: columns, expected 6', no file named, after two warnings).
+INDEFINITE_K = _negated_stiffness_entry()
 IMP_TOML = """\
 name = "imp"
 root = "frame"
@@ -152,6 +171,14 @@ in_modes = false
 """
 LUMPED = {**IMPORTED, "M.mtx": _lumped_mass(), "s.toml": LUMPED_TOML}
 GARBAGE = bytes(range(256)) * 8 + b"\x00\xff\xfe" * 100
+try:            # ansys-mapdl-reader's example .full and .rst (a 1 × 1 × 5 block of hexahedra)
+    from ansys.mapdl.reader import examples as _ansys_examples
+    ANSYS_FULL = Path(_ansys_examples.fullfile).read_bytes()
+    ANSYS_RST = Path(_ansys_examples.rstfile).read_bytes()
+except ImportError:                 # the optional reader: its rows are left out
+    ANSYS_FULL = ANSYS_RST = None
+#: pyNastran's test superelement (11 boundary grids, 39 modal coordinates) as OP4 text.
+SE_OP4 = (Path(__file__).parents[1] / "data" / "nastran" / "se_test_n11.op4").read_text()
 
 
 @dataclass(frozen=True)
@@ -598,6 +625,18 @@ CASES = [
                    'section = "tube" }')),
     C("eig-cache-empty", ("eig", S, "--cache", ""), ("--cache", "is not a folder name"),
       base()),
+    # a component's description of the wrong type was accepted (the top level's was not)
+    C("component-description-number", CHECK, (S, "component.arm.description",
+                                               "expected a string"),
+      base("[component.arm]", "[component.arm]\ndescription = 1")),
+    # a payload on a clamped node was dropped from every model, exit 0
+    C("payload-on-clamped-node", CHECK, (S, "payload[0].node", "hub:1", "clamped",
+                                         "sits on the support"),
+      base('instance = "arm1"\nnode = 3', 'instance = "hub"\nnode = 1')),
+    C("payload-point-mass-on-child-of-clamped-node", ("eig", S),
+      (S, "payload[0].node", "arm1:1", "joined to the clamped node 1", "sits on the support"),
+      {S: base("parent_node = 5", "parent_node = 1")[S].replace(
+          'instance = "arm1"\nnode = 3', 'instance = "arm1"\nnode = 1')}),
     C("description-number", CHECK, (S, "description", "expected a string"),
       base('root = "hub"', 'root = "hub"\ndescription = 3')),
     # --- imported matrices ---
@@ -823,6 +862,17 @@ CASES = [
     # a mass of zeros: no DOF has mass (it blamed s.toml: 'modes.normal: … (M zero?)')
     C("imp-M-zero", ("eig", S), ("M.mtx", "component.frame.fe.mass", "M is zero"),
       imported(M_mtx=mtx("real symmetric", "18 18 1", "1 1 0.0"))),
+    # an indefinite imported K, refused by every command that reduces it, naming the DOF
+    *(C(f"imp-K-indefinite-{name}", argv,
+        (S, "component.frame.fe", "K is not positive semi-definite", "1 eigenvalue(s)",
+         "most negative strain energy at frame:1:ux"), imported(K_mtx=INDEFINITE_K))
+      for name, argv in (("eig", ("eig", S)), ("eig-method-II", ("eig", S, "--method", "II")),
+                         ("modes", ("modes", S, "--component", "frame")), ("frf", IMP_FRF),
+                         ("ss", ("ss", S, "-o", "o.npz", "--input", "frame:3:uz", "--output",
+                                 "frame:3:uz")), ("codegen", ("codegen", S, "-o", "gen")))),
+    # a warning before the error (here: 18 modes, not the default 20) made it two lines
+    C("imp-K-indefinite-fe-eig", ("fe-eig", S),
+      (S, "global FE model", "not positive semi-definite"), imported(K_mtx=INDEFINITE_K)),
     C("modes-all-too-big", CHECK, (S, "component.hub.modes.normal", "dense solve"),
       {S: hub_fe(elements="1200")[S].replace('normal = 6', 'normal = "all"')}),
     C("modes-many-normal-memory", CHECK, (S, "component.hub.modes.normal", "memory"),
@@ -858,6 +908,19 @@ CASES = [
       (S, "component.frame.fe.nodes", "give exactly one of nodes"),
       imported('name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "op4", '
                'file = "m.op4" }\n', m_op4=GARBAGE)),
+    # an empty bdf: pyNastran's message named '<_io.StringIO object at 0x7f…>'
+    C("imp-op4-bdf-empty", CHECK, ("m.bdf", "component.frame.fe.bdf", "no bulk data", "empty"),
+      {S: 'name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "op4", '
+          'file = "m.op4", stiffness = "KAA", mass = "MAA", bdf = "m.bdf" }\n'
+          'modes = { set = "given" }\n', "m.op4": SE_OP4, "m.bdf": "$ comment only\n"},
+      absent=("object at",)),
+    # a .full cut short: the reader's C code aborted the process (std::bad_alloc, SIGABRT)
+    *(C(f"imp-ansys-full-truncated-{cut}", CHECK,
+        ("m.full", "component.frame.fe.file", "truncated", "partial copy"),
+        {S: 'name = "imp"\nroot = "frame"\n[component.frame]\nfe = { format = "ansys", '
+            'file = "m.full", result = "m.rst" }\n', "m.full": ANSYS_FULL[:cut],
+         "m.rst": ANSYS_RST})
+      for cut in ((2000, len(ANSYS_FULL or b"") // 2) if ANSYS_FULL else ())),
     # --- command-line options: eig, fe-eig ---
     C("eig-modes-zero", ("eig", S, "--modes", "0"), ("--modes", "between 1 and")),
     C("eig-modes-negative", ("eig", S, "--modes", "-1"), ("--modes",)),
@@ -955,6 +1018,9 @@ CASES = [
     C("load-phase-1e7", CHECK, (S, "load[0].phase", "above"),
       base('dof = "arm1:3:uz"\n', 'dof = "arm1:3:uz"\nphase = 1e7\n')),
     C("frf-force-amp-text", frf(force="arm1:3:uz:big"), ("--force", "numbers")),
+    # forces of amplitude 0 only: a response of zeros, exit 0
+    C("frf-force-amp-zero", frf(force="arm1:3:uz:0"), ("--force", "every force has amplitude 0",
+                                                       "zero whatever the model")),
     C("frf-response-bad", frf(response="arm1"), ("--response",)),
     C("frf-force-node-float", frf(force="arm1:3.0:uz"),
       ("--force", "'arm1:3.0:uz'", "node must be an integer", "'3.0'"),
@@ -1182,11 +1248,74 @@ CASES = [
       {**base(FIXED_ARM), "p/p.bdf": None}),
     C("export-mtx-file-is-folder", with_opt(EXPORT, "-o", "p"), ("-o", "arm_M.mtx", "folder"),
       {**base(FIXED_ARM), "p/arm_M.mtx": None, "p/keep.txt": "x"}),
+    # a component no instance uses: a warning about it, then an error blaming its joint
+    C("export-unused-component", with_opt(EXPORT, "--component", "spare"),
+      ("--component", "'spare' is not used by any instance"), absent=("warning",),
+      files=base(FIXED_ARM, extra='\n[component.spare]\nfe = { generator = "beam", length = '
+                 '1.0, elements = 2, material = "al", section = "tube" }\n')),
+    # any error after a warning was two lines (here the unused component's warning)
+    C("frf-bad-force-after-warning", frf(force="nosuch:1:ux"), ("--force", "nosuch"),
+      absent=("warning",), files=base(extra='\n[component.spare]\nfe = { generator = "beam", '
+                                      'length = 1.0, elements = 2, material = "al", '
+                                      'section = "tube" }\n')),
     C("export-binary-folder", (*with_opt(EXPORT, "-o", "p"), "--binary"),
       ("--binary", "no effect", "Matrix Market")),
     # pyNastran 1.4.1's binary OP4 writer crashed ("pack expected 4 items", exit 1)
     C("export-binary-op4", (*EXPORT, "--binary"),
       ("--binary", "binary OP4 cannot be written", "ASCII OP4"), base(FIXED_ARM)),
+    # names too long for the file system (255 bytes): OSError 'File name too long', exit 1,
+    # from a stat of the path or from the temporary it is written through, after the work
+    *(C(f"name-too-long-{cid}", argv, (opt, "a name of", "above the 255 bytes"))
+      for cid, opt, argv in (
+        ("ss-o", "-o", with_opt(SS, "-o", "a" * 300 + ".npz")),
+        ("ss-o-temporary", "-o", with_opt(SS, "-o", "a" * 240 + ".npz")),
+        ("ss-o-folder", "-o", with_opt(SS, "-o", "a" * 300 + "/o.npz")),
+        ("frf-csv", "--csv", frf(csv="a" * 300 + ".csv")),
+        ("frf-plot", "--plot", frf(plot="a" * 300 + ".png")),
+        ("codegen-o", "-o", with_opt(CODEGEN, "-o", "a" * 300)),
+        ("eig-cache", "--cache", ("eig", S, "--cache", "a" * 300)),
+        ("fmu-o", "-o", with_opt(FMU, "-o", "a" * 300 + ".fmu")),
+        ("export-o", "-o", with_opt(EXPORT, "-o", "a" * 300 + ".op4")),
+        ("export-folder", "-o", with_opt(EXPORT, "-o", "a" * 300)))),
+    C("name-too-long-export-component-files",
+      with_opt(with_opt(EXPORT, "-o", "p"), "--component", "b" * 250),
+      ("-o", "_K.mtx", "a name of 256 bytes"),
+      {S: BASE.replace(FIXED_ARM, "").replace("[component.arm]", f"[component.{'b' * 250}]")
+       .replace('component = "arm"', f'component = "{"b" * 250}"')}),
+    C("name-too-long-structure-file", ("check", "a" * 300 + ".toml"),
+      ("aaaa…aaaa", ".toml: cannot read: File name too long")),
+    C("name-too-long-imported-stiffness", CHECK,
+      ("component.frame.fe.stiffness", "cannot read: File name too long"),
+      imported(IMP_TOML.replace('"K.mtx"', f'"{"k" * 300}.mtx"'))),
+    # a folder on the way that is a link to nothing: 'Symlink loop from …' (ss, codegen,
+    # export-component, fmu) or 'FileExistsError' when it was made (a dangling link), exit 1
+    *(C(f"link-to-nothing-{cid}", argv, (opt, "is a symbolic link to nothing"),
+        setup=lambda d, target=target: (d / "ld").symlink_to(target))
+      for cid, opt, argv, target in (
+          ("ss-o-loop", "-o", with_opt(SS, "-o", "ld/o.npz"), "ld"),
+          ("ss-o-dangling", "-o", with_opt(SS, "-o", "ld/o.npz"), "nowhere/deeper"),
+          ("codegen-o", "-o", with_opt(CODEGEN, "-o", "ld"), "ld"),
+          ("codegen-o-under", "-o", with_opt(CODEGEN, "-o", "ld/gen"), "ld"),
+          ("eig-cache", "--cache", ("eig", S, "--cache", "ld"), "ld"),
+          ("fmu-o", "-o", with_opt(FMU, "-o", "ld/m.fmu"), "ld"),
+          ("frf-csv", "--csv", frf(csv="ld/o.csv"), "ld"))),
+    C("link-to-nothing-export-folder", with_opt(EXPORT, "-o", "ld"),
+      ("-o", "is a symbolic link to nothing"), base(FIXED_ARM),
+      setup=lambda d: (d / "ld").symlink_to("ld")),
+    # an RBE2 whose centre is 100 km from its nodes: the message named collinear, coincident
+    # or too few nodes only
+    C("spider-centre-far", CHECK, (S, "attach[0].node", "the centre is far from them"),
+      {S: BASE.replace('fe = { generator = "beam", length = 1.0, elements = 2, material = "al", '
+                       'section = "tube" }',
+                       'fe = { generator = "solid_block", size = [0.2, 0.2, 0.2], elements = '
+                       '[2, 2, 2], material = { E = 7e10, rho = 2700.0, nu = 0.3 } }')
+       .replace("node = 1\nfree", 'node = { spider = "rbe2", id = 100, centre = [1e5, 0.1, '
+                '0.1], nodes = [1, 4, 7, 10, 13, 16, 19, 22, 25] }\nfree')
+       .replace('instance = "arm1"\nnode = 3', 'instance = "hub"\nnode = 3')
+       .replace('dof = "arm1:3:uz"', 'dof = "hub:3:uz"')}),
+    # a structure name of 300 characters named files CasADi could not open (exit 1)
+    C("name-over-100-codegen", CODEGEN, (S, "name", "300 characters, above 100"),
+      base('name = "demo"', f'name = "{"d" * 300}"')),
     # --- the command line itself ---
     C("cli-no-command", (), ("required",)),
     C("cli-unknown-command", ("eigen", S), ("invalid choice", "'eigen'")),

@@ -39,6 +39,7 @@ from cmsgen.geometry.rotations import check_rotation
 from cmsgen.model.components import build_components, instance_models
 from cmsgen.model.inputs import input_files
 from cmsgen.model.structure import Structure
+from cmsgen.pathnames import check_name_lengths, existing_ancestor, refuse_broken_links
 from cmsgen.runtime.cluster import Runner, open_runner
 from cmsgen.synthesis.modesets import instance_mode_sets
 from cmsgen.tempfiles import atomic_write_all, check_not_input, check_target
@@ -82,6 +83,10 @@ def reduced_component(structure: Structure, component: str, runner: Runner | Non
         raise InputError(f"no component {component!r} (have: "
                          f"{', '.join(sorted(structure.components))})", key="component")
     atts = [a for a in structure.attachments if a.component == component]
+    if not atts and component != structure.root:
+        raise InputError(f"component {component!r} is not used by any instance (neither the "
+                         "root nor any [[attach]] names it): there is no reduced model of it "
+                         "to export", key="component")
     if not atts:
         raise InputError(f"component {component!r} is not attached to a parent: its joint node "
                          "is the boundary of the exported form", key="component")
@@ -166,6 +171,8 @@ def export_targets(out: str | Path, component: str, *, binary: bool = False,
     if cd_frame is not None:
         check_rotation(cd_frame, "cd_frame")
     out = path_argument(out, "out")
+    check_name_lengths(out, existing_ancestor(out), "out", extra=0)   # before is_dir fails
+    refuse_broken_links(out, "out", itself=out.suffix.lower() != ".op4")
     suffix = out.suffix.lower()
     if suffix == ".op4":
         if binary:

@@ -43,6 +43,7 @@ from cmsgen.runtime.progress import progress
 from cmsgen.synthesis.blocks import InstanceBlocks, shared_instance_blocks
 from cmsgen.synthesis.modesets import check_mode_count, instance_interfaces
 from cmsgen.synthesis.reductions import located
+from cmsgen.synthesis.stiffness_check import before_reduction
 
 __all__ = ["instance_reductions"]
 
@@ -107,8 +108,8 @@ def instance_reductions(structure: Structure, fes: Mapping[str, FEModel] | None 
         with located(structure, inst):
             mode_set = compute_mode_set(
                 eigen, joints, boundary, spec.set, spec.normal, imaginary=spec.imaginary,
-                cache=cache, before=partial(check_mode_count, structure, inst, eigen, joints,
-                                            boundary))
+                cache=cache, before=partial(before_reduction, structure, inst, eigen, joints,
+                                            boundary, check_mode_count))
         blocks[inst] = shared_instance_blocks(structure, inst, model, component, mode_set,
                                               plain)
         del model, eigen, component        # the instance's FE matrices end here
