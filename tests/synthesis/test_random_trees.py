@@ -50,18 +50,21 @@ def trees(draw) -> tuple[str, int]:
     """A structure file's text and its number of zero-frequency modes.
 
     Every interface of an instance is a node of its own (no two joints, nor a joint and the
-    clamp, on one node), so that its interface size is s = Σ (3 + locked axes), 6 for the
-    clamp. A mode set is drawn among those that are complete with every normal mode kept:
-    ``free``, ``loaded`` and ``constraint`` always; ``redundant`` where s > 6 (below it is
-    not defined, Table II-3); ``fixed`` where the held DOFs are spanned by rigid-body motion
-    (s ≤ 6, none besides the clamp on a clamped root) — elsewhere it lacks the interfaces'
-    static modes, the thesis's point about it (Table VII-27), not an error.
+    clamp, on one node); each holds 3 translations and its locked rotations (the clamp all
+    6). A mode set is drawn among those that are complete with every normal mode kept:
+    ``free`` and ``loaded`` always; ``constraint`` where an interface holds every rotation or
+    a node is left for the imaginary constraints a mechanism needs; ``redundant`` where the
+    held DOFs are statically indeterminate for certain — two interfaces or more, one with
+    every rotation held (below that it is not defined, Table II-3); ``fixed`` where rigid-body
+    motion spans the held DOFs — one interface, on an instance that is not a clamped root
+    (elsewhere the set lacks the interfaces' static modes, the thesis's point about it, Table
+    VII-27: a smaller model, not an error).
     """
     n = draw(st.integers(2, 4))
     elements = [draw(st.integers(2, 4)) for _ in range(n)]
     clamped = draw(st.booleans())
     used: list[set[int]] = [{1} if clamped else set()] + [set() for _ in range(n - 1)]
-    s_held = [0] * n                # interface DOFs held, the clamp apart
+    locked: list[list[int]] = [[3] if clamped else []] + [[] for _ in range(n - 1)]
     attach, zero = [], 0 if clamped else 6
     for i in range(1, n):
         open_ = [p for p in range(i) if len(used[p]) <= elements[p]]
@@ -75,17 +78,19 @@ def trees(draw) -> tuple[str, int]:
         angles = [draw(st.integers(-180, 180)) for _ in range(3)]
         axes = draw(st.lists(st.sampled_from("xyz"), unique=True, max_size=3))
         zero += len(axes)
-        s_held[parent] += 6 - len(axes)
-        s_held[i] += 6 - len(axes)
+        locked[parent].append(3 - len(axes))
+        locked[i].append(3 - len(axes))
         attach.append(f'[[attach]]\nname = "c{i}"\ncomponent = "c{i}"\nparent = "c{parent}"\n'
                       f"parent_node = {parent_node}\nnode = {node}\n"
                       f'orientation = {{ sequence = "{seq}", angles = {angles} }}\n'
                       "free_axes = [" + ", ".join(f'"{a}"' for a in axes) + "]\n")
     text = [HEAD]
     for i, ne in enumerate(elements):
-        s = s_held[i] + (6 if clamped and i == 0 else 0)
-        fixed_ok = s_held[i] == 0 if clamped and i == 0 else s <= 6
-        sets = [m for m in SETS if (m != "redundant" or s > 6) and (m != "fixed" or fixed_ok)]
+        redundant_ok = len(locked[i]) >= 2 and 3 in locked[i]
+        fixed_ok = len(locked[i]) == 1 and not (clamped and i == 0)
+        constraint_ok = 3 in locked[i] or len(used[i]) <= elements[i]
+        ok = {"redundant": redundant_ok, "fixed": fixed_ok, "constraint": constraint_ok}
+        sets = [m for m in SETS if ok.get(m, True)]
         mode_set = draw(st.sampled_from(sets))
         length = draw(st.sampled_from((0.6, 0.8, 1.0, 1.3)))
         text.append(f'[component.c{i}]\nfe = {{ generator = "beam", length = {length}, '
