@@ -24,7 +24,7 @@ from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.modes.characterisation import Characterisation
 from cmsgen.modes.dofsets import DofSets, build_dof_sets
 from cmsgen.modes.given import ReducedFE
-from cmsgen.modes.imaginary import default_imaginary_nodes
+from cmsgen.modes.imaginary import imaginary_nodes
 from cmsgen.modes.interface import Interface
 from cmsgen.modes.rigid_columns import null_basis, stored_precision, strain_free
 
@@ -100,12 +100,7 @@ def eigenproblem(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequenc
     """
     if set not in MODE_SETS:
         raise ModeSetError(f"unknown mode set {set!r}; expected one of {', '.join(MODE_SETS)}")
-    h_nodes: tuple[int, ...] = ()
-    if set == "constraint":
-        if imaginary is not None:
-            h_nodes = tuple(int(v) for v in imaginary)
-        elif len(boundary) == 0:
-            h_nodes = default_imaginary_nodes(fe, [*boundary, *(j.node for j in interfaces)])
+    h_nodes = imaginary_nodes(fe, (j.node for j in interfaces), boundary, set, imaginary)
     dof, char = build_dof_sets(fe, interfaces, boundary, h_nodes)
     if set == "redundant" and char.category != "indeterminate":
         raise ModeSetError(f"{fe.source}: redundant-constraint modes are not defined for a "

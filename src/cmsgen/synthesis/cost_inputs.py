@@ -120,14 +120,9 @@ def _component(structure: Structure, models, eigen, placements, inst: str, seen:
 def _eigen_dofs(fe, joints, boundary, spec) -> np.ndarray:
     """The DOFs of the normal-mode eigenproblem of ``spec``'s set (Table II-3)."""
     from cmsgen.modes.dofsets import build_dof_sets
-    from cmsgen.modes.imaginary import default_imaginary_nodes
+    from cmsgen.modes.imaginary import imaginary_nodes
 
-    h_nodes: tuple[int, ...] = ()
-    if spec.set == "constraint":
-        if spec.imaginary is not None:
-            h_nodes = tuple(spec.imaginary)
-        elif not boundary:
-            h_nodes = tuple(default_imaginary_nodes(fe, [*(j.node for j in joints)]))
+    h_nodes = imaginary_nodes(fe, (j.node for j in joints), boundary, spec.set, spec.imaginary)
     dof, _ = build_dof_sets(fe, joints, boundary, h_nodes)
     parts = [dof.internal, dof.imaginary]
     if spec.set in ("free", "loaded"):

@@ -1,0 +1,88 @@
+"""Imaginary constraints of the constraint set (section II-3-2) and the component that has no
+node left for them: a one-element strut between two joints."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cmsgen import api
+from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.errors import InputError
+from cmsgen.model.loader import load_structure
+
+STRUT = """name = "strut"
+root = "hub"
+[material.al]
+E = 7.0e10
+rho = 2700.0
+nu = 0.3
+[section.tube]
+type = "circular_tube"
+outer_diameter = 0.04
+thickness = 0.003
+[component.hub]
+fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "constraint", normal = "all" }}
+[component.link]
+fe = {{ generator = "beam", length = 0.5, elements = 1, material = "al", section = "tube" }}
+modes = {{ set = "constraint", normal = "all" }}
+[component.tip]
+fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "free", normal = "all" }}
+{boundary}
+[[attach]]
+name = "link"
+component = "link"
+parent = "hub"
+parent_node = 5
+node = 1
+free_axes = {inner}
+[[attach]]
+name = "tip"
+component = "tip"
+parent = "link"
+parent_node = 2
+node = 1
+orientation = {{ angles = [90, 0, 0] }}
+free_axes = {outer}
+"""
+
+
+@pytest.mark.parametrize(("boundary", "inner", "outer", "zero"), [
+    ("[boundary]\nclamped = [1]", "[]", "[]", 0),
+    ("", "[]", "[]", 6),
+    ("[boundary]\nclamped = [1]", '["z"]', "[]", 1),
+    ("", '["y"]', '["x"]', 8),
+], ids=["clamped-locked", "free-locked", "clamped-one-free-axis", "free-two-free-axes"])
+def test_a_strut_of_interface_nodes_only_takes_the_constraint_set(
+        tmp_path: Path, boundary: str, inner: str, outer: str, zero: int) -> None:
+    """Both nodes of the link are joints, so no node is left for imaginary constraints; the
+    joints hold its six rigid-body motions (one of them every rotation), so the constraint
+    set is formed without them. It was refused: 'no node left for imaginary constraints'.
+    With every mode kept the synthesis is the global FE model."""
+    path = tmp_path / "strut.toml"
+    path.write_text(STRUT.format(boundary=boundary, inner=inner, outer=outer))
+    n = assemble_global(load_structure(path)).n_dof
+    with pytest.warns(UserWarning, match="removed from the constraint set"):
+        rep = api.eig(path, n, compare_fe=True)
+    cms, fe = np.asarray(rep.cms_hz), np.asarray(rep.fe_hz)
+    assert cms.size == fe.size == n
+    assert int(np.sum(fe < 1e-3)) == int(np.sum(cms < 1e-3)) == zero
+    flex = fe >= 1e-3
+    assert np.max(np.abs(cms[flex] - fe[flex]) / fe[flex]) < 1e-7
+
+
+def test_a_strut_that_its_joints_leave_a_mechanism_is_refused(tmp_path: Path) -> None:
+    """Both joints free about the strut's own axis x: the joints leave its spin free and no
+    node is left to hold it, so the constraint set cannot be formed (K_ii singular); the
+    message says why and what to do."""
+    text = STRUT.format(boundary="[boundary]\nclamped = [1]", inner='["x"]', outer='["x"]')
+    text = text.replace("orientation = { angles = [90, 0, 0] }\n", "")
+    path = tmp_path / "strut.toml"
+    path.write_text(text)
+    with pytest.raises(InputError, match=r"component\.link\.modes: .*statically "
+                                         r"underdeterminate.*imaginary constraints"):
+        api.eig(path, 10)
