@@ -11,9 +11,14 @@ mode, a mode set short of a column — breaks it.
 
 from __future__ import annotations
 
+import tempfile
+from pathlib import Path
+
+import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cmsgen import api
 from profiles import examples
 from random_structures import SEQUENCES, assert_every_mode_kept_is_fe, complete_sets
 
@@ -31,8 +36,9 @@ thickness = 0.003
 
 
 @st.composite
-def trees(draw) -> tuple[str, int]:
-    """A structure file's text and its number of zero-frequency modes.
+def trees(draw, damped: bool = False) -> tuple[str, int]:
+    """A structure file's text and its number of zero-frequency modes (``damped``: every
+    component with structural damping g = 0.01 … 0.05).
 
     Every interface of an instance is a node of its own (no two joints, nor a joint and the
     clamp, on one node); the mode sets drawn are the complete ones
@@ -70,6 +76,9 @@ def trees(draw) -> tuple[str, int]:
         text.append(f'[component.c{i}]\nfe = {{ generator = "beam", length = {length}, '
                     f'elements = {ne}, material = "al", section = "tube" }}\n'
                     f'modes = {{ set = "{mode_set}", normal = "all" }}\n')
+        if damped:
+            g = draw(st.sampled_from((0.01, 0.02, 0.05)))
+            text.append(f"damping = {{ structural = {g} }}\n")
     if clamped:
         text.append("[boundary]\nclamped = [1]\n")
     return "".join(text + attach), zero
@@ -79,3 +88,25 @@ def trees(draw) -> tuple[str, int]:
 @given(tree=trees())
 def test_every_mode_kept_is_the_global_fe_model(tree: tuple[str, int]) -> None:
     assert_every_mode_kept_is_fe(*tree)
+
+
+@settings(max_examples=examples(6))
+@given(tree=trees(damped=True))
+def test_every_mode_kept_responds_as_the_global_fe_model(tree: tuple[str, int]) -> None:
+    """The direct frequency response (eq. V-82) with every mode kept and structural damping
+    on every component is the global FE model's, at a force on the last instance's free end
+    and there and on the root: to 1e-7 of the largest response, over 0.5–200 Hz (a
+    response the configuration leaves unexcited is zero, to round-off, on both sides)."""
+    text, _ = tree
+    last = text.count("[[attach]]")
+    node = int(text.rsplit("node = ", 1)[1].split("\n", 1)[0])
+    ne = int(text.split(f"[component.c{last}]", 1)[1].split("elements = ", 1)[1].split(",")[0])
+    tip = ne + 1 if node == 1 else 1
+    force = f"c{last}:{tip}:uz"
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "structure.toml"
+        path.write_text(text)
+        rep = api.frf(path, [force], [force, "c0:2:uy"], 0.5, 200.0, 9, compare_fe=True)
+    cms, fe = np.asarray(rep.values), np.asarray(rep.fe_values)
+    assert cms.shape == fe.shape == (2, 9), text
+    assert np.max(np.abs(cms - fe)) <= 1e-7 * np.max(np.abs(fe)), text
