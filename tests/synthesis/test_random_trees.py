@@ -19,8 +19,16 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cmsgen import api
+from cmsgen.assembly.global_fe import assemble_global
+from cmsgen.model.loader import load_structure
 from profiles import examples
-from random_structures import SEQUENCES, assert_every_mode_kept_is_fe, complete_sets
+from random_structures import (
+    SEQUENCES,
+    TOL,
+    ZERO_HZ,
+    assert_every_mode_kept_is_fe,
+    complete_sets,
+)
 
 HEAD = """name = "tree"
 root = "c0"
@@ -110,3 +118,28 @@ def test_every_mode_kept_responds_as_the_global_fe_model(tree: tuple[str, int]) 
     cms, fe = np.asarray(rep.values), np.asarray(rep.fe_values)
     assert cms.shape == fe.shape == (2, 9), text
     assert np.max(np.abs(cms - fe)) <= 1e-7 * np.max(np.abs(fe)), text
+
+
+@settings(max_examples=examples(6))
+@given(tree=trees())
+def test_every_mode_kept_state_space_has_the_global_fe_spectrum(tree: tuple[str, int]) -> None:
+    """The state-space export (x = [q; q̇], undamped) with every mode kept: A's eigenvalues
+    are ±iω of the global FE model's flexible modes, to 1e-7 (the rigid-body and joint modes
+    are A's zero Jordan blocks, left out: an eigen-solver resolves them only to √ε)."""
+    text, zero = tree
+    last = text.count("[[attach]]")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "structure.toml"
+        path.write_text(text)
+        n = assemble_global(load_structure(path)).n_dof
+        fe = np.asarray(api.fe_eig(path, n).result.frequencies_hz)
+        rep = api.state_space(path, [f"c{last}:1:uz"], ["c0:2:uy"])
+    lam = np.linalg.eigvals(np.asarray(rep.system.A))
+    assert lam.size == 2 * n, text
+    flex_fe = np.sort(fe[fe >= ZERO_HZ])
+    order = np.argsort(np.abs(lam))
+    flex = lam[order[2 * zero:]]
+    assert np.max(np.abs(flex.real)) <= 1e-7 * np.max(np.abs(flex)), text
+    hz = np.sort(flex.imag[flex.imag > 0]) / (2 * np.pi)
+    assert hz.size == flex_fe.size, text
+    assert np.max(np.abs(hz - flex_fe) / flex_fe) < TOL, text
