@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from cmsgen import api
@@ -143,3 +143,47 @@ def test_every_mode_kept_state_space_has_the_global_fe_spectrum(tree: tuple[str,
     hz = np.sort(flex.imag[flex.imag > 0]) / (2 * np.pi)
     assert hz.size == flex_fe.size, text
     assert np.max(np.abs(hz - flex_fe) / flex_fe) < TOL, text
+
+
+@settings(max_examples=examples(4))
+@given(tree=trees(), angle=st.sampled_from((-60, 25, 90)), data=st.data())
+def test_every_mode_kept_turned_joint_is_the_turned_structure(tree: tuple[str, int],
+                                                              angle: int, data) -> None:
+    """The nonlinear symbolic model (chapter III) linearised with a free joint axis turned
+    (``eig --at NAME:AXIS=DEG``), every mode kept, is the global FE model of the structure
+    file with that attachment's orientation turned, C' = C R_axis(DEG) (the child's own
+    axis), written in another Euler sequence: the same spectrum to round-off. The axis turned
+    is the joint's first free axis in the gimbal order x, y, z: turning a later one leaves the
+    earlier axes in the parent (:func:`cmsgen.api.turned.turned_joint_axes`), which a file's
+    ``free_axes`` (the child's axes) cannot say, and ``cmsgen sweep`` (which re-synthesises
+    with the orientation turned) is then the other structure."""
+    from scipy.spatial.transform import Rotation
+
+    text, zero = tree
+    blocks = text.split("[[attach]]")
+    free = [k for k in range(1, len(blocks)) if 'free_axes = []' not in blocks[k]]
+    assume(free)
+    k = data.draw(st.sampled_from(free))
+    block = blocks[k]
+    axes = block.split("free_axes = [", 1)[1].split("]", 1)[0].replace('"', "").split(", ")
+    axis = min(axes, key="xyz".index)      # the gimbal's first: no earlier axis stays behind
+    line = block.split("orientation = ", 1)[1].split("\n", 1)[0]
+    seq = line.split('sequence = "', 1)[1][:3]
+    angles = [float(v) for v in line.split("angles = [", 1)[1].split("]", 1)[0].split(",")]
+    c = Rotation.from_euler(seq.upper(), angles, degrees=True)
+    turned = (c * Rotation.from_euler(axis.upper(), angle, degrees=True)).as_euler(
+        "ZXY", degrees=True)
+    blocks[k] = block.replace(line, '{ sequence = "zxy", angles = ['
+                              + ", ".join(f"{v!r}" for v in turned) + "] }")
+    name = block.split('name = "', 1)[1].split('"', 1)[0]
+    with tempfile.TemporaryDirectory() as tmp:
+        path, path_turned = Path(tmp) / "structure.toml", Path(tmp) / "turned.toml"
+        path.write_text(text)
+        path_turned.write_text("[[attach]]".join(blocks))
+        n = assemble_global(load_structure(path)).n_dof
+        cms = np.asarray(api.eig(path, n, at=[f"{name}:{axis}={angle}"]).cms_hz)
+        fe = np.asarray(api.fe_eig(path_turned, n).result.frequencies_hz)
+    assert cms.size == fe.size == n, text
+    assert int(np.sum(fe < ZERO_HZ)) == int(np.sum(cms < ZERO_HZ)) == zero, text
+    flex = fe >= ZERO_HZ
+    assert np.max(np.abs(cms[flex] - fe[flex]) / fe[flex]) < TOL, (text, name, axis, angle)
