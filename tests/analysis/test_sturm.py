@@ -44,3 +44,24 @@ def test_dense_counts_use_rayleigh_quotients(monkeypatch: pytest.MonkeyPatch, se
     monkeypatch.setattr(sturm, "sturm_count", singular)
     neg, zero, how = sturm.counts_about_zero(sp.csc_matrix(k), sp.csc_matrix(m), 1e-3)
     assert (neg, zero) == expected and how.startswith("dense eigenvalues")
+
+
+@pytest.mark.parametrize(("seed", "neg"), [
+    (3, -0.002),     # generalised eigenvalue -0.057 (40-digit reference); counted 2
+    (19, -0.002),    # -0.017; counted 5 negative, 1 zero
+    (0, -0.01),      # -0.22; counted 2
+    (1, -0.05),      # -3.2; counted 2
+], ids=["neg-0.057", "neg-0.017", "neg-0.22", "neg-3.2"])
+def test_a_negative_among_null_modes_is_counted_once(monkeypatch: pytest.MonkeyPatch,
+                                                      seed: int, neg: float) -> None:
+    """One true negative eigenvalue (well below −δ, as a 40-digit solve of the pencil gives)
+    beside five null modes, all within the dense eigh's error of 0: its vectors mix the
+    cluster, and the Rayleigh quotient of each was an average — 2 to 5 below −δ. The Ritz
+    values of the cluster count it once."""
+    k, m = _pencil(seed, (neg,) + (0.0,) * 5)
+
+    def singular(*args, **kwargs):
+        raise SolverError("K - sigma M is numerically singular")
+
+    monkeypatch.setattr(sturm, "sturm_count", singular)
+    assert sturm.counts_about_zero(sp.csc_matrix(k), sp.csc_matrix(m), 1e-3)[:2] == (1, 5)

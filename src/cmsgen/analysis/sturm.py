@@ -207,6 +207,21 @@ def counts_about_zero(stiffness: sp.spmatrix, mass: sp.spmatrix, delta: float,
     # null mode came out at −1.1e-4, below δ = 8.5e-5); the Rayleigh quotients of their
     # vectors, xᵀ K x / xᵀ M x, are accurate to ε |x|ᵀ|K||x| / xᵀ M x, which δ covers
     rq = np.einsum("ij,ij->j", x, k @ x) / np.einsum("ij,ij->j", x, m @ x)
+    # but within a cluster about 0 (a true negative among null modes, all within eigh's
+    # error) the vectors are mixed, and each quotient is an average: a -0.06 rad²/s² beside
+    # five null modes gave 2 to 5 quotients below −δ = −1e-3. The Ritz values on the span of
+    # the vectors whose quotients lie below δ / (1000 ε) (an invariant subspace to the
+    # accuracy of its quotients; its projected pencil solved to ε ‖Xᵀ K X‖ ≤ δ / 1000) are
+    # the eigenvalues of the cluster, each to the accuracy of a quotient.
+    near = np.abs(rq) <= delta / (1e3 * np.finfo(float).eps)
+    if np.count_nonzero(near) > 1:
+        xc = x[:, near]
+        a, b = xc.T @ k @ xc, xc.T @ m @ xc
+        try:
+            rq = np.r_[sla.eigh(0.5 * (a + a.T), 0.5 * (b + b.T), eigvals_only=True),
+                       rq[~near]]
+        except (np.linalg.LinAlgError, ValueError):
+            pass
     return (int(np.sum(rq < -delta)), int(np.sum(np.abs(rq) <= delta)),
             "dense eigenvalues (K ± δM has no reliable LDLᵀ)")
 
