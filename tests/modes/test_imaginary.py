@@ -86,3 +86,23 @@ def test_a_strut_that_its_joints_leave_a_mechanism_is_refused(tmp_path: Path) ->
     with pytest.raises(InputError, match=r"component\.link\.modes: .*statically "
                                          r"underdeterminate.*imaginary constraints"):
         api.eig(path, 10)
+
+
+@pytest.mark.parametrize(("outer", "orientation"), [
+    ('["x"]', False),      # both joints free about the link's axis x
+    ('["y"]', True),       # the tip turned 90° about z: its y is the link's axis
+], ids=["x-x", "x-turned-y"])
+def test_the_strut_mechanism_advice_can_be_followed(tmp_path: Path, outer: str,
+                                                   orientation: bool) -> None:
+    """Every node of the link is a joint: the advice was 'use imaginary constraints', which
+    the link cannot take (imaginary nodes on its joints are refused, 'overlap boundary or
+    interface nodes'). It names what can be done: a node between the joints (two elements:
+    eig = fe-eig to 2e-11, 2 zero modes each) or one axis locked."""
+    text = STRUT.format(boundary="[boundary]\nclamped = [1]", inner='["x"]', outer=outer)
+    if not orientation:
+        text = text.replace("orientation = { angles = [90, 0, 0] }\n", "")
+    path = tmp_path / "strut.toml"
+    path.write_text(text)
+    with pytest.raises(InputError, match=r"statically underdeterminate.*every node is a joint"
+                                         r".*a node between its joints"):
+        api.eig(path, 10)

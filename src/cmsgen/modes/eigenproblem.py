@@ -107,9 +107,14 @@ def eigenproblem(fe: FEModel, interfaces: Sequence[Interface], boundary: Sequenc
                            f"statically {char.category} component (s = {char.s}, "
                            f"r = {char.r}, n_r = {char.n_r}); use the constraint set")
     if set == "constraint" and not h_nodes and char.n_mechanism > 0:
+        joints = [*(int(j.node) for j in interfaces), *(int(b) for b in boundary)]
+        advice = ("use imaginary constraints" if not np.all(np.isin(fe.node_ids, joints)) else
+                  "every node is a joint, so none is left for imaginary constraints: give "
+                  "the component a node between its joints (e.g. two elements) or lock one "
+                  "of the free axes that leave it the mechanism")
         raise ModeSetError(f"{fe.source}: constraint modes need K_ii regular, but the "
                            f"component is statically underdeterminate (s = {char.s} < n_r = "
-                           f"{char.n_r}); use imaginary constraints")
+                           f"{char.n_r}); {advice}")
     t = dof.transform
     k_l = (t.T @ fe.stiffness @ t).tocsr()
     mass = loaded_mass(fe, interfaces) if set == "loaded" else fe.mass
