@@ -14,11 +14,41 @@ from pathlib import Path
 
 from cmsgen.errors import InputError
 
-__all__ = ["check_name_lengths", "existing_ancestor", "refuse_broken_links"]
+__all__ = ["check_name_lengths", "existing_ancestor", "refuse_broken_links", "temp_name"]
 
 #: Bytes a temporary's name adds to its file's (``.NAME.PID.cmsgen-RANDOM SUFFIX``), besides
 #: the pid and the suffix: the dots, ``cmsgen-`` and mkstemp's 8 random characters.
 _TEMP_EXTRA = 1 + 1 + 1 + len("cmsgen-") + 8
+
+
+def _name_max(folder: str | Path) -> int:
+    try:
+        return int(os.pathconf(folder, "PC_NAME_MAX"))
+    except (OSError, ValueError, AttributeError):
+        return 255
+
+
+def _temp_overhead(suffix: str) -> int:
+    return _TEMP_EXTRA + len(str(os.getpid())) + len(os.fsencode(suffix))
+
+
+def temp_name(folder: str | Path, name: str, suffix: str) -> str:
+    """``name`` as a temporary in ``folder`` carries it (``.NAME.PID.cmsgen-RANDOM SUFFIX``):
+    shortened, to one character at least, where the whole would be above ``NAME_MAX`` — a
+    legal name of 240 bytes was refused because its temporary's was not.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> len(temp_name(tempfile.mkdtemp(), "a" * 250 + ".csv", ".csv")) < 254
+    True
+    >>> temp_name(tempfile.mkdtemp(), "a.csv", ".csv")
+    'a.csv'
+    """
+    room = _name_max(folder) - _temp_overhead(suffix)
+    while len(name) > 1 and len(os.fsencode(name)) > room:
+        name = name[:-1]
+    return name
 
 
 def check_name_lengths(path: str | Path, ancestor: str | Path, key: str | None = None,
@@ -35,23 +65,25 @@ def check_name_lengths(path: str | Path, ancestor: str | Path, key: str | None =
     >>> import tempfile
     >>> d = Path(tempfile.mkdtemp())
     >>> check_name_lengths(d / "a.csv", d)
-    >>> check_name_lengths(d / ("a" * 250 + ".csv"), d, "--csv")  # doctest: +ELLIPSIS
+    >>> check_name_lengths(d / ("a" * 250 + ".csv"), d, "--csv")   # its temporary shortened
+    >>> check_name_lengths(d / ("a" * 252 + ".csv"), d, "--csv")  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    cmsgen.errors.InputError: --csv: cannot write aaaa…aaaa.csv: a name of 254 bytes, ...
+    cmsgen.errors.InputError: --csv: cannot write aaaa…aaaa.csv: a name of 256 bytes, ...
     """
     path, ancestor = Path(path), Path(ancestor)
-    try:
-        limit = int(os.pathconf(ancestor, "PC_NAME_MAX"))
-    except (OSError, ValueError, AttributeError):
-        limit = 255
+    limit = _name_max(ancestor)
     parts = path.relative_to(ancestor).parts if path.is_relative_to(ancestor) else (path.name,)
     for k, part in enumerate(parts):
         size = len(os.fsencode(part))
         add = 0
         if k == len(parts) - 1:
-            add = (_TEMP_EXTRA + len(str(os.getpid())) + len(os.fsencode(Path(part).suffix))
-                   if extra is None else extra)
+            if extra is None:   # the temporary's name is shortened to fit (temp_name), to
+                # one character of the name at least: only a long suffix can overflow it
+                overhead = _temp_overhead(Path(part).suffix)
+                add = overhead if size <= limit < 1 + overhead else 0
+            else:
+                add = extra
         if size + add > limit:
             shown = part if len(part) <= 40 else f"{part[:4]}…{part[-8:]}"
             added = f", and the temporary it is written through adds {add}" if add else ""

@@ -21,7 +21,12 @@ from pathlib import Path
 
 from cmsgen import interrupt
 from cmsgen.errors import InputError
-from cmsgen.pathnames import check_name_lengths, existing_ancestor, refuse_broken_links
+from cmsgen.pathnames import (
+    check_name_lengths,
+    existing_ancestor,
+    refuse_broken_links,
+    temp_name,
+)
 
 __all__ = ["STALE_AFTER_S", "atomic_write", "atomic_write_all", "check_not_input",
            "check_target", "make_temp", "remove_stale", "writable_ancestor"]
@@ -87,6 +92,7 @@ def make_temp(folder: str | Path, name: str, suffix: str = "") -> Path:
     (True, '.npz')
     """
     remove_stale(folder)
+    name = temp_name(folder, name, suffix)
     fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{name}.{os.getpid()}.cmsgen-",
                                suffix=suffix)
     os.close(fd)

@@ -1268,7 +1268,9 @@ CASES = [
     *(C(f"name-too-long-{cid}", argv, (opt, "a name of", "above the 255 bytes"))
       for cid, opt, argv in (
         ("ss-o", "-o", with_opt(SS, "-o", "a" * 300 + ".npz")),
-        ("ss-o-temporary", "-o", with_opt(SS, "-o", "a" * 240 + ".npz")),
+        # a legal name is written through a shortened temporary; only a suffix too long
+        # for any temporary is refused
+        ("frf-csv-temporary", "--csv", frf(csv="a." + "b" * 240)),
         ("ss-o-folder", "-o", with_opt(SS, "-o", "a" * 300 + "/o.npz")),
         ("frf-csv", "--csv", frf(csv="a" * 300 + ".csv")),
         ("frf-plot", "--plot", frf(plot="a" * 300 + ".png")),

@@ -135,3 +135,20 @@ def test_output_dir_keeps_the_files_read(tmp_path, name, refused):
         assert err.value.key == "-o"
     else:
         assert check_output_dir(tmp_path, "-o", keep, {"lib.so"}.__contains__) == tmp_path
+
+
+@pytest.mark.parametrize("name", [
+    "a" * 240 + ".npz",          # 244 bytes: its temporary would have had 271
+    "a" * 251 + ".npz",          # 255 bytes, the most a name may have
+    "ü" * 122 + ".csv",          # 248 bytes of UTF-8
+], ids=["ascii-244", "ascii-255", "utf8-248"])
+def test_a_legal_long_name_is_written(tmp_path, name):
+    """A name the file system holds was refused ('-o: cannot write aaaa…aaaa.npz: a name of
+    244 bytes, and the temporary it is written through adds 27, above the 255 bytes'), though
+    `touch` makes it: the temporary's copy of the name is shortened to fit instead."""
+    from cmsgen.tempfiles import atomic_write, check_target
+
+    path = check_target(tmp_path / name, "-o")
+    atomic_write(path, lambda tmp: tmp.write_text("x"))
+    assert [p.name for p in tmp_path.iterdir()] == [name]      # no temporary left
+    assert path.read_text() == "x"
