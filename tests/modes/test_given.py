@@ -10,7 +10,7 @@ import pytest
 import scipy.sparse as sp
 
 from cmsgen import api
-from cmsgen.errors import InputError, ModeSetError
+from cmsgen.errors import InputError, ModelError, ModeSetError
 from cmsgen.fe.io import write_matrix_market, write_nodes
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.modes import Interface
@@ -165,3 +165,27 @@ node = 1
     rep = api.eig(path, 20, compare_fe=True)
     assert np.nanmax(np.abs(rep.difference_pct[6:20])) < 0.01
     assert np.all(rep.mac_value[6:20] > 0.99)
+
+
+@pytest.mark.parametrize("command", ["fe_eig", "eig", "check"])
+def test_a_negative_modal_stiffness_is_named_as_a_modal_coordinate(tmp_path: Path,
+                                                                   command: str) -> None:
+    """A given component whose 3rd modal coordinate has a negative stiffness: the refusal
+    names 'c: modal coordinate 3' (or model D's column); it named the pseudo-node DOF
+    'c:9:uz', a node the component does not have (its nodes are 3 and 8)."""
+    k, m = craig_bampton()
+    k = k.tolil()
+    k[14, 14] = -300.0
+    write_matrix_market(tmp_path / "K.mtx", k.tocsr())
+    write_matrix_market(tmp_path / "M.mtx", m)
+    write_nodes(tmp_path / "n.csv", np.array([3, 8]), np.array([[0.0, 0, 0], [1.0, 0.5, 0]]))
+    path = tmp_path / "s.toml"
+    path.write_text('name = "g"\nroot = "c"\n[component.c]\nfe = { stiffness = "K.mtx", '
+                    'mass = "M.mtx", nodes = "n.csv", boundary = [3, 8] }\n'
+                    'modes = { set = "given" }\n')
+    with pytest.raises((InputError, ModelError)) as err:      # check: exit 2 either way
+        {"fe_eig": lambda: api.fe_eig(path, 10), "eig": lambda: api.eig(path, 10),
+         "check": lambda: api.check(path)}[command]()
+    text = str(err.value)
+    assert "not positive semi-definite" in text and ":9:" not in text, text
+    assert "c: modal coordinate 3" in text or "generalised coordinate c:" in text, text

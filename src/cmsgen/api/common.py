@@ -14,7 +14,6 @@ from cmsgen.api.arguments import count, mapping, scalar
 from cmsgen.api.arguments import path as path_argument
 from cmsgen.assembly.global_fe import GlobalFE
 from cmsgen.errors import InputError
-from cmsgen.fe.model import DOF_NAMES
 from cmsgen.model.loader import load_structure
 from cmsgen.model.overrides import with_mode_sets
 from cmsgen.model.structure import Structure
@@ -116,11 +115,9 @@ def locate_fault(gfe: GlobalFE, vector: np.ndarray) -> str:
         e = u * (fe.stiffness @ u)
         j, a = int(np.argmin(e)), int(np.argmax(np.abs(u)))
         if e[j] < best:
-            best, where = float(e[j]), _address(inst, fe.node_ids, j)
+            best, where = float(e[j]), fe.row_address(inst, j)
         if abs(u[a]) > big:
-            big, big_where = float(abs(u[a])), _address(inst, fe.node_ids, a)
+            big, big_where = float(abs(u[a])), fe.row_address(inst, a)
     return where if best < 0 else big_where
 
 
-def _address(inst: str, node_ids: np.ndarray, row: int) -> str:
-    return f"{inst}:{int(node_ids[row // 6])}:{DOF_NAMES[row % 6]}"

@@ -85,6 +85,11 @@ class NodeLookup:
         """The six matrix rows of node ``node_id``."""
         return 6 * self.node_index(node_id) + np.arange(6)
 
+    def row_address(self, instance: str, row: int) -> str:
+        """``INSTANCE:NODE:DOF`` of matrix row ``row`` (a reduced component names its modal
+        coordinates instead: :class:`cmsgen.modes.given.ReducedFE`)."""
+        return f"{instance}:{int(self.node_ids[row // 6])}:{DOF_NAMES[row % 6]}"
+
 
 @dataclass(frozen=True, eq=False)
 class FEModel(NodeLookup):

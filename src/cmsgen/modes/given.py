@@ -72,6 +72,21 @@ class ReducedFE(FEModel):
         """Ids of the boundary nodes."""
         return self.node_ids[: self.n_boundary]
 
+    def row_address(self, instance: str, row: int) -> str:
+        """``INSTANCE:NODE:DOF`` of a boundary row; a modal row is modal coordinate k of the
+        instance (1-based, the order of the file's modal rows), not a node's DOF.
+
+        Examples
+        --------
+        >>> fe = reduced_fe(sp.identity(8, format="csr"), sp.identity(8, format="csr"), [7],
+        ...                 np.zeros((1, 3)))
+        >>> fe.row_address("arm", 2), fe.row_address("arm", 7)
+        ('arm:7:uz', 'arm: modal coordinate 2')
+        """
+        if row < 6 * self.n_boundary:
+            return super().row_address(instance, row)
+        return f"{instance}: modal coordinate {row - 6 * self.n_boundary + 1}"
+
     def modal_rows(self) -> np.ndarray:
         """Layout rows of the modal (pseudo-node) coordinates y, (q,)."""
         return 6 * self.n_boundary + np.arange(self.n_modal)

@@ -24,7 +24,7 @@ from cmsgen.analysis.sturm import sturm_count
 from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.errors import InputError, ModelError, SolverError
 from cmsgen.fe.condense import massless_condensation
-from cmsgen.fe.model import DOF_NAMES, FEModel
+from cmsgen.fe.model import FEModel
 from cmsgen.fe.rigid import rigid_body_modes
 from cmsgen.fe.zero_energy import zero_bound, zero_threshold
 from cmsgen.model.structure import Structure
@@ -104,8 +104,7 @@ eigenvalue(s) of (K, M) below ...(most negative strain energy at frame:101:ux)..
     where, lowest = "", ""
     if vec is not None:
         dof = int(rows[int(np.argmin(vec * (k_c @ vec)))])
-        where = (f" (most negative strain energy at {instance}:{int(fe.node_ids[dof // 6])}:"
-                 f"{DOF_NAMES[dof % 6]})")
+        where = f" (most negative strain energy at {fe.row_address(instance, dof)})"
     if np.isfinite(low):
         lowest = f", the lowest {low:.3g} rad²/s²"
     comp = structure.component_of(instance).name
