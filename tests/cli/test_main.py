@@ -232,3 +232,19 @@ def test_frf_help_states_the_frequency_unit(capsys):
     out = " ".join(capsys.readouterr().out.split())
     assert "--fmin HZ lowest frequency of the sweep (Hz" in out
     assert "--fmax HZ highest frequency of the sweep (Hz" in out
+
+
+def test_check_reports_a_component_no_instance_uses(capsys, write_toml):
+    """The other commands warn that an unused component is 'checked only by cmsgen check';
+    check built it but said nothing of it. It is now checked as the others and listed as
+    unused, outside the assembly (its DOFs are not in the global model)."""
+    spare = ('[component.spare]\nfe = { generator = "beam", length = 1.0, elements = 2, '
+             'material = "al", section = "tube" }\n')
+    path = write_toml(small_tree_toml(joint="") + spare)
+    code, out, _ = run(capsys, "check", str(path))
+    line = next(x for x in out.splitlines() if x.strip().startswith("component spare:"))
+    assert code == 0 and line.endswith("no instance uses it (checked, not assembled)")
+    code, out, _ = run(capsys, "check", str(path), "--json")
+    data = json.loads(out)
+    assert code == 0 and data["ok"] and data["components"]["spare"]["used"] is False
+    assert data["components"]["a"]["used"] is True and data["dof"]["fe"] == 42

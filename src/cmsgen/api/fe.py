@@ -32,8 +32,7 @@ from cmsgen.model.components import build_component, build_components
 from cmsgen.model.structure import Structure
 
 __all__ = ["CheckReport", "FEEigReport", "GlobalCheck", "check", "fe_eig", "fe_mode_capacity",
-           "solve_global",
-           "warn_zero_modes", "zero_energy_allowance"]
+           "solve_global", "warn_zero_modes", "zero_energy_allowance"]
 
 _ERRORS: dict[str, type[ModelError]] = {"indefinite": IndefiniteError,
                                         "mechanism": MechanismError, "mass": ModelError}
@@ -59,6 +58,8 @@ class CheckReport:
     ``accepted`` lists the faults a switch (``--allow-mechanism``, ``--allow-indefinite``)
     accepted on purpose; without the switch they raise. ``advice`` names mode sets that run
     but represent the structure poorly (:func:`cmsgen.synthesis.mode_advice.mode_set_advice`).
+    ``unused`` names the components no instance uses: checked as the others (in
+    ``components`` and ``checks``), outside the assembly.
     """
 
     structure: Structure
@@ -70,6 +71,7 @@ class CheckReport:
     accepted: tuple[str, ...] = ()
     rigid_hz: float = RIGID_HZ
     advice: tuple[str, ...] = ()
+    unused: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -84,16 +86,13 @@ class FEEigReport:
     def to_json(self) -> dict:
         """The contract's JSON object."""
         s = self.result.sturm
-        return {
-            "name": self.structure.name,
-            "fe_hz": [float(f) for f in self.result.frequencies_hz],
-            "dof": {"fe": self.global_fe.n_dof},
-            "n_rigid": self.result.n_rigid(),
-            "rigid_cutoff_hz": self.result.rigid_hz,
-            "sturm": {"sigma_hz": s.sigma_hz, "count": s.count, "expected": s.expected,
-                      "negative": s.negative, "ok": s.ok, "method": s.method},
-            "timing_s": self.timing_s,
-        }
+        return {"name": self.structure.name,
+                "fe_hz": [float(f) for f in self.result.frequencies_hz],
+                "dof": {"fe": self.global_fe.n_dof}, "n_rigid": self.result.n_rigid(),
+                "rigid_cutoff_hz": self.result.rigid_hz,
+                "sturm": {"sigma_hz": s.sigma_hz, "count": s.count, "expected": s.expected,
+                          "negative": s.negative, "ok": s.ok, "method": s.method},
+                "timing_s": self.timing_s}
 
 
 def _is_imported(structure: Structure, name: str) -> bool:
@@ -166,9 +165,9 @@ def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
     with warnings.catch_warnings():       # unused components: validated here, not ignored
         warnings.simplefilter("ignore", InputWarning)
         structure = _structure(path)
-    fes = build_components(structure)
-    for name in sorted(set(structure.components) - set(fes)):
-        build_component(structure, name)      # no instance uses it: validated all the same
+    fes = build_components(structure)     # and those no instance uses, checked all the same:
+    unused = {n: build_component(structure, n)
+              for n in sorted(set(structure.components) - set(fes))}
     from cmsgen.assembly.placement import place_instances
     from cmsgen.model.components import instance_model_pair
     from cmsgen.model.overrides import no_coordinates_error
@@ -182,11 +181,11 @@ def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
     if asks_no_coordinates(structure, counts):      # every computing command refuses it
         raise no_coordinates_error(structure)
     t1 = time.perf_counter()
-    checks = {name: check_fe(fe, rigid_hz=rigid_hz) for name, fe in fes.items()}
+    checks = {name: check_fe(fe, rigid_hz=rigid_hz) for name, fe in {**fes, **unused}.items()}
     t2 = time.perf_counter()
     gfe = assemble_global(structure, fes)
     t3 = time.perf_counter()
-    delta = max(c.zero_threshold for c in checks.values())
+    delta = max(checks[name].zero_threshold for name in fes)
     glob = _global_check(gfe, delta)
     t4 = time.perf_counter()
     faults = [(kind, f"component {name!r}: {msg}") for name, c in checks.items()
@@ -210,10 +209,10 @@ def check(path: str | Path | Structure, *, rigid_hz: float = RIGID_HZ,
                   "indefinite": f" ({names['allow_indefinite']} accepts it)", "mass": ""}
         raise _ERRORS[fatal[0][0]](f"{file_prefix(structure.path)}" + "; ".join(
             msg + switch[k] for k, msg in fatal))
-    return CheckReport(structure, fes, checks, gfe,
+    return CheckReport(structure, {**fes, **unused}, checks, gfe,
                        {"load": t1 - t0, "checks": t2 - t1, "assemble": t3 - t2,
                         "global_counts": t4 - t3}, glob, tuple(m for _, m in faults), rigid_hz,
-                       mode_set_advice(structure))
+                       mode_set_advice(structure), tuple(unused))
 
 
 def fe_eig(path: str | Path | Structure, n_modes: int | None = None, *,

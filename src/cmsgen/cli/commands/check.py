@@ -72,7 +72,7 @@ def _summary(rep: api.CheckReport) -> dict:
                                            : 6 * fe.n_boundary].sum()),
                                        "modal": fe.n_modal}}
                           if isinstance(fe, ReducedFE) else {}),
-                       "ok": chk.ok}
+                       "used": name not in rep.unused, "ok": chk.ok}
     insts = [{"name": s.root, "component": s.root, "parent": None}]
     for a in s.attachments:
         insts.append({"name": a.name, "component": a.component, "parent": a.parent,
@@ -117,7 +117,9 @@ def run(args: argparse.Namespace) -> int:
                  if isinstance(fe, ReducedFE) else f"{fe.n_nodes} nodes")
         print(f"  component {name}: {fe.source}, {nodes}, {fe.active_dofs.size} DOFs,"
               f" modes {m.set}" + ("" if m.set == "given" else
-                                    f"/{'all' if m.normal is None else m.normal}"))
+                                    f"/{'all' if m.normal is None else m.normal}")
+              + ("; no instance uses it (checked, not assembled)" if name in rep.unused
+                 else ""))
         print(f"    DOFs per node: {summary['components'][name]['dofs_per_node']}")
         for line in format_check(rep.checks[name]):
             print(f"    {line}")
