@@ -115,7 +115,10 @@ class ComponentCost:
     ``n_eig``: order of its eigenproblem; ``n_layout``: DOFs of its projections; ``c``:
     active columns; ``e_normal``, ``e_static``, ``e_rigid``: normal, static and rigid
     columns of its mode set; ``reduced``: the first of its identical instances (reduced
-    once, counted in the D_rep sums).
+    once, counted in the D_rep sums); ``independent``: the most coordinates its columns can
+    give, its DOFs less those its joint or clamp imposes (None: no bound). Columns beyond it
+    are linearly dependent (``normal = "all"`` with static and rigid-body modes): they are
+    computed and projected, then removed, so they count in the stages, not in N_r.
     """
 
     instance: str
@@ -128,6 +131,13 @@ class ComponentCost:
     e_rigid: int
     reduced: bool
     mass_density: float
+    independent: int | None = None
+
+    @property
+    def coordinates(self) -> int:
+        """The coordinates it gives model D: :attr:`e_basis`, at most :attr:`independent`."""
+        return self.e_basis if self.independent is None else min(self.e_basis,
+                                                                  self.independent)
 
     @property
     def e_basis(self) -> int:
@@ -148,7 +158,7 @@ class CostModel:
     @property
     def n_reduced(self) -> int:
         """Order N_r of model D (VI-20)."""
-        return sum(c.e_basis for c in self.components)
+        return sum(c.coordinates for c in self.components)
 
     def fe_ops(self, variant: str = "thesis") -> float:
         """T_FE (VI-8), or its cmsgen mapping (module docstring)."""
@@ -205,7 +215,8 @@ class CostModel:
         comps: list[Mapping[str, object]] = [
             {"instance": c.instance, "component": c.component, "n_eig": c.n_eig,
              "n_layout": c.n_layout, "active_columns": c.c, "normal": c.e_normal,
-             "static": c.e_static, "rigid": c.e_rigid, "reduced": c.reduced}
+             "static": c.e_static, "rigid": c.e_rigid, "coordinates": c.coordinates,
+             "reduced": c.reduced}
             for c in self.components]
         return {"fe": {"dof": self.n_fe, "active_columns": self.c_fe, "eigenvalues": self.e_fe,
                        "columns": self.columns},

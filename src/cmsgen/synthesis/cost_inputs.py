@@ -113,8 +113,15 @@ def _component(structure: Structure, models, eigen, placements, inst: str, seen:
         seen[key] = (active_columns(k_ee) if columns == "profile"
                      else factor_columns(k_ee, fe.mass[eig][:, eig]))
     c = seen[key]
+    active = int(fe.active_dofs.size)
+    if inst != structure.root:      # the joint imposes 3 translations and the locked rotations
+        independent = active - 6 + rigid
+    else:                           # the clamp holds its nodes' DOFs
+        held = sum(int(np.count_nonzero(~fe.absent[fe.node_dofs(b)])) for b in boundary)
+        independent = active - held
     return ComponentCost(inst, structure.component_of(inst).name, order, n, c, normal,
-                         static, rigid, first, float(fe.mass.nnz) / float(n * n))
+                         static, rigid, first, float(fe.mass.nnz) / float(n * n),
+                         None if counts is None else independent)
 
 
 def _eigen_dofs(fe, joints, boundary, spec) -> np.ndarray:
