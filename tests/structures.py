@@ -125,6 +125,45 @@ orientation = {{ sequence = "zyx", angles = [0, 0, 45] }}
 {extra}"""
 
 
+def strut_toml(hub: str = "constraint", arm: str = "free", clamped: bool = False,
+               link_axes: str = "[]", arm_axes: str = "[]", arm_turned: bool = True) -> str:
+    """Beam ``hub`` (5 nodes, clamped at node 1 if ``clamped``) carrying a one-element
+    ``link`` at its tip (both link nodes joints, the link's constraint set formed without
+    imaginary constraints) and beam ``arm`` on the link's far node (turned 90° about z if
+    ``arm_turned``); every mode kept. ``hub``/``arm``: their mode sets; ``link_axes`` /
+    ``arm_axes``: the joints' free axes as TOML lists."""
+    boundary = "[boundary]\nclamped = [1]\n" if clamped else ""
+    turned = "orientation = { angles = [90, 0, 0] }\n" if arm_turned else ""
+    return f"""name = "strut"
+root = "hub"
+{BEAM_LIB}
+[component.hub]
+fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "{hub}", normal = "all" }}
+[component.link]
+fe = {{ generator = "beam", length = 0.5, elements = 1, material = "al", section = "tube" }}
+modes = {{ set = "constraint", normal = "all" }}
+[component.arm]
+fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
+modes = {{ set = "{arm}", normal = "all" }}
+{boundary}
+[[attach]]
+name = "link"
+component = "link"
+parent = "hub"
+parent_node = 5
+node = 1
+free_axes = {link_axes}
+[[attach]]
+name = "arm"
+component = "arm"
+parent = "link"
+parent_node = 2
+node = 1
+{turned}free_axes = {arm_axes}
+"""
+
+
 def _beam(length: float, elements: int) -> dict:
     return {"generator": "beam", "length": length, "elements": elements,
             "material": {"E": 7e10, "rho": 2700.0},

@@ -13,58 +13,23 @@ from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.errors import InputError
 from cmsgen.model.loader import load_structure
 
-STRUT = """name = "strut"
-root = "hub"
-[material.al]
-E = 7.0e10
-rho = 2700.0
-nu = 0.3
-[section.tube]
-type = "circular_tube"
-outer_diameter = 0.04
-thickness = 0.003
-[component.hub]
-fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
-modes = {{ set = "constraint", normal = "all" }}
-[component.link]
-fe = {{ generator = "beam", length = 0.5, elements = 1, material = "al", section = "tube" }}
-modes = {{ set = "constraint", normal = "all" }}
-[component.tip]
-fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
-modes = {{ set = "free", normal = "all" }}
-{boundary}
-[[attach]]
-name = "link"
-component = "link"
-parent = "hub"
-parent_node = 5
-node = 1
-free_axes = {inner}
-[[attach]]
-name = "tip"
-component = "tip"
-parent = "link"
-parent_node = 2
-node = 1
-orientation = {{ angles = [90, 0, 0] }}
-free_axes = {outer}
-"""
+from structures import strut_toml
 
 
-@pytest.mark.parametrize(("boundary", "inner", "outer", "zero"), [
-    ("[boundary]\nclamped = [1]", "[]", "[]", 0),
-    ("", "[]", "[]", 6),
-    ("[boundary]\nclamped = [1]", '["z"]', "[]", 1),
-    ("", '["y"]', '["x"]', 8),
+@pytest.mark.parametrize(("clamped", "inner", "outer", "zero"), [
+    (True, "[]", "[]", 0),
+    (False, "[]", "[]", 6),
+    (True, '["z"]', "[]", 1),
+    (False, '["y"]', '["x"]', 8),
 ], ids=["clamped-locked", "free-locked", "clamped-one-free-axis", "free-two-free-axes"])
 def test_a_strut_of_interface_nodes_only_takes_the_constraint_set(
-        tmp_path: Path, boundary: str, inner: str, outer: str, zero: int) -> None:
+        tmp_path: Path, clamped: bool, inner: str, outer: str, zero: int) -> None:
     """Both nodes of the link are joints, so no node is left for imaginary constraints; the
     joints hold its six rigid-body motions (one of them every rotation), so the constraint
     set is formed without them. It was refused: 'no node left for imaginary constraints'.
     With every mode kept the synthesis is the global FE model."""
     path = tmp_path / "strut.toml"
-    path.write_text(STRUT.format(boundary=boundary, inner=inner, outer=outer))
+    path.write_text(strut_toml(clamped=clamped, link_axes=inner, arm_axes=outer))
     n = assemble_global(load_structure(path)).n_dof
     with pytest.warns(UserWarning, match="removed from the constraint set"):
         rep = api.eig(path, n, compare_fe=True)
@@ -79,10 +44,9 @@ def test_a_strut_that_its_joints_leave_a_mechanism_is_refused(tmp_path: Path) ->
     """Both joints free about the strut's own axis x: the joints leave its spin free and no
     node is left to hold it, so the constraint set cannot be formed (K_ii singular); the
     message says why and what to do."""
-    text = STRUT.format(boundary="[boundary]\nclamped = [1]", inner='["x"]', outer='["x"]')
-    text = text.replace("orientation = { angles = [90, 0, 0] }\n", "")
     path = tmp_path / "strut.toml"
-    path.write_text(text)
+    path.write_text(strut_toml(clamped=True, link_axes='["x"]', arm_axes='["x"]',
+                               arm_turned=False))
     with pytest.raises(InputError, match=r"component\.link\.modes: .*statically "
                                          r"underdeterminate.*imaginary constraints"):
         api.eig(path, 10)
@@ -98,11 +62,9 @@ def test_the_strut_mechanism_advice_can_be_followed(tmp_path: Path, outer: str,
     the link cannot take (imaginary nodes on its joints are refused, 'overlap boundary or
     interface nodes'). It names what can be done: a node between the joints (two elements:
     eig = fe-eig to 2e-11, 2 zero modes each) or one axis locked."""
-    text = STRUT.format(boundary="[boundary]\nclamped = [1]", inner='["x"]', outer=outer)
-    if not orientation:
-        text = text.replace("orientation = { angles = [90, 0, 0] }\n", "")
     path = tmp_path / "strut.toml"
-    path.write_text(text)
+    path.write_text(strut_toml(clamped=True, link_axes='["x"]', arm_axes=outer,
+                               arm_turned=orientation))
     with pytest.raises(InputError, match=r"statically underdeterminate.*every node is a joint"
                                          r".*a node between its joints"):
         api.eig(path, 10)

@@ -24,7 +24,7 @@ from cmsgen.synthesis.cost import (
 )
 from cmsgen.synthesis.cost_inputs import active_columns, cost_model, factor_columns
 
-from structures import BEAM_LIB, MODELS, beam_tree_toml
+from structures import BEAM_LIB, MODELS, beam_tree_toml, strut_toml
 
 PLATFORM = MODELS / "platform_with_panels.toml"
 
@@ -261,50 +261,18 @@ def test_identical_instances_report_the_c_of_the_one_reduced(columns):
     assert all(len(v) == 1 for v in by_component.values()), by_component
 
 
-#: a clamped beam with a one-element link (both nodes joints) and an arm on it, every mode
-#: kept: the link's constraint set has 12 static modes in a 12-DOF component whose joint
-#: imposes 6, so 6 are dependent and removed
-LINK = """name = "link"
-root = "hub"
-{lib}
-[component.hub]
-fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
-modes = {{ set = "{hub}", normal = "all" }}
-[component.link]
-fe = {{ generator = "beam", length = 0.5, elements = 1, material = "al", section = "tube" }}
-modes = {{ set = "constraint", normal = "all" }}
-[component.arm]
-fe = {{ generator = "beam", length = 1.0, elements = 4, material = "al", section = "tube" }}
-modes = {{ set = "{arm}", normal = "all" }}
-{boundary}
-[[attach]]
-name = "link"
-component = "link"
-parent = "hub"
-parent_node = 5
-node = 1
-free_axes = {free}
-[[attach]]
-name = "arm"
-component = "arm"
-parent = "link"
-parent_node = 2
-node = 1
-orientation = {{ angles = [90, 0, 0] }}
-"""
-
-
-@pytest.mark.parametrize(("hub", "arm", "boundary", "free"), [
-    ("constraint", "free", "[boundary]\nclamped = [1]", "[]"),
-    ("free", "constraint", "", '["z"]'),
-    ("loaded", "fixed", "[boundary]\nclamped = [1]", '["y", "z"]'),
+@pytest.mark.parametrize(("hub", "arm", "clamped", "free"), [
+    ("constraint", "free", True, "[]"),
+    ("free", "constraint", False, '["z"]'),
+    ("loaded", "fixed", True, '["y", "z"]'),
 ], ids=["clamped", "free-root", "two-free-axes"])
-def test_predicted_order_leaves_out_dependent_modes(tmp_path, hub, arm, boundary, free):
+def test_predicted_order_leaves_out_dependent_modes(tmp_path, hub, arm, clamped, free):
     """N_r = the coordinates model D keeps: each instance gives at most its DOFs less those
     its joint (3 translations, the locked rotations) or clamp imposes. It counted the
-    dependent columns too (60 predicted, 54 kept on the clamped case: the link's 6)."""
+    dependent columns too (60 predicted, 54 kept on the clamped case: the link's 12 static
+    modes in a 12-DOF component whose joint imposes 6)."""
     path = tmp_path / "link.toml"
-    path.write_text(LINK.format(lib=BEAM_LIB, hub=hub, arm=arm, boundary=boundary, free=free))
+    path.write_text(strut_toml(hub, arm, clamped, link_axes=free))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         n = synthesise(load_structure(path)).n_dof

@@ -17,26 +17,26 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from profiles import examples
-from random_structures import SEQUENCES, assert_every_mode_kept_is_fe, complete_sets
+from random_structures import (
+    LIB,
+    Attach,
+    Drawn,
+    assert_every_mode_kept_is_fe,
+    complete_sets,
+    draw_axes,
+    draw_joint,
+)
 
-HEAD = """name = "spidertree"
+HEAD = f"""name = "spidertree"
 root = "slab"
-[material.al]
-E = 7.0e10
-rho = 2700.0
-nu = 0.3
-[section.tube]
-type = "circular_tube"
-outer_diameter = 0.04
-thickness = 0.003
-"""
+{LIB}"""
 #: disjoint groups of the slab's top-face nodes (z = 0.1 m), none collinear
 GROUPS = ((10, 11, 13, 14), (15, 17, 18))
 
 
 @st.composite
-def spider_trees(draw) -> tuple[str, int]:
-    """A structure file's text and its number of zero-frequency modes."""
+def spider_trees(draw) -> Drawn:
+    """A random slab with beams on spiders, and its zero-frequency modes."""
     clamped = draw(st.booleans())
     groups = draw(st.sampled_from(((0,), (1,), (0, 1))))
     zero = 0 if clamped else 6
@@ -50,21 +50,16 @@ def spider_trees(draw) -> tuple[str, int]:
         parent, parent_node = "slab", (f'{{ spider = "{kind}", id = {100 + k}, centre = '
                                        f"[{centre[0]:.3f}, {centre[1]:.3f}, 0.1], "
                                        f"nodes = {list(nodes)} }}")
-        axes = [draw(st.lists(st.sampled_from("xyz"), unique=True, max_size=3))
-                for _ in range(chain)]
+        axes = [draw_axes(draw) for _ in range(chain)]
         slab_locked.append(3 - len(axes[0]))
         for j in range(chain):
             name = f"b{k}{j}"
             elements = draw(st.integers(1, 3))
             zero += len(axes[j])
-            seq = draw(st.sampled_from(SEQUENCES))
-            angles = [draw(st.integers(-180, 180)) for _ in range(3)]
+            seq, angles = draw_joint(draw)
             locked = [3 - len(a) for a in axes[j:j + 2]]     # its joint, and its child's
             comps.append((name, elements, locked))
-            attach.append(f'[[attach]]\nname = "{name}"\ncomponent = "{name}"\n'
-                          f'parent = "{parent}"\nparent_node = {parent_node}\nnode = 1\n'
-                          f'orientation = {{ sequence = "{seq}", angles = {angles} }}\n'
-                          "free_axes = [" + ", ".join(f'"{a}"' for a in axes[j]) + "]\n")
+            attach.append(Attach(name, parent, parent_node, 1, seq, angles, axes[j]))
             parent, parent_node = name, elements + 1
     slab_sets = complete_sets(slab_locked, clamped, True)
     text = [HEAD, '[component.slab]\nfe = { generator = "solid_block", size = [0.4, 0.4, '
@@ -77,10 +72,10 @@ def spider_trees(draw) -> tuple[str, int]:
                     f'modes = {{ set = "{draw(st.sampled_from(sets))}", normal = "all" }}\n')
     if clamped:
         text.append("[boundary]\nclamped = [1, 3, 7, 9]\n")
-    return "".join(text + attach), zero
+    return Drawn("".join(text), tuple(attach), zero, {n: e for n, e, _ in comps})
 
 
 @settings(max_examples=examples(8))
 @given(tree=spider_trees())
-def test_every_mode_kept_through_spiders_is_the_global_fe_model(tree: tuple[str, int]) -> None:
-    assert_every_mode_kept_is_fe(*tree)
+def test_every_mode_kept_through_spiders_is_the_global_fe_model(tree: Drawn) -> None:
+    assert_every_mode_kept_is_fe(tree)

@@ -11,8 +11,7 @@ mode, a mode set short of a column — breaks it.
 
 from __future__ import annotations
 
-import tempfile
-from pathlib import Path
+import dataclasses
 
 import numpy as np
 from hypothesis import assume, given, settings
@@ -23,30 +22,27 @@ from cmsgen.assembly.global_fe import assemble_global
 from cmsgen.model.loader import load_structure
 from profiles import examples
 from random_structures import (
-    SEQUENCES,
+    LIB,
     TOL,
     ZERO_HZ,
+    Attach,
+    Drawn,
     assert_every_mode_kept_is_fe,
     complete_sets,
+    draw_axes,
+    draw_joint,
+    structure_files,
 )
 
-HEAD = """name = "tree"
+HEAD = f"""name = "tree"
 root = "c0"
-[material.al]
-E = 7.0e10
-rho = 2700.0
-nu = 0.3
-[section.tube]
-type = "circular_tube"
-outer_diameter = 0.04
-thickness = 0.003
-"""
+{LIB}"""
 
 
 @st.composite
-def trees(draw, damped: bool = False) -> tuple[str, int]:
-    """A structure file's text and its number of zero-frequency modes (``damped``: every
-    component with structural damping g = 0.01 … 0.05).
+def trees(draw, damped: bool = False) -> Drawn:
+    """A random tree of beams with its zero-frequency modes (``damped``: every component
+    with structural damping g = 0.01 … 0.05).
 
     Every interface of an instance is a node of its own (no two joints, nor a joint and the
     clamp, on one node); the mode sets drawn are the complete ones
@@ -66,16 +62,12 @@ def trees(draw, damped: bool = False) -> tuple[str, int]:
         node = draw(st.sampled_from((1, elements[i] + 1)))
         used[parent].add(parent_node)
         used[i].add(node)
-        seq = draw(st.sampled_from(SEQUENCES))
-        angles = [draw(st.integers(-180, 180)) for _ in range(3)]
-        axes = draw(st.lists(st.sampled_from("xyz"), unique=True, max_size=3))
+        seq, angles = draw_joint(draw)
+        axes = draw_axes(draw)
         zero += len(axes)
         locked[parent].append(3 - len(axes))
         locked[i].append(3 - len(axes))
-        attach.append(f'[[attach]]\nname = "c{i}"\ncomponent = "c{i}"\nparent = "c{parent}"\n'
-                      f"parent_node = {parent_node}\nnode = {node}\n"
-                      f'orientation = {{ sequence = "{seq}", angles = {angles} }}\n'
-                      "free_axes = [" + ", ".join(f'"{a}"' for a in axes) + "]\n")
+        attach.append(Attach(f"c{i}", f"c{parent}", parent_node, node, seq, angles, axes))
     text = [HEAD]
     for i, ne in enumerate(elements):
         sets = complete_sets(locked[i], clamped and i == 0, len(used[i]) <= elements[i])
@@ -89,31 +81,27 @@ def trees(draw, damped: bool = False) -> tuple[str, int]:
             text.append(f"damping = {{ structural = {g} }}\n")
     if clamped:
         text.append("[boundary]\nclamped = [1]\n")
-    return "".join(text + attach), zero
+    return Drawn("".join(text), tuple(attach), zero,
+                 {f"c{i}": ne for i, ne in enumerate(elements)})
 
 
 @settings(max_examples=examples(12))
 @given(tree=trees())
-def test_every_mode_kept_is_the_global_fe_model(tree: tuple[str, int]) -> None:
-    assert_every_mode_kept_is_fe(*tree)
+def test_every_mode_kept_is_the_global_fe_model(tree: Drawn) -> None:
+    assert_every_mode_kept_is_fe(tree)
 
 
 @settings(max_examples=examples(6))
 @given(tree=trees(damped=True))
-def test_every_mode_kept_responds_as_the_global_fe_model(tree: tuple[str, int]) -> None:
+def test_every_mode_kept_responds_as_the_global_fe_model(tree: Drawn) -> None:
     """The direct frequency response (eq. V-82) with every mode kept and structural damping
     on every component is the global FE model's, at a force on the last instance's free end
     and there and on the root: to 1e-7 of the largest response, over 0.5–200 Hz (a
     response the configuration leaves unexcited is zero, to round-off, on both sides)."""
-    text, _ = tree
-    last = text.count("[[attach]]")
-    node = int(text.rsplit("node = ", 1)[1].split("\n", 1)[0])
-    ne = int(text.split(f"[component.c{last}]", 1)[1].split("elements = ", 1)[1].split(",")[0])
-    tip = ne + 1 if node == 1 else 1
-    force = f"c{last}:{tip}:uz"
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "structure.toml"
-        path.write_text(text)
+    text, last = tree.text, tree.attach[-1]
+    tip = tree.elements[last.name] + 1 if last.node == 1 else 1
+    force = f"{last.name}:{tip}:uz"
+    with structure_files(text) as (path,):
         rep = api.frf(path, [force], [force, "c0:2:uy"], 0.5, 200.0, 9, compare_fe=True)
     cms, fe = np.asarray(rep.values), np.asarray(rep.fe_values)
     assert cms.shape == fe.shape == (2, 9), text
@@ -122,18 +110,15 @@ def test_every_mode_kept_responds_as_the_global_fe_model(tree: tuple[str, int]) 
 
 @settings(max_examples=examples(6))
 @given(tree=trees())
-def test_every_mode_kept_state_space_has_the_global_fe_spectrum(tree: tuple[str, int]) -> None:
+def test_every_mode_kept_state_space_has_the_global_fe_spectrum(tree: Drawn) -> None:
     """The state-space export (x = [q; q̇], undamped) with every mode kept: A's eigenvalues
     are ±iω of the global FE model's flexible modes, to 1e-7 (the rigid-body and joint modes
     are A's zero Jordan blocks, left out: an eigen-solver resolves them only to √ε)."""
-    text, zero = tree
-    last = text.count("[[attach]]")
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / "structure.toml"
-        path.write_text(text)
+    text, zero = tree.text, tree.zero
+    with structure_files(text) as (path,):
         n = assemble_global(load_structure(path)).n_dof
         fe = np.asarray(api.fe_eig(path, n).result.frequencies_hz)
-        rep = api.state_space(path, [f"c{last}:1:uz"], ["c0:2:uy"])
+        rep = api.state_space(path, [f"{tree.attach[-1].name}:1:uz"], ["c0:2:uy"])
     lam = np.linalg.eigvals(np.asarray(rep.system.A))
     assert lam.size == 2 * n, text
     flex_fe = np.sort(fe[fe >= ZERO_HZ])
@@ -147,8 +132,8 @@ def test_every_mode_kept_state_space_has_the_global_fe_spectrum(tree: tuple[str,
 
 @settings(max_examples=examples(4))
 @given(tree=trees(), angle=st.sampled_from((-60, 25, 90)), data=st.data())
-def test_every_mode_kept_turned_joint_is_the_turned_structure(tree: tuple[str, int],
-                                                              angle: int, data) -> None:
+def test_every_mode_kept_turned_joint_is_the_turned_structure(tree: Drawn, angle: int,
+                                                              data) -> None:
     """The nonlinear symbolic model (chapter III) linearised with a free joint axis turned
     (``eig --at NAME:AXIS=DEG``), every mode kept, is the global FE model of the structure
     file with that attachment's orientation turned, C' = C R_axis(DEG) (the child's own
@@ -159,27 +144,18 @@ def test_every_mode_kept_turned_joint_is_the_turned_structure(tree: tuple[str, i
     with the orientation turned) is then the other structure."""
     from scipy.spatial.transform import Rotation
 
-    text, zero = tree
-    blocks = text.split("[[attach]]")
-    free = [k for k in range(1, len(blocks)) if 'free_axes = []' not in blocks[k]]
+    free = [k for k, a in enumerate(tree.attach) if a.axes]
     assume(free)
     k = data.draw(st.sampled_from(free))
-    block = blocks[k]
-    axes = block.split("free_axes = [", 1)[1].split("]", 1)[0].replace('"', "").split(", ")
-    axis = min(axes, key="xyz".index)      # the gimbal's first: no earlier axis stays behind
-    line = block.split("orientation = ", 1)[1].split("\n", 1)[0]
-    seq = line.split('sequence = "', 1)[1][:3]
-    angles = [float(v) for v in line.split("angles = [", 1)[1].split("]", 1)[0].split(",")]
-    c = Rotation.from_euler(seq.upper(), angles, degrees=True)
+    a = tree.attach[k]
+    axis = min(a.axes, key="xyz".index)      # the gimbal's first: no earlier axis stays behind
+    c = Rotation.from_euler(a.sequence.upper(), a.angles, degrees=True)
     turned = (c * Rotation.from_euler(axis.upper(), angle, degrees=True)).as_euler(
         "ZXY", degrees=True)
-    blocks[k] = block.replace(line, '{ sequence = "zxy", angles = ['
-                              + ", ".join(f"{v!r}" for v in turned) + "] }")
-    name = block.split('name = "', 1)[1].split('"', 1)[0]
-    with tempfile.TemporaryDirectory() as tmp:
-        path, path_turned = Path(tmp) / "structure.toml", Path(tmp) / "turned.toml"
-        path.write_text(text)
-        path_turned.write_text("[[attach]]".join(blocks))
+    text, zero, name = tree.text, tree.zero, a.name
+    turned_text = tree.with_attach(k, dataclasses.replace(
+        a, sequence="zxy", angles=tuple(float(v) for v in turned))).text
+    with structure_files(text, turned_text) as (path, path_turned):
         n = assemble_global(load_structure(path)).n_dof
         cms = np.asarray(api.eig(path, n, at=[f"{name}:{axis}={angle}"]).cms_hz)
         fe = np.asarray(api.fe_eig(path_turned, n).result.frequencies_hz)
