@@ -110,16 +110,23 @@ def test_child_basis_is_zero_at_the_joint() -> None:
     assert abs(ms.vectors[:6]).max() == 0.0                   # node 3 stays on the joint
 
 
-def test_matrix_market_given_root(tmp_path: Path) -> None:
-    """The Matrix Market form (boundary = [ids]); eig (all coordinates) equals fe-eig."""
-    k, m = craig_bampton()
-    write_matrix_market(tmp_path / "K.mtx", k)
-    write_matrix_market(tmp_path / "M.mtx", m)
-    write_nodes(tmp_path / "n.csv", np.array([3, 8]), np.array([[0.0, 0, 0], [1.0, 0.5, 0]]))
-    path = tmp_path / "s.toml"
+def given_root(d: Path, k: sp.spmatrix, m: sp.spmatrix) -> Path:
+    """A structure of one given component ``c`` (Matrix Market K, M over boundary nodes 3 and
+    8 + modal coordinates), written into ``d``."""
+    write_matrix_market(d / "K.mtx", k)
+    write_matrix_market(d / "M.mtx", m)
+    write_nodes(d / "n.csv", np.array([3, 8]), np.array([[0.0, 0, 0], [1.0, 0.5, 0]]))
+    path = d / "s.toml"
     path.write_text('name = "g"\nroot = "c"\n[component.c]\nfe = { stiffness = "K.mtx", '
                     'mass = "M.mtx", nodes = "n.csv", boundary = [3, 8] }\n'
                     'modes = { set = "given" }\n')
+    return path
+
+
+def test_matrix_market_given_root(tmp_path: Path) -> None:
+    """The Matrix Market form (boundary = [ids]); eig (all coordinates) equals fe-eig."""
+    k, m = craig_bampton()
+    path = given_root(tmp_path, k, m)
     rep = api.eig(path, 12, compare_fe=True)
     np.testing.assert_allclose(rep.cms_hz[6:], rep.fe_hz[6:], rtol=1e-9)
     path.write_text(path.read_text().replace('"given"', '"fixed"'))
@@ -176,13 +183,7 @@ def test_a_negative_modal_stiffness_is_named_as_a_modal_coordinate(tmp_path: Pat
     k, m = craig_bampton()
     k = k.tolil()
     k[14, 14] = -300.0
-    write_matrix_market(tmp_path / "K.mtx", k.tocsr())
-    write_matrix_market(tmp_path / "M.mtx", m)
-    write_nodes(tmp_path / "n.csv", np.array([3, 8]), np.array([[0.0, 0, 0], [1.0, 0.5, 0]]))
-    path = tmp_path / "s.toml"
-    path.write_text('name = "g"\nroot = "c"\n[component.c]\nfe = { stiffness = "K.mtx", '
-                    'mass = "M.mtx", nodes = "n.csv", boundary = [3, 8] }\n'
-                    'modes = { set = "given" }\n')
+    path = given_root(tmp_path, k.tocsr(), m)
     with pytest.raises((InputError, ModelError)) as err:      # check: exit 2 either way
         {"fe_eig": lambda: api.fe_eig(path, 10), "eig": lambda: api.eig(path, 10),
          "check": lambda: api.check(path)}[command]()
