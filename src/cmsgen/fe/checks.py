@@ -40,16 +40,16 @@ import scipy.sparse as sp
 from cmsgen.analysis.sturm import counts_about_zero, sturm_count
 from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.errors import ModelError, SolverError
-from cmsgen.fe.condense import Condensation, massless_condensation
+from cmsgen.fe.condense import Condensation
 from cmsgen.fe.connectivity import connected_parts, describe_parts
+from cmsgen.fe.count_pencil import count_pencil
 from cmsgen.fe.mechanisms import locate_mechanisms
 from cmsgen.fe.model import FEModel
-from cmsgen.fe.rigid import mass_properties, rigid_body_mass, rigid_body_modes
+from cmsgen.fe.rigid import mass_properties, rigid_body_mass
 from cmsgen.fe.zero_energy import (
     RIGID_TOL,
     rigid_residuals,
     rigid_ritz_hz,
-    zero_bound,
     zero_threshold,
 )
 
@@ -195,24 +195,13 @@ def check_fe(fe: FEModel, *, rigid_tol: float = RIGID_TOL, rigid_hz: float = RIG
     >>> c.n_zero, c.n_negative, c.rigid_residual < 1e-12, c.warnings, c.errors
     (6, 0, True, (), ())
     """
-    act = fe.active_dofs
-    k = fe.stiffness[act][:, act].tocsr()
-    m = fe.mass[act][:, act].tocsr()
+    p = count_pencil(fe, rigid_hz)
+    act, k, m, phi, cond, delta = p.rows, p.stiffness, p.mass, p.rigid, p.condensation, p.delta
+    k_c, m_c = p.stiffness_c, p.mass_c
     sk, sm = _asymmetry(k), _asymmetry(m)
-    origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
-    phi = rigid_body_modes(fe.coords, origin)[act]
     rig = rigid_residuals(k, phi)
     worst = float(rig.max(initial=0.0))
-    cond: Condensation | None
-    try:        # counts on the massless-condensed pencil: exactly its finite eigenvalues
-        cond = massless_condensation(k, m)
-        k_c, m_c, phi_c = cond.stiffness, cond.mass, phi[cond.kept]
-    except ModelError:
-        k_c, m_c, phi_c, cond = k, m, phi, None
     f_rigid = rigid_ritz_hz(k, m, phi)
-    # a file's limited digits put its rigid-body eigenvalues above round-off: count up to λ_d,
-    # as every eigen-analysis of a model built from it does
-    delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), zero_bound(k, m, phi, fe.precision))
     n_neg, n_zero, how = _counts(k_c.tocsc(), m_c.tocsc(), delta)
     n_neg_mass = int(np.sum(m.diagonal() < 0))
     mass, centre, inertia = mass_properties(rigid_body_mass(fe.mass, fe.coords))

@@ -23,10 +23,8 @@ from cmsgen.analysis.lanczos import lowest_pair
 from cmsgen.analysis.sturm import sturm_count
 from cmsgen.analysis.zero_modes import RIGID_HZ
 from cmsgen.errors import InputError, ModelError, SolverError
-from cmsgen.fe.condense import massless_condensation
+from cmsgen.fe.count_pencil import count_pencil
 from cmsgen.fe.model import FEModel
-from cmsgen.fe.rigid import rigid_body_modes
-from cmsgen.fe.zero_energy import zero_bound, zero_threshold
 from cmsgen.model.structure import Structure
 from cmsgen.modes import Interface
 from cmsgen.spec import join
@@ -79,18 +77,8 @@ def refuse_indefinite_stiffness(structure: Structure, instance: str, fe: FEModel
     cmsgen.errors.InputError: ...component.frame.fe: ...K is not positive semi-definite: 1 \
 eigenvalue(s) of (K, M) below ...(most negative strain energy at frame:101:ux)...
     """
-    act = fe.active_dofs
-    k = fe.stiffness[act][:, act].tocsr()
-    m = fe.mass[act][:, act].tocsr()
-    origin = fe.coords.mean(axis=0) if fe.n_nodes else np.zeros(3)
-    phi = rigid_body_modes(fe.coords, origin)[act]
-    try:        # the count on the massless-condensed pencil, as cmsgen check counts
-        cond = massless_condensation(k, m)
-        k_c, m_c, phi_c, rows = cond.stiffness, cond.mass, phi[cond.kept], act[cond.kept]
-    except ModelError:
-        k_c, m_c, phi_c, rows = k, m, phi, act
-    delta = max(zero_threshold(k_c, m_c, phi_c, rigid_hz), zero_bound(k, m, phi, fe.precision))
-    k_c, m_c = k_c.tocsc(), m_c.tocsc()
+    p = count_pencil(fe, rigid_hz)          # the pencil and δ cmsgen check counts on
+    k_c, m_c, rows, delta = p.stiffness_c.tocsc(), p.mass_c.tocsc(), p.rows_c, p.delta
     try:
         negative = sturm_count(k_c, m_c, -delta)
     except SolverError:          # no reliable count: the reduction's own checks stand
